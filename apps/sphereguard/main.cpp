@@ -1,0 +1,36 @@
+// sphereguard: the command-line tool. Exit codes: 0 success, 1 unsafe/failed result, 2 bad input.
+#include <iostream>
+#include <vector>
+
+#include "commands.hpp"
+#include "sphereguard/core/error.hpp"
+
+int main(int argc, char** argv) {
+  using namespace sphereguard;
+  CLI::App app{
+      "sphereguard: provably safe sphere-based collision checking, distance queries and pose "
+      "planning for robot arms in tight structures.\nUnits: metres and radians inside; degrees "
+      "only where an option or column says _deg."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "sphereguard 0.1.0");
+  const std::vector<cli::Command> commands = {cli::add_spacing_command(app),
+                                              cli::add_spherize_command(app)};
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    for (const cli::Command& command : commands) {
+      if (command.app->parsed()) return command.run();
+    }
+  } catch (const InputError& e) {
+    std::cerr << "sphereguard: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "sphereguard: internal error: " << e.what() << "\n";
+    return 3;
+  }
+  return 2;
+}

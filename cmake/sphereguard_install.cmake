@@ -1,0 +1,21 @@
+# Installs the library, headers and a CMake package so that find_package(sphereguard) works.
+include(CMakePackageConfigHelpers)
+install(TARGETS sphereguard sphereguard_flags EXPORT sphereguardTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/sphereguard DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(TARGET sphereguard_cli)
+  install(TARGETS sphereguard_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+install(EXPORT sphereguardTargets NAMESPACE sphereguard::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sphereguard)
+configure_package_config_file(cmake/sphereguardConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/sphereguardConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sphereguard)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sphereguardConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sphereguardConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/sphereguardConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sphereguard)

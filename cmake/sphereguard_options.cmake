@@ -1,0 +1,11 @@
+# Compiler flags shared by every sphereguard target.
+add_library(sphereguard_flags INTERFACE)
+target_compile_options(sphereguard_flags INTERFACE -Wall -Wextra -Wpedantic)
+if(SPHEREGUARD_SANITIZE)
+  target_compile_options(sphereguard_flags INTERFACE -fsanitize=address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(sphereguard_flags INTERFACE -fsanitize=address,undefined)
+endif()
+if(SPHEREGUARD_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_compile_options(sphereguard_flags INTERFACE -mavx2 -mfma)
+endif()

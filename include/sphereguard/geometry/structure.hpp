@@ -1,0 +1,46 @@
+#pragma once
+// A structure: the solid union of boxes (plates, I-beams, decks) that the robot must not touch.
+#include <string>
+#include <vector>
+
+#include "sphereguard/geometry/box.hpp"
+
+namespace sphereguard {
+
+/// The solid structure, as the union of its boxes (world frame, metres).
+struct Structure {
+  std::vector<Box> boxes;
+};
+
+/// I-beam along its local x axis; `bottom_center` is the centre of the bottom flange's bottom face.
+struct IBeamSpec {
+  std::string name;
+  Vec3 bottom_center = Vec3::Zero();  ///< Centre of the bottom face in W (m).
+  Mat3 rotation = Mat3::Identity();   ///< R_WI: beam axes in W; local x = length, local z = depth.
+  double length = 2.0;                ///< Along local x (m).
+  double depth = 0.60;                ///< Overall height, flange to flange (m).
+  double flange_width = 0.30;         ///< Along local y (m).
+  double flange_thickness = 0.02;     ///< (m)
+  double web_thickness = 0.012;       ///< (m)
+};
+
+/// Plate: a thin box; `size` spans local x and y, `thickness` local z (m).
+struct PlateSpec {
+  std::string name;
+  Vec3 center = Vec3::Zero();
+  Mat3 rotation = Mat3::Identity();
+  double size_x = 1.0;
+  double size_y = 1.0;
+  double thickness = 0.01;
+};
+
+/// Appends the three boxes of an I-beam (bottom flange, web, top flange) named "<name>/...".
+void add_ibeam(Structure& structure, const IBeamSpec& spec);
+
+/// Appends a plate as one box.
+void add_plate(Structure& structure, const PlateSpec& spec);
+
+/// Axis-aligned bounds of the structure in W: {min, max} (m); zero box when empty.
+std::pair<Vec3, Vec3> structure_bounds(const Structure& structure);
+
+}  // namespace sphereguard

@@ -1,0 +1,34 @@
+#pragma once
+// The safety spacing rule of DESIGN.md section 2 (the paper's Eq. 1, corrected for 2-D layouts).
+
+namespace sphereguard {
+
+/// Face layouts for environment spheres.
+enum class Layout { kHex, kSquare };
+
+/// Parses "hex" or "square"; InputError otherwise.
+Layout parse_layout(const char* text);
+const char* layout_name(Layout layout);
+
+/// The bound s and the largest safe spacings (m) for env radius R, smallest robot radius r, safety Ds.
+struct SpacingRule {
+  double env_radius = 0.0;    ///< R (m)
+  double robot_radius = 0.0;  ///< r, the smallest robot sphere (m)
+  double safety = 0.0;        ///< Ds (m)
+  double s = 0.0;             ///< sqrt((R + r)^2 - (r + Ds)^2): the largest allowed covering radius (m)
+  double line = 0.0;          ///< 2 s: spacing along edges (the paper's Eq. 1)
+  double square = 0.0;        ///< sqrt(2) s: square-grid spacing on faces
+  double hex = 0.0;           ///< sqrt(3) s: hexagonal-lattice spacing on faces
+};
+
+/// Computes the rule; InputError unless R, r, Ds are finite and positive and R > Ds.
+SpacingRule spacing_rule(double env_radius, double robot_radius, double safety);
+
+/// Largest safe face spacing of a layout (m).
+double layout_spacing(const SpacingRule& rule, Layout layout);
+
+/// Guaranteed clearance sqrt((R + r)^2 - rho^2) - r of a robot sphere of radius r over a face with
+/// covering radius rho (m); negative means the sphere can reach the surface untouched.
+double guaranteed_clearance(double env_radius, double robot_radius, double covering_radius);
+
+}  // namespace sphereguard

@@ -1,0 +1,31 @@
+#pragma once
+// Environment spheres for polyhedral structures: hex or square lattices on the exposed faces.
+#include "sphereguard/geometry/structure.hpp"
+#include "sphereguard/spheres/sphere_set.hpp"
+#include "sphereguard/spherize/certificate.hpp"
+#include "sphereguard/spherize/spacing.hpp"
+
+namespace sphereguard {
+
+/// Spherize parameters; the defaults are the paper's R, r and Ds.
+struct SpherizeOptions {
+  double env_radius = 0.02;     ///< R, environment sphere radius (m)
+  double robot_radius = 0.044;  ///< r, the smallest robot sphere radius (m)
+  double safety = 0.006;        ///< Ds, clearance to prove (m)
+  Layout layout = Layout::kHex;
+  double spacing = 0.0;   ///< face in-row spacing (m); 0 = the layout's largest safe spacing less margin
+  double margin = 1e-3;   ///< relative reduction of the default spacing that absorbs float rounding
+};
+
+/// The sphere set and the certificate measured on it.
+struct SpherizeResult {
+  SphereSet spheres;
+  SafetyCertificate certificate;
+};
+
+/// Covers every exposed face of the structure with a closed lattice (corners and edges included),
+/// merges centres shared by neighbouring faces, and measures the certificate on the float centres.
+/// InputError for bad parameters; the result may be unsafe (certificate.safe == false).
+SpherizeResult spherize(const Structure& structure, const SpherizeOptions& options);
+
+}  // namespace sphereguard

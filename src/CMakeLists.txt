@@ -1,0 +1,27 @@
+# The sphereguard library: one folder per module, listed in data-flow order.
+add_library(sphereguard
+  core/error.cpp
+  geometry/box.cpp
+  geometry/structure.cpp
+  geometry/bridge.cpp
+  spheres/sphere_set.cpp
+  spherize/spacing.cpp
+  spherize/face_lattice.cpp
+  spherize/exposed_faces.cpp
+  spherize/coverage.cpp
+  spherize/certificate.cpp
+  spherize/spherize.cpp
+  io/atomic_file.cpp
+  io/scene_json.cpp
+  io/yaml_reader.cpp
+  io/scene_file.cpp
+)
+add_library(sphereguard::sphereguard ALIAS sphereguard)
+target_include_directories(sphereguard PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(sphereguard PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sphereguard
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE sphereguard_flags yaml-cpp TBB::tbb)
+set_target_properties(sphereguard PROPERTIES POSITION_INDEPENDENT_CODE ON)

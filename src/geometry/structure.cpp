@@ -1,0 +1,60 @@
+#include "sphereguard/geometry/structure.hpp"
+
+#include <limits>
+
+#include "sphereguard/core/error.hpp"
+
+namespace sphereguard {
+
+void add_ibeam(Structure& structure, const IBeamSpec& spec) {
+  const std::string where = "I-beam '" + spec.name + "'";
+  require_positive(spec.length, where + " length");
+  require_positive(spec.depth, where + " depth");
+  require_positive(spec.flange_width, where + " flange_width");
+  require_positive(spec.flange_thickness, where + " flange_thickness");
+  require_positive(spec.web_thickness, where + " web_thickness");
+  if (2.0 * spec.flange_thickness >= spec.depth) {
+    throw InputError(where + ": expected depth > 2 * flange_thickness");
+  }
+  if (spec.web_thickness >= spec.flange_width) {
+    throw InputError(where + ": expected web_thickness < flange_width");
+  }
+  const double tf = spec.flange_thickness;
+  auto local_box = [&](const std::string& part, double z_center, double half_y, double half_z) {
+    Box box;
+    box.name = spec.name + "/" + part;
+    box.rotation = spec.rotation;
+    box.center = spec.bottom_center + spec.rotation * Vec3(0.0, 0.0, z_center);
+    box.half_extents = Vec3(spec.length / 2.0, half_y, half_z);
+    validate_box(box);
+    structure.boxes.push_back(box);
+  };
+  local_box("bottom_flange", tf / 2.0, spec.flange_width / 2.0, tf / 2.0);
+  local_box("web", spec.depth / 2.0, spec.web_thickness / 2.0, spec.depth / 2.0 - tf);
+  local_box("top_flange", spec.depth - tf / 2.0, spec.flange_width / 2.0, tf / 2.0);
+}
+
+void add_plate(Structure& structure, const PlateSpec& spec) {
+  Box box;
+  box.name = spec.name;
+  box.center = spec.center;
+  box.rotation = spec.rotation;
+  box.half_extents = Vec3(spec.size_x / 2.0, spec.size_y / 2.0, spec.thickness / 2.0);
+  validate_box(box);
+  structure.boxes.push_back(box);
+}
+
+std::pair<Vec3, Vec3> structure_bounds(const Structure& structure) {
+  if (structure.boxes.empty()) return {Vec3::Zero(), Vec3::Zero()};
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 hi = -lo;
+  for (const Box& box : structure.boxes) {
+    // Extent of an oriented box along world axis k: sum_j |R_kj| * h_j.
+    const Vec3 reach = box.rotation.cwiseAbs() * box.half_extents;
+    lo = lo.cwiseMin(box.center - reach);
+    hi = hi.cwiseMax(box.center + reach);
+  }
+  return {lo, hi};
+}
+
+}  // namespace sphereguard

@@ -1,0 +1,111 @@
+#include "sphereguard/io/scene_file.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+
+#include <Eigen/Geometry>
+#include <yaml-cpp/yaml.h>
+
+#include "sphereguard/core/error.hpp"
+#include "sphereguard/geometry/bridge.hpp"
+#include "io/yaml_reader.hpp"
+
+namespace sphereguard {
+
+namespace {
+
+Mat3 rotation_field(const YamlReader& in, const YAML::Node& node, const std::string& path) {
+  if (!node["rotation_rpy_deg"]) return Mat3::Identity();
+  const Vec3 rpy = in.vec3(node, "rotation_rpy_deg", path) * (M_PI / 180.0);
+  // Roll about x, then pitch about y, then yaw about z (extrinsic): R = Rz * Ry * Rx.
+  return (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
+void read_structure(const YamlReader& in, const YAML::Node& node, Structure& structure) {
+  in.expect_map(node, "structure");
+  in.check_keys(node, "structure", {"boxes", "plates", "ibeams"});
+  in.for_each_item(node, "boxes", "structure", [&](const YAML::Node& item, const std::string& path) {
+    in.check_keys(item, path, {"name", "center", "half_extents", "rotation_rpy_deg"});
+    Box box;
+    box.name = in.string(item, "name", path);
+    box.center = in.vec3(item, "center", path);
+    box.half_extents = in.vec3(item, "half_extents", path);
+    box.rotation = rotation_field(in, item, path);
+    in.wrap(item, path, [&] { validate_box(box); });
+    structure.boxes.push_back(box);
+  });
+  in.for_each_item(node, "plates", "structure", [&](const YAML::Node& item, const std::string& path) {
+    in.check_keys(item, path, {"name", "center", "size", "thickness", "rotation_rpy_deg"});
+    PlateSpec plate;
+    plate.name = in.string(item, "name", path);
+    plate.center = in.vec3(item, "center", path);
+    const Eigen::Vector2d size = in.vec2(item, "size", path);
+    plate.size_x = size.x();
+    plate.size_y = size.y();
+    plate.thickness = in.number(item, "thickness", path);
+    plate.rotation = rotation_field(in, item, path);
+    in.wrap(item, path, [&] { add_plate(structure, plate); });
+  });
+  in.for_each_item(node, "ibeams", "structure", [&](const YAML::Node& item, const std::string& path) {
+    in.check_keys(item, path, {"name", "bottom_center", "rotation_rpy_deg", "length", "depth",
+                               "flange_width", "flange_thickness", "web_thickness"});
+    IBeamSpec beam;
+    beam.name = in.string(item, "name", path);
+    beam.bottom_center = in.vec3(item, "bottom_center", path);
+    beam.rotation = rotation_field(in, item, path);
+    beam.length = in.number(item, "length", path);
+    beam.depth = in.number(item, "depth", path);
+    beam.flange_width = in.number(item, "flange_width", path);
+    beam.flange_thickness = in.number(item, "flange_thickness", path);
+    beam.web_thickness = in.number(item, "web_thickness", path);
+    in.wrap(item, path, [&] { add_ibeam(structure, beam); });
+  });
+}
+
+void read_env_spheres(const YamlReader& in, const YAML::Node& node, EnvSpheresConfig& env) {
+  const std::string path = "env_spheres";
+  in.expect_map(node, path);
+  in.check_keys(node, path, {"radius", "robot_radius", "safety_distance", "layout"});
+  if (node["radius"]) env.radius = in.positive(node, "radius", path);
+  if (node["robot_radius"]) env.robot_radius = in.positive(node, "robot_radius", path);
+  if (node["safety_distance"]) env.safety = in.positive(node, "safety_distance", path);
+  if (node["layout"]) {
+    const std::string layout = in.string(node, "layout", path);
+    in.wrap(node["layout"], path + ".layout", [&] { env.layout = parse_layout(layout.c_str()); });
+  }
+}
+
+}  // namespace
+
+Scene default_scene() {
+  Scene scene;
+  scene.structure = default_bridge_structure();
+  return scene;
+}
+
+Scene parse_scene(const std::string& text, const std::string& source) {
+  const YamlReader in(source);
+  const YAML::Node root = in.parse(text);
+  in.expect_map(root, "the scene");
+  in.check_keys(root, "the scene", {"structure", "env_spheres"});
+  Scene scene;
+  scene.source = source;
+  if (!root["structure"]) in.fail(root, "the scene", "missing required key 'structure'");
+  read_structure(in, root["structure"], scene.structure);
+  if (root["env_spheres"]) read_env_spheres(in, root["env_spheres"], scene.env);
+  return scene;
+}
+
+Scene load_scene_file(const std::filesystem::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(path.string() + ": cannot open scene file");
+  std::ostringstream text;
+  text << file.rdbuf();
+  return parse_scene(text.str(), path.string());
+}
+
+}  // namespace sphereguard

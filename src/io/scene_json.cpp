@@ -1,0 +1,49 @@
+#include "sphereguard/io/scene_json.hpp"
+
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+namespace sphereguard {
+
+nlohmann::json structure_to_json(const Structure& structure) {
+  nlohmann::json boxes = nlohmann::json::array();
+  for (const Box& box : structure.boxes) {
+    nlohmann::json rotation = nlohmann::json::array();
+    for (int i = 0; i < 3; ++i) {
+      rotation.push_back({box.rotation(i, 0), box.rotation(i, 1), box.rotation(i, 2)});
+    }
+    boxes.push_back({{"name", box.name},
+                     {"center", {box.center.x(), box.center.y(), box.center.z()}},
+                     {"half_extents", {box.half_extents.x(), box.half_extents.y(), box.half_extents.z()}},
+                     {"rotation", rotation}});
+  }
+  return {{"boxes", boxes}};
+}
+
+nlohmann::json scene_to_json(const Structure& structure, const SphereSet& spheres,
+                             const SafetyCertificate& certificate) {
+  return {{"units", "metres, world frame, z up"},
+          {"structure", structure_to_json(structure)},
+          {"env_spheres",
+           {{"radius", spheres.radius()},
+            {"safety_distance", certificate.safety},
+            {"robot_radius", certificate.robot_radius},
+            {"count", spheres.size()},
+            {"guaranteed_clearance", certificate.guaranteed_clearance},
+            {"safe", certificate.safe}}}};
+}
+
+std::string spheres_to_csv(const SphereSet& spheres) {
+  std::string out = "x,y,z,r\n";
+  out.reserve(out.size() + spheres.size() * 40);
+  char line[128];
+  for (std::size_t i = 0; i < spheres.size(); ++i) {
+    const int n = std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g,%.9g\n", spheres.x()[i],
+                                spheres.y()[i], spheres.z()[i], spheres.radius());
+    out.append(line, static_cast<std::size_t>(n));
+  }
+  return out;
+}
+
+}  // namespace sphereguard

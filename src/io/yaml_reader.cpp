@@ -1,0 +1,139 @@
+#include "io/yaml_reader.hpp"
+
+#include <cmath>
+
+#include "sphereguard/core/error.hpp"
+
+namespace sphereguard {
+
+namespace {
+std::string child_path(const std::string& path, const char* key) {
+  return path == "the scene" ? std::string(key) : path + "." + key;
+}
+}  // namespace
+
+YAML::Node YamlReader::parse(const std::string& text) const {
+  try {
+    YAML::Node root = YAML::Load(text);
+    if (!root || root.IsNull()) throw InputError(source_ + ": empty file, expected a YAML mapping");
+    return root;
+  } catch (const YAML::Exception& e) {
+    throw InputError(source_ + ":" + std::to_string(e.mark.line + 1) + ":" +
+                     std::to_string(e.mark.column + 1) + ": invalid YAML: " + e.msg);
+  }
+}
+
+std::string YamlReader::location(const YAML::Node& node) const {
+  const YAML::Mark mark = node.Mark();
+  if (mark.is_null()) return source_;
+  return source_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+void YamlReader::fail(const YAML::Node& node, const std::string& path,
+                      const std::string& message) const {
+  throw InputError(location(node) + ": " + path + ": " + message);
+}
+
+void YamlReader::expect_map(const YAML::Node& node, const std::string& path) const {
+  if (!node.IsMap()) fail(node, path, "expected a mapping of keys to values");
+}
+
+void YamlReader::check_keys(const YAML::Node& node, const std::string& path,
+                            std::initializer_list<const char*> allowed) const {
+  expect_map(node, path);
+  for (const auto& entry : node) {
+    const std::string key = entry.first.Scalar();
+    bool known = false;
+    for (const char* name : allowed) known = known || key == name;
+    if (known) continue;
+    std::string list;
+    for (const char* name : allowed) list += (list.empty() ? "" : ", ") + std::string(name);
+    throw InputError(location(entry.first) + ": " + path + ": unknown key '" + key +
+                     "'; expected one of: " + list);
+  }
+}
+
+const YAML::Node& YamlReader::require(const YAML::Node& node, const char* key,
+                                      const std::string& path, YAML::Node& out) const {
+  out = node[key];
+  if (!out) fail(node, path, std::string("missing required key '") + key + "'");
+  return out;
+}
+
+double YamlReader::number(const YAML::Node& node, const char* key, const std::string& path) const {
+  YAML::Node value;
+  require(node, key, path, value);
+  double result = 0.0;
+  if (!value.IsScalar() || !YAML::convert<double>::decode(value, result)) {
+    fail(value, child_path(path, key), "expected a number, got '" +
+                                           (value.IsScalar() ? value.Scalar() : "a non-scalar") + "'");
+  }
+  if (!std::isfinite(result)) fail(value, child_path(path, key), "expected a finite number");
+  return result;
+}
+
+double YamlReader::positive(const YAML::Node& node, const char* key,
+                            const std::string& path) const {
+  const double value = number(node, key, path);
+  if (!(value > 0.0)) fail(node[key], child_path(path, key), "expected a positive number");
+  return value;
+}
+
+std::string YamlReader::string(const YAML::Node& node, const char* key,
+                               const std::string& path) const {
+  YAML::Node value;
+  require(node, key, path, value);
+  if (!value.IsScalar()) fail(value, child_path(path, key), "expected a string");
+  return value.Scalar();
+}
+
+Eigen::VectorXd YamlReader::vector(const YAML::Node& node, const char* key,
+                                   const std::string& path, int size) const {
+  YAML::Node value;
+  require(node, key, path, value);
+  const std::string where = child_path(path, key);
+  if (!value.IsSequence() || static_cast<int>(value.size()) != size) {
+    fail(value, where, "expected a list of " + std::to_string(size) + " numbers");
+  }
+  Eigen::VectorXd out(size);
+  for (int i = 0; i < size; ++i) {
+    double x = 0.0;
+    if (!value[i].IsScalar() || !YAML::convert<double>::decode(value[i], x) || !std::isfinite(x)) {
+      fail(value[i], where + "[" + std::to_string(i) + "]", "expected a finite number");
+    }
+    out[i] = x;
+  }
+  return out;
+}
+
+Vec3 YamlReader::vec3(const YAML::Node& node, const char* key, const std::string& path) const {
+  return vector(node, key, path, 3);
+}
+
+Eigen::Vector2d YamlReader::vec2(const YAML::Node& node, const char* key,
+                                 const std::string& path) const {
+  return vector(node, key, path, 2);
+}
+
+void YamlReader::for_each_item(
+    const YAML::Node& node, const char* key, const std::string& path,
+    const std::function<void(const YAML::Node&, const std::string&)>& fn) const {
+  const YAML::Node list = node[key];
+  if (!list) return;
+  const std::string where = child_path(path, key);
+  if (!list.IsSequence()) fail(list, where, "expected a list");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    fn(list[i], where + "[" + std::to_string(i) + "]");
+  }
+}
+
+void YamlReader::wrap(const YAML::Node& node, const std::string& path,
+                      const std::function<void()>& fn) const {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    fail(node, path, e.what());
+  }
+}
+
+}  // namespace sphereguard

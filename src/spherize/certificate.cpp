@@ -1,0 +1,78 @@
+#include "sphereguard/spherize/certificate.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
+namespace sphereguard {
+
+void finalize_certificate(SafetyCertificate& c) {
+  auto max_radius = [](const std::vector<FeatureCoverage>& list) {
+    double m = 0.0;
+    for (const auto& f : list) m = std::max(m, f.covering_radius);
+    return m;
+  };
+  c.max_face_covering_radius = max_radius(c.faces);
+  c.max_edge_covering_radius = max_radius(c.edges);
+  c.max_vertex_offset = max_radius(c.vertices);
+  double clearance = std::numeric_limits<double>::infinity();
+  for (const auto* list : {&c.faces, &c.edges, &c.vertices}) {
+    for (const auto& f : *list) clearance = std::min(clearance, f.clearance);
+  }
+  // An empty structure has no surface to approach: report R (the vertex bound) rather than infinity.
+  c.guaranteed_clearance = std::isfinite(clearance) ? clearance : c.env_radius;
+  c.safe = c.guaranteed_clearance >= c.safety;
+}
+
+nlohmann::json certificate_to_json(const SafetyCertificate& c) {
+  auto features = [](const std::vector<FeatureCoverage>& list) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& f : list) {
+      out.push_back({{"feature", f.label},
+                     {"covering_radius", f.covering_radius},
+                     {"off_surface", f.off_surface},
+                     {"clearance", f.clearance}});
+    }
+    return out;
+  };
+  return {
+      {"statement",
+       "every robot sphere of radius >= robot_radius that touches no environment sphere is at "
+       "least guaranteed_clearance from the real surface (metres)"},
+      {"env_radius", c.env_radius},
+      {"robot_radius", c.robot_radius},
+      {"safety_distance", c.safety},
+      {"layout", layout_name(c.layout)},
+      {"nominal_spacing", c.spacing},
+      {"bound_s", c.bound_s},
+      {"sphere_count", c.sphere_count},
+      {"max_face_covering_radius", c.max_face_covering_radius},
+      {"max_edge_covering_radius", c.max_edge_covering_radius},
+      {"max_vertex_offset", c.max_vertex_offset},
+      {"guaranteed_clearance", c.guaranteed_clearance},
+      {"safe", c.safe},
+      {"counts", {{"faces", c.faces.size()}, {"edges", c.edges.size()}, {"vertices", c.vertices.size()}}},
+      {"faces", features(c.faces)},
+      {"edges", features(c.edges)},
+      {"vertices", features(c.vertices)},
+  };
+}
+
+std::string certificate_summary(const SafetyCertificate& c) {
+  char buffer[1024];
+  std::snprintf(buffer, sizeof buffer,
+                "safety certificate (%s layout, nominal spacing %.4f m, s = %.5f m)\n"
+                "  spheres            %zu (R = %.4f m), %zu face pieces, %zu edges, %zu vertices\n"
+                "  covering radius    faces %.5f m, edges %.5f m, vertex offset %.2e m\n"
+                "  guaranteed         %.2f mm for robot spheres of radius >= %.4f m\n"
+                "  requested Ds       %.2f mm -> %s\n",
+                layout_name(c.layout), c.spacing, c.bound_s, c.sphere_count, c.env_radius,
+                c.faces.size(), c.edges.size(), c.vertices.size(), c.max_face_covering_radius,
+                c.max_edge_covering_radius, c.max_vertex_offset, 1e3 * c.guaranteed_clearance,
+                c.robot_radius, 1e3 * c.safety, c.safe ? "SAFE" : "UNSAFE");
+  return buffer;
+}
+
+}  // namespace sphereguard

@@ -1,0 +1,16 @@
+# Tests mirror the source tree: tests/<module>/<file>_test.cpp. One executable per module.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# sphereguard_add_test(<name> <sources...>): a GoogleTest executable registered with CTest.
+function(sphereguard_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE sphereguard sphereguard_flags GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(${name} PRIVATE
+    SPHEREGUARD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
+    SPHEREGUARD_CLI="$<TARGET_FILE:sphereguard_cli>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+# --- module test executables (add new test files to the matching list) ---
