@@ -5,12 +5,17 @@ add_library(sphereguard
   geometry/structure.cpp
   geometry/bridge.cpp
   spheres/sphere_set.cpp
+  spheres/sphere_index.cpp
+  query/queries.cpp
   spherize/spacing.cpp
   spherize/face_lattice.cpp
   spherize/exposed_faces.cpp
   spherize/coverage.cpp
   spherize/certificate.cpp
   spherize/spherize.cpp
+  surface/triangle_mesh.cpp
+  surface/virtual_surface.cpp
+  surface/mesh_io.cpp
   io/atomic_file.cpp
   io/scene_json.cpp
   io/yaml_reader.cpp

@@ -14,3 +14,13 @@ function(sphereguard_add_test name)
 endfunction()
 
 # --- module test executables (add new test files to the matching list) ---
+sphereguard_add_test(spheres_test spheres/sphere_index_test.cpp)
+sphereguard_add_test(query_test query/queries_test.cpp)
+sphereguard_add_test(surface_test surface/virtual_surface_test.cpp surface/mesh_io_test.cpp)
+# Downstream use: find_package after install, and add_subdirectory (Release builds only).
+if(NOT SPHEREGUARD_SANITIZE)
+  add_test(NAME consumer_find_package_and_subdirectory
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/consumer/run.sh ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/consumer)
+  set_tests_properties(consumer_find_package_and_subdirectory PROPERTIES TIMEOUT 600)
+endif()

@@ -14,5 +14,6 @@ struct Command {
 
 Command add_spacing_command(CLI::App& parent);
 Command add_spherize_command(CLI::App& parent);
+Command add_surface_command(CLI::App& parent);
 
 }  // namespace sphereguard::cli

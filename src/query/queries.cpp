@@ -1,0 +1,203 @@
+#include "sphereguard/query/queries.hpp"
+
+#include <cmath>
+#include <string>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "query/lane_kernel.hpp"
+#include "sphereguard/core/error.hpp"
+
+namespace sphereguard {
+
+namespace {
+
+using internal::kLanes;
+using internal::Lanes;
+
+void validate_bodies(std::span<const QuerySphere> bodies) {
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const QuerySphere& b = bodies[i];
+    if (b.center.allFinite() && std::isfinite(b.radius) && b.radius >= 0.0) continue;
+    const std::string what = "query body " + std::to_string(i);
+    for (int k = 0; k < 3; ++k) require_finite(b.center[k], what + " centre");
+    require_finite(b.radius, what + " radius");
+    throw InputError(what + " radius: expected >= 0, got " + std::to_string(b.radius));
+  }
+}
+
+void validate_cutoff(const DistanceRequest& request) {
+  require_positive(request.cutoff, "distance cutoff");
+}
+
+void validate_collide(const CollideRequest& request) {
+  require_finite(request.padding, "collide padding");
+  require_finite(request.contact_tolerance, "collide contact tolerance");
+  if (request.contact_tolerance < 0.0) throw InputError("collide contact tolerance: expected >= 0");
+}
+
+// Loads bodies [first, first + count) into lanes with centre-distance limits R + r + extra.
+void load_lanes(std::span<const QuerySphere> bodies, std::size_t first, std::size_t count,
+                double env_radius, double extra, Lanes& q) {
+  for (int l = 0; l < kLanes; ++l) {
+    if (static_cast<std::size_t>(l) < count) {
+      const QuerySphere& b = bodies[first + l];
+      q.x[l] = static_cast<float>(b.center.x());
+      q.y[l] = static_cast<float>(b.center.y());
+      q.z[l] = static_cast<float>(b.center.z());
+      const double limit = b.radius + env_radius + extra;
+      q.limit2[l] = limit > 0.0 ? static_cast<float>(limit * limit) : -1.0f;
+    } else {
+      q.x[l] = q.y[l] = q.z[l] = 0.0f;
+      q.limit2[l] = -1.0f;
+    }
+  }
+}
+
+bool collide_unchecked(const SphereIndex& index, std::span<const QuerySphere> bodies,
+                       const CollideRequest& request) noexcept {
+  if (index.empty()) return false;
+  Lanes q;
+  for (std::size_t first = 0; first < bodies.size(); first += kLanes) {
+    const std::size_t count = std::min<std::size_t>(kLanes, bodies.size() - first);
+    load_lanes(bodies, first, count, index.radius(), request.padding + request.contact_tolerance, q);
+    if (internal::any_within(index, q)) return true;
+  }
+  return false;
+}
+
+double distance_unchecked(const SphereIndex& index, std::span<const QuerySphere> bodies,
+                          const DistanceRequest& request, std::span<SphereClearance> out) noexcept {
+  const double R = index.radius();
+  double minimum = request.cutoff;
+  Lanes q;
+  alignas(32) std::int32_t witness[kLanes];
+  for (std::size_t first = 0; first < bodies.size(); first += kLanes) {
+    const std::size_t count = std::min<std::size_t>(kLanes, bodies.size() - first);
+    load_lanes(bodies, first, count, R, request.cutoff, q);
+    for (int l = 0; l < kLanes; ++l) witness[l] = -1;
+    internal::nearest_centres(index, q, witness, static_cast<int>(count));
+    for (std::size_t l = 0; l < count; ++l) {
+      SphereClearance& c = out[first + l];
+      c.witness = witness[l];
+      c.beyond_cutoff = witness[l] < 0;
+      if (c.beyond_cutoff) {
+        c.clearance = request.cutoff;
+        continue;
+      }
+      // Recompute the winner in double so the reported value is not limited by float squares.
+      const Vec3 e = index.spheres().center(static_cast<std::size_t>(witness[l]));
+      c.clearance = (bodies[first + l].center - e).norm() - bodies[first + l].radius - R;
+      minimum = std::min(minimum, c.clearance);
+    }
+  }
+  return minimum;
+}
+
+template <typename Fn>
+void parallel_configs(std::size_t configs, const BatchOptions& options, Fn&& fn) {
+  const int threads = options.threads > 0 ? options.threads : tbb::task_arena::automatic;
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, configs, 64),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t c = range.begin(); c != range.end(); ++c) fn(c);
+                      });
+  });
+}
+
+void validate_batch(std::span<const QuerySphere> bodies, std::size_t per_config) {
+  if (per_config == 0) throw InputError("batch: bodies_per_config must be positive");
+  if (bodies.size() % per_config != 0) {
+    throw InputError("batch: " + std::to_string(bodies.size()) +
+                     " bodies is not a whole number of configurations of " +
+                     std::to_string(per_config));
+  }
+  validate_bodies(bodies);
+}
+
+}  // namespace
+
+bool collide(const SphereIndex& index, std::span<const QuerySphere> bodies,
+             const CollideRequest& request) {
+  validate_bodies(bodies);
+  validate_collide(request);
+  return collide_unchecked(index, bodies, request);
+}
+
+double distance_into(const SphereIndex& index, std::span<const QuerySphere> bodies,
+                     const DistanceRequest& request, std::span<SphereClearance> out) {
+  validate_bodies(bodies);
+  validate_cutoff(request);
+  if (out.size() != bodies.size()) throw InputError("distance_into: out must have one entry a body");
+  return distance_unchecked(index, bodies, request, out);
+}
+
+DistanceResult distance(const SphereIndex& index, std::span<const QuerySphere> bodies,
+                        const DistanceRequest& request) {
+  DistanceResult result;
+  result.bodies.resize(bodies.size());
+  result.min_clearance = distance_into(index, bodies, request, result.bodies);
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    if (result.min_body < 0 ||
+        result.bodies[i].clearance < result.bodies[static_cast<std::size_t>(result.min_body)].clearance) {
+      result.min_body = static_cast<int>(i);
+    }
+  }
+  return result;
+}
+
+SurfaceDistance surface_distance(const SphereIndex& index, const Vec3& p_W,
+                                 const DistanceRequest& request) {
+  const QuerySphere point{p_W, 0.0};
+  SphereClearance clearance;
+  distance_into(index, std::span<const QuerySphere>(&point, 1), request,
+                std::span<SphereClearance>(&clearance, 1));
+  SurfaceDistance out;
+  out.distance = clearance.clearance;
+  out.witness = clearance.witness;
+  out.beyond_cutoff = clearance.beyond_cutoff;
+  if (!clearance.beyond_cutoff) {
+    const Vec3 away = p_W - index.spheres().center(static_cast<std::size_t>(clearance.witness));
+    const double norm = away.norm();
+    if (norm > 0.0) out.gradient = away / norm;
+  }
+  return out;
+}
+
+std::vector<std::uint8_t> collide_batch(const SphereIndex& index,
+                                        std::span<const QuerySphere> bodies,
+                                        std::size_t bodies_per_config,
+                                        const CollideRequest& request,
+                                        const BatchOptions& options) {
+  validate_batch(bodies, bodies_per_config);
+  validate_collide(request);
+  const std::size_t configs = bodies.size() / bodies_per_config;
+  std::vector<std::uint8_t> out(configs, 0);
+  parallel_configs(configs, options, [&](std::size_t c) {
+    out[c] = collide_unchecked(index, bodies.subspan(c * bodies_per_config, bodies_per_config),
+                               request);
+  });
+  return out;
+}
+
+std::vector<SphereClearance> distance_batch(const SphereIndex& index,
+                                            std::span<const QuerySphere> bodies,
+                                            std::size_t bodies_per_config,
+                                            const DistanceRequest& request,
+                                            const BatchOptions& options) {
+  validate_batch(bodies, bodies_per_config);
+  validate_cutoff(request);
+  const std::size_t configs = bodies.size() / bodies_per_config;
+  std::vector<SphereClearance> out(bodies.size());
+  parallel_configs(configs, options, [&](std::size_t c) {
+    const std::size_t first = c * bodies_per_config;
+    distance_unchecked(index, bodies.subspan(first, bodies_per_config), request,
+                       std::span<SphereClearance>(out).subspan(first, bodies_per_config));
+  });
+  return out;
+}
+
+}  // namespace sphereguard

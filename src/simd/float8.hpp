@@ -1,0 +1,93 @@
+#pragma once
+// Eight float lanes. The only file that touches intrinsics: AVX2 when compiled for it, otherwise
+// plain loops with the same meaning (the scalar build is what the tests run without -mavx2).
+#include <algorithm>
+#include <cstdint>
+
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
+namespace sphereguard::simd {
+
+#if defined(__AVX2__)
+
+struct Float8 {
+  __m256 v;
+};
+struct Int8 {
+  __m256i v;
+};
+
+inline Float8 load(const float* p) { return {_mm256_load_ps(p)}; }
+inline void store(float* p, Float8 a) { _mm256_store_ps(p, a.v); }
+inline Float8 broadcast(float x) { return {_mm256_set1_ps(x)}; }
+inline Float8 operator+(Float8 a, Float8 b) { return {_mm256_add_ps(a.v, b.v)}; }
+inline Float8 operator-(Float8 a, Float8 b) { return {_mm256_sub_ps(a.v, b.v)}; }
+inline Float8 operator*(Float8 a, Float8 b) { return {_mm256_mul_ps(a.v, b.v)}; }
+inline Float8 max(Float8 a, Float8 b) { return {_mm256_max_ps(a.v, b.v)}; }
+inline Float8 zero() { return {_mm256_setzero_ps()}; }
+/// Bit l set where a[l] < b[l].
+inline int less_mask(Float8 a, Float8 b) {
+  return _mm256_movemask_ps(_mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ));
+}
+/// Where a < limit take x, else y (per lane).
+inline Float8 select_less(Float8 a, Float8 limit, Float8 x, Float8 y) {
+  return {_mm256_blendv_ps(y.v, x.v, _mm256_cmp_ps(a.v, limit.v, _CMP_LT_OQ))};
+}
+inline Int8 load_int(const std::int32_t* p) {
+  return {_mm256_load_si256(reinterpret_cast<const __m256i*>(p))};
+}
+inline void store_int(std::int32_t* p, Int8 a) {
+  _mm256_store_si256(reinterpret_cast<__m256i*>(p), a.v);
+}
+inline Int8 broadcast_int(std::int32_t x) { return {_mm256_set1_epi32(x)}; }
+inline Int8 select_less(Float8 a, Float8 limit, Int8 x, Int8 y) {
+  const __m256 mask = _mm256_cmp_ps(a.v, limit.v, _CMP_LT_OQ);
+  return {_mm256_castps_si256(
+      _mm256_blendv_ps(_mm256_castsi256_ps(y.v), _mm256_castsi256_ps(x.v), mask))};
+}
+
+#else
+
+struct Float8 {
+  float v[8];
+};
+struct Int8 {
+  std::int32_t v[8];
+};
+
+template <typename T, typename F>
+inline T lanes(F f) {
+  T out;
+  for (int l = 0; l < 8; ++l) out.v[l] = f(l);
+  return out;
+}
+inline Float8 load(const float* p) { return lanes<Float8>([&](int l) { return p[l]; }); }
+inline void store(float* p, Float8 a) { std::copy(a.v, a.v + 8, p); }
+inline Float8 broadcast(float x) { return lanes<Float8>([&](int) { return x; }); }
+inline Float8 operator+(Float8 a, Float8 b) { return lanes<Float8>([&](int l) { return a.v[l] + b.v[l]; }); }
+inline Float8 operator-(Float8 a, Float8 b) { return lanes<Float8>([&](int l) { return a.v[l] - b.v[l]; }); }
+inline Float8 operator*(Float8 a, Float8 b) { return lanes<Float8>([&](int l) { return a.v[l] * b.v[l]; }); }
+inline Float8 max(Float8 a, Float8 b) {
+  return lanes<Float8>([&](int l) { return a.v[l] < b.v[l] ? b.v[l] : a.v[l]; });
+}
+inline Float8 zero() { return broadcast(0.0f); }
+inline int less_mask(Float8 a, Float8 b) {
+  int mask = 0;
+  for (int l = 0; l < 8; ++l) mask |= (a.v[l] < b.v[l]) << l;
+  return mask;
+}
+inline Float8 select_less(Float8 a, Float8 limit, Float8 x, Float8 y) {
+  return lanes<Float8>([&](int l) { return a.v[l] < limit.v[l] ? x.v[l] : y.v[l]; });
+}
+inline Int8 load_int(const std::int32_t* p) { return lanes<Int8>([&](int l) { return p[l]; }); }
+inline void store_int(std::int32_t* p, Int8 a) { std::copy(a.v, a.v + 8, p); }
+inline Int8 broadcast_int(std::int32_t x) { return lanes<Int8>([&](int) { return x; }); }
+inline Int8 select_less(Float8 a, Float8 limit, Int8 x, Int8 y) {
+  return lanes<Int8>([&](int l) { return a.v[l] < limit.v[l] ? x.v[l] : y.v[l]; });
+}
+
+#endif
+
+}  // namespace sphereguard::simd

@@ -1,0 +1,237 @@
+// spherize(): the default bridge's sphere set and its certificate, checked against the boxes.
+#include "sphereguard/spherize/spherize.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sphereguard/core/error.hpp"
+#include "sphereguard/geometry/bridge.hpp"
+#include "sphereguard/spherize/exposed_faces.hpp"
+
+namespace sphereguard {
+namespace {
+
+// Distance from p to the closed box (0 inside) and the signed depth (negative inside).
+double box_distance(const Box& box, const Vec3& p) {
+  const Vec3 local = box.rotation.transpose() * (p - box.center);
+  const Vec3 excess = (local.cwiseAbs() - box.half_extents).cwiseMax(0.0);
+  return excess.norm();
+}
+double box_depth(const Box& box, const Vec3& p) {  // > 0: strictly inside by that much
+  const Vec3 local = box.rotation.transpose() * (p - box.center);
+  return (box.half_extents - local.cwiseAbs()).minCoeff();
+}
+double union_distance(const Structure& s, const Vec3& p) {
+  double d = std::numeric_limits<double>::infinity();
+  for (const Box& box : s.boxes) d = std::min(d, box_distance(box, p));
+  return d;
+}
+
+// A point on the union's surface has a direction (of 26 axis/diagonal ones) leading straight out.
+bool has_exterior_direction(const Structure& s, const Vec3& p, double step) {
+  for (int i = -1; i <= 1; ++i) {
+    for (int j = -1; j <= 1; ++j) {
+      for (int k = -1; k <= 1; ++k) {
+        if (i == 0 && j == 0 && k == 0) continue;
+        const Vec3 q = p + step * Vec3(i, j, k).normalized();
+        if (union_distance(s, q) > 0.1 * step) return true;
+      }
+    }
+  }
+  return false;
+}
+
+SpherizeResult default_set(Layout layout = Layout::kHex, double spacing = 0.0) {
+  SpherizeOptions options;
+  options.layout = layout;
+  options.spacing = spacing;
+  return spherize(default_bridge_structure(), options);
+}
+
+TEST(Spherize, DefaultBridgeIsCertifiedSafe) {
+  const SpherizeResult result = default_set();
+  const SafetyCertificate& c = result.certificate;
+  EXPECT_TRUE(c.safe);
+  EXPECT_GE(c.guaranteed_clearance, 0.006);
+  EXPECT_DOUBLE_EQ(c.env_radius, 0.02);
+  EXPECT_DOUBLE_EQ(c.robot_radius, 0.044);
+  EXPECT_DOUBLE_EQ(c.safety, 0.006);
+  EXPECT_EQ(c.layout, Layout::kHex);
+  EXPECT_NEAR(c.bound_s, 0.03995, 1e-4);
+  EXPECT_LE(c.max_face_covering_radius, c.bound_s);
+  EXPECT_LE(c.max_edge_covering_radius, c.bound_s);
+  EXPECT_LT(c.max_vertex_offset, 1e-6);  // float rounding of the vertex centres only
+  EXPECT_NEAR(result.spheres.radius(), 0.02, 1e-15);
+  // Not wastefully far below the bound either: the fit aims at s less 0.1 %.
+  EXPECT_GT(c.max_face_covering_radius, 0.99 * c.bound_s);
+}
+
+TEST(Spherize, CertificateCountsAreConsistent) {
+  const Structure bridge = default_bridge_structure();
+  const SpherizeResult result = spherize(bridge, SpherizeOptions{});
+  const SafetyCertificate& c = result.certificate;
+  const std::size_t rects = exposed_rectangles(bridge).size();
+  EXPECT_EQ(c.sphere_count, result.spheres.size());
+  EXPECT_EQ(c.faces.size(), rects);
+  EXPECT_EQ(c.edges.size(), 4 * rects);
+  EXPECT_EQ(c.vertices.size(), 4 * rects);
+  // The summary values are the extremes of the per-feature lists.
+  double face = 0, edge = 0, vertex = 0, clearance = std::numeric_limits<double>::infinity();
+  for (const auto& f : c.faces) face = std::max(face, f.covering_radius);
+  for (const auto& f : c.edges) edge = std::max(edge, f.covering_radius);
+  for (const auto& f : c.vertices) vertex = std::max(vertex, f.covering_radius);
+  for (const auto* list : {&c.faces, &c.edges, &c.vertices}) {
+    for (const auto& f : *list) {
+      clearance = std::min(clearance, f.clearance);
+      EXPECT_FALSE(f.label.empty());
+      EXPECT_LT(f.off_surface, 1e-6) << f.label;
+    }
+  }
+  EXPECT_DOUBLE_EQ(c.max_face_covering_radius, face);
+  EXPECT_DOUBLE_EQ(c.max_edge_covering_radius, edge);
+  EXPECT_DOUBLE_EQ(c.max_vertex_offset, vertex);
+  EXPECT_DOUBLE_EQ(c.guaranteed_clearance, clearance);
+  // The face clearance follows the rule from the worst covering radius (float offsets aside).
+  EXPECT_NEAR(c.guaranteed_clearance, guaranteed_clearance(0.02, 0.044, face), 1e-6);
+  EXPECT_EQ(c.safe, c.guaranteed_clearance >= c.safety);
+}
+
+TEST(Spherize, EveryCentreLiesOnTheRealSurface) {
+  const Structure bridge = default_bridge_structure();
+  const SpherizeResult result = spherize(bridge, SpherizeOptions{});
+  const SphereSet& set = result.spheres;
+  ASSERT_GT(set.size(), 1000u);
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    const Vec3 e = set.center(i);
+    // On the closed union (float rounding of ~1e-7 m aside) and inside no box.
+    ASSERT_LT(union_distance(bridge, e), 2e-7) << "centre " << i << " " << e.transpose();
+    for (const Box& box : bridge.boxes) {
+      ASSERT_LT(box_depth(box, e), 2e-7) << "centre " << i << " inside " << box.name;
+    }
+    // Not on a buried face: some direction leads straight out of the solid.
+    ASSERT_TRUE(has_exterior_direction(bridge, e, 1e-4)) << "centre " << i << " " << e.transpose();
+  }
+}
+
+TEST(Spherize, NoCentreOnABuriedContact) {
+  const SpherizeResult result = default_set();
+  const SphereSet& set = result.spheres;
+  std::size_t on_web_edge = 0;
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    const Vec3 e = set.center(i);
+    for (const double y_web : {-0.70, 0.70}) {
+      const double dy = std::abs(e.y() - y_web);
+      for (const double z : {0.52, 1.08}) {  // web / flange contacts
+        if (std::abs(e.z() - z) < 1e-6) {
+          EXPECT_FALSE(dy < 0.006 - 1e-6) << "centre inside the web/flange contact " << e.transpose();
+          if (std::abs(dy - 0.006) < 1e-6) ++on_web_edge;
+        }
+      }
+      // Top flange / deck contact.
+      if (std::abs(e.z() - 1.10) < 1e-6) {
+        EXPECT_FALSE(dy < 0.15 - 1e-6) << "centre inside the flange/deck contact " << e.transpose();
+      }
+    }
+  }
+  // The concave web/flange junction lines do carry centres (4 lines per beam).
+  EXPECT_GE(on_web_edge, 8u * 20u);
+}
+
+TEST(Spherize, CentresAreNotDuplicated) {
+  const SpherizeResult result = default_set();
+  const SphereSet& set = result.spheres;
+  std::vector<std::array<float, 3>> points(set.size());
+  for (std::size_t i = 0; i < set.size(); ++i) points[i] = {set.x()[i], set.y()[i], set.z()[i]};
+  std::sort(points.begin(), points.end());
+  // Shared corner and edge centres of neighbouring faces are merged into one.
+  std::size_t near_pairs = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (std::size_t j = i + 1; j < points.size() && points[j][0] - points[i][0] < 1e-6; ++j) {
+      const double d = std::hypot(points[j][0] - points[i][0], points[j][1] - points[i][1],
+                                  points[j][2] - points[i][2]);
+      if (d < 1e-6) ++near_pairs;
+    }
+  }
+  EXPECT_EQ(near_pairs, 0u);
+}
+
+TEST(Spherize, SquareLayoutNeedsMoreSpheresThanHex) {
+  const SpherizeResult hex = default_set(Layout::kHex);
+  const SpherizeResult square = default_set(Layout::kSquare);
+  EXPECT_TRUE(square.certificate.safe);
+  EXPECT_EQ(square.certificate.layout, Layout::kSquare);
+  EXPECT_GT(square.spheres.size(), hex.spheres.size());
+  EXPECT_NEAR(square.certificate.spacing, std::sqrt(2.0) * square.certificate.bound_s * (1 - 1e-3),
+              1e-12);
+  EXPECT_NEAR(hex.certificate.spacing, std::sqrt(3.0) * hex.certificate.bound_s * (1 - 1e-3), 1e-12);
+}
+
+TEST(Spherize, PaperSquareGridAt8cmIsUnsafe) {
+  // The paper's Eq. 3: its line spacing d = 0.08 m laid on a square grid. Faces of 2.0 m, 2.4 m and
+  // 0.56 m fit 0.08 exactly, so their cells have covering radius 0.08 / sqrt(2).
+  const SpherizeResult paper = default_set(Layout::kSquare, 0.08);
+  const SafetyCertificate& c = paper.certificate;
+  EXPECT_FALSE(c.safe);
+  EXPECT_NEAR(c.max_face_covering_radius, 0.08 / std::sqrt(2.0), 1e-6);
+  const double expected = std::sqrt(0.064 * 0.064 - 0.0032) - 0.044;  // -14.07 mm
+  EXPECT_NEAR(c.guaranteed_clearance, expected, 2e-6);
+  EXPECT_NEAR(c.guaranteed_clearance, -0.01407, 1e-5);
+  EXPECT_DOUBLE_EQ(c.spacing, 0.08);
+  EXPECT_LT(paper.spheres.size(), default_set(Layout::kSquare).spheres.size());
+}
+
+TEST(Spherize, ExplicitSafeSpacingIsSafe) {
+  const SpherizeResult r = default_set(Layout::kHex, 0.06);
+  EXPECT_TRUE(r.certificate.safe);
+  EXPECT_LE(r.certificate.max_face_covering_radius, 0.06 / std::sqrt(3.0) + 1e-6);
+}
+
+TEST(Spherize, RobotRadiusChangesTheSpacing) {
+  SpherizeOptions small, large;
+  large.robot_radius = 0.10;
+  const Structure bridge = default_bridge_structure();
+  const SpherizeResult a = spherize(bridge, small), b = spherize(bridge, large);
+  EXPECT_GT(b.certificate.bound_s, a.certificate.bound_s);
+  EXPECT_GT(b.certificate.spacing, a.certificate.spacing);
+  EXPECT_LT(b.spheres.size(), a.spheres.size());
+  EXPECT_TRUE(b.certificate.safe);
+  EXPECT_NEAR(b.certificate.bound_s, spacing_rule(0.02, 0.10, 0.006).s, 1e-15);
+  // A smaller safety distance allows a sparser set.
+  SpherizeOptions loose;
+  loose.safety = 0.003;
+  EXPECT_LT(spherize(bridge, loose).spheres.size(), a.spheres.size());
+}
+
+TEST(Spherize, RejectsBadOptions) {
+  const Structure bridge = default_bridge_structure();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto with = [](auto edit) {
+    SpherizeOptions o;
+    edit(o);
+    return o;
+  };
+  EXPECT_THROW(spherize(bridge, with([](auto& o) { o.env_radius = 0.005; })), InputError);
+  EXPECT_THROW(spherize(bridge, with([](auto& o) { o.robot_radius = -0.044; })), InputError);
+  EXPECT_THROW(spherize(bridge, with([&](auto& o) { o.safety = nan; })), InputError);
+  EXPECT_THROW(spherize(bridge, with([](auto& o) { o.spacing = -0.05; })), InputError);
+  EXPECT_THROW(spherize(bridge, with([&](auto& o) { o.spacing = nan; })), InputError);
+  EXPECT_THROW(spherize(bridge, with([](auto& o) { o.margin = 0.5; })), InputError);
+  EXPECT_THROW(spherize(bridge, with([](auto& o) { o.margin = -0.1; })), InputError);
+  Structure bad = bridge;
+  bad.boxes[0].half_extents.x() = -1.0;
+  EXPECT_THROW(spherize(bad, SpherizeOptions{}), InputError);
+}
+
+TEST(Spherize, EmptyStructureHasNoSpheres) {
+  const SpherizeResult r = spherize(Structure{}, SpherizeOptions{});
+  EXPECT_EQ(r.spheres.size(), 0u);
+  EXPECT_TRUE(r.certificate.safe);
+}
+
+}  // namespace
+}  // namespace sphereguard
