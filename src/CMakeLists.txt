@@ -20,6 +20,11 @@ add_library(sphereguard
   io/scene_json.cpp
   io/yaml_reader.cpp
   io/scene_file.cpp
+  path/surface_path.cpp
+  pose/pose_problem.cpp
+  pose/pose_solver.cpp
+  path/segment_check.cpp
+  path/path_tracker.cpp
 )
 add_library(sphereguard::sphereguard ALIAS sphereguard)
 target_include_directories(sphereguard PUBLIC
@@ -30,3 +35,11 @@ target_link_libraries(sphereguard
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE sphereguard_flags yaml-cpp TBB::tbb)
 set_target_properties(sphereguard PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# kinematics and robot modules (issue 3)
+target_sources(sphereguard PRIVATE
+  kinematics/robot_model.cpp
+  kinematics/forward_kinematics.cpp
+  kinematics/jacobians.cpp
+  robot/robot_spheres.cpp
+  robot/paper_spheres.cpp
+  robot/covering_spheres.cpp)

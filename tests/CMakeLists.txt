@@ -10,7 +10,7 @@ function(sphereguard_add_test name)
   target_compile_definitions(${name} PRIVATE
     SPHEREGUARD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
     SPHEREGUARD_CLI="$<TARGET_FILE:sphereguard_cli>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
 # --- module test executables (add new test files to the matching list) ---
@@ -24,3 +24,14 @@ if(NOT SPHEREGUARD_SANITIZE)
                    ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/consumer)
   set_tests_properties(consumer_find_package_and_subdirectory PROPERTIES TIMEOUT 600)
 endif()
+sphereguard_add_test(geometry_test geometry/structure_test.cpp)
+sphereguard_add_test(spherize_test spherize/spacing_test.cpp spherize/face_lattice_test.cpp
+                     spherize/exposed_faces_test.cpp spherize/spherize_test.cpp
+                     spherize/safety_probe_test.cpp)
+sphereguard_add_test(io_test io/scene_file_test.cpp)
+sphereguard_add_test(cli_test cli/cli_test.cpp)
+add_dependencies(cli_test sphereguard_cli)  # the tests run the built binary
+sphereguard_add_test(path_test path/surface_path_test.cpp)
+sphereguard_add_test(pose_test pose/pose_test.cpp)
+sphereguard_add_test(kinematics_test kinematics/dh_chain_test.cpp kinematics/jacobians_test.cpp)
+sphereguard_add_test(robot_test robot/robot_spheres_test.cpp robot/covering_spheres_test.cpp)

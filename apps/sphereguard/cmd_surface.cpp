@@ -100,11 +100,11 @@ Command add_surface_command(CLI::App& parent) {
       "`spherize` does). The surface is the zero level set of f(x) = min_j |x - e_j| - R, sampled "
       "on a grid of spacing --resolution and extracted with marching tetrahedra: an indexed, "
       "closed mesh, triangles counter-clockwise seen from outside, metres, world frame. At the "
-      "default 0.005 m the default bridge gives about 8 M triangles (a 150 MB PLY); 0.01 m gives "
-      "a quarter of that.");
+      "default 0.01 m the default bridge gives about 1.9 M triangles; 0.005 m gives four times "
+      "that (a 150 MB PLY).");
   args->scene.add_to(*app);
   app->add_option("--resolution", args->resolution,
-                  "grid spacing h (m, > 0; default 0.005); finer grows the mesh as 1/h^2 and the "
+                  "grid spacing h (m, > 0; default 0.01); finer grows the mesh as 1/h^2 and the "
                   "grid as 1/h^3 (at most 200 M samples)");
   app->add_option("--out", args->out, "output mesh: FILE.ply (binary) or FILE.obj (ASCII)")
       ->required();

@@ -55,8 +55,11 @@ void YamlReader::check_keys(const YAML::Node& node, const std::string& path,
 
 const YAML::Node& YamlReader::require(const YAML::Node& node, const char* key,
                                       const std::string& path, YAML::Node& out) const {
-  out = node[key];
-  if (!out) fail(node, path, std::string("missing required key '") + key + "'");
+  // node[key] of a missing key is an invalid node; assigning one with operator= throws
+  // YAML::InvalidNode, so test it first and rebind `out` with reset().
+  const YAML::Node value = node[key];
+  if (!value) fail(node, path, std::string("missing required key '") + key + "'");
+  out.reset(value);
   return out;
 }
 

@@ -6,15 +6,17 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "sphereguard/geometry/bridge.hpp"
 
 namespace sphereguard {
 namespace {
 
-double area(const ExposedRect& rect) { return rect.length_u * rect.length_v; }
+double area(const ExposedRect& rect) {
+  return rect.length_u * rect.length_v;
+}
 
 // Exposed rectangles of box `name` on the face with outward normal `normal` (world frame).
 std::vector<ExposedRect> face_rects(const Structure& structure, const std::vector<ExposedRect>& all,
@@ -67,7 +69,8 @@ TEST(ExposedFaces, RectanglesLieOnTheirBoxFaceWithOutwardNormals) {
     EXPECT_LT((box.center - rect.origin).dot(rect.normal), 0.0);
     for (const double a : {0.0, rect.length_u}) {
       for (const double b : {0.0, rect.length_v}) {
-        const Vec3 p_B = box.rotation.transpose() * (rect.origin + a * rect.u + b * rect.v - box.center);
+        const Vec3 p_B =
+            box.rotation.transpose() * (rect.origin + a * rect.u + b * rect.v - box.center);
         EXPECT_NEAR(p_B[rect.axis], rect.sign * box.half_extents[rect.axis], 1e-12);
         for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(p_B[k]), box.half_extents[k] + 1e-12);
       }
@@ -88,7 +91,8 @@ TEST(ExposedFaces, DefaultBridgeBuriedFaces) {
     // The top flange's top face is buried under the deck.
     EXPECT_TRUE(face_rects(bridge, rects, beam + "/top_flange", up).empty());
     // The flange faces against the web: the web strip (0.012 wide) is removed, the rest stays.
-    for (const auto& [part, normal] : {std::pair{"/bottom_flange", up}, std::pair{"/top_flange", down}}) {
+    for (const auto& [part, normal] :
+         {std::pair{"/bottom_flange", up}, std::pair{"/top_flange", down}}) {
       const std::vector<ExposedRect> flange = face_rects(bridge, rects, beam + part, normal);
       EXPECT_NEAR(total_area(flange), 2.0 * (0.30 - 0.012), 1e-12) << part;
       const double z = std::string(part) == "/bottom_flange" ? 0.52 : 1.08;
@@ -104,7 +108,7 @@ TEST(ExposedFaces, DefaultBridgeBuriedFaces) {
     EXPECT_NEAR(total_area(face_rects(bridge, rects, beam + "/bottom_flange", down)), 2.0 * 0.30,
                 1e-12);
     EXPECT_EQ(face_rects(bridge, rects, beam + "/bottom_flange", down).size(), 1u);
-    for (const Vec3& side : {Vec3::UnitY(), Vec3(-Vec3::UnitY())}) {
+    for (const Vec3& side : {Vec3(Vec3::UnitY()), Vec3(-Vec3::UnitY())}) {
       EXPECT_NEAR(total_area(face_rects(bridge, rects, beam + "/web", side)), 2.0 * 0.56, 1e-12);
     }
   }
@@ -140,7 +144,8 @@ TEST(ExposedFaces, DefaultBridgeTotalAreaIsAnalytic) {
   // Every box face except the buried ones shows up; the deck's bottom face and the flange faces
   // against the webs are split into pieces.
   std::size_t web_pieces = 0;
-  for (const ExposedRect& rect : rects) web_pieces += bridge.boxes[rect.box].name == "beam_left/web";
+  for (const ExposedRect& rect : rects)
+    web_pieces += bridge.boxes[rect.box].name == "beam_left/web";
   EXPECT_EQ(web_pieces, 4u);  // +-x ends and +-y sides
 }
 

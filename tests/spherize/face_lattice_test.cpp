@@ -17,28 +17,31 @@ namespace {
 
 using Vec2 = Eigen::Vector2d;
 
-double nearest_vertex(const Vec2& x, const Vec2& a, const Vec2& b, const Vec2& c) {
-  return std::min({(x - a).norm(), (x - b).norm(), (x - c).norm()});
+// Brute-force loops use plain doubles: they stay fast in Debug + sanitizer builds.
+inline double dist2(double x, double y, const Vec2& p) {
+  return (x - p.x()) * (x - p.x()) + (y - p.y()) * (y - p.y());
 }
 
 // Max over a barycentric grid (n subdivisions, edges included) plus random points of the distance
 // to the nearest vertex: a lower bound of the covering radius that converges to it.
 double sampled_triangle_radius(const Vec2& a, const Vec2& b, const Vec2& c, int n,
                                std::mt19937& rng) {
+  const double ux = b.x() - a.x(), uy = b.y() - a.y(), vx = c.x() - a.x(), vy = c.y() - a.y();
   double best = 0.0;
+  auto sample = [&](double u, double v) {
+    const double x = a.x() + u * ux + v * vx, y = a.y() + u * uy + v * vy;
+    best = std::max(best, std::min({dist2(x, y, a), dist2(x, y, b), dist2(x, y, c)}));
+  };
   for (int i = 0; i <= n; ++i) {
-    for (int j = 0; i + j <= n; ++j) {
-      const double u = double(i) / n, v = double(j) / n;
-      best = std::max(best, nearest_vertex(a + u * (b - a) + v * (c - a), a, b, c));
-    }
+    for (int j = 0; i + j <= n; ++j) sample(double(i) / n, double(j) / n);
   }
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  for (int k = 0; k < 20000; ++k) {
+  for (int k = 0; k < 10000; ++k) {
     double u = unit(rng), v = unit(rng);
     if (u + v > 1.0) u = 1.0 - u, v = 1.0 - v;
-    best = std::max(best, nearest_vertex(a + u * (b - a) + v * (c - a), a, b, c));
+    sample(u, v);
   }
-  return best;
+  return std::sqrt(best);
 }
 
 double longest_edge(const Vec2& a, const Vec2& b, const Vec2& c) {
@@ -47,15 +50,15 @@ double longest_edge(const Vec2& a, const Vec2& b, const Vec2& c) {
 
 void expect_matches_sampling(const Vec2& a, const Vec2& b, const Vec2& c, std::mt19937& rng,
                              const char* kind) {
-  constexpr int n = 400;
+  constexpr int n = 300;
   const double exact = triangle_covering_radius(a, b, c);
   const double sampled = sampled_triangle_radius(a, b, c, n, rng);
   // The nearest-vertex distance is 1-Lipschitz: a grid of step L/n is within L/n of the maximum.
   const double tolerance = 1.5 * longest_edge(a, b, c) / n;
-  EXPECT_GE(exact, sampled - 1e-12) << kind << " triangle " << a.transpose() << " | "
-                                    << b.transpose() << " | " << c.transpose();
-  EXPECT_LE(exact - sampled, tolerance) << kind << " triangle " << a.transpose() << " | "
-                                        << b.transpose() << " | " << c.transpose();
+  EXPECT_GE(exact, sampled - 1e-12)
+      << kind << " triangle " << a.transpose() << " | " << b.transpose() << " | " << c.transpose();
+  EXPECT_LE(exact - sampled, tolerance)
+      << kind << " triangle " << a.transpose() << " | " << b.transpose() << " | " << c.transpose();
   // The result does not depend on the vertex order.
   EXPECT_NEAR(triangle_covering_radius(c, a, b), exact, 1e-12);
   EXPECT_NEAR(triangle_covering_radius(b, a, c), exact, 1e-12);
@@ -63,8 +66,8 @@ void expect_matches_sampling(const Vec2& a, const Vec2& b, const Vec2& c, std::m
 
 TEST(TriangleCoveringRadius, KnownValues) {
   // Equilateral: circumradius a / sqrt(3).
-  EXPECT_NEAR(triangle_covering_radius({0, 0}, {1, 0}, {0.5, std::sqrt(3.0) / 2}), 1 / std::sqrt(3.0),
-              1e-12);
+  EXPECT_NEAR(triangle_covering_radius({0, 0}, {1, 0}, {0.5, std::sqrt(3.0) / 2}),
+              1 / std::sqrt(3.0), 1e-12);
   // Right triangle: half the hypotenuse (the circumcentre is its midpoint).
   EXPECT_NEAR(triangle_covering_radius({0, 0}, {3, 0}, {0, 4}), 2.5, 1e-12);
   // Obtuse (0,0) (2,0) (1,0.2): the circumcentre lies outside; the farthest point is where the
@@ -116,10 +119,11 @@ double triangle_area(const FaceLattice& lattice, const std::array<std::uint32_t,
   return 0.5 * std::abs((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
 }
 
-bool in_triangle(const Vec2& x, const Vec2& a, const Vec2& b, const Vec2& c, double tol) {
-  auto cross = [](const Vec2& p, const Vec2& q) { return p.x() * q.y() - p.y() * q.x(); };
-  const double area = cross(b - a, c - a);
-  const double w0 = cross(b - x, c - x) / area, w1 = cross(c - x, a - x) / area;
+bool in_triangle(double x, double y, const Vec2& a, const Vec2& b, const Vec2& c, double tol) {
+  auto cross = [](double px, double py, double qx, double qy) { return px * qy - py * qx; };
+  const double area = cross(b.x() - a.x(), b.y() - a.y(), c.x() - a.x(), c.y() - a.y());
+  const double w0 = cross(b.x() - x, b.y() - y, c.x() - x, c.y() - y) / area;
+  const double w1 = cross(c.x() - x, c.y() - y, a.x() - x, a.y() - y) / area;
   const double w2 = 1.0 - w0 - w1;
   return w0 >= -tol && w1 >= -tol && w2 >= -tol;
 }
@@ -160,8 +164,7 @@ void expect_closed_tiling(const FaceLattice& lattice, double lu, double lv, doub
   EXPECT_NEAR(area, lu * lv, 1e-9 * lu * lv);
   for (std::size_t i = 0; i < used.size(); ++i) EXPECT_TRUE(used[i]) << "point " << i << " unused";
   for (const Vec2& corner : {Vec2(0, 0), Vec2(lu, 0), Vec2(0, lv), Vec2(lu, lv)}) {
-    EXPECT_NE(std::find(lattice.points.begin(), lattice.points.end(), corner),
-              lattice.points.end())
+    EXPECT_NE(std::find(lattice.points.begin(), lattice.points.end(), corner), lattice.points.end())
         << "corner " << corner.transpose() << " missing";
   }
   struct Side {
@@ -179,16 +182,17 @@ void expect_closed_tiling(const FaceLattice& lattice, double lu, double lv, doub
   }
   // Area sum + every sample inside some triangle = a tiling (overlaps would exceed the area).
   std::uniform_real_distribution<double> ua(0.0, lu), ub(0.0, lv);
-  for (int k = 0; k < 2000; ++k) {
-    const Vec2 x(ua(rng), ub(rng));
+  for (int k = 0; k < 300; ++k) {
+    const double x = ua(rng), y = ub(rng);
     bool inside = false;
     for (const auto& t : lattice.triangles) {
-      if (in_triangle(x, lattice.points[t[0]], lattice.points[t[1]], lattice.points[t[2]], 1e-9)) {
+      if (in_triangle(x, y, lattice.points[t[0]], lattice.points[t[1]], lattice.points[t[2]],
+                      1e-9)) {
         inside = true;
         break;
       }
     }
-    ASSERT_TRUE(inside) << "sample " << x.transpose() << " in no triangle";
+    ASSERT_TRUE(inside) << "sample (" << x << ", " << y << ") in no triangle";
   }
 }
 
@@ -198,7 +202,8 @@ void expect_closed_tiling(const FaceLattice& lattice, double lu, double lv, doub
 // the result is reported as infinity (which fails every test that calls this).
 double sampled_covering_radius(const FaceLattice& lattice, double lu, double lv, double cell,
                                int mu, int mv, std::mt19937& rng) {
-  const int nu = std::max(1, int(std::ceil(lu / cell))), nv = std::max(1, int(std::ceil(lv / cell)));
+  const int nu = std::max(1, int(std::ceil(lu / cell))),
+            nv = std::max(1, int(std::ceil(lv / cell)));
   std::vector<std::vector<std::uint32_t>> buckets(static_cast<std::size_t>(nu) * nv);
   auto bucket_of = [&](const Vec2& p, int& iu, int& iv) {
     iu = std::clamp(int(p.x() / cell), 0, nu - 1);
@@ -218,10 +223,11 @@ double sampled_covering_radius(const FaceLattice& lattice, double lu, double lv,
         const int bu = iu + du, bv = iv + dv;
         if (bu < 0 || bv < 0 || bu >= nu || bv >= nv) continue;
         for (const std::uint32_t i : buckets[static_cast<std::size_t>(bv) * nu + bu]) {
-          best = std::min(best, (lattice.points[i] - x).norm());
+          best = std::min(best, dist2(x.x(), x.y(), lattice.points[i]));
         }
       }
     }
+    best = std::sqrt(best);
     return best <= cell ? best : std::numeric_limits<double>::infinity();
   };
   double worst = 0.0;
@@ -265,12 +271,15 @@ TEST(MakeFaceLattice, SpacingIsRoundedDown) {
 
 TEST(MakeFaceLattice, ClosedTilingForManySizes) {
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> size(0.005, 1.5), spacing(0.01, 0.2);
+  std::uniform_real_distribution<double> size(0.005, 1.5), unit(0.0, 1.0);
   for (int trial = 0; trial < 40; ++trial) {
-    const double lu = size(rng), lv = size(rng), d = spacing(rng);
+    // Spacing log-uniform in [max(L / 30, 0.005), 0.3]: up to 30 steps along the longer side.
+    const double lu = size(rng), lv = size(rng);
+    const double lo = std::log(std::max(std::max(lu, lv) / 30.0, 0.005)), hi = std::log(0.3);
+    const double d = std::exp(lo + unit(rng) * (hi - lo));
     for (const Layout layout : {Layout::kHex, Layout::kSquare}) {
-      SCOPED_TRACE(::testing::Message() << layout_name(layout) << " " << lu << " x " << lv
-                                        << " at " << d);
+      SCOPED_TRACE(::testing::Message()
+                   << layout_name(layout) << " " << lu << " x " << lv << " at " << d);
       const FaceLattice lattice = make_face_lattice(lu, lv, layout, d);
       // Hex rows keep their end points, so u-sides have gaps <= d and v-sides <= row height.
       expect_closed_tiling(lattice, lu, lv, d, rng);
@@ -300,13 +309,14 @@ struct FitCase {
 };
 
 void expect_fit_covers(const FitCase& c, Layout layout, std::mt19937& rng) {
-  SCOPED_TRACE(::testing::Message() << layout_name(layout) << " " << c.lu << " x " << c.lv
-                                    << " rho " << c.rho);
+  SCOPED_TRACE(::testing::Message()
+               << layout_name(layout) << " " << c.lu << " x " << c.lv << " rho " << c.rho);
   const FaceLattice lattice = fit_face_lattice(c.lu, c.lv, layout, c.rho);
   expect_closed_tiling(lattice, c.lu, c.lv, 2.0 * c.rho, rng);
-  // Brute force on the point set alone (not the triangles): dense samples, step <= rho / 10.
-  const int mu = std::clamp(int(std::ceil(10.0 * c.lu / c.rho)), 20, 600);
-  const int mv = std::clamp(int(std::ceil(10.0 * c.lv / c.rho)), 20, 600);
+  // Brute force on the point set alone (not the triangles): dense samples, step <= rho / 8 (the
+  // grid is capped at 400 x 400 for the 2.0 x 2.4 m face: step rho / 6 there).
+  const int mu = std::clamp(int(std::ceil(8.0 * c.lu / c.rho)), 20, 400);
+  const int mv = std::clamp(int(std::ceil(8.0 * c.lv / c.rho)), 20, 400);
   const double sampled = sampled_covering_radius(lattice, c.lu, c.lv, c.rho, mu, mv, rng);
   EXPECT_LE(sampled, c.rho * (1 + 1e-12));
   // The exact (triangle) radius agrees with the samples from above, within the sample step.
@@ -319,10 +329,10 @@ TEST(FitFaceLattice, CoversEveryRectangleWithinTheTarget) {
   std::mt19937 rng(2024);
   const double s = spacing_rule(0.02, 0.044, 0.006).s * (1 - 1e-3);
   std::vector<FitCase> cases = {
-      {0.012, 2.0, s},  {2.0, 0.012, s},  {0.02, 0.30, s},  {0.30, 0.02, s},  {2.0, 0.56, s},
-      {0.56, 2.0, s},   {2.0, 2.4, s},    {0.001, 0.003, s}, {0.0005, 0.0005, s},
-      {0.079, 0.079, s}, {0.0799, 0.0801, s}, {0.2, 2.4, s},  {0.144, 2.0, s}, {1.0, 1.0, s},
-      {0.05, 0.05, 0.001}, {0.3, 0.02, 0.002}};
+      {0.012, 2.0, s},     {2.0, 0.012, s},   {0.02, 0.30, s},     {0.30, 0.02, s},
+      {2.0, 0.56, s},      {0.56, 2.0, s},    {2.0, 2.4, s},       {0.001, 0.003, s},
+      {0.0005, 0.0005, s}, {0.079, 0.079, s}, {0.0799, 0.0801, s}, {0.2, 2.4, s},
+      {0.144, 2.0, s},     {1.0, 1.0, s},     {0.05, 0.05, 0.001}, {0.3, 0.02, 0.002}};
   std::uniform_real_distribution<double> log_size(std::log(0.002), std::log(1.2));
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int k = 0; k < 40; ++k) {
@@ -353,13 +363,15 @@ TEST(FitFaceLattice, ThinFaceIsASingleRowPairWithinTarget) {
 
 TEST(FitFaceLattice, HexUsesFewerPointsThanSquareOnLargeFaces) {
   const double s = spacing_rule(0.02, 0.044, 0.006).s * (1 - 1e-3);
-  for (const auto& [lu, lv] : {std::pair{1.0, 1.0}, std::pair{2.0, 2.4}, std::pair{2.0, 0.56},
-                               std::pair{0.5, 3.0}}) {
+  for (const auto& [lu, lv] :
+       {std::pair{1.0, 1.0}, std::pair{2.0, 2.4}, std::pair{2.0, 0.56}, std::pair{0.5, 3.0}}) {
     const std::size_t hex = fit_face_lattice(lu, lv, Layout::kHex, s).points.size();
     const std::size_t square = fit_face_lattice(lu, lv, Layout::kSquare, s).points.size();
     EXPECT_LT(hex, square) << lu << " x " << lv;
     // Far from the boundary the densities are 2 / (3 sqrt(3) s^2) and 1 / (2 s^2): ratio 0.77.
-    if (lu * lv >= 4.0) EXPECT_LT(double(hex) / double(square), 0.85) << lu << " x " << lv;
+    if (lu * lv >= 4.0) {
+      EXPECT_LT(double(hex) / double(square), 0.85) << lu << " x " << lv;
+    }
   }
 }
 

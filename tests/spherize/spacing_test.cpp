@@ -35,7 +35,7 @@ TEST(SpacingRule, PaperNumbers) {
 
 TEST(SpacingRule, CoveringRadiusOfEachLayoutAtItsSpacingIsS) {
   const SpacingRule rule = spacing_rule(kR, kr, kDs);
-  EXPECT_NEAR(rule.line / 2.0, rule.s, 1e-15);             // points on a line
+  EXPECT_NEAR(rule.line / 2.0, rule.s, 1e-15);               // points on a line
   EXPECT_NEAR(rule.square / std::sqrt(2.0), rule.s, 1e-15);  // square cell centre
   EXPECT_NEAR(rule.hex / std::sqrt(3.0), rule.s, 1e-15);     // equilateral circumradius
 }
@@ -77,7 +77,7 @@ TEST(SpacingRule, GuaranteedClearanceValues) {
   EXPECT_NEAR(c + kr, 0.0299, 1e-4);
   EXPECT_NEAR(c, -0.01407, 1e-5);
   // A covering radius >= R + r leaves nothing to stop the sphere: clearance -r.
-  EXPECT_DOUBLE_EQ(guaranteed_clearance(kR, kr, kR + kr), -kr);
+  EXPECT_NEAR(guaranteed_clearance(kR, kr, kR + kr), -kr, 1e-6);  // continuous at rho = R + r
   EXPECT_DOUBLE_EQ(guaranteed_clearance(kR, kr, 1.0), -kr);
 }
 

@@ -124,11 +124,14 @@ TEST(Spherize, NoCentreOnABuriedContact) {
   std::size_t on_web_edge = 0;
   for (std::size_t i = 0; i < set.size(); ++i) {
     const Vec3 e = set.center(i);
+    // The end faces (x = +-1) run across the contacts: their centres there are on the surface.
+    if (std::abs(e.x()) > 1.0 - 1e-6) continue;
     for (const double y_web : {-0.70, 0.70}) {
       const double dy = std::abs(e.y() - y_web);
       for (const double z : {0.52, 1.08}) {  // web / flange contacts
         if (std::abs(e.z() - z) < 1e-6) {
-          EXPECT_FALSE(dy < 0.006 - 1e-6) << "centre inside the web/flange contact " << e.transpose();
+          EXPECT_FALSE(dy < 0.006 - 1e-6)
+              << "centre inside the web/flange contact " << e.transpose();
           if (std::abs(dy - 0.006) < 1e-6) ++on_web_edge;
         }
       }
@@ -168,7 +171,8 @@ TEST(Spherize, SquareLayoutNeedsMoreSpheresThanHex) {
   EXPECT_GT(square.spheres.size(), hex.spheres.size());
   EXPECT_NEAR(square.certificate.spacing, std::sqrt(2.0) * square.certificate.bound_s * (1 - 1e-3),
               1e-12);
-  EXPECT_NEAR(hex.certificate.spacing, std::sqrt(3.0) * hex.certificate.bound_s * (1 - 1e-3), 1e-12);
+  EXPECT_NEAR(hex.certificate.spacing, std::sqrt(3.0) * hex.certificate.bound_s * (1 - 1e-3),
+              1e-12);
 }
 
 TEST(Spherize, PaperSquareGridAt8cmIsUnsafe) {

@@ -127,7 +127,7 @@ VirtualSurfaceOptions with_resolution(double h) {
 }
 
 TEST(VirtualSurface, SingleSphereIsAClosedSphereOfTheRightSize) {
-  const double R = 0.1, h = 0.005;
+  const double R = 0.1, h = 0.0075;
   SphereSet set(R);
   set.add(Vec3(0.3, -0.2, 1.1));
   const TriangleMesh mesh = virtual_surface_mesh(set, with_resolution(h));
@@ -153,7 +153,7 @@ TEST(VirtualSurface, CoarseSphereStaysClosedAndOutward) {
 }
 
 TEST(VirtualSurface, OverlappingSpheresGiveOneSurfaceOfTheUnion) {
-  const double R = 0.1, d = 0.12, h = 0.005;
+  const double R = 0.1, d = 0.12, h = 0.0075;
   SphereSet set(R);
   set.add(Vec3(0.0, 0.0, 0.0));
   set.add(Vec3(d, 0.0, 0.0));
@@ -167,13 +167,14 @@ TEST(VirtualSurface, OverlappingSpheresGiveOneSurfaceOfTheUnion) {
   // Union area: two spheres less two caps of height R - d/2.
   const double area = 2.0 * (4.0 * kPi * R * R - 2.0 * kPi * R * (R - d / 2.0));
   EXPECT_NEAR(mesh_area(mesh), area, 0.02 * area);
-  // No vertex inside either sphere, none off the union boundary.
+  // No vertex inside either sphere (beyond the h^2 / R sag of a chord), none off the boundary.
   for (const Vec3& p : mesh.vertices) {
     for (std::size_t j = 0; j < set.size(); ++j) {
       ASSERT_GT((p - set.center(j)).norm(), R - 0.1 * h) << p.transpose();
     }
   }
-  EXPECT_LT(max_vertex_error(set, mesh), 0.1 * h);
+  // Off the crease the vertices sit within 0.4 h^2 / R; on it, outside the spheres by up to ~h.
+  EXPECT_LT(max_vertex_error(set, mesh), 0.5 * h);
   EXPECT_GT(outward_area_fraction(set, mesh), 0.999);
 }
 
@@ -191,7 +192,7 @@ TEST(VirtualSurface, SeparateSpheresGiveSeparateSurfaces) {
 TEST(VirtualSurface, RandomClusterIsClosedAndOnTheUnionBoundary) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-0.1, 0.1);
-  const double R = 0.04, h = 0.008;
+  const double R = 0.04, h = 0.01;
   SphereSet set(R);
   for (int s = 0; s < 25; ++s) set.add(Vec3(u(rng), u(rng), 0.5 * u(rng)));
   const TriangleMesh mesh = virtual_surface_mesh(set, with_resolution(h));

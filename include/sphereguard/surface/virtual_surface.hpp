@@ -17,7 +17,7 @@ struct VirtualSurfaceOptions {
   /// Grid spacing h (m, finite, > 0). Vertices lie within 0.4 h^2 / R of a lone sphere and
   /// within about h where spheres cross (f has a crease there); an isolated sphere takes about
   /// 110 (R / h)^2 triangles.
-  double resolution = 0.005;
+  double resolution = 0.01;
   /// Largest grid accepted (samples): a bigger one is an InputError asking for a coarser
   /// resolution. Memory is O(one z layer) for the field plus the output mesh.
   std::uint64_t max_samples = 200'000'000;

@@ -1,0 +1,64 @@
+#pragma once
+// The immutable robot model (Pinocchio's Model): a chain of revolute joints in standard DH form,
+// the base pose in the world and the nozzle (tool). Metres and radians; results of algorithms go to
+// a separate KinematicsData (forward_kinematics.hpp).
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "sphereguard/core/types.hpp"
+
+namespace sphereguard {
+
+/// One revolute joint in standard DH form (Craig's "standard", not modified): the frame after joint
+/// i is the frame before it times Rz(theta) Tz(d) Tx(a) Rx(alpha), with theta = q_i + offset.
+struct DhJoint {
+  double a = 0.0;       ///< link length along the new x axis (m)
+  double alpha = 0.0;   ///< link twist about the new x axis (rad)
+  double d = 0.0;       ///< link offset along the previous z axis (m)
+  double offset = 0.0;  ///< joint angle offset: theta = q + offset (rad)
+  double min = 0.0;     ///< lower joint limit on q (rad)
+  double max = 0.0;     ///< upper joint limit on q (rad)
+};
+
+/// The nozzle, fixed to the flange frame F (the frame after the last joint).
+struct Tool {
+  Vec3 position_F = Vec3::Zero();  ///< nozzle tip in F (m)
+  Vec3 axis_F = Vec3::UnitZ();     ///< unit nozzle direction (blast direction) in F
+};
+
+/// A serial arm: base frame B in the world W, joints 1..n, tool on the flange. Never changes.
+struct RobotModel {
+  std::string name;
+  std::vector<DhJoint> joints;                             ///< joint i + 1 at index i
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  ///< base frame B in W
+  Tool tool;
+
+  int num_joints() const { return static_cast<int>(joints.size()); }
+};
+
+/// Throws InputError (naming the field) for an empty chain, a non-finite DH value, limit or tool
+/// value, min > max, a tool axis whose norm is not 1 (to 1e-9), or an X_WB that is not a rigid
+/// transform (rotation orthonormal with det +1 to 1e-9).
+void validate_robot_model(const RobotModel& model);
+
+/// The pose X_FT of the nozzle tip frame T in the flange frame F. Origin: tool.position_F. z axis:
+/// tool.axis_F. x axis: the flange x axis projected onto the plane normal to z and normalised; when
+/// the nozzle is within ~26 deg of the flange x axis (|x_F . z| > 0.9) the flange y axis is
+/// projected instead, and y = z cross x. Constant for a given tool, so X_WT = X_WF X_FT is smooth
+/// in q.
+Eigen::Isometry3d tool_pose_in_flange(const Tool& tool);
+
+/// The Denso VM-6083D-W with its base at base_position_W (base axes parallel to W).
+///
+/// Standard DH (a m, alpha rad, d m, offset rad): J1 (0.180, -pi/2, 0.475, 0),
+/// J2 (0.385, 0, 0, -pi/2), J3 (-0.100, pi/2, 0, pi/2), J4 (0, -pi/2, 0.445, 0), J5 (0, pi/2, 0,
+/// 0), J6 (0, 0, 0.090, 0). These DH values are a public teaching model of this robot (the UTS
+/// robotics toolbox), not a Denso datasheet. Joint limits (deg, the paper's Table 1): [-170, 170]
+/// [-90, 135]
+/// [-10, 165] [-185, 185] [-120, 120] [-360, 360]. Tool: the nozzle tip 0.15 m along the flange z
+/// axis, pointing along it. At q = 0 the arm stands straight up: flange at (0.08, 0, 1.395) in B.
+RobotModel denso_vm6083(const Vec3& base_position_W = Vec3(0, 0, -0.30));
+
+}  // namespace sphereguard

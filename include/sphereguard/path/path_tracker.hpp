@@ -1,0 +1,70 @@
+#pragma once
+// Solves a cleaning path waypoint by waypoint (warm-started), then checks every segment between
+// consecutive solved waypoints: the paper's intermediate points where a joint moves > 10 deg, and
+// the certified motion bound (segment_check.hpp). Nothing is reported safe that was not checked.
+#include <string>
+#include <vector>
+
+#include "sphereguard/path/segment_check.hpp"
+#include "sphereguard/path/surface_path.hpp"
+#include "sphereguard/pose/pose_solver.hpp"
+
+namespace sphereguard {
+
+/// Tracker settings.
+struct TrackOptions {
+  PoseSolverOptions solver;
+  SegmentCheckOptions segments;
+  double intermediate_step = 10.0 * M_PI / 180;  ///< the paper's rule: a check every 10 deg (rad)
+  int restarts = 24;           ///< extra seeds tried when the warm-started solve fails
+  unsigned seed = 1;           ///< random restarts are reproducible
+  /// Also track the path from its last waypoint back to its first (warm-started from the forward
+  /// pass's end) when the forward pass is not collision-free or its largest joint step exceeds
+  /// `smooth_step`; the better pass is kept (collision-free first, then the smaller largest step).
+  bool bidirectional = true;
+  double smooth_step = 45.0 * M_PI / 180;  ///< rad
+  double standoff = 0.10;      ///< m
+  double cone = 45.0 * M_PI / 180;  ///< rad
+};
+
+/// One waypoint: the verified pose or the reason it failed, and the distances d1..d7 (m).
+struct WaypointResult {
+  Eigen::VectorXd q;             ///< rad; the last iterate when not solved
+  bool solved = false;
+  std::string failure;           ///< empty when solved
+  PoseVerification verification;
+  std::vector<double> distances; ///< d1..dk robot-sphere clearances, then flange point, nozzle tip
+  int attempts = 0;              ///< solves tried (1 = the warm start worked)
+};
+
+/// One segment between waypoints w and w + 1.
+struct SegmentResult {
+  bool checked = false;          ///< both ends solved, so the segment was examined
+  bool certified = false;        ///< motion bound holds on the whole segment
+  double max_joint_step = 0.0;   ///< largest |dq_j| (rad)
+  int intermediate_points = 0;   ///< paper's rule: points added where a joint moves > 10 deg
+  bool intermediate_collision_free = false;
+  SegmentCheck check;
+};
+
+/// The whole path.
+struct TrackResult {
+  std::vector<WaypointResult> waypoints;
+  std::vector<SegmentResult> segments;
+  int solved = 0;
+  int segments_certified = 0;
+  double max_joint_step = 0.0;   ///< rad, over checked segments
+  bool collision_free = false;   ///< every waypoint solved and every segment certified
+  bool backward = false;         ///< the kept pass ran from the last waypoint to the first
+};
+
+/// Distances d1..d7 at q: robot-sphere clearances, then the flange centre and the nozzle tip as
+/// points (signed distance to the virtual surface), metres.
+std::vector<double> waypoint_distances(const PoseProblem& problem, const Eigen::VectorXd& q,
+                                       PoseWorkspace& ws);
+
+/// Tracks the path from q_start (the first waypoint's warm start).
+TrackResult track_path(const PoseProblem& problem, const std::vector<Waypoint>& path,
+                       const Eigen::VectorXd& q_start, const TrackOptions& options);
+
+}  // namespace sphereguard

@@ -1,0 +1,38 @@
+#pragma once
+// Certified collision checks of joint-space motion (DESIGN.md section 5): along a straight
+// joint-space segment a robot sphere centre moves at most L_i = sum_j |dq_j| rho_ij, so the segment
+// is collision-free when c_a + c_b > L_i for every sphere; otherwise it is bisected.
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sphereguard/pose/pose_problem.hpp"
+
+namespace sphereguard {
+
+/// rho_ij (m): a configuration-independent bound on the distance from joint j's axis to robot
+/// sphere i's centre (chain lengths sqrt(a^2 + d^2) from joint j to the sphere's link, plus the
+/// centre's offset); zero when joint j does not move sphere i. Rows: spheres; columns: joints.
+Eigen::MatrixXd sphere_lever_arms(const RobotModel& model, const RobotSpheres& spheres);
+
+/// Settings of a segment certification.
+struct SegmentCheckOptions {
+  int max_depth = 12;        ///< bisection depth limit (2^12 sub-segments at most)
+  double margin = 1e-6;      ///< demanded slack in c_a + c_b > L_i (m), absorbs float rounding
+};
+
+/// Outcome of certifying one segment.
+struct SegmentCheck {
+  bool certified = false;    ///< every sub-segment satisfied the motion bound
+  int evaluations = 0;       ///< configurations whose clearances were queried (ends included)
+  int sub_segments = 0;      ///< certified sub-segments
+  int depth = 0;             ///< deepest bisection used
+  double min_clearance = 0;  ///< smallest robot-sphere clearance at the checked configurations (m)
+};
+
+/// Certifies the straight joint-space motion q_a -> q_b against problem.environment.
+SegmentCheck certify_segment(const PoseProblem& problem, const Eigen::MatrixXd& lever_arms,
+                             const Eigen::VectorXd& q_a, const Eigen::VectorXd& q_b,
+                             const SegmentCheckOptions& options, PoseWorkspace& ws);
+
+}  // namespace sphereguard

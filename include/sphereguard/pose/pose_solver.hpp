@@ -1,0 +1,50 @@
+#pragma once
+// Levenberg-Marquardt over the six joints (Ceres' tiny-solver idea), then verification: a pose is a
+// success only when every check holds; otherwise it is reported failed with the reason.
+#include <string>
+
+#include "sphereguard/pose/pose_problem.hpp"
+
+namespace sphereguard {
+
+/// Solver settings.
+struct PoseSolverOptions {
+  int max_iterations = 60;
+  double initial_lambda = 1e-3;     ///< LM damping, relative to the diagonal of J^T J
+  double step_tolerance = 1e-10;    ///< stop when the step is below this (rad)
+  double cost_tolerance = 1e-16;    ///< stop when the cost drops by less than this
+};
+
+/// The checks of a pose (DESIGN.md section 4; issue: aim <= 2 mm, stand-off <= 5 mm, cone, limits,
+/// every robot sphere clear of every environment sphere).
+struct PoseVerification {
+  double aim_error = 0.0;        ///< distance of the target from the nozzle axis (m)
+  double standoff_error = 0.0;   ///< | |t - p| - standoff | (m)
+  double cone_angle = 0.0;       ///< angle between nozzle axis and -n (rad)
+  bool target_in_front = false;  ///< the target lies ahead of the tip along the nozzle axis
+  bool joints_in_limits = false;
+  bool collision_free = false;   ///< collide() of the robot spheres is false
+  double min_clearance = 0.0;    ///< smallest robot-sphere clearance (m)
+  bool ok = false;               ///< all of the above within tolerance
+  std::string failure;           ///< first failed check, empty when ok
+};
+
+/// Outcome of one solve.
+struct PoseResult {
+  Eigen::VectorXd q;         ///< joint angles (rad), the solver's last iterate
+  PoseVerification verification;
+  bool success = false;      ///< == verification.ok
+  int iterations = 0;
+  double cost = 0.0;         ///< 0.5 |r|^2 at q
+};
+
+/// Checks q against the target and the environment.
+PoseVerification verify_pose(const PoseProblem& problem, const PoseTarget& target,
+                             const Eigen::VectorXd& q, PoseWorkspace& ws);
+
+/// LM from q_start (warm start), joints kept inside their limits, then verify_pose.
+PoseResult solve_pose(const PoseProblem& problem, const PoseTarget& target,
+                      const Eigen::VectorXd& q_start, const PoseSolverOptions& options,
+                      PoseWorkspace& ws);
+
+}  // namespace sphereguard

@@ -1,0 +1,159 @@
+#include "sphereguard/path/path_tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "sphereguard/query/queries.hpp"
+
+namespace sphereguard {
+
+namespace {
+
+Eigen::VectorXd random_configuration(const RobotModel& model, std::mt19937& rng) {
+  Eigen::VectorXd q(model.num_joints());
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const DhJoint& joint = model.joints[static_cast<std::size_t>(j)];
+    q[j] = std::uniform_real_distribution<double>(joint.min, joint.max)(rng);
+  }
+  return q;
+}
+
+// Solves one waypoint: the warm start first, then perturbations of it, then random seeds.
+WaypointResult solve_waypoint(const PoseProblem& problem, const PoseTarget& target,
+                              const Eigen::VectorXd& warm, const TrackOptions& options,
+                              std::mt19937& rng, PoseWorkspace& ws) {
+  WaypointResult out;
+  PoseResult best;
+  for (int attempt = 0; attempt <= options.restarts; ++attempt) {
+    Eigen::VectorXd start = warm;
+    if (attempt > 0 && attempt <= options.restarts / 2) {
+      std::uniform_real_distribution<double> jitter(-0.5, 0.5);
+      for (int j = 0; j < start.size(); ++j) start[j] += jitter(rng) * attempt / 4.0;
+    } else if (attempt > options.restarts / 2) {
+      start = random_configuration(problem.model, rng);
+    }
+    PoseResult result = solve_pose(problem, target, start, options.solver, ws);
+    out.attempts = attempt + 1;
+    if (result.success) {
+      best = std::move(result);
+      break;
+    }
+    if (attempt == 0 || result.cost < best.cost) best = std::move(result);
+  }
+  out.q = best.q;
+  out.solved = best.success;
+  out.verification = best.verification;
+  out.failure = best.verification.failure;
+  return out;
+}
+
+}  // namespace
+
+std::vector<double> waypoint_distances(const PoseProblem& problem, const Eigen::VectorXd& q,
+                                       PoseWorkspace& ws) {
+  forward_kinematics(problem.model, q, ws.kinematics);
+  sphere_centres(problem.spheres, ws.kinematics, ws.centres);
+  std::vector<QuerySphere> bodies;
+  bodies.reserve(ws.centres.size() + 2);
+  for (std::size_t i = 0; i < ws.centres.size(); ++i) {
+    bodies.push_back({ws.centres[i], problem.spheres.spheres[i].radius});
+  }
+  bodies.push_back({ws.kinematics.X_WL.back().translation(), 0.0});  // d6: flange centre
+  bodies.push_back({ws.kinematics.X_WT.translation(), 0.0});         // d7: nozzle tip
+  const DistanceResult result =
+      distance(problem.environment, bodies, DistanceRequest{problem.distance_cutoff});
+  std::vector<double> d;
+  for (const SphereClearance& c : result.bodies) d.push_back(c.clearance);
+  return d;
+}
+
+namespace {
+
+SegmentResult check_segment(const PoseProblem& problem, const Eigen::MatrixXd& lever,
+                            const WaypointResult& a, const WaypointResult& b,
+                            const TrackOptions& options, PoseWorkspace& ws) {
+  SegmentResult segment;
+  if (!a.solved || !b.solved) return segment;  // only a motion between two poses can be checked
+  segment.checked = true;
+  segment.max_joint_step = (b.q - a.q).cwiseAbs().maxCoeff();
+  // The paper's rule: intermediate configurations every 10 deg of the largest joint motion.
+  const int pieces =
+      std::max(1, static_cast<int>(std::ceil(segment.max_joint_step / options.intermediate_step)));
+  segment.intermediate_points = pieces - 1;
+  segment.intermediate_collision_free = true;
+  for (int k = 1; k < pieces; ++k) {
+    const Eigen::VectorXd q = a.q + (b.q - a.q) * (static_cast<double>(k) / pieces);
+    forward_kinematics(problem.model, q, ws.kinematics);
+    sphere_centres(problem.spheres, ws.kinematics, ws.centres);
+    for (std::size_t i = 0; i < ws.centres.size(); ++i) {
+      ws.bodies[i] = {ws.centres[i], problem.spheres.spheres[i].radius};
+    }
+    segment.intermediate_collision_free =
+        segment.intermediate_collision_free && !collide(problem.environment, ws.bodies);
+  }
+  segment.check = certify_segment(problem, lever, a.q, b.q, options.segments, ws);
+  segment.certified = segment.check.certified && segment.intermediate_collision_free;
+  return segment;
+}
+
+// One pass over the waypoints in the given order; results are stored in path order.
+TrackResult track_pass(const PoseProblem& problem, const std::vector<Waypoint>& path,
+                       const Eigen::VectorXd& q_start, const TrackOptions& options, bool backward,
+                       PoseWorkspace& ws) {
+  TrackResult out;
+  out.backward = backward;
+  out.waypoints.resize(path.size());
+  std::mt19937 rng(options.seed);
+  Eigen::VectorXd warm = q_start;
+  for (std::size_t step = 0; step < path.size(); ++step) {
+    const std::size_t w = backward ? path.size() - 1 - step : step;
+    PoseTarget target;
+    target.target = path[w].position;
+    target.normal = path[w].normal;
+    target.standoff = options.standoff;
+    target.cone = options.cone;
+    WaypointResult result = solve_waypoint(problem, target, warm, options, rng, ws);
+    result.distances = waypoint_distances(problem, result.q, ws);
+    if (result.solved) {
+      warm = result.q;
+      ++out.solved;
+    }
+    out.waypoints[w] = std::move(result);
+  }
+  const Eigen::MatrixXd lever = sphere_lever_arms(problem.model, problem.spheres);
+  for (std::size_t w = 0; w + 1 < out.waypoints.size(); ++w) {
+    SegmentResult segment =
+        check_segment(problem, lever, out.waypoints[w], out.waypoints[w + 1], options, ws);
+    if (segment.checked) out.max_joint_step = std::max(out.max_joint_step, segment.max_joint_step);
+    out.segments_certified += segment.certified ? 1 : 0;
+    out.segments.push_back(segment);
+  }
+  out.collision_free = out.solved == static_cast<int>(path.size()) &&
+                       out.segments_certified == static_cast<int>(out.segments.size());
+  return out;
+}
+
+bool better(const TrackResult& a, const TrackResult& b) {
+  if (a.collision_free != b.collision_free) return a.collision_free;
+  if (a.solved != b.solved) return a.solved > b.solved;
+  if (a.segments_certified != b.segments_certified) return a.segments_certified > b.segments_certified;
+  return a.max_joint_step < b.max_joint_step;
+}
+
+}  // namespace
+
+TrackResult track_path(const PoseProblem& problem, const std::vector<Waypoint>& path,
+                       const Eigen::VectorXd& q_start, const TrackOptions& options) {
+  PoseWorkspace ws = make_pose_workspace(problem);
+  TrackResult forward = track_pass(problem, path, q_start, options, false, ws);
+  if (!options.bidirectional || path.empty() ||
+      (forward.collision_free && forward.max_joint_step <= options.smooth_step)) {
+    return forward;
+  }
+  const Eigen::VectorXd& end = forward.waypoints.back().solved ? forward.waypoints.back().q : q_start;
+  TrackResult backward = track_pass(problem, path, end, options, true, ws);
+  return better(backward, forward) ? backward : forward;
+}
+
+}  // namespace sphereguard

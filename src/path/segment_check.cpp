@@ -1,0 +1,85 @@
+#include "sphereguard/path/segment_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sphereguard/query/queries.hpp"
+
+namespace sphereguard {
+
+namespace {
+
+// Clearance of every robot sphere at q (m); the cutoff stands for "at least the cutoff".
+void clearances_at(const PoseProblem& problem, const Eigen::VectorXd& q, PoseWorkspace& ws,
+                   Eigen::VectorXd& out) {
+  forward_kinematics(problem.model, q, ws.kinematics);
+  sphere_centres(problem.spheres, ws.kinematics, ws.centres);
+  for (std::size_t i = 0; i < ws.centres.size(); ++i) {
+    ws.bodies[i] = {ws.centres[i], problem.spheres.spheres[i].radius};
+  }
+  distance_into(problem.environment, ws.bodies, DistanceRequest{problem.distance_cutoff},
+                ws.terms.clearances);
+  out.resize(static_cast<Eigen::Index>(ws.centres.size()));
+  for (std::size_t i = 0; i < ws.centres.size(); ++i) out[static_cast<Eigen::Index>(i)] = ws.terms.clearances[i].clearance;
+}
+
+struct Bisection {
+  const PoseProblem& problem;
+  const Eigen::MatrixXd& lever;
+  const SegmentCheckOptions& options;
+  PoseWorkspace& ws;
+  SegmentCheck& check;
+
+  bool run(const Eigen::VectorXd& qa, const Eigen::VectorXd& ca, const Eigen::VectorXd& qb,
+           const Eigen::VectorXd& cb, int depth) {
+    check.depth = std::max(check.depth, depth);
+    if (ca.minCoeff() <= 0.0 || cb.minCoeff() <= 0.0) return false;  // an end touches
+    const Eigen::VectorXd reach = lever * (qb - qa).cwiseAbs();     // L_i per sphere
+    if (((ca + cb).array() > reach.array() + options.margin).all()) {
+      ++check.sub_segments;
+      return true;
+    }
+    if (depth >= options.max_depth) return false;
+    const Eigen::VectorXd qm = 0.5 * (qa + qb);
+    Eigen::VectorXd cm;
+    clearances_at(problem, qm, ws, cm);
+    ++check.evaluations;
+    check.min_clearance = std::min(check.min_clearance, cm.minCoeff());
+    return run(qa, ca, qm, cm, depth + 1) && run(qm, cm, qb, cb, depth + 1);
+  }
+};
+
+}  // namespace
+
+Eigen::MatrixXd sphere_lever_arms(const RobotModel& model, const RobotSpheres& spheres) {
+  const int n = model.num_joints();
+  Eigen::MatrixXd rho = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(spheres.spheres.size()), n);
+  for (std::size_t i = 0; i < spheres.spheres.size(); ++i) {
+    const RobotSphere& s = spheres.spheres[i];
+    // Joint j (1-based) turns about the z axis of frame j-1 through its origin o_{j-1}; the chain
+    // o_{j-1} -> o_j -> ... -> o_link -> centre has the lengths below, whatever the angles.
+    double tail = s.center_L.norm();
+    for (int j = s.link; j >= 1; --j) {
+      const DhJoint& joint = model.joints[static_cast<std::size_t>(j - 1)];
+      tail += std::hypot(joint.a, joint.d);
+      rho(static_cast<Eigen::Index>(i), j - 1) = tail;
+    }
+  }
+  return rho;
+}
+
+SegmentCheck certify_segment(const PoseProblem& problem, const Eigen::MatrixXd& lever_arms,
+                             const Eigen::VectorXd& q_a, const Eigen::VectorXd& q_b,
+                             const SegmentCheckOptions& options, PoseWorkspace& ws) {
+  SegmentCheck check;
+  Eigen::VectorXd ca, cb;
+  clearances_at(problem, q_a, ws, ca);
+  clearances_at(problem, q_b, ws, cb);
+  check.evaluations = 2;
+  check.min_clearance = std::min(ca.minCoeff(), cb.minCoeff());
+  Bisection bisection{problem, lever_arms, options, ws, check};
+  check.certified = bisection.run(q_a, ca, q_b, cb, 0);
+  return check;
+}
+
+}  // namespace sphereguard

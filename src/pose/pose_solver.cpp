@@ -1,0 +1,130 @@
+#include "sphereguard/pose/pose_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <Eigen/Cholesky>
+
+#include "sphereguard/query/queries.hpp"
+
+namespace sphereguard {
+
+namespace {
+
+void clamp_to_limits(const RobotModel& model, Eigen::VectorXd& q) {
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const DhJoint& joint = model.joints[static_cast<std::size_t>(j)];
+    q[j] = std::clamp(q[j], joint.min, joint.max);
+  }
+}
+
+std::string describe(const char* what, double value, double limit, const char* unit) {
+  char text[160];
+  std::snprintf(text, sizeof text, "%s %.4g %s exceeds %.4g %s", what, value, unit, limit, unit);
+  return text;
+}
+
+}  // namespace
+
+PoseVerification verify_pose(const PoseProblem& problem, const PoseTarget& target,
+                             const Eigen::VectorXd& q, PoseWorkspace& ws) {
+  evaluate_pose_terms(problem, target, q, false, ws);
+  const PoseTerms& t = ws.terms;
+  PoseVerification v;
+  const Vec3 e = target.target - t.tip;
+  const double along = e.dot(t.axis);
+  v.aim_error = (e - along * t.axis).norm();
+  v.standoff_error = std::abs(e.norm() - target.standoff);
+  v.cone_angle = t.cone_angle;
+  v.target_in_front = along > 0.0;
+  v.joints_in_limits = true;
+  for (int j = 0; j < problem.model.num_joints(); ++j) {
+    const DhJoint& joint = problem.model.joints[static_cast<std::size_t>(j)];
+    v.joints_in_limits = v.joints_in_limits && q[j] >= joint.min && q[j] <= joint.max;
+  }
+  v.collision_free = !collide(problem.environment, ws.bodies);
+  v.min_clearance = problem.distance_cutoff;
+  for (const SphereClearance& c : t.clearances) v.min_clearance = std::min(v.min_clearance, c.clearance);
+
+  const PoseTolerances& tol = problem.tolerances;
+  if (!v.joints_in_limits) {
+    v.failure = "joint outside its limits";
+  } else if (!v.collision_free) {
+    char text[96];
+    std::snprintf(text, sizeof text, "collision (min robot-sphere clearance %.4f m)", v.min_clearance);
+    v.failure = text;
+  } else if (!v.target_in_front) {
+    v.failure = "target behind the nozzle tip";
+  } else if (v.aim_error > tol.aim) {
+    v.failure = describe("aim error", v.aim_error * 1e3, tol.aim * 1e3, "mm");
+  } else if (v.standoff_error > tol.standoff) {
+    v.failure = describe("stand-off error", v.standoff_error * 1e3, tol.standoff * 1e3, "mm");
+  } else if (v.cone_angle > target.cone) {
+    v.failure = describe("cone angle", v.cone_angle * 180 / M_PI, target.cone * 180 / M_PI, "deg");
+  }
+  v.ok = v.failure.empty();
+  return v;
+}
+
+PoseResult solve_pose(const PoseProblem& problem, const PoseTarget& target,
+                      const Eigen::VectorXd& q_start, const PoseSolverOptions& options,
+                      PoseWorkspace& ws) {
+  PoseResult result;
+  Eigen::VectorXd q = q_start;
+  clamp_to_limits(problem.model, q);
+  const Eigen::VectorXd q_ref = q;  // the continuity terms pull towards the (clamped) start
+  Residuals r, r_new;
+  ResidualJacobian J, J_new;
+  evaluate_pose_terms(problem, target, q, true, ws);
+  weighted_residuals(problem.weights, ws.terms, q, q_ref, r, &J);
+  double cost = 0.5 * r.squaredNorm();
+  double lambda = options.initial_lambda;
+  Eigen::VectorXd q_new(q.size());
+  int iteration = 0;
+  for (; iteration < options.max_iterations; ++iteration) {
+    const Matrix6 A = J.transpose() * J;
+    const Vector6 g = J.transpose() * r;
+    bool accepted = false;
+    double step = 0.0, cost_new = cost;
+    while (lambda < 1e12) {
+      // Marquardt scaling with a floor: a joint the residuals barely see (the nozzle roll, q6,
+      // when the nozzle lies on its axis) gets no large step from a tiny gradient.
+      Matrix6 damped = A;
+      const double floor = 1e-3 * A.diagonal().maxCoeff() + 1e-12;
+      for (int i = 0; i < 6; ++i) damped(i, i) += lambda * std::max(A(i, i), floor);
+      const Vector6 delta = -damped.ldlt().solve(g);
+      q_new = q + delta;
+      clamp_to_limits(problem.model, q_new);
+      step = (q_new - q).norm();
+      evaluate_pose_terms(problem, target, q_new, true, ws);
+      weighted_residuals(problem.weights, ws.terms, q_new, q_ref, r_new, &J_new);
+      cost_new = 0.5 * r_new.squaredNorm();
+      if (cost_new < cost) {
+        accepted = true;
+        break;
+      }
+      lambda *= 4.0;
+      if (step < options.step_tolerance) break;
+    }
+    if (!accepted) break;
+    const double decrease = cost - cost_new;
+    q = q_new;
+    r = r_new;
+    J = J_new;
+    cost = cost_new;
+    lambda = std::max(lambda / 3.0, 1e-12);
+    if (step < options.step_tolerance || decrease < options.cost_tolerance) {
+      ++iteration;
+      break;
+    }
+  }
+  result.q = q;
+  result.iterations = iteration;
+  result.cost = cost;
+  result.verification = verify_pose(problem, target, q, ws);
+  result.success = result.verification.ok;
+  return result;
+}
+
+}  // namespace sphereguard

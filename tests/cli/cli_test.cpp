@@ -1,0 +1,261 @@
+// The sphereguard command line: exit codes, JSON output and the files `spherize` writes.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code = -1;
+  std::string out;  // stdout and stderr together
+};
+
+// Runs `sphereguard <args>` through the shell and returns its exit code and output.
+CliRun run_cli(const std::string& args) {
+  std::string command = "'";
+  command += SPHEREGUARD_CLI;
+  command += "' ";
+  command += args;
+  command += " 2>&1";
+  CliRun result;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;)
+    result.out.append(buffer, n);
+  const int status = ::pclose(pipe);
+  result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// A fresh, empty directory for one test, removed afterwards.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& name)
+      : path_(fs::temp_directory_path() /
+              ("sphereguard_cli_test_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  const fs::path& path() const { return path_; }
+  std::string quoted() const {
+    std::string out = "'";  // built step by step: GCC 12 warns (-Wrestrict) on "'" + s + "'"
+    out += path_.string();
+    out += '\'';
+    return out;
+  }
+
+ private:
+  fs::path path_;
+};
+
+TEST(Cli, SpacingJson) {
+  const CliRun r = run_cli("spacing --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key : {"s", "line_spacing", "square_spacing", "hex_spacing"}) {
+    ASSERT_TRUE(j.contains(key)) << key << " missing in " << r.out;
+    EXPECT_TRUE(j[key].is_number()) << key;
+  }
+  EXPECT_NEAR(j["s"].get<double>(), 0.03995, 1e-4);
+  EXPECT_NEAR(j["line_spacing"].get<double>(), 0.0799, 1e-4);
+  EXPECT_NEAR(j["square_spacing"].get<double>(), 0.0565, 1e-4);
+  EXPECT_NEAR(j["hex_spacing"].get<double>(), 0.0692, 1e-4);
+}
+
+TEST(Cli, SpacingOptionsAndFace) {
+  const CliRun r = run_cli("spacing --json --robot-radius 0.1 --face 1 1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["s"].get<double>(), std::sqrt(0.12 * 0.12 - 0.106 * 0.106), 1e-12);
+  ASSERT_TRUE(j.contains("face"));
+  ASSERT_EQ(j["face"]["layouts"].size(), 3u);
+  EXPECT_FALSE(j["face"]["layouts"][0]["safe"].get<bool>());  // the paper's square grid at 2 s
+  EXPECT_TRUE(j["face"]["layouts"][1]["safe"].get<bool>());
+  EXPECT_TRUE(j["face"]["layouts"][2]["safe"].get<bool>());
+  const CliRun text = run_cli("spacing");
+  ASSERT_EQ(text.code, 0) << text.out;
+  EXPECT_NE(text.out.find("0.03995"), std::string::npos) << text.out;
+}
+
+TEST(Cli, SpacingBadInputExits2) {
+  for (const char* args :
+       {"spacing --env-radius 0.005", "spacing --safety -1", "spacing --safety nan",
+        "spacing --robot-radius 0", "spacing --env-radius inf", "spacing --safety abc",
+        "spacing --face 1", "spacing --face 1 -1", "spacing --bogus"}) {
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.code, 2) << args << ":\n" << r.out;
+    EXPECT_FALSE(r.out.empty()) << args << ": no message";
+  }
+  // The R <= Ds message says what is wrong.
+  EXPECT_NE(run_cli("spacing --env-radius 0.005").out.find("safety distance"), std::string::npos);
+}
+
+TEST(Cli, HelpExits0) {
+  for (const char* args : {"--help", "spacing --help", "spherize --help", "--version"}) {
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.code, 0) << args << ":\n" << r.out;
+    EXPECT_FALSE(r.out.empty()) << args;
+  }
+  EXPECT_NE(run_cli("spherize --help").out.find("--allow-unsafe"), std::string::npos);
+}
+
+TEST(Cli, NoOrUnknownSubcommandExits2) {
+  EXPECT_EQ(run_cli("").code, 2);
+  EXPECT_EQ(run_cli("frobnicate").code, 2);
+}
+
+TEST(Cli, SpherizeWritesTheThreeFiles) {
+  TempDir dir("spherize");
+  const CliRun r = run_cli("spherize --out " + dir.quoted());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("SAFE"), std::string::npos) << r.out;
+  const std::string csv = read(dir.path() / "env_spheres.csv");
+  ASSERT_EQ(csv.rfind("x,y,z,r\n", 0), 0u) << csv.substr(0, 100);
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  std::size_t rows = 0;
+  while (std::getline(lines, line)) {
+    ++rows;
+    double x, y, z, radius;
+    char c1, c2, c3;
+    std::istringstream row(line);
+    ASSERT_TRUE(row >> x >> c1 >> y >> c2 >> z >> c3 >> radius) << line;
+    EXPECT_EQ(c1, ',');
+    EXPECT_DOUBLE_EQ(radius, 0.02) << line;
+    // Centres on the bridge: inside its bounds.
+    EXPECT_TRUE(std::abs(x) <= 1.0 + 1e-6 && std::abs(y) <= 1.2 + 1e-6 && z >= 0.5 - 1e-6 &&
+                z <= 1.3 + 1e-6)
+        << line;
+  }
+  EXPECT_GT(rows, 1000u);
+
+  const nlohmann::json scene = nlohmann::json::parse(read(dir.path() / "scene.json"));
+  ASSERT_TRUE(scene.contains("structure"));
+  const nlohmann::json& boxes = scene["structure"]["boxes"];
+  ASSERT_EQ(boxes.size(), 7u);
+  for (const auto& box : boxes) {
+    for (const char* key : {"name", "center", "half_extents", "rotation"}) {
+      ASSERT_TRUE(box.contains(key)) << key;
+    }
+    EXPECT_TRUE(box["name"].is_string());
+    EXPECT_EQ(box["center"].size(), 3u);
+    EXPECT_EQ(box["half_extents"].size(), 3u);
+    ASSERT_EQ(box["rotation"].size(), 3u);
+    EXPECT_EQ(box["rotation"][0].size(), 3u);
+  }
+  EXPECT_EQ(boxes[6]["name"], "deck");
+  const nlohmann::json& env = scene["env_spheres"];
+  for (const char* key : {"radius", "safety_distance", "robot_radius", "count"}) {
+    ASSERT_TRUE(env.contains(key)) << key;
+  }
+  EXPECT_DOUBLE_EQ(env["radius"].get<double>(), 0.02);
+  EXPECT_DOUBLE_EQ(env["safety_distance"].get<double>(), 0.006);
+  EXPECT_DOUBLE_EQ(env["robot_radius"].get<double>(), 0.044);
+  EXPECT_EQ(env["count"].get<std::size_t>(), rows);
+
+  const nlohmann::json cert = nlohmann::json::parse(read(dir.path() / "certificate.json"));
+  EXPECT_TRUE(cert["safe"].get<bool>());
+  EXPECT_GE(cert["guaranteed_clearance"].get<double>(), 0.006);
+  EXPECT_EQ(cert["sphere_count"].get<std::size_t>(), rows);
+  EXPECT_EQ(cert["layout"], "hex");
+  EXPECT_EQ(cert["faces"].size(), cert["counts"]["faces"].get<std::size_t>());
+  // No temporary files left behind.
+  std::size_t files = 0;
+  for (const auto& entry : fs::directory_iterator(dir.path())) {
+    (void)entry;
+    ++files;
+  }
+  EXPECT_EQ(files, 3u);
+}
+
+TEST(Cli, SpherizeSquareHasMoreSpheres) {
+  TempDir hex("hex"), square("square");
+  ASSERT_EQ(run_cli("spherize --out " + hex.quoted()).code, 0);
+  ASSERT_EQ(run_cli("spherize --layout square --out " + square.quoted()).code, 0);
+  const auto count = [](const TempDir& d) {
+    return nlohmann::json::parse(read(d.path() / "scene.json"))["env_spheres"]["count"].get<int>();
+  };
+  EXPECT_GT(count(square), count(hex));
+}
+
+TEST(Cli, SpherizeRefusesAnUnsafeSet) {
+  TempDir dir("unsafe");
+  const CliRun r = run_cli("spherize --layout square --spacing 0.08 --out " + dir.quoted());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("unsafe"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir.path() / "env_spheres.csv"));
+  EXPECT_FALSE(fs::exists(dir.path() / "certificate.json"));
+  EXPECT_FALSE(fs::exists(dir.path() / "scene.json"));
+}
+
+TEST(Cli, SpherizeAllowUnsafeMarksTheCertificate) {
+  TempDir dir("allow_unsafe");
+  const CliRun r =
+      run_cli("spherize --layout square --spacing 0.08 --allow-unsafe --out " + dir.quoted());
+  // Written on request, and marked; the exit code is not "bad input".
+  EXPECT_NE(r.code, 2) << r.out;
+  EXPECT_TRUE(r.code == 0 || r.code == 1) << r.out;
+  EXPECT_NE(r.out.find("UNSAFE"), std::string::npos) << r.out;
+  const nlohmann::json cert = nlohmann::json::parse(read(dir.path() / "certificate.json"));
+  EXPECT_FALSE(cert["safe"].get<bool>());
+  EXPECT_NEAR(cert["guaranteed_clearance"].get<double>(), -0.01407, 1e-4);
+  const nlohmann::json scene = nlohmann::json::parse(read(dir.path() / "scene.json"));
+  EXPECT_FALSE(scene["env_spheres"]["safe"].get<bool>());
+}
+
+TEST(Cli, SpherizeBadInputExits2) {
+  TempDir dir("bad");
+  for (const std::string& args :
+       {std::string("spherize"), "spherize --layout triangle --out " + dir.quoted(),
+        "spherize --spacing -0.05 --out " + dir.quoted(),
+        "spherize --env-radius 0.005 --out " + dir.quoted(),
+        "spherize --safety nan --out " + dir.quoted(),
+        "spherize --scene /nonexistent/scene.yaml --out " + dir.quoted()}) {
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.code, 2) << args << ":\n" << r.out;
+  }
+  EXPECT_FALSE(fs::exists(dir.path()));
+}
+
+TEST(Cli, SpherizeSceneFileErrorNamesTheLine) {
+  TempDir dir("scene");
+  fs::create_directories(dir.path());
+  const fs::path scene = dir.path() / "scene.yaml";
+  std::ofstream(scene) << "structure:\n  boxes:\n    - name: b\n      center: [0, 0]\n"
+                          "      half_extents: [1, 1, 1]\n";
+  const CliRun r =
+      run_cli("spherize --scene '" + scene.string() + "' --out " + dir.quoted() + "/out");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("scene.yaml:4:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("center"), std::string::npos) << r.out;
+  // A valid scene file is used.
+  std::ofstream(scene) << "structure:\n  boxes:\n    - name: b\n      center: [0, 0, 0]\n"
+                          "      half_extents: [0.2, 0.2, 0.2]\n";
+  const CliRun ok =
+      run_cli("spherize --scene '" + scene.string() + "' --out " + dir.quoted() + "/out");
+  ASSERT_EQ(ok.code, 0) << ok.out;
+  const nlohmann::json j = nlohmann::json::parse(read(dir.path() / "out" / "scene.json"));
+  EXPECT_EQ(j["structure"]["boxes"].size(), 1u);
+}
+
+}  // namespace

@@ -1,0 +1,247 @@
+// Scene YAML files: a valid scene parses; every bad input names the source, the line and the key.
+#include "sphereguard/io/scene_file.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "sphereguard/core/error.hpp"
+
+namespace sphereguard {
+namespace {
+
+// Line numbers below refer to this text (1-based).
+const char* const kValidScene = R"(structure:
+  boxes:
+    - name: block
+      center: [0.0, 0.0, 0.25]
+      half_extents: [0.5, 0.4, 0.25]
+      rotation_rpy_deg: [90, 0, 90]
+  plates:
+    - name: deck
+      center: [0, 0, 1.2]
+      size: [2.0, 2.4]
+      thickness: 0.2
+  ibeams:
+    - name: beam
+      bottom_center: [0, 0.7, 0.5]
+      length: 2.0
+      depth: 0.6
+      flange_width: 0.3
+      flange_thickness: 0.02
+      web_thickness: 0.012
+env_spheres:
+  radius: 0.025
+  robot_radius: 0.05
+  safety_distance: 0.005
+  layout: square
+)";
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::string join(const std::vector<std::string>& lines) {
+  std::string out;
+  for (const std::string& line : lines) out += line + "\n";
+  return out;
+}
+
+// The valid scene with line `n` (1-based) replaced; an empty replacement deletes the line.
+std::string with_line(int n, const std::string& replacement) {
+  std::vector<std::string> lines = lines_of(kValidScene);
+  if (replacement.empty()) {
+    lines.erase(lines.begin() + (n - 1));
+  } else {
+    lines[n - 1] = replacement;
+  }
+  return join(lines);
+}
+
+// The InputError message of parsing `text`, or "" if it parsed.
+std::string error_of(const std::string& text) {
+  try {
+    parse_scene(text, "test.yaml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The message names the source, the line ("test.yaml:<line>:") and the key.
+void expect_error(const std::string& text, int line, const std::string& key,
+                  const std::string& detail = "") {
+  const std::string message = error_of(text);
+  ASSERT_FALSE(message.empty()) << "parsed without error:\n" << text;
+  EXPECT_NE(message.find("test.yaml:" + std::to_string(line) + ":"), std::string::npos)
+      << "expected line " << line << " in: " << message;
+  EXPECT_NE(message.find(key), std::string::npos) << "expected key '" << key << "' in: " << message;
+  if (!detail.empty()) {
+    EXPECT_NE(message.find(detail), std::string::npos)
+        << "expected '" << detail << "' in: " << message;
+  }
+}
+
+TEST(SceneFile, ValidSceneParses) {
+  const Scene scene = parse_scene(kValidScene, "test.yaml");
+  EXPECT_EQ(scene.source, "test.yaml");
+  ASSERT_EQ(scene.structure.boxes.size(), 5u);  // box, plate, 3 I-beam parts
+  const Box& block = scene.structure.boxes[0];
+  EXPECT_EQ(block.name, "block");
+  EXPECT_TRUE(block.center.isApprox(Vec3(0, 0, 0.25)));
+  EXPECT_TRUE(block.half_extents.isApprox(Vec3(0.5, 0.4, 0.25)));
+  // rpy (90, 0, 90) deg = Rz(90) Ry(0) Rx(90): x -> y, y -> z, z -> x.
+  EXPECT_NEAR((block.rotation * Vec3::UnitX() - Vec3::UnitY()).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((block.rotation * Vec3::UnitY() - Vec3::UnitZ()).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((block.rotation * Vec3::UnitZ() - Vec3::UnitX()).norm(), 0.0, 1e-12);
+  const Box& deck = scene.structure.boxes[1];
+  EXPECT_EQ(deck.name, "deck");
+  EXPECT_TRUE(deck.half_extents.isApprox(Vec3(1.0, 1.2, 0.1)));
+  EXPECT_TRUE(deck.rotation.isIdentity(1e-15));
+  EXPECT_EQ(scene.structure.boxes[2].name, "beam/bottom_flange");
+  EXPECT_EQ(scene.structure.boxes[3].name, "beam/web");
+  EXPECT_EQ(scene.structure.boxes[4].name, "beam/top_flange");
+  EXPECT_NEAR(scene.structure.boxes[3].center.z(), 0.8, 1e-12);
+  EXPECT_DOUBLE_EQ(scene.env.radius, 0.025);
+  EXPECT_DOUBLE_EQ(scene.env.robot_radius, 0.05);
+  EXPECT_DOUBLE_EQ(scene.env.safety, 0.005);
+  EXPECT_EQ(scene.env.layout, Layout::kSquare);
+}
+
+TEST(SceneFile, OptionalPartsDefault) {
+  const Scene scene = parse_scene(
+      "structure:\n  plates:\n    - {name: p, center: [0, 0, 0], "
+      "size: [1, 1], thickness: 0.1}\n",
+      "mini.yaml");
+  ASSERT_EQ(scene.structure.boxes.size(), 1u);
+  EXPECT_DOUBLE_EQ(scene.env.radius, 0.02);
+  EXPECT_DOUBLE_EQ(scene.env.robot_radius, 0.044);
+  EXPECT_DOUBLE_EQ(scene.env.safety, 0.006);
+  EXPECT_EQ(scene.env.layout, Layout::kHex);
+  EXPECT_TRUE(parse_scene("structure: {}\n", "empty.yaml").structure.boxes.empty());
+}
+
+TEST(SceneFile, DefaultSceneIsTheBridge) {
+  const Scene scene = default_scene();
+  EXPECT_EQ(scene.structure.boxes.size(), 7u);
+  EXPECT_DOUBLE_EQ(scene.env.radius, 0.02);
+  EXPECT_EQ(scene.env.layout, Layout::kHex);
+}
+
+TEST(SceneFile, UnknownKeys) {
+  expect_error(with_line(11, "      thicknes: 0.2"), 11, "thicknes", "unknown key");
+  expect_error(with_line(5, "      half_extent: [0.5, 0.4, 0.25]"), 5, "half_extent",
+               "unknown key");
+  expect_error(with_line(21, "  radiuss: 0.025"), 21, "radiuss", "unknown key");
+  expect_error(std::string(kValidScene) + "robot: {}\n", 25, "robot", "unknown key");
+  expect_error(with_line(12, "  beams:"), 12, "beams", "unknown key");
+}
+
+TEST(SceneFile, WrongTypes) {
+  expect_error(with_line(11, "      thickness: thick"), 11, "thickness", "expected a number");
+  expect_error(with_line(11, "      thickness: [0.2]"), 11, "thickness", "expected a number");
+  expect_error(with_line(15, "      length: {a: 1}"), 15, "length");
+  expect_error(with_line(3, "    - name: [a, b]"), 3, "name", "expected a string");
+  expect_error(with_line(4, "      center: 0.25"), 4, "center", "expected a list of 3 numbers");
+  expect_error(with_line(4, "      center: [0.0, zero, 0.25]"), 4, "center[1]");
+  expect_error(with_line(22, "  robot_radius: big"), 22, "robot_radius");
+  // A mapping where a list belongs, and a scalar where a mapping belongs.
+  expect_error("structure:\n  plates: 3\n", 2, "plates", "expected a list");
+  expect_error("structure:\n  boxes:\n    - 3\n", 3, "boxes[0]", "mapping");
+  expect_error("structure: 3\n", 1, "structure", "mapping");
+  expect_error("- 1\n- 2\n", 1, "scene", "mapping");
+}
+
+TEST(SceneFile, MissingRequiredKeys) {
+  // The item without the key is named by its first line.
+  expect_error(with_line(11, ""), 8, "thickness", "missing required key");
+  expect_error(with_line(4, ""), 3, "center", "missing required key");
+  expect_error(with_line(19, ""), 13, "web_thickness", "missing required key");
+  expect_error(with_line(3, "    - center: [0.0, 0.0, 0.25]"), 3, "name", "missing required key");
+  const std::string message = error_of("env_spheres:\n  radius: 0.02\n");
+  EXPECT_NE(message.find("test.yaml:1:"), std::string::npos) << message;
+  EXPECT_NE(message.find("'structure'"), std::string::npos) << message;
+}
+
+TEST(SceneFile, BadYaml) {
+  for (const std::string& text :
+       {with_line(4, "      center: [0.0, 0.0, 0.25"), with_line(10, "      size: [2.0, 2.4]]"),
+        with_line(11, "      thickness: 0.2: 3"), std::string("structure:\n  boxes: [\n")}) {
+    const std::string message = error_of(text);
+    ASSERT_FALSE(message.empty()) << text;
+    EXPECT_TRUE(std::regex_search(message, std::regex("^test\\.yaml:[0-9]+:[0-9]+: invalid YAML")))
+        << message << "\nfor:\n"
+        << text;
+  }
+  EXPECT_NE(error_of("").find("test.yaml"), std::string::npos);
+  EXPECT_NE(error_of("# only a comment\n").find("empty"), std::string::npos);
+}
+
+TEST(SceneFile, WrongListLengths) {
+  expect_error(with_line(4, "      center: [0.0, 0.0]"), 4, "center", "list of 3");
+  expect_error(with_line(5, "      half_extents: [0.5, 0.4, 0.25, 1]"), 5, "half_extents",
+               "list of 3");
+  expect_error(with_line(6, "      rotation_rpy_deg: [90, 0]"), 6, "rotation_rpy_deg", "list of 3");
+  expect_error(with_line(10, "      size: [2.0, 2.4, 1.0]"), 10, "size", "list of 2");
+  expect_error(with_line(14, "      bottom_center: []"), 14, "bottom_center", "list of 3");
+}
+
+TEST(SceneFile, NonFiniteNumbers) {
+  expect_error(with_line(15, "      length: .nan"), 15, "length", "finite");
+  expect_error(with_line(11, "      thickness: .inf"), 11, "thickness", "finite");
+  expect_error(with_line(4, "      center: [0.0, .nan, 0.25]"), 4, "center", "finite");
+  expect_error(with_line(6, "      rotation_rpy_deg: [90, -.inf, 90]"), 6, "rotation_rpy_deg",
+               "finite");
+  expect_error(with_line(21, "  radius: .NaN"), 21, "radius", "finite");
+  // "nan" is not a YAML number at all.
+  expect_error(with_line(23, "  safety_distance: nan"), 23, "safety_distance");
+}
+
+TEST(SceneFile, InvalidValues) {
+  expect_error(with_line(21, "  radius: -0.02"), 21, "radius", "positive");
+  expect_error(with_line(23, "  safety_distance: 0"), 23, "safety_distance", "positive");
+  expect_error(with_line(24, "  layout: triangle"), 24, "layout", "'hex' or 'square'");
+  // Geometry checks are reported at the item, with the offending field in the message.
+  expect_error(with_line(5, "      half_extents: [0.5, -0.4, 0.25]"), 3, "half_extents",
+               "positive");
+  expect_error(with_line(11, "      thickness: -0.2"), 8, "plates[0]");
+  expect_error(with_line(16, "      depth: 0.03"), 13, "depth");
+}
+
+TEST(SceneFile, LoadFromFile) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("sphereguard_scene_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path good = dir / "good.yaml", bad = dir / "bad.yaml";
+  std::ofstream(good) << kValidScene;
+  std::ofstream(bad) << with_line(11, "      thickness: thick");
+  const Scene scene = load_scene_file(good);
+  EXPECT_EQ(scene.source, good.string());
+  EXPECT_EQ(scene.structure.boxes.size(), 5u);
+  try {
+    load_scene_file(bad);
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(bad.string() + ":11:"), std::string::npos) << e.what();
+  }
+  try {
+    load_scene_file(dir / "missing.yaml");
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.yaml"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace sphereguard
