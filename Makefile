@@ -22,8 +22,8 @@ build-asan: deps $(ASAN_BUILD)/CMakeCache.txt
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 
 demo: build
-	./$(BUILD)/sphereguard spherize --out sphereguard-out
-	@echo "sphereguard: outputs written to ./sphereguard-out"
+	./$(BUILD)/sphereguard bridge --out sphereguard-out
+	@echo "sphereguard: the bridge job's outputs are in ./sphereguard-out (summary.json has the verdict)"
 
 test-release: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

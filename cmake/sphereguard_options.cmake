@@ -1,6 +1,8 @@
 # Compiler flags shared by every sphereguard target.
 add_library(sphereguard_flags INTERFACE)
-target_compile_options(sphereguard_flags INTERFACE -Wall -Wextra -Wpedantic)
+target_compile_options(sphereguard_flags INTERFACE -Wall -Wextra -Wpedantic
+  # GCC 12 reports -Wrestrict false positives inside std::string concatenation (GCC bug 105329).
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(SPHEREGUARD_SANITIZE)
   target_compile_options(sphereguard_flags INTERFACE -fsanitize=address,undefined
                          -fno-sanitize-recover=undefined -fno-omit-frame-pointer)

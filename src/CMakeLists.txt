@@ -20,13 +20,20 @@ add_library(sphereguard
   io/scene_json.cpp
   io/yaml_reader.cpp
   io/scene_file.cpp
+  io/scene_robot.cpp
   path/surface_path.cpp
   pose/pose_problem.cpp
   pose/pose_solver.cpp
   path/segment_check.cpp
   path/path_tracker.cpp
+  job/bridge_job.cpp
 )
 add_library(sphereguard::sphereguard ALIAS sphereguard)
+# The default scene file is compiled into the library (default_scene()).
+file(READ ${PROJECT_SOURCE_DIR}/scenes/bridge.yaml SPHEREGUARD_DEFAULT_SCENE)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/bridge.yaml)
+configure_file(io/default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp @ONLY)
+target_sources(sphereguard PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp)
 target_include_directories(sphereguard PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -9,21 +9,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include "sphereguard/core/error.hpp"
-#include "sphereguard/geometry/bridge.hpp"
+#include "io/scene_robot.hpp"
 #include "io/yaml_reader.hpp"
 
 namespace sphereguard {
 
 namespace {
-
-Mat3 rotation_field(const YamlReader& in, const YAML::Node& node, const std::string& path) {
-  if (!node["rotation_rpy_deg"]) return Mat3::Identity();
-  const Vec3 rpy = in.vec3(node, "rotation_rpy_deg", path) * (M_PI / 180.0);
-  // Roll about x, then pitch about y, then yaw about z (extrinsic): R = Rz * Ry * Rx.
-  return (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
-          Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
-      .toRotationMatrix();
-}
 
 void read_structure(const YamlReader& in, const YAML::Node& node, Structure& structure) {
   in.expect_map(node, "structure");
@@ -34,7 +25,7 @@ void read_structure(const YamlReader& in, const YAML::Node& node, Structure& str
     box.name = in.string(item, "name", path);
     box.center = in.vec3(item, "center", path);
     box.half_extents = in.vec3(item, "half_extents", path);
-    box.rotation = rotation_field(in, item, path);
+    box.rotation = in.rotation_rpy_deg(item, "rotation_rpy_deg", path);
     in.wrap(item, path, [&] { validate_box(box); });
     structure.boxes.push_back(box);
   });
@@ -47,7 +38,7 @@ void read_structure(const YamlReader& in, const YAML::Node& node, Structure& str
     plate.size_x = size.x();
     plate.size_y = size.y();
     plate.thickness = in.number(item, "thickness", path);
-    plate.rotation = rotation_field(in, item, path);
+    plate.rotation = in.rotation_rpy_deg(item, "rotation_rpy_deg", path);
     in.wrap(item, path, [&] { add_plate(structure, plate); });
   });
   in.for_each_item(node, "ibeams", "structure", [&](const YAML::Node& item, const std::string& path) {
@@ -56,7 +47,7 @@ void read_structure(const YamlReader& in, const YAML::Node& node, Structure& str
     IBeamSpec beam;
     beam.name = in.string(item, "name", path);
     beam.bottom_center = in.vec3(item, "bottom_center", path);
-    beam.rotation = rotation_field(in, item, path);
+    beam.rotation = in.rotation_rpy_deg(item, "rotation_rpy_deg", path);
     beam.length = in.number(item, "length", path);
     beam.depth = in.number(item, "depth", path);
     beam.flange_width = in.number(item, "flange_width", path);
@@ -81,22 +72,21 @@ void read_env_spheres(const YamlReader& in, const YAML::Node& node, EnvSpheresCo
 
 }  // namespace
 
-Scene default_scene() {
-  Scene scene;
-  scene.structure = default_bridge_structure();
-  return scene;
-}
-
 Scene parse_scene(const std::string& text, const std::string& source) {
   const YamlReader in(source);
   const YAML::Node root = in.parse(text);
   in.expect_map(root, "the scene");
-  in.check_keys(root, "the scene", {"structure", "env_spheres"});
+  in.check_keys(root, "the scene", {"structure", "env_spheres", "robot", "task"});
   Scene scene;
   scene.source = source;
   if (!root["structure"]) in.fail(root, "the scene", "missing required key 'structure'");
   read_structure(in, root["structure"], scene.structure);
   if (root["env_spheres"]) read_env_spheres(in, root["env_spheres"], scene.env);
+  if (root["robot"]) read_robot(in, root["robot"], scene.robot);
+  if (root["task"]) {
+    read_task(in, root["task"], scene.task);
+    scene.has_task = true;
+  }
   return scene;
 }
 

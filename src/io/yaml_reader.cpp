@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 #include "sphereguard/core/error.hpp"
 
 namespace sphereguard {
@@ -94,7 +96,11 @@ Eigen::VectorXd YamlReader::vector(const YAML::Node& node, const char* key,
                                    const std::string& path, int size) const {
   YAML::Node value;
   require(node, key, path, value);
-  const std::string where = child_path(path, key);
+  return vector_node(value, child_path(path, key), size);
+}
+
+Eigen::VectorXd YamlReader::vector_node(const YAML::Node& value, const std::string& where,
+                                        int size) const {
   if (!value.IsSequence() || static_cast<int>(value.size()) != size) {
     fail(value, where, "expected a list of " + std::to_string(size) + " numbers");
   }
@@ -116,6 +122,33 @@ Vec3 YamlReader::vec3(const YAML::Node& node, const char* key, const std::string
 Eigen::Vector2d YamlReader::vec2(const YAML::Node& node, const char* key,
                                  const std::string& path) const {
   return vector(node, key, path, 2);
+}
+
+Mat3 YamlReader::rotation_rpy_deg(const YAML::Node& node, const char* key,
+                                  const std::string& path) const {
+  if (!node[key]) return Mat3::Identity();
+  const Vec3 rpy = vec3(node, key, path) * (M_PI / 180.0);
+  return (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
+double YamlReader::number_or(const YAML::Node& node, const char* key, const std::string& path,
+                             double fallback) const {
+  return node[key] ? number(node, key, path) : fallback;
+}
+
+std::vector<Vec3> YamlReader::vec3_list(const YAML::Node& node, const char* key,
+                                        const std::string& path) const {
+  YAML::Node list;
+  require(node, key, path, list);
+  const std::string where = child_path(path, key);
+  if (!list.IsSequence()) fail(list, where, "expected a list of [x, y, z] points");
+  std::vector<Vec3> out;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    out.push_back(vector_node(list[i], where + "[" + std::to_string(i) + "]", 3));
+  }
+  return out;
 }
 
 void YamlReader::for_each_item(

@@ -3,6 +3,7 @@
 #include <functional>
 #include <initializer_list>
 #include <string>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -28,6 +29,15 @@ class YamlReader {
   std::string string(const YAML::Node& node, const char* key, const std::string& path) const;
   Vec3 vec3(const YAML::Node& node, const char* key, const std::string& path) const;
   Eigen::Vector2d vec2(const YAML::Node& node, const char* key, const std::string& path) const;
+  /// Optional [roll, pitch, yaw] in degrees as R = Rz(yaw) Ry(pitch) Rx(roll); identity if absent.
+  Mat3 rotation_rpy_deg(const YAML::Node& node, const char* key, const std::string& path) const;
+  /// Optional number: `fallback` when the key is absent.
+  double number_or(const YAML::Node& node, const char* key, const std::string& path,
+                   double fallback) const;
+  /// A list of `size` finite numbers at `value` (named `where` in errors).
+  Eigen::VectorXd vector_node(const YAML::Node& value, const std::string& where, int size) const;
+  /// Required list of 3-vectors.
+  std::vector<Vec3> vec3_list(const YAML::Node& node, const char* key, const std::string& path) const;
   /// Calls fn(item, "path.key[i]") for each item of an optional sequence.
   void for_each_item(const YAML::Node& node, const char* key, const std::string& path,
                      const std::function<void(const YAML::Node&, const std::string&)>& fn) const;

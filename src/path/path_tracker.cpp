@@ -120,6 +120,7 @@ TrackResult track_pass(const PoseProblem& problem, const std::vector<Waypoint>& 
       ++out.solved;
     }
     out.waypoints[w] = std::move(result);
+    if (options.progress) options.progress(static_cast<int>(step + 1), static_cast<int>(path.size()), backward);
   }
   const Eigen::MatrixXd lever = sphere_lever_arms(problem.model, problem.spheres);
   for (std::size_t w = 0; w + 1 < out.waypoints.size(); ++w) {

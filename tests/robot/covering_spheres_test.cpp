@@ -56,6 +56,8 @@ TEST(CoveringSpheres, DensoCapsulesAreCoveredBySampling) {
   const std::vector<LinkCapsule> capsules = denso_link_capsules();
   const RobotSpheres spheres = covering_spheres(denso, capsules);
   EXPECT_NO_THROW(validate_robot_spheres(spheres, denso));
+  EXPECT_EQ(spheres.spheres.size(), 33u);  // docs/robot.md
+  EXPECT_DOUBLE_EQ(spheres.min_radius(), 0.03);
   // 7 capsules x 15,000 = 105,000 points.
   expect_sampled_coverage(capsules, spheres, 15000, 1);
 }

@@ -3,7 +3,12 @@
 #include <filesystem>
 #include <string>
 
+#include <Eigen/Core>
+
 #include "sphereguard/geometry/structure.hpp"
+#include "sphereguard/kinematics/robot_model.hpp"
+#include "sphereguard/path/surface_path.hpp"
+#include "sphereguard/pose/pose_problem.hpp"
 #include "sphereguard/spherize/spacing.hpp"
 
 namespace sphereguard {
@@ -16,15 +21,37 @@ struct EnvSpheresConfig {
   Layout layout = Layout::kHex;
 };
 
-/// A resolved scene: where it came from, the structure and the sphere parameters.
-struct Scene {
-  std::string source = "<built-in default bridge>";
-  Structure structure;
-  EnvSpheresConfig env;
+/// The robot of a scene: kinematic model, which sphere model, and the first warm start.
+struct RobotConfig {
+  RobotModel model = denso_vm6083();
+  std::string sphere_model = "paper";  ///< "paper" or "covering"
+  Eigen::VectorXd start;               ///< warm start of the first waypoint (rad); empty = zeros
 };
 
-/// The built-in default bridge scene (DESIGN.md section 6) with the paper's R, r and Ds.
+/// The cleaning task of a scene: the surface path and the pose problem's settings.
+struct TaskConfig {
+  SurfacePathSpec path;
+  double standoff = 0.10;                ///< m
+  double cone = 45.0 * M_PI / 180;       ///< rad
+  PoseWeights weights;
+  PoseTolerances tolerances;
+};
+
+/// A resolved scene: where it came from, the structure, the sphere parameters, robot and task.
+struct Scene {
+  std::string source = "<built-in scenes/bridge.yaml>";
+  Structure structure;
+  EnvSpheresConfig env;
+  RobotConfig robot;
+  bool has_task = false;  ///< false when the file has no `task` section
+  TaskConfig task;
+};
+
+/// The built-in default scene: scenes/bridge.yaml, embedded in the library at build time.
 Scene default_scene();
+
+/// The text of the embedded scenes/bridge.yaml.
+const char* default_scene_yaml();
 
 /// Parses scene YAML text; `source` names it in errors ("file:line:column: key ...: expected ...").
 Scene parse_scene(const std::string& text, const std::string& source);

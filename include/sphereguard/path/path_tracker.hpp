@@ -2,6 +2,7 @@
 // Solves a cleaning path waypoint by waypoint (warm-started), then checks every segment between
 // consecutive solved waypoints: the paper's intermediate points where a joint moves > 10 deg, and
 // the certified motion bound (segment_check.hpp). Nothing is reported safe that was not checked.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,8 @@ struct TrackOptions {
   bool bidirectional = true;
   double smooth_step = 45.0 * M_PI / 180;  ///< rad
   double standoff = 0.10;      ///< m
+  /// Called after each waypoint: (waypoints done in this pass, total, pass runs backward).
+  std::function<void(int, int, bool)> progress;
   double cone = 45.0 * M_PI / 180;  ///< rad
 };
 

@@ -19,8 +19,7 @@ struct RobotSphere {
   double radius = 0.0;           ///< m, > 0
 };
 
-/// The robot's spheres; their order is the order of the clearances d1, d2, ... (DESIGN.md section
-/// 3).
+/// The robot's spheres, in the order of their clearances d1, d2, ... (DESIGN.md section 3).
 struct RobotSpheres {
   std::vector<RobotSphere> spheres;
 
@@ -38,12 +37,11 @@ void sphere_centres(const RobotSpheres& spheres, const KinematicsData& data,
 
 /// The paper's five spheres on the Denso (denso_vm6083), in the paper's order d1..d5 (radii m):
 ///   shoulder 0.20, elbow 0.18, forearm 0.10, nozzle 0.044, wrist 0.11.
-/// The paper gives only the radii; the placement is ours, taken from the DH geometry
-/// (docs/robot.md):
+/// The paper gives only the radii; the placement is ours, from the DH geometry (docs/robot.md):
 ///   shoulder: link 1 origin = on the J2 axis, the centre of the shoulder housing;
 ///   elbow:    link 2 origin = on the J3 axis, the centre of the elbow housing;
-///   forearm:  link 3, (0, 0, d4 / 2) = half-way along the forearm from the elbow to the wrist;
-///   nozzle:   link n (flange), on the nozzle axis 0.040 m back from the tip, so the tip (the
+///   forearm:  link 3, (0, 0, d4 / 2) = half-way from the forearm root to the wrist centre;
+///   nozzle:   link 6 (flange), on the nozzle axis 0.040 m back from the tip, so the tip (the
 ///             point measured as d7) lies 4 mm inside the 0.044 m sphere: the nozzle body is the
 ///             collision body, and while it has positive clearance the tip cannot touch anything;
 ///   wrist:    link 5 origin = the wrist centre (J4, J5, J6 axes meet there); the flange, 0.09 m
@@ -52,8 +50,7 @@ void sphere_centres(const RobotSpheres& spheres, const KinematicsData& data,
 /// InputError unless the model is valid and has 6 joints.
 RobotSpheres paper_spheres(const RobotModel& denso);
 
-/// A capsule (the set of points within `radius` of the segment a_L-b_L) on a link; metres, link
-/// frame.
+/// A capsule on a link: the points within `radius` of the segment a_L-b_L (m, link frame).
 struct LinkCapsule {
   std::string name;
   int link = 0;

@@ -1,0 +1,109 @@
+// `sphereguard bridge`: the main job: a verified, certified joint trajectory for the cleaning path.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "scene_options.hpp"
+#include "sphereguard/job/bridge_job.hpp"
+
+namespace sphereguard::cli {
+
+namespace {
+
+struct BridgeArgs {
+  SceneOptions scene;
+  std::string robot_spheres;
+  std::string out = "sphereguard-out";
+  bool quiet = false;
+};
+
+void print_summary(const BridgeRun& run, const nlohmann::json& summary) {
+  const SafetyCertificate& c = run.certificate;
+  std::printf("sphereguard bridge: %s\n", run.scene.source.c_str());
+  std::printf("  %-22s %zu spheres (R %.3f m, %s), guaranteed clearance %.2f mm >= Ds %.2f mm\n",
+              "environment", run.environment.spheres().size(), c.env_radius, layout_name(c.layout),
+              1e3 * c.guaranteed_clearance, 1e3 * c.safety);
+  std::printf("  %-22s %zu spheres, smallest r = %.3f m (sets the spacing)\n", "robot",
+              run.spheres.spheres.size(), run.spheres.min_radius());
+  std::printf("  %-22s %d / %zu solved and verified\n", "waypoints", run.track.solved,
+              run.track.waypoints.size());
+  std::printf("  %-22s %d / %zu certified (%d intermediate points by the 10-deg rule)\n", "segments",
+              run.track.segments_certified, run.track.segments.size(),
+              summary["intermediate_points"].get<int>());
+  std::printf("  %-22s %.1f deg%s\n", "largest joint step", run.track.max_joint_step * 180 / M_PI,
+              run.track.backward ? " (path tracked from its end)" : "");
+  std::printf("  %-22s", "min clearance (m)");
+  for (const auto& [key, value] : summary["min_clearance_m"].items()) {
+    if (value.is_null()) {
+      std::printf(" %s=-", key.c_str());
+    } else {
+      std::printf(" %s=%.3f", key.c_str(), value.get<double>());
+    }
+  }
+  std::printf("\n  %-22s aim %.2f mm, stand-off %.2f mm, cone %.1f deg\n", "worst pose errors",
+              1e3 * summary["max_aim_error_m"].get<double>(),
+              1e3 * summary["max_standoff_error_m"].get<double>(),
+              summary["max_cone_angle_deg"].get<double>());
+  std::printf("  %-22s %.1f ms (spherize %.1f ms)\n", "solve time", run.solve_ms, run.spherize_ms);
+  for (const auto& failure : summary["failed_waypoints"]) {
+    std::printf("  FAILED waypoint %d: %s\n", failure["waypoint"].get<int>(),
+                failure["reason"].get<std::string>().c_str());
+  }
+  for (const auto& segment : summary["uncertified_segments"]) {
+    std::printf("  NOT CERTIFIED segment %d -> %d\n", segment["from_waypoint"].get<int>(),
+                segment["to_waypoint"].get<int>());
+  }
+  std::printf("  %-22s %s\n", "verdict", summary["verdict"].get<std::string>().c_str());
+}
+
+int run_bridge(const BridgeArgs& args) {
+  const Scene scene = args.scene.resolve();
+  BridgeJobOptions options;
+  options.robot_spheres = args.robot_spheres;
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  if (!args.quiet) {
+    options.track.progress = [tty](int done, int total, bool backward) {
+      if (tty) {
+        std::fprintf(stderr, "\rsolving waypoint %d/%d%s   ", done, total, backward ? " (backward)" : "");
+        if (done == total) std::fprintf(stderr, "\n");
+      } else if (done == total || done % 22 == 0) {
+        std::fprintf(stderr, "solved %d/%d waypoints%s\n", done, total, backward ? " (backward)" : "");
+      }
+    };
+  }
+  const BridgeRun run = run_bridge_job(scene, options);
+  const nlohmann::json summary = bridge_summary(run);
+  print_summary(run, summary);
+  write_bridge_outputs(run, args.out);
+  std::printf("outputs in %s/: trajectory.csv distances.csv summary.json env_spheres.csv "
+              "certificate.json scene.json\n",
+              args.out.c_str());
+  return run.track.collision_free ? 0 : 1;
+}
+
+}  // namespace
+
+Command add_bridge_command(CLI::App& parent) {
+  auto args = std::make_shared<BridgeArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "bridge", "Plan the cleaning path: verified poses, certified segments and a safe/unsafe verdict.");
+  app->footer(
+      "Exit code 0 only when every waypoint is solved and verified and every segment between "
+      "waypoints is certified collision-free; 1 otherwise (the outputs are still written and the "
+      "verdict says what failed); 2 for bad input.");
+  args->scene.add_to(*app);
+  app->add_option("--robot-spheres", args->robot_spheres,
+                  "robot sphere model: paper or covering (default: the scene's)")
+      ->check(CLI::IsMember({"paper", "covering"}));
+  app->add_option("--out", args->out, "output directory")->capture_default_str();
+  app->add_flag("--quiet", args->quiet, "no progress lines");
+  return {app, [args] { return run_bridge(*args); }};
+}
+
+}  // namespace sphereguard::cli

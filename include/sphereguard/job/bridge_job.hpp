@@ -1,0 +1,51 @@
+#pragma once
+// The main job: spherize the scene, track its cleaning path with the robot, and summarise the
+// result with a clear verdict. Output files are written by write_bridge_outputs.
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "sphereguard/io/scene_file.hpp"
+#include "sphereguard/path/path_tracker.hpp"
+#include "sphereguard/robot/robot_spheres.hpp"
+#include "sphereguard/spheres/sphere_index.hpp"
+#include "sphereguard/spherize/spherize.hpp"
+
+namespace sphereguard {
+
+/// Job settings on top of the scene.
+struct BridgeJobOptions {
+  std::string robot_spheres;  ///< "paper" or "covering"; empty = the scene's choice
+  TrackOptions track;         ///< standoff and cone are taken from the scene's task
+};
+
+/// Everything the job produced, kept for the outputs and the report.
+struct BridgeRun {
+  Scene scene;
+  RobotSpheres spheres;
+  SafetyCertificate certificate;
+  SphereIndex environment;
+  std::vector<Waypoint> path;
+  TrackResult track;
+  double spherize_ms = 0.0;
+  double solve_ms = 0.0;      ///< path solve, verification and segment certification
+};
+
+/// Runs the job; InputError for bad scenes (no task, unsafe sphere set, bad options).
+BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options);
+
+/// summary.json: waypoints, solved, collision_free, segments_certified, min_clearance_m (d1..),
+/// max_joint_step_deg, max_aim_error_m, max_standoff_error_m, max_cone_angle_deg,
+/// joint_limits_respected, solve_time_ms, verdict.
+nlohmann::json bridge_summary(const BridgeRun& run);
+
+/// One line: "SAFE: ..." or "UNSAFE: ..." naming what failed.
+std::string bridge_verdict(const BridgeRun& run);
+
+/// Writes trajectory.csv, distances.csv, summary.json, env_spheres.csv, certificate.json and
+/// scene.json (with robot and path) into dir, each atomically.
+void write_bridge_outputs(const BridgeRun& run, const std::filesystem::path& dir);
+
+}  // namespace sphereguard

@@ -1,0 +1,132 @@
+#include "io/scene_robot.hpp"
+
+#include <cmath>
+
+#include "sphereguard/core/error.hpp"
+
+namespace sphereguard {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+std::vector<DhJoint> read_dh(const YamlReader& in, const YAML::Node& node, const std::string& path) {
+  std::vector<DhJoint> joints;
+  in.for_each_item(node, "dh", path, [&](const YAML::Node& item, const std::string& where) {
+    in.check_keys(item, where, {"a", "alpha_deg", "d", "offset_deg", "min_deg", "max_deg"});
+    DhJoint joint;
+    joint.a = in.number(item, "a", where);
+    joint.alpha = in.number(item, "alpha_deg", where) * kDeg;
+    joint.d = in.number(item, "d", where);
+    joint.offset = in.number_or(item, "offset_deg", where, 0.0) * kDeg;
+    joint.min = in.number(item, "min_deg", where) * kDeg;
+    joint.max = in.number(item, "max_deg", where) * kDeg;
+    if (joint.min > joint.max) in.fail(item, where, "expected min_deg <= max_deg");
+    joints.push_back(joint);
+  });
+  return joints;
+}
+
+}  // namespace
+
+void read_robot(const YamlReader& in, const YAML::Node& node, RobotConfig& robot) {
+  const std::string path = "robot";
+  in.check_keys(node, path, {"model", "base_position", "base_rotation_rpy_deg", "dh", "tool",
+                             "spheres", "start_deg"});
+  const std::string model = node["model"] ? in.string(node, "model", path) : "denso_vm6083";
+  if (model != "denso_vm6083" && model != "dh") {
+    in.fail(node["model"], path + ".model", "expected 'denso_vm6083' or 'dh', got '" + model + "'");
+  }
+  robot.model = denso_vm6083();
+  if (model == "dh") {
+    if (!node["dh"]) in.fail(node, path, "model 'dh' needs a 'dh' list of joints");
+    robot.model.name = "dh";
+    robot.model.joints = read_dh(in, node, path);
+  } else if (node["dh"]) {
+    in.fail(node["dh"], path + ".dh", "a 'dh' list needs model: dh");
+  }
+  if (node["base_position"]) robot.model.X_WB.translation() = in.vec3(node, "base_position", path);
+  robot.model.X_WB.linear() = in.rotation_rpy_deg(node, "base_rotation_rpy_deg", path);
+  if (node["tool"]) {
+    const YAML::Node tool = node["tool"];
+    const std::string where = path + ".tool";
+    in.check_keys(tool, where, {"position", "axis"});
+    robot.model.tool.position_F = in.vec3(tool, "position", where);
+    const Vec3 axis = in.vec3(tool, "axis", where);
+    if (axis.norm() < 1e-9) in.fail(tool["axis"], where + ".axis", "expected a non-zero direction");
+    robot.model.tool.axis_F = axis.normalized();
+  }
+  if (node["spheres"]) {
+    robot.sphere_model = in.string(node, "spheres", path);
+    if (robot.sphere_model != "paper" && robot.sphere_model != "covering") {
+      in.fail(node["spheres"], path + ".spheres", "expected 'paper' or 'covering'");
+    }
+  }
+  in.wrap(node, path, [&] { validate_robot_model(robot.model); });
+  const int n = robot.model.num_joints();
+  if (node["start_deg"]) {
+    robot.start = in.vector_node(node["start_deg"], path + ".start_deg", n) * kDeg;
+  } else {
+    robot.start = Eigen::VectorXd::Zero(n);
+  }
+}
+
+void read_task(const YamlReader& in, const YAML::Node& node, TaskConfig& task) {
+  const std::string path = "task";
+  in.check_keys(node, path, {"path", "waypoints", "blend_length", "standoff", "cone_deg", "weights",
+                             "tolerances"});
+  if (!node["path"]) in.fail(node, path, "missing required key 'path'");
+  const YAML::Node corners_node = node["path"];
+  const std::string where = path + ".path";
+  in.check_keys(corners_node, where, {"corners", "normals"});
+  task.path.corners = in.vec3_list(corners_node, "corners", where);
+  task.path.segment_normals = in.vec3_list(corners_node, "normals", where);
+  for (Vec3& n : task.path.segment_normals) {
+    if (n.norm() < 1e-9) in.fail(corners_node["normals"], where + ".normals", "zero normal");
+    n.normalize();
+  }
+  if (node["waypoints"]) {
+    const double waypoints = in.number(node, "waypoints", path);
+    if (waypoints < 2 || waypoints != std::floor(waypoints) || waypoints > 1e6) {
+      in.fail(node["waypoints"], path + ".waypoints", "expected a whole number >= 2");
+    }
+    task.path.waypoints = static_cast<int>(waypoints);
+  }
+  task.path.blend_length = in.number_or(node, "blend_length", path, task.path.blend_length);
+  if (task.path.blend_length < 0) in.fail(node["blend_length"], path + ".blend_length", "expected >= 0");
+  if (node["standoff"]) task.standoff = in.positive(node, "standoff", path);
+  if (node["cone_deg"]) {
+    task.cone = in.positive(node, "cone_deg", path) * kDeg;
+    if (task.cone >= M_PI / 2) in.fail(node["cone_deg"], path + ".cone_deg", "expected < 90");
+  }
+  in.wrap(corners_node, where, [&] { make_surface_path(task.path); });
+  if (node["weights"]) {
+    const YAML::Node w = node["weights"];
+    const std::string wp = path + ".weights";
+    in.check_keys(w, wp, {"aim", "cone", "standoff", "limits", "obstacle", "continuity",
+                          "cone_slope_per_rad", "limit_slope_per_rad", "obstacle_slope_per_m"});
+    PoseWeights& pw = task.weights;
+    auto non_negative = [&](const char* key, double& value) {
+      value = in.number_or(w, key, wp, value);
+      if (value < 0) in.fail(w[key], wp + "." + key, "expected a number >= 0");
+    };
+    non_negative("aim", pw.aim);
+    non_negative("cone", pw.cone);
+    non_negative("standoff", pw.standoff);
+    non_negative("limits", pw.limits);
+    non_negative("obstacle", pw.obstacle);
+    non_negative("continuity", pw.continuity);
+    non_negative("cone_slope_per_rad", pw.cone_slope);
+    non_negative("limit_slope_per_rad", pw.limit_slope);
+    non_negative("obstacle_slope_per_m", pw.obstacle_slope);
+  }
+  if (node["tolerances"]) {
+    const YAML::Node t = node["tolerances"];
+    const std::string tp = path + ".tolerances";
+    in.check_keys(t, tp, {"aim", "standoff"});
+    if (t["aim"]) task.tolerances.aim = in.positive(t, "aim", tp);
+    if (t["standoff"]) task.tolerances.standoff = in.positive(t, "standoff", tp);
+  }
+}
+
+}  // namespace sphereguard
