@@ -8,6 +8,7 @@ function(sphereguard_add_test name)
   target_link_libraries(${name} PRIVATE sphereguard sphereguard_flags GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE
+    SPHEREGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SPHEREGUARD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
     SPHEREGUARD_CLI="$<TARGET_FILE:sphereguard_cli>")
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -35,3 +36,4 @@ sphereguard_add_test(path_test path/surface_path_test.cpp)
 sphereguard_add_test(pose_test pose/pose_test.cpp)
 sphereguard_add_test(kinematics_test kinematics/dh_chain_test.cpp kinematics/jacobians_test.cpp)
 sphereguard_add_test(robot_test robot/robot_spheres_test.cpp robot/covering_spheres_test.cpp)
+sphereguard_add_test(job_test job/bridge_job_test.cpp)

@@ -64,7 +64,7 @@ void evaluate_pose_terms(const PoseProblem& problem, const PoseTarget& target,
   for (std::size_t i = 0; i < ws.centres.size(); ++i) {
     ws.bodies[i] = {ws.centres[i], problem.spheres.spheres[i].radius};
   }
-  distance_into(problem.environment, ws.bodies, DistanceRequest{problem.distance_cutoff},
+  distance_into(problem.environment, ws.bodies, DistanceRequest{problem.obstacle_cutoff},
                 out.clearances);
   const double k5 = w.obstacle_slope;
   out.f[5] = 0.0;

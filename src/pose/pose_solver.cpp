@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 #include <Eigen/Cholesky>
 
@@ -25,6 +26,16 @@ std::string describe(const char* what, double value, double limit, const char* u
   return text;
 }
 
+// The geometric checks (aim, stand-off, cone) hold with a fraction of their tolerances to spare.
+bool meets_tolerances(const PoseProblem& problem, const PoseTarget& target, const PoseTerms& terms,
+                      double fraction) {
+  const Vec3 e = target.target - terms.tip;
+  const double along = e.dot(terms.axis);
+  return along > 0.0 && (e - along * terms.axis).norm() < fraction * problem.tolerances.aim &&
+         std::abs(e.norm() - target.standoff) < fraction * problem.tolerances.standoff &&
+         terms.cone_angle < target.cone;
+}
+
 }  // namespace
 
 PoseVerification verify_pose(const PoseProblem& problem, const PoseTarget& target,
@@ -44,7 +55,7 @@ PoseVerification verify_pose(const PoseProblem& problem, const PoseTarget& targe
     v.joints_in_limits = v.joints_in_limits && q[j] >= joint.min && q[j] <= joint.max;
   }
   v.collision_free = !collide(problem.environment, ws.bodies);
-  v.min_clearance = problem.distance_cutoff;
+  v.min_clearance = problem.obstacle_cutoff;  // clearances above it are reported as the cutoff
   for (const SphereClearance& c : t.clearances) v.min_clearance = std::min(v.min_clearance, c.clearance);
 
   const PoseTolerances& tol = problem.tolerances;
@@ -65,6 +76,29 @@ PoseVerification verify_pose(const PoseProblem& problem, const PoseTarget& targe
   }
   v.ok = v.failure.empty();
   return v;
+}
+
+PoseResult solve_pose_cold(const PoseProblem& problem, const PoseTarget& target,
+                           const PoseSolverOptions& options, int attempts, std::mt19937& rng,
+                           PoseWorkspace& ws) {
+  // No warm start to stay close to: the continuity terms would only bias the answer.
+  PoseProblem cold = problem;
+  cold.weights.continuity = 0.0;
+  PoseResult best;
+  for (int attempt = 0; attempt < std::max(1, attempts); ++attempt) {
+    Eigen::VectorXd start(problem.model.num_joints());
+    for (int j = 0; j < start.size(); ++j) {
+      const DhJoint& joint = problem.model.joints[static_cast<std::size_t>(j)];
+      // First the middle of every joint range, then random configurations.
+      start[j] = attempt == 0 ? 0.5 * (joint.min + joint.max)
+                              : std::uniform_real_distribution<double>(joint.min, joint.max)(rng);
+    }
+    PoseResult result = solve_pose(cold, target, start, options, ws);
+    result.iterations += best.iterations;
+    if (result.success || attempt == 0 || result.cost < best.cost) best = std::move(result);
+    if (best.success) break;
+  }
+  return best;
 }
 
 PoseResult solve_pose(const PoseProblem& problem, const PoseTarget& target,
@@ -114,7 +148,8 @@ PoseResult solve_pose(const PoseProblem& problem, const PoseTarget& target,
     J = J_new;
     cost = cost_new;
     lambda = std::max(lambda / 3.0, 1e-12);
-    if (step < options.step_tolerance || decrease < options.cost_tolerance) {
+    if (step < options.step_tolerance || decrease < options.cost_tolerance ||
+        (options.early_exit && meets_tolerances(problem, target, ws.terms, 0.25))) {
       ++iteration;
       break;
     }

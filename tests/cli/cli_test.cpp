@@ -163,7 +163,9 @@ TEST(Cli, SpherizeWritesTheThreeFiles) {
     ASSERT_EQ(box["rotation"].size(), 3u);
     EXPECT_EQ(box["rotation"][0].size(), 3u);
   }
-  EXPECT_EQ(boxes[6]["name"], "deck");
+  std::size_t decks = 0;
+  for (const auto& box : boxes) decks += box["name"] == "deck";
+  EXPECT_EQ(decks, 1u);
   const nlohmann::json& env = scene["env_spheres"];
   for (const char* key : {"radius", "safety_distance", "robot_radius", "count"}) {
     ASSERT_TRUE(env.contains(key)) << key;

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/geometry/bridge.hpp"
 
 namespace sphereguard {
 namespace {
@@ -133,9 +134,24 @@ TEST(SceneFile, OptionalPartsDefault) {
 
 TEST(SceneFile, DefaultSceneIsTheBridge) {
   const Scene scene = default_scene();
-  EXPECT_EQ(scene.structure.boxes.size(), 7u);
   EXPECT_DOUBLE_EQ(scene.env.radius, 0.02);
+  EXPECT_DOUBLE_EQ(scene.env.robot_radius, 0.044);
+  EXPECT_DOUBLE_EQ(scene.env.safety, 0.006);
   EXPECT_EQ(scene.env.layout, Layout::kHex);
+  // The same boxes as the C++ default bridge (in any order).
+  const Structure bridge = default_bridge_structure();
+  ASSERT_EQ(scene.structure.boxes.size(), bridge.boxes.size());
+  for (const Box& expected : bridge.boxes) {
+    std::size_t found = 0;
+    for (const Box& box : scene.structure.boxes) {
+      if (box.name != expected.name) continue;
+      ++found;
+      EXPECT_NEAR((box.center - expected.center).norm(), 0.0, 1e-12) << box.name;
+      EXPECT_NEAR((box.half_extents - expected.half_extents).norm(), 0.0, 1e-12) << box.name;
+      EXPECT_NEAR((box.rotation - expected.rotation).norm(), 0.0, 1e-12) << box.name;
+    }
+    EXPECT_EQ(found, 1u) << expected.name;
+  }
 }
 
 TEST(SceneFile, UnknownKeys) {
@@ -143,7 +159,7 @@ TEST(SceneFile, UnknownKeys) {
   expect_error(with_line(5, "      half_extent: [0.5, 0.4, 0.25]"), 5, "half_extent",
                "unknown key");
   expect_error(with_line(21, "  radiuss: 0.025"), 21, "radiuss", "unknown key");
-  expect_error(std::string(kValidScene) + "robot: {}\n", 25, "robot", "unknown key");
+  expect_error(std::string(kValidScene) + "robots: {}\n", 25, "robots", "unknown key");
   expect_error(with_line(12, "  beams:"), 12, "beams", "unknown key");
 }
 

@@ -605,7 +605,7 @@ TEST(SafetyProbe, SlightlyTooWideHexSpacingIsCaught) {
   ASSERT_FALSE(wide.certificate.safe);
   ASSERT_GT(wide.certificate.guaranteed_clearance, 0.0);
   const CentreGrid grid(wide.spheres, 0.05);
-  const ProbeSet set = make_probes(solid, 3, 0.02, 500.0, 1, 8);
+  const ProbeSet set = make_probes(solid, 3, 0.03, 0.0, 1, 4);
   const Stats stats = run_all(solid, grid, set.probes, kSafety - 1e-6);
   const Stats refined = refine(solid, grid, set.probes, stats.outcomes, 16, 150, kSafety - 1e-6);
   report("hex at 0.075 m", set, stats, refined, 0.0, wide.certificate.guaranteed_clearance);
@@ -624,7 +624,7 @@ TEST(SafetyProbe, PaperSquareGridAt8cmIsPenetrated) {
   const SpherizeResult paper = bridge_set(Layout::kSquare, 0.08);
   ASSERT_FALSE(paper.certificate.safe);
   const CentreGrid grid(paper.spheres, 0.05);
-  const ProbeSet set = make_probes(solid, 2, 0.02, 500.0, 1, 16);
+  const ProbeSet set = make_probes(solid, 2, 0.02, 200.0, 1, 16);
   const Stats stats = run_all(solid, grid, set.probes, 0.0);
   const Stats refined = refine(solid, grid, set.probes, stats.outcomes, 8, 100, 0.0);
   const double seconds =

@@ -50,7 +50,10 @@ struct PoseProblem {
   const SphereIndex& environment;
   PoseWeights weights;
   PoseTolerances tolerances;
-  double distance_cutoff = 1.0;  ///< cutoff of the clearance queries (m)
+  double distance_cutoff = 1.0;  ///< cutoff of reported clearances and segment checks (m)
+  /// Cutoff of the clearance queries inside f5 (m): beyond it exp(-k D) < exp(-k cutoff) is taken
+  /// as constant (at the defaults, its weighted slope there is below 3e-5 per m).
+  double obstacle_cutoff = 0.2;
 };
 
 using Vector6 = Eigen::Matrix<double, 6, 1>;

@@ -1,6 +1,7 @@
 #pragma once
 // Levenberg-Marquardt over the six joints (Ceres' tiny-solver idea), then verification: a pose is a
 // success only when every check holds; otherwise it is reported failed with the reason.
+#include <random>
 #include <string>
 
 #include "sphereguard/pose/pose_problem.hpp"
@@ -13,6 +14,9 @@ struct PoseSolverOptions {
   double initial_lambda = 1e-3;     ///< LM damping, relative to the diagonal of J^T J
   double step_tolerance = 1e-10;    ///< stop when the step is below this (rad)
   double cost_tolerance = 1e-16;    ///< stop when the cost drops by less than this
+  /// Stop as soon as aim, stand-off and cone hold with 3/4 of their tolerances to spare (the
+  /// barrier terms are then only polished, which verification does not need).
+  bool early_exit = true;
 };
 
 /// The checks of a pose (DESIGN.md section 4; issue: aim <= 2 mm, stand-off <= 5 mm, cone, limits,
@@ -24,7 +28,7 @@ struct PoseVerification {
   bool target_in_front = false;  ///< the target lies ahead of the tip along the nozzle axis
   bool joints_in_limits = false;
   bool collision_free = false;   ///< collide() of the robot spheres is false
-  double min_clearance = 0.0;    ///< smallest robot-sphere clearance (m)
+  double min_clearance = 0.0;    ///< smallest robot-sphere clearance (m), capped at obstacle_cutoff
   bool ok = false;               ///< all of the above within tolerance
   std::string failure;           ///< first failed check, empty when ok
 };
@@ -41,6 +45,13 @@ struct PoseResult {
 /// Checks q against the target and the environment.
 PoseVerification verify_pose(const PoseProblem& problem, const PoseTarget& target,
                              const Eigen::VectorXd& q, PoseWorkspace& ws);
+
+/// Cold solve, no warm start: LM from the middle of the joint ranges, then from up to
+/// attempts - 1 random configurations (drawn from rng) until one verifies; continuity off.
+/// `iterations` counts all attempts; the result is the first success or the lowest-cost failure.
+PoseResult solve_pose_cold(const PoseProblem& problem, const PoseTarget& target,
+                           const PoseSolverOptions& options, int attempts, std::mt19937& rng,
+                           PoseWorkspace& ws);
 
 /// LM from q_start (warm start), joints kept inside their limits, then verify_pose.
 PoseResult solve_pose(const PoseProblem& problem, const PoseTarget& target,

@@ -1,0 +1,230 @@
+#include "sphereguard/job/bridge_job.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "sphereguard/core/error.hpp"
+#include "sphereguard/geometry/bridge.hpp"
+#include "support/cli_runner.hpp"
+
+namespace sphereguard {
+namespace {
+
+using testing::read_file;
+using testing::run_cli;
+using testing::TempDir;
+
+const BridgeRun& default_run() {
+  static const BridgeRun run = run_bridge_job(default_scene(), {});
+  return run;
+}
+
+int count_lines(const std::string& text) {
+  int n = 0;
+  for (char c : text) n += c == '\n';
+  return n;
+}
+
+TEST(BridgeJob, DefaultSceneReproducesThePapersClaims) {
+  const BridgeRun& run = default_run();
+  const TrackResult& t = run.track;
+  ASSERT_EQ(t.waypoints.size(), 88u);
+  EXPECT_EQ(t.solved, 88);
+  EXPECT_EQ(t.segments_certified, 87);
+  EXPECT_TRUE(t.collision_free);
+  for (std::size_t w = 0; w < t.waypoints.size(); ++w) {
+    const WaypointResult& r = t.waypoints[w];
+    ASSERT_TRUE(r.solved) << "waypoint " << w + 1 << ": " << r.failure;
+    ASSERT_EQ(r.distances.size(), 7u);
+    for (double d : r.distances) EXPECT_GT(d, 0.0) << "waypoint " << w + 1;  // every distance > 0
+    EXPECT_TRUE(r.verification.joints_in_limits);
+    EXPECT_LE(r.verification.aim_error, 0.002);
+    EXPECT_LE(r.verification.standoff_error, 0.005);
+    EXPECT_LE(r.verification.cone_angle, 45.0 * M_PI / 180 + 1e-12);
+  }
+  EXPECT_EQ(bridge_verdict(run).rfind("SAFE", 0), 0u);
+}
+
+TEST(BridgeJob, SummaryHasTheDocumentedKeys) {
+  const nlohmann::json s = bridge_summary(default_run());
+  for (const char* key : {"waypoints", "solved", "collision_free", "segments_certified",
+                          "min_clearance_m", "max_joint_step_deg", "max_aim_error_m",
+                          "max_standoff_error_m", "max_cone_angle_deg", "joint_limits_respected",
+                          "solve_time_ms", "verdict"}) {
+    EXPECT_TRUE(s.contains(key)) << key;
+  }
+  for (int k = 1; k <= 7; ++k) {
+    EXPECT_GT(s["min_clearance_m"]["d" + std::to_string(k)].get<double>(), 0.0);
+  }
+  EXPECT_EQ(s["waypoints"], 88);
+  EXPECT_TRUE(s["joint_limits_respected"].get<bool>());
+}
+
+TEST(BridgeJob, OutputFilesHaveTheDocumentedFormat) {
+  TempDir dir("bridge_outputs");
+  write_bridge_outputs(default_run(), dir.path());
+  const std::string trajectory = read_file(dir.path() / "trajectory.csv");
+  EXPECT_EQ(trajectory.rfind("waypoint,q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg\n", 0), 0u);
+  EXPECT_EQ(count_lines(trajectory), 89);
+  const std::string distances = read_file(dir.path() / "distances.csv");
+  EXPECT_EQ(distances.rfind("waypoint,d1,d2,d3,d4,d5,d6,d7\n", 0), 0u);
+  EXPECT_EQ(count_lines(distances), 89);
+  // The trajectory round-trips: row 1 holds waypoint 1's joints in degrees.
+  std::istringstream rows(trajectory);
+  std::string header, first;
+  std::getline(rows, header);
+  std::getline(rows, first);
+  EXPECT_EQ(first.rfind("1,", 0), 0u);
+  const double q1 = std::stod(first.substr(2));
+  EXPECT_NEAR(q1, default_run().track.waypoints[0].q[0] * 180 / M_PI, 1e-5);
+
+  const nlohmann::json scene = nlohmann::json::parse(read_file(dir.path() / "scene.json"));
+  EXPECT_EQ(scene["robot"]["dh"].size(), 6u);
+  EXPECT_EQ(scene["robot"]["spheres"].size(), 5u);
+  EXPECT_EQ(scene["path"]["waypoints"].size(), 88u);
+  EXPECT_DOUBLE_EQ(scene["path"]["standoff"].get<double>(), 0.10);
+  EXPECT_EQ(scene["env_spheres"]["count"].get<std::size_t>(),
+            static_cast<std::size_t>(count_lines(read_file(dir.path() / "env_spheres.csv")) - 1));
+  EXPECT_TRUE(nlohmann::json::parse(read_file(dir.path() / "certificate.json"))["safe"].get<bool>());
+}
+
+TEST(BridgeJob, UnreachablePathIsReportedFailedNotKept) {
+  Scene scene = default_scene();
+  scene.robot.model.X_WB.translation() = Vec3(5.0, 0.0, -0.30);  // 5 m away: out of reach
+  TrackOptions fast;
+  fast.restarts = 2;
+  BridgeJobOptions options;
+  options.track = fast;
+  const BridgeRun run = run_bridge_job(scene, options);
+  EXPECT_EQ(run.track.solved, 0);
+  EXPECT_FALSE(run.track.collision_free);
+  EXPECT_EQ(run.track.segments_certified, 0);
+  for (const auto& s : run.track.segments) EXPECT_FALSE(s.checked);
+  EXPECT_EQ(bridge_verdict(run).rfind("UNSAFE", 0), 0u);
+  const nlohmann::json summary = bridge_summary(run);
+  EXPECT_EQ(summary["failed_waypoints"].size(), 88u);
+  EXPECT_FALSE(summary["failed_waypoints"][0]["reason"].get<std::string>().empty());
+  TempDir dir("bridge_failed");
+  write_bridge_outputs(run, dir.path());
+  std::istringstream rows(read_file(dir.path() / "trajectory.csv"));
+  std::string line;
+  std::getline(rows, line);
+  std::getline(rows, line);
+  EXPECT_EQ(line, "1,,,,,,");  // no pose for a failed waypoint
+}
+
+TEST(BridgeJob, SceneWithoutTaskIsRejected) {
+  Scene scene = default_scene();
+  scene.has_task = false;
+  EXPECT_THROW(run_bridge_job(scene, {}), InputError);
+}
+
+TEST(BridgeJob, CoveringSpheresSetTheSpacingFromTheirSmallestRadius) {
+  Scene scene = default_scene();
+  TrackOptions fast;
+  fast.restarts = 4;
+  BridgeJobOptions options;
+  options.robot_spheres = "covering";
+  options.track = fast;
+  const BridgeRun run = run_bridge_job(scene, options);
+  EXPECT_GT(run.spheres.spheres.size(), 5u);
+  EXPECT_DOUBLE_EQ(run.certificate.robot_radius, run.spheres.min_radius());
+  EXPECT_GT(run.environment.spheres().size(), default_run().environment.spheres().size());
+  EXPECT_TRUE(run.certificate.safe);
+}
+
+TEST(DefaultScene, EmbeddedFileMatchesTheBuiltInBridge) {
+  Scene scene = default_scene();
+  Structure expected = default_bridge_structure();
+  ASSERT_EQ(scene.structure.boxes.size(), expected.boxes.size());
+  auto by_name = [](const Box& a, const Box& b) { return a.name < b.name; };
+  std::sort(scene.structure.boxes.begin(), scene.structure.boxes.end(), by_name);
+  std::sort(expected.boxes.begin(), expected.boxes.end(), by_name);
+  for (std::size_t i = 0; i < expected.boxes.size(); ++i) {
+    EXPECT_EQ(scene.structure.boxes[i].name, expected.boxes[i].name);
+    EXPECT_LT((scene.structure.boxes[i].center - expected.boxes[i].center).norm(), 1e-12);
+    EXPECT_LT((scene.structure.boxes[i].half_extents - expected.boxes[i].half_extents).norm(), 1e-12);
+  }
+  EXPECT_TRUE(scene.has_task);
+  EXPECT_EQ(scene.task.path.waypoints, 88);
+  const SurfacePathSpec builtin = bridge_cleaning_path();
+  ASSERT_EQ(scene.task.path.corners.size(), builtin.corners.size());
+  for (std::size_t i = 0; i < builtin.corners.size(); ++i) {
+    EXPECT_LT((scene.task.path.corners[i] - builtin.corners[i]).norm(), 1e-12);
+  }
+  EXPECT_LT((scene.robot.model.X_WB.translation() - Vec3(0, 0, -0.30)).norm(), 1e-12);
+  // The shipped file is the embedded one.
+  EXPECT_EQ(read_file(std::string(SPHEREGUARD_SOURCE_DIR) + "/scenes/bridge.yaml"),
+            default_scene_yaml());
+}
+
+TEST(SceneFile, RobotAndTaskErrorsNameLineAndKey) {
+  const std::string base = default_scene_yaml();
+  auto error_of = [](const std::string& text) {
+    try {
+      parse_scene(text, "test.yaml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  std::string text = base;
+  text.replace(text.find("  spheres: paper"), 16, "  spheres: cubes");
+  std::string message = error_of(text);
+  EXPECT_NE(message.find("test.yaml:"), std::string::npos) << message;
+  EXPECT_NE(message.find("robot.spheres"), std::string::npos) << message;
+
+  text = base;
+  text.replace(text.find("  waypoints: 88"), 15, "  waypoints: many");
+  message = error_of(text);
+  EXPECT_NE(message.find("task.waypoints"), std::string::npos) << message;
+  EXPECT_NE(message.find("expected a number"), std::string::npos) << message;
+
+  text = base;
+  text.replace(text.find("  standoff: 0.10"), 16, "  stand_off: 0.10");
+  message = error_of(text);
+  EXPECT_NE(message.find("unknown key 'stand_off'"), std::string::npos) << message;
+
+  text = base;
+  text.replace(text.find("start_deg: [90, -10, 75, 0, 90, 0]"), 35, "start_deg: [90, -10, 75]");
+  message = error_of(text);
+  EXPECT_NE(message.find("robot.start_deg"), std::string::npos) << message;
+  EXPECT_NE(message.find("6 numbers"), std::string::npos) << message;
+}
+
+TEST(BridgeCli, ExitCodesAndOutputs) {
+  TempDir dir("bridge_cli");
+  const auto ok = run_cli("bridge --quiet --out " + dir.quoted());
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  EXPECT_NE(ok.out.find("verdict"), std::string::npos);
+  EXPECT_NE(ok.out.find("SAFE"), std::string::npos);
+  for (const char* file : {"trajectory.csv", "distances.csv", "summary.json", "env_spheres.csv",
+                           "certificate.json", "scene.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.path() / file)) << file;
+  }
+  // An unreachable robot: outputs still written, exit code 1.
+  std::string scene = default_scene_yaml();
+  scene.replace(scene.find("base_position: [0.0, 0.0, -0.30]"), 32, "base_position: [6.0, 0.0, -0.30]");
+  std::ofstream(dir.path() / "far.yaml") << scene;
+  const auto far = run_cli("bridge --quiet --scene " + dir.quoted() + "/far.yaml --out " +
+                           dir.quoted() + "/far");
+  EXPECT_EQ(far.code, 1) << far.out;
+  EXPECT_NE(far.out.find("UNSAFE"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "far" / "summary.json"));
+  // Bad input: exit code 2, nothing written.
+  std::ofstream(dir.path() / "bad.yaml") << "structure: {boxes: [{name: b}]}\n";
+  const auto bad = run_cli("bridge --quiet --scene " + dir.quoted() + "/bad.yaml --out " +
+                           dir.quoted() + "/bad");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "bad"));
+  EXPECT_EQ(run_cli("bridge --robot-spheres cubes").code, 2);
+  EXPECT_EQ(run_cli("bridge --help").code, 0);
+}
+
+}  // namespace
+}  // namespace sphereguard

@@ -1,0 +1,70 @@
+#pragma once
+// Runs the built sphereguard binary (SPHEREGUARD_CLI) for command-line tests, and temp folders.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace sphereguard::testing {
+
+/// Exit code and combined stdout/stderr of one run.
+struct CliRun {
+  int code = -1;
+  std::string out;
+};
+
+/// Runs `sphereguard <args>` through the shell.
+inline CliRun run_cli(const std::string& args) {
+  std::string command = "'";
+  command += SPHEREGUARD_CLI;
+  command += "' ";
+  command += args;
+  command += " 2>&1";
+  CliRun result;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) result.out.append(buffer, n);
+  const int status = ::pclose(pipe);
+  result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+/// Whole file as text ("" when missing).
+inline std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// A fresh, empty directory for one test, removed afterwards.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& name)
+      : path_(std::filesystem::temp_directory_path() /
+              ("sphereguard_test_" + name + "_" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() { std::filesystem::remove_all(path_); }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  /// The path in single quotes, for a shell command line.
+  std::string quoted() const {
+    std::string out = "'";
+    out += path_.string();
+    out += "'";
+    return out;
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+}  // namespace sphereguard::testing
