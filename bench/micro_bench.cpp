@@ -92,7 +92,7 @@ void BM_DistanceScaling(benchmark::State& state) {
   std::uniform_real_distribution<double> u(-0.8, 0.8), h(0.05, 0.4);
   std::vector<sg::QuerySphere> bodies;
   for (int c = 0; c < 1024 * 7; ++c) {
-    bodies.push_back({sg::Vec3(u(rng) * std::min(1.0, index.nodes()[0].hi[0] + 0.0), u(rng),
+    bodies.push_back({sg::Vec3(u(rng), u(rng),
                                (c % 2 ? 1 : -1) * h(rng)),
                       kBodyRadii[c % 7]});
   }
@@ -137,4 +137,4 @@ BENCHMARK(BM_IndexBuild)->Arg(2000000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+BENCHMARK_MAIN();  // one main for every file of this executable

@@ -50,3 +50,11 @@ target_sources(sphereguard PRIVATE
   robot/robot_spheres.cpp
   robot/paper_spheres.cpp
   robot/covering_spheres.cpp)
+# report module (issue 5): report.html with the viewer bundle (viewer/, npm + esbuild) embedded
+include(${PROJECT_SOURCE_DIR}/cmake/sphereguard_viewer.cmake)
+target_sources(sphereguard PRIVATE
+  report/svg_plot.cpp
+  report/mesh_decimate.cpp
+  report/report_data.cpp
+  report/html_report.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp)

@@ -3,3 +3,10 @@ add_executable(sphereguard_cli main.cpp scene_options.cpp cmd_bridge.cpp cmd_spa
 set_target_properties(sphereguard_cli PROPERTIES OUTPUT_NAME sphereguard
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(sphereguard_cli PRIVATE sphereguard sphereguard_flags CLI11::CLI11)
+# `sphereguard bench` (issue 4) runs against FCL through the peer library (peer/), never the
+# sphereguard library itself.
+if(NOT TARGET sphereguard_fcl_peer)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/peer ${PROJECT_BINARY_DIR}/peer)
+endif()
+target_sources(sphereguard_cli PRIVATE cmd_bench.cpp)
+target_link_libraries(sphereguard_cli PRIVATE sphereguard_fcl_peer)

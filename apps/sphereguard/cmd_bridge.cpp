@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "scene_options.hpp"
 #include "sphereguard/job/bridge_job.hpp"
+#include "sphereguard/report/html_report.hpp"
 
 namespace sphereguard::cli {
 
@@ -81,8 +82,9 @@ int run_bridge(const BridgeArgs& args) {
   const nlohmann::json summary = bridge_summary(run);
   print_summary(run, summary);
   write_bridge_outputs(run, args.out);
+  write_bridge_report(run, args.out);  // report.html, joints.svg, distances.svg
   std::printf("outputs in %s/: trajectory.csv distances.csv summary.json env_spheres.csv "
-              "certificate.json scene.json\n",
+              "certificate.json scene.json report.html joints.svg distances.svg\n",
               args.out.c_str());
   return run.track.collision_free ? 0 : 1;
 }

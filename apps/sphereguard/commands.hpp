@@ -12,6 +12,7 @@ struct Command {
   std::function<int()> run;
 };
 
+Command add_bench_command(CLI::App& parent);
 Command add_bridge_command(CLI::App& parent);
 Command add_spacing_command(CLI::App& parent);
 Command add_spherize_command(CLI::App& parent);

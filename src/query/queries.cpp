@@ -7,15 +7,12 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "query/lane_kernel.hpp"
+#include "query/bvh_kernel.hpp"
 #include "sphereguard/core/error.hpp"
 
 namespace sphereguard {
 
 namespace {
-
-using internal::kLanes;
-using internal::Lanes;
 
 void validate_bodies(std::span<const QuerySphere> bodies) {
   for (std::size_t i = 0; i < bodies.size(); ++i) {
@@ -38,32 +35,21 @@ void validate_collide(const CollideRequest& request) {
   if (request.contact_tolerance < 0.0) throw InputError("collide contact tolerance: expected >= 0");
 }
 
-// Loads bodies [first, first + count) into lanes with centre-distance limits R + r + extra.
-void load_lanes(std::span<const QuerySphere> bodies, std::size_t first, std::size_t count,
-                double env_radius, double extra, Lanes& q) {
-  for (int l = 0; l < kLanes; ++l) {
-    if (static_cast<std::size_t>(l) < count) {
-      const QuerySphere& b = bodies[first + l];
-      q.x[l] = static_cast<float>(b.center.x());
-      q.y[l] = static_cast<float>(b.center.y());
-      q.z[l] = static_cast<float>(b.center.z());
-      const double limit = b.radius + env_radius + extra;
-      q.limit2[l] = limit > 0.0 ? static_cast<float>(limit * limit) : -1.0f;
-    } else {
-      q.x[l] = q.y[l] = q.z[l] = 0.0f;
-      q.limit2[l] = -1.0f;
-    }
-  }
+void to_float(const Vec3& v, float* out) {
+  out[0] = static_cast<float>(v.x());
+  out[1] = static_cast<float>(v.y());
+  out[2] = static_cast<float>(v.z());
 }
 
 bool collide_unchecked(const SphereIndex& index, std::span<const QuerySphere> bodies,
                        const CollideRequest& request) noexcept {
   if (index.empty()) return false;
-  Lanes q;
-  for (std::size_t first = 0; first < bodies.size(); first += kLanes) {
-    const std::size_t count = std::min<std::size_t>(kLanes, bodies.size() - first);
-    load_lanes(bodies, first, count, index.radius(), request.padding + request.contact_tolerance, q);
-    if (internal::any_within(index, q)) return true;
+  for (const QuerySphere& body : bodies) {
+    const double limit = body.radius + index.radius() + request.padding + request.contact_tolerance;
+    if (limit <= 0.0) continue;
+    float p[3];
+    to_float(body.center, p);
+    if (internal::any_centre_within(index, p, static_cast<float>(limit * limit))) return true;
   }
   return false;
 }
@@ -72,26 +58,30 @@ double distance_unchecked(const SphereIndex& index, std::span<const QuerySphere>
                           const DistanceRequest& request, std::span<SphereClearance> out) noexcept {
   const double R = index.radius();
   double minimum = request.cutoff;
-  Lanes q;
-  alignas(32) std::int32_t witness[kLanes];
-  for (std::size_t first = 0; first < bodies.size(); first += kLanes) {
-    const std::size_t count = std::min<std::size_t>(kLanes, bodies.size() - first);
-    load_lanes(bodies, first, count, R, request.cutoff, q);
-    for (int l = 0; l < kLanes; ++l) witness[l] = -1;
-    internal::nearest_centres(index, q, witness, static_cast<int>(count));
-    for (std::size_t l = 0; l < count; ++l) {
-      SphereClearance& c = out[first + l];
-      c.witness = witness[l];
-      c.beyond_cutoff = witness[l] < 0;
-      if (c.beyond_cutoff) {
-        c.clearance = request.cutoff;
-        continue;
-      }
-      // Recompute the winner in double so the reported value is not limited by float squares.
-      const Vec3 e = index.spheres().center(static_cast<std::size_t>(witness[l]));
-      c.clearance = (bodies[first + l].center - e).norm() - bodies[first + l].radius - R;
-      minimum = std::min(minimum, c.clearance);
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const QuerySphere& body = bodies[i];
+    const double limit = body.radius + R + request.cutoff;  // centre distance of the cutoff
+    float p[3];
+    to_float(body.center, p);
+    float best2 = static_cast<float>(limit * limit);
+    std::int32_t witness = -1;
+    // Bodies of one robot sit close together: the previous body's witness leaf gives a tight
+    // starting bound (an upper bound by real centres, so the search stays exact).
+    if (i > 0 && out[i - 1].witness >= 0) {
+      internal::seed_from_leaf(index, static_cast<std::uint32_t>(out[i - 1].witness), p, best2, witness);
     }
+    internal::nearest_centre(index, p, best2, witness);
+    SphereClearance& c = out[i];
+    c.witness = witness;
+    c.beyond_cutoff = witness < 0;
+    if (c.beyond_cutoff) {
+      c.clearance = request.cutoff;
+      continue;
+    }
+    // Recompute the winner in double so the reported value is not limited by float squares.
+    const Vec3 e = index.spheres().center(static_cast<std::size_t>(witness));
+    c.clearance = (body.center - e).norm() - body.radius - R;
+    minimum = std::min(minimum, c.clearance);
   }
   return minimum;
 }

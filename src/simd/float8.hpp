@@ -20,6 +20,20 @@ struct Int8 {
 };
 
 inline Float8 load(const float* p) { return {_mm256_load_ps(p)}; }
+inline Float8 loadu(const float* p) { return {_mm256_loadu_ps(p)}; }
+inline Float8 min(Float8 a, Float8 b) { return {_mm256_min_ps(a.v, b.v)}; }
+/// The smallest lane, in every lane.
+inline Float8 hmin(Float8 a) {
+  __m256 m = _mm256_min_ps(a.v, _mm256_permute2f128_ps(a.v, a.v, 1));
+  m = _mm256_min_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
+  m = _mm256_min_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
+  return {m};
+}
+inline float first(Float8 a) { return _mm256_cvtss_f32(a.v); }
+/// Bit l set where a[l] == b[l].
+inline int equal_mask(Float8 a, Float8 b) {
+  return _mm256_movemask_ps(_mm256_cmp_ps(a.v, b.v, _CMP_EQ_OQ));
+}
 inline void store(float* p, Float8 a) { _mm256_store_ps(p, a.v); }
 inline Float8 broadcast(float x) { return {_mm256_set1_ps(x)}; }
 inline Float8 operator+(Float8 a, Float8 b) { return {_mm256_add_ps(a.v, b.v)}; }
@@ -64,6 +78,21 @@ inline T lanes(F f) {
   return out;
 }
 inline Float8 load(const float* p) { return lanes<Float8>([&](int l) { return p[l]; }); }
+inline Float8 loadu(const float* p) { return load(p); }
+inline Float8 min(Float8 a, Float8 b) {
+  return lanes<Float8>([&](int l) { return b.v[l] < a.v[l] ? b.v[l] : a.v[l]; });
+}
+inline Float8 hmin(Float8 a) {
+  float m = a.v[0];
+  for (int l = 1; l < 8; ++l) m = a.v[l] < m ? a.v[l] : m;
+  return lanes<Float8>([&](int) { return m; });
+}
+inline float first(Float8 a) { return a.v[0]; }
+inline int equal_mask(Float8 a, Float8 b) {
+  int mask = 0;
+  for (int l = 0; l < 8; ++l) mask |= (a.v[l] == b.v[l]) << l;
+  return mask;
+}
 inline void store(float* p, Float8 a) { std::copy(a.v, a.v + 8, p); }
 inline Float8 broadcast(float x) { return lanes<Float8>([&](int) { return x; }); }
 inline Float8 operator+(Float8 a, Float8 b) { return lanes<Float8>([&](int l) { return a.v[l] + b.v[l]; }); }

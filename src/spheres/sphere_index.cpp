@@ -44,39 +44,83 @@ SphereIndex::SphereIndex(SphereSet spheres) : spheres_(std::move(spheres)) {
   std::iota(order.begin(), order.end(), 0u);
   median_order(spheres_, order.data(), order.data() + order.size());
   spheres_.permute(order);
-  const auto leaves =
-      static_cast<std::uint32_t>((spheres_.size() + kLeafSize - 1) / kLeafSize);
-  nodes_.reserve(2 * static_cast<std::size_t>(leaves) - 1);
+  const auto leaves = static_cast<std::uint32_t>((spheres_.size() + kLeafSize - 1) / kLeafSize);
+  nodes_.reserve(leaves / 2 + 2);
+  if (leaves == 1) {
+    // A root with the single leaf as its only child keeps every query on the same path.
+    nodes_.push_back(Node{});
+    Node& root = nodes_[0];
+    std::fill(std::begin(root.child), std::end(root.child), kNoChild);
+    std::fill(std::begin(root.lo_x), std::end(root.lo_x), INFINITY);
+    std::fill(std::begin(root.lo_y), std::end(root.lo_y), INFINITY);
+    std::fill(std::begin(root.lo_z), std::end(root.lo_z), INFINITY);
+    std::fill(std::begin(root.hi_x), std::end(root.hi_x), -INFINITY);
+    std::fill(std::begin(root.hi_y), std::end(root.hi_y), -INFINITY);
+    std::fill(std::begin(root.hi_z), std::end(root.hi_z), -INFINITY);
+    const float* axes[3] = {spheres_.x(), spheres_.y(), spheres_.z()};
+    const std::uint32_t end = leaf_end(0);
+    root.lo_x[0] = *std::min_element(axes[0], axes[0] + end);
+    root.lo_y[0] = *std::min_element(axes[1], axes[1] + end);
+    root.lo_z[0] = *std::min_element(axes[2], axes[2] + end);
+    root.hi_x[0] = *std::max_element(axes[0], axes[0] + end);
+    root.hi_y[0] = *std::max_element(axes[1], axes[1] + end);
+    root.hi_z[0] = *std::max_element(axes[2], axes[2] + end);
+    root.child[0] = -1;
+    return;
+  }
   build(0, leaves);
+  nodes_.shrink_to_fit();
 }
 
-std::uint32_t SphereIndex::build(std::uint32_t first_leaf, std::uint32_t leaf_count) {
-  const auto index = static_cast<std::uint32_t>(nodes_.size());
-  nodes_.push_back(Node{});
-  Node node{};
-  if (leaf_count == 1) {
-    const std::uint32_t first = first_leaf * kLeafSize;
-    const std::uint32_t last =
-        std::min<std::uint32_t>(first + kLeafSize, static_cast<std::uint32_t>(spheres_.size()));
-    const float* axes[3] = {spheres_.x(), spheres_.y(), spheres_.z()};
-    for (int k = 0; k < 3; ++k) {
-      node.lo[k] = *std::min_element(axes[k] + first, axes[k] + last);
-      node.hi[k] = *std::max_element(axes[k] + first, axes[k] + last);
+std::uint32_t SphereIndex::leaf_end(std::uint32_t leaf) const noexcept {
+  return std::min<std::uint32_t>((leaf + 1) * kLeafSize, static_cast<std::uint32_t>(spheres_.size()));
+}
+
+std::int32_t SphereIndex::build(std::uint32_t first_leaf, std::uint32_t leaf_count) {
+  // Split the leaf range as median_order did (left half = count / 2 leaves), largest range first,
+  // until there are 8 ranges or only single leaves: the 8 children of this node.
+  struct Range {
+    std::uint32_t first, count;
+  };
+  Range ranges[kWidth] = {{first_leaf, leaf_count}};
+  int n = 1;
+  while (n < kWidth) {
+    int widest = 0;
+    for (int k = 1; k < n; ++k) {
+      if (ranges[k].count > ranges[widest].count) widest = k;
     }
-    node.first = first;
-    node.count = last - first;
-  } else {
-    const std::uint32_t left_count = leaf_count / 2;
-    const std::uint32_t left = build(first_leaf, left_count);
-    const std::uint32_t right = build(first_leaf + left_count, leaf_count - left_count);
-    for (int k = 0; k < 3; ++k) {
-      node.lo[k] = std::min(nodes_[left].lo[k], nodes_[right].lo[k]);
-      node.hi[k] = std::max(nodes_[left].hi[k], nodes_[right].hi[k]);
-    }
-    node.first = right;
-    node.count = 0;
+    if (ranges[widest].count < 2) break;
+    const Range r = ranges[widest];
+    for (int k = n; k > widest + 1; --k) ranges[k] = ranges[k - 1];  // keep spatial order
+    ranges[widest] = {r.first, r.count / 2};
+    ranges[widest + 1] = {r.first + r.count / 2, r.count - r.count / 2};
+    ++n;
   }
-  nodes_[index] = node;
+  const auto index = static_cast<std::int32_t>(nodes_.size());
+  nodes_.push_back(Node{});
+  const float* axes[3] = {spheres_.x(), spheres_.y(), spheres_.z()};
+  for (int k = 0; k < kWidth; ++k) {
+    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    std::int32_t child = kNoChild;
+    if (k < n) {
+      const std::uint32_t begin = leaf_first(ranges[k].first);
+      const std::uint32_t end = leaf_end(ranges[k].first + ranges[k].count - 1);
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = *std::min_element(axes[a] + begin, axes[a] + end);
+        hi[a] = *std::max_element(axes[a] + begin, axes[a] + end);
+      }
+      child = ranges[k].count == 1 ? -static_cast<std::int32_t>(ranges[k].first) - 1
+                                   : build(ranges[k].first, ranges[k].count);
+    }
+    Node& node = nodes_[static_cast<std::size_t>(index)];  // build() may have grown nodes_
+    node.lo_x[k] = lo[0];
+    node.lo_y[k] = lo[1];
+    node.lo_z[k] = lo[2];
+    node.hi_x[k] = hi[0];
+    node.hi_y[k] = hi[1];
+    node.hi_z[k] = hi[2];
+    node.child[k] = child;
+  }
   return index;
 }
 

@@ -1,6 +1,7 @@
 #include "sphereguard/spheres/sphere_index.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -10,36 +11,54 @@
 namespace sphereguard {
 namespace {
 
-// Every centre lies in exactly one leaf, every node's box holds the centres below it.
+// Every centre lies in exactly one leaf; every child box holds the centres below it.
 void check_tree(const SphereIndex& index) {
   const auto& nodes = index.nodes();
   const SphereSet& s = index.spheres();
   std::vector<int> seen(s.size(), 0);
-  for (std::size_t n = 0; n < nodes.size(); ++n) {
-    const auto& node = nodes[n];
-    if (node.count == 0) {
-      ASSERT_LT(node.first, nodes.size());
-      ASSERT_LT(n + 1, nodes.size());
-      for (const std::size_t child : {n + 1, static_cast<std::size_t>(node.first)}) {
+  std::vector<int> reached(nodes.size(), 0);
+  // Walk from the root, checking each child's box against everything below it.
+  struct Item {
+    std::int32_t child;
+    float lo[3], hi[3];
+  };
+  std::vector<Item> todo = {{0, {-INFINITY, -INFINITY, -INFINITY}, {INFINITY, INFINITY, INFINITY}}};
+  while (!todo.empty()) {
+    const Item item = todo.back();
+    todo.pop_back();
+    if (item.child < 0) {
+      const auto leaf = static_cast<std::uint32_t>(-(item.child + 1));
+      ASSERT_LE(index.leaf_end(leaf) - index.leaf_first(leaf), SphereIndex::kLeafSize);
+      for (std::uint32_t j = index.leaf_first(leaf); j < index.leaf_end(leaf); ++j) {
+        ++seen[j];
+        const float c[3] = {s.x()[j], s.y()[j], s.z()[j]};
         for (int k = 0; k < 3; ++k) {
-          EXPECT_LE(node.lo[k], nodes[child].lo[k]);
-          EXPECT_GE(node.hi[k], nodes[child].hi[k]);
+          EXPECT_LE(item.lo[k], c[k]);
+          EXPECT_GE(item.hi[k], c[k]);
         }
       }
       continue;
     }
-    ASSERT_LE(node.count, SphereIndex::kLeafSize);
-    for (std::uint32_t j = node.first; j < node.first + node.count; ++j) {
-      ASSERT_LT(j, s.size());
-      ++seen[j];
-      const float c[3] = {s.x()[j], s.y()[j], s.z()[j]};
-      for (int k = 0; k < 3; ++k) {
-        EXPECT_LE(node.lo[k], c[k]);
-        EXPECT_GE(node.hi[k], c[k]);
+    ASSERT_LT(static_cast<std::size_t>(item.child), nodes.size());
+    ++reached[static_cast<std::size_t>(item.child)];
+    const auto& node = nodes[static_cast<std::size_t>(item.child)];
+    for (int k = 0; k < SphereIndex::kWidth; ++k) {
+      if (node.child[k] == SphereIndex::kNoChild) {
+        EXPECT_GT(node.lo_x[k], node.hi_x[k]);  // an empty box
+        continue;
       }
+      Item next{node.child[k],
+                {node.lo_x[k], node.lo_y[k], node.lo_z[k]},
+                {node.hi_x[k], node.hi_y[k], node.hi_z[k]}};
+      for (int a = 0; a < 3; ++a) {  // nested inside the parent's box
+        EXPECT_LE(item.lo[a], next.lo[a]);
+        EXPECT_GE(item.hi[a], next.hi[a]);
+      }
+      todo.push_back(next);
     }
   }
   for (int count : seen) EXPECT_EQ(count, 1);
+  for (int count : reached) EXPECT_EQ(count, 1);
 }
 
 TEST(SphereIndex, EmptySetHasNoNodes) {

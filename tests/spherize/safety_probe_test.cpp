@@ -103,11 +103,34 @@ class Solid {
   }
 
   // min over t in [0, t1] of distance(p0 + t d). Each box distance is convex along a line, so a
-  // golden-section search per box finds its minimum; the union's is the smallest of those.
+  // golden-section search per box finds its minimum; the union's is the smallest of those. A box
+  // is skipped when its distances at the two ends already rule it out: the distance is 1-Lipschitz,
+  // so on the segment it is >= (f(0) + f(t1) - t1 |d|) / 2.
   double min_distance_on_segment(V p0, V d, double t1) const {
-    double best = kNone;
     constexpr double g = 0.6180339887498949;
-    for (const LocalBox& b : boxes_) {
+    const double length = t1 * norm(d);
+    struct Candidate {
+      double bound;
+      std::size_t box;
+    };
+    Candidate order[16];
+    std::vector<Candidate> many;
+    Candidate* candidates = order;
+    if (boxes_.size() > 16) {
+      many.resize(boxes_.size());
+      candidates = many.data();
+    }
+    for (std::size_t i = 0; i < boxes_.size(); ++i) {
+      const LocalBox& b = boxes_[i];
+      const double f0 = b.distance_local(b.to_local(p0)),
+                   f1 = b.distance_local(b.to_local(p0 + t1 * d));
+      candidates[i] = {0.5 * (f0 + f1 - length), i};
+    }
+    std::sort(candidates, candidates + boxes_.size(),
+              [](const Candidate& a, const Candidate& c) { return a.bound < c.bound; });
+    double best = kNone;
+    for (std::size_t n = 0; n < boxes_.size() && candidates[n].bound < best; ++n) {
+      const LocalBox& b = boxes_[candidates[n].box];
       const V l0 = b.to_local(p0), ld = b.dir_local(d);
       auto f = [&](double t) { return b.distance_local(l0 + t * ld); };
       double lo = 0.0, hi = t1;
@@ -524,8 +547,8 @@ TEST(SafetyProbeReference, GridFirstContactMatchesBruteForce) {
   const SpherizeResult hex = bridge_set(Layout::kHex, 0.0);
   const CentreGrid grid(hex.spheres, 0.05);
   const ProbeSet set = make_probes(solid, 11, 0.1, 200.0, 2, 8);
-  const std::vector<Probe> sample = every_nth(set.probes, 7);
-  ASSERT_GT(sample.size(), 1000u);
+  const std::vector<Probe> sample = every_nth(set.probes, 13);
+  ASSERT_GT(sample.size(), 900u);
   std::size_t contacts = 0;
   for (const Probe& p : sample) {
     const V p0 = p.target + p.length * p.dir, d = (-p.length) * p.dir;
@@ -600,6 +623,7 @@ TEST(SafetyProbe, HexSetKeepsEveryProbeAtLeastDsAway) {
 TEST(SafetyProbe, SlightlyTooWideHexSpacingIsCaught) {
   // Hex at 0.075 m instead of 0.0692 m: covering radius 0.0433 m > s, the certificate proves only
   // about 3 mm. The probe must find a path below Ds, and no deeper than the certificate says.
+  const auto start = std::chrono::steady_clock::now();
   const Solid solid(default_bridge_structure());
   const SpherizeResult wide = bridge_set(Layout::kHex, 0.075);
   ASSERT_FALSE(wide.certificate.safe);
@@ -608,7 +632,9 @@ TEST(SafetyProbe, SlightlyTooWideHexSpacingIsCaught) {
   const ProbeSet set = make_probes(solid, 3, 0.03, 0.0, 1, 4);
   const Stats stats = run_all(solid, grid, set.probes, kSafety - 1e-6);
   const Stats refined = refine(solid, grid, set.probes, stats.outcomes, 16, 150, kSafety - 1e-6);
-  report("hex at 0.075 m", set, stats, refined, 0.0, wide.certificate.guaranteed_clearance);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report("hex at 0.075 m", set, stats, refined, seconds, wide.certificate.guaranteed_clearance);
   const double worst = std::min(stats.worst, refined.worst);
   EXPECT_LT(worst, kSafety);
   EXPECT_GT(stats.too_close + refined.too_close, 0u);

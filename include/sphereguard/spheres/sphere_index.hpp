@@ -1,5 +1,5 @@
 #pragma once
-// Spatial index for equal-radius spheres: a bounding-volume hierarchy over their centres.
+// Spatial index for equal-radius spheres: an 8-wide bounding-volume hierarchy over their centres.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -8,35 +8,43 @@
 
 namespace sphereguard {
 
-/// BVH over the centres of an equal-radius sphere set. Owns the set, reordered by recursive median
-/// splits so that each leaf is a compact run of at most kLeafSize spheres. Immutable once built.
+/// 8-wide BVH over the centres of an equal-radius sphere set. Owns the set, reordered by recursive
+/// median splits along the longest axis, so that each leaf is a compact run of at most kLeafSize
+/// consecutive spheres. A node holds the boxes of up to 8 children in SoA form, so one SIMD step
+/// tests a query against all of them. Immutable once built.
 class SphereIndex {
  public:
   static constexpr std::uint32_t kLeafSize = 16;
+  static constexpr int kWidth = 8;
+  /// Child slot value of an unused slot (its box is empty: lo = +inf, hi = -inf).
+  static constexpr std::int32_t kNoChild = INT32_MIN;
 
-  /// Node: bounds of the centres below it (world frame, m). Leaf: spheres [first, first + count).
-  /// Internal (count == 0): children are this node + 1 and node `first`.
-  struct Node {
-    float lo[3];
-    float hi[3];
-    std::uint32_t first;
-    std::uint32_t count;
+  /// Boxes of the centres below each child (world frame, m). child[k] >= 0: an inner node;
+  /// child[k] = -(l + 1): leaf l, the spheres [l * kLeafSize, min(size, (l + 1) * kLeafSize)).
+  struct alignas(32) Node {
+    float lo_x[kWidth], lo_y[kWidth], lo_z[kWidth];
+    float hi_x[kWidth], hi_y[kWidth], hi_z[kWidth];
+    std::int32_t child[kWidth];
   };
 
   SphereIndex() = default;
-  /// Reorders `spheres` by median splits along the longest axis and builds the tree; O(n log n).
+  /// Reorders `spheres` and builds the tree; O(n log n).
   explicit SphereIndex(SphereSet spheres);
 
   /// The indexed spheres, in index order: witnesses and CSV rows use these positions.
   const SphereSet& spheres() const noexcept { return spheres_; }
+  /// nodes()[0] is the root; empty for an empty set.
   const std::vector<Node>& nodes() const noexcept { return nodes_; }
   bool empty() const noexcept { return spheres_.empty(); }
   double radius() const noexcept { return spheres_.radius(); }
+  /// Spheres [first, end) of leaf `leaf`.
+  std::uint32_t leaf_first(std::uint32_t leaf) const noexcept { return leaf * kLeafSize; }
+  std::uint32_t leaf_end(std::uint32_t leaf) const noexcept;
   /// Bytes held by the hierarchy alone (the sphere set is counted by SphereSet::memory_bytes).
   std::size_t memory_bytes() const noexcept { return nodes_.capacity() * sizeof(Node); }
 
  private:
-  std::uint32_t build(std::uint32_t first_leaf, std::uint32_t leaf_count);
+  std::int32_t build(std::uint32_t first_leaf, std::uint32_t leaf_count);
   SphereSet spheres_;
   std::vector<Node> nodes_;
 };

@@ -1,0 +1,82 @@
+// `sphereguard bench`: sphereguard against FCL 0.7 (the paper's Table 2), scaling, batch throughput
+// and the path solve time. The work is in peer/ (the FCL peer library); docs/benchmarks.md explains
+// every number.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "peer/peer_bench.hpp"
+#include "sphereguard/io/atomic_file.hpp"
+
+namespace sphereguard::cli {
+
+namespace {
+
+struct BenchArgs {
+  peer::BenchOptions options;
+  std::string json;
+  std::string svg;
+  bool quiet = false;
+};
+
+int run_bench(BenchArgs& args) {
+  if (!args.quiet) {
+    args.options.progress = [](const std::string& line) {
+      std::fprintf(stderr, "bench: %s\n", line.c_str());
+    };
+  }
+  const peer::BenchReport report = peer::run_peer_benchmark(args.options);
+  std::fputs(peer::report_text(report).c_str(), stdout);
+  if (!args.json.empty()) {
+    write_file_atomic(args.json, peer::report_json(report).dump(2) + "\n");
+    std::printf("JSON report: %s\n", args.json.c_str());
+  }
+  if (!args.svg.empty()) {
+    write_file_atomic(args.svg, peer::scaling_svg(report));
+    std::printf("scaling plot: %s\n", args.svg.c_str());
+  }
+  if (!report.answers_agree()) {
+    std::printf("ANSWERS DISAGREE beyond the documented bound (see above)\n");
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command add_bench_command(CLI::App& parent) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "bench",
+      "Benchmark against FCL 0.7: six random paths on the default bridge (the paper's Table 2), "
+      "scaling with environment size, collide_batch throughput and the path solve time.");
+  app->footer(
+      "Timings are reported, never asserted. Exit code 1 when the answers of sphereguard and FCL "
+      "disagree beyond the documented bound (docs/benchmarks.md), 0 otherwise.");
+  app->add_flag("--quick", args->options.quick,
+                "smoke-test size: 5 runs per timing, environments up to 10^5 spheres, 10^5 batch "
+                "configurations");
+  app->add_option("--json", args->json, "write the JSON report to FILE (atomically)");
+  app->add_option("--svg", args->svg, "write the scaling plot (log-log SVG) to FILE");
+  app->add_option("--seed", args->options.seed, "seed of the random paths and configurations")
+      ->capture_default_str();
+  app->add_option("--repetitions", args->options.repetitions,
+                  "timed runs per path and method (median); default 31, --quick 5")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--max-env-spheres", args->options.max_env_spheres,
+                  "largest scaling environment; default 10^7, --quick 10^5")
+      ->check(CLI::Range(std::size_t{1000}, std::size_t{100000000}));
+  app->add_option("--fcl-max-env-spheres", args->options.fcl_max_env_spheres,
+                  "largest environment FCL (c) is built for; default 10^6, --quick 10^5")
+      ->check(CLI::Range(std::size_t{1000}, std::size_t{100000000}));
+  app->add_option("--batch", args->options.batch_configurations,
+                  "collide_batch configurations; default 10^6, --quick 10^5")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}));
+  app->add_flag("--quiet", args->quiet, "no progress lines");
+  return {app, [args] { return run_bench(*args); }};
+}
+
+}  // namespace sphereguard::cli

@@ -1,0 +1,263 @@
+#include "sphereguard/report/html_report.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
+#include "report/report_data.hpp"
+#include "report/svg_plot.hpp"
+#include "report/viewer_assets.hpp"
+#include "sphereguard/io/atomic_file.hpp"
+
+namespace sphereguard {
+
+namespace {
+
+using internal::xml_escape;
+
+constexpr double kDeg = 180.0 / M_PI;
+constexpr const char* kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                                    "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+
+std::vector<bool> failed_waypoints(const BridgeRun& run) {
+  std::vector<bool> failed;
+  for (const WaypointResult& w : run.track.waypoints) failed.push_back(!w.solved);
+  return failed;
+}
+
+internal::LinePlot joints_plot(const BridgeRun& run) {
+  internal::LinePlot plot;
+  plot.title = "Joint angles q1-q6 (the paper's Fig. 8)";
+  plot.y_label = "joint angle (deg)";
+  plot.failed = failed_waypoints(run);
+  const int joints = run.scene.robot.model.num_joints();
+  for (int j = 0; j < joints; ++j) {
+    internal::PlotSeries s{"q" + std::to_string(j + 1), kPalette[j % 10], {}};
+    for (const WaypointResult& w : run.track.waypoints) {
+      s.y.push_back(w.solved && j < w.q.size() ? w.q[j] * kDeg
+                                               : std::numeric_limits<double>::quiet_NaN());
+    }
+    plot.series.push_back(std::move(s));
+  }
+  return plot;
+}
+
+internal::LinePlot distances_plot(const BridgeRun& run) {
+  internal::LinePlot plot;
+  plot.title = "Distances d1-d7 to the environment (the paper's Fig. 8)";
+  plot.y_label = "clearance (m)";
+  plot.failed = failed_waypoints(run);
+  plot.zero_line = true;
+  const std::vector<std::string> labels = internal::distance_labels(run);
+  for (std::size_t k = 0; k < labels.size(); ++k) {
+    internal::PlotSeries s{labels[k], kPalette[k % 10], {}};
+    for (const WaypointResult& w : run.track.waypoints) {
+      s.y.push_back(w.solved && k < w.distances.size() ? w.distances[k]
+                                                       : std::numeric_limits<double>::quiet_NaN());
+    }
+    plot.series.push_back(std::move(s));
+  }
+  return plot;
+}
+
+std::string format(const char* pattern, double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, pattern, value);
+  return buffer;
+}
+
+std::string row(const std::string& key, const std::string& value, const std::string& cls = "") {
+  return "<tr" + (cls.empty() ? std::string() : " class=\"" + cls + "\"") + "><th>" +
+         xml_escape(key) + "</th><td>" + xml_escape(value) + "</td></tr>\n";
+}
+
+std::string yes_no(bool v) { return v ? "yes" : "no"; }
+
+std::string summary_table(const BridgeRun& run, const nlohmann::json& s) {
+  const SafetyCertificate& c = run.certificate;
+  const int waypoints = s["waypoints"].get<int>();
+  const int solved = s["solved"].get<int>();
+  const int segments = s["segments"].get<int>();
+  const int certified = s["segments_certified"].get<int>();
+  std::string t = "<table class=\"sg-table\" id=\"sg-summary\">\n";
+  t += row("waypoints solved and verified",
+           std::to_string(solved) + " / " + std::to_string(waypoints),
+           solved == waypoints ? "sg-ok" : "sg-bad");
+  t += row("segments certified collision-free",
+           std::to_string(certified) + " / " + std::to_string(segments),
+           certified == segments ? "sg-ok" : "sg-bad");
+  t += row("intermediate points (10-deg rule)", std::to_string(s["intermediate_points"].get<int>()));
+  t += row("environment spheres", std::to_string(run.environment.spheres().size()) + " (R " +
+                                      format("%.3f m", c.env_radius) + ", " +
+                                      layout_name(c.layout) + " layout)");
+  t += row("guaranteed clearance", format("%.2f mm", 1e3 * c.guaranteed_clearance) + " (Ds " +
+                                       format("%.2f mm", 1e3 * c.safety) + ")",
+           c.safe ? "sg-ok" : "sg-bad");
+  t += row("robot spheres", std::to_string(run.spheres.spheres.size()) + ", smallest r " +
+                                format("%.3f m", run.spheres.min_radius()));
+  const std::vector<std::string> labels = internal::distance_labels(run);
+  std::size_t k = 0;
+  for (const auto& [key, value] : s["min_clearance_m"].items()) {
+    const std::string label = k < labels.size() ? labels[k] : key;
+    ++k;
+    t += row("min " + label, value.is_null() ? "-" : format("%.4f m", value.get<double>()),
+             !value.is_null() && value.get<double>() <= 0.0 ? "sg-bad" : "");
+  }
+  t += row("largest joint step", format("%.1f deg", s["max_joint_step_deg"].get<double>()));
+  t += row("worst aim error", format("%.2f mm", 1e3 * s["max_aim_error_m"].get<double>()));
+  t += row("worst stand-off error", format("%.2f mm", 1e3 * s["max_standoff_error_m"].get<double>()));
+  t += row("largest cone angle", format("%.1f deg", s["max_cone_angle_deg"].get<double>()) +
+                                     " (limit " + format("%.0f deg", run.scene.task.cone * kDeg) +
+                                     ")");
+  t += row("joint limits respected", yes_no(s["joint_limits_respected"].get<bool>()));
+  t += row("path tracked", s["tracked_backward"].get<bool>() ? "from its end" : "from its start");
+  t += row("solve time", format("%.1f ms", run.solve_ms) + " (spherize " +
+                             format("%.1f ms", run.spherize_ms) + ")");
+  for (const auto& f : s["failed_waypoints"]) {
+    t += row("FAILED waypoint " + std::to_string(f["waypoint"].get<int>()),
+             f["reason"].get<std::string>(), "sg-bad");
+  }
+  for (const auto& u : s["uncertified_segments"]) {
+    t += row("NOT CERTIFIED segment", std::to_string(u["from_waypoint"].get<int>()) + " -> " +
+                                          std::to_string(u["to_waypoint"].get<int>()),
+             "sg-bad");
+  }
+  t += "</table>\n";
+  return t;
+}
+
+// Text that may not end the element it is inlined in: "</script" becomes "<\/script" (the same
+// string, regular expression or comment in JavaScript, and the same selector text in CSS).
+std::string guard_closing_tag(std::string text, const std::string& tag) {
+  const std::string needle = "</" + tag;
+  for (std::size_t i = 0; i + needle.size() <= text.size(); ++i) {
+    bool match = true;
+    for (std::size_t k = 0; k < needle.size() && match; ++k) {
+      match = std::tolower(static_cast<unsigned char>(text[i + k])) == needle[k];
+    }
+    if (match) {
+      text.insert(i + 1, "\\");
+      i += needle.size();
+    }
+  }
+  return text;
+}
+
+// JSON for a <script type="application/json">: every '<' (only ever inside strings) as \u003c.
+std::string script_safe_json(const nlohmann::json& data) {
+  const std::string text = data.dump();
+  std::string out;
+  out.reserve(text.size() + 64);
+  for (char ch : text) {
+    if (ch == '<') {
+      out += "\\u003c";
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
+// Runs before the bundle, so even a script that fails to parse marks the page.
+constexpr const char* kErrorHook =
+    "(function(){function mark(m){var b=document.body;if(b&&!b.hasAttribute('data-viewer-error'))"
+    "b.setAttribute('data-viewer-error',String(m).slice(0,500));}"
+    "window.addEventListener('error',function(e){mark(e.message||'script error');});"
+    "window.addEventListener('unhandledrejection',function(e){var r=e.reason;"
+    "mark('unhandled rejection: '+(r&&r.message?r.message:r));});"
+    "window.sphereguardMarkError=mark;})();";
+
+}  // namespace
+
+std::string joints_svg(const BridgeRun& run) { return internal::line_plot_svg(joints_plot(run)); }
+
+std::string distances_svg(const BridgeRun& run) {
+  return internal::line_plot_svg(distances_plot(run));
+}
+
+std::string bridge_report_html(const BridgeRun& run, const ReportOptions& options) {
+  const nlohmann::json data = internal::viewer_data(run, options);
+  const nlohmann::json& summary = data["summary"];
+  const bool safe = run.track.collision_free;
+  const std::string verdict = data["verdict"].get<std::string>();
+  const std::size_t n = run.path.size();
+  const std::string source = xml_escape(run.scene.source);
+
+  internal::LinePlot joints = joints_plot(run);
+  joints.id = "sg-plot-joints";
+  joints.cursor = true;
+  internal::LinePlot distances = distances_plot(run);
+  distances.id = "sg-plot-distances";
+  distances.cursor = true;
+
+  std::string html;
+  html.reserve(8u << 20);
+  html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
+  html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
+  // Offline by construction: the page may load nothing from anywhere.
+  html +=
+      "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; script-src "
+      "'unsafe-inline'; style-src 'unsafe-inline'; img-src data: blob:\">\n";
+  html += "<title>sphereguard report: " + source + "</title>\n";
+  html += "<style>\n" + guard_closing_tag(internal::viewer_style(), "style") + "\n</style>\n";
+  html += "</head>\n<body data-viewer-ready=\"false\">\n<script>" + std::string(kErrorHook) +
+          "</script>\n";
+  html += "<header class=\"sg-header\">\n<h1>sphereguard report</h1>\n";
+  html += "<div class=\"sg-source\">scene: " + source + " &middot; robot: " +
+          xml_escape(run.scene.robot.model.name) + " &middot; " + std::to_string(n) +
+          " waypoints</div>\n";
+  html += "<div id=\"sg-verdict\" class=\"sg-verdict " +
+          std::string(safe ? "sg-verdict-safe" : "sg-verdict-unsafe") + "\">" +
+          xml_escape(verdict) + "</div>\n</header>\n";
+  html += "<main class=\"sg-main\">\n<section class=\"sg-view\">\n";
+  html +=
+      "<div id=\"sg-viewport\" class=\"sg-viewport\"><noscript>The 3D view needs JavaScript; the "
+      "plots and the summary below do not.</noscript></div>\n";
+  html += "<div class=\"sg-controls\">\n";
+  html += "<button id=\"sg-play\" type=\"button\">&#9654; Play</button>\n";
+  html += "<input id=\"sg-slider\" type=\"range\" min=\"1\" max=\"" +
+          std::to_string(std::max<std::size_t>(n, 1)) +
+          "\" value=\"1\" step=\"1\" aria-label=\"waypoint\">\n";
+  html += "<span id=\"sg-waypoint-label\" class=\"sg-waypoint-label\">waypoint 1 / " +
+          std::to_string(n) + "</span>\n";
+  html += "<span class=\"sg-toggles\">\n";
+  const std::pair<const char*, const char*> toggles[] = {
+      {"structure", "structure"},        {"env", "environment spheres"},
+      {"surface", "virtual surface"},    {"robot", "robot"},
+      {"robot-spheres", "robot spheres"}, {"path", "path and nozzle"}};
+  for (const auto& [id, label] : toggles) {
+    const bool on = std::string(id) != "surface";
+    html += "<label><input type=\"checkbox\" id=\"sg-toggle-" + std::string(id) + "\"" +
+            (on ? " checked" : "") + "> " + label + "</label>\n";
+  }
+  html += "</span>\n</div>\n</section>\n";
+  html += "<aside class=\"sg-side\">\n<h2>Summary</h2>\n" + summary_table(run, summary);
+  html += "<h2>Waypoint <span id=\"sg-wp-number\">1</span></h2>\n";
+  html += "<table class=\"sg-table\" id=\"sg-wp-table\"></table>\n</aside>\n";
+  html += "<section class=\"sg-plots\">\n<figure>" + internal::line_plot_svg(joints) +
+          "<figcaption>Joint angles (deg) against the waypoint; shaded: failed "
+          "waypoints. Click to move the robot there.</figcaption></figure>\n";
+  html += "<figure>" + internal::line_plot_svg(distances) +
+          "<figcaption>Clearances (m) of the robot spheres and the flange and nozzle-tip "
+          "points to the environment spheres; below 0 means contact.</figcaption></figure>\n";
+  html += "</section>\n</main>\n";
+  html += "<script type=\"application/json\" id=\"sg-data\">" + script_safe_json(data) +
+          "</script>\n";
+  html += "<script>\n" + guard_closing_tag(internal::viewer_script(), "script") + "\n</script>\n";
+  html += "</body>\n</html>\n";
+  return html;
+}
+
+void write_bridge_report(const BridgeRun& run, const std::filesystem::path& dir,
+                         const ReportOptions& options) {
+  write_file_atomic(dir / "joints.svg",
+                    "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + joints_svg(run));
+  write_file_atomic(dir / "distances.svg",
+                    "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + distances_svg(run));
+  write_file_atomic(dir / "report.html", bridge_report_html(run, options));
+}
+
+}  // namespace sphereguard

@@ -1,0 +1,223 @@
+#include "report/report_data.hpp"
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+
+#include "report/mesh_decimate.hpp"
+#include "sphereguard/core/error.hpp"
+#include "sphereguard/io/scene_json.hpp"
+#include "sphereguard/kinematics/forward_kinematics.hpp"
+#include "sphereguard/surface/virtual_surface.hpp"
+
+namespace sphereguard::internal {
+
+namespace {
+
+constexpr double kDeg = 180.0 / M_PI;
+
+// 0.01 mm is far below anything the view can show, and keeps the JSON short.
+double round5(double v) { return std::round(v * 1e5) / 1e5; }
+
+nlohmann::json vec(const Vec3& v) { return {round5(v.x()), round5(v.y()), round5(v.z())}; }
+
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(round5(v)) : nlohmann::json(nullptr);
+}
+
+void append_le32(std::string& bytes, std::uint32_t word) {
+  for (int k = 0; k < 4; ++k) bytes.push_back(static_cast<char>((word >> (8 * k)) & 0xffu));
+}
+
+// The robot drawn at one waypoint: the DH skeleton (each joint's frame origin, then along its z
+// axis by d, then along the common normal by a, to the next origin), the joint axes, the nozzle
+// and the sphere centres. null when the waypoint has no usable joint vector.
+nlohmann::json robot_pose(const BridgeRun& run, const Eigen::VectorXd& q, KinematicsData& data,
+                          std::vector<Vec3>& centres) {
+  const RobotModel& model = run.scene.robot.model;
+  if (q.size() != model.num_joints() || !q.allFinite()) return nullptr;
+  forward_kinematics(model, q, data);
+  sphere_centres(run.spheres, data, centres);
+  nlohmann::json skeleton = nlohmann::json::array();
+  nlohmann::json joints = nlohmann::json::array();
+  Vec3 last = data.X_WL[0].translation();
+  skeleton.push_back(vec(last));
+  auto add = [&](const Vec3& p) {
+    if ((p - last).norm() > 1e-6) {
+      skeleton.push_back(vec(p));
+      last = p;
+    }
+  };
+  for (int k = 1; k <= model.num_joints(); ++k) {
+    const Eigen::Isometry3d& X = data.X_WL[k - 1];
+    const Vec3 axis = X.linear().col(2);
+    joints.push_back({{"position", vec(X.translation())}, {"axis", vec(axis)}});
+    add(X.translation() + model.joints[k - 1].d * axis);
+    add(data.X_WL[k].translation());
+  }
+  nlohmann::json spheres = nlohmann::json::array();
+  for (const Vec3& c : centres) spheres.push_back(vec(c));
+  return {{"skeleton", skeleton},
+          {"joints", joints},
+          {"flange", vec(data.X_WL.back().translation())},
+          {"tip", vec(data.X_WT.translation())},
+          {"nozzle_axis", vec(data.X_WT.linear().col(2))},
+          {"spheres", spheres}};
+}
+
+nlohmann::json surface_json(const BridgeRun& run, const ReportOptions& options) {
+  const SphereSet& spheres = run.environment.spheres();
+  if (options.max_surface_triangles == 0 || spheres.empty()) return nullptr;
+  VirtualSurfaceOptions surface;
+  surface.resolution = options.surface_resolution;
+  const TriangleMesh full = virtual_surface_mesh(spheres, surface);
+  const TriangleMesh mesh = decimate_mesh(full, options.max_surface_triangles);
+  std::vector<float> vertices;
+  vertices.reserve(3 * mesh.vertices.size());
+  for (const Vec3& p : mesh.vertices) {
+    for (int k = 0; k < 3; ++k) vertices.push_back(static_cast<float>(p[k]));
+  }
+  std::vector<std::uint32_t> indices;
+  indices.reserve(3 * mesh.triangles.size());
+  for (const auto& t : mesh.triangles) indices.insert(indices.end(), t.begin(), t.end());
+  return {{"resolution", options.surface_resolution},
+          {"extracted_triangles", full.triangles.size()},
+          {"triangles", mesh.triangles.size()},
+          {"vertex_count", mesh.vertices.size()},
+          {"vertices_f32", base64_float32(vertices)},
+          {"indices_u32", base64_uint32(indices)}};
+}
+
+}  // namespace
+
+std::string base64_encode(const void* data, std::size_t bytes) {
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  const auto* in = static_cast<const unsigned char*>(data);
+  std::string out;
+  out.reserve((bytes + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 3 <= bytes; i += 3) {
+    const std::uint32_t w = (in[i] << 16) | (in[i + 1] << 8) | in[i + 2];
+    out += kAlphabet[(w >> 18) & 63];
+    out += kAlphabet[(w >> 12) & 63];
+    out += kAlphabet[(w >> 6) & 63];
+    out += kAlphabet[w & 63];
+  }
+  if (i < bytes) {
+    const bool two = i + 1 < bytes;
+    const std::uint32_t w = (in[i] << 16) | (two ? in[i + 1] << 8 : 0);
+    out += kAlphabet[(w >> 18) & 63];
+    out += kAlphabet[(w >> 12) & 63];
+    out += two ? kAlphabet[(w >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+std::string base64_float32(const std::vector<float>& values) {
+  std::string bytes;
+  bytes.reserve(4 * values.size());
+  for (float v : values) append_le32(bytes, std::bit_cast<std::uint32_t>(v));
+  return base64_encode(bytes.data(), bytes.size());
+}
+
+std::string base64_uint32(const std::vector<std::uint32_t>& values) {
+  std::string bytes;
+  bytes.reserve(4 * values.size());
+  for (std::uint32_t v : values) append_le32(bytes, v);
+  return base64_encode(bytes.data(), bytes.size());
+}
+
+std::vector<std::string> distance_labels(const BridgeRun& run) {
+  std::vector<std::string> labels;
+  std::size_t k = 1;
+  for (const RobotSphere& s : run.spheres.spheres) {
+    labels.push_back("d" + std::to_string(k++) + " " + s.name);
+  }
+  labels.push_back("d" + std::to_string(k++) + " flange");
+  labels.push_back("d" + std::to_string(k) + " nozzle tip");
+  return labels;
+}
+
+nlohmann::json viewer_data(const BridgeRun& run, const ReportOptions& options) {
+  if (!std::isfinite(options.surface_resolution) || options.surface_resolution <= 0.0) {
+    throw InputError("report: surface_resolution must be finite and > 0 m, got " +
+                     std::to_string(options.surface_resolution));
+  }
+  const SphereSet& env = run.environment.spheres();
+  std::vector<float> centres;
+  centres.reserve(3 * env.size());
+  for (std::size_t i = 0; i < env.size(); ++i) {
+    centres.push_back(env.x()[i]);
+    centres.push_back(env.y()[i]);
+    centres.push_back(env.z()[i]);
+  }
+
+  const RobotModel& model = run.scene.robot.model;
+  nlohmann::json robot_spheres = nlohmann::json::array();
+  for (const RobotSphere& s : run.spheres.spheres) {
+    robot_spheres.push_back({{"name", s.name}, {"link", s.link}, {"radius", s.radius}});
+  }
+
+  KinematicsData data = make_kinematics_data(model);
+  std::vector<Vec3> sphere_centres_W;
+  nlohmann::json waypoints = nlohmann::json::array();
+  for (std::size_t w = 0; w < run.path.size(); ++w) {
+    const Waypoint& target = run.path[w];
+    nlohmann::json entry = {{"index", w + 1},
+                            {"target", vec(target.position)},
+                            {"normal", vec(target.normal)},
+                            {"arc_length", round5(target.arc_length)}};
+    const WaypointResult* result = w < run.track.waypoints.size() ? &run.track.waypoints[w] : nullptr;
+    entry["solved"] = result != nullptr && result->solved;
+    entry["failure"] = result == nullptr ? "not tracked" : result->failure;
+    nlohmann::json q_deg = nlohmann::json::array();
+    nlohmann::json d = nlohmann::json::array();
+    if (result != nullptr) {
+      for (Eigen::Index j = 0; j < result->q.size(); ++j) {
+        q_deg.push_back(number_or_null(result->q[j] * kDeg));
+      }
+      for (double v : result->distances) d.push_back(number_or_null(v));
+      entry["pose"] = robot_pose(run, result->q, data, sphere_centres_W);
+      entry["attempts"] = result->attempts;
+    } else {
+      entry["pose"] = nullptr;
+    }
+    entry["q_deg"] = q_deg;
+    entry["d"] = d;
+    waypoints.push_back(entry);
+  }
+  nlohmann::json segments = nlohmann::json::array();
+  for (const SegmentResult& s : run.track.segments) {
+    segments.push_back({{"checked", s.checked},
+                        {"certified", s.certified},
+                        {"max_joint_step_deg", round5(s.max_joint_step * kDeg)},
+                        {"intermediate_points", s.intermediate_points}});
+  }
+
+  return {{"format", 1},
+          {"source", run.scene.source},
+          {"verdict", bridge_verdict(run)},
+          {"safe", run.track.collision_free},
+          {"summary", bridge_summary(run)},
+          {"boxes", structure_to_json(run.scene.structure)["boxes"]},
+          {"env_spheres",
+           {{"radius", env.radius()},
+            {"count", env.size()},
+            {"safety_distance", run.certificate.safety},
+            {"centers_f32", base64_float32(centres)}}},
+          {"surface", surface_json(run, options)},
+          {"robot",
+           {{"name", model.name},
+            {"joints", model.num_joints()},
+            {"base", vec(model.X_WB.translation())},
+            {"spheres", robot_spheres}}},
+          {"task",
+           {{"standoff", run.scene.task.standoff}, {"cone_deg", run.scene.task.cone * kDeg}}},
+          {"distance_labels", distance_labels(run)},
+          {"waypoints", waypoints},
+          {"segments", segments}};
+}
+
+}  // namespace sphereguard::internal

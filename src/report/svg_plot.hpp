@@ -1,0 +1,41 @@
+#pragma once
+// Line plots as SVG text, for the paper's Fig. 8 (joint angles and distances against the
+// waypoint). Written by hand: no plotting library, the same SVG in the report and the files.
+#include <string>
+#include <vector>
+
+namespace sphereguard::internal {
+
+/// One curve: a y value per x = 1, 2, ...; NaN leaves a gap.
+struct PlotSeries {
+  std::string label;
+  std::string color;  ///< CSS colour
+  std::vector<double> y;
+};
+
+/// A line plot against the waypoint number 1..n.
+struct LinePlot {
+  std::string title;
+  std::string x_label = "waypoint";
+  std::string y_label;
+  std::vector<PlotSeries> series;
+  std::vector<bool> failed;   ///< per x: shaded as a failed waypoint
+  bool zero_line = false;     ///< emphasise y = 0 (contact, for clearances)
+  int width = 720;            ///< px
+  int height = 380;           ///< px
+  /// For the HTML page: an id on <svg>, the mapping from waypoint to pixel as data attributes
+  /// (data-x-first, data-x-last, data-count) and a movable cursor line (class "sg-cursor").
+  std::string id;
+  bool cursor = false;
+};
+
+/// The plot as a complete <svg> element (no XML prolog), self-contained (inline styles).
+std::string line_plot_svg(const LinePlot& plot);
+
+/// Round tick values covering [lo, hi] (about `target` of them, steps of 1, 2 or 5 times 10^k).
+std::vector<double> nice_ticks(double lo, double hi, int target = 6);
+
+/// Escapes &, <, >, " and ' for XML/HTML text and attribute values.
+std::string xml_escape(const std::string& text);
+
+}  // namespace sphereguard::internal

@@ -1,0 +1,366 @@
+// The 3D view (three.js, WebGL 2): structure boxes, environment spheres (one InstancedMesh), the
+// virtual surface, the path with the nozzle direction at every waypoint, and the robot (DH
+// skeleton, joint axes, nozzle, collision spheres) at the current waypoint. World frame z up, m.
+// Renders on demand only: nothing is drawn while nothing changes.
+import {
+  AmbientLight,
+  BoxGeometry,
+  BufferAttribute,
+  BufferGeometry,
+  Color,
+  ConeGeometry,
+  CylinderGeometry,
+  DirectionalLight,
+  DoubleSide,
+  EdgesGeometry,
+  Group,
+  HemisphereLight,
+  InstancedMesh,
+  Line,
+  LineBasicMaterial,
+  LineSegments,
+  Matrix4,
+  Mesh,
+  MeshLambertMaterial,
+  MeshStandardMaterial,
+  PerspectiveCamera,
+  Quaternion,
+  Scene,
+  SphereGeometry,
+  Vector3,
+  WebGLRenderer,
+} from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+
+import { decodeFloat32, decodeUint32, focusBounds } from './data.js';
+
+const UP = new Vector3(0, 1, 0);
+
+/** True when this browser can make a WebGL 2 context (three.js needs one). */
+export function webglAvailable() {
+  try {
+    const canvas = document.createElement('canvas');
+    return !!canvas.getContext('webgl2');
+  } catch (error) {
+    return false;
+  }
+}
+
+// Places a unit cylinder (radius 1, height 1 along y) between a and b with the given radius.
+function placeCylinder(mesh, a, b, radius) {
+  const dir = new Vector3().subVectors(b, a);
+  const length = dir.length();
+  if (length < 1e-9) {
+    mesh.visible = false;
+    return;
+  }
+  mesh.visible = true;
+  mesh.position.copy(a).addScaledVector(dir, 0.5);
+  mesh.quaternion.setFromUnitVectors(UP, dir.divideScalar(length));
+  mesh.scale.set(radius, length, radius);
+}
+
+const v3 = (p) => new Vector3(p[0], p[1], p[2]);
+
+function boxMatrix(box) {
+  const r = box.rotation;
+  const c = box.center;
+  return new Matrix4().set(
+    r[0][0], r[0][1], r[0][2], c[0],
+    r[1][0], r[1][1], r[1][2], c[1],
+    r[2][0], r[2][1], r[2][2], c[2],
+    0, 0, 0, 1,
+  );
+}
+
+function buildStructure(data) {
+  const group = new Group();
+  const material = new MeshStandardMaterial({ color: 0x9aa3ad, metalness: 0.2, roughness: 0.75 });
+  const edges = new LineBasicMaterial({ color: 0x3d4650 });
+  for (const box of data.boxes) {
+    const h = box.half_extents;
+    const geometry = new BoxGeometry(2 * h[0], 2 * h[1], 2 * h[2]);
+    const matrix = boxMatrix(box);
+    const mesh = new Mesh(geometry, material);
+    const outline = new LineSegments(new EdgesGeometry(geometry), edges);
+    for (const object of [mesh, outline]) {
+      object.matrixAutoUpdate = false;
+      object.matrix.copy(matrix);
+      group.add(object);
+    }
+  }
+  return group;
+}
+
+function buildEnvSpheres(data) {
+  const env = data.env_spheres;
+  const centres = decodeFloat32(env.centers_f32);
+  const count = Math.floor(centres.length / 3);
+  const geometry = new SphereGeometry(env.radius, 12, 8);
+  const material = new MeshLambertMaterial({ color: 0xe0a040 });
+  const mesh = new InstancedMesh(geometry, material, Math.max(count, 1));
+  mesh.count = count;
+  const m = new Matrix4();
+  for (let i = 0; i < count; ++i) {
+    m.makeTranslation(centres[3 * i], centres[3 * i + 1], centres[3 * i + 2]);
+    mesh.setMatrixAt(i, m);
+  }
+  mesh.instanceMatrix.needsUpdate = true;
+  mesh.computeBoundingSphere();
+  return { mesh, count };
+}
+
+function buildSurface(data) {
+  const surface = data.surface;
+  if (!surface) return null;
+  const geometry = new BufferGeometry();
+  geometry.setAttribute('position', new BufferAttribute(decodeFloat32(surface.vertices_f32), 3));
+  geometry.setIndex(new BufferAttribute(decodeUint32(surface.indices_u32), 1));
+  geometry.computeVertexNormals();
+  const material = new MeshStandardMaterial({
+    color: 0x4aa3df,
+    roughness: 0.6,
+    transparent: true,
+    opacity: 0.7,
+    side: DoubleSide,
+  });
+  const mesh = new Mesh(geometry, material);
+  mesh.visible = false;
+  return mesh;
+}
+
+// The path polyline, and per waypoint the nozzle direction: from the tip along the nozzle axis
+// for a solved pose, else (dashed colour) the ideal approach along -normal.
+function buildPath(data) {
+  const group = new Group();
+  const standoff = data.task.standoff || 0.1;
+  const points = data.waypoints.map((w) => v3(w.target));
+  if (points.length > 1) {
+    const line = new Line(
+      new BufferGeometry().setFromPoints(points),
+      new LineBasicMaterial({ color: 0x111827 }),
+    );
+    group.add(line);
+  }
+  const shafts = [];
+  const shaftColors = [];
+  const heads = new InstancedMesh(
+    new ConeGeometry(0.008, 0.025, 10),
+    new MeshLambertMaterial({ color: 0xffffff }),
+    Math.max(data.waypoints.length, 1),
+  );
+  heads.count = data.waypoints.length;
+  const ok = new Color(0x15803d);
+  const bad = new Color(0xdc2626);
+  const m = new Matrix4();
+  const q = new Quaternion();
+  const one = new Vector3(1, 1, 1);
+  data.waypoints.forEach((w, i) => {
+    let from;
+    let dir;
+    if (w.pose) {
+      from = v3(w.pose.tip);
+      dir = v3(w.pose.nozzle_axis).normalize();
+    } else {
+      dir = v3(w.normal).multiplyScalar(-1).normalize();
+      from = v3(w.target).addScaledVector(dir, -standoff);
+    }
+    const to = from.clone().addScaledVector(dir, standoff * 0.85);
+    shafts.push(from, to);
+    const color = w.solved ? ok : bad;
+    shaftColors.push(color.r, color.g, color.b, color.r, color.g, color.b);
+    q.setFromUnitVectors(UP, dir);
+    m.compose(to, q, one);
+    heads.setMatrixAt(i, m);
+    heads.setColorAt(i, color);
+  });
+  const shaftGeometry = new BufferGeometry().setFromPoints(shafts);
+  shaftGeometry.setAttribute('color', new BufferAttribute(new Float32Array(shaftColors), 3));
+  group.add(new LineSegments(shaftGeometry, new LineBasicMaterial({ vertexColors: true })));
+  heads.instanceMatrix.needsUpdate = true;
+  if (heads.instanceColor) heads.instanceColor.needsUpdate = true;
+  heads.computeBoundingSphere();
+  group.add(heads);
+  return group;
+}
+
+class RobotView {
+  constructor(data) {
+    this.group = new Group(); // shown while the waypoint has a pose
+    this.linksGroup = new Group(); // the 'robot' toggle
+    this.spheresGroup = new Group(); // the 'robot spheres' toggle
+    this.group.add(this.linksGroup, this.spheresGroup);
+    this.linkMaterial = new MeshStandardMaterial({ color: 0xf2f2f2, roughness: 0.5 });
+    this.jointMaterial = new MeshStandardMaterial({ color: 0x2563eb, roughness: 0.5 });
+    this.failedMaterial = new MeshStandardMaterial({ color: 0xdc2626, roughness: 0.5 });
+    const unitCylinder = new CylinderGeometry(1, 1, 1, 16);
+    const maxSkeleton = Math.max(
+      2,
+      ...data.waypoints.map((w) => (w.pose ? w.pose.skeleton.length : 0)),
+    );
+    this.links = [];
+    for (let i = 0; i < maxSkeleton - 1; ++i) {
+      const mesh = new Mesh(unitCylinder, this.linkMaterial);
+      this.links.push(mesh);
+      this.linksGroup.add(mesh);
+    }
+    this.joints = [];
+    for (let i = 0; i < data.robot.joints; ++i) {
+      const mesh = new Mesh(unitCylinder, this.jointMaterial);
+      this.joints.push(mesh);
+      this.linksGroup.add(mesh);
+    }
+    this.nozzle = new Mesh(unitCylinder, new MeshStandardMaterial({ color: 0x374151 }));
+    this.linksGroup.add(this.nozzle);
+    const base = data.robot.base;
+    const pedestal = new Mesh(unitCylinder, new MeshStandardMaterial({ color: 0x6b7280 }));
+    placeCylinder(pedestal, v3(base).add(new Vector3(0, 0, -0.06)), v3(base), 0.16);
+    this.linksGroup.add(pedestal);
+    this.spheres = data.robot.spheres.map((s, i) => {
+      const hue = (0.58 + 0.13 * i) % 1;
+      const material = new MeshStandardMaterial({
+        color: new Color().setHSL(hue, 0.7, 0.55),
+        transparent: true,
+        opacity: 0.28,
+        depthWrite: false,
+      });
+      const mesh = new Mesh(new SphereGeometry(s.radius, 32, 20), material);
+      this.spheresGroup.add(mesh);
+      return mesh;
+    });
+  }
+
+  /** Shows the robot at waypoint w (hidden when it has no joint vector). */
+  show(w) {
+    const pose = w.pose;
+    this.group.visible = !!pose;
+    if (!pose) return;
+    const material = w.solved ? this.linkMaterial : this.failedMaterial;
+    const skeleton = pose.skeleton.map(v3);
+    this.links.forEach((mesh, i) => {
+      mesh.material = material;
+      if (i + 1 < skeleton.length) {
+        placeCylinder(mesh, skeleton[i], skeleton[i + 1], 0.035);
+      } else {
+        mesh.visible = false;
+      }
+    });
+    this.joints.forEach((mesh, i) => {
+      const joint = pose.joints[i];
+      if (!joint) {
+        mesh.visible = false;
+        return;
+      }
+      const p = v3(joint.position);
+      const a = v3(joint.axis).multiplyScalar(0.055);
+      placeCylinder(mesh, p.clone().sub(a), p.clone().add(a), 0.05);
+    });
+    placeCylinder(this.nozzle, v3(pose.flange), v3(pose.tip), 0.014);
+    this.spheres.forEach((mesh, i) => {
+      const c = pose.spheres[i];
+      mesh.visible = !!c;
+      if (c) mesh.position.set(c[0], c[1], c[2]);
+    });
+  }
+}
+
+/**
+ * Builds the WebGL view in `container`. Returns {setWaypoint(i), setVisible(name, on), envCount,
+ * kind: 'webgl2', whenRendered(): Promise resolved after the first frame}.
+ */
+export function createView3d(container, data) {
+  const renderer = new WebGLRenderer({ antialias: true });
+  renderer.setPixelRatio(window.devicePixelRatio || 1);
+  renderer.setClearColor(0xf4f6f8);
+  container.appendChild(renderer.domElement);
+
+  const scene = new Scene();
+  scene.add(new HemisphereLight(0xffffff, 0x8090a0, 1.6));
+  scene.add(new AmbientLight(0xffffff, 0.35));
+  const sun = new DirectionalLight(0xffffff, 2.0);
+  sun.position.set(-3, -2, 5);
+  scene.add(sun);
+
+  const layers = {};
+  layers.structure = buildStructure(data);
+  const env = buildEnvSpheres(data);
+  layers.env = env.mesh;
+  layers.surface = buildSurface(data);
+  layers.path = buildPath(data);
+  const robot = new RobotView(data);
+  layers.robot = robot.linksGroup;
+  layers['robot-spheres'] = robot.spheresGroup;
+  for (const name of ['structure', 'env', 'surface', 'path']) {
+    if (layers[name]) scene.add(layers[name]);
+  }
+  scene.add(robot.group);
+  const marker = new Mesh(
+    new SphereGeometry(0.012, 16, 12),
+    new MeshStandardMaterial({ color: 0x111827 }),
+  );
+  scene.add(marker);
+
+  // Camera: frame the robot and the path, from the -x, -y side, a little above.
+  const { min, max } = focusBounds(data);
+  const centre = new Vector3((min[0] + max[0]) / 2, (min[1] + max[1]) / 2, (min[2] + max[2]) / 2);
+  const radius = Math.max(0.3, new Vector3(max[0] - min[0], max[1] - min[1], max[2] - min[2]).length() / 2);
+  const camera = new PerspectiveCamera(40, 1, 0.01, 100);
+  camera.up.set(0, 0, 1);
+  const distance = (radius / Math.sin((20 * Math.PI) / 180)) * 1.05;
+  const direction = new Vector3(-0.86, -0.42, 0.28).normalize();
+  camera.position.copy(centre).addScaledVector(direction, distance);
+  camera.near = distance / 200;
+  camera.far = distance * 20;
+  const controls = new OrbitControls(camera, renderer.domElement);
+  controls.target.copy(centre);
+  controls.update();
+
+  let pending = false;
+  let rendered = false;
+  const waiting = [];
+  const render = () => {
+    if (pending) return;
+    pending = true;
+    requestAnimationFrame(() => {
+      pending = false;
+      renderer.render(scene, camera);
+      if (!rendered) {
+        rendered = true;
+        waiting.splice(0).forEach((resolve) => resolve());
+      }
+    });
+  };
+  const resize = () => {
+    const width = Math.max(1, container.clientWidth);
+    const height = Math.max(1, container.clientHeight);
+    renderer.setSize(width, height);
+    camera.aspect = width / height;
+    camera.updateProjectionMatrix();
+    render();
+  };
+  controls.addEventListener('change', render);
+  new ResizeObserver(resize).observe(container);
+  resize();
+
+  return {
+    kind: 'webgl2',
+    envCount: env.count,
+    hasSurface: !!layers.surface,
+    setWaypoint(i) {
+      const w = data.waypoints[i];
+      if (!w) return;
+      robot.show(w);
+      marker.position.set(w.target[0], w.target[1], w.target[2]);
+      render();
+    },
+    setVisible(name, on) {
+      const object = layers[name];
+      if (!object) return;
+      object.visible = on;
+      render();
+    },
+    whenRendered() {
+      return rendered ? Promise.resolve() : new Promise((resolve) => waiting.push(resolve));
+    },
+  };
+}

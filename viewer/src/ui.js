@@ -1,0 +1,89 @@
+// The page's controls: waypoint slider and play button, layer toggles, the current-waypoint table
+// and the cursors of the two Fig. 8 plots (inline SVG written by the C++ report).
+
+const fmt = (v, digits) => (v === null || v === undefined ? '-' : Number(v).toFixed(digits));
+
+function cell(row, tag, text, className) {
+  const element = document.createElement(tag);
+  element.textContent = text;
+  if (className) element.className = className;
+  row.appendChild(element);
+}
+
+/** Fills the current-waypoint table. */
+export function fillWaypointTable(table, data, i) {
+  const w = data.waypoints[i];
+  table.replaceChildren();
+  const add = (key, value, className) => {
+    const row = table.insertRow();
+    cell(row, 'th', key);
+    cell(row, 'td', value, className);
+  };
+  add('status', w.solved ? 'solved and verified' : `FAILED: ${w.failure || 'no pose'}`, w.solved ? 'sg-ok' : 'sg-bad');
+  add('target (m)', w.target.map((v) => fmt(v, 3)).join(', '));
+  add('normal', w.normal.map((v) => fmt(v, 2)).join(', '));
+  w.q_deg.forEach((q, j) => add(`q${j + 1} (deg)`, w.solved ? fmt(q, 1) : `${fmt(q, 1)} (last iterate)`));
+  w.d.forEach((d, k) => {
+    const label = data.distance_labels[k] || `d${k + 1}`;
+    add(`${label} (m)`, fmt(d, 4), d !== null && d <= 0 ? 'sg-bad' : '');
+  });
+}
+
+/** Moves the dashed cursor of every plot to waypoint i (0-based); clicks on a plot call pick(i). */
+export function setupPlots(root, count, pick) {
+  const plots = [...root.querySelectorAll('svg[data-count]')];
+  for (const svg of plots) {
+    const first = Number(svg.dataset.xFirst);
+    const last = Number(svg.dataset.xLast);
+    svg.style.cursor = 'crosshair';
+    svg.addEventListener('click', (event) => {
+      const matrix = svg.getScreenCTM();
+      if (!matrix || count < 1) return;
+      const point = new DOMPoint(event.clientX, event.clientY).matrixTransform(matrix.inverse());
+      const t = count > 1 ? (point.x - first) / (last - first) : 0;
+      pick(Math.min(count - 1, Math.max(0, Math.round(t * (count - 1)))));
+    });
+  }
+  return (i) => {
+    for (const svg of plots) {
+      const first = Number(svg.dataset.xFirst);
+      const last = Number(svg.dataset.xLast);
+      const x = count > 1 ? first + (i / (count - 1)) * (last - first) : (first + last) / 2;
+      const cursor = svg.querySelector('.sg-cursor');
+      if (cursor) {
+        cursor.setAttribute('x1', x.toFixed(1));
+        cursor.setAttribute('x2', x.toFixed(1));
+      }
+    }
+  };
+}
+
+/** Play/pause through the waypoints, one every `stepMs`; stops at the last one. */
+export function setupPlayer(button, count, getCurrent, setCurrent, stepMs = 120) {
+  let timer = null;
+  const label = () => {
+    button.textContent = timer ? '\u23F8 Pause' : '\u25B6 Play';
+  };
+  const stop = () => {
+    if (timer) clearInterval(timer);
+    timer = null;
+    label();
+  };
+  button.addEventListener('click', () => {
+    if (timer) {
+      stop();
+      return;
+    }
+    if (getCurrent() >= count - 1) setCurrent(0);
+    timer = setInterval(() => {
+      const next = getCurrent() + 1;
+      if (next >= count) {
+        stop();
+        return;
+      }
+      setCurrent(next);
+    }, stepMs);
+    label();
+  });
+  return { stop, playing: () => timer !== null };
+}
