@@ -12,11 +12,11 @@ namespace sphereguard::peer {
 namespace {
 
 // Faces of the default bridge (DESIGN.md section 6, scenes/bridge.yaml), metres.
-constexpr double kWebFace = 0.694;       // inner web faces at y = +-0.694 (web 0.012 at +-0.70)
-constexpr double kFlangeTip = 0.55;      // bottom flange y in [0.55, 0.85] (mirrored for the left)
-constexpr double kFlangeTop = 0.52;      // bottom flange z in [0.50, 0.52]
+constexpr double kWebFace = 0.694;   // inner web faces at y = +-0.694 (web 0.012 at +-0.70)
+constexpr double kFlangeTip = 0.55;  // bottom flange y in [0.55, 0.85] (mirrored for the left)
+constexpr double kFlangeTop = 0.52;  // bottom flange z in [0.50, 0.52]
 constexpr double kFlangeBottom = 0.50;
-constexpr double kDeckBottom = 1.10;     // deck underside; top flanges end there at |y| >= 0.55
+constexpr double kDeckBottom = 1.10;  // deck underside; top flanges end there at |y| >= 0.55
 constexpr double kDeg = M_PI / 180.0;
 
 std::string format(const char* pattern, double a, double b = 0.0) {
@@ -102,9 +102,8 @@ SolvedPath solve_bench_path(const PoseProblem& problem, const BenchPath& path,
   const auto start = std::chrono::steady_clock::now();
   const TrackResult track = track_path(problem, waypoints, path.start, options);
   SolvedPath solved;
-  solved.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
-                                                              start)
-                        .count();
+  solved.solve_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   solved.name = path.name;
   solved.waypoints = static_cast<int>(waypoints.size());
   solved.solved = track.solved;

@@ -33,7 +33,7 @@ struct SolvedPath {
   std::string name;
   int waypoints = 0;
   int solved = 0;
-  bool collision_free = false;               ///< every waypoint solved, every segment certified
+  bool collision_free = false;                  ///< every waypoint solved, every segment certified
   std::vector<Eigen::VectorXd> configurations;  ///< q of each solved waypoint, in path order (rad)
   double solve_ms = 0.0;
 };

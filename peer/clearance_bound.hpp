@@ -35,9 +35,9 @@ inline ClearanceInterval sphere_clearance_interval(double exact_clearance, doubl
                                                    double env_radius, double covering_radius,
                                                    double tolerance) {
   const double h = exact_clearance + robot_radius;
-  return {exact_clearance - env_radius - tolerance,
-          std::sqrt(h * h + covering_radius * covering_radius) - robot_radius - env_radius +
-              tolerance};
+  return {
+      exact_clearance - env_radius - tolerance,
+      std::sqrt(h * h + covering_radius * covering_radius) - robot_radius - env_radius + tolerance};
 }
 
 /// rho of the bound: the largest face or edge covering radius measured (m).

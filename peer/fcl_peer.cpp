@@ -53,7 +53,9 @@ void place(std::vector<std::unique_ptr<Object>>& bodies, std::span<const Vec3> p
 
 }  // namespace
 
-const char* fcl_version() { return FCL_VERSION; }
+const char* fcl_version() {
+  return FCL_VERSION;
+}
 
 TriangleSoup structure_triangles(const Structure& structure) {
   // Corner k of a box: signs (bit 0: x, bit 1: y, bit 2: z); two triangles per face, wound
@@ -121,8 +123,8 @@ FclMeshPeer::FclMeshPeer(const Structure& structure, std::span<const double> sph
   triangles.reserve(soup.triangles.size());
   for (const auto& t : soup.triangles) triangles.emplace_back(t[0], t[1], t[2]);
   impl_->mesh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-  if (impl_->mesh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(points.size())) !=
-          fcl::BVH_OK ||
+  if (impl_->mesh->beginModel(static_cast<int>(triangles.size()),
+                              static_cast<int>(points.size())) != fcl::BVH_OK ||
       impl_->mesh->addSubModel(points, triangles) != fcl::BVH_OK ||
       impl_->mesh->endModel() != fcl::BVH_OK) {
     throw std::runtime_error("FCL peer: building the BVHModel<OBBRSS> failed");
@@ -140,7 +142,9 @@ FclMeshPeer::FclMeshPeer(const Structure& structure, std::span<const double> sph
 
 FclMeshPeer::~FclMeshPeer() = default;
 
-std::size_t FclMeshPeer::triangle_count() const noexcept { return impl_->triangles; }
+std::size_t FclMeshPeer::triangle_count() const noexcept {
+  return impl_->triangles;
+}
 
 bool FclMeshPeer::query_spheres(std::span<const Vec3> p_W, std::span<double> distances) {
   check_sizes(p_W.size(), impl_->spheres.size(), distances.size(), "FCL peer spheres");
@@ -155,6 +159,14 @@ bool FclMeshPeer::query_capsules(std::span<const RigidPose> X_WC, std::span<doub
     impl_->capsules[i]->computeAABB();
   }
   return impl_->query(impl_->capsules, distances);
+}
+
+bool FclMeshPeer::sphere_collides(std::size_t i) {
+  return impl_->collides_with_mesh(*impl_->spheres.at(i));
+}
+
+bool FclMeshPeer::capsule_collides(std::size_t i) {
+  return impl_->collides_with_mesh(*impl_->capsules.at(i));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -188,7 +200,9 @@ FclSpherePeer::FclSpherePeer(const SphereSet& environment, std::span<const doubl
 
 FclSpherePeer::~FclSpherePeer() = default;
 
-std::size_t FclSpherePeer::size() const noexcept { return impl_->environment.size(); }
+std::size_t FclSpherePeer::size() const noexcept {
+  return impl_->environment.size();
+}
 
 bool FclSpherePeer::query_spheres(std::span<const Vec3> p_W, std::span<double> distances) {
   Impl& m = *impl_;
@@ -197,8 +211,7 @@ bool FclSpherePeer::query_spheres(std::span<const Vec3> p_W, std::span<double> d
   for (std::size_t i = 0; i < m.spheres.size(); ++i) {
     m.distance_data.result.clear();
     m.distance_data.done = false;
-    m.manager.distance(m.spheres[i].get(), &m.distance_data,
-                       fcl::DefaultDistanceFunction<double>);
+    m.manager.distance(m.spheres[i].get(), &m.distance_data, fcl::DefaultDistanceFunction<double>);
     distances[i] = m.distance_data.result.min_distance;
   }
   for (const auto& body : m.spheres) {

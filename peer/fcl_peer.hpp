@@ -43,8 +43,10 @@ struct CapsuleShape {
 };
 
 /// Methods (b) and (d): the structure as one fcl::BVHModel<fcl::OBBRSSd> (PQP's method), queried
-/// with fcl::distance and fcl::collide by FCL spheres and capsules. Distances of colliding bodies
-/// are FCL's (-1 for a body that penetrates the mesh). Not thread-safe (one per thread).
+/// with fcl::distance and fcl::collide by FCL spheres and capsules. FCL 0.7 gives no meaningful
+/// distance for a body that intersects a triangle (ShapeMeshDistanceTraversalNode::leafTesting
+/// keeps an uninitialised value when the narrow phase reports contact), so a distance counts only
+/// for a body that does not collide: sphere_collides / capsule_collides tell. Not thread-safe.
 class FclMeshPeer {
  public:
   /// sphere_radii: the robot spheres (m, > 0); capsules: the link capsules (m, > 0).
@@ -63,6 +65,10 @@ class FclMeshPeer {
 
   /// (d): the same with the capsules posed by X_WC (one per capsule).
   bool query_capsules(std::span<const RigidPose> X_WC, std::span<double> distances);
+
+  /// Whether sphere (capsule) i, at its pose of the last query, touches the mesh on its own.
+  bool sphere_collides(std::size_t i);
+  bool capsule_collides(std::size_t i);
 
  private:
   struct Impl;
@@ -83,8 +89,8 @@ class FclSpherePeer {
   std::size_t size() const noexcept;
 
   /// Poses the robot spheres at p_W, writes each one's clearance to its nearest environment
-  /// sphere into `distances` (manager distance), then runs the manager's collide per sphere until
-  /// the first contact. Returns the collision verdict.
+  /// sphere into `distances` (manager distance; FCL reports -1 for overlapping spheres), then runs
+  /// the manager's collide per sphere until the first contact. Returns the collision verdict.
   bool query_spheres(std::span<const Vec3> p_W, std::span<double> distances);
 
  private:

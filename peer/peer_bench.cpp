@@ -48,7 +48,9 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-double reduction_pct(double ours, double theirs) { return 100.0 * (1.0 - ours / theirs); }
+double reduction_pct(double ours, double theirs) {
+  return 100.0 * (1.0 - ours / theirs);
+}
 
 std::string read_first_line(const char* path) {
   std::ifstream in(path);
@@ -103,8 +105,7 @@ class PoseMaker {
  public:
   PoseMaker(const RobotModel& model, const RobotSpheres& spheres,
             const std::vector<LinkCapsule>& capsules)
-      : model_(model), spheres_(spheres), capsules_(capsules),
-        data_(make_kinematics_data(model)) {}
+      : model_(model), spheres_(spheres), capsules_(capsules), data_(make_kinematics_data(model)) {}
 
   void make(const Eigen::VectorXd& q, RobotPoses& out) {
     forward_kinematics(model_, q, data_);
@@ -158,8 +159,13 @@ struct Methods {
 
   Methods(const SphereIndex& i, FclMeshPeer& m, FclSpherePeer& s, std::size_t n_spheres,
           std::size_t n_capsules)
-      : index(i), mesh(m), spheres(s), sg_out(n_spheres), mesh_out(n_spheres),
-        spheres_out(n_spheres), capsules_out(n_capsules) {}
+      : index(i),
+        mesh(m),
+        spheres(s),
+        sg_out(n_spheres),
+        mesh_out(n_spheres),
+        spheres_out(n_spheres),
+        capsules_out(n_capsules) {}
 
   bool sphereguard(const RobotPoses& p) {
     distance_into(index, p.bodies, distance_request, sg_out);
@@ -170,16 +176,36 @@ struct Methods {
   bool fcl_capsules(const RobotPoses& p) { return mesh.query_capsules(p.capsules, capsules_out); }
   bool run(int method, const RobotPoses& p) {
     switch (method) {
-      case 0: return sphereguard(p);
-      case 1: return fcl_mesh(p);
-      case 2: return fcl_spheres(p);
-      default: return fcl_capsules(p);
+      case 0:
+        return sphereguard(p);
+      case 1:
+        return fcl_mesh(p);
+      case 2:
+        return fcl_spheres(p);
+      default:
+        return fcl_capsules(p);
     }
   }
 };
 
+// Some sphere is within kBorderline of contact: there either verdict is right.
+bool borderline(std::span<const SphereClearance> clearances) {
+  return std::any_of(clearances.begin(), clearances.end(),
+                     [](const SphereClearance& c) { return std::abs(c.clearance) <= kBorderline; });
+}
+
+// Whether p_W lies inside one of the structure's boxes (a mesh is only a surface: FCL sees no
+// contact for a sphere wholly inside a box, and the bound speaks of centres outside the solid).
+bool inside_structure(const Structure& structure, const Vec3& p_W) {
+  for (const Box& box : structure.boxes) {
+    const Vec3 p_B = box.rotation.transpose() * (p_W - box.center);
+    if ((p_B.cwiseAbs() - box.half_extents).maxCoeff() < 0.0) return true;
+  }
+  return false;
+}
+
 void compare_answers(Methods& m, const RobotPoses& p, const RobotSpheres& robot,
-                     Agreement& a) {
+                     const Structure& structure, Agreement& a) {
   const bool sg = m.sphereguard(p), mesh = m.fcl_mesh(p), spheres = m.fcl_spheres(p),
              capsules = m.fcl_capsules(p);
   ++a.configurations;
@@ -187,7 +213,7 @@ void compare_answers(Methods& m, const RobotPoses& p, const RobotSpheres& robot,
   a.collisions_fcl_mesh += mesh;
   a.collisions_fcl_spheres += spheres;
   a.collisions_fcl_capsules += capsules;
-  a.verdicts_equal_sg_fcl_spheres += sg == spheres;
+  a.verdicts_equal_sg_fcl_spheres += sg == spheres || borderline(m.sg_out);
   a.verdicts_equal_sg_fcl_mesh += sg == mesh;
   a.verdicts_equal_capsules_mesh += capsules == mesh;
   a.sg_only_collisions += sg && !mesh;
@@ -195,22 +221,32 @@ void compare_answers(Methods& m, const RobotPoses& p, const RobotSpheres& robot,
   for (std::size_t i = 0; i < p.bodies.size(); ++i) {
     ++a.sphere_queries;
     const double d_s = m.sg_out[i].clearance, d_c = m.spheres_out[i], D = m.mesh_out[i];
-    a.max_abs_diff_sg_fcl_spheres_m = std::max(a.max_abs_diff_sg_fcl_spheres_m, std::abs(d_s - d_c));
     a.min_sphere_clearance_m = std::min(a.min_sphere_clearance_m, d_s);
-    a.min_exact_clearance_m = std::min(a.min_exact_clearance_m, D);
-    if (D > 0.0) {  // the bound speaks of spheres outside the solid
-      const double r = robot.spheres[i].radius;
-      const ClearanceInterval bound = sphere_clearance_interval(
-          D, r, a.env_radius_m, a.covering_radius_m, a.tolerance_m);
-      const double excess = d_s - (D - a.env_radius_m);
-      a.min_excess_m = std::min(a.min_excess_m, excess);
-      a.max_excess_m = std::max(a.max_excess_m, excess);
-      a.max_allowed_excess_m = std::max(a.max_allowed_excess_m, bound.upper - (D - a.env_radius_m));
-      a.bound_violations += !bound.contains(d_s);
+    // FCL reports -1 for overlapping spheres: compare values where both are apart, signs else.
+    if (d_s > kBorderline || d_c >= 0.0) {
+      a.max_abs_diff_sg_fcl_spheres_m =
+          std::max(a.max_abs_diff_sg_fcl_spheres_m, std::abs(d_s - d_c));
     }
+    if (inside_structure(structure, p.centres[i])) {
+      ++a.centres_inside_solid;
+      continue;
+    }
+    if (m.mesh.sphere_collides(i)) continue;  // FCL's mesh distance means nothing there
+    a.min_exact_clearance_m = std::min(a.min_exact_clearance_m, D);
+    const double r = robot.spheres[i].radius;
+    const ClearanceInterval bound =
+        sphere_clearance_interval(D, r, a.env_radius_m, a.covering_radius_m, a.tolerance_m);
+    const double excess = d_s - (D - a.env_radius_m);
+    ++a.bound_checks;
+    a.min_excess_m = std::min(a.min_excess_m, excess);
+    a.max_excess_m = std::max(a.max_excess_m, excess);
+    a.max_allowed_excess_m = std::max(a.max_allowed_excess_m, bound.upper - (D - a.env_radius_m));
+    a.bound_violations += !bound.contains(d_s);
   }
-  for (const double d : m.capsules_out) {
-    a.min_capsule_clearance_m = std::min(a.min_capsule_clearance_m, d);
+  for (std::size_t i = 0; i < m.capsules_out.size(); ++i) {
+    if (!m.mesh.capsule_collides(i)) {
+      a.min_capsule_clearance_m = std::min(a.min_capsule_clearance_m, m.capsules_out[i]);
+    }
   }
 }
 
@@ -261,8 +297,9 @@ PlateField plate_field(std::size_t target, std::size_t spheres_per_plate) {
     const std::size_t stack = i / kStack, level = i % kStack;
     PlateSpec plate;
     plate.name = "plate" + std::to_string(i);
-    plate.center = Vec3(pitch * static_cast<double>(stack % grid),
-                        pitch * static_cast<double>(stack / grid), 0.6 * static_cast<double>(level));
+    plate.center =
+        Vec3(pitch * static_cast<double>(stack % grid), pitch * static_cast<double>(stack / grid),
+             0.6 * static_cast<double>(level));
     plate.size_x = plate.size_y = field.side;
     plate.thickness = 0.01;
     add_plate(field.structure, plate);
@@ -325,7 +362,7 @@ ScalingRow scaling_row(std::size_t target, std::size_t per_plate, const RobotSph
     sink = sink + hits;
   }
   row.sphereguard_us = median(sg_times);
-  if (row.env_spheres > fcl_max) return row;
+  if (target > fcl_max) return row;  // the nominal size: 10^5 plates hold 100044 spheres
 
   if (options.progress) {
     options.progress("  building FCL broadphase over " + std::to_string(row.env_spheres) +
@@ -343,9 +380,12 @@ ScalingRow scaling_row(std::size_t target, std::size_t per_plate, const RobotSph
   std::vector<double> fcl_out(radii.size()), fcl_times;
   for (const RobotPoses& p : poses) {  // answers (untimed) and warm-up
     const bool a = sg(p), c = fcl.query_spheres(p.centres, fcl_out);
-    row.verdicts_equal += a == c;
+    row.verdicts_equal += a == c || borderline(sg_out);
     for (std::size_t i = 0; i < radii.size(); ++i) {
-      row.max_abs_diff_m = std::max(row.max_abs_diff_m, std::abs(sg_out[i].clearance - fcl_out[i]));
+      if (sg_out[i].clearance > kBorderline || fcl_out[i] >= 0.0) {  // FCL: -1 when overlapping
+        row.max_abs_diff_m =
+            std::max(row.max_abs_diff_m, std::abs(sg_out[i].clearance - fcl_out[i]));
+      }
     }
   }
   for (int pass = 0; pass < passes; ++pass) {
@@ -390,12 +430,10 @@ BenchReport run_peer_benchmark(const BenchOptions& options) {
   report.machine = machine_info();
   const std::size_t max_env =
       options.max_env_spheres > 0 ? options.max_env_spheres : (options.quick ? 100000 : 10000000);
-  const std::size_t fcl_max = options.fcl_max_env_spheres > 0
-                                  ? options.fcl_max_env_spheres
-                                  : (options.quick ? 100000 : 1000000);
-  const std::size_t batch_n = options.batch_configurations > 0
-                                  ? options.batch_configurations
-                                  : (options.quick ? 100000 : 1000000);
+  const std::size_t fcl_max = options.fcl_max_env_spheres > 0 ? options.fcl_max_env_spheres
+                                                              : (options.quick ? 100000 : 1000000);
+  const std::size_t batch_n = options.batch_configurations > 0 ? options.batch_configurations
+                                                               : (options.quick ? 100000 : 1000000);
 
   // The default bridge: environment spheres, the paper's robot spheres, the certificate.
   say("spherizing the default bridge and solving its A-F path");
@@ -403,8 +441,8 @@ BenchReport run_peer_benchmark(const BenchOptions& options) {
   const BridgeRun bridge = run_bridge_job(scene, {});
   const RobotModel& robot = scene.robot.model;
   const std::vector<LinkCapsule> capsules = denso_link_capsules();
-  const PoseProblem problem{robot, bridge.spheres, bridge.environment, scene.task.weights,
-                            scene.task.tolerances, 1.0};
+  const PoseProblem problem{
+      robot, bridge.spheres, bridge.environment, scene.task.weights, scene.task.tolerances, 1.0};
   TrackOptions track;
   track.standoff = scene.task.standoff;
   track.cone = scene.task.cone;
@@ -416,9 +454,9 @@ BenchReport run_peer_benchmark(const BenchOptions& options) {
   std::vector<SolvedPath> solved;
   for (const BenchPath& path : random_bridge_paths(options.seed)) {
     solved.push_back(solve_bench_path(problem, path, track));
-    say("path " + std::to_string(solved.size()) + " (" + path.name + "): " +
-        std::to_string(solved.back().solved) + "/" + std::to_string(solved.back().waypoints) +
-        " waypoints solved");
+    say("path " + std::to_string(solved.size()) + " (" + path.name +
+        "): " + std::to_string(solved.back().solved) + "/" +
+        std::to_string(solved.back().waypoints) + " waypoints solved");
   }
 
   // The peers.
@@ -453,7 +491,9 @@ BenchReport run_peer_benchmark(const BenchOptions& options) {
     row.configurations = s.configurations.size();
     std::vector<RobotPoses> poses(s.configurations.size());
     for (std::size_t c = 0; c < poses.size(); ++c) maker.make(s.configurations[c], poses[c]);
-    for (const RobotPoses& p : poses) compare_answers(methods, p, bridge.spheres, agreement);
+    for (const RobotPoses& p : poses) {
+      compare_answers(methods, p, bridge.spheres, scene.structure, agreement);
+    }
     if (!poses.empty()) {
       const std::array<double, 4> t = time_methods(methods, poses, report.repetitions);
       row.sphereguard_us = t[0];
@@ -505,7 +545,8 @@ BenchReport run_peer_benchmark(const BenchOptions& options) {
 
   // Batch throughput on random configurations of the whole joint range.
   {
-    say("batch: " + std::to_string(batch_n) + " random configurations, collide_batch on 1 and 2 threads");
+    say("batch: " + std::to_string(batch_n) +
+        " random configurations, collide_batch on 1 and 2 threads");
     std::mt19937 rng(options.seed + 7);
     KinematicsData data = make_kinematics_data(robot);
     std::vector<Vec3> centres;
@@ -514,7 +555,8 @@ BenchReport run_peer_benchmark(const BenchOptions& options) {
     Eigen::VectorXd q(robot.num_joints());
     for (std::size_t c = 0; c < batch_n; ++c) {
       for (int j = 0; j < robot.num_joints(); ++j) {
-        q[j] = std::uniform_real_distribution<double>(robot.joints[j].min, robot.joints[j].max)(rng);
+        q[j] =
+            std::uniform_real_distribution<double>(robot.joints[j].min, robot.joints[j].max)(rng);
       }
       forward_kinematics(robot, q, data);
       sphere_centres(bridge.spheres, data, centres);
@@ -582,8 +624,8 @@ std::string report_text(const BenchReport& r) {
   add("Table 2: total time per path (us); reduction = 100 (1 - sphereguard / FCL)\n");
   add("  (a) sphereguard, (b) FCL spheres vs mesh (PQP's method), (c) FCL spheres vs env spheres\n"
       "  (broadphase), (d) FCL capsules vs mesh\n");
-  add("%-4s %-44s %7s %11s %11s %11s %11s %8s %8s %8s\n", "path", "cleans", "configs",
-      "FCL (b)", "FCL (c)", "FCL (d)", "sg (a)", "vs (b)", "vs (c)", "vs (d)");
+  add("%-4s %-44s %7s %11s %11s %11s %11s %8s %8s %8s\n", "path", "cleans", "configs", "FCL (b)",
+      "FCL (c)", "FCL (d)", "sg (a)", "vs (b)", "vs (c)", "vs (d)");
   for (const PathRow& p : r.paths) {
     add("%-4d %-44s %3zu/%-3d %11.1f %11.1f %11.1f %11.1f %7.2f%% %7.2f%% %7.2f%%\n", p.path,
         p.name.c_str(), p.configurations, p.waypoints, p.fcl_mesh_us, p.fcl_spheres_us,
@@ -598,16 +640,18 @@ std::string report_text(const BenchReport& r) {
       r.mean_reduction_vs_fcl_spheres_pct >= 95.0 ? "met" : "NOT met");
 
   const Agreement& a = r.agreement;
-  add("Answers over %zu configurations (%zu sphere queries):\n", a.configurations, a.sphere_queries);
+  add("Answers over %zu configurations (%zu sphere queries):\n", a.configurations,
+      a.sphere_queries);
   add("  collisions: (a) %zu, (b) %zu, (c) %zu, (d) %zu; verdicts equal: (a)=(c) %zu, (a)=(b) %zu,"
       " (d)=(b) %zu\n",
       a.collisions_sphereguard, a.collisions_fcl_mesh, a.collisions_fcl_spheres,
       a.collisions_fcl_capsules, a.verdicts_equal_sg_fcl_spheres, a.verdicts_equal_sg_fcl_mesh,
       a.verdicts_equal_capsules_mesh);
   add("  (a) vs (c), same spheres: max |difference| %.2e m\n", a.max_abs_diff_sg_fcl_spheres_m);
-  add("  (a) vs (b), sphere set vs exact mesh: d_s - (D - R) in [%.2f, %.2f] mm, allowed [0, %.2f] mm"
-      " (rho = %.2f mm), %zu outside the bound\n",
-      1e3 * a.min_excess_m, 1e3 * a.max_excess_m, 1e3 * a.max_allowed_excess_m,
+  add("  (a) vs (b), sphere set vs exact mesh (%zu spheres): d_s - (D - R) in [%.2f, %.2f] mm, "
+      "allowed"
+      " [0, %.2f] mm (rho = %.2f mm), %zu outside the bound\n",
+      a.bound_checks, 1e3 * a.min_excess_m, 1e3 * a.max_excess_m, 1e3 * a.max_allowed_excess_m,
       1e3 * a.covering_radius_m, a.bound_violations);
   add("  smallest clearance: (a) %.1f mm, (b) exact %.1f mm, (d) capsules %.1f mm; certificate "
       "%.2f mm\n\n",
@@ -627,7 +671,8 @@ std::string report_text(const BenchReport& r) {
           "not run", s.spherize_ms + s.index_build_ms, "-", "-");
     }
   }
-  add("\nBatch: collide_batch of random configurations (whole joint range) on the default bridge\n");
+  add("\nBatch: collide_batch of random configurations (whole joint range) on the default "
+      "bridge\n");
   for (const BatchRow& b : r.batch) {
     add("  %d thread%s: %zu configurations in %.3f s = %.2f M configurations/s (%.1f%% collide)\n",
         b.threads, b.threads == 1 ? " " : "s", b.configurations, b.seconds,
@@ -644,64 +689,71 @@ std::string report_text(const BenchReport& r) {
 nlohmann::json report_json(const BenchReport& r) {
   nlohmann::json paths = nlohmann::json::array();
   for (const PathRow& p : r.paths) {
-    paths.push_back({{"path", p.path},
-                     {"name", p.name},
-                     {"waypoints", p.waypoints},
-                     {"solved", p.solved},
-                     {"collision_free", p.collision_free},
-                     {"configurations", p.configurations},
-                     {"solve_ms", p.solve_ms},
-                     {"fcl_mesh_us", number_or_null(p.fcl_mesh_us)},
-                     {"fcl_spheres_us", number_or_null(p.fcl_spheres_us)},
-                     {"fcl_capsules_us", number_or_null(p.fcl_capsules_us)},
-                     {"sphereguard_us", number_or_null(p.sphereguard_us)},
-                     {"reduction_vs_fcl_mesh_pct", number_or_null(p.reduction_vs_fcl_mesh_pct)},
-                     {"reduction_vs_fcl_spheres_pct", number_or_null(p.reduction_vs_fcl_spheres_pct)},
-                     {"reduction_vs_fcl_capsules_pct",
-                      number_or_null(p.reduction_vs_fcl_capsules_pct)}});
+    paths.push_back(
+        {{"path", p.path},
+         {"name", p.name},
+         {"waypoints", p.waypoints},
+         {"solved", p.solved},
+         {"collision_free", p.collision_free},
+         {"configurations", p.configurations},
+         {"solve_ms", p.solve_ms},
+         {"fcl_mesh_us", number_or_null(p.fcl_mesh_us)},
+         {"fcl_spheres_us", number_or_null(p.fcl_spheres_us)},
+         {"fcl_capsules_us", number_or_null(p.fcl_capsules_us)},
+         {"sphereguard_us", number_or_null(p.sphereguard_us)},
+         {"reduction_vs_fcl_mesh_pct", number_or_null(p.reduction_vs_fcl_mesh_pct)},
+         {"reduction_vs_fcl_spheres_pct", number_or_null(p.reduction_vs_fcl_spheres_pct)},
+         {"reduction_vs_fcl_capsules_pct", number_or_null(p.reduction_vs_fcl_capsules_pct)}});
   }
   const Agreement& a = r.agreement;
   nlohmann::json agreement = {
       {"configurations", a.configurations},
       {"sphere_queries", a.sphere_queries},
-      {"collisions", {{"sphereguard", a.collisions_sphereguard},
-                      {"fcl_mesh", a.collisions_fcl_mesh},
-                      {"fcl_spheres", a.collisions_fcl_spheres},
-                      {"fcl_capsules", a.collisions_fcl_capsules}}},
-      {"verdicts_equal", {{"sphereguard_vs_fcl_spheres", a.verdicts_equal_sg_fcl_spheres},
-                          {"sphereguard_vs_fcl_mesh", a.verdicts_equal_sg_fcl_mesh},
-                          {"fcl_capsules_vs_fcl_mesh", a.verdicts_equal_capsules_mesh}}},
+      {"collisions",
+       {{"sphereguard", a.collisions_sphereguard},
+        {"fcl_mesh", a.collisions_fcl_mesh},
+        {"fcl_spheres", a.collisions_fcl_spheres},
+        {"fcl_capsules", a.collisions_fcl_capsules}}},
+      {"verdicts_equal",
+       {{"sphereguard_vs_fcl_spheres", a.verdicts_equal_sg_fcl_spheres},
+        {"sphereguard_vs_fcl_mesh", a.verdicts_equal_sg_fcl_mesh},
+        {"fcl_capsules_vs_fcl_mesh", a.verdicts_equal_capsules_mesh}}},
       {"sphereguard_only_collisions", a.sg_only_collisions},
       {"mesh_only_collisions", a.mesh_only_collisions},
       {"max_abs_diff_sphereguard_vs_fcl_spheres_m", a.max_abs_diff_sg_fcl_spheres_m},
-      {"bound", {{"statement", "D - R - tol <= d_s <= sqrt((D + r)^2 + rho^2) - r - R + tol"},
-                 {"env_radius_m", a.env_radius_m},
-                 {"covering_radius_m", a.covering_radius_m},
-                 {"tolerance_m", a.tolerance_m},
-                 {"min_excess_m", number_or_null(a.min_excess_m)},
-                 {"max_excess_m", number_or_null(a.max_excess_m)},
-                 {"max_allowed_excess_m", a.max_allowed_excess_m},
-                 {"violations", a.bound_violations}}},
-      {"min_clearance_m", {{"sphereguard", number_or_null(a.min_sphere_clearance_m)},
-                           {"fcl_mesh_exact", number_or_null(a.min_exact_clearance_m)},
-                           {"fcl_capsules", number_or_null(a.min_capsule_clearance_m)},
-                           {"certificate_guaranteed", a.guaranteed_clearance_m}}},
+      {"bound",
+       {{"statement", "D - R - tol <= d_s <= sqrt((D + r)^2 + rho^2) - r - R + tol"},
+        {"env_radius_m", a.env_radius_m},
+        {"covering_radius_m", a.covering_radius_m},
+        {"tolerance_m", a.tolerance_m},
+        {"min_excess_m", number_or_null(a.min_excess_m)},
+        {"max_excess_m", number_or_null(a.max_excess_m)},
+        {"max_allowed_excess_m", a.max_allowed_excess_m},
+        {"checks", a.bound_checks},
+        {"violations", a.bound_violations}}},
+      {"robot_centres_inside_solid", a.centres_inside_solid},
+      {"min_clearance_m",
+       {{"sphereguard", number_or_null(a.min_sphere_clearance_m)},
+        {"fcl_mesh_exact", number_or_null(a.min_exact_clearance_m)},
+        {"fcl_capsules", number_or_null(a.min_capsule_clearance_m)},
+        {"certificate_guaranteed", a.guaranteed_clearance_m}}},
       {"answers_agree", r.answers_agree()}};
   nlohmann::json scaling = nlohmann::json::array();
   for (const ScalingRow& s : r.scaling) {
-    scaling.push_back({{"env_spheres", s.env_spheres},
-                       {"plates", s.plates},
-                       {"configurations", s.configurations},
-                       {"sphereguard_us", s.sphereguard_us},
-                       {"sphereguard_build_ms", s.spherize_ms + s.index_build_ms},
-                       {"fcl_spheres_us", s.fcl_measured ? nlohmann::json(s.fcl_spheres_us)
-                                                         : nlohmann::json(nullptr)},
-                       {"fcl_build_ms", s.fcl_measured ? nlohmann::json(s.fcl_build_ms)
-                                                       : nlohmann::json(nullptr)},
-                       {"fcl_bytes_per_sphere", s.fcl_measured ? nlohmann::json(s.fcl_bytes_per_sphere)
-                                                               : nlohmann::json(nullptr)},
-                       {"verdicts_equal", s.verdicts_equal},
-                       {"max_abs_diff_m", s.max_abs_diff_m}});
+    scaling.push_back(
+        {{"env_spheres", s.env_spheres},
+         {"plates", s.plates},
+         {"configurations", s.configurations},
+         {"sphereguard_us", s.sphereguard_us},
+         {"sphereguard_build_ms", s.spherize_ms + s.index_build_ms},
+         {"fcl_spheres_us",
+          s.fcl_measured ? nlohmann::json(s.fcl_spheres_us) : nlohmann::json(nullptr)},
+         {"fcl_build_ms",
+          s.fcl_measured ? nlohmann::json(s.fcl_build_ms) : nlohmann::json(nullptr)},
+         {"fcl_bytes_per_sphere",
+          s.fcl_measured ? nlohmann::json(s.fcl_bytes_per_sphere) : nlohmann::json(nullptr)},
+         {"verdicts_equal", s.verdicts_equal},
+         {"max_abs_diff_m", s.max_abs_diff_m}});
   }
   nlohmann::json batch = nlohmann::json::array();
   for (const BatchRow& b : r.batch) {
@@ -711,40 +763,44 @@ nlohmann::json report_json(const BenchReport& r) {
                      {"configurations_per_second", b.configurations_per_second},
                      {"collision_fraction", b.collision_fraction}});
   }
-  return {{"paths", paths},
-          {"mean_reduction_vs_fcl_mesh_pct", number_or_null(r.mean_reduction_vs_fcl_mesh_pct)},
-          {"mean_reduction_vs_fcl_spheres_pct", number_or_null(r.mean_reduction_vs_fcl_spheres_pct)},
-          {"mean_reduction_vs_fcl_capsules_pct",
-           number_or_null(r.mean_reduction_vs_fcl_capsules_pct)},
-          {"targets", {{"reduction_vs_fcl_mesh_pct", 99.0},
-                       {"reduction_vs_fcl_spheres_pct", 95.0},
-                       {"met", r.mean_reduction_vs_fcl_mesh_pct >= 99.0 &&
-                                   r.mean_reduction_vs_fcl_spheres_pct >= 95.0}}},
-          {"agreement", agreement},
-          {"scaling", scaling},
-          {"batch", batch},
-          {"path_solve", {{"waypoints", r.path_solve.waypoints},
-                          {"solved", r.path_solve.solved},
-                          {"collision_free", r.path_solve.collision_free},
-                          {"runs", r.path_solve.runs},
-                          {"median_ms", r.path_solve.median_ms},
-                          {"min_ms", r.path_solve.min_ms}}},
-          {"machine", {{"cpu", r.machine.cpu},
-                       {"cores", r.machine.cores},
-                       {"compiler", r.machine.compiler},
-                       {"build", r.machine.build_type},
-                       {"fcl_version", r.machine.fcl_version},
-                       {"loadavg_start", r.machine.loadavg_start},
-                       {"loadavg_end", r.machine.loadavg_end}}},
-          {"settings", {{"quick", r.quick},
-                        {"seed", r.seed},
-                        {"repetitions", r.repetitions},
-                        {"env_spheres", r.env_spheres},
-                        {"mesh_triangles", r.mesh_triangles},
-                        {"robot_spheres", r.robot_spheres},
-                        {"robot_capsules", r.robot_capsules},
-                        {"sphereguard_distance_cutoff_m", r.distance_cutoff_m},
-                        {"total_seconds", r.total_seconds}}}};
+  return {
+      {"paths", paths},
+      {"mean_reduction_vs_fcl_mesh_pct", number_or_null(r.mean_reduction_vs_fcl_mesh_pct)},
+      {"mean_reduction_vs_fcl_spheres_pct", number_or_null(r.mean_reduction_vs_fcl_spheres_pct)},
+      {"mean_reduction_vs_fcl_capsules_pct", number_or_null(r.mean_reduction_vs_fcl_capsules_pct)},
+      {"targets",
+       {{"reduction_vs_fcl_mesh_pct", 99.0},
+        {"reduction_vs_fcl_spheres_pct", 95.0},
+        {"met",
+         r.mean_reduction_vs_fcl_mesh_pct >= 99.0 && r.mean_reduction_vs_fcl_spheres_pct >= 95.0}}},
+      {"agreement", agreement},
+      {"scaling", scaling},
+      {"batch", batch},
+      {"path_solve",
+       {{"waypoints", r.path_solve.waypoints},
+        {"solved", r.path_solve.solved},
+        {"collision_free", r.path_solve.collision_free},
+        {"runs", r.path_solve.runs},
+        {"median_ms", r.path_solve.median_ms},
+        {"min_ms", r.path_solve.min_ms}}},
+      {"machine",
+       {{"cpu", r.machine.cpu},
+        {"cores", r.machine.cores},
+        {"compiler", r.machine.compiler},
+        {"build", r.machine.build_type},
+        {"fcl_version", r.machine.fcl_version},
+        {"loadavg_start", r.machine.loadavg_start},
+        {"loadavg_end", r.machine.loadavg_end}}},
+      {"settings",
+       {{"quick", r.quick},
+        {"seed", r.seed},
+        {"repetitions", r.repetitions},
+        {"env_spheres", r.env_spheres},
+        {"mesh_triangles", r.mesh_triangles},
+        {"robot_spheres", r.robot_spheres},
+        {"robot_capsules", r.robot_capsules},
+        {"sphereguard_distance_cutoff_m", r.distance_cutoff_m},
+        {"total_seconds", r.total_seconds}}}};
 }
 
 std::string scaling_svg(const BenchReport& r) {
@@ -756,7 +812,8 @@ std::string scaling_svg(const BenchReport& r) {
   PlotSeries fcl{"FCL broadphase (c)", "#d62728", {}};
   for (const ScalingRow& s : r.scaling) {
     sg.points.emplace_back(static_cast<double>(s.env_spheres), s.sphereguard_us);
-    if (s.fcl_measured) fcl.points.emplace_back(static_cast<double>(s.env_spheres), s.fcl_spheres_us);
+    if (s.fcl_measured)
+      fcl.points.emplace_back(static_cast<double>(s.env_spheres), s.fcl_spheres_us);
   }
   plot.series = {sg, fcl};
   return render_loglog_svg(plot);

@@ -22,10 +22,10 @@ namespace sphereguard::peer {
 /// Benchmark settings; zeros take the defaults of a full or a --quick run.
 struct BenchOptions {
   bool quick = false;
-  std::uint32_t seed = 2024;            ///< random paths, scaling queries and batch configurations
-  int repetitions = 0;                  ///< timed runs per path and method (median): 31, quick 5
-  std::size_t max_env_spheres = 0;      ///< largest scaling size: 10^7, quick 10^5
-  std::size_t fcl_max_env_spheres = 0;  ///< largest size FCL (c) is built for: 10^6, quick 10^5
+  std::uint32_t seed = 2024;             ///< random paths, scaling queries and batch configurations
+  int repetitions = 0;                   ///< timed runs per path and method (median): 31, quick 5
+  std::size_t max_env_spheres = 0;       ///< largest scaling size: 10^7, quick 10^5
+  std::size_t fcl_max_env_spheres = 0;   ///< largest size FCL (c) is built for: 10^6, quick 10^5
   std::size_t batch_configurations = 0;  ///< collide_batch size: 10^6, quick 10^5
   std::function<void(const std::string&)> progress;  ///< one line per step; may be empty
 };
@@ -58,17 +58,19 @@ struct Agreement {
   std::size_t verdicts_equal_sg_fcl_spheres = 0;  ///< (a) == (c)
   std::size_t verdicts_equal_sg_fcl_mesh = 0;     ///< (a) == (b)
   std::size_t verdicts_equal_capsules_mesh = 0;   ///< (d) == (b)
-  std::size_t sg_only_collisions = 0;  ///< (a) collides, (b) does not: the conservative side
+  std::size_t sg_only_collisions = 0;    ///< (a) collides, (b) does not: the conservative side
   std::size_t mesh_only_collisions = 0;  ///< (b) collides, (a) does not: must be 0
   double max_abs_diff_sg_fcl_spheres_m = 0.0;  ///< |(a) - (c)| per sphere, same geometry
   /// d_s - (D - R) per sphere with D the exact mesh clearance: within [0, allowed] by the bound.
   double min_excess_m = 0.0, max_excess_m = 0.0;
-  double max_allowed_excess_m = 0.0;  ///< largest upper bound of the excess met
-  std::size_t bound_violations = 0;   ///< spheres outside the interval of clearance_bound.hpp
+  double max_allowed_excess_m = 0.0;     ///< largest upper bound of the excess met
+  std::size_t bound_checks = 0;          ///< spheres outside the solid and clear of the mesh
+  std::size_t bound_violations = 0;      ///< spheres outside the interval of clearance_bound.hpp
+  std::size_t centres_inside_solid = 0;  ///< robot sphere centres inside a box (never checked)
   double env_radius_m = 0.0, covering_radius_m = 0.0, tolerance_m = 0.0;
-  double guaranteed_clearance_m = 0.0;  ///< the certificate's
-  double min_sphere_clearance_m = 0.0;  ///< (a) minimum over everything
-  double min_exact_clearance_m = 0.0;   ///< (b) minimum
+  double guaranteed_clearance_m = 0.0;   ///< the certificate's
+  double min_sphere_clearance_m = 0.0;   ///< (a) minimum over everything
+  double min_exact_clearance_m = 0.0;    ///< (b) minimum
   double min_capsule_clearance_m = 0.0;  ///< (d) minimum
 };
 
@@ -83,7 +85,7 @@ struct ScalingRow {
   double fcl_build_ms = 0.0;
   double fcl_spheres_us = 0.0;
   double fcl_bytes_per_sphere = 0.0;  ///< resident memory growth of building FCL (c) / spheres
-  double max_abs_diff_m = 0.0;         ///< |(a) - (c)| over the scaling queries
+  double max_abs_diff_m = 0.0;        ///< |(a) - (c)| over the scaling queries
   std::size_t verdicts_equal = 0;
   std::size_t configurations = 0;
 };

@@ -13,11 +13,20 @@ std::string escape(const std::string& text) {
   std::string out;
   for (const char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -53,8 +62,12 @@ std::string render_loglog_svg(const LogLogPlot& plot) {
   const int dy_hi = std::max(dy_lo + 1, static_cast<int>(std::ceil(std::log10(y_hi))));
 
   const double left = 80, right = plot.width - 190.0, top = 50, bottom = plot.height - 60.0;
-  auto px = [&](double x) { return left + (std::log10(x) - dx_lo) / (dx_hi - dx_lo) * (right - left); };
-  auto py = [&](double y) { return bottom - (std::log10(y) - dy_lo) / (dy_hi - dy_lo) * (bottom - top); };
+  auto px = [&](double x) {
+    return left + (std::log10(x) - dx_lo) / (dx_hi - dx_lo) * (right - left);
+  };
+  auto py = [&](double y) {
+    return bottom - (std::log10(y) - dy_lo) / (dy_hi - dy_lo) * (bottom - top);
+  };
 
   std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" +
                     std::to_string(plot.width) + "\" height=\"" + std::to_string(plot.height) +

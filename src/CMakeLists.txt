@@ -54,7 +54,7 @@ target_sources(sphereguard PRIVATE
 include(${PROJECT_SOURCE_DIR}/cmake/sphereguard_viewer.cmake)
 target_sources(sphereguard PRIVATE
   report/svg_plot.cpp
-  report/mesh_decimate.cpp
+  report/surface_simplify.cpp
   report/report_data.cpp
   report/html_report.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp)

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "report/mesh_decimate.hpp"
+#include "report/surface_simplify.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/scene_json.hpp"
 #include "sphereguard/kinematics/forward_kinematics.hpp"
@@ -67,11 +67,20 @@ nlohmann::json robot_pose(const BridgeRun& run, const Eigen::VectorXd& q, Kinema
 
 nlohmann::json surface_json(const BridgeRun& run, const ReportOptions& options) {
   const SphereSet& spheres = run.environment.spheres();
-  if (options.max_surface_triangles == 0 || spheres.empty()) return nullptr;
+  if (!options.include_surface || spheres.empty()) return nullptr;
   VirtualSurfaceOptions surface;
-  surface.resolution = options.surface_resolution;
-  const TriangleMesh full = virtual_surface_mesh(spheres, surface);
-  const TriangleMesh mesh = decimate_mesh(full, options.max_surface_triangles);
+  surface.resolution =
+      options.surface_resolution > 0.0 ? options.surface_resolution : 0.6 * spheres.radius();
+  TriangleMesh full, mesh;
+  try {
+    full = virtual_surface_mesh(spheres, surface);
+    mesh = options.surface_cells > 0
+               ? cluster_on_spheres(full, run.environment, options.surface_cells)
+               : full;
+  } catch (const InputError& error) {
+    // The report is written for every run: a surface too large to sample is left out, saying why.
+    return {{"omitted", error.what()}};
+  }
   std::vector<float> vertices;
   vertices.reserve(3 * mesh.vertices.size());
   for (const Vec3& p : mesh.vertices) {
@@ -80,7 +89,8 @@ nlohmann::json surface_json(const BridgeRun& run, const ReportOptions& options) 
   std::vector<std::uint32_t> indices;
   indices.reserve(3 * mesh.triangles.size());
   for (const auto& t : mesh.triangles) indices.insert(indices.end(), t.begin(), t.end());
-  return {{"resolution", options.surface_resolution},
+  return {{"resolution", surface.resolution},
+          {"cells_per_edge", options.surface_cells},
           {"extracted_triangles", full.triangles.size()},
           {"triangles", mesh.triangles.size()},
           {"vertex_count", mesh.vertices.size()},
@@ -141,9 +151,13 @@ std::vector<std::string> distance_labels(const BridgeRun& run) {
 }
 
 nlohmann::json viewer_data(const BridgeRun& run, const ReportOptions& options) {
-  if (!std::isfinite(options.surface_resolution) || options.surface_resolution <= 0.0) {
-    throw InputError("report: surface_resolution must be finite and > 0 m, got " +
+  if (!std::isfinite(options.surface_resolution) || options.surface_resolution < 0.0) {
+    throw InputError("report: surface_resolution must be finite and >= 0 m, got " +
                      std::to_string(options.surface_resolution));
+  }
+  if (options.surface_cells < 0) {
+    throw InputError("report: surface_cells must be >= 0, got " +
+                     std::to_string(options.surface_cells));
   }
   const SphereSet& env = run.environment.spheres();
   std::vector<float> centres;

@@ -17,7 +17,9 @@ void SphereSet::reserve(std::size_t n) {
 }
 
 void SphereSet::add(const Vec3& p_W) {
-  for (int k = 0; k < 3; ++k) require_finite(p_W[k], "sphere centre");
+  if (!p_W.allFinite()) {
+    for (int k = 0; k < 3; ++k) require_finite(p_W[k], "sphere centre");
+  }
   x_.push_back(static_cast<float>(p_W.x()));
   y_.push_back(static_cast<float>(p_W.y()));
   z_.push_back(static_cast<float>(p_W.z()));

@@ -132,12 +132,21 @@ FaceLattice fit_face_lattice(double length_u, double length_v, Layout layout, do
 double triangle_covering_radius(const Vec2& a, const Vec2& b, const Vec2& c) {
   // The farthest point from the vertex set lies on a Voronoi vertex inside the triangle (the
   // circumcentre) or where a bisector of two vertices crosses an edge; test all such candidates.
+  // A triangle without an obtuse angle holds its circumcentre, the point farthest from all three
+  // vertices: its covering radius is the circumradius |ab| |bc| |ca| / (4 area).
+  const Vec2 ab = b - a, bc = c - b, ca = a - c;
+  if (ab.dot(-ca) >= 0.0 && bc.dot(-ab) >= 0.0 && ca.dot(-bc) >= 0.0) {
+    const double twice_area = std::abs(ab.x() * (-ca).y() - ab.y() * (-ca).x());
+    if (twice_area > 0.0) {
+      return std::sqrt(ab.squaredNorm() * bc.squaredNorm() * ca.squaredNorm()) / (2.0 * twice_area);
+    }
+  }
   const Vec2 vertices[3] = {a, b, c};
   double best = 0.0;
   const double area2 = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
   if (std::abs(area2) > 0.0) {
     const double d = 2.0 * area2;
-    const Vec2 ab = b - a, ac = c - a;
+    const Vec2 ac = c - a;
     const Vec2 offset((ac.y() * ab.squaredNorm() - ab.y() * ac.squaredNorm()) / d,
                       (ab.x() * ac.squaredNorm() - ac.x() * ab.squaredNorm()) / d);
     const Vec2 centre = a + offset;

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
-#include <unordered_map>
+#include <vector>
 
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/spherize/coverage.hpp"
@@ -17,36 +17,67 @@ namespace {
 // Centres closer than this are the same centre (shared corners and edges of neighbouring faces).
 constexpr double kMergeQuantum = 1e-7;  // m
 
-struct KeyHash {
-  std::size_t operator()(const std::array<long long, 3>& k) const noexcept {
-    std::size_t h = static_cast<std::size_t>(k[0]) * 73856093u;
-    h ^= static_cast<std::size_t>(k[1]) * 19349663u;
-    h ^= static_cast<std::size_t>(k[2]) * 83492791u;
-    return h;
-  }
-};
+// splitmix64's finaliser: quantised lattice coordinates are highly regular, so mix them well.
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
 
+// Merges boundary centres shared by neighbouring faces: an open-addressing table keyed by the
+// centre quantised to kMergeQuantum, sized once for the expected number of boundary centres.
 class CentreMerger {
  public:
-  explicit CentreMerger(SphereSet& set) : set_(set) {}
+  CentreMerger(SphereSet& set, std::size_t expected_shared) : set_(set) {
+    std::size_t capacity = 64;
+    while (capacity < 2 * expected_shared) capacity *= 2;
+    slots_.assign(capacity, Slot{});
+  }
   // Adds p (or finds a boundary centre already added at p) and returns its index.
   std::uint32_t add(const Vec3& p, bool shared) {
     if (!shared) return append(p);
-    const std::array<long long, 3> key = {std::llround(p.x() / kMergeQuantum),
-                                          std::llround(p.y() / kMergeQuantum),
-                                          std::llround(p.z() / kMergeQuantum)};
-    const auto [it, inserted] = index_.try_emplace(key, 0u);
-    if (inserted) it->second = append(p);
-    return it->second;
+    const Key key = {std::llround(p.x() / kMergeQuantum), std::llround(p.y() / kMergeQuantum),
+                     std::llround(p.z() / kMergeQuantum)};
+    if (2 * (used_ + 1) > slots_.size()) grow();
+    Slot& slot = find(key);
+    if (slot.index == kEmpty) {
+      slot = {key, append(p)};
+      ++used_;
+    }
+    return slot.index;
   }
 
  private:
+  using Key = std::array<long long, 3>;
+  static constexpr std::uint32_t kEmpty = UINT32_MAX;
+  struct Slot {
+    Key key{};
+    std::uint32_t index = kEmpty;
+  };
+
+  Slot& find(const Key& key) {
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t i = mix(static_cast<std::uint64_t>(key[0]) ^
+                        mix(static_cast<std::uint64_t>(key[1]) ^ mix(static_cast<std::uint64_t>(key[2])))) &
+                    mask;
+    while (slots_[i].index != kEmpty && slots_[i].key != key) i = (i + 1) & mask;
+    return slots_[i];
+  }
+  void grow() {
+    std::vector<Slot> old(2 * slots_.size());
+    old.swap(slots_);
+    for (const Slot& slot : old) {
+      if (slot.index != kEmpty) find(slot.key) = slot;
+    }
+  }
   std::uint32_t append(const Vec3& p) {
     set_.add(p);
     return static_cast<std::uint32_t>(set_.size() - 1);
   }
   SphereSet& set_;
-  std::unordered_map<std::array<long long, 3>, std::uint32_t, KeyHash> index_;
+  std::vector<Slot> slots_;
+  std::size_t used_ = 0;
 };
 
 }  // namespace
@@ -76,7 +107,15 @@ SpherizeResult spherize(const Structure& structure, const SpherizeOptions& optio
   cert.bound_s = rule.s;
 
   const std::vector<ExposedRect> rects = exposed_rectangles(structure);
-  CentreMerger merger(result.spheres);
+  // Reserve for the expected count (a lattice cell is about 0.8 spacing^2 for either layout).
+  double expected = 0.0, expected_shared = 0.0;
+  for (const ExposedRect& rect : rects) {
+    const double columns = rect.length_u / spacing + 2.0, rows = rect.length_v / (0.8 * spacing) + 2.0;
+    expected += columns * rows;
+    expected_shared += 2.0 * (columns + rows);
+  }
+  result.spheres.reserve(static_cast<std::size_t>(expected));
+  CentreMerger merger(result.spheres, static_cast<std::size_t>(expected_shared));
   std::vector<std::uint32_t> ids;
   for (std::size_t n = 0; n < rects.size(); ++n) {
     const ExposedRect& rect = rects[n];

@@ -1,6 +1,4 @@
 // The sphereguard command line: exit codes, JSON output and the files `spherize` writes.
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -12,60 +10,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/cli_runner.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CliRun {
-  int code = -1;
-  std::string out;  // stdout and stderr together
-};
-
-// Runs `sphereguard <args>` through the shell and returns its exit code and output.
-CliRun run_cli(const std::string& args) {
-  std::string command = "'";
-  command += SPHEREGUARD_CLI;
-  command += "' ";
-  command += args;
-  command += " 2>&1";
-  CliRun result;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;)
-    result.out.append(buffer, n);
-  const int status = ::pclose(pipe);
-  result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
-
-std::string read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// A fresh, empty directory for one test, removed afterwards.
-class TempDir {
- public:
-  explicit TempDir(const std::string& name)
-      : path_(fs::temp_directory_path() /
-              ("sphereguard_cli_test_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-  std::string quoted() const {
-    std::string out = "'";  // built step by step: GCC 12 warns (-Wrestrict) on "'" + s + "'"
-    out += path_.string();
-    out += '\'';
-    return out;
-  }
-
- private:
-  fs::path path_;
-};
+using sphereguard::testing::CliRun;
+using sphereguard::testing::run_cli;
+using sphereguard::testing::TempDir;
+const auto read = sphereguard::testing::read_file;
 
 TEST(Cli, SpacingJson) {
   const CliRun r = run_cli("spacing --json");

@@ -199,6 +199,7 @@ TEST(SceneFile, RobotAndTaskErrorsNameLineAndKey) {
 
 TEST(BridgeCli, ExitCodesAndOutputs) {
   TempDir dir("bridge_cli");
+  std::filesystem::create_directories(dir.path());
   const auto ok = run_cli("bridge --quiet --out " + dir.quoted());
   EXPECT_EQ(ok.code, 0) << ok.out;
   EXPECT_NE(ok.out.find("verdict"), std::string::npos);

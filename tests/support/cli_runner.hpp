@@ -42,14 +42,13 @@ inline std::string read_file(const std::filesystem::path& path) {
   return text.str();
 }
 
-/// A fresh, empty directory for one test, removed afterwards.
+/// A path for one test's directory: removed before (so it does not exist) and after the test.
 class TempDir {
  public:
   explicit TempDir(const std::string& name)
       : path_(std::filesystem::temp_directory_path() /
               ("sphereguard_test_" + name + "_" + std::to_string(::getpid()))) {
     std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
   }
   ~TempDir() { std::filesystem::remove_all(path_); }
   TempDir(const TempDir&) = delete;

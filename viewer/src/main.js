@@ -65,7 +65,10 @@ async function start() {
     if (!box) continue;
     if (name === 'surface' && !view.hasSurface) {
       box.disabled = true;
-      box.parentElement.title = 'this report has no virtual-surface mesh';
+      box.parentElement.title =
+        data.surface && data.surface.omitted
+          ? `virtual surface left out: ${data.surface.omitted}`
+          : 'this report has no virtual-surface mesh';
     }
     view.setVisible(name, box.checked);
     box.addEventListener('change', () => view.setVisible(name, box.checked));

@@ -96,7 +96,7 @@ function buildEnvSpheres(data) {
   const env = data.env_spheres;
   const centres = decodeFloat32(env.centers_f32);
   const count = Math.floor(centres.length / 3);
-  const geometry = new SphereGeometry(env.radius, 12, 8);
+  const geometry = new SphereGeometry(env.radius, 10, 6);
   const material = new MeshLambertMaterial({ color: 0xe0a040 });
   const mesh = new InstancedMesh(geometry, material, Math.max(count, 1));
   mesh.count = count;
@@ -112,7 +112,7 @@ function buildEnvSpheres(data) {
 
 function buildSurface(data) {
   const surface = data.surface;
-  if (!surface) return null;
+  if (!surface || !surface.vertices_f32 || !surface.triangles) return null;
   const geometry = new BufferGeometry();
   geometry.setAttribute('position', new BufferAttribute(decodeFloat32(surface.vertices_f32), 3));
   geometry.setIndex(new BufferAttribute(decodeUint32(surface.indices_u32), 1));
@@ -269,7 +269,7 @@ class RobotView {
  * kind: 'webgl2', whenRendered(): Promise resolved after the first frame}.
  */
 export function createView3d(container, data) {
-  const renderer = new WebGLRenderer({ antialias: true });
+  const renderer = new WebGLRenderer({ antialias: false });
   renderer.setPixelRatio(window.devicePixelRatio || 1);
   renderer.setClearColor(0xf4f6f8);
   container.appendChild(renderer.domElement);

@@ -2,7 +2,6 @@
 // The bridge job's report: one self-contained HTML page (3D view of the structure, environment
 // spheres, virtual surface, robot and path; the paper's Fig. 8 plots; summary and verdict) that
 // opens offline from disk, and the two Fig. 8 plots as SVG files for slides and papers.
-#include <cstddef>
 #include <filesystem>
 #include <string>
 
@@ -12,12 +11,16 @@ namespace sphereguard {
 
 /// How the report is made.
 struct ReportOptions {
-  /// Grid spacing (m) of the virtual-surface mesh embedded in the page (a coarse view of the
-  /// union of the environment spheres, not the exported surface): > 0 and finite.
-  double surface_resolution = 0.01;
-  /// The mesh is re-extracted 1.5 times coarser until it has at most this many triangles, so the
-  /// page stays small for large structures. 0 leaves the virtual surface out of the page.
-  std::size_t max_surface_triangles = 250'000;
+  /// Embed the virtual surface (the boundary of the union of the environment spheres).
+  bool include_surface = true;
+  /// Grid spacing (m) of virtual_surface_mesh for the page; 0 = 0.6 R. Finite and >= 0; keep it
+  /// below R, or spheres fall between the samples.
+  double surface_resolution = 0.0;
+  /// The mesh is then lightened for the view: its vertices are merged per sphere and per cube-map
+  /// cell of their direction from its centre, at most 6 surface_cells^2 vertices a sphere (about
+  /// 40 triangles a sphere at 2, 0.9 MB of page per 1000 spheres). 0 embeds the mesh as
+  /// extracted (about 300 triangles a sphere at 0.5 R); >= 0.
+  int surface_cells = 2;
 };
 
 /// The paper's Fig. 8 (top): joint angles q1..q6 (deg) against the waypoint, as a standalone SVG.

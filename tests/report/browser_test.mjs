@@ -1,0 +1,309 @@
+#!/usr/bin/env node
+// Browser test of report.html: runs `sphereguard bridge`, opens DIR/report.html from disk in
+// headless Chromium (driven over the DevTools protocol on a pipe: no extra packages, no network),
+// and checks what a person would see:
+//   - <body> data-viewer-ready="true", data-env-spheres = rows of env_spheres.csv, data-waypoints =
+//     rows of trajectory.csv, no data-viewer-error;
+//   - no console errors, no uncaught exceptions, no request other than file:/data:/blob:;
+//   - the verdict on the page is summary.json's; the slider, play button, toggles and plot clicks
+//     move the robot without errors;
+//   - a screenshot is not blank (luminance spread over the page and over the 3D view).
+// The screenshot is kept as DIR/report.png (a test artifact).
+//
+// usage: node browser_test.mjs --cli PATH --out DIR [--scene FILE] [--chromium PATH]
+//        [--waypoint N] [--expect SAFE|UNSAFE] [--copy-screenshot PATH]
+import { spawn, spawnSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { pathToFileURL } from 'node:url';
+
+const started = Date.now();
+const args = {};
+for (let i = 2; i < process.argv.length; i += 2) {
+  const key = process.argv[i];
+  if (!key.startsWith('--') || i + 1 >= process.argv.length) fail(`bad argument ${key}`);
+  args[key.slice(2)] = process.argv[i + 1];
+}
+const chromium = args.chromium || '/usr/bin/chromium';
+const timeoutMs = Number(args.timeout || 45000);
+const failures = [];
+
+function fail(message) {
+  console.error(`FAIL: ${message}`);
+  process.exit(1);
+}
+function check(condition, message) {
+  if (!condition) failures.push(message);
+  return condition;
+}
+function log(message) {
+  console.log(`[${((Date.now() - started) / 1000).toFixed(1)} s] ${message}`);
+}
+
+if (!args.cli || !args.out) fail('--cli and --out are required');
+if (!fs.existsSync(chromium)) {
+  fail(`Chromium not found at ${chromium} (Debian: apt-get install chromium; scripts/install-deps.sh does this)`);
+}
+
+// 1. A real bridge run. Exit code 1 (UNSAFE) still writes every output, report included.
+const out = path.resolve(args.out);
+fs.rmSync(out, { recursive: true, force: true });
+fs.mkdirSync(out, { recursive: true });
+const cliArgs = ['bridge', '--quiet', '--out', out];
+if (args.scene) cliArgs.push('--scene', args.scene);
+const run = spawnSync(args.cli, cliArgs, { encoding: 'utf8' });
+if (run.error) fail(`could not run ${args.cli}: ${run.error.message}`);
+if (run.status !== 0 && run.status !== 1) fail(`sphereguard bridge exited ${run.status}:\n${run.stdout}${run.stderr}`);
+log(`sphereguard bridge exited ${run.status}`);
+for (const name of ['report.html', 'joints.svg', 'distances.svg', 'env_spheres.csv', 'trajectory.csv', 'summary.json']) {
+  if (!fs.existsSync(path.join(out, name))) fail(`${name} was not written`);
+}
+const rows = (name) => fs.readFileSync(path.join(out, name), 'utf8').trim().split('\n').length - 1;
+const expectedEnv = rows('env_spheres.csv');
+const expectedWaypoints = rows('trajectory.csv');
+const summary = JSON.parse(fs.readFileSync(path.join(out, 'summary.json'), 'utf8'));
+check(summary.verdict.startsWith(run.status === 0 ? 'SAFE' : 'UNSAFE'), `exit code ${run.status} but verdict "${summary.verdict}"`);
+if (args.expect) check(summary.verdict.startsWith(`${args.expect}:`), `expected a ${args.expect} verdict, got "${summary.verdict}"`);
+for (const [name, series] of [['joints.svg', 6], ['distances.svg', summary.robot_spheres + 2]]) {
+  const svg = fs.readFileSync(path.join(out, name), 'utf8');
+  check(svg.startsWith('<?xml') && svg.includes('<svg') && svg.trimEnd().endsWith('</svg>'), `${name} is not a complete SVG`);
+  const curves = (svg.match(/<path fill="none"/g) || []).length;
+  check(curves === series, `${name}: ${curves} curves, expected ${series}`);
+}
+const html = fs.readFileSync(path.join(out, 'report.html'), 'utf8');
+check(!/(src|href)\s*=\s*["']?(https?:)?\/\//i.test(html), 'report.html references a remote resource');
+log(`report.html ${(html.length / 1e6).toFixed(2)} MB; expecting ${expectedEnv} env spheres, ${expectedWaypoints} waypoints`);
+
+// 2. Headless Chromium with the DevTools protocol on fds 3 (to it) and 4 (from it).
+const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'sphereguard-chromium-'));
+const width = 1400;
+const height = 1120;
+const browser = spawn(
+  chromium,
+  [
+    '--headless',
+    '--no-sandbox',
+    '--disable-gpu',
+    '--enable-unsafe-swiftshader',
+    '--use-angle=swiftshader',
+    '--disable-background-networking',
+    '--disable-component-update',
+    '--no-first-run',
+    '--disable-sync',
+    '--disable-quic',
+    '--disable-extensions',
+    '--no-default-browser-check',
+    '--hide-scrollbars',
+    '--mute-audio',
+    `--user-data-dir=${profile}`,
+    `--window-size=${width},${height}`,
+    '--remote-debugging-pipe',
+    'about:blank',
+  ],
+  { stdio: ['ignore', 'ignore', 'pipe', 'pipe', 'pipe'] },
+);
+let browserLog = '';
+browser.stderr.on('data', (chunk) => {
+  browserLog = (browserLog + chunk).slice(-20000);
+});
+const toBrowser = browser.stdio[3];
+const fromBrowser = browser.stdio[4];
+
+let nextId = 1;
+const pending = new Map();
+const events = [];
+let buffer = Buffer.alloc(0);
+fromBrowser.on('data', (chunk) => {
+  buffer = Buffer.concat([buffer, chunk]);
+  for (let end; (end = buffer.indexOf(0)) >= 0; ) {
+    const message = JSON.parse(buffer.subarray(0, end).toString('utf8'));
+    buffer = buffer.subarray(end + 1);
+    if (message.id && pending.has(message.id)) {
+      const { resolve, reject, method } = pending.get(message.id);
+      pending.delete(message.id);
+      if (message.error) reject(new Error(`${method}: ${message.error.message}`));
+      else resolve(message.result);
+    } else if (message.method) {
+      events.push(message);
+    }
+  }
+});
+function send(method, params = {}, sessionId = undefined) {
+  const id = nextId++;
+  const message = { id, method, params };
+  if (sessionId) message.sessionId = sessionId;
+  return new Promise((resolve, reject) => {
+    pending.set(id, { resolve, reject, method });
+    toBrowser.write(`${JSON.stringify(message)}\0`);
+  });
+}
+const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
+
+let finished = false;
+function cleanup() {
+  if (finished) return;
+  finished = true;
+  try {
+    browser.kill('SIGKILL');
+  } catch {}
+  fs.rmSync(profile, { recursive: true, force: true });
+}
+const watchdog = setTimeout(() => {
+  console.error(`FAIL: timed out after ${timeoutMs} ms\n--- chromium log (tail) ---\n${browserLog.slice(-4000)}`);
+  cleanup();
+  process.exit(1);
+}, timeoutMs);
+browser.on('exit', (code, signal) => {
+  if (!finished) {
+    console.error(`FAIL: chromium exited early (${code ?? signal})\n${browserLog.slice(-4000)}`);
+    process.exit(1);
+  }
+});
+
+async function main() {
+  const { targetId } = await send('Target.createTarget', { url: 'about:blank' });
+  const { sessionId } = await send('Target.attachToTarget', { targetId, flatten: true });
+  const page = (method, params) => send(method, params, sessionId);
+  await page('Runtime.enable');
+  await page('Log.enable');
+  await page('Network.enable');
+  await page('Page.enable');
+  await page('Emulation.setDeviceMetricsOverride', { width, height, deviceScaleFactor: 1, mobile: false });
+  const evaluate = async (expression) => {
+    const result = await page('Runtime.evaluate', { expression, awaitPromise: true, returnByValue: true });
+    if (result.exceptionDetails) {
+      throw new Error(`page script failed: ${result.exceptionDetails.exception?.description || result.exceptionDetails.text}`);
+    }
+    return result.result.value;
+  };
+  const frames = () => evaluate('new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(() => r(true))))');
+
+  const url = pathToFileURL(path.join(out, 'report.html')).href;
+  await page('Page.navigate', { url });
+  log(`opened ${url}`);
+
+  // 3. Wait for the viewer to finish building its scene (or to report an error).
+  const state = `(() => { const b = document.body; return b ? { ready: b.dataset.viewerReady, error: b.dataset.viewerError,
+    env: b.dataset.envSpheres, waypoints: b.dataset.waypoints, renderer: b.dataset.renderer,
+    current: b.dataset.currentWaypoint, verdict: (document.getElementById('sg-verdict') || {}).textContent,
+    safe: !!document.querySelector('.sg-verdict-safe') } : {}; })()`;
+  let s = {};
+  for (;;) {
+    try {
+      s = await evaluate(state);
+    } catch {
+      s = {};
+    }
+    if (s.ready === 'true' || s.error !== undefined) break;
+    await sleep(100);
+  }
+  log(`viewer ready=${s.ready} renderer=${s.renderer} env=${s.env} waypoints=${s.waypoints}`);
+  check(s.error === undefined, `data-viewer-error="${s.error}"`);
+  check(s.ready === 'true', 'data-viewer-ready is not "true"');
+  check(Number(s.env) === expectedEnv, `data-env-spheres=${s.env}, env_spheres.csv has ${expectedEnv} rows`);
+  check(Number(s.waypoints) === expectedWaypoints, `data-waypoints=${s.waypoints}, trajectory.csv has ${expectedWaypoints} rows`);
+  check(s.verdict === summary.verdict, `page verdict "${s.verdict}" != summary.json "${summary.verdict}"`);
+  check(s.safe === summary.verdict.startsWith('SAFE'), 'verdict colour does not match the verdict');
+  if (s.renderer !== 'webgl2') console.warn(`WARNING: WebGL 2 was not available, the page used its 2D fallback (${s.renderer})`);
+
+  if (process.env.SG_TIMING) {
+    for (let k = 0; k < 3; ++k) {
+      const t0 = Date.now();
+      await evaluate(`(() => { const s = document.getElementById('sg-slider'); s.value = '${k + 2}';
+        s.dispatchEvent(new Event('input', { bubbles: true })); })()`);
+      await frames();
+      log(`frame ${Date.now() - t0} ms`);
+    }
+  }
+  // 4. Use the controls: slider, play/pause, a click on a plot, every toggle.
+  const n = expectedWaypoints;
+  const mid = Math.max(1, Math.round(n / 2));
+  await evaluate(`(() => { const s = document.getElementById('sg-slider'); s.value = '${mid}';
+    s.dispatchEvent(new Event('input', { bubbles: true })); })()`);
+  s = await evaluate(state);
+  check(s.current === String(mid), `slider to ${mid}: data-current-waypoint=${s.current}`);
+  const rowsShown = await evaluate(`document.querySelectorAll('#sg-wp-table tr').length`);
+  check(rowsShown >= 3, `the waypoint table shows ${rowsShown} rows`);
+  if (n > 2) {
+    await evaluate(`document.getElementById('sg-play').click()`);
+    await sleep(700);
+    await evaluate(`document.getElementById('sg-play').click()`);
+    s = await evaluate(state);
+    check(Number(s.current) > mid, `play did not advance the waypoint (still ${s.current})`);
+  }
+  const clicked = await evaluate(`(() => { const svg = document.getElementById('sg-plot-joints');
+    const r = svg.getBoundingClientRect(); const first = Number(svg.dataset.xFirst), last = Number(svg.dataset.xLast);
+    const vb = svg.viewBox.baseVal; const x = r.left + (first + 0.25 * (last - first)) / vb.width * r.width;
+    svg.dispatchEvent(new MouseEvent('click', { clientX: x, clientY: r.top + r.height / 2, bubbles: true }));
+    const cursor = svg.querySelector('.sg-cursor').getAttribute('x1');
+    return { current: document.body.dataset.currentWaypoint, cursor: Number(cursor),
+      expected: first + 0.25 * (last - first), spacing: (last - first) / Math.max(1, ${n} - 1) }; })()`);
+  check(n < 2 || Number(clicked.current) === Math.round(0.25 * (n - 1)) + 1, `plot click chose waypoint ${clicked.current}`);
+  check(n < 2 || Math.abs(clicked.cursor - clicked.expected) <= 0.5 * clicked.spacing + 0.2,
+    `plot cursor at ${clicked.cursor}, expected near ${clicked.expected.toFixed(1)}`);
+  for (const name of ['structure', 'env', 'surface', 'robot', 'robot-spheres', 'path']) {
+    await evaluate(`(() => { const b = document.getElementById('sg-toggle-${name}'); if (!b.disabled) { b.click(); b.click(); } })()`);
+  }
+  await evaluate(`document.getElementById('sg-toggle-surface').click()`);
+  await frames();
+  await evaluate(`document.getElementById('sg-toggle-surface').click()`);
+
+  // 5. The screenshot, at a waypoint worth showing.
+  const shown = Math.min(n, Math.max(1, Number(args.waypoint || mid)));
+  await evaluate(`(() => { const s = document.getElementById('sg-slider'); s.value = '${shown}';
+    s.dispatchEvent(new Event('input', { bubbles: true })); window.scrollTo(0, 0); })()`);
+  await frames();
+  await sleep(300);
+  await frames();
+  const shot = await page('Page.captureScreenshot', { format: 'png' });
+  const png = path.join(out, 'report.png');
+  fs.writeFileSync(png, Buffer.from(shot.data, 'base64'));
+  if (args['copy-screenshot']) fs.copyFileSync(png, args['copy-screenshot']);
+  const stats = await evaluate(`(async () => {
+    const image = new Image(); image.src = 'data:image/png;base64,${shot.data}'; await image.decode();
+    const canvas = document.createElement('canvas'); canvas.width = image.width; canvas.height = image.height;
+    const ctx = canvas.getContext('2d'); ctx.drawImage(image, 0, 0);
+    const spread = (x0, y0, w, h) => { const d = ctx.getImageData(x0, y0, w, h).data; let s = 0, s2 = 0; const colours = new Set();
+      for (let i = 0; i < d.length; i += 4) { const l = 0.2126 * d[i] + 0.7152 * d[i + 1] + 0.0722 * d[i + 2]; s += l; s2 += l * l;
+        if (colours.size < 5000) colours.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]); }
+      const n = d.length / 4; return { std: Math.sqrt(Math.max(0, s2 / n - (s / n) ** 2)), colours: colours.size }; };
+    const v = document.getElementById('sg-viewport').getBoundingClientRect();
+    return { width: image.width, height: image.height, page: spread(0, 0, image.width, image.height),
+      view: spread(Math.round(v.left) + 2, Math.round(v.top) + 2, Math.round(v.width) - 4, Math.round(v.height) - 4) }; })()`);
+  log(`screenshot ${png}: ${stats.width}x${stats.height}, luminance std ${stats.page.std.toFixed(1)} (page), ` +
+    `${stats.view.std.toFixed(1)} (3D view), ${stats.view.colours} colours in the view`);
+  check(stats.page.std > 20, `the screenshot looks blank (luminance std ${stats.page.std.toFixed(1)} <= 20)`);
+  check(stats.view.std > 8 && stats.view.colours > 50, `the 3D view looks blank (std ${stats.view.std.toFixed(1)}, ${stats.view.colours} colours)`);
+
+  // 6. Console errors, exceptions and requests, over the whole visit.
+  await sleep(100);
+  s = await evaluate(state);
+  check(s.error === undefined, `data-viewer-error="${s.error}" after using the controls`);
+  for (const e of events) {
+    if (e.method === 'Runtime.exceptionThrown') {
+      failures.push(`uncaught exception: ${e.params.exceptionDetails.exception?.description || e.params.exceptionDetails.text}`);
+    } else if (e.method === 'Runtime.consoleAPICalled' && (e.params.type === 'error' || e.params.type === 'assert')) {
+      failures.push(`console.${e.params.type}: ${e.params.args.map((a) => a.value ?? a.description).join(' ')}`);
+    } else if (e.method === 'Log.entryAdded' && e.params.entry.level === 'error') {
+      failures.push(`browser error (${e.params.entry.source}): ${e.params.entry.text} ${e.params.entry.url || ''}`);
+    } else if (e.method === 'Network.requestWillBeSent' && !/^(file|data|blob|about):/.test(e.params.request.url)) {
+      failures.push(`network request: ${e.params.request.url}`);
+    }
+  }
+  const warnings = events.filter((e) => e.method === 'Runtime.consoleAPICalled' && e.params.type === 'warning').length;
+  log(`${events.length} protocol events, ${warnings} console warnings`);
+}
+
+main()
+  .catch((error) => failures.push(`test error: ${error.message}`))
+  .finally(() => {
+    clearTimeout(watchdog);
+    cleanup();
+    if (failures.length) {
+      for (const f of failures) console.error(`FAIL: ${f}`);
+      process.exit(1);
+    }
+    log(`report browser test passed (${path.join(out, 'report.png')})`);
+    process.exit(0);
+  });
