@@ -36,6 +36,7 @@ test: test-release test-asan
 
 bench: build
 	./$(BUILD)/bench/sphereguard_micro_bench
+	./$(BUILD)/sphereguard bench --json $(BUILD)/bench.json --svg $(BUILD)/scaling.svg
 
 install: build
 	cmake --install $(BUILD)

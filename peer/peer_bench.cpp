@@ -399,8 +399,8 @@ ScalingRow scaling_row(std::size_t target, std::size_t per_plate, const RobotSph
   return row;
 }
 
-nlohmann::json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+nlohmann::ordered_json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
 }
 
 }  // namespace
@@ -686,8 +686,8 @@ std::string report_text(const BenchReport& r) {
   return out;
 }
 
-nlohmann::json report_json(const BenchReport& r) {
-  nlohmann::json paths = nlohmann::json::array();
+nlohmann::ordered_json report_json(const BenchReport& r) {
+  nlohmann::ordered_json paths = nlohmann::ordered_json::array();
   for (const PathRow& p : r.paths) {
     paths.push_back(
         {{"path", p.path},
@@ -706,7 +706,7 @@ nlohmann::json report_json(const BenchReport& r) {
          {"reduction_vs_fcl_capsules_pct", number_or_null(p.reduction_vs_fcl_capsules_pct)}});
   }
   const Agreement& a = r.agreement;
-  nlohmann::json agreement = {
+  nlohmann::ordered_json agreement = {
       {"configurations", a.configurations},
       {"sphere_queries", a.sphere_queries},
       {"collisions",
@@ -738,7 +738,7 @@ nlohmann::json report_json(const BenchReport& r) {
         {"fcl_capsules", number_or_null(a.min_capsule_clearance_m)},
         {"certificate_guaranteed", a.guaranteed_clearance_m}}},
       {"answers_agree", r.answers_agree()}};
-  nlohmann::json scaling = nlohmann::json::array();
+  nlohmann::ordered_json scaling = nlohmann::ordered_json::array();
   for (const ScalingRow& s : r.scaling) {
     scaling.push_back(
         {{"env_spheres", s.env_spheres},
@@ -747,15 +747,15 @@ nlohmann::json report_json(const BenchReport& r) {
          {"sphereguard_us", s.sphereguard_us},
          {"sphereguard_build_ms", s.spherize_ms + s.index_build_ms},
          {"fcl_spheres_us",
-          s.fcl_measured ? nlohmann::json(s.fcl_spheres_us) : nlohmann::json(nullptr)},
+          s.fcl_measured ? nlohmann::ordered_json(s.fcl_spheres_us) : nlohmann::ordered_json(nullptr)},
          {"fcl_build_ms",
-          s.fcl_measured ? nlohmann::json(s.fcl_build_ms) : nlohmann::json(nullptr)},
+          s.fcl_measured ? nlohmann::ordered_json(s.fcl_build_ms) : nlohmann::ordered_json(nullptr)},
          {"fcl_bytes_per_sphere",
-          s.fcl_measured ? nlohmann::json(s.fcl_bytes_per_sphere) : nlohmann::json(nullptr)},
+          s.fcl_measured ? nlohmann::ordered_json(s.fcl_bytes_per_sphere) : nlohmann::ordered_json(nullptr)},
          {"verdicts_equal", s.verdicts_equal},
          {"max_abs_diff_m", s.max_abs_diff_m}});
   }
-  nlohmann::json batch = nlohmann::json::array();
+  nlohmann::ordered_json batch = nlohmann::ordered_json::array();
   for (const BatchRow& b : r.batch) {
     batch.push_back({{"threads", b.threads},
                      {"configurations", b.configurations},

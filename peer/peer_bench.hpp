@@ -154,7 +154,7 @@ std::string report_text(const BenchReport& report);
 /// The JSON report: `paths` [{path, fcl_mesh_us, fcl_spheres_us, fcl_capsules_us,
 /// sphereguard_us, ...}], mean_reduction_vs_fcl_mesh_pct, mean_reduction_vs_fcl_spheres_pct,
 /// machine, agreement, scaling, batch, path_solve, settings.
-nlohmann::json report_json(const BenchReport& report);
+nlohmann::ordered_json report_json(const BenchReport& report);
 
 /// The scaling plot (log-log SVG): per-configuration query time against environment size.
 std::string scaling_svg(const BenchReport& report);

@@ -43,3 +43,26 @@ if(NOT TARGET sphereguard_fcl_peer)
 endif()
 sphereguard_add_test(bench_test peer/fcl_peer_test.cpp)
 target_link_libraries(bench_test PRIVATE sphereguard_fcl_peer)
+# report module (issue 5): unit tests, then report.html of real runs in headless Chromium
+sphereguard_add_test(report_test report/html_report_test.cpp)
+if(NOT SPHEREGUARD_SANITIZE)
+  find_program(SPHEREGUARD_CHROMIUM NAMES chromium chromium-browser)
+  if(NOT SPHEREGUARD_CHROMIUM)
+    set(SPHEREGUARD_CHROMIUM /usr/bin/chromium)  # the test then fails saying how to install it
+  endif()
+  set(browser_test ${SPHEREGUARD_NODE} ${PROJECT_SOURCE_DIR}/tests/report/browser_test.mjs
+      --cli $<TARGET_FILE:sphereguard_cli> --chromium ${SPHEREGUARD_CHROMIUM})
+  add_test(NAME report_browser_default
+           COMMAND ${browser_test} --out ${PROJECT_BINARY_DIR}/report-artifacts/default
+                   --expect SAFE --waypoint 70)
+  add_test(NAME report_browser_plate_scene
+           COMMAND ${browser_test} --out ${PROJECT_BINARY_DIR}/report-artifacts/plate
+                   --scene ${PROJECT_SOURCE_DIR}/tests/data/report/plate.yaml --expect UNSAFE)
+  add_test(NAME report_browser_no_webgl
+           COMMAND ${browser_test} --out ${PROJECT_BINARY_DIR}/report-artifacts/no-webgl
+                   --scene ${PROJECT_SOURCE_DIR}/tests/data/report/plate.yaml --expect UNSAFE
+                   --no-webgl 1)
+  # One Chromium at a time: each is heavy on a 2-core machine.
+  set_tests_properties(report_browser_default report_browser_plate_scene report_browser_no_webgl
+                       PROPERTIES TIMEOUT 120 RESOURCE_LOCK chromium)
+endif()

@@ -127,7 +127,7 @@ PoseResult solve_pose(const PoseProblem& problem, const PoseTarget& target,
       Matrix6 damped = A;
       const double floor = 1e-3 * A.diagonal().maxCoeff() + 1e-12;
       for (int i = 0; i < 6; ++i) damped(i, i) += lambda * std::max(A(i, i), floor);
-      const Vector6 delta = -damped.ldlt().solve(g);
+      const Vector6 delta = -damped.llt().solve(g);  // damped: symmetric positive definite
       q_new = q + delta;
       clamp_to_limits(problem.model, q_new);
       step = (q_new - q).norm();

@@ -11,7 +11,8 @@
 // The screenshot is kept as DIR/report.png (a test artifact).
 //
 // usage: node browser_test.mjs --cli PATH --out DIR [--scene FILE] [--chromium PATH]
-//        [--waypoint N] [--expect SAFE|UNSAFE] [--copy-screenshot PATH]
+//        [--waypoint N] [--expect SAFE|UNSAFE] [--copy-screenshot PATH] [--no-webgl 1]
+// --no-webgl 1 starts Chromium without WebGL and expects the page's 2D fallback.
 import { spawn, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -98,6 +99,7 @@ const browser = spawn(
     '--mute-audio',
     `--user-data-dir=${profile}`,
     `--window-size=${width},${height}`,
+    ...(args['no-webgl'] ? ['--disable-3d-apis'] : []),
     '--remote-debugging-pipe',
     'about:blank',
   ],
@@ -185,7 +187,7 @@ async function main() {
 
   // 3. Wait for the viewer to finish building its scene (or to report an error).
   const state = `(() => { const b = document.body; return b ? { ready: b.dataset.viewerReady, error: b.dataset.viewerError,
-    env: b.dataset.envSpheres, waypoints: b.dataset.waypoints, renderer: b.dataset.renderer,
+    env: b.dataset.envSpheres, waypoints: b.dataset.waypoints, renderer: b.dataset.renderer, gl: b.dataset.glRenderer,
     current: b.dataset.currentWaypoint, verdict: (document.getElementById('sg-verdict') || {}).textContent,
     safe: !!document.querySelector('.sg-verdict-safe') } : {}; })()`;
   let s = {};
@@ -198,24 +200,19 @@ async function main() {
     if (s.ready === 'true' || s.error !== undefined) break;
     await sleep(100);
   }
-  log(`viewer ready=${s.ready} renderer=${s.renderer} env=${s.env} waypoints=${s.waypoints}`);
+  log(`viewer ready=${s.ready} renderer=${s.renderer} (${s.gl}) env=${s.env} waypoints=${s.waypoints}`);
   check(s.error === undefined, `data-viewer-error="${s.error}"`);
   check(s.ready === 'true', 'data-viewer-ready is not "true"');
   check(Number(s.env) === expectedEnv, `data-env-spheres=${s.env}, env_spheres.csv has ${expectedEnv} rows`);
   check(Number(s.waypoints) === expectedWaypoints, `data-waypoints=${s.waypoints}, trajectory.csv has ${expectedWaypoints} rows`);
   check(s.verdict === summary.verdict, `page verdict "${s.verdict}" != summary.json "${summary.verdict}"`);
   check(s.safe === summary.verdict.startsWith('SAFE'), 'verdict colour does not match the verdict');
-  if (s.renderer !== 'webgl2') console.warn(`WARNING: WebGL 2 was not available, the page used its 2D fallback (${s.renderer})`);
-
-  if (process.env.SG_TIMING) {
-    for (let k = 0; k < 3; ++k) {
-      const t0 = Date.now();
-      await evaluate(`(() => { const s = document.getElementById('sg-slider'); s.value = '${k + 2}';
-        s.dispatchEvent(new Event('input', { bubbles: true })); })()`);
-      await frames();
-      log(`frame ${Date.now() - t0} ms`);
-    }
+  if (args['no-webgl']) {
+    check(s.renderer === '2d', `without WebGL the page should use its 2D fallback, got "${s.renderer}"`);
+  } else if (s.renderer !== 'webgl2') {
+    console.warn(`WARNING: WebGL 2 was not available, the page used its 2D fallback (${s.renderer})`);
   }
+
   // 4. Use the controls: slider, play/pause, a click on a plot, every toggle.
   const n = expectedWaypoints;
   const mid = Math.max(1, Math.round(n / 2));

@@ -5,7 +5,7 @@ import './style.css';
 
 import { readReportData } from './data.js';
 import { createView2d } from './fallback2d.js';
-import { createView3d, webglAvailable } from './scene3d.js';
+import { createView3d, probeWebgl } from './scene3d.js';
 import { fillWaypointTable, setupPlayer, setupPlots } from './ui.js';
 
 function markError(error) {
@@ -24,9 +24,11 @@ async function start() {
   const viewport = document.getElementById('sg-viewport');
   let view = null;
   let reason = 'no WebGL 2 context';
-  if (webglAvailable()) {
+  const webgl = probeWebgl();
+  body.dataset.glRenderer = webgl.renderer;
+  if (webgl.available) {
     try {
-      view = createView3d(viewport, data);
+      view = createView3d(viewport, data, { software: webgl.software });
     } catch (error) {
       reason = error && error.message ? error.message : String(error);
       viewport.querySelectorAll('canvas').forEach((canvas) => canvas.remove());

@@ -36,13 +36,22 @@ import { decodeFloat32, decodeUint32, focusBounds } from './data.js';
 
 const UP = new Vector3(0, 1, 0);
 
-/** True when this browser can make a WebGL 2 context (three.js needs one). */
-export function webglAvailable() {
+/**
+ * Probes WebGL 2 (three.js needs it): {available, renderer (the GPU's name when the browser tells
+ * it), software (a CPU rasteriser such as SwiftShader or llvmpipe: the view then skips MSAA)}.
+ */
+export function probeWebgl() {
   try {
     const canvas = document.createElement('canvas');
-    return !!canvas.getContext('webgl2');
+    const gl = canvas.getContext('webgl2');
+    if (!gl) return { available: false, renderer: '', software: false };
+    const info = gl.getExtension('WEBGL_debug_renderer_info');
+    const renderer = String(gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER) || '');
+    const lose = gl.getExtension('WEBGL_lose_context');
+    if (lose) lose.loseContext();
+    return { available: true, renderer, software: /swiftshader|llvmpipe|softpipe|software/i.test(renderer) };
   } catch (error) {
-    return false;
+    return { available: false, renderer: '', software: false };
   }
 }
 
@@ -265,11 +274,11 @@ class RobotView {
 }
 
 /**
- * Builds the WebGL view in `container`. Returns {setWaypoint(i), setVisible(name, on), envCount,
+ * Builds the WebGL view in `container` (no MSAA when `software`). Returns {setWaypoint(i), setVisible(name, on), envCount,
  * kind: 'webgl2', whenRendered(): Promise resolved after the first frame}.
  */
-export function createView3d(container, data) {
-  const renderer = new WebGLRenderer({ antialias: false });
+export function createView3d(container, data, { software = false } = {}) {
+  const renderer = new WebGLRenderer({ antialias: !software });
   renderer.setPixelRatio(window.devicePixelRatio || 1);
   renderer.setClearColor(0xf4f6f8);
   container.appendChild(renderer.domElement);
@@ -307,7 +316,7 @@ export function createView3d(container, data) {
   const camera = new PerspectiveCamera(40, 1, 0.01, 100);
   camera.up.set(0, 0, 1);
   const distance = (radius / Math.sin((20 * Math.PI) / 180)) * 1.05;
-  const direction = new Vector3(-0.86, -0.42, 0.28).normalize();
+  const direction = new Vector3(-0.86, -0.42, 0.25).normalize();
   camera.position.copy(centre).addScaledVector(direction, distance);
   camera.near = distance / 200;
   camera.far = distance * 20;

@@ -18,9 +18,13 @@ struct KinematicsData {
   /// Nozzle tip frame T in W: X_WL[n] * tool_pose_in_flange(model.tool) (origin at the tip, z along
   /// the nozzle; x, y as documented there).
   Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  /// Constant per model, cached by make_kinematics_data: X_FT and (cos, sin) of each joint's alpha.
+  Eigen::Isometry3d X_FT = Eigen::Isometry3d::Identity();
+  std::vector<Eigen::Vector2d> alpha_cos_sin;
 };
 
-/// Validates the model (InputError) and allocates a workspace for it (n + 1 link frames).
+/// Validates the model (InputError) and allocates a workspace for it (n + 1 link frames). The
+/// workspace belongs to this model: use it only with the model it was made for.
 KinematicsData make_kinematics_data(const RobotModel& model);
 
 /// The DH transform of one joint at angle q (rad): Rz(q + offset) Tz(d) Tx(a) Rx(alpha).
