@@ -3,7 +3,8 @@ BUILD      ?= build
 ASAN_BUILD ?= build-asan
 JOBS       ?= $(shell nproc)
 
-.PHONY: deps build build-asan demo test test-release test-asan bench install format clean
+.PHONY: deps build build-asan demo test test-release test-asan bench install format clean \
+        report-screenshot
 
 deps:
 	@scripts/install-deps.sh
@@ -46,3 +47,8 @@ format:
 
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD)
+
+# Refreshes docs/report.png (the README's picture) from the browser test of the default run.
+report-screenshot: build
+	node tests/report/browser_test.mjs --cli $(BUILD)/sphereguard --out $(BUILD)/report-artifacts/docs \
+	  --expect SAFE --waypoint 70 --copy-screenshot docs/report.png

@@ -3,11 +3,16 @@
 set -euo pipefail
 pkgs=(cmake make g++ clang libclang-rt-14-dev clang-format pkg-config
       libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
-      libgtest-dev libgmock-dev libbenchmark-dev libtbb-dev libfcl-dev)
+      libgtest-dev libgmock-dev libbenchmark-dev libtbb-dev libfcl-dev
+      chromium)  # chromium: the report's browser test (tests/report/browser_test.mjs)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
 done
+# node and npm bundle the report viewer (viewer/) at build time; any install that provides the
+# commands will do (another node distribution may ship npm inside its nodejs package).
+command -v node >/dev/null 2>&1 || missing+=(nodejs)
+command -v npm >/dev/null 2>&1 || missing+=(npm)
 if [ ${#missing[@]} -eq 0 ]; then exit 0; fi
 echo "sphereguard: installing missing packages: ${missing[*]}"
 SUDO=""

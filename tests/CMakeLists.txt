@@ -64,5 +64,5 @@ if(NOT SPHEREGUARD_SANITIZE)
                    --no-webgl 1)
   # One Chromium at a time: each is heavy on a 2-core machine.
   set_tests_properties(report_browser_default report_browser_plate_scene report_browser_no_webgl
-                       PROPERTIES TIMEOUT 120 RESOURCE_LOCK chromium)
+                       PROPERTIES TIMEOUT 150 RESOURCE_LOCK chromium)
 endif()

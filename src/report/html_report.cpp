@@ -74,7 +74,9 @@ std::string row(const std::string& key, const std::string& value, const std::str
          xml_escape(key) + "</th><td>" + xml_escape(value) + "</td></tr>\n";
 }
 
-std::string yes_no(bool v) { return v ? "yes" : "no"; }
+std::string yes_no(bool v) {
+  return v ? "yes" : "no";
+}
 
 std::string summary_table(const BridgeRun& run, const nlohmann::json& s) {
   const SafetyCertificate& c = run.certificate;
@@ -89,12 +91,14 @@ std::string summary_table(const BridgeRun& run, const nlohmann::json& s) {
   t += row("segments certified collision-free",
            std::to_string(certified) + " / " + std::to_string(segments),
            certified == segments ? "sg-ok" : "sg-bad");
-  t += row("intermediate points (10-deg rule)", std::to_string(s["intermediate_points"].get<int>()));
+  t +=
+      row("intermediate points (10-deg rule)", std::to_string(s["intermediate_points"].get<int>()));
   t += row("environment spheres", std::to_string(run.environment.spheres().size()) + " (R " +
                                       format("%.3f m", c.env_radius) + ", " +
                                       layout_name(c.layout) + " layout)");
-  t += row("guaranteed clearance", format("%.2f mm", 1e3 * c.guaranteed_clearance) + " (Ds " +
-                                       format("%.2f mm", 1e3 * c.safety) + ")",
+  t += row("guaranteed clearance",
+           format("%.2f mm", 1e3 * c.guaranteed_clearance) + " (Ds " +
+               format("%.2f mm", 1e3 * c.safety) + ")",
            c.safe ? "sg-ok" : "sg-bad");
   t += row("robot spheres", std::to_string(run.spheres.spheres.size()) + ", smallest r " +
                                 format("%.3f m", run.spheres.min_radius()));
@@ -108,7 +112,8 @@ std::string summary_table(const BridgeRun& run, const nlohmann::json& s) {
   }
   t += row("largest joint step", format("%.1f deg", s["max_joint_step_deg"].get<double>()));
   t += row("worst aim error", format("%.2f mm", 1e3 * s["max_aim_error_m"].get<double>()));
-  t += row("worst stand-off error", format("%.2f mm", 1e3 * s["max_standoff_error_m"].get<double>()));
+  t += row("worst stand-off error",
+           format("%.2f mm", 1e3 * s["max_standoff_error_m"].get<double>()));
   t += row("largest cone angle", format("%.1f deg", s["max_cone_angle_deg"].get<double>()) +
                                      " (limit " + format("%.0f deg", run.scene.task.cone * kDeg) +
                                      ")");
@@ -121,8 +126,9 @@ std::string summary_table(const BridgeRun& run, const nlohmann::json& s) {
              f["reason"].get<std::string>(), "sg-bad");
   }
   for (const auto& u : s["uncertified_segments"]) {
-    t += row("NOT CERTIFIED segment", std::to_string(u["from_waypoint"].get<int>()) + " -> " +
-                                          std::to_string(u["to_waypoint"].get<int>()),
+    t += row("NOT CERTIFIED segment",
+             std::to_string(u["from_waypoint"].get<int>()) + " -> " +
+                 std::to_string(u["to_waypoint"].get<int>()),
              "sg-bad");
   }
   t += "</table>\n";
@@ -172,7 +178,9 @@ constexpr const char* kErrorHook =
 
 }  // namespace
 
-std::string joints_svg(const BridgeRun& run) { return internal::line_plot_svg(joints_plot(run)); }
+std::string joints_svg(const BridgeRun& run) {
+  return internal::line_plot_svg(joints_plot(run));
+}
 
 std::string distances_svg(const BridgeRun& run) {
   return internal::line_plot_svg(distances_plot(run));
@@ -206,9 +214,9 @@ std::string bridge_report_html(const BridgeRun& run, const ReportOptions& option
   html += "</head>\n<body data-viewer-ready=\"false\">\n<script>" + std::string(kErrorHook) +
           "</script>\n";
   html += "<header class=\"sg-header\">\n<h1>sphereguard report</h1>\n";
-  html += "<div class=\"sg-source\">scene: " + source + " &middot; robot: " +
-          xml_escape(run.scene.robot.model.name) + " &middot; " + std::to_string(n) +
-          " waypoints</div>\n";
+  html += "<div class=\"sg-source\">scene: " + source +
+          " &middot; robot: " + xml_escape(run.scene.robot.model.name) + " &middot; " +
+          std::to_string(n) + " waypoints</div>\n";
   html += "<div id=\"sg-verdict\" class=\"sg-verdict " +
           std::string(safe ? "sg-verdict-safe" : "sg-verdict-unsafe") + "\">" +
           xml_escape(verdict) + "</div>\n</header>\n";
@@ -225,8 +233,8 @@ std::string bridge_report_html(const BridgeRun& run, const ReportOptions& option
           std::to_string(n) + "</span>\n";
   html += "<span class=\"sg-toggles\">\n";
   const std::pair<const char*, const char*> toggles[] = {
-      {"structure", "structure"},        {"env", "environment spheres"},
-      {"surface", "virtual surface"},    {"robot", "robot"},
+      {"structure", "structure"},         {"env", "environment spheres"},
+      {"surface", "virtual surface"},     {"robot", "robot"},
       {"robot-spheres", "robot spheres"}, {"path", "path and nozzle"}};
   for (const auto& [id, label] : toggles) {
     const bool on = std::string(id) != "surface";
@@ -244,8 +252,8 @@ std::string bridge_report_html(const BridgeRun& run, const ReportOptions& option
           "<figcaption>Clearances (m) of the robot spheres and the flange and nozzle-tip "
           "points to the environment spheres; below 0 means contact.</figcaption></figure>\n";
   html += "</section>\n</main>\n";
-  html += "<script type=\"application/json\" id=\"sg-data\">" + script_safe_json(data) +
-          "</script>\n";
+  html +=
+      "<script type=\"application/json\" id=\"sg-data\">" + script_safe_json(data) + "</script>\n";
   html += "<script>\n" + guard_closing_tag(internal::viewer_script(), "script") + "\n</script>\n";
   html += "</body>\n</html>\n";
   return html;

@@ -17,9 +17,13 @@ namespace {
 constexpr double kDeg = 180.0 / M_PI;
 
 // 0.01 mm is far below anything the view can show, and keeps the JSON short.
-double round5(double v) { return std::round(v * 1e5) / 1e5; }
+double round5(double v) {
+  return std::round(v * 1e5) / 1e5;
+}
 
-nlohmann::json vec(const Vec3& v) { return {round5(v.x()), round5(v.y()), round5(v.z())}; }
+nlohmann::json vec(const Vec3& v) {
+  return {round5(v.x()), round5(v.y()), round5(v.z())};
+}
 
 nlohmann::json number_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(round5(v)) : nlohmann::json(nullptr);
@@ -183,7 +187,8 @@ nlohmann::json viewer_data(const BridgeRun& run, const ReportOptions& options) {
                             {"target", vec(target.position)},
                             {"normal", vec(target.normal)},
                             {"arc_length", round5(target.arc_length)}};
-    const WaypointResult* result = w < run.track.waypoints.size() ? &run.track.waypoints[w] : nullptr;
+    const WaypointResult* result =
+        w < run.track.waypoints.size() ? &run.track.waypoints[w] : nullptr;
     entry["solved"] = result != nullptr && result->solved;
     entry["failure"] = result == nullptr ? "not tracked" : result->failure;
     nlohmann::json q_deg = nlohmann::json::array();
@@ -210,28 +215,28 @@ nlohmann::json viewer_data(const BridgeRun& run, const ReportOptions& options) {
                         {"intermediate_points", s.intermediate_points}});
   }
 
-  return {{"format", 1},
-          {"source", run.scene.source},
-          {"verdict", bridge_verdict(run)},
-          {"safe", run.track.collision_free},
-          {"summary", bridge_summary(run)},
-          {"boxes", structure_to_json(run.scene.structure)["boxes"]},
-          {"env_spheres",
-           {{"radius", env.radius()},
-            {"count", env.size()},
-            {"safety_distance", run.certificate.safety},
-            {"centers_f32", base64_float32(centres)}}},
-          {"surface", surface_json(run, options)},
-          {"robot",
-           {{"name", model.name},
-            {"joints", model.num_joints()},
-            {"base", vec(model.X_WB.translation())},
-            {"spheres", robot_spheres}}},
-          {"task",
-           {{"standoff", run.scene.task.standoff}, {"cone_deg", run.scene.task.cone * kDeg}}},
-          {"distance_labels", distance_labels(run)},
-          {"waypoints", waypoints},
-          {"segments", segments}};
+  return {
+      {"format", 1},
+      {"source", run.scene.source},
+      {"verdict", bridge_verdict(run)},
+      {"safe", run.track.collision_free},
+      {"summary", bridge_summary(run)},
+      {"boxes", structure_to_json(run.scene.structure)["boxes"]},
+      {"env_spheres",
+       {{"radius", env.radius()},
+        {"count", env.size()},
+        {"safety_distance", run.certificate.safety},
+        {"centers_f32", base64_float32(centres)}}},
+      {"surface", surface_json(run, options)},
+      {"robot",
+       {{"name", model.name},
+        {"joints", model.num_joints()},
+        {"base", vec(model.X_WB.translation())},
+        {"spheres", robot_spheres}}},
+      {"task", {{"standoff", run.scene.task.standoff}, {"cone_deg", run.scene.task.cone * kDeg}}},
+      {"distance_labels", distance_labels(run)},
+      {"waypoints", waypoints},
+      {"segments", segments}};
 }
 
 }  // namespace sphereguard::internal

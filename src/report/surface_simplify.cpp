@@ -61,8 +61,8 @@ TriangleMesh cluster_on_spheres(const TriangleMesh& mesh, const SphereIndex& env
       continue;
     }
     const auto j = static_cast<std::uint32_t>(nearest.witness);
-    const std::size_t key = static_cast<std::size_t>(j) * cells +
-                            direction_cell(p - spheres.center(j), cells_per_edge);
+    const std::size_t key =
+        static_cast<std::size_t>(j) * cells + direction_cell(p - spheres.center(j), cells_per_edge);
     if (cluster_of_key[key] == kNone) {
       cluster_of_key[key] = static_cast<std::uint32_t>(sum.size());
       sum.push_back(Vec3::Zero());

@@ -19,10 +19,10 @@ struct LinePlot {
   std::string x_label = "waypoint";
   std::string y_label;
   std::vector<PlotSeries> series;
-  std::vector<bool> failed;   ///< per x: shaded as a failed waypoint
-  bool zero_line = false;     ///< emphasise y = 0 (contact, for clearances)
-  int width = 720;            ///< px
-  int height = 380;           ///< px
+  std::vector<bool> failed;  ///< per x: shaded as a failed waypoint
+  bool zero_line = false;    ///< emphasise y = 0 (contact, for clearances)
+  int width = 720;           ///< px
+  int height = 380;          ///< px
   /// For the HTML page: an id on <svg>, the mapping from waypoint to pixel as data attributes
   /// (data-x-first, data-x-last, data-count) and a movable cursor line (class "sg-cursor").
   std::string id;

@@ -27,7 +27,7 @@ for (let i = 2; i < process.argv.length; i += 2) {
   args[key.slice(2)] = process.argv[i + 1];
 }
 const chromium = args.chromium || '/usr/bin/chromium';
-const timeoutMs = Number(args.timeout || 45000);
+const timeoutMs = Number(args.timeout || 90000);
 const failures = [];
 
 function fail(message) {

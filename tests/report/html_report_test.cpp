@@ -31,7 +31,8 @@ const BridgeRun& plate_run() {
 
 std::size_t count(const std::string& text, const std::string& needle) {
   std::size_t n = 0;
-  for (std::size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) {
+  for (std::size_t at = text.find(needle); at != std::string::npos;
+       at = text.find(needle, at + 1)) {
     ++n;
   }
   return n;
@@ -53,9 +54,13 @@ nlohmann::json page_data(const std::string& html) {
 }
 
 TEST(ReportBase64, MatchesRfc4648Vectors) {
-  const std::pair<std::string, std::string> vectors[] = {
-      {"", ""},         {"f", "Zg=="},         {"fo", "Zm8="},        {"foo", "Zm9v"},
-      {"foob", "Zm9vYg=="}, {"fooba", "Zm9vYmE="}, {"foobar", "Zm9vYmFy"}};
+  const std::pair<std::string, std::string> vectors[] = {{"", ""},
+                                                         {"f", "Zg=="},
+                                                         {"fo", "Zm8="},
+                                                         {"foo", "Zm9v"},
+                                                         {"foob", "Zm9vYg=="},
+                                                         {"fooba", "Zm9vYmE="},
+                                                         {"foobar", "Zm9vYmFy"}};
   for (const auto& [in, out] : vectors) {
     EXPECT_EQ(internal::base64_encode(in.data(), in.size()), out) << in;
   }
@@ -67,8 +72,8 @@ TEST(ReportBase64, ArraysAreLittleEndian) {
 }
 
 TEST(SvgPlot, NiceTicksCoverTheRangeWithRoundSteps) {
-  const std::pair<double, double> ranges[] = {{-170, 165}, {0.0093, 0.386}, {1, 88}, {5, 5},
-                                              {-0.001, 0.0}};
+  const std::pair<double, double> ranges[] = {
+      {-170, 165}, {0.0093, 0.386}, {1, 88}, {5, 5}, {-0.001, 0.0}};
   for (const auto& [lo, hi] : ranges) {
     const std::vector<double> t = internal::nice_ticks(lo, hi);
     ASSERT_GE(t.size(), 2u);
@@ -139,7 +144,8 @@ TEST(SurfaceSimplify, VerticesStayOnTheirSpheresAndTrianglesFaceOut) {
   auto sphere_of = [&](const Vec3& p) {
     std::size_t best = 0;
     for (std::size_t j = 1; j < index.spheres().size(); ++j) {
-      if ((p - index.spheres().center(j)).norm() < (p - index.spheres().center(best)).norm()) best = j;
+      if ((p - index.spheres().center(j)).norm() < (p - index.spheres().center(best)).norm())
+        best = j;
     }
     return best;
   };

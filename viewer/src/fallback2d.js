@@ -36,11 +36,12 @@ export function createView2d(container, data, reason) {
     ctx.setTransform(ratio, 0, 0, ratio, 0, 0);
     ctx.fillStyle = '#f4f6f8';
     ctx.fillRect(0, 0, width, height);
-    const scale = 0.9 * Math.min(width / (max[1] - min[1] || 1), height / (max[2] - min[2] || 1));
+    const top = notice.offsetHeight + 16; // keep the drawing clear of the notice
+    const scale = 0.9 * Math.min(width / (max[1] - min[1] || 1), (height - top) / (max[2] - min[2] || 1));
     const cy = (min[1] + max[1]) / 2;
     const cz = (min[2] + max[2]) / 2;
     const X = (y) => width / 2 + (y - cy) * scale;
-    const Y = (z) => height / 2 - (z - cz) * scale;
+    const Y = (z) => top + (height - top) / 2 - (z - cz) * scale;
     if (visible.structure) {
       ctx.fillStyle = '#9aa3ad';
       for (const b of data.boxes) {
