@@ -48,7 +48,7 @@ int run_spherize(const SpherizeArgs& args) {
                     scene_to_json(scene.structure, result.spheres, cert).dump(2) + "\n");
   if (!cert.safe) std::cout << "WARNING: the set is UNSAFE and marked so in certificate.json\n";
   std::cout << "wrote " << (dir / "env_spheres.csv").string() << ", certificate.json, scene.json\n";
-  return 0;
+  return cert.safe ? 0 : 1;  // an unsafe set written on request is still an unsafe result
 }
 
 }  // namespace
@@ -62,7 +62,7 @@ Command add_spherize_command(CLI::App& parent) {
   app->add_option("--spacing", args->spacing,
                   "face in-row spacing (m); default: the layout's largest safe spacing less 0.1 %");
   app->add_flag("--allow-unsafe", args->allow_unsafe,
-                "write the set even when its guaranteed clearance is below Ds (marked unsafe)");
+                "write the set even when its guaranteed clearance is below Ds (marked unsafe; exit 1)");
   app->add_option("--out", args->out, "output directory")->required();
   return {app, [args] { return run_spherize(*args); }};
 }

@@ -167,9 +167,8 @@ TEST(Cli, SpherizeAllowUnsafeMarksTheCertificate) {
   TempDir dir("allow_unsafe");
   const CliRun r =
       run_cli("spherize --layout square --spacing 0.08 --allow-unsafe --out " + dir.quoted());
-  // Written on request, and marked; the exit code is not "bad input".
-  EXPECT_NE(r.code, 2) << r.out;
-  EXPECT_TRUE(r.code == 0 || r.code == 1) << r.out;
+  // Written on request, and marked; the exit code says "unsafe result", not "bad input".
+  EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("UNSAFE"), std::string::npos) << r.out;
   const nlohmann::json cert = nlohmann::json::parse(read(dir.path() / "certificate.json"));
   EXPECT_FALSE(cert["safe"].get<bool>());
