@@ -25,11 +25,7 @@ struct SpherizeArgs {
 
 int run_spherize(const SpherizeArgs& args) {
   const Scene scene = args.scene.resolve();
-  SpherizeOptions options;
-  options.env_radius = scene.env.radius;
-  options.robot_radius = scene.env.robot_radius;
-  options.safety = scene.env.safety;
-  options.layout = scene.env.layout;
+  SpherizeOptions options = spherize_options(scene.env);
   options.spacing = args.spacing;
   const SpherizeResult result = spherize(scene.structure, options);
   const SafetyCertificate& cert = result.certificate;

@@ -38,12 +38,7 @@ int run_surface(const SurfaceArgs& args) {
   mesh_format_for(out);  // reject a bad extension before the work
 
   const Scene scene = args.scene.resolve();
-  SpherizeOptions spherize_options;
-  spherize_options.env_radius = scene.env.radius;
-  spherize_options.robot_radius = scene.env.robot_radius;
-  spherize_options.safety = scene.env.safety;
-  spherize_options.layout = scene.env.layout;
-  const SpherizeResult spherized = spherize(scene.structure, spherize_options);
+  const SpherizeResult spherized = spherize(scene.structure, spherize_options(scene.env));
   std::printf("scene: %s (%zu boxes)\n", scene.source.c_str(), scene.structure.boxes.size());
   std::printf("environment spheres: %zu (R = %.4f m, certificate %s)\n", spherized.spheres.size(),
               spherized.spheres.radius(), spherized.certificate.safe ? "SAFE" : "UNSAFE");

@@ -116,14 +116,9 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
   const std::string kind = options.robot_spheres.empty() ? scene.robot.sphere_model : options.robot_spheres;
   run.spheres = make_robot_spheres(scene.robot.model, kind);
   // The smallest robot sphere sets the environment spacing (DESIGN.md section 2).
-  SpherizeOptions spherize_options;
-  spherize_options.env_radius = scene.env.radius;
-  spherize_options.robot_radius = run.spheres.min_radius();
-  spherize_options.safety = scene.env.safety;
-  spherize_options.layout = scene.env.layout;
-  run.scene.env.robot_radius = spherize_options.robot_radius;
+  run.scene.env.robot_radius = run.spheres.min_radius();
   auto start = std::chrono::steady_clock::now();
-  SpherizeResult spherized = spherize(scene.structure, spherize_options);
+  SpherizeResult spherized = spherize(scene.structure, spherize_options(run.scene.env));
   if (!spherized.certificate.safe) {
     throw InputError("environment spheres are not certified safe (guaranteed clearance " +
                      std::to_string(spherized.certificate.guaranteed_clearance) + " m < Ds)");

@@ -213,6 +213,12 @@ std::string line_plot_svg(const LinePlot& plot) {
            "\" stroke-width=\"2.5\"/><text x=\"" + num(legend_x + 24) + "\" y=\"" + num(y + 4) +
            "\">" + xml_escape(plot.series[k].label) + "</text>\n";
   }
+  if (std::find(plot.failed.begin(), plot.failed.end(), true) != plot.failed.end()) {
+    const double y = kTop + 8 + 18.0 * static_cast<double>(plot.series.size());
+    svg += "<rect x=\"" + num(legend_x) + "\" y=\"" + num(y - 6) +
+           "\" width=\"18\" height=\"12\" fill=\"#fbd5d5\"/><text x=\"" + num(legend_x + 24) +
+           "\" y=\"" + num(y + 4) + "\">failed</text>\n";
+  }
   if (plot.cursor) {
     svg += "<line class=\"sg-cursor\" x1=\"" + num(px(1)) + "\" x2=\"" + num(px(1)) + "\" y1=\"" +
            num(kTop) + "\" y2=\"" + num(kTop + plot_h) +

@@ -143,17 +143,30 @@ function send(method, params = {}, sessionId = undefined) {
 const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
 
 let finished = false;
-function cleanup() {
+const exited = new Promise((resolve) => browser.on('exit', resolve));
+// Closes Chromium (politely, then by force), then removes its profile; never throws.
+async function cleanup() {
   if (finished) return;
   finished = true;
+  if (browser.exitCode === null && browser.signalCode === null) {
+    send('Browser.close').catch(() => {});
+    const closed = await Promise.race([exited.then(() => true), sleep(5000).then(() => false)]);
+    if (!closed) {
+      try {
+        browser.kill('SIGKILL');
+      } catch {}
+      await Promise.race([exited, sleep(2000)]);
+    }
+  }
   try {
-    browser.kill('SIGKILL');
-  } catch {}
-  fs.rmSync(profile, { recursive: true, force: true });
+    fs.rmSync(profile, { recursive: true, force: true, maxRetries: 10, retryDelay: 200 });
+  } catch (error) {
+    console.warn(`WARNING: could not remove ${profile}: ${error.message}`);
+  }
 }
-const watchdog = setTimeout(() => {
+const watchdog = setTimeout(async () => {
   console.error(`FAIL: timed out after ${timeoutMs} ms\n--- chromium log (tail) ---\n${browserLog.slice(-4000)}`);
-  cleanup();
+  await cleanup();
   process.exit(1);
 }, timeoutMs);
 browser.on('exit', (code, signal) => {
@@ -294,9 +307,9 @@ async function main() {
 
 main()
   .catch((error) => failures.push(`test error: ${error.message}`))
-  .finally(() => {
+  .finally(async () => {
     clearTimeout(watchdog);
-    cleanup();
+    await cleanup();
     if (failures.length) {
       for (const f of failures) console.error(`FAIL: ${f}`);
       process.exit(1);

@@ -108,7 +108,7 @@ TEST(SvgPlot, GapsLonePointsCursorAndEscaping) {
   const std::string d = svg.substr(path, svg.find("</path>", path) - path);
   EXPECT_EQ(count(d, "M"), 3u);
   EXPECT_EQ(count(svg, "<circle"), 1u);
-  EXPECT_EQ(count(svg, "fill=\"#fbd5d5\""), 2u);  // failed waypoints shaded
+  EXPECT_EQ(count(svg, "fill=\"#fbd5d5\""), 3u);  // failed waypoints shaded, and the legend
   EXPECT_NE(svg.find("data-count=\"7\""), std::string::npos);
   EXPECT_NE(svg.find("class=\"sg-cursor\""), std::string::npos);
 }

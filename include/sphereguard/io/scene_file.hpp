@@ -10,6 +10,7 @@
 #include "sphereguard/path/surface_path.hpp"
 #include "sphereguard/pose/pose_problem.hpp"
 #include "sphereguard/spherize/spacing.hpp"
+#include "sphereguard/spherize/spherize.hpp"
 
 namespace sphereguard {
 
@@ -20,6 +21,16 @@ struct EnvSpheresConfig {
   double safety = 0.006;        ///< Ds
   Layout layout = Layout::kHex;
 };
+
+/// Spherize options with the scene's R, r, Ds and layout (other fields at their defaults).
+inline SpherizeOptions spherize_options(const EnvSpheresConfig& env) {
+  SpherizeOptions options;
+  options.env_radius = env.radius;
+  options.robot_radius = env.robot_radius;
+  options.safety = env.safety;
+  options.layout = env.layout;
+  return options;
+}
 
 /// The robot of a scene: kinematic model, which sphere model, and the first warm start.
 struct RobotConfig {
