@@ -40,11 +40,13 @@ void print_summary(const BridgeRun& run, const nlohmann::json& summary) {
   std::printf("  %-22s %.1f deg%s\n", "largest joint step", run.track.max_joint_step * 180 / M_PI,
               run.track.backward ? " (path tracked from its end)" : "");
   std::printf("  %-22s", "min clearance (m)");
-  for (const auto& [key, value] : summary["min_clearance_m"].items()) {
+  const nlohmann::json& clearances = summary["min_clearance_m"];
+  for (std::size_t k = 1; k <= clearances.size(); ++k) {  // d1, d2, ... in order
+    const nlohmann::json& value = clearances["d" + std::to_string(k)];
     if (value.is_null()) {
-      std::printf(" %s=-", key.c_str());
+      std::printf(" d%zu=-", k);
     } else {
-      std::printf(" %s=%.3f", key.c_str(), value.get<double>());
+      std::printf(" d%zu=%.3f", k, value.get<double>());
     }
   }
   std::printf("\n  %-22s aim %.2f mm, stand-off %.2f mm, cone %.1f deg\n", "worst pose errors",
