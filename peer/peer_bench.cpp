@@ -431,7 +431,7 @@ BenchReport run_peer_benchmark(const BenchOptions& options) {
   const std::size_t max_env =
       options.max_env_spheres > 0 ? options.max_env_spheres : (options.quick ? 100000 : 10000000);
   const std::size_t fcl_max = options.fcl_max_env_spheres > 0 ? options.fcl_max_env_spheres
-                                                              : (options.quick ? 100000 : 1000000);
+                                                              : (options.quick ? 100000 : 10000000);
   const std::size_t batch_n = options.batch_configurations > 0 ? options.batch_configurations
                                                                : (options.quick ? 100000 : 1000000);
 
@@ -746,12 +746,12 @@ nlohmann::ordered_json report_json(const BenchReport& r) {
          {"configurations", s.configurations},
          {"sphereguard_us", s.sphereguard_us},
          {"sphereguard_build_ms", s.spherize_ms + s.index_build_ms},
-         {"fcl_spheres_us",
-          s.fcl_measured ? nlohmann::ordered_json(s.fcl_spheres_us) : nlohmann::ordered_json(nullptr)},
-         {"fcl_build_ms",
-          s.fcl_measured ? nlohmann::ordered_json(s.fcl_build_ms) : nlohmann::ordered_json(nullptr)},
-         {"fcl_bytes_per_sphere",
-          s.fcl_measured ? nlohmann::ordered_json(s.fcl_bytes_per_sphere) : nlohmann::ordered_json(nullptr)},
+         {"fcl_spheres_us", s.fcl_measured ? nlohmann::ordered_json(s.fcl_spheres_us)
+                                           : nlohmann::ordered_json(nullptr)},
+         {"fcl_build_ms", s.fcl_measured ? nlohmann::ordered_json(s.fcl_build_ms)
+                                         : nlohmann::ordered_json(nullptr)},
+         {"fcl_bytes_per_sphere", s.fcl_measured ? nlohmann::ordered_json(s.fcl_bytes_per_sphere)
+                                                 : nlohmann::ordered_json(nullptr)},
          {"verdicts_equal", s.verdicts_equal},
          {"max_abs_diff_m", s.max_abs_diff_m}});
   }

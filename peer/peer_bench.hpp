@@ -25,7 +25,7 @@ struct BenchOptions {
   std::uint32_t seed = 2024;             ///< random paths, scaling queries and batch configurations
   int repetitions = 0;                   ///< timed runs per path and method (median): 31, quick 5
   std::size_t max_env_spheres = 0;       ///< largest scaling size: 10^7, quick 10^5
-  std::size_t fcl_max_env_spheres = 0;   ///< largest size FCL (c) is built for: 10^6, quick 10^5
+  std::size_t fcl_max_env_spheres = 0;   ///< largest size FCL (c) is built for: 10^7, quick 10^5
   std::size_t batch_configurations = 0;  ///< collide_batch size: 10^6, quick 10^5
   std::function<void(const std::string&)> progress;  ///< one line per step; may be empty
 };

@@ -69,8 +69,10 @@ Command add_bench_command(CLI::App& parent) {
   app->add_option("--max-env-spheres", args->options.max_env_spheres,
                   "largest scaling environment; default 10^7, --quick 10^5")
       ->check(CLI::Range(std::size_t{1000}, std::size_t{100000000}));
-  app->add_option("--fcl-max-env-spheres", args->options.fcl_max_env_spheres,
-                  "largest environment FCL (c) is built for; default 10^6, --quick 10^5")
+  app->add_option(
+         "--fcl-max-env-spheres", args->options.fcl_max_env_spheres,
+         "largest environment FCL (c) is built for (10^7 spheres take ~4.6 GB and ~1 min to "
+         "build); default 10^7, --quick 10^5")
       ->check(CLI::Range(std::size_t{1000}, std::size_t{100000000}));
   app->add_option("--batch", args->options.batch_configurations,
                   "collide_batch configurations; default 10^6, --quick 10^5")

@@ -1,5 +1,6 @@
 #include "sphereguard/report/html_report.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>

@@ -2,7 +2,7 @@
 
 #include <bit>
 #include <cmath>
-#include <cstring>
+#include <string>
 
 #include "report/surface_simplify.hpp"
 #include "sphereguard/core/error.hpp"

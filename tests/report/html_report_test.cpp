@@ -222,15 +222,26 @@ TEST(HtmlReport, DefaultBridgeReportIsSafeAndSmall) {
 }
 
 TEST(HtmlReport, OptionsAreChecked) {
+  const BridgeRun empty;  // no spheres, no path: still a page, and cheap
   ReportOptions options;
   options.include_surface = false;
-  EXPECT_TRUE(page_data(bridge_report_html(plate_run(), options))["surface"].is_null());
+  EXPECT_TRUE(page_data(bridge_report_html(empty, options))["surface"].is_null());
   options = {};
   options.surface_resolution = -1.0;
-  EXPECT_THROW(bridge_report_html(plate_run(), options), InputError);
+  EXPECT_THROW(bridge_report_html(empty, options), InputError);
   options = {};
   options.surface_cells = -1;
-  EXPECT_THROW(bridge_report_html(plate_run(), options), InputError);
+  EXPECT_THROW(bridge_report_html(empty, options), InputError);
+}
+
+TEST(HtmlReport, EmptyRunStillGivesAPage) {
+  const BridgeRun empty;
+  const std::string html = bridge_report_html(empty);
+  EXPECT_NE(html.find("sg-verdict-unsafe"), std::string::npos);
+  const nlohmann::json data = page_data(html);
+  EXPECT_EQ(data["waypoints"].size(), 0u);
+  EXPECT_EQ(data["env_spheres"]["count"], 0);
+  EXPECT_NE(joints_svg(empty).find("no solved waypoint"), std::string::npos);
 }
 
 TEST(HtmlReport, WritesThePageAndBothPlotsAtomically) {
