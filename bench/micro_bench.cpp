@@ -1,5 +1,6 @@
 // Google Benchmark micro-benchmarks of the kernels: queries on the default bridge, scaling with
-// environment size, spherize throughput and memory. Run: make bench (or build/bench/sphereguard_micro_bench).
+// environment size, spherize throughput and memory. Run: make bench (or
+// build/bench/sphereguard_micro_bench).
 #include <cmath>
 #include <random>
 #include <vector>
@@ -92,15 +93,13 @@ void BM_DistanceScaling(benchmark::State& state) {
   std::uniform_real_distribution<double> u(-0.8, 0.8), h(0.05, 0.4);
   std::vector<sg::QuerySphere> bodies;
   for (int c = 0; c < 1024 * 7; ++c) {
-    bodies.push_back({sg::Vec3(u(rng), u(rng),
-                               (c % 2 ? 1 : -1) * h(rng)),
-                      kBodyRadii[c % 7]});
+    bodies.push_back({sg::Vec3(u(rng), u(rng), (c % 2 ? 1 : -1) * h(rng)), kBodyRadii[c % 7]});
   }
   std::vector<sg::SphereClearance> out(7);
   std::size_t c = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(
-        sg::distance_into(index, std::span<const sg::QuerySphere>(bodies.data() + 7 * c, 7), {}, out));
+    benchmark::DoNotOptimize(sg::distance_into(
+        index, std::span<const sg::QuerySphere>(bodies.data() + 7 * c, 7), {}, out));
     c = (c + 1) & 1023;
   }
   const double n = static_cast<double>(index.spheres().size());
@@ -108,7 +107,10 @@ void BM_DistanceScaling(benchmark::State& state) {
   state.counters["set_bytes_per_sphere"] = index.spheres().memory_bytes() / n;
   state.counters["index_bytes_per_sphere"] = index.memory_bytes() / n;
 }
-BENCHMARK(BM_DistanceScaling)->RangeMultiplier(10)->Range(1000, 10000000)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_DistanceScaling)
+    ->RangeMultiplier(10)
+    ->Range(1000, 10000000)
+    ->Unit(benchmark::kNanosecond);
 
 void BM_Spherize(benchmark::State& state) {
   const sg::Structure structure = plate_stack(static_cast<std::size_t>(state.range(0)));
@@ -125,7 +127,8 @@ void BM_Spherize(benchmark::State& state) {
 BENCHMARK(BM_Spherize)->Arg(100000)->Arg(2000000)->Unit(benchmark::kMillisecond);
 
 void BM_IndexBuild(benchmark::State& state) {
-  const sg::SphereSet set = sg::spherize(plate_stack(static_cast<std::size_t>(state.range(0))), {}).spheres;
+  const sg::SphereSet set =
+      sg::spherize(plate_stack(static_cast<std::size_t>(state.range(0))), {}).spheres;
   for (auto _ : state) {
     sg::SphereIndex index(set);
     benchmark::DoNotOptimize(index.nodes().data());

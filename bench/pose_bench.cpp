@@ -18,14 +18,15 @@ namespace {
 void BM_BridgePath(benchmark::State& state) {
   const sg::Scene scene = sg::default_scene();
   const sg::BridgeRun prepared = sg::run_bridge_job(scene, {});
-  const sg::PoseProblem problem{scene.robot.model, prepared.spheres, prepared.environment,
+  const sg::PoseProblem problem{scene.robot.model,  prepared.spheres,      prepared.environment,
                                 scene.task.weights, scene.task.tolerances, 1.0};
   sg::TrackOptions options;
   options.standoff = scene.task.standoff;
   options.cone = scene.task.cone;
   bool safe = false;
   for (auto _ : state) {
-    const sg::TrackResult result = sg::track_path(problem, prepared.path, scene.robot.start, options);
+    const sg::TrackResult result =
+        sg::track_path(problem, prepared.path, scene.robot.start, options);
     safe = result.collision_free;
     benchmark::DoNotOptimize(result.max_joint_step);
   }
@@ -40,7 +41,8 @@ void BM_ColdPoseSolves(benchmark::State& state) {
   const sg::RobotModel& robot = scene.robot.model;
   const sg::RobotSpheres spheres = sg::paper_spheres(robot);
   const sg::SphereIndex env(sg::spherize(scene.structure, {}).spheres);
-  const sg::PoseProblem problem{robot, spheres, env, scene.task.weights, scene.task.tolerances, 1.0};
+  const sg::PoseProblem problem{robot, spheres, env, scene.task.weights, scene.task.tolerances,
+                                1.0};
   sg::PoseWorkspace ws = sg::make_pose_workspace(problem);
   std::mt19937 rng(2024);
   std::vector<sg::PoseTarget> targets;
@@ -53,7 +55,8 @@ void BM_ColdPoseSolves(benchmark::State& state) {
     }
     sg::forward_kinematics(robot, q, ws.kinematics);
     sg::sphere_centres(spheres, ws.kinematics, ws.centres);
-    for (std::size_t i = 0; i < bodies.size(); ++i) bodies[i] = {ws.centres[i], spheres.spheres[i].radius};
+    for (std::size_t i = 0; i < bodies.size(); ++i)
+      bodies[i] = {ws.centres[i], spheres.spheres[i].radius};
     if (sg::collide(env, bodies)) continue;
     sg::PoseTarget target;
     const sg::Vec3 axis = ws.kinematics.X_WT.linear().col(2);
@@ -70,7 +73,9 @@ void BM_ColdPoseSolves(benchmark::State& state) {
     for (const sg::PoseTarget& target : targets) {
       const auto start = std::chrono::steady_clock::now();
       const sg::PoseResult result = sg::solve_pose_cold(problem, target, {}, 50, restarts, ws);
-      micros.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+      micros.push_back(
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+              .count());
       solved += result.success ? 1 : 0;
     }
   }

@@ -250,17 +250,19 @@ void compare_answers(Methods& m, const RobotPoses& p, const RobotSpheres& robot,
   }
 }
 
-// Times `passes` runs of every method over every configuration, methods interleaved per run (the
-// starting method rotates, so no method always runs first). Returns the median total per method.
+// Times `passes` runs of every method over every configuration. Methods are interleaved per run
+// (the starting method rotates, so no method always runs first, and load changes on a shared
+// machine hit all of them alike), and each timed run follows an untimed run of the same method:
+// the other methods' passes evict its data, and a cold first configuration would be a large part
+// of a short pass (sphereguard's whole pass over 88 configurations is about 50 us). Returns the
+// median total per method (microseconds).
 std::array<double, 4> time_methods(Methods& m, const std::vector<RobotPoses>& poses, int passes) {
   std::array<std::vector<double>, 4> samples;
   volatile std::size_t sink = 0;
-  for (int method = 0; method < 4; ++method) {  // warm-up: caches, branch predictors, page-ins
-    for (const RobotPoses& p : poses) sink = sink + m.run(method, p);
-  }
   for (int pass = 0; pass < passes; ++pass) {
     for (int k = 0; k < 4; ++k) {
       const int method = (pass + k) % 4;
+      for (const RobotPoses& p : poses) sink = sink + m.run(method, p);  // warm-up, untimed
       std::size_t hits = 0;
       const auto t0 = Clock::now();
       for (const RobotPoses& p : poses) hits += m.run(method, p);

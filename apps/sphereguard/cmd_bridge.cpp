@@ -34,8 +34,8 @@ void print_summary(const BridgeRun& run, const nlohmann::json& summary) {
               run.spheres.spheres.size(), run.spheres.min_radius());
   std::printf("  %-22s %d / %zu solved and verified\n", "waypoints", run.track.solved,
               run.track.waypoints.size());
-  std::printf("  %-22s %d / %zu certified (%d intermediate points by the 10-deg rule)\n", "segments",
-              run.track.segments_certified, run.track.segments.size(),
+  std::printf("  %-22s %d / %zu certified (%d intermediate points by the 10-deg rule)\n",
+              "segments", run.track.segments_certified, run.track.segments.size(),
               summary["intermediate_points"].get<int>());
   std::printf("  %-22s %.1f deg%s\n", "largest joint step", run.track.max_joint_step * 180 / M_PI,
               run.track.backward ? " (path tracked from its end)" : "");
@@ -73,10 +73,12 @@ int run_bridge(const BridgeArgs& args) {
   if (!args.quiet) {
     options.track.progress = [tty](int done, int total, bool backward) {
       if (tty) {
-        std::fprintf(stderr, "\rsolving waypoint %d/%d%s   ", done, total, backward ? " (backward)" : "");
+        std::fprintf(stderr, "\rsolving waypoint %d/%d%s   ", done, total,
+                     backward ? " (backward)" : "");
         if (done == total) std::fprintf(stderr, "\n");
       } else if (done == total || done % 22 == 0) {
-        std::fprintf(stderr, "solved %d/%d waypoints%s\n", done, total, backward ? " (backward)" : "");
+        std::fprintf(stderr, "solved %d/%d waypoints%s\n", done, total,
+                     backward ? " (backward)" : "");
       }
     };
   }
@@ -85,9 +87,10 @@ int run_bridge(const BridgeArgs& args) {
   print_summary(run, summary);
   write_bridge_outputs(run, args.out);
   write_bridge_report(run, args.out);  // report.html, joints.svg, distances.svg
-  std::printf("outputs in %s/: trajectory.csv distances.csv summary.json env_spheres.csv "
-              "certificate.json scene.json report.html joints.svg distances.svg\n",
-              args.out.c_str());
+  std::printf(
+      "outputs in %s/: trajectory.csv distances.csv summary.json env_spheres.csv "
+      "certificate.json scene.json report.html joints.svg distances.svg\n",
+      args.out.c_str());
   return run.track.collision_free ? 0 : 1;
 }
 
@@ -96,7 +99,8 @@ int run_bridge(const BridgeArgs& args) {
 Command add_bridge_command(CLI::App& parent) {
   auto args = std::make_shared<BridgeArgs>();
   CLI::App* app = parent.add_subcommand(
-      "bridge", "Plan the cleaning path: verified poses, certified segments and a safe/unsafe verdict.");
+      "bridge",
+      "Plan the cleaning path: verified poses, certified segments and a safe/unsafe verdict.");
   app->footer(
       "Exit code 0 only when every waypoint is solved and verified and every segment between "
       "waypoints is certified collision-free; 1 otherwise (the outputs are still written and the "

@@ -30,7 +30,7 @@ struct LayoutRow {
 
 int run_spacing(const SpacingArgs& args) {
   const SpacingRule rule = spacing_rule(args.env_radius, args.robot_radius, args.safety);
-  nlohmann::json out = {{"env_radius", rule.env_radius}, {"robot_radius", rule.robot_radius},
+  nlohmann::json out = {{"env_radius", rule.env_radius},  {"robot_radius", rule.robot_radius},
                         {"safety_distance", rule.safety}, {"s", rule.s},
                         {"line_spacing", rule.line},      {"square_spacing", rule.square},
                         {"hex_spacing", rule.hex}};
@@ -56,14 +56,14 @@ int run_spacing(const SpacingArgs& args) {
     }
     for (const LayoutRow& row : rows) {
       // The paper's grid is laid at its spacing; ours are fitted to the face (as spherize does).
-      const FaceLattice lattice =
-          row.paper ? make_face_lattice(lu, lv, row.layout, row.spacing)
-                    : fit_face_lattice(lu, lv, row.layout, rule.s * (1.0 - 1e-3));
+      const FaceLattice lattice = row.paper
+                                      ? make_face_lattice(lu, lv, row.layout, row.spacing)
+                                      : fit_face_lattice(lu, lv, row.layout, rule.s * (1.0 - 1e-3));
       double covering = 0.0;
       for (const auto& t : lattice.triangles) {
-        covering = std::max(covering, triangle_covering_radius(lattice.points[t[0]],
-                                                               lattice.points[t[1]],
-                                                               lattice.points[t[2]]));
+        covering =
+            std::max(covering, triangle_covering_radius(lattice.points[t[0]], lattice.points[t[1]],
+                                                        lattice.points[t[2]]));
       }
       const double clearance = guaranteed_clearance(rule.env_radius, rule.robot_radius, covering);
       face.push_back({{"layout", row.name},
@@ -89,7 +89,8 @@ int run_spacing(const SpacingArgs& args) {
 Command add_spacing_command(CLI::App& parent) {
   auto args = std::make_shared<SpacingArgs>();
   CLI::App* app = parent.add_subcommand(
-      "spacing", "Print the largest safe sphere spacings (line, square, hexagonal) for R, r and Ds.");
+      "spacing",
+      "Print the largest safe sphere spacings (line, square, hexagonal) for R, r and Ds.");
   app->add_option("--env-radius", args->env_radius, "environment sphere radius R (m)")
       ->capture_default_str();
   app->add_option("--robot-radius", args->robot_radius, "smallest robot sphere radius r (m)")
@@ -98,7 +99,8 @@ Command add_spacing_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--face", args->face, "face size L1 L2 (m): print sphere counts of each layout")
       ->expected(2);
-  app->add_flag("--json", args->json, "print JSON (keys s, line_spacing, square_spacing, hex_spacing)");
+  app->add_flag("--json", args->json,
+                "print JSON (keys s, line_spacing, square_spacing, hex_spacing)");
   return {app, [args] {
             if (!args->face.empty()) {
               for (double v : args->face) require_positive(v, "--face");

@@ -32,10 +32,10 @@ int run_spherize(const SpherizeArgs& args) {
   std::cout << "scene: " << scene.source << " (" << scene.structure.boxes.size() << " boxes)\n"
             << certificate_summary(cert);
   if (!cert.safe && !args.allow_unsafe) {
-    throw InputError("refusing to write an unsafe sphere set: guaranteed clearance " +
-                     std::to_string(cert.guaranteed_clearance) + " m < Ds " +
-                     std::to_string(cert.safety) +
-                     " m (use a smaller --spacing or pass --allow-unsafe to write it marked unsafe)");
+    throw InputError(
+        "refusing to write an unsafe sphere set: guaranteed clearance " +
+        std::to_string(cert.guaranteed_clearance) + " m < Ds " + std::to_string(cert.safety) +
+        " m (use a smaller --spacing or pass --allow-unsafe to write it marked unsafe)");
   }
   const std::filesystem::path dir = args.out;
   write_file_atomic(dir / "env_spheres.csv", spheres_to_csv(result.spheres));
@@ -57,8 +57,9 @@ Command add_spherize_command(CLI::App& parent) {
   args->scene.add_to(*app);
   app->add_option("--spacing", args->spacing,
                   "face in-row spacing (m); default: the layout's largest safe spacing less 0.1 %");
-  app->add_flag("--allow-unsafe", args->allow_unsafe,
-                "write the set even when its guaranteed clearance is below Ds (marked unsafe; exit 1)");
+  app->add_flag(
+      "--allow-unsafe", args->allow_unsafe,
+      "write the set even when its guaranteed clearance is below Ds (marked unsafe; exit 1)");
   app->add_option("--out", args->out, "output directory")->required();
   return {app, [args] { return run_spherize(*args); }};
 }

@@ -24,7 +24,8 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
       path.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(temp.string() + ": cannot open for writing: " + std::strerror(errno));
+    if (!out)
+      throw InputError(temp.string() + ": cannot open for writing: " + std::strerror(errno));
     out.write(content.data(), static_cast<std::streamsize>(content.size()));
     out.flush();
     if (!out) {

@@ -5,12 +5,12 @@
 #include <initializer_list>
 #include <sstream>
 
-#include <Eigen/Geometry>
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Geometry>
 
-#include "sphereguard/core/error.hpp"
 #include "io/scene_robot.hpp"
 #include "io/yaml_reader.hpp"
+#include "sphereguard/core/error.hpp"
 
 namespace sphereguard {
 
@@ -19,42 +19,46 @@ namespace {
 void read_structure(const YamlReader& in, const YAML::Node& node, Structure& structure) {
   in.expect_map(node, "structure");
   in.check_keys(node, "structure", {"boxes", "plates", "ibeams"});
-  in.for_each_item(node, "boxes", "structure", [&](const YAML::Node& item, const std::string& path) {
-    in.check_keys(item, path, {"name", "center", "half_extents", "rotation_rpy_deg"});
-    Box box;
-    box.name = in.string(item, "name", path);
-    box.center = in.vec3(item, "center", path);
-    box.half_extents = in.vec3(item, "half_extents", path);
-    box.rotation = in.rotation_rpy_deg(item, "rotation_rpy_deg", path);
-    in.wrap(item, path, [&] { validate_box(box); });
-    structure.boxes.push_back(box);
-  });
-  in.for_each_item(node, "plates", "structure", [&](const YAML::Node& item, const std::string& path) {
-    in.check_keys(item, path, {"name", "center", "size", "thickness", "rotation_rpy_deg"});
-    PlateSpec plate;
-    plate.name = in.string(item, "name", path);
-    plate.center = in.vec3(item, "center", path);
-    const Eigen::Vector2d size = in.vec2(item, "size", path);
-    plate.size_x = size.x();
-    plate.size_y = size.y();
-    plate.thickness = in.number(item, "thickness", path);
-    plate.rotation = in.rotation_rpy_deg(item, "rotation_rpy_deg", path);
-    in.wrap(item, path, [&] { add_plate(structure, plate); });
-  });
-  in.for_each_item(node, "ibeams", "structure", [&](const YAML::Node& item, const std::string& path) {
-    in.check_keys(item, path, {"name", "bottom_center", "rotation_rpy_deg", "length", "depth",
-                               "flange_width", "flange_thickness", "web_thickness"});
-    IBeamSpec beam;
-    beam.name = in.string(item, "name", path);
-    beam.bottom_center = in.vec3(item, "bottom_center", path);
-    beam.rotation = in.rotation_rpy_deg(item, "rotation_rpy_deg", path);
-    beam.length = in.number(item, "length", path);
-    beam.depth = in.number(item, "depth", path);
-    beam.flange_width = in.number(item, "flange_width", path);
-    beam.flange_thickness = in.number(item, "flange_thickness", path);
-    beam.web_thickness = in.number(item, "web_thickness", path);
-    in.wrap(item, path, [&] { add_ibeam(structure, beam); });
-  });
+  in.for_each_item(
+      node, "boxes", "structure", [&](const YAML::Node& item, const std::string& path) {
+        in.check_keys(item, path, {"name", "center", "half_extents", "rotation_rpy_deg"});
+        Box box;
+        box.name = in.string(item, "name", path);
+        box.center = in.vec3(item, "center", path);
+        box.half_extents = in.vec3(item, "half_extents", path);
+        box.rotation = in.rotation_rpy_deg(item, "rotation_rpy_deg", path);
+        in.wrap(item, path, [&] { validate_box(box); });
+        structure.boxes.push_back(box);
+      });
+  in.for_each_item(
+      node, "plates", "structure", [&](const YAML::Node& item, const std::string& path) {
+        in.check_keys(item, path, {"name", "center", "size", "thickness", "rotation_rpy_deg"});
+        PlateSpec plate;
+        plate.name = in.string(item, "name", path);
+        plate.center = in.vec3(item, "center", path);
+        const Eigen::Vector2d size = in.vec2(item, "size", path);
+        plate.size_x = size.x();
+        plate.size_y = size.y();
+        plate.thickness = in.number(item, "thickness", path);
+        plate.rotation = in.rotation_rpy_deg(item, "rotation_rpy_deg", path);
+        in.wrap(item, path, [&] { add_plate(structure, plate); });
+      });
+  in.for_each_item(node, "ibeams", "structure",
+                   [&](const YAML::Node& item, const std::string& path) {
+                     in.check_keys(item, path,
+                                   {"name", "bottom_center", "rotation_rpy_deg", "length", "depth",
+                                    "flange_width", "flange_thickness", "web_thickness"});
+                     IBeamSpec beam;
+                     beam.name = in.string(item, "name", path);
+                     beam.bottom_center = in.vec3(item, "bottom_center", path);
+                     beam.rotation = in.rotation_rpy_deg(item, "rotation_rpy_deg", path);
+                     beam.length = in.number(item, "length", path);
+                     beam.depth = in.number(item, "depth", path);
+                     beam.flange_width = in.number(item, "flange_width", path);
+                     beam.flange_thickness = in.number(item, "flange_thickness", path);
+                     beam.web_thickness = in.number(item, "web_thickness", path);
+                     in.wrap(item, path, [&] { add_ibeam(structure, beam); });
+                   });
 }
 
 void read_env_spheres(const YamlReader& in, const YAML::Node& node, EnvSpheresConfig& env) {

@@ -13,10 +13,11 @@ nlohmann::json structure_to_json(const Structure& structure) {
     for (int i = 0; i < 3; ++i) {
       rotation.push_back({box.rotation(i, 0), box.rotation(i, 1), box.rotation(i, 2)});
     }
-    boxes.push_back({{"name", box.name},
-                     {"center", {box.center.x(), box.center.y(), box.center.z()}},
-                     {"half_extents", {box.half_extents.x(), box.half_extents.y(), box.half_extents.z()}},
-                     {"rotation", rotation}});
+    boxes.push_back(
+        {{"name", box.name},
+         {"center", {box.center.x(), box.center.y(), box.center.z()}},
+         {"half_extents", {box.half_extents.x(), box.half_extents.y(), box.half_extents.z()}},
+         {"rotation", rotation}});
   }
   return {{"boxes", boxes}};
 }

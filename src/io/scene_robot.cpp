@@ -10,7 +10,8 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-std::vector<DhJoint> read_dh(const YamlReader& in, const YAML::Node& node, const std::string& path) {
+std::vector<DhJoint> read_dh(const YamlReader& in, const YAML::Node& node,
+                             const std::string& path) {
   std::vector<DhJoint> joints;
   in.for_each_item(node, "dh", path, [&](const YAML::Node& item, const std::string& where) {
     in.check_keys(item, where, {"a", "alpha_deg", "d", "offset_deg", "min_deg", "max_deg"});
@@ -31,8 +32,9 @@ std::vector<DhJoint> read_dh(const YamlReader& in, const YAML::Node& node, const
 
 void read_robot(const YamlReader& in, const YAML::Node& node, RobotConfig& robot) {
   const std::string path = "robot";
-  in.check_keys(node, path, {"model", "base_position", "base_rotation_rpy_deg", "dh", "tool",
-                             "spheres", "start_deg"});
+  in.check_keys(
+      node, path,
+      {"model", "base_position", "base_rotation_rpy_deg", "dh", "tool", "spheres", "start_deg"});
   const std::string model = node["model"] ? in.string(node, "model", path) : "denso_vm6083";
   if (model != "denso_vm6083" && model != "dh") {
     in.fail(node["model"], path + ".model", "expected 'denso_vm6083' or 'dh', got '" + model + "'");
@@ -73,8 +75,9 @@ void read_robot(const YamlReader& in, const YAML::Node& node, RobotConfig& robot
 
 void read_task(const YamlReader& in, const YAML::Node& node, TaskConfig& task) {
   const std::string path = "task";
-  in.check_keys(node, path, {"path", "waypoints", "blend_length", "standoff", "cone_deg", "weights",
-                             "tolerances"});
+  in.check_keys(
+      node, path,
+      {"path", "waypoints", "blend_length", "standoff", "cone_deg", "weights", "tolerances"});
   if (!node["path"]) in.fail(node, path, "missing required key 'path'");
   const YAML::Node corners_node = node["path"];
   const std::string where = path + ".path";
@@ -93,7 +96,8 @@ void read_task(const YamlReader& in, const YAML::Node& node, TaskConfig& task) {
     task.path.waypoints = static_cast<int>(waypoints);
   }
   task.path.blend_length = in.number_or(node, "blend_length", path, task.path.blend_length);
-  if (task.path.blend_length < 0) in.fail(node["blend_length"], path + ".blend_length", "expected >= 0");
+  if (task.path.blend_length < 0)
+    in.fail(node["blend_length"], path + ".blend_length", "expected >= 0");
   if (node["standoff"]) task.standoff = in.positive(node, "standoff", path);
   if (node["cone_deg"]) {
     task.cone = in.positive(node, "cone_deg", path) * kDeg;
@@ -103,8 +107,9 @@ void read_task(const YamlReader& in, const YAML::Node& node, TaskConfig& task) {
   if (node["weights"]) {
     const YAML::Node w = node["weights"];
     const std::string wp = path + ".weights";
-    in.check_keys(w, wp, {"aim", "cone", "standoff", "limits", "obstacle", "continuity",
-                          "cone_slope_per_rad", "limit_slope_per_rad", "obstacle_slope_per_m"});
+    in.check_keys(w, wp,
+                  {"aim", "cone", "standoff", "limits", "obstacle", "continuity",
+                   "cone_slope_per_rad", "limit_slope_per_rad", "obstacle_slope_per_m"});
     PoseWeights& pw = task.weights;
     auto non_negative = [&](const char* key, double& value) {
       value = in.number_or(w, key, wp, value);

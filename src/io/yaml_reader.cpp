@@ -70,8 +70,8 @@ double YamlReader::number(const YAML::Node& node, const char* key, const std::st
   require(node, key, path, value);
   double result = 0.0;
   if (!value.IsScalar() || !YAML::convert<double>::decode(value, result)) {
-    fail(value, child_path(path, key), "expected a number, got '" +
-                                           (value.IsScalar() ? value.Scalar() : "a non-scalar") + "'");
+    fail(value, child_path(path, key),
+         "expected a number, got '" + (value.IsScalar() ? value.Scalar() : "a non-scalar") + "'");
   }
   if (!std::isfinite(result)) fail(value, child_path(path, key), "expected a finite number");
   return result;
@@ -92,8 +92,8 @@ std::string YamlReader::string(const YAML::Node& node, const char* key,
   return value.Scalar();
 }
 
-Eigen::VectorXd YamlReader::vector(const YAML::Node& node, const char* key,
-                                   const std::string& path, int size) const {
+Eigen::VectorXd YamlReader::vector(const YAML::Node& node, const char* key, const std::string& path,
+                                   int size) const {
   YAML::Node value;
   require(node, key, path, value);
   return vector_node(value, child_path(path, key), size);

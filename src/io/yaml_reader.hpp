@@ -11,7 +11,8 @@
 
 namespace sphereguard {
 
-/// Reads typed fields from YAML nodes of one source; throws InputError "<source>:<line>:<col>: ...".
+/// Reads typed fields from YAML nodes of one source; throws InputError "<source>:<line>:<col>:
+/// ...".
 class YamlReader {
  public:
   explicit YamlReader(std::string source) : source_(std::move(source)) {}
@@ -37,7 +38,8 @@ class YamlReader {
   /// A list of `size` finite numbers at `value` (named `where` in errors).
   Eigen::VectorXd vector_node(const YAML::Node& value, const std::string& where, int size) const;
   /// Required list of 3-vectors.
-  std::vector<Vec3> vec3_list(const YAML::Node& node, const char* key, const std::string& path) const;
+  std::vector<Vec3> vec3_list(const YAML::Node& node, const char* key,
+                              const std::string& path) const;
   /// Calls fn(item, "path.key[i]") for each item of an optional sequence.
   void for_each_item(const YAML::Node& node, const char* key, const std::string& path,
                      const std::function<void(const YAML::Node&, const std::string&)>& fn) const;

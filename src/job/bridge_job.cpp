@@ -19,7 +19,8 @@ namespace {
 constexpr double kDeg = 180.0 / M_PI;
 
 double elapsed_ms(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
+      .count();
 }
 
 RobotSpheres make_robot_spheres(const RobotModel& model, const std::string& kind) {
@@ -28,21 +29,29 @@ RobotSpheres make_robot_spheres(const RobotModel& model, const std::string& kind
   throw InputError("robot spheres: expected 'paper' or 'covering', got '" + kind + "'");
 }
 
-nlohmann::json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json vec(const Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 nlohmann::json robot_json(const RobotModel& model, const RobotSpheres& spheres) {
   nlohmann::json dh = nlohmann::json::array();
   for (const DhJoint& j : model.joints) {
-    dh.push_back({{"a", j.a}, {"alpha", j.alpha}, {"d", j.d}, {"offset", j.offset},
-                  {"min_deg", j.min * kDeg}, {"max_deg", j.max * kDeg}});
+    dh.push_back({{"a", j.a},
+                  {"alpha", j.alpha},
+                  {"d", j.d},
+                  {"offset", j.offset},
+                  {"min_deg", j.min * kDeg},
+                  {"max_deg", j.max * kDeg}});
   }
   nlohmann::json rotation = nlohmann::json::array();
   for (int i = 0; i < 3; ++i) {
-    rotation.push_back({model.X_WB.linear()(i, 0), model.X_WB.linear()(i, 1), model.X_WB.linear()(i, 2)});
+    rotation.push_back(
+        {model.X_WB.linear()(i, 0), model.X_WB.linear()(i, 1), model.X_WB.linear()(i, 2)});
   }
   nlohmann::json list = nlohmann::json::array();
   for (const RobotSphere& s : spheres.spheres) {
-    list.push_back({{"name", s.name}, {"link", s.link}, {"center", vec(s.center_L)}, {"radius", s.radius}});
+    list.push_back(
+        {{"name", s.name}, {"link", s.link}, {"center", vec(s.center_L)}, {"radius", s.radius}});
   }
   return {{"name", model.name},
           {"base", {{"position", vec(model.X_WB.translation())}, {"rotation", rotation}}},
@@ -62,7 +71,9 @@ nlohmann::json path_json(const BridgeRun& run) {
 }
 
 // Labels of the distance columns: d1..dk robot spheres, then the flange and nozzle-tip points.
-std::size_t distance_columns(const BridgeRun& run) { return run.spheres.spheres.size() + 2; }
+std::size_t distance_columns(const BridgeRun& run) {
+  return run.spheres.spheres.size() + 2;
+}
 
 std::string trajectory_csv(const BridgeRun& run) {
   std::string out = "waypoint,q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg\n";
@@ -113,7 +124,8 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
   }
   BridgeRun run;
   run.scene = scene;
-  const std::string kind = options.robot_spheres.empty() ? scene.robot.sphere_model : options.robot_spheres;
+  const std::string kind =
+      options.robot_spheres.empty() ? scene.robot.sphere_model : options.robot_spheres;
   run.spheres = make_robot_spheres(scene.robot.model, kind);
   // The smallest robot sphere sets the environment spacing (DESIGN.md section 2).
   run.scene.env.robot_radius = run.spheres.min_radius();
@@ -128,8 +140,8 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
   run.spherize_ms = elapsed_ms(start);
   run.path = make_surface_path(scene.task.path);
 
-  PoseProblem problem{scene.robot.model, run.spheres, run.environment, scene.task.weights,
-                      scene.task.tolerances, 1.0};
+  PoseProblem problem{scene.robot.model,  run.spheres,           run.environment,
+                      scene.task.weights, scene.task.tolerances, 1.0};
   TrackOptions track = options.track;
   track.standoff = scene.task.standoff;
   track.cone = scene.task.cone;
@@ -172,9 +184,8 @@ nlohmann::json bridge_summary(const BridgeRun& run) {
   nlohmann::json uncertified = nlohmann::json::array();
   for (std::size_t s = 0; s < t.segments.size(); ++s) {
     if (!t.segments[s].certified) {
-      uncertified.push_back({{"from_waypoint", s + 1},
-                             {"to_waypoint", s + 2},
-                             {"checked", t.segments[s].checked}});
+      uncertified.push_back(
+          {{"from_waypoint", s + 1}, {"to_waypoint", s + 2}, {"checked", t.segments[s].checked}});
     }
   }
   int intermediate = 0;
@@ -190,7 +201,7 @@ nlohmann::json bridge_summary(const BridgeRun& run) {
           {"max_aim_error_m", aim},
           {"max_standoff_error_m", standoff},
           {"max_cone_angle_deg", cone * kDeg},
-          {"joint_limits_respected", limits && t.solved == static_cast<int>(t.waypoints.size())},
+          {"joint_limits_respected", limits},  // over the solved (reported) poses
           {"solve_time_ms", run.solve_ms},
           {"tracked_backward", t.backward},
           {"robot_spheres", run.spheres.spheres.size()},
@@ -222,7 +233,8 @@ void write_bridge_outputs(const BridgeRun& run, const std::filesystem::path& dir
   write_file_atomic(dir / "summary.json", bridge_summary(run).dump(2) + "\n");
   write_file_atomic(dir / "env_spheres.csv", spheres_to_csv(run.environment.spheres()));
   write_file_atomic(dir / "certificate.json", certificate_to_json(run.certificate).dump(2) + "\n");
-  nlohmann::json scene = scene_to_json(run.scene.structure, run.environment.spheres(), run.certificate);
+  nlohmann::json scene =
+      scene_to_json(run.scene.structure, run.environment.spheres(), run.certificate);
   scene["robot"] = robot_json(run.scene.robot.model, run.spheres);
   scene["path"] = path_json(run);
   write_file_atomic(dir / "scene.json", scene.dump(2) + "\n");

@@ -120,7 +120,8 @@ TrackResult track_pass(const PoseProblem& problem, const std::vector<Waypoint>& 
       ++out.solved;
     }
     out.waypoints[w] = std::move(result);
-    if (options.progress) options.progress(static_cast<int>(step + 1), static_cast<int>(path.size()), backward);
+    if (options.progress)
+      options.progress(static_cast<int>(step + 1), static_cast<int>(path.size()), backward);
   }
   const Eigen::MatrixXd lever = sphere_lever_arms(problem.model, problem.spheres);
   for (std::size_t w = 0; w + 1 < out.waypoints.size(); ++w) {
@@ -138,7 +139,8 @@ TrackResult track_pass(const PoseProblem& problem, const std::vector<Waypoint>& 
 bool better(const TrackResult& a, const TrackResult& b) {
   if (a.collision_free != b.collision_free) return a.collision_free;
   if (a.solved != b.solved) return a.solved > b.solved;
-  if (a.segments_certified != b.segments_certified) return a.segments_certified > b.segments_certified;
+  if (a.segments_certified != b.segments_certified)
+    return a.segments_certified > b.segments_certified;
   return a.max_joint_step < b.max_joint_step;
 }
 
@@ -152,7 +154,8 @@ TrackResult track_path(const PoseProblem& problem, const std::vector<Waypoint>& 
       (forward.collision_free && forward.max_joint_step <= options.smooth_step)) {
     return forward;
   }
-  const Eigen::VectorXd& end = forward.waypoints.back().solved ? forward.waypoints.back().q : q_start;
+  const Eigen::VectorXd& end =
+      forward.waypoints.back().solved ? forward.waypoints.back().q : q_start;
   TrackResult backward = track_pass(problem, path, end, options, true, ws);
   return better(backward, forward) ? backward : forward;
 }

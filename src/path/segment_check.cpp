@@ -20,7 +20,8 @@ void clearances_at(const PoseProblem& problem, const Eigen::VectorXd& q, PoseWor
   distance_into(problem.environment, ws.bodies, DistanceRequest{problem.distance_cutoff},
                 ws.terms.clearances);
   out.resize(static_cast<Eigen::Index>(ws.centres.size()));
-  for (std::size_t i = 0; i < ws.centres.size(); ++i) out[static_cast<Eigen::Index>(i)] = ws.terms.clearances[i].clearance;
+  for (std::size_t i = 0; i < ws.centres.size(); ++i)
+    out[static_cast<Eigen::Index>(i)] = ws.terms.clearances[i].clearance;
 }
 
 struct Bisection {
@@ -34,7 +35,7 @@ struct Bisection {
            const Eigen::VectorXd& cb, int depth) {
     check.depth = std::max(check.depth, depth);
     if (ca.minCoeff() <= 0.0 || cb.minCoeff() <= 0.0) return false;  // an end touches
-    const Eigen::VectorXd reach = lever * (qb - qa).cwiseAbs();     // L_i per sphere
+    const Eigen::VectorXd reach = lever * (qb - qa).cwiseAbs();      // L_i per sphere
     if (((ca + cb).array() > reach.array() + options.margin).all()) {
       ++check.sub_segments;
       return true;

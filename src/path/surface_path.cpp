@@ -21,7 +21,8 @@ void validate(const SurfacePathSpec& spec) {
   require_finite(spec.blend_length, "path blend_length");
   if (spec.blend_length < 0.0) throw InputError("path blend_length: expected >= 0");
   for (std::size_t i = 0; i < spec.corners.size(); ++i) {
-    if (!spec.corners[i].allFinite()) throw InputError("path corner " + std::to_string(i) + ": not finite");
+    if (!spec.corners[i].allFinite())
+      throw InputError("path corner " + std::to_string(i) + ": not finite");
   }
   for (std::size_t i = 0; i + 1 < spec.corners.size(); ++i) {
     const Vec3& n = spec.segment_normals[i];
@@ -107,8 +108,8 @@ SurfacePathSpec bridge_cleaning_path() {
       Vec3(0.0, 0.70, z_bottom),              // E: under the web
       Vec3(0.0, 0.80, z_bottom),              // F: 100 mm past the web
   };
-  spec.segment_normals = {-Vec3::UnitY(), -Vec3::UnitY(), Vec3::UnitZ(), -Vec3::UnitY(),
-                          -Vec3::UnitZ(), -Vec3::UnitZ()};
+  spec.segment_normals = {-Vec3::UnitY(), -Vec3::UnitY(), Vec3::UnitZ(),
+                          -Vec3::UnitY(), -Vec3::UnitZ(), -Vec3::UnitZ()};
   return spec;
 }
 

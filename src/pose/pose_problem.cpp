@@ -68,7 +68,8 @@ void evaluate_pose_terms(const PoseProblem& problem, const PoseTarget& target,
                 out.clearances);
   const double k5 = w.obstacle_slope;
   out.f[5] = 0.0;
-  for (const SphereClearance& clearance : out.clearances) out.f[5] += std::exp(-k5 * clearance.clearance);
+  for (const SphereClearance& clearance : out.clearances)
+    out.f[5] += std::exp(-k5 * clearance.clearance);
   if (!jacobian) return;
 
   tool_jacobian(model, ws.kinematics, ws.J6);
@@ -78,7 +79,8 @@ void evaluate_pose_terms(const PoseProblem& problem, const PoseTarget& target,
     // d(e . x') = -x' . dp + e . (omega x x') = -x' . dp + omega . (x' x e).
     out.df(0, j) = -x.dot(dp) + omega.dot(x.cross(e));
     out.df(1, j) = -y.dot(dp) + omega.dot(y.cross(e));
-    // a = atan2(s, c): da = c ds - s dc, dc = omega . (z' x z), ds = (cross / s) . ((omega x z') x z).
+    // a = atan2(s, c): da = c ds - s dc, dc = omega . (z' x z), ds = (cross / s) . ((omega x z') x
+    // z).
     double da = 0.0;
     if (s > 1e-12) {
       const double dc = omega.dot(cross);
@@ -95,8 +97,8 @@ void evaluate_pose_terms(const PoseProblem& problem, const PoseTarget& target,
   for (std::size_t i = 0; i < ws.centres.size(); ++i) {
     const SphereClearance& clearance = out.clearances[i];
     if (clearance.beyond_cutoff) continue;
-    const Vec3 away = ws.centres[i] -
-                      problem.environment.spheres().center(static_cast<std::size_t>(clearance.witness));
+    const Vec3 away = ws.centres[i] - problem.environment.spheres().center(
+                                          static_cast<std::size_t>(clearance.witness));
     const double norm = away.norm();
     if (norm <= 0.0) continue;
     point_jacobian(model, ws.kinematics, problem.spheres.spheres[i].link, ws.centres[i], ws.J3);

@@ -56,14 +56,16 @@ PoseVerification verify_pose(const PoseProblem& problem, const PoseTarget& targe
   }
   v.collision_free = !collide(problem.environment, ws.bodies);
   v.min_clearance = problem.obstacle_cutoff;  // clearances above it are reported as the cutoff
-  for (const SphereClearance& c : t.clearances) v.min_clearance = std::min(v.min_clearance, c.clearance);
+  for (const SphereClearance& c : t.clearances)
+    v.min_clearance = std::min(v.min_clearance, c.clearance);
 
   const PoseTolerances& tol = problem.tolerances;
   if (!v.joints_in_limits) {
     v.failure = "joint outside its limits";
   } else if (!v.collision_free) {
     char text[96];
-    std::snprintf(text, sizeof text, "collision (min robot-sphere clearance %.4f m)", v.min_clearance);
+    std::snprintf(text, sizeof text, "collision (min robot-sphere clearance %.4f m)",
+                  v.min_clearance);
     v.failure = text;
   } else if (!v.target_in_front) {
     v.failure = "target behind the nozzle tip";

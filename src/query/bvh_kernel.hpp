@@ -110,7 +110,8 @@ inline void nearest_centre(const SphereIndex& index, const float* p, float& best
       if (mask != 0) {
         // Go on with the nearest child; remember the others.
         const simd::Float8 nearest = simd::hmin(dist);
-        const int k_near = __builtin_ctz(static_cast<unsigned>(simd::equal_mask(dist, nearest)) & mask);
+        const int k_near =
+            __builtin_ctz(static_cast<unsigned>(simd::equal_mask(dist, nearest)) & mask);
         simd::store(d2, dist);
         mask &= ~(1u << k_near);
         while (mask != 0) {

@@ -68,7 +68,8 @@ double distance_unchecked(const SphereIndex& index, std::span<const QuerySphere>
     // Bodies of one robot sit close together: the previous body's witness leaf gives a tight
     // starting bound (an upper bound by real centres, so the search stays exact).
     if (i > 0 && out[i - 1].witness >= 0) {
-      internal::seed_from_leaf(index, static_cast<std::uint32_t>(out[i - 1].witness), p, best2, witness);
+      internal::seed_from_leaf(index, static_cast<std::uint32_t>(out[i - 1].witness), p, best2,
+                               witness);
     }
     internal::nearest_centre(index, p, best2, witness);
     SphereClearance& c = out[i];
@@ -121,7 +122,8 @@ double distance_into(const SphereIndex& index, std::span<const QuerySphere> bodi
                      const DistanceRequest& request, std::span<SphereClearance> out) {
   validate_bodies(bodies);
   validate_cutoff(request);
-  if (out.size() != bodies.size()) throw InputError("distance_into: out must have one entry a body");
+  if (out.size() != bodies.size())
+    throw InputError("distance_into: out must have one entry a body");
   return distance_unchecked(index, bodies, request, out);
 }
 
@@ -132,7 +134,8 @@ DistanceResult distance(const SphereIndex& index, std::span<const QuerySphere> b
   result.min_clearance = distance_into(index, bodies, request, result.bodies);
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     if (result.min_body < 0 ||
-        result.bodies[i].clearance < result.bodies[static_cast<std::size_t>(result.min_body)].clearance) {
+        result.bodies[i].clearance <
+            result.bodies[static_cast<std::size_t>(result.min_body)].clearance) {
       result.min_body = static_cast<int>(i);
     }
   }
@@ -167,8 +170,8 @@ std::vector<std::uint8_t> collide_batch(const SphereIndex& index,
   const std::size_t configs = bodies.size() / bodies_per_config;
   std::vector<std::uint8_t> out(configs, 0);
   parallel_configs(configs, options, [&](std::size_t c) {
-    out[c] = collide_unchecked(index, bodies.subspan(c * bodies_per_config, bodies_per_config),
-                               request);
+    out[c] =
+        collide_unchecked(index, bodies.subspan(c * bodies_per_config, bodies_per_config), request);
   });
   return out;
 }

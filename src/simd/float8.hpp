@@ -19,9 +19,15 @@ struct Int8 {
   __m256i v;
 };
 
-inline Float8 load(const float* p) { return {_mm256_load_ps(p)}; }
-inline Float8 loadu(const float* p) { return {_mm256_loadu_ps(p)}; }
-inline Float8 min(Float8 a, Float8 b) { return {_mm256_min_ps(a.v, b.v)}; }
+inline Float8 load(const float* p) {
+  return {_mm256_load_ps(p)};
+}
+inline Float8 loadu(const float* p) {
+  return {_mm256_loadu_ps(p)};
+}
+inline Float8 min(Float8 a, Float8 b) {
+  return {_mm256_min_ps(a.v, b.v)};
+}
 /// The smallest lane, in every lane.
 inline Float8 hmin(Float8 a) {
   __m256 m = _mm256_min_ps(a.v, _mm256_permute2f128_ps(a.v, a.v, 1));
@@ -29,18 +35,34 @@ inline Float8 hmin(Float8 a) {
   m = _mm256_min_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
   return {m};
 }
-inline float first(Float8 a) { return _mm256_cvtss_f32(a.v); }
+inline float first(Float8 a) {
+  return _mm256_cvtss_f32(a.v);
+}
 /// Bit l set where a[l] == b[l].
 inline int equal_mask(Float8 a, Float8 b) {
   return _mm256_movemask_ps(_mm256_cmp_ps(a.v, b.v, _CMP_EQ_OQ));
 }
-inline void store(float* p, Float8 a) { _mm256_store_ps(p, a.v); }
-inline Float8 broadcast(float x) { return {_mm256_set1_ps(x)}; }
-inline Float8 operator+(Float8 a, Float8 b) { return {_mm256_add_ps(a.v, b.v)}; }
-inline Float8 operator-(Float8 a, Float8 b) { return {_mm256_sub_ps(a.v, b.v)}; }
-inline Float8 operator*(Float8 a, Float8 b) { return {_mm256_mul_ps(a.v, b.v)}; }
-inline Float8 max(Float8 a, Float8 b) { return {_mm256_max_ps(a.v, b.v)}; }
-inline Float8 zero() { return {_mm256_setzero_ps()}; }
+inline void store(float* p, Float8 a) {
+  _mm256_store_ps(p, a.v);
+}
+inline Float8 broadcast(float x) {
+  return {_mm256_set1_ps(x)};
+}
+inline Float8 operator+(Float8 a, Float8 b) {
+  return {_mm256_add_ps(a.v, b.v)};
+}
+inline Float8 operator-(Float8 a, Float8 b) {
+  return {_mm256_sub_ps(a.v, b.v)};
+}
+inline Float8 operator*(Float8 a, Float8 b) {
+  return {_mm256_mul_ps(a.v, b.v)};
+}
+inline Float8 max(Float8 a, Float8 b) {
+  return {_mm256_max_ps(a.v, b.v)};
+}
+inline Float8 zero() {
+  return {_mm256_setzero_ps()};
+}
 /// Bit l set where a[l] < b[l].
 inline int less_mask(Float8 a, Float8 b) {
   return _mm256_movemask_ps(_mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ));
@@ -55,7 +77,9 @@ inline Int8 load_int(const std::int32_t* p) {
 inline void store_int(std::int32_t* p, Int8 a) {
   _mm256_store_si256(reinterpret_cast<__m256i*>(p), a.v);
 }
-inline Int8 broadcast_int(std::int32_t x) { return {_mm256_set1_epi32(x)}; }
+inline Int8 broadcast_int(std::int32_t x) {
+  return {_mm256_set1_epi32(x)};
+}
 inline Int8 select_less(Float8 a, Float8 limit, Int8 x, Int8 y) {
   const __m256 mask = _mm256_cmp_ps(a.v, limit.v, _CMP_LT_OQ);
   return {_mm256_castps_si256(
@@ -77,8 +101,12 @@ inline T lanes(F f) {
   for (int l = 0; l < 8; ++l) out.v[l] = f(l);
   return out;
 }
-inline Float8 load(const float* p) { return lanes<Float8>([&](int l) { return p[l]; }); }
-inline Float8 loadu(const float* p) { return load(p); }
+inline Float8 load(const float* p) {
+  return lanes<Float8>([&](int l) { return p[l]; });
+}
+inline Float8 loadu(const float* p) {
+  return load(p);
+}
 inline Float8 min(Float8 a, Float8 b) {
   return lanes<Float8>([&](int l) { return b.v[l] < a.v[l] ? b.v[l] : a.v[l]; });
 }
@@ -87,21 +115,35 @@ inline Float8 hmin(Float8 a) {
   for (int l = 1; l < 8; ++l) m = a.v[l] < m ? a.v[l] : m;
   return lanes<Float8>([&](int) { return m; });
 }
-inline float first(Float8 a) { return a.v[0]; }
+inline float first(Float8 a) {
+  return a.v[0];
+}
 inline int equal_mask(Float8 a, Float8 b) {
   int mask = 0;
   for (int l = 0; l < 8; ++l) mask |= (a.v[l] == b.v[l]) << l;
   return mask;
 }
-inline void store(float* p, Float8 a) { std::copy(a.v, a.v + 8, p); }
-inline Float8 broadcast(float x) { return lanes<Float8>([&](int) { return x; }); }
-inline Float8 operator+(Float8 a, Float8 b) { return lanes<Float8>([&](int l) { return a.v[l] + b.v[l]; }); }
-inline Float8 operator-(Float8 a, Float8 b) { return lanes<Float8>([&](int l) { return a.v[l] - b.v[l]; }); }
-inline Float8 operator*(Float8 a, Float8 b) { return lanes<Float8>([&](int l) { return a.v[l] * b.v[l]; }); }
+inline void store(float* p, Float8 a) {
+  std::copy(a.v, a.v + 8, p);
+}
+inline Float8 broadcast(float x) {
+  return lanes<Float8>([&](int) { return x; });
+}
+inline Float8 operator+(Float8 a, Float8 b) {
+  return lanes<Float8>([&](int l) { return a.v[l] + b.v[l]; });
+}
+inline Float8 operator-(Float8 a, Float8 b) {
+  return lanes<Float8>([&](int l) { return a.v[l] - b.v[l]; });
+}
+inline Float8 operator*(Float8 a, Float8 b) {
+  return lanes<Float8>([&](int l) { return a.v[l] * b.v[l]; });
+}
 inline Float8 max(Float8 a, Float8 b) {
   return lanes<Float8>([&](int l) { return a.v[l] < b.v[l] ? b.v[l] : a.v[l]; });
 }
-inline Float8 zero() { return broadcast(0.0f); }
+inline Float8 zero() {
+  return broadcast(0.0f);
+}
 inline int less_mask(Float8 a, Float8 b) {
   int mask = 0;
   for (int l = 0; l < 8; ++l) mask |= (a.v[l] < b.v[l]) << l;
@@ -110,9 +152,15 @@ inline int less_mask(Float8 a, Float8 b) {
 inline Float8 select_less(Float8 a, Float8 limit, Float8 x, Float8 y) {
   return lanes<Float8>([&](int l) { return a.v[l] < limit.v[l] ? x.v[l] : y.v[l]; });
 }
-inline Int8 load_int(const std::int32_t* p) { return lanes<Int8>([&](int l) { return p[l]; }); }
-inline void store_int(std::int32_t* p, Int8 a) { std::copy(a.v, a.v + 8, p); }
-inline Int8 broadcast_int(std::int32_t x) { return lanes<Int8>([&](int) { return x; }); }
+inline Int8 load_int(const std::int32_t* p) {
+  return lanes<Int8>([&](int l) { return p[l]; });
+}
+inline void store_int(std::int32_t* p, Int8 a) {
+  std::copy(a.v, a.v + 8, p);
+}
+inline Int8 broadcast_int(std::int32_t x) {
+  return lanes<Int8>([&](int) { return x; });
+}
 inline Int8 select_less(Float8 a, Float8 limit, Int8 x, Int8 y) {
   return lanes<Int8>([&](int l) { return a.v[l] < limit.v[l] ? x.v[l] : y.v[l]; });
 }

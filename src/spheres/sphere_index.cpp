@@ -73,7 +73,8 @@ SphereIndex::SphereIndex(SphereSet spheres) : spheres_(std::move(spheres)) {
 }
 
 std::uint32_t SphereIndex::leaf_end(std::uint32_t leaf) const noexcept {
-  return std::min<std::uint32_t>((leaf + 1) * kLeafSize, static_cast<std::uint32_t>(spheres_.size()));
+  return std::min<std::uint32_t>((leaf + 1) * kLeafSize,
+                                 static_cast<std::uint32_t>(spheres_.size()));
 }
 
 std::int32_t SphereIndex::build(std::uint32_t first_leaf, std::uint32_t leaf_count) {

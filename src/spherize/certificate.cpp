@@ -21,7 +21,8 @@ void finalize_certificate(SafetyCertificate& c) {
   for (const auto* list : {&c.faces, &c.edges, &c.vertices}) {
     for (const auto& f : *list) clearance = std::min(clearance, f.clearance);
   }
-  // An empty structure has no surface to approach: report R (the vertex bound) rather than infinity.
+  // An empty structure has no surface to approach: report R (the vertex bound) rather than
+  // infinity.
   c.guaranteed_clearance = std::isfinite(clearance) ? clearance : c.env_radius;
   c.safe = c.guaranteed_clearance >= c.safety;
 }
@@ -53,7 +54,8 @@ nlohmann::json certificate_to_json(const SafetyCertificate& c) {
       {"max_vertex_offset", c.max_vertex_offset},
       {"guaranteed_clearance", c.guaranteed_clearance},
       {"safe", c.safe},
-      {"counts", {{"faces", c.faces.size()}, {"edges", c.edges.size()}, {"vertices", c.vertices.size()}}},
+      {"counts",
+       {{"faces", c.faces.size()}, {"edges", c.edges.size()}, {"vertices", c.vertices.size()}}},
       {"faces", features(c.faces)},
       {"edges", features(c.edges)},
       {"vertices", features(c.vertices)},

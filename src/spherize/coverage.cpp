@@ -19,9 +19,9 @@ FeatureCoverage make_feature(std::string label, double covering, double off, dou
 
 }  // namespace
 
-void measure_rectangle(const SphereSet& spheres, const ExposedRect& rect, const FaceLattice& lattice,
-                       std::span<const std::uint32_t> ids, const std::string& label,
-                       SafetyCertificate& cert) {
+void measure_rectangle(const SphereSet& spheres, const ExposedRect& rect,
+                       const FaceLattice& lattice, std::span<const std::uint32_t> ids,
+                       const std::string& label, SafetyCertificate& cert) {
   const double R = cert.env_radius, r = cert.robot_radius;
   const std::size_t n = lattice.points.size();
 
@@ -75,13 +75,14 @@ void measure_rectangle(const SphereSet& spheres, const ExposedRect& rect, const 
     std::sort(along.begin(), along.end());
     double edge_covering = side.length;  // no centre at all: the whole edge is uncovered
     if (!along.empty()) {
-      edge_covering = std::max(std::max(along.front(), 0.0), std::max(side.length - along.back(), 0.0));
+      edge_covering =
+          std::max(std::max(along.front(), 0.0), std::max(side.length - along.back(), 0.0));
       for (std::size_t i = 1; i < along.size(); ++i) {
         edge_covering = std::max(edge_covering, 0.5 * (along[i] - along[i - 1]));
       }
     }
-    cert.edges.push_back(make_feature(label + " edge " + std::to_string(k), edge_covering, off_line,
-                                      R, r));
+    cert.edges.push_back(
+        make_feature(label + " edge " + std::to_string(k), edge_covering, off_line, R, r));
   }
 
   // Vertices: each corner must carry a centre.

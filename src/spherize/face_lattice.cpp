@@ -79,7 +79,9 @@ std::size_t lattice_size(bool hex, int columns, int rows) {
          static_cast<std::size_t>(rows / 2) * (columns + 2);
 }
 
-int even_rows(bool hex, int rows) { return hex && rows % 2 == 1 ? rows + 1 : rows; }
+int even_rows(bool hex, int rows) {
+  return hex && rows % 2 == 1 ? rows + 1 : rows;
+}
 
 }  // namespace
 
@@ -90,7 +92,8 @@ FaceLattice make_face_lattice(double length_u, double length_v, Layout layout, d
   const bool hex = layout == Layout::kHex;
   const int columns = steps_for(length_u, spacing);
   // An even row count keeps both boundary rows of a hex lattice aligned with the corners.
-  const int rows = even_rows(hex, steps_for(length_v, hex ? spacing * std::sqrt(3.0) / 2.0 : spacing));
+  const int rows =
+      even_rows(hex, steps_for(length_v, hex ? spacing * std::sqrt(3.0) / 2.0 : spacing));
   return build_lattice(length_u, length_v, hex, columns, rows);
 }
 
@@ -116,8 +119,9 @@ FaceLattice fit_face_lattice(double length_u, double length_v, Layout layout, do
       // Hex: interior triangles (base a, height h) have circumradius (a^2/4 + h^2) / (2h) <= rho;
       // boundary right triangles (legs a/2, h) need sqrt(a^2/4 + h^2) / 2 <= rho.
       // Square: cells a x h need sqrt(a^2 + h^2) / 2 <= rho.
-      const double h_max = hex ? std::min(rho + std::sqrt(q), std::sqrt(4.0 * rho * rho - a * a / 4.0))
-                               : std::sqrt(4.0 * rho * rho - a * a);
+      const double h_max =
+          hex ? std::min(rho + std::sqrt(q), std::sqrt(4.0 * rho * rho - a * a / 4.0))
+              : std::sqrt(4.0 * rho * rho - a * a);
       const int rows = even_rows(hex, steps_for(lv, h_max * (1.0 - 1e-12)));
       const std::size_t size = lattice_size(hex, columns, rows);
       if (size < best.size) best = {swap, columns, rows, size};

@@ -14,7 +14,9 @@ Layout parse_layout(const char* text) {
   throw InputError("layout: expected 'hex' or 'square', got '" + value + "'");
 }
 
-const char* layout_name(Layout layout) { return layout == Layout::kHex ? "hex" : "square"; }
+const char* layout_name(Layout layout) {
+  return layout == Layout::kHex ? "hex" : "square";
+}
 
 SpacingRule spacing_rule(double env_radius, double robot_radius, double safety) {
   require_positive(env_radius, "env radius R");

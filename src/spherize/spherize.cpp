@@ -58,9 +58,10 @@ class CentreMerger {
 
   Slot& find(const Key& key) {
     const std::size_t mask = slots_.size() - 1;
-    std::size_t i = mix(static_cast<std::uint64_t>(key[0]) ^
-                        mix(static_cast<std::uint64_t>(key[1]) ^ mix(static_cast<std::uint64_t>(key[2])))) &
-                    mask;
+    std::size_t i =
+        mix(static_cast<std::uint64_t>(key[0]) ^
+            mix(static_cast<std::uint64_t>(key[1]) ^ mix(static_cast<std::uint64_t>(key[2])))) &
+        mask;
     while (slots_[i].index != kEmpty && slots_[i].key != key) i = (i + 1) & mask;
     return slots_[i];
   }
@@ -89,7 +90,8 @@ SpherizeResult spherize(const Structure& structure, const SpherizeOptions& optio
                      std::to_string(options.margin));
   }
   require_finite(options.spacing, "spacing");
-  if (options.spacing < 0.0) throw InputError("spacing: expected 0 (automatic) or a positive value");
+  if (options.spacing < 0.0)
+    throw InputError("spacing: expected 0 (automatic) or a positive value");
   const double spacing = options.spacing > 0.0
                              ? options.spacing
                              : layout_spacing(rule, options.layout) * (1.0 - options.margin);
@@ -110,7 +112,8 @@ SpherizeResult spherize(const Structure& structure, const SpherizeOptions& optio
   // Reserve for the expected count (a lattice cell is about 0.8 spacing^2 for either layout).
   double expected = 0.0, expected_shared = 0.0;
   for (const ExposedRect& rect : rects) {
-    const double columns = rect.length_u / spacing + 2.0, rows = rect.length_v / (0.8 * spacing) + 2.0;
+    const double columns = rect.length_u / spacing + 2.0,
+                 rows = rect.length_v / (0.8 * spacing) + 2.0;
     expected += columns * rows;
     expected_shared += 2.0 * (columns + rows);
   }
@@ -126,8 +129,8 @@ SpherizeResult spherize(const Structure& structure, const SpherizeOptions& optio
     ids.resize(lattice.points.size());
     for (std::size_t i = 0; i < lattice.points.size(); ++i) {
       const Eigen::Vector2d& ab = lattice.points[i];
-      const bool boundary = ab.x() == 0.0 || ab.x() == rect.length_u || ab.y() == 0.0 ||
-                            ab.y() == rect.length_v;
+      const bool boundary =
+          ab.x() == 0.0 || ab.x() == rect.length_u || ab.y() == 0.0 || ab.y() == rect.length_v;
       ids[i] = merger.add(rect.origin + ab.x() * rect.u + ab.y() * rect.v, boundary);
     }
     const std::string label = face_label(structure, rect) + " #" + std::to_string(n);

@@ -52,10 +52,10 @@ TEST(BridgeJob, DefaultSceneReproducesThePapersClaims) {
 
 TEST(BridgeJob, SummaryHasTheDocumentedKeys) {
   const nlohmann::json s = bridge_summary(default_run());
-  for (const char* key : {"waypoints", "solved", "collision_free", "segments_certified",
-                          "min_clearance_m", "max_joint_step_deg", "max_aim_error_m",
-                          "max_standoff_error_m", "max_cone_angle_deg", "joint_limits_respected",
-                          "solve_time_ms", "verdict"}) {
+  for (const char* key :
+       {"waypoints", "solved", "collision_free", "segments_certified", "min_clearance_m",
+        "max_joint_step_deg", "max_aim_error_m", "max_standoff_error_m", "max_cone_angle_deg",
+        "joint_limits_respected", "solve_time_ms", "verdict"}) {
     EXPECT_TRUE(s.contains(key)) << key;
   }
   for (int k = 1; k <= 7; ++k) {
@@ -90,7 +90,8 @@ TEST(BridgeJob, OutputFilesHaveTheDocumentedFormat) {
   EXPECT_DOUBLE_EQ(scene["path"]["standoff"].get<double>(), 0.10);
   EXPECT_EQ(scene["env_spheres"]["count"].get<std::size_t>(),
             static_cast<std::size_t>(count_lines(read_file(dir.path() / "env_spheres.csv")) - 1));
-  EXPECT_TRUE(nlohmann::json::parse(read_file(dir.path() / "certificate.json"))["safe"].get<bool>());
+  EXPECT_TRUE(
+      nlohmann::json::parse(read_file(dir.path() / "certificate.json"))["safe"].get<bool>());
 }
 
 TEST(BridgeJob, UnreachablePathIsReportedFailedNotKept) {
@@ -148,7 +149,8 @@ TEST(DefaultScene, EmbeddedFileMatchesTheBuiltInBridge) {
   for (std::size_t i = 0; i < expected.boxes.size(); ++i) {
     EXPECT_EQ(scene.structure.boxes[i].name, expected.boxes[i].name);
     EXPECT_LT((scene.structure.boxes[i].center - expected.boxes[i].center).norm(), 1e-12);
-    EXPECT_LT((scene.structure.boxes[i].half_extents - expected.boxes[i].half_extents).norm(), 1e-12);
+    EXPECT_LT((scene.structure.boxes[i].half_extents - expected.boxes[i].half_extents).norm(),
+              1e-12);
   }
   EXPECT_TRUE(scene.has_task);
   EXPECT_EQ(scene.task.path.waypoints, 88);
@@ -210,7 +212,8 @@ TEST(BridgeCli, ExitCodesAndOutputs) {
   }
   // An unreachable robot: outputs still written, exit code 1.
   std::string scene = default_scene_yaml();
-  scene.replace(scene.find("base_position: [0.0, 0.0, -0.30]"), 32, "base_position: [6.0, 0.0, -0.30]");
+  scene.replace(scene.find("base_position: [0.0, 0.0, -0.30]"), 32,
+                "base_position: [6.0, 0.0, -0.30]");
   std::ofstream(dir.path() / "far.yaml") << scene;
   const auto far = run_cli("bridge --quiet --scene " + dir.quoted() + "/far.yaml --out " +
                            dir.quoted() + "/far");

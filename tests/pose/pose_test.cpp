@@ -112,7 +112,8 @@ TEST(PoseSolver, ReachableTargetsAreSolvedAndVerified) {
     ++tried;
     // Warm start near the answer.
     Eigen::VectorXd start = q_true;
-    for (int j = 0; j < 6; ++j) start[j] += 0.15 * std::uniform_real_distribution<double>(-1, 1)(rng);
+    for (int j = 0; j < 6; ++j)
+      start[j] += 0.15 * std::uniform_real_distribution<double>(-1, 1)(rng);
     const PoseResult result = solve_pose(f.problem, target, start, {}, ws);
     if (result.success) {
       ++solved;

@@ -185,7 +185,8 @@ TEST(SurfaceDistance, SignedDistanceAndGradientMatchBruteForce) {
       Vec3 step = Vec3::Zero();
       step[k] = h;
       numeric[k] = (brute_clearance(index.spheres(), {x + step, 0.0}) -
-                    brute_clearance(index.spheres(), {x - step, 0.0})) / (2 * h);
+                    brute_clearance(index.spheres(), {x - step, 0.0})) /
+                   (2 * h);
     }
     if (std::abs(numeric.norm() - 1.0) < 1e-3) {
       EXPECT_LT((numeric - sd.gradient).norm(), 1e-3) << "point " << i;

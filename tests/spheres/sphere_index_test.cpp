@@ -80,7 +80,8 @@ TEST(SphereIndex, ReorderingKeepsTheSameCentres) {
   std::mt19937 rng(3);
   SphereSet set = testing::random_plane_set(rng, 2000, 0.02);
   std::vector<std::array<float, 3>> before, after;
-  for (std::size_t i = 0; i < set.size(); ++i) before.push_back({set.x()[i], set.y()[i], set.z()[i]});
+  for (std::size_t i = 0; i < set.size(); ++i)
+    before.push_back({set.x()[i], set.y()[i], set.z()[i]});
   SphereIndex index(set);
   const SphereSet& s = index.spheres();
   for (std::size_t i = 0; i < s.size(); ++i) after.push_back({s.x()[i], s.y()[i], s.z()[i]});

@@ -5,7 +5,8 @@
 
 namespace sphereguard {
 
-/// Bad input from a user or a file: the message names the file/line or field and the expected value.
+/// Bad input from a user or a file: the message names the file/line or field and the expected
+/// value.
 class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

@@ -8,13 +8,14 @@ namespace sphereguard {
 
 /// Oriented box B in the world W: p_W = rotation * p_B + center, |p_B[k]| <= half_extents[k] (m).
 struct Box {
-  std::string name;                      ///< Label used in outputs and certificates.
-  Vec3 center = Vec3::Zero();            ///< Box centre in W (m).
-  Vec3 half_extents = Vec3::Zero();      ///< Half side lengths along the box axes (m).
-  Mat3 rotation = Mat3::Identity();      ///< R_WB: box axes expressed in W (columns).
+  std::string name;                  ///< Label used in outputs and certificates.
+  Vec3 center = Vec3::Zero();        ///< Box centre in W (m).
+  Vec3 half_extents = Vec3::Zero();  ///< Half side lengths along the box axes (m).
+  Mat3 rotation = Mat3::Identity();  ///< R_WB: box axes expressed in W (columns).
 };
 
-/// Throws InputError if the box has non-finite values, non-positive extents or a non-rotation matrix.
+/// Throws InputError if the box has non-finite values, non-positive extents or a non-rotation
+/// matrix.
 void validate_box(const Box& box);
 
 }  // namespace sphereguard

@@ -42,8 +42,8 @@ struct RobotConfig {
 /// The cleaning task of a scene: the surface path and the pose problem's settings.
 struct TaskConfig {
   SurfacePathSpec path;
-  double standoff = 0.10;                ///< m
-  double cone = 45.0 * M_PI / 180;       ///< rad
+  double standoff = 0.10;           ///< m
+  double cone = 45.0 * M_PI / 180;  ///< rad
   PoseWeights weights;
   PoseTolerances tolerances;
 };

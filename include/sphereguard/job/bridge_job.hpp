@@ -30,7 +30,7 @@ struct BridgeRun {
   std::vector<Waypoint> path;
   TrackResult track;
   double spherize_ms = 0.0;
-  double solve_ms = 0.0;      ///< path solve, verification and segment certification
+  double solve_ms = 0.0;  ///< path solve, verification and segment certification
 };
 
 /// Runs the job; InputError for bad scenes (no task, unsafe sphere set, bad options).

@@ -17,14 +17,14 @@ struct TrackOptions {
   PoseSolverOptions solver;
   SegmentCheckOptions segments;
   double intermediate_step = 10.0 * M_PI / 180;  ///< the paper's rule: a check every 10 deg (rad)
-  int restarts = 24;           ///< extra seeds tried when the warm-started solve fails
-  unsigned seed = 1;           ///< random restarts are reproducible
+  int restarts = 24;  ///< extra seeds tried when the warm-started solve fails
+  unsigned seed = 1;  ///< random restarts are reproducible
   /// Also track the path from its last waypoint back to its first (warm-started from the forward
   /// pass's end) when the forward pass is not collision-free or its largest joint step exceeds
   /// `smooth_step`; the better pass is kept (collision-free first, then the smaller largest step).
   bool bidirectional = true;
   double smooth_step = 45.0 * M_PI / 180;  ///< rad
-  double standoff = 0.10;      ///< m
+  double standoff = 0.10;                  ///< m
   /// Called after each waypoint: (waypoints done in this pass, total, pass runs backward).
   std::function<void(int, int, bool)> progress;
   double cone = 45.0 * M_PI / 180;  ///< rad
@@ -32,20 +32,20 @@ struct TrackOptions {
 
 /// One waypoint: the verified pose or the reason it failed, and the distances d1..d7 (m).
 struct WaypointResult {
-  Eigen::VectorXd q;             ///< rad; the last iterate when not solved
+  Eigen::VectorXd q;  ///< rad; the last iterate when not solved
   bool solved = false;
-  std::string failure;           ///< empty when solved
+  std::string failure;  ///< empty when solved
   PoseVerification verification;
-  std::vector<double> distances; ///< d1..dk robot-sphere clearances, then flange point, nozzle tip
-  int attempts = 0;              ///< solves tried (1 = the warm start worked)
+  std::vector<double> distances;  ///< d1..dk robot-sphere clearances, then flange point, nozzle tip
+  int attempts = 0;               ///< solves tried (1 = the warm start worked)
 };
 
 /// One segment between waypoints w and w + 1.
 struct SegmentResult {
-  bool checked = false;          ///< both ends solved, so the segment was examined
-  bool certified = false;        ///< motion bound holds on the whole segment
-  double max_joint_step = 0.0;   ///< largest |dq_j| (rad)
-  int intermediate_points = 0;   ///< paper's rule: points added where a joint moves > 10 deg
+  bool checked = false;         ///< both ends solved, so the segment was examined
+  bool certified = false;       ///< motion bound holds on the whole segment
+  double max_joint_step = 0.0;  ///< largest |dq_j| (rad)
+  int intermediate_points = 0;  ///< paper's rule: points added where a joint moves > 10 deg
   bool intermediate_collision_free = false;
   SegmentCheck check;
 };
@@ -56,9 +56,9 @@ struct TrackResult {
   std::vector<SegmentResult> segments;
   int solved = 0;
   int segments_certified = 0;
-  double max_joint_step = 0.0;   ///< rad, over checked segments
-  bool collision_free = false;   ///< every waypoint solved and every segment certified
-  bool backward = false;         ///< the kept pass ran from the last waypoint to the first
+  double max_joint_step = 0.0;  ///< rad, over checked segments
+  bool collision_free = false;  ///< every waypoint solved and every segment certified
+  bool backward = false;        ///< the kept pass ran from the last waypoint to the first
 };
 
 /// Distances d1..d7 at q: robot-sphere clearances, then the flange centre and the nozzle tip as

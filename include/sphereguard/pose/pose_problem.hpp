@@ -18,20 +18,20 @@ namespace sphereguard {
 struct PoseTarget {
   Vec3 target = Vec3::Zero();
   Vec3 normal = Vec3::UnitZ();
-  double standoff = 0.10;          ///< wanted |t - p| (m)
+  double standoff = 0.10;           ///< wanted |t - p| (m)
   double cone = 45.0 * M_PI / 180;  ///< largest angle between the nozzle axis z' and z (rad)
 };
 
 /// Weights w_i (residual r_i = w_i f_i) and slopes k of the barrier terms.
 struct PoseWeights {
-  double aim = 1.0;             ///< f0, f1 (m)
-  double cone = 0.01;           ///< f2 (dimensionless)
-  double standoff = 1.0;        ///< f3 (m)
-  double limits = 0.01;         ///< f4 (dimensionless)
-  double obstacle = 0.01;       ///< f5 (dimensionless)
-  double cone_slope = 10.0;     ///< k of f2 (1/rad)
-  double limit_slope = 10.0;    ///< k_j of f4 (1/rad), the same for every joint
-  double obstacle_slope = 50.0; ///< k of f5 (1/m)
+  double aim = 1.0;              ///< f0, f1 (m)
+  double cone = 0.01;            ///< f2 (dimensionless)
+  double standoff = 1.0;         ///< f3 (m)
+  double limits = 0.01;          ///< f4 (dimensionless)
+  double obstacle = 0.01;        ///< f5 (dimensionless)
+  double cone_slope = 10.0;      ///< k of f2 (1/rad)
+  double limit_slope = 10.0;     ///< k_j of f4 (1/rad), the same for every joint
+  double obstacle_slope = 50.0;  ///< k of f5 (1/m)
   /// Ours, not the paper's: residuals continuity * (q - q_start) (1/rad) keep joints the other
   /// terms barely see (the nozzle roll q6) from drifting between waypoints. 0 disables them.
   double continuity = 1e-3;
@@ -43,7 +43,8 @@ struct PoseTolerances {
   double standoff = 0.005;  ///< | |t - p| - standoff | (m)
 };
 
-/// Everything a pose solve needs that does not change between waypoints. References must outlive it.
+/// Everything a pose solve needs that does not change between waypoints. References must outlive
+/// it.
 struct PoseProblem {
   const RobotModel& model;
   const RobotSpheres& spheres;
@@ -58,16 +59,16 @@ struct PoseProblem {
 
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
-using Residuals = Eigen::Matrix<double, 12, 1>;          ///< w_i f_i (6), then continuity (6)
+using Residuals = Eigen::Matrix<double, 12, 1>;  ///< w_i f_i (6), then continuity (6)
 using ResidualJacobian = Eigen::Matrix<double, 12, 6>;
 
 /// The unweighted terms f0..f5 at one q, and the geometry they came from (W).
 struct PoseTerms {
-  Vector6 f = Vector6::Zero();      ///< f0 .. f5
-  Matrix6 df = Matrix6::Zero();     ///< d f_i / d q_j (6 joints)
-  Vec3 tip = Vec3::Zero();          ///< nozzle tip p
-  Vec3 axis = Vec3::UnitZ();        ///< nozzle axis z'
-  double cone_angle = 0.0;          ///< angle between z' and -n (rad)
+  Vector6 f = Vector6::Zero();              ///< f0 .. f5
+  Matrix6 df = Matrix6::Zero();             ///< d f_i / d q_j (6 joints)
+  Vec3 tip = Vec3::Zero();                  ///< nozzle tip p
+  Vec3 axis = Vec3::UnitZ();                ///< nozzle axis z'
+  double cone_angle = 0.0;                  ///< angle between z' and -n (rad)
   std::vector<SphereClearance> clearances;  ///< one per robot sphere
 };
 

@@ -11,9 +11,9 @@ namespace sphereguard {
 /// Solver settings.
 struct PoseSolverOptions {
   int max_iterations = 60;
-  double initial_lambda = 1e-3;     ///< LM damping, relative to the diagonal of J^T J
-  double step_tolerance = 1e-10;    ///< stop when the step is below this (rad)
-  double cost_tolerance = 1e-16;    ///< stop when the cost drops by less than this
+  double initial_lambda = 1e-3;   ///< LM damping, relative to the diagonal of J^T J
+  double step_tolerance = 1e-10;  ///< stop when the step is below this (rad)
+  double cost_tolerance = 1e-16;  ///< stop when the cost drops by less than this
   /// Stop as soon as aim, stand-off and cone hold with 3/4 of their tolerances to spare (the
   /// barrier terms are then only polished, which verification does not need).
   bool early_exit = true;
@@ -27,19 +27,19 @@ struct PoseVerification {
   double cone_angle = 0.0;       ///< angle between nozzle axis and -n (rad)
   bool target_in_front = false;  ///< the target lies ahead of the tip along the nozzle axis
   bool joints_in_limits = false;
-  bool collision_free = false;   ///< collide() of the robot spheres is false
-  double min_clearance = 0.0;    ///< smallest robot-sphere clearance (m), capped at obstacle_cutoff
-  bool ok = false;               ///< all of the above within tolerance
-  std::string failure;           ///< first failed check, empty when ok
+  bool collision_free = false;  ///< collide() of the robot spheres is false
+  double min_clearance = 0.0;   ///< smallest robot-sphere clearance (m), capped at obstacle_cutoff
+  bool ok = false;              ///< all of the above within tolerance
+  std::string failure;          ///< first failed check, empty when ok
 };
 
 /// Outcome of one solve.
 struct PoseResult {
-  Eigen::VectorXd q;         ///< joint angles (rad), the solver's last iterate
+  Eigen::VectorXd q;  ///< joint angles (rad), the solver's last iterate
   PoseVerification verification;
-  bool success = false;      ///< == verification.ok
+  bool success = false;  ///< == verification.ok
   int iterations = 0;
-  double cost = 0.0;         ///< 0.5 |r|^2 at q
+  double cost = 0.0;  ///< 0.5 |r|^2 at q
 };
 
 /// Checks q against the target and the environment.

@@ -44,9 +44,9 @@ struct CollideRequest {
 
 /// Signed distance to the virtual surface (boundary of the union of environment spheres).
 struct SurfaceDistance {
-  double distance = 0.0;            ///< min_j |x - e_j| - R (m); exact outside the union
-  Vec3 gradient = Vec3::Zero();     ///< unit vector from the nearest centre to x; zero at a centre
-  std::int64_t witness = -1;        ///< nearest environment sphere, -1 beyond the cutoff
+  double distance = 0.0;         ///< min_j |x - e_j| - R (m); exact outside the union
+  Vec3 gradient = Vec3::Zero();  ///< unit vector from the nearest centre to x; zero at a centre
+  std::int64_t witness = -1;     ///< nearest environment sphere, -1 beyond the cutoff
   bool beyond_cutoff = true;
 };
 

@@ -14,8 +14,8 @@ namespace sphereguard {
 struct FeatureCoverage {
   std::string label;             ///< e.g. "beam_left/web +y face #0 edge 2".
   double covering_radius = 0.0;  ///< Largest distance from the feature to its nearest centre (m).
-  double off_surface = 0.0;      ///< Largest distance of the feature's centres from its plane/line (m).
-  double clearance = 0.0;        ///< Guaranteed clearance over this feature for radius >= r (m).
+  double off_surface = 0.0;  ///< Largest distance of the feature's centres from its plane/line (m).
+  double clearance = 0.0;    ///< Guaranteed clearance over this feature for radius >= r (m).
 };
 
 /// The proof's inputs and outcome: every robot sphere of radius >= robot_radius that touches no
@@ -25,15 +25,15 @@ struct SafetyCertificate {
   double robot_radius = 0.0;  ///< r, the smallest robot sphere (m)
   double safety = 0.0;        ///< requested Ds (m)
   Layout layout = Layout::kHex;
-  double spacing = 0.0;       ///< nominal face in-row spacing (m); fitted faces may use less
-  double bound_s = 0.0;       ///< s of the spacing rule (m)
+  double spacing = 0.0;  ///< nominal face in-row spacing (m); fitted faces may use less
+  double bound_s = 0.0;  ///< s of the spacing rule (m)
   std::size_t sphere_count = 0;
   std::vector<FeatureCoverage> faces, edges, vertices;
-  double max_face_covering_radius = 0.0;   ///< m
-  double max_edge_covering_radius = 0.0;   ///< m
-  double max_vertex_offset = 0.0;          ///< m
-  double guaranteed_clearance = 0.0;       ///< min over all features (m); -r when unbounded
-  bool safe = false;                       ///< guaranteed_clearance >= safety
+  double max_face_covering_radius = 0.0;  ///< m
+  double max_edge_covering_radius = 0.0;  ///< m
+  double max_vertex_offset = 0.0;         ///< m
+  double guaranteed_clearance = 0.0;      ///< min over all features (m); -r when unbounded
+  bool safe = false;                      ///< guaranteed_clearance >= safety
 };
 
 /// Fills the maxima, guaranteed_clearance and safe from the per-feature lists.

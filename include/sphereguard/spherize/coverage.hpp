@@ -14,8 +14,8 @@ namespace sphereguard {
 /// Appends to `cert` the face, edge and vertex coverage of `rect`, measured on the stored (float)
 /// centres `ids[i]` of the lattice points. The lattice triangles must tile the rectangle; the
 /// measured covering radius is exact for the stored centres (std::logic_error if they do not tile).
-void measure_rectangle(const SphereSet& spheres, const ExposedRect& rect, const FaceLattice& lattice,
-                       std::span<const std::uint32_t> ids, const std::string& label,
-                       SafetyCertificate& cert);
+void measure_rectangle(const SphereSet& spheres, const ExposedRect& rect,
+                       const FaceLattice& lattice, std::span<const std::uint32_t> ids,
+                       const std::string& label, SafetyCertificate& cert);
 
 }  // namespace sphereguard

@@ -8,8 +8,8 @@
 
 namespace sphereguard {
 
-/// A closed planar rectangle of exposed surface in W: points origin + a u + b v, a in [0, length_u],
-/// b in [0, length_v] (m); `normal` points out of the solid.
+/// A closed planar rectangle of exposed surface in W: points origin + a u + b v, a in [0,
+/// length_u], b in [0, length_v] (m); `normal` points out of the solid.
 struct ExposedRect {
   std::size_t box = 0;  ///< Index of the box whose face this is.
   int axis = 0;         ///< Box axis normal to the face (0, 1, 2).
@@ -23,8 +23,8 @@ struct ExposedRect {
 };
 
 /// Exposed rectangles of every box face. A face region is buried where another box with the same
-/// orientation occupies the space just outside it; boxes with other orientations bury nothing (their
-/// spheres stay, which is safe: the union's extra edges there are concave).
+/// orientation occupies the space just outside it; boxes with other orientations bury nothing
+/// (their spheres stay, which is safe: the union's extra edges there are concave).
 std::vector<ExposedRect> exposed_rectangles(const Structure& structure);
 
 /// "<box name> <+x|-x|...> face": a readable feature label.

@@ -1,5 +1,6 @@
 #pragma once
-// Sphere-centre lattices on a rectangle, with the triangles that tile it (used to measure coverage).
+// Sphere-centre lattices on a rectangle, with the triangles that tile it (used to measure
+// coverage).
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -18,8 +19,8 @@ struct FaceLattice {
 };
 
 /// Closed lattice over [0, Lu] x [0, Lv]: corners and boundary included. `spacing` is the in-row
-/// spacing (hex rows are sqrt(3)/2 * spacing apart; square rows are spacing apart). Every spacing is
-/// rounded down so that the rows and columns fit the rectangle exactly.
+/// spacing (hex rows are sqrt(3)/2 * spacing apart; square rows are spacing apart). Every spacing
+/// is rounded down so that the rows and columns fit the rectangle exactly.
 FaceLattice make_face_lattice(double length_u, double length_v, Layout layout, double spacing);
 
 /// The closed lattice with the fewest points whose covering radius stays <= max_covering (m): tries

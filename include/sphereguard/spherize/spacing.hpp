@@ -10,15 +10,16 @@ enum class Layout { kHex, kSquare };
 Layout parse_layout(const char* text);
 const char* layout_name(Layout layout);
 
-/// The bound s and the largest safe spacings (m) for env radius R, smallest robot radius r, safety Ds.
+/// The bound s and the largest safe spacings (m) for env radius R, smallest robot radius r, safety
+/// Ds.
 struct SpacingRule {
   double env_radius = 0.0;    ///< R (m)
   double robot_radius = 0.0;  ///< r, the smallest robot sphere (m)
   double safety = 0.0;        ///< Ds (m)
-  double s = 0.0;             ///< sqrt((R + r)^2 - (r + Ds)^2): the largest allowed covering radius (m)
-  double line = 0.0;          ///< 2 s: spacing along edges (the paper's Eq. 1)
-  double square = 0.0;        ///< sqrt(2) s: square-grid spacing on faces
-  double hex = 0.0;           ///< sqrt(3) s: hexagonal-lattice spacing on faces
+  double s = 0.0;       ///< sqrt((R + r)^2 - (r + Ds)^2): the largest allowed covering radius (m)
+  double line = 0.0;    ///< 2 s: spacing along edges (the paper's Eq. 1)
+  double square = 0.0;  ///< sqrt(2) s: square-grid spacing on faces
+  double hex = 0.0;     ///< sqrt(3) s: hexagonal-lattice spacing on faces
 };
 
 /// Computes the rule; InputError unless R, r, Ds are finite and positive and R > Ds.

@@ -13,8 +13,9 @@ struct SpherizeOptions {
   double robot_radius = 0.044;  ///< r, the smallest robot sphere radius (m)
   double safety = 0.006;        ///< Ds, clearance to prove (m)
   Layout layout = Layout::kHex;
-  double spacing = 0.0;   ///< face in-row spacing (m); 0 = the layout's largest safe spacing less margin
-  double margin = 1e-3;   ///< relative reduction of the default spacing that absorbs float rounding
+  double spacing =
+      0.0;  ///< face in-row spacing (m); 0 = the layout's largest safe spacing less margin
+  double margin = 1e-3;  ///< relative reduction of the default spacing that absorbs float rounding
 };
 
 /// The sphere set and the certificate measured on it.
