@@ -1,5 +1,7 @@
 #include "peer/svg_plot.hpp"
 
+#include "src/report/svg_plot.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,28 +11,8 @@ namespace sphereguard::peer {
 
 namespace {
 
-std::string escape(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
+// Text in SVG is escaped as the report's plots do it.
+std::string escape(const std::string& text) { return internal::xml_escape(text); }
 
 std::string num(double v) {
   char text[32];
