@@ -214,10 +214,15 @@ void compare_answers(Methods& m, const RobotPoses& p, const RobotSpheres& robot,
   a.collisions_fcl_spheres += spheres;
   a.collisions_fcl_capsules += capsules;
   a.verdicts_equal_sg_fcl_spheres += sg == spheres || borderline(m.sg_out);
-  a.verdicts_equal_sg_fcl_mesh += sg == mesh;
   a.verdicts_equal_capsules_mesh += capsules == mesh;
-  a.sg_only_collisions += sg && !mesh;
-  a.mesh_only_collisions += mesh && !sg;
+  const bool outside = std::none_of(p.centres.begin(), p.centres.end(),
+                                    [&](const Vec3& c) { return inside_structure(structure, c); });
+  if (outside) {
+    ++a.mesh_verdicts_compared;
+    a.verdicts_equal_sg_fcl_mesh += sg == mesh;
+    a.sg_only_collisions += sg && !mesh;
+    a.mesh_only_collisions += mesh && !sg;
+  }
   for (std::size_t i = 0; i < p.bodies.size(); ++i) {
     ++a.sphere_queries;
     const double d_s = m.sg_out[i].clearance, d_c = m.spheres_out[i], D = m.mesh_out[i];
@@ -405,13 +410,79 @@ nlohmann::ordered_json number_or_null(double v) {
   return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
 }
 
+std::string agreement_text(const Agreement& a, const char* over) {
+  std::string out;
+  char line[512];
+  auto add = [&out, &line](const char* fmt, auto... args) {
+    std::snprintf(line, sizeof line, fmt, args...);
+    out += line;
+  };
+  add("Answers on %s: %zu configurations, %zu sphere queries\n", over, a.configurations,
+      a.sphere_queries);
+  add("  collisions: (a) %zu, (b) %zu, (c) %zu, (d) %zu; verdicts equal: (a)=(c) %zu/%zu, "
+      "(d)=(b) %zu/%zu\n",
+      a.collisions_sphereguard, a.collisions_fcl_mesh, a.collisions_fcl_spheres,
+      a.collisions_fcl_capsules, a.verdicts_equal_sg_fcl_spheres, a.configurations,
+      a.verdicts_equal_capsules_mesh, a.configurations);
+  add("  (a)=(b) %zu/%zu with every centre outside the solid: %zu collide for (a) only "
+      "(conservative), %zu for (b) only (must be 0)\n",
+      a.verdicts_equal_sg_fcl_mesh, a.mesh_verdicts_compared, a.sg_only_collisions,
+      a.mesh_only_collisions);
+  add("  (a) vs (c), same spheres: max |difference| %.2e m\n", a.max_abs_diff_sg_fcl_spheres_m);
+  add("  (a) vs (b), sphere set vs exact mesh (%zu spheres): d_s - (D - R) in [%.2f, %.2f] mm, "
+      "allowed [0, %.2f] mm (rho = %.2f mm), %zu outside the bound\n",
+      a.bound_checks, 1e3 * a.min_excess_m, 1e3 * a.max_excess_m, 1e3 * a.max_allowed_excess_m,
+      1e3 * a.covering_radius_m, a.bound_violations);
+  add("  smallest clearance: (a) %.1f mm, (b) exact %.1f mm, (d) capsules %.1f mm (of bodies "
+      "clear of the mesh); certificate %.2f mm\n",
+      1e3 * a.min_sphere_clearance_m, 1e3 * a.min_exact_clearance_m,
+      1e3 * a.min_capsule_clearance_m, 1e3 * a.guaranteed_clearance_m);
+  return out;
+}
+
+nlohmann::ordered_json agreement_json(const Agreement& a) {
+  return {{"configurations", a.configurations},
+          {"sphere_queries", a.sphere_queries},
+          {"collisions",
+           {{"sphereguard", a.collisions_sphereguard},
+            {"fcl_mesh", a.collisions_fcl_mesh},
+            {"fcl_spheres", a.collisions_fcl_spheres},
+            {"fcl_capsules", a.collisions_fcl_capsules}}},
+          {"verdicts_equal",
+           {{"sphereguard_vs_fcl_spheres", a.verdicts_equal_sg_fcl_spheres},
+            {"fcl_capsules_vs_fcl_mesh", a.verdicts_equal_capsules_mesh}}},
+          {"mesh_verdicts",
+           {{"compared", a.mesh_verdicts_compared},
+            {"equal", a.verdicts_equal_sg_fcl_mesh},
+            {"sphereguard_only_collisions", a.sg_only_collisions},
+            {"mesh_only_collisions", a.mesh_only_collisions}}},
+          {"max_abs_diff_sphereguard_vs_fcl_spheres_m", a.max_abs_diff_sg_fcl_spheres_m},
+          {"bound",
+           {{"statement", "D - R - tol <= d_s <= sqrt((D + r)^2 + rho^2) - r - R + tol"},
+            {"env_radius_m", a.env_radius_m},
+            {"covering_radius_m", a.covering_radius_m},
+            {"tolerance_m", a.tolerance_m},
+            {"min_excess_m", number_or_null(a.min_excess_m)},
+            {"max_excess_m", number_or_null(a.max_excess_m)},
+            {"max_allowed_excess_m", a.max_allowed_excess_m},
+            {"checks", a.bound_checks},
+            {"violations", a.bound_violations}}},
+          {"robot_centres_inside_solid", a.centres_inside_solid},
+          {"min_clearance_m",
+           {{"sphereguard", number_or_null(a.min_sphere_clearance_m)},
+            {"fcl_mesh_exact", number_or_null(a.min_exact_clearance_m)},
+            {"fcl_capsules", number_or_null(a.min_capsule_clearance_m)},
+            {"certificate_guaranteed", a.guaranteed_clearance_m}}}};
+}
+
 }  // namespace
 
 bool BenchReport::answers_agree() const {
-  const Agreement& a = agreement;
-  if (a.bound_violations != 0 || a.mesh_only_collisions != 0) return false;
-  if (a.verdicts_equal_sg_fcl_spheres != a.configurations) return false;
-  if (a.max_abs_diff_sg_fcl_spheres_m > kBorderline) return false;
+  for (const Agreement* a : {&agreement, &random_agreement}) {
+    if (a->bound_violations != 0 || a->mesh_only_collisions != 0) return false;
+    if (a->verdicts_equal_sg_fcl_spheres != a->configurations) return false;
+    if (a->max_abs_diff_sg_fcl_spheres_m > kBorderline) return false;
+  }
   for (const ScalingRow& row : scaling) {
     if (!row.fcl_measured) continue;
     if (row.verdicts_equal != row.configurations || row.max_abs_diff_m > kBorderline) return false;
@@ -469,15 +540,17 @@ BenchReport run_peer_benchmark(const BenchOptions& options) {
   Methods methods(bridge.environment, mesh, fcl_spheres, radii.size(), capsules.size());
   PoseMaker maker(robot, bridge.spheres, capsules);
 
+  for (Agreement* a : {&report.agreement, &report.random_agreement}) {
+    a->env_radius_m = bridge.environment.radius();
+    a->covering_radius_m = certificate_covering_radius(bridge.certificate);
+    a->tolerance_m = certificate_tolerance(bridge.certificate);
+    a->guaranteed_clearance_m = bridge.certificate.guaranteed_clearance;
+    a->min_sphere_clearance_m = a->min_exact_clearance_m = a->min_capsule_clearance_m =
+        std::numeric_limits<double>::infinity();
+    a->min_excess_m = std::numeric_limits<double>::infinity();
+    a->max_excess_m = -std::numeric_limits<double>::infinity();
+  }
   Agreement& agreement = report.agreement;
-  agreement.env_radius_m = bridge.environment.radius();
-  agreement.covering_radius_m = certificate_covering_radius(bridge.certificate);
-  agreement.tolerance_m = certificate_tolerance(bridge.certificate);
-  agreement.guaranteed_clearance_m = bridge.certificate.guaranteed_clearance;
-  agreement.min_sphere_clearance_m = agreement.min_exact_clearance_m =
-      agreement.min_capsule_clearance_m = std::numeric_limits<double>::infinity();
-  agreement.min_excess_m = std::numeric_limits<double>::infinity();
-  agreement.max_excess_m = -std::numeric_limits<double>::infinity();
 
   say("timing Table 2: " + std::to_string(report.repetitions) + " runs per path and method");
   std::vector<double> red_mesh, red_spheres, red_capsules;
@@ -522,6 +595,23 @@ BenchReport run_peer_benchmark(const BenchOptions& options) {
   report.mean_reduction_vs_fcl_mesh_pct = mean(red_mesh);
   report.mean_reduction_vs_fcl_spheres_pct = mean(red_spheres);
   report.mean_reduction_vs_fcl_capsules_pct = mean(red_capsules);
+
+  // The answers on random configurations of the whole joint range: collisions included.
+  {
+    const std::size_t count = options.quick ? 2000 : 20000;
+    say("comparing answers on " + std::to_string(count) + " random configurations");
+    std::mt19937 rng(options.seed + 3);
+    Eigen::VectorXd q(robot.num_joints());
+    RobotPoses pose;
+    for (std::size_t c = 0; c < count; ++c) {
+      for (int j = 0; j < robot.num_joints(); ++j) {
+        q[j] =
+            std::uniform_real_distribution<double>(robot.joints[j].min, robot.joints[j].max)(rng);
+      }
+      maker.make(q, pose);
+      compare_answers(methods, pose, bridge.spheres, scene.structure, report.random_agreement);
+    }
+  }
 
   // The default path's solve time.
   {
@@ -641,25 +731,10 @@ std::string report_text(const BenchReport& r) {
       r.mean_reduction_vs_fcl_mesh_pct >= 99.0 ? "met" : "NOT met",
       r.mean_reduction_vs_fcl_spheres_pct >= 95.0 ? "met" : "NOT met");
 
-  const Agreement& a = r.agreement;
-  add("Answers over %zu configurations (%zu sphere queries):\n", a.configurations,
-      a.sphere_queries);
-  add("  collisions: (a) %zu, (b) %zu, (c) %zu, (d) %zu; verdicts equal: (a)=(c) %zu, (a)=(b) %zu,"
-      " (d)=(b) %zu\n",
-      a.collisions_sphereguard, a.collisions_fcl_mesh, a.collisions_fcl_spheres,
-      a.collisions_fcl_capsules, a.verdicts_equal_sg_fcl_spheres, a.verdicts_equal_sg_fcl_mesh,
-      a.verdicts_equal_capsules_mesh);
-  add("  (a) vs (c), same spheres: max |difference| %.2e m\n", a.max_abs_diff_sg_fcl_spheres_m);
-  add("  (a) vs (b), sphere set vs exact mesh (%zu spheres): d_s - (D - R) in [%.2f, %.2f] mm, "
-      "allowed"
-      " [0, %.2f] mm (rho = %.2f mm), %zu outside the bound\n",
-      a.bound_checks, 1e3 * a.min_excess_m, 1e3 * a.max_excess_m, 1e3 * a.max_allowed_excess_m,
-      1e3 * a.covering_radius_m, a.bound_violations);
-  add("  smallest clearance: (a) %.1f mm, (b) exact %.1f mm, (d) capsules %.1f mm; certificate "
-      "%.2f mm\n\n",
-      1e3 * a.min_sphere_clearance_m, 1e3 * a.min_exact_clearance_m,
-      1e3 * a.min_capsule_clearance_m, 1e3 * a.guaranteed_clearance_m);
-
+  out += agreement_text(r.agreement, "the six paths");
+  out += agreement_text(r.random_agreement,
+                        "random configurations of the whole joint range (untimed)");
+  out += "\n";
   add("Scaling: time per configuration (5 spheres, distance + collide, us), plates of spheres\n");
   add("%12s %7s %12s %12s %12s %14s %12s\n", "env spheres", "plates", "sg (a)", "FCL (c)",
       "sg build ms", "FCL build ms", "FCL B/sphere");
@@ -707,39 +782,6 @@ nlohmann::ordered_json report_json(const BenchReport& r) {
          {"reduction_vs_fcl_spheres_pct", number_or_null(p.reduction_vs_fcl_spheres_pct)},
          {"reduction_vs_fcl_capsules_pct", number_or_null(p.reduction_vs_fcl_capsules_pct)}});
   }
-  const Agreement& a = r.agreement;
-  nlohmann::ordered_json agreement = {
-      {"configurations", a.configurations},
-      {"sphere_queries", a.sphere_queries},
-      {"collisions",
-       {{"sphereguard", a.collisions_sphereguard},
-        {"fcl_mesh", a.collisions_fcl_mesh},
-        {"fcl_spheres", a.collisions_fcl_spheres},
-        {"fcl_capsules", a.collisions_fcl_capsules}}},
-      {"verdicts_equal",
-       {{"sphereguard_vs_fcl_spheres", a.verdicts_equal_sg_fcl_spheres},
-        {"sphereguard_vs_fcl_mesh", a.verdicts_equal_sg_fcl_mesh},
-        {"fcl_capsules_vs_fcl_mesh", a.verdicts_equal_capsules_mesh}}},
-      {"sphereguard_only_collisions", a.sg_only_collisions},
-      {"mesh_only_collisions", a.mesh_only_collisions},
-      {"max_abs_diff_sphereguard_vs_fcl_spheres_m", a.max_abs_diff_sg_fcl_spheres_m},
-      {"bound",
-       {{"statement", "D - R - tol <= d_s <= sqrt((D + r)^2 + rho^2) - r - R + tol"},
-        {"env_radius_m", a.env_radius_m},
-        {"covering_radius_m", a.covering_radius_m},
-        {"tolerance_m", a.tolerance_m},
-        {"min_excess_m", number_or_null(a.min_excess_m)},
-        {"max_excess_m", number_or_null(a.max_excess_m)},
-        {"max_allowed_excess_m", a.max_allowed_excess_m},
-        {"checks", a.bound_checks},
-        {"violations", a.bound_violations}}},
-      {"robot_centres_inside_solid", a.centres_inside_solid},
-      {"min_clearance_m",
-       {{"sphereguard", number_or_null(a.min_sphere_clearance_m)},
-        {"fcl_mesh_exact", number_or_null(a.min_exact_clearance_m)},
-        {"fcl_capsules", number_or_null(a.min_capsule_clearance_m)},
-        {"certificate_guaranteed", a.guaranteed_clearance_m}}},
-      {"answers_agree", r.answers_agree()}};
   nlohmann::ordered_json scaling = nlohmann::ordered_json::array();
   for (const ScalingRow& s : r.scaling) {
     scaling.push_back(
@@ -775,7 +817,9 @@ nlohmann::ordered_json report_json(const BenchReport& r) {
         {"reduction_vs_fcl_spheres_pct", 95.0},
         {"met",
          r.mean_reduction_vs_fcl_mesh_pct >= 99.0 && r.mean_reduction_vs_fcl_spheres_pct >= 95.0}}},
-      {"agreement", agreement},
+      {"agreement", agreement_json(r.agreement)},
+      {"agreement_random_configurations", agreement_json(r.random_agreement)},
+      {"answers_agree", r.answers_agree()},
       {"scaling", scaling},
       {"batch", batch},
       {"path_solve",

@@ -49,15 +49,18 @@ struct PathRow {
   double reduction_vs_fcl_capsules_pct = 0.0;
 };
 
-/// How far the answers of the methods differ over every configuration of the six paths.
+/// How far the answers of the methods differ over a set of configurations.
 struct Agreement {
   std::size_t configurations = 0;
   std::size_t sphere_queries = 0;  ///< configurations x robot spheres
   std::size_t collisions_sphereguard = 0, collisions_fcl_mesh = 0, collisions_fcl_spheres = 0,
               collisions_fcl_capsules = 0;
-  std::size_t verdicts_equal_sg_fcl_spheres = 0;  ///< (a) == (c)
-  std::size_t verdicts_equal_sg_fcl_mesh = 0;     ///< (a) == (b)
+  std::size_t verdicts_equal_sg_fcl_spheres = 0;  ///< (a) == (c) (or a sphere within 1e-5 m)
   std::size_t verdicts_equal_capsules_mesh = 0;   ///< (d) == (b)
+  /// (a) against (b), over the configurations whose sphere centres all lie outside the solid (a
+  /// mesh is a surface: FCL sees nothing of a sphere wholly inside a box, the spheres may not).
+  std::size_t mesh_verdicts_compared = 0;
+  std::size_t verdicts_equal_sg_fcl_mesh = 0;  ///< (a) == (b)
   std::size_t sg_only_collisions = 0;    ///< (a) collides, (b) does not: the conservative side
   std::size_t mesh_only_collisions = 0;  ///< (b) collides, (a) does not: must be 0
   double max_abs_diff_sg_fcl_spheres_m = 0.0;  ///< |(a) - (c)| per sphere, same geometry
@@ -133,7 +136,8 @@ struct BenchReport {
   double mean_reduction_vs_fcl_mesh_pct = 0.0;
   double mean_reduction_vs_fcl_spheres_pct = 0.0;
   double mean_reduction_vs_fcl_capsules_pct = 0.0;
-  Agreement agreement;
+  Agreement agreement;         ///< over every configuration of the six paths (all collision-free)
+  Agreement random_agreement;  ///< over random configurations of the whole joint range (untimed)
   std::vector<ScalingRow> scaling;
   std::vector<BatchRow> batch;
   PathSolveTiming path_solve;
@@ -141,7 +145,8 @@ struct BenchReport {
   double total_seconds = 0.0;
 
   /// No bound violation, no collision that only the exact mesh sees, and (a) and (c) give the
-  /// same verdicts and clearances (to 1e-5 m) on the same spheres, in the paths and the scaling.
+  /// same verdicts and clearances (to 1e-5 m) on the same spheres: in the paths, the random
+  /// configurations and the scaling.
   bool answers_agree() const;
 };
 

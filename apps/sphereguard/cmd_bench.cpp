@@ -59,19 +59,21 @@ Command add_bench_command(CLI::App& parent) {
   app->add_flag("--quick", args->options.quick,
                 "smoke-test size: 5 runs per timing, environments up to 10^5 spheres, 10^5 batch "
                 "configurations");
-  app->add_option("--json", args->json, "write the JSON report to FILE (atomically)");
-  app->add_option("--svg", args->svg, "write the scaling plot (log-log SVG) to FILE");
+  app->add_option("--json", args->json, "write the JSON report to FILE (atomically)")
+      ->type_name("FILE");
+  app->add_option("--svg", args->svg, "write the scaling plot (log-log SVG) to FILE")
+      ->type_name("FILE");
   app->add_option("--seed", args->options.seed, "seed of the random paths and configurations")
       ->capture_default_str();
   app->add_option("--repetitions", args->options.repetitions,
                   "timed runs per path and method (median); default 31, --quick 5")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 100000));
   app->add_option("--max-env-spheres", args->options.max_env_spheres,
                   "largest scaling environment; default 10^7, --quick 10^5")
       ->check(CLI::Range(std::size_t{1000}, std::size_t{100000000}));
   app->add_option(
          "--fcl-max-env-spheres", args->options.fcl_max_env_spheres,
-         "largest environment FCL (c) is built for (10^7 spheres take ~4.6 GB and ~1 min to "
+         "largest environment FCL (c) is built for (10^7 spheres take ~4.6 GB and 30-50 s to "
          "build); default 10^7, --quick 10^5")
       ->check(CLI::Range(std::size_t{1000}, std::size_t{100000000}));
   app->add_option("--batch", args->options.batch_configurations,
