@@ -12,7 +12,9 @@ namespace sphereguard::peer {
 namespace {
 
 // Text in SVG is escaped as the report's plots do it.
-std::string escape(const std::string& text) { return internal::xml_escape(text); }
+std::string escape(const std::string& text) {
+  return internal::xml_escape(text);
+}
 
 std::string num(double v) {
   char text[32];
