@@ -5,6 +5,7 @@ option(SPHEREGUARD_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEV
 option(SPHEREGUARD_BUILD_BENCH "Build the Google Benchmark benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(SPHEREGUARD_BUILD_APP "Build the sphereguard command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(SPHEREGUARD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SPHEREGUARD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 option(SPHEREGUARD_AVX2 "Compile the query kernels for AVX2/FMA (x86-64)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -34,6 +35,9 @@ if(SPHEREGUARD_BUILD_TESTS)
 endif()
 if(SPHEREGUARD_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(SPHEREGUARD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 include(cmake/sphereguard_install.cmake)

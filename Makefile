@@ -3,7 +3,7 @@ BUILD      ?= build
 ASAN_BUILD ?= build-asan
 JOBS       ?= $(shell nproc)
 
-.PHONY: deps build build-asan demo test test-release test-asan bench install format clean \
+.PHONY: deps build build-asan demo test test-release test-asan bench fuzz install format clean \
         report-screenshot
 
 deps:
@@ -38,6 +38,17 @@ test: test-release test-asan
 bench: build
 	./$(BUILD)/bench/sphereguard_micro_bench
 	./$(BUILD)/sphereguard bench --json $(BUILD)/bench.json --svg $(BUILD)/scaling.svg
+
+# libFuzzer: every target in fuzz/ for FUZZ_SECONDS each, seeded from tests/data (clang build).
+FUZZ_BUILD   ?= build-fuzz
+FUZZ_SECONDS ?= 20
+$(FUZZ_BUILD)/CMakeCache.txt: | deps
+	CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPHEREGUARD_FUZZ=ON \
+	  -DSPHEREGUARD_BUILD_TESTS=OFF -DSPHEREGUARD_BUILD_BENCH=OFF -DSPHEREGUARD_BUILD_APP=OFF
+
+fuzz: deps $(FUZZ_BUILD)/CMakeCache.txt
+	cmake --build $(FUZZ_BUILD) -j $(JOBS)
+	scripts/run-fuzzers.sh $(FUZZ_BUILD)/fuzz $(FUZZ_SECONDS)
 
 install: build
 	cmake --install $(BUILD)

@@ -11,3 +11,9 @@ endif()
 if(SPHEREGUARD_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   target_compile_options(sphereguard_flags INTERFACE -mavx2 -mfma)
 endif()
+if(SPHEREGUARD_FUZZ)
+  # libFuzzer builds (clang): the whole library is instrumented for coverage and sanitized.
+  target_compile_options(sphereguard_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(sphereguard_flags INTERFACE -fsanitize=address,undefined)
+endif()

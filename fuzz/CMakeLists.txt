@@ -1,0 +1,12 @@
+# libFuzzer targets, one per parser (issue 6). Configure with clang and -DSPHEREGUARD_FUZZ=ON (see
+# `make fuzz`): the library is then built with -fsanitize=fuzzer-no-link,address,undefined.
+# sphereguard_add_fuzzer(<name> <source>): a fuzz target linked with libFuzzer's main.
+function(sphereguard_add_fuzzer name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE sphereguard sphereguard_flags)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+endfunction()
+
+sphereguard_add_fuzzer(fuzz_scene scene_fuzz.cpp)

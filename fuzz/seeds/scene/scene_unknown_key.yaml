@@ -1,0 +1,3 @@
+structure:
+  ibeams: []
+  bogus: 1

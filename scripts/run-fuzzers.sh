@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Runs every libFuzzer target in DIR for SECONDS each, seeded from tests/data (fuzz/README.md).
+# A crash, leak or sanitizer report fails the run and leaves the reproducer in build-fuzz/crashes/.
+set -euo pipefail
+dir=${1:?usage: run-fuzzers.sh DIR SECONDS}
+seconds=${2:-20}
+root=$(cd "$(dirname "$0")/.." && pwd)
+crashes="$dir/../crashes"
+mkdir -p "$crashes"
+for target in "$dir"/fuzz_*; do
+  [ -x "$target" ] || continue
+  name=$(basename "$target")
+  corpus="$dir/../corpus/$name"
+  mkdir -p "$corpus"
+  seeds="$root/fuzz/seeds/${name#fuzz_}"
+  echo "sphereguard: fuzzing $name for ${seconds}s"
+  "$target" -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 -print_final_stats=1 \
+    -artifact_prefix="$crashes/$name-" "$corpus" $( [ -d "$seeds" ] && echo "$seeds" ) \
+    > "$dir/../$name.log" 2>&1 || { tail -40 "$dir/../$name.log"; exit 1; }
+  grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "$dir/../$name.log" | tr '\n' ' '
+  echo
+done

@@ -1,0 +1,2 @@
+structure: {boxes: [
+  - name: b
