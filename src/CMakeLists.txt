@@ -6,6 +6,7 @@ add_library(sphereguard
   geometry/bridge.cpp
   spheres/sphere_set.cpp
   spheres/sphere_index.cpp
+  spheres/candidate_grid.cpp
   query/queries.cpp
   spherize/spacing.cpp
   spherize/face_lattice.cpp

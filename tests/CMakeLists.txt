@@ -15,7 +15,7 @@ function(sphereguard_add_test name)
 endfunction()
 
 # --- module test executables (add new test files to the matching list) ---
-sphereguard_add_test(spheres_test spheres/sphere_index_test.cpp)
+sphereguard_add_test(spheres_test spheres/sphere_index_test.cpp spheres/candidate_grid_test.cpp)
 sphereguard_add_test(query_test query/queries_test.cpp)
 sphereguard_add_test(surface_test surface/virtual_surface_test.cpp surface/mesh_io_test.cpp)
 # Downstream use: find_package after install, and add_subdirectory (Release builds only).

@@ -7,8 +7,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "query/bvh_kernel.hpp"
 #include "sphereguard/core/error.hpp"
+#include "spheres/bvh_search.hpp"
+#include "spheres/grid_search.hpp"
 
 namespace sphereguard {
 
@@ -65,13 +66,16 @@ double distance_unchecked(const SphereIndex& index, std::span<const QuerySphere>
     to_float(body.center, p);
     float best2 = static_cast<float>(limit * limit);
     std::int32_t witness = -1;
-    // Bodies of one robot sit close together: the previous body's witness leaf gives a tight
-    // starting bound (an upper bound by real centres, so the search stays exact).
-    if (i > 0 && out[i - 1].witness >= 0) {
-      internal::seed_from_leaf(index, static_cast<std::uint32_t>(out[i - 1].witness), p, best2,
-                               witness);
+    // Near the set the grid cell's candidate list answers exactly; elsewhere the tree does. Bodies
+    // of one robot sit close together: the previous body's witness leaf gives a tight starting
+    // bound for the tree (an upper bound by real centres, so the search stays exact).
+    if (!internal::grid_nearest_centre(index, p, best2, witness)) {
+      if (i > 0 && out[i - 1].witness >= 0) {
+        internal::seed_from_leaf(index, static_cast<std::uint32_t>(out[i - 1].witness), p, best2,
+                                 witness);
+      }
+      internal::nearest_centre(index, p, best2, witness);
     }
-    internal::nearest_centre(index, p, best2, witness);
     SphereClearance& c = out[i];
     c.witness = witness;
     c.beyond_cutoff = witness < 0;

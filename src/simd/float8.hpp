@@ -80,6 +80,9 @@ inline void store_int(std::int32_t* p, Int8 a) {
 inline Int8 broadcast_int(std::int32_t x) {
   return {_mm256_set1_epi32(x)};
 }
+inline Int8 add(Int8 a, Int8 b) {
+  return {_mm256_add_epi32(a.v, b.v)};
+}
 inline Int8 select_less(Float8 a, Float8 limit, Int8 x, Int8 y) {
   const __m256 mask = _mm256_cmp_ps(a.v, limit.v, _CMP_LT_OQ);
   return {_mm256_castps_si256(
@@ -160,6 +163,9 @@ inline void store_int(std::int32_t* p, Int8 a) {
 }
 inline Int8 broadcast_int(std::int32_t x) {
   return lanes<Int8>([&](int) { return x; });
+}
+inline Int8 add(Int8 a, Int8 b) {
+  return lanes<Int8>([&](int l) { return a.v[l] + b.v[l]; });
 }
 inline Int8 select_less(Float8 a, Float8 limit, Int8 x, Int8 y) {
   return lanes<Int8>([&](int l) { return a.v[l] < limit.v[l] ? x.v[l] : y.v[l]; });

@@ -5,6 +5,8 @@
 #include <limits>
 #include <numeric>
 
+#include "spheres/candidate_grid_build.hpp"
+
 namespace sphereguard {
 
 namespace {
@@ -13,7 +15,7 @@ namespace {
 // bounds (a median split), recursively, so that leaves are compact patches of the surface.
 void median_order(const SphereSet& s, std::uint32_t* first, std::uint32_t* last) {
   const std::size_t n = static_cast<std::size_t>(last - first);
-  if (n <= SphereIndex::kLeafSize) return;
+  if (n <= CandidateGrid::kBlock) return;
   float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   const float* axes[3] = {s.x(), s.y(), s.z()};
   for (const std::uint32_t* i = first; i != last; ++i) {
@@ -26,9 +28,15 @@ void median_order(const SphereSet& s, std::uint32_t* first, std::uint32_t* last)
   for (int k = 1; k < 3; ++k) {
     if (hi[k] - lo[k] > hi[axis] - lo[axis]) axis = k;
   }
-  // Left half: half of the leaves (rounded down), so every leaf but the last is full.
-  const std::size_t leaves = (n + SphereIndex::kLeafSize - 1) / SphereIndex::kLeafSize;
-  std::uint32_t* middle = first + (leaves / 2) * SphereIndex::kLeafSize;
+  // Left part: the largest power of two of leaves below the count, so that every aligned run of
+  // 8^k leaves is one subtree (full tree nodes) and every leaf but the last is full; a leaf is
+  // split into its two 8-sphere blocks the same way.
+  const std::size_t unit =
+      n <= SphereIndex::kLeafSize ? CandidateGrid::kBlock : SphereIndex::kLeafSize;
+  const std::size_t units = (n + unit - 1) / unit;
+  std::size_t left = 1;
+  while (2 * left < units) left *= 2;
+  std::uint32_t* middle = first + left * unit;
   const float* key = axes[axis];
   std::nth_element(first, middle, last,
                    [key](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
@@ -38,7 +46,8 @@ void median_order(const SphereSet& s, std::uint32_t* first, std::uint32_t* last)
 
 }  // namespace
 
-SphereIndex::SphereIndex(SphereSet spheres) : spheres_(std::move(spheres)) {
+SphereIndex::SphereIndex(SphereSet spheres, const GridOptions& grid)
+    : spheres_(std::move(spheres)) {
   if (spheres_.empty()) return;
   std::vector<std::uint32_t> order(spheres_.size());
   std::iota(order.begin(), order.end(), 0u);
@@ -66,10 +75,11 @@ SphereIndex::SphereIndex(SphereSet spheres) : spheres_(std::move(spheres)) {
     root.hi_y[0] = *std::max_element(axes[1], axes[1] + end);
     root.hi_z[0] = *std::max_element(axes[2], axes[2] + end);
     root.child[0] = -1;
-    return;
+  } else {
+    build(0, leaves);
+    nodes_.shrink_to_fit();
   }
-  build(0, leaves);
-  nodes_.shrink_to_fit();
+  if (grid.enabled) grid_ = build_candidate_grid(*this, grid, memory_bytes());
 }
 
 std::uint32_t SphereIndex::leaf_end(std::uint32_t leaf) const noexcept {
@@ -78,25 +88,17 @@ std::uint32_t SphereIndex::leaf_end(std::uint32_t leaf) const noexcept {
 }
 
 std::int32_t SphereIndex::build(std::uint32_t first_leaf, std::uint32_t leaf_count) {
-  // Split the leaf range as median_order did (left half = count / 2 leaves), largest range first,
-  // until there are 8 ranges or only single leaves: the 8 children of this node.
+  // Children: aligned runs of the largest power of 8 leaves below the count (each one subtree of
+  // median_order's splits, so every inner node below is full), a single leaf each at the bottom.
   struct Range {
     std::uint32_t first, count;
   };
-  Range ranges[kWidth] = {{first_leaf, leaf_count}};
-  int n = 1;
-  while (n < kWidth) {
-    int widest = 0;
-    for (int k = 1; k < n; ++k) {
-      if (ranges[k].count > ranges[widest].count) widest = k;
-    }
-    if (ranges[widest].count < 2) break;
-    const Range r = ranges[widest];
-    for (int k = n; k > widest + 1; --k) ranges[k] = ranges[k - 1];  // keep spatial order
-    ranges[widest] = {r.first, r.count / 2};
-    ranges[widest + 1] = {r.first + r.count / 2, r.count - r.count / 2};
-    ++n;
-  }
+  std::uint32_t run = 1;
+  while (static_cast<std::uint64_t>(run) * kWidth < leaf_count) run *= kWidth;
+  Range ranges[kWidth];
+  int n = 0;
+  for (std::uint32_t f = 0; f < leaf_count; f += run)
+    ranges[n++] = {first_leaf + f, std::min(run, leaf_count - f)};
   const auto index = static_cast<std::int32_t>(nodes_.size());
   nodes_.push_back(Node{});
   const float* axes[3] = {spheres_.x(), spheres_.y(), spheres_.z()};

@@ -4,14 +4,17 @@
 #include <cstdint>
 #include <vector>
 
+#include "sphereguard/spheres/candidate_grid.hpp"
 #include "sphereguard/spheres/sphere_set.hpp"
 
 namespace sphereguard {
 
 /// 8-wide BVH over the centres of an equal-radius sphere set. Owns the set, reordered by recursive
 /// median splits along the longest axis, so that each leaf is a compact run of at most kLeafSize
-/// consecutive spheres. A node holds the boxes of up to 8 children in SoA form, so one SIMD step
-/// tests a query against all of them. Immutable once built.
+/// consecutive spheres (each half of a leaf, an 8-sphere block, is a median split too). A node
+/// holds the boxes of up to 8 children in SoA form, so one SIMD step tests a query against all of
+/// them. A CandidateGrid over the space near the set answers most nearest-centre searches with one
+/// cell lookup. Immutable once built.
 class SphereIndex {
  public:
   static constexpr std::uint32_t kLeafSize = 16;
@@ -28,8 +31,8 @@ class SphereIndex {
   };
 
   SphereIndex() = default;
-  /// Reorders `spheres` and builds the tree; O(n log n).
-  explicit SphereIndex(SphereSet spheres);
+  /// Reorders `spheres` and builds the tree (O(n log n)) and, unless disabled, the candidate grid.
+  explicit SphereIndex(SphereSet spheres, const GridOptions& grid = {});
 
   /// The indexed spheres, in index order: witnesses and CSV rows use these positions.
   const SphereSet& spheres() const noexcept { return spheres_; }
@@ -40,13 +43,18 @@ class SphereIndex {
   /// Spheres [first, end) of leaf `leaf`.
   std::uint32_t leaf_first(std::uint32_t leaf) const noexcept { return leaf * kLeafSize; }
   std::uint32_t leaf_end(std::uint32_t leaf) const noexcept;
-  /// Bytes held by the hierarchy alone (the sphere set is counted by SphereSet::memory_bytes).
-  std::size_t memory_bytes() const noexcept { return nodes_.capacity() * sizeof(Node); }
+  /// The candidate grid (empty when disabled or for an empty set).
+  const CandidateGrid& grid() const noexcept { return grid_; }
+  /// Bytes held by the tree and the grid (the sphere set is counted by SphereSet::memory_bytes).
+  std::size_t memory_bytes() const noexcept {
+    return nodes_.capacity() * sizeof(Node) + grid_.memory_bytes();
+  }
 
  private:
   std::int32_t build(std::uint32_t first_leaf, std::uint32_t leaf_count);
   SphereSet spheres_;
   std::vector<Node> nodes_;
+  CandidateGrid grid_;
 };
 
 }  // namespace sphereguard

@@ -1,0 +1,74 @@
+#pragma once
+// The candidate grid: a uniform grid over the space around a sphere set whose every cell lists the
+// 8-sphere blocks that can hold the nearest centre of some point of the cell (docs/queries.md).
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace sphereguard {
+
+/// How SphereIndex builds its candidate grid.
+struct GridOptions {
+  bool enabled = true;  ///< false: no grid, every nearest-centre search walks the tree
+  double margin = 0.6;  ///< m: the grid covers the centres' bounds grown by this on every side
+  /// Memory budget of the whole index, tree and grid (bytes per sphere): the grid gets what the
+  /// tree leaves, and its cells are the smallest that fit.
+  double bytes_per_sphere = 8.0;
+};
+
+/// Cells of edge `cell_size` (m, world frame) over [origin, origin + dims * cell_size). Cell c
+/// lists blocks base + entries[k] for k in [cells[c].first, cells[c].first + count(c)); block b is
+/// the spheres [8b, 8b + 8) of the index order. A cell whose base is kTree lists nothing: its
+/// queries walk the tree (its blocks were too far apart in index order for 16-bit entries).
+class CandidateGrid {
+ public:
+  static constexpr std::uint32_t kBlock = 8;
+  static constexpr std::uint32_t kTree = UINT32_MAX;
+
+  struct Cell {
+    std::uint32_t first = 0;  ///< first entry
+    std::uint32_t base = 0;   ///< block of entry value 0, or kTree
+  };
+
+  bool empty() const noexcept { return cells_.empty(); }
+  /// Cell index of p_W (m), or -1 when p lies outside the grid (or is not finite).
+  std::int64_t cell_of(const float* p_W) const noexcept {
+    const float fx = (p_W[0] - origin_[0]) * inv_cell_, fy = (p_W[1] - origin_[1]) * inv_cell_,
+                fz = (p_W[2] - origin_[2]) * inv_cell_;
+    if (!(fx >= 0.0f && fy >= 0.0f && fz >= 0.0f && fx < dims_f_[0] && fy < dims_f_[1] &&
+          fz < dims_f_[2]))
+      return -1;
+    const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy),
+               iz = static_cast<std::int64_t>(fz);
+    if (ix >= dims_[0] || iy >= dims_[1] || iz >= dims_[2]) return -1;
+    return (iz * dims_[1] + iy) * dims_[0] + ix;
+  }
+  const Cell& cell(std::int64_t c) const noexcept { return cells_[static_cast<std::size_t>(c)]; }
+  /// Number of entries of cell c.
+  std::uint32_t count(std::int64_t c) const noexcept {
+    return cells_[static_cast<std::size_t>(c) + 1].first -
+           cells_[static_cast<std::size_t>(c)].first;
+  }
+  const std::uint16_t* entries() const noexcept { return entries_.data(); }
+  double cell_size() const noexcept { return cell_size_; }
+  const std::int64_t* dims() const noexcept { return dims_; }
+  const float* origin() const noexcept { return origin_; }
+  std::size_t cell_count() const noexcept { return cells_.empty() ? 0 : cells_.size() - 1; }
+  std::size_t entry_count() const noexcept { return entries_.size(); }
+  /// Bytes held by the grid.
+  std::size_t memory_bytes() const noexcept {
+    return cells_.capacity() * sizeof(Cell) + entries_.capacity() * sizeof(std::uint16_t);
+  }
+
+ private:
+  friend class CandidateGridBuilder;
+  float origin_[3] = {0, 0, 0};
+  float inv_cell_ = 0.0f;
+  float dims_f_[3] = {0, 0, 0};
+  double cell_size_ = 0.0;
+  std::int64_t dims_[3] = {0, 0, 0};
+  std::vector<Cell> cells_;  ///< one per cell plus an end sentinel
+  std::vector<std::uint16_t> entries_;
+};
+
+}  // namespace sphereguard

@@ -1,0 +1,287 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "simd/float8.hpp"
+#include "sphereguard/core/error.hpp"
+#include "spheres/bvh_search.hpp"
+#include "spheres/candidate_grid_build.hpp"
+
+namespace sphereguard {
+
+namespace {
+
+using simd::Float8;
+
+// Relative and absolute slack of the dominance test: a sphere is dropped only when it is farther
+// than the dominator by clearly more than float rounding (keeps the lists supersets).
+constexpr float kRelativeSlack = 1e-5f;
+constexpr float kAbsoluteSlack = 1e-10f;
+
+// Points of one sub-cell box: its 8 corners (broadcast for SIMD) and up to 9 dominating centres
+// with each corner's squared distance to them (slack included).
+struct SubCell {
+  internal::detail::Point8 corner[8];
+  float corner_xyz[8][3];
+  int dominators = 0;
+  float limit2[9][8];
+};
+
+// Lanes (children or spheres) whose squared distances d2[k] to every corner k exceed the limits of
+// one dominator: points of the sub-cell are all strictly nearer to that dominator.
+unsigned dominated_lanes(const SubCell& sub, const Float8 (&d2)[8]) {
+  unsigned excluded = 0;
+  for (int t = 0; t < sub.dominators; ++t) {
+    unsigned dominated = 0xffu;
+    for (int k = 0; k < 8; ++k) {
+      // dominated at corner k: d2 > limit (false for NaN, which keeps the lane)
+      dominated &= static_cast<unsigned>(simd::less_mask(simd::broadcast(sub.limit2[t][k]), d2[k]));
+    }
+    excluded |= dominated;
+  }
+  return excluded;
+}
+
+class Builder {
+ public:
+  Builder(const SphereIndex& index, const float origin[3], double cell, const std::int64_t dims[3])
+      : index_(index), cell_(cell) {
+    for (int a = 0; a < 3; ++a) {
+      origin_[a] = origin[a];
+      dims_[a] = dims[a];
+    }
+    lattice_nearest();
+  }
+
+  // Sorted blocks of cell (ix, iy, iz).
+  void cell_blocks(std::int64_t ix, std::int64_t iy, std::int64_t iz,
+                   std::vector<std::uint32_t>& blocks) const {
+    blocks.clear();
+    for (int s = 0; s < 8; ++s) {
+      const std::int64_t i = 2 * ix + (s & 1), j = 2 * iy + ((s >> 1) & 1), k = 2 * iz + (s >> 2);
+      SubCell sub;
+      make_subcell(i, j, k, sub);
+      collect(sub, blocks);
+    }
+    std::sort(blocks.begin(), blocks.end());
+    blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
+  }
+
+ private:
+  float lattice_coord(int a, std::int64_t i) const {
+    return static_cast<float>(origin_[a] + static_cast<double>(i) * 0.5 * cell_);
+  }
+  std::size_t lattice_id(std::int64_t i, std::int64_t j, std::int64_t k) const {
+    return static_cast<std::size_t>((k * (2 * dims_[1] + 1) + j) * (2 * dims_[0] + 1) + i);
+  }
+  // Nearest centre of p; `near`, a centre close to p (or -1), seeds the search with a tight bound.
+  static std::int32_t nearest(const SphereIndex& index, const float* p, std::int32_t near) {
+    float best2 = std::numeric_limits<float>::infinity();
+    std::int32_t witness = -1;
+    if (near >= 0)
+      internal::seed_from_leaf(index, static_cast<std::uint32_t>(near), p, best2, witness);
+    internal::nearest_centre(index, p, best2, witness);
+    return witness;
+  }
+  // Nearest centre of every corner of the half-cell lattice (shared by up to 8 sub-cells).
+  void lattice_nearest() {
+    const std::int64_t nx = 2 * dims_[0] + 1, ny = 2 * dims_[1] + 1, nz = 2 * dims_[2] + 1;
+    lattice_.resize(static_cast<std::size_t>(nx * ny * nz));
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nz), [&](const auto& range) {
+      for (std::int64_t k = range.begin(); k != range.end(); ++k) {
+        for (std::int64_t j = 0; j < ny; ++j) {
+          std::int32_t previous = -1;
+          for (std::int64_t i = 0; i < nx; ++i) {
+            const float p[3] = {lattice_coord(0, i), lattice_coord(1, j), lattice_coord(2, k)};
+            previous = lattice_[lattice_id(i, j, k)] = nearest(index_, p, previous);
+          }
+        }
+      }
+    });
+  }
+  void make_subcell(std::int64_t i, std::int64_t j, std::int64_t k, SubCell& sub) const {
+    const SphereSet& s = index_.spheres();
+    std::int32_t ids[9];
+    int n = 0;
+    auto add = [&](std::int32_t id) {
+      if (std::find(ids, ids + n, id) == ids + n) ids[n++] = id;
+    };
+    for (int c = 0; c < 8; ++c) {
+      const std::int64_t ci = i + (c & 1), cj = j + ((c >> 1) & 1), ck = k + (c >> 2);
+      float* q = sub.corner_xyz[c];
+      q[0] = lattice_coord(0, ci);
+      q[1] = lattice_coord(1, cj);
+      q[2] = lattice_coord(2, ck);
+      sub.corner[c] = internal::detail::broadcast_point(q);
+      add(lattice_[lattice_id(ci, cj, ck)]);
+    }
+    const float centre[3] = {(sub.corner_xyz[0][0] + sub.corner_xyz[7][0]) * 0.5f,
+                             (sub.corner_xyz[0][1] + sub.corner_xyz[7][1]) * 0.5f,
+                             (sub.corner_xyz[0][2] + sub.corner_xyz[7][2]) * 0.5f};
+    add(nearest(index_, centre, ids[0]));
+    sub.dominators = n;
+    for (int t = 0; t < n; ++t) {
+      const auto id = static_cast<std::size_t>(ids[t]);
+      for (int c = 0; c < 8; ++c) {
+        const float dx = sub.corner_xyz[c][0] - s.x()[id], dy = sub.corner_xyz[c][1] - s.y()[id],
+                    dz = sub.corner_xyz[c][2] - s.z()[id];
+        const float d2 = dx * dx + dy * dy + dz * dz;
+        sub.limit2[t][c] = d2 * (1.0f + kRelativeSlack) + kAbsoluteSlack;
+      }
+    }
+  }
+  // Appends the blocks not dominated on the sub-cell: walks the tree, dropping every child box
+  // (then every sphere) that a dominator beats at all 8 corners.
+  void collect(const SubCell& sub, std::vector<std::uint32_t>& blocks) const {
+    const auto& nodes = index_.nodes();
+    const SphereSet& s = index_.spheres();
+    const auto n = static_cast<std::uint32_t>(s.size());
+    std::int32_t stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const SphereIndex::Node& node = nodes[static_cast<std::size_t>(stack[--top])];
+      Float8 d2[8];
+      for (int c = 0; c < 8; ++c) d2[c] = internal::detail::child_distance2(node, sub.corner[c]);
+      unsigned keep = ~dominated_lanes(sub, d2) & 0xffu;
+      while (keep != 0) {
+        const int slot = __builtin_ctz(keep);
+        keep &= keep - 1;
+        const std::int32_t child = node.child[slot];
+        if (child == SphereIndex::kNoChild) continue;
+        if (child >= 0) {
+          stack[top++] = child;
+          continue;
+        }
+        const auto leaf = static_cast<std::uint32_t>(-(child + 1));
+        for (std::uint32_t first = index_.leaf_first(leaf); first < index_.leaf_end(leaf);
+             first += CandidateGrid::kBlock) {
+          const std::uint32_t valid = std::min<std::uint32_t>(CandidateGrid::kBlock, n - first);
+          alignas(32) float bx[8], by[8], bz[8];
+          for (std::uint32_t l = 0; l < 8; ++l) {
+            const std::uint32_t j = first + std::min(l, valid - 1);
+            bx[l] = s.x()[j];
+            by[l] = s.y()[j];
+            bz[l] = s.z()[j];
+          }
+          for (int c = 0; c < 8; ++c) {
+            const Float8 dx = simd::load(bx) - sub.corner[c].x,
+                         dy = simd::load(by) - sub.corner[c].y,
+                         dz = simd::load(bz) - sub.corner[c].z;
+            d2[c] = dx * dx + dy * dy + dz * dz;
+          }
+          const unsigned live = ~dominated_lanes(sub, d2) & ((1u << valid) - 1u);
+          if (live != 0) blocks.push_back(first / CandidateGrid::kBlock);
+        }
+      }
+    }
+  }
+
+  const SphereIndex& index_;
+  double origin_[3];
+  double cell_;
+  std::int64_t dims_[3];
+  std::vector<std::int32_t> lattice_;  // nearest centre of each half-cell lattice point
+};
+
+}  // namespace
+
+class CandidateGridBuilder {
+ public:
+  static CandidateGrid build(const SphereIndex& index, const GridOptions& options, double cell) {
+    const SphereSet& s = index.spheres();
+    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    const float* axes[3] = {s.x(), s.y(), s.z()};
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = *std::min_element(axes[a], axes[a] + s.size());
+      hi[a] = *std::max_element(axes[a], axes[a] + s.size());
+    }
+    CandidateGrid grid;
+    grid.cell_size_ = cell;
+    grid.inv_cell_ = static_cast<float>(1.0 / cell);
+    for (int a = 0; a < 3; ++a) {
+      grid.origin_[a] = static_cast<float>(lo[a] - options.margin);
+      const double extent = static_cast<double>(hi[a]) - lo[a] + 2.0 * options.margin;
+      grid.dims_[a] =
+          std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(extent / cell)));
+      grid.dims_f_[a] = static_cast<float>(grid.dims_[a]);
+    }
+    const Builder builder(index, grid.origin_, cell, grid.dims_);
+    const std::int64_t nx = grid.dims_[0], ny = grid.dims_[1], nz = grid.dims_[2];
+    // Per z-slab lists, built in parallel, then concatenated in cell order.
+    std::vector<std::vector<CandidateGrid::Cell>> slab_cells(static_cast<std::size_t>(nz));
+    std::vector<std::vector<std::uint16_t>> slab_entries(static_cast<std::size_t>(nz));
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nz, 1), [&](const auto& range) {
+      std::vector<std::uint32_t> blocks;
+      for (std::int64_t iz = range.begin(); iz != range.end(); ++iz) {
+        auto& cells = slab_cells[static_cast<std::size_t>(iz)];
+        auto& entries = slab_entries[static_cast<std::size_t>(iz)];
+        cells.reserve(static_cast<std::size_t>(nx * ny));
+        for (std::int64_t iy = 0; iy < ny; ++iy) {
+          for (std::int64_t ix = 0; ix < nx; ++ix) {
+            builder.cell_blocks(ix, iy, iz, blocks);
+            CandidateGrid::Cell cellrec;
+            cellrec.first = static_cast<std::uint32_t>(entries.size());  // slab-relative for now
+            if (blocks.empty() || blocks.back() - blocks.front() > UINT16_MAX) {
+              cellrec.base = CandidateGrid::kTree;
+            } else {
+              cellrec.base = blocks.front();
+              for (const std::uint32_t b : blocks)
+                entries.push_back(static_cast<std::uint16_t>(b - cellrec.base));
+            }
+            cells.push_back(cellrec);
+          }
+        }
+      }
+    });
+    std::size_t total = 0;
+    for (const auto& e : slab_entries) total += e.size();
+    if (total > UINT32_MAX) throw InputError("candidate grid: too many entries");
+    grid.cells_.reserve(static_cast<std::size_t>(nx * ny * nz) + 1);
+    grid.entries_.reserve(total);
+    for (std::size_t z = 0; z < slab_cells.size(); ++z) {
+      const auto offset = static_cast<std::uint32_t>(grid.entries_.size());
+      for (CandidateGrid::Cell c : slab_cells[z]) {
+        c.first += offset;
+        grid.cells_.push_back(c);
+      }
+      grid.entries_.insert(grid.entries_.end(), slab_entries[z].begin(), slab_entries[z].end());
+    }
+    grid.cells_.push_back({static_cast<std::uint32_t>(grid.entries_.size()), CandidateGrid::kTree});
+    return grid;
+  }
+};
+
+CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& options,
+                                   std::size_t tree_bytes) {
+  if (index.empty()) return {};
+  require_finite(options.margin, "grid margin");
+  if (options.margin < 0.0) throw InputError("grid margin: expected >= 0");
+  require_positive(options.bytes_per_sphere, "grid bytes per sphere");
+  const SphereSet& s = index.spheres();
+  const float* axes[3] = {s.x(), s.y(), s.z()};
+  double volume = 1.0;
+  for (int a = 0; a < 3; ++a) {
+    const double lo = *std::min_element(axes[a], axes[a] + s.size());
+    const double hi = *std::max_element(axes[a], axes[a] + s.size());
+    volume *= hi - lo + 2.0 * options.margin + 1e-3;
+  }
+  // First guess: 8 bytes of cell record and about 12 two-byte entries a cell; then grow the cells
+  // until the measured size fits the budget.
+  const double budget =
+      options.bytes_per_sphere * static_cast<double>(s.size()) - static_cast<double>(tree_bytes);
+  if (budget < 64.0) return {};  // no room: the tree answers alone
+  double cell = std::cbrt(volume / std::max(1.0, budget / 32.0));
+  for (int attempt = 0;; ++attempt) {
+    CandidateGrid grid = CandidateGridBuilder::build(index, options, cell);
+    const double bytes = static_cast<double>(grid.memory_bytes());
+    if (bytes <= budget || attempt == 6) return grid;
+    cell *= std::cbrt(bytes / budget) * 1.02;
+  }
+}
+
+}  // namespace sphereguard

@@ -1,0 +1,69 @@
+#pragma once
+// Engine code: the nearest centre of a query point from its candidate-grid cell (one cell lookup,
+// then one SIMD step per listed 8-sphere block). Tests check it against brute force.
+#include <cstdint>
+
+#include "simd/float8.hpp"
+#include "sphereguard/spheres/sphere_index.hpp"
+#include "spheres/bvh_search.hpp"
+
+namespace sphereguard::internal {
+
+/// As nearest_centre, answered from p's grid cell: false (best2 and witness untouched) when p lies
+/// outside the grid or its cell defers to the tree.
+inline bool grid_nearest_centre(const SphereIndex& index, const float* p, float& best2,
+                                std::int32_t& witness) noexcept {
+  const CandidateGrid& grid = index.grid();
+  if (grid.empty()) return false;
+  const std::int64_t c = grid.cell_of(p);
+  if (c < 0) return false;
+  const CandidateGrid::Cell& cell = grid.cell(c);
+  if (cell.base == CandidateGrid::kTree) return false;
+  const SphereSet& s = index.spheres();
+  const auto n = static_cast<std::uint32_t>(s.size());
+  const float *xs = s.x(), *ys = s.y(), *zs = s.z();
+  const detail::Point8 q = detail::broadcast_point(p);
+  simd::Float8 best = simd::broadcast(best2);
+  // Per lane: the entry number (counted from 0) of the block that gave that lane's best.
+  simd::Int8 best_entry = simd::broadcast_int(-1), entry_number = simd::broadcast_int(0);
+  const simd::Int8 one = simd::broadcast_int(1);
+  float tail2 = best2;  // the last block when it holds fewer than 8 spheres
+  std::int32_t tail_id = -1;
+  const std::uint16_t* const entries = grid.entries() + cell.first;
+  const std::uint32_t count = grid.count(c);
+  for (std::uint32_t e = 0; e < count; ++e, entry_number = simd::add(entry_number, one)) {
+    const std::uint32_t first = (cell.base + entries[e]) * CandidateGrid::kBlock;
+    if (first + CandidateGrid::kBlock > n) {
+      for (std::uint32_t j = first; j < n; ++j) {
+        const float d2 = detail::scalar_distance2(s, j, p);
+        if (d2 < tail2) {
+          tail2 = d2;
+          tail_id = static_cast<std::int32_t>(j);
+        }
+      }
+      continue;
+    }
+    const simd::Float8 dx = simd::loadu(xs + first) - q.x, dy = simd::loadu(ys + first) - q.y,
+                       dz = simd::loadu(zs + first) - q.z;
+    const simd::Float8 d2 = dx * dx + dy * dy + dz * dz;
+    best_entry = simd::select_less(d2, best, entry_number, best_entry);
+    best = simd::min(d2, best);
+  }
+  const simd::Float8 m = simd::hmin(best);
+  const float nearest = simd::first(m);
+  if (nearest < best2) {
+    alignas(32) std::int32_t which[8];
+    simd::store_int(which, best_entry);
+    const int lane = __builtin_ctz(static_cast<unsigned>(simd::equal_mask(best, m)));
+    witness = static_cast<std::int32_t>((cell.base + entries[which[lane]]) * CandidateGrid::kBlock +
+                                        static_cast<std::uint32_t>(lane));
+    best2 = nearest;
+  }
+  if (tail2 < best2) {
+    best2 = tail2;
+    witness = tail_id;
+  }
+  return true;
+}
+
+}  // namespace sphereguard::internal

@@ -1,0 +1,143 @@
+// The candidate grid against brute force: every cell must list the block of the true nearest centre
+// of every point inside it, and the grid search must return the brute-force nearest distance.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "sphereguard/geometry/bridge.hpp"
+#include "sphereguard/spheres/sphere_index.hpp"
+#include "sphereguard/spherize/spherize.hpp"
+#include "spheres/grid_search.hpp"
+#include "support/brute_force.hpp"
+
+namespace sphereguard {
+namespace {
+
+// Squared distance to the nearest centre, and its index (double precision, first of ties).
+std::pair<double, std::size_t> brute_nearest(const SphereSet& s, const Vec3& p) {
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t arg = 0;
+  for (std::size_t j = 0; j < s.size(); ++j) {
+    const double d2 = (s.center(j) - p).squaredNorm();
+    if (d2 < best) {
+      best = d2;
+      arg = j;
+    }
+  }
+  return {best, arg};
+}
+
+// Random points in the grid's box (a few just outside it too).
+Vec3 random_point_in_grid(const CandidateGrid& grid, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-0.02, 1.02);
+  Vec3 p;
+  for (int a = 0; a < 3; ++a)
+    p[a] = grid.origin()[a] + u(rng) * static_cast<double>(grid.dims()[a]) * grid.cell_size();
+  return p;
+}
+
+// Checks `points` random points: listed blocks and the search's distance, against brute force.
+void expect_grid_exact(const SphereIndex& index, std::mt19937& rng, int points) {
+  const CandidateGrid& grid = index.grid();
+  ASSERT_FALSE(grid.empty());
+  const SphereSet& s = index.spheres();
+  int inside = 0;
+  for (int t = 0; t < points; ++t) {
+    const Vec3 p = random_point_in_grid(grid, rng);
+    const float pf[3] = {static_cast<float>(p.x()), static_cast<float>(p.y()),
+                         static_cast<float>(p.z())};
+    float best2 = std::numeric_limits<float>::infinity();
+    std::int32_t witness = -1;
+    const bool answered = internal::grid_nearest_centre(index, pf, best2, witness);
+    const std::int64_t c = grid.cell_of(pf);
+    if (c < 0) {
+      EXPECT_FALSE(answered);
+      continue;
+    }
+    if (grid.cell(c).base == CandidateGrid::kTree) {
+      EXPECT_FALSE(answered);
+      continue;
+    }
+    ++inside;
+    ASSERT_TRUE(answered);
+    const Vec3 q(pf[0], pf[1], pf[2]);
+    const auto [d2, nearest] = brute_nearest(s, q);
+    // The true nearest centre's block is listed (or a tie of equal distance is found instead).
+    const std::uint32_t block = static_cast<std::uint32_t>(nearest) / CandidateGrid::kBlock;
+    const std::uint16_t* first = grid.entries() + grid.cell(c).first;
+    const bool listed =
+        std::find(first, first + grid.count(c),
+                  static_cast<std::uint16_t>(block - grid.cell(c).base)) != first + grid.count(c);
+    ASSERT_GE(witness, 0);
+    const double found2 = (s.center(static_cast<std::size_t>(witness)) - q).squaredNorm();
+    EXPECT_TRUE(listed || found2 <= d2 * (1 + 1e-6)) << "point " << q.transpose();
+    EXPECT_NEAR(std::sqrt(found2), std::sqrt(d2), 1e-6) << "point " << q.transpose();
+  }
+  EXPECT_GT(inside, points / 2);
+}
+
+TEST(CandidateGrid, PlaneSetsMatchBruteForce) {
+  std::mt19937 rng(3);
+  for (const std::size_t n : {1u, 9u, 100u, 3001u}) {
+    SCOPED_TRACE(n);
+    const SphereIndex index(testing::random_plane_set(rng, n, 0.02));
+    // Below a few dozen spheres the tree's single node uses the whole memory budget: no grid.
+    if (n < 20) {
+      EXPECT_TRUE(index.grid().empty());
+      continue;
+    }
+    expect_grid_exact(index, rng, 3000);
+  }
+}
+
+TEST(CandidateGrid, CubeSetsAndCoincidentCentresMatchBruteForce) {
+  std::mt19937 rng(4);
+  const SphereIndex cube(testing::random_cube_set(rng, 2000, 0.01, 1.0));
+  expect_grid_exact(cube, rng, 3000);
+  SphereSet same(0.02);
+  for (int i = 0; i < 40; ++i) same.add(Vec3(0.1, -0.2, 0.3));
+  same.add(Vec3(0.5, 0.5, 0.5));
+  const SphereIndex coincident(std::move(same));
+  expect_grid_exact(coincident, rng, 2000);
+}
+
+TEST(CandidateGrid, DefaultBridgeMatchesBruteForceAndFitsTheBudget) {
+  std::mt19937 rng(5);
+  const SphereIndex index(spherize(default_bridge_structure(), {}).spheres);
+  expect_grid_exact(index, rng, 20000);
+  const double per_sphere =
+      static_cast<double>(index.memory_bytes()) / static_cast<double>(index.spheres().size());
+  EXPECT_LE(per_sphere, 8.0);
+  EXPECT_GT(index.grid().memory_bytes(), 0u);
+}
+
+TEST(CandidateGrid, DisabledOrEmptyMeansNoGrid) {
+  std::mt19937 rng(6);
+  GridOptions off;
+  off.enabled = false;
+  const SphereIndex index(testing::random_plane_set(rng, 500, 0.02), off);
+  EXPECT_TRUE(index.grid().empty());
+  const float p[3] = {0, 0, 0};
+  float best2 = 1.0f;
+  std::int32_t witness = -1;
+  EXPECT_FALSE(internal::grid_nearest_centre(index, p, best2, witness));
+  EXPECT_TRUE(SphereIndex(SphereSet(0.02)).grid().empty());
+}
+
+TEST(CandidateGrid, PointsOutsideTheGridAreLeftToTheTree) {
+  std::mt19937 rng(7);
+  const SphereIndex index(testing::random_plane_set(rng, 500, 0.02));
+  const float far[3] = {100.0f, 0.0f, 0.0f};
+  const float nan[3] = {NAN, 0.0f, 0.0f};
+  float best2 = 1.0f;
+  std::int32_t witness = -1;
+  EXPECT_FALSE(internal::grid_nearest_centre(index, far, best2, witness));
+  EXPECT_FALSE(internal::grid_nearest_centre(index, nan, best2, witness));
+  EXPECT_EQ(witness, -1);
+}
+
+}  // namespace
+}  // namespace sphereguard
