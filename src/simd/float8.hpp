@@ -63,6 +63,9 @@ inline Float8 max(Float8 a, Float8 b) {
 inline Float8 zero() {
   return {_mm256_setzero_ps()};
 }
+inline Float8 abs(Float8 a) {
+  return {_mm256_andnot_ps(_mm256_set1_ps(-0.0f), a.v)};
+}
 /// Bit l set where a[l] < b[l].
 inline int less_mask(Float8 a, Float8 b) {
   return _mm256_movemask_ps(_mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ));
@@ -146,6 +149,9 @@ inline Float8 max(Float8 a, Float8 b) {
 }
 inline Float8 zero() {
   return broadcast(0.0f);
+}
+inline Float8 abs(Float8 a) {
+  return lanes<Float8>([&](int l) { return a.v[l] < 0.0f ? -a.v[l] : a.v[l]; });
 }
 inline int less_mask(Float8 a, Float8 b) {
   int mask = 0;

@@ -28,8 +28,33 @@ struct SubCell {
   internal::detail::Point8 corner[8];
   float corner_xyz[8][3];
   int dominators = 0;
-  float limit2[9][8];
+  float limit2[9][8];  // per dominator and corner: its squared distance, slack included
+  // For the sphere test, relative to the sub-cell's centre m: the half-size e (every corner is
+  // m + (+-e, +-e, +-e) to float rounding), each dominator c - m and |c - m|^2.
+  float centre[3];
+  float half;
+  float dom[9][3];
+  float dom2[9];
 };
+
+// Lanes (spheres l, relative to the sub-cell's centre) that some dominator c beats everywhere in
+// the sub-cell. |x - l|^2 - |x - c|^2 = 2 x.(c - l) + |l|^2 - |c|^2 is affine in x; its minimum
+// over the cube [-e, e]^3 is |l|^2 - |c|^2 - 2 e |c - l|_1, so l is beaten when that exceeds the
+// slack.
+unsigned dominated_spheres(const SubCell& sub, Float8 lx, Float8 ly, Float8 lz) {
+  const Float8 l2 = lx * lx + ly * ly + lz * lz;
+  const Float8 two_e = simd::broadcast(2.0f * sub.half);
+  unsigned excluded = 0;
+  for (int t = 0; t < sub.dominators; ++t) {
+    const Float8 cx = simd::broadcast(sub.dom[t][0]), cy = simd::broadcast(sub.dom[t][1]),
+                 cz = simd::broadcast(sub.dom[t][2]), c2 = simd::broadcast(sub.dom2[t]);
+    const Float8 l1 = simd::abs(cx - lx) + simd::abs(cy - ly) + simd::abs(cz - lz);
+    const Float8 slack =
+        simd::broadcast(kRelativeSlack) * (l2 + c2) + simd::broadcast(kAbsoluteSlack);
+    excluded |= static_cast<unsigned>(simd::less_mask(c2 + two_e * l1 + slack, l2));
+  }
+  return excluded;
+}
 
 // Lanes (children or spheres) whose squared distances d2[k] to every corner k exceed the limits of
 // one dominator: points of the sub-cell are all strictly nearer to that dominator.
@@ -124,6 +149,12 @@ class Builder {
                              (sub.corner_xyz[0][2] + sub.corner_xyz[7][2]) * 0.5f};
     add(nearest(index_, centre, ids[0]));
     sub.dominators = n;
+    float half = 0.0f;
+    for (int c = 0; c < 8; ++c) {
+      for (int a = 0; a < 3; ++a) half = std::max(half, std::abs(sub.corner_xyz[c][a] - centre[a]));
+    }
+    sub.half = half * (1.0f + 1e-6f);
+    for (int a = 0; a < 3; ++a) sub.centre[a] = centre[a];
     for (int t = 0; t < n; ++t) {
       const auto id = static_cast<std::size_t>(ids[t]);
       for (int c = 0; c < 8; ++c) {
@@ -132,6 +163,10 @@ class Builder {
         const float d2 = dx * dx + dy * dy + dz * dz;
         sub.limit2[t][c] = d2 * (1.0f + kRelativeSlack) + kAbsoluteSlack;
       }
+      for (int a = 0; a < 3; ++a)
+        sub.dom[t][a] = (a == 0 ? s.x() : a == 1 ? s.y() : s.z())[id] - centre[a];
+      sub.dom2[t] = sub.dom[t][0] * sub.dom[t][0] + sub.dom[t][1] * sub.dom[t][1] +
+                    sub.dom[t][2] * sub.dom[t][2];
     }
   }
   // Appends the blocks not dominated on the sub-cell: walks the tree, dropping every child box
@@ -161,20 +196,27 @@ class Builder {
         for (std::uint32_t first = index_.leaf_first(leaf); first < index_.leaf_end(leaf);
              first += CandidateGrid::kBlock) {
           const std::uint32_t valid = std::min<std::uint32_t>(CandidateGrid::kBlock, n - first);
-          alignas(32) float bx[8], by[8], bz[8];
-          for (std::uint32_t l = 0; l < 8; ++l) {
-            const std::uint32_t j = first + std::min(l, valid - 1);
-            bx[l] = s.x()[j];
-            by[l] = s.y()[j];
-            bz[l] = s.z()[j];
+          Float8 lx, ly, lz;
+          if (valid == CandidateGrid::kBlock) {
+            lx = simd::loadu(s.x() + first);
+            ly = simd::loadu(s.y() + first);
+            lz = simd::loadu(s.z() + first);
+          } else {
+            alignas(32) float bx[8], by[8], bz[8];
+            for (std::uint32_t l = 0; l < 8; ++l) {
+              const std::uint32_t j = first + std::min(l, valid - 1);
+              bx[l] = s.x()[j];
+              by[l] = s.y()[j];
+              bz[l] = s.z()[j];
+            }
+            lx = simd::load(bx);
+            ly = simd::load(by);
+            lz = simd::load(bz);
           }
-          for (int c = 0; c < 8; ++c) {
-            const Float8 dx = simd::load(bx) - sub.corner[c].x,
-                         dy = simd::load(by) - sub.corner[c].y,
-                         dz = simd::load(bz) - sub.corner[c].z;
-            d2[c] = dx * dx + dy * dy + dz * dz;
-          }
-          const unsigned live = ~dominated_lanes(sub, d2) & ((1u << valid) - 1u);
+          lx = lx - simd::broadcast(sub.centre[0]);
+          ly = ly - simd::broadcast(sub.centre[1]);
+          lz = lz - simd::broadcast(sub.centre[2]);
+          const unsigned live = ~dominated_spheres(sub, lx, ly, lz) & ((1u << valid) - 1u);
           if (live != 0) blocks.push_back(first / CandidateGrid::kBlock);
         }
       }
