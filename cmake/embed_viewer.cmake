@@ -13,7 +13,9 @@ function(sphereguard_embed_chunks file name out)
   if(length EQUAL 0)
     message(FATAL_ERROR "${file} is empty")
   endif()
-  set(code "constexpr std::string_view ${name}[] = {\n")
+  # const, not constexpr: clang would evaluate every chunk's length at compile time and hit its
+  # constexpr step limit; the views are made once at start-up.
+  set(code "const std::string_view ${name}[] = {\n")
   set(chunk 60000)
   set(offset 0)
   while(offset LESS length)
