@@ -15,9 +15,11 @@ $(BUILD)/CMakeCache.txt: | deps
 build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
+# The sanitizer build uses clang: AddressSanitizer and UndefinedBehaviorSanitizer for the tests, and
+# libFuzzer's instrumentation so that the same build holds the fuzz targets (fuzz/README.md).
 $(ASAN_BUILD)/CMakeCache.txt: | deps
-	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DSPHEREGUARD_SANITIZE=ON \
-	  -DSPHEREGUARD_BUILD_BENCH=OFF
+	CXX=clang++ cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DSPHEREGUARD_SANITIZE=ON \
+	  -DSPHEREGUARD_FUZZ=ON -DSPHEREGUARD_BUILD_BENCH=OFF
 
 build-asan: deps $(ASAN_BUILD)/CMakeCache.txt
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
@@ -39,16 +41,10 @@ bench: build
 	./$(BUILD)/bench/sphereguard_micro_bench
 	./$(BUILD)/sphereguard bench --json $(BUILD)/bench.json --svg $(BUILD)/scaling.svg
 
-# libFuzzer: every target in fuzz/ for FUZZ_SECONDS each, seeded from tests/data (clang build).
-FUZZ_BUILD   ?= build-fuzz
+# libFuzzer: every target in fuzz/ (built by build-asan) for FUZZ_SECONDS each, seeded from fuzz/seeds.
 FUZZ_SECONDS ?= 20
-$(FUZZ_BUILD)/CMakeCache.txt: | deps
-	CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPHEREGUARD_FUZZ=ON \
-	  -DSPHEREGUARD_BUILD_TESTS=OFF -DSPHEREGUARD_BUILD_BENCH=OFF -DSPHEREGUARD_BUILD_APP=OFF
-
-fuzz: deps $(FUZZ_BUILD)/CMakeCache.txt
-	cmake --build $(FUZZ_BUILD) -j $(JOBS)
-	scripts/run-fuzzers.sh $(FUZZ_BUILD)/fuzz $(FUZZ_SECONDS)
+fuzz: build-asan
+	scripts/run-fuzzers.sh $(ASAN_BUILD)/fuzz $(FUZZ_SECONDS)
 
 install: build
 	cmake --install $(BUILD)
