@@ -10,9 +10,8 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-std::vector<DhJoint> read_dh(const YamlReader& in, const YAML::Node& node,
-                             const std::string& path) {
-  std::vector<DhJoint> joints;
+std::vector<Joint> read_dh(const YamlReader& in, const YAML::Node& node, const std::string& path) {
+  std::vector<Joint> joints;
   in.for_each_item(node, "dh", path, [&](const YAML::Node& item, const std::string& where) {
     in.check_keys(item, where, {"a", "alpha_deg", "d", "offset_deg", "min_deg", "max_deg"});
     DhJoint joint;
@@ -23,7 +22,7 @@ std::vector<DhJoint> read_dh(const YamlReader& in, const YAML::Node& node,
     joint.min = in.number(item, "min_deg", where) * kDeg;
     joint.max = in.number(item, "max_deg", where) * kDeg;
     if (joint.min > joint.max) in.fail(item, where, "expected min_deg <= max_deg");
-    joints.push_back(joint);
+    joints.push_back(dh_joint(joint, "j" + std::to_string(joints.size() + 1)));
   });
   return joints;
 }

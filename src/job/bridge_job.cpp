@@ -33,20 +33,24 @@ nlohmann::json vec(const Vec3& v) {
   return {v.x(), v.y(), v.z()};
 }
 
-nlohmann::json robot_json(const RobotModel& model, const RobotSpheres& spheres) {
-  nlohmann::json dh = nlohmann::json::array();
-  for (const DhJoint& j : model.joints) {
-    dh.push_back({{"a", j.a},
-                  {"alpha", j.alpha},
-                  {"d", j.d},
-                  {"offset", j.offset},
-                  {"min_deg", j.min * kDeg},
-                  {"max_deg", j.max * kDeg}});
-  }
+// {"position": [x, y, z], "rotation": rows of R} of a rigid transform.
+nlohmann::json pose_json(const Eigen::Isometry3d& X) {
   nlohmann::json rotation = nlohmann::json::array();
   for (int i = 0; i < 3; ++i) {
-    rotation.push_back(
-        {model.X_WB.linear()(i, 0), model.X_WB.linear()(i, 1), model.X_WB.linear()(i, 2)});
+    rotation.push_back({X.linear()(i, 0), X.linear()(i, 1), X.linear()(i, 2)});
+  }
+  return {{"position", vec(X.translation())}, {"rotation", rotation}};
+}
+
+nlohmann::json robot_json(const RobotModel& model, const RobotSpheres& spheres) {
+  nlohmann::json joints = nlohmann::json::array();
+  for (const Joint& j : model.joints) {
+    joints.push_back({{"name", j.name},
+                      {"X_PJ", pose_json(j.X_PJ)},
+                      {"X_JL", pose_json(j.X_JL)},
+                      {"offset", j.offset},
+                      {"min_deg", j.min * kDeg},
+                      {"max_deg", j.max * kDeg}});
   }
   nlohmann::json list = nlohmann::json::array();
   for (const RobotSphere& s : spheres.spheres) {
@@ -54,8 +58,8 @@ nlohmann::json robot_json(const RobotModel& model, const RobotSpheres& spheres) 
         {{"name", s.name}, {"link", s.link}, {"center", vec(s.center_L)}, {"radius", s.radius}});
   }
   return {{"name", model.name},
-          {"base", {{"position", vec(model.X_WB.translation())}, {"rotation", rotation}}},
-          {"dh", dh},
+          {"base", pose_json(model.X_WB)},
+          {"joints", joints},
           {"tool", {{"position", vec(model.tool.position_F)}, {"axis", vec(model.tool.axis_F)}}},
           {"spheres", list}};
 }

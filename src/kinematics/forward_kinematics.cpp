@@ -11,34 +11,35 @@ KinematicsData make_kinematics_data(const RobotModel& model) {
   validate_robot_model(model);
   KinematicsData data;
   data.X_WL.assign(model.joints.size() + 1, Eigen::Isometry3d::Identity());
+  data.X_WJ.assign(model.joints.size(), Eigen::Isometry3d::Identity());
   data.X_WL[0] = model.X_WB;
   data.X_WT = model.X_WB;
   data.X_FT = tool_pose_in_flange(model.tool);
-  for (const DhJoint& joint : model.joints) {
-    data.alpha_cos_sin.emplace_back(std::cos(joint.alpha), std::sin(joint.alpha));
+  for (const Joint& joint : model.joints) {
+    data.X_PJ_is_identity.push_back(joint.X_PJ.matrix() == Eigen::Matrix4d::Identity() ? 1 : 0);
   }
   return data;
 }
 
 namespace {
 
-// Rz(q + offset) Tz(d) Tx(a) Rx(alpha) with cos and sin of alpha given.
-Eigen::Isometry3d dh_transform(const DhJoint& joint, double q, double ca, double sa) {
-  const double theta = q + joint.offset;
-  const double ct = std::cos(theta), st = std::sin(theta);
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  // Rz(theta) Rx(alpha), then the origin Rz(theta) (a, 0, d).
-  X.linear() << ct, -st * ca, st * sa,  //
-      st, ct * ca, -ct * sa,            //
-      0.0, sa, ca;
-  X.translation() << joint.a * ct, joint.a * st, joint.d;
-  return X;
+// Rz(theta) X with cos and sin of theta given: rows 0 and 1 of X's rotation and origin turn.
+Eigen::Isometry3d rotate_z(double ct, double st, const Eigen::Isometry3d& X) {
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  const auto R = X.linear();
+  const Vec3 t = X.translation();
+  out.linear().row(0) = ct * R.row(0) - st * R.row(1);
+  out.linear().row(1) = st * R.row(0) + ct * R.row(1);
+  out.linear().row(2) = R.row(2);
+  out.translation() << ct * t.x() - st * t.y(), st * t.x() + ct * t.y(), t.z();
+  return out;
 }
 
 }  // namespace
 
 Eigen::Isometry3d dh_transform(const DhJoint& joint, double q) {
-  return dh_transform(joint, q, std::cos(joint.alpha), std::sin(joint.alpha));
+  const double theta = q + joint.offset;
+  return rotate_z(std::cos(theta), std::sin(theta), dh_joint(joint).X_JL);
 }
 
 void forward_kinematics(const RobotModel& model, const Eigen::VectorXd& q, KinematicsData& data) {
@@ -53,15 +54,18 @@ void forward_kinematics(const RobotModel& model, const Eigen::VectorXd& q, Kinem
       require_finite(q[i], "forward_kinematics: q[" + std::to_string(i) + "]");
     }
   }
-  if (data.X_WL.size() != n + 1 || data.alpha_cos_sin.size() != n) {
+  if (data.X_WL.size() != n + 1 || data.X_WJ.size() != n || data.X_PJ_is_identity.size() != n) {
     throw InputError("forward_kinematics: KinematicsData holds " +
                      std::to_string(data.X_WL.size()) + " frames, robot '" + model.name +
                      "' needs " + std::to_string(n + 1) + ": use make_kinematics_data(model)");
   }
   data.X_WL[0] = model.X_WB;
   for (std::size_t k = 1; k <= n; ++k) {
-    const Eigen::Vector2d& cs = data.alpha_cos_sin[k - 1];
-    data.X_WL[k] = data.X_WL[k - 1] * dh_transform(model.joints[k - 1], q[k - 1], cs[0], cs[1]);
+    const Joint& joint = model.joints[k - 1];
+    Eigen::Isometry3d& X_WJ = data.X_WJ[k - 1];
+    X_WJ = data.X_PJ_is_identity[k - 1] ? data.X_WL[k - 1] : data.X_WL[k - 1] * joint.X_PJ;
+    const double theta = q[static_cast<Eigen::Index>(k - 1)] + joint.offset;
+    data.X_WL[k] = X_WJ * rotate_z(std::cos(theta), std::sin(theta), joint.X_JL);
   }
   data.X_WT = data.X_WL[n] * data.X_FT;
 }

@@ -11,7 +11,7 @@ namespace {
 void check_shape(const RobotModel& model, const KinematicsData& data, Eigen::Index cols,
                  const char* what) {
   const std::size_t n = model.joints.size();
-  if (data.X_WL.size() != n + 1) {
+  if (data.X_WL.size() != n + 1 || data.X_WJ.size() != n) {
     throw InputError(std::string(what) + ": KinematicsData holds " +
                      std::to_string(data.X_WL.size()) + " frames, robot '" + model.name +
                      "' needs " + std::to_string(n + 1));
@@ -37,7 +37,7 @@ void point_jacobian(const RobotModel& model, const KinematicsData& data, int lin
   check_link(model, link, "point_jacobian");
   for (int j = 1; j <= model.num_joints(); ++j) {
     if (j <= link) {
-      const Eigen::Isometry3d& X = data.X_WL[j - 1];
+      const Eigen::Isometry3d& X = data.X_WJ[j - 1];
       J.col(j - 1) = X.linear().col(2).cross(p_W - X.translation());
     } else {
       J.col(j - 1).setZero();
@@ -51,7 +51,7 @@ void direction_jacobian(const RobotModel& model, const KinematicsData& data, int
   check_link(model, link, "direction_jacobian");
   for (int j = 1; j <= model.num_joints(); ++j) {
     if (j <= link) {
-      J.col(j - 1) = data.X_WL[j - 1].linear().col(2).cross(v_W);
+      J.col(j - 1) = data.X_WJ[j - 1].linear().col(2).cross(v_W);
     } else {
       J.col(j - 1).setZero();
     }
@@ -62,7 +62,7 @@ void tool_jacobian(const RobotModel& model, const KinematicsData& data, Eigen::R
   check_shape(model, data, J.cols(), "tool_jacobian");
   const Vec3 p_WT = data.X_WT.translation();
   for (int j = 1; j <= model.num_joints(); ++j) {
-    const Eigen::Isometry3d& X = data.X_WL[j - 1];
+    const Eigen::Isometry3d& X = data.X_WJ[j - 1];
     const Vec3 z = X.linear().col(2);
     J.col(j - 1).head<3>() = z.cross(p_WT - X.translation());
     J.col(j - 1).tail<3>() = z;

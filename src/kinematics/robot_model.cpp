@@ -11,10 +11,7 @@ namespace sphereguard {
 namespace {
 
 constexpr double kUnitTolerance = 1e-9;
-
-std::string joint_field(const RobotModel& model, std::size_t i, const char* field) {
-  return "robot '" + model.name + "' joint " + std::to_string(i + 1) + " " + field;
-}
+constexpr double kAxisTolerance = 1e-6;
 
 std::string format_number(double value) {
   std::ostringstream out;
@@ -27,45 +24,103 @@ void require_finite_vec(const Vec3& v, const std::string& what) {
   for (int k = 0; k < 3; ++k) require_finite(v[k], what + "[" + std::to_string(k) + "]");
 }
 
+// InputError unless X is finite with an orthonormal, det +1 rotation and a (0, 0, 0, 1) last row.
+void require_rigid(const Eigen::Isometry3d& X, const std::string& what) {
+  const Eigen::Matrix4d& M = X.matrix();
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) {
+      require_finite(M(r, c), what + "(" + std::to_string(r) + "," + std::to_string(c) + ")");
+    }
+  }
+  const Mat3 R = X.linear();
+  const double orthogonality = (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff();
+  if (orthogonality > kUnitTolerance || R.determinant() < 0.0 ||
+      M.row(3) != Eigen::RowVector4d(0, 0, 0, 1)) {
+    throw InputError(what +
+                     ": expected a rigid transform (orthonormal rotation, det +1), got "
+                     "|R^T R - I| = " +
+                     format_number(orthogonality) + ", det = " + format_number(R.determinant()));
+  }
+}
+
 double deg(double degrees) {
   return degrees * std::numbers::pi / 180.0;
 }
 
 }  // namespace
 
+Joint dh_joint(const DhJoint& dh, std::string name) {
+  Joint joint;
+  joint.name = std::move(name);
+  const double ca = std::cos(dh.alpha), sa = std::sin(dh.alpha);
+  joint.X_JL.linear() << 1.0, 0.0, 0.0,  //
+      0.0, ca, -sa,                      //
+      0.0, sa, ca;
+  joint.X_JL.translation() << dh.a, 0.0, dh.d;
+  joint.offset = dh.offset;
+  joint.min = dh.min;
+  joint.max = dh.max;
+  return joint;
+}
+
+Joint axis_joint(const Eigen::Isometry3d& origin, const Vec3& axis, double min, double max,
+                 std::string name, double offset) {
+  const std::string what = "joint '" + name + "'";
+  require_finite_vec(axis, what + " axis");
+  const double norm = axis.norm();
+  if (std::abs(norm - 1.0) > kAxisTolerance) {
+    throw InputError(what + " axis: expected a unit vector, got norm " + format_number(norm));
+  }
+  Joint joint;
+  joint.name = std::move(name);
+  // A = [x y z] with z the axis, x the least aligned basis vector made orthogonal to it: well
+  // conditioned for every axis, exact for +-x, +-y, +-z, and the identity for +z.
+  const Vec3 z = axis / norm;
+  const Vec3 reference = std::abs(z.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 x = (reference - reference.dot(z) * z).normalized();
+  Mat3 A;
+  A << x, z.cross(x), z;
+  joint.X_PJ = origin;
+  joint.X_PJ.linear() = origin.linear() * A;
+  joint.X_JL.linear() = A.transpose();
+  joint.offset = offset;
+  joint.min = min;
+  joint.max = max;
+  return joint;
+}
+
+Eigen::Isometry3d joint_transform(const Joint& joint, double q) {
+  const Eigen::Isometry3d R(Eigen::AngleAxisd(q + joint.offset, Vec3::UnitZ()));
+  return joint.X_PJ * R * joint.X_JL;
+}
+
+std::string joint_label(const RobotModel& model, std::size_t i) {
+  std::string label = "joint " + std::to_string(i + 1);
+  if (i < model.joints.size() && !model.joints[i].name.empty()) {
+    label += " '" + model.joints[i].name + "'";
+  }
+  return label;
+}
+
 void validate_robot_model(const RobotModel& model) {
+  const std::string robot = "robot '" + model.name + "' ";
   if (model.joints.empty()) {
     throw InputError("robot '" + model.name + "': expected at least one joint, got none");
   }
   for (std::size_t i = 0; i < model.joints.size(); ++i) {
-    const DhJoint& j = model.joints[i];
-    require_finite(j.a, joint_field(model, i, "a"));
-    require_finite(j.alpha, joint_field(model, i, "alpha"));
-    require_finite(j.d, joint_field(model, i, "d"));
-    require_finite(j.offset, joint_field(model, i, "offset"));
-    require_finite(j.min, joint_field(model, i, "min"));
-    require_finite(j.max, joint_field(model, i, "max"));
+    const Joint& j = model.joints[i];
+    const std::string what = robot + joint_label(model, i) + " ";
+    require_finite(j.offset, what + "offset");
+    require_finite(j.min, what + "min");
+    require_finite(j.max, what + "max");
     if (j.min > j.max) {
-      throw InputError(joint_field(model, i, "limits") + ": expected min <= max, got min " +
-                       format_number(j.min) + " > max " + format_number(j.max) + " (rad)");
+      throw InputError(what + "limits: expected min <= max, got min " + format_number(j.min) +
+                       " > max " + format_number(j.max) + " (rad)");
     }
+    require_rigid(j.X_PJ, what + "X_PJ");
+    require_rigid(j.X_JL, what + "X_JL");
   }
-  const std::string robot = "robot '" + model.name + "' ";
-  const Eigen::Matrix4d& X = model.X_WB.matrix();
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) {
-      require_finite(X(r, c), robot + "X_WB(" + std::to_string(r) + "," + std::to_string(c) + ")");
-    }
-  }
-  const Mat3 R = model.X_WB.linear();
-  const double orthogonality = (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff();
-  if (orthogonality > kUnitTolerance || R.determinant() < 0.0 ||
-      X.row(3) != Eigen::RowVector4d(0, 0, 0, 1)) {
-    throw InputError(robot +
-                     "X_WB: expected a rigid transform (orthonormal rotation, det +1), got "
-                     "|R^T R - I| = " +
-                     format_number(orthogonality) + ", det = " + format_number(R.determinant()));
-  }
+  require_rigid(model.X_WB, robot + "X_WB");
   require_finite_vec(model.tool.position_F, robot + "tool.position_F");
   require_finite_vec(model.tool.axis_F, robot + "tool.axis_F");
   const double norm = model.tool.axis_F.norm();
@@ -87,17 +142,24 @@ Eigen::Isometry3d tool_pose_in_flange(const Tool& tool) {
   return X_FT;
 }
 
-RobotModel denso_vm6083(const Vec3& base_position_W) {
+std::vector<DhJoint> denso_vm6083_dh() {
   constexpr double pi = std::numbers::pi;
+  //       a       alpha    d      offset  min        max
+  return {{0.180, -pi / 2, 0.475, 0.0, deg(-170), deg(170)},
+          {0.385, 0.0, 0.0, -pi / 2, deg(-90), deg(135)},
+          {-0.100, pi / 2, 0.0, pi / 2, deg(-10), deg(165)},
+          {0.0, -pi / 2, 0.445, 0.0, deg(-185), deg(185)},
+          {0.0, pi / 2, 0.0, 0.0, deg(-120), deg(120)},
+          {0.0, 0.0, 0.090, 0.0, deg(-360), deg(360)}};
+}
+
+RobotModel denso_vm6083(const Vec3& base_position_W) {
   RobotModel model;
   model.name = "denso_vm6083";
-  //                a       alpha    d      offset  min        max
-  model.joints = {{0.180, -pi / 2, 0.475, 0.0, deg(-170), deg(170)},
-                  {0.385, 0.0, 0.0, -pi / 2, deg(-90), deg(135)},
-                  {-0.100, pi / 2, 0.0, pi / 2, deg(-10), deg(165)},
-                  {0.0, -pi / 2, 0.445, 0.0, deg(-185), deg(185)},
-                  {0.0, pi / 2, 0.0, 0.0, deg(-120), deg(120)},
-                  {0.0, 0.0, 0.090, 0.0, deg(-360), deg(360)}};
+  const std::vector<DhJoint> table = denso_vm6083_dh();
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    model.joints.push_back(dh_joint(table[i], "j" + std::to_string(i + 1)));
+  }
   model.X_WB = Eigen::Isometry3d::Identity();
   model.X_WB.translation() = base_position_W;
   model.tool.position_F = Vec3(0.0, 0.0, 0.15);

@@ -13,7 +13,7 @@ namespace {
 Eigen::VectorXd random_configuration(const RobotModel& model, std::mt19937& rng) {
   Eigen::VectorXd q(model.num_joints());
   for (int j = 0; j < model.num_joints(); ++j) {
-    const DhJoint& joint = model.joints[static_cast<std::size_t>(j)];
+    const Joint& joint = model.joints[static_cast<std::size_t>(j)];
     q[j] = std::uniform_real_distribution<double>(joint.min, joint.max)(rng);
   }
   return q;

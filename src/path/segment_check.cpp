@@ -9,6 +9,11 @@ namespace sphereguard {
 
 namespace {
 
+// |v| as hypot(hypot(x, y), z): for (a, 0, d) exactly std::hypot(a, d).
+double length(const Vec3& v) {
+  return std::hypot(std::hypot(v.x(), v.y()), v.z());
+}
+
 // Clearance of every robot sphere at q (m); the cutoff stands for "at least the cutoff".
 void clearances_at(const PoseProblem& problem, const Eigen::VectorXd& q, PoseWorkspace& ws,
                    Eigen::VectorXd& out) {
@@ -57,13 +62,16 @@ Eigen::MatrixXd sphere_lever_arms(const RobotModel& model, const RobotSpheres& s
   Eigen::MatrixXd rho = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(spheres.spheres.size()), n);
   for (std::size_t i = 0; i < spheres.spheres.size(); ++i) {
     const RobotSphere& s = spheres.spheres[i];
-    // Joint j (1-based) turns about the z axis of frame j-1 through its origin o_{j-1}; the chain
-    // o_{j-1} -> o_j -> ... -> o_link -> centre has the lengths below, whatever the angles.
+    // Joint j (1-based) turns about the z axis of its joint frame J_j through its origin; the
+    // chain centre -> L_link -> J_link -> L_{link-1} -> J_{link-1} -> ... -> J_j of frame origins
+    // has the lengths |center_L|, |X_JL.t|, |X_PJ.t|, ... whatever the angles (for a DH joint
+    // |X_JL.t| = sqrt(a^2 + d^2) and X_PJ = I).
     double tail = s.center_L.norm();
     for (int j = s.link; j >= 1; --j) {
-      const DhJoint& joint = model.joints[static_cast<std::size_t>(j - 1)];
-      tail += std::hypot(joint.a, joint.d);
+      const Joint& joint = model.joints[static_cast<std::size_t>(j - 1)];
+      tail += length(joint.X_JL.translation());
       rho(static_cast<Eigen::Index>(i), j - 1) = tail;
+      tail += length(joint.X_PJ.translation());
     }
   }
   return rho;

@@ -56,7 +56,7 @@ void evaluate_pose_terms(const PoseProblem& problem, const PoseTarget& target,
   const double k4 = w.limit_slope;
   out.f[4] = 0.0;
   for (int j = 0; j < 6; ++j) {
-    const DhJoint& joint = model.joints[static_cast<std::size_t>(j)];
+    const Joint& joint = model.joints[static_cast<std::size_t>(j)];
     out.f[4] += std::exp(-k4 * (q[j] - joint.min)) + std::exp(k4 * (q[j] - joint.max));
   }
   // f5: obstacles, from the clearance of every robot sphere.
@@ -89,7 +89,7 @@ void evaluate_pose_terms(const PoseProblem& problem, const PoseTarget& target,
     }
     out.df(2, j) = k2 * (high - low) * da;
     out.df(3, j) = range > 0.0 ? -e.dot(dp) / range : 0.0;
-    const DhJoint& joint = model.joints[static_cast<std::size_t>(j)];
+    const Joint& joint = model.joints[static_cast<std::size_t>(j)];
     out.df(4, j) = k4 * (std::exp(k4 * (q[j] - joint.max)) - std::exp(-k4 * (q[j] - joint.min)));
     out.df(5, j) = 0.0;
   }

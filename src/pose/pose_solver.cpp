@@ -15,7 +15,7 @@ namespace {
 
 void clamp_to_limits(const RobotModel& model, Eigen::VectorXd& q) {
   for (int j = 0; j < model.num_joints(); ++j) {
-    const DhJoint& joint = model.joints[static_cast<std::size_t>(j)];
+    const Joint& joint = model.joints[static_cast<std::size_t>(j)];
     q[j] = std::clamp(q[j], joint.min, joint.max);
   }
 }
@@ -51,7 +51,7 @@ PoseVerification verify_pose(const PoseProblem& problem, const PoseTarget& targe
   v.target_in_front = along > 0.0;
   v.joints_in_limits = true;
   for (int j = 0; j < problem.model.num_joints(); ++j) {
-    const DhJoint& joint = problem.model.joints[static_cast<std::size_t>(j)];
+    const Joint& joint = problem.model.joints[static_cast<std::size_t>(j)];
     v.joints_in_limits = v.joints_in_limits && q[j] >= joint.min && q[j] <= joint.max;
   }
   v.collision_free = !collide(problem.environment, ws.bodies);
@@ -90,7 +90,7 @@ PoseResult solve_pose_cold(const PoseProblem& problem, const PoseTarget& target,
   for (int attempt = 0; attempt < std::max(1, attempts); ++attempt) {
     Eigen::VectorXd start(problem.model.num_joints());
     for (int j = 0; j < start.size(); ++j) {
-      const DhJoint& joint = problem.model.joints[static_cast<std::size_t>(j)];
+      const Joint& joint = problem.model.joints[static_cast<std::size_t>(j)];
       // First the middle of every joint range, then random configurations.
       start[j] = attempt == 0 ? 0.5 * (joint.min + joint.max)
                               : std::uniform_real_distribution<double>(joint.min, joint.max)(rng);

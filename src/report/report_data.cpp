@@ -33,9 +33,9 @@ void append_le32(std::string& bytes, std::uint32_t word) {
   for (int k = 0; k < 4; ++k) bytes.push_back(static_cast<char>((word >> (8 * k)) & 0xffu));
 }
 
-// The robot drawn at one waypoint: the DH skeleton (each joint's frame origin, then along its z
-// axis by d, then along the common normal by a, to the next origin), the joint axes, the nozzle
-// and the sphere centres. null when the waypoint has no usable joint vector.
+// The robot drawn at one waypoint: the skeleton (each joint frame's origin, then along its z axis
+// by the z offset of X_JL (d for a DH joint), then to the next link origin (along the common normal
+// by a for a DH joint)), the joint axes, the nozzle and the sphere centres. null when the waypoint has no usable joint vector.
 nlohmann::json robot_pose(const BridgeRun& run, const Eigen::VectorXd& q, KinematicsData& data,
                           std::vector<Vec3>& centres) {
   const RobotModel& model = run.scene.robot.model;
@@ -53,10 +53,11 @@ nlohmann::json robot_pose(const BridgeRun& run, const Eigen::VectorXd& q, Kinema
     }
   };
   for (int k = 1; k <= model.num_joints(); ++k) {
-    const Eigen::Isometry3d& X = data.X_WL[k - 1];
+    const Eigen::Isometry3d& X = data.X_WJ[k - 1];
     const Vec3 axis = X.linear().col(2);
     joints.push_back({{"position", vec(X.translation())}, {"axis", vec(axis)}});
-    add(X.translation() + model.joints[k - 1].d * axis);
+    add(X.translation());
+    add(X.translation() + model.joints[k - 1].X_JL.translation().z() * axis);
     add(data.X_WL[k].translation());
   }
   nlohmann::json spheres = nlohmann::json::array();

@@ -18,7 +18,7 @@ RobotSpheres paper_spheres(const RobotModel& denso) {
   }
   // Wrist centre in frame 3: the origin of frame 4 (its position does not depend on q4 when a4 = 0,
   // as for the Denso; otherwise this is the q4 = 0 position).
-  const Vec3 p_3W = dh_transform(denso.joints[3], 0.0).translation();
+  const Vec3 p_3W = joint_transform(denso.joints[3], 0.0).translation();
   const Vec3 nozzle_F = denso.tool.position_F - kNozzleTipInset * denso.tool.axis_F;
   RobotSpheres out;
   out.spheres = {{"shoulder", 1, Vec3::Zero(), 0.20},

@@ -84,7 +84,7 @@ TEST(BridgeJob, OutputFilesHaveTheDocumentedFormat) {
   EXPECT_NEAR(q1, default_run().track.waypoints[0].q[0] * 180 / M_PI, 1e-5);
 
   const nlohmann::json scene = nlohmann::json::parse(read_file(dir.path() / "scene.json"));
-  EXPECT_EQ(scene["robot"]["dh"].size(), 6u);
+  EXPECT_EQ(scene["robot"]["joints"].size(), 6u);
   EXPECT_EQ(scene["robot"]["spheres"].size(), 5u);
   EXPECT_EQ(scene["path"]["waypoints"].size(), 88u);
   EXPECT_DOUBLE_EQ(scene["path"]["standoff"].get<double>(), 0.10);

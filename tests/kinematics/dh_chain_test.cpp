@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
@@ -88,14 +90,27 @@ TEST(DensoModel, TableValues) {
                                  {0, -kPi / 2, 0.445, 0, -185 * deg, 185 * deg},
                                  {0, kPi / 2, 0, 0, -120 * deg, 120 * deg},
                                  {0, 0, 0.090, 0, -360 * deg, 360 * deg}};
+  const std::vector<DhJoint> table = denso_vm6083_dh();
+  ASSERT_EQ(table.size(), 6u);
   for (int i = 0; i < 6; ++i) {
-    const DhJoint& j = denso.joints[i];
+    const DhJoint& j = table[i];
     EXPECT_EQ(j.a, expected[i][0]);
     EXPECT_EQ(j.alpha, expected[i][1]);
     EXPECT_EQ(j.d, expected[i][2]);
     EXPECT_EQ(j.offset, expected[i][3]);
     EXPECT_DOUBLE_EQ(j.min, expected[i][4]);
     EXPECT_DOUBLE_EQ(j.max, expected[i][5]);
+    // The model's joint i is that DH row: no fixed transform before the rotation, Tz Tx Rx after.
+    const Joint& joint = denso.joints[i];
+    EXPECT_EQ(joint.name, "j" + std::to_string(i + 1));
+    EXPECT_EQ(joint.X_PJ.matrix(), Eigen::Matrix4d::Identity());
+    const Eigen::Isometry3d X_JL = Eigen::Translation3d(0, 0, j.d) *
+                                   Eigen::Translation3d(j.a, 0, 0) *
+                                   Eigen::AngleAxisd(j.alpha, Vec3::UnitX());
+    EXPECT_LE((joint.X_JL.matrix() - X_JL.matrix()).cwiseAbs().maxCoeff(), 1e-16);
+    EXPECT_EQ(joint.offset, j.offset);
+    EXPECT_EQ(joint.min, j.min);
+    EXPECT_EQ(joint.max, j.max);
   }
   expect_vec_near(denso.X_WB.translation(), Vec3(1, 2, 3), 0.0);
   expect_rot_near(denso.X_WB.linear(), Mat3::Identity(), 0.0);
@@ -122,7 +137,7 @@ TEST(DhTransform, IsRzTzTxRx) {
 RobotModel planar_arm(double l1, double l2) {
   RobotModel arm;
   arm.name = "planar";
-  arm.joints = {{l1, 0, 0, 0, -kPi, kPi}, {l2, 0, 0, 0, -kPi, kPi}};
+  arm.joints = {dh_joint({l1, 0, 0, 0, -kPi, kPi}), dh_joint({l2, 0, 0, 0, -kPi, kPi})};
   arm.tool.position_F = Vec3::Zero();
   arm.tool.axis_F = Vec3::UnitX();
   return arm;
@@ -240,13 +255,19 @@ TEST(RobotModel, ValidateRejectsBadModels) {
   m.joints.clear();
   rejects(m);
   m = good;
-  m.joints[2].a = nan;
+  m.joints[2].X_JL.translation().x() = nan;
   rejects(m);
   m = good;
-  m.joints[0].alpha = std::numeric_limits<double>::infinity();
+  m.joints[0].X_JL.linear()(1, 2) = std::numeric_limits<double>::infinity();
   rejects(m);
   m = good;
-  m.joints[4].d = nan;
+  m.joints[4].X_PJ.translation().z() = nan;
+  rejects(m);
+  m = good;
+  m.joints[4].X_PJ.linear()(0, 0) = 1.01;  // not a rotation
+  rejects(m);
+  m = good;
+  m.joints[1].X_JL.linear() = Vec3(-1, 1, 1).asDiagonal();  // a reflection
   rejects(m);
   m = good;
   m.joints[1].offset = nan;

@@ -27,11 +27,37 @@ RobotModel random_chain(std::mt19937& rng) {
   RobotModel m;
   m.name = "random7";
   for (int i = 0; i < 7; ++i)
-    m.joints.push_back({len(rng), ang(rng), len(rng), ang(rng), -kPi, kPi});
+    m.joints.push_back(dh_joint({len(rng), ang(rng), len(rng), ang(rng), -kPi, kPi}));
   m.X_WB =
       Eigen::Translation3d(0.2, -0.1, 0.4) * Eigen::AngleAxisd(0.7, Vec3(1, -2, 0.5).normalized());
   m.tool.position_F = Vec3(0.03, -0.02, 0.2);
   m.tool.axis_F = Vec3(0.2, -0.1, 1.0).normalized();
+  return m;
+}
+
+// A 7-joint URDF-style chain: each joint a random origin (shift and rotation) and a unit axis,
+// axis-aligned (+-x, +-y, -z) for some joints and random for others; two DH joints mixed in.
+RobotModel random_axis_chain(std::mt19937& rng) {
+  std::uniform_real_distribution<double> len(-0.4, 0.4), ang(-kPi, kPi), unit(-1.0, 1.0);
+  const Vec3 fixed_axes[] = {Vec3::UnitX(), -Vec3::UnitY(), -Vec3::UnitZ(), Vec3::UnitY(),
+                             -Vec3::UnitX()};
+  RobotModel m;
+  m.name = "random_axis7";
+  for (int i = 0; i < 7; ++i) {
+    if (i == 2 || i == 5) {
+      m.joints.push_back(dh_joint({len(rng), ang(rng), len(rng), ang(rng), -kPi, kPi}));
+      continue;
+    }
+    const Eigen::Isometry3d origin =
+        Eigen::Translation3d(len(rng), len(rng), len(rng)) *
+        Eigen::AngleAxisd(ang(rng), Vec3(unit(rng), unit(rng), unit(rng)).normalized());
+    const Vec3 axis =
+        i % 2 == 0 ? fixed_axes[i / 2] : Vec3(unit(rng), unit(rng), unit(rng)).normalized();
+    m.joints.push_back(axis_joint(origin, axis, -kPi, kPi, "u" + std::to_string(i), ang(rng)));
+  }
+  m.X_WB = Eigen::Translation3d(-0.3, 0.2, 0.1) * Eigen::AngleAxisd(-1.1, Vec3(0.3, 1, -2).normalized());
+  m.tool.position_F = Vec3(-0.01, 0.04, 0.12);
+  m.tool.axis_F = Vec3(-0.3, 0.2, 1.0).normalized();
   return m;
 }
 
@@ -92,7 +118,7 @@ class JacobianTest : public ::testing::TestWithParam<int> {
   RobotModel model() {
     if (GetParam() == 0) return denso_vm6083();
     std::mt19937 rng(7);
-    return random_chain(rng);
+    return GetParam() == 1 ? random_chain(rng) : random_axis_chain(rng);
   }
 };
 
@@ -186,10 +212,12 @@ TEST_P(JacobianTest, ToolAxisJacobiansMatchFiniteDifferences) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Robots, JacobianTest, ::testing::Values(0, 1),
-                         [](const ::testing::TestParamInfo<int>& info) {
-                           return info.param == 0 ? std::string("Denso") : std::string("Random7");
-                         });
+std::string robot_name(const ::testing::TestParamInfo<int>& info) {
+  const char* names[] = {"Denso", "Random7", "RandomAxis7"};
+  return names[info.param];
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, JacobianTest, ::testing::Values(0, 1, 2), robot_name);
 
 TEST(Jacobians, WriteIntoBlocksOfLargerMatrices) {
   const RobotModel denso = denso_vm6083();

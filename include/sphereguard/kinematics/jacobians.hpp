@@ -1,7 +1,8 @@
 #pragma once
 // Analytic (geometric) Jacobians of a revolute chain, read from a KinematicsData that
 // forward_kinematics has filled. World frame W; column j - 1 belongs to joint j, which rotates
-// about the z axis of X_WL[j - 1] through its origin. All functions are allocation-free.
+// about the z axis z_{j-1} of its joint frame X_WJ[j - 1] through its origin o_{j-1} (for a DH
+// joint that is the frame X_WL[j - 1]). All functions are allocation-free.
 #include <Eigen/Core>
 
 #include "sphereguard/core/types.hpp"

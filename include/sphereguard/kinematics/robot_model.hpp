@@ -1,7 +1,8 @@
 #pragma once
-// The immutable robot model (Pinocchio's Model): a chain of revolute joints in standard DH form,
-// the base pose in the world and the nozzle (tool). Metres and radians; results of algorithms go to
-// a separate KinematicsData (forward_kinematics.hpp).
+// The immutable robot model (Pinocchio's Model): a chain of revolute joints, each a fixed transform,
+// a rotation about the z axis of its joint frame and another fixed transform (standard DH and URDF
+// joints are both of this form), the base pose in the world and the nozzle (tool). Metres and
+// radians; results of algorithms go to a separate KinematicsData (forward_kinematics.hpp).
 #include <string>
 #include <vector>
 
@@ -22,6 +23,18 @@ struct DhJoint {
   double max = 0.0;     ///< upper joint limit on q (rad)
 };
 
+/// One revolute joint of the chain: the link frame after it is the link frame before it (P) times
+/// X_PJ Rz(q + offset) X_JL. X_PJ places the joint frame J in P (the joint turns about J's z axis,
+/// through J's origin); X_JL places the next link frame L in J after the rotation. Metres, radians.
+struct Joint {
+  std::string name;                                        ///< for messages ("" = "joint k")
+  Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  ///< joint frame in the previous link
+  Eigen::Isometry3d X_JL = Eigen::Isometry3d::Identity();  ///< next link in the rotated joint
+  double offset = 0.0;                                     ///< rotation angle = q + offset (rad)
+  double min = 0.0;                                        ///< lower joint limit on q (rad)
+  double max = 0.0;                                        ///< upper joint limit on q (rad)
+};
+
 /// The nozzle, fixed to the flange frame F (the frame after the last joint).
 struct Tool {
   Vec3 position_F = Vec3::Zero();  ///< nozzle tip in F (m)
@@ -31,16 +44,33 @@ struct Tool {
 /// A serial arm: base frame B in the world W, joints 1..n, tool on the flange. Never changes.
 struct RobotModel {
   std::string name;
-  std::vector<DhJoint> joints;                             ///< joint i + 1 at index i
+  std::vector<Joint> joints;                               ///< joint i + 1 at index i
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  ///< base frame B in W
   Tool tool;
 
   int num_joints() const { return static_cast<int>(joints.size()); }
 };
 
-/// Throws InputError (naming the field) for an empty chain, a non-finite DH value, limit or tool
-/// value, min > max, a tool axis whose norm is not 1 (to 1e-9), or an X_WB that is not a rigid
-/// transform (rotation orthonormal with det +1 to 1e-9).
+/// The joint of a standard DH row: X_PJ = I, X_JL = Tz(d) Tx(a) Rx(alpha), same offset and limits.
+Joint dh_joint(const DhJoint& dh, std::string name = {});
+
+/// A URDF-style revolute joint: `origin` is the joint's origin in the parent link frame P, `axis`
+/// (unit, in the origin frame) its rotation axis; the child link frame is origin * R(axis, q +
+/// offset). Stored as X_PJ = origin * A, X_JL = A^T with A a rotation taking z to `axis` (A = I when
+/// axis is +z). InputError for a non-finite value or an axis whose norm is not 1 (to 1e-6).
+Joint axis_joint(const Eigen::Isometry3d& origin, const Vec3& axis, double min, double max,
+                 std::string name = {}, double offset = 0.0);
+
+/// The transform from the link frame before the joint to the one after it at q (rad):
+/// X_PJ Rz(q + offset) X_JL.
+Eigen::Isometry3d joint_transform(const Joint& joint, double q);
+
+/// "joint k 'name'" (k 1-based) for messages about joint index i.
+std::string joint_label(const RobotModel& model, std::size_t i);
+
+/// Throws InputError (naming the field) for an empty chain, a non-finite joint value, limit or tool
+/// value, min > max, a tool axis whose norm is not 1 (to 1e-9), or an X_WB, X_PJ or X_JL that is
+/// not a rigid transform (rotation orthonormal with det +1 to 1e-9).
 void validate_robot_model(const RobotModel& model);
 
 /// The pose X_FT of the nozzle tip frame T in the flange frame F. Origin: tool.position_F. z axis:
@@ -50,15 +80,18 @@ void validate_robot_model(const RobotModel& model);
 /// in q.
 Eigen::Isometry3d tool_pose_in_flange(const Tool& tool);
 
-/// The Denso VM-6083D-W with its base at base_position_W (base axes parallel to W).
+/// The standard DH table of the Denso VM-6083D-W used by denso_vm6083 (joint 1 first).
 ///
-/// Standard DH (a m, alpha rad, d m, offset rad): J1 (0.180, -pi/2, 0.475, 0),
-/// J2 (0.385, 0, 0, -pi/2), J3 (-0.100, pi/2, 0, pi/2), J4 (0, -pi/2, 0.445, 0), J5 (0, pi/2, 0,
-/// 0), J6 (0, 0, 0.090, 0). These DH values are a public teaching model of this robot (the UTS
-/// robotics toolbox), not a Denso datasheet. Joint limits (deg, the paper's Table 1): [-170, 170]
-/// [-90, 135]
-/// [-10, 165] [-185, 185] [-120, 120] [-360, 360]. Tool: the nozzle tip 0.15 m along the flange z
-/// axis, pointing along it. At q = 0 the arm stands straight up: flange at (0.08, 0, 1.395) in B.
+/// (a m, alpha rad, d m, offset rad): J1 (0.180, -pi/2, 0.475, 0), J2 (0.385, 0, 0, -pi/2),
+/// J3 (-0.100, pi/2, 0, pi/2), J4 (0, -pi/2, 0.445, 0), J5 (0, pi/2, 0, 0), J6 (0, 0, 0.090, 0).
+/// These DH values are a public teaching model of this robot (the UTS robotics toolbox), not a
+/// Denso datasheet. Joint limits (deg, the paper's Table 1): [-170, 170] [-90, 135] [-10, 165]
+/// [-185, 185] [-120, 120] [-360, 360].
+std::vector<DhJoint> denso_vm6083_dh();
+
+/// The Denso VM-6083D-W (joints from denso_vm6083_dh, named j1..j6) with its base at
+/// base_position_W (base axes parallel to W). Tool: the nozzle tip 0.15 m along the flange z axis,
+/// pointing along it. At q = 0 the arm stands straight up: flange at (0.08, 0, 1.395) in B.
 RobotModel denso_vm6083(const Vec3& base_position_W = Vec3(0, 0, -0.30));
 
 }  // namespace sphereguard

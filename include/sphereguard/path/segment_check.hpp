@@ -11,8 +11,9 @@
 namespace sphereguard {
 
 /// rho_ij (m): a configuration-independent bound on the distance from joint j's axis to robot
-/// sphere i's centre (chain lengths sqrt(a^2 + d^2) from joint j to the sphere's link, plus the
-/// centre's offset); zero when joint j does not move sphere i. Rows: spheres; columns: joints.
+/// sphere i's centre (the lengths of the fixed transforms X_JL, X_PJ from joint j to the sphere's
+/// link, sqrt(a^2 + d^2) per DH joint, plus the centre's offset); zero when joint j does not move
+/// sphere i. Rows: spheres; columns: joints.
 Eigen::MatrixXd sphere_lever_arms(const RobotModel& model, const RobotSpheres& spheres);
 
 /// Settings of a segment certification.
