@@ -23,6 +23,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(TBB REQUIRED)
+find_package(urdfdom REQUIRED)  # URDF robots (Debian liburdfdom-dev: urdfdom::urdfdom_model)
 
 add_subdirectory(src)
 if(SPHEREGUARD_BUILD_APP)

@@ -58,3 +58,11 @@ target_sources(sphereguard PRIVATE
   report/report_data.cpp
   report/html_report.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp)
+# robots from files (issue 6): URDF chains (urdfdom), link names, robot sphere sources
+target_sources(sphereguard PRIVATE
+  io/urdf_robot.cpp
+  io/robot_sources.cpp
+  robot/link_frames.cpp
+  robot/link_geometry.cpp
+  robot/geometry_spheres.cpp)
+target_link_libraries(sphereguard PRIVATE urdfdom::urdfdom_model)

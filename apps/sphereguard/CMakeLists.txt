@@ -9,4 +9,6 @@ if(NOT TARGET sphereguard_fcl_peer)
   add_subdirectory(${PROJECT_SOURCE_DIR}/peer ${PROJECT_BINARY_DIR}/peer)
 endif()
 target_sources(sphereguard_cli PRIVATE cmd_bench.cpp)
+# `sphereguard robot` (issue 6): a robot from a scene or URDF file, its spheres and their coverage
+target_sources(sphereguard_cli PRIVATE cmd_robot.cpp)
 target_link_libraries(sphereguard_cli PRIVATE sphereguard_fcl_peer)

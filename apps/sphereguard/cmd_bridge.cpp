@@ -67,6 +67,8 @@ void print_summary(const BridgeRun& run, const nlohmann::json& summary) {
 
 int run_bridge(const BridgeArgs& args) {
   const Scene scene = args.scene.resolve();
+  for (const std::string& note : scene.robot.notes)
+    std::fprintf(stderr, "note: %s\n", note.c_str());
   BridgeJobOptions options;
   options.robot_spheres = args.robot_spheres;
   const bool tty = ::isatty(STDERR_FILENO) != 0;

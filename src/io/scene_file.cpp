@@ -86,7 +86,9 @@ Scene parse_scene(const std::string& text, const std::string& source) {
   if (!root["structure"]) in.fail(root, "the scene", "missing required key 'structure'");
   read_structure(in, root["structure"], scene.structure);
   if (root["env_spheres"]) read_env_spheres(in, root["env_spheres"], scene.env);
-  if (root["robot"]) read_robot(in, root["robot"], scene.robot);
+  if (root["robot"]) {
+    read_robot(in, root["robot"], scene.robot, std::filesystem::path(source).parent_path());
+  }
   if (root["task"]) {
     read_task(in, root["task"], scene.task);
     scene.has_task = true;

@@ -3,6 +3,9 @@
 #include <cmath>
 
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/io/robot_sources.hpp"
+#include "sphereguard/io/urdf_robot.hpp"
+#include "sphereguard/robot/geometry_spheres.hpp"
 
 namespace sphereguard {
 
@@ -27,18 +30,85 @@ std::vector<Joint> read_dh(const YamlReader& in, const YAML::Node& node, const s
   return joints;
 }
 
+// spheres: NAME | {list: [...]} | {curobo: FILE} | {generate: {margin: M}} (docs/formats.md).
+void read_spheres(const YamlReader& in, const YAML::Node& node, RobotConfig& robot,
+                  const std::filesystem::path& base_dir) {
+  const std::string path = "robot.spheres";
+  const YAML::Node spheres = node["spheres"];
+  if (!spheres) {
+    in.wrap(node, "robot", [&] { set_robot_spheres(robot, "paper"); });
+    return;
+  }
+  if (spheres.IsScalar()) {
+    const std::string kind = spheres.Scalar();
+    in.wrap(spheres, path, [&] { set_robot_spheres(robot, kind); });
+    return;
+  }
+  in.check_keys(spheres, path, {"list", "curobo", "generate"});
+  if (spheres.size() != 1)
+    in.fail(spheres, path, "expected exactly one of: list, curobo, generate");
+  if (spheres["generate"]) {
+    const YAML::Node g = spheres["generate"];
+    const std::string where = path + ".generate";
+    in.check_keys(g, where, {"margin"});
+    GenerateOptions options;
+    if (g["margin"]) options.margin = in.positive(g, "margin", where);
+    in.wrap(g, where, [&] { set_robot_spheres(robot, "generate", options); });
+  } else if (spheres["curobo"]) {
+    const std::filesystem::path file = base_dir / in.string(spheres, "curobo", path);
+    in.wrap(spheres["curobo"], path + ".curobo",
+            [&] { robot.spheres = load_curobo_spheres(file, robot.frames); });
+    robot.sphere_model = "curobo";
+  } else {
+    RobotSpheres list;
+    in.for_each_item(spheres, "list", path, [&](const YAML::Node& item, const std::string& where) {
+      in.check_keys(item, where, {"name", "link", "center", "radius"});
+      const std::string name = in.string(item, "name", where);
+      const std::string link = in.string(item, "link", where);
+      const Vec3 center = in.vec3(item, "center", where);
+      const double radius = in.positive(item, "radius", where);
+      const bool index = !link.empty() && link.find_first_not_of("0123456789") == std::string::npos;
+      if (index) {
+        const int k = link.size() > 6 ? -1 : std::stoi(link);
+        if (k < 0 || k > robot.model.num_joints()) {
+          in.fail(item["link"], where + ".link",
+                  "expected a link index 0.." + std::to_string(robot.model.num_joints()) +
+                      " or a link name, got " + link);
+        }
+        list.spheres.push_back({name, k, center, radius});
+      } else {
+        in.wrap(item["link"], where + ".link", [&] {
+          list.spheres.push_back(sphere_on_named_link(robot.frames, name, link, center, radius,
+                                                      "sphere '" + name + "'"));
+        });
+      }
+    });
+    if (list.spheres.empty()) in.fail(spheres, path + ".list", "expected at least one sphere");
+    robot.spheres = std::move(list);
+    robot.sphere_model = "list";
+  }
+}
+
 }  // namespace
 
-void read_robot(const YamlReader& in, const YAML::Node& node, RobotConfig& robot) {
+void read_robot(const YamlReader& in, const YAML::Node& node, RobotConfig& robot,
+                const std::filesystem::path& base_dir) {
   const std::string path = "robot";
-  in.check_keys(
-      node, path,
-      {"model", "base_position", "base_rotation_rpy_deg", "dh", "tool", "spheres", "start_deg"});
+  in.check_keys(node, path,
+                {"model", "base_position", "base_rotation_rpy_deg", "dh", "urdf", "base_link",
+                 "tip_link", "tool", "spheres", "start_deg"});
   const std::string model = node["model"] ? in.string(node, "model", path) : "denso_vm6083";
-  if (model != "denso_vm6083" && model != "dh") {
-    in.fail(node["model"], path + ".model", "expected 'denso_vm6083' or 'dh', got '" + model + "'");
+  if (model != "denso_vm6083" && model != "dh" && model != "urdf") {
+    in.fail(node["model"], path + ".model",
+            "expected 'denso_vm6083', 'dh' or 'urdf', got '" + model + "'");
+  }
+  for (const char* key : {"urdf", "base_link", "tip_link"}) {
+    if (model != "urdf" && node[key]) {
+      in.fail(node[key], path + "." + key, std::string("'") + key + "' needs model: urdf");
+    }
   }
   robot.model = denso_vm6083();
+  robot.model_kind = model;
   if (model == "dh") {
     if (!node["dh"]) in.fail(node, path, "model 'dh' needs a 'dh' list of joints");
     robot.model.name = "dh";
@@ -48,6 +118,7 @@ void read_robot(const YamlReader& in, const YAML::Node& node, RobotConfig& robot
   }
   if (node["base_position"]) robot.model.X_WB.translation() = in.vec3(node, "base_position", path);
   robot.model.X_WB.linear() = in.rotation_rpy_deg(node, "base_rotation_rpy_deg", path);
+  if (model == "urdf") robot.model.tool = Tool{};
   if (node["tool"]) {
     const YAML::Node tool = node["tool"];
     const std::string where = path + ".tool";
@@ -57,13 +128,19 @@ void read_robot(const YamlReader& in, const YAML::Node& node, RobotConfig& robot
     if (axis.norm() < 1e-9) in.fail(tool["axis"], where + ".axis", "expected a non-zero direction");
     robot.model.tool.axis_F = axis.normalized();
   }
-  if (node["spheres"]) {
-    robot.sphere_model = in.string(node, "spheres", path);
-    if (robot.sphere_model != "paper" && robot.sphere_model != "covering") {
-      in.fail(node["spheres"], path + ".spheres", "expected 'paper' or 'covering'");
-    }
+  if (model == "urdf") {
+    if (!node["urdf"]) in.fail(node, path, "model 'urdf' needs 'urdf: FILE'");
+    const std::filesystem::path file = base_dir / in.string(node, "urdf", path);
+    const std::string base = node["base_link"] ? in.string(node, "base_link", path) : "base_link";
+    if (!node["tip_link"]) in.fail(node, path, "model 'urdf' needs 'tip_link'");
+    const std::string tip = in.string(node, "tip_link", path);
+    in.wrap(node["urdf"], path + ".urdf",
+            [&] { use_urdf_robot(robot, load_urdf_robot(file, base, tip)); });
+  } else {
+    robot.frames = numbered_link_frames(robot.model.num_joints());
   }
   in.wrap(node, path, [&] { validate_robot_model(robot.model); });
+  read_spheres(in, node, robot, base_dir);
   const int n = robot.model.num_joints();
   if (node["start_deg"]) {
     robot.start = in.vector_node(node["start_deg"], path + ".start_deg", n) * kDeg;

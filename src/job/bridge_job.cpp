@@ -10,6 +10,7 @@
 
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/atomic_file.hpp"
+#include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/io/scene_json.hpp"
 
 namespace sphereguard {
@@ -21,12 +22,6 @@ constexpr double kDeg = 180.0 / M_PI;
 double elapsed_ms(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
       .count();
-}
-
-RobotSpheres make_robot_spheres(const RobotModel& model, const std::string& kind) {
-  if (kind == "paper") return paper_spheres(model);
-  if (kind == "covering") return covering_spheres(model, denso_link_capsules());
-  throw InputError("robot spheres: expected 'paper' or 'covering', got '" + kind + "'");
 }
 
 nlohmann::json vec(const Vec3& v) {
@@ -130,7 +125,7 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
   run.scene = scene;
   const std::string kind =
       options.robot_spheres.empty() ? scene.robot.sphere_model : options.robot_spheres;
-  run.spheres = make_robot_spheres(scene.robot.model, kind);
+  run.spheres = robot_spheres_for(scene.robot, kind);
   // The smallest robot sphere sets the environment spacing (DESIGN.md section 2).
   run.scene.env.robot_radius = run.spheres.min_radius();
   auto start = std::chrono::steady_clock::now();

@@ -2,6 +2,7 @@
 // Scene files (YAML): the structure and the environment-sphere parameters. See docs/formats.md.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -9,6 +10,9 @@
 #include "sphereguard/kinematics/robot_model.hpp"
 #include "sphereguard/path/surface_path.hpp"
 #include "sphereguard/pose/pose_problem.hpp"
+#include "sphereguard/robot/link_frames.hpp"
+#include "sphereguard/robot/link_geometry.hpp"
+#include "sphereguard/robot/robot_spheres.hpp"
 #include "sphereguard/spherize/spacing.hpp"
 #include "sphereguard/spherize/spherize.hpp"
 
@@ -35,7 +39,14 @@ inline SpherizeOptions spherize_options(const EnvSpheresConfig& env) {
 /// The robot of a scene: kinematic model, which sphere model, and the first warm start.
 struct RobotConfig {
   RobotModel model = denso_vm6083();
-  std::string sphere_model = "paper";  ///< "paper" or "covering"
+  std::string model_kind = "denso_vm6083";  ///< "denso_vm6083", "dh" or "urdf"
+  /// "paper" or "covering" (made from the Denso DH frames when needed), or "urdf", "generate",
+  /// "list", "curobo" (made when the scene is read, into `spheres`). See docs/formats.md.
+  std::string sphere_model = "paper";
+  RobotSpheres spheres;                ///< the spheres of the file-based sphere models
+  LinkFrames frames;                   ///< link names ("base", "link1".. for DH models)
+  std::vector<LinkGeometry> geometry;  ///< the URDF's collision geometry (model urdf)
+  std::vector<std::string> notes;      ///< warnings and coverage lines for the user
   Eigen::VectorXd start;               ///< warm start of the first waypoint (rad); empty = zeros
 };
 

@@ -1,0 +1,147 @@
+// A scene robot's URDF model and sphere sources (docs/formats.md, robot section).
+#include "sphereguard/io/robot_sources.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "io/yaml_reader.hpp"
+#include "sphereguard/core/error.hpp"
+
+namespace sphereguard {
+
+namespace {
+constexpr std::uintmax_t kMaxFileBytes = 64u << 20;
+}
+
+std::string read_text_file(const std::filesystem::path& path, const std::string& what) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    throw InputError(path.string() + ": cannot open " + what +
+                     (std::filesystem::exists(path, error) ? " (not a regular file)" : ""));
+  }
+  if (std::filesystem::file_size(path, error) > kMaxFileBytes) {
+    throw InputError(path.string() + ": " + what + " larger than 64 MiB");
+  }
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(path.string() + ": cannot open " + what);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+void use_urdf_robot(RobotConfig& robot, const UrdfRobot& urdf) {
+  const Eigen::Isometry3d X_WB = robot.model.X_WB;
+  const Tool tool = robot.model.tool;
+  robot.model = urdf.model;
+  robot.model.X_WB = X_WB;
+  robot.model.tool = tool;
+  robot.model_kind = "urdf";
+  robot.frames = urdf.frames;
+  robot.geometry = urdf.collisions;
+  for (const std::string& w : urdf.warnings) robot.notes.push_back(urdf.source + ": " + w);
+}
+
+void set_robot_spheres(RobotConfig& robot, const std::string& kind,
+                       const GenerateOptions& options) {
+  const bool urdf = robot.model_kind == "urdf";
+  if (kind == "paper" || kind == "covering") {
+    if (urdf) {
+      throw InputError("spheres '" + kind +
+                       "' sit on the built-in Denso DH frames; a URDF robot needs spheres urdf, "
+                       "generate, list or curobo");
+    }
+    robot.sphere_model = kind;
+    robot.spheres = {};
+    return;
+  }
+  if (kind != "urdf" && kind != "generate") {
+    throw InputError("spheres: expected paper, covering, urdf or generate, got '" + kind + "'");
+  }
+  if (!urdf) throw InputError("spheres '" + kind + "' need model: urdf");
+  RobotSpheres spheres;
+  if (kind == "urdf") {
+    spheres = collision_sphere_elements(robot.geometry, robot.notes);
+    if (spheres.spheres.empty()) {
+      throw InputError(
+          "spheres 'urdf': the URDF has no <sphere> collision elements on the "
+          "base..tip chain");
+    }
+  } else {
+    spheres = generate_geometry_spheres(robot.geometry, options, robot.notes);
+    if (spheres.spheres.empty()) {
+      throw InputError("spheres 'generate': the URDF has no collision geometry on the chain");
+    }
+    const CoverageReport coverage = check_geometry_coverage(spheres, robot.geometry);
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "generated %zu spheres (margin %.3f m): %.2f %% of %d sampled points of the "
+                  "collision geometry covered, worst gap %.4f m, spheres reach %.4f m beyond it",
+                  spheres.spheres.size(), options.margin, 100.0 * coverage.fraction,
+                  coverage.samples, coverage.worst_uncovered, coverage.max_reach);
+    robot.notes.push_back(line);
+  }
+  validate_robot_spheres(spheres, robot.model);
+  robot.sphere_model = kind;
+  robot.spheres = std::move(spheres);
+}
+
+RobotSpheres robot_spheres_for(const RobotConfig& robot, const std::string& kind) {
+  RobotSpheres spheres;
+  if (kind == "paper" || kind == "covering") {
+    if (robot.model_kind == "urdf") {
+      throw InputError("robot spheres '" + kind +
+                       "' sit on the built-in Denso DH frames, not on the URDF robot '" +
+                       robot.model.name + "'; use the scene's spheres (" + robot.sphere_model +
+                       ")");
+    }
+    spheres = kind == "paper" ? paper_spheres(robot.model)
+                              : covering_spheres(robot.model, denso_link_capsules());
+  } else if (kind == robot.sphere_model && !robot.spheres.spheres.empty()) {
+    spheres = robot.spheres;
+  } else {
+    throw InputError("robot spheres: expected paper, covering or the scene's own (" +
+                     robot.sphere_model + "), got '" + kind + "'");
+  }
+  validate_robot_spheres(spheres, robot.model);
+  return spheres;
+}
+
+RobotSpheres parse_curobo_spheres(const std::string& text, const std::string& source,
+                                  const LinkFrames& frames) {
+  const YamlReader in(source);
+  const YAML::Node root = in.parse(text);
+  in.check_keys(root, "the file", {"collision_spheres"});
+  const YAML::Node map = root["collision_spheres"];
+  if (!map) in.fail(root, "the file", "missing required key 'collision_spheres'");
+  in.expect_map(map, "collision_spheres");
+  RobotSpheres out;
+  for (const auto& entry : map) {
+    const std::string link = entry.first.Scalar();
+    const std::string path = "collision_spheres." + link;
+    if (!frames.find(link)) {
+      in.fail(entry.first, path,
+              "link '" + link +
+                  "' is not fixed to the robot's chain; expected one of: " + frames.list());
+    }
+    if (!entry.second.IsSequence()) in.fail(entry.second, path, "expected a list of spheres");
+    for (std::size_t i = 0; i < entry.second.size(); ++i) {
+      const YAML::Node item = entry.second[i];
+      const std::string where = path + "[" + std::to_string(i) + "]";
+      in.check_keys(item, where, {"center", "radius"});
+      const Vec3 center = in.vec3(item, "center", where);
+      const double radius = in.positive(item, "radius", where);
+      in.wrap(item, where, [&] {
+        out.spheres.push_back(sphere_on_named_link(frames, link + "_" + std::to_string(i), link,
+                                                   center, radius, where));
+      });
+    }
+  }
+  if (out.spheres.empty()) in.fail(map, "collision_spheres", "expected at least one sphere");
+  return out;
+}
+
+RobotSpheres load_curobo_spheres(const std::filesystem::path& path, const LinkFrames& frames) {
+  return parse_curobo_spheres(read_text_file(path, "cuRobo sphere file"), path.string(), frames);
+}
+
+}  // namespace sphereguard
