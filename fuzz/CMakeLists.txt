@@ -10,3 +10,5 @@ function(sphereguard_add_fuzzer name source)
 endfunction()
 
 sphereguard_add_fuzzer(fuzz_scene scene_fuzz.cpp)
+sphereguard_add_fuzzer(fuzz_urdf urdf_fuzz.cpp)
+sphereguard_add_fuzzer(fuzz_curobo curobo_fuzz.cpp)

@@ -29,14 +29,15 @@ sphereguard_add_test(geometry_test geometry/structure_test.cpp)
 sphereguard_add_test(spherize_test spherize/spacing_test.cpp spherize/face_lattice_test.cpp
                      spherize/exposed_faces_test.cpp spherize/spherize_test.cpp
                      spherize/safety_probe_test.cpp)
-sphereguard_add_test(io_test io/scene_file_test.cpp)
+sphereguard_add_test(io_test io/scene_file_test.cpp io/urdf_robot_test.cpp)
 sphereguard_add_test(cli_test cli/cli_test.cpp cli/bad_files_test.cpp)
 add_dependencies(cli_test sphereguard_cli)  # the tests run the built binary
 sphereguard_add_test(path_test path/surface_path_test.cpp)
 sphereguard_add_test(pose_test pose/pose_test.cpp)
 sphereguard_add_test(kinematics_test kinematics/dh_chain_test.cpp kinematics/jacobians_test.cpp
                      kinematics/axis_joint_test.cpp)
-sphereguard_add_test(robot_test robot/robot_spheres_test.cpp robot/covering_spheres_test.cpp)
+sphereguard_add_test(robot_test robot/robot_spheres_test.cpp robot/covering_spheres_test.cpp
+                     robot/geometry_spheres_test.cpp)
 sphereguard_add_test(job_test job/bridge_job_test.cpp)
 # The FCL peer of `sphereguard bench` (issue 4): tests/peer/ mirrors peer/.
 if(NOT TARGET sphereguard_fcl_peer)

@@ -296,6 +296,17 @@ UrdfRobot parse_urdf_robot(const std::string& text, const std::string& source,
     robot.warnings = log.warnings;
   }
 
+  // urdfdom keeps only the last parent of a link that is the child of several joints: refuse it.
+  std::map<std::string, std::vector<std::string>> parents;
+  for (const auto& [name, joint] : urdf->joints_) parents[joint->child_link_name].push_back(name);
+  for (const auto& [child, joints] : parents) {
+    if (joints.size() < 2) continue;
+    std::string list;
+    for (const std::string& j : joints) list += (list.empty() ? "" : ", ") + j;
+    throw InputError(b.link_where(child) + ": the child of " + std::to_string(joints.size()) +
+                     " joints (" + list + "): a URDF must be a tree (no loops, one parent a link)");
+  }
+
   std::vector<urdf::LinkConstSharedPtr> path;
   std::vector<urdf::JointConstSharedPtr> path_joints;
   chain_path(*urdf, b, base_link, tip_link, path, path_joints);

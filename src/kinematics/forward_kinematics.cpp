@@ -23,23 +23,27 @@ KinematicsData make_kinematics_data(const RobotModel& model) {
 
 namespace {
 
-// Rz(theta) X with cos and sin of theta given: rows 0 and 1 of X's rotation and origin turn.
-Eigen::Isometry3d rotate_z(double ct, double st, const Eigen::Isometry3d& X) {
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  const auto R = X.linear();
-  const Vec3 t = X.translation();
-  out.linear().row(0) = ct * R.row(0) - st * R.row(1);
-  out.linear().row(1) = st * R.row(0) + ct * R.row(1);
-  out.linear().row(2) = R.row(2);
-  out.translation() << ct * t.x() - st * t.y(), st * t.x() + ct * t.y(), t.z();
-  return out;
+// out = Rz(theta) X with cos and sin of theta given: rows 0 and 1 of X's 4x4 matrix turn (its
+// rotation and origin), rows 2 and 3 stay.
+void rotate_z(double ct, double st, const Eigen::Isometry3d& X, Eigen::Isometry3d& out) {
+  const Eigen::Matrix4d& M = X.matrix();
+  Eigen::Matrix4d& O = out.matrix();
+  for (int c = 0; c < 4; ++c) {
+    const double a = M(0, c), b = M(1, c);
+    O(0, c) = ct * a - st * b;
+    O(1, c) = st * a + ct * b;
+    O(2, c) = M(2, c);
+    O(3, c) = M(3, c);
+  }
 }
 
 }  // namespace
 
 Eigen::Isometry3d dh_transform(const DhJoint& joint, double q) {
   const double theta = q + joint.offset;
-  return rotate_z(std::cos(theta), std::sin(theta), dh_joint(joint).X_JL);
+  Eigen::Isometry3d X;
+  rotate_z(std::cos(theta), std::sin(theta), dh_joint(joint).X_JL, X);
+  return X;
 }
 
 void forward_kinematics(const RobotModel& model, const Eigen::VectorXd& q, KinematicsData& data) {
@@ -63,9 +67,15 @@ void forward_kinematics(const RobotModel& model, const Eigen::VectorXd& q, Kinem
   for (std::size_t k = 1; k <= n; ++k) {
     const Joint& joint = model.joints[k - 1];
     Eigen::Isometry3d& X_WJ = data.X_WJ[k - 1];
-    X_WJ = data.X_PJ_is_identity[k - 1] ? data.X_WL[k - 1] : data.X_WL[k - 1] * joint.X_PJ;
+    if (data.X_PJ_is_identity[k - 1]) {
+      X_WJ = data.X_WL[k - 1];
+    } else {
+      X_WJ = data.X_WL[k - 1] * joint.X_PJ;
+    }
     const double theta = q[static_cast<Eigen::Index>(k - 1)] + joint.offset;
-    data.X_WL[k] = X_WJ * rotate_z(std::cos(theta), std::sin(theta), joint.X_JL);
+    Eigen::Isometry3d X_JL_turned;
+    rotate_z(std::cos(theta), std::sin(theta), joint.X_JL, X_JL_turned);
+    data.X_WL[k] = X_WJ * X_JL_turned;
   }
   data.X_WT = data.X_WL[n] * data.X_FT;
 }

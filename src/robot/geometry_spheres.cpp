@@ -124,8 +124,8 @@ RobotSpheres generate_geometry_spheres(const std::vector<LinkGeometry>& geometry
     const std::string what =
         (g.line > 0 ? "line " + std::to_string(g.line) + ": " : "") + geometry_label(g);
     switch (g.shape) {
-      case LinkGeometry::Shape::kSphere:
-        out.spheres.push_back({g.name, g.link, g.X_LG.translation(), g.radius});
+      case LinkGeometry::Shape::kSphere:  // itself, with the cells' rounding slack
+        out.spheres.push_back({g.name, g.link, g.X_LG.translation(), g.radius * (1.0 + 1e-12)});
         break;
       case LinkGeometry::Shape::kBox: {
         const Vec3 half = 0.5 * g.size;

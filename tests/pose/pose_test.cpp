@@ -26,7 +26,7 @@ Fixture& fixture() {
 Eigen::VectorXd random_q(std::mt19937& rng, const RobotModel& robot) {
   Eigen::VectorXd q(6);
   for (int j = 0; j < 6; ++j) {
-    const DhJoint& joint = robot.joints[static_cast<std::size_t>(j)];
+    const Joint& joint = robot.joints[static_cast<std::size_t>(j)];
     std::uniform_real_distribution<double> u(joint.min, joint.max);
     q[j] = u(rng);
   }

@@ -1,0 +1,84 @@
+<?xml version="1.0"?>
+<!-- Spherized Denso VM-6083: the paper's five spheres (docs/robot.md) as sphere collision elements. Written by scripts/denso_urdf.py. -->
+<robot name="denso_vm6083">
+  <link name="base_link"/>
+  <link name="link1">
+    <collision name="shoulder">
+      <origin xyz="0.18 0.0 0.475"/>
+      <geometry><sphere radius="0.2"/></geometry>
+    </collision>
+  </link>
+  <link name="link2">
+    <collision name="elbow">
+      <origin xyz="0.385 0.0 0.0"/>
+      <geometry><sphere radius="0.18"/></geometry>
+    </collision>
+  </link>
+  <link name="link3">
+    <collision name="forearm">
+      <origin xyz="-0.1 -0.2225 0.0"/>
+      <geometry><sphere radius="0.1"/></geometry>
+    </collision>
+  </link>
+  <link name="link4"/>
+  <link name="tip">
+    <collision name="nozzle">
+      <origin xyz="0.0 0.0 0.11"/>
+      <geometry><sphere radius="0.044"/></geometry>
+    </collision>
+  </link>
+  <link name="link5">
+    <collision name="wrist">
+      <origin xyz="0.0 0.0 0.0"/>
+      <geometry><sphere radius="0.11"/></geometry>
+    </collision>
+  </link>
+  <link name="link6"/>
+  <joint name="j1" type="revolute">
+    <parent link="base_link"/>
+    <child link="link1"/>
+    <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-2.9670597283903604" upper="2.9670597283903604" effort="100" velocity="3"/>
+  </joint>
+  <joint name="j2" type="revolute">
+    <parent link="link1"/>
+    <child link="link2"/>
+    <origin xyz="0.18 0.0 0.475" rpy="-1.5707963267948966 -1.5707963267948966 0.0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1.5707963267948966" upper="2.356194490192345" effort="100" velocity="3"/>
+  </joint>
+  <joint name="j3" type="revolute">
+    <parent link="link2"/>
+    <child link="link3"/>
+    <origin xyz="0.385 0.0 0.0" rpy="0.0 0.0 1.5707963267948966"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-0.17453292519943295" upper="2.8797932657906435" effort="100" velocity="3"/>
+  </joint>
+  <joint name="j4" type="revolute">
+    <parent link="link3"/>
+    <child link="link4"/>
+    <origin xyz="-0.1 0.0 0.0" rpy="1.5707963267948966 0.0 0.0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-3.2288591161895095" upper="3.2288591161895095" effort="100" velocity="3"/>
+  </joint>
+  <joint name="j5" type="revolute">
+    <parent link="link4"/>
+    <child link="link5"/>
+    <origin xyz="0.0 0.0 0.445" rpy="-1.5707963267948966 0.0 0.0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-2.0943951023931953" upper="2.0943951023931953" effort="100" velocity="3"/>
+  </joint>
+  <joint name="j6" type="revolute">
+    <parent link="link5"/>
+    <child link="link6"/>
+    <origin xyz="0.0 0.0 0.0" rpy="1.5707963267948966 0.0 0.0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" effort="100" velocity="3"/>
+  </joint>
+  <joint name="flange_joint" type="fixed">
+    <parent link="link6"/>
+    <child link="tip"/>
+    <origin xyz="0.0 0.0 0.09" rpy="0.0 0.0 0.0"/>
+  </joint>
+</robot>

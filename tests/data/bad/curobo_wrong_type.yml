@@ -1,0 +1,4 @@
+collision_spheres:
+  link2:
+    - center: [0.0, 0.0, 0.1]
+      radius: large

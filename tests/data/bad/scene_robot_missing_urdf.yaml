@@ -1,0 +1,6 @@
+structure: {boxes: [{name: b, center: [0, 0, 3], half_extents: [0.1, 0.1, 0.1]}]}
+robot:
+  model: urdf
+  urdf: no_such_robot.urdf
+  tip_link: flange
+  spheres: urdf

@@ -1,0 +1,111 @@
+// Generated coverings of boxes, cylinders and spheres: every sampled point of the solid lies in a
+// sphere (brute force over all spheres), a box's spheres reach at most the margin beyond it
+// (checked against the exact box distance), and the coverage check finds gaps it is shown.
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <Eigen/Geometry>
+
+#include "sphereguard/core/error.hpp"
+#include "sphereguard/robot/geometry_spheres.hpp"
+
+namespace sphereguard {
+namespace {
+
+LinkGeometry shape(LinkGeometry::Shape s, std::mt19937& rng, int link = 2) {
+  std::uniform_real_distribution<double> size(0.01, 0.4), u(-1, 1);
+  LinkGeometry g;
+  g.name = "g";
+  g.link_name = "l";
+  g.link = link;
+  g.shape = s;
+  g.X_LG = Eigen::Translation3d(u(rng), u(rng), u(rng)) *
+           Eigen::AngleAxisd(3 * u(rng), Vec3(u(rng), u(rng), u(rng)).normalized());
+  g.size = Vec3(size(rng), size(rng), size(rng));
+  g.radius = size(rng) / 2;
+  g.length = size(rng);
+  return g;
+}
+
+TEST(GenerateSpheres, CoverRandomSolidsAndBoxesBulgeAtMostTheMargin) {
+  std::mt19937 rng(17);
+  for (int trial = 0; trial < 60; ++trial) {
+    const auto kind = static_cast<LinkGeometry::Shape>(trial % 3);  // sphere, box, cylinder
+    const LinkGeometry g = shape(kind, rng);
+    GenerateOptions options;
+    options.margin = trial % 2 == 0 ? 0.02 : 0.05;
+    std::vector<std::string> warnings;
+    const RobotSpheres spheres = generate_geometry_spheres({g}, options, warnings);
+    ASSERT_FALSE(spheres.spheres.empty());
+    // Brute force: points inside and on the solid are in some sphere.
+    for (int s = 0; s < 3000; ++s) {
+      const Vec3 p = sample_geometry(g, s % 2 == 0, rng);
+      bool inside = false;
+      for (const RobotSphere& sphere : spheres.spheres) {
+        EXPECT_EQ(sphere.link, 2);
+        inside = inside || (p - sphere.center_L).norm() <= sphere.radius;
+      }
+      ASSERT_TRUE(inside) << shape_name(kind) << " trial " << trial << " point " << p.transpose();
+    }
+    if (kind == LinkGeometry::Shape::kBox) {
+      // The proven bound: a cell's sphere reaches |h| - min(h) <= margin beyond the box.
+      std::normal_distribution<double> normal;
+      for (const RobotSphere& sphere : spheres.spheres) {
+        for (int s = 0; s < 50; ++s) {
+          const Vec3 p = sphere.center_L +
+                         sphere.radius * Vec3(normal(rng), normal(rng), normal(rng)).normalized();
+          ASSERT_LE(distance_to_geometry(g, p), options.margin + 1e-12);
+        }
+      }
+    }
+    const CoverageReport report = check_geometry_coverage(spheres, {g}, 1000, trial);
+    EXPECT_EQ(report.fraction, 1.0);
+    EXPECT_EQ(report.worst_uncovered, 0.0);
+  }
+}
+
+TEST(CoverageCheck, FindsGapsAndMeasuresThem) {
+  // A 0.4 m box covered by one 0.1 m sphere at its centre: most of it is uncovered, and the worst
+  // point (a corner, 0.2 sqrt(3) from the centre) is 0.2 sqrt(3) - 0.1 outside the sphere.
+  LinkGeometry box;
+  box.name = "box";
+  box.link_name = "l";
+  box.link = 1;
+  box.shape = LinkGeometry::Shape::kBox;
+  box.size = Vec3(0.4, 0.4, 0.4);
+  RobotSpheres one;
+  one.spheres.push_back({"s", 1, Vec3::Zero(), 0.1});
+  const CoverageReport report = check_geometry_coverage(one, {box}, 20000, 3);
+  EXPECT_LT(report.fraction, 0.2);
+  EXPECT_GT(report.worst_uncovered, 0.2);
+  EXPECT_LE(report.worst_uncovered, 0.2 * std::sqrt(3.0) - 0.1 + 1e-12);
+  // A sphere on another link covers nothing of it.
+  one.spheres[0].link = 2;
+  one.spheres[0].radius = 10.0;
+  EXPECT_EQ(check_geometry_coverage(one, {box}, 1000, 3).covered, 0);
+}
+
+TEST(GenerateSpheres, MeshesAreRefusedAndUnattachedGeometryWarns) {
+  std::mt19937 rng(1);
+  LinkGeometry mesh = shape(LinkGeometry::Shape::kMesh, rng);
+  mesh.mesh_filename = "package://arm/meshes/link2.stl";
+  std::vector<std::string> warnings;
+  try {
+    generate_geometry_spheres({mesh}, {}, warnings);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("link2.stl"), std::string::npos) << e.what();
+  }
+  const LinkGeometry loose = shape(LinkGeometry::Shape::kBox, rng, -1);
+  EXPECT_TRUE(generate_geometry_spheres({loose}, {}, warnings).spheres.empty());
+  ASSERT_EQ(warnings.size(), 1u);
+  GenerateOptions tiny;
+  tiny.margin = 1e-5;
+  EXPECT_THROW(generate_geometry_spheres({shape(LinkGeometry::Shape::kBox, rng)}, tiny, warnings),
+               InputError);
+}
+
+}  // namespace
+}  // namespace sphereguard
