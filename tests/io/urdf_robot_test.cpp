@@ -12,6 +12,7 @@
 #include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/io/scene_file.hpp"
 #include "sphereguard/io/urdf_robot.hpp"
+#include "sphereguard/job/bridge_job.hpp"
 #include "sphereguard/kinematics/forward_kinematics.hpp"
 #include "sphereguard/robot/geometry_spheres.hpp"
 
@@ -85,6 +86,20 @@ TEST(UrdfDenso, SphereElementsAreThePaperSpheres) {
   }
   // paper/covering are refused on a URDF model: its link frames are not the DH ones.
   EXPECT_THROW(robot_spheres_for(scene.robot, "paper"), InputError);
+}
+
+TEST(UrdfDenso, ExampleSceneRunsTheDefaultJob) {
+  // The URDF example (same flange poses, the paper's spheres as URDF elements in the paper's
+  // order) must plan the same path as the built-in DH scene.
+  const BridgeRun urdf = run_bridge_job(load_scene_file(kScenes + "urdf_example.yaml"), {});
+  const BridgeRun dh = run_bridge_job(default_scene(), {});
+  ASSERT_TRUE(urdf.track.collision_free);
+  ASSERT_EQ(urdf.track.waypoints.size(), dh.track.waypoints.size());
+  for (std::size_t w = 0; w < dh.track.waypoints.size(); ++w) {
+    ASSERT_TRUE(urdf.track.waypoints[w].solved) << w;
+    EXPECT_LE((urdf.track.waypoints[w].q - dh.track.waypoints[w].q).cwiseAbs().maxCoeff(), 1e-9)
+        << "waypoint " << w;
+  }
 }
 
 TEST(UrdfDenso, CuroboFileIsTheCapsuleCovering) {
