@@ -35,7 +35,8 @@ void append_le32(std::string& bytes, std::uint32_t word) {
 
 // The robot drawn at one waypoint: the skeleton (each joint frame's origin, then along its z axis
 // by the z offset of X_JL (d for a DH joint), then to the next link origin (along the common normal
-// by a for a DH joint)), the joint axes, the nozzle and the sphere centres. null when the waypoint has no usable joint vector.
+// by a for a DH joint)), the joint axes, the nozzle and the sphere centres. null when the waypoint
+// has no usable joint vector.
 nlohmann::json robot_pose(const BridgeRun& run, const Eigen::VectorXd& q, KinematicsData& data,
                           std::vector<Vec3>& centres) {
   const RobotModel& model = run.scene.robot.model;

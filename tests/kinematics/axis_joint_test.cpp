@@ -32,8 +32,13 @@ Eigen::Isometry3d random_origin(std::mt19937& rng) {
 TEST(AxisJoint, IsOriginTimesRotationAboutTheAxis) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> ang(-2 * kPi, 2 * kPi), unit(-1, 1);
-  const Vec3 axes[] = {Vec3::UnitX(),  Vec3::UnitY(),  Vec3::UnitZ(), -Vec3::UnitX(),
-                       -Vec3::UnitY(), -Vec3::UnitZ(), Vec3(1, 1, 0).normalized()};
+  const Vec3 axes[] = {Vec3::UnitX(),
+                       Vec3::UnitY(),
+                       Vec3::UnitZ(),
+                       -Vec3::UnitX(),
+                       -Vec3::UnitY(),
+                       -Vec3::UnitZ(),
+                       Vec3(1, 1, 0).normalized()};
   for (int trial = 0; trial < 200; ++trial) {
     const Vec3 axis = trial < 7 ? axes[trial] : Vec3(unit(rng), unit(rng), unit(rng)).normalized();
     const Eigen::Isometry3d origin = random_origin(rng);

@@ -55,7 +55,8 @@ RobotModel random_axis_chain(std::mt19937& rng) {
         i % 2 == 0 ? fixed_axes[i / 2] : Vec3(unit(rng), unit(rng), unit(rng)).normalized();
     m.joints.push_back(axis_joint(origin, axis, -kPi, kPi, "u" + std::to_string(i), ang(rng)));
   }
-  m.X_WB = Eigen::Translation3d(-0.3, 0.2, 0.1) * Eigen::AngleAxisd(-1.1, Vec3(0.3, 1, -2).normalized());
+  m.X_WB =
+      Eigen::Translation3d(-0.3, 0.2, 0.1) * Eigen::AngleAxisd(-1.1, Vec3(0.3, 1, -2).normalized());
   m.tool.position_F = Vec3(-0.01, 0.04, 0.12);
   m.tool.axis_F = Vec3(-0.3, 0.2, 1.0).normalized();
   return m;

@@ -35,8 +35,8 @@ KinematicsData make_kinematics_data(const RobotModel& model);
 /// The DH transform of one joint at angle q (rad): Rz(q + offset) Tz(d) Tx(a) Rx(alpha).
 Eigen::Isometry3d dh_transform(const DhJoint& joint, double q);
 
-/// Fills data.X_WL, data.X_WJ and data.X_WT for joint angles q (rad). Allocation-free. InputError if
-/// q has the wrong size or a non-finite entry, or data was not made for a model with this many
+/// Fills data.X_WL, data.X_WJ and data.X_WT for joint angles q (rad). Allocation-free. InputError
+/// if q has the wrong size or a non-finite entry, or data was not made for a model with this many
 /// joints.
 void forward_kinematics(const RobotModel& model, const Eigen::VectorXd& q, KinematicsData& data);
 

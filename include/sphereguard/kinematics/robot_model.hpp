@@ -1,8 +1,9 @@
 #pragma once
-// The immutable robot model (Pinocchio's Model): a chain of revolute joints, each a fixed transform,
-// a rotation about the z axis of its joint frame and another fixed transform (standard DH and URDF
-// joints are both of this form), the base pose in the world and the nozzle (tool). Metres and
-// radians; results of algorithms go to a separate KinematicsData (forward_kinematics.hpp).
+// The immutable robot model (Pinocchio's Model): a chain of revolute joints, each a fixed
+// transform, a rotation about the z axis of its joint frame and another fixed transform (standard
+// DH and URDF joints are both of this form), the base pose in the world and the nozzle (tool).
+// Metres and radians; results of algorithms go to a separate KinematicsData
+// (forward_kinematics.hpp).
 #include <string>
 #include <vector>
 
@@ -56,8 +57,8 @@ Joint dh_joint(const DhJoint& dh, std::string name = {});
 
 /// A URDF-style revolute joint: `origin` is the joint's origin in the parent link frame P, `axis`
 /// (unit, in the origin frame) its rotation axis; the child link frame is origin * R(axis, q +
-/// offset). Stored as X_PJ = origin * A, X_JL = A^T with A a rotation taking z to `axis` (A = I when
-/// axis is +z). InputError for a non-finite value or an axis whose norm is not 1 (to 1e-6).
+/// offset). Stored as X_PJ = origin * A, X_JL = A^T with A a rotation taking z to `axis` (A = I
+/// when axis is +z). InputError for a non-finite value or an axis whose norm is not 1 (to 1e-6).
 Joint axis_joint(const Eigen::Isometry3d& origin, const Vec3& axis, double min, double max,
                  std::string name = {}, double offset = 0.0);
 
