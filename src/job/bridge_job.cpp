@@ -10,6 +10,7 @@
 
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/atomic_file.hpp"
+#include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/io/scene_json.hpp"
 
 namespace sphereguard {
@@ -23,30 +24,28 @@ double elapsed_ms(std::chrono::steady_clock::time_point since) {
       .count();
 }
 
-RobotSpheres make_robot_spheres(const RobotModel& model, const std::string& kind) {
-  if (kind == "paper") return paper_spheres(model);
-  if (kind == "covering") return covering_spheres(model, denso_link_capsules());
-  throw InputError("robot spheres: expected 'paper' or 'covering', got '" + kind + "'");
-}
-
 nlohmann::json vec(const Vec3& v) {
   return {v.x(), v.y(), v.z()};
 }
 
-nlohmann::json robot_json(const RobotModel& model, const RobotSpheres& spheres) {
-  nlohmann::json dh = nlohmann::json::array();
-  for (const DhJoint& j : model.joints) {
-    dh.push_back({{"a", j.a},
-                  {"alpha", j.alpha},
-                  {"d", j.d},
-                  {"offset", j.offset},
-                  {"min_deg", j.min * kDeg},
-                  {"max_deg", j.max * kDeg}});
-  }
+// {"position": [x, y, z], "rotation": rows of R} of a rigid transform.
+nlohmann::json pose_json(const Eigen::Isometry3d& X) {
   nlohmann::json rotation = nlohmann::json::array();
   for (int i = 0; i < 3; ++i) {
-    rotation.push_back(
-        {model.X_WB.linear()(i, 0), model.X_WB.linear()(i, 1), model.X_WB.linear()(i, 2)});
+    rotation.push_back({X.linear()(i, 0), X.linear()(i, 1), X.linear()(i, 2)});
+  }
+  return {{"position", vec(X.translation())}, {"rotation", rotation}};
+}
+
+nlohmann::json robot_json(const RobotModel& model, const RobotSpheres& spheres) {
+  nlohmann::json joints = nlohmann::json::array();
+  for (const Joint& j : model.joints) {
+    joints.push_back({{"name", j.name},
+                      {"X_PJ", pose_json(j.X_PJ)},
+                      {"X_JL", pose_json(j.X_JL)},
+                      {"offset", j.offset},
+                      {"min_deg", j.min * kDeg},
+                      {"max_deg", j.max * kDeg}});
   }
   nlohmann::json list = nlohmann::json::array();
   for (const RobotSphere& s : spheres.spheres) {
@@ -54,8 +53,8 @@ nlohmann::json robot_json(const RobotModel& model, const RobotSpheres& spheres) 
         {{"name", s.name}, {"link", s.link}, {"center", vec(s.center_L)}, {"radius", s.radius}});
   }
   return {{"name", model.name},
-          {"base", {{"position", vec(model.X_WB.translation())}, {"rotation", rotation}}},
-          {"dh", dh},
+          {"base", pose_json(model.X_WB)},
+          {"joints", joints},
           {"tool", {{"position", vec(model.tool.position_F)}, {"axis", vec(model.tool.axis_F)}}},
           {"spheres", list}};
 }
@@ -126,7 +125,7 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
   run.scene = scene;
   const std::string kind =
       options.robot_spheres.empty() ? scene.robot.sphere_model : options.robot_spheres;
-  run.spheres = make_robot_spheres(scene.robot.model, kind);
+  run.spheres = robot_spheres_for(scene.robot, kind);
   // The smallest robot sphere sets the environment spacing (DESIGN.md section 2).
   run.scene.env.robot_radius = run.spheres.min_radius();
   auto start = std::chrono::steady_clock::now();
