@@ -4,7 +4,8 @@ target_compile_options(sphereguard_flags INTERFACE -Wall -Wextra -Wpedantic
   # GCC 12 reports -Wrestrict false positives inside std::string concatenation (GCC bug 105329).
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(SPHEREGUARD_SANITIZE)
-  target_compile_options(sphereguard_flags INTERFACE -fsanitize=address,undefined
+  # -O1: the sanitizers' usual level; at -O0 the suite runs several times slower.
+  target_compile_options(sphereguard_flags INTERFACE -O1 -fsanitize=address,undefined
                          -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(sphereguard_flags INTERFACE -fsanitize=address,undefined)
 endif()

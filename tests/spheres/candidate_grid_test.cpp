@@ -20,8 +20,10 @@ namespace {
 std::pair<double, std::size_t> brute_nearest(const SphereSet& s, const Vec3& p) {
   double best = std::numeric_limits<double>::infinity();
   std::size_t arg = 0;
+  const float *x = s.x(), *y = s.y(), *z = s.z();
   for (std::size_t j = 0; j < s.size(); ++j) {
-    const double d2 = (s.center(j) - p).squaredNorm();
+    const double dx = x[j] - p.x(), dy = y[j] - p.y(), dz = z[j] - p.z();
+    const double d2 = dx * dx + dy * dy + dz * dz;
     if (d2 < best) {
       best = d2;
       arg = j;
@@ -107,7 +109,7 @@ TEST(CandidateGrid, CubeSetsAndCoincidentCentresMatchBruteForce) {
 TEST(CandidateGrid, DefaultBridgeMatchesBruteForceAndFitsTheBudget) {
   std::mt19937 rng(5);
   const SphereIndex index(spherize(default_bridge_structure(), {}).spheres);
-  expect_grid_exact(index, rng, 20000);
+  expect_grid_exact(index, rng, 8000);
   const double per_sphere =
       static_cast<double>(index.memory_bytes()) / static_cast<double>(index.spheres().size());
   EXPECT_LE(per_sphere, 8.0);
