@@ -23,6 +23,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(TBB REQUIRED)
+find_package(assimp REQUIRED)  # STL/OBJ/PLY structure meshes (src/io/mesh_file.cpp)
 
 add_subdirectory(src)
 if(SPHEREGUARD_BUILD_APP)

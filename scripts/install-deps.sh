@@ -3,7 +3,7 @@
 set -euo pipefail
 pkgs=(cmake make g++ clang libclang-rt-14-dev clang-format pkg-config
       libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
-      libgtest-dev libgmock-dev libbenchmark-dev libtbb-dev libfcl-dev
+      libgtest-dev libgmock-dev libbenchmark-dev libtbb-dev libfcl-dev libassimp-dev
       chromium)  # chromium: the report's browser test (tests/report/browser_test.mjs)
 missing=()
 for p in "${pkgs[@]}"; do

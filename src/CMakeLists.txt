@@ -4,6 +4,7 @@ add_library(sphereguard
   geometry/box.cpp
   geometry/structure.cpp
   geometry/bridge.cpp
+  geometry/triangle_mesh.cpp
   spheres/sphere_set.cpp
   spheres/sphere_index.cpp
   query/queries.cpp
@@ -13,7 +14,6 @@ add_library(sphereguard
   spherize/coverage.cpp
   spherize/certificate.cpp
   spherize/spherize.cpp
-  surface/triangle_mesh.cpp
   surface/virtual_surface.cpp
   surface/mesh_io.cpp
   io/atomic_file.cpp
@@ -58,3 +58,10 @@ target_sources(sphereguard PRIVATE
   report/report_data.cpp
   report/html_report.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp)
+# structure meshes (issue 6): STL/OBJ/PLY read with assimp, spherized with a measured certificate
+target_sources(sphereguard PRIVATE
+  io/mesh_file.cpp
+  spherize/mesh_regions.cpp
+  spherize/mesh_coverage.cpp
+  spherize/mesh_spherize.cpp)
+target_link_libraries(sphereguard PRIVATE assimp::assimp)

@@ -66,3 +66,5 @@ if(NOT SPHEREGUARD_SANITIZE)
   set_tests_properties(report_browser_default report_browser_plate_scene report_browser_no_webgl
                        PROPERTIES TIMEOUT 150 RESOURCE_LOCK chromium)
 endif()
+# structure meshes (issue 6): reader, spherize on meshes
+sphereguard_add_test(mesh_test spherize/mesh_spherize_test.cpp)

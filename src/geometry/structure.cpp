@@ -45,7 +45,7 @@ void add_plate(Structure& structure, const PlateSpec& spec) {
 }
 
 std::pair<Vec3, Vec3> structure_bounds(const Structure& structure) {
-  if (structure.boxes.empty()) return {Vec3::Zero(), Vec3::Zero()};
+  if (structure.boxes.empty() && structure.meshes.empty()) return {Vec3::Zero(), Vec3::Zero()};
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
   Vec3 hi = -lo;
   for (const Box& box : structure.boxes) {
@@ -54,6 +54,13 @@ std::pair<Vec3, Vec3> structure_bounds(const Structure& structure) {
     lo = lo.cwiseMin(box.center - reach);
     hi = hi.cwiseMax(box.center + reach);
   }
+  for (const MeshSolid& solid : structure.meshes) {
+    if (solid.mesh.vertices.empty()) continue;
+    const auto [mesh_lo, mesh_hi] = mesh_bounds(solid.mesh);
+    lo = lo.cwiseMin(mesh_lo);
+    hi = hi.cwiseMax(mesh_hi);
+  }
+  if (!(lo.array() <= hi.array()).all()) return {Vec3::Zero(), Vec3::Zero()};  // no vertices
   return {lo, hi};
 }
 

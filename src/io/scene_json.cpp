@@ -19,7 +19,19 @@ nlohmann::json structure_to_json(const Structure& structure) {
          {"half_extents", {box.half_extents.x(), box.half_extents.y(), box.half_extents.z()}},
          {"rotation", rotation}});
   }
-  return {{"boxes", boxes}};
+  nlohmann::json meshes = nlohmann::json::array();
+  for (const MeshSolid& solid : structure.meshes) {
+    // A summary only: the triangles themselves can number millions.
+    const auto [lo, hi] = mesh_bounds(solid.mesh);
+    meshes.push_back({{"name", solid.name},
+                      {"vertex_count", solid.mesh.vertices.size()},
+                      {"triangle_count", solid.mesh.triangles.size()},
+                      {"bounds_min", {lo.x(), lo.y(), lo.z()}},
+                      {"bounds_max", {hi.x(), hi.y(), hi.z()}}});
+  }
+  nlohmann::json out = {{"boxes", boxes}};
+  if (!meshes.empty()) out["meshes"] = meshes;
+  return out;
 }
 
 nlohmann::json scene_to_json(const Structure& structure, const SphereSet& spheres,

@@ -3,7 +3,7 @@
 // surface lies on one environment sphere (the nearest), so vertices are clustered per sphere by
 // direction (cube-map cells on that sphere), never across spheres or across a thin shell.
 #include "sphereguard/spheres/sphere_index.hpp"
-#include "sphereguard/surface/triangle_mesh.hpp"
+#include "sphereguard/geometry/triangle_mesh.hpp"
 
 namespace sphereguard::internal {
 

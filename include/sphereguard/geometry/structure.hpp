@@ -1,15 +1,24 @@
 #pragma once
-// A structure: the solid union of boxes (plates, I-beams, decks) that the robot must not touch.
+// A structure: the solid union of boxes (plates, I-beams, decks) and triangle meshes that the robot
+// must not touch.
 #include <string>
 #include <vector>
 
 #include "sphereguard/geometry/box.hpp"
+#include "sphereguard/geometry/triangle_mesh.hpp"
 
 namespace sphereguard {
 
-/// The solid structure, as the union of its boxes (world frame, metres).
+/// A named triangle-mesh surface of the structure (vertices in W, metres).
+struct MeshSolid {
+  std::string name;   ///< Label used in outputs and certificates.
+  TriangleMesh mesh;  ///< World-frame surface; closed meshes bound a solid, open ones a sheet.
+};
+
+/// The solid structure, as the union of its boxes and meshes (world frame, metres).
 struct Structure {
   std::vector<Box> boxes;
+  std::vector<MeshSolid> meshes;
 };
 
 /// I-beam along its local x axis; `bottom_center` is the centre of the bottom flange's bottom face.

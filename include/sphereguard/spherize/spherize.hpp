@@ -1,5 +1,6 @@
 #pragma once
-// Environment spheres for polyhedral structures: hex or square lattices on the exposed faces.
+// Environment spheres for polyhedral structures: hex or square lattices on the exposed faces of
+// boxes and on the faces of triangle meshes.
 #include "sphereguard/geometry/structure.hpp"
 #include "sphereguard/spheres/sphere_set.hpp"
 #include "sphereguard/spherize/certificate.hpp"
@@ -25,7 +26,8 @@ struct SpherizeResult {
 };
 
 /// Covers every exposed face of the structure with a closed lattice (corners and edges included),
-/// merges centres shared by neighbouring faces, and measures the certificate on the float centres.
+/// merges centres shared by neighbouring faces, covers every mesh (coplanar triangles merged into
+/// faces; docs/safety.md, "Meshes"), and measures one certificate on the float centres.
 /// InputError for bad parameters; the result may be unsafe (certificate.safe == false).
 SpherizeResult spherize(const Structure& structure, const SpherizeOptions& options);
 

@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <string>
 
-#include "sphereguard/surface/triangle_mesh.hpp"
+#include "sphereguard/geometry/triangle_mesh.hpp"
 
 namespace sphereguard {
 

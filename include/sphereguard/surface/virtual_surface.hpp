@@ -8,7 +8,7 @@
 
 #include "sphereguard/core/types.hpp"
 #include "sphereguard/spheres/sphere_set.hpp"
-#include "sphereguard/surface/triangle_mesh.hpp"
+#include "sphereguard/geometry/triangle_mesh.hpp"
 
 namespace sphereguard {
 

@@ -1,0 +1,43 @@
+#pragma once
+// Indexed triangle meshes: structure surfaces read from mesh files and the exported virtual
+// surface.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sphereguard/core/types.hpp"
+
+namespace sphereguard {
+
+/// An indexed triangle mesh in the world frame (m); every triangle is counter-clockwise seen
+/// from outside, so its right-hand normal points outward.
+struct TriangleMesh {
+  std::vector<Vec3> vertices;  ///< vertex positions p_WV (m, world frame)
+  std::vector<std::array<std::uint32_t, 3>>
+      triangles;  ///< indices into `vertices`, CCW from outside
+
+  bool empty() const noexcept { return triangles.empty(); }
+};
+
+/// Sum of the triangle areas (m^2).
+double mesh_area(const TriangleMesh& mesh);
+
+/// Enclosed volume by the divergence theorem (m^3): exact for a closed mesh, positive when the
+/// triangles face outward; meaningless for an open mesh.
+double mesh_volume(const TriangleMesh& mesh);
+
+/// Axis-aligned bounds of the vertices: {min, max} (m); zero box when there are none.
+std::pair<Vec3, Vec3> mesh_bounds(const TriangleMesh& mesh);
+
+/// Throws InputError (prefixed by `where`) unless the mesh has at least one triangle, finite
+/// vertices, indices in range and no triangle of zero area (a repeated or collinear vertex).
+void validate_mesh(const TriangleMesh& mesh, const std::string& where);
+
+/// Applies p_W = rotation * (scale * p_M) + translation to every vertex (m; scale > 0). A negative
+/// determinant is not allowed, so the triangles keep their orientation.
+void transform_mesh(TriangleMesh& mesh, const Mat3& rotation, const Vec3& translation,
+                    double scale);
+
+}  // namespace sphereguard

@@ -1,0 +1,186 @@
+#include "sphereguard/io/mesh_file.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <unordered_map>
+
+#include <assimp/config.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <assimp/Importer.hpp>
+
+#include "sphereguard/core/error.hpp"
+
+namespace sphereguard {
+
+namespace {
+
+constexpr std::size_t kStlHeader = 84, kStlFacet = 50;  // binary STL: header + count, per facet
+constexpr std::size_t kMaxTriangles = std::size_t{1} << 28;  // 268 M: far beyond any structure
+
+const char* hint_for(MeshFileFormat format) {
+  switch (format) {
+    case MeshFileFormat::kStl:
+      return "stl";
+    case MeshFileFormat::kObj:
+      return "obj";
+    case MeshFileFormat::kPly:
+      return "ply";
+  }
+  return "";
+}
+
+// ASCII STL starts with "solid" (after blanks); a binary file may too, so the size decides: a
+// binary STL is exactly 84 + 50 n bytes for the n triangles its header declares.
+bool looks_binary_stl(std::string_view bytes) {
+  std::size_t i = 0;
+  while (i < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[i]))) ++i;
+  if (bytes.substr(i, 5) != "solid") return true;
+  if (bytes.size() < kStlHeader) return false;
+  std::uint32_t count = 0;
+  std::memcpy(&count, bytes.data() + 80, 4);
+  return bytes.size() == kStlHeader + kStlFacet * std::size_t{count};
+}
+
+// Our own checks of the binary STL layout: assimp's messages for these cases are terse.
+void check_binary_stl(std::string_view bytes, const std::string& source) {
+  if (bytes.size() < kStlHeader) {
+    throw InputError(source + ": truncated binary STL: " + std::to_string(bytes.size()) +
+                     " bytes, expected at least 84 (80-byte header and triangle count)");
+  }
+  std::uint32_t count = 0;
+  std::memcpy(&count, bytes.data() + 80, 4);  // little-endian on every supported target
+  if (count == 0) throw InputError(source + ": binary STL declares 0 triangles (empty mesh)");
+  if (count > kMaxTriangles) {
+    throw InputError(source + ": binary STL declares " + std::to_string(count) +
+                     " triangles, expected at most " + std::to_string(kMaxTriangles));
+  }
+  const std::size_t expected = kStlHeader + kStlFacet * std::size_t{count};
+  if (bytes.size() < expected) {
+    throw InputError(source + ": truncated binary STL: the header declares " +
+                     std::to_string(count) + " triangles (" + std::to_string(expected) +
+                     " bytes), the file has " + std::to_string(bytes.size()) + " bytes");
+  }
+}
+
+// Exact-position vertex welding across all of assimp's meshes (it joins within one mesh only).
+class Welder {
+ public:
+  std::uint32_t add(const aiVector3D& p, TriangleMesh& mesh) {
+    const Key key{p.x, p.y, p.z};
+    const auto [it, inserted] =
+        index_.try_emplace(key, static_cast<std::uint32_t>(mesh.vertices.size()));
+    if (inserted) mesh.vertices.emplace_back(p.x, p.y, p.z);
+    return it->second;
+  }
+
+ private:
+  struct Key {
+    float x, y, z;
+    bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
+  };
+  struct Hash {
+    std::size_t operator()(const Key& k) const {
+      std::uint32_t b[3];
+      std::memcpy(b, &k, sizeof b);
+      std::uint64_t h = b[0];
+      h = h * 0x9e3779b97f4a7c15ULL ^ b[1];
+      h = h * 0x9e3779b97f4a7c15ULL ^ b[2];
+      return static_cast<std::size_t>(h ^ (h >> 29));
+    }
+  };
+  std::unordered_map<Key, std::uint32_t, Hash> index_;
+};
+
+}  // namespace
+
+MeshFileFormat mesh_file_format_for(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".stl") return MeshFileFormat::kStl;
+  if (ext == ".obj") return MeshFileFormat::kObj;
+  if (ext == ".ply") return MeshFileFormat::kPly;
+  throw InputError(path.string() + ": unknown mesh format '" + path.extension().string() +
+                   "' (expected the extension .stl, .obj or .ply)");
+}
+
+TriangleMesh parse_mesh(std::string_view bytes, MeshFileFormat format, const std::string& source) {
+  if (bytes.empty()) throw InputError(source + ": empty file (expected a mesh)");
+  if (format == MeshFileFormat::kStl && looks_binary_stl(bytes)) check_binary_stl(bytes, source);
+
+  Assimp::Importer importer;
+  // Points and lines are dropped; degenerate triangles (repeated vertices) are removed.
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  importer.SetPropertyBool(AI_CONFIG_PP_FD_REMOVE, true);
+  const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                         aiProcess_FindDegenerates | aiProcess_SortByPType |
+                         aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure;
+  const aiScene* scene =
+      importer.ReadFileFromMemory(bytes.data(), bytes.size(), flags, hint_for(format));
+  if (scene == nullptr) {
+    throw InputError(source + ": cannot read the " + std::string(hint_for(format)) +
+                     " mesh: " + importer.GetErrorString());
+  }
+
+  TriangleMesh mesh;
+  Welder welder;
+  std::size_t skipped = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* part = scene->mMeshes[m];
+    for (unsigned v = 0; v < part->mNumVertices; ++v) {
+      const aiVector3D& p = part->mVertices[v];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+        throw InputError(source + ": vertex " + std::to_string(v) + " of mesh " +
+                         std::to_string(m) + " has a non-finite coordinate (NaN or infinite; " +
+                         "expected finite metres)");
+      }
+    }
+    for (unsigned f = 0; f < part->mNumFaces; ++f) {
+      const aiFace& face = part->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines: not surface
+      std::array<std::uint32_t, 3> t{};
+      for (int k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= part->mNumVertices) {
+          throw InputError(source + ": face " + std::to_string(f) + " has vertex index " +
+                           std::to_string(face.mIndices[k]) + ", expected < " +
+                           std::to_string(part->mNumVertices));
+        }
+        t[k] = welder.add(part->mVertices[face.mIndices[k]], mesh);
+      }
+      const Vec3& a = mesh.vertices[t[0]];
+      const double twice_area = (mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a).norm();
+      if (!(twice_area > 0.0)) {
+        ++skipped;  // repeated or collinear vertices: a line, not a surface
+        continue;
+      }
+      mesh.triangles.push_back(t);
+      if (mesh.triangles.size() > kMaxTriangles) {
+        throw InputError(source + ": more than " + std::to_string(kMaxTriangles) +
+                         " triangles (expected at most that many)");
+      }
+    }
+  }
+  if (mesh.triangles.empty()) {
+    throw InputError(source + ": no triangle with a non-zero area (" + std::to_string(skipped) +
+                     " degenerate ones skipped); expected a surface mesh");
+  }
+  validate_mesh(mesh, source);
+  return mesh;
+}
+
+TriangleMesh read_mesh_file(const std::filesystem::path& path) {
+  const MeshFileFormat format = mesh_file_format_for(path);
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(path.string() + ": cannot open mesh file");
+  std::ostringstream bytes;
+  bytes << file.rdbuf();
+  return parse_mesh(bytes.str(), format, path.string());
+}
+
+}  // namespace sphereguard

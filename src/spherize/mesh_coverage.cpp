@@ -1,0 +1,291 @@
+#include "spherize/mesh_coverage.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace sphereguard::internal {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kMaxFaceDepth = 24, kMaxEdgeDepth = 40;
+
+// Clearance bound from D^2 (squared bound on the distance from the point to the centre along the
+// surface) and Z (bound on the centre's offset along the normal): a robot sphere that touches the
+// centre's sphere nowhere has h >= sqrt((R + r)^2 - D^2) - Z above the surface.
+inline double bound(double d2, double z, const BoundParams& p) {
+  const double outer = p.env_radius + p.robot_radius;
+  const double h2 = outer * outer - d2;
+  const double h = h2 > 0.0 ? std::sqrt(h2) - z : 0.0;
+  return std::max(h, 0.0) - p.robot_radius;
+}
+
+// Per-centre sample values at the piece corners and the piece bound, for up to three corners.
+// Without any centre in reach the bound is -r: a robot sphere can touch the surface.
+struct PieceEval {
+  double lower = 0.0;     // max over centres (and bound kinds) of the piece bound
+  double covering = 0.0;  // D and Z of the best centre
+  double off = 0.0;
+  double corner[3] = {0.0, 0.0, 0.0};  // max over centres of each corner's point bound
+};
+
+// terms(kind, e, q, d2, z) gives bound kind `kind` < kinds for centre e at point q.
+template <int N, class Terms>
+PieceEval evaluate(const Vec3 (&corners)[N], const std::vector<Vec3>& centres, int kinds,
+                   const BoundParams& params, Terms&& terms) {
+  PieceEval out;
+  out.lower = -params.robot_radius;
+  out.covering = params.reach();
+  for (int k = 0; k < N; ++k) out.corner[k] = -params.robot_radius;
+  for (const Vec3& e : centres) {
+    for (int kind = 0; kind < kinds; ++kind) {
+      double d2_max = 0.0, z_max = 0.0;
+      for (int k = 0; k < N; ++k) {
+        double d2, z;
+        terms(kind, e, corners[k], d2, z);
+        out.corner[k] = std::max(out.corner[k], bound(d2, z, params));
+        d2_max = std::max(d2_max, d2);
+        z_max = std::max(z_max, z);
+      }
+      const double value = bound(d2_max, z_max, params);
+      if (value > out.lower) {
+        out.lower = value;
+        out.covering = std::sqrt(d2_max);
+        out.off = z_max;
+      }
+    }
+  }
+  return out;
+}
+
+// Depth-first branch and bound over sub-pieces of N corners; split(piece, emit) makes them.
+// Each piece keeps the centres that can matter to it: those within reach of its corners' ball.
+template <int N, class Terms, class Split>
+FeatureResult branch_and_bound(const Vec3 (&root)[N], int max_depth,
+                               const std::vector<Vec3>& centres, int kinds,
+                               const BoundParams& params, double& upper, Terms&& terms,
+                               Split&& split) {
+  struct Piece {
+    Vec3 p[N];
+    int depth;
+    std::size_t list;  // index into `lists`
+  };
+  const double reach = params.reach();
+  std::vector<std::vector<Vec3>> lists(1, centres);
+  std::vector<std::size_t> free_lists;
+  FeatureResult result;
+  result.clearance = kInf;
+  std::vector<Piece> stack;
+  Piece first;
+  for (int k = 0; k < N; ++k) first.p[k] = root[k];
+  first.depth = 0;
+  first.list = 0;
+  stack.push_back(first);
+  std::vector<int> users(1, 1);  // pieces on the stack per list
+  double local_upper = kInf;
+  auto release = [&](std::size_t list) {
+    if (--users[list] == 0 && list != 0) {
+      lists[list].clear();
+      free_lists.push_back(list);
+    }
+  };
+  while (!stack.empty()) {
+    const Piece piece = stack.back();
+    stack.pop_back();
+    const std::vector<Vec3>& mine = lists[piece.list];
+    const PieceEval eval = evaluate(piece.p, mine, kinds, params, terms);
+    for (int k = 0; k < N; ++k) {
+      if (params.stop_at_failure && eval.corner[k] < params.target) {
+        result.failing = piece.p[k];
+        result.clearance = std::min(result.clearance, eval.corner[k]);
+        return result;  // the caller adds a centre and measures again
+      }
+      local_upper = std::min(local_upper, eval.corner[k]);
+    }
+    const double accept_at = std::min(std::min(upper, local_upper) - params.tolerance,
+                                      params.target + params.good_enough);
+    if (eval.lower >= accept_at || piece.depth >= max_depth) {
+      if (eval.lower < result.clearance) {
+        result.clearance = eval.lower;
+        result.covering = eval.covering;
+        result.off = eval.off;
+      }
+      release(piece.list);
+      continue;
+    }
+    split(piece.p, [&](const Vec3(&child)[N]) {
+      Piece c;
+      for (int k = 0; k < N; ++k) c.p[k] = child[k];
+      c.depth = piece.depth + 1;
+      c.list = piece.list;
+      if (lists[piece.list].size() > 16) {
+        // Centres farther than reach from every point of the child cannot help it.
+        Vec3 centre = Vec3::Zero();
+        for (int k = 0; k < N; ++k) centre += child[k] / N;
+        double radius = 0.0;
+        for (int k = 0; k < N; ++k) radius = std::max(radius, (child[k] - centre).norm());
+        std::size_t slot;
+        if (free_lists.empty()) {
+          slot = lists.size();
+          lists.emplace_back();
+          users.push_back(0);
+        } else {
+          slot = free_lists.back();
+          free_lists.pop_back();
+        }
+        const double r2 = (reach + radius) * (reach + radius);
+        for (const Vec3& e : lists[piece.list]) {
+          if ((e - centre).squaredNorm() <= r2) lists[slot].push_back(e);
+        }
+        c.list = slot;
+      }
+      ++users[c.list];
+      stack.push_back(c);
+    });
+    release(piece.list);
+  }
+  upper = std::min(upper, local_upper);
+  return result;
+}
+
+}  // namespace
+
+double BoundParams::reach() const {
+  // A centre helps only if D < R + r and Z < R, so |d| < sqrt((R + r)^2 + R^2).
+  const double outer = env_radius + robot_radius;
+  return std::sqrt(outer * outer + env_radius * env_radius);
+}
+
+CentreGrid::CentreGrid(const Vec3& lo, const Vec3& hi, double cell) : lo_(lo) {
+  const Vec3 extent = (hi - lo).cwiseMax(0.0);
+  cell_ = std::max({cell, extent.maxCoeff() / 256.0, 1e-9});
+  for (int k = 0; k < 3; ++k) n_[k] = std::max(1, static_cast<int>(extent[k] / cell_) + 1);
+  cells_.resize(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]);
+}
+
+std::size_t CentreGrid::cell_index(const Vec3& p) const {
+  int c[3];
+  for (int k = 0; k < 3; ++k) {
+    const double x = std::floor((p[k] - lo_[k]) / cell_);
+    c[k] = x < 0.0 ? 0 : x >= n_[k] ? n_[k] - 1 : static_cast<int>(x);
+  }
+  return (static_cast<std::size_t>(c[2]) * n_[1] + c[1]) * n_[0] + c[0];
+}
+
+void CentreGrid::insert(const Vec3& p) {
+  cells_[cell_index(p)].push_back(static_cast<std::uint32_t>(points_.size()));
+  points_.push_back(p);
+}
+
+void CentreGrid::gather(const Vec3& p, double radius, std::vector<Vec3>& out) const {
+  int lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) {
+    const double a = std::floor((p[k] - radius - lo_[k]) / cell_);
+    const double b = std::floor((p[k] + radius - lo_[k]) / cell_);
+    lo[k] = a < 0.0 ? 0 : a >= n_[k] ? n_[k] - 1 : static_cast<int>(a);
+    hi[k] = b < 0.0 ? 0 : b >= n_[k] ? n_[k] - 1 : static_cast<int>(b);
+  }
+  const double r2 = radius * radius;
+  for (int z = lo[2]; z <= hi[2]; ++z) {
+    for (int y = lo[1]; y <= hi[1]; ++y) {
+      for (int x = lo[0]; x <= hi[0]; ++x) {
+        for (const std::uint32_t i :
+             cells_[(static_cast<std::size_t>(z) * n_[1] + y) * n_[0] + x]) {
+          if ((points_[i] - p).squaredNorm() <= r2) out.push_back(points_[i]);
+        }
+      }
+    }
+  }
+}
+
+FeatureResult measure_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n,
+                               const std::vector<Vec3>& centres, const BoundParams& params,
+                               double& upper) {
+  // A nearest point inside the face has p - q along n: D = in-plane distance, Z = |n . d|.
+  auto terms = [&n](int, const Vec3& e, const Vec3& q, double& d2, double& z) {
+    const Vec3 d = e - q;
+    const double along = n.dot(d);
+    z = std::abs(along);
+    d2 = std::max(d.squaredNorm() - along * along, 0.0);
+  };
+  auto split = [](const Vec3(&t)[3], auto&& emit) {
+    const Vec3 ab = 0.5 * (t[0] + t[1]), bc = 0.5 * (t[1] + t[2]), ca = 0.5 * (t[2] + t[0]);
+    const Vec3 c0[3] = {t[0], ab, ca}, c1[3] = {ab, t[1], bc}, c2[3] = {ca, bc, t[2]},
+               c3[3] = {ab, bc, ca};
+    emit(c0), emit(c1), emit(c2), emit(c3);
+  };
+  const Vec3 root[3] = {a, b, c};
+  return branch_and_bound(root, kMaxFaceDepth, centres, 1, params, upper, terms, split);
+}
+
+FeatureResult measure_edge(const Vec3& p0, const Vec3& p1, const NormalCap& cap,
+                           const std::vector<Vec3>& centres, const BoundParams& params,
+                           double& upper) {
+  const Vec3 t = (p1 - p0).normalized();
+  const Vec3 side = cap.axis.cross(t);  // b: in the cap's plane, across the edge
+  const double st = cap.sin_theta;
+  // Two bounds, the better one per centre and piece (kind 0, 1). Line: p - q is normal to the
+  // edge, so with the centre split into `along` the edge and `off` it, D = along and Z = off.
+  // Cap: p - q = h n with n in the cap (n normal to the edge, within theta of +-a); with
+  // b = a x t, Z = |a.d| + sin(theta) |b.d| and D^2 = (t.d)^2 + (sin(theta) |a.d| + |b.d|)^2.
+  auto terms = [&](int kind, const Vec3& e, const Vec3& q, double& d2, double& z) {
+    const Vec3 d = e - q;
+    const double along = t.dot(d);
+    if (kind == 0) {
+      d2 = along * along;
+      z = std::sqrt(std::max(d.squaredNorm() - along * along, 0.0));
+      return;
+    }
+    const double A = std::abs(cap.axis.dot(d)), B = std::abs(side.dot(d));
+    const double across = st * A + B;
+    d2 = along * along + across * across;
+    z = A + st * B;
+  };
+  auto split = [](const Vec3(&s)[2], auto&& emit) {
+    const Vec3 m = 0.5 * (s[0] + s[1]);
+    const Vec3 c0[2] = {s[0], m}, c1[2] = {m, s[1]};
+    emit(c0), emit(c1);
+  };
+  const Vec3 root[2] = {p0, p1};
+  return branch_and_bound(root, kMaxEdgeDepth, centres, cap.valid ? 2 : 1, params, upper, terms,
+                          split);
+}
+
+FeatureResult measure_vertex(const Vec3& p, const NormalCap& cap, const VertexLine& line,
+                             const std::vector<Vec3>& centres, const BoundParams& params,
+                             double& upper) {
+  FeatureResult result;
+  result.clearance = -params.robot_radius;  // no centre in reach: the surface can be touched
+  result.covering = params.reach();
+  for (const Vec3& e : centres) {
+    const Vec3 d = e - p;
+    // The nearest point is the vertex itself: |p_robot - v| >= R + r - |d|.
+    double value = params.env_radius - d.norm(), covering = d.norm(), off = 0.0;
+    if (cap.valid) {
+      const double A = std::abs(cap.axis.dot(d));
+      const double flat = std::sqrt(std::max(d.squaredNorm() - A * A, 0.0));
+      const double z = A + cap.sin_theta * flat, across = cap.sin_theta * A + flat;
+      const double capped = bound(across * across, z, params);
+      if (capped > value) value = capped, covering = across, off = z;
+    }
+    if (line.valid) {
+      // |n . t| <= slack: D = along the line, Z = off the line + slack * along.
+      const double along = std::abs(line.t.dot(d));
+      const double away = std::sqrt(std::max(d.squaredNorm() - along * along, 0.0));
+      const double z = away + line.slack * along;
+      const double lined = bound(along * along, z, params);
+      if (lined > value) value = lined, covering = along, off = z;
+    }
+    if (value > result.clearance) {
+      result.clearance = value;
+      result.covering = covering;
+      result.off = off;
+    }
+  }
+  if (params.stop_at_failure && result.clearance < params.target) result.failing = p;
+  upper = std::min(upper, result.clearance);
+  return result;
+}
+
+}  // namespace sphereguard::internal

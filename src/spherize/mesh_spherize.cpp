@@ -1,0 +1,503 @@
+#include "spherize/mesh_spherize.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <string>
+
+#include "sphereguard/core/error.hpp"
+#include "spherize/mesh_coverage.hpp"
+
+namespace sphereguard::internal {
+
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kSharpSin = 0.17364817766693033;  // sin(10 deg): sharper features get centres
+constexpr int kMaxRefineRounds = 64;
+
+enum class RegionKind : std::uint8_t { kSmall, kRect, kPolygon };
+enum class ElementType : std::uint8_t { kTriangle, kEdge, kVertex };
+
+// One certificate entry: a planar face (with its inner edges and vertices) or an aggregate.
+struct Entry {
+  std::string label;
+  ElementType list = ElementType::kTriangle;  // which certificate list it goes to
+  double upper = kInf;                        // smallest sampled clearance (branch and bound)
+  double clearance = kInf, covering = 0.0, off = 0.0;
+  std::size_t count = 0, worst = 0;
+  ElementType worst_type = ElementType::kTriangle;
+  std::uint32_t mesh = 0;
+};
+
+struct MeshWork {
+  const MeshSolid* solid = nullptr;
+  MeshTopology topo;
+  std::vector<MeshRegion> regions;
+  std::vector<std::uint32_t> region_of;
+  std::vector<RegionKind> kind;
+  std::vector<NormalCap> vertex_caps;
+  std::vector<char> covered_vertex;  // on a rectangle or polygon face: it places their centres
+  std::vector<std::uint32_t> tri_entry, edge_entry, vertex_entry;
+  std::vector<double> tri_clear, edge_clear, vertex_clear;
+};
+
+struct Element {
+  std::uint32_t mesh, index;
+  ElementType type;
+};
+
+std::string format_length(double metres) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3f", metres);
+  return buffer;
+}
+
+// Points along a polyline through `points` (closed if `closed`), at every corner (turn above
+// `corner_sin`) and evenly between corners with steps <= step.
+void sample_polyline(const std::vector<Vec3>& points, bool closed, double step, double corner_sin,
+                     std::vector<Vec3>& out) {
+  const std::size_t n = points.size();
+  if (n == 0) return;
+  std::vector<std::size_t> corners;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!closed && (i == 0 || i + 1 == n)) {
+      corners.push_back(i);
+      continue;
+    }
+    const Vec3 a = (points[i] - points[(i + n - 1) % n]).normalized();
+    const Vec3 b = (points[(i + 1) % n] - points[i]).normalized();
+    if (a.cross(b).norm() > corner_sin || a.dot(b) < 0.0) corners.push_back(i);
+  }
+  if (corners.empty()) corners.push_back(0);
+  const std::size_t runs = closed ? corners.size() : corners.size() - 1;
+  for (std::size_t c = 0; c < runs; ++c) {
+    const std::size_t from = corners[c], to = corners[(c + 1) % corners.size()];
+    std::vector<Vec3> run = {points[from]};
+    for (std::size_t i = (from + 1) % n;; i = (i + 1) % n) {
+      run.push_back(points[i]);
+      if (i == to) break;
+    }
+    double length = 0.0;
+    for (std::size_t i = 1; i < run.size(); ++i) length += (run[i] - run[i - 1]).norm();
+    const int pieces = std::max(1, static_cast<int>(std::ceil(length / step - 1e-9)));
+    out.push_back(run.front());
+    double travelled = 0.0;
+    std::size_t seg = 1;
+    for (int k = 1; k < pieces; ++k) {
+      const double at = length * k / pieces;
+      while (seg + 1 < run.size() && travelled + (run[seg] - run[seg - 1]).norm() < at) {
+        travelled += (run[seg] - run[seg - 1]).norm();
+        ++seg;
+      }
+      const double piece = (run[seg] - run[seg - 1]).norm();
+      const double f = piece > 0.0 ? std::clamp((at - travelled) / piece, 0.0, 1.0) : 0.0;
+      out.push_back(run[seg - 1] + f * (run[seg] - run[seg - 1]));
+    }
+    if (!closed && c + 1 == runs) out.push_back(run.back());
+  }
+}
+
+double segment_distance_2d(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+// A planar face that is not a union of rectangles: points along its boundary loops and a
+// lattice in its interior, kept away from the boundary.
+void place_polygon(const TriangleMesh& mesh, const MeshRegion& region, const MeshSpherizeParams& p,
+                   CentreMerger& merger) {
+  const double spacing = p.face_spacing;
+  std::vector<Vec3> boundary;
+  for (const auto& loop : region.loops) {
+    std::vector<Vec3> points;
+    for (const std::uint32_t w : loop) points.push_back(mesh.vertices[w]);
+    sample_polyline(points, true, spacing, kSharpSin, boundary);
+  }
+  for (const Vec3& q : boundary) merger.add(q, true);
+  const bool hex = p.lattice.layout == Layout::kHex;
+  const double row = hex ? spacing * std::sqrt(3.0) / 2.0 : spacing;
+  const double keep_off = 0.35 * spacing;
+  for (int j = 0;; ++j) {
+    const double b = region.lo.y() + keep_off + j * row;
+    if (b > region.hi.y() - keep_off) break;
+    const double shift = hex && (j % 2 == 1) ? 0.5 * spacing : 0.0;
+    for (int i = 0;; ++i) {
+      const double a = region.lo.x() + keep_off + shift + i * spacing;
+      if (a > region.hi.x() - keep_off) break;
+      const Vec2 ab(a, b);
+      if (!region_contains(mesh, region, ab)) continue;
+      double nearest = kInf;
+      for (const auto& loop : region.loops) {
+        for (std::size_t k = 0; k < loop.size() && nearest >= keep_off; ++k) {
+          nearest = std::min(
+              nearest,
+              segment_distance_2d(ab, region.coords(mesh.vertices[loop[k]]),
+                                  region.coords(mesh.vertices[loop[(k + 1) % loop.size()]])));
+        }
+      }
+      if (nearest >= keep_off) merger.add(region.point(a, b), false);
+    }
+  }
+}
+
+class Spherizer {
+ public:
+  Spherizer(const std::vector<MeshSolid>& meshes, const MeshSpherizeParams& params,
+            CentreMerger& merger, SphereSet& spheres, SafetyCertificate& cert)
+      : meshes_(meshes), params_(params), merger_(merger), spheres_(spheres), cert_(cert) {
+    bounds_.env_radius = cert.env_radius;
+    bounds_.robot_radius = cert.robot_radius;
+    bounds_.target = params.target_clearance;
+  }
+
+  void run() {
+    work_.resize(meshes_.size());
+    for (std::size_t m = 0; m < meshes_.size(); ++m) analyse(m);
+    for (std::size_t m = 0; m < meshes_.size(); ++m) place_faces(m);
+    make_grid();
+    for (std::size_t m = 0; m < meshes_.size(); ++m) place_rest(m);
+    measure_and_refine();
+    report();
+  }
+
+ private:
+  void analyse(std::size_t m) {
+    MeshWork& w = work_[m];
+    w.solid = &meshes_[m];
+    const TriangleMesh& mesh = w.solid->mesh;
+    validate_mesh(mesh, "mesh '" + w.solid->name + "'");
+    w.topo = build_topology(mesh);
+    w.regions = coplanar_regions(mesh, w.topo, params_.tolerance, w.region_of);
+    const double large = 0.5 * params_.face_spacing;
+    w.kind.resize(w.regions.size());
+    w.covered_vertex.assign(mesh.vertices.size(), 0);
+    for (std::size_t k = 0; k < w.regions.size(); ++k) {
+      const MeshRegion& r = w.regions[k];
+      const Vec2 extent = r.hi - r.lo;
+      w.kind[k] = !r.rects.empty() ? RegionKind::kRect
+                  : !r.loops.empty() && extent.minCoeff() >= large && r.area >= large * large
+                      ? RegionKind::kPolygon
+                      : RegionKind::kSmall;
+      if (w.kind[k] == RegionKind::kSmall) continue;
+      for (const std::uint32_t t : r.triangles) {
+        for (const std::uint32_t v : mesh.triangles[t]) w.covered_vertex[v] = 1;
+      }
+    }
+    w.vertex_caps.resize(mesh.vertices.size());
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+      w.vertex_caps[v] = vertex_cap(mesh, w.topo, v, vertex_normal(mesh, w.topo, v));
+    }
+  }
+
+  void place_faces(std::size_t m) {
+    MeshWork& w = work_[m];
+    const TriangleMesh& mesh = w.solid->mesh;
+    std::vector<std::uint32_t> ids;
+    for (std::size_t k = 0; k < w.regions.size(); ++k) {
+      const MeshRegion& r = w.regions[k];
+      if (w.kind[k] == RegionKind::kRect) {
+        for (const RegionRect& rect : r.rects) {
+          place_lattice(merger_, r.point(rect.a0, rect.b0), r.u, r.v, rect.a1 - rect.a0,
+                        rect.b1 - rect.b0, params_.lattice, ids);
+        }
+      } else if (w.kind[k] == RegionKind::kPolygon) {
+        place_polygon(mesh, r, params_, merger_);
+      }
+    }
+    // Sharp vertices off those faces carry their own centre (the vertex rule).
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+      const NormalCap& cap = w.vertex_caps[v];
+      const bool used = w.topo.vertex_start[v + 1] > w.topo.vertex_start[v];
+      if (used && !w.covered_vertex[v] && (!cap.valid || cap.sin_theta > kSharpSin)) {
+        merger_.add(mesh.vertices[v], true);
+      }
+    }
+  }
+
+  void make_grid() {
+    Vec3 lo = Vec3::Constant(kInf), hi = -lo;
+    for (const MeshWork& w : work_) {
+      const auto [a, b] = mesh_bounds(w.solid->mesh);
+      lo = lo.cwiseMin(a);
+      hi = hi.cwiseMax(b);
+    }
+    const double reach = bounds_.reach();
+    grid_.emplace(lo - Vec3::Constant(reach), hi + Vec3::Constant(reach), reach);
+    for (std::size_t i = 0; i < spheres_.size(); ++i) grid_->insert(spheres_.center(i));
+  }
+
+  // Adds p unless a centre lies within `radius` (Poisson-disk sampling of candidates).
+  void offer(const Vec3& p, double radius) {
+    scratch_.clear();
+    grid_->gather(p, radius, scratch_);
+    if (!scratch_.empty()) return;
+    add_centre(p);
+  }
+  void add_centre(const Vec3& p) {
+    spheres_.add(p);
+    grid_->insert(spheres_.center(spheres_.size() - 1));  // measured as stored (float)
+  }
+
+  // Sharp edges and small faces (curved or finely faceted parts): Poisson-disk samples.
+  void place_rest(std::size_t m) {
+    MeshWork& w = work_[m];
+    const TriangleMesh& mesh = w.solid->mesh;
+    const double edge_radius = 0.9 * params_.face_covering;
+    const double face_radius = 0.95 * params_.face_covering;
+    auto on_large = [&](std::uint32_t t) { return w.kind[w.region_of[t]] != RegionKind::kSmall; };
+    for (std::size_t e = 0; e < w.topo.edges.size(); ++e) {
+      bool large = false;
+      for (std::uint32_t i = w.topo.edge_start[e]; i < w.topo.edge_start[e + 1]; ++i) {
+        large = large || on_large(w.topo.edge_tris[i]);
+      }
+      if (large) continue;
+      const NormalCap cap = edge_cap(mesh, w.topo, e);
+      if (cap.valid && cap.sin_theta <= kSharpSin) continue;
+      const Vec3& a = mesh.vertices[w.topo.edges[e][0]];
+      const Vec3& b = mesh.vertices[w.topo.edges[e][1]];
+      const int pieces =
+          std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.5 * edge_radius))));
+      for (int k = 0; k <= pieces; ++k) offer(a + (double(k) / pieces) * (b - a), edge_radius);
+    }
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+      if (on_large(static_cast<std::uint32_t>(t))) continue;
+      const auto& tri = mesh.triangles[t];
+      const Vec3 &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
+      const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+      const int n = std::max(1, static_cast<int>(std::ceil(longest / (0.5 * face_radius))));
+      for (int i = 0; i <= n; ++i) {
+        for (int j = 0; i + j <= n; ++j) {
+          offer(a + (double(i) / n) * (b - a) + (double(j) / n) * (c - a), face_radius);
+        }
+      }
+    }
+  }
+
+  void make_entries() {
+    for (std::size_t m = 0; m < work_.size(); ++m) {
+      MeshWork& w = work_[m];
+      current_mesh_ = static_cast<std::uint32_t>(m);
+      const std::string& name = w.solid->name;
+      const TriangleMesh& mesh = w.solid->mesh;
+      std::vector<std::uint32_t> region_entry(w.regions.size(), 0);
+      const std::uint32_t small_entry =
+          new_entry(name + " curved or small faces", ElementType::kTriangle);
+      for (std::size_t k = 0; k < w.regions.size(); ++k) {
+        const MeshRegion& r = w.regions[k];
+        if (w.kind[k] == RegionKind::kSmall) {
+          region_entry[k] = small_entry;
+          continue;
+        }
+        const std::string shape = w.kind[k] == RegionKind::kRect
+                                      ? std::to_string(r.rects.size()) + " rectangle(s)"
+                                      : "polygon";
+        region_entry[k] = new_entry(name + " face #" + std::to_string(k) + " (" + shape + ", " +
+                                        format_length(r.hi.x() - r.lo.x()) + " x " +
+                                        format_length(r.hi.y() - r.lo.y()) + " m, " +
+                                        std::to_string(r.triangles.size()) + " triangles)",
+                                    ElementType::kTriangle);
+      }
+      const std::uint32_t edge_entry = new_entry(name + " edges", ElementType::kEdge);
+      const std::uint32_t vertex_entry = new_entry(name + " vertices", ElementType::kVertex);
+      w.tri_entry.resize(mesh.triangles.size());
+      for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        w.tri_entry[t] = region_entry[w.region_of[t]];
+      }
+      // Edges and vertices inside one face belong to it: they are no edges of the solid.
+      w.edge_entry.resize(w.topo.edges.size());
+      for (std::size_t e = 0; e < w.topo.edges.size(); ++e) {
+        const std::uint32_t s = w.topo.edge_start[e];
+        const bool inner = w.topo.edge_degree(e) == 2 &&
+                           w.region_of[w.topo.edge_tris[s]] == w.region_of[w.topo.edge_tris[s + 1]];
+        w.edge_entry[e] = inner ? region_entry[w.region_of[w.topo.edge_tris[s]]] : edge_entry;
+      }
+      w.vertex_entry.assign(mesh.vertices.size(), vertex_entry);
+      for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+        const std::uint32_t s = w.topo.vertex_start[v], e = w.topo.vertex_start[v + 1];
+        if (s == e) continue;
+        bool inner = true;
+        for (std::uint32_t i = s + 1; i < e && inner; ++i) {
+          inner = w.region_of[w.topo.vertex_tris[i]] == w.region_of[w.topo.vertex_tris[s]];
+        }
+        // A vertex inside one face has all its edges inside it too (else it is on the boundary).
+        if (inner) {
+          for (std::uint32_t i = s; i < e && inner; ++i) {
+            const std::uint32_t t = w.topo.vertex_tris[i];
+            for (int k = 0; k < 3; ++k) {
+              const std::uint32_t edge = w.topo.tri_edges[t][k];
+              const auto& ends = w.topo.edges[edge];
+              if ((ends[0] == v || ends[1] == v) && w.edge_entry[edge] == edge_entry) inner = false;
+            }
+          }
+        }
+        if (inner) w.vertex_entry[v] = region_entry[w.region_of[w.topo.vertex_tris[s]]];
+      }
+      w.tri_clear.assign(mesh.triangles.size(), kInf);
+      w.edge_clear.assign(w.topo.edges.size(), kInf);
+      w.vertex_clear.assign(mesh.vertices.size(), kInf);
+    }
+  }
+
+  std::uint32_t new_entry(std::string label, ElementType list) {
+    Entry entry;
+    entry.mesh = current_mesh_;
+    entry.label = std::move(label);
+    entry.list = list;
+    entries_.push_back(std::move(entry));
+    return static_cast<std::uint32_t>(entries_.size() - 1);
+  }
+
+  // Measures one element; returns its result and records the clearance.
+  FeatureResult measure(const Element& el, const BoundParams& bounds) {
+    MeshWork& w = work_[el.mesh];
+    const TriangleMesh& mesh = w.solid->mesh;
+    const double reach = bounds.reach();
+    scratch_.clear();
+    FeatureResult result;
+    if (el.type == ElementType::kTriangle) {
+      const auto& tri = mesh.triangles[el.index];
+      const Vec3 &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
+      const Vec3 centre = (a + b + c) / 3.0;
+      const double radius = std::sqrt(std::max(
+          {(a - centre).squaredNorm(), (b - centre).squaredNorm(), (c - centre).squaredNorm()}));
+      grid_->gather(centre, reach + radius, scratch_);
+      Entry& entry = entries_[w.tri_entry[el.index]];
+      result = measure_triangle(a, b, c, w.topo.normals[el.index], scratch_, bounds, entry.upper);
+      w.tri_clear[el.index] = result.clearance;
+    } else if (el.type == ElementType::kEdge) {
+      const Vec3& a = mesh.vertices[w.topo.edges[el.index][0]];
+      const Vec3& b = mesh.vertices[w.topo.edges[el.index][1]];
+      grid_->gather(0.5 * (a + b), reach + 0.5 * (b - a).norm(), scratch_);
+      Entry& entry = entries_[w.edge_entry[el.index]];
+      result = measure_edge(a, b, edge_cap(mesh, w.topo, el.index), scratch_, bounds, entry.upper);
+      w.edge_clear[el.index] = result.clearance;
+    } else {
+      const Vec3& p = mesh.vertices[el.index];
+      grid_->gather(p, reach, scratch_);
+      Entry& entry = entries_[w.vertex_entry[el.index]];
+      result = measure_vertex(p, w.vertex_caps[el.index], vertex_line(mesh, w.topo, el.index),
+                              scratch_, bounds, entry.upper);
+      w.vertex_clear[el.index] = result.clearance;
+    }
+    return result;
+  }
+
+  void measure_and_refine() {
+    make_entries();
+    std::vector<Element> pending;
+    for (std::uint32_t m = 0; m < work_.size(); ++m) {
+      const MeshWork& w = work_[m];
+      for (std::uint32_t t = 0; t < w.tri_clear.size(); ++t)
+        pending.push_back({m, t, ElementType::kTriangle});
+      for (std::uint32_t e = 0; e < w.edge_clear.size(); ++e)
+        pending.push_back({m, e, ElementType::kEdge});
+      for (std::uint32_t v = 0; v < w.vertex_clear.size(); ++v) {
+        if (w.topo.vertex_start[v + 1] > w.topo.vertex_start[v])
+          pending.push_back({m, v, ElementType::kVertex});
+      }
+    }
+    // Rounds: measure, then put a centre at each failing point not already near a new one.
+    const double new_gap = 0.25 * params_.face_covering;
+    for (int round = 0; round < kMaxRefineRounds && !pending.empty(); ++round) {
+      struct Failure {
+        double clearance;
+        Vec3 point;
+        Element element;
+      };
+      std::vector<Failure> failures;
+      for (const Element& el : pending) {
+        const FeatureResult r = measure(el, bounds_);
+        if (r.failing) failures.push_back({r.clearance, *r.failing, el});
+      }
+      std::sort(failures.begin(), failures.end(),
+                [](const Failure& a, const Failure& b) { return a.clearance < b.clearance; });
+      std::vector<Vec3> added;
+      pending.clear();
+      for (const Failure& f : failures) {
+        pending.push_back(f.element);
+        bool near = false;
+        for (const Vec3& q : added) near = near || (q - f.point).squaredNorm() < new_gap * new_gap;
+        if (near) continue;
+        add_centre(f.point);
+        added.push_back(f.point);
+        ++refined_;
+      }
+    }
+    // Whatever still fails gets its proven bound (no target): the certificate says so.
+    BoundParams final_bounds = bounds_;
+    final_bounds.stop_at_failure = false;
+    for (const Element& el : pending) measure(el, final_bounds);
+    if (std::getenv("SPHEREGUARD_MESH_DEBUG")) {
+      std::fprintf(stderr, "[mesh] %zu centres added by refinement, %zu still failing\n", refined_,
+                   pending.size());
+    }
+  }
+
+  void collect(ElementType type, std::size_t m, const std::vector<double>& clear,
+               const std::vector<std::uint32_t>& entry_of) {
+    const MeshWork& w = work_[m];
+    for (std::size_t i = 0; i < clear.size(); ++i) {
+      if (type == ElementType::kVertex && w.topo.vertex_start[i + 1] == w.topo.vertex_start[i])
+        continue;
+      Entry& e = entries_[entry_of[i]];
+      ++e.count;
+      if (clear[i] < e.clearance) e.clearance = clear[i], e.worst = i, e.worst_type = type;
+    }
+  }
+
+  void report() {
+    for (std::size_t m = 0; m < work_.size(); ++m) {
+      collect(ElementType::kTriangle, m, work_[m].tri_clear, work_[m].tri_entry);
+      collect(ElementType::kEdge, m, work_[m].edge_clear, work_[m].edge_entry);
+      collect(ElementType::kVertex, m, work_[m].vertex_clear, work_[m].vertex_entry);
+    }
+    // The worst element of each entry, measured once more for its covering and offset figures.
+    BoundParams quiet = bounds_;
+    quiet.stop_at_failure = false;
+    for (Entry& e : entries_) {
+      if (e.count == 0) continue;
+      e.upper = kInf;
+      const FeatureResult r =
+          measure({e.mesh, static_cast<std::uint32_t>(e.worst), e.worst_type}, quiet);
+      e.covering = r.covering;
+      e.off = r.off;
+      static const char* names[] = {"triangle", "edge", "vertex"};
+      FeatureCoverage f{e.label + " (" + std::to_string(e.count) + " elements; worst " +
+                            names[static_cast<int>(e.worst_type)] + " #" + std::to_string(e.worst) +
+                            ")",
+                        e.covering, e.off, e.clearance};
+      auto& list = e.list == ElementType::kTriangle ? cert_.faces
+                   : e.list == ElementType::kEdge   ? cert_.edges
+                                                    : cert_.vertices;
+      list.push_back(std::move(f));
+    }
+  }
+
+  const std::vector<MeshSolid>& meshes_;
+  const MeshSpherizeParams& params_;
+  CentreMerger& merger_;
+  SphereSet& spheres_;
+  SafetyCertificate& cert_;
+  BoundParams bounds_;
+  std::vector<MeshWork> work_;
+  std::vector<Entry> entries_;
+  std::uint32_t current_mesh_ = 0;
+  std::optional<CentreGrid> grid_;
+  std::vector<Vec3> scratch_;
+  std::size_t refined_ = 0;
+};
+
+}  // namespace
+
+void spherize_meshes(const std::vector<MeshSolid>& meshes, const MeshSpherizeParams& params,
+                     CentreMerger& merger, SphereSet& spheres, SafetyCertificate& cert) {
+  Spherizer(meshes, params, merger, spheres, cert).run();
+}
+
+}  // namespace sphereguard::internal

@@ -1,0 +1,254 @@
+// spherize() on triangle meshes: coplanar merging, the I-beam mesh against the primitive path,
+// curved meshes, and the certificate against an independent brute-force check.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "sphereguard/core/error.hpp"
+#include "sphereguard/geometry/bridge.hpp"
+#include "sphereguard/spherize/spherize.hpp"
+#include "spherize/mesh_test_shapes.hpp"
+
+namespace sphereguard {
+namespace {
+
+using testing::bridge_with_mesh_beams;
+using testing::subdivided_square;
+using testing::uv_sphere;
+
+Structure one_mesh(TriangleMesh mesh, const std::string& name = "m") {
+  Structure s;
+  s.meshes.push_back({name, std::move(mesh)});
+  return s;
+}
+
+void print(const char* what, const SafetyCertificate& c) {
+  std::cout << "[mesh] " << what << ": " << c.sphere_count << " spheres, clearance "
+            << 1e3 * c.guaranteed_clearance << " mm, faces " << c.faces.size() << ", edges "
+            << c.edges.size() << ", vertices " << c.vertices.size() << "\n";
+}
+
+TEST(MeshSpherize, SubdividedSquareIsOneFaceWithoutInnerEdges) {
+  const SpherizeResult result = spherize(one_mesh(subdivided_square(1.0, 16)), SpherizeOptions{});
+  const SafetyCertificate& c = result.certificate;
+  print("square 16x16", c);
+  // One face entry for the square, one (empty, so absent) curved entry; the edges entry holds
+  // only the boundary: 4 sides of 16 mesh edges.
+  ASSERT_EQ(c.faces.size(), 1u);
+  EXPECT_NE(c.faces[0].label.find("1 rectangle"), std::string::npos) << c.faces[0].label;
+  ASSERT_EQ(c.edges.size(), 1u);
+  EXPECT_NE(c.edges[0].label.find("(64 elements"), std::string::npos) << c.edges[0].label;
+  ASSERT_EQ(c.vertices.size(), 1u);
+  EXPECT_NE(c.vertices[0].label.find("(64 elements"), std::string::npos) << c.vertices[0].label;
+  EXPECT_TRUE(c.safe);
+  // The same lattice as a 1 m x 1 m box face: the count is the fitted lattice's, no extra.
+  Structure plate;
+  PlateSpec spec;
+  spec.size_x = spec.size_y = 1.0;
+  spec.thickness = 0.01;
+  add_plate(plate, spec);
+  const SpherizeResult box = spherize(plate, SpherizeOptions{});
+  print("1 m plate", box.certificate);
+  EXPECT_GE(c.guaranteed_clearance, box.certificate.guaranteed_clearance - 1e-7);
+}
+
+TEST(MeshSpherize, IBeamMeshIsAsGoodAsThePrimitives) {
+  const SpherizeResult primitive = spherize(default_bridge_structure(), SpherizeOptions{});
+  const SpherizeResult mesh = spherize(bridge_with_mesh_beams(true), SpherizeOptions{});
+  print("primitive bridge", primitive.certificate);
+  print("mesh beams", mesh.certificate);
+  EXPECT_TRUE(mesh.certificate.safe);
+  // Equal up to the float32 coordinates of the STL (a few 1e-8 m).
+  EXPECT_GE(mesh.certificate.guaranteed_clearance,
+            primitive.certificate.guaranteed_clearance - 1e-7);
+  // The beam-deck contacts are not buried across a mesh and a box, so the mesh path keeps the
+  // lattices there (inside the union: harmless, just more spheres).
+  EXPECT_GE(mesh.certificate.sphere_count, primitive.certificate.sphere_count);
+  // Every mesh face of the beams is a rectangle or an I (3 rectangles), as the boxes' faces.
+  std::size_t beam_faces = 0;
+  for (const auto& f : mesh.certificate.faces) {
+    if (f.label.rfind("beam_", 0) != 0) continue;
+    ++beam_faces;
+    EXPECT_TRUE(f.label.find("1 rectangle") != std::string::npos ||
+                f.label.find("3 rectangle") != std::string::npos)
+        << f.label;
+  }
+  EXPECT_EQ(beam_faces, 28u);  // 12 long faces and 2 I-shaped ends per beam
+}
+
+TEST(MeshSpherize, OneBeamMeshGetsThePrimitiveLattices) {
+  Structure primitive;
+  IBeamSpec spec;
+  spec.name = "b";
+  add_ibeam(primitive, spec);
+  const SpherizeResult p = spherize(primitive, SpherizeOptions{});
+  const SpherizeResult m =
+      spherize(one_mesh(testing::example_ibeam_mesh(), "b"), SpherizeOptions{});
+  print("one beam, boxes", p.certificate);
+  print("one beam, mesh", m.certificate);
+  EXPECT_EQ(m.certificate.sphere_count, p.certificate.sphere_count);
+  EXPECT_NEAR(m.certificate.guaranteed_clearance, p.certificate.guaranteed_clearance, 1e-7);
+  // No centre was needed beyond the lattices: the count equality says so too.
+  for (const auto& f : m.certificate.faces) {
+    EXPECT_LE(f.covering_radius, p.certificate.bound_s) << f.label;
+  }
+}
+
+// ---- an independent check on a curved mesh: probes against the exact polyhedron -------------
+
+// Distance from p to the closed triangle abc: the minimum over its interior (plane projection
+// when it falls inside) and its three edges (clamped segment projection).
+double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = (b - a).cross(c - a).normalized();
+  const Vec3 q = p - n.dot(p - a) * n;
+  const Vec3 corners[3] = {a, b, c};
+  bool inside = true;
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 &u = corners[k], &v = corners[(k + 1) % 3];
+    inside = inside && (v - u).cross(q - u).dot(n) >= 0.0;
+  }
+  if (inside) return std::abs(n.dot(p - a));
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 &u = corners[k], &v = corners[(k + 1) % 3];
+    const double t = std::clamp((p - u).dot(v - u) / (v - u).squaredNorm(), 0.0, 1.0);
+    best = std::min(best, (p - (u + t * (v - u))).norm());
+  }
+  return best;
+}
+
+double mesh_distance(const TriangleMesh& mesh, const Vec3& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& t : mesh.triangles) {
+    best = std::min(best, point_triangle_distance(p, mesh.vertices[t[0]], mesh.vertices[t[1]],
+                                                  mesh.vertices[t[2]]));
+  }
+  return best;
+}
+
+TEST(MeshSpherize, PointTriangleDistanceMatchesSampling) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), w(0.0, 1.0);
+  for (int k = 0; k < 200; ++k) {
+    const Vec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng)), c(u(rng), u(rng), u(rng));
+    const Vec3 p(u(rng), u(rng), u(rng));
+    double sampled = std::numeric_limits<double>::infinity();
+    for (int i = 0; i <= 200; ++i) {
+      for (int j = 0; i + j <= 200; ++j) {
+        sampled =
+            std::min(sampled, (p - (a + (i / 200.0) * (b - a) + (j / 200.0) * (c - a))).norm());
+      }
+    }
+    const double exact = point_triangle_distance(p, a, b, c);
+    EXPECT_LE(exact, sampled + 1e-12);
+    EXPECT_GE(exact, sampled - 2.0 * ((b - a).norm() + (c - a).norm()) / 200.0);
+  }
+}
+
+// Probe outcome: the smallest clearance along an approach to `target` from 0.2 m along `dir`,
+// up to the first sphere contact; nullopt if the start already touches a sphere.
+struct ProbeRun {
+  bool valid = false, untouched = false;
+  double clearance = 0.0;
+};
+
+ProbeRun run_probe(const TriangleMesh& mesh, const std::vector<Vec3>& centres, double rho,
+                   double robot_radius, const Vec3& target, const Vec3& dir) {
+  ProbeRun out;
+  const Vec3 p0 = target + 0.2 * dir, d = -0.2 * dir;
+  if (!(mesh_distance(mesh, p0) > robot_radius)) return out;
+  double first = 2.0;
+  for (const Vec3& e : centres) {
+    const Vec3 m = p0 - e;
+    const double qa = d.squaredNorm(), qb = m.dot(d), qc = m.squaredNorm() - rho * rho;
+    if (qc <= 0.0) return out;
+    const double disc = qb * qb - qa * qc;
+    if (qb < 0.0 && disc >= 0.0) first = std::min(first, (-qb - std::sqrt(disc)) / qa);
+  }
+  out.valid = true;
+  out.untouched = first > 1.0;
+  const double end = std::min(first, 1.0);
+  out.clearance = std::numeric_limits<double>::infinity();
+  // The approach nears the surface at its end: sample the last 30 % densely, and the end.
+  for (int i = 0; i <= 60; ++i) {
+    const double s = end * (0.7 + 0.3 * i / 60.0);
+    out.clearance = std::min(out.clearance, mesh_distance(mesh, p0 + s * d) - robot_radius);
+  }
+  return out;
+}
+
+TEST(MeshSpherize, CurvedMeshCertificateHoldsAgainstProbes) {
+  // A UV sphere of radius 0.25 m (16 rings: 480 triangles, every edge a shallow crease).
+  const TriangleMesh mesh = uv_sphere(Vec3(0.1, -0.2, 0.3), 0.25, 16);
+  const SpherizeResult result = spherize(one_mesh(mesh), SpherizeOptions{});
+  const SafetyCertificate& c = result.certificate;
+  print("uv sphere r 0.25, 16 rings", c);
+  ASSERT_TRUE(c.safe);
+  std::vector<Vec3> centres;
+  for (std::size_t i = 0; i < result.spheres.size(); ++i)
+    centres.push_back(result.spheres.center(i));
+  const double rho = c.env_radius + c.robot_radius;
+  // Random points of random triangles, approached along the normal or up to 80 deg off it; then
+  // a hill climb of the worst normal approaches (target moved within its triangle's plane).
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_int_distribution<std::size_t> pick(0, mesh.triangles.size() - 1);
+  struct Seed {
+    double clearance;
+    Vec3 target, normal;
+  };
+  std::vector<Seed> seeds;
+  double worst = std::numeric_limits<double>::infinity();
+  std::size_t untouched = 0, valid = 0;
+  for (int probe = 0; probe < 1200; ++probe) {
+    const auto& t = mesh.triangles[pick(rng)];
+    const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &cc = mesh.vertices[t[2]];
+    double x = unit(rng), y = unit(rng);
+    if (x + y > 1.0) x = 1.0 - x, y = 1.0 - y;
+    const Vec3 target = a + x * (b - a) + y * (cc - a);
+    const Vec3 n = (b - a).cross(cc - a).normalized();
+    const Vec3 side = n.unitOrthogonal(), other = n.cross(side);
+    const double theta = probe % 2 ? 80.0 * M_PI / 180.0 * unit(rng) : 0.0;
+    const double phi = 2 * M_PI * unit(rng);
+    const Vec3 dir =
+        std::cos(theta) * n + std::sin(theta) * (std::cos(phi) * side + std::sin(phi) * other);
+    const ProbeRun run = run_probe(mesh, centres, rho, c.robot_radius, target, dir);
+    if (!run.valid) continue;
+    ++valid;
+    untouched += run.untouched;
+    worst = std::min(worst, run.clearance);
+    if (theta == 0.0) seeds.push_back({run.clearance, target, n});
+  }
+  std::sort(seeds.begin(), seeds.end(),
+            [](const Seed& a, const Seed& b) { return a.clearance < b.clearance; });
+  seeds.resize(std::min<std::size_t>(seeds.size(), 12));
+  for (Seed& seed : seeds) {
+    for (int it = 0; it < 80; ++it) {
+      const double sigma = 5e-3 * std::pow(1e-2, it / 80.0);
+      const Vec3 side = seed.normal.unitOrthogonal(), other = seed.normal.cross(side);
+      const Vec3 target = seed.target + sigma * gauss(rng) * side + sigma * gauss(rng) * other;
+      if (mesh_distance(mesh, target) > 1e-9) continue;  // left the triangle's plane
+      const ProbeRun run = run_probe(mesh, centres, rho, c.robot_radius, target, seed.normal);
+      if (!run.valid) continue;
+      untouched += run.untouched;
+      worst = std::min(worst, run.clearance);
+      if (run.clearance < seed.clearance) seed.clearance = run.clearance, seed.target = target;
+    }
+  }
+  std::cout << "[mesh] curved probes: " << valid << " valid, worst clearance " << 1e3 * worst
+            << " mm; certificate " << 1e3 * c.guaranteed_clearance << " mm\n";
+  EXPECT_GT(valid, 1000u);
+  EXPECT_EQ(untouched, 0u);
+  // Samples only overestimate the path's minimum: a sample below the certificate refutes it.
+  EXPECT_GE(worst, c.guaranteed_clearance - 1e-9);
+  EXPECT_LE(worst, c.guaranteed_clearance + 3e-3);  // and the probes get near it
+}
+
+}  // namespace
+}  // namespace sphereguard
