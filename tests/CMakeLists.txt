@@ -67,4 +67,4 @@ if(NOT SPHEREGUARD_SANITIZE)
                        PROPERTIES TIMEOUT 150 RESOURCE_LOCK chromium)
 endif()
 # structure meshes (issue 6): reader, spherize on meshes
-sphereguard_add_test(mesh_test spherize/mesh_spherize_test.cpp)
+sphereguard_add_test(mesh_test spherize/mesh_spherize_test.cpp io/mesh_file_test.cpp)

@@ -2,6 +2,8 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -9,6 +11,7 @@
 #include "scene_options.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/atomic_file.hpp"
+#include "sphereguard/io/mesh_file.hpp"
 #include "sphereguard/io/scene_json.hpp"
 #include "sphereguard/spherize/spherize.hpp"
 
@@ -18,18 +21,30 @@ namespace {
 
 struct SpherizeArgs {
   SceneOptions scene;
+  std::vector<std::string> meshes;
+  double mesh_scale = 1.0;
   double spacing = 0.0;
   bool allow_unsafe = false;
   std::string out;
 };
 
 int run_spherize(const SpherizeArgs& args) {
-  const Scene scene = args.scene.resolve();
+  Scene scene = args.scene.resolve();
+  if (!args.meshes.empty()) {
+    // Without --scene the meshes replace the built-in structure; with it they join the scene's.
+    if (args.scene.scene_file.empty()) scene.structure = Structure{};
+    for (const std::string& file : args.meshes) {
+      MeshSolid solid{std::filesystem::path(file).stem().string(), read_mesh_file(file)};
+      transform_mesh(solid.mesh, Mat3::Identity(), Vec3::Zero(), args.mesh_scale);
+      scene.structure.meshes.push_back(std::move(solid));
+    }
+  }
   SpherizeOptions options = spherize_options(scene.env);
   options.spacing = args.spacing;
   const SpherizeResult result = spherize(scene.structure, options);
   const SafetyCertificate& cert = result.certificate;
-  std::cout << "scene: " << scene.source << " (" << scene.structure.boxes.size() << " boxes)\n"
+  std::cout << "scene: " << scene.source << " (" << scene.structure.boxes.size() << " boxes, "
+            << scene.structure.meshes.size() << " meshes)\n"
             << certificate_summary(cert);
   if (!cert.safe && !args.allow_unsafe) {
     throw InputError(
@@ -55,6 +70,11 @@ Command add_spherize_command(CLI::App& parent) {
       "spherize",
       "Cover the structure's exposed surface with environment spheres and certify the clearance.");
   args->scene.add_to(*app);
+  app->add_option("--mesh", args->meshes,
+                  "structure mesh file (.stl binary/ASCII, .obj, .ply; metres; repeatable): "
+                  "replaces the built-in structure, or joins --scene's");
+  app->add_option("--mesh-scale", args->mesh_scale,
+                  "scale applied to every --mesh file (e.g. 0.001 for millimetres; default 1)");
   app->add_option("--spacing", args->spacing,
                   "face in-row spacing (m); default: the layout's largest safe spacing less 0.1 %");
   app->add_flag(

@@ -11,14 +11,32 @@
 #include "io/scene_robot.hpp"
 #include "io/yaml_reader.hpp"
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/io/mesh_file.hpp"
 
 namespace sphereguard {
 
 namespace {
 
-void read_structure(const YamlReader& in, const YAML::Node& node, Structure& structure) {
+void read_structure(const YamlReader& in, const YAML::Node& node,
+                    const std::filesystem::path& folder, Structure& structure) {
   in.expect_map(node, "structure");
-  in.check_keys(node, "structure", {"boxes", "plates", "ibeams"});
+  in.check_keys(node, "structure", {"boxes", "plates", "ibeams", "meshes"});
+  // Mesh files (STL, OBJ, PLY), relative to the scene file's folder, placed by a pose and scale.
+  in.for_each_item(
+      node, "meshes", "structure", [&](const YAML::Node& item, const std::string& path) {
+        in.check_keys(item, path, {"name", "file", "position", "rotation_rpy_deg", "scale"});
+        MeshSolid solid;
+        solid.name = in.string(item, "name", path);
+        const std::filesystem::path file = folder / in.string(item, "file", path);
+        const Vec3 position = item["position"] ? in.vec3(item, "position", path) : Vec3::Zero();
+        const Mat3 rotation = in.rotation_rpy_deg(item, "rotation_rpy_deg", path);
+        const double scale = item["scale"] ? in.positive(item, "scale", path) : 1.0;
+        in.wrap(item, path, [&] {
+          solid.mesh = read_mesh_file(file);
+          transform_mesh(solid.mesh, rotation, position, scale);
+        });
+        structure.meshes.push_back(std::move(solid));
+      });
   in.for_each_item(
       node, "boxes", "structure", [&](const YAML::Node& item, const std::string& path) {
         in.check_keys(item, path, {"name", "center", "half_extents", "rotation_rpy_deg"});
@@ -84,7 +102,8 @@ Scene parse_scene(const std::string& text, const std::string& source) {
   Scene scene;
   scene.source = source;
   if (!root["structure"]) in.fail(root, "the scene", "missing required key 'structure'");
-  read_structure(in, root["structure"], scene.structure);
+  read_structure(in, root["structure"], std::filesystem::path(source).parent_path(),
+                 scene.structure);
   if (root["env_spheres"]) read_env_spheres(in, root["env_spheres"], scene.env);
   if (root["robot"]) read_robot(in, root["robot"], scene.robot);
   if (root["task"]) {

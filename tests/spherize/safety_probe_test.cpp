@@ -24,6 +24,7 @@
 
 #include "sphereguard/geometry/bridge.hpp"
 #include "sphereguard/spherize/spherize.hpp"
+#include "spherize/mesh_test_shapes.hpp"
 
 namespace sphereguard {
 namespace {
@@ -668,6 +669,35 @@ TEST(SafetyProbe, PaperSquareGridAt8cmIsPenetrated) {
   // certificate's (negative) clearance bounds the penetration.
   EXPECT_EQ(stats.no_contact, 0u);
   EXPECT_GE(worst, paper.certificate.guaranteed_clearance - 1e-6);
+}
+
+TEST(SafetyProbe, MeshBeamsSetKeepsEveryProbeAtLeastDsAway) {
+  // The same probe against the bridge whose two beams are triangle meshes (the STL written by
+  // scripts/make_example_mesh.py): the exact solid is still the union of the boxes.
+  const auto start = std::chrono::steady_clock::now();
+  const Solid solid(default_bridge_structure());
+  SpherizeOptions options;
+  options.env_radius = kEnvRadius;
+  options.robot_radius = kRobotRadius;
+  options.safety = kSafety;
+  const SpherizeResult mesh = spherize(testing::bridge_with_mesh_beams(true), options);
+  ASSERT_TRUE(mesh.certificate.safe);
+  const CentreGrid grid(mesh.spheres, 0.05);
+  const ProbeSet set = make_probes(solid, 5, 0.03, 800.0, 2, 24);
+  const double min_allowed = kSafety - 1e-6;
+  const Stats stats = run_all(solid, grid, set.probes, min_allowed);
+  const Stats refined = refine(solid, grid, set.probes, stats.outcomes, 24, 120, min_allowed);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report("hex, mesh beams", set, stats, refined, seconds, mesh.certificate.guaranteed_clearance);
+  const double worst = std::min(stats.worst, refined.worst);
+  EXPECT_GE(stats.valid_kind[kFace], 20000u);
+  EXPECT_GE(stats.valid_kind[kEdge], 2000u);
+  EXPECT_EQ(stats.no_contact + refined.no_contact, 0u) << "a probe reached the surface untouched";
+  EXPECT_EQ(stats.too_close + refined.too_close, 0u)
+      << "worst " << worst << " m at " << stats.worst_probe.target;
+  EXPECT_GE(worst, mesh.certificate.guaranteed_clearance - 1e-6);
+  EXPECT_LE(worst, mesh.certificate.guaranteed_clearance + 0.5e-3);
 }
 
 }  // namespace

@@ -1,0 +1,158 @@
+// Mesh files read with assimp: STL (binary, ASCII), OBJ and PLY written here byte by byte.
+#include "sphereguard/io/mesh_file.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "sphereguard/core/error.hpp"
+
+namespace sphereguard {
+namespace {
+
+// A unit tetrahedron, outward-facing: 4 vertices, 4 triangles.
+const Vec3 kTet[4] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+const int kTetFaces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+
+std::string binary_stl() {
+  std::string out(80, ' ');
+  const std::uint32_t n = 4;
+  out.append(reinterpret_cast<const char*>(&n), 4);
+  for (const auto& f : kTetFaces) {
+    float values[12] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k) {
+      for (int d = 0; d < 3; ++d) values[3 + 3 * k + d] = static_cast<float>(kTet[f[k]][d]);
+    }
+    out.append(reinterpret_cast<const char*>(values), sizeof values);
+    out.append(2, '\0');
+  }
+  return out;
+}
+
+std::string ascii_stl() {
+  std::string out = "solid tet\n";
+  for (const auto& f : kTetFaces) {
+    out += " facet normal 0 0 0\n  outer loop\n";
+    for (int k = 0; k < 3; ++k) {
+      out += "   vertex " + std::to_string(kTet[f[k]].x()) + " " + std::to_string(kTet[f[k]].y()) +
+             " " + std::to_string(kTet[f[k]].z()) + "\n";
+    }
+    out += "  endloop\n endfacet\n";
+  }
+  return out + "endsolid tet\n";
+}
+
+std::string obj() {
+  std::string out = "# tetrahedron\n";
+  for (const Vec3& v : kTet) {
+    out += "v " + std::to_string(v.x()) + " " + std::to_string(v.y()) + " " +
+           std::to_string(v.z()) + "\n";
+  }
+  for (const auto& f : kTetFaces) {
+    out += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " +
+           std::to_string(f[2] + 1) + "\n";
+  }
+  return out;
+}
+
+std::string ascii_ply() {
+  std::string out =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const Vec3& v : kTet) {
+    out += std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
+  }
+  for (const auto& f : kTetFaces) {
+    out += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) +
+           "\n";
+  }
+  return out;
+}
+
+// The tetrahedron, whatever the vertex order: 4 welded vertices, the right volume and area.
+void expect_tetrahedron(const TriangleMesh& mesh) {
+  ASSERT_EQ(mesh.vertices.size(), 4u);
+  ASSERT_EQ(mesh.triangles.size(), 4u);
+  EXPECT_NEAR(mesh_volume(mesh), 1.0 / 6.0, 1e-6);  // positive: outward orientation kept
+  EXPECT_NEAR(mesh_area(mesh), 1.5 + std::sqrt(3.0) / 2.0, 1e-6);
+}
+
+TEST(MeshFile, ReadsBinaryStl) {
+  expect_tetrahedron(parse_mesh(binary_stl(), MeshFileFormat::kStl, "t.stl"));
+}
+TEST(MeshFile, ReadsAsciiStl) {
+  expect_tetrahedron(parse_mesh(ascii_stl(), MeshFileFormat::kStl, "t.stl"));
+}
+TEST(MeshFile, ReadsObj) {
+  expect_tetrahedron(parse_mesh(obj(), MeshFileFormat::kObj, "t.obj"));
+}
+TEST(MeshFile, ReadsPly) {
+  expect_tetrahedron(parse_mesh(ascii_ply(), MeshFileFormat::kPly, "t.ply"));
+}
+
+TEST(MeshFile, BinaryStlStartingWithSolidIsStillBinary) {
+  std::string bytes = binary_stl();
+  bytes.replace(0, 5, "solid");  // many exporters write "solid" into the binary header
+  expect_tetrahedron(parse_mesh(bytes, MeshFileFormat::kStl, "t.stl"));
+}
+
+TEST(MeshFile, ObjQuadsAreTriangulated) {
+  const TriangleMesh mesh =
+      parse_mesh("v 0 0 0\nv 2 0 0\nv 2 1 0\nv 0 1 0\nf 1 2 3 4\n", MeshFileFormat::kObj, "q.obj");
+  EXPECT_EQ(mesh.triangles.size(), 2u);
+  EXPECT_NEAR(mesh_area(mesh), 2.0, 1e-12);
+}
+
+TEST(MeshFile, ReadsFromDiskByExtension) {
+  const auto dir = std::filesystem::temp_directory_path() / "sphereguard_mesh_file_test";
+  std::filesystem::create_directories(dir);
+  for (const auto& [name, bytes] : {std::pair<std::string, std::string>{"a.STL", binary_stl()},
+                                    {"b.obj", obj()},
+                                    {"c.ply", ascii_ply()}}) {
+    std::ofstream(dir / name, std::ios::binary) << bytes;
+    expect_tetrahedron(read_mesh_file(dir / name));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// Each bad input: InputError whose message starts with the source name and holds `fragment`.
+void expect_error(const std::string& bytes, MeshFileFormat format, const std::string& fragment) {
+  try {
+    (void)parse_mesh(bytes, format, "bad.mesh");
+    ADD_FAILURE() << "no error for fragment " << fragment;
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind("bad.mesh", 0), 0u) << message;
+    EXPECT_NE(message.find(fragment), std::string::npos) << message;
+  }
+}
+
+TEST(MeshFile, RejectsBadInput) {
+  expect_error("", MeshFileFormat::kStl, "empty file");
+  std::string stl = binary_stl();
+  expect_error(stl.substr(0, 60), MeshFileFormat::kStl, "truncated binary STL");
+  expect_error(stl.substr(0, 150), MeshFileFormat::kStl, "truncated binary STL");
+  std::string huge = stl;
+  const std::uint32_t n = 0xFFFFFFFFu;
+  std::memcpy(huge.data() + 80, &n, 4);
+  expect_error(huge, MeshFileFormat::kStl, "expected at most");
+  std::string nan = stl;
+  const float bad = std::nanf("");
+  std::memcpy(nan.data() + 84 + 12, &bad, 4);
+  expect_error(nan, MeshFileFormat::kStl, "non-finite");
+  std::string inf = stl;
+  const float big = INFINITY;
+  std::memcpy(inf.data() + 84 + 50 + 20, &big, 4);
+  expect_error(inf, MeshFileFormat::kStl, "non-finite");
+  expect_error("v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n", MeshFileFormat::kObj, "non-zero area");
+  expect_error("v 0 0 0\n", MeshFileFormat::kObj, "");
+  EXPECT_THROW((void)mesh_file_format_for("x.step"), InputError);
+  EXPECT_EQ(mesh_file_format_for("X.Ply"), MeshFileFormat::kPly);
+}
+
+}  // namespace
+}  // namespace sphereguard
