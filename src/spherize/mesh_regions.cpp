@@ -237,18 +237,22 @@ NormalCap edge_cap(const TriangleMesh& mesh, const MeshTopology& topo, std::size
 
 VertexLine vertex_line(const TriangleMesh& mesh, const MeshTopology& topo, std::size_t vertex) {
   VertexLine line;
-  std::vector<Vec3> dirs;
   const Vec3& p = mesh.vertices[vertex];
-  for (std::uint32_t i = topo.vertex_start[vertex]; i < topo.vertex_start[vertex + 1]; ++i) {
-    for (const std::uint32_t w : mesh.triangles[topo.vertex_tris[i]]) {
-      if (w != vertex) dirs.push_back((mesh.vertices[w] - p).normalized());
-    }
-  }
   double best = 2.0;  // |e_i + e_j|: 0 for exactly opposite directions
-  for (std::size_t i = 0; i < dirs.size(); ++i) {
-    for (std::size_t j = i + 1; j < dirs.size(); ++j) {
-      const double gap = (dirs[i] + dirs[j]).norm();
-      if (gap < best) best = gap, line.t = (dirs[i] - dirs[j]).normalized();
+  // Pairs of edge directions over the vertex's triangles (each edge appears in two of them; the
+  // repeats do not change the minimum).
+  for (std::uint32_t i = topo.vertex_start[vertex]; i < topo.vertex_start[vertex + 1]; ++i) {
+    for (const std::uint32_t a : mesh.triangles[topo.vertex_tris[i]]) {
+      if (a == vertex) continue;
+      const Vec3 ea = (mesh.vertices[a] - p).normalized();
+      for (std::uint32_t j = i + 1; j < topo.vertex_start[vertex + 1]; ++j) {
+        for (const std::uint32_t b : mesh.triangles[topo.vertex_tris[j]]) {
+          if (b == vertex || b == a) continue;
+          const Vec3 eb = (mesh.vertices[b] - p).normalized();
+          const double gap = (ea + eb).norm();
+          if (gap < best) best = gap, line.t = (ea - eb).normalized();
+        }
+      }
     }
   }
   // With 2 alpha the deviation from opposite: 1 - cos(2 alpha) = |e_i + e_j|^2 / 2.
@@ -361,10 +365,20 @@ std::vector<MeshRegion> coplanar_regions(const TriangleMesh& mesh, const MeshTop
     }
     region.normal = weighted.normalized();
     region.offset = region.normal.dot(centroid / (2.0 * region.area));
-    if (!boundary_loops(mesh, topo, region_of, id, region)) region.loops.clear();
+    // Bounds in a provisional frame decide whether the region is worth its loops.
+    region.u = region.normal.unitOrthogonal();
+    region.v = region.normal.cross(region.u);
+    Vec3 lo3 = Vec3::Constant(INFINITY), hi3 = -lo3;
+    for (const std::uint32_t t : region.triangles) {
+      for (const std::uint32_t w : mesh.triangles[t]) {
+        lo3 = lo3.cwiseMin(mesh.vertices[w]);
+        hi3 = hi3.cwiseMax(mesh.vertices[w]);
+      }
+    }
+    const bool tiny = (hi3 - lo3).maxCoeff() < tolerance.min_extent;
+    if (!tiny && !boundary_loops(mesh, topo, region_of, id, region)) region.loops.clear();
     // Frame: u along the longest boundary edge (the rectangle tiling needs edge-aligned axes).
     double longest = -1.0;
-    region.u = region.normal.unitOrthogonal();
     for (const auto& loop : region.loops) {
       for (std::size_t i = 0; i < loop.size(); ++i) {
         const Vec3 d = mesh.vertices[loop[(i + 1) % loop.size()]] - mesh.vertices[loop[i]];

@@ -83,6 +83,7 @@ struct MeshRegion {
 struct RegionTolerance {
   double angle = 1e-5;
   double offset = 1e-6;
+  double min_extent = 0.0;  ///< regions smaller than this both ways get no loops or tiling (m)
 };
 
 /// Coplanar connected regions; region_of[t] gives triangle t's region.

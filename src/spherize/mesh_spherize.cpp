@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <string>
+
+#include <tbb/parallel_for.h>
 
 #include "sphereguard/core/error.hpp"
 #include "spherize/mesh_coverage.hpp"
@@ -26,7 +27,6 @@ enum class ElementType : std::uint8_t { kTriangle, kEdge, kVertex };
 struct Entry {
   std::string label;
   ElementType list = ElementType::kTriangle;  // which certificate list it goes to
-  double upper = kInf;                        // smallest sampled clearance (branch and bound)
   double clearance = kInf, covering = 0.0, off = 0.0;
   std::size_t count = 0, worst = 0;
   ElementType worst_type = ElementType::kTriangle;
@@ -173,14 +173,19 @@ class Spherizer {
     const TriangleMesh& mesh = w.solid->mesh;
     validate_mesh(mesh, "mesh '" + w.solid->name + "'");
     w.topo = build_topology(mesh);
-    w.regions = coplanar_regions(mesh, w.topo, params_.tolerance, w.region_of);
+    RegionTolerance tolerance = params_.tolerance;
+    tolerance.min_extent = 0.5 * params_.face_spacing;  // smaller faces are covered as curved
+    w.regions = coplanar_regions(mesh, w.topo, tolerance, w.region_of);
     const double large = 0.5 * params_.face_spacing;
     w.kind.resize(w.regions.size());
     w.covered_vertex.assign(mesh.vertices.size(), 0);
     for (std::size_t k = 0; k < w.regions.size(); ++k) {
       const MeshRegion& r = w.regions[k];
       const Vec2 extent = r.hi - r.lo;
-      w.kind[k] = !r.rects.empty() ? RegionKind::kRect
+      // A rectangle gets a lattice if it is long or large (a flange's 2 x 0.02 m side: yes; a
+      // 3 mm facet of a curved mesh: no); other faces only if large both ways.
+      const bool rect_sized = extent.maxCoeff() >= params_.face_spacing || r.area >= large * large;
+      w.kind[k] = !r.rects.empty() && rect_sized ? RegionKind::kRect
                   : !r.loops.empty() && extent.minCoeff() >= large && r.area >= large * large
                       ? RegionKind::kPolygon
                       : RegionKind::kSmall;
@@ -353,8 +358,9 @@ class Spherizer {
     return static_cast<std::uint32_t>(entries_.size() - 1);
   }
 
-  // Measures one element; returns its result and records the clearance.
-  FeatureResult measure(const Element& el, const BoundParams& bounds) {
+  // Measures one element with `upper` the entries' running minima; records its clearance.
+  FeatureResult measure(const Element& el, const BoundParams& bounds, std::vector<Vec3>& scratch_,
+                        double* upper) {
     MeshWork& w = work_[el.mesh];
     const TriangleMesh& mesh = w.solid->mesh;
     const double reach = bounds.reach();
@@ -367,29 +373,62 @@ class Spherizer {
       const double radius = std::sqrt(std::max(
           {(a - centre).squaredNorm(), (b - centre).squaredNorm(), (c - centre).squaredNorm()}));
       grid_->gather(centre, reach + radius, scratch_);
-      Entry& entry = entries_[w.tri_entry[el.index]];
-      result = measure_triangle(a, b, c, w.topo.normals[el.index], scratch_, bounds, entry.upper);
+      result = measure_triangle(a, b, c, w.topo.normals[el.index], scratch_, bounds,
+                                upper[w.tri_entry[el.index]]);
       w.tri_clear[el.index] = result.clearance;
     } else if (el.type == ElementType::kEdge) {
       const Vec3& a = mesh.vertices[w.topo.edges[el.index][0]];
       const Vec3& b = mesh.vertices[w.topo.edges[el.index][1]];
       grid_->gather(0.5 * (a + b), reach + 0.5 * (b - a).norm(), scratch_);
-      Entry& entry = entries_[w.edge_entry[el.index]];
-      result = measure_edge(a, b, edge_cap(mesh, w.topo, el.index), scratch_, bounds, entry.upper);
+      result = measure_edge(a, b, edge_cap(mesh, w.topo, el.index), scratch_, bounds,
+                            upper[w.edge_entry[el.index]]);
       w.edge_clear[el.index] = result.clearance;
     } else {
       const Vec3& p = mesh.vertices[el.index];
       grid_->gather(p, reach, scratch_);
-      Entry& entry = entries_[w.vertex_entry[el.index]];
       result = measure_vertex(p, w.vertex_caps[el.index], vertex_line(mesh, w.topo, el.index),
-                              scratch_, bounds, entry.upper);
+                              scratch_, bounds, upper[w.vertex_entry[el.index]]);
       w.vertex_clear[el.index] = result.clearance;
     }
     return result;
   }
 
+  struct Failure {
+    double clearance;
+    Vec3 point;
+    Element element;
+  };
+
+  // Measures the elements in parallel. Each fixed chunk starts from the pass's entry minima and
+  // keeps its own, so the result does not depend on the threads; the minima merge afterwards.
+  std::vector<Failure> measure_all(const std::vector<Element>& elements,
+                                   const BoundParams& bounds) {
+    constexpr std::size_t kChunk = 2048;
+    const std::vector<double> start = uppers_;
+    const std::size_t chunks = (elements.size() + kChunk - 1) / kChunk;
+    std::vector<std::vector<Failure>> failures(chunks);
+    std::vector<std::vector<double>> minima(chunks);
+    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t k) {
+      std::vector<Vec3> scratch;
+      std::vector<double> upper = start;
+      for (std::size_t i = k * kChunk; i < std::min(elements.size(), (k + 1) * kChunk); ++i) {
+        const FeatureResult r = measure(elements[i], bounds, scratch, upper.data());
+        if (r.failing) failures[k].push_back({r.clearance, *r.failing, elements[i]});
+      }
+      minima[k] = std::move(upper);
+    });
+    std::vector<Failure> all;
+    for (std::size_t k = 0; k < chunks; ++k) {
+      for (std::size_t e = 0; e < uppers_.size(); ++e)
+        uppers_[e] = std::min(uppers_[e], minima[k][e]);
+      all.insert(all.end(), failures[k].begin(), failures[k].end());
+    }
+    return all;
+  }
+
   void measure_and_refine() {
     make_entries();
+    uppers_.assign(entries_.size(), kInf);
     std::vector<Element> pending;
     for (std::uint32_t m = 0; m < work_.size(); ++m) {
       const MeshWork& w = work_[m];
@@ -405,18 +444,10 @@ class Spherizer {
     // Rounds: measure, then put a centre at each failing point not already near a new one.
     const double new_gap = 0.25 * params_.face_covering;
     for (int round = 0; round < kMaxRefineRounds && !pending.empty(); ++round) {
-      struct Failure {
-        double clearance;
-        Vec3 point;
-        Element element;
-      };
-      std::vector<Failure> failures;
-      for (const Element& el : pending) {
-        const FeatureResult r = measure(el, bounds_);
-        if (r.failing) failures.push_back({r.clearance, *r.failing, el});
-      }
-      std::sort(failures.begin(), failures.end(),
-                [](const Failure& a, const Failure& b) { return a.clearance < b.clearance; });
+      std::vector<Failure> failures = measure_all(pending, bounds_);
+      std::stable_sort(failures.begin(), failures.end(), [](const Failure& a, const Failure& b) {
+        return a.clearance < b.clearance;
+      });
       std::vector<Vec3> added;
       pending.clear();
       for (const Failure& f : failures) {
@@ -426,17 +457,12 @@ class Spherizer {
         if (near) continue;
         add_centre(f.point);
         added.push_back(f.point);
-        ++refined_;
       }
     }
     // Whatever still fails gets its proven bound (no target): the certificate says so.
     BoundParams final_bounds = bounds_;
     final_bounds.stop_at_failure = false;
-    for (const Element& el : pending) measure(el, final_bounds);
-    if (std::getenv("SPHEREGUARD_MESH_DEBUG")) {
-      std::fprintf(stderr, "[mesh] %zu centres added by refinement, %zu still failing\n", refined_,
-                   pending.size());
-    }
+    (void)measure_all(pending, final_bounds);
   }
 
   void collect(ElementType type, std::size_t m, const std::vector<double>& clear,
@@ -460,11 +486,12 @@ class Spherizer {
     // The worst element of each entry, measured once more for its covering and offset figures.
     BoundParams quiet = bounds_;
     quiet.stop_at_failure = false;
+    std::vector<Vec3> scratch;
     for (Entry& e : entries_) {
       if (e.count == 0) continue;
-      e.upper = kInf;
-      const FeatureResult r =
-          measure({e.mesh, static_cast<std::uint32_t>(e.worst), e.worst_type}, quiet);
+      std::vector<double> upper(entries_.size(), kInf);
+      const FeatureResult r = measure({e.mesh, static_cast<std::uint32_t>(e.worst), e.worst_type},
+                                      quiet, scratch, upper.data());
       e.covering = r.covering;
       e.off = r.off;
       static const char* names[] = {"triangle", "edge", "vertex"};
@@ -489,8 +516,8 @@ class Spherizer {
   std::vector<Entry> entries_;
   std::uint32_t current_mesh_ = 0;
   std::optional<CentreGrid> grid_;
-  std::vector<Vec3> scratch_;
-  std::size_t refined_ = 0;
+  std::vector<Vec3> scratch_;   // for the serial placement
+  std::vector<double> uppers_;  // per entry: smallest sampled clearance so far
 };
 
 }  // namespace

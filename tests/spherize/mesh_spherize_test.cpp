@@ -250,5 +250,35 @@ TEST(MeshSpherize, CurvedMeshCertificateHoldsAgainstProbes) {
   EXPECT_LE(worst, c.guaranteed_clearance + 3e-3);  // and the probes get near it
 }
 
+TEST(MeshSpherize, FinerCurvedMeshCentresLieOnTheSurface) {
+  // 24 rings: facets below the face spacing, so the Poisson sample and the refinement place
+  // the centres; each must lie on the real surface and the set must prove Ds.
+  const TriangleMesh mesh = uv_sphere(Vec3(0.0, 0.0, 0.5), 0.25, 24);
+  const SpherizeResult result = spherize(one_mesh(mesh), SpherizeOptions{});
+  print("uv sphere r 0.25, 24 rings", result.certificate);
+  EXPECT_TRUE(result.certificate.safe);
+  EXPECT_GE(result.certificate.guaranteed_clearance, 0.006);
+  for (std::size_t i = 0; i < result.spheres.size(); ++i) {
+    ASSERT_LT(mesh_distance(mesh, result.spheres.center(i)), 1e-6) << "centre " << i;
+  }
+  // A wider spacing than the rule allows is refined only to what it aims for: not proven safe.
+  SpherizeOptions wide;
+  wide.spacing = 0.09;
+  const SpherizeResult unsafe = spherize(one_mesh(mesh), wide);
+  print("same, spacing 0.09 m", unsafe.certificate);
+  EXPECT_FALSE(unsafe.certificate.safe);
+  EXPECT_LT(unsafe.certificate.sphere_count, result.certificate.sphere_count);
+}
+
+TEST(MeshSpherize, RejectsInvalidMeshes) {
+  TriangleMesh bad = subdivided_square(1.0, 2);
+  bad.vertices[3].x() = std::nan("");
+  EXPECT_THROW(spherize(one_mesh(bad), SpherizeOptions{}), InputError);
+  TriangleMesh flat = subdivided_square(1.0, 2);
+  flat.triangles.push_back({0, 0, 1});
+  EXPECT_THROW(spherize(one_mesh(flat), SpherizeOptions{}), InputError);
+  EXPECT_THROW(spherize(one_mesh(TriangleMesh{}), SpherizeOptions{}), InputError);
+}
+
 }  // namespace
 }  // namespace sphereguard
