@@ -24,6 +24,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(TBB REQUIRED)
 find_package(urdfdom REQUIRED)  # URDF robots (Debian liburdfdom-dev: urdfdom::urdfdom_model)
+find_package(assimp REQUIRED)  # STL/OBJ/PLY structure meshes (src/io/mesh_file.cpp)
 
 add_subdirectory(src)
 if(SPHEREGUARD_BUILD_APP)

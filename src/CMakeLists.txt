@@ -4,6 +4,7 @@ add_library(sphereguard
   geometry/box.cpp
   geometry/structure.cpp
   geometry/bridge.cpp
+  geometry/triangle_mesh.cpp
   spheres/sphere_set.cpp
   spheres/sphere_index.cpp
   spheres/candidate_grid.cpp
@@ -14,7 +15,6 @@ add_library(sphereguard
   spherize/coverage.cpp
   spherize/certificate.cpp
   spherize/spherize.cpp
-  surface/triangle_mesh.cpp
   surface/virtual_surface.cpp
   surface/mesh_io.cpp
   io/atomic_file.cpp
@@ -67,3 +67,10 @@ target_sources(sphereguard PRIVATE
   robot/link_geometry.cpp
   robot/geometry_spheres.cpp)
 target_link_libraries(sphereguard PRIVATE urdfdom::urdfdom_model)
+# structure meshes (issue 6): STL/OBJ/PLY read with assimp, spherized with a measured certificate
+target_sources(sphereguard PRIVATE
+  io/mesh_file.cpp
+  spherize/mesh_regions.cpp
+  spherize/mesh_coverage.cpp
+  spherize/mesh_spherize.cpp)
+target_link_libraries(sphereguard PRIVATE assimp::assimp)
