@@ -58,3 +58,15 @@ target_sources(sphereguard PRIVATE
   report/report_data.cpp
   report/html_report.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp)
+# point clouds (issue 6): PLY/PCD/XYZ readers, cloud spheres with their certificate, normals, CAD merge
+target_sources(sphereguard PRIVATE
+  io/point_cloud_file.cpp
+  io/point_cloud_ply.cpp
+  io/point_cloud_pcd.cpp
+  io/point_cloud_xyz.cpp
+  io/cloud_placement.cpp
+  spherize/point_grid.cpp
+  spherize/cloud_sampling.cpp
+  spherize/cloud_spherizer.cpp
+  spherize/cloud_normals.cpp
+  spherize/cloud_merge.cpp)

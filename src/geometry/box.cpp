@@ -21,4 +21,10 @@ void validate_box(const Box& box) {
   }
 }
 
+double signed_distance(const Box& box, const Vec3& p_W) {
+  const Vec3 q = (box.rotation.transpose() * (p_W - box.center)).cwiseAbs() - box.half_extents;
+  const double outside = q.cwiseMax(0.0).norm();
+  return outside > 0.0 ? outside : q.maxCoeff();
+}
+
 }  // namespace sphereguard

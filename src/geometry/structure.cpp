@@ -1,5 +1,6 @@
 #include "sphereguard/geometry/structure.hpp"
 
+#include <algorithm>
 #include <limits>
 
 #include "sphereguard/core/error.hpp"
@@ -45,7 +46,10 @@ void add_plate(Structure& structure, const PlateSpec& spec) {
 }
 
 std::pair<Vec3, Vec3> structure_bounds(const Structure& structure) {
-  if (structure.boxes.empty()) return {Vec3::Zero(), Vec3::Zero()};
+  bool any_point = false;
+  for (const PointCloudSolid& cloud : structure.clouds)
+    any_point = any_point || !cloud.points.empty();
+  if (structure.boxes.empty() && !any_point) return {Vec3::Zero(), Vec3::Zero()};
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
   Vec3 hi = -lo;
   for (const Box& box : structure.boxes) {
@@ -54,7 +58,22 @@ std::pair<Vec3, Vec3> structure_bounds(const Structure& structure) {
     lo = lo.cwiseMin(box.center - reach);
     hi = hi.cwiseMax(box.center + reach);
   }
+  for (const PointCloudSolid& cloud : structure.clouds) {
+    for (const Eigen::Vector3f& p : cloud.points) {
+      lo = lo.cwiseMin(p.cast<double>());
+      hi = hi.cwiseMax(p.cast<double>());
+    }
+  }
   return {lo, hi};
+}
+
+double distance_outside_boxes(const Structure& structure, const Vec3& p_W) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Box& box : structure.boxes) {
+    best = std::min(best, std::max(0.0, signed_distance(box, p_W)));
+    if (best == 0.0) break;
+  }
+  return best;
 }
 
 }  // namespace sphereguard

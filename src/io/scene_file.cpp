@@ -11,6 +11,7 @@
 #include "io/scene_robot.hpp"
 #include "io/yaml_reader.hpp"
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/io/point_cloud_file.hpp"
 
 namespace sphereguard {
 
@@ -18,7 +19,7 @@ namespace {
 
 void read_structure(const YamlReader& in, const YAML::Node& node, Structure& structure) {
   in.expect_map(node, "structure");
-  in.check_keys(node, "structure", {"boxes", "plates", "ibeams"});
+  in.check_keys(node, "structure", {"boxes", "plates", "ibeams", "clouds"});
   in.for_each_item(
       node, "boxes", "structure", [&](const YAML::Node& item, const std::string& path) {
         in.check_keys(item, path, {"name", "center", "half_extents", "rotation_rpy_deg"});
@@ -61,6 +62,33 @@ void read_structure(const YamlReader& in, const YAML::Node& node, Structure& str
                    });
 }
 
+// structure.clouds[]: scanned point clouds; `file` is relative to the scene file's folder.
+void read_clouds(const YamlReader& in, const YAML::Node& node, const std::filesystem::path& folder,
+                 Structure& structure) {
+  in.for_each_item(
+      node, "clouds", "structure", [&](const YAML::Node& item, const std::string& path) {
+        in.check_keys(item, path,
+                      {"name", "file", "position", "rotation_rpy_deg", "noise", "sampling_gap",
+                       "cad_tolerance", "viewpoint"});
+        CloudPlacement placement;
+        placement.name = in.string(item, "name", path);
+        placement.file = folder / in.string(item, "file", path);
+        placement.X_WC.linear() = in.rotation_rpy_deg(item, "rotation_rpy_deg", path);
+        placement.X_WC.translation() =
+            item["position"] ? in.vec3(item, "position", path) : Vec3::Zero();
+        auto non_negative = [&](const char* key) {
+          const double value = in.number_or(item, key, path, 0.0);
+          if (value < 0.0) in.fail(item[key], path + "." + key, "expected a value >= 0 (m)");
+          return value;
+        };
+        placement.noise = non_negative("noise");
+        placement.sampling_gap = non_negative("sampling_gap");
+        placement.cad_tolerance = non_negative("cad_tolerance");
+        if (item["viewpoint"]) placement.viewpoint_C = in.vec3(item, "viewpoint", path);
+        in.wrap(item, path, [&] { structure.clouds.push_back(load_cloud_solid(placement)); });
+      });
+}
+
 void read_env_spheres(const YamlReader& in, const YAML::Node& node, EnvSpheresConfig& env) {
   const std::string path = "env_spheres";
   in.expect_map(node, path);
@@ -85,6 +113,7 @@ Scene parse_scene(const std::string& text, const std::string& source) {
   scene.source = source;
   if (!root["structure"]) in.fail(root, "the scene", "missing required key 'structure'");
   read_structure(in, root["structure"], scene.structure);
+  read_clouds(in, root["structure"], std::filesystem::path(source).parent_path(), scene.structure);
   if (root["env_spheres"]) read_env_spheres(in, root["env_spheres"], scene.env);
   if (root["robot"]) read_robot(in, root["robot"], scene.robot);
   if (root["task"]) {

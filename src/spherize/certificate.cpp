@@ -1,8 +1,10 @@
 #include "sphereguard/spherize/certificate.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -21,6 +23,18 @@ void finalize_certificate(SafetyCertificate& c) {
   for (const auto* list : {&c.faces, &c.edges, &c.vertices}) {
     for (const auto& f : *list) clearance = std::min(clearance, f.clearance);
   }
+  c.cad_clearance = std::isfinite(clearance) ? clearance : c.env_radius;
+  // A scanned cloud: its own spheres' bound, and where its points lie on the CAD, the CAD's bound
+  // less how far the real surface may stand off the CAD (docs/safety.md section 7).
+  for (CloudCoverage& cloud : c.clouds) {
+    if (cloud.centres > 0) clearance = std::min(clearance, cloud.clearance);
+    if (cloud.near_cad > 0) {
+      cloud.cad_clearance =
+          std::max(-c.robot_radius, c.cad_clearance - cloud.sampling_gap - cloud.noise_bound -
+                                        cloud.rounding - cloud.cad_offset);
+      clearance = std::min(clearance, cloud.cad_clearance);
+    }
+  }
   // An empty structure has no surface to approach: report R (the vertex bound) rather than
   // infinity.
   c.guaranteed_clearance = std::isfinite(clearance) ? clearance : c.env_radius;
@@ -38,7 +52,26 @@ nlohmann::json certificate_to_json(const SafetyCertificate& c) {
     }
     return out;
   };
-  return {
+  nlohmann::json clouds = nlohmann::json::array();
+  for (const CloudCoverage& k : c.clouds) {
+    clouds.push_back(
+        {{"cloud", k.label},
+         {"points", k.points},
+         {"centres", k.centres},
+         {"points_near_cad", k.near_cad},
+         {"noise_sigma", k.noise_sigma},
+         {"noise_bound", k.noise_bound},
+         {"rounding", k.rounding},
+         {"sampling_gap", k.sampling_gap},
+         {"sampling_gap_estimated", k.sampling_gap_estimated},
+         {"merge_radius", k.merge_radius},
+         {"covering_radius", k.covering_radius},
+         {"cad_tolerance", k.cad_tolerance},
+         {"cad_offset", k.cad_offset},
+         {"clearance", k.centres > 0 ? nlohmann::json(k.clearance) : nlohmann::json()},
+         {"cad_clearance", k.near_cad > 0 ? nlohmann::json(k.cad_clearance) : nlohmann::json()}});
+  }
+  nlohmann::json out = {
       {"statement",
        "every robot sphere of radius >= robot_radius that touches no environment sphere is at "
        "least guaranteed_clearance from the real surface (metres)"},
@@ -60,6 +93,12 @@ nlohmann::json certificate_to_json(const SafetyCertificate& c) {
       {"edges", features(c.edges)},
       {"vertices", features(c.vertices)},
   };
+  if (!c.clouds.empty()) {
+    out["cad_clearance"] = c.cad_clearance;
+    out["clouds"] = clouds;
+    out["assumptions"] = c.assumptions;
+  }
+  return out;
 }
 
 std::string certificate_summary(const SafetyCertificate& c) {
@@ -74,7 +113,28 @@ std::string certificate_summary(const SafetyCertificate& c) {
                 c.faces.size(), c.edges.size(), c.vertices.size(), c.max_face_covering_radius,
                 c.max_edge_covering_radius, c.max_vertex_offset, 1e3 * c.guaranteed_clearance,
                 c.robot_radius, 1e3 * c.safety, c.safe ? "SAFE" : "UNSAFE");
-  return buffer;
+  std::string text = buffer;
+  for (const CloudCoverage& k : c.clouds) {
+    std::snprintf(buffer, sizeof buffer,
+                  "  %-18s %zu points -> %zu spheres, %zu points left to the CAD\n"
+                  "  %-18s gap %.2f mm%s, noise bound %.2f mm, covering radius %.2f mm\n",
+                  k.label.c_str(), k.points, k.centres, k.near_cad, "", 1e3 * k.sampling_gap,
+                  k.sampling_gap_estimated ? " (estimated)" : " (stated)", 1e3 * k.noise_bound,
+                  1e3 * k.covering_radius);
+    text += buffer;
+    if (k.centres > 0) {
+      std::snprintf(buffer, sizeof buffer, "  %-18s %.2f mm over its spheres\n", "",
+                    1e3 * k.clearance);
+      text += buffer;
+    }
+    if (k.near_cad > 0) {
+      std::snprintf(buffer, sizeof buffer,
+                    "  %-18s %.2f mm where it lies on the CAD (offset up to %.2f mm)\n", "",
+                    1e3 * k.cad_clearance, 1e3 * k.cad_offset);
+      text += buffer;
+    }
+  }
+  return text;
 }
 
 }  // namespace sphereguard

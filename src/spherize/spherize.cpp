@@ -9,6 +9,7 @@
 #include "sphereguard/spherize/coverage.hpp"
 #include "sphereguard/spherize/exposed_faces.hpp"
 #include "sphereguard/spherize/face_lattice.hpp"
+#include "spherize/cloud_merge.hpp"
 
 namespace sphereguard {
 
@@ -84,6 +85,7 @@ class CentreMerger {
 }  // namespace
 
 SpherizeResult spherize(const Structure& structure, const SpherizeOptions& options) {
+  if (!structure.clouds.empty()) return internal::spherize_with_clouds(structure, options);
   const SpacingRule rule = spacing_rule(options.env_radius, options.robot_radius, options.safety);
   if (!(options.margin >= 0.0 && options.margin < 0.5)) {
     throw InputError("spherize margin: expected a number in [0, 0.5), got " +
@@ -99,7 +101,7 @@ SpherizeResult spherize(const Structure& structure, const SpherizeOptions& optio
   const double covering_target = rule.s * (1.0 - options.margin);
   for (const Box& box : structure.boxes) validate_box(box);
 
-  SpherizeResult result{SphereSet(options.env_radius), {}};
+  SpherizeResult result{SphereSet(options.env_radius), {}, {}};
   SafetyCertificate& cert = result.certificate;
   cert.env_radius = options.env_radius;
   cert.robot_radius = options.robot_radius;

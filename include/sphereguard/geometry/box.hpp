@@ -18,4 +18,7 @@ struct Box {
 /// matrix.
 void validate_box(const Box& box);
 
+/// Distance from p_W to the box's surface (m): positive outside, negative inside (exact).
+double signed_distance(const Box& box, const Vec3& p_W);
+
 }  // namespace sphereguard

@@ -4,12 +4,14 @@
 #include <vector>
 
 #include "sphereguard/geometry/box.hpp"
+#include "sphereguard/geometry/point_cloud_solid.hpp"
 
 namespace sphereguard {
 
-/// The solid structure, as the union of its boxes (world frame, metres).
+/// The solid structure, as the union of its boxes (world frame, metres), plus scanned parts.
 struct Structure {
   std::vector<Box> boxes;
+  std::vector<PointCloudSolid> clouds;  ///< Scanned surfaces (the CAD is `boxes`); may be empty.
 };
 
 /// I-beam along its local x axis; `bottom_center` is the centre of the bottom flange's bottom face.
@@ -40,7 +42,12 @@ void add_ibeam(Structure& structure, const IBeamSpec& spec);
 /// Appends a plate as one box.
 void add_plate(Structure& structure, const PlateSpec& spec);
 
-/// Axis-aligned bounds of the structure in W: {min, max} (m); zero box when empty.
+/// Axis-aligned bounds of the structure in W (boxes and cloud points): {min, max} (m); zero box
+/// when empty.
 std::pair<Vec3, Vec3> structure_bounds(const Structure& structure);
+
+/// Distance from p_W to the union of the structure's boxes (m); 0 inside any box, +inf with no
+/// boxes (exact).
+double distance_outside_boxes(const Structure& structure, const Vec3& p_W);
 
 }  // namespace sphereguard

@@ -18,6 +18,27 @@ struct FeatureCoverage {
   double clearance = 0.0;    ///< Guaranteed clearance over this feature for radius >= r (m).
 };
 
+/// What was assumed and measured for the spheres of one scanned point cloud (docs/safety.md s.7).
+/// Lengths in metres. A surface point q is covered through the chain q -> sample (sampling_gap) ->
+/// measured point (noise_bound + rounding) -> centre (covering_radius, or the CAD via cad_offset).
+struct CloudCoverage {
+  std::string label;          ///< "cloud <name>"
+  std::size_t points = 0;     ///< points used
+  std::size_t centres = 0;    ///< spheres made from the points off the CAD
+  std::size_t near_cad = 0;   ///< points left to the CAD (inside it or within cad_tolerance)
+  double noise_sigma = 0.0;   ///< sigma stated for the scanner
+  double noise_bound = 0.0;   ///< delta = k sigma (k = kNoiseSigmas); the radius inflation
+  double rounding = 0.0;      ///< bound on the float rounding of the stored points
+  double sampling_gap = 0.0;  ///< eps, assumed: surface-to-sample distance
+  bool sampling_gap_estimated = false;  ///< eps came from the data (99th-percentile NN distance)
+  double merge_radius = 0.0;            ///< T: a point within T of a centre makes no new centre
+  double covering_radius = 0.0;         ///< rho_c, measured: largest point-to-its-centre distance
+  double cad_tolerance = 0.0;           ///< points within this outside the CAD are the CAD's
+  double cad_offset = 0.0;              ///< measured: largest outside distance of those points
+  double clearance = 0.0;               ///< R_set - (eps + delta + rounding + rho_c), at least -r
+  double cad_clearance = 0.0;           ///< CAD clearance - (eps + delta + rounding + cad_offset)
+};
+
 /// The proof's inputs and outcome: every robot sphere of radius >= robot_radius that touches no
 /// environment sphere is at least `guaranteed_clearance` from the real surface.
 struct SafetyCertificate {
@@ -34,9 +55,13 @@ struct SafetyCertificate {
   double max_vertex_offset = 0.0;         ///< m
   double guaranteed_clearance = 0.0;      ///< min over all features (m); -r when unbounded
   bool safe = false;                      ///< guaranteed_clearance >= safety
+  std::vector<CloudCoverage> clouds;      ///< scanned parts; their clearances count in the min
+  std::vector<std::string> assumptions;   ///< what the proof takes on trust (clouds only)
+  double cad_clearance = 0.0;  ///< min over the CAD features alone (m); filled by finalize
 };
 
-/// Fills the maxima, guaranteed_clearance and safe from the per-feature lists.
+/// Fills the maxima, cad_clearance, the clouds' cad_clearance, guaranteed_clearance and safe from
+/// the per-feature and per-cloud lists.
 void finalize_certificate(SafetyCertificate& certificate);
 
 /// JSON form written to certificate.json (metres; per-feature lists included).

@@ -3,6 +3,7 @@
 #include "sphereguard/geometry/structure.hpp"
 #include "sphereguard/spheres/sphere_set.hpp"
 #include "sphereguard/spherize/certificate.hpp"
+#include "sphereguard/spherize/cloud_spherize.hpp"
 #include "sphereguard/spherize/spacing.hpp"
 
 namespace sphereguard {
@@ -22,11 +23,16 @@ struct SpherizeOptions {
 struct SpherizeResult {
   SphereSet spheres;
   SafetyCertificate certificate;
+  std::vector<ScanAdditions> scan_additions;  ///< per cloud, when the structure has CAD boxes
 };
 
 /// Covers every exposed face of the structure with a closed lattice (corners and edges included),
 /// merges centres shared by neighbouring faces, and measures the certificate on the float centres.
 /// InputError for bad parameters; the result may be unsafe (certificate.safe == false).
+/// Scanned clouds (structure.clouds) add their own spheres and are merged with the boxes (the CAD):
+/// every sphere then has radius R + 3 sigma (the largest cloud noise), the CAD part is spaced to
+/// absorb the scan's offset from the CAD, and points off the CAD are the scan_additions
+/// (docs/safety.md section 7).
 SpherizeResult spherize(const Structure& structure, const SpherizeOptions& options);
 
 }  // namespace sphereguard

@@ -1,0 +1,25 @@
+#pragma once
+// A scanned part of the structure: measured surface points in the world frame.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sphereguard/core/types.hpp"
+
+namespace sphereguard {
+
+/// Points measured on the real surface by a scanner, in W (m), with what the scanner promises.
+/// The assumptions behind spheres made from it are in docs/safety.md section 7.
+struct PointCloudSolid {
+  std::string name;                      ///< Label used in outputs and certificates.
+  std::string source;                    ///< File it was read from (for messages); may be empty.
+  std::vector<Eigen::Vector3f> points;   ///< p_W of each measured point (m, finite).
+  std::vector<Eigen::Vector3f> normals;  ///< Empty or one per point, in W (unit; zero = unknown).
+  double noise = 0.0;          ///< Sensor noise sigma, 1-sigma distance error of a point (m).
+  double sampling_gap = 0.0;   ///< eps: surface-to-sample gap assumed (m); 0 = estimate from data.
+  double cad_tolerance = 0.0;  ///< Points within this of the CAD solid are the CAD's (m); 0 = auto.
+  Vec3 viewpoint_W = Vec3::Zero();  ///< Sensor origin in W (m): estimated normals face it.
+};
+
+}  // namespace sphereguard

@@ -1,0 +1,194 @@
+// A structure with scanned clouds: split each cloud into the points the CAD boxes already stand for
+// and the points off the CAD (the additions), spherize the CAD for the scan's offset from it, and
+// de-duplicate the additions into spheres of the same, noise-inflated radius.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "sphereguard/core/error.hpp"
+#include "sphereguard/spherize/spacing.hpp"
+#include "spherize/cloud_merge.hpp"
+
+namespace sphereguard::internal {
+
+namespace {
+
+// Automatic CAD tolerance: the noise bound plus 1 mm of modelling slack.
+constexpr double kAutoToleranceSlack = 1e-3;  // m
+
+// One box prepared for many point distances.
+struct BoxFrame {
+  Mat3 R_BW;
+  Vec3 center, half;
+};
+
+// Distance from p to the union of the boxes, 0 inside (the same formula as signed_distance).
+double outside_distance(const std::vector<BoxFrame>& boxes, const Vec3& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const BoxFrame& b : boxes) {
+    const Vec3 q = ((b.R_BW * (p - b.center)).cwiseAbs() - b.half).cwiseMax(0.0);
+    best = std::min(best, q.squaredNorm());
+    if (best == 0.0) return 0.0;
+  }
+  return std::sqrt(best);
+}
+
+struct CloudPlan {
+  double noise_bound = 0.0, gap = 0.0, rounding = 0.0, tolerance = 0.0;
+  bool estimated = false;
+  std::vector<Eigen::Vector3f> kept;  // off the CAD (all points without boxes)
+  std::vector<float> kept_distance;
+  std::size_t near_cad = 0;
+  double cad_offset = 0.0;
+};
+
+CloudPlan plan_cloud(const PointCloudSolid& cloud, const std::vector<BoxFrame>& boxes) {
+  const std::string where = "cloud '" + cloud.name + "'";
+  require_finite(cloud.noise, where + " noise");
+  require_finite(cloud.sampling_gap, where + " sampling_gap");
+  require_finite(cloud.cad_tolerance, where + " cad_tolerance");
+  if (cloud.noise < 0.0 || cloud.sampling_gap < 0.0 || cloud.cad_tolerance < 0.0) {
+    throw InputError(where + ": noise, sampling_gap and cad_tolerance must be >= 0");
+  }
+  if (cloud.points.empty()) throw InputError(where + ": no points");
+  CloudPlan plan;
+  plan.noise_bound = kNoiseSigmas * cloud.noise;
+  plan.estimated = cloud.sampling_gap == 0.0;
+  plan.gap = plan.estimated ? estimate_sampling_gap(cloud.points) : cloud.sampling_gap;
+  double max_abs = 0.0;
+  for (const Eigen::Vector3f& p : cloud.points) {
+    max_abs = std::max<double>(max_abs, p.cwiseAbs().maxCoeff());
+  }
+  plan.rounding = float_rounding_bound(max_abs);
+  plan.tolerance =
+      cloud.cad_tolerance > 0.0 ? cloud.cad_tolerance : plan.noise_bound + kAutoToleranceSlack;
+  if (boxes.empty()) {
+    plan.kept = cloud.points;
+    return plan;
+  }
+  for (const Eigen::Vector3f& p : cloud.points) {
+    const double d = outside_distance(boxes, p.cast<double>());
+    if (d > plan.tolerance) {
+      plan.kept.push_back(p);
+      plan.kept_distance.push_back(static_cast<float>(d));
+    } else {
+      ++plan.near_cad;
+      plan.cad_offset = std::max(plan.cad_offset, d);
+    }
+  }
+  return plan;
+}
+
+std::string millimetres(double metres) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f mm", 1e3 * metres);
+  return text;
+}
+
+void state_assumptions(const PointCloudSolid& cloud, const CloudPlan& plan, bool cad,
+                       std::vector<std::string>& out) {
+  const std::string name = "cloud '" + cloud.name + "': ";
+  out.push_back(name +
+                "sampling: every point of the real surface that the robot can approach in the "
+                "scanned region lies within sampling_gap = " +
+                millimetres(plan.gap) + " of a point the scanner sampled" +
+                (plan.estimated ? " (estimated from the data: the 99th-percentile nearest-"
+                                  "neighbour distance)"
+                                : " (stated)"));
+  out.push_back(name + "noise: every measured point lies within 3 sigma = " +
+                millimetres(plan.noise_bound) + " of the surface point it samples");
+  if (cad) {
+    out.push_back(name +
+                  "CAD: where the scan did not look, the boxes are the real surface; points "
+                  "inside the boxes or within cad_tolerance = " +
+                  millimetres(plan.tolerance) + " outside them are left to the boxes");
+  } else {
+    out.push_back(name +
+                  "completeness: there is no CAD, so the scan must show every surface the robot "
+                  "can approach");
+  }
+}
+
+}  // namespace
+
+SpherizeResult spherize_with_clouds(const Structure& structure, const SpherizeOptions& options) {
+  const SpacingRule rule = spacing_rule(options.env_radius, options.robot_radius, options.safety);
+  std::vector<BoxFrame> boxes;
+  for (const Box& box : structure.boxes) {
+    validate_box(box);
+    boxes.push_back({box.rotation.transpose(), box.center, box.half_extents});
+  }
+  std::vector<CloudPlan> plans;
+  double inflation = 0.0, cad_margin = 0.0;
+  for (const PointCloudSolid& cloud : structure.clouds) {
+    plans.push_back(plan_cloud(cloud, boxes));
+    const CloudPlan& p = plans.back();
+    inflation = std::max(inflation, p.noise_bound);
+    if (p.near_cad > 0) {
+      cad_margin = std::max(cad_margin, p.gap + p.noise_bound + p.rounding + p.cad_offset);
+    }
+  }
+  const double set_radius = options.env_radius + inflation;
+
+  // The CAD part: spheres of the inflated radius, spaced to prove Ds plus the scan's offset from
+  // the CAD (when that is provable at all; otherwise for Ds, and the certificate says unsafe).
+  SpherizeResult result{SphereSet(set_radius), {}, {}};
+  if (!boxes.empty()) {
+    Structure cad = structure;
+    cad.clouds.clear();
+    SpherizeOptions cad_options = options;
+    cad_options.env_radius = set_radius;
+    const double wanted = options.safety + cad_margin;
+    if (std::isfinite(wanted) && wanted < 0.95 * set_radius) cad_options.safety = wanted;
+    result = spherize(cad, cad_options);
+  } else {
+    result.certificate.layout = options.layout;
+    result.certificate.bound_s = spacing_rule(set_radius, options.robot_radius, options.safety).s;
+  }
+  SafetyCertificate& cert = result.certificate;
+  cert.env_radius = set_radius;
+  cert.robot_radius = options.robot_radius;
+  cert.safety = options.safety;
+  (void)rule;
+
+  for (std::size_t c = 0; c < structure.clouds.size(); ++c) {
+    const PointCloudSolid& cloud = structure.clouds[c];
+    CloudPlan& plan = plans[c];
+    CloudSpherizeOptions cloud_options;
+    cloud_options.env_radius = options.env_radius;
+    cloud_options.robot_radius = options.robot_radius;
+    cloud_options.safety = options.safety;
+    cloud_options.noise = cloud.noise;
+    cloud_options.sampling_gap = std::isfinite(plan.gap) ? plan.gap : 0.0;
+    cloud_options.margin = options.margin;
+    // The merge radius must leave room for the rounding of every point, not only the kept ones.
+    cloud_options.merge_radius =
+        cloud_merge_radius(cloud_options, cloud_options.sampling_gap, plan.rounding);
+    CloudSpherizer spherizer(cloud_options);
+    spherizer.add(plan.kept);
+    CloudCoverage coverage = spherizer.coverage("cloud " + cloud.name);
+    coverage.points = cloud.points.size();
+    coverage.sampling_gap = plan.gap;
+    coverage.sampling_gap_estimated = plan.estimated;
+    coverage.rounding = plan.rounding;
+    coverage.near_cad = plan.near_cad;
+    coverage.cad_tolerance = boxes.empty() ? 0.0 : plan.tolerance;
+    coverage.cad_offset = plan.cad_offset;
+    const double chain = plan.gap + plan.noise_bound + plan.rounding + coverage.covering_radius;
+    coverage.clearance = std::isfinite(chain) ? std::max(-options.robot_radius, set_radius - chain)
+                                              : -options.robot_radius;
+    cert.clouds.push_back(coverage);
+    state_assumptions(cloud, plan, !boxes.empty(), cert.assumptions);
+    for (const Eigen::Vector3f& p : spherizer.centres()) result.spheres.add(p.cast<double>());
+    if (!boxes.empty()) {
+      result.scan_additions.push_back(
+          {cloud.name, std::move(plan.kept), std::move(plan.kept_distance)});
+    }
+  }
+  cert.sphere_count = result.spheres.size();
+  finalize_certificate(cert);
+  return result;
+}
+
+}  // namespace sphereguard::internal

@@ -1,0 +1,11 @@
+#pragma once
+// Spheres for a structure with scanned clouds: the CAD boxes spherized for the scan's offset, plus
+// the clouds' points off the CAD (docs/safety.md section 7).
+#include "sphereguard/spherize/spherize.hpp"
+
+namespace sphereguard::internal {
+
+/// spherize() for a structure whose `clouds` is not empty.
+SpherizeResult spherize_with_clouds(const Structure& structure, const SpherizeOptions& options);
+
+}  // namespace sphereguard::internal
