@@ -68,7 +68,7 @@ double estimate_sampling_gap(std::span<const Eigen::Vector3f> points) {
       const std::uint32_t id = table.find(GridFrame::key(c));
       if (id == CellTable::kNone) continue;
       for (std::uint32_t q : lists[id]) {
-        const Eigen::Vector3d d = (points[i] - points[query[q]]).cast<double>();
+        const Eigen::Vector3d d = points[i].cast<double>() - points[query[q]].cast<double>();
         const double d2 = d.squaredNorm();
         if (d2 > 0.0 && d2 < best[q]) best[q] = d2;  // exact duplicates are not neighbours
       }

@@ -145,10 +145,12 @@ void CloudSpherizer::add(std::span<const Eigen::Vector3f> points_W) {
     s.estimated = true;
   }
   if (!s.started) {
+    // The rounding allowance covers every cloud within 1 km of the origin, so that T does not
+    // depend on how the cloud is cut into chunks (farther clouds: the first chunk decides).
     s.merge = s.options.merge_radius > 0.0
                   ? s.options.merge_radius
                   : cloud_merge_radius(s.options, std::isfinite(s.gap) ? s.gap : 0.0,
-                                       float_rounding_bound(s.max_abs));
+                                       float_rounding_bound(std::max(s.max_abs, 1000.0)));
     s.frame = GridFrame(points_W[0], s.merge);
     s.table = CellTable(points_W.size() / 8 + 16);
     s.started = true;

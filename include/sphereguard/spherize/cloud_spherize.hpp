@@ -51,8 +51,9 @@ class CloudSpherizer {
   CloudSpherizer(CloudSpherizer&&) noexcept;
   CloudSpherizer& operator=(CloudSpherizer&&) noexcept;
 
-  /// Adds a chunk of points in W (m). The first chunk fixes T when it is automatic; with an
-  /// estimated gap each chunk is measured and the largest estimate is kept.
+  /// Adds a chunk of points in W (m). An automatic T is fixed at the first chunk, from the gap
+  /// then known and a rounding allowance for coordinates up to 1 km (or the first chunk's
+  /// largest); with an estimated gap each chunk is measured and the largest estimate is kept.
   void add(std::span<const Eigen::Vector3f> points_W);
 
   /// Sphere centres in W (m), in the order they were made.
