@@ -62,6 +62,7 @@ void print_summary(const BridgeRun& run, const nlohmann::json& summary) {
     std::printf("  NOT CERTIFIED segment %d -> %d\n", segment["from_waypoint"].get<int>(),
                 segment["to_waypoint"].get<int>());
   }
+  std::printf("%s", scan_additions_summary(run.scan_additions).c_str());
   std::printf("  %-22s %s\n", "verdict", summary["verdict"].get<std::string>().c_str());
 }
 
@@ -89,8 +90,8 @@ int run_bridge(const BridgeArgs& args) {
   write_bridge_report(run, args.out);  // report.html, joints.svg, distances.svg
   std::printf(
       "outputs in %s/: trajectory.csv distances.csv summary.json env_spheres.csv "
-      "certificate.json scene.json report.html joints.svg distances.svg\n",
-      args.out.c_str());
+      "certificate.json scene.json report.html joints.svg distances.svg%s\n",
+      args.out.c_str(), run.scan_additions.empty() ? "" : " scan_additions.csv");
   return run.track.collision_free ? 0 : 1;
 }
 

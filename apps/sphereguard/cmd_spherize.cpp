@@ -1,4 +1,5 @@
 // `sphereguard spherize`: environment spheres with a measured safety certificate.
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -9,7 +10,9 @@
 #include "scene_options.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/atomic_file.hpp"
+#include "sphereguard/io/point_cloud_file.hpp"
 #include "sphereguard/io/scene_json.hpp"
+#include "sphereguard/spherize/cloud_normals.hpp"
 #include "sphereguard/spherize/spherize.hpp"
 
 namespace sphereguard::cli {
@@ -21,16 +24,73 @@ struct SpherizeArgs {
   double spacing = 0.0;
   bool allow_unsafe = false;
   std::string out;
+  std::string cloud;  // --cloud FILE: alone, or merged with --scene's boxes
+  double noise = 0.0, cad_tolerance = 0.0, scan_gap = 0.0;
 };
 
+// Adds --cloud to the scene: without --scene the cloud alone is the structure.
+void add_cloud(const SpherizeArgs& args, Scene& scene) {
+  if (args.cloud.empty()) return;
+  for (const auto& [name, value] : {std::pair{"--noise", args.noise},
+                                    {"--cad-tolerance", args.cad_tolerance},
+                                    {"--scan-gap", args.scan_gap}}) {
+    require_finite(value, name);
+    if (value < 0.0) throw InputError(std::string(name) + ": expected a value >= 0 (m)");
+  }
+  if (args.scene.scene_file.empty()) scene.structure = Structure{};
+  CloudPlacement placement;
+  placement.file = args.cloud;
+  placement.name = placement.file.stem().string();
+  placement.noise = args.noise;
+  placement.cad_tolerance = args.cad_tolerance;
+  placement.sampling_gap = args.scan_gap;
+  scene.structure.clouds.push_back(load_cloud_solid(placement));
+}
+
+// cloud_normals.csv: the estimated normal at each cloud sphere's centre (the clouds' spheres come
+// last in the set, cloud by cloud).
+std::string cloud_normals_csv(const Structure& structure, const SpherizeResult& result) {
+  std::string out = "cloud,x,y,z,nx,ny,nz,flatness\n";
+  std::size_t at = result.spheres.size();
+  for (const CloudCoverage& c : result.certificate.clouds) at -= c.centres;
+  char line[200];
+  for (std::size_t k = 0; k < structure.clouds.size(); ++k) {
+    const PointCloudSolid& cloud = structure.clouds[k];
+    std::vector<Eigen::Vector3f> centres;
+    for (std::size_t i = 0; i < result.certificate.clouds[k].centres; ++i) {
+      centres.push_back(result.spheres.center(at++).cast<float>());
+    }
+    const std::vector<NormalEstimate> normals = estimate_normals(cloud, centres);
+    for (std::size_t i = 0; i < centres.size(); ++i) {
+      const Eigen::Vector3f& p = centres[i];
+      const Eigen::Vector3f& n = normals[i].normal;
+      std::snprintf(line, sizeof line, ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f\n", p.x(), p.y(), p.z(),
+                    n.x(), n.y(), n.z(), normals[i].flatness);
+      out += cloud.name;
+      out += line;
+    }
+  }
+  return out;
+}
+
 int run_spherize(const SpherizeArgs& args) {
-  const Scene scene = args.scene.resolve();
+  Scene scene = args.scene.resolve();
+  add_cloud(args, scene);
   SpherizeOptions options = spherize_options(scene.env);
   options.spacing = args.spacing;
   const SpherizeResult result = spherize(scene.structure, options);
   const SafetyCertificate& cert = result.certificate;
-  std::cout << "scene: " << scene.source << " (" << scene.structure.boxes.size() << " boxes)\n"
-            << certificate_summary(cert);
+  std::size_t points = 0;
+  for (const PointCloudSolid& cloud : scene.structure.clouds) points += cloud.points.size();
+  std::cout << "scene: "
+            << (args.cloud.empty() || !args.scene.scene_file.empty()
+                    ? scene.source
+                    : "--cloud " + args.cloud + " alone (no CAD)")
+            << " (" << scene.structure.boxes.size() << " boxes";
+  if (!scene.structure.clouds.empty()) {
+    std::cout << ", " << scene.structure.clouds.size() << " clouds with " << points << " points";
+  }
+  std::cout << ")\n" << certificate_summary(cert) << scan_additions_summary(result.scan_additions);
   if (!cert.safe && !args.allow_unsafe) {
     throw InputError(
         "refusing to write an unsafe sphere set: guaranteed clearance " +
@@ -42,8 +102,18 @@ int run_spherize(const SpherizeArgs& args) {
   write_file_atomic(dir / "certificate.json", certificate_to_json(cert).dump(2) + "\n");
   write_file_atomic(dir / "scene.json",
                     scene_to_json(scene.structure, result.spheres, cert).dump(2) + "\n");
+  std::string extra;
+  if (!scene.structure.clouds.empty()) {
+    write_file_atomic(dir / "cloud_normals.csv", cloud_normals_csv(scene.structure, result));
+    extra += ", cloud_normals.csv";
+  }
+  if (!result.scan_additions.empty()) {
+    write_file_atomic(dir / "scan_additions.csv", scan_additions_csv(result.scan_additions));
+    extra += ", scan_additions.csv";
+  }
   if (!cert.safe) std::cout << "WARNING: the set is UNSAFE and marked so in certificate.json\n";
-  std::cout << "wrote " << (dir / "env_spheres.csv").string() << ", certificate.json, scene.json\n";
+  std::cout << "wrote " << (dir / "env_spheres.csv").string() << ", certificate.json, scene.json"
+            << extra << "\n";
   return cert.safe ? 0 : 1;  // an unsafe set written on request is still an unsafe result
 }
 
@@ -54,12 +124,27 @@ Command add_spherize_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "spherize",
       "Cover the structure's exposed surface with environment spheres and certify the clearance.");
+  app->footer(
+      "Scanned clouds (--cloud, or structure.clouds in the scene) add spheres of radius R + 3 "
+      "sigma; with CAD boxes their points off the CAD are listed in scan_additions.csv, and "
+      "cloud_normals.csv holds the estimated normal at each cloud sphere. The certificate's "
+      "assumptions are in certificate.json (docs/safety.md section 7).");
   args->scene.add_to(*app);
   app->add_option("--spacing", args->spacing,
                   "face in-row spacing (m); default: the layout's largest safe spacing less 0.1 %");
   app->add_flag(
       "--allow-unsafe", args->allow_unsafe,
       "write the set even when its guaranteed clearance is below Ds (marked unsafe; exit 1)");
+  app->add_option("--cloud", args->cloud,
+                  "scanned point cloud (.ply, .pcd, .xyz) in world coordinates (m): alone, or "
+                  "merged with the CAD boxes of --scene");
+  app->add_option("--noise", args->noise,
+                  "the cloud's sensor noise sigma (m); spheres grow by 3 sigma (default 0)");
+  app->add_option("--cad-tolerance", args->cad_tolerance,
+                  "cloud points within this of the CAD boxes are the CAD's (m; default 3 sigma + "
+                  "1 mm)");
+  app->add_option("--scan-gap", args->scan_gap,
+                  "the cloud's sampling gap assumed (m; default: estimated from the points)");
   app->add_option("--out", args->out, "output directory")->required();
   return {app, [args] { return run_spherize(*args); }};
 }

@@ -136,6 +136,7 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
                      std::to_string(spherized.certificate.guaranteed_clearance) + " m < Ds)");
   }
   run.certificate = spherized.certificate;
+  run.scan_additions = std::move(spherized.scan_additions);
   run.environment = SphereIndex(std::move(spherized.spheres));
   run.spherize_ms = elapsed_ms(start);
   run.path = make_surface_path(scene.task.path);
@@ -188,6 +189,10 @@ nlohmann::json bridge_summary(const BridgeRun& run) {
           {{"from_waypoint", s + 1}, {"to_waypoint", s + 2}, {"checked", t.segments[s].checked}});
     }
   }
+  nlohmann::json additions = nlohmann::json::array();  // scan points off the CAD, per cloud
+  for (const ScanAdditions& a : run.scan_additions) {
+    additions.push_back({{"cloud", a.cloud}, {"points", a.points_W.size()}});
+  }
   int intermediate = 0;
   for (const SegmentResult& s : t.segments) intermediate += s.intermediate_points;
   return {{"waypoints", t.waypoints.size()},
@@ -209,6 +214,7 @@ nlohmann::json bridge_summary(const BridgeRun& run) {
           {"guaranteed_clearance_m", run.certificate.guaranteed_clearance},
           {"failed_waypoints", failures},
           {"uncertified_segments", uncertified},
+          {"scan_additions", additions},
           {"verdict", bridge_verdict(run)}};
 }
 
@@ -238,6 +244,9 @@ void write_bridge_outputs(const BridgeRun& run, const std::filesystem::path& dir
   scene["robot"] = robot_json(run.scene.robot.model, run.spheres);
   scene["path"] = path_json(run);
   write_file_atomic(dir / "scene.json", scene.dump(2) + "\n");
+  if (!run.scan_additions.empty()) {
+    write_file_atomic(dir / "scan_additions.csv", scan_additions_csv(run.scan_additions));
+  }
 }
 
 }  // namespace sphereguard

@@ -208,4 +208,31 @@ std::string scan_additions_csv(const std::vector<ScanAdditions>& additions) {
   return out;
 }
 
+std::string scan_additions_summary(const std::vector<ScanAdditions>& additions) {
+  std::string out;
+  char line[320];
+  for (const ScanAdditions& a : additions) {
+    if (a.points_W.empty()) {
+      std::snprintf(line, sizeof line,
+                    "scan additions: cloud '%s': none (every point lies on the CAD)\n",
+                    a.cloud.c_str());
+      out += line;
+      continue;
+    }
+    Eigen::Vector3f lo = a.points_W[0], hi = lo;
+    for (const Eigen::Vector3f& p : a.points_W) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const float far = *std::max_element(a.distance_to_cad.begin(), a.distance_to_cad.end());
+    std::snprintf(line, sizeof line,
+                  "scan additions: cloud '%s': %zu points off the CAD (up to %.1f mm) in x "
+                  "[%.3f, %.3f] y [%.3f, %.3f] z [%.3f, %.3f] m\n",
+                  a.cloud.c_str(), a.points_W.size(), 1e3 * far, lo.x(), hi.x(), lo.y(), hi.y(),
+                  lo.z(), hi.z());
+    out += line;
+  }
+  return out;
+}
+
 }  // namespace sphereguard

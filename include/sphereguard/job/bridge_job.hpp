@@ -27,6 +27,7 @@ struct BridgeRun {
   RobotSpheres spheres;
   SafetyCertificate certificate;
   SphereIndex environment;
+  std::vector<ScanAdditions> scan_additions;  ///< scan points off the CAD, per cloud (scene clouds)
   std::vector<Waypoint> path;
   TrackResult track;
   double spherize_ms = 0.0;
@@ -45,7 +46,8 @@ nlohmann::json bridge_summary(const BridgeRun& run);
 std::string bridge_verdict(const BridgeRun& run);
 
 /// Writes trajectory.csv, distances.csv, summary.json, env_spheres.csv, certificate.json and
-/// scene.json (with robot and path) into dir, each atomically.
+/// scene.json (with robot and path) into dir, each atomically; scan_additions.csv too when the
+/// scene has clouds and boxes.
 void write_bridge_outputs(const BridgeRun& run, const std::filesystem::path& dir);
 
 }  // namespace sphereguard

@@ -80,4 +80,7 @@ struct ScanAdditions {
 /// CSV "cloud,x,y,z,distance_to_cad" of the additions, one point a row (m, W).
 std::string scan_additions_csv(const std::vector<ScanAdditions>& additions);
 
+/// One line per cloud for the terminal: how many points are off the CAD, how far, and where (m).
+std::string scan_additions_summary(const std::vector<ScanAdditions>& additions);
+
 }  // namespace sphereguard
