@@ -113,14 +113,35 @@ bool parse_count(std::string_view token, std::uint64_t& out) noexcept {
   return ec == std::errc() && end == token.data() + token.size();
 }
 
+namespace {
+// Messages quote the file's own text, which may be binary garbage: escape what is not printable
+// ASCII and cut very long messages.
+std::string printable(const std::string& text) {
+  constexpr std::size_t kMax = 600;
+  std::string out;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u < 0x7f) {
+      out += c;
+    } else {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", u);
+      out += hex;
+    }
+    if (out.size() > kMax) return out + "...";
+  }
+  return out;
+}
+}  // namespace
+
 void fail_at_line(const std::string& source, std::size_t line, const std::string& message) {
-  throw InputError(source + ":" + std::to_string(line) + ": " + message);
+  throw InputError(source + ":" + std::to_string(line) + ": " + printable(message));
 }
 
 void fail_at_byte(const std::string& source, std::size_t offset, const std::string& where,
                   const std::string& message) {
-  throw InputError(source + ": byte offset " + std::to_string(offset) + " (" + where +
-                   "): " + message);
+  throw InputError(source + ": byte offset " + std::to_string(offset) + " (" + printable(where) +
+                   "): " + printable(message));
 }
 
 std::string bad_coordinate(double value, const char* name) {

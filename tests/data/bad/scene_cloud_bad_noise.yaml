@@ -1,0 +1,5 @@
+structure:
+  clouds:
+    - name: scan
+      file: cloud_nan.xyz
+      noise: -0.001
