@@ -10,3 +10,4 @@ function(sphereguard_add_fuzzer name source)
 endfunction()
 
 sphereguard_add_fuzzer(fuzz_scene scene_fuzz.cpp)
+sphereguard_add_fuzzer(fuzz_cloud cloud_fuzz.cpp)

@@ -8,7 +8,7 @@
 namespace sphereguard {
 
 PointCloudSolid load_cloud_solid(const CloudPlacement& placement) {
-  const PointCloud cloud = load_point_cloud(placement.file);
+  PointCloud cloud = load_point_cloud(placement.file);
   PointCloudSolid solid;
   solid.name = placement.name;
   solid.source = placement.file.string();
@@ -17,21 +17,19 @@ PointCloudSolid load_cloud_solid(const CloudPlacement& placement) {
   solid.cad_tolerance = placement.cad_tolerance;
   const Mat3 R = placement.X_WC.linear();
   const Vec3 t = placement.X_WC.translation();
-  solid.points.reserve(cloud.points.size());
-  for (const Eigen::Vector3f& p : cloud.points) {
+  // In place: a large cloud is not copied.
+  solid.points = std::move(cloud.points);
+  for (Eigen::Vector3f& p : solid.points) {
     const Vec3 p_W = R * p.cast<double>() + t;
-    for (int k = 0; k < 3; ++k) {
-      if (!(std::abs(p_W[k]) <= internal::kMaxCoordinate)) {
-        throw InputError(solid.source + ": a point placed in the world lies beyond +-10 km (" +
-                         std::to_string(p_W[k]) + " m): check the cloud's position");
-      }
+    if (!(p_W.cwiseAbs().maxCoeff() <= internal::kMaxCoordinate)) {
+      throw InputError(solid.source + ": a point placed in the world lies beyond +-10 km (" +
+                       std::to_string(p_W.cwiseAbs().maxCoeff()) +
+                       " m): check the cloud's position");
     }
-    solid.points.push_back(p_W.cast<float>());
+    p = p_W.cast<float>();
   }
-  solid.normals.reserve(cloud.normals.size());
-  for (const Eigen::Vector3f& n : cloud.normals) {
-    solid.normals.push_back((R * n.cast<double>()).cast<float>());
-  }
+  solid.normals = std::move(cloud.normals);
+  for (Eigen::Vector3f& n : solid.normals) n = (R * n.cast<double>()).cast<float>();
   const Vec3 view_C = placement.viewpoint_C ? *placement.viewpoint_C
                       : cloud.viewpoint     ? *cloud.viewpoint
                                             : Vec3::Zero();

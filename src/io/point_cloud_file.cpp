@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "io/point_cloud_parse.hpp"
@@ -253,14 +254,19 @@ PointCloud parse_point_cloud(std::string_view bytes, CloudFormat format,
 PointCloud load_point_cloud(const std::filesystem::path& path, CloudFormat format) {
   std::ifstream file(path, std::ios::binary);
   if (!file) throw InputError(path.string() + ": cannot open point-cloud file");
-  std::string bytes;
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
-  if (!ec) bytes.reserve(static_cast<std::size_t>(size));
-  bytes.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
-  if (file.bad()) throw InputError(path.string() + ": read error");
+  if (ec) throw InputError(path.string() + ": cannot read the file's size: " + ec.message());
+  // Uninitialised storage: the read fills it (a 10M-point file is 120 MB).
+  const auto n = static_cast<std::size_t>(size);
+  const std::unique_ptr<char[]> buffer = std::make_unique_for_overwrite<char[]>(n);
+  file.read(buffer.get(), static_cast<std::streamsize>(n));
+  if (file.gcount() != static_cast<std::streamsize>(n)) {
+    throw InputError(path.string() + ": read error (the file changed while it was read?)");
+  }
+  const std::string_view bytes(buffer.get(), n);
   if (format == CloudFormat::kAuto) {
-    format = detect_cloud_format(path, std::string_view(bytes).substr(0, 64));
+    format = detect_cloud_format(path, bytes.substr(0, 64));
   }
   return parse_point_cloud(bytes, format, path.string());
 }

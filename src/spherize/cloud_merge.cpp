@@ -37,7 +37,7 @@ double outside_distance(const std::vector<BoxFrame>& boxes, const Vec3& p) {
 struct CloudPlan {
   double noise_bound = 0.0, gap = 0.0, rounding = 0.0, tolerance = 0.0;
   bool estimated = false;
-  std::vector<Eigen::Vector3f> kept;  // off the CAD (all points without boxes)
+  std::vector<Eigen::Vector3f> kept;  // off the CAD (empty without boxes: then all are kept)
   std::vector<float> kept_distance;
   std::size_t near_cad = 0;
   double cad_offset = 0.0;
@@ -63,10 +63,7 @@ CloudPlan plan_cloud(const PointCloudSolid& cloud, const std::vector<BoxFrame>& 
   plan.rounding = float_rounding_bound(max_abs);
   plan.tolerance =
       cloud.cad_tolerance > 0.0 ? cloud.cad_tolerance : plan.noise_bound + kAutoToleranceSlack;
-  if (boxes.empty()) {
-    plan.kept = cloud.points;
-    return plan;
-  }
+  if (boxes.empty()) return plan;  // every point is kept: the caller uses cloud.points
   for (const Eigen::Vector3f& p : cloud.points) {
     const double d = outside_distance(boxes, p.cast<double>());
     if (d > plan.tolerance) {
@@ -166,7 +163,8 @@ SpherizeResult spherize_with_clouds(const Structure& structure, const SpherizeOp
     cloud_options.merge_radius =
         cloud_merge_radius(cloud_options, cloud_options.sampling_gap, plan.rounding);
     CloudSpherizer spherizer(cloud_options);
-    spherizer.add(plan.kept);
+    spherizer.add(boxes.empty() ? std::span<const Eigen::Vector3f>(cloud.points)
+                                : std::span<const Eigen::Vector3f>(plan.kept));
     CloudCoverage coverage = spherizer.coverage("cloud " + cloud.name);
     coverage.points = cloud.points.size();
     coverage.sampling_gap = plan.gap;

@@ -62,18 +62,22 @@ struct CloudSpherizer::State {
     const double t2 = merge * merge;
     std::uint32_t j = find_in(c, p, t2, best);
     if (j != CellTable::kNone) return j;
-    // Neighbour cells whose box comes within T of p (gap per axis from p's place in its cell).
+    // Neighbour cells whose box comes within T of p (gap per axis from p's place in its cell),
+    // the 6 face neighbours first, then the 12 edge and the 8 corner ones: a covering centre is
+    // most often in a near one.
     const Eigen::Vector3d f = frame.fraction(p, c);
-    for (int dx = -1; dx <= 1; ++dx) {
-      const double gx = dx < 0 ? f.x() : dx > 0 ? 1.0 - f.x() : 0.0;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const double gy = dy < 0 ? f.y() : dy > 0 ? 1.0 - f.y() : 0.0;
-        for (int dz = -1; dz <= 1; ++dz) {
-          if (dx == 0 && dy == 0 && dz == 0) continue;
-          const double gz = dz < 0 ? f.z() : dz > 0 ? 1.0 - f.z() : 0.0;
-          if (gx * gx + gy * gy + gz * gz > 1.0) continue;
-          j = find_in({c.x + dx, c.y + dy, c.z + dz}, p, t2, best);
-          if (j != CellTable::kNone) return j;
+    for (int order = 1; order <= 3; ++order) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const double gx = dx < 0 ? f.x() : dx > 0 ? 1.0 - f.x() : 0.0;
+        for (int dy = -1; dy <= 1; ++dy) {
+          const double gy = dy < 0 ? f.y() : dy > 0 ? 1.0 - f.y() : 0.0;
+          for (int dz = -1; dz <= 1; ++dz) {
+            if ((dx != 0) + (dy != 0) + (dz != 0) != order) continue;
+            const double gz = dz < 0 ? f.z() : dz > 0 ? 1.0 - f.z() : 0.0;
+            if (gx * gx + gy * gy + gz * gz > 1.0) continue;
+            j = find_in({c.x + dx, c.y + dy, c.z + dz}, p, t2, best);
+            if (j != CellTable::kNone) return j;
+          }
         }
       }
     }

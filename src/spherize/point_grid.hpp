@@ -66,7 +66,8 @@ class GridFrame {
   double cell_ = 1.0, inverse_ = 1.0;
 };
 
-/// Open-addressing map from a cell key to a 32-bit value; grows at half load.
+/// Open-addressing map from a cell key to a 32-bit value; grows at half load. Key and value share
+/// a slot, so a lookup touches one cache line.
 class CellTable {
  public:
   static constexpr std::uint32_t kNone = UINT32_MAX;
@@ -74,58 +75,56 @@ class CellTable {
   explicit CellTable(std::size_t expected = 64) {
     std::size_t capacity = 64;
     while (capacity < 2 * expected) capacity *= 2;
-    keys_.assign(capacity, kEmptyKey);
-    values_.assign(capacity, kNone);
+    slots_.assign(capacity, Slot{});
   }
   std::size_t size() const noexcept { return used_; }
 
   /// The value stored for key, or kNone.
   std::uint32_t find(std::uint64_t key) const noexcept {
-    const std::size_t mask = keys_.size() - 1;
-    for (std::size_t i = slot(key) & mask;; i = (i + 1) & mask) {
-      if (keys_[i] == key) return values_[i];
-      if (keys_[i] == kEmptyKey) return kNone;
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t i = hash(key) & mask;; i = (i + 1) & mask) {
+      if (slots_[i].key == key) return slots_[i].value;
+      if (slots_[i].key == kEmptyKey) return kNone;
     }
   }
   /// The value slot for key, inserting `fresh` first when the key is new.
   std::uint32_t& find_or_insert(std::uint64_t key, std::uint32_t fresh, bool& inserted) {
-    if (2 * (used_ + 1) > keys_.size()) grow();
-    const std::size_t mask = keys_.size() - 1;
-    std::size_t i = slot(key) & mask;
-    while (keys_[i] != key && keys_[i] != kEmptyKey) i = (i + 1) & mask;
-    inserted = keys_[i] == kEmptyKey;
+    if (2 * (used_ + 1) > slots_.size()) grow();
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t i = hash(key) & mask;
+    while (slots_[i].key != key && slots_[i].key != kEmptyKey) i = (i + 1) & mask;
+    inserted = slots_[i].key == kEmptyKey;
     if (inserted) {
-      keys_[i] = key;
-      values_[i] = fresh;
+      slots_[i] = {key, fresh};
       ++used_;
     }
-    return values_[i];
+    return slots_[i].value;
   }
 
  private:
   static constexpr std::uint64_t kEmptyKey = UINT64_MAX;  // no packed key has all 64 bits set
-  static std::uint64_t slot(std::uint64_t x) noexcept {   // splitmix64's finaliser
+  struct Slot {
+    std::uint64_t key = kEmptyKey;
+    std::uint32_t value = kNone;
+  };
+  static std::uint64_t hash(std::uint64_t x) noexcept {  // splitmix64's finaliser
     x += 0x9e3779b97f4a7c15ULL;
     x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
     x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
     return x ^ (x >> 31);
   }
   void grow() {
-    std::vector<std::uint64_t> keys(2 * keys_.size(), kEmptyKey);
-    std::vector<std::uint32_t> values(2 * keys_.size(), kNone);
-    keys.swap(keys_);
-    values.swap(values_);
-    const std::size_t mask = keys_.size() - 1;
-    for (std::size_t j = 0; j < keys.size(); ++j) {
-      if (keys[j] == kEmptyKey) continue;
-      std::size_t i = slot(keys[j]) & mask;
-      while (keys_[i] != kEmptyKey) i = (i + 1) & mask;
-      keys_[i] = keys[j];
-      values_[i] = values[j];
+    std::vector<Slot> old(2 * slots_.size());
+    old.swap(slots_);
+    const std::size_t mask = slots_.size() - 1;
+    for (const Slot& slot : old) {
+      if (slot.key == kEmptyKey) continue;
+      std::size_t i = hash(slot.key) & mask;
+      while (slots_[i].key != kEmptyKey) i = (i + 1) & mask;
+      slots_[i] = slot;
     }
   }
-  std::vector<std::uint64_t> keys_;
-  std::vector<std::uint32_t> values_;
+  std::vector<Slot> slots_;
   std::size_t used_ = 0;
 };
 
