@@ -25,7 +25,7 @@ if(NOT SPHEREGUARD_SANITIZE)
                    ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/consumer)
   set_tests_properties(consumer_find_package_and_subdirectory PROPERTIES TIMEOUT 600)
 endif()
-sphereguard_add_test(geometry_test geometry/structure_test.cpp)
+sphereguard_add_test(geometry_test geometry/structure_test.cpp geometry/box_distance_test.cpp)
 sphereguard_add_test(spherize_test spherize/spacing_test.cpp spherize/face_lattice_test.cpp
                      spherize/exposed_faces_test.cpp spherize/spherize_test.cpp
                      spherize/safety_probe_test.cpp spherize/cloud_spherize_test.cpp
