@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <memory>
+#include <new>
 #include <sstream>
 
 #include "io/point_cloud_parse.hpp"
@@ -255,11 +256,20 @@ PointCloud load_point_cloud(const std::filesystem::path& path, CloudFormat forma
   std::ifstream file(path, std::ios::binary);
   if (!file) throw InputError(path.string() + ": cannot open point-cloud file");
   std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw InputError(path.string() + ": not a regular file, expected a point-cloud file");
+  }
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) throw InputError(path.string() + ": cannot read the file's size: " + ec.message());
   // Uninitialised storage: the read fills it (a 10M-point file is 120 MB).
   const auto n = static_cast<std::size_t>(size);
-  const std::unique_ptr<char[]> buffer = std::make_unique_for_overwrite<char[]>(n);
+  std::unique_ptr<char[]> buffer;
+  try {
+    buffer = std::make_unique_for_overwrite<char[]>(n);
+  } catch (const std::bad_alloc&) {
+    throw InputError(path.string() + ": the file (" + std::to_string(n) +
+                     " bytes) does not fit in memory");
+  }
   file.read(buffer.get(), static_cast<std::streamsize>(n));
   if (file.gcount() != static_cast<std::streamsize>(n)) {
     throw InputError(path.string() + ": read error (the file changed while it was read?)");

@@ -110,7 +110,7 @@ void state_assumptions(const PointCloudSolid& cloud, const CloudPlan& plan, bool
 }  // namespace
 
 SpherizeResult spherize_with_clouds(const Structure& structure, const SpherizeOptions& options) {
-  const SpacingRule rule = spacing_rule(options.env_radius, options.robot_radius, options.safety);
+  (void)spacing_rule(options.env_radius, options.robot_radius, options.safety);  // checks R, r, Ds
   std::vector<BoxFrame> boxes;
   for (const Box& box : structure.boxes) {
     validate_box(box);
@@ -147,7 +147,6 @@ SpherizeResult spherize_with_clouds(const Structure& structure, const SpherizeOp
   cert.env_radius = set_radius;
   cert.robot_radius = options.robot_radius;
   cert.safety = options.safety;
-  (void)rule;
 
   for (std::size_t c = 0; c < structure.clouds.size(); ++c) {
     const PointCloudSolid& cloud = structure.clouds[c];

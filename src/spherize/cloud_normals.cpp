@@ -26,8 +26,8 @@ void nearest(const PointBuckets& b, std::span<const Eigen::Vector3f> points,
              std::vector<std::pair<double, std::uint32_t>>& out) {
   out.clear();
   Cell c;
-  if (!b.frame.try_cell_of(p, c)) return;
   const double h = b.frame.cell();
+  if (!b.frame.try_cell_of(p, c)) c = {GridFrame::kReach + 2, 0, 0};  // no ring reaches it
   auto visit = [&](const Cell& cell) {
     const std::uint32_t id = b.table.find(GridFrame::key(cell));
     if (id == CellTable::kNone) return;
@@ -56,9 +56,18 @@ void nearest(const PointBuckets& b, std::span<const Eigen::Vector3f> points,
           visit(n);
         }
     // Cells beyond this ring are at least ring * h away from p.
-    if (out.size() == k && out.front().first <= (ring * h) * (ring * h)) break;
+    if (out.size() == k && out.front().first <= (ring * h) * (ring * h)) {
+      std::sort_heap(out.begin(), out.end());
+      return;
+    }
   }
-  std::sort_heap(out.begin(), out.end());
+  // Far from the cloud (beyond the rings searched): every point, still exact.
+  out.clear();
+  for (std::uint32_t i = 0; i < points.size(); ++i) {
+    out.emplace_back((points[i].cast<double>() - p.cast<double>()).squaredNorm(), i);
+  }
+  std::partial_sort(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(k), out.end());
+  out.resize(k);
 }
 
 }  // namespace
@@ -79,7 +88,9 @@ std::vector<NormalEstimate> estimate_normals(const PointCloudSolid& cloud,
   }
   const Eigen::Vector3d e = hi - lo;
   const double area = e.x() * e.y() + e.y() * e.z() + e.z() * e.x();
-  const double spacing = std::sqrt(area / static_cast<double>(points.size()));
+  // The mean spacing on the bounding box's surface, or along its diagonal for a line of points.
+  const double spacing = std::max(std::sqrt(area / static_cast<double>(points.size())),
+                                  e.norm() / static_cast<double>(points.size()));
   const double cell = std::max({spacing * std::sqrt(0.5 * neighbours), e.norm() * 1e-6, 1e-9});
   const PointBuckets buckets = internal::bucket_points(points, cell, "cloud normals");
   std::vector<std::pair<double, std::uint32_t>> near;
@@ -87,6 +98,7 @@ std::vector<NormalEstimate> estimate_normals(const PointCloudSolid& cloud,
   for (std::size_t q = 0; q < at_W.size(); ++q) {
     nearest(buckets, points, at_W[q], k, near);
     if (near.size() < 3) continue;
+    result[q].radius = static_cast<float>(std::sqrt(near.back().first));
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (const auto& [d2, i] : near) mean += points[i].cast<double>();
     mean /= static_cast<double>(near.size());
@@ -109,7 +121,6 @@ std::vector<NormalEstimate> estimate_normals(const PointCloudSolid& cloud,
     if (side < 0.0) n = -n;
     result[q].normal = n.cast<float>();
     result[q].flatness = static_cast<float>(1.0 - 3.0 * lambda(0) / trace);
-    result[q].radius = static_cast<float>(std::sqrt(near.back().first));
   }
   return result;
 }

@@ -135,6 +135,10 @@ TEST(CloudCli, BadCloudOptionsExit2) {
   const auto missing = run_cli("spherize --cloud /no/such/cloud.ply --out " + out.quoted());
   EXPECT_EQ(missing.code, 2) << missing.out;
   EXPECT_NE(missing.out.find("/no/such/cloud.ply: cannot open"), std::string::npos) << missing.out;
+  const auto folder =
+      run_cli("spherize --cloud '" + in.path().string() + "' --out " + out.quoted());
+  EXPECT_EQ(folder.code, 2) << folder.out;
+  EXPECT_NE(folder.out.find("not a regular file"), std::string::npos) << folder.out;
 }
 
 }  // namespace

@@ -68,10 +68,25 @@ TEST(CloudNormals, CollinearOrTooFewPointsGiveNone) {
   PointCloudSolid line;
   for (int i = 0; i < 50; ++i) line.points.emplace_back(0.01f * i, 0.0f, 0.0f);
   const std::vector<Eigen::Vector3f> at = {{0.2f, 0.0f, 0.0f}};
-  EXPECT_EQ(estimate_normals(line, at)[0].normal, Eigen::Vector3f::Zero());
+  const NormalEstimate on_line = estimate_normals(line, at)[0];
+  EXPECT_EQ(on_line.normal, Eigen::Vector3f::Zero());
+  EXPECT_NEAR(on_line.radius, 0.08f, 1e-6f);  // 16 neighbours found: degenerate, not missing
   PointCloudSolid two;
   two.points = {{0, 0, 0}, {1, 0, 0}};
   EXPECT_EQ(estimate_normals(two, at)[0].normal, Eigen::Vector3f::Zero());
+  EXPECT_EQ(estimate_normals(two, at)[0].radius, 0.0f);
+}
+
+TEST(CloudNormals, QueriesFarFromTheCloudStillGetTheirExactNeighbours) {
+  // A 1 cm patch of the plane z = 0 and a query 5 m above it: beyond every grid ring searched.
+  PointCloudSolid patch;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) patch.points.emplace_back(0.0005f * i, 0.0005f * j, 0.0f);
+  patch.viewpoint_W = Eigen::Vector3d(0, 0, 10);
+  const std::vector<Eigen::Vector3f> at = {{0.005f, 0.005f, 5.0f}};
+  const NormalEstimate far = estimate_normals(patch, at)[0];
+  EXPECT_LT(angle(far.normal, Eigen::Vector3d::UnitZ()), 1e-6);
+  EXPECT_NEAR(far.radius, 5.0f, 1e-3f);
 }
 
 }  // namespace

@@ -14,7 +14,7 @@ namespace sphereguard {
 struct NormalEstimate {
   Eigen::Vector3f normal = Eigen::Vector3f::Zero();  ///< unit, in W; zero when not estimable
   float flatness = 0.0f;  ///< 1 - 3 lambda_min / trace of the neighbours' covariance (1 = flat)
-  float radius = 0.0f;    ///< distance to the farthest neighbour used (m)
+  float radius = 0.0f;    ///< distance to the farthest neighbour used (m); 0: fewer than 3 points
 };
 
 /// Normals at the points `at_W` (m, W) from the `neighbours` nearest points of the cloud: the
