@@ -1,9 +1,11 @@
 // Places a point-cloud file in the world frame as part of a structure.
+#include <algorithm>
 #include <cmath>
 
 #include "io/point_cloud_parse.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/point_cloud_file.hpp"
+#include "sphereguard/spherize/cloud_spherize.hpp"
 
 namespace sphereguard {
 
@@ -17,8 +19,13 @@ PointCloudSolid load_cloud_solid(const CloudPlacement& placement) {
   solid.cad_tolerance = placement.cad_tolerance;
   const Mat3 R = placement.X_WC.linear();
   const Vec3 t = placement.X_WC.translation();
-  // In place: a large cloud is not copied.
+  // In place: a large cloud is not copied. The file's values were rounded to float once already
+  // (when they were doubles); placing them rounds again, which the spheres' bound adds.
   solid.points = std::move(cloud.points);
+  float max_abs = 0.0f;
+  for (const Eigen::Vector3f& p : solid.points)
+    max_abs = std::max(max_abs, p.cwiseAbs().maxCoeff());
+  solid.prior_rounding = float_rounding_bound(max_abs);
   for (Eigen::Vector3f& p : solid.points) {
     const Vec3 p_W = R * p.cast<double>() + t;
     if (!(p_W.cwiseAbs().maxCoeff() <= internal::kMaxCoordinate)) {

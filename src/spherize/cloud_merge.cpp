@@ -48,6 +48,7 @@ CloudPlan plan_cloud(const PointCloudSolid& cloud, const std::vector<BoxFrame>& 
   require_finite(cloud.noise, where + " noise");
   require_finite(cloud.sampling_gap, where + " sampling_gap");
   require_finite(cloud.cad_tolerance, where + " cad_tolerance");
+  require_finite(cloud.prior_rounding, where + " prior_rounding");
   if (cloud.noise < 0.0 || cloud.sampling_gap < 0.0 || cloud.cad_tolerance < 0.0) {
     throw InputError(where + ": noise, sampling_gap and cad_tolerance must be >= 0");
   }
@@ -60,7 +61,7 @@ CloudPlan plan_cloud(const PointCloudSolid& cloud, const std::vector<BoxFrame>& 
   for (const Eigen::Vector3f& p : cloud.points) {
     max_abs = std::max<double>(max_abs, p.cwiseAbs().maxCoeff());
   }
-  plan.rounding = float_rounding_bound(max_abs);
+  plan.rounding = float_rounding_bound(max_abs) + cloud.prior_rounding;
   plan.tolerance =
       cloud.cad_tolerance > 0.0 ? cloud.cad_tolerance : plan.noise_bound + kAutoToleranceSlack;
   if (boxes.empty()) return plan;  // every point is kept: the caller uses cloud.points

@@ -20,6 +20,8 @@ struct PointCloudSolid {
   double sampling_gap = 0.0;   ///< eps: surface-to-sample gap assumed (m); 0 = estimate from data.
   double cad_tolerance = 0.0;  ///< Points within this of the CAD solid are the CAD's (m); 0 = auto.
   Vec3 viewpoint_W = Vec3::Zero();  ///< Sensor origin in W (m): estimated normals face it.
+  double prior_rounding =
+      0.0;  ///< Bound on rounding in `points` before their last float store (m).
 };
 
 }  // namespace sphereguard
