@@ -74,3 +74,15 @@ target_sources(sphereguard PRIVATE
   spherize/mesh_coverage.cpp
   spherize/mesh_spherize.cpp)
 target_link_libraries(sphereguard PRIVATE assimp::assimp)
+# point clouds (issue 6): PLY/PCD/XYZ readers, cloud spheres with their certificate, normals, CAD merge
+target_sources(sphereguard PRIVATE
+  io/point_cloud_file.cpp
+  io/point_cloud_ply.cpp
+  io/point_cloud_pcd.cpp
+  io/point_cloud_xyz.cpp
+  io/cloud_placement.cpp
+  spherize/point_grid.cpp
+  spherize/cloud_sampling.cpp
+  spherize/cloud_spherizer.cpp
+  spherize/cloud_normals.cpp
+  spherize/cloud_merge.cpp)

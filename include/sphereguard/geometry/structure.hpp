@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "sphereguard/geometry/box.hpp"
+#include "sphereguard/geometry/point_cloud_solid.hpp"
 #include "sphereguard/geometry/triangle_mesh.hpp"
 
 namespace sphereguard {
@@ -15,10 +16,12 @@ struct MeshSolid {
   TriangleMesh mesh;  ///< World-frame surface; closed meshes bound a solid, open ones a sheet.
 };
 
-/// The solid structure, as the union of its boxes and meshes (world frame, metres).
+/// The solid structure: the union of its boxes and meshes (the CAD; world frame, metres), plus
+/// scanned parts.
 struct Structure {
   std::vector<Box> boxes;
   std::vector<MeshSolid> meshes;
+  std::vector<PointCloudSolid> clouds;  ///< Scanned surfaces; may be empty.
 };
 
 /// I-beam along its local x axis; `bottom_center` is the centre of the bottom flange's bottom face.
@@ -49,7 +52,12 @@ void add_ibeam(Structure& structure, const IBeamSpec& spec);
 /// Appends a plate as one box.
 void add_plate(Structure& structure, const PlateSpec& spec);
 
-/// Axis-aligned bounds of the structure in W: {min, max} (m); zero box when empty.
+/// Axis-aligned bounds of the structure in W (boxes and cloud points): {min, max} (m); zero box
+/// when empty.
 std::pair<Vec3, Vec3> structure_bounds(const Structure& structure);
+
+/// Distance from p_W to the union of the structure's boxes (m); 0 inside any box, +inf with no
+/// boxes (exact).
+double distance_outside_boxes(const Structure& structure, const Vec3& p_W);
 
 }  // namespace sphereguard
