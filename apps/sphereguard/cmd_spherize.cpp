@@ -94,8 +94,10 @@ int run_spherize(const SpherizeArgs& args) {
   const SafetyCertificate& cert = result.certificate;
   std::size_t points = 0;
   for (const PointCloudSolid& cloud : scene.structure.clouds) points += cloud.points.size();
-  const bool replaced = (!args.cloud.empty() || !args.meshes.empty()) && args.scene.scene_file.empty();
-  std::cout << "scene: " << (replaced ? std::string("the --mesh/--cloud files alone") : scene.source)
+  const bool replaced =
+      (!args.cloud.empty() || !args.meshes.empty()) && args.scene.scene_file.empty();
+  std::cout << "scene: "
+            << (replaced ? std::string("the --mesh/--cloud files alone (no CAD)") : scene.source)
             << " (" << scene.structure.boxes.size() << " boxes, " << scene.structure.meshes.size()
             << " meshes";
   if (!scene.structure.clouds.empty()) {

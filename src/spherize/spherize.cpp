@@ -10,9 +10,9 @@
 #include "sphereguard/spherize/exposed_faces.hpp"
 #include "sphereguard/spherize/face_lattice.hpp"
 #include "spherize/centre_merger.hpp"
+#include "spherize/cloud_merge.hpp"
 #include "spherize/lattice_placement.hpp"
 #include "spherize/mesh_spherize.hpp"
-#include "spherize/cloud_merge.hpp"
 
 namespace sphereguard {
 
