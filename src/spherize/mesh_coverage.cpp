@@ -64,7 +64,7 @@ PieceEval evaluate(const Vec3 (&corners)[N], const std::vector<Vec3>& centres, i
 template <int N, class Terms, class Split>
 FeatureResult branch_and_bound(const Vec3 (&root)[N], int max_depth,
                                const std::vector<Vec3>& centres, int kinds,
-                               const BoundParams& params, double& upper, Terms&& terms,
+                               const BoundParams& params, SampledMinima upper, Terms&& terms,
                                Split&& split) {
   struct Piece {
     Vec3 p[N];
@@ -103,8 +103,9 @@ FeatureResult branch_and_bound(const Vec3 (&root)[N], int max_depth,
       }
       local_upper = std::min(local_upper, eval.corner[k]);
     }
-    const double accept_at = std::min(std::min(upper, local_upper) - params.tolerance,
-                                      params.target + params.good_enough);
+    const double accept_at = std::min({std::min(upper.entry, local_upper) - params.tolerance,
+                                       std::min(upper.all, local_upper) + params.near_worst,
+                                       params.target + params.good_enough});
     if (eval.lower >= accept_at || piece.depth >= max_depth) {
       if (eval.lower < result.clearance) {
         result.clearance = eval.lower;
@@ -145,7 +146,8 @@ FeatureResult branch_and_bound(const Vec3 (&root)[N], int max_depth,
     });
     release(piece.list);
   }
-  upper = std::min(upper, local_upper);
+  upper.entry = std::min(upper.entry, local_upper);
+  upper.all = std::min(upper.all, local_upper);
   return result;
 }
 
@@ -201,7 +203,7 @@ void CentreGrid::gather(const Vec3& p, double radius, std::vector<Vec3>& out) co
 
 FeatureResult measure_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n,
                                const std::vector<Vec3>& centres, const BoundParams& params,
-                               double& upper) {
+                               SampledMinima upper) {
   // A nearest point inside the face has p - q along n: D = in-plane distance, Z = |n . d|.
   auto terms = [&n](int, const Vec3& e, const Vec3& q, double& d2, double& z) {
     const Vec3 d = e - q;
@@ -221,7 +223,7 @@ FeatureResult measure_triangle(const Vec3& a, const Vec3& b, const Vec3& c, cons
 
 FeatureResult measure_edge(const Vec3& p0, const Vec3& p1, const NormalCap& cap,
                            const std::vector<Vec3>& centres, const BoundParams& params,
-                           double& upper) {
+                           SampledMinima upper) {
   const Vec3 t = (p1 - p0).normalized();
   const Vec3 side = cap.axis.cross(t);  // b: in the cap's plane, across the edge
   const double st = cap.sin_theta;
@@ -254,7 +256,7 @@ FeatureResult measure_edge(const Vec3& p0, const Vec3& p1, const NormalCap& cap,
 
 FeatureResult measure_vertex(const Vec3& p, const NormalCap& cap, const VertexLine& line,
                              const std::vector<Vec3>& centres, const BoundParams& params,
-                             double& upper) {
+                             SampledMinima upper) {
   FeatureResult result;
   result.clearance = -params.robot_radius;  // no centre in reach: the surface can be touched
   result.covering = params.reach();
@@ -284,7 +286,8 @@ FeatureResult measure_vertex(const Vec3& p, const NormalCap& cap, const VertexLi
     }
   }
   if (params.stop_at_failure && result.clearance < params.target) result.failing = p;
-  upper = std::min(upper, result.clearance);
+  upper.entry = std::min(upper.entry, result.clearance);
+  upper.all = std::min(upper.all, result.clearance);
   return result;
 }
 

@@ -38,8 +38,11 @@ struct BoundParams {
   double env_radius = 0.02;     ///< R (m)
   double robot_radius = 0.044;  ///< r (m)
   double target = 0.0;          ///< clearance below which a point fails (m)
-  double tolerance = 1e-8;      ///< pieces are accepted within this of the sampled minimum (m)
+  double tolerance = 1e-7;      ///< pieces are accepted within this of the sampled minimum (m)
   double good_enough = 1e-3;    ///< pieces whose bound exceeds target by this are accepted (m)
+  double near_worst = 1e-4;     ///< pieces this far above the smallest clearance sampled in any
+                                ///< feature so far are accepted (m): entries far from the worst
+                                ///< get a valid but less tight bound
   bool stop_at_failure = true;  ///< false: no failing points, only the proven bound
   /// Radius around a feature beyond which no centre can help (m).
   double reach() const;
@@ -54,20 +57,26 @@ struct FeatureResult {
   std::optional<Vec3> failing;  ///< a point whose clearance bound is below target
 };
 
-/// Face (closed triangle a, b, c with unit normal n). `upper` is the smallest sampled clearance
-/// seen so far in the feature's group: pieces within tolerance of it are accepted.
+/// Running minima of the clearance sampled at piece corners: in the feature's certificate entry
+/// (pieces within tolerance of it are accepted) and in all features (see near_worst).
+struct SampledMinima {
+  double& entry;
+  double& all;
+};
+
+/// Face (closed triangle a, b, c with unit normal n).
 FeatureResult measure_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n,
                                const std::vector<Vec3>& centres, const BoundParams& params,
-                               double& upper);
+                               SampledMinima upper);
 
 /// Edge (closed segment p0 p1) with the normal cap of its interior points.
 FeatureResult measure_edge(const Vec3& p0, const Vec3& p1, const NormalCap& cap,
                            const std::vector<Vec3>& centres, const BoundParams& params,
-                           double& upper);
+                           SampledMinima upper);
 
 /// Vertex: the centre-at-vertex rule and, where valid, the cap bound and the line bound.
 FeatureResult measure_vertex(const Vec3& p, const NormalCap& cap, const VertexLine& line,
                              const std::vector<Vec3>& centres, const BoundParams& params,
-                             double& upper);
+                             SampledMinima upper);
 
 }  // namespace sphereguard::internal

@@ -360,7 +360,7 @@ class Spherizer {
 
   // Measures one element with `upper` the entries' running minima; records its clearance.
   FeatureResult measure(const Element& el, const BoundParams& bounds, std::vector<Vec3>& scratch_,
-                        double* upper) {
+                        double* upper, double& all) {
     MeshWork& w = work_[el.mesh];
     const TriangleMesh& mesh = w.solid->mesh;
     const double reach = bounds.reach();
@@ -374,20 +374,20 @@ class Spherizer {
           {(a - centre).squaredNorm(), (b - centre).squaredNorm(), (c - centre).squaredNorm()}));
       grid_->gather(centre, reach + radius, scratch_);
       result = measure_triangle(a, b, c, w.topo.normals[el.index], scratch_, bounds,
-                                upper[w.tri_entry[el.index]]);
+                                {upper[w.tri_entry[el.index]], all});
       w.tri_clear[el.index] = result.clearance;
     } else if (el.type == ElementType::kEdge) {
       const Vec3& a = mesh.vertices[w.topo.edges[el.index][0]];
       const Vec3& b = mesh.vertices[w.topo.edges[el.index][1]];
       grid_->gather(0.5 * (a + b), reach + 0.5 * (b - a).norm(), scratch_);
       result = measure_edge(a, b, edge_cap(mesh, w.topo, el.index), scratch_, bounds,
-                            upper[w.edge_entry[el.index]]);
+                            {upper[w.edge_entry[el.index]], all});
       w.edge_clear[el.index] = result.clearance;
     } else {
       const Vec3& p = mesh.vertices[el.index];
       grid_->gather(p, reach, scratch_);
       result = measure_vertex(p, w.vertex_caps[el.index], vertex_line(mesh, w.topo, el.index),
-                              scratch_, bounds, upper[w.vertex_entry[el.index]]);
+                              scratch_, bounds, {upper[w.vertex_entry[el.index]], all});
       w.vertex_clear[el.index] = result.clearance;
     }
     return result;
@@ -411,8 +411,9 @@ class Spherizer {
     tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t k) {
       std::vector<Vec3> scratch;
       std::vector<double> upper = start;
+      double all = *std::min_element(start.begin(), start.end());
       for (std::size_t i = k * kChunk; i < std::min(elements.size(), (k + 1) * kChunk); ++i) {
-        const FeatureResult r = measure(elements[i], bounds, scratch, upper.data());
+        const FeatureResult r = measure(elements[i], bounds, scratch, upper.data(), all);
         if (r.failing) failures[k].push_back({r.clearance, *r.failing, elements[i]});
       }
       minima[k] = std::move(upper);
@@ -490,8 +491,9 @@ class Spherizer {
     for (Entry& e : entries_) {
       if (e.count == 0) continue;
       std::vector<double> upper(entries_.size(), kInf);
+      double all = kInf;
       const FeatureResult r = measure({e.mesh, static_cast<std::uint32_t>(e.worst), e.worst_type},
-                                      quiet, scratch, upper.data());
+                                      quiet, scratch, upper.data(), all);
       e.covering = r.covering;
       e.off = r.off;
       static const char* names[] = {"triangle", "edge", "vertex"};
