@@ -6,6 +6,8 @@ dir=${1:?usage: run-fuzzers.sh DIR SECONDS}
 seconds=${2:-20}
 root=$(cd "$(dirname "$0")/.." && pwd)
 crashes="$dir/../crashes"
+# assimp (uninstrumented) leaks on some malformed files; see tests/sanitizers/lsan.supp.
+export LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 mkdir -p "$crashes"
 for target in "$dir"/fuzz_*; do
   [ -x "$target" ] || continue

@@ -11,7 +11,8 @@ function(sphereguard_add_test name)
     SPHEREGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SPHEREGUARD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
     SPHEREGUARD_CLI="$<TARGET_FILE:sphereguard_cli>")
-  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizers/lsan.supp")
 endfunction()
 
 # --- module test executables (add new test files to the matching list) ---
