@@ -10,7 +10,8 @@ function(sphereguard_add_test name)
   target_compile_definitions(${name} PRIVATE
     SPHEREGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SPHEREGUARD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
-    SPHEREGUARD_CLI="$<TARGET_FILE:sphereguard_cli>")
+    SPHEREGUARD_CLI="$<TARGET_FILE:sphereguard_cli>"
+    $<$<BOOL:${SPHEREGUARD_SANITIZE}>:SPHEREGUARD_SANITIZED=1>)
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizers/lsan.supp")
 endfunction()

@@ -182,6 +182,14 @@ ProbeRun run_probe(const TriangleMesh& mesh, const std::vector<Vec3>& centres, d
   return out;
 }
 
+// Sanitizer builds run a quarter of the curved-mesh probes (the same checks on fewer samples), so
+// the test stays inside ctest's time limit there.
+#ifdef SPHEREGUARD_SANITIZED
+constexpr int kCurvedProbes = 300, kClimbSeeds = 3;
+#else
+constexpr int kCurvedProbes = 1200, kClimbSeeds = 12;
+#endif
+
 TEST(MeshSpherize, CurvedMeshCertificateHoldsAgainstProbes) {
   // A UV sphere of radius 0.25 m (16 rings: 480 triangles, every edge a shallow crease).
   const TriangleMesh mesh = uv_sphere(Vec3(0.1, -0.2, 0.3), 0.25, 16);
@@ -206,7 +214,7 @@ TEST(MeshSpherize, CurvedMeshCertificateHoldsAgainstProbes) {
   std::vector<Seed> seeds;
   double worst = std::numeric_limits<double>::infinity();
   std::size_t untouched = 0, valid = 0;
-  for (int probe = 0; probe < 1200; ++probe) {
+  for (int probe = 0; probe < kCurvedProbes; ++probe) {
     const auto& t = mesh.triangles[pick(rng)];
     const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &cc = mesh.vertices[t[2]];
     double x = unit(rng), y = unit(rng);
@@ -227,7 +235,7 @@ TEST(MeshSpherize, CurvedMeshCertificateHoldsAgainstProbes) {
   }
   std::sort(seeds.begin(), seeds.end(),
             [](const Seed& a, const Seed& b) { return a.clearance < b.clearance; });
-  seeds.resize(std::min<std::size_t>(seeds.size(), 12));
+  seeds.resize(std::min<std::size_t>(seeds.size(), kClimbSeeds));
   for (Seed& seed : seeds) {
     for (int it = 0; it < 80; ++it) {
       const double sigma = 5e-3 * std::pow(1e-2, it / 80.0);
@@ -243,7 +251,7 @@ TEST(MeshSpherize, CurvedMeshCertificateHoldsAgainstProbes) {
   }
   std::cout << "[mesh] curved probes: " << valid << " valid, worst clearance " << 1e3 * worst
             << " mm; certificate " << 1e3 * c.guaranteed_clearance << " mm\n";
-  EXPECT_GT(valid, 1000u);
+  EXPECT_GT(valid, static_cast<std::size_t>(kCurvedProbes) * 5 / 6);
   EXPECT_EQ(untouched, 0u);
   // Samples only overestimate the path's minimum: a sample below the certificate refutes it.
   EXPECT_GE(worst, c.guaranteed_clearance - 1e-9);
