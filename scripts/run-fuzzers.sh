@@ -12,6 +12,9 @@ mkdir -p "$crashes"
 for target in "$dir"/fuzz_*; do
   [ -x "$target" ] || continue
   name=$(basename "$target")
+  case " ${SPHEREGUARD_FUZZ_SKIP:-} " in
+    *" $name "*) echo "sphereguard: skipping $name (SPHEREGUARD_FUZZ_SKIP)"; continue ;;
+  esac
   corpus="$dir/../corpus/$name"
   mkdir -p "$corpus"
   seeds="$root/fuzz/seeds/${name#fuzz_}"
