@@ -5,6 +5,7 @@ add_library(sphereguard
   geometry/structure.cpp
   geometry/bridge.cpp
   geometry/triangle_mesh.cpp
+  geometry/mesh_distance.cpp
   spheres/sphere_set.cpp
   spheres/sphere_index.cpp
   spheres/candidate_grid.cpp
@@ -70,6 +71,7 @@ target_link_libraries(sphereguard PRIVATE urdfdom::urdfdom_model)
 # structure meshes (issue 6): STL/OBJ/PLY read with assimp, spherized with a measured certificate
 target_sources(sphereguard PRIVATE
   io/mesh_file.cpp
+  io/link_meshes.cpp
   spherize/mesh_regions.cpp
   spherize/mesh_coverage.cpp
   spherize/mesh_spherize.cpp)

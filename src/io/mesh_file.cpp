@@ -149,6 +149,35 @@ void check_ply(std::string_view bytes, const std::string& source) {
   }
 }
 
+// Faces as the importer produced them: each with at least one index, every index naming a vertex
+// of its mesh (checked before any post-processing step reads them).
+void check_raw_scene(const aiScene& scene, const std::string& source) {
+  if (scene.mNumMeshes > 0 && scene.mMeshes == nullptr)
+    throw InputError(source + ": the mesh file declares meshes but holds none");
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+    const aiMesh* part = scene.mMeshes[m];
+    if (part == nullptr || (part->mNumVertices > 0 && part->mVertices == nullptr) ||
+        (part->mNumFaces > 0 && part->mFaces == nullptr)) {
+      throw InputError(source + ": mesh " + std::to_string(m) + " is incomplete (no vertex or " +
+                       "face data)");
+    }
+    for (unsigned f = 0; f < part->mNumFaces; ++f) {
+      const aiFace& face = part->mFaces[f];
+      if (face.mNumIndices == 0 || face.mIndices == nullptr) {
+        throw InputError(source + ": face " + std::to_string(f) + " of mesh " + std::to_string(m) +
+                         " has no vertex indices, expected 3 or more");
+      }
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
+        if (face.mIndices[k] >= part->mNumVertices) {
+          throw InputError(source + ": face " + std::to_string(f) + " has vertex index " +
+                           std::to_string(face.mIndices[k]) + ", expected < " +
+                           std::to_string(part->mNumVertices));
+        }
+      }
+    }
+  }
+}
+
 // Exact-position vertex welding across all of assimp's meshes (it joins within one mesh only).
 class Welder {
  public:
@@ -197,15 +226,15 @@ TriangleMesh parse_mesh(std::string_view bytes, MeshFileFormat format, const std
   if (format == MeshFileFormat::kPly) check_ply(bytes, source);
 
   Assimp::Importer importer;
-  // Points and lines are dropped; degenerate triangles (repeated vertices) are removed.
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
-                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  importer.SetPropertyBool(AI_CONFIG_PP_FD_REMOVE, true);
-  const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                         aiProcess_FindDegenerates | aiProcess_SortByPType |
-                         aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure;
+  // Import without post-processing, check the raw faces (assimp's Triangulate step asserts, and
+  // aborts the process, on faces without indices), then post-process.
   const aiScene* scene =
-      importer.ReadFileFromMemory(bytes.data(), bytes.size(), flags, hint_for(format));
+      importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0u, hint_for(format));
+  if (scene != nullptr) check_raw_scene(*scene, source);
+  // Welding, degenerate faces, points and lines are handled below (faster than assimp's steps).
+  const unsigned flags =
+      aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_PreTransformVertices;
+  if (scene != nullptr) scene = importer.ApplyPostProcessing(flags);
   if (scene == nullptr) {
     throw InputError(source + ": cannot read the " + std::string(hint_for(format)) +
                      " mesh: " + importer.GetErrorString());

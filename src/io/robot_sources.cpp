@@ -6,6 +6,7 @@
 
 #include "io/yaml_reader.hpp"
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/io/link_meshes.hpp"
 
 namespace sphereguard {
 
@@ -38,6 +39,7 @@ void use_urdf_robot(RobotConfig& robot, const UrdfRobot& urdf) {
   robot.model_kind = "urdf";
   robot.frames = urdf.frames;
   robot.geometry = urdf.collisions;
+  robot.urdf_file = urdf.source;
   for (const std::string& w : urdf.warnings) robot.notes.push_back(urdf.source + ": " + w);
 }
 
@@ -67,6 +69,7 @@ void set_robot_spheres(RobotConfig& robot, const std::string& kind,
           "base..tip chain");
     }
   } else {
+    load_link_meshes(robot.geometry, robot.urdf_file);
     spheres = generate_geometry_spheres(robot.geometry, options, robot.notes);
     if (spheres.spheres.empty()) {
       throw InputError("spheres 'generate': the URDF has no collision geometry on the chain");

@@ -48,19 +48,20 @@ std::string geometry_label(const LinkGeometry& g) {
   return "collision '" + g.name + "' (" + shape_name(g.shape) + ") of link '" + g.link_name + "'";
 }
 
-// Spheres about the cells of `grid` over the box of half extents `half` (centred on G) for which
-// keep(cell centre, cell half extents) holds, appended to out in link coordinates.
+// Spheres about the cells of `grid` over the box of half extents `half` centred on `mid` (in G)
+// for which keep(cell centre, cell half extents) holds, appended to out in link coordinates.
 template <typename Keep>
-void add_cells(const LinkGeometry& g, const Vec3& half, const CellGrid& grid, Keep keep,
-               RobotSpheres& out) {
+void add_cells(const LinkGeometry& g, const Vec3& mid, const Vec3& half, const CellGrid& grid,
+               Keep keep, RobotSpheres& out) {
   // The 1e-12 relative slack keeps the cell corners inside despite rounding.
   const double radius = grid.h.norm() * (1.0 + 1e-12);
   int k = 0;
   for (int i = 0; i < grid.cells.x(); ++i) {
     for (int j = 0; j < grid.cells.y(); ++j) {
       for (int l = 0; l < grid.cells.z(); ++l) {
-        const Vec3 c_G = -half + Vec3((2 * i + 1) * grid.h.x(), (2 * j + 1) * grid.h.y(),
-                                      (2 * l + 1) * grid.h.z());
+        const Vec3 c_G =
+            mid - half +
+            Vec3((2 * i + 1) * grid.h.x(), (2 * j + 1) * grid.h.y(), (2 * l + 1) * grid.h.z());
         if (!keep(c_G, grid.h)) continue;
         out.spheres.push_back({g.name + "_" + std::to_string(k++), g.link, g.X_LG * c_G, radius});
       }
@@ -132,7 +133,7 @@ RobotSpheres generate_geometry_spheres(const std::vector<LinkGeometry>& geometry
         const CellGrid grid =
             cell_grid(half, options.margin, options.max_spheres_per_geometry, what);
         add_cells(
-            g, half, grid, [](const Vec3&, const Vec3&) { return true; }, out);
+            g, Vec3::Zero(), half, grid, [](const Vec3&, const Vec3&) { return true; }, out);
         break;
       }
       case LinkGeometry::Shape::kCylinder: {
@@ -141,7 +142,7 @@ RobotSpheres generate_geometry_spheres(const std::vector<LinkGeometry>& geometry
             cell_grid(half, options.margin, options.max_spheres_per_geometry, what);
         const double r = g.radius;
         add_cells(
-            g, half, grid,
+            g, Vec3::Zero(), half, grid,
             [r](const Vec3& c, const Vec3& h) {
               // The cell's square cross-section meets the disc of radius r.
               const double dx = std::max(0.0, std::abs(c.x()) - h.x());
@@ -151,10 +152,26 @@ RobotSpheres generate_geometry_spheres(const std::vector<LinkGeometry>& geometry
             out);
         break;
       }
-      case LinkGeometry::Shape::kMesh:
-        throw InputError(what + ": mesh '" + g.mesh_filename +
-                         "': generated spheres cover spheres, boxes and cylinders only; spherize "
-                         "the URDF (spheres: urdf) or give the spheres (list, curobo)");
+      case LinkGeometry::Shape::kMesh: {
+        if (!g.mesh) {
+          throw InputError(what + ": mesh '" + g.mesh_filename +
+                           "' was not loaded (load_link_meshes reads it)");
+        }
+        const MeshDistance& mesh = *g.mesh;
+        const Vec3 mid = 0.5 * (mesh.lower() + mesh.upper());
+        const Vec3 half = 0.5 * (mesh.upper() - mesh.lower());
+        const CellGrid grid =
+            cell_grid(half, options.margin, options.max_spheres_per_geometry, what);
+        add_cells(
+            g, mid, half, grid,
+            [&mesh](const Vec3& c, const Vec3& h) {
+              // The cell meets the surface (then its circumscribed sphere does), or lies inside.
+              const double reach = h.norm() * (1.0 + 1e-9);
+              return mesh.distance(c, 2.0 * reach) <= reach || mesh.contains(c);
+            },
+            out);
+        break;
+      }
     }
   }
   for (const auto& [link, count] : off_chain) {
@@ -170,7 +187,7 @@ CoverageReport check_geometry_coverage(const RobotSpheres& spheres,
   CoverageReport report;
   std::mt19937 rng(seed);
   auto primitive = [](const LinkGeometry& g) {
-    return g.link >= 0 && g.shape != LinkGeometry::Shape::kMesh;
+    return g.link >= 0 && (g.shape != LinkGeometry::Shape::kMesh || g.mesh != nullptr);
   };
   for (const LinkGeometry& g : geometry) {
     if (!primitive(g)) continue;
@@ -207,8 +224,9 @@ CoverageReport check_geometry_coverage(const RobotSpheres& spheres,
     if (!any) continue;
     std::normal_distribution<double> normal;
     for (int s = 0; s < 64; ++s) {
-      const Vec3 p = sphere.center_L +
-                     sphere.radius * Vec3(normal(rng), normal(rng), normal(rng)).normalized();
+      Vec3 direction;
+      for (int k = 0; k < 3; ++k) direction[k] = normal(rng);  // in order: deterministic
+      const Vec3 p = sphere.center_L + sphere.radius * direction.normalized();
       double nearest = std::numeric_limits<double>::infinity();
       for (const LinkGeometry& g : geometry) {
         if (primitive(g) && g.link == sphere.link) {

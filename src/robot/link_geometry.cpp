@@ -11,18 +11,33 @@ namespace sphereguard {
 
 namespace {
 
-void require_primitive(const LinkGeometry& g, const char* what) {
-  if (g.shape == LinkGeometry::Shape::kMesh) {
+void require_loaded(const LinkGeometry& g, const char* what) {
+  if (g.shape == LinkGeometry::Shape::kMesh && !g.mesh) {
     throw InputError(std::string(what) + ": collision '" + g.name + "' of link '" + g.link_name +
-                     "' is a mesh (" + g.mesh_filename + "): only spheres, boxes and cylinders");
+                     "' is a mesh (" + g.mesh_filename + ") that was not loaded");
   }
+}
+
+// A uniform point of the mesh's surface, or of its inside by rejection in its bounds (in G).
+Vec3 sample_mesh(const MeshDistance& mesh, bool on_surface, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  if (!on_surface) {
+    for (int attempt = 0; attempt < 200; ++attempt) {
+      Vec3 t;
+      for (int k = 0; k < 3; ++k) t[k] = u(rng);  // in order: deterministic for a seed
+      const Vec3 p = mesh.lower() + (mesh.upper() - mesh.lower()).cwiseProduct(t);
+      if (mesh.contains(p)) return p;
+    }
+  }
+  const double u1 = u(rng), u2 = u(rng), u3 = u(rng);
+  return mesh.surface_point(u1, u2, u3);
 }
 
 Vec3 unit_vector(std::mt19937& rng) {
   std::normal_distribution<double> normal;
   Vec3 v;
   do {
-    v = Vec3(normal(rng), normal(rng), normal(rng));
+    for (int k = 0; k < 3; ++k) v[k] = normal(rng);  // in order: deterministic for a seed
   } while (v.norm() < 1e-9);
   return v.normalized();
 }
@@ -74,7 +89,7 @@ const char* shape_name(LinkGeometry::Shape shape) {
 }
 
 double distance_to_geometry(const LinkGeometry& g, const Vec3& p_L) {
-  require_primitive(g, "distance_to_geometry");
+  require_loaded(g, "distance_to_geometry");
   const Vec3 p = g.X_LG.inverse(Eigen::Isometry) * p_L;
   switch (g.shape) {
     case LinkGeometry::Shape::kSphere:
@@ -87,13 +102,13 @@ double distance_to_geometry(const LinkGeometry& g, const Vec3& p_L) {
       return std::hypot(radial, axial);
     }
     case LinkGeometry::Shape::kMesh:
-      break;
+      return g.mesh->contains(p) ? 0.0 : g.mesh->distance(p);
   }
   return 0.0;
 }
 
 Vec3 sample_geometry(const LinkGeometry& g, bool on_surface, std::mt19937& rng) {
-  require_primitive(g, "sample_geometry");
+  require_loaded(g, "sample_geometry");
   Vec3 p_G = Vec3::Zero();
   switch (g.shape) {
     case LinkGeometry::Shape::kSphere: {
@@ -110,6 +125,7 @@ Vec3 sample_geometry(const LinkGeometry& g, bool on_surface, std::mt19937& rng) 
       p_G = sample_cylinder(g.radius, g.length, on_surface, rng);
       break;
     case LinkGeometry::Shape::kMesh:
+      p_G = sample_mesh(*g.mesh, on_surface, rng);
       break;
   }
   return g.X_LG * p_G;

@@ -87,7 +87,60 @@ TEST(CoverageCheck, FindsGapsAndMeasuresThem) {
   EXPECT_EQ(check_geometry_coverage(one, {box}, 1000, 3).covered, 0);
 }
 
-TEST(GenerateSpheres, MeshesAreRefusedAndUnattachedGeometryWarns) {
+// A closed octahedron with outward triangles, vertices at +-a along each axis.
+TriangleMesh octahedron(const Vec3& a) {
+  TriangleMesh m;
+  m.vertices = {Vec3(a.x(), 0, 0),  Vec3(-a.x(), 0, 0), Vec3(0, a.y(), 0),
+                Vec3(0, -a.y(), 0), Vec3(0, 0, a.z()),  Vec3(0, 0, -a.z())};
+  for (const std::uint32_t x : {0u, 1u}) {
+    for (const std::uint32_t y : {2u, 3u}) {
+      for (const std::uint32_t z : {4u, 5u}) {
+        // Counter-clockwise from outside: flip when an odd number of axes point negative.
+        const bool flip = ((x == 1) != (y == 3)) != (z == 5);
+        if (flip) {
+          m.triangles.push_back({x, z, y});
+        } else {
+          m.triangles.push_back({x, y, z});
+        }
+      }
+    }
+  }
+  return m;
+}
+
+TEST(GenerateSpheres, LoadedMeshesAreCoveredInsideAndOnTheSurface) {
+  std::mt19937 rng(23);
+  for (int trial = 0; trial < 8; ++trial) {
+    LinkGeometry g = shape(LinkGeometry::Shape::kMesh, rng);
+    g.mesh_filename = "link.stl";
+    std::uniform_real_distribution<double> size(0.03, 0.25), shift(-0.1, 0.1);
+    TriangleMesh m = octahedron(Vec3(size(rng), size(rng), size(rng)));
+    const Vec3 offset(shift(rng), shift(rng), shift(rng));  // the mesh off G's origin
+    for (Vec3& v : m.vertices) v += offset;
+    g.mesh = std::make_shared<const MeshDistance>(m);
+    ASSERT_GT(mesh_volume(g.mesh->mesh()), 0.0);
+    GenerateOptions options;
+    options.margin = trial % 2 == 0 ? 0.01 : 0.03;
+    std::vector<std::string> warnings;
+    const RobotSpheres spheres = generate_geometry_spheres({g}, options, warnings);
+    ASSERT_FALSE(spheres.spheres.empty());
+    for (int s = 0; s < 2000; ++s) {
+      const Vec3 p = sample_geometry(g, s % 2 == 0, rng);
+      ASSERT_LE(distance_to_geometry(g, p), 1e-12);  // the sample is in the solid
+      bool inside = false;
+      for (const RobotSphere& sphere : spheres.spheres)
+        inside = inside || (p - sphere.center_L).norm() <= sphere.radius;
+      ASSERT_TRUE(inside) << "trial " << trial << " point " << p.transpose();
+    }
+    const CoverageReport report = check_geometry_coverage(spheres, {g}, 1000, 5);
+    EXPECT_EQ(report.covered, report.samples);
+    EXPECT_GT(report.max_reach, 0.0);
+    // The documented bound: at most twice a cell's circumscribed radius beyond the surface.
+    EXPECT_LE(report.max_reach, 2.0 * spheres.spheres[0].radius + 1e-9);
+  }
+}
+
+TEST(GenerateSpheres, MeshesNotLoadedAreRefusedAndUnattachedGeometryWarns) {
   std::mt19937 rng(1);
   LinkGeometry mesh = shape(LinkGeometry::Shape::kMesh, rng);
   mesh.mesh_filename = "package://arm/meshes/link2.stl";
@@ -98,6 +151,7 @@ TEST(GenerateSpheres, MeshesAreRefusedAndUnattachedGeometryWarns) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("link2.stl"), std::string::npos) << e.what();
   }
+  EXPECT_THROW(distance_to_geometry(mesh, Vec3::Zero()), InputError);
   const LinkGeometry loose = shape(LinkGeometry::Shape::kBox, rng, -1);
   EXPECT_TRUE(generate_geometry_spheres({loose}, {}, warnings).spheres.empty());
   ASSERT_EQ(warnings.size(), 1u);

@@ -46,6 +46,7 @@ struct RobotConfig {
   RobotSpheres spheres;                ///< the spheres of the file-based sphere models
   LinkFrames frames;                   ///< link names ("base", "link1".. for DH models)
   std::vector<LinkGeometry> geometry;  ///< the URDF's collision geometry (model urdf)
+  std::filesystem::path urdf_file;     ///< the URDF (model urdf): its meshes are relative to it
   std::vector<std::string> notes;      ///< warnings and coverage lines for the user
   Eigen::VectorXd start;               ///< warm start of the first waypoint (rad); empty = zeros
 };

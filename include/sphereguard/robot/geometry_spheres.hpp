@@ -32,12 +32,15 @@ struct GenerateOptions {
   int max_spheres_per_geometry = 5000;  ///< InputError beyond this
 };
 
-/// Spheres whose union contains every sphere, box and cylinder fixed to the chain: a sphere is
-/// kept as it is; a box is cut into a grid of equal cells, each inside its circumscribed sphere,
-/// the grid chosen so that a cell's sphere reaches at most rho - min(h) <= margin beyond the box
-/// (h the cell's half extents, rho = |h|); a cylinder is cut like its bounding box, keeping the
-/// cells that meet it. Named "<geometry>_<k>", in geometry order. Geometry on links not fixed to
-/// the chain is skipped with a warning; a mesh is an InputError (not supported, docs/robot.md).
+/// Spheres whose union contains every sphere, box, cylinder and loaded mesh fixed to the chain: a
+/// sphere is kept as it is; a box is cut into a grid of equal cells, each inside its circumscribed
+/// sphere, the grid chosen so that a cell's sphere reaches at most rho - min(h) <= margin beyond
+/// the box (h the cell's half extents, rho = |h|); a cylinder is cut like its bounding box, keeping
+/// the cells that meet it; a mesh likewise, keeping the cells within rho of its surface or with
+/// their centre inside (winding number), so its spheres may reach up to 2 rho beyond it (the
+/// coverage check measures how far). Named "<geometry>_<k>", in geometry order. Geometry on links
+/// not fixed to the chain is skipped with a warning; a mesh not loaded (load_link_meshes) is an
+/// InputError.
 RobotSpheres generate_geometry_spheres(const std::vector<LinkGeometry>& geometry,
                                        const GenerateOptions& options,
                                        std::vector<std::string>& warnings);
@@ -55,8 +58,8 @@ struct CoverageReport {
 
 /// Samples `samples_per_geometry` points per primitive fixed to the chain (half inside, half on
 /// the surface) and checks each against the spheres of its link; samples the spheres' surfaces to
-/// measure how far they reach beyond their link's geometry. Meshes and unattached geometry are not
-/// sampled. Deterministic for a given seed.
+/// measure how far they reach beyond their link's geometry. Meshes not loaded and unattached
+/// geometry are not sampled. Deterministic for a given seed.
 CoverageReport check_geometry_coverage(const RobotSpheres& spheres,
                                        const std::vector<LinkGeometry>& geometry,
                                        int samples_per_geometry = 2000, unsigned seed = 1);

@@ -1,12 +1,14 @@
 #pragma once
 // Collision geometry fixed to a chain link (from a URDF's <collision> elements): spheres, boxes,
 // cylinders and meshes, with exact point distances and uniform samples for coverage checks.
+#include <memory>
 #include <random>
 #include <string>
 
 #include <Eigen/Geometry>
 
 #include "sphereguard/core/types.hpp"
+#include "sphereguard/geometry/mesh_distance.hpp"
 
 namespace sphereguard {
 
@@ -25,18 +27,21 @@ struct LinkGeometry {
   Vec3 size = Vec3::Zero();        ///< box edge lengths along G's x, y, z (m)
   std::string mesh_filename;       ///< mesh file as written in the source (may be package://...)
   Vec3 mesh_scale = Vec3::Ones();  ///< mesh scale per axis
-  int line = 0;                    ///< line of its element in the source file (0 = unknown)
+  /// The mesh's triangles in G (scaled), once loaded (load_link_meshes); null before.
+  std::shared_ptr<const MeshDistance> mesh;
+  int line = 0;  ///< line of its element in the source file (0 = unknown)
 };
 
 /// "sphere", "box", "cylinder" or "mesh".
 const char* shape_name(LinkGeometry::Shape shape);
 
-/// Distance (m) from p_L (in the link frame L) to the solid: 0 inside. Not for meshes
-/// (InputError).
+/// Distance (m) from p_L (in the link frame L) to the solid: 0 inside (a mesh's inside by its
+/// winding number). InputError for a mesh that is not loaded.
 double distance_to_geometry(const LinkGeometry& g, const Vec3& p_L);
 
-/// A uniform random point of the solid (on_surface = false) or of its boundary (true), in L.
-/// Not for meshes (InputError).
+/// A uniform random point of the solid (on_surface = false) or of its boundary (true), in L. A
+/// mesh's inside is sampled by rejection in its bounds (its surface when that finds no inside
+/// point, as for an open mesh). InputError for a mesh that is not loaded.
 Vec3 sample_geometry(const LinkGeometry& g, bool on_surface, std::mt19937& rng);
 
 }  // namespace sphereguard
