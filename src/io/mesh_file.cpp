@@ -150,19 +150,26 @@ void check_ply(std::string_view bytes, const std::string& source) {
 }
 
 // Faces as the importer produced them: each with at least one index, every index naming a vertex
-// of its mesh (checked before any post-processing step reads them).
-void check_raw_scene(const aiScene& scene, const std::string& source) {
+// of its mesh (checked before any post-processing step reads them). Sets each mesh's primitive
+// types from its faces (the OBJ importer omits points and lines mixed with triangles, which the
+// validation step would refuse).
+void check_raw_scene(aiScene& scene, const std::string& source) {
   if (scene.mNumMeshes > 0 && scene.mMeshes == nullptr)
     throw InputError(source + ": the mesh file declares meshes but holds none");
   for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
-    const aiMesh* part = scene.mMeshes[m];
+    aiMesh* part = scene.mMeshes[m];
     if (part == nullptr || (part->mNumVertices > 0 && part->mVertices == nullptr) ||
         (part->mNumFaces > 0 && part->mFaces == nullptr)) {
       throw InputError(source + ": mesh " + std::to_string(m) + " is incomplete (no vertex or " +
                        "face data)");
     }
+    unsigned types = 0;
     for (unsigned f = 0; f < part->mNumFaces; ++f) {
       const aiFace& face = part->mFaces[f];
+      types |= face.mNumIndices == 1   ? aiPrimitiveType_POINT
+               : face.mNumIndices == 2 ? aiPrimitiveType_LINE
+               : face.mNumIndices == 3 ? aiPrimitiveType_TRIANGLE
+                                       : aiPrimitiveType_POLYGON;
       if (face.mNumIndices == 0 || face.mIndices == nullptr) {
         throw InputError(source + ": face " + std::to_string(f) + " of mesh " + std::to_string(m) +
                          " has no vertex indices, expected 3 or more");
@@ -175,6 +182,7 @@ void check_raw_scene(const aiScene& scene, const std::string& source) {
         }
       }
     }
+    part->mPrimitiveTypes = types;
   }
 }
 
@@ -230,7 +238,8 @@ TriangleMesh parse_mesh(std::string_view bytes, MeshFileFormat format, const std
   // aborts the process, on faces without indices), then post-process.
   const aiScene* scene =
       importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0u, hint_for(format));
-  if (scene != nullptr) check_raw_scene(*scene, source);
+  // The importer owns the scene; only its primitive-type flags are corrected in place.
+  if (scene != nullptr) check_raw_scene(*const_cast<aiScene*>(scene), source);
   // Welding, degenerate faces, points and lines are handled below (faster than assimp's steps).
   const unsigned flags =
       aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_PreTransformVertices;
