@@ -1,12 +1,13 @@
-// A structure with scanned clouds: split each cloud into the points the CAD boxes already stand for
-// and the points off the CAD (the additions), spherize the CAD for the scan's offset from it, and
-// de-duplicate the additions into spheres of the same, noise-inflated radius.
+// A structure with scanned clouds: split each cloud into the points the CAD (boxes and meshes)
+// already stands for and the points off the CAD (the additions), spherize the CAD for the scan's
+// offset from it, and de-duplicate the additions into spheres of the same, noise-inflated radius.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/geometry/mesh_distance.hpp"
 #include "sphereguard/spherize/spacing.hpp"
 #include "spherize/cloud_merge.hpp"
 
@@ -23,27 +24,39 @@ struct BoxFrame {
   Vec3 center, half;
 };
 
-// Distance from p to the union of the boxes, 0 inside (the same formula as signed_distance).
-double outside_distance(const std::vector<BoxFrame>& boxes, const Vec3& p) {
-  double best = std::numeric_limits<double>::infinity();
-  for (const BoxFrame& b : boxes) {
-    const Vec3 q = ((b.R_BW * (p - b.center)).cwiseAbs() - b.half).cwiseMax(0.0);
-    best = std::min(best, q.squaredNorm());
-    if (best == 0.0) return 0.0;
+// The CAD model the scans are merged with: the structure's boxes and meshes.
+struct CadModel {
+  std::vector<BoxFrame> boxes;
+  std::vector<MeshDistance> meshes;
+
+  bool empty() const { return boxes.empty() && meshes.empty(); }
+
+  // Distance from p to the CAD, or `upper` when it is at least `upper`: 0 inside a box, the
+  // distance to a mesh's surface (inside a closed mesh too: a point there counts as off the CAD
+  // once deeper than the tolerance, which only adds spheres).
+  double distance(const Vec3& p, double upper) const {
+    double best2 = upper * upper;
+    for (const BoxFrame& b : boxes) {  // the same formula as signed_distance outside
+      const Vec3 q = ((b.R_BW * (p - b.center)).cwiseAbs() - b.half).cwiseMax(0.0);
+      best2 = std::min(best2, q.squaredNorm());
+      if (best2 == 0.0) return 0.0;
+    }
+    double best = std::min(upper, std::sqrt(best2));
+    for (const MeshDistance& m : meshes) best = m.distance(p, best);
+    return best;
   }
-  return std::sqrt(best);
-}
+};
 
 struct CloudPlan {
   double noise_bound = 0.0, gap = 0.0, rounding = 0.0, tolerance = 0.0;
   bool estimated = false;
-  std::vector<Eigen::Vector3f> kept;  // off the CAD (empty without boxes: then all are kept)
+  std::vector<Eigen::Vector3f> kept;  // off the CAD (empty without a CAD: then all are kept)
   std::vector<float> kept_distance;
   std::size_t near_cad = 0;
   double cad_offset = 0.0;
 };
 
-CloudPlan plan_cloud(const PointCloudSolid& cloud, const std::vector<BoxFrame>& boxes) {
+CloudPlan plan_cloud(const PointCloudSolid& cloud, const CadModel& cad) {
   const std::string where = "cloud '" + cloud.name + "'";
   require_finite(cloud.noise, where + " noise");
   require_finite(cloud.sampling_gap, where + " sampling_gap");
@@ -64,12 +77,14 @@ CloudPlan plan_cloud(const PointCloudSolid& cloud, const std::vector<BoxFrame>& 
   plan.rounding = float_rounding_bound(max_abs) + cloud.prior_rounding;
   plan.tolerance =
       cloud.cad_tolerance > 0.0 ? cloud.cad_tolerance : plan.noise_bound + kAutoToleranceSlack;
-  if (boxes.empty()) return plan;  // every point is kept: the caller uses cloud.points
+  if (cad.empty()) return plan;  // every point is kept: the caller uses cloud.points
+  const double infinity = std::numeric_limits<double>::infinity();
   for (const Eigen::Vector3f& p : cloud.points) {
-    const double d = outside_distance(boxes, p.cast<double>());
+    // Bounded just past the tolerance (a quick search); the exact distance only for kept points.
+    const double d = cad.distance(p.cast<double>(), 2.0 * plan.tolerance + 1e-9);
     if (d > plan.tolerance) {
       plan.kept.push_back(p);
-      plan.kept_distance.push_back(static_cast<float>(d));
+      plan.kept_distance.push_back(static_cast<float>(cad.distance(p.cast<double>(), infinity)));
     } else {
       ++plan.near_cad;
       plan.cad_offset = std::max(plan.cad_offset, d);
@@ -98,9 +113,9 @@ void state_assumptions(const PointCloudSolid& cloud, const CloudPlan& plan, bool
                 millimetres(plan.noise_bound) + " of the surface point it samples");
   if (cad) {
     out.push_back(name +
-                  "CAD: where the scan did not look, the boxes are the real surface; points "
-                  "inside the boxes or within cad_tolerance = " +
-                  millimetres(plan.tolerance) + " outside them are left to the boxes");
+                  "CAD: where the scan did not look, the boxes and meshes are the real surface; "
+                  "points inside the boxes or within cad_tolerance = " +
+                  millimetres(plan.tolerance) + " of the CAD are left to it");
   } else {
     out.push_back(name +
                   "completeness: there is no CAD, so the scan must show every surface the robot "
@@ -112,15 +127,17 @@ void state_assumptions(const PointCloudSolid& cloud, const CloudPlan& plan, bool
 
 SpherizeResult spherize_with_clouds(const Structure& structure, const SpherizeOptions& options) {
   (void)spacing_rule(options.env_radius, options.robot_radius, options.safety);  // checks R, r, Ds
-  std::vector<BoxFrame> boxes;
+  CadModel cad;
   for (const Box& box : structure.boxes) {
     validate_box(box);
-    boxes.push_back({box.rotation.transpose(), box.center, box.half_extents});
+    cad.boxes.push_back({box.rotation.transpose(), box.center, box.half_extents});
   }
+  for (const MeshSolid& mesh : structure.meshes)
+    cad.meshes.emplace_back(mesh.mesh, "mesh '" + mesh.name + "'");
   std::vector<CloudPlan> plans;
   double inflation = 0.0, cad_margin = 0.0;
   for (const PointCloudSolid& cloud : structure.clouds) {
-    plans.push_back(plan_cloud(cloud, boxes));
+    plans.push_back(plan_cloud(cloud, cad));
     const CloudPlan& p = plans.back();
     inflation = std::max(inflation, p.noise_bound);
     if (p.near_cad > 0) {
@@ -132,14 +149,14 @@ SpherizeResult spherize_with_clouds(const Structure& structure, const SpherizeOp
   // The CAD part: spheres of the inflated radius, spaced to prove Ds plus the scan's offset from
   // the CAD (when that is provable at all; otherwise for Ds, and the certificate says unsafe).
   SpherizeResult result{SphereSet(set_radius), {}, {}};
-  if (!boxes.empty() || !structure.meshes.empty()) {
-    Structure cad = structure;
-    cad.clouds.clear();
+  if (!cad.empty()) {
+    Structure cad_structure = structure;
+    cad_structure.clouds.clear();
     SpherizeOptions cad_options = options;
     cad_options.env_radius = set_radius;
     const double wanted = options.safety + cad_margin;
     if (std::isfinite(wanted) && wanted < 0.95 * set_radius) cad_options.safety = wanted;
-    result = spherize(cad, cad_options);
+    result = spherize(cad_structure, cad_options);
   } else {
     result.certificate.layout = options.layout;
     result.certificate.bound_s = spacing_rule(set_radius, options.robot_radius, options.safety).s;
@@ -163,23 +180,23 @@ SpherizeResult spherize_with_clouds(const Structure& structure, const SpherizeOp
     cloud_options.merge_radius =
         cloud_merge_radius(cloud_options, cloud_options.sampling_gap, plan.rounding);
     CloudSpherizer spherizer(cloud_options);
-    spherizer.add(boxes.empty() ? std::span<const Eigen::Vector3f>(cloud.points)
-                                : std::span<const Eigen::Vector3f>(plan.kept));
+    spherizer.add(cad.empty() ? std::span<const Eigen::Vector3f>(cloud.points)
+                              : std::span<const Eigen::Vector3f>(plan.kept));
     CloudCoverage coverage = spherizer.coverage("cloud " + cloud.name);
     coverage.points = cloud.points.size();
     coverage.sampling_gap = plan.gap;
     coverage.sampling_gap_estimated = plan.estimated;
     coverage.rounding = plan.rounding;
     coverage.near_cad = plan.near_cad;
-    coverage.cad_tolerance = boxes.empty() ? 0.0 : plan.tolerance;
+    coverage.cad_tolerance = cad.empty() ? 0.0 : plan.tolerance;
     coverage.cad_offset = plan.cad_offset;
     const double chain = plan.gap + plan.noise_bound + plan.rounding + coverage.covering_radius;
     coverage.clearance = std::isfinite(chain) ? std::max(-options.robot_radius, set_radius - chain)
                                               : -options.robot_radius;
     cert.clouds.push_back(coverage);
-    state_assumptions(cloud, plan, !boxes.empty(), cert.assumptions);
+    state_assumptions(cloud, plan, !cad.empty(), cert.assumptions);
     for (const Eigen::Vector3f& p : spherizer.centres()) result.spheres.add(p.cast<double>());
-    if (!boxes.empty()) {
+    if (!cad.empty()) {
       result.scan_additions.push_back(
           {cloud.name, std::move(plan.kept), std::move(plan.kept_distance)});
     }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/geometry/mesh_distance.hpp"
 #include "sphereguard/spherize/cloud_spherize.hpp"
 #include "sphereguard/spherize/spherize.hpp"
 
@@ -358,6 +359,74 @@ TEST(CloudMerge, AdditionsAreExactlyThePointsOffTheCad) {
   const std::string csv = scan_additions_csv(merged.scan_additions);
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')),
             expected.size() + 1);
+}
+
+// The closed triangle mesh of an axis-aligned box (outward triangles).
+TriangleMesh box_mesh(const Vec3& center, const Vec3& h) {
+  TriangleMesh m;
+  for (int i = 0; i < 8; ++i) {
+    m.vertices.push_back(center + Vec3((i & 1 ? 1 : -1) * h.x(), (i & 2 ? 1 : -1) * h.y(),
+                                       (i & 4 ? 1 : -1) * h.z()));
+  }
+  const std::uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                     {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    m.triangles.push_back({q[0], q[1], q[2]});
+    m.triangles.push_back({q[0], q[2], q[3]});
+  }
+  return m;
+}
+
+TEST(CloudMerge, AMeshIsCadTooWithSurfaceDistances) {
+  // The web plate of the test above as a triangle mesh; the scan: its -y face, a stiffener the
+  // CAD lacks, and two points inside the plate.
+  Structure s;
+  s.meshes.push_back({"web", box_mesh(Vec3(0.0, 0.70, 0.80), Vec3(0.5, 0.006, 0.30))});
+  Points points;
+  for (double x = -0.2; x <= 0.2; x += 0.004) {
+    for (double z = 0.55; z <= 1.05; z += 0.004) points.emplace_back(x, 0.694f, z);
+  }
+  for (double dy = 0.004; dy <= 0.1; dy += 0.004) {
+    for (double z = 0.55; z <= 1.05; z += 0.004) points.emplace_back(0.1f, 0.694f - dy, z);
+  }
+  points.emplace_back(0.0f, 0.70f, 0.8f);    // inside, 6 mm from the surface: off the CAD
+  points.emplace_back(0.0f, 0.6955f, 0.8f);  // inside, 1.5 mm from the surface: near
+  PointCloudSolid cloud;
+  cloud.name = "scan";
+  cloud.points = points;
+  cloud.noise = 0.0003;
+  cloud.cad_tolerance = 0.002;
+  Structure with_cloud = s;
+  with_cloud.clouds.push_back(cloud);
+  const SpherizeResult merged = spherize(with_cloud, SpherizeOptions{});
+  // Brute force: the distance to the nearest of the 12 triangles.
+  const TriangleMesh& m = s.meshes[0].mesh;
+  Points expected;
+  std::vector<double> expected_d;
+  for (const Eigen::Vector3f& p : points) {
+    const Vec3 q = p.cast<double>();
+    double d = INFINITY;
+    for (const auto& t : m.triangles) {
+      d = std::min(d, (q - closest_point_on_triangle(q, m.vertices[t[0]], m.vertices[t[1]],
+                                                     m.vertices[t[2]]))
+                          .norm());
+    }
+    if (d > 0.002) {
+      expected.push_back(p);
+      expected_d.push_back(d);
+    }
+  }
+  ASSERT_EQ(merged.scan_additions.size(), 1u);
+  const ScanAdditions& add = merged.scan_additions[0];
+  ASSERT_EQ(add.points_W, expected);
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_NEAR(add.distance_to_cad[i], expected_d[i], 1e-7);
+  }
+  EXPECT_GT(expected.size(), 24u * 100u);  // the stiffener
+  EXPECT_NE(std::find(expected.begin(), expected.end(), points[points.size() - 2]),
+            expected.end());  // the deep inside point
+  EXPECT_EQ(merged.certificate.clouds[0].near_cad, points.size() - expected.size());
+  EXPECT_TRUE(merged.certificate.safe) << certificate_summary(merged.certificate);
 }
 
 }  // namespace
