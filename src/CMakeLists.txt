@@ -71,6 +71,7 @@ target_link_libraries(sphereguard PRIVATE urdfdom::urdfdom_model)
 # structure meshes (issue 6): STL/OBJ/PLY read with assimp, spherized with a measured certificate
 target_sources(sphereguard PRIVATE
   io/mesh_file.cpp
+  io/file_bytes.cpp
   io/link_meshes.cpp
   spherize/mesh_regions.cpp
   spherize/mesh_coverage.cpp

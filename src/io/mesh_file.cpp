@@ -4,7 +4,6 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 #include <unordered_map>
 #include <vector>
@@ -15,6 +14,7 @@
 #include <assimp/Importer.hpp>
 
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/io/file_bytes.hpp"
 
 namespace sphereguard {
 
@@ -297,11 +297,7 @@ TriangleMesh parse_mesh(std::string_view bytes, MeshFileFormat format, const std
 
 TriangleMesh read_mesh_file(const std::filesystem::path& path) {
   const MeshFileFormat format = mesh_file_format_for(path);
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path.string() + ": cannot open mesh file");
-  std::ostringstream bytes;
-  bytes << file.rdbuf();
-  return parse_mesh(bytes.str(), format, path.string());
+  return parse_mesh(read_file_bytes(path, "mesh file").view(), format, path.string());
 }
 
 }  // namespace sphereguard

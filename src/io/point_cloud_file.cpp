@@ -4,12 +4,9 @@
 #include <bit>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <memory>
-#include <new>
-#include <sstream>
 
 #include "io/point_cloud_parse.hpp"
+#include "sphereguard/io/file_bytes.hpp"
 
 namespace sphereguard {
 
@@ -253,28 +250,8 @@ PointCloud parse_point_cloud(std::string_view bytes, CloudFormat format,
 }
 
 PointCloud load_point_cloud(const std::filesystem::path& path, CloudFormat format) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path.string() + ": cannot open point-cloud file");
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw InputError(path.string() + ": not a regular file, expected a point-cloud file");
-  }
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec) throw InputError(path.string() + ": cannot read the file's size: " + ec.message());
-  // Uninitialised storage: the read fills it (a 10M-point file is 120 MB).
-  const auto n = static_cast<std::size_t>(size);
-  std::unique_ptr<char[]> buffer;
-  try {
-    buffer = std::make_unique_for_overwrite<char[]>(n);
-  } catch (const std::bad_alloc&) {
-    throw InputError(path.string() + ": the file (" + std::to_string(n) +
-                     " bytes) does not fit in memory");
-  }
-  file.read(buffer.get(), static_cast<std::streamsize>(n));
-  if (file.gcount() != static_cast<std::streamsize>(n)) {
-    throw InputError(path.string() + ": read error (the file changed while it was read?)");
-  }
-  const std::string_view bytes(buffer.get(), n);
+  const FileBytes file = read_file_bytes(path, "point-cloud file");
+  const std::string_view bytes = file.view();
   if (format == CloudFormat::kAuto) {
     format = detect_cloud_format(path, bytes.substr(0, 64));
   }

@@ -1,34 +1,12 @@
 // A scene robot's URDF model and sphere sources (docs/formats.md, robot section).
 #include "sphereguard/io/robot_sources.hpp"
 
-#include <fstream>
-#include <sstream>
-
 #include "io/yaml_reader.hpp"
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/io/file_bytes.hpp"
 #include "sphereguard/io/link_meshes.hpp"
 
 namespace sphereguard {
-
-namespace {
-constexpr std::uintmax_t kMaxFileBytes = 64u << 20;
-}
-
-std::string read_text_file(const std::filesystem::path& path, const std::string& what) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) {
-    throw InputError(path.string() + ": cannot open " + what +
-                     (std::filesystem::exists(path, error) ? " (not a regular file)" : ""));
-  }
-  if (std::filesystem::file_size(path, error) > kMaxFileBytes) {
-    throw InputError(path.string() + ": " + what + " larger than 64 MiB");
-  }
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path.string() + ": cannot open " + what);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
 
 void use_urdf_robot(RobotConfig& robot, const UrdfRobot& urdf) {
   const Eigen::Isometry3d X_WB = robot.model.X_WB;

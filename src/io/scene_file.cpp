@@ -1,9 +1,7 @@
 #include "sphereguard/io/scene_file.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <initializer_list>
-#include <sstream>
 
 #include <yaml-cpp/yaml.h>
 #include <Eigen/Geometry>
@@ -11,6 +9,7 @@
 #include "io/scene_robot.hpp"
 #include "io/yaml_reader.hpp"
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/io/file_bytes.hpp"
 #include "sphereguard/io/mesh_file.hpp"
 #include "sphereguard/io/point_cloud_file.hpp"
 
@@ -145,11 +144,7 @@ Scene parse_scene(const std::string& text, const std::string& source) {
 }
 
 Scene load_scene_file(const std::filesystem::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path.string() + ": cannot open scene file");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return parse_scene(text.str(), path.string());
+  return parse_scene(read_text_file(path, "scene file"), path.string());
 }
 
 }  // namespace sphereguard

@@ -17,6 +17,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/io/file_bytes.hpp"
 #include "sphereguard/io/robot_sources.hpp"
 
 namespace sphereguard {

@@ -37,8 +37,4 @@ RobotSpheres parse_curobo_spheres(const std::string& text, const std::string& so
 /// Reads a cuRobo-style sphere file and calls parse_curobo_spheres.
 RobotSpheres load_curobo_spheres(const std::filesystem::path& path, const LinkFrames& frames);
 
-/// The whole of a regular file (at most 64 MiB) as text; InputError naming `what` and the path
-/// if it cannot be read or is not a regular file.
-std::string read_text_file(const std::filesystem::path& path, const std::string& what);
-
 }  // namespace sphereguard
