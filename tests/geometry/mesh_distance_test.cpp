@@ -5,26 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include "geometry/mesh_shapes.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/geometry/mesh_distance.hpp"
 
 namespace sphereguard {
 namespace {
-
-// The closed box [-h, h] with outward triangles.
-TriangleMesh box_mesh(const Vec3& h) {
-  TriangleMesh m;
-  for (int i = 0; i < 8; ++i)
-    m.vertices.emplace_back((i & 1 ? 1 : -1) * h.x(), (i & 2 ? 1 : -1) * h.y(),
-                            (i & 4 ? 1 : -1) * h.z());
-  const std::uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                                     {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& q : quads) {
-    m.triangles.push_back({q[0], q[1], q[2]});
-    m.triangles.push_back({q[0], q[2], q[3]});
-  }
-  return m;
-}
 
 // Random triangles in the cube [-1, 1]^3 (a soup: not closed).
 TriangleMesh soup(int n, std::mt19937& rng) {
@@ -87,7 +73,7 @@ TEST(MeshDistance, MatchesBruteForceAndStopsAtTheBound) {
 
 TEST(MeshDistance, WindingNumberSeparatesInsideFromOutside) {
   const Vec3 h(0.3, 0.1, 0.2);
-  const MeshDistance box(box_mesh(h));
+  const MeshDistance box(testing::box_mesh(Vec3::Zero(), h));
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(-1, 1);
   int inside = 0;
@@ -108,7 +94,7 @@ TEST(MeshDistance, WindingNumberSeparatesInsideFromOutside) {
 }
 
 TEST(MeshDistance, SurfacePointsLieOnTheMeshAndSpreadByArea) {
-  const MeshDistance box(box_mesh(Vec3(0.5, 0.05, 0.05)));
+  const MeshDistance box(testing::box_mesh(Vec3::Zero(), Vec3(0.5, 0.05, 0.05)));
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> u(0, 1);
   int on_big_faces = 0;
@@ -124,7 +110,7 @@ TEST(MeshDistance, SurfacePointsLieOnTheMeshAndSpreadByArea) {
 }
 
 TEST(MeshDistance, RejectsInvalidMeshes) {
-  TriangleMesh m = box_mesh(Vec3(1, 1, 1));
+  TriangleMesh m = testing::box_mesh(Vec3::Zero(), Vec3(1, 1, 1));
   m.triangles.push_back({0, 0, 1});
   EXPECT_THROW(MeshDistance bad(m), InputError);
   EXPECT_THROW(MeshDistance empty(TriangleMesh{}), InputError);

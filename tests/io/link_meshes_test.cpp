@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "geometry/mesh_shapes.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/link_meshes.hpp"
 #include "sphereguard/io/robot_sources.hpp"
@@ -17,93 +18,8 @@ namespace {
 namespace fs = std::filesystem;
 
 // An ASCII STL of the closed box [0, 1] x [0, 2] x [0, 3] (m before scaling), outward facets.
-const char* kBoxStl = R"(solid box
-facet normal 0 0 0
-outer loop
-vertex 0 0 0
-vertex 0 2 0
-vertex 1 2 0
-endloop
-endfacet
-facet normal 0 0 0
-outer loop
-vertex 0 0 0
-vertex 1 2 0
-vertex 1 0 0
-endloop
-endfacet
-facet normal 0 0 0
-outer loop
-vertex 0 0 3
-vertex 1 0 3
-vertex 1 2 3
-endloop
-endfacet
-facet normal 0 0 0
-outer loop
-vertex 0 0 3
-vertex 1 2 3
-vertex 0 2 3
-endloop
-endfacet
-facet normal 0 0 0
-outer loop
-vertex 0 0 0
-vertex 1 0 0
-vertex 1 0 3
-endloop
-endfacet
-facet normal 0 0 0
-outer loop
-vertex 0 0 0
-vertex 1 0 3
-vertex 0 0 3
-endloop
-endfacet
-facet normal 0 0 0
-outer loop
-vertex 0 2 0
-vertex 0 2 3
-vertex 1 2 3
-endloop
-endfacet
-facet normal 0 0 0
-outer loop
-vertex 0 2 0
-vertex 1 2 3
-vertex 1 2 0
-endloop
-endfacet
-facet normal 0 0 0
-outer loop
-vertex 0 0 0
-vertex 0 0 3
-vertex 0 2 3
-endloop
-endfacet
-facet normal 0 0 0
-outer loop
-vertex 0 0 0
-vertex 0 2 3
-vertex 0 2 0
-endloop
-endfacet
-facet normal 0 0 0
-outer loop
-vertex 1 0 0
-vertex 1 2 0
-vertex 1 2 3
-endloop
-endfacet
-facet normal 0 0 0
-outer loop
-vertex 1 0 0
-vertex 1 2 3
-vertex 1 0 3
-endloop
-endfacet
-endsolid box
-)";
+const std::string kBoxStl =
+    testing::ascii_stl(testing::box_mesh(Vec3(0.5, 1, 1.5), Vec3(0.5, 1, 1.5)));
 
 // A two-link arm whose second link's collision is `filename`, scaled by 0.1.
 std::string arm_urdf(const std::string& filename) {

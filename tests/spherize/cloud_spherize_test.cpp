@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "geometry/mesh_shapes.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/geometry/mesh_distance.hpp"
 #include "sphereguard/spherize/cloud_spherize.hpp"
@@ -361,27 +362,12 @@ TEST(CloudMerge, AdditionsAreExactlyThePointsOffTheCad) {
             expected.size() + 1);
 }
 
-// The closed triangle mesh of an axis-aligned box (outward triangles).
-TriangleMesh box_mesh(const Vec3& center, const Vec3& h) {
-  TriangleMesh m;
-  for (int i = 0; i < 8; ++i) {
-    m.vertices.push_back(center + Vec3((i & 1 ? 1 : -1) * h.x(), (i & 2 ? 1 : -1) * h.y(),
-                                       (i & 4 ? 1 : -1) * h.z()));
-  }
-  const std::uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                                     {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& q : quads) {
-    m.triangles.push_back({q[0], q[1], q[2]});
-    m.triangles.push_back({q[0], q[2], q[3]});
-  }
-  return m;
-}
-
 TEST(CloudMerge, AMeshIsCadTooWithSurfaceDistances) {
   // The web plate of the test above as a triangle mesh; the scan: its -y face, a stiffener the
   // CAD lacks, and two points inside the plate.
   Structure s;
-  s.meshes.push_back({"web", box_mesh(Vec3(0.0, 0.70, 0.80), Vec3(0.5, 0.006, 0.30))});
+  s.meshes.push_back(
+      {"web", sphereguard::testing::box_mesh(Vec3(0.0, 0.70, 0.80), Vec3(0.5, 0.006, 0.30))});
   Points points;
   for (double x = -0.2; x <= 0.2; x += 0.004) {
     for (double z = 0.55; z <= 1.05; z += 0.004) points.emplace_back(x, 0.694f, z);
