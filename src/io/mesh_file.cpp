@@ -4,7 +4,6 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
-#include <sstream>
 #include <unordered_map>
 #include <vector>
 
@@ -13,6 +12,7 @@
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
 
+#include "io/point_cloud_parse.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/file_bytes.hpp"
 
@@ -65,87 +65,6 @@ void check_binary_stl(std::string_view bytes, const std::string& source) {
     throw InputError(source + ": truncated binary STL: the header declares " +
                      std::to_string(count) + " triangles (" + std::to_string(expected) +
                      " bytes), the file has " + std::to_string(bytes.size()) + " bytes");
-  }
-}
-
-// Bytes of a PLY scalar type, 0 if unknown.
-std::size_t ply_type_size(const std::string& type) {
-  if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
-  if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
-  if (type == "int" || type == "uint" || type == "float" || type == "int32" || type == "uint32" ||
-      type == "float32")
-    return 4;
-  if (type == "double" || type == "float64") return 8;
-  return 0;
-}
-
-// Our own checks of the PLY header against the data (assimp accepts a body shorter than the
-// declared counts, and runs out of memory on huge ones): counts within limits, and the body long
-// enough: ASCII, one non-empty line per element; binary, the fixed part of every element.
-void check_ply(std::string_view bytes, const std::string& source) {
-  const std::size_t end = bytes.find("end_header");
-  if (bytes.substr(0, 3) != "ply" || end == std::string_view::npos) return;  // assimp reports it
-  std::istringstream header{std::string(bytes.substr(0, end))};
-  std::string line, format;
-  struct Element {
-    std::string name;
-    unsigned long long count = 0;
-    std::size_t fixed = 0;  // bytes per element without list items
-  };
-  std::vector<Element> elements;
-  while (std::getline(header, line)) {
-    std::istringstream words(line);
-    std::string word;
-    words >> word;
-    if (word == "format") {
-      words >> format;
-    } else if (word == "element") {
-      Element e;
-      std::string count;
-      words >> e.name >> count;
-      if (count.empty() || count.find_first_not_of("0123456789") != std::string::npos ||
-          count.size() > 12) {
-        throw InputError(source + ": PLY element '" + e.name + "' has count '" + count +
-                         "', expected a non-negative integer");
-      }
-      e.count = std::stoull(count);
-      if (e.count > kMaxTriangles) {
-        throw InputError(source + ": PLY declares " + count + " elements '" + e.name +
-                         "', expected at most " + std::to_string(kMaxTriangles));
-      }
-      elements.push_back(e);
-    } else if (word == "property" && !elements.empty()) {
-      std::string type;
-      words >> type;
-      if (type == "list") words >> type;  // the count's type; items vary
-      elements.back().fixed += ply_type_size(type);
-    }
-  }
-  std::size_t body = bytes.find('\n', end);
-  body = body == std::string_view::npos ? bytes.size() : body + 1;
-  const std::string_view data = bytes.substr(body);
-  unsigned long long total = 0;
-  std::size_t needed = 0;
-  for (const Element& e : elements) {
-    total += e.count;
-    needed += static_cast<std::size_t>(e.count) * e.fixed;
-  }
-  if (format == "ascii") {
-    unsigned long long lines = 0;
-    for (std::size_t i = 0; i < data.size();) {
-      const std::size_t next = std::min(data.find('\n', i), data.size());
-      if (data.substr(i, next - i).find_first_not_of(" \t\r") != std::string_view::npos) ++lines;
-      i = next + 1;
-    }
-    if (lines != total) {
-      throw InputError(source + ": PLY header declares " + std::to_string(total) +
-                       " elements (one line each), the body has " + std::to_string(lines) +
-                       " lines");
-    }
-  } else if (data.size() < needed) {
-    throw InputError(source + ": truncated binary PLY: the header's counts need at least " +
-                     std::to_string(needed) + " bytes of data, the file has " +
-                     std::to_string(data.size()));
   }
 }
 
@@ -231,7 +150,10 @@ MeshFileFormat mesh_file_format_for(const std::filesystem::path& path) {
 TriangleMesh parse_mesh(std::string_view bytes, MeshFileFormat format, const std::string& source) {
   if (bytes.empty()) throw InputError(source + ": empty file (expected a mesh)");
   if (format == MeshFileFormat::kStl && looks_binary_stl(bytes)) check_binary_stl(bytes, source);
-  if (format == MeshFileFormat::kPly) check_ply(bytes, source);
+  // PLY: the whole file through sphereguard's strict PLY reader first (header grammar, counts
+  // against the data, list lengths, finite vertices): assimp 5.2's PLY importer crashes or hangs
+  // on malformed headers (fuzz/findings/README.md), so it only sees files that reader accepts.
+  if (format == MeshFileFormat::kPly) (void)internal::parse_ply(bytes, source);
 
   Assimp::Importer importer;
   // Import without post-processing, check the raw faces (assimp's Triangulate step asserts, and

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -29,11 +29,95 @@ constexpr double kContinuousLimit = 2.0 * std::numbers::pi;  // continuous joint
 // Where each <link> and <joint> element starts, from a tinyxml parse of the same text.
 struct ElementLines {
   std::map<std::string, std::pair<int, int>> links, joints;
+  /// Each joint's parent and child link names, as written (empty when missing).
+  std::vector<std::pair<std::string, std::pair<std::string, std::string>>> edges;
 };
+
+// The link attribute of a joint's <parent> or <child> element, or "" when there is none.
+std::string joint_link(const TiXmlElement& joint, const char* tag) {
+  const TiXmlElement* e = joint.FirstChildElement(tag);
+  const char* link = e ? e->Attribute("link") : nullptr;
+  return link ? link : "";
+}
+
+// Refuses a loop of joints (a joint whose child is its own parent, or an ancestor of it) before
+// urdfdom sees it: urdfdom links such links to each other by owning pointers and leaks them.
+void check_no_loops(const ElementLines& lines, const std::string& source) {
+  std::map<std::string, std::vector<std::pair<std::string, std::string>>> children;
+  for (const auto& [joint, link] : lines.edges) {
+    if (!link.first.empty() && !link.second.empty())
+      children[link.first].push_back({joint, link.second});
+  }
+  std::map<std::string, int> state;  // 1: on the current path, 2: done
+  for (const auto& [start, unused] : children) {
+    if (state[start] != 0) continue;
+    // Iterative depth-first search: (link, index of its next child).
+    std::vector<std::pair<std::string, std::size_t>> stack = {{start, 0}};
+    state[start] = 1;
+    while (!stack.empty()) {
+      auto& [link, next] = stack.back();
+      const auto it = children.find(link);
+      if (it == children.end() || next == it->second.size()) {
+        state[link] = 2;
+        stack.pop_back();
+        continue;
+      }
+      const auto& [joint, child] = it->second[next++];
+      if (state[child] == 1) {
+        const auto at = lines.joints.find(joint);
+        const std::string where = at == lines.joints.end()
+                                      ? source
+                                      : source + ":" + std::to_string(at->second.first) + ":" +
+                                            std::to_string(at->second.second);
+        throw InputError(
+            where + ": joint '" + joint + "' closes a loop (its child link '" + child + "' is " +
+            (child == link ? "its parent" : "an ancestor of its parent '" + link + "'") +
+            "): a URDF must be a tree");
+      }
+      if (state[child] == 0) {
+        state[child] = 1;
+        stack.push_back({child, 0});
+      }
+    }
+  }
+}
+
+// Refuses text that is not UTF-8 (a stray or truncated multi-byte sequence) or holds a NUL byte:
+// tinyxml 2.6 trusts a UTF-8 lead byte's length and reads past the end of the text.
+void check_utf8(const std::string& text, const std::string& source) {
+  int line = 1, column = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto lead = static_cast<unsigned char>(text[i]);
+    const std::size_t length = lead < 0x80           ? 1
+                               : (lead >> 5) == 0x6  ? 2
+                               : (lead >> 4) == 0xe  ? 3
+                               : (lead >> 3) == 0x1e ? 4
+                                                     : 0;
+    bool ok = length > 0 && lead != 0 && i + length <= text.size();
+    for (std::size_t k = 1; ok && k < length; ++k)
+      ok = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    if (!ok) {
+      char byte[8];
+      std::snprintf(byte, sizeof byte, "0x%02x", lead);
+      throw InputError(source + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                       ": invalid text: byte " + byte +
+                       (lead == 0 ? " (NUL)" : " does not start a complete UTF-8 character") +
+                       "; expected UTF-8 XML");
+    }
+    if (lead == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+    i += length;
+  }
+}
 
 // Parses the XML (InputError with line and column if it is not well formed) and records where
 // the robot's link and joint elements are.
 ElementLines xml_lines(const std::string& text, const std::string& source) {
+  check_utf8(text, source);
   TiXmlDocument doc;
   doc.Parse(text.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (doc.Error()) {
@@ -42,15 +126,19 @@ ElementLines xml_lines(const std::string& text, const std::string& source) {
                      ": invalid XML: " + doc.ErrorDesc());
   }
   ElementLines lines;
-  const TiXmlElement* robot = doc.RootElement();
-  if (!robot) throw InputError(source + ": invalid URDF: no root element, expected <robot>");
+  // The first <robot> element, as urdfdom takes it (not merely the first element).
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (!robot) throw InputError(source + ": invalid URDF: no <robot> element");
   for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const char* name = e->Attribute("name");
     if (!name) continue;
     const std::string tag = e->ValueStr();
     auto& map = tag == "link" ? lines.links : lines.joints;
     if (tag == "link" || tag == "joint") map.emplace(name, std::make_pair(e->Row(), e->Column()));
+    if (tag == "joint")
+      lines.edges.push_back({name, {joint_link(*e, "parent"), joint_link(*e, "child")}});
   }
+  check_no_loops(lines, source);
   return lines;
 }
 
