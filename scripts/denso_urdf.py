@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Writes scenes/denso_vm6083.urdf, scenes/denso_vm6083_spheres.urdf and
+"""Writes scenes/denso_vm6083.urdf, scenes/denso_vm6083_spheres.urdf,
+scenes/denso_vm6083_meshes.urdf (with its binary STL files in scenes/meshes/denso/) and
 scenes/denso_vm6083_curobo.yml: the built-in Denso DH model (robot_model.cpp) as URDF joints.
 
 URDF link k is DH frame k-1 turned by joint k (X_{k-1} Rz(q_k + offset_k)); DH frame k is then
@@ -9,6 +10,8 @@ k (the paper spheres, the link capsules of docs/robot.md) map to URDF link k by 
 Run from the repository root: /usr/bin/python3 scripts/denso_urdf.py
 """
 import math
+import os
+import struct
 
 PI = math.pi
 # a, alpha, d, offset, min_deg, max_deg (robot_model.cpp, denso_vm6083_dh)
@@ -160,6 +163,56 @@ for name, k, a, b, rc in capsules:
         p = [a[j] + i / n * (b[j] - a[j]) for j in range(3)]
         curobo.setdefault(link, []).append((apply(T, p), rho))
 
+# The same solids as triangle meshes in their geometry frames: boxes as 12 triangles, cylinders as
+# 48-sided prisms whose sides touch the circle (the prism contains the cylinder), in binary STL.
+SIDES = 48
+
+
+def write_stl(path, triangles):
+    with open(path, 'wb') as f:
+        f.write(b'sphereguard scripts/denso_urdf.py'.ljust(80, b' '))
+        f.write(struct.pack('<I', len(triangles)))
+        for t in triangles:
+            f.write(struct.pack('<3f', 0.0, 0.0, 0.0))
+            for v in t:
+                f.write(struct.pack('<3f', *v))
+            f.write(b'\0\0')
+
+
+def box_triangles(size):
+    h = [0.5 * v for v in size]
+    c = [[(1 if i & 1 else -1) * h[0], (1 if i & 2 else -1) * h[1], (1 if i & 4 else -1) * h[2]]
+         for i in range(8)]
+    quads = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
+    return [tri for q in quads for tri in ((c[q[0]], c[q[1]], c[q[2]]), (c[q[0]], c[q[2]], c[q[3]]))]
+
+
+def cylinder_triangles(r, length):
+    R = r / math.cos(PI / SIDES)  # the polygon's sides touch the circle
+    ring = [(R * math.cos(2 * PI * i / SIDES), R * math.sin(2 * PI * i / SIDES))
+            for i in range(SIDES)]
+    lo, hi = -0.5 * length, 0.5 * length
+    out = []
+    for i in range(SIDES):
+        (x0, y0), (x1, y1) = ring[i], ring[(i + 1) % SIDES]
+        out += [((x0, y0, lo), (x1, y1, lo), (x1, y1, hi)), ((x0, y0, lo), (x1, y1, hi), (x0, y0, hi)),
+                ((0, 0, hi), (x0, y0, hi), (x1, y1, hi)), ((0, 0, lo), (x1, y1, lo), (x0, y0, lo))]
+    return out
+
+
+os.makedirs('scenes/meshes/denso', exist_ok=True)
+mesh_solids = {}
+for link, items in solids.items():
+    for name, origin_xml, geometry in items:
+        if geometry.startswith('<box'):
+            size = [float(v) for v in geometry.split('"')[1].split()]
+            write_stl('scenes/meshes/denso/%s.stl' % name, box_triangles(size))
+        else:
+            r, length = float(geometry.split('"')[1]), float(geometry.split('"')[3])
+            write_stl('scenes/meshes/denso/%s.stl' % name, cylinder_triangles(r, length))
+        mesh_solids.setdefault(link, []).append(
+            (name, origin_xml, '<mesh filename="meshes/denso/%s.stl"/>' % name))
+
 with open('scenes/denso_vm6083.urdf', 'w') as f:
     f.write(urdf('denso_vm6083', solids,
                  'Denso VM-6083 as URDF joints (the built-in DH teaching model, not a datasheet); '
@@ -168,6 +221,11 @@ with open('scenes/denso_vm6083_spheres.urdf', 'w') as f:
     f.write(urdf('denso_vm6083', paper,
                  'Spherized Denso VM-6083: the paper\'s five spheres (docs/robot.md) as sphere '
                  'collision elements. Written by scripts/denso_urdf.py.'))
+with open('scenes/denso_vm6083_meshes.urdf', 'w') as f:
+    f.write(urdf('denso_vm6083', mesh_solids,
+                 'Denso VM-6083 with the collision solids of denso_vm6083.urdf as STL meshes '
+                 '(scenes/meshes/denso/, paths relative to this file; cylinders as 48-sided prisms '
+                 'around them). Written by scripts/denso_urdf.py.'))
 with open('scenes/denso_vm6083_curobo.yml', 'w') as f:
     f.write('# cuRobo-style collision spheres for scenes/denso_vm6083.urdf: covering_spheres of the\n'
             '# Denso link capsules (docs/robot.md, margin 0.01 m) in URDF link frames (m).\n'

@@ -137,6 +137,27 @@ TEST(UrdfDenso, GeneratedSpheresCoverTheCollisionSolids) {
   EXPECT_TRUE(warnings.empty());
 }
 
+TEST(UrdfDenso, MeshLinksGetSpheresThatCoverThePrimitiveSolids) {
+  // scenes/denso_vm6083_meshes.urdf: the same solids as STL meshes (cylinders as prisms around
+  // them), relative paths. Spheres generated on the meshes must cover the primitives' samples.
+  RobotConfig meshes, primitives;
+  use_urdf_robot(meshes, load_urdf_robot(kScenes + "denso_vm6083_meshes.urdf", "base_link",
+                                         "flange"));
+  use_urdf_robot(primitives,
+                 load_urdf_robot(kScenes + "denso_vm6083.urdf", "base_link", "flange"));
+  ASSERT_EQ(meshes.geometry.size(), primitives.geometry.size());
+  set_robot_spheres(meshes, "generate");
+  for (const LinkGeometry& g : meshes.geometry) {
+    EXPECT_EQ(g.shape, LinkGeometry::Shape::kMesh);
+    ASSERT_TRUE(g.mesh) << g.name;
+    EXPECT_GT(mesh_volume(g.mesh->mesh()), 0.0) << g.name;  // closed, outward
+  }
+  const CoverageReport report =
+      check_geometry_coverage(meshes.spheres, primitives.geometry, 4000, 11);
+  EXPECT_EQ(report.covered, report.samples);
+  EXPECT_EQ(report.samples, 7 * 4000);
+}
+
 const char* kHeader = "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n";
 
 std::string revolute(const std::string& name, const std::string& parent, const std::string& child,
