@@ -37,11 +37,13 @@ struct SubCell {
   float dom2[9];
 };
 
-// Lanes (spheres l, relative to the sub-cell's centre) that some dominator c beats everywhere in
-// the sub-cell. |x - l|^2 - |x - c|^2 = 2 x.(c - l) + |l|^2 - |c|^2 is affine in x; its minimum
+// Lanes (spheres at x, y, z; l = x - the sub-cell's centre) that some dominator c beats everywhere
+// in the sub-cell. |x - l|^2 - |x - c|^2 = 2 x.(c - l) + |l|^2 - |c|^2 is affine in x; its minimum
 // over the cube [-e, e]^3 is |l|^2 - |c|^2 - 2 e |c - l|_1, so l is beaten when that exceeds the
 // slack.
-unsigned dominated_spheres(const SubCell& sub, Float8 lx, Float8 ly, Float8 lz) {
+unsigned dominated_spheres(const SubCell& sub, Float8 x, Float8 y, Float8 z) {
+  const Float8 lx = x - simd::broadcast(sub.centre[0]), ly = y - simd::broadcast(sub.centre[1]),
+               lz = z - simd::broadcast(sub.centre[2]);
   const Float8 l2 = lx * lx + ly * ly + lz * lz;
   const Float8 two_e = simd::broadcast(2.0f * sub.half);
   unsigned excluded = 0;
@@ -73,25 +75,30 @@ unsigned dominated_lanes(const SubCell& sub, const Float8 (&d2)[8]) {
 
 class Builder {
  public:
-  Builder(const SphereIndex& index, const float origin[3], double cell, const std::int64_t dims[3])
+  // `cache`: find the nearest centre of every lattice point up front (a full build); otherwise
+  // search them as cells ask (a sample of cells).
+  Builder(const SphereIndex& index, const float origin[3], double cell, const std::int64_t dims[3],
+          bool cache = true)
       : index_(index), cell_(cell) {
     for (int a = 0; a < 3; ++a) {
       origin_[a] = origin[a];
       dims_[a] = dims[a];
     }
-    lattice_nearest();
+    if (cache) lattice_nearest();
   }
 
-  // Sorted blocks of cell (ix, iy, iz).
+  // Sorted blocks of cell (ix, iy, iz): one tree walk pruned for the whole cell, then each block
+  // that survives is tested on the cell's 8 sub-cells until one keeps it.
   void cell_blocks(std::int64_t ix, std::int64_t iy, std::int64_t iz,
                    std::vector<std::uint32_t>& blocks) const {
     blocks.clear();
+    SubCell whole;
+    make_box(2 * ix, 2 * iy, 2 * iz, 2, whole);
+    SubCell subs[8];
     for (int s = 0; s < 8; ++s) {
-      const std::int64_t i = 2 * ix + (s & 1), j = 2 * iy + ((s >> 1) & 1), k = 2 * iz + (s >> 2);
-      SubCell sub;
-      make_subcell(i, j, k, sub);
-      collect(sub, blocks);
+      make_box(2 * ix + (s & 1), 2 * iy + ((s >> 1) & 1), 2 * iz + (s >> 2), 1, subs[s]);
     }
+    collect(whole, subs, blocks);
     std::sort(blocks.begin(), blocks.end());
     blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
   }
@@ -112,6 +119,12 @@ class Builder {
     internal::nearest_centre(index, p, best2, witness);
     return witness;
   }
+  // Nearest centre of lattice point (i, j, k).
+  std::int32_t lattice_at(std::int64_t i, std::int64_t j, std::int64_t k) const {
+    if (!lattice_.empty()) return lattice_[lattice_id(i, j, k)];
+    const float p[3] = {lattice_coord(0, i), lattice_coord(1, j), lattice_coord(2, k)};
+    return nearest(index_, p, -1);
+  }
   // Nearest centre of every corner of the half-cell lattice (shared by up to 8 sub-cells).
   void lattice_nearest() {
     const std::int64_t nx = 2 * dims_[0] + 1, ny = 2 * dims_[1] + 1, nz = 2 * dims_[2] + 1;
@@ -128,7 +141,9 @@ class Builder {
       }
     });
   }
-  void make_subcell(std::int64_t i, std::int64_t j, std::int64_t k, SubCell& sub) const {
+  // The box of lattice points (i, j, k) + step * {0, 1}^3 (step 1: a sub-cell, 2: a cell), with
+  // the nearest centres of its corners and of its middle as dominators.
+  void make_box(std::int64_t i, std::int64_t j, std::int64_t k, int step, SubCell& sub) const {
     const SphereSet& s = index_.spheres();
     std::int32_t ids[9];
     int n = 0;
@@ -136,18 +151,20 @@ class Builder {
       if (std::find(ids, ids + n, id) == ids + n) ids[n++] = id;
     };
     for (int c = 0; c < 8; ++c) {
-      const std::int64_t ci = i + (c & 1), cj = j + ((c >> 1) & 1), ck = k + (c >> 2);
+      const std::int64_t ci = i + step * (c & 1), cj = j + step * ((c >> 1) & 1),
+                         ck = k + step * (c >> 2);
       float* q = sub.corner_xyz[c];
       q[0] = lattice_coord(0, ci);
       q[1] = lattice_coord(1, cj);
       q[2] = lattice_coord(2, ck);
       sub.corner[c] = internal::detail::broadcast_point(q);
-      add(lattice_[lattice_id(ci, cj, ck)]);
+      add(lattice_at(ci, cj, ck));
     }
     const float centre[3] = {(sub.corner_xyz[0][0] + sub.corner_xyz[7][0]) * 0.5f,
                              (sub.corner_xyz[0][1] + sub.corner_xyz[7][1]) * 0.5f,
                              (sub.corner_xyz[0][2] + sub.corner_xyz[7][2]) * 0.5f};
-    add(nearest(index_, centre, ids[0]));
+    // A cell's middle is a lattice point; a sub-cell's is not, so it is searched.
+    add(step == 2 ? lattice_at(i + 1, j + 1, k + 1) : nearest(index_, centre, ids[0]));
     sub.dominators = n;
     float half = 0.0f;
     for (int c = 0; c < 8; ++c) {
@@ -169,9 +186,11 @@ class Builder {
                     sub.dom[t][2] * sub.dom[t][2];
     }
   }
-  // Appends the blocks not dominated on the sub-cell: walks the tree, dropping every child box
-  // (then every sphere) that a dominator beats at all 8 corners.
-  void collect(const SubCell& sub, std::vector<std::uint32_t>& blocks) const {
+  // Appends the blocks that some sub-cell keeps: walks the tree, dropping every child box that a
+  // dominator of the whole cell beats at its 8 corners; a block is kept when one of its spheres
+  // is beaten neither everywhere in the cell nor everywhere in some sub-cell.
+  void collect(const SubCell& whole, const SubCell (&subs)[8],
+               std::vector<std::uint32_t>& blocks) const {
     const auto& nodes = index_.nodes();
     const SphereSet& s = index_.spheres();
     const auto n = static_cast<std::uint32_t>(s.size());
@@ -181,8 +200,8 @@ class Builder {
     while (top > 0) {
       const SphereIndex::Node& node = nodes[static_cast<std::size_t>(stack[--top])];
       Float8 d2[8];
-      for (int c = 0; c < 8; ++c) d2[c] = internal::detail::child_distance2(node, sub.corner[c]);
-      unsigned keep = ~dominated_lanes(sub, d2) & 0xffu;
+      for (int c = 0; c < 8; ++c) d2[c] = internal::detail::child_distance2(node, whole.corner[c]);
+      unsigned keep = ~dominated_lanes(whole, d2) & 0xffu;
       while (keep != 0) {
         const int slot = __builtin_ctz(keep);
         keep &= keep - 1;
@@ -213,11 +232,14 @@ class Builder {
             ly = simd::load(by);
             lz = simd::load(bz);
           }
-          lx = lx - simd::broadcast(sub.centre[0]);
-          ly = ly - simd::broadcast(sub.centre[1]);
-          lz = lz - simd::broadcast(sub.centre[2]);
-          const unsigned live = ~dominated_spheres(sub, lx, ly, lz) & ((1u << valid) - 1u);
-          if (live != 0) blocks.push_back(first / CandidateGrid::kBlock);
+          const unsigned lanes = (1u << valid) - 1u;
+          if ((~dominated_spheres(whole, lx, ly, lz) & lanes) == 0) continue;
+          for (const SubCell& sub : subs) {
+            if ((~dominated_spheres(sub, lx, ly, lz) & lanes) != 0) {
+              blocks.push_back(first / CandidateGrid::kBlock);
+              break;
+            }
+          }
         }
       }
     }
@@ -234,7 +256,8 @@ class Builder {
 
 class CandidateGridBuilder {
  public:
-  static CandidateGrid build(const SphereIndex& index, const GridOptions& options, double cell) {
+  // An empty grid of cells of side `cell` over the set's bounds plus the margin.
+  static CandidateGrid frame(const SphereIndex& index, const GridOptions& options, double cell) {
     const SphereSet& s = index.spheres();
     float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     const float* axes[3] = {s.x(), s.y(), s.z()};
@@ -252,6 +275,39 @@ class CandidateGridBuilder {
           std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(extent / cell)));
       grid.dims_f_[a] = static_cast<float>(grid.dims_[a]);
     }
+    return grid;
+  }
+
+  // The grid's bytes for cells of side `cell`, estimated from `samples` cells drawn over it.
+  static double estimate_bytes(const SphereIndex& index, const GridOptions& options, double cell,
+                               std::int64_t samples) {
+    const CandidateGrid grid = frame(index, options, cell);
+    const std::int64_t nx = grid.dims_[0], ny = grid.dims_[1], nz = grid.dims_[2];
+    const std::int64_t total = nx * ny * nz;
+    const std::int64_t n = samples;
+    const Builder builder(index, grid.origin_, cell, grid.dims_, /*cache=*/false);
+    std::vector<std::size_t> entries(static_cast<std::size_t>(n));
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n), [&](const auto& range) {
+      std::vector<std::uint32_t> blocks;
+      for (std::int64_t t = range.begin(); t != range.end(); ++t) {
+        // Cells drawn by a fixed hash of t (deterministic, spread over the whole grid).
+        std::uint64_t h = static_cast<std::uint64_t>(t) * 0x9e3779b97f4a7c15ULL;
+        h = (h ^ (h >> 31)) * 0xbf58476d1ce4e5b9ULL;
+        const auto c =
+            static_cast<std::int64_t>((h ^ (h >> 29)) % static_cast<std::uint64_t>(total));
+        builder.cell_blocks(c % nx, (c / nx) % ny, c / (nx * ny), blocks);
+        const bool tree = blocks.empty() || blocks.back() - blocks.front() > UINT16_MAX;
+        entries[static_cast<std::size_t>(t)] = tree ? 0 : blocks.size();
+      }
+    });
+    double sum = 0.0;
+    for (const std::size_t e : entries) sum += static_cast<double>(e);
+    return static_cast<double>(total + 1) * sizeof(CandidateGrid::Cell) +
+           sum / static_cast<double>(n) * static_cast<double>(total) * sizeof(std::uint16_t);
+  }
+
+  static CandidateGrid build(const SphereIndex& index, const GridOptions& options, double cell) {
+    CandidateGrid grid = frame(index, options, cell);
     const Builder builder(index, grid.origin_, cell, grid.dims_);
     const std::int64_t nx = grid.dims_[0], ny = grid.dims_[1], nz = grid.dims_[2];
     // Per z-slab lists, built in parallel, then concatenated in cell order.
@@ -318,6 +374,18 @@ CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& 
       options.bytes_per_sphere * static_cast<double>(s.size()) - static_cast<double>(tree_bytes);
   if (budget < 64.0) return {};  // no room: the tree answers alone
   double cell = std::cbrt(volume / std::max(1.0, budget / 32.0));
+  // Size the cells on an estimate from a sample of cells (cheap), aiming just below the budget, so
+  // that one full build usually fits; then grow them by the measured excess if it does not.
+  const std::int64_t samples = std::max<std::int64_t>(16, options.sizing_samples);
+  for (int step = 0; step < 4; ++step) {
+    const CandidateGrid frame = CandidateGridBuilder::frame(index, options, cell);
+    // Small grids: a full build costs less than the sample (whose lattice points are not shared).
+    if (frame.dims()[0] * frame.dims()[1] * frame.dims()[2] <= 32 * samples) break;
+    const double estimate = CandidateGridBuilder::estimate_bytes(index, options, cell, samples);
+    const double ratio = estimate / (0.97 * budget);
+    if (ratio > 0.97 && ratio < 1.0) break;
+    cell *= std::cbrt(ratio);
+  }
   for (int attempt = 0;; ++attempt) {
     CandidateGrid grid = CandidateGridBuilder::build(index, options, cell);
     const double bytes = static_cast<double>(grid.memory_bytes());

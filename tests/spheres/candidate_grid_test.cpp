@@ -116,6 +116,22 @@ TEST(CandidateGrid, DefaultBridgeMatchesBruteForceAndFitsTheBudget) {
   EXPECT_GT(index.grid().memory_bytes(), 0u);
 }
 
+TEST(CandidateGrid, SampledSizingFitsTheBudgetAndMatchesBruteForce) {
+  // 32 samples: grids of more than 1024 cells are sized on the sampled estimate first.
+  std::mt19937 rng(6);
+  const SphereSet set = testing::random_plane_set(rng, 20000, 0.02);
+  GridOptions sampled;
+  sampled.sizing_samples = 32;
+  const SphereIndex index(set, sampled);
+  const CandidateGrid& grid = index.grid();
+  ASSERT_GT(grid.cell_count(), 32u * 32u);
+  expect_grid_exact(index, rng, 4000);
+  EXPECT_LE(static_cast<double>(index.memory_bytes()) / static_cast<double>(set.size()), 8.0);
+  // The sampled sizing lands near the exact one: cells within 15 % of the exhaustive sizing's.
+  const SphereIndex exact(set);
+  EXPECT_NEAR(grid.cell_size(), exact.grid().cell_size(), 0.15 * exact.grid().cell_size());
+}
+
 TEST(CandidateGrid, DisabledOrEmptyMeansNoGrid) {
   std::mt19937 rng(6);
   GridOptions off;

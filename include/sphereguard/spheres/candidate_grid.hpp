@@ -14,6 +14,9 @@ struct GridOptions {
   /// Memory budget of the whole index, tree and grid (bytes per sphere): the grid gets what the
   /// tree leaves, and its cells are the smallest that fit.
   double bytes_per_sphere = 8.0;
+  /// Grids of more than 32 times this many cells are sized on an estimate from this many sampled
+  /// cells before the one full build (which is then usually the only one).
+  std::int64_t sizing_samples = 4096;
 };
 
 /// Cells of edge `cell_size` (m, world frame) over [origin, origin + dims * cell_size). Cell c
