@@ -1,5 +1,6 @@
 #include "report/report_data.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <string>
@@ -31,6 +32,24 @@ nlohmann::json number_or_null(double v) {
 
 void append_le32(std::string& bytes, std::uint32_t word) {
   for (int k = 0; k < 4; ++k) bytes.push_back(static_cast<char>((word >> (8 * k)) & 0xffu));
+}
+
+// Vertex positions x, y, z (m, the mesh's frame) as float32.
+std::vector<float> mesh_positions(const TriangleMesh& mesh) {
+  std::vector<float> xyz;
+  xyz.reserve(3 * mesh.vertices.size());
+  for (const Vec3& p : mesh.vertices) {
+    for (int k = 0; k < 3; ++k) xyz.push_back(static_cast<float>(p[k]));
+  }
+  return xyz;
+}
+
+// Triangle vertex indices, three a triangle.
+std::vector<std::uint32_t> mesh_indices(const TriangleMesh& mesh) {
+  std::vector<std::uint32_t> indices;
+  indices.reserve(3 * mesh.triangles.size());
+  for (const auto& t : mesh.triangles) indices.insert(indices.end(), t.begin(), t.end());
+  return indices;
 }
 
 // The robot drawn at one waypoint: the skeleton (each joint frame's origin, then along its z axis
@@ -87,21 +106,57 @@ nlohmann::json surface_json(const BridgeRun& run, const ReportOptions& options) 
     // The report is written for every run: a surface too large to sample is left out, saying why.
     return {{"omitted", error.what()}};
   }
-  std::vector<float> vertices;
-  vertices.reserve(3 * mesh.vertices.size());
-  for (const Vec3& p : mesh.vertices) {
-    for (int k = 0; k < 3; ++k) vertices.push_back(static_cast<float>(p[k]));
-  }
-  std::vector<std::uint32_t> indices;
-  indices.reserve(3 * mesh.triangles.size());
-  for (const auto& t : mesh.triangles) indices.insert(indices.end(), t.begin(), t.end());
   return {{"resolution", surface.resolution},
           {"cells_per_edge", options.surface_cells},
           {"extracted_triangles", full.triangles.size()},
           {"triangles", mesh.triangles.size()},
           {"vertex_count", mesh.vertices.size()},
-          {"vertices_f32", base64_float32(vertices)},
-          {"indices_u32", base64_uint32(indices)}};
+          {"vertices_f32", base64_float32(mesh_positions(mesh))},
+          {"indices_u32", base64_uint32(mesh_indices(mesh))}};
+}
+
+// The structure meshes (vertices in W, m): each embedded whole while its triangles fit in what is
+// left of `budget` triangles, else named and counted with a note saying why it is left out.
+nlohmann::json meshes_json(const std::vector<MeshSolid>& meshes, std::size_t budget) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const MeshSolid& solid : meshes) {
+    const TriangleMesh& mesh = solid.mesh;
+    nlohmann::json entry = {{"name", solid.name},
+                            {"triangles", mesh.triangles.size()},
+                            {"vertex_count", mesh.vertices.size()}};
+    if (mesh.triangles.size() > budget) {
+      entry["omitted"] = std::to_string(mesh.triangles.size()) +
+                         " triangles, more than the report's mesh budget has left (" +
+                         std::to_string(budget) + " of ReportOptions::mesh_triangles)";
+    } else {
+      budget -= mesh.triangles.size();
+      entry["positions_f32"] = base64_float32(mesh_positions(mesh));
+      entry["indices_u32"] = base64_uint32(mesh_indices(mesh));
+    }
+    out.push_back(std::move(entry));
+  }
+  return out;
+}
+
+// The scanned clouds (points in W, m), each subsampled to every k-th point (cloud_stride).
+nlohmann::json clouds_json(const std::vector<PointCloudSolid>& clouds, std::size_t budget) {
+  const std::size_t stride = cloud_stride(clouds, budget);
+  nlohmann::json out = nlohmann::json::array();
+  for (const PointCloudSolid& cloud : clouds) {
+    std::vector<float> xyz;
+    if (stride > 0) {
+      xyz.reserve(3 * ((cloud.points.size() + stride - 1) / stride));
+      for (std::size_t i = 0; i < cloud.points.size(); i += stride) {
+        xyz.insert(xyz.end(), cloud.points[i].data(), cloud.points[i].data() + 3);
+      }
+    }
+    out.push_back({{"name", cloud.name},
+                   {"points", cloud.points.size()},
+                   {"drawn", xyz.size() / 3},
+                   {"stride", stride},
+                   {"points_f32", base64_float32(xyz)}});
+  }
+  return out;
 }
 
 }  // namespace
@@ -143,6 +198,33 @@ std::string base64_uint32(const std::vector<std::uint32_t>& values) {
   bytes.reserve(4 * values.size());
   for (std::uint32_t v : values) append_le32(bytes, v);
   return base64_encode(bytes.data(), bytes.size());
+}
+
+std::size_t cloud_stride(const std::vector<PointCloudSolid>& clouds, std::size_t budget) {
+  std::size_t total = 0, nonempty = 0, largest = 0;
+  for (const PointCloudSolid& cloud : clouds) {
+    total += cloud.points.size();
+    nonempty += !cloud.points.empty();
+    largest = std::max(largest, cloud.points.size());
+  }
+  if (total <= budget) return 1;
+  if (budget < nonempty) return 0;  // every k keeps a cloud's first point
+  const auto drawn = [&](std::size_t k) {
+    std::size_t n = 0;
+    for (const PointCloudSolid& cloud : clouds) n += (cloud.points.size() + k - 1) / k;
+    return n;
+  };
+  // drawn(k) falls with k and is at least total / k; k = largest draws `nonempty`, which fits.
+  std::size_t lo = (total + budget - 1) / budget, hi = largest;
+  while (lo < hi) {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    if (drawn(mid) <= budget) {
+      hi = mid;
+    } else {
+      lo = mid + 1;
+    }
+  }
+  return lo;
 }
 
 std::vector<std::string> distance_labels(const BridgeRun& run) {
@@ -224,6 +306,8 @@ nlohmann::json viewer_data(const BridgeRun& run, const ReportOptions& options) {
       {"safe", run.track.collision_free},
       {"summary", bridge_summary(run)},
       {"boxes", structure_to_json(run.scene.structure)["boxes"]},
+      {"meshes", meshes_json(run.scene.structure.meshes, options.mesh_triangles)},
+      {"clouds", clouds_json(run.scene.structure.clouds, options.cloud_points)},
       {"env_spheres",
        {{"radius", env.radius()},
         {"count", env.size()},

@@ -1,13 +1,17 @@
 #include "sphereguard/report/html_report.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <string_view>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "geometry/mesh_shapes.hpp"
 #include "report/report_data.hpp"
 #include "report/surface_simplify.hpp"
 #include "report/svg_plot.hpp"
@@ -51,6 +55,93 @@ nlohmann::json page_data(const std::string& html) {
   EXPECT_NE(begin, std::string::npos);
   const std::size_t end = html.find("</script>", begin);
   return nlohmann::json::parse(html.substr(begin + open.size(), end - begin - open.size()));
+}
+
+// RFC 4648 base64 (with padding) back to bytes; a reference for the tests, written apart from the
+// encoder.
+std::string base64_decode(std::string_view text) {
+  EXPECT_EQ(text.size() % 4, 0u);
+  const std::string_view alphabet =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::uint32_t bits = 0;
+  int held = 0;
+  for (char ch : text) {
+    if (ch == '=') break;
+    const std::size_t value = alphabet.find(ch);
+    EXPECT_NE(value, std::string_view::npos) << ch;
+    bits = (bits << 6) | static_cast<std::uint32_t>(value);
+    held += 6;
+    if (held >= 8) {
+      held -= 8;
+      out.push_back(static_cast<char>((bits >> held) & 0xffu));
+    }
+  }
+  return out;
+}
+
+// Little-endian 32-bit words of a base64 array.
+std::vector<std::uint32_t> decode_words(const nlohmann::json& base64) {
+  const std::string bytes = base64_decode(base64.get<std::string>());
+  EXPECT_EQ(bytes.size() % 4, 0u);
+  std::vector<std::uint32_t> words(bytes.size() / 4);
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    for (int k = 0; k < 4; ++k) {
+      words[i] |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[4 * i + k]))
+                  << (8 * k);
+    }
+  }
+  return words;
+}
+
+std::vector<float> decode_floats(const nlohmann::json& base64) {
+  std::vector<float> values;
+  for (std::uint32_t w : decode_words(base64)) values.push_back(std::bit_cast<float>(w));
+  return values;
+}
+
+// Expects the page's mesh entry to hold `mesh` exactly: vertices as float32, indices as given.
+void expect_mesh_embedded(const nlohmann::json& entry, const MeshSolid& solid) {
+  EXPECT_EQ(entry["name"], solid.name);
+  EXPECT_EQ(entry["triangles"], solid.mesh.triangles.size());
+  EXPECT_FALSE(entry.contains("omitted")) << entry["omitted"];
+  const std::vector<float> xyz = decode_floats(entry["positions_f32"]);
+  ASSERT_EQ(xyz.size(), 3 * solid.mesh.vertices.size());
+  for (std::size_t v = 0; v < solid.mesh.vertices.size(); ++v) {
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(xyz[3 * v + k], static_cast<float>(solid.mesh.vertices[v][k])) << v;
+    }
+  }
+  const std::vector<std::uint32_t> indices = decode_words(entry["indices_u32"]);
+  ASSERT_EQ(indices.size(), 3 * solid.mesh.triangles.size());
+  for (std::size_t t = 0; t < solid.mesh.triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(indices[3 * t + k], solid.mesh.triangles[t][k]) << t;
+  }
+}
+
+// Expects the page's cloud entry to hold every `stride`-th point of `cloud`, from the first.
+void expect_cloud_embedded(const nlohmann::json& entry, const PointCloudSolid& cloud,
+                           std::size_t stride) {
+  EXPECT_EQ(entry["name"], cloud.name);
+  EXPECT_EQ(entry["points"], cloud.points.size());
+  EXPECT_EQ(entry["stride"], stride);
+  const std::vector<float> xyz = decode_floats(entry["points_f32"]);
+  const std::size_t drawn = stride == 0 ? 0 : (cloud.points.size() + stride - 1) / stride;
+  EXPECT_EQ(entry["drawn"], drawn);
+  ASSERT_EQ(xyz.size(), 3 * drawn);
+  for (std::size_t j = 0; j < drawn; ++j) {
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(xyz[3 * j + k], cloud.points[j * stride][k]) << j;
+  }
+}
+
+// A cloud of n distinct points on a line (m).
+PointCloudSolid line_cloud(const std::string& name, std::size_t n) {
+  PointCloudSolid cloud;
+  cloud.name = name;
+  for (std::size_t i = 0; i < n; ++i) {
+    cloud.points.emplace_back(0.001f * static_cast<float>(i), 0.5f, -0.25f);
+  }
+  return cloud;
 }
 
 TEST(ReportBase64, MatchesRfc4648Vectors) {
@@ -221,6 +312,99 @@ TEST(HtmlReport, DefaultBridgeReportIsSafeAndSmall) {
   EXPECT_EQ(data["env_spheres"]["count"], run.environment.spheres().size());
 }
 
+TEST(HtmlReport, MixedSceneEmbedsItsMeshAndBothScans) {
+  BridgeRun run;  // the scene only: the structure is what is checked here
+  run.scene = load_scene_file(SPHEREGUARD_SOURCE_DIR "/scenes/mixed_example.yaml");
+  const Structure& structure = run.scene.structure;
+  ASSERT_EQ(structure.meshes.size(), 1u);
+  ASSERT_EQ(structure.clouds.size(), 2u);
+  const nlohmann::json data = page_data(bridge_report_html(run));
+  ASSERT_EQ(data["meshes"].size(), 1u);
+  expect_mesh_embedded(data["meshes"][0], structure.meshes[0]);
+  // The beam's vertices are in W: its file's origin (the bottom-face centre) sits at y = -0.70.
+  const auto [lo, hi] = mesh_bounds(structure.meshes[0].mesh);
+  EXPECT_NEAR((lo.y() + hi.y()) / 2, -0.70, 1e-6);
+  EXPECT_NEAR(lo.z(), 0.50, 1e-6);
+  ASSERT_EQ(data["clouds"].size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(structure.clouds[i].points.size(), 9834u);  // both fit: every point is drawn
+    expect_cloud_embedded(data["clouds"][i], structure.clouds[i], 1);
+  }
+}
+
+TEST(ReportData, CloudsAreSubsampledWithOneStrideToTheBudget) {
+  const std::vector<PointCloudSolid> clouds = {line_cloud("a", 1000), line_cloud("b", 333),
+                                               line_cloud("c", 7), line_cloud("empty", 0)};
+  // The smallest k with sum ceil(n / k) <= budget, by search from 1.
+  auto reference = [&](std::size_t budget) {
+    for (std::size_t k = 1; k <= 1000; ++k) {
+      std::size_t n = 0;
+      for (const PointCloudSolid& c : clouds) n += (c.points.size() + k - 1) / k;
+      if (n <= budget) return k;
+    }
+    return std::size_t{0};
+  };
+  for (const std::size_t budget :
+       {std::size_t{100000}, std::size_t{1340}, std::size_t{1339}, std::size_t{100},
+        std::size_t{10}, std::size_t{3}, std::size_t{2}, std::size_t{0}}) {
+    BridgeRun run;
+    run.scene.structure.clouds = clouds;
+    ReportOptions options;
+    options.include_surface = false;
+    options.cloud_points = budget;
+    const nlohmann::json data = internal::viewer_data(run, options);
+    const std::size_t stride = reference(budget);
+    EXPECT_EQ(internal::cloud_stride(clouds, budget), stride) << budget;
+    ASSERT_EQ(data["clouds"].size(), clouds.size());
+    std::size_t drawn = 0;
+    for (std::size_t i = 0; i < clouds.size(); ++i) {
+      expect_cloud_embedded(data["clouds"][i], clouds[i], stride);
+      drawn += data["clouds"][i]["drawn"].get<std::size_t>();
+    }
+    EXPECT_LE(drawn, budget);
+    if (budget >= 1340) {
+      EXPECT_EQ(drawn, 1340u);
+    }
+    if (budget == 100) {
+      EXPECT_GT(drawn, 90u);  // a common stride wastes little of the budget
+    }
+  }
+  EXPECT_EQ(internal::cloud_stride(clouds, 2), 0u);  // three clouds, two points: none drawn
+  EXPECT_EQ(internal::cloud_stride(clouds, 3), 1000u);
+}
+
+TEST(ReportData, MeshesOverTheTriangleBudgetAreLeftOutWholeWithANote) {
+  BridgeRun run;
+  for (int i = 0; i < 3; ++i) {  // 12 triangles each
+    run.scene.structure.meshes.push_back(
+        {"box" + std::to_string(i), testing::box_mesh(Vec3(i, 0, 0), Vec3(0.1, 0.2, 0.3))});
+  }
+  TriangleMesh tetra;
+  tetra.vertices = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+  tetra.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  run.scene.structure.meshes.push_back({"tetra", tetra});
+  ReportOptions options;
+  options.include_surface = false;
+  options.mesh_triangles = 30;  // two boxes (24), then 6 left: the third box is out, tetra is in
+  const nlohmann::json data = internal::viewer_data(run, options);
+  const nlohmann::json& meshes = data["meshes"];
+  ASSERT_EQ(meshes.size(), 4u);
+  expect_mesh_embedded(meshes[0], run.scene.structure.meshes[0]);
+  expect_mesh_embedded(meshes[1], run.scene.structure.meshes[1]);
+  expect_mesh_embedded(meshes[3], run.scene.structure.meshes[3]);
+  EXPECT_EQ(meshes[2]["name"], "box2");
+  EXPECT_EQ(meshes[2]["triangles"], 12);
+  EXPECT_FALSE(meshes[2].contains("positions_f32"));
+  EXPECT_FALSE(meshes[2].contains("indices_u32"));
+  EXPECT_NE(meshes[2]["omitted"].get<std::string>().find("6 of ReportOptions::mesh_triangles"),
+            std::string::npos)
+      << meshes[2]["omitted"];
+  options.mesh_triangles = 0;
+  for (const nlohmann::json& m : internal::viewer_data(run, options)["meshes"]) {
+    EXPECT_TRUE(m.contains("omitted")) << m["name"];
+  }
+}
+
 TEST(HtmlReport, OptionsAreChecked) {
   const BridgeRun empty;  // no spheres, no path: still a page, and cheap
   ReportOptions options;
@@ -241,6 +425,8 @@ TEST(HtmlReport, EmptyRunStillGivesAPage) {
   const nlohmann::json data = page_data(html);
   EXPECT_EQ(data["waypoints"].size(), 0u);
   EXPECT_EQ(data["env_spheres"]["count"], 0);
+  EXPECT_EQ(data["meshes"], nlohmann::json::array());
+  EXPECT_EQ(data["clouds"], nlohmann::json::array());
   EXPECT_NE(joints_svg(empty).find("no solved waypoint"), std::string::npos);
 }
 

@@ -1,7 +1,9 @@
 #pragma once
-// The bridge job's report: one self-contained HTML page (3D view of the structure, environment
-// spheres, virtual surface, robot and path; the paper's Fig. 8 plots; summary and verdict) that
-// opens offline from disk, and the two Fig. 8 plots as SVG files for slides and papers.
+// The bridge job's report: one self-contained HTML page (3D view of the structure's boxes, meshes
+// and scanned clouds, environment spheres, virtual surface, robot and path; the paper's Fig. 8
+// plots; summary and verdict) that opens offline from disk, and the two Fig. 8 plots as SVG files
+// for slides and papers.
+#include <cstddef>
 #include <filesystem>
 #include <string>
 
@@ -21,6 +23,14 @@ struct ReportOptions {
   /// 40 triangles a sphere at 2, 0.9 MB of page per 1000 spheres). 0 embeds the mesh as
   /// extracted (about 300 triangles a sphere at 0.5 R); >= 0.
   int surface_cells = 2;
+  /// Structure-mesh triangles embedded, all meshes together (about 24 bytes of page a triangle):
+  /// each mesh in scene order is embedded whole while it fits in what is left, else left out with
+  /// a note (never decimated).
+  std::size_t mesh_triangles = 200000;
+  /// Scanned-cloud points embedded, all clouds together (16 bytes of page a point): each cloud
+  /// keeps every k-th point (the first, the (k+1)-th, ...), with the smallest common k that fits;
+  /// none when not even one point a cloud fits.
+  std::size_t cloud_points = 200000;
 };
 
 /// The paper's Fig. 8 (top): joint angles q1..q6 (deg) against the waypoint, as a standalone SVG.
