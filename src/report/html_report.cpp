@@ -234,7 +234,8 @@ std::string bridge_report_html(const BridgeRun& run, const ReportOptions& option
           std::to_string(n) + "</span>\n";
   html += "<span class=\"sg-toggles\">\n";
   const std::pair<const char*, const char*> toggles[] = {
-      {"structure", "structure"},         {"env", "environment spheres"},
+      {"structure", "structure"},         {"meshes", "structure meshes"},
+      {"clouds", "scanned clouds"},       {"env", "environment spheres"},
       {"surface", "virtual surface"},     {"robot", "robot"},
       {"robot-spheres", "robot spheres"}, {"path", "path and nozzle"}};
   for (const auto& [id, label] : toggles) {

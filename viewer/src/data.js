@@ -61,3 +61,14 @@ export function focusBounds(data) {
   if (!Number.isFinite(min[0])) return { min: [-1, -1, -1], max: [1, 1, 1] };
   return { min, max };
 }
+
+/** The colour of scanned cloud i (CSS hex), the same in the 3D and the 2D view. */
+export function cloudColour(i) {
+  const palette = ['#d6336c', '#0ca678', '#7048e8', '#ae3ec9', '#1c7ed6', '#5c940d'];
+  return palette[i % palette.length];
+}
+
+/** The structure meshes that the report embeds (those without `omitted`). */
+export function drawnMeshes(data) {
+  return (data.meshes || []).filter((m) => m.positions_f32 && m.indices_u32);
+}

@@ -1,6 +1,39 @@
-// Without WebGL: a 2D side view (y to the right, z up, seen from +x) on a canvas, with a notice.
-// Same interface as the 3D view, so the rest of the page works unchanged.
-import { decodeFloat32, focusBounds } from './data.js';
+// Without WebGL: a 2D side view (y to the right, z up, seen from +x) on a canvas, with a notice:
+// boxes as their bounding rectangles, structure meshes as their filled triangles with outlines,
+// cloud points as dots. Same interface as the 3D view, so the rest of the page works unchanged.
+import { cloudColour, decodeFloat32, decodeUint32, drawnMeshes, focusBounds } from './data.js';
+
+// Grows [min, max] in y and z (indices 1, 2) by the points of a flat x, y, z array.
+function growYz(min, max, xyz) {
+  for (let i = 0; i + 2 < xyz.length; i += 3) {
+    for (let k = 1; k < 3; ++k) {
+      min[k] = Math.min(min[k], xyz[i + k]);
+      max[k] = Math.max(max[k], xyz[i + k]);
+    }
+  }
+}
+
+// Adds the triangles of a mesh, projected by X(y), Y(z), to the current path, each wound the same
+// way so that one nonzero fill gives their union.
+function traceTriangles(ctx, mesh, X, Y) {
+  const { positions, indices } = mesh;
+  for (let t = 0; t + 2 < indices.length; t += 3) {
+    const a = 3 * indices[t];
+    const b = 3 * indices[t + 1];
+    const c = 3 * indices[t + 2];
+    const ay = X(positions[a + 1]);
+    const az = Y(positions[a + 2]);
+    let by = X(positions[b + 1]);
+    let bz = Y(positions[b + 2]);
+    let cy = X(positions[c + 1]);
+    let cz = Y(positions[c + 2]);
+    if ((by - ay) * (cz - az) - (bz - az) * (cy - ay) < 0) [by, bz, cy, cz] = [cy, cz, by, bz];
+    ctx.moveTo(ay, az);
+    ctx.lineTo(by, bz);
+    ctx.lineTo(cy, cz);
+    ctx.closePath();
+  }
+}
 
 export function createView2d(container, data, reason) {
   const notice = document.createElement('div');
@@ -11,11 +44,21 @@ export function createView2d(container, data, reason) {
   const ctx = canvas.getContext('2d');
   const env = decodeFloat32(data.env_spheres.centers_f32);
   const envCount = Math.floor(env.length / 3);
-  const visible = { structure: true, env: true, surface: false, robot: true, 'robot-spheres': true, path: true };
+  const meshes = drawnMeshes(data).map((m) => ({
+    positions: decodeFloat32(m.positions_f32),
+    indices: decodeUint32(m.indices_u32),
+  }));
+  const clouds = (data.clouds || []).map((c, i) => ({ points: decodeFloat32(c.points_f32), colour: cloudColour(i) }));
+  const cloudPoints = clouds.reduce((n, c) => n + Math.floor(c.points.length / 3), 0);
+  const visible = {
+    structure: true, meshes: true, clouds: true, env: true, surface: false, robot: true, 'robot-spheres': true, path: true,
+  };
   let current = 0;
 
-  // Frame the robot, the path and the structure.
+  // Frame the robot, the path and the structure (boxes, meshes, clouds).
   const { min, max } = focusBounds(data);
+  for (const m of meshes) growYz(min, max, m.positions);
+  for (const c of clouds) growYz(min, max, c.points);
   for (const b of data.boxes) {
     for (let k = 1; k < 3; ++k) {
       const h = Math.abs(b.half_extents[0] * b.rotation[k][0]) + Math.abs(b.half_extents[1] * b.rotation[k][1]) +
@@ -50,6 +93,24 @@ export function createView2d(container, data, reason) {
         const hz = Math.abs(b.half_extents[0] * b.rotation[2][0]) + Math.abs(b.half_extents[1] * b.rotation[2][1]) +
           Math.abs(b.half_extents[2] * b.rotation[2][2]);
         ctx.fillRect(X(b.center[1] - hy), Y(b.center[2] + hz), 2 * hy * scale, 2 * hz * scale);
+      }
+    }
+    if (visible.meshes && meshes.length) {
+      ctx.beginPath();
+      for (const m of meshes) traceTriangles(ctx, m, X, Y);
+      ctx.fillStyle = '#9aa3ad';
+      ctx.fill();
+      ctx.strokeStyle = 'rgba(61, 70, 80, 0.5)';
+      ctx.lineWidth = 0.5;
+      ctx.stroke();
+      ctx.lineWidth = 1;
+    }
+    if (visible.clouds) {
+      for (const c of clouds) {
+        ctx.fillStyle = c.colour;
+        for (let i = 0; i + 2 < c.points.length; i += 3) {
+          ctx.fillRect(X(c.points[i + 1]) - 0.75, Y(c.points[i + 2]) - 0.75, 1.5, 1.5);
+        }
       }
     }
     if (visible.env) {
@@ -93,6 +154,8 @@ export function createView2d(container, data, reason) {
   return {
     kind: '2d',
     envCount,
+    meshCount: meshes.length,
+    cloudPoints,
     hasSurface: false,
     setWaypoint(i) {
       current = i;

@@ -1,12 +1,13 @@
 // The report viewer: reads the embedded data, builds the 3D view (or a 2D fallback without WebGL),
-// wires the controls, and marks <body> with data-viewer-ready, data-env-spheres, data-waypoints
-// (and data-viewer-error on any error) for people and browser tests alike.
+// wires the controls, and marks <body> with data-viewer-ready, data-env-spheres, data-meshes,
+// data-cloud-points, data-waypoints (and data-viewer-error on any error) for people and browser
+// tests alike.
 import './style.css';
 
 import { readReportData } from './data.js';
 import { createView2d } from './fallback2d.js';
 import { createView3d, probeWebgl } from './scene3d.js';
-import { fillWaypointTable, setupPlayer, setupPlots } from './ui.js';
+import { fillWaypointTable, setupPlayer, setupPlots, setupToggles } from './ui.js';
 
 function markError(error) {
   const message = error && error.message ? error.message : String(error);
@@ -62,22 +63,12 @@ async function start() {
     player.stop();
     setCurrent(Number(slider.value) - 1);
   });
-  for (const name of ['structure', 'env', 'surface', 'robot', 'robot-spheres', 'path']) {
-    const box = document.getElementById(`sg-toggle-${name}`);
-    if (!box) continue;
-    if (name === 'surface' && !view.hasSurface) {
-      box.disabled = true;
-      box.parentElement.title =
-        data.surface && data.surface.omitted
-          ? `virtual surface left out: ${data.surface.omitted}`
-          : 'this report has no virtual-surface mesh';
-    }
-    view.setVisible(name, box.checked);
-    box.addEventListener('change', () => view.setVisible(name, box.checked));
-  }
+  setupToggles(document, view, data);
   setCurrent(0);
   await view.whenRendered();
   body.dataset.envSpheres = String(view.envCount);
+  body.dataset.meshes = String(view.meshCount);
+  body.dataset.cloudPoints = String(view.cloudPoints);
   body.dataset.waypoints = String(count);
   body.dataset.viewerReady = 'true';
 }

@@ -1,6 +1,7 @@
-// The 3D view (three.js, WebGL 2): structure boxes, environment spheres (one InstancedMesh), the
-// virtual surface, the path with the nozzle direction at every waypoint, and the robot (DH
-// skeleton, joint axes, nozzle, collision spheres) at the current waypoint. World frame z up, m.
+// The 3D view (three.js, WebGL 2): structure boxes and meshes, scanned clouds (one Points each),
+// environment spheres (one InstancedMesh), the virtual surface, the path with the nozzle direction
+// at every waypoint, and the robot (DH skeleton, joint axes, nozzle, collision spheres) at the
+// current waypoint. World frame z up, m.
 // Renders on demand only: nothing is drawn while nothing changes.
 import {
   AmbientLight,
@@ -24,6 +25,8 @@ import {
   MeshLambertMaterial,
   MeshStandardMaterial,
   PerspectiveCamera,
+  Points,
+  PointsMaterial,
   Quaternion,
   Scene,
   SphereGeometry,
@@ -32,7 +35,7 @@ import {
 } from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 
-import { decodeFloat32, decodeUint32, focusBounds } from './data.js';
+import { cloudColour, decodeFloat32, decodeUint32, drawnMeshes, focusBounds } from './data.js';
 
 const UP = new Vector3(0, 1, 0);
 
@@ -82,10 +85,14 @@ function boxMatrix(box) {
   );
 }
 
+// The structure's steel and its outlines, shared by the boxes and the meshes.
+const STEEL = { color: 0x9aa3ad, metalness: 0.2, roughness: 0.75 };
+const EDGE_COLOUR = 0x3d4650;
+
 function buildStructure(data) {
   const group = new Group();
-  const material = new MeshStandardMaterial({ color: 0x9aa3ad, metalness: 0.2, roughness: 0.75 });
-  const edges = new LineBasicMaterial({ color: 0x3d4650 });
+  const material = new MeshStandardMaterial(STEEL);
+  const edges = new LineBasicMaterial({ color: EDGE_COLOUR });
   for (const box of data.boxes) {
     const h = box.half_extents;
     const geometry = new BoxGeometry(2 * h[0], 2 * h[1], 2 * h[2]);
@@ -99,6 +106,45 @@ function buildStructure(data) {
     }
   }
   return group;
+}
+
+// One Mesh per embedded structure mesh (flat-shaded, double-sided: open meshes are sheets), with
+// its feature edges (faces meeting at more than 30 deg) outlined like the boxes' edges.
+function buildMeshes(data) {
+  const group = new Group();
+  const material = new MeshStandardMaterial({ ...STEEL, flatShading: true, side: DoubleSide });
+  const edges = new LineBasicMaterial({ color: EDGE_COLOUR });
+  const meshes = drawnMeshes(data);
+  for (const m of meshes) {
+    const geometry = new BufferGeometry();
+    geometry.setAttribute('position', new BufferAttribute(decodeFloat32(m.positions_f32), 3));
+    geometry.setIndex(new BufferAttribute(decodeUint32(m.indices_u32), 1));
+    geometry.computeVertexNormals();
+    const mesh = new Mesh(geometry, material);
+    mesh.name = m.name;
+    group.add(mesh, new LineSegments(new EdgesGeometry(geometry, 30), edges));
+  }
+  return { group, count: meshes.length };
+}
+
+// One Points per scanned cloud (the embedded subsample), 2 px a point, a colour per cloud.
+function buildClouds(data) {
+  const group = new Group();
+  let count = 0;
+  (data.clouds || []).forEach((c, i) => {
+    const xyz = decodeFloat32(c.points_f32);
+    if (xyz.length < 3) return;
+    const geometry = new BufferGeometry();
+    geometry.setAttribute('position', new BufferAttribute(xyz, 3));
+    const points = new Points(
+      geometry,
+      new PointsMaterial({ color: new Color(cloudColour(i)), size: 2, sizeAttenuation: false }),
+    );
+    points.name = c.name;
+    group.add(points);
+    count += Math.floor(xyz.length / 3);
+  });
+  return { group, count };
 }
 
 function buildEnvSpheres(data) {
@@ -275,7 +321,7 @@ class RobotView {
 
 /**
  * Builds the WebGL view in `container` (no MSAA when `software`). Returns {setWaypoint(i), setVisible(name, on), envCount,
- * kind: 'webgl2', whenRendered(): Promise resolved after the first frame}.
+ * meshCount, cloudPoints (drawn), hasSurface, kind: 'webgl2', whenRendered(): Promise resolved after the first frame}.
  */
 export function createView3d(container, data, { software = false } = {}) {
   const renderer = new WebGLRenderer({ antialias: !software });
@@ -292,6 +338,10 @@ export function createView3d(container, data, { software = false } = {}) {
 
   const layers = {};
   layers.structure = buildStructure(data);
+  const meshes = buildMeshes(data);
+  layers.meshes = meshes.group;
+  const clouds = buildClouds(data);
+  layers.clouds = clouds.group;
   const env = buildEnvSpheres(data);
   layers.env = env.mesh;
   layers.surface = buildSurface(data);
@@ -299,7 +349,7 @@ export function createView3d(container, data, { software = false } = {}) {
   const robot = new RobotView(data);
   layers.robot = robot.linksGroup;
   layers['robot-spheres'] = robot.spheresGroup;
-  for (const name of ['structure', 'env', 'surface', 'path']) {
+  for (const name of ['structure', 'meshes', 'clouds', 'env', 'surface', 'path']) {
     if (layers[name]) scene.add(layers[name]);
   }
   scene.add(robot.group);
@@ -354,6 +404,8 @@ export function createView3d(container, data, { software = false } = {}) {
   return {
     kind: 'webgl2',
     envCount: env.count,
+    meshCount: meshes.count,
+    cloudPoints: clouds.count,
     hasSurface: !!layers.surface,
     setWaypoint(i) {
       const w = data.waypoints[i];

@@ -1,5 +1,43 @@
-// The page's controls: waypoint slider and play button, layer toggles, the current-waypoint table
-// and the cursors of the two Fig. 8 plots (inline SVG written by the C++ report).
+// The page's controls: waypoint slider and play button, layer toggles (boxes, meshes, clouds,
+// environment spheres, surface, robot, its spheres, path), the current-waypoint table and the
+// cursors of the two Fig. 8 plots (inline SVG written by the C++ report).
+
+/** The layers, by the ids of their toggles (#sg-toggle-NAME, written by the C++ report). */
+export const LAYERS = ['structure', 'meshes', 'clouds', 'env', 'surface', 'robot', 'robot-spheres', 'path'];
+
+// Why a layer's toggle is disabled (the view has nothing to show in it), or '' when it is not.
+function emptyLayerReason(name, view, data) {
+  if (name === 'surface' && !view.hasSurface) {
+    return data.surface && data.surface.omitted
+      ? `virtual surface left out: ${data.surface.omitted}`
+      : 'this report has no virtual-surface mesh';
+  }
+  if (name === 'meshes' && view.meshCount === 0) {
+    const omitted = (data.meshes || []).filter((m) => m.omitted);
+    return omitted.length
+      ? `structure meshes left out: ${omitted.map((m) => `${m.name}: ${m.omitted}`).join('; ')}`
+      : 'this scene has no structure mesh';
+  }
+  if (name === 'clouds' && view.cloudPoints === 0) {
+    return (data.clouds || []).length ? 'no cloud point fits the report' : 'this scene has no scanned cloud';
+  }
+  return '';
+}
+
+/** Wires the layer toggles to view.setVisible; a layer with nothing to show gets a disabled toggle. */
+export function setupToggles(root, view, data) {
+  for (const name of LAYERS) {
+    const box = root.getElementById(`sg-toggle-${name}`);
+    if (!box) continue;
+    const reason = emptyLayerReason(name, view, data);
+    if (reason) {
+      box.disabled = true;
+      box.parentElement.title = reason;
+    }
+    view.setVisible(name, box.checked);
+    box.addEventListener('change', () => view.setVisible(name, box.checked));
+  }
+}
 
 const fmt = (v, digits) => (v === null || v === undefined ? '-' : Number(v).toFixed(digits));
 
