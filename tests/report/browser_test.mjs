@@ -236,8 +236,14 @@ async function main() {
   const rowsShown = await evaluate(`document.querySelectorAll('#sg-wp-table tr').length`);
   check(rowsShown >= 3, `the waypoint table shows ${rowsShown} rows`);
   if (n > 2) {
+    // Playing steps every 120 ms, but a frame of a large scene on a software rasteriser can take
+    // longer: wait (up to 10 s) for the first steps rather than a fixed time.
     await evaluate(`document.getElementById('sg-play').click()`);
-    await sleep(700);
+    const playing = Date.now();
+    do {
+      await sleep(200);
+      s = await evaluate(state);
+    } while (Number(s.current) <= mid && Date.now() - playing < 10000);
     await evaluate(`document.getElementById('sg-play').click()`);
     s = await evaluate(state);
     check(Number(s.current) > mid, `play did not advance the waypoint (still ${s.current})`);
