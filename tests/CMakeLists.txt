@@ -69,8 +69,17 @@ if(NOT SPHEREGUARD_SANITIZE)
            COMMAND ${browser_test} --out ${PROJECT_BINARY_DIR}/report-artifacts/no-webgl
                    --scene ${PROJECT_SOURCE_DIR}/tests/data/report/plate.yaml --expect UNSAFE
                    --no-webgl 1)
+  # A mesh beam and two scans (9834 points each, all drawn), in WebGL and in the 2D fallback.
+  set(mixed_scene --scene ${PROJECT_SOURCE_DIR}/scenes/mixed_example.yaml --meshes 1
+                  --cloud-points 19668)
+  add_test(NAME report_browser_mixed_scene
+           COMMAND ${browser_test} --out ${PROJECT_BINARY_DIR}/report-artifacts/mixed ${mixed_scene})
+  add_test(NAME report_browser_mixed_no_webgl
+           COMMAND ${browser_test} --out ${PROJECT_BINARY_DIR}/report-artifacts/mixed-no-webgl
+                   ${mixed_scene} --no-webgl 1)
   # One Chromium at a time: each is heavy on a 2-core machine.
   set_tests_properties(report_browser_default report_browser_plate_scene report_browser_no_webgl
+                       report_browser_mixed_scene report_browser_mixed_no_webgl
                        PROPERTIES TIMEOUT 150 RESOURCE_LOCK chromium)
 endif()
 # structure meshes (issue 6): reader, spherize on meshes

@@ -3,7 +3,9 @@
 // headless Chromium (driven over the DevTools protocol on a pipe: no extra packages, no network),
 // and checks what a person would see:
 //   - <body> data-viewer-ready="true", data-env-spheres = rows of env_spheres.csv, data-waypoints =
-//     rows of trajectory.csv, no data-viewer-error;
+//     rows of trajectory.csv, data-meshes and data-cloud-points = the meshes and cloud points the
+//     page's data embeds (and --meshes / --cloud-points when given), no data-viewer-error;
+//   - the page's data counts the scene's meshes (scene.json) and cloud points (certificate.json);
 //   - no console errors, no uncaught exceptions, no request other than file:/data:/blob:;
 //   - the verdict on the page is summary.json's; the slider, play button, toggles and plot clicks
 //     move the robot without errors;
@@ -12,6 +14,7 @@
 //
 // usage: node browser_test.mjs --cli PATH --out DIR [--scene FILE] [--chromium PATH]
 //        [--waypoint N] [--expect SAFE|UNSAFE] [--copy-screenshot PATH] [--no-webgl 1]
+//        [--meshes N] [--cloud-points N]
 // --no-webgl 1 starts Chromium without WebGL and expects the page's 2D fallback.
 import { spawn, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
@@ -74,7 +77,35 @@ for (const [name, series] of [['joints.svg', 6], ['distances.svg', summary.robot
 }
 const html = fs.readFileSync(path.join(out, 'report.html'), 'utf8');
 check(!/(src|href)\s*=\s*["']?(https?:)?\/\//i.test(html), 'report.html references a remote resource');
-log(`report.html ${(html.length / 1e6).toFixed(2)} MB; expecting ${expectedEnv} env spheres, ${expectedWaypoints} waypoints`);
+
+// The meshes and cloud points the page embeds, against the scene's own counts.
+const dataOpen = '<script type="application/json" id="sg-data">';
+const dataBegin = html.indexOf(dataOpen) + dataOpen.length;
+const pageData = JSON.parse(html.slice(dataBegin, html.indexOf('</script>', dataBegin)));
+const scene = JSON.parse(fs.readFileSync(path.join(out, 'scene.json'), 'utf8'));
+const certificate = JSON.parse(fs.readFileSync(path.join(out, 'certificate.json'), 'utf8'));
+const sceneMeshes = scene.structure.meshes || [];
+check(pageData.meshes.length === sceneMeshes.length, `the page has ${pageData.meshes.length} meshes, scene.json ${sceneMeshes.length}`);
+pageData.meshes.forEach((m, i) => {
+  const s = sceneMeshes[i] || {};
+  check(m.name === s.name && m.triangles === s.triangle_count, `page mesh ${i} (${m.name}, ${m.triangles} triangles) is not scene.json's (${s.name}, ${s.triangle_count})`);
+  check(!!m.positions_f32 !== !!m.omitted, `page mesh ${m.name}: embedded or omitted, not ${m.omitted ? 'both' : 'neither'}`);
+});
+const sceneClouds = certificate.clouds || [];
+check(pageData.clouds.length === sceneClouds.length, `the page has ${pageData.clouds.length} clouds, certificate.json ${sceneClouds.length}`);
+pageData.clouds.forEach((c, i) => {
+  const s = sceneClouds[i] || {};
+  check(c.points === s.points, `page cloud ${c.name}: ${c.points} points, certificate.json's ${s.cloud} ${s.points}`);
+  check(c.drawn <= c.points && c.points_f32.length === 16 * c.drawn, `page cloud ${c.name}: ${c.drawn} drawn, array of ${c.points_f32.length} base64 characters`);
+});
+const expectedMeshes = pageData.meshes.filter((m) => m.positions_f32).length;
+const expectedCloudPoints = pageData.clouds.reduce((n, c) => n + c.drawn, 0);
+if (args.meshes !== undefined) check(expectedMeshes === Number(args.meshes), `the page embeds ${expectedMeshes} meshes, expected ${args.meshes}`);
+if (args['cloud-points'] !== undefined) {
+  check(expectedCloudPoints === Number(args['cloud-points']), `the page embeds ${expectedCloudPoints} cloud points, expected ${args['cloud-points']}`);
+}
+log(`report.html ${(html.length / 1e6).toFixed(2)} MB; expecting ${expectedEnv} env spheres, ${expectedWaypoints} waypoints, ` +
+  `${expectedMeshes} meshes, ${expectedCloudPoints} cloud points`);
 
 // 2. Headless Chromium with the DevTools protocol on fds 3 (to it) and 4 (from it).
 const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'sphereguard-chromium-'));
@@ -200,7 +231,7 @@ async function main() {
 
   // 3. Wait for the viewer to finish building its scene (or to report an error).
   const state = `(() => { const b = document.body; return b ? { ready: b.dataset.viewerReady, error: b.dataset.viewerError,
-    env: b.dataset.envSpheres, waypoints: b.dataset.waypoints, renderer: b.dataset.renderer, gl: b.dataset.glRenderer,
+    env: b.dataset.envSpheres, meshes: b.dataset.meshes, cloudPoints: b.dataset.cloudPoints, waypoints: b.dataset.waypoints, renderer: b.dataset.renderer, gl: b.dataset.glRenderer,
     current: b.dataset.currentWaypoint, verdict: (document.getElementById('sg-verdict') || {}).textContent,
     safe: !!document.querySelector('.sg-verdict-safe') } : {}; })()`;
   let s = {};
@@ -213,10 +244,12 @@ async function main() {
     if (s.ready === 'true' || s.error !== undefined) break;
     await sleep(100);
   }
-  log(`viewer ready=${s.ready} renderer=${s.renderer} (${s.gl}) env=${s.env} waypoints=${s.waypoints}`);
+  log(`viewer ready=${s.ready} renderer=${s.renderer} (${s.gl}) env=${s.env} meshes=${s.meshes} cloud points=${s.cloudPoints} waypoints=${s.waypoints}`);
   check(s.error === undefined, `data-viewer-error="${s.error}"`);
   check(s.ready === 'true', 'data-viewer-ready is not "true"');
   check(Number(s.env) === expectedEnv, `data-env-spheres=${s.env}, env_spheres.csv has ${expectedEnv} rows`);
+  check(s.meshes === String(expectedMeshes), `data-meshes=${s.meshes}, the page embeds ${expectedMeshes} meshes`);
+  check(s.cloudPoints === String(expectedCloudPoints), `data-cloud-points=${s.cloudPoints}, the page embeds ${expectedCloudPoints} cloud points`);
   check(Number(s.waypoints) === expectedWaypoints, `data-waypoints=${s.waypoints}, trajectory.csv has ${expectedWaypoints} rows`);
   check(s.verdict === summary.verdict, `page verdict "${s.verdict}" != summary.json "${summary.verdict}"`);
   check(s.safe === summary.verdict.startsWith('SAFE'), 'verdict colour does not match the verdict');
@@ -258,12 +291,34 @@ async function main() {
   check(n < 2 || Number(clicked.current) === Math.round(0.25 * (n - 1)) + 1, `plot click chose waypoint ${clicked.current}`);
   check(n < 2 || Math.abs(clicked.cursor - clicked.expected) <= 0.5 * clicked.spacing + 0.2,
     `plot cursor at ${clicked.cursor}, expected near ${clicked.expected.toFixed(1)}`);
-  for (const name of ['structure', 'env', 'surface', 'robot', 'robot-spheres', 'path']) {
+  for (const name of ['structure', 'meshes', 'clouds', 'env', 'surface', 'robot', 'robot-spheres', 'path']) {
     await evaluate(`(() => { const b = document.getElementById('sg-toggle-${name}'); if (!b.disabled) { b.click(); b.click(); } })()`);
   }
   await evaluate(`document.getElementById('sg-toggle-surface').click()`);
   await frames();
   await evaluate(`document.getElementById('sg-toggle-surface').click()`);
+
+  // The meshes and clouds show: with the environment spheres (which cover them) hidden, the view
+  // changes when their layer is switched off; a layer with nothing in it has a disabled toggle.
+  const viewport = await evaluate(`(() => { window.scrollTo(0, 0); const r = document.getElementById('sg-viewport').getBoundingClientRect();
+    return { x: r.left, y: r.top, width: r.width, height: r.height, scale: 1 }; })()`);
+  const viewShot = async () => {
+    await frames();
+    return (await page('Page.captureScreenshot', { format: 'png', clip: viewport })).data;
+  };
+  const toggle = (name) => evaluate(`document.getElementById('sg-toggle-${name}').click()`);
+  await toggle('env');
+  for (const [name, drawn] of [['meshes', expectedMeshes], ['clouds', expectedCloudPoints]]) {
+    const disabled = await evaluate(`document.getElementById('sg-toggle-${name}').disabled`);
+    check(disabled === (drawn === 0), `the ${name} toggle is ${disabled ? '' : 'not '}disabled with ${drawn} drawn`);
+    if (drawn === 0) continue;
+    const on = await viewShot();
+    await toggle(name);
+    const off = await viewShot();
+    await toggle(name);
+    check(on !== off, `switching the ${name} layer off does not change the view`);
+  }
+  await toggle('env');
 
   // 5. The screenshot, at a waypoint worth showing.
   const shown = Math.min(n, Math.max(1, Number(args.waypoint || mid)));
