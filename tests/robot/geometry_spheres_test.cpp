@@ -29,6 +29,22 @@ LinkGeometry shape(LinkGeometry::Shape s, std::mt19937& rng, int link = 2) {
   return g;
 }
 
+// Spheres generated for g alone with the given margin.
+RobotSpheres generate_for(const LinkGeometry& g, double margin) {
+  GenerateOptions options;
+  options.margin = margin;
+  std::vector<std::string> warnings;
+  return generate_geometry_spheres({g}, options, warnings);
+}
+
+// Brute force: is p in some sphere?
+bool in_some_sphere(const RobotSpheres& spheres, const Vec3& p) {
+  for (const RobotSphere& sphere : spheres.spheres) {
+    if ((p - sphere.center_L).norm() <= sphere.radius) return true;
+  }
+  return false;
+}
+
 TEST(GenerateSpheres, CoverRandomSolidsAndBoxesBulgeAtMostTheMargin) {
   std::mt19937 rng(17);
   for (int trial = 0; trial < 60; ++trial) {
@@ -36,18 +52,14 @@ TEST(GenerateSpheres, CoverRandomSolidsAndBoxesBulgeAtMostTheMargin) {
     const LinkGeometry g = shape(kind, rng);
     GenerateOptions options;
     options.margin = trial % 2 == 0 ? 0.02 : 0.05;
-    std::vector<std::string> warnings;
-    const RobotSpheres spheres = generate_geometry_spheres({g}, options, warnings);
+    const RobotSpheres spheres = generate_for(g, options.margin);
     ASSERT_FALSE(spheres.spheres.empty());
+    for (const RobotSphere& sphere : spheres.spheres) EXPECT_EQ(sphere.link, 2);
     // Brute force: points inside and on the solid are in some sphere.
     for (int s = 0; s < 3000; ++s) {
       const Vec3 p = sample_geometry(g, s % 2 == 0, rng);
-      bool inside = false;
-      for (const RobotSphere& sphere : spheres.spheres) {
-        EXPECT_EQ(sphere.link, 2);
-        inside = inside || (p - sphere.center_L).norm() <= sphere.radius;
-      }
-      ASSERT_TRUE(inside) << shape_name(kind) << " trial " << trial << " point " << p.transpose();
+      ASSERT_TRUE(in_some_sphere(spheres, p))
+          << shape_name(kind) << " trial " << trial << " point " << p.transpose();
     }
     if (kind == LinkGeometry::Shape::kBox) {
       // The proven bound: a cell's sphere reaches |h| - min(h) <= margin beyond the box.
@@ -119,18 +131,12 @@ TEST(GenerateSpheres, LoadedMeshesAreCoveredInsideAndOnTheSurface) {
     for (Vec3& v : m.vertices) v += offset;
     g.mesh = std::make_shared<const MeshDistance>(m);
     ASSERT_GT(mesh_volume(g.mesh->mesh()), 0.0);
-    GenerateOptions options;
-    options.margin = trial % 2 == 0 ? 0.01 : 0.03;
-    std::vector<std::string> warnings;
-    const RobotSpheres spheres = generate_geometry_spheres({g}, options, warnings);
+    const RobotSpheres spheres = generate_for(g, trial % 2 == 0 ? 0.01 : 0.03);
     ASSERT_FALSE(spheres.spheres.empty());
     for (int s = 0; s < 2000; ++s) {
       const Vec3 p = sample_geometry(g, s % 2 == 0, rng);
       ASSERT_LE(distance_to_geometry(g, p), 1e-12);  // the sample is in the solid
-      bool inside = false;
-      for (const RobotSphere& sphere : spheres.spheres)
-        inside = inside || (p - sphere.center_L).norm() <= sphere.radius;
-      ASSERT_TRUE(inside) << "trial " << trial << " point " << p.transpose();
+      ASSERT_TRUE(in_some_sphere(spheres, p)) << "trial " << trial << " point " << p.transpose();
     }
     const CoverageReport report = check_geometry_coverage(spheres, {g}, 1000, 5);
     EXPECT_EQ(report.covered, report.samples);
