@@ -400,7 +400,8 @@ TEST(ReportData, MeshesOverTheTriangleBudgetAreLeftOutWholeWithANote) {
             std::string::npos)
       << meshes[2]["omitted"];
   options.mesh_triangles = 0;
-  for (const nlohmann::json& m : internal::viewer_data(run, options)["meshes"]) {
+  const nlohmann::json none = internal::viewer_data(run, options);  // kept alive for the loop
+  for (const nlohmann::json& m : none["meshes"]) {
     EXPECT_TRUE(m.contains("omitted")) << m["name"];
   }
 }
