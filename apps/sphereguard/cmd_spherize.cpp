@@ -139,7 +139,8 @@ Command add_spherize_command(CLI::App& parent) {
       "Cover the structure's exposed surface with environment spheres and certify the clearance.");
   app->footer(
       "Scanned clouds (--cloud, or structure.clouds in the scene) add spheres of radius R + 3 "
-      "sigma; with CAD boxes their points off the CAD are listed in scan_additions.csv, and "
+      "sigma; with a CAD model (boxes, meshes) their points off the CAD are listed in "
+      "scan_additions.csv, and "
       "cloud_normals.csv holds the estimated normal at each cloud sphere. The certificate's "
       "assumptions are in certificate.json (docs/safety.md section 8).");
   args->scene.add_to(*app);
@@ -155,11 +156,12 @@ Command add_spherize_command(CLI::App& parent) {
       "write the set even when its guaranteed clearance is below Ds (marked unsafe; exit 1)");
   app->add_option("--cloud", args->cloud,
                   "scanned point cloud (.ply, .pcd, .xyz) in world coordinates (m): alone, or "
-                  "merged with the CAD boxes of --scene");
+                  "merged with the CAD (boxes, meshes) of --scene and --mesh");
   app->add_option("--noise", args->noise,
                   "the cloud's sensor noise sigma (m); spheres grow by 3 sigma (default 0)");
   app->add_option("--cad-tolerance", args->cad_tolerance,
-                  "cloud points within this of the CAD boxes are the CAD's (m; default 3 sigma + "
+                  "cloud points within this of the CAD (boxes, meshes) are the CAD's (m; default "
+                  "3 sigma + "
                   "1 mm)");
   app->add_option("--scan-gap", args->scan_gap,
                   "the cloud's sampling gap assumed (m; default: estimated from the points)");
