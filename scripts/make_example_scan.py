@@ -87,30 +87,30 @@ def scan(station, rng):
     return out
 
 
+def write_binary(path, header, points):
+    """The header text, then x y z of every point as little-endian float32."""
+    with open(path, "wb") as f:
+        f.write(header.encode())
+        for p in points:
+            f.write(struct.pack("<3f", *p))
+
+
 def write_ply(path, points):
-    header = (
+    write_binary(path, (
         "ply\nformat binary_little_endian 1.0\n"
         "comment sphereguard example scan, station frame (m); scripts/make_example_scan.py\n"
         f"element vertex {len(points)}\nproperty float x\nproperty float y\nproperty float z\n"
         "end_header\n"
-    )
-    with open(path, "wb") as f:
-        f.write(header.encode())
-        for p in points:
-            f.write(struct.pack("<3f", *p))
+    ), points)
 
 
 def write_pcd(path, points):
-    header = (
+    write_binary(path, (
         "# .PCD v0.7 - sphereguard example scan, station frame (m)\nVERSION 0.7\n"
         "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
         f"WIDTH {len(points)}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS {len(points)}\n"
         "DATA binary\n"
-    )
-    with open(path, "wb") as f:
-        f.write(header.encode())
-        for p in points:
-            f.write(struct.pack("<3f", *p))
+    ), points)
 
 
 def main():
