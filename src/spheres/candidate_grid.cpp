@@ -278,10 +278,10 @@ class CandidateGridBuilder {
     return grid;
   }
 
-  // The grid's bytes for cells of side `cell`, estimated from `samples` cells drawn over it.
-  static double estimate_bytes(const SphereIndex& index, const GridOptions& options, double cell,
+  // The bytes of `grid` (an empty frame) once built, estimated from `samples` cells drawn over it.
+  static double estimate_bytes(const SphereIndex& index, const CandidateGrid& grid,
                                std::int64_t samples) {
-    const CandidateGrid grid = frame(index, options, cell);
+    const double cell = grid.cell_size_;
     const std::int64_t nx = grid.dims_[0], ny = grid.dims_[1], nz = grid.dims_[2];
     const std::int64_t total = nx * ny * nz;
     const std::int64_t n = samples;
@@ -381,7 +381,7 @@ CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& 
     const CandidateGrid frame = CandidateGridBuilder::frame(index, options, cell);
     // Small grids: a full build costs less than the sample (whose lattice points are not shared).
     if (frame.dims()[0] * frame.dims()[1] * frame.dims()[2] <= 32 * samples) break;
-    const double estimate = CandidateGridBuilder::estimate_bytes(index, options, cell, samples);
+    const double estimate = CandidateGridBuilder::estimate_bytes(index, frame, samples);
     const double ratio = estimate / (0.97 * budget);
     if (ratio > 0.97 && ratio < 1.0) break;
     cell *= std::cbrt(ratio);
