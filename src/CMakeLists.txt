@@ -1,6 +1,7 @@
 # The sphereguard library: one folder per module, listed in data-flow order.
 add_library(sphereguard
   core/error.cpp
+  core/huge_page_allocator.cpp
   geometry/box.cpp
   geometry/structure.cpp
   geometry/bridge.cpp

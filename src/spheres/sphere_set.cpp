@@ -27,8 +27,8 @@ void SphereSet::add(const Vec3& p_W) {
 
 void SphereSet::permute(std::span<const std::uint32_t> order) {
   assert(order.size() == size());
-  auto apply = [&](std::vector<float>& values) {
-    std::vector<float> out(values.size());
+  auto apply = [&](Floats& values) {
+    Floats out(values.size());
     for (std::size_t i = 0; i < order.size(); ++i) out[i] = values[order[i]];
     values.swap(out);
   };

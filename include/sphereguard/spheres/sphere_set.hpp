@@ -5,6 +5,7 @@
 #include <span>
 #include <vector>
 
+#include "sphereguard/core/huge_page_allocator.hpp"
 #include "sphereguard/core/types.hpp"
 
 namespace sphereguard {
@@ -34,8 +35,9 @@ class SphereSet {
   std::size_t memory_bytes() const noexcept;
 
  private:
+  using Floats = std::vector<float, HugePageAllocator<float>>;
   double radius_ = 0.0;
-  std::vector<float> x_, y_, z_;
+  Floats x_, y_, z_;
 };
 
 }  // namespace sphereguard
