@@ -2,27 +2,23 @@
 
 #include <cstdlib>
 
+#include <stdlib.h>  // posix_memalign
+
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
 
 namespace sphereguard {
 
-namespace {
-std::size_t round_up(std::size_t bytes) {
-  return (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
-}
-}  // namespace
-
 void* allocate_large(std::size_t bytes) {
   if (bytes < kHugePageBytes) return ::operator new(bytes);
   if (bytes > static_cast<std::size_t>(-1) - kHugePageBytes) throw std::bad_alloc();
-  const std::size_t size = round_up(bytes);
-  void* block = std::aligned_alloc(kHugePageBytes, size);
-  if (block == nullptr) throw std::bad_alloc();
+  void* block = nullptr;
+  if (::posix_memalign(&block, kHugePageBytes, bytes) != 0) throw std::bad_alloc();
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-  // Advice only: where THP is off or unavailable the block is ordinary memory.
-  ::madvise(block, size, MADV_HUGEPAGE);
+  // Only whole huge pages inside the block: the tail keeps 4 KiB pages, so no more memory becomes
+  // resident than the block's own bytes. Advice only: where THP is off, nothing changes.
+  ::madvise(block, bytes / kHugePageBytes * kHugePageBytes, MADV_HUGEPAGE);
 #endif
   return block;
 }

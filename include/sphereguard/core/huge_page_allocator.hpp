@@ -5,10 +5,11 @@
 
 namespace sphereguard {
 
-/// Blocks of at least this many bytes are 2 MiB aligned and advised for huge pages.
+/// Blocks of at least this many bytes are 2 MiB aligned; their whole 2 MiB pages are advised for
+/// transparent huge pages.
 inline constexpr std::size_t kHugePageBytes = std::size_t{2} << 20;
 
-/// Allocates `bytes`, huge-page advised from kHugePageBytes up; std::bad_alloc on failure.
+/// Allocates `bytes` (huge-page advised from kHugePageBytes up); std::bad_alloc on failure.
 void* allocate_large(std::size_t bytes);
 /// Frees a block from allocate_large with the same `bytes`.
 void deallocate_large(void* block, std::size_t bytes) noexcept;
