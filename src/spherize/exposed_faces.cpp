@@ -1,6 +1,8 @@
 #include "sphereguard/spherize/exposed_faces.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <numeric>
 
 namespace sphereguard {
 
@@ -39,11 +41,43 @@ bool same_orientation(const Box& a, const Box& b) {
   return (a.rotation - b.rotation).cwiseAbs().maxCoeff() < 1e-12;
 }
 
+// For each box, the other boxes whose world bounds come within 1 um of its own, in index order
+// (a sweep along x): only these can cover part of one of its faces.
+std::vector<std::vector<std::uint32_t>> touching_boxes(const std::vector<Box>& boxes) {
+  constexpr double kSlack = 1e-6;  // m, far above kTol and the rotations' rounding
+  std::vector<Vec3> lo(boxes.size()), hi(boxes.size());
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    const Vec3 reach = boxes[i].rotation.cwiseAbs() * boxes[i].half_extents;
+    lo[i] = boxes[i].center - reach - Vec3::Constant(kSlack);
+    hi[i] = boxes[i].center + reach + Vec3::Constant(kSlack);
+  }
+  std::vector<std::uint32_t> order(boxes.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return lo[a].x() < lo[b].x() || (lo[a].x() == lo[b].x() && a < b);
+  });
+  std::vector<std::vector<std::uint32_t>> touching(boxes.size());
+  std::vector<std::uint32_t> active;  // boxes whose x range may still reach the sweep position
+  for (const std::uint32_t i : order) {
+    std::erase_if(active, [&](std::uint32_t j) { return hi[j].x() < lo[i].x(); });
+    for (const std::uint32_t j : active) {
+      if ((lo[i].array() <= hi[j].array()).all() && (lo[j].array() <= hi[i].array()).all()) {
+        touching[i].push_back(j);
+        touching[j].push_back(i);
+      }
+    }
+    active.push_back(i);
+  }
+  for (auto& list : touching) std::sort(list.begin(), list.end());
+  return touching;
+}
+
 }  // namespace
 
 std::vector<ExposedRect> exposed_rectangles(const Structure& structure) {
   std::vector<ExposedRect> result;
   const auto& boxes = structure.boxes;
+  const std::vector<std::vector<std::uint32_t>> touching = touching_boxes(boxes);
   for (std::size_t ia = 0; ia < boxes.size(); ++ia) {
     const Box& a = boxes[ia];
     for (int axis = 0; axis < 3; ++axis) {
@@ -52,9 +86,10 @@ std::vector<ExposedRect> exposed_rectangles(const Structure& structure) {
         const double plane = sign * a.half_extents[axis];
         std::vector<Interval2> pieces = {
             {{-a.half_extents[iu], -a.half_extents[iv]}, {a.half_extents[iu], a.half_extents[iv]}}};
-        for (std::size_t ib = 0; ib < boxes.size() && !pieces.empty(); ++ib) {
+        for (const std::uint32_t ib : touching[ia]) {
+          if (pieces.empty()) break;
           const Box& b = boxes[ib];
-          if (ib == ia || !same_orientation(a, b)) continue;
+          if (!same_orientation(a, b)) continue;
           const Vec3 c = a.rotation.transpose() * (b.center - a.center);  // B's centre in A's frame
           const double lo = c[axis] - b.half_extents[axis], hi = c[axis] + b.half_extents[axis];
           const bool covers_outside = sign > 0 ? (lo <= plane + kTol && hi > plane + kTol)

@@ -1,6 +1,7 @@
 // Exposed rectangles of a box union: buried faces removed, checked on the default bridge.
 #include "sphereguard/spherize/exposed_faces.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -220,6 +221,48 @@ TEST(ExposedFaces, DifferentRotationsBuryNothing) {
   const std::vector<ExposedRect> rects = exposed_rectangles(s);
   EXPECT_EQ(rects.size(), 12u);
   EXPECT_NEAR(total_area(rects), 2 * (1 + 0.2 + 0.2) + 2 * (0.16 + 0.08 + 0.08), 1e-12);
+}
+
+TEST(ExposedFaces, CubeLatticeMatchesCountedFreeFaces) {
+  // Cubes of side 0.1 m on random cells of a 12^3 lattice, all with one rotation (axis-aligned:
+  // world bounds exactly touching; turned: overlapping): every cube face with an occupied
+  // neighbour cell is buried, every other face exposed (the oracle counts them).
+  for (const Mat3& rotation :
+       {Mat3(Mat3::Identity()),
+        Mat3(Eigen::AngleAxisd(0.7, Vec3(1.0, 2.0, 3.0).normalized()).toRotationMatrix())}) {
+    constexpr int kN = 12;
+    std::mt19937 rng(5);
+    std::bernoulli_distribution occupied(0.3);
+    std::vector<bool> cell(kN * kN * kN);
+    Structure s;
+    for (int i = 0; i < kN * kN * kN; ++i) {
+      if (!(cell[i] = occupied(rng))) continue;
+      Box b;
+      b.name = "c" + std::to_string(i);
+      b.center = Vec3(3.0, -2.0, 1.0) + rotation * (0.1 * Vec3(i % kN, i / kN % kN, i / (kN * kN)));
+      b.half_extents = Vec3::Constant(0.05);
+      b.rotation = rotation;
+      s.boxes.push_back(b);
+    }
+    std::shuffle(s.boxes.begin(), s.boxes.end(), rng);
+    std::size_t free_faces = 0;
+    for (int i = 0; i < kN * kN * kN; ++i) {
+      if (!cell[i]) continue;
+      const int c[3] = {i % kN, i / kN % kN, i / (kN * kN)};
+      for (int axis = 0; axis < 3; ++axis) {
+        for (const int step : {-1, 1}) {
+          int n[3] = {c[0], c[1], c[2]};
+          n[axis] += step;
+          const bool inside = n[axis] >= 0 && n[axis] < kN;
+          free_faces += !(inside && cell[n[0] + kN * n[1] + kN * kN * n[2]]);
+        }
+      }
+    }
+    ASSERT_GT(s.boxes.size(), 300u);
+    EXPECT_NEAR(total_area(exposed_rectangles(s)), 0.01 * static_cast<double>(free_faces), 1e-9)
+        << "rotation\n"
+        << rotation;
+  }
 }
 
 TEST(ExposedFaces, FaceLabel) {
