@@ -6,6 +6,8 @@ option(SPHEREGUARD_BUILD_BENCH "Build the Google Benchmark benchmarks" ${PROJECT
 option(SPHEREGUARD_BUILD_APP "Build the sphereguard command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(SPHEREGUARD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SPHEREGUARD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+option(SPHEREGUARD_PYTHON "Build the Python module (pybind11, NumPy; not with the sanitizers)"
+       ${PROJECT_IS_TOP_LEVEL})
 option(SPHEREGUARD_AVX2 "Compile the query kernels for AVX2/FMA (x86-64)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -30,6 +32,9 @@ add_subdirectory(src)
 if(SPHEREGUARD_BUILD_APP)
   find_package(CLI11 REQUIRED)
   add_subdirectory(apps/sphereguard)
+endif()
+if(SPHEREGUARD_PYTHON AND NOT SPHEREGUARD_SANITIZE AND NOT SPHEREGUARD_FUZZ)
+  add_subdirectory(python)
 endif()
 if(SPHEREGUARD_BUILD_TESTS)
   enable_testing()

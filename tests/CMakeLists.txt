@@ -85,3 +85,10 @@ if(NOT SPHEREGUARD_SANITIZE)
 endif()
 # structure meshes (issue 6): reader, spherize on meshes
 sphereguard_add_test(mesh_test spherize/mesh_spherize_test.cpp io/mesh_file_test.cpp)
+# The Python module (python/), tested with Debian's interpreter against NumPy brute force.
+if(TARGET sphereguard_python)
+  add_test(NAME python_module
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sphereguard.py -v)
+  set_tests_properties(python_module PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+endif()

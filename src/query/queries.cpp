@@ -136,14 +136,17 @@ DistanceResult distance(const SphereIndex& index, std::span<const QuerySphere> b
   DistanceResult result;
   result.bodies.resize(bodies.size());
   result.min_clearance = distance_into(index, bodies, request, result.bodies);
-  for (std::size_t i = 0; i < bodies.size(); ++i) {
-    if (result.min_body < 0 ||
-        result.bodies[i].clearance <
-            result.bodies[static_cast<std::size_t>(result.min_body)].clearance) {
-      result.min_body = static_cast<int>(i);
-    }
-  }
+  result.min_body = nearest_body(result.bodies);
   return result;
+}
+
+int nearest_body(std::span<const SphereClearance> clearances) {
+  int best = -1;
+  for (std::size_t i = 0; i < clearances.size(); ++i) {
+    if (best < 0 || clearances[i].clearance < clearances[static_cast<std::size_t>(best)].clearance)
+      best = static_cast<int>(i);
+  }
+  return best;
 }
 
 SurfaceDistance surface_distance(const SphereIndex& index, const Vec3& p_W,

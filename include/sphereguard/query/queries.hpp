@@ -23,6 +23,9 @@ DistanceResult distance(const SphereIndex& index, std::span<const QuerySphere> b
 double distance_into(const SphereIndex& index, std::span<const QuerySphere> bodies,
                      const DistanceRequest& request, std::span<SphereClearance> out);
 
+/// The body with the smallest clearance (the first of equals); -1 when there are none.
+int nearest_body(std::span<const SphereClearance> clearances);
+
 /// Signed distance and gradient of the virtual surface at p_W.
 SurfaceDistance surface_distance(const SphereIndex& index, const Vec3& p_W,
                                  const DistanceRequest& request = {});

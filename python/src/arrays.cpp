@@ -1,0 +1,54 @@
+#include <sstream>
+
+#include "bindings.hpp"
+
+namespace sphereguard::python {
+
+void throw_shape(const std::string& what, const std::string& expected, const py::array& got) {
+  std::ostringstream shape;
+  shape << "(";
+  for (py::ssize_t k = 0; k < got.ndim(); ++k) shape << (k ? ", " : "") << got.shape(k);
+  shape << (got.ndim() == 1 ? ",)" : ")");
+  throw py::value_error(what + ": expected " + expected + ", got shape " + shape.str());
+}
+
+std::vector<QuerySphere> query_bodies(const Doubles& centers, const py::object& radii) {
+  if (centers.ndim() < 2 || centers.shape(centers.ndim() - 1) != 3) {
+    throw_shape("centers", "an array of shape (n, 3) or (configs, n, 3)", centers);
+  }
+  const std::size_t n = static_cast<std::size_t>(centers.size() / 3);
+  const std::size_t per_config = static_cast<std::size_t>(centers.shape(centers.ndim() - 2));
+  std::vector<QuerySphere> bodies(n);
+  const double* c = centers.data();
+  for (std::size_t i = 0; i < n; ++i) bodies[i].center = Vec3(c[3 * i], c[3 * i + 1], c[3 * i + 2]);
+  if (py::isinstance<py::float_>(radii) || py::isinstance<py::int_>(radii)) {
+    const double r = radii.cast<double>();
+    for (QuerySphere& body : bodies) body.radius = r;
+    return bodies;
+  }
+  const Doubles r = Doubles::ensure(radii);
+  if (!r) throw py::type_error("radii: expected a number or an array of numbers");
+  if (static_cast<std::size_t>(r.size()) == n && r.ndim() == centers.ndim() - 1) {
+    for (std::size_t i = 0; i < n; ++i) bodies[i].radius = r.data()[i];
+  } else if (r.ndim() == 1 && static_cast<std::size_t>(r.size()) == per_config) {
+    for (std::size_t i = 0; i < n; ++i) bodies[i].radius = r.data()[i % per_config];
+  } else {
+    throw_shape("radii", "a number, one radius per centre, or one per body of a configuration", r);
+  }
+  return bodies;
+}
+
+py::array_t<double> centers_array(std::span<const float> x, std::span<const float> y,
+                                  std::span<const float> z) {
+  const auto n = static_cast<py::ssize_t>(x.size());
+  py::array_t<double> out({n, py::ssize_t{3}});
+  auto o = out.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    o(i, 0) = x[i];
+    o(i, 1) = y[i];
+    o(i, 2) = z[i];
+  }
+  return out;
+}
+
+}  // namespace sphereguard::python

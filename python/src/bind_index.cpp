@@ -1,0 +1,227 @@
+// Python: the sphere index and its collide, distance and surface-distance queries.
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "sphereguard/core/error.hpp"
+#include "sphereguard/query/queries.hpp"
+#include "sphereguard/spherize/spherize.hpp"
+
+namespace sphereguard::python {
+
+namespace {
+
+/// Clearances of query bodies (m), in arrays of the centres' leading shape.
+struct Clearances {
+  py::array_t<double> clearance;      // m; == cutoff where beyond_cutoff
+  py::array_t<std::int64_t> witness;  // nearest environment sphere (index order), -1 if none
+  py::array_t<bool> beyond_cutoff;
+  py::object min_clearance;  // float, or an array per configuration for batches
+  py::object min_body;       // int, or an array per configuration
+};
+
+/// Signed distances to the virtual surface at points.
+struct SurfaceDistances {
+  py::array_t<double> distance;  // m, exact outside the union of spheres
+  py::array_t<double> gradient;  // (n, 3) unit vectors
+  py::array_t<std::int64_t> witness;
+  py::array_t<bool> beyond_cutoff;
+};
+
+std::vector<py::ssize_t> leading_shape(const Doubles& centers) {
+  return {centers.shape(), centers.shape() + centers.ndim() - 1};
+}
+
+// The per-body arrays of `bodies`, shaped like the centres less their last axis.
+Clearances clearance_arrays(std::span<const SphereClearance> bodies,
+                            const std::vector<py::ssize_t>& shape) {
+  Clearances out{py::array_t<double>(shape), py::array_t<std::int64_t>(shape),
+                 py::array_t<bool>(shape), py::none(), py::none()};
+  double* c = out.clearance.mutable_data();
+  std::int64_t* w = out.witness.mutable_data();
+  bool* b = out.beyond_cutoff.mutable_data();
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    c[i] = bodies[i].clearance;
+    w[i] = bodies[i].witness;
+    b[i] = bodies[i].beyond_cutoff;
+  }
+  return out;
+}
+
+SphereIndex index_from_centers(const Doubles& centers, double radius) {
+  if (centers.ndim() != 2 || centers.shape(1) != 3) {
+    throw_shape("centers", "an array of shape (n, 3)", centers);
+  }
+  SphereSet set(radius);
+  set.reserve(static_cast<std::size_t>(centers.shape(0)));
+  const double* c = centers.data();
+  for (py::ssize_t i = 0; i < centers.shape(0); ++i)
+    set.add(Vec3(c[3 * i], c[3 * i + 1], c[3 * i + 2]));
+  py::gil_scoped_release release;
+  return SphereIndex(std::move(set));
+}
+
+void require_batch(const Doubles& centers) {
+  if (centers.ndim() != 3 || centers.shape(2) != 3) {
+    throw_shape("centers", "an array of shape (configs, bodies, 3)", centers);
+  }
+}
+
+}  // namespace
+
+void bind_index(py::module_& m) {
+  py::class_<Clearances>(
+      m, "Clearances", "Clearance |c - e| - r - R of each body to its nearest environment sphere.")
+      .def_readonly("clearance", &Clearances::clearance, "m; equals the cutoff where beyond it")
+      .def_readonly("witness", &Clearances::witness, "nearest sphere (index order), -1 if none")
+      .def_readonly("beyond_cutoff", &Clearances::beyond_cutoff)
+      .def_readonly("min_clearance", &Clearances::min_clearance, "minimum over the bodies (m)")
+      .def_readonly("min_body", &Clearances::min_body, "body with the minimum, -1 if none");
+  py::class_<SurfaceDistances>(m, "SurfaceDistances",
+                               "Signed distance and gradient of the virtual surface at points.")
+      .def_readonly("distance", &SurfaceDistances::distance, "m; negative inside the spheres")
+      .def_readonly("gradient", &SurfaceDistances::gradient, "(n, 3) unit vectors")
+      .def_readonly("witness", &SurfaceDistances::witness)
+      .def_readonly("beyond_cutoff", &SurfaceDistances::beyond_cutoff);
+
+  py::class_<SphereIndex>(m, "SphereIndex",
+                          "Spatial index over equal-radius environment spheres (docs/queries.md). "
+                          "Immutable; queries may run from several threads.")
+      .def(py::init(&index_from_centers), py::arg("centers"), py::arg("radius"),
+           "Indexes spheres of one radius (m) at centres of shape (n, 3) (m, world frame).")
+      .def(py::init([](const SpherizeResult& result) {
+             SphereSet set = result.spheres;
+             py::gil_scoped_release release;
+             return SphereIndex(std::move(set));
+           }),
+           py::arg("spheres"), "Indexes the spheres of a spherize() result.")
+      .def("__len__", [](const SphereIndex& index) { return index.spheres().size(); })
+      .def_property_readonly("radius", &SphereIndex::radius)
+      .def_property_readonly(
+          "centers",
+          [](const SphereIndex& index) {
+            const SphereSet& set = index.spheres();
+            const std::size_t n = set.size();
+            return centers_array({set.x(), n}, {set.y(), n}, {set.z(), n});
+          },
+          "Centres in index order (witnesses refer to these rows), shape (n, 3).")
+      .def_property_readonly("memory_bytes",
+                             [](const SphereIndex& index) {
+                               return index.memory_bytes() + index.spheres().memory_bytes();
+                             })
+      .def(
+          "collide",
+          [](const SphereIndex& index, const Doubles& centers, const py::object& radii,
+             double padding, double contact_tolerance) {
+            if (centers.ndim() != 2) throw_shape("centers", "an array of shape (n, 3)", centers);
+            const std::vector<QuerySphere> bodies = query_bodies(centers, radii);
+            py::gil_scoped_release release;
+            return collide(index, bodies, CollideRequest{padding, contact_tolerance});
+          },
+          py::arg("centers"), py::arg("radii") = 0.0, py::kw_only(), py::arg("padding") = 0.0,
+          py::arg("contact_tolerance") = 1e-6,
+          "True when some body (centres (n, 3), radii a number or (n,); 0 = points) comes closer "
+          "than padding (+ contact_tolerance) to an environment sphere. Touching collides.")
+      .def(
+          "distance",
+          [](const SphereIndex& index, const Doubles& centers, const py::object& radii,
+             double cutoff) {
+            if (centers.ndim() != 2) throw_shape("centers", "an array of shape (n, 3)", centers);
+            const std::vector<QuerySphere> bodies = query_bodies(centers, radii);
+            DistanceResult result;
+            {
+              py::gil_scoped_release release;
+              result = distance(index, bodies, DistanceRequest{cutoff});
+            }
+            Clearances out = clearance_arrays(result.bodies, leading_shape(centers));
+            out.min_clearance = py::float_(result.min_clearance);
+            out.min_body = py::int_(result.min_body);
+            return out;
+          },
+          py::arg("centers"), py::arg("radii") = 0.0, py::kw_only(), py::arg("cutoff") = 1.0,
+          "Clearance of every body to its nearest environment sphere, exact below `cutoff` (m).")
+      .def(
+          "collide_batch",
+          [](const SphereIndex& index, const Doubles& centers, const py::object& radii,
+             double padding, double contact_tolerance, int threads) {
+            require_batch(centers);
+            const std::vector<QuerySphere> bodies = query_bodies(centers, radii);
+            const auto per_config = static_cast<std::size_t>(centers.shape(1));
+            std::vector<std::uint8_t> hits;
+            {
+              py::gil_scoped_release release;
+              hits =
+                  collide_batch(index, bodies, per_config,
+                                CollideRequest{padding, contact_tolerance}, BatchOptions{threads});
+            }
+            py::array_t<bool> out(centers.shape(0));
+            for (std::size_t i = 0; i < hits.size(); ++i) out.mutable_data()[i] = hits[i] != 0;
+            return out;
+          },
+          py::arg("centers"), py::arg("radii") = 0.0, py::kw_only(), py::arg("padding") = 0.0,
+          py::arg("contact_tolerance") = 1e-6, py::arg("threads") = 0,
+          "collide() for many configurations: centres (configs, bodies, 3), radii a number, "
+          "(bodies,) or (configs, bodies); one bool per configuration. threads 0 = all cores.")
+      .def(
+          "distance_batch",
+          [](const SphereIndex& index, const Doubles& centers, const py::object& radii,
+             double cutoff, int threads) {
+            require_batch(centers);
+            const std::vector<QuerySphere> bodies = query_bodies(centers, radii);
+            const auto configs = static_cast<std::size_t>(centers.shape(0));
+            const auto per_config = static_cast<std::size_t>(centers.shape(1));
+            std::vector<SphereClearance> all;
+            {
+              py::gil_scoped_release release;
+              all = distance_batch(index, bodies, per_config, DistanceRequest{cutoff},
+                                   BatchOptions{threads});
+            }
+            Clearances out = clearance_arrays(all, leading_shape(centers));
+            py::array_t<double> minimum(static_cast<py::ssize_t>(configs));
+            py::array_t<std::int64_t> body(static_cast<py::ssize_t>(configs));
+            for (std::size_t c = 0; c < configs; ++c) {
+              const std::span<const SphereClearance> config(all.data() + c * per_config,
+                                                            per_config);
+              const int nearest = nearest_body(config);
+              minimum.mutable_data()[c] = nearest < 0 ? cutoff : config[nearest].clearance;
+              body.mutable_data()[c] = nearest;
+            }
+            out.min_clearance = minimum;
+            out.min_body = body;
+            return out;
+          },
+          py::arg("centers"), py::arg("radii") = 0.0, py::kw_only(), py::arg("cutoff") = 1.0,
+          py::arg("threads") = 0,
+          "distance() for many configurations: arrays of shape (configs, bodies); min_clearance "
+          "and min_body per configuration.")
+      .def(
+          "surface_distance",
+          [](const SphereIndex& index, const Doubles& points, double cutoff) {
+            if (points.ndim() != 2 || points.shape(1) != 3) {
+              throw_shape("points", "an array of shape (n, 3)", points);
+            }
+            const py::ssize_t n = points.shape(0);
+            SurfaceDistances out{py::array_t<double>(n), py::array_t<double>({n, py::ssize_t{3}}),
+                                 py::array_t<std::int64_t>(n), py::array_t<bool>(n)};
+            std::vector<SurfaceDistance> results(static_cast<std::size_t>(n));
+            {
+              py::gil_scoped_release release;
+              const double* p = points.data();
+              for (py::ssize_t i = 0; i < n; ++i) {
+                results[i] = surface_distance(index, Vec3(p[3 * i], p[3 * i + 1], p[3 * i + 2]),
+                                              DistanceRequest{cutoff});
+              }
+            }
+            for (py::ssize_t i = 0; i < n; ++i) {
+              out.distance.mutable_data()[i] = results[i].distance;
+              for (int k = 0; k < 3; ++k)
+                out.gradient.mutable_data()[3 * i + k] = results[i].gradient[k];
+              out.witness.mutable_data()[i] = results[i].witness;
+              out.beyond_cutoff.mutable_data()[i] = results[i].beyond_cutoff;
+            }
+            return out;
+          },
+          py::arg("points"), py::kw_only(), py::arg("cutoff") = 1.0,
+          "Signed distance (m) and gradient of the virtual surface at points (n, 3).");
+}
+
+}  // namespace sphereguard::python

@@ -1,0 +1,151 @@
+// Python: the robot of a scene, its joint limits and its collision spheres in the world frame.
+#include <pybind11/stl.h>
+
+#include <optional>
+
+#include "bindings.hpp"
+#include "sphereguard/core/error.hpp"
+#include "sphereguard/io/robot_sources.hpp"
+#include "sphereguard/io/scene_file.hpp"
+#include "sphereguard/kinematics/forward_kinematics.hpp"
+#include "sphereguard/robot/robot_spheres.hpp"
+
+namespace sphereguard::python {
+
+namespace {
+
+/// A scene's arm: the immutable model, the sphere model's spheres and one FK workspace.
+struct Robot {
+  RobotModel model;
+  RobotSpheres spheres;
+  std::string sphere_model;
+  KinematicsData data;
+  std::vector<Vec3> centers_W;
+
+  Robot(const Scene* scene, const std::optional<std::string>& kind) {
+    const Scene fallback = scene ? Scene{} : default_scene();
+    const RobotConfig& config = (scene ? *scene : fallback).robot;
+    model = config.model;
+    sphere_model = kind.value_or(config.sphere_model);
+    spheres = robot_spheres_for(config, sphere_model);
+    data = make_kinematics_data(model);
+  }
+
+  // Forward kinematics for q of shape (dof,) (rad).
+  void solve(const Doubles& q) {
+    if (q.ndim() != 1 || q.shape(0) != model.num_joints()) {
+      throw_shape("q", "an array of shape (" + std::to_string(model.num_joints()) + ",)", q);
+    }
+    solve(q.data());
+  }
+  // Forward kinematics for the dof angles at q (rad).
+  void solve(const double* q) {
+    forward_kinematics(model, Eigen::Map<const Eigen::VectorXd>(q, model.num_joints()), data);
+  }
+  // The sphere centres (m, W) after solve(), written to out[0 .. 3k).
+  void write_centers(double* out) {
+    sphere_centres(spheres, data, centers_W);
+    for (std::size_t i = 0; i < centers_W.size(); ++i) {
+      for (int k = 0; k < 3; ++k) out[3 * i + k] = centers_W[i][k];
+    }
+  }
+};
+
+py::array_t<double> pose_array(const Eigen::Isometry3d& X) {
+  py::array_t<double> out({py::ssize_t{4}, py::ssize_t{4}});
+  auto o = out.mutable_unchecked<2>();
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) o(r, c) = X.matrix()(r, c);
+  }
+  return out;
+}
+
+}  // namespace
+
+void bind_robot(py::module_& m) {
+  py::class_<Robot>(m, "Robot",
+                    "A scene's arm (default: the Denso VM-6083 of the built-in bridge) with its "
+                    "collision spheres. Joint angles in rad; poses and centres in the world frame.")
+      .def(py::init<const Scene*, const std::optional<std::string>&>(), py::arg("scene") = nullptr,
+           py::kw_only(), py::arg("sphere_model") = py::none(),
+           "The robot of `scene`; sphere_model ('paper', 'covering', or the scene's file-based "
+           "model) defaults to the scene's.")
+      .def_property_readonly("name", [](const Robot& r) { return r.model.name; })
+      .def_property_readonly("dof", [](const Robot& r) { return r.model.num_joints(); })
+      .def_readonly("sphere_model", &Robot::sphere_model)
+      .def_property_readonly(
+          "joint_limits",
+          [](const Robot& r) {
+            py::array_t<double> out({py::ssize_t{r.model.num_joints()}, py::ssize_t{2}});
+            auto o = out.mutable_unchecked<2>();
+            for (int j = 0; j < r.model.num_joints(); ++j) {
+              o(j, 0) = r.model.joints[j].min;
+              o(j, 1) = r.model.joints[j].max;
+            }
+            return out;
+          },
+          "(dof, 2): lower and upper limit of each joint (rad)")
+      .def_property_readonly("sphere_names",
+                             [](const Robot& r) {
+                               std::vector<std::string> names;
+                               for (const RobotSphere& s : r.spheres.spheres)
+                                 names.push_back(s.name);
+                               return names;
+                             })
+      .def_property_readonly(
+          "sphere_radii",
+          [](const Robot& r) {
+            py::array_t<double> out(static_cast<py::ssize_t>(r.spheres.spheres.size()));
+            for (std::size_t i = 0; i < r.spheres.spheres.size(); ++i)
+              out.mutable_data()[i] = r.spheres.spheres[i].radius;
+            return out;
+          },
+          "(k,) radii (m), in the order of the clearances d1, d2, ...")
+      .def(
+          "sphere_centers",
+          [](Robot& r, const Doubles& q) {
+            r.solve(q);
+            py::array_t<double> out(
+                {static_cast<py::ssize_t>(r.spheres.spheres.size()), py::ssize_t{3}});
+            r.write_centers(out.mutable_data());
+            return out;
+          },
+          py::arg("q"), "Sphere centres (k, 3) (m, world frame) at joint angles q (dof,).")
+      .def(
+          "sphere_centers_batch",
+          [](Robot& r, const Doubles& qs) {
+            if (qs.ndim() != 2 || qs.shape(1) != r.model.num_joints()) {
+              throw_shape(
+                  "qs", "an array of shape (configs, " + std::to_string(r.model.num_joints()) + ")",
+                  qs);
+            }
+            const auto k = static_cast<py::ssize_t>(r.spheres.spheres.size());
+            py::array_t<double> out({qs.shape(0), k, py::ssize_t{3}});
+            for (py::ssize_t c = 0; c < qs.shape(0); ++c) {
+              r.solve(qs.data() + c * qs.shape(1));
+              r.write_centers(out.mutable_data() + 3 * k * c);
+            }
+            return out;
+          },
+          py::arg("qs"),
+          "Sphere centres (configs, k, 3) for joint angles (configs, dof): the layout of "
+          "SphereIndex.collide_batch and distance_batch.")
+      .def(
+          "tool_pose",
+          [](Robot& r, const Doubles& q) {
+            r.solve(q);
+            return pose_array(r.data.X_WT);
+          },
+          py::arg("q"), "X_WT (4, 4): the nozzle tip frame in W (z along the nozzle).")
+      .def(
+          "link_poses",
+          [](Robot& r, const Doubles& q) {
+            r.solve(q);
+            py::list out;
+            for (const Eigen::Isometry3d& X : r.data.X_WL) out.append(pose_array(X));
+            return out;
+          },
+          py::arg("q"), "X_WL (4, 4) for link 0 (the base) to link dof (the flange).");
+}
+
+}  // namespace sphereguard::python

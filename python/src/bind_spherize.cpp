@@ -1,0 +1,121 @@
+// Python: the spacing rule, scenes and spherize.
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "bindings.hpp"
+#include "sphereguard/core/error.hpp"
+#include "sphereguard/io/scene_file.hpp"
+#include "sphereguard/io/scene_json.hpp"
+#include "sphereguard/spherize/spherize.hpp"
+
+namespace sphereguard::python {
+
+namespace {
+
+// nlohmann::json to Python objects, through the json module (certificates are small).
+py::object to_python(const nlohmann::json& value) {
+  return py::module_::import("json").attr("loads")(value.dump());
+}
+
+py::array_t<double> set_centers(const SphereSet& set) {
+  const std::size_t n = set.size();
+  return centers_array({set.x(), n}, {set.y(), n}, {set.z(), n});
+}
+
+}  // namespace
+
+void bind_spherize(py::module_& m) {
+  m.def(
+      "spacing",
+      [](double env_radius, double robot_radius, double safety) {
+        const SpacingRule rule = spacing_rule(env_radius, robot_radius, safety);
+        py::dict out;
+        out["s"] = rule.s;
+        out["line_spacing"] = rule.line;
+        out["square_spacing"] = rule.square;
+        out["hex_spacing"] = rule.hex;
+        return out;
+      },
+      py::arg("env_radius") = 0.02, py::arg("robot_radius") = 0.044, py::arg("safety") = 0.006,
+      "The spacing rule (docs/safety.md): the bound s and the largest safe spacings (m) for a line "
+      "of spheres, a square grid and a hexagonal lattice. ValueError unless 0 < Ds < R, r > 0.");
+
+  py::class_<Scene>(m, "Scene",
+                    "A resolved scene file (docs/formats.md): structure, R, r, Ds, robot.")
+      .def_static("default", &default_scene, "The built-in default bridge (scenes/bridge.yaml).")
+      .def_static("load", &load_scene_file, py::arg("path"),
+                  "Reads a scene YAML file; ValueError naming the file, line and key on bad input.")
+      .def_static("parse", &parse_scene, py::arg("text"), py::arg("source") = "<string>",
+                  "Parses scene YAML text; `source` names it in errors.")
+      .def_readonly("source", &Scene::source)
+      .def_property_readonly("env_radius", [](const Scene& s) { return s.env.radius; })
+      .def_property_readonly("robot_radius", [](const Scene& s) { return s.env.robot_radius; })
+      .def_property_readonly("safety", [](const Scene& s) { return s.env.safety; })
+      .def_property_readonly("layout", [](const Scene& s) { return layout_name(s.env.layout); })
+      .def_property_readonly(
+          "structure", [](const Scene& s) { return to_python(structure_to_json(s.structure)); },
+          "The structure as scene.json writes it (boxes, meshes, clouds), a dict.")
+      .def_property_readonly("notes", [](const Scene& s) { return s.robot.notes; })
+      .def("__repr__", [](const Scene& s) { return "<sphereguard.Scene " + s.source + ">"; });
+
+  py::class_<SpherizeResult>(m, "SpherizeResult",
+                             "Environment spheres and the safety certificate measured on them.")
+      .def_property_readonly(
+          "centers", [](const SpherizeResult& r) { return set_centers(r.spheres); },
+          "Sphere centres, shape (n, 3), m, world frame (a copy of the float storage).")
+      .def_property_readonly("radius", [](const SpherizeResult& r) { return r.spheres.radius(); })
+      .def("__len__", [](const SpherizeResult& r) { return r.spheres.size(); })
+      .def_property_readonly("safe", [](const SpherizeResult& r) { return r.certificate.safe; })
+      .def_property_readonly(
+          "guaranteed_clearance",
+          [](const SpherizeResult& r) { return r.certificate.guaranteed_clearance; },
+          "Proven clearance (m) of any robot sphere of radius >= r that touches no sphere.")
+      .def_property_readonly(
+          "certificate",
+          [](const SpherizeResult& r) { return to_python(certificate_to_json(r.certificate)); },
+          "The certificate as certificate.json writes it, a dict.")
+      .def("__repr__", [](const SpherizeResult& r) {
+        return "<sphereguard.SpherizeResult " + std::to_string(r.spheres.size()) + " spheres, " +
+               (r.certificate.safe ? "safe" : "UNSAFE") + ">";
+      });
+
+  m.def(
+      "spherize",
+      [](const Scene* scene, std::optional<double> env_radius, std::optional<double> robot_radius,
+         std::optional<double> safety, std::optional<std::string> layout, double spacing,
+         bool allow_unsafe) {
+        const Scene fallback = scene ? Scene{} : default_scene();
+        const Scene& s = scene ? *scene : fallback;
+        SpherizeOptions options = spherize_options(s.env);
+        if (env_radius) options.env_radius = *env_radius;
+        if (robot_radius) options.robot_radius = *robot_radius;
+        if (safety) options.safety = *safety;
+        if (layout) options.layout = parse_layout(layout->c_str());
+        options.spacing = spacing;
+        SpherizeResult result;
+        {
+          py::gil_scoped_release release;
+          result = spherize(s.structure, options);
+        }
+        if (!result.certificate.safe && !allow_unsafe) {
+          throw InputError("spherize: the set's guaranteed clearance " +
+                           std::to_string(result.certificate.guaranteed_clearance) +
+                           " m is below the requested safety " + std::to_string(options.safety) +
+                           " m; pass allow_unsafe=True to keep it (marked unsafe)");
+        }
+        return result;
+      },
+      py::arg("scene") = nullptr, py::kw_only(), py::arg("env_radius") = py::none(),
+      py::arg("robot_radius") = py::none(), py::arg("safety") = py::none(),
+      py::arg("layout") = py::none(), py::arg("spacing") = 0.0, py::arg("allow_unsafe") = false,
+      "Covers the scene's structure (default: the built-in bridge) with environment spheres. "
+      "R, r, Ds and the layout ('hex' or 'square') default to the scene's; a non-zero "
+      "spacing (m) fixes the face spacing; 0 fits each face to the rule. ValueError when the "
+      "certificate is unsafe (measured on the set made), unless allow_unsafe=True.");
+}
+
+}  // namespace sphereguard::python

@@ -1,0 +1,36 @@
+#pragma once
+// Shared pieces of the Python module: NumPy array conversions and the per-module bind functions.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "sphereguard/query/query_types.hpp"
+
+namespace sphereguard::python {
+
+namespace py = pybind11;
+
+/// A C-contiguous float64 view of any array-like (lists, float32 arrays are converted).
+using Doubles = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+/// ValueError "<what>: expected <expected>, got shape (a, b, ...)".
+[[noreturn]] void throw_shape(const std::string& what, const std::string& expected,
+                              const py::array& got);
+
+/// Query bodies from centres of shape (..., 3) (m, world frame) and radii: a number for all, or an
+/// array of the centres' leading shape, or of its last leading dimension (the same radii for every
+/// configuration of a batch). Radius 0 is a point.
+std::vector<QuerySphere> query_bodies(const Doubles& centers, const py::object& radii);
+
+/// Centres (n, 3) as a new float64 array from float SoA storage.
+py::array_t<double> centers_array(std::span<const float> x, std::span<const float> y,
+                                  std::span<const float> z);
+
+void bind_spherize(py::module_& m);
+void bind_index(py::module_& m);
+void bind_robot(py::module_& m);
+
+}  // namespace sphereguard::python

@@ -1,0 +1,217 @@
+"""Tests of the `sphereguard` Python module against brute force (NumPy) and the C++ library's rules.
+
+Run by ctest (tests/CMakeLists.txt) with Debian's /usr/bin/python3 and PYTHONPATH=<build>/python.
+"""
+import math
+import unittest
+
+import numpy as np
+
+import sphereguard as sg
+
+R = 0.02  # the paper's environment radius (m)
+
+
+def brute_clearance(centers, radii, env, radius):
+    """Clearance of each body to its nearest environment sphere: min_j |c - e_j| - r - R."""
+    d = np.linalg.norm(centers[:, None, :] - env[None, :, :], axis=2)
+    nearest = d.argmin(axis=1)
+    return d[np.arange(len(centers)), nearest] - radii - radius, nearest
+
+
+def box_signed_distance(box, points):
+    """Exact signed distance from points (n, 3) to a scene.json box (negative inside)."""
+    rotation = np.array(box["rotation"])
+    p = (points - np.array(box["center"])) @ rotation  # rows: rotation^T (p - c)
+    q = np.abs(p) - np.array(box["half_extents"])
+    outside = np.linalg.norm(np.maximum(q, 0.0), axis=1)
+    return outside + np.minimum(q.max(axis=1), 0.0)
+
+
+class SpacingTest(unittest.TestCase):
+    def test_paper_numbers(self):
+        rule = sg.spacing(0.02, 0.044, 0.006)
+        self.assertAlmostEqual(rule["line_spacing"], 0.0799, places=4)
+        self.assertAlmostEqual(rule["square_spacing"], 0.0565, places=4)
+        self.assertAlmostEqual(rule["hex_spacing"], 0.0692, places=4)
+        self.assertAlmostEqual(rule["s"], math.sqrt(0.064**2 - 0.05**2), places=12)
+
+    def test_bad_values_raise_value_error(self):
+        with self.assertRaisesRegex(ValueError, "must be larger than the safety distance"):
+            sg.spacing(0.02, 0.044, 0.03)
+        with self.assertRaises(sg.InputError):
+            sg.spacing(float("nan"), 0.044, 0.006)
+
+
+class SpherizeTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.result = sg.spherize()
+
+    def test_default_bridge_is_safe(self):
+        r = self.result
+        self.assertTrue(r.safe)
+        self.assertEqual(r.radius, R)
+        self.assertEqual(r.centers.shape, (len(r), 3))
+        self.assertGreaterEqual(r.guaranteed_clearance, 0.006)
+        cert = r.certificate
+        self.assertEqual(cert["sphere_count"], len(r))
+        self.assertTrue(cert["safe"])
+        self.assertEqual(cert["guaranteed_clearance"], r.guaranteed_clearance)
+        # every centre lies on the surface of some box of the structure (float storage rounding)
+        boxes = sg.Scene.default().structure["boxes"]
+        self.assertEqual(len(boxes), 7)
+        sd = np.stack([box_signed_distance(b, r.centers) for b in boxes])
+        self.assertLess(np.abs(sd).min(axis=0).max(), 1e-5)
+        self.assertGreater(sd.min(axis=0).min(), -1e-5)  # none inside a box
+
+    def test_square_layout_needs_more_spheres(self):
+        square = sg.spherize(layout="square")
+        self.assertTrue(square.safe)
+        self.assertGreater(len(square), len(self.result))
+
+    def test_unsafe_set_is_refused_unless_allowed(self):
+        # The paper's square grid at its line spacing d = 0.08 m: the flaw of docs/safety.md.
+        with self.assertRaisesRegex(ValueError, "below the requested safety"):
+            sg.spherize(layout="square", spacing=0.08)
+        flawed = sg.spherize(layout="square", spacing=0.08, allow_unsafe=True)
+        self.assertFalse(flawed.safe)
+        self.assertLess(flawed.guaranteed_clearance, 0.006)
+        self.assertFalse(flawed.certificate["safe"])
+        with self.assertRaisesRegex(ValueError, "must be larger than the safety distance"):
+            sg.spherize(safety=0.05)  # Ds above R: no spacing can prove it
+        scene = sg.Scene.default()
+        self.assertEqual(scene.env_radius, R)
+        self.assertIn("boxes", scene.structure)
+
+    def test_scene_errors_name_the_source(self):
+        with self.assertRaisesRegex(ValueError, "my.yaml"):
+            sg.Scene.parse("env_spheres: {radius: -1}\n", "my.yaml")
+        with self.assertRaisesRegex(ValueError, "no_such_scene.yaml"):
+            sg.Scene.load("no_such_scene.yaml")
+
+
+class IndexTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rng = np.random.default_rng(4)
+        cls.env = rng.uniform(-1.0, 1.0, size=(3000, 3))
+        cls.index = sg.SphereIndex(cls.env, R)
+        cls.rng = rng
+
+    def test_index_holds_the_same_centres(self):
+        self.assertEqual(len(self.index), len(self.env))
+        got = np.sort(self.index.centers.view("f8,f8,f8"), axis=0)
+        want = np.sort(self.env.astype(np.float32).astype(np.float64).view("f8,f8,f8"), axis=0)
+        np.testing.assert_array_equal(got, want)
+
+    def test_distance_matches_brute_force(self):
+        centers = self.rng.uniform(-1.3, 1.3, size=(200, 3))
+        radii = self.rng.uniform(0.0, 0.2, size=200)
+        got = self.index.distance(centers, radii, cutoff=10.0)
+        want, _ = brute_clearance(centers, radii, self.index.centers, R)
+        np.testing.assert_allclose(got.clearance, want, atol=1e-6)
+        # witnesses are rows of index.centers at the nearest distance
+        d_w = np.linalg.norm(centers - self.index.centers[got.witness], axis=1) - radii - R
+        np.testing.assert_allclose(d_w, want, atol=1e-6)
+        self.assertFalse(got.beyond_cutoff.any())
+        self.assertAlmostEqual(got.min_clearance, want.min(), delta=1e-6)
+        self.assertEqual(got.min_body, int(np.argmin(got.clearance)))
+
+    def test_cutoff_reports_at_least_the_cutoff(self):
+        far = np.array([[10.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+        got = self.index.distance(far, 0.05, cutoff=1.0)
+        self.assertTrue(got.beyond_cutoff[0])
+        self.assertEqual(got.clearance[0], 1.0)
+        self.assertEqual(got.witness[0], -1)
+        self.assertFalse(got.beyond_cutoff[1])
+
+    def test_collide_matches_brute_force(self):
+        for _ in range(50):
+            centers = self.rng.uniform(-1.2, 1.2, size=(5, 3))
+            radii = np.full(5, 0.03)
+            want, _ = brute_clearance(centers, radii, self.index.centers, R)
+            if abs(want.min()) < 1e-5:
+                continue  # too close to contact to call
+            self.assertEqual(self.index.collide(centers, radii), bool(want.min() < 0))
+
+    def test_batches_match_single_queries(self):
+        configs = self.rng.uniform(-1.2, 1.2, size=(64, 7, 3))
+        radii = np.array([0.2, 0.18, 0.1, 0.044, 0.11, 0.0, 0.0])
+        hits = self.index.collide_batch(configs, radii, threads=2)
+        batch = self.index.distance_batch(configs, radii, threads=2)
+        self.assertEqual(hits.shape, (64,))
+        self.assertEqual(batch.clearance.shape, (64, 7))
+        for c in range(64):
+            self.assertEqual(hits[c], self.index.collide(configs[c], radii))
+            one = self.index.distance(configs[c], radii)
+            np.testing.assert_array_equal(batch.clearance[c], one.clearance)
+            self.assertEqual(batch.min_body[c], one.min_body)
+            self.assertEqual(batch.min_clearance[c], one.min_clearance)
+
+    def test_surface_distance_and_gradient(self):
+        points = self.rng.uniform(-1.2, 1.2, size=(100, 3))
+        got = self.index.surface_distance(points, cutoff=10.0)
+        want, nearest = brute_clearance(points, np.zeros(100), self.index.centers, R)
+        np.testing.assert_allclose(got.distance, want, atol=1e-6)
+        direction = points - self.index.centers[nearest]
+        direction /= np.linalg.norm(direction, axis=1)[:, None]
+        np.testing.assert_allclose(got.gradient, direction, atol=1e-5)
+
+    def test_bad_input_raises(self):
+        with self.assertRaisesRegex(ValueError, r"centers: expected .*\(n, 3\).*got shape \(4, 2\)"):
+            self.index.distance(np.zeros((4, 2)))
+        with self.assertRaisesRegex(ValueError, "radii"):
+            self.index.distance(np.zeros((4, 3)), np.zeros(3))
+        with self.assertRaises(ValueError):
+            self.index.collide(np.array([[float("nan"), 0.0, 0.0]]))
+        with self.assertRaises(ValueError):
+            sg.SphereIndex(np.zeros((3, 3)), -1.0)
+
+    def test_empty_set_and_no_bodies(self):
+        empty = sg.SphereIndex(np.zeros((0, 3)), R)
+        got = empty.distance(np.zeros((2, 3)), 0.1)
+        self.assertTrue(got.beyond_cutoff.all())
+        self.assertFalse(empty.collide(np.zeros((2, 3)), 0.1))
+        none = self.index.distance(np.zeros((0, 3)))
+        self.assertEqual(none.min_body, -1)
+
+
+class RobotTest(unittest.TestCase):
+    def test_denso_spheres_against_the_bridge(self):
+        robot = sg.Robot()
+        self.assertEqual(robot.dof, 6)
+        self.assertEqual(robot.sphere_model, "paper")
+        np.testing.assert_allclose(robot.sphere_radii, [0.20, 0.18, 0.10, 0.044, 0.11])
+        limits = robot.joint_limits
+        self.assertEqual(limits.shape, (6, 2))
+        self.assertTrue((limits[:, 0] < limits[:, 1]).all())
+        q = np.zeros(6)
+        centers = robot.sphere_centers(q)
+        self.assertEqual(centers.shape, (5, 3))
+        # The flange (link 6) and the nozzle sphere move together with the tool frame.
+        poses = robot.link_poses(q)
+        self.assertEqual(len(poses), 7)
+        np.testing.assert_allclose(poses[0][:3, 3], [0.0, 0.0, -0.30], atol=1e-12)
+        tip = robot.tool_pose(q)
+        self.assertLess(np.linalg.norm(tip[:3, 3] - centers[3]), 0.044)  # tip inside the nozzle
+
+    def test_batch_centres_feed_the_batch_queries(self):
+        robot = sg.Robot()
+        rng = np.random.default_rng(9)
+        lo, hi = robot.joint_limits.T
+        qs = rng.uniform(lo, hi, size=(32, 6))
+        batch = robot.sphere_centers_batch(qs)
+        self.assertEqual(batch.shape, (32, 5, 3))
+        for c in range(0, 32, 7):
+            np.testing.assert_array_equal(batch[c], robot.sphere_centers(qs[c]))
+        index = sg.SphereIndex(sg.spherize())
+        hits = index.collide_batch(batch, robot.sphere_radii)
+        for c in range(32):
+            self.assertEqual(hits[c], index.collide(batch[c], robot.sphere_radii))
+        with self.assertRaisesRegex(ValueError, r"q: expected an array of shape \(6,\)"):
+            robot.sphere_centers(np.zeros(5))
+
+
+if __name__ == "__main__":
+    unittest.main()
