@@ -92,3 +92,10 @@ if(TARGET sphereguard_python)
   set_tests_properties(python_module PROPERTIES TIMEOUT 300
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
 endif()
+# One clang-format for the whole tree: the tracked C++ files must be formatted with it.
+find_program(SPHEREGUARD_CLANG_FORMAT clang-format)
+if(SPHEREGUARD_CLANG_FORMAT AND NOT SPHEREGUARD_SANITIZE AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
+  add_test(NAME clang_format
+           COMMAND sh -c "git ls-files -z '*.cpp' '*.hpp' | xargs -0 '${SPHEREGUARD_CLANG_FORMAT}' --dry-run --Werror"
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()

@@ -2,8 +2,8 @@
 // A light version of the virtual-surface mesh for the report's view. Every vertex of the virtual
 // surface lies on one environment sphere (the nearest), so vertices are clustered per sphere by
 // direction (cube-map cells on that sphere), never across spheres or across a thin shell.
-#include "sphereguard/spheres/sphere_index.hpp"
 #include "sphereguard/geometry/triangle_mesh.hpp"
+#include "sphereguard/spheres/sphere_index.hpp"
 
 namespace sphereguard::internal {
 

@@ -1,6 +1,6 @@
 #pragma once
-// Spheres for a structure with scanned clouds: the CAD (boxes, meshes) spherized for the scan's offset, plus
-// the clouds' points off the CAD (docs/safety.md section 8).
+// Spheres for a structure with scanned clouds: the CAD (boxes, meshes) spherized for the scan's
+// offset, plus the clouds' points off the CAD (docs/safety.md section 8).
 #include "sphereguard/spherize/spherize.hpp"
 
 namespace sphereguard::internal {

@@ -111,9 +111,9 @@ TEST(MeshFile, KeepsTinyTrianglesAndPoints) {
   // A 0.1 mm x 0.2 mm triangle (area 1e-8 m^2): assimp's FindDegenerates would drop it (its area
   // check removes triangles under 1e-6), leaving a hole in the surface. A point and a line are
   // not surface and are dropped.
-  const TriangleMesh mesh = parse_mesh(
-      "v 0 0 0\nv 0.0001 0 0\nv 0 0.0002 0\nv 1 1 1\nf 1 2 3\nf 4\nf 1 4\n", MeshFileFormat::kObj,
-      "tiny.obj");
+  const TriangleMesh mesh =
+      parse_mesh("v 0 0 0\nv 0.0001 0 0\nv 0 0.0002 0\nv 1 1 1\nf 1 2 3\nf 4\nf 1 4\n",
+                 MeshFileFormat::kObj, "tiny.obj");
   ASSERT_EQ(mesh.triangles.size(), 1u);
   EXPECT_NEAR(mesh_area(mesh), 1e-8, 1e-14);
   // The same in a PLY with a face of no indices is refused (assimp would abort on it).

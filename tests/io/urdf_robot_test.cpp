@@ -141,10 +141,9 @@ TEST(UrdfDenso, MeshLinksGetSpheresThatCoverThePrimitiveSolids) {
   // scenes/denso_vm6083_meshes.urdf: the same solids as STL meshes (cylinders as prisms around
   // them), relative paths. Spheres generated on the meshes must cover the primitives' samples.
   RobotConfig meshes, primitives;
-  use_urdf_robot(meshes, load_urdf_robot(kScenes + "denso_vm6083_meshes.urdf", "base_link",
-                                         "flange"));
-  use_urdf_robot(primitives,
-                 load_urdf_robot(kScenes + "denso_vm6083.urdf", "base_link", "flange"));
+  use_urdf_robot(meshes,
+                 load_urdf_robot(kScenes + "denso_vm6083_meshes.urdf", "base_link", "flange"));
+  use_urdf_robot(primitives, load_urdf_robot(kScenes + "denso_vm6083.urdf", "base_link", "flange"));
   ASSERT_EQ(meshes.geometry.size(), primitives.geometry.size());
   set_robot_spheres(meshes, "generate");
   for (const LinkGeometry& g : meshes.geometry) {

@@ -7,8 +7,8 @@
 #include <functional>
 
 #include "sphereguard/core/types.hpp"
-#include "sphereguard/spheres/sphere_set.hpp"
 #include "sphereguard/geometry/triangle_mesh.hpp"
+#include "sphereguard/spheres/sphere_set.hpp"
 
 namespace sphereguard {
 
