@@ -32,5 +32,6 @@ py::array_t<double> centers_array(std::span<const float> x, std::span<const floa
 void bind_spherize(py::module_& m);
 void bind_index(py::module_& m);
 void bind_robot(py::module_& m);
+void bind_job(py::module_& m);
 
 }  // namespace sphereguard::python

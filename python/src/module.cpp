@@ -1,4 +1,4 @@
-// The `sphereguard` Python module: spacing rule, spherize, sphere index queries, robot spheres.
+// The `sphereguard` Python module: spacing rule, spherize, index queries, robot spheres, the job.
 #include <pybind11/pybind11.h>
 
 #include "bindings.hpp"
@@ -18,4 +18,5 @@ PYBIND11_MODULE(sphereguard, m) {
   sgp::bind_spherize(m);
   sgp::bind_index(m);
   sgp::bind_robot(m);
+  sgp::bind_job(m);
 }

@@ -3,6 +3,7 @@
 Run by ctest (tests/CMakeLists.txt) with Debian's /usr/bin/python3 and PYTHONPATH=<build>/python.
 """
 import math
+import os
 import unittest
 
 import numpy as np
@@ -10,6 +11,7 @@ import numpy as np
 import sphereguard as sg
 
 R = 0.02  # the paper's environment radius (m)
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 def brute_clearance(centers, radii, env, radius):
@@ -212,6 +214,59 @@ class RobotTest(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, r"q: expected an array of shape \(6,\)"):
             robot.sphere_centers(np.zeros(5))
 
+
+class BridgeJobTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.job = sg.run_bridge()
+
+    def test_default_bridge_is_safe_and_distances_match_the_index(self):
+        run = self.job
+        self.assertTrue(run.safe)
+        self.assertTrue(run.verdict.startswith("SAFE"))
+        self.assertEqual(run.summary["waypoints"], 88)
+        self.assertTrue(run.solved.all())
+        self.assertEqual(run.trajectory.shape, (88, 6))
+        self.assertEqual(run.distances.shape, (88, 7))
+        self.assertTrue(run.segments_certified.all())
+        self.assertEqual(run.failures, [""] * 88)
+        # d1..d5 recomputed here from the poses: the robot's spheres against a fresh index.
+        robot, index = sg.Robot(), sg.SphereIndex(sg.spherize())
+        for w in range(0, 88, 5):
+            d = index.distance(robot.sphere_centers(run.trajectory[w]), robot.sphere_radii)
+            np.testing.assert_allclose(run.distances[w, :5], d.clearance, atol=1e-9)
+        self.assertGreaterEqual(np.nanmin(run.distances[:, :5]), 0.0)
+
+    def test_outputs_are_written(self):
+        import tempfile
+
+        with tempfile.TemporaryDirectory() as out:
+            self.job.write(out)
+            for name in ["trajectory.csv", "distances.csv", "summary.json", "certificate.json"]:
+                self.assertTrue(os.path.getsize(os.path.join(out, name)) > 0, name)
+
+    def test_failed_waypoints_are_nan_and_named(self):
+        # The arm's base 1.5 m lower: the upper waypoints are out of reach and must fail.
+        with open(os.path.join(ROOT, "scenes", "bridge.yaml")) as f:
+            text = f.read()
+        self.assertIn("base_position: [0.0, 0.0, -0.30]", text)
+        scene = sg.Scene.parse(text.replace("base_position: [0.0, 0.0, -0.30]",
+                                            "base_position: [0.0, 0.0, -1.80]"), "low_base.yaml")
+        run = sg.run_bridge(scene)
+        self.assertFalse(run.safe)
+        self.assertTrue(run.verdict.startswith("UNSAFE"))
+        failed = ~run.solved
+        self.assertTrue(failed.any())
+        self.assertTrue(np.isnan(run.trajectory[failed]).all())
+        self.assertTrue(np.isnan(run.distances[failed]).all())
+        self.assertFalse(np.isnan(run.trajectory[run.solved]).any())
+        self.assertTrue(all(run.failures[w] for w in np.flatnonzero(failed)))
+        self.assertFalse(run.segments_certified[failed[:-1] | failed[1:]].any())
+
+    def test_scene_without_task_is_refused(self):
+        plate = "structure:\n  plates:\n    - {name: p, center: [0, 0, 1], size: [1, 1], thickness: 0.1}\n"
+        with self.assertRaisesRegex(ValueError, "task"):
+            sg.run_bridge(sg.Scene.parse(plate, "no_task.yaml"))
 
 if __name__ == "__main__":
     unittest.main()

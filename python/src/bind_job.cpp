@@ -1,0 +1,116 @@
+// Python: the bridge job (spherize, track the cleaning path, verdict) and its outputs.
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <cmath>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
+#include "bindings.hpp"
+#include "sphereguard/job/bridge_job.hpp"
+
+namespace sphereguard::python {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Rows per waypoint; a failed waypoint's row is NaN (its last iterate is no pose to use).
+template <class Row>
+py::array_t<double> waypoint_rows(const BridgeRun& run, std::size_t width, Row row) {
+  const auto& waypoints = run.track.waypoints;
+  py::array_t<double> out(
+      {static_cast<py::ssize_t>(waypoints.size()), static_cast<py::ssize_t>(width)});
+  double* o = out.mutable_data();
+  for (std::size_t w = 0; w < waypoints.size(); ++w) {
+    for (std::size_t k = 0; k < width; ++k) {
+      o[w * width + k] = waypoints[w].solved ? row(waypoints[w], k) : kNaN;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+void bind_job(py::module_& m) {
+  py::class_<BridgeRun>(m, "BridgeRun", "The result of run_bridge(): poses, distances, verdict.")
+      .def_property_readonly("verdict", &bridge_verdict, "'SAFE: ...' or 'UNSAFE: ...'")
+      .def_property_readonly(
+          "safe", [](const BridgeRun& run) { return run.track.collision_free; },
+          "every waypoint solved and verified, every segment certified")
+      .def_property_readonly(
+          "summary",
+          [](const BridgeRun& run) {
+            return py::module_::import("json").attr("loads")(bridge_summary(run).dump());
+          },
+          "summary.json as a dict")
+      .def_property_readonly(
+          "trajectory",
+          [](const BridgeRun& run) {
+            const std::size_t dof = static_cast<std::size_t>(run.scene.robot.model.num_joints());
+            return waypoint_rows(run, dof,
+                                 [](const WaypointResult& w, std::size_t k) { return w.q[k]; });
+          },
+          "(waypoints, dof) joint angles (rad); NaN rows for failed waypoints")
+      .def_property_readonly(
+          "distances",
+          [](const BridgeRun& run) {
+            const std::size_t width = run.spheres.spheres.size() + 2;
+            return waypoint_rows(run, width, [](const WaypointResult& w, std::size_t k) {
+              return k < w.distances.size() ? w.distances[k] : kNaN;
+            });
+          },
+          "(waypoints, k + 2) distances d1..dk (robot spheres), flange, nozzle tip (m); NaN rows "
+          "for failed waypoints")
+      .def_property_readonly(
+          "solved",
+          [](const BridgeRun& run) {
+            py::array_t<bool> out(static_cast<py::ssize_t>(run.track.waypoints.size()));
+            for (std::size_t w = 0; w < run.track.waypoints.size(); ++w)
+              out.mutable_data()[w] = run.track.waypoints[w].solved;
+            return out;
+          })
+      .def_property_readonly(
+          "failures",
+          [](const BridgeRun& run) {
+            std::vector<std::string> out;
+            for (const auto& w : run.track.waypoints) out.push_back(w.failure);
+            return out;
+          },
+          "per waypoint: empty when solved, else why it failed")
+      .def_property_readonly(
+          "segments_certified",
+          [](const BridgeRun& run) {
+            py::array_t<bool> out(static_cast<py::ssize_t>(run.track.segments.size()));
+            for (std::size_t s = 0; s < run.track.segments.size(); ++s)
+              out.mutable_data()[s] = run.track.segments[s].certified;
+            return out;
+          },
+          "per segment between waypoints w and w + 1: the motion bound holds on all of it")
+      .def(
+          "write",
+          [](const BridgeRun& run, const std::filesystem::path& dir) {
+            py::gil_scoped_release release;
+            write_bridge_outputs(run, dir);
+          },
+          py::arg("dir"),
+          "Writes trajectory.csv, distances.csv, summary.json, env_spheres.csv, certificate.json "
+          "and scene.json into dir, each atomically (docs/formats.md).");
+
+  m.def(
+      "run_bridge",
+      [](const Scene* scene, const std::string& robot_spheres) {
+        const Scene fallback = scene ? Scene{} : default_scene();
+        BridgeJobOptions options;
+        options.robot_spheres = robot_spheres;
+        py::gil_scoped_release release;
+        return run_bridge_job(scene ? *scene : fallback, options);
+      },
+      py::arg("scene") = nullptr, py::kw_only(), py::arg("robot_spheres") = "",
+      "The main job on a scene with a task (default: the built-in bridge): spherize, solve and "
+      "verify every waypoint, certify the motion between them. robot_spheres: 'paper', "
+      "'covering' or '' (the scene's). ValueError for a scene without a task or an unsafe set.");
+}
+
+}  // namespace sphereguard::python
