@@ -28,7 +28,9 @@ std::vector<QuerySphere> query_bodies(const Doubles& centers, const py::object& 
   }
   const Doubles r = Doubles::ensure(radii);
   if (!r) throw py::type_error("radii: expected a number or an array of numbers");
-  if (static_cast<std::size_t>(r.size()) == n && r.ndim() == centers.ndim() - 1) {
+  if (r.ndim() == 0) {  // a NumPy scalar
+    for (QuerySphere& body : bodies) body.radius = r.data()[0];
+  } else if (static_cast<std::size_t>(r.size()) == n && r.ndim() == centers.ndim() - 1) {
     for (std::size_t i = 0; i < n; ++i) bodies[i].radius = r.data()[i];
   } else if (r.ndim() == 1 && static_cast<std::size_t>(r.size()) == per_config) {
     for (std::size_t i = 0; i < n; ++i) bodies[i].radius = r.data()[i % per_config];

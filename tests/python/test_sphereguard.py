@@ -170,6 +170,18 @@ class IndexTest(unittest.TestCase):
         with self.assertRaises(ValueError):
             sg.SphereIndex(np.zeros((3, 3)), -1.0)
 
+    def test_array_likes_are_accepted(self):
+        centers = self.rng.uniform(-1.0, 1.0, size=(6, 3))
+        want = self.index.distance(centers, 0.05).clearance
+        for same in [centers.tolist(), np.asfortranarray(centers),
+                     np.repeat(centers, 2, axis=0)[::2]]:
+            np.testing.assert_array_equal(self.index.distance(same, 0.05).clearance, want)
+        # a float32 NumPy scalar radius is a number (0.05 in float32)
+        np.testing.assert_allclose(self.index.distance(centers, np.float32(0.05)).clearance, want,
+                                   atol=1e-8)
+        with self.assertRaisesRegex(TypeError, "radii"):
+            self.index.distance(centers, "abc")
+
     def test_empty_set_and_no_bodies(self):
         empty = sg.SphereIndex(np.zeros((0, 3)), R)
         got = empty.distance(np.zeros((2, 3)), 0.1)
