@@ -11,6 +11,7 @@
 #include "sphereguard/io/scene_file.hpp"
 #include "sphereguard/io/scene_json.hpp"
 #include "sphereguard/spherize/spherize.hpp"
+#include "sphereguard/surface/virtual_surface.hpp"
 
 namespace sphereguard::python {
 
@@ -82,6 +83,33 @@ void bind_spherize(py::module_& m) {
         return "<sphereguard.SpherizeResult " + std::to_string(r.spheres.size()) + " spheres, " +
                (r.certificate.safe ? "safe" : "UNSAFE") + ">";
       });
+
+  m.def(
+      "virtual_surface",
+      [](const SpherizeResult& result, double resolution) {
+        VirtualSurfaceOptions options;
+        options.resolution = resolution;
+        TriangleMesh mesh;
+        {
+          py::gil_scoped_release release;
+          mesh = virtual_surface_mesh(result.spheres, options);
+        }
+        py::array_t<double> vertices(
+            {static_cast<py::ssize_t>(mesh.vertices.size()), py::ssize_t{3}});
+        py::array_t<std::uint32_t> triangles(
+            {static_cast<py::ssize_t>(mesh.triangles.size()), py::ssize_t{3}});
+        for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+          for (int k = 0; k < 3; ++k) vertices.mutable_data()[3 * v + k] = mesh.vertices[v][k];
+        }
+        for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+          for (int k = 0; k < 3; ++k) triangles.mutable_data()[3 * t + k] = mesh.triangles[t][k];
+        }
+        return py::make_tuple(vertices, triangles);
+      },
+      py::arg("spheres"), py::kw_only(), py::arg("resolution") = VirtualSurfaceOptions{}.resolution,
+      "The virtual surface (boundary of the union of the spheres) as (vertices (n, 3) m, "
+      "triangles (t, 3) indices, counter-clockwise from outside), as `sphereguard surface` "
+      "writes it. resolution: the sampling grid spacing (m), keep it below R.");
 
   m.def(
       "spherize",

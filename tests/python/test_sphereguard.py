@@ -86,6 +86,20 @@ class SpherizeTest(unittest.TestCase):
         self.assertEqual(scene.env_radius, R)
         self.assertIn("boxes", scene.structure)
 
+    def test_virtual_surface_lies_on_the_spheres(self):
+        vertices, triangles = sg.virtual_surface(self.result, resolution=0.008)
+        self.assertEqual(vertices.shape[1], 3)
+        self.assertEqual(triangles.shape[1], 3)
+        self.assertGreater(len(triangles), 10 * len(self.result))
+        self.assertLess(triangles.max(), len(vertices))
+        # f = min_j |x - e_j| - R is about zero at every vertex (within the grid's crease error)
+        index = sg.SphereIndex(self.result)
+        f = index.surface_distance(vertices).distance
+        self.assertLess(np.abs(f).max(), 0.008)
+        self.assertLess(np.median(np.abs(f)), 0.001)
+        with self.assertRaisesRegex(ValueError, "resolution"):
+            sg.virtual_surface(self.result, resolution=-1.0)
+
     def test_scene_errors_name_the_source(self):
         with self.assertRaisesRegex(ValueError, "my.yaml"):
             sg.Scene.parse("env_spheres: {radius: -1}\n", "my.yaml")
