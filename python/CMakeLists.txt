@@ -14,7 +14,8 @@ pybind11_add_module(sphereguard_python MODULE
   src/bind_spherize.cpp
   src/bind_index.cpp
   src/bind_robot.cpp
-  src/bind_job.cpp)
+  src/bind_job.cpp
+  src/bind_pose.cpp)
 target_link_libraries(sphereguard_python PRIVATE sphereguard sphereguard_flags)
 target_compile_definitions(sphereguard_python PRIVATE SPHEREGUARD_VERSION="${PROJECT_VERSION}")
 # The importable name is `sphereguard`; the file lands in <build>/python/.

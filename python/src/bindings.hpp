@@ -33,5 +33,6 @@ void bind_spherize(py::module_& m);
 void bind_index(py::module_& m);
 void bind_robot(py::module_& m);
 void bind_job(py::module_& m);
+void bind_pose(py::module_& m);
 
 }  // namespace sphereguard::python

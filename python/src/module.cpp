@@ -19,4 +19,5 @@ PYBIND11_MODULE(sphereguard, m) {
   sgp::bind_index(m);
   sgp::bind_robot(m);
   sgp::bind_job(m);
+  sgp::bind_pose(m);
 }

@@ -117,6 +117,18 @@ std::string distances_csv(const BridgeRun& run) {
 
 }  // namespace
 
+SpherizeResult certified_environment(const Scene& scene, const RobotSpheres& spheres) {
+  // The smallest robot sphere sets the environment spacing (DESIGN.md section 2).
+  EnvSpheresConfig env = scene.env;
+  env.robot_radius = spheres.min_radius();
+  SpherizeResult spherized = spherize(scene.structure, spherize_options(env));
+  if (!spherized.certificate.safe) {
+    throw InputError("environment spheres are not certified safe (guaranteed clearance " +
+                     std::to_string(spherized.certificate.guaranteed_clearance) + " m < Ds)");
+  }
+  return spherized;
+}
+
 BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
   if (!scene.has_task) {
     throw InputError(scene.source + ": the scene has no 'task' section (a path to clean)");
@@ -126,14 +138,9 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
   const std::string kind =
       options.robot_spheres.empty() ? scene.robot.sphere_model : options.robot_spheres;
   run.spheres = robot_spheres_for(scene.robot, kind);
-  // The smallest robot sphere sets the environment spacing (DESIGN.md section 2).
   run.scene.env.robot_radius = run.spheres.min_radius();
   auto start = std::chrono::steady_clock::now();
-  SpherizeResult spherized = spherize(scene.structure, spherize_options(run.scene.env));
-  if (!spherized.certificate.safe) {
-    throw InputError("environment spheres are not certified safe (guaranteed clearance " +
-                     std::to_string(spherized.certificate.guaranteed_clearance) + " m < Ds)");
-  }
+  SpherizeResult spherized = certified_environment(scene, run.spheres);
   run.certificate = spherized.certificate;
   run.scan_additions = std::move(spherized.scan_additions);
   run.environment = SphereIndex(std::move(spherized.spheres));

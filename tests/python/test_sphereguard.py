@@ -294,5 +294,57 @@ class BridgeJobTest(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, "task"):
             sg.run_bridge(sg.Scene.parse(plate, "no_task.yaml"))
 
+class PoseSolverTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.solver = sg.PoseSolver()
+        cls.robot = sg.Robot()
+        cls.job = sg.run_bridge()
+
+    def check_pose(self, q, target, normal):
+        """The checks recomputed here from forward kinematics and the index."""
+        X = self.robot.tool_pose(q)
+        tip, axis = X[:3, 3], X[:3, 2]
+        to_target = target - tip
+        aim = np.linalg.norm(to_target - np.dot(to_target, axis) * axis)
+        self.assertLess(aim, 0.002)
+        self.assertLess(abs(np.linalg.norm(to_target) - 0.10), 0.005)
+        self.assertLess(math.degrees(math.acos(np.clip(np.dot(axis, -normal), -1, 1))), 45.0 + 1e-9)
+        lo, hi = self.robot.joint_limits.T
+        self.assertTrue(((q >= lo) & (q <= hi)).all())
+        self.assertFalse(self.solver.environment.collide(self.robot.sphere_centers(q),
+                                                         self.robot.sphere_radii))
+
+    def test_warm_and_cold_solves_pass_independent_checks(self):
+        for w in range(5, 88, 10):
+            # a target 0.10 m ahead of the job's nozzle, its normal 20 deg off the nozzle axis
+            X = self.robot.tool_pose(self.job.trajectory[w])
+            tip, axis, side = X[:3, 3], X[:3, 2], X[:3, 0]
+            target = tip + 0.10 * axis
+            normal = -math.cos(0.35) * axis + math.sin(0.35) * side
+            warm = self.solver.solve(target, normal, self.job.trajectory[w - 1])
+            self.assertTrue(warm.success, warm.failure)
+            self.assertEqual(warm.failure, "")
+            self.check_pose(warm.q, target, normal)
+            cold = self.solver.solve_cold(target, normal, attempts=24)
+            self.assertTrue(cold.success, cold.failure)
+            self.check_pose(cold.q, target, normal)
+            self.assertTrue(self.solver.verify(cold.q, target, normal).success)
+
+    def test_failures_are_reported(self):
+        far = self.solver.solve_cold(np.array([10.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0]),
+                                     attempts=2)
+        self.assertFalse(far.success)
+        self.assertNotEqual(far.failure, "")
+        X = self.robot.tool_pose(self.job.trajectory[0])
+        target = X[:3, 3] + 0.10 * X[:3, 2]
+        bad = self.solver.verify(np.zeros(6), target, -X[:3, 2])
+        self.assertFalse(bad.success)
+        self.assertFalse(bad.collision_free)
+        self.assertIn("collision", bad.failure)
+        with self.assertRaisesRegex(ValueError, "unit normal"):
+            self.solver.solve(target, np.array([0.0, 0.0, 2.0]))
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -34,6 +34,10 @@ struct BridgeRun {
   double solve_ms = 0.0;  ///< path solve, verification and segment certification
 };
 
+/// The scene's environment spheres, spaced for the smallest of the robot's `spheres` (the r of the
+/// spacing rule); InputError when their certificate is not safe.
+SpherizeResult certified_environment(const Scene& scene, const RobotSpheres& spheres);
+
 /// Runs the job; InputError for bad scenes (no task, unsafe sphere set, bad options).
 BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options);
 

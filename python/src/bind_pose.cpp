@@ -1,0 +1,146 @@
+// Python: nozzle pose solves and checks against a scene's certified environment.
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <optional>
+#include <random>
+
+#include "bindings.hpp"
+#include "sphereguard/core/error.hpp"
+#include "sphereguard/io/robot_sources.hpp"
+#include "sphereguard/io/scene_file.hpp"
+#include "sphereguard/job/bridge_job.hpp"
+#include "sphereguard/pose/pose_solver.hpp"
+
+namespace sphereguard::python {
+
+namespace {
+
+/// A scene's robot, its spheres and its certified environment, with the task's weights and
+/// tolerances: everything a pose solve reads. Not copyable (the problem refers to the members).
+struct PoseSolver {
+  RobotModel model;
+  RobotSpheres spheres;
+  SphereIndex environment;
+  TaskConfig task;
+  Eigen::VectorXd start;
+  std::unique_ptr<PoseProblem> problem;
+  PoseWorkspace ws;
+  std::mt19937 rng{1};
+
+  PoseSolver(const Scene* scene, const std::optional<std::string>& kind) {
+    const Scene fallback = scene ? Scene{} : default_scene();
+    const Scene& s = scene ? *scene : fallback;
+    model = s.robot.model;
+    spheres = robot_spheres_for(s.robot, kind.value_or(s.robot.sphere_model));
+    environment = SphereIndex(certified_environment(s, spheres).spheres);
+    task = s.task;
+    start = s.robot.start.size() == model.num_joints() ? s.robot.start
+                                                       : Eigen::VectorXd::Zero(model.num_joints());
+    problem = std::make_unique<PoseProblem>(
+        PoseProblem{model, spheres, environment, task.weights, task.tolerances, 1.0});
+    ws = make_pose_workspace(*problem);
+  }
+  PoseSolver(const PoseSolver&) = delete;
+  PoseSolver& operator=(const PoseSolver&) = delete;
+
+  PoseTarget target(const Vec3& t, const Vec3& n, std::optional<double> standoff,
+                    std::optional<double> cone) const {
+    if (!t.allFinite() || !n.allFinite() || std::abs(n.norm() - 1.0) > 1e-6) {
+      throw InputError("pose target: expected a finite point and a unit normal");
+    }
+    return {t, n, standoff.value_or(task.standoff), cone.value_or(task.cone)};
+  }
+};
+
+/// One solve or check: the joint angles and every verification check.
+struct PoseSolution {
+  Eigen::VectorXd q;  // rad; the solver's last iterate when not a success
+  bool success = false;
+  std::string failure;
+  PoseVerification verification;
+  int iterations = 0;
+};
+
+PoseSolution solution(const PoseResult& r) {
+  return {r.q, r.success, r.verification.failure, r.verification, r.iterations};
+}
+
+}  // namespace
+
+void bind_pose(py::module_& m) {
+  py::class_<PoseSolution>(m, "PoseSolution",
+                           "A pose solve or check: q and the checks of DESIGN.md section 4.")
+      .def_readonly("q", &PoseSolution::q, "joint angles (rad); not a usable pose unless success")
+      .def_readonly("success", &PoseSolution::success, "every check holds")
+      .def_readonly("failure", &PoseSolution::failure, "the first failed check, '' on success")
+      .def_readonly("iterations", &PoseSolution::iterations)
+      .def_property_readonly("aim_error",
+                             [](const PoseSolution& s) { return s.verification.aim_error; })
+      .def_property_readonly("standoff_error",
+                             [](const PoseSolution& s) { return s.verification.standoff_error; })
+      .def_property_readonly("cone_angle",
+                             [](const PoseSolution& s) { return s.verification.cone_angle; })
+      .def_property_readonly("joints_in_limits",
+                             [](const PoseSolution& s) { return s.verification.joints_in_limits; })
+      .def_property_readonly("collision_free",
+                             [](const PoseSolution& s) { return s.verification.collision_free; })
+      .def_property_readonly(
+          "min_clearance", [](const PoseSolution& s) { return s.verification.min_clearance; },
+          "smallest robot-sphere clearance (m), capped at 0.2");
+
+  py::class_<PoseSolver>(m, "PoseSolver",
+                         "Nozzle poses for targets on a scene's structure: Levenberg-Marquardt on "
+                         "the residuals f0..f5, then verification (docs/bridge.md).")
+      .def(py::init<const Scene*, const std::optional<std::string>&>(), py::arg("scene") = nullptr,
+           py::kw_only(), py::arg("sphere_model") = py::none(),
+           "Spherizes the scene (default: the built-in bridge) for its robot's spheres; "
+           "ValueError if the set is not certified safe. Stand-off, cone, weights and "
+           "tolerances come from the scene's task (defaults 0.10 m, 45 deg without one).")
+      .def_property_readonly(
+          "environment", [](const PoseSolver& s) -> const SphereIndex& { return s.environment; },
+          py::return_value_policy::reference_internal, "the certified environment's SphereIndex")
+      .def(
+          "solve",
+          [](PoseSolver& s, const Vec3& target, const Vec3& normal,
+             std::optional<Eigen::VectorXd> q_start, std::optional<double> standoff,
+             std::optional<double> cone) {
+            const PoseTarget t = s.target(target, normal, standoff, cone);
+            const Eigen::VectorXd q0 = q_start.value_or(s.start);
+            return solution(solve_pose(*s.problem, t, q0, PoseSolverOptions{}, s.ws));
+          },
+          py::arg("target"), py::arg("normal"), py::arg("q_start") = py::none(), py::kw_only(),
+          py::arg("standoff") = py::none(), py::arg("cone") = py::none(),
+          "Warm-started solve (q_start default: the scene's start pose) for the nozzle aimed at "
+          "`target` (m, W) against the outward unit `normal`.")
+      .def(
+          "solve_cold",
+          [](PoseSolver& s, const Vec3& target, const Vec3& normal, int attempts,
+             std::optional<double> standoff, std::optional<double> cone) {
+            const PoseTarget t = s.target(target, normal, standoff, cone);
+            return solution(
+                solve_pose_cold(*s.problem, t, PoseSolverOptions{}, attempts, s.rng, s.ws));
+          },
+          py::arg("target"), py::arg("normal"), py::kw_only(), py::arg("attempts") = 16,
+          py::arg("standoff") = py::none(), py::arg("cone") = py::none(),
+          "Solve without a warm start: the middle of the joint ranges, then random restarts "
+          "(reproducible per solver) until one verifies.")
+      .def(
+          "verify",
+          [](PoseSolver& s, const Eigen::VectorXd& q, const Vec3& target, const Vec3& normal,
+             std::optional<double> standoff, std::optional<double> cone) {
+            const PoseTarget t = s.target(target, normal, standoff, cone);
+            PoseSolution out;
+            out.q = q;
+            out.verification = verify_pose(*s.problem, t, q, s.ws);
+            out.success = out.verification.ok;
+            out.failure = out.verification.failure;
+            return out;
+          },
+          py::arg("q"), py::arg("target"), py::arg("normal"), py::kw_only(),
+          py::arg("standoff") = py::none(), py::arg("cone") = py::none(),
+          "Checks a given q against the target and the environment.");
+}
+
+}  // namespace sphereguard::python
