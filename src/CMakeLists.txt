@@ -29,6 +29,7 @@ add_library(sphereguard
   pose/pose_solver.cpp
   path/segment_check.cpp
   path/path_tracker.cpp
+  path/trajectory_check.cpp
   job/bridge_job.cpp
 )
 add_library(sphereguard::sphereguard ALIAS sphereguard)
@@ -81,6 +82,7 @@ target_link_libraries(sphereguard PRIVATE assimp::assimp)
 # point clouds (issue 6): PLY/PCD/XYZ readers, cloud spheres with their certificate, normals, CAD merge
 target_sources(sphereguard PRIVATE
   io/point_cloud_file.cpp
+  io/trajectory_file.cpp
   io/point_cloud_ply.cpp
   io/point_cloud_pcd.cpp
   io/point_cloud_xyz.cpp

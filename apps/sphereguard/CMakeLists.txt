@@ -1,4 +1,4 @@
-add_executable(sphereguard_cli main.cpp scene_options.cpp cmd_bridge.cpp cmd_spacing.cpp cmd_spherize.cpp
+add_executable(sphereguard_cli main.cpp scene_options.cpp cmd_bridge.cpp cmd_check.cpp cmd_spacing.cpp cmd_spherize.cpp
                cmd_surface.cpp)
 set_target_properties(sphereguard_cli PROPERTIES OUTPUT_NAME sphereguard
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

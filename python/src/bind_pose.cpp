@@ -6,11 +6,14 @@
 #include <optional>
 #include <random>
 
+#include <nlohmann/json.hpp>
+
 #include "bindings.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/io/scene_file.hpp"
 #include "sphereguard/job/bridge_job.hpp"
+#include "sphereguard/path/trajectory_check.hpp"
 #include "sphereguard/pose/pose_solver.hpp"
 
 namespace sphereguard::python {
@@ -140,7 +143,34 @@ void bind_pose(py::module_& m) {
           },
           py::arg("q"), py::arg("target"), py::arg("normal"), py::kw_only(),
           py::arg("standoff") = py::none(), py::arg("cone") = py::none(),
-          "Checks a given q against the target and the environment.");
+          "Checks a given q against the target and the environment.")
+      .def(
+          "check_trajectory",
+          [](PoseSolver& s, const Doubles& qs) {
+            const int dof = s.model.num_joints();
+            if (qs.ndim() != 2 || qs.shape(1) != dof) {
+              throw_shape("qs", "an array of shape (configs, " + std::to_string(dof) + ")", qs);
+            }
+            std::vector<std::optional<Eigen::VectorXd>> configurations;
+            for (py::ssize_t c = 0; c < qs.shape(0); ++c) {
+              const Eigen::Map<const Eigen::VectorXd> q(qs.data() + c * dof, dof);
+              if (q.array().isNaN().all()) {
+                configurations.emplace_back();  // a missing configuration
+              } else {
+                configurations.emplace_back(q);
+              }
+            }
+            TrajectoryCheck check;
+            {
+              py::gil_scoped_release release;
+              check = check_trajectory(*s.problem, configurations);
+            }
+            return py::module_::import("json").attr("loads")(
+                trajectory_check_json(check, s.spheres).dump());
+          },
+          py::arg("qs"),
+          "Checks a joint trajectory (configs, dof) (rad; an all-NaN row is a missing pose) as "
+          "`sphereguard check` does: a dict as its --json file, 'safe' and 'verdict' included.");
 }
 
 }  // namespace sphereguard::python

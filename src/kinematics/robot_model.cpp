@@ -49,6 +49,14 @@ double deg(double degrees) {
 
 }  // namespace
 
+bool joints_in_limits(const RobotModel& model, const Eigen::VectorXd& q) {
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const Joint& joint = model.joints[static_cast<std::size_t>(j)];
+    if (!(q[j] >= joint.min && q[j] <= joint.max)) return false;
+  }
+  return true;
+}
+
 Joint dh_joint(const DhJoint& dh, std::string name) {
   Joint joint;
   joint.name = std::move(name);

@@ -49,11 +49,7 @@ PoseVerification verify_pose(const PoseProblem& problem, const PoseTarget& targe
   v.standoff_error = std::abs(e.norm() - target.standoff);
   v.cone_angle = t.cone_angle;
   v.target_in_front = along > 0.0;
-  v.joints_in_limits = true;
-  for (int j = 0; j < problem.model.num_joints(); ++j) {
-    const Joint& joint = problem.model.joints[static_cast<std::size_t>(j)];
-    v.joints_in_limits = v.joints_in_limits && q[j] >= joint.min && q[j] <= joint.max;
-  }
+  v.joints_in_limits = joints_in_limits(problem.model, q);
   v.collision_free = !collide(problem.environment, ws.bodies);
   v.min_clearance = problem.obstacle_cutoff;  // clearances above it are reported as the cutoff
   for (const SphereClearance& c : t.clearances)

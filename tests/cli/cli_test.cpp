@@ -63,7 +63,8 @@ TEST(Cli, SpacingBadInputExits2) {
 }
 
 TEST(Cli, HelpExits0) {
-  for (const char* args : {"--help", "spacing --help", "spherize --help", "--version"}) {
+  for (const char* args :
+       {"--help", "spacing --help", "spherize --help", "check --help", "--version"}) {
     const CliRun r = run_cli(args);
     EXPECT_EQ(r.code, 0) << args << ":\n" << r.out;
     EXPECT_FALSE(r.out.empty()) << args;
@@ -210,6 +211,36 @@ TEST(Cli, SpherizeSceneFileErrorNamesTheLine) {
   ASSERT_EQ(ok.code, 0) << ok.out;
   const nlohmann::json j = nlohmann::json::parse(read(dir.path() / "out" / "scene.json"));
   EXPECT_EQ(j["structure"]["boxes"].size(), 1u);
+}
+
+}  // namespace
+
+namespace {
+
+// `sphereguard check` on the bridge job's own trajectory.csv: SAFE; with one row moved to the
+// zero pose (a collision): UNSAFE, exit 1, the JSON saying where.
+TEST(Cli, CheckRechecksTheBridgeTrajectory) {
+  TempDir out("check");
+  ASSERT_EQ(run_cli("bridge --quiet --out " + out.quoted()).code, 0);
+  const fs::path trajectory = out.path() / "trajectory.csv";
+  const CliRun safe = run_cli("check --trajectory '" + trajectory.string() + "'");
+  EXPECT_EQ(safe.code, 0) << safe.out;
+  EXPECT_NE(safe.out.find("SAFE: all 88 configurations"), std::string::npos) << safe.out;
+
+  std::istringstream lines(read(trajectory));
+  std::string text, line;
+  for (int n = 1; std::getline(lines, line); ++n) text += (n == 6 ? "5,0,0,0,0,0,0" : line) + "\n";
+  const fs::path bad = out.path() / "bad.csv", json = out.path() / "check.json";
+  std::ofstream(bad) << text;
+  const CliRun unsafe =
+      run_cli("check --trajectory '" + bad.string() + "' --json '" + json.string() + "'");
+  EXPECT_EQ(unsafe.code, 1) << unsafe.out;
+  EXPECT_NE(unsafe.out.find("FAILED configuration 5 (line 6): collision"), std::string::npos)
+      << unsafe.out;
+  const nlohmann::json report = nlohmann::json::parse(read(json));
+  EXPECT_FALSE(report["safe"].get<bool>());
+  EXPECT_EQ(report["min_clearance_at"]["configuration"].get<int>(), 5);
+  EXPECT_EQ(report["segments_certified"].get<int>(), 85);
 }
 
 }  // namespace

@@ -331,6 +331,21 @@ class PoseSolverTest(unittest.TestCase):
             self.check_pose(cold.q, target, normal)
             self.assertTrue(self.solver.verify(cold.q, target, normal).success)
 
+    def test_check_trajectory_as_the_command_line(self):
+        good = self.solver.check_trajectory(self.job.trajectory)
+        self.assertTrue(good["safe"], good["verdict"])
+        self.assertEqual(good["segments_certified"], 87)
+        self.assertAlmostEqual(good["min_clearance_m"], np.nanmin(self.job.distances[:, :5]),
+                               delta=1e-9)
+        qs = self.job.trajectory.copy()
+        qs[4] = 0.0     # the zero pose collides
+        qs[10] = np.nan  # a missing pose
+        bad = self.solver.check_trajectory(qs)
+        self.assertFalse(bad["safe"])
+        self.assertEqual(bad["collision_free"], 86)
+        self.assertFalse(bad["per_configuration"][10]["present"])
+        self.assertTrue(bad["verdict"].startswith("UNSAFE"))
+
     def test_failures_are_reported(self):
         far = self.solver.solve_cold(np.array([10.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0]),
                                      attempts=2)

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include "sphereguard/core/types.hpp"
@@ -51,6 +52,9 @@ struct RobotModel {
 
   int num_joints() const { return static_cast<int>(joints.size()); }
 };
+
+/// True when every q[j] (rad) lies within joint j's [min, max]; q has num_joints() entries.
+bool joints_in_limits(const RobotModel& model, const Eigen::VectorXd& q);
 
 /// The joint of a standard DH row: X_PJ = I, X_JL = Tz(d) Tx(a) Rx(alpha), same offset and limits.
 Joint dh_joint(const DhJoint& dh, std::string name = {});

@@ -1,0 +1,95 @@
+// `sphereguard check`: a given joint trajectory checked against the scene's certified environment.
+#include <cstdio>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "scene_options.hpp"
+#include "sphereguard/io/atomic_file.hpp"
+#include "sphereguard/io/robot_sources.hpp"
+#include "sphereguard/io/trajectory_file.hpp"
+#include "sphereguard/job/bridge_job.hpp"
+#include "sphereguard/path/trajectory_check.hpp"
+
+namespace sphereguard::cli {
+
+namespace {
+
+struct CheckArgs {
+  SceneOptions scene;
+  std::string trajectory;
+  std::string robot_spheres;
+  std::string json;
+};
+
+int run_check(const CheckArgs& args) {
+  const Scene scene = args.scene.resolve();
+  const RobotSpheres spheres = robot_spheres_for(
+      scene.robot, args.robot_spheres.empty() ? scene.robot.sphere_model : args.robot_spheres);
+  const JointTrajectory trajectory =
+      load_trajectory_csv(args.trajectory, scene.robot.model.num_joints());
+  const SpherizeResult environment = certified_environment(scene, spheres);
+  const SphereIndex index(environment.spheres);
+  const PoseProblem problem{scene.robot.model, spheres, index, {}, {}, 1.0};
+  const TrajectoryCheck check = check_trajectory(problem, trajectory.configurations);
+  const nlohmann::json report = trajectory_check_json(check, spheres);
+
+  std::printf("sphereguard check: %s on %s\n", args.trajectory.c_str(), scene.source.c_str());
+  std::printf("  %-22s %zu spheres, guaranteed clearance %.2f mm >= Ds %.2f mm\n", "environment",
+              index.spheres().size(), 1e3 * environment.certificate.guaranteed_clearance,
+              1e3 * environment.certificate.safety);
+  std::printf("  %-22s %zu (%s in the file)\n", "configurations", check.configurations.size(),
+              trajectory.degrees ? "degrees" : "radians");
+  std::printf("  %-22s %d collision-free, %d within the joint limits\n", "", check.collision_free,
+              check.in_limits);
+  std::printf("  %-22s %d / %zu certified\n", "segments", check.certified, check.segments.size());
+  if (!report["min_clearance_m"].is_null()) {
+    std::printf("  %-22s %.4f m (configuration %d, %s)\n", "min clearance",
+                report["min_clearance_m"].get<double>(),
+                report["min_clearance_at"]["configuration"].get<int>(),
+                report["min_clearance_at"]["sphere"].get<std::string>().c_str());
+  }
+  for (std::size_t i = 0; i < check.configurations.size(); ++i) {
+    const ConfigurationCheck& c = check.configurations[i];
+    if (c.present && c.collision_free && c.joints_in_limits) continue;
+    std::printf("  FAILED configuration %zu (line %d): %s\n", i + 1, trajectory.lines[i],
+                !c.present          ? "no pose"
+                : !c.collision_free ? "collision"
+                                    : "outside the joint limits");
+  }
+  for (std::size_t s = 0; s < check.segments.size(); ++s) {
+    if (!check.segments[s].check.certified) {
+      std::printf("  NOT CERTIFIED segment %zu -> %zu%s\n", s + 1, s + 2,
+                  check.segments[s].checked ? "" : " (an end has no pose)");
+    }
+  }
+  std::printf("  %-22s %s\n", "verdict", report["verdict"].get<std::string>().c_str());
+  if (!args.json.empty()) write_file_atomic(args.json, report.dump(2) + "\n");
+  return check.safe ? 0 : 1;
+}
+
+}  // namespace
+
+Command add_check_command(CLI::App& parent) {
+  auto args = std::make_shared<CheckArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "check",
+      "Check a joint trajectory from any planner: every configuration and the motion between "
+      "neighbours against the scene's certified environment spheres.");
+  app->footer(
+      "The trajectory is CSV with a header naming q1..qN (rad) or q1_deg..qN_deg (deg); other "
+      "columns are ignored, a row with empty joint cells is a missing pose (trajectory.csv of "
+      "`sphereguard bridge` is such a file). Exit code 0 only when every configuration is "
+      "collision-free and within the joint limits and every segment is certified; 1 otherwise; "
+      "2 for bad input.");
+  args->scene.add_to(*app);
+  app->add_option("--trajectory", args->trajectory, "joint trajectory CSV")->required();
+  app->add_option("--robot-spheres", args->robot_spheres,
+                  "robot sphere model: paper or covering (default: the scene's)")
+      ->check(CLI::IsMember({"paper", "covering"}));
+  app->add_option("--json", args->json, "also write the full result as JSON to this file");
+  return {app, [args] { return run_check(*args); }};
+}
+
+}  // namespace sphereguard::cli

@@ -1,0 +1,16 @@
+// Fuzzes the trajectory CSV reader: any input either parses or throws InputError, nothing else.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "sphereguard/core/error.hpp"
+#include "sphereguard/io/trajectory_file.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    (void)sphereguard::parse_trajectory_csv(text, "fuzz.csv", 6);
+  } catch (const sphereguard::InputError&) {
+  }
+  return 0;
+}

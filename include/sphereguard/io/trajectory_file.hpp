@@ -1,0 +1,30 @@
+#pragma once
+// Joint trajectories in CSV (docs/formats.md): the input of `sphereguard check`. The bridge job's
+// own trajectory.csv is one.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace sphereguard {
+
+/// Configurations in file order (rad); a row whose joint cells are all empty is missing (nullopt),
+/// as a failed waypoint of trajectory.csv is.
+struct JointTrajectory {
+  std::vector<std::optional<Eigen::VectorXd>> configurations;
+  std::vector<int> lines;  ///< the file line of each configuration (1-based)
+  bool degrees = false;    ///< the file gave q<k>_deg columns (converted to rad here)
+};
+
+/// Parses CSV text: a header row naming the joint columns q1..q<dof> (rad) or q1_deg..q<dof>_deg
+/// (deg), in any order, one unit for all; other columns (waypoint, time) are ignored. Then one
+/// configuration a row. InputError "<source>:<line>: ..." for a bad header, a wrong cell count, a
+/// number that does not parse or is not finite, a row with some joint cells empty, or no rows.
+JointTrajectory parse_trajectory_csv(const std::string& text, const std::string& source, int dof);
+
+/// Reads and parses a trajectory file (InputError naming the file as for parse_trajectory_csv).
+JointTrajectory load_trajectory_csv(const std::filesystem::path& path, int dof);
+
+}  // namespace sphereguard

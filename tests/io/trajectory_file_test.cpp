@@ -1,0 +1,73 @@
+#include "sphereguard/io/trajectory_file.hpp"
+
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "sphereguard/core/error.hpp"
+
+namespace sphereguard {
+namespace {
+
+// The InputError message of parsing `text` as a 6-joint trajectory ("" if it parses).
+std::string error_of(const std::string& text) {
+  try {
+    parse_trajectory_csv(text, "t.csv", 6);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TrajectoryFile, DegreesWithAWaypointColumnAndAMissingRow) {
+  const JointTrajectory t = parse_trajectory_csv(
+      "waypoint,q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg\n"
+      "1,90,0,-45,0,0,180\n"
+      "2,,,,,,\n"
+      "\n"
+      "3, 1.5 ,0,0,0,0,+2\r\n",
+      "t.csv", 6);
+  ASSERT_EQ(t.configurations.size(), 3u);
+  EXPECT_TRUE(t.degrees);
+  ASSERT_TRUE(t.configurations[0].has_value());
+  EXPECT_DOUBLE_EQ((*t.configurations[0])[0], M_PI / 2);
+  EXPECT_DOUBLE_EQ((*t.configurations[0])[2], -M_PI / 4);
+  EXPECT_DOUBLE_EQ((*t.configurations[0])[5], M_PI);
+  EXPECT_FALSE(t.configurations[1].has_value());
+  EXPECT_DOUBLE_EQ((*t.configurations[2])[0], 1.5 * M_PI / 180);
+  EXPECT_DOUBLE_EQ((*t.configurations[2])[5], 2 * M_PI / 180);
+  EXPECT_EQ(t.lines, (std::vector<int>{2, 3, 5}));
+}
+
+TEST(TrajectoryFile, RadiansInAnyColumnOrder) {
+  const JointTrajectory t =
+      parse_trajectory_csv("q6,time,q5,q4,q3,q2,q1\n6,0.1,5,4,3,2,1\n", "t.csv", 6);
+  ASSERT_EQ(t.configurations.size(), 1u);
+  EXPECT_FALSE(t.degrees);
+  for (int j = 0; j < 6; ++j) EXPECT_DOUBLE_EQ((*t.configurations[0])[j], j + 1.0);
+}
+
+TEST(TrajectoryFile, BadInputNamesTheFileLineAndWhatWasExpected) {
+  EXPECT_EQ(error_of(""), "t.csv: empty file, expected a CSV header q1..q6");
+  EXPECT_EQ(error_of("a,b\n1,2\n"),
+            "t.csv:1: header: expected joint columns q1..q6 (rad) or q1_deg..q6_deg, missing q1");
+  EXPECT_NE(error_of("q1,q2,q3,q4,q5,q6,q7\n").find("t.csv:1: column 'q7': the robot has 6"),
+            std::string::npos);
+  EXPECT_EQ(error_of("q1,q1,q2,q3,q4,q5,q6\n"), "t.csv:1: joint column q1 given twice");
+  EXPECT_NE(error_of("q1,q2,q3,q4,q5,q6_deg\n").find("mix q<k> (rad) and q<k>_deg"),
+            std::string::npos);
+  EXPECT_EQ(error_of("q1,q2,q3,q4,q5,q6\n"), "t.csv:1: no configurations after the header");
+  EXPECT_EQ(error_of("q1,q2,q3,q4,q5,q6\n1,2,3,4,5\n"),
+            "t.csv:2: expected 6 cells as in the header, got 5");
+  EXPECT_EQ(error_of("q1,q2,q3,q4,q5,q6\n\n1,2,3,x,5,6\n"),
+            "t.csv:3: q4: expected a finite number, got 'x'");
+  EXPECT_EQ(error_of("q1,q2,q3,q4,q5,q6\n1,2,3,nan,5,6\n"),
+            "t.csv:2: q4: expected a finite number, got 'nan'");
+  EXPECT_NE(error_of("q1,q2,q3,q4,q5,q6\n1,,3,4,5,6\n").find("t.csv:2: some joint cells are empty"),
+            std::string::npos);
+  EXPECT_THROW(load_trajectory_csv("no_such_trajectory.csv", 6), InputError);
+}
+
+}  // namespace
+}  // namespace sphereguard

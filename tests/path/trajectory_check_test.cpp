@@ -1,0 +1,106 @@
+#include "sphereguard/path/trajectory_check.hpp"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "sphereguard/core/error.hpp"
+#include "sphereguard/job/bridge_job.hpp"
+#include "support/brute_force.hpp"
+
+namespace sphereguard {
+namespace {
+
+// The bridge job's own trajectory, checked again here, and the problem to check it with.
+struct Fixture {
+  BridgeRun run = run_bridge_job(default_scene(), {});
+  PoseProblem problem{run.scene.robot.model, run.spheres, run.environment, {}, {}, 1.0};
+  std::vector<std::optional<Eigen::VectorXd>> configurations() const {
+    std::vector<std::optional<Eigen::VectorXd>> out;
+    for (const WaypointResult& w : run.track.waypoints) out.emplace_back(w.q);
+    return out;
+  }
+};
+
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+TEST(TrajectoryCheck, TheJobsTrajectoryIsSafeWithBruteForceClearances) {
+  const Fixture& f = fixture();
+  ASSERT_TRUE(f.run.track.collision_free);
+  const TrajectoryCheck check = check_trajectory(f.problem, f.configurations());
+  EXPECT_TRUE(check.safe);
+  EXPECT_EQ(check.collision_free, 88);
+  EXPECT_EQ(check.in_limits, 88);
+  EXPECT_EQ(check.certified, 87);
+  EXPECT_EQ(trajectory_verdict(check).rfind("SAFE: all 88 configurations", 0), 0u);
+  PoseWorkspace ws = make_pose_workspace(f.problem);
+  for (std::size_t w = 0; w < 88; w += 7) {
+    const ConfigurationCheck& c = check.configurations[w];
+    forward_kinematics(f.problem.model, *f.configurations()[w], ws.kinematics);
+    sphere_centres(f.problem.spheres, ws.kinematics, ws.centres);
+    for (std::size_t i = 0; i < ws.centres.size(); ++i) {
+      const QuerySphere body{ws.centres[i], f.problem.spheres.spheres[i].radius};
+      EXPECT_NEAR(c.clearances[i].clearance,
+                  std::min(1.0, testing::brute_clearance(f.run.environment.spheres(), body)), 1e-6);
+    }
+  }
+}
+
+TEST(TrajectoryCheck, ACollidingMissingOrOutOfLimitsConfigurationIsUnsafe) {
+  const Fixture& f = fixture();
+  auto configurations = f.configurations();
+  configurations[4] = Eigen::VectorXd::Zero(6);  // the zero pose: the wrist hits the beam
+  configurations[10].reset();                    // a failed waypoint
+  (*configurations[20])[1] = f.problem.model.joints[1].max + 0.01;
+  const TrajectoryCheck check = check_trajectory(f.problem, configurations);
+  EXPECT_FALSE(check.safe);
+  EXPECT_FALSE(check.configurations[4].collision_free);
+  EXPECT_LT(check.configurations[4].min_clearance, 0.0);
+  EXPECT_FALSE(check.configurations[10].present);
+  EXPECT_FALSE(check.segments[9].checked);
+  EXPECT_FALSE(check.segments[10].checked);
+  EXPECT_FALSE(check.segments[3].check.certified);
+  EXPECT_FALSE(check.configurations[20].joints_in_limits);
+  EXPECT_EQ(check.collision_free, 86);
+  EXPECT_EQ(check.in_limits, 86);
+  const std::string verdict = trajectory_verdict(check);
+  EXPECT_NE(verdict.find("UNSAFE: 86/88 configurations collision-free (87 present)"),
+            std::string::npos)
+      << verdict;
+  EXPECT_NE(verdict.find("first: configuration 5 collides"), std::string::npos) << verdict;
+  const nlohmann::json json = trajectory_check_json(check, f.problem.spheres);
+  EXPECT_FALSE(json["safe"].get<bool>());
+  EXPECT_EQ(json["min_clearance_at"]["configuration"].get<int>(), 5);
+  EXPECT_EQ(json["per_configuration"][10]["present"].get<bool>(), false);
+  EXPECT_EQ(json["per_segment"].size(), 87u);
+}
+
+TEST(TrajectoryCheck, AMotionThroughACollisionIsNeverCertified) {
+  // The zero pose collides (the wrist sphere in the beam). Ends q0 -+ t e_j that are both
+  // collision-free put it in the middle of their straight segment, which must not be certified.
+  const Fixture& f = fixture();
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(6);
+  ASSERT_FALSE(check_trajectory(f.problem, {q0}).configurations[0].collision_free);
+  int found = 0;
+  for (int j = 0; j < 6; ++j) {
+    for (double t = 0.05; t < 1.5; t += 0.05) {
+      const Eigen::VectorXd step = t * Eigen::VectorXd::Unit(6, j);
+      const TrajectoryCheck check = check_trajectory(f.problem, {q0 - step, q0 + step});
+      if (!check.configurations[0].collision_free || !check.configurations[1].collision_free)
+        continue;
+      ++found;
+      EXPECT_TRUE(check.segments[0].checked);
+      EXPECT_FALSE(check.segments[0].check.certified) << "joint " << j + 1 << ", t " << t;
+      EXPECT_FALSE(check.safe);
+      break;
+    }
+  }
+  EXPECT_GE(found, 1);
+  EXPECT_THROW(check_trajectory(f.problem, {Eigen::VectorXd::Zero(5)}), InputError);
+}
+
+}  // namespace
+}  // namespace sphereguard
