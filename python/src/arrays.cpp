@@ -53,4 +53,10 @@ py::array_t<double> centers_array(std::span<const float> x, std::span<const floa
   return out;
 }
 
+const Scene& scene_or_default(const Scene* scene, std::optional<Scene>& storage) {
+  if (scene) return *scene;
+  storage = default_scene();
+  return *storage;
+}
+
 }  // namespace sphereguard::python

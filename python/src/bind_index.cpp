@@ -153,9 +153,7 @@ void bind_index(py::module_& m) {
                   collide_batch(index, bodies, per_config,
                                 CollideRequest{padding, contact_tolerance}, BatchOptions{threads});
             }
-            py::array_t<bool> out(centers.shape(0));
-            for (std::size_t i = 0; i < hits.size(); ++i) out.mutable_data()[i] = hits[i] != 0;
-            return out;
+            return array_of<bool>(hits, [](std::uint8_t hit) { return hit != 0; });
           },
           py::arg("centers"), py::arg("radii") = 0.0, py::kw_only(), py::arg("padding") = 0.0,
           py::arg("contact_tolerance") = 1e-6, py::arg("threads") = 0,

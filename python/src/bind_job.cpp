@@ -63,14 +63,12 @@ void bind_job(py::module_& m) {
           },
           "(waypoints, k + 2) distances d1..dk (robot spheres), flange, nozzle tip (m); NaN rows "
           "for failed waypoints")
-      .def_property_readonly(
-          "solved",
-          [](const BridgeRun& run) {
-            py::array_t<bool> out(static_cast<py::ssize_t>(run.track.waypoints.size()));
-            for (std::size_t w = 0; w < run.track.waypoints.size(); ++w)
-              out.mutable_data()[w] = run.track.waypoints[w].solved;
-            return out;
-          })
+      .def_property_readonly("solved",
+                             [](const BridgeRun& run) {
+                               return array_of<bool>(
+                                   run.track.waypoints,
+                                   [](const WaypointResult& w) { return w.solved; });
+                             })
       .def_property_readonly(
           "failures",
           [](const BridgeRun& run) {
@@ -82,10 +80,8 @@ void bind_job(py::module_& m) {
       .def_property_readonly(
           "segments_certified",
           [](const BridgeRun& run) {
-            py::array_t<bool> out(static_cast<py::ssize_t>(run.track.segments.size()));
-            for (std::size_t s = 0; s < run.track.segments.size(); ++s)
-              out.mutable_data()[s] = run.track.segments[s].certified;
-            return out;
+            return array_of<bool>(run.track.segments,
+                                  [](const SegmentResult& s) { return s.certified; });
           },
           "per segment between waypoints w and w + 1: the motion bound holds on all of it")
       .def(
@@ -101,11 +97,12 @@ void bind_job(py::module_& m) {
   m.def(
       "run_bridge",
       [](const Scene* scene, const std::string& robot_spheres) {
-        const Scene fallback = scene ? Scene{} : default_scene();
+        std::optional<Scene> storage;
+        const Scene& s = scene_or_default(scene, storage);
         BridgeJobOptions options;
         options.robot_spheres = robot_spheres;
         py::gil_scoped_release release;
-        return run_bridge_job(scene ? *scene : fallback, options);
+        return run_bridge_job(s, options);
       },
       py::arg("scene") = nullptr, py::kw_only(), py::arg("robot_spheres") = "",
       "The main job on a scene with a task (default: the built-in bridge): spherize, solve and "

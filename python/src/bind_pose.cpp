@@ -33,8 +33,8 @@ struct PoseSolver {
   std::mt19937 rng{1};
 
   PoseSolver(const Scene* scene, const std::optional<std::string>& kind) {
-    const Scene fallback = scene ? Scene{} : default_scene();
-    const Scene& s = scene ? *scene : fallback;
+    std::optional<Scene> storage;
+    const Scene& s = scene_or_default(scene, storage);
     model = s.robot.model;
     spheres = robot_spheres_for(s.robot, kind.value_or(s.robot.sphere_model));
     environment = SphereIndex(certified_environment(s, spheres).spheres);

@@ -23,8 +23,8 @@ struct Robot {
   std::vector<Vec3> centers_W;
 
   Robot(const Scene* scene, const std::optional<std::string>& kind) {
-    const Scene fallback = scene ? Scene{} : default_scene();
-    const RobotConfig& config = (scene ? *scene : fallback).robot;
+    std::optional<Scene> storage;
+    const RobotConfig& config = scene_or_default(scene, storage).robot;
     model = config.model;
     sphere_model = kind.value_or(config.sphere_model);
     spheres = robot_spheres_for(config, sphere_model);
@@ -95,10 +95,8 @@ void bind_robot(py::module_& m) {
       .def_property_readonly(
           "sphere_radii",
           [](const Robot& r) {
-            py::array_t<double> out(static_cast<py::ssize_t>(r.spheres.spheres.size()));
-            for (std::size_t i = 0; i < r.spheres.spheres.size(); ++i)
-              out.mutable_data()[i] = r.spheres.spheres[i].radius;
-            return out;
+            return array_of<double>(r.spheres.spheres,
+                                    [](const RobotSphere& s) { return s.radius; });
           },
           "(k,) radii (m), in the order of the clearances d1, d2, ...")
       .def(

@@ -116,8 +116,8 @@ void bind_spherize(py::module_& m) {
       [](const Scene* scene, std::optional<double> env_radius, std::optional<double> robot_radius,
          std::optional<double> safety, std::optional<std::string> layout, double spacing,
          bool allow_unsafe) {
-        const Scene fallback = scene ? Scene{} : default_scene();
-        const Scene& s = scene ? *scene : fallback;
+        std::optional<Scene> storage;
+        const Scene& s = scene_or_default(scene, storage);
         SpherizeOptions options = spherize_options(s.env);
         if (env_radius) options.env_radius = *env_radius;
         if (robot_radius) options.robot_radius = *robot_radius;

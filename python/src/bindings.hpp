@@ -3,10 +3,12 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "sphereguard/io/scene_file.hpp"
 #include "sphereguard/query/query_types.hpp"
 
 namespace sphereguard::python {
@@ -28,6 +30,18 @@ std::vector<QuerySphere> query_bodies(const Doubles& centers, const py::object& 
 /// Centres (n, 3) as a new float64 array from float SoA storage.
 py::array_t<double> centers_array(std::span<const float> x, std::span<const float> y,
                                   std::span<const float> z);
+
+/// A 1-D array of value(item) for each of `items`.
+template <class T, class Items, class Value>
+py::array_t<T> array_of(const Items& items, Value value) {
+  py::array_t<T> out(static_cast<py::ssize_t>(items.size()));
+  T* o = out.mutable_data();
+  for (const auto& item : items) *o++ = value(item);
+  return out;
+}
+
+/// `scene`, or (when null) the built-in default scene, made into `storage`.
+const Scene& scene_or_default(const Scene* scene, std::optional<Scene>& storage);
 
 void bind_spherize(py::module_& m);
 void bind_index(py::module_& m);
