@@ -24,6 +24,7 @@ add_library(sphereguard
   io/yaml_reader.cpp
   io/scene_file.cpp
   io/scene_robot.cpp
+  io/trajectory_file.cpp
   path/surface_path.cpp
   pose/pose_problem.cpp
   pose/pose_solver.cpp
@@ -82,7 +83,6 @@ target_link_libraries(sphereguard PRIVATE assimp::assimp)
 # point clouds (issue 6): PLY/PCD/XYZ readers, cloud spheres with their certificate, normals, CAD merge
 target_sources(sphereguard PRIVATE
   io/point_cloud_file.cpp
-  io/trajectory_file.cpp
   io/point_cloud_ply.cpp
   io/point_cloud_pcd.cpp
   io/point_cloud_xyz.cpp

@@ -25,8 +25,7 @@ struct CheckArgs {
 
 int run_check(const CheckArgs& args) {
   const Scene scene = args.scene.resolve();
-  const RobotSpheres spheres = robot_spheres_for(
-      scene.robot, args.robot_spheres.empty() ? scene.robot.sphere_model : args.robot_spheres);
+  const RobotSpheres spheres = robot_spheres_for(scene.robot, args.robot_spheres);
   const JointTrajectory trajectory =
       load_trajectory_csv(args.trajectory, scene.robot.model.num_joints());
   const SpherizeResult environment = certified_environment(scene, spheres);

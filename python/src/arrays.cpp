@@ -1,5 +1,7 @@
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "bindings.hpp"
 
 namespace sphereguard::python {
@@ -40,17 +42,20 @@ std::vector<QuerySphere> query_bodies(const Doubles& centers, const py::object& 
   return bodies;
 }
 
-py::array_t<double> centers_array(std::span<const float> x, std::span<const float> y,
-                                  std::span<const float> z) {
-  const auto n = static_cast<py::ssize_t>(x.size());
+py::array_t<double> centers_array(const SphereSet& set) {
+  const auto n = static_cast<py::ssize_t>(set.size());
   py::array_t<double> out({n, py::ssize_t{3}});
   auto o = out.mutable_unchecked<2>();
   for (py::ssize_t i = 0; i < n; ++i) {
-    o(i, 0) = x[i];
-    o(i, 1) = y[i];
-    o(i, 2) = z[i];
+    o(i, 0) = set.x()[i];
+    o(i, 1) = set.y()[i];
+    o(i, 2) = set.z()[i];
   }
   return out;
+}
+
+py::object to_python(const nlohmann::json& value) {
+  return py::module_::import("json").attr("loads")(value.dump());
 }
 
 const Scene& scene_or_default(const Scene* scene, std::optional<Scene>& storage) {

@@ -97,12 +97,7 @@ void bind_index(py::module_& m) {
       .def("__len__", [](const SphereIndex& index) { return index.spheres().size(); })
       .def_property_readonly("radius", &SphereIndex::radius)
       .def_property_readonly(
-          "centers",
-          [](const SphereIndex& index) {
-            const SphereSet& set = index.spheres();
-            const std::size_t n = set.size();
-            return centers_array({set.x(), n}, {set.y(), n}, {set.z(), n});
-          },
+          "centers", [](const SphereIndex& index) { return centers_array(index.spheres()); },
           "Centres in index order (witnesses refer to these rows), shape (n, 3).")
       .def_property_readonly("memory_bytes",
                              [](const SphereIndex& index) {

@@ -40,10 +40,7 @@ void bind_job(py::module_& m) {
           "safe", [](const BridgeRun& run) { return run.track.collision_free; },
           "every waypoint solved and verified, every segment certified")
       .def_property_readonly(
-          "summary",
-          [](const BridgeRun& run) {
-            return py::module_::import("json").attr("loads")(bridge_summary(run).dump());
-          },
+          "summary", [](const BridgeRun& run) { return to_python(bridge_summary(run)); },
           "summary.json as a dict")
       .def_property_readonly(
           "trajectory",

@@ -36,7 +36,7 @@ struct PoseSolver {
     std::optional<Scene> storage;
     const Scene& s = scene_or_default(scene, storage);
     model = s.robot.model;
-    spheres = robot_spheres_for(s.robot, kind.value_or(s.robot.sphere_model));
+    spheres = robot_spheres_for(s.robot, kind.value_or(""));
     environment = SphereIndex(certified_environment(s, spheres).spheres);
     task = s.task;
     start = s.robot.start.size() == model.num_joints() ? s.robot.start
@@ -165,8 +165,7 @@ void bind_pose(py::module_& m) {
               py::gil_scoped_release release;
               check = check_trajectory(*s.problem, configurations);
             }
-            return py::module_::import("json").attr("loads")(
-                trajectory_check_json(check, s.spheres).dump());
+            return to_python(trajectory_check_json(check, s.spheres));
           },
           py::arg("qs"),
           "Checks a joint trajectory (configs, dof) (rad; an all-NaN row is a missing pose) as "

@@ -15,20 +15,6 @@
 
 namespace sphereguard::python {
 
-namespace {
-
-// nlohmann::json to Python objects, through the json module (certificates are small).
-py::object to_python(const nlohmann::json& value) {
-  return py::module_::import("json").attr("loads")(value.dump());
-}
-
-py::array_t<double> set_centers(const SphereSet& set) {
-  const std::size_t n = set.size();
-  return centers_array({set.x(), n}, {set.y(), n}, {set.z(), n});
-}
-
-}  // namespace
-
 void bind_spherize(py::module_& m) {
   m.def(
       "spacing",
@@ -66,7 +52,7 @@ void bind_spherize(py::module_& m) {
   py::class_<SpherizeResult>(m, "SpherizeResult",
                              "Environment spheres and the safety certificate measured on them.")
       .def_property_readonly(
-          "centers", [](const SpherizeResult& r) { return set_centers(r.spheres); },
+          "centers", [](const SpherizeResult& r) { return centers_array(r.spheres); },
           "Sphere centres, shape (n, 3), m, world frame (a copy of the float storage).")
       .def_property_readonly("radius", [](const SpherizeResult& r) { return r.spheres.radius(); })
       .def("__len__", [](const SpherizeResult& r) { return r.spheres.size(); })

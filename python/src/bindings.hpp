@@ -3,13 +3,15 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <optional>
-#include <span>
 #include <string>
 #include <vector>
 
 #include "sphereguard/io/scene_file.hpp"
 #include "sphereguard/query/query_types.hpp"
+#include "sphereguard/spheres/sphere_set.hpp"
 
 namespace sphereguard::python {
 
@@ -27,9 +29,8 @@ using Doubles = py::array_t<double, py::array::c_style | py::array::forcecast>;
 /// configuration of a batch). Radius 0 is a point.
 std::vector<QuerySphere> query_bodies(const Doubles& centers, const py::object& radii);
 
-/// Centres (n, 3) as a new float64 array from float SoA storage.
-py::array_t<double> centers_array(std::span<const float> x, std::span<const float> y,
-                                  std::span<const float> z);
+/// The set's centres (n, 3) as a new float64 array (m, world frame).
+py::array_t<double> centers_array(const SphereSet& set);
 
 /// A 1-D array of value(item) for each of `items`.
 template <class T, class Items, class Value>
@@ -39,6 +40,9 @@ py::array_t<T> array_of(const Items& items, Value value) {
   for (const auto& item : items) *o++ = value(item);
   return out;
 }
+
+/// A JSON value as Python objects (dicts, lists, numbers), through the json module.
+py::object to_python(const nlohmann::json& value);
 
 /// `scene`, or (when null) the built-in default scene, made into `storage`.
 const Scene& scene_or_default(const Scene* scene, std::optional<Scene>& storage);

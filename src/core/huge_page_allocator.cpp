@@ -24,7 +24,6 @@ void* allocate_large(std::size_t bytes) {
 }
 
 void deallocate_large(void* block, std::size_t bytes) noexcept {
-  if (block == nullptr) return;
   if (bytes < kHugePageBytes) {
     ::operator delete(block);
   } else {

@@ -66,7 +66,8 @@ void set_robot_spheres(RobotConfig& robot, const std::string& kind,
   robot.spheres = std::move(spheres);
 }
 
-RobotSpheres robot_spheres_for(const RobotConfig& robot, const std::string& kind) {
+RobotSpheres robot_spheres_for(const RobotConfig& robot, const std::string& requested) {
+  const std::string& kind = requested.empty() ? robot.sphere_model : requested;
   RobotSpheres spheres;
   if (kind == "paper" || kind == "covering") {
     if (robot.model_kind == "urdf") {

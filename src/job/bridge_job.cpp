@@ -135,9 +135,7 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
   }
   BridgeRun run;
   run.scene = scene;
-  const std::string kind =
-      options.robot_spheres.empty() ? scene.robot.sphere_model : options.robot_spheres;
-  run.spheres = robot_spheres_for(scene.robot, kind);
+  run.spheres = robot_spheres_for(scene.robot, options.robot_spheres);
   run.scene.env.robot_radius = run.spheres.min_radius();
   auto start = std::chrono::steady_clock::now();
   SpherizeResult spherized = certified_environment(scene, run.spheres);

@@ -18,10 +18,7 @@ double length(const Vec3& v) {
 void clearances_at(const PoseProblem& problem, const Eigen::VectorXd& q, PoseWorkspace& ws,
                    Eigen::VectorXd& out) {
   forward_kinematics(problem.model, q, ws.kinematics);
-  sphere_centres(problem.spheres, ws.kinematics, ws.centres);
-  for (std::size_t i = 0; i < ws.centres.size(); ++i) {
-    ws.bodies[i] = {ws.centres[i], problem.spheres.spheres[i].radius};
-  }
+  set_robot_bodies(problem, ws);
   distance_into(problem.environment, ws.bodies, DistanceRequest{problem.distance_cutoff},
                 ws.terms.clearances);
   out.resize(static_cast<Eigen::Index>(ws.centres.size()));

@@ -20,10 +20,7 @@ ConfigurationCheck check_configuration(const PoseProblem& problem, const Eigen::
   out.present = true;
   out.joints_in_limits = joints_in_limits(problem.model, q);
   forward_kinematics(problem.model, q, ws.kinematics);
-  sphere_centres(problem.spheres, ws.kinematics, ws.centres);
-  ws.bodies.clear();
-  for (std::size_t i = 0; i < ws.centres.size(); ++i)
-    ws.bodies.push_back({ws.centres[i], problem.spheres.spheres[i].radius});
+  set_robot_bodies(problem, ws);
   out.collision_free = !collide(problem.environment, ws.bodies);
   DistanceResult d =
       distance(problem.environment, ws.bodies, DistanceRequest{problem.distance_cutoff});

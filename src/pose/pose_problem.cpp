@@ -24,6 +24,14 @@ PoseWorkspace make_pose_workspace(const PoseProblem& problem) {
   return ws;
 }
 
+void set_robot_bodies(const PoseProblem& problem, PoseWorkspace& ws) {
+  sphere_centres(problem.spheres, ws.kinematics, ws.centres);
+  ws.bodies.resize(ws.centres.size());
+  for (std::size_t i = 0; i < ws.centres.size(); ++i) {
+    ws.bodies[i] = {ws.centres[i], problem.spheres.spheres[i].radius};
+  }
+}
+
 void evaluate_pose_terms(const PoseProblem& problem, const PoseTarget& target,
                          const Eigen::VectorXd& q, bool jacobian, PoseWorkspace& ws) {
   const RobotModel& model = problem.model;
@@ -60,10 +68,7 @@ void evaluate_pose_terms(const PoseProblem& problem, const PoseTarget& target,
     out.f[4] += std::exp(-k4 * (q[j] - joint.min)) + std::exp(k4 * (q[j] - joint.max));
   }
   // f5: obstacles, from the clearance of every robot sphere.
-  sphere_centres(problem.spheres, ws.kinematics, ws.centres);
-  for (std::size_t i = 0; i < ws.centres.size(); ++i) {
-    ws.bodies[i] = {ws.centres[i], problem.spheres.spheres[i].radius};
-  }
+  set_robot_bodies(problem, ws);
   distance_into(problem.environment, ws.bodies, DistanceRequest{problem.obstacle_cutoff},
                 out.clearances);
   const double k5 = w.obstacle_slope;

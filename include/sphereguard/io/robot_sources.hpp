@@ -22,7 +22,8 @@ void use_urdf_robot(RobotConfig& robot, const UrdfRobot& urdf);
 void set_robot_spheres(RobotConfig& robot, const std::string& kind,
                        const GenerateOptions& options = {});
 
-/// The spheres a job uses for sphere model `kind`: paper_spheres or covering_spheres of the DH
+/// The spheres a job uses for sphere model `kind` ("" = robot.sphere_model): paper_spheres or
+/// covering_spheres of the DH
 /// model (InputError for a URDF model, whose link frames are not the DH ones), or robot.spheres
 /// when kind is the robot's own file-based sphere model. Validated against robot.model.
 RobotSpheres robot_spheres_for(const RobotConfig& robot, const std::string& kind);

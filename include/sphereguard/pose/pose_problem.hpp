@@ -85,6 +85,10 @@ struct PoseWorkspace {
 /// Allocates a workspace for the problem's robot (InputError if it does not have 6 joints).
 PoseWorkspace make_pose_workspace(const PoseProblem& problem);
 
+/// After forward_kinematics into ws.kinematics: the robot spheres' centres (W, m) into ws.centres
+/// and, with their radii, the query bodies into ws.bodies.
+void set_robot_bodies(const PoseProblem& problem, PoseWorkspace& ws);
+
 /// Evaluates f0..f5 at q (rad) and, when `jacobian`, their analytic derivatives, into ws.terms.
 void evaluate_pose_terms(const PoseProblem& problem, const PoseTarget& target,
                          const Eigen::VectorXd& q, bool jacobian, PoseWorkspace& ws);
