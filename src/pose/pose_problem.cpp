@@ -75,8 +75,22 @@ void evaluate_pose_terms(const PoseProblem& problem, const PoseTarget& target,
   out.f[5] = 0.0;
   for (const SphereClearance& clearance : out.clearances)
     out.f[5] += std::exp(-k5 * clearance.clearance);
-  if (!jacobian) return;
+  if (jacobian) evaluate_pose_jacobian(problem, target, q, ws);
+}
 
+void evaluate_pose_jacobian(const PoseProblem& problem, const PoseTarget& target,
+                            const Eigen::VectorXd& q, PoseWorkspace& ws) {
+  const RobotModel& model = problem.model;
+  PoseTerms& out = ws.terms;
+  const Eigen::Isometry3d& X_WT = ws.kinematics.X_WT;
+  const Vec3 x = X_WT.linear().col(0), y = X_WT.linear().col(1), zt = X_WT.linear().col(2);
+  const Vec3 e = target.target - X_WT.translation();
+  const Vec3 z = -target.normal;
+  const Vec3 cross = zt.cross(z);
+  const double s = cross.norm(), c = zt.dot(z), a = out.cone_angle, range = e.norm();
+  const double k2 = problem.weights.cone_slope, k4 = problem.weights.limit_slope,
+               k5 = problem.weights.obstacle_slope;
+  const double low = std::exp(-k2 * (a + target.cone)), high = std::exp(k2 * (a - target.cone));
   tool_jacobian(model, ws.kinematics, ws.J6);
   for (int j = 0; j < 6; ++j) {
     const Vec3 dp = ws.J6.block<3, 1>(0, j);

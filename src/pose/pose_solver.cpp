@@ -103,21 +103,25 @@ PoseResult solve_pose(const PoseProblem& problem, const PoseTarget& target,
                       const Eigen::VectorXd& q_start, const PoseSolverOptions& options,
                       PoseWorkspace& ws) {
   PoseResult result;
+  SolveSummary& summary = result.summary;
   Eigen::VectorXd q = q_start;
   clamp_to_limits(problem.model, q);
   const Eigen::VectorXd q_ref = q;  // the continuity terms pull towards the (clamped) start
   Residuals r, r_new;
-  ResidualJacobian J, J_new;
+  ResidualJacobian J;
   evaluate_pose_terms(problem, target, q, true, ws);
   weighted_residuals(problem.weights, ws.terms, q, q_ref, r, &J);
+  summary.evaluations = summary.jacobians = 1;
   double cost = 0.5 * r.squaredNorm();
+  summary.initial_cost = cost;
   double lambda = options.initial_lambda;
   Eigen::VectorXd q_new(q.size());
+  summary.stop = SolveStop::kMaxIterations;
   int iteration = 0;
   for (; iteration < options.max_iterations; ++iteration) {
     const Matrix6 A = J.transpose() * J;
     const Vector6 g = J.transpose() * r;
-    bool accepted = false;
+    bool accepted = false, clamped = false;
     double step = 0.0, cost_new = cost;
     while (lambda < 1e12) {
       // Marquardt scaling with a floor: a joint the residuals barely see (the nozzle roll, q6,
@@ -128,9 +132,12 @@ PoseResult solve_pose(const PoseProblem& problem, const PoseTarget& target,
       const Vector6 delta = -damped.llt().solve(g);  // damped: symmetric positive definite
       q_new = q + delta;
       clamp_to_limits(problem.model, q_new);
+      clamped = (q_new - (q + delta)).squaredNorm() > 0.25 * delta.squaredNorm();
       step = (q_new - q).norm();
-      evaluate_pose_terms(problem, target, q_new, true, ws);
-      weighted_residuals(problem.weights, ws.terms, q_new, q_ref, r_new, &J_new);
+      // A trial step needs only its residuals; the Jacobian is evaluated once it is accepted.
+      evaluate_pose_terms(problem, target, q_new, false, ws);
+      weighted_residuals(problem.weights, ws.terms, q_new, q_ref, r_new, nullptr);
+      ++summary.evaluations;
       cost_new = 0.5 * r_new.squaredNorm();
       if (cost_new < cost) {
         accepted = true;
@@ -139,25 +146,55 @@ PoseResult solve_pose(const PoseProblem& problem, const PoseTarget& target,
       lambda *= 4.0;
       if (step < options.step_tolerance) break;
     }
-    if (!accepted) break;
+    if (!accepted) {
+      summary.stop = clamped                         ? SolveStop::kJointLimitStuck
+                     : step < options.step_tolerance ? SolveStop::kStepTooSmall
+                                                     : SolveStop::kNoDescent;
+      break;
+    }
     const double decrease = cost - cost_new;
     q = q_new;
     r = r_new;
-    J = J_new;
+    evaluate_pose_jacobian(problem, target, q, ws);  // the workspace still holds the trial step
+    weighted_residuals(problem.weights, ws.terms, q, q_ref, r, &J);
+    ++summary.jacobians;
     cost = cost_new;
     lambda = std::max(lambda / 3.0, 1e-12);
-    if (step < options.step_tolerance || decrease < options.cost_tolerance ||
-        (options.early_exit && meets_tolerances(problem, target, ws.terms, 0.25))) {
+    const bool task = options.early_exit && meets_tolerances(problem, target, ws.terms, 0.25);
+    if (task || step < options.step_tolerance || decrease < options.cost_tolerance) {
+      summary.stop = task                            ? SolveStop::kTaskTolerances
+                     : step < options.step_tolerance ? SolveStop::kStepTooSmall
+                                                     : SolveStop::kCostConverged;
       ++iteration;
       break;
     }
   }
+  summary.iterations = iteration;
+  summary.final_cost = cost;
   result.q = q;
   result.iterations = iteration;
   result.cost = cost;
   result.verification = verify_pose(problem, target, q, ws);
   result.success = result.verification.ok;
   return result;
+}
+
+const char* to_string(SolveStop stop) {
+  switch (stop) {
+    case SolveStop::kTaskTolerances:
+      return "converged on task tolerances";
+    case SolveStop::kCostConverged:
+      return "cost converged";
+    case SolveStop::kStepTooSmall:
+      return "step too small";
+    case SolveStop::kJointLimitStuck:
+      return "joint limit stuck";
+    case SolveStop::kNoDescent:
+      return "no descent";
+    case SolveStop::kMaxIterations:
+      return "max iterations";
+  }
+  return "unknown";
 }
 
 }  // namespace sphereguard

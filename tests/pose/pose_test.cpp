@@ -168,5 +168,49 @@ TEST(PoseSolver, FailedChecksAreReportedWithTheReason) {
   EXPECT_NE(v.failure.find("collision"), std::string::npos) << v.failure;
 }
 
+// The solve summary: stop reason, costs and counts; trial steps evaluate no Jacobian.
+TEST(PoseSolver, SummaryStatesWhyAndHowTheSolveStopped) {
+  Fixture& f = fixture();
+  PoseWorkspace ws = make_pose_workspace(f.problem);
+  std::mt19937 rng(4);
+  Eigen::VectorXd q;
+  do {
+    q = random_q(rng, f.robot);
+  } while (!collision_free(f, q, ws));
+  const PoseTarget target = target_of(f, q, ws);
+  Eigen::VectorXd start = q;
+  for (int j = 0; j < 6; ++j) start[j] += 0.1;
+  const PoseResult solved = solve_pose(f.problem, target, start, {}, ws);
+  ASSERT_TRUE(solved.success) << solved.verification.failure;
+  const SolveSummary& s = solved.summary;
+  EXPECT_EQ(s.stop, SolveStop::kTaskTolerances) << to_string(s.stop);
+  EXPECT_STREQ(to_string(s.stop), "converged on task tolerances");
+  EXPECT_GT(s.initial_cost, s.final_cost);
+  EXPECT_DOUBLE_EQ(s.final_cost, solved.cost);
+  EXPECT_EQ(s.iterations, solved.iterations);
+  EXPECT_GE(s.iterations, 1);
+  EXPECT_EQ(s.jacobians, s.iterations + 1);  // the start and each accepted step
+  EXPECT_GE(s.evaluations, s.jacobians);
+
+  // One iteration allowed: stopped by the budget, the cost still decreased.
+  PoseSolverOptions one;
+  one.max_iterations = 1;
+  const PoseResult short_solve = solve_pose(f.problem, target, start, one, ws);
+  EXPECT_EQ(short_solve.summary.stop, SolveStop::kMaxIterations);
+  EXPECT_EQ(short_solve.summary.iterations, 1);
+  EXPECT_LT(short_solve.summary.final_cost, short_solve.summary.initial_cost);
+
+  // A target 5 m away cannot be reached: the solve ends without meeting the task tolerances.
+  PoseTarget away = target;
+  away.target += Vec3(5.0, 0.0, 0.0);
+  const PoseResult far = solve_pose(f.problem, away, start, {}, ws);
+  EXPECT_FALSE(far.success);
+  EXPECT_NE(far.summary.stop, SolveStop::kTaskTolerances) << to_string(far.summary.stop);
+  EXPECT_GT(far.summary.final_cost, 1.0);
+  // Rejected trial steps cost a residual evaluation each, never a Jacobian.
+  EXPECT_EQ(far.summary.jacobians, far.summary.iterations + 1);
+  EXPECT_GE(far.summary.evaluations, far.summary.jacobians);
+}
+
 }  // namespace
 }  // namespace sphereguard

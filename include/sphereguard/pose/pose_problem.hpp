@@ -93,6 +93,11 @@ void set_robot_bodies(const PoseProblem& problem, PoseWorkspace& ws);
 void evaluate_pose_terms(const PoseProblem& problem, const PoseTarget& target,
                          const Eigen::VectorXd& q, bool jacobian, PoseWorkspace& ws);
 
+/// The derivatives d f_i / d q_j at the q of the last evaluate_pose_terms (from the workspace's
+/// kinematics and clearances: no new forward kinematics or queries), into ws.terms.df.
+void evaluate_pose_jacobian(const PoseProblem& problem, const PoseTarget& target,
+                            const Eigen::VectorXd& q, PoseWorkspace& ws);
+
 /// Weighted residuals of the last evaluation at q: r = (W f, continuity (q - q_start)), and (when
 /// J is given) their Jacobian.
 void weighted_residuals(const PoseWeights& weights, const PoseTerms& terms,

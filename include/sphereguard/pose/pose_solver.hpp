@@ -33,13 +33,37 @@ struct PoseVerification {
   std::string failure;          ///< first failed check, empty when ok
 };
 
+/// Why the Levenberg-Marquardt iteration stopped.
+enum class SolveStop {
+  kTaskTolerances,   ///< aim, stand-off and cone met with room to spare (early exit)
+  kCostConverged,    ///< the cost decreased by less than cost_tolerance
+  kStepTooSmall,     ///< the accepted step was below step_tolerance
+  kJointLimitStuck,  ///< no descent: every improving step is cut off by a joint limit
+  kNoDescent,        ///< no step decreased the cost, whatever the damping
+  kMaxIterations,    ///< max_iterations accepted steps
+};
+
+/// "converged on task tolerances", "max iterations", ...: for messages.
+const char* to_string(SolveStop stop);
+
+/// How one LM solve went: stop reason, costs (0.5 |r|^2) and counts.
+struct SolveSummary {
+  SolveStop stop = SolveStop::kMaxIterations;
+  double initial_cost = 0.0;
+  double final_cost = 0.0;
+  int iterations = 0;   ///< accepted steps
+  int evaluations = 0;  ///< residual evaluations (trial steps included)
+  int jacobians = 0;    ///< Jacobian evaluations: the start and each accepted step only
+};
+
 /// Outcome of one solve.
 struct PoseResult {
   Eigen::VectorXd q;  ///< joint angles (rad), the solver's last iterate
   PoseVerification verification;
   bool success = false;  ///< == verification.ok
-  int iterations = 0;
-  double cost = 0.0;  ///< 0.5 |r|^2 at q
+  int iterations = 0;    ///< accepted steps (over all attempts of a cold solve)
+  double cost = 0.0;     ///< 0.5 |r|^2 at q
+  SolveSummary summary;  ///< of the solve that gave q
 };
 
 /// Checks q against the target and the environment.

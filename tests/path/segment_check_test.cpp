@@ -1,0 +1,264 @@
+// Direct tests of the motion certificate: the lever arms against sampled centre speeds, and
+// certify_segment against dense sampling with brute-force clearances, on random arms and scenes.
+#include "sphereguard/path/segment_check.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "support/brute_force.hpp"
+
+namespace sphereguard {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// A random unit vector.
+Vec3 random_unit(std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Vec3 v(n(rng), n(rng), n(rng));
+  while (v.norm() < 1e-3) v = Vec3(n(rng), n(rng), n(rng));
+  return v.normalized();
+}
+
+// A random 6-joint arm: standard DH rows, or URDF-style joints (random origin and axis) when urdf.
+RobotModel random_arm(std::mt19937& rng, bool urdf) {
+  std::uniform_real_distribution<double> len(-0.35, 0.35), angle(-M_PI, M_PI);
+  RobotModel model;
+  model.name = urdf ? "random urdf arm" : "random dh arm";
+  for (int j = 0; j < 6; ++j) {
+    if (urdf) {
+      Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();
+      origin.linear() = Eigen::AngleAxisd(angle(rng), random_unit(rng)).toRotationMatrix();
+      origin.translation() = Vec3(len(rng), len(rng), len(rng));
+      model.joints.push_back(axis_joint(origin, random_unit(rng), -M_PI, M_PI));
+    } else {
+      const double alphas[] = {0.0, M_PI / 2, -M_PI / 2, angle(rng)};
+      DhJoint dh{len(rng), alphas[rng() % 4], len(rng), angle(rng), -M_PI, M_PI};
+      model.joints.push_back(dh_joint(dh));
+    }
+  }
+  return model;
+}
+
+// One to three spheres on every link (base included), centres within 0.2 m of the link origin.
+RobotSpheres random_spheres(std::mt19937& rng, double min_radius, double max_radius) {
+  std::uniform_real_distribution<double> c(-0.2, 0.2), r(min_radius, max_radius);
+  RobotSpheres spheres;
+  for (int link = 0; link <= 6; ++link) {
+    const int count = 1 + static_cast<int>(rng() % 3);
+    for (int k = 0; k < count; ++k) {
+      spheres.spheres.push_back({"s" + std::to_string(spheres.spheres.size()), link,
+                                 Vec3(c(rng), c(rng), c(rng)), r(rng)});
+    }
+  }
+  return spheres;
+}
+
+Eigen::VectorXd random_q(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-M_PI, M_PI);
+  Eigen::VectorXd q(6);
+  for (int j = 0; j < 6; ++j) q[j] = u(rng);
+  return q;
+}
+
+std::vector<Vec3> centres_at(const RobotModel& model, const RobotSpheres& spheres,
+                             const Eigen::VectorXd& q, KinematicsData& data) {
+  forward_kinematics(model, q, data);
+  std::vector<Vec3> p;
+  sphere_centres(spheres, data, p);
+  return p;
+}
+
+// For joint j alone, the centre speed |d c_i / d q_j| (central differences) never exceeds rho_ij,
+// and over many random arms and configurations the largest ratio comes close to 1 (the bound is
+// tight enough for a halved bound to fail: the negative control).
+void expect_lever_arms_bound_speeds(bool urdf) {
+  std::mt19937 rng(urdf ? 71 : 17);
+  double largest_ratio = 0.0;
+  int exceeded_half = 0;
+  for (int arm = 0; arm < 40; ++arm) {
+    const RobotModel model = random_arm(rng, urdf);
+    const RobotSpheres spheres = random_spheres(rng, 0.03, 0.1);
+    const Eigen::MatrixXd rho = sphere_lever_arms(model, spheres);
+    ASSERT_EQ(rho.rows(), static_cast<Eigen::Index>(spheres.spheres.size()));
+    ASSERT_EQ(rho.cols(), 6);
+    KinematicsData data = make_kinematics_data(model);
+    for (int sample = 0; sample < 50; ++sample) {
+      const Eigen::VectorXd q = random_q(rng);
+      for (int j = 0; j < 6; ++j) {
+        const double h = 1e-6;
+        Eigen::VectorXd qp = q, qm = q;
+        qp[j] += h;
+        qm[j] -= h;
+        const std::vector<Vec3> cp = centres_at(model, spheres, qp, data);
+        const std::vector<Vec3> cm = centres_at(model, spheres, qm, data);
+        for (std::size_t i = 0; i < cp.size(); ++i) {
+          const double speed = (cp[i] - cm[i]).norm() / (2 * h);
+          const double bound = rho(static_cast<Eigen::Index>(i), j);
+          if (spheres.spheres[i].link < j + 1) {
+            EXPECT_EQ(bound, 0.0);  // joint j + 1 does not move a sphere on an earlier link
+            EXPECT_LT(speed, 1e-6);
+            continue;
+          }
+          ASSERT_LE(speed, bound + 1e-6)
+              << model.name << " arm " << arm << " sphere " << i << " joint " << j + 1;
+          if (bound > 0.05) {
+            largest_ratio = std::max(largest_ratio, speed / bound);
+            if (speed > 0.5 * bound) ++exceeded_half;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(largest_ratio, 0.9) << "the bound is far looser than the sampled speeds";
+  EXPECT_GT(exceeded_half, 100) << "a halved lever arm must be exceeded (negative control)";
+}
+
+TEST(SphereLeverArms, BoundTheCentreSpeedOfRandomDhArms) {
+  expect_lever_arms_bound_speeds(false);
+}
+
+TEST(SphereLeverArms, BoundTheCentreSpeedOfRandomUrdfArms) {
+  expect_lever_arms_bound_speeds(true);
+}
+
+// Along a straight joint-space segment, sampled displacements never exceed sum_j rho_ij |dq_j|.
+TEST(SphereLeverArms, BoundSampledDisplacementsAlongSegments) {
+  std::mt19937 rng(5);
+  for (int arm = 0; arm < 20; ++arm) {
+    const RobotModel model = random_arm(rng, arm % 2 == 1);
+    const RobotSpheres spheres = random_spheres(rng, 0.03, 0.1);
+    const Eigen::MatrixXd rho = sphere_lever_arms(model, spheres);
+    KinematicsData data = make_kinematics_data(model);
+    for (int segment = 0; segment < 10; ++segment) {
+      const Eigen::VectorXd qa = random_q(rng), qb = random_q(rng);
+      const std::vector<Vec3> ca = centres_at(model, spheres, qa, data);
+      const Eigen::VectorXd reach = rho * (qb - qa).cwiseAbs();
+      for (int k = 1; k <= 64; ++k) {
+        const double t = k / 64.0;
+        const std::vector<Vec3> ct = centres_at(model, spheres, qa + t * (qb - qa), data);
+        for (std::size_t i = 0; i < ct.size(); ++i) {
+          ASSERT_LE((ct[i] - ca[i]).norm(), t * reach[static_cast<Eigen::Index>(i)] + 1e-9);
+        }
+      }
+    }
+  }
+}
+
+// The smallest brute-force clearance of any robot sphere at q (m).
+double brute_min_clearance(const RobotModel& model, const RobotSpheres& spheres,
+                           const SphereSet& env, const Eigen::VectorXd& q, KinematicsData& data) {
+  const std::vector<Vec3> p = centres_at(model, spheres, q, data);
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    best = std::min(best, testing::brute_clearance(env, {p[i], spheres.spheres[i].radius}));
+  }
+  return best;
+}
+
+// Random arms among random obstacles (environment spheres placed near the centres of the outer
+// links' spheres at other random configurations, so that many segments pass through them). Every certified segment is
+// clear at joint steps of 0.05 deg; every segment that dense sampling finds colliding is refused.
+TEST(CertifySegment, CertifiedSegmentsAreClearUnderDenseSampling) {
+  std::mt19937 rng(23);
+  int certified = 0, refused = 0, colliding = 0;
+  for (int scene = 0; scene < 12; ++scene) {
+    const RobotModel model = random_arm(rng, scene % 2 == 1);
+    const RobotSpheres spheres = random_spheres(rng, 0.03, 0.06);
+    KinematicsData data = make_kinematics_data(model);
+    SphereSet env(0.02);
+    for (int k = 0; k < 6; ++k) {
+      const std::vector<Vec3> p = centres_at(model, spheres, random_q(rng), data);
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        // On the moving links only: an obstacle at the fixed base would block every motion.
+        if (spheres.spheres[i].link >= 3) env.add(p[i] + 0.08 * random_unit(rng));
+      }
+    }
+    const SphereSet env_copy = env;  // the brute-force reference (the index reorders its own)
+    const SphereIndex index(std::move(env));
+    const PoseProblem problem{model, spheres, index, {}, {}, 1.0};
+    PoseWorkspace ws = make_pose_workspace(problem);
+    const Eigen::MatrixXd rho = sphere_lever_arms(model, spheres);
+    std::uniform_real_distribution<double> step(-25 * kDeg, 25 * kDeg);
+    for (int segment = 0; segment < 12; ++segment) {
+      // Short segments from collision-free starts, so that both outcomes occur.
+      Eigen::VectorXd qa = random_q(rng);
+      for (int tries = 0;
+           tries < 20 && brute_min_clearance(model, spheres, env_copy, qa, data) <= 0; ++tries) {
+        qa = random_q(rng);
+      }
+      Eigen::VectorXd qb = qa;
+      for (int j = 0; j < 6; ++j) qb[j] += step(rng);
+      const SegmentCheck check = certify_segment(problem, rho, qa, qb, {}, ws);
+      const int samples =
+          static_cast<int>(std::ceil((qb - qa).cwiseAbs().maxCoeff() / (0.05 * kDeg)));
+      double dense_min = std::numeric_limits<double>::infinity();
+      for (int k = 0; k <= samples; ++k) {
+        const Eigen::VectorXd q = qa + (qb - qa) * (static_cast<double>(k) / samples);
+        dense_min = std::min(dense_min, brute_min_clearance(model, spheres, env_copy, q, data));
+      }
+      if (dense_min <= 0.0) {
+        ++colliding;
+        EXPECT_FALSE(check.certified)
+            << "scene " << scene << " segment " << segment << ": a colliding motion was certified";
+      }
+      if (check.certified) {
+        ++certified;
+        EXPECT_GT(dense_min, 0.0);
+        EXPECT_GE(check.sub_segments, 1);
+        // The check's configurations are samples too: none is below the true minimum, which lies
+        // within one sample step's largest centre displacement of the dense minimum.
+        const double step = (rho * (qb - qa).cwiseAbs()).maxCoeff() / samples;
+        EXPECT_GE(check.min_clearance, dense_min - step - 1e-6);
+      } else {
+        ++refused;
+      }
+    }
+  }
+  // Both outcomes must occur for the test to mean anything.
+  EXPECT_GE(certified, 30);
+  EXPECT_GE(colliding, 15);
+  EXPECT_GE(refused, colliding);
+}
+
+// A segment whose end collides, and one through an obstacle between two clear ends, are refused;
+// the same segment without the obstacle is certified.
+TEST(CertifySegment, ASegmentThroughAnObstacleIsRefused) {
+  std::mt19937 rng(3);
+  const RobotModel model = random_arm(rng, false);
+  RobotSpheres spheres;
+  spheres.spheres.push_back({"tip", 6, Vec3(0, 0, 0.05), 0.04});
+  KinematicsData data = make_kinematics_data(model);
+  Eigen::VectorXd qa = Eigen::VectorXd::Zero(6), qb = qa;
+  qa[0] = -0.6;
+  qb[0] = 0.6;
+  const Vec3 mid = centres_at(model, spheres, 0.5 * (qa + qb), data)[0];
+  const Vec3 end = centres_at(model, spheres, qb, data)[0];
+  ASSERT_GT((mid - end).norm(), 0.2) << "the random arm must move the tip sphere";
+  const Eigen::MatrixXd rho = sphere_lever_arms(model, spheres);
+  SphereSet far(0.02);
+  far.add(mid + Vec3(0, 0, 2.0));
+  const SphereIndex clear_index(far);
+  const PoseProblem clear{model, spheres, clear_index, {}, {}, 1.0};
+  PoseWorkspace ws = make_pose_workspace(clear);
+  EXPECT_TRUE(certify_segment(clear, rho, qa, qb, {}, ws).certified);
+  SphereSet obstacle(0.02);
+  obstacle.add(mid);
+  const SphereIndex obstacle_index(obstacle);
+  const PoseProblem blocked{model, spheres, obstacle_index, {}, {}, 1.0};
+  const SegmentCheck through = certify_segment(blocked, rho, qa, qb, {}, ws);
+  EXPECT_FALSE(through.certified);
+  EXPECT_GT(through.evaluations, 2);  // both ends were clear: it bisected down to the contact
+  SphereSet at_end(0.02);
+  at_end.add(end);
+  const SphereIndex end_index(at_end);
+  const PoseProblem end_blocked{model, spheres, end_index, {}, {}, 1.0};
+  const SegmentCheck ends = certify_segment(end_blocked, rho, qa, qb, {}, ws);
+  EXPECT_FALSE(ends.certified);
+  EXPECT_LT(ends.min_clearance, 0.0);
+}
+
+}  // namespace
+}  // namespace sphereguard
