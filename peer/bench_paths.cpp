@@ -11,7 +11,7 @@ namespace sphereguard::peer {
 
 namespace {
 
-// Faces of the default bridge (DESIGN.md section 6, scenes/bridge.yaml), metres.
+// Faces of the default bridge (docs/design.md section 7, scenes/bridge.yaml), metres.
 constexpr double kWebFace = 0.694;   // inner web faces at y = +-0.694 (web 0.012 at +-0.70)
 constexpr double kFlangeTip = 0.55;  // bottom flange y in [0.55, 0.85] (mirrored for the left)
 constexpr double kFlangeTop = 0.52;  // bottom flange z in [0.50, 0.52]

@@ -1,6 +1,6 @@
 #pragma once
-// The six seeded random cleaning paths of `sphereguard bench` on the default bridge (DESIGN.md
-// section 6), and their solution by the pose solver so that the benchmark's configurations are
+// The six seeded random cleaning paths of `sphereguard bench` on the default bridge (docs/design.md
+// section 7), and their solution by the pose solver so that the benchmark's configurations are
 // ones the arm really takes.
 #include <cstdint>
 #include <string>

@@ -39,7 +39,7 @@ structure:
       position: [0.80, 0.25, 0.75]
       noise: 0.0005
 
-# The arm (DESIGN.md section 6). model: denso_vm6083 (the built-in DH table, a public teaching model of
+# The arm (docs/robot.md). model: denso_vm6083 (the built-in DH table, a public teaching model of
 # the robot, not a datasheet) or dh (then give `dh:` with a, alpha_deg, d, offset_deg, min_deg, max_deg
 # per joint, standard DH).
 robot:
@@ -74,7 +74,7 @@ task:
   blend_length: 0.05                    # half-width of the normal turn at each corner (m)
   standoff: 0.10                        # nozzle tip to target (m)
   cone_deg: 45                          # nozzle within this angle of the surface normal (deg)
-  weights:                              # residual r_i = weight_i * f_i (DESIGN.md section 4)
+  weights:                              # residual r_i = weight_i * f_i (docs/design.md section 5)
     aim: 1.0                            # f0, f1: target on the nozzle axis (per m)
     cone: 0.01                          # f2: cone barrier
     standoff: 1.0                       # f3: stand-off (per m)

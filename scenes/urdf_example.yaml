@@ -1,4 +1,4 @@
-# The default bridge section (DESIGN.md section 6) with the arm read from a URDF file.
+# The default bridge section (docs/design.md section 7) with the arm read from a URDF file.
 # Units: metres; angles in degrees only where the key ends in _deg. World frame: z up, beams along x.
 structure:
   ibeams:
@@ -65,7 +65,7 @@ task:
   blend_length: 0.05                    # half-width of the normal turn at each corner (m)
   standoff: 0.10                        # nozzle tip to target (m)
   cone_deg: 45                          # nozzle within this angle of the surface normal (deg)
-  weights:                              # residual r_i = weight_i * f_i (DESIGN.md section 4)
+  weights:                              # residual r_i = weight_i * f_i (docs/design.md section 5)
     aim: 1.0                            # f0, f1: target on the nozzle axis (per m)
     cone: 0.01                          # f2: cone barrier
     standoff: 1.0                       # f3: stand-off (per m)

@@ -3,8 +3,8 @@
 
 The beam is in its own frame: length along x (centred), flange width along y (centred), depth along
 z from the bottom face at z = 0, so a scene places it by the centre of its bottom face (as the
-scene's `ibeams` do with `bottom_center`). Defaults: the default bridge's beams (DESIGN.md
-section 6). Units: metres. Every triangle is counter-clockwise seen from outside; the I-shaped end
+scene's `ibeams` do with `bottom_center`). Defaults: the default bridge's beams (docs/design.md
+section 7). Units: metres. Every triangle is counter-clockwise seen from outside; the I-shaped end
 faces are triangulated without T-junctions. Only the standard library is used.
 
   /usr/bin/python3 scripts/make_example_mesh.py scenes/example_mesh_beam.stl

@@ -74,7 +74,7 @@ PoseSolution solution(const PoseResult& r) {
 
 void bind_pose(py::module_& m) {
   py::class_<PoseSolution>(m, "PoseSolution",
-                           "A pose solve or check: q and the checks of DESIGN.md section 4.")
+                           "A pose solve or check: q and the checks of docs/design.md section 5.")
       .def_readonly("q", &PoseSolution::q, "joint angles (rad); not a usable pose unless success")
       .def_readonly("success", &PoseSolution::success, "every check holds")
       .def_readonly("failure", &PoseSolution::failure, "the first failed check, '' on success")

@@ -118,7 +118,7 @@ std::string distances_csv(const BridgeRun& run) {
 }  // namespace
 
 SpherizeResult certified_environment(const Scene& scene, const RobotSpheres& spheres) {
-  // The smallest robot sphere sets the environment spacing (DESIGN.md section 2).
+  // The smallest robot sphere sets the environment spacing (docs/safety.md section 1).
   EnvSpheresConfig env = scene.env;
   env.robot_radius = spheres.min_radius();
   SpherizeResult spherized = spherize(scene.structure, spherize_options(env));

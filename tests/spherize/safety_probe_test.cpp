@@ -1,4 +1,4 @@
-// The adversarial test of the safety rule (DESIGN.md section 2).
+// The adversarial test of the safety rule (docs/safety.md sections 2 and 6).
 //
 // A probe sphere of the smallest robot radius r starts outside the structure and moves in a
 // straight line toward a point of the real surface. It stops at its first contact with an

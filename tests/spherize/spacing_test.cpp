@@ -1,4 +1,4 @@
-// The safety spacing rule (DESIGN.md section 2): the paper's numbers, monotonicity, bad input.
+// The safety spacing rule (docs/safety.md section 1): the paper's numbers, monotonicity, bad input.
 #include "sphereguard/spherize/spacing.hpp"
 
 #include <cmath>

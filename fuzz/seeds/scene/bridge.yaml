@@ -1,4 +1,4 @@
-# The default bridge section (DESIGN.md section 6): two I-beams under a deck slab.
+# The default bridge section (docs/design.md section 7): two I-beams under a deck slab.
 # Units: metres; angles in degrees only where the key ends in _deg. World frame: z up, beams along x.
 structure:
   ibeams:
@@ -24,7 +24,7 @@ structure:
       thickness: 0.20                     # along local z (m)
   boxes: []                               # extra boxes: name, center, half_extents, rotation_rpy_deg
 
-# The arm (DESIGN.md section 6). model: denso_vm6083 (the built-in DH table, a public teaching model of
+# The arm (docs/robot.md). model: denso_vm6083 (the built-in DH table, a public teaching model of
 # the robot, not a datasheet) or dh (then give `dh:` with a, alpha_deg, d, offset_deg, min_deg, max_deg
 # per joint, standard DH).
 robot:
@@ -59,7 +59,7 @@ task:
   blend_length: 0.05                    # half-width of the normal turn at each corner (m)
   standoff: 0.10                        # nozzle tip to target (m)
   cone_deg: 45                          # nozzle within this angle of the surface normal (deg)
-  weights:                              # residual r_i = weight_i * f_i (DESIGN.md section 4)
+  weights:                              # residual r_i = weight_i * f_i (docs/design.md section 5)
     aim: 1.0                            # f0, f1: target on the nozzle axis (per m)
     cone: 0.01                          # f2: cone barrier
     standoff: 1.0                       # f3: stand-off (per m)

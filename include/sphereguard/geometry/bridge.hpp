@@ -1,5 +1,5 @@
 #pragma once
-// The default bridge section of DESIGN.md section 6: two I-beams under a deck slab.
+// The default bridge section of docs/design.md section 7: two I-beams under a deck slab.
 #include "sphereguard/geometry/structure.hpp"
 
 namespace sphereguard {

@@ -1,5 +1,5 @@
 #pragma once
-// Certified collision checks of joint-space motion (DESIGN.md section 5): along a straight
+// Certified collision checks of joint-space motion (docs/design.md section 6): along a straight
 // joint-space segment a robot sphere centre moves at most L_i = sum_j |dq_j| rho_ij, so the segment
 // is collision-free when c_a + c_b > L_i for every sphere; otherwise it is bisected.
 #include <vector>

@@ -27,9 +27,9 @@ struct Waypoint {
 /// InputError on bad specs (sizes, non-unit normals, zero-length segments, opposite normals).
 std::vector<Waypoint> make_surface_path(const SurfacePathSpec& spec);
 
-/// The A-F path of DESIGN.md section 6 on the inner face of the beam whose web is at y = +0.70,
-/// in the plane x = 0: down the web, along the bottom flange's top face, around its tip, and along
-/// its bottom face to 100 mm past the web.
+/// The A-F path of docs/design.md section 7 on the inner face of the beam whose web is at
+/// y = +0.70, in the plane x = 0: down the web, along the bottom flange's top face, around its
+/// tip, and along its bottom face to 100 mm past the web.
 SurfacePathSpec bridge_cleaning_path();
 
 }  // namespace sphereguard

@@ -1,7 +1,7 @@
 #pragma once
 // Checks a given joint trajectory (from any planner): every configuration against the environment
-// and the joint limits, and the straight joint-space motion between neighbours (DESIGN.md
-// section 5). Nothing is solved or changed.
+// and the joint limits, and the straight joint-space motion between neighbours (docs/design.md
+// section 6). Nothing is solved or changed.
 #include <optional>
 #include <string>
 #include <vector>

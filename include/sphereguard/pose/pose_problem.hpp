@@ -1,6 +1,6 @@
 #pragma once
-// The pose problem of DESIGN.md section 4: residuals f0..f5 for one target, their weights and
-// slopes, and the workspace that evaluates them with analytic Jacobians.
+// The pose problem of docs/design.md section 5: residuals f0..f5 for one target, their weights
+// and slopes, and the workspace that evaluates them with analytic Jacobians.
 #include <vector>
 
 #include <Eigen/Core>

@@ -19,7 +19,7 @@ struct PoseSolverOptions {
   bool early_exit = true;
 };
 
-/// The checks of a pose (DESIGN.md section 4; issue: aim <= 2 mm, stand-off <= 5 mm, cone, limits,
+/// The checks of a pose (docs/design.md section 5: aim <= 2 mm, stand-off <= 5 mm, cone, limits,
 /// every robot sphere clear of every environment sphere).
 struct PoseVerification {
   double aim_error = 0.0;        ///< distance of the target from the nozzle axis (m)

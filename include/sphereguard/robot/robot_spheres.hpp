@@ -19,7 +19,7 @@ struct RobotSphere {
   double radius = 0.0;           ///< m, > 0
 };
 
-/// The robot's spheres, in the order of their clearances d1, d2, ... (DESIGN.md section 3).
+/// The robot's spheres, in the order of their clearances d1, d2, ... (docs/design.md section 4).
 struct RobotSpheres {
   std::vector<RobotSphere> spheres;
 
@@ -65,7 +65,7 @@ struct CoveringOptions {
   /// capsule. Smaller margins need more spheres (spacing 2 sqrt(rho^2 - rc^2)).
   double margin = 0.01;
   /// Lower bound on rho (m, >= 0), e.g. 0.044 to keep the paper's smallest robot radius r (the
-  /// environment spacing grows with r: DESIGN.md section 2).
+  /// environment spacing grows with r: docs/safety.md section 1).
   double min_radius = 0.0;
 };
 

@@ -1,5 +1,6 @@
 #pragma once
-// SafetyCertificate: what was proven for a sphere set, measured on the set itself (DESIGN.md s.2).
+// SafetyCertificate: what was proven for a sphere set, measured on the set itself
+// (docs/safety.md section 5).
 #include <cstddef>
 #include <string>
 #include <vector>

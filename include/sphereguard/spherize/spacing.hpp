@@ -1,5 +1,6 @@
 #pragma once
-// The safety spacing rule of DESIGN.md section 2 (the paper's Eq. 1, corrected for 2-D layouts).
+// The safety spacing rule of docs/safety.md section 1 (the paper's Eq. 1, corrected for 2-D
+// layouts).
 
 namespace sphereguard {
 
