@@ -32,6 +32,7 @@ add_library(sphereguard
   path/path_tracker.cpp
   path/trajectory_check.cpp
   job/bridge_job.cpp
+  abi/layout.cpp
 )
 add_library(sphereguard::sphereguard ALIAS sphereguard)
 # The default scene file is compiled into the library (default_scene()).
@@ -43,6 +44,10 @@ target_include_directories(sphereguard PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(sphereguard PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# One Eigen alignment for the library and its consumers, whatever their vector flags (-mavx2 here):
+# the public types' layout and their heap arrays do not depend on compiler flags
+# (include/sphereguard/core/types.hpp).
+target_compile_definitions(sphereguard PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
 target_link_libraries(sphereguard
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE sphereguard_flags yaml-cpp TBB::tbb)
