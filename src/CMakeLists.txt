@@ -2,6 +2,7 @@
 add_library(sphereguard
   core/error.cpp
   core/huge_page_allocator.cpp
+  core/sha256.cpp
   geometry/box.cpp
   geometry/structure.cpp
   geometry/bridge.cpp

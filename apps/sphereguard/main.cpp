@@ -1,4 +1,5 @@
-// sphereguard: the command-line tool. Exit codes: 0 success, 1 unsafe/failed result, 2 bad input.
+// sphereguard: the command-line tool. Exit codes: 0 success, 1 unsafe/failed result, 2 bad input,
+// 3 internal error, 4 an output file could not be written (IoError).
 #include <iostream>
 #include <vector>
 
@@ -30,6 +31,9 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::cerr << "sphereguard: error: " << e.what() << "\n";
     return 2;
+  } catch (const IoError& e) {
+    std::cerr << "sphereguard: cannot write output: " << e.what() << "\n";
+    return 4;
   } catch (const std::exception& e) {
     std::cerr << "sphereguard: internal error: " << e.what() << "\n";
     return 3;

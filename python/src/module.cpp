@@ -15,6 +15,7 @@ PYBIND11_MODULE(sphereguard, m) {
       "(docs/python.md). Lengths in metres, angles in radians, points in the world frame.";
   m.attr("__version__") = SPHEREGUARD_VERSION;
   pybind11::register_exception<sphereguard::InputError>(m, "InputError", PyExc_ValueError);
+  pybind11::register_exception<sphereguard::IoError>(m, "IoError", PyExc_OSError);
   sgp::bind_spherize(m);
   sgp::bind_index(m);
   sgp::bind_robot(m);

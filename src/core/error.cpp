@@ -1,7 +1,9 @@
 #include "sphereguard/core/error.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <sstream>
+#include <system_error>
 
 namespace sphereguard {
 
@@ -12,7 +14,18 @@ std::string format_value(double value) {
   out << value;
   return out.str();
 }
+// The errno's symbolic name (ENOSPC, ...), or its number when it has none here.
+std::string errno_name(int error_number) {
+  const char* name = ::strerrorname_np(error_number);
+  return name != nullptr ? name : std::to_string(error_number);
+}
 }  // namespace
+
+IoError::IoError(const std::string& path, const std::string& action, int error_number)
+    : std::runtime_error(path + ": " + action + ": " +
+                         std::generic_category().message(error_number) + " (errno " +
+                         errno_name(error_number) + ")"),
+      error_number_(error_number) {}
 
 void require_finite(double value, const std::string& what) {
   if (!std::isfinite(value)) {
