@@ -21,6 +21,8 @@ add_library(sphereguard
   surface/virtual_surface.cpp
   surface/mesh_io.cpp
   io/atomic_file.cpp
+  io/output_set.cpp
+  io/sphere_set_file.cpp
   io/scene_json.cpp
   io/yaml_reader.cpp
   io/scene_file.cpp

@@ -35,8 +35,10 @@ sphereguard_add_test(spherize_test spherize/spacing_test.cpp spherize/face_latti
                      spherize/safety_probe_test.cpp spherize/cloud_spherize_test.cpp
                      spherize/cloud_normals_test.cpp spherize/centre_merger_test.cpp)
 sphereguard_add_test(io_test io/scene_file_test.cpp io/urdf_robot_test.cpp io/link_meshes_test.cpp
-                     io/point_cloud_file_test.cpp io/trajectory_file_test.cpp io/atomic_file_test.cpp)
-sphereguard_add_test(cli_test cli/cli_test.cpp cli/bad_files_test.cpp cli/cloud_cli_test.cpp)
+                     io/point_cloud_file_test.cpp io/trajectory_file_test.cpp io/atomic_file_test.cpp
+                     io/output_set_test.cpp)
+sphereguard_add_test(cli_test cli/cli_test.cpp cli/bad_files_test.cpp cli/cloud_cli_test.cpp
+                     cli/output_set_cli_test.cpp)
 add_dependencies(cli_test sphereguard_cli)  # the tests run the built binary
 sphereguard_add_test(path_test path/surface_path_test.cpp path/trajectory_check_test.cpp)
 sphereguard_add_test(pose_test pose/pose_test.cpp)

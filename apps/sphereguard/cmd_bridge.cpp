@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "scene_options.hpp"
+#include "sphereguard/io/output_set.hpp"
 #include "sphereguard/job/bridge_job.hpp"
 #include "sphereguard/report/html_report.hpp"
 
@@ -88,8 +89,10 @@ int run_bridge(const BridgeArgs& args) {
   const BridgeRun run = run_bridge_job(scene, options);
   const nlohmann::json summary = bridge_summary(run);
   print_summary(run, summary);
-  write_bridge_outputs(run, args.out);
-  write_bridge_report(run, args.out);  // report.html, joints.svg, distances.svg
+  OutputSet set(args.out);  // the job's files and the report as one set (docs/formats.md)
+  add_bridge_outputs(run, set);
+  add_bridge_report(run, set);  // report.html, joints.svg, distances.svg
+  set.commit();
   std::printf(
       "outputs in %s/: trajectory.csv distances.csv summary.json env_spheres.csv "
       "certificate.json scene.json report.html joints.svg distances.svg%s\n",
@@ -107,7 +110,7 @@ Command add_bridge_command(CLI::App& parent) {
   app->footer(
       "Exit code 0 only when every waypoint is solved and verified and every segment between "
       "waypoints is certified collision-free; 1 otherwise (the outputs are still written and the "
-      "verdict says what failed); 2 for bad input.");
+      "verdict says what failed); 2 for bad input; 4 when an output file cannot be written.");
   args->scene.add_to(*app);
   app->add_option("--robot-spheres", args->robot_spheres,
                   "robot sphere model: paper or covering (default: the scene's)")

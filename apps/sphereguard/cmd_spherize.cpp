@@ -11,10 +11,11 @@
 #include "commands.hpp"
 #include "scene_options.hpp"
 #include "sphereguard/core/error.hpp"
-#include "sphereguard/io/atomic_file.hpp"
 #include "sphereguard/io/mesh_file.hpp"
+#include "sphereguard/io/output_set.hpp"
 #include "sphereguard/io/point_cloud_file.hpp"
 #include "sphereguard/io/scene_json.hpp"
+#include "sphereguard/io/sphere_set_file.hpp"
 #include "sphereguard/spherize/cloud_normals.hpp"
 #include "sphereguard/spherize/spherize.hpp"
 
@@ -111,19 +112,19 @@ int run_spherize(const SpherizeArgs& args) {
         " m (use a smaller --spacing or pass --allow-unsafe to write it marked unsafe)");
   }
   const std::filesystem::path dir = args.out;
-  write_file_atomic(dir / "env_spheres.csv", spheres_to_csv(result.spheres));
-  write_file_atomic(dir / "certificate.json", certificate_to_json(cert).dump(2) + "\n");
-  write_file_atomic(dir / "scene.json",
-                    scene_to_json(scene.structure, result.spheres, cert).dump(2) + "\n");
+  OutputSet set(dir);  // one set: a reader never sees files of two runs (docs/formats.md)
+  add_sphere_set(set, result.spheres, cert);
+  set.add("scene.json", scene_to_json(scene.structure, result.spheres, cert).dump(2) + "\n");
   std::string extra;
   if (!scene.structure.clouds.empty()) {
-    write_file_atomic(dir / "cloud_normals.csv", cloud_normals_csv(scene.structure, result));
+    set.add("cloud_normals.csv", cloud_normals_csv(scene.structure, result));
     extra += ", cloud_normals.csv";
   }
   if (!result.scan_additions.empty()) {
-    write_file_atomic(dir / "scan_additions.csv", scan_additions_csv(result.scan_additions));
+    set.add("scan_additions.csv", scan_additions_csv(result.scan_additions));
     extra += ", scan_additions.csv";
   }
+  set.commit();
   if (!cert.safe) std::cout << "WARNING: the set is UNSAFE and marked so in certificate.json\n";
   std::cout << "wrote " << (dir / "env_spheres.csv").string() << ", certificate.json, scene.json"
             << extra << "\n";

@@ -89,7 +89,8 @@ void bind_job(py::module_& m) {
           },
           py::arg("dir"),
           "Writes trajectory.csv, distances.csv, summary.json, env_spheres.csv, certificate.json "
-          "and scene.json into dir, each atomically (docs/formats.md).");
+          "and scene.json into dir as one output set (docs/formats.md); IoError (an OSError) "
+          "when they cannot be written.");
 
   m.def(
       "run_bridge",

@@ -9,9 +9,10 @@
 #include <nlohmann/json.hpp>
 
 #include "sphereguard/core/error.hpp"
-#include "sphereguard/io/atomic_file.hpp"
+#include "sphereguard/io/output_set.hpp"
 #include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/io/scene_json.hpp"
+#include "sphereguard/io/sphere_set_file.hpp"
 
 namespace sphereguard {
 
@@ -237,20 +238,25 @@ std::string bridge_verdict(const BridgeRun& run) {
   return why;
 }
 
-void write_bridge_outputs(const BridgeRun& run, const std::filesystem::path& dir) {
-  write_file_atomic(dir / "trajectory.csv", trajectory_csv(run));
-  write_file_atomic(dir / "distances.csv", distances_csv(run));
-  write_file_atomic(dir / "summary.json", bridge_summary(run).dump(2) + "\n");
-  write_file_atomic(dir / "env_spheres.csv", spheres_to_csv(run.environment.spheres()));
-  write_file_atomic(dir / "certificate.json", certificate_to_json(run.certificate).dump(2) + "\n");
+void add_bridge_outputs(const BridgeRun& run, OutputSet& set) {
+  set.add("trajectory.csv", trajectory_csv(run));
+  set.add("distances.csv", distances_csv(run));
+  set.add("summary.json", bridge_summary(run).dump(2) + "\n");
+  add_sphere_set(set, run.environment.spheres(), run.certificate);
   nlohmann::json scene =
       scene_to_json(run.scene.structure, run.environment.spheres(), run.certificate);
   scene["robot"] = robot_json(run.scene.robot.model, run.spheres);
   scene["path"] = path_json(run);
-  write_file_atomic(dir / "scene.json", scene.dump(2) + "\n");
+  set.add("scene.json", scene.dump(2) + "\n");
   if (!run.scan_additions.empty()) {
-    write_file_atomic(dir / "scan_additions.csv", scan_additions_csv(run.scan_additions));
+    set.add("scan_additions.csv", scan_additions_csv(run.scan_additions));
   }
+}
+
+void write_bridge_outputs(const BridgeRun& run, const std::filesystem::path& dir) {
+  OutputSet set(dir);
+  add_bridge_outputs(run, set);
+  set.commit();
 }
 
 }  // namespace sphereguard

@@ -11,7 +11,7 @@
 #include "report/report_data.hpp"
 #include "report/svg_plot.hpp"
 #include "report/viewer_assets.hpp"
-#include "sphereguard/io/atomic_file.hpp"
+#include "sphereguard/io/output_set.hpp"
 
 namespace sphereguard {
 
@@ -261,13 +261,10 @@ std::string bridge_report_html(const BridgeRun& run, const ReportOptions& option
   return html;
 }
 
-void write_bridge_report(const BridgeRun& run, const std::filesystem::path& dir,
-                         const ReportOptions& options) {
-  write_file_atomic(dir / "joints.svg",
-                    "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + joints_svg(run));
-  write_file_atomic(dir / "distances.svg",
-                    "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + distances_svg(run));
-  write_file_atomic(dir / "report.html", bridge_report_html(run, options));
+void add_bridge_report(const BridgeRun& run, OutputSet& set, const ReportOptions& options) {
+  set.add("joints.svg", "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + joints_svg(run));
+  set.add("distances.svg", "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + distances_svg(run));
+  set.add("report.html", bridge_report_html(run, options));
 }
 
 }  // namespace sphereguard

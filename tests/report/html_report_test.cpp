@@ -431,15 +431,21 @@ TEST(HtmlReport, EmptyRunStillGivesAPage) {
   EXPECT_NE(joints_svg(empty).find("no solved waypoint"), std::string::npos);
 }
 
-TEST(HtmlReport, WritesThePageAndBothPlotsAtomically) {
+TEST(HtmlReport, WritesThePageAndBothPlotsInTheJobsOutputSet) {
   TempDir dir("report_write");
-  write_bridge_report(plate_run(), dir.path() / "out");
+  OutputSet set(dir.path() / "out");
+  add_bridge_outputs(plate_run(), set);
+  add_bridge_report(plate_run(), set);
+  set.commit();
   std::vector<std::string> names;
   for (const auto& entry : std::filesystem::directory_iterator(dir.path() / "out")) {
     names.push_back(entry.path().filename().string());
   }
   std::sort(names.begin(), names.end());
-  EXPECT_EQ(names, (std::vector<std::string>{"distances.svg", "joints.svg", "report.html"}));
+  EXPECT_EQ(names, (std::vector<std::string>{".sphereguard.lock", "certificate.json",
+                                             "distances.csv", "distances.svg", "env_spheres.csv",
+                                             "joints.svg", "report.html", "scene.json",
+                                             "summary.json", "trajectory.csv"}));
   for (const char* name : {"joints.svg", "distances.svg"}) {
     const std::string svg = read_file(dir.path() / "out" / name);
     EXPECT_EQ(svg.rfind("<?xml", 0), 0u) << name;

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "sphereguard/io/output_set.hpp"
 #include "sphereguard/io/scene_file.hpp"
 #include "sphereguard/path/path_tracker.hpp"
 #include "sphereguard/robot/robot_spheres.hpp"
@@ -49,9 +50,13 @@ nlohmann::json bridge_summary(const BridgeRun& run);
 /// One line: "SAFE: ..." or "UNSAFE: ..." naming what failed.
 std::string bridge_verdict(const BridgeRun& run);
 
-/// Writes trajectory.csv, distances.csv, summary.json, env_spheres.csv, certificate.json and
-/// scene.json (with robot and path) into dir, each atomically; scan_additions.csv too when the
+/// Stages trajectory.csv, distances.csv, summary.json, env_spheres.csv, certificate.json (with
+/// sphere_file) and scene.json (with robot and path) in `set`; scan_additions.csv too when the
 /// scene has clouds and boxes.
+void add_bridge_outputs(const BridgeRun& run, OutputSet& set);
+
+/// add_bridge_outputs into a new OutputSet for dir, committed: dir then holds this run's set
+/// (docs/formats.md, "Output sets"); IoError when it cannot be written.
 void write_bridge_outputs(const BridgeRun& run, const std::filesystem::path& dir);
 
 }  // namespace sphereguard

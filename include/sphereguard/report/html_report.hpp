@@ -46,8 +46,7 @@ std::string distances_svg(const BridgeRun& run);
 /// bad options.
 std::string bridge_report_html(const BridgeRun& run, const ReportOptions& options = {});
 
-/// Writes dir/report.html, dir/joints.svg and dir/distances.svg, each atomically.
-void write_bridge_report(const BridgeRun& run, const std::filesystem::path& dir,
-                         const ReportOptions& options = {});
+/// Stages report.html, joints.svg and distances.svg in `set` (with add_bridge_outputs: one set).
+void add_bridge_report(const BridgeRun& run, OutputSet& set, const ReportOptions& options = {});
 
 }  // namespace sphereguard
