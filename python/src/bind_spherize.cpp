@@ -10,6 +10,7 @@
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/scene_file.hpp"
 #include "sphereguard/io/scene_json.hpp"
+#include "sphereguard/io/sphere_set_file.hpp"
 #include "sphereguard/spherize/spherize.hpp"
 #include "sphereguard/surface/virtual_surface.hpp"
 
@@ -130,6 +131,26 @@ void bind_spherize(py::module_& m) {
       "R, r, Ds and the layout ('hex' or 'square') default to the scene's; a non-zero "
       "spacing (m) fixes the face spacing; 0 fits each face to the rule. ValueError when the "
       "certificate is unsafe (measured on the set made), unless allow_unsafe=True.");
+
+  m.def(
+      "read_sphere_set",
+      [](const std::filesystem::path& dir) {
+        SphereSetFiles set;
+        {
+          py::gil_scoped_release release;
+          set = read_sphere_set(dir);
+        }
+        py::dict out;
+        out["centers"] = centers_array(set.spheres);
+        out["radius"] = set.spheres.radius();
+        out["certificate"] = to_python(set.certificate);
+        return out;
+      },
+      py::arg("dir"),
+      "The environment spheres of an output set (sphereguard spherize/bridge --out dir, or "
+      "BridgeRun.write): {'centers': (n, 3) m, 'radius': m, 'certificate': dict}. ValueError "
+      "naming both files unless env_spheres.csv is the file certificate.json names (count and "
+      "SHA-256), or when the set is incomplete.");
 }
 
 }  // namespace sphereguard::python

@@ -10,6 +10,7 @@
 
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/geometry/bridge.hpp"
+#include "sphereguard/io/sphere_set_file.hpp"
 #include "support/cli_runner.hpp"
 
 namespace sphereguard {
@@ -92,6 +93,12 @@ TEST(BridgeJob, OutputFilesHaveTheDocumentedFormat) {
             static_cast<std::size_t>(count_lines(read_file(dir.path() / "env_spheres.csv")) - 1));
   EXPECT_TRUE(
       nlohmann::json::parse(read_file(dir.path() / "certificate.json"))["safe"].get<bool>());
+  // The certificate names its sphere file: the pair reads back verified, as the run's spheres.
+  const SphereSetFiles set = read_sphere_set(dir.path());
+  ASSERT_EQ(set.spheres.size(), default_run().environment.spheres().size());
+  for (std::size_t i = 0; i < set.spheres.size(); i += 97) {
+    EXPECT_EQ(set.spheres.center(i), default_run().environment.spheres().center(i)) << i;
+  }
 }
 
 TEST(BridgeJob, UnreachablePathIsReportedFailedNotKept) {

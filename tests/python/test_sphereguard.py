@@ -270,6 +270,17 @@ class BridgeJobTest(unittest.TestCase):
             self.job.write(out)
             for name in ["trajectory.csv", "distances.csv", "summary.json", "certificate.json"]:
                 self.assertTrue(os.path.getsize(os.path.join(out, name)) > 0, name)
+            # The set reads back verified: the spheres are the run's, the certificate names them.
+            read = sg.read_sphere_set(out)
+            self.assertEqual(read["centers"].shape, (self.job.summary["env_spheres"], 3))
+            self.assertEqual(read["certificate"]["sphere_file"]["count"], len(read["centers"]))
+            csv = os.path.join(out, "env_spheres.csv")
+            with open(csv) as f:
+                rows = f.read().splitlines(keepends=True)
+            with open(csv, "w") as f:  # one row missing: refused, naming both files
+                f.writelines(rows[:-1])
+            with self.assertRaisesRegex(ValueError, "certificate.json and .*env_spheres.csv"):
+                sg.read_sphere_set(out)
 
     def test_failed_waypoints_are_nan_and_named(self):
         # The arm's base 1.5 m lower: the upper waypoints are out of reach and must fail.
