@@ -135,13 +135,15 @@ TEST(Cli, SpherizeWritesTheThreeFiles) {
   EXPECT_EQ(cert["sphere_count"].get<std::size_t>(), rows);
   EXPECT_EQ(cert["layout"], "hex");
   EXPECT_EQ(cert["faces"].size(), cert["counts"]["faces"].get<std::size_t>());
-  // No temporary files left behind.
+  EXPECT_EQ(cert["sphere_file"]["name"], "env_spheres.csv");
+  EXPECT_EQ(cert["sphere_file"]["count"].get<std::size_t>(), rows);
+  // No temporary files left behind: the three files and the set's lock file.
   std::size_t files = 0;
   for (const auto& entry : fs::directory_iterator(dir.path())) {
-    (void)entry;
-    ++files;
+    files += entry.path().filename() != ".sphereguard.lock";
   }
   EXPECT_EQ(files, 3u);
+  EXPECT_TRUE(fs::exists(dir.path() / ".sphereguard.lock"));
 }
 
 TEST(Cli, SpherizeSquareHasMoreSpheres) {
