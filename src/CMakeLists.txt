@@ -2,6 +2,7 @@
 add_library(sphereguard
   core/error.cpp
   core/huge_page_allocator.cpp
+  core/sha256.cpp
   geometry/box.cpp
   geometry/structure.cpp
   geometry/bridge.cpp
@@ -20,6 +21,8 @@ add_library(sphereguard
   surface/virtual_surface.cpp
   surface/mesh_io.cpp
   io/atomic_file.cpp
+  io/output_set.cpp
+  io/sphere_set_file.cpp
   io/scene_json.cpp
   io/yaml_reader.cpp
   io/scene_file.cpp
