@@ -29,6 +29,7 @@ add_library(sphereguard
   pose/pose_problem.cpp
   pose/pose_solver.cpp
   path/segment_check.cpp
+  path/joint_steps.cpp
   path/path_tracker.cpp
   path/trajectory_check.cpp
   job/bridge_job.cpp

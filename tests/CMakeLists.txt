@@ -38,7 +38,8 @@ sphereguard_add_test(io_test io/scene_file_test.cpp io/urdf_robot_test.cpp io/li
                      io/point_cloud_file_test.cpp io/trajectory_file_test.cpp)
 sphereguard_add_test(cli_test cli/cli_test.cpp cli/bad_files_test.cpp cli/cloud_cli_test.cpp)
 add_dependencies(cli_test sphereguard_cli)  # the tests run the built binary
-sphereguard_add_test(path_test path/surface_path_test.cpp path/trajectory_check_test.cpp)
+sphereguard_add_test(path_test path/surface_path_test.cpp path/trajectory_check_test.cpp
+                     path/joint_steps_test.cpp)
 sphereguard_add_test(pose_test pose/pose_test.cpp)
 sphereguard_add_test(kinematics_test kinematics/dh_chain_test.cpp kinematics/jacobians_test.cpp
                      kinematics/axis_joint_test.cpp)

@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "scene_options.hpp"
+#include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/job/bridge_job.hpp"
 #include "sphereguard/report/html_report.hpp"
 
@@ -30,8 +31,8 @@ void print_summary(const BridgeRun& run, const nlohmann::json& summary) {
   std::printf("  %-22s %zu spheres (R %.3f m, %s), guaranteed clearance %.2f mm >= Ds %.2f mm\n",
               "environment", run.environment.spheres().size(), c.env_radius, layout_name(c.layout),
               1e3 * c.guaranteed_clearance, 1e3 * c.safety);
-  std::printf("  %-22s %zu spheres, smallest r = %.3f m (sets the spacing)\n", "robot",
-              run.spheres.spheres.size(), run.spheres.min_radius());
+  std::printf("  %-22s %zu spheres, smallest r = %.3f m (certified for r >= %.3f m)\n", "robot",
+              run.spheres.spheres.size(), run.spheres.min_radius(), c.robot_radius);
   std::printf("  %-22s %d / %zu solved and verified\n", "waypoints", run.track.solved,
               run.track.waypoints.size());
   std::printf("  %-22s %d / %zu certified (%d intermediate points by the 10-deg rule)\n",
@@ -54,13 +55,19 @@ void print_summary(const BridgeRun& run, const nlohmann::json& summary) {
               1e3 * summary["max_standoff_error_m"].get<double>(),
               summary["max_cone_angle_deg"].get<double>());
   std::printf("  %-22s %.1f ms (spherize %.1f ms)\n", "solve time", run.solve_ms, run.spherize_ms);
-  for (const auto& failure : summary["failed_waypoints"]) {
-    std::printf("  FAILED waypoint %d: %s\n", failure["waypoint"].get<int>(),
-                failure["reason"].get<std::string>().c_str());
+  for (const auto& group : summary["failure_groups"]) {  // repeated failures as waypoint ranges
+    std::printf("  FAILED %s\n", group["message"].get<std::string>().c_str());
   }
   for (const auto& segment : summary["uncertified_segments"]) {
-    std::printf("  NOT CERTIFIED segment %d -> %d\n", segment["from_waypoint"].get<int>(),
-                segment["to_waypoint"].get<int>());
+    if (!segment["checked"].get<bool>()) continue;  // listed below with the failed waypoints
+    std::printf("  NOT CERTIFIED segment %d -> %d: %s\n", segment["from_waypoint"].get<int>(),
+                segment["to_waypoint"].get<int>(), segment["reason"].get<std::string>().c_str());
+  }
+  for (const auto& group : summary["unchecked_segment_groups"]) {
+    std::printf("  %s\n", group["message"].get<std::string>().c_str());
+  }
+  for (const auto& warning : summary["joint_step_warnings"]) {
+    std::printf("  WARNING large joint step: %s\n", warning["message"].get<std::string>().c_str());
   }
   std::printf("%s", scan_additions_summary(run.scan_additions).c_str());
   std::printf("  %-22s %s\n", "verdict", summary["verdict"].get<std::string>().c_str());
@@ -86,6 +93,8 @@ int run_bridge(const BridgeArgs& args) {
     };
   }
   const BridgeRun run = run_bridge_job(scene, options);
+  const std::string spacing = spacing_robot_radius(scene.env, run.spheres).note;
+  if (!spacing.empty()) std::printf("note: %s\n", spacing.c_str());
   const nlohmann::json summary = bridge_summary(run);
   print_summary(run, summary);
   write_bridge_outputs(run, args.out);

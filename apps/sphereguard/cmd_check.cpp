@@ -26,12 +26,15 @@ struct CheckArgs {
 int run_check(const CheckArgs& args) {
   const Scene scene = args.scene.resolve();
   const RobotSpheres spheres = robot_spheres_for(scene.robot, args.robot_spheres);
-  const JointTrajectory trajectory =
-      load_trajectory_csv(args.trajectory, scene.robot.model.num_joints());
+  const JointTrajectory trajectory = load_trajectory_csv(
+      args.trajectory, scene.robot.model.num_joints(), plausible_radians(scene.robot.model));
   const SpherizeResult environment = certified_environment(scene, spheres);
   const SphereIndex index(environment.spheres);
-  const PoseProblem problem{scene.robot.model, spheres, index, {}, {}, 1.0};
-  const TrajectoryCheck check = check_trajectory(problem, trajectory.configurations);
+  PoseProblem problem{scene.robot.model, spheres, index, {}, {}, 1.0};
+  problem.certified_robot_radius = environment.certificate.robot_radius;
+  problem.structure = &scene.structure;  // names the part a colliding sphere touches
+  const TrajectoryCheck check =
+      check_trajectory(problem, trajectory.configurations, {}, scene.task.max_joint_step);
   const nlohmann::json report = trajectory_check_json(check, spheres);
 
   std::printf("sphereguard check: %s on %s\n", args.trajectory.c_str(), scene.source.c_str());
@@ -49,19 +52,25 @@ int run_check(const CheckArgs& args) {
                 report["min_clearance_at"]["configuration"].get<int>(),
                 report["min_clearance_at"]["sphere"].get<std::string>().c_str());
   }
+  if (!check.refused.empty()) std::printf("  REFUSED %s\n", check.refused.c_str());
   for (std::size_t i = 0; i < check.configurations.size(); ++i) {
     const ConfigurationCheck& c = check.configurations[i];
     if (c.present && c.collision_free && c.joints_in_limits) continue;
     std::printf("  FAILED configuration %zu (line %d): %s\n", i + 1, trajectory.lines[i],
-                !c.present          ? "no pose"
-                : !c.collision_free ? "collision"
-                                    : "outside the joint limits");
+                c.present ? c.failure.c_str() : "no pose");
   }
-  for (std::size_t s = 0; s < check.segments.size(); ++s) {
-    if (!check.segments[s].check.certified) {
-      std::printf("  NOT CERTIFIED segment %zu -> %zu%s\n", s + 1, s + 2,
-                  check.segments[s].checked ? "" : " (an end has no pose)");
+  for (const auto& segment : report["per_segment"]) {
+    if (segment["certified"].get<bool>()) continue;
+    if (segment["checked"].get<bool>()) {
+      std::printf("  NOT CERTIFIED segment %d -> %d: %s\n", segment["from"].get<int>(),
+                  segment["to"].get<int>(), segment["failure"].get<std::string>().c_str());
+    } else {  // never called uncertified: nothing was checked
+      std::printf("  not checked: segment %d -> %d: %s\n", segment["from"].get<int>(),
+                  segment["to"].get<int>(), segment["not_checked"].get<std::string>().c_str());
     }
+  }
+  for (const JointStepWarning& w : check.step_warnings) {
+    std::printf("  WARNING large joint step: %s\n", w.message.c_str());
   }
   std::printf("  %-22s %s\n", "verdict", report["verdict"].get<std::string>().c_str());
   if (!args.json.empty()) write_file_atomic(args.json, report.dump(2) + "\n");

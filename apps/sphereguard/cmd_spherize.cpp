@@ -14,6 +14,7 @@
 #include "sphereguard/io/atomic_file.hpp"
 #include "sphereguard/io/mesh_file.hpp"
 #include "sphereguard/io/point_cloud_file.hpp"
+#include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/io/scene_json.hpp"
 #include "sphereguard/spherize/cloud_normals.hpp"
 #include "sphereguard/spherize/spherize.hpp"
@@ -88,7 +89,10 @@ int run_spherize(const SpherizeArgs& args) {
     scene.structure.meshes.push_back(std::move(solid));
   }
   add_cloud(args, scene);
+  // Spaced for the scene robot's smallest sphere when it is below env_spheres.robot_radius.
+  const SpacingRadius r = spacing_robot_radius(scene.env, robot_spheres_for(scene.robot, ""));
   SpherizeOptions options = spherize_options(scene.env);
+  options.robot_radius = r.radius;
   options.spacing = args.spacing;
   const SpherizeResult result = spherize(scene.structure, options);
   const SafetyCertificate& cert = result.certificate;
@@ -103,7 +107,9 @@ int run_spherize(const SpherizeArgs& args) {
   if (!scene.structure.clouds.empty()) {
     std::cout << ", " << scene.structure.clouds.size() << " clouds with " << points << " points";
   }
-  std::cout << ")\n" << certificate_summary(cert) << scan_additions_summary(result.scan_additions);
+  std::cout << ")\n";
+  if (!r.note.empty()) std::cout << "note: " << r.note << "\n";
+  std::cout << certificate_summary(cert) << scan_additions_summary(result.scan_additions);
   if (!cert.safe && !args.allow_unsafe) {
     throw InputError(
         "refusing to write an unsafe sphere set: guaranteed clearance " +

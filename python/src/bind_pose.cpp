@@ -26,6 +26,8 @@ struct PoseSolver {
   RobotModel model;
   RobotSpheres spheres;
   SphereIndex environment;
+  Structure structure;            // names the part a colliding sphere touches
+  double certified_radius = 0.0;  // r of the environment's certificate (m)
   TaskConfig task;
   Eigen::VectorXd start;
   std::unique_ptr<PoseProblem> problem;
@@ -37,12 +39,17 @@ struct PoseSolver {
     const Scene& s = scene_or_default(scene, storage);
     model = s.robot.model;
     spheres = robot_spheres_for(s.robot, kind.value_or(""));
-    environment = SphereIndex(certified_environment(s, spheres).spheres);
+    SpherizeResult certified = certified_environment(s, spheres);
+    certified_radius = certified.certificate.robot_radius;
+    environment = SphereIndex(std::move(certified.spheres));
+    structure = s.structure;
     task = s.task;
     start = s.robot.start.size() == model.num_joints() ? s.robot.start
                                                        : Eigen::VectorXd::Zero(model.num_joints());
     problem = std::make_unique<PoseProblem>(
         PoseProblem{model, spheres, environment, task.weights, task.tolerances, 1.0});
+    problem->certified_robot_radius = certified_radius;
+    problem->structure = &structure;
     ws = make_pose_workspace(*problem);
   }
   PoseSolver(const PoseSolver&) = delete;
@@ -163,7 +170,7 @@ void bind_pose(py::module_& m) {
             TrajectoryCheck check;
             {
               py::gil_scoped_release release;
-              check = check_trajectory(*s.problem, configurations);
+              check = check_trajectory(*s.problem, configurations, {}, s.task.max_joint_step);
             }
             return to_python(trajectory_check_json(check, s.spheres));
           },

@@ -8,6 +8,7 @@
 
 #include "bindings.hpp"
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/io/scene_file.hpp"
 #include "sphereguard/io/scene_json.hpp"
 #include "sphereguard/spherize/spherize.hpp"
@@ -104,9 +105,16 @@ void bind_spherize(py::module_& m) {
          bool allow_unsafe) {
         std::optional<Scene> storage;
         const Scene& s = scene_or_default(scene, storage);
-        SpherizeOptions options = spherize_options(s.env);
+        EnvSpheresConfig env = s.env;
+        if (robot_radius) env.robot_radius = *robot_radius;
+        // Spaced for the scene robot's smallest sphere when it is below the requested r.
+        const SpacingRadius r = spacing_robot_radius(env, robot_spheres_for(s.robot, ""));
+        if (!r.note.empty()) {
+          py::module_::import("warnings").attr("warn")("sphereguard.spherize: " + r.note);
+        }
+        env.robot_radius = r.radius;
+        SpherizeOptions options = spherize_options(env);
         if (env_radius) options.env_radius = *env_radius;
-        if (robot_radius) options.robot_radius = *robot_radius;
         if (safety) options.safety = *safety;
         if (layout) options.layout = parse_layout(layout->c_str());
         options.spacing = spacing;
@@ -127,7 +135,9 @@ void bind_spherize(py::module_& m) {
       py::arg("robot_radius") = py::none(), py::arg("safety") = py::none(),
       py::arg("layout") = py::none(), py::arg("spacing") = 0.0, py::arg("allow_unsafe") = false,
       "Covers the scene's structure (default: the built-in bridge) with environment spheres. "
-      "R, r, Ds and the layout ('hex' or 'square') default to the scene's; a non-zero "
+      "R, r, Ds and the layout ('hex' or 'square') default to the scene's; r is lowered to the "
+      "scene robot's smallest sphere when that is smaller (with a warning naming both); a "
+      "non-zero "
       "spacing (m) fixes the face spacing; 0 fits each face to the rule. ValueError when the "
       "certificate is unsafe (measured on the set made), unless allow_unsafe=True.");
 }

@@ -1,9 +1,11 @@
 #include "sphereguard/geometry/structure.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/geometry/mesh_distance.hpp"
 
 namespace sphereguard {
 
@@ -82,6 +84,43 @@ double distance_outside_boxes(const Structure& structure, const Vec3& p_W) {
     if (best == 0.0) break;
   }
   return best;
+}
+
+std::vector<StructurePart> nearest_structure_parts(const Structure& structure,
+                                                   const std::vector<Vec3>& points_W) {
+  std::vector<StructurePart> out(points_W.size());
+  auto offer = [](StructurePart& best, const std::string& name, double d) {
+    if (d < best.distance) best = {name, d};
+  };
+  for (const Box& box : structure.boxes) {
+    for (std::size_t i = 0; i < points_W.size(); ++i)
+      offer(out[i], box.name, std::max(0.0, signed_distance(box, points_W[i])));
+  }
+  for (const MeshSolid& solid : structure.meshes) {
+    if (solid.mesh.triangles.empty()) continue;
+    const MeshDistance mesh(solid.mesh, "mesh '" + solid.name + "'");
+    for (std::size_t i = 0; i < points_W.size(); ++i)
+      offer(out[i], solid.name, mesh.distance(points_W[i], out[i].distance));
+  }
+  for (const PointCloudSolid& cloud : structure.clouds) {
+    for (std::size_t i = 0; i < points_W.size(); ++i) {
+      double d2 = out[i].distance * out[i].distance;
+      bool closer = false;
+      for (const Eigen::Vector3f& q : cloud.points) {
+        const double e2 = (q.cast<double>() - points_W[i]).squaredNorm();
+        if (e2 < d2) {
+          d2 = e2;
+          closer = true;
+        }
+      }
+      if (closer) out[i] = {cloud.name, std::sqrt(d2)};
+    }
+  }
+  return out;
+}
+
+StructurePart nearest_structure_part(const Structure& structure, const Vec3& p_W) {
+  return nearest_structure_parts(structure, {p_W}).front();
 }
 
 }  // namespace sphereguard

@@ -1,6 +1,10 @@
 // A scene robot's URDF model and sphere sources (docs/formats.md, robot section).
 #include "sphereguard/io/robot_sources.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
 #include "io/yaml_reader.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/file_bytes.hpp"
@@ -21,15 +25,50 @@ void use_urdf_robot(RobotConfig& robot, const UrdfRobot& urdf) {
   for (const std::string& w : urdf.warnings) robot.notes.push_back(urdf.source + ": " + w);
 }
 
+namespace {
+
+// "" when the chain has the Denso VM-6083's DH frames (a, alpha, d and offset of every joint;
+// limits may differ), else the first difference, for messages.
+std::string denso_frames_mismatch(const RobotModel& model) {
+  const RobotModel denso = denso_vm6083();
+  if (model.num_joints() != denso.num_joints()) {
+    return "the chain has " + std::to_string(model.num_joints()) + " joints, the Denso 6";
+  }
+  for (std::size_t j = 0; j < denso.joints.size(); ++j) {
+    const Joint &a = model.joints[j], &b = denso.joints[j];
+    if (!a.X_PJ.matrix().isApprox(b.X_PJ.matrix(), 1e-9) ||
+        !a.X_JL.matrix().isApprox(b.X_JL.matrix(), 1e-9) || std::abs(a.offset - b.offset) > 1e-9) {
+      return joint_label(model, j) + " differs from the Denso's DH row";
+    }
+  }
+  return "";
+}
+
+// The paper and covering spheres are placed on the Denso's own link frames: refuse them for a
+// URDF chain or a DH table that is not the Denso's.
+void require_denso_frames(const RobotConfig& robot, const std::string& kind) {
+  if (robot.model_kind == "urdf") {
+    throw InputError("spheres '" + kind +
+                     "' sit on the built-in Denso DH frames; a URDF robot needs spheres urdf, "
+                     "generate, list or curobo");
+  }
+  if (robot.model_kind != "dh") return;
+  const std::string mismatch = denso_frames_mismatch(robot.model);
+  if (!mismatch.empty()) {
+    throw InputError("spheres '" + kind +
+                     "' sit on the built-in Denso VM-6083's DH frames, but this 'dh' table is "
+                     "another arm's (" +
+                     mismatch + "); give the arm's own spheres: list or curobo");
+  }
+}
+
+}  // namespace
+
 void set_robot_spheres(RobotConfig& robot, const std::string& kind,
                        const GenerateOptions& options) {
   const bool urdf = robot.model_kind == "urdf";
   if (kind == "paper" || kind == "covering") {
-    if (urdf) {
-      throw InputError("spheres '" + kind +
-                       "' sit on the built-in Denso DH frames; a URDF robot needs spheres urdf, "
-                       "generate, list or curobo");
-    }
+    require_denso_frames(robot, kind);
     robot.sphere_model = kind;
     robot.spheres = {};
     return;
@@ -76,6 +115,7 @@ RobotSpheres robot_spheres_for(const RobotConfig& robot, const std::string& requ
                        robot.model.name + "'; use the scene's spheres (" + robot.sphere_model +
                        ")");
     }
+    require_denso_frames(robot, kind);
     spheres = kind == "paper" ? paper_spheres(robot.model)
                               : covering_spheres(robot.model, denso_link_capsules());
   } else if (kind == robot.sphere_model && !robot.spheres.spheres.empty()) {
@@ -86,6 +126,35 @@ RobotSpheres robot_spheres_for(const RobotConfig& robot, const std::string& requ
   }
   validate_robot_spheres(spheres, robot.model);
   return spheres;
+}
+
+SpacingRadius spacing_robot_radius(const EnvSpheresConfig& env, const RobotSpheres& spheres) {
+  SpacingRadius out;
+  const double robot = spheres.min_radius();
+  out.radius = std::min(env.robot_radius, robot);
+  if (robot == env.robot_radius || !std::isfinite(robot)) return out;
+  std::string smallest;
+  for (const RobotSphere& s : spheres.spheres) {
+    if (s.radius == robot) {
+      smallest = s.name;
+      break;
+    }
+  }
+  char text[240];
+  if (robot < env.robot_radius) {
+    std::snprintf(text, sizeof text,
+                  "the robot's smallest sphere '%s' has radius %.4g m, below env_spheres."
+                  "robot_radius %.4g m: the environment is spaced for r = %.4g m",
+                  smallest.c_str(), robot, env.robot_radius, out.radius);
+  } else {
+    std::snprintf(
+        text, sizeof text,
+        "env_spheres.robot_radius %.4g m is below the robot's smallest sphere '%s' "
+        "(%.4g m): the environment is spaced for r = %.4g m (denser than the robot needs)",
+        env.robot_radius, smallest.c_str(), robot, out.radius);
+  }
+  out.note = text;
+  return out;
 }
 
 RobotSpheres parse_curobo_spheres(const std::string& text, const std::string& source,

@@ -1,6 +1,7 @@
 #include "io/scene_robot.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/robot_sources.hpp"
@@ -36,7 +37,7 @@ void read_spheres(const YamlReader& in, const YAML::Node& node, RobotConfig& rob
   const std::string path = "robot.spheres";
   const YAML::Node spheres = node["spheres"];
   if (!spheres) {
-    in.wrap(node, "robot", [&] { set_robot_spheres(robot, "paper"); });
+    in.wrap(node, path + " (default paper)", [&] { set_robot_spheres(robot, "paper"); });
     return;
   }
   if (spheres.IsScalar()) {
@@ -151,17 +152,26 @@ void read_robot(const YamlReader& in, const YAML::Node& node, RobotConfig& robot
 
 void read_task(const YamlReader& in, const YAML::Node& node, TaskConfig& task) {
   const std::string path = "task";
-  in.check_keys(
-      node, path,
-      {"path", "waypoints", "blend_length", "standoff", "cone_deg", "weights", "tolerances"});
+  in.check_keys(node, path,
+                {"path", "waypoints", "blend_length", "standoff", "cone_deg", "weights",
+                 "tolerances", "max_joint_step_deg", "max_path_offset"});
   if (!node["path"]) in.fail(node, path, "missing required key 'path'");
   const YAML::Node corners_node = node["path"];
   const std::string where = path + ".path";
   in.check_keys(corners_node, where, {"corners", "normals"});
   task.path.corners = in.vec3_list(corners_node, "corners", where);
   task.path.segment_normals = in.vec3_list(corners_node, "normals", where);
-  for (Vec3& n : task.path.segment_normals) {
-    if (n.norm() < 1e-9) in.fail(corners_node["normals"], where + ".normals", "zero normal");
+  // Normals are unit vectors: within 1e-3 of length 1 they are normalised (rounded input such as
+  // [0.7071, 0, 0.7071]); anything else is refused rather than silently rescaled.
+  for (std::size_t k = 0; k < task.path.segment_normals.size(); ++k) {
+    Vec3& n = task.path.segment_normals[k];
+    const std::string field = where + ".normals[" + std::to_string(k) + "]";
+    if (std::abs(n.norm() - 1.0) > 1e-3) {
+      char got[120];
+      std::snprintf(got, sizeof got, "expected a unit normal (length 1), got length %.4g",
+                    n.norm());
+      in.fail(corners_node["normals"][k], field, got);
+    }
     n.normalize();
   }
   if (node["waypoints"]) {
@@ -174,7 +184,20 @@ void read_task(const YamlReader& in, const YAML::Node& node, TaskConfig& task) {
   task.path.blend_length = in.number_or(node, "blend_length", path, task.path.blend_length);
   if (task.path.blend_length < 0)
     in.fail(node["blend_length"], path + ".blend_length", "expected >= 0");
-  if (node["standoff"]) task.standoff = in.positive(node, "standoff", path);
+  if (node["standoff"]) {
+    task.standoff = in.positive(node, "standoff", path);
+    if (task.standoff > 2.0) {  // metres; a stand-off in mm is the usual cause
+      char hint[160];
+      std::snprintf(hint, sizeof hint,
+                    "a stand-off of %g m is implausible (more than 2 m): did you mean %.3f m?",
+                    task.standoff, task.standoff / 1000.0);
+      in.fail(node["standoff"], path + ".standoff", hint);
+    }
+  }
+  if (node["max_joint_step_deg"]) {
+    task.max_joint_step = in.positive(node, "max_joint_step_deg", path) * kDeg;
+  }
+  if (node["max_path_offset"]) task.max_path_offset = in.positive(node, "max_path_offset", path);
   if (node["cone_deg"]) {
     task.cone = in.positive(node, "cone_deg", path) * kDeg;
     if (task.cone >= M_PI / 2) in.fail(node["cone_deg"], path + ".cone_deg", "expected < 90");

@@ -1,6 +1,8 @@
 #include "sphereguard/io/trajectory_file.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string_view>
 
 #include "io/point_cloud_parse.hpp"
@@ -45,7 +47,8 @@ int joint_column(std::string_view cell, bool& degrees) {
 
 }  // namespace
 
-JointTrajectory parse_trajectory_csv(const std::string& text, const std::string& source, int dof) {
+JointTrajectory parse_trajectory_csv(const std::string& text, const std::string& source, int dof,
+                                     const std::vector<double>& max_abs_rad) {
   if (dof <= 0) throw InputError(source + ": the robot has no joints");
   internal::LineCursor lines(text);
   internal::TextLine line;
@@ -119,6 +122,15 @@ JointTrajectory parse_trajectory_csv(const std::string& text, const std::string&
                      "q" + std::to_string(j + 1) + ": expected a finite number, got '" +
                          std::string(cells[c]) + "'");
       }
+      const std::size_t joint = static_cast<std::size_t>(j);
+      if (!out.degrees && joint < max_abs_rad.size() && std::abs(value) > max_abs_rad[joint]) {
+        char text[240];
+        std::snprintf(text, sizeof text,
+                      "column q%d holds %g, more than the %.3g rad a joint of this robot can "
+                      "reach plus one turn: degrees? use q%d_deg",
+                      j + 1, value, max_abs_rad[joint], j + 1);
+        fail_at_line(source, line.number, text);
+      }
       q[j] = value * scale;
     }
     if (empty != 0 && empty != dof) {
@@ -135,8 +147,18 @@ JointTrajectory parse_trajectory_csv(const std::string& text, const std::string&
   return out;
 }
 
-JointTrajectory load_trajectory_csv(const std::filesystem::path& path, int dof) {
-  return parse_trajectory_csv(read_text_file(path, "trajectory CSV"), path.string(), dof);
+JointTrajectory load_trajectory_csv(const std::filesystem::path& path, int dof,
+                                    const std::vector<double>& max_abs_rad) {
+  return parse_trajectory_csv(read_text_file(path, "trajectory CSV"), path.string(), dof,
+                              max_abs_rad);
+}
+
+std::vector<double> plausible_radians(const RobotModel& model) {
+  std::vector<double> out;
+  for (const Joint& joint : model.joints) {
+    out.push_back(2.0 * M_PI + std::max(std::abs(joint.min), std::abs(joint.max)));
+  }
+  return out;
 }
 
 }  // namespace sphereguard

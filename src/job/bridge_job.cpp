@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -115,12 +116,89 @@ std::string distances_csv(const BridgeRun& run) {
   return out;
 }
 
+// "waypoints 12-31 failed" or "waypoint 66 failed": the failed waypoints among [first, last].
+std::string failed_ends(const TrackResult& t, std::size_t first, std::size_t last) {
+  std::size_t lo = last + 1, hi = 0;
+  for (std::size_t w = first; w <= last && w < t.waypoints.size(); ++w) {
+    if (t.waypoints[w].solved) continue;
+    lo = std::min(lo, w);
+    hi = w;
+  }
+  if (lo > hi) return "its ends were not solved";
+  return (lo == hi ? "waypoint " + std::to_string(lo + 1)
+                   : "waypoints " + std::to_string(lo + 1) + "-" + std::to_string(hi + 1)) +
+         " failed";
+}
+
+// Consecutive failed waypoints with the same kind of failure, one entry each; the reason shown is
+// the worst waypoint's (the smallest reach margin when out of reach, else the first).
+nlohmann::json failure_groups(const TrackResult& t) {
+  nlohmann::json out = nlohmann::json::array();
+  const std::size_t n = t.waypoints.size();
+  for (std::size_t w = 0; w < n;) {
+    if (t.waypoints[w].solved) {
+      ++w;
+      continue;
+    }
+    const std::string& kind = t.waypoints[w].verification.failure_kind;
+    std::size_t end = w, worst = w;
+    while (end + 1 < n && !t.waypoints[end + 1].solved &&
+           t.waypoints[end + 1].verification.failure_kind == kind) {
+      ++end;
+      if (t.waypoints[end].verification.reach_margin < t.waypoints[worst].verification.reach_margin)
+        worst = end;
+    }
+    if (kind != "out of reach") worst = w;
+    const std::string range =
+        w == end ? "waypoint " + std::to_string(w + 1)
+                 : "waypoints " + std::to_string(w + 1) + "-" + std::to_string(end + 1);
+    out.push_back({{"from_waypoint", w + 1},
+                   {"to_waypoint", end + 1},
+                   {"count", end - w + 1},
+                   {"kind", kind},
+                   {"worst_waypoint", worst + 1},
+                   {"message", range + ": " + t.waypoints[worst].failure}});
+    w = end + 1;
+  }
+  return out;
+}
+
+// Runs of consecutive segments that were not checked, and the failed waypoints that explain them.
+nlohmann::json unchecked_segment_groups(const TrackResult& t) {
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t s = 0; s < t.segments.size();) {
+    if (t.segments[s].checked) {
+      ++s;
+      continue;
+    }
+    std::size_t end = s;
+    while (end + 1 < t.segments.size() && !t.segments[end + 1].checked) ++end;
+    const std::string span =
+        s == end ? "segment " + std::to_string(s + 1) + " -> " + std::to_string(s + 2)
+                 : "segments " + std::to_string(s + 1) + " -> " + std::to_string(s + 2) + " .. " +
+                       std::to_string(end + 1) + " -> " + std::to_string(end + 2);
+    out.push_back({{"from_waypoint", s + 1},
+                   {"to_waypoint", end + 2},
+                   {"message", "not checked: " + span + ": " + failed_ends(t, s, end + 1)}});
+    s = end + 1;
+  }
+  return out;
+}
+
+std::vector<JointStepWarning> step_warnings(const BridgeRun& run) {
+  std::vector<std::optional<Eigen::VectorXd>> q;
+  for (const WaypointResult& w : run.track.waypoints) {
+    q.push_back(w.solved ? std::optional<Eigen::VectorXd>(w.q) : std::nullopt);
+  }
+  return large_joint_steps(run.scene.robot.model, q, run.scene.task.max_joint_step, "waypoints");
+}
+
 }  // namespace
 
 SpherizeResult certified_environment(const Scene& scene, const RobotSpheres& spheres) {
-  // The smallest robot sphere sets the environment spacing (DESIGN.md section 2).
+  // The smallest robot sphere sets the environment spacing (docs/safety.md section 1).
   EnvSpheresConfig env = scene.env;
-  env.robot_radius = spheres.min_radius();
+  env.robot_radius = spacing_robot_radius(scene.env, spheres).radius;
   SpherizeResult spherized = spherize(scene.structure, spherize_options(env));
   if (!spherized.certificate.safe) {
     throw InputError("environment spheres are not certified safe (guaranteed clearance " +
@@ -133,20 +211,33 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
   if (!scene.has_task) {
     throw InputError(scene.source + ": the scene has no 'task' section (a path to clean)");
   }
+  const double reach = tip_reach_bound(scene.robot.model);
+  if (scene.task.standoff > reach) {
+    char text[300];
+    std::snprintf(text, sizeof text,
+                  "%s: task.standoff %g m is larger than the arm's reach %.3f m: no target can be "
+                  "reached (did you mean %.3f m?)",
+                  scene.source.c_str(), scene.task.standoff, reach, scene.task.standoff / 1000.0);
+    throw InputError(text);
+  }
   BridgeRun run;
   run.scene = scene;
+  run.path = make_surface_path(scene.task.path);
+  require_path_on_structure(scene.task.path, run.path, scene.structure, scene.task.max_path_offset,
+                            scene.source);
   run.spheres = robot_spheres_for(scene.robot, options.robot_spheres);
-  run.scene.env.robot_radius = run.spheres.min_radius();
+  run.scene.env.robot_radius = spacing_robot_radius(scene.env, run.spheres).radius;
   auto start = std::chrono::steady_clock::now();
   SpherizeResult spherized = certified_environment(scene, run.spheres);
   run.certificate = spherized.certificate;
   run.scan_additions = std::move(spherized.scan_additions);
   run.environment = SphereIndex(std::move(spherized.spheres));
   run.spherize_ms = elapsed_ms(start);
-  run.path = make_surface_path(scene.task.path);
 
   PoseProblem problem{scene.robot.model,  run.spheres,           run.environment,
                       scene.task.weights, scene.task.tolerances, 1.0};
+  problem.certified_robot_radius = run.certificate.robot_radius;
+  problem.structure = &run.scene.structure;  // names the part a colliding sphere touches
   TrackOptions track = options.track;
   track.standoff = scene.task.standoff;
   track.cone = scene.task.cone;
@@ -188,10 +279,28 @@ nlohmann::json bridge_summary(const BridgeRun& run) {
   }
   nlohmann::json uncertified = nlohmann::json::array();
   for (std::size_t s = 0; s < t.segments.size(); ++s) {
-    if (!t.segments[s].certified) {
-      uncertified.push_back(
-          {{"from_waypoint", s + 1}, {"to_waypoint", s + 2}, {"checked", t.segments[s].checked}});
+    const SegmentResult& segment = t.segments[s];
+    if (segment.certified) continue;
+    std::string reason;
+    if (!segment.checked) {
+      reason = "not checked: " + failed_ends(t, s, s + 1);
+    } else if (!segment.check.certified) {
+      reason = segment.check.failure;
+    } else {
+      reason = "an intermediate point of the 10-deg rule collides";
     }
+    uncertified.push_back({{"from_waypoint", s + 1},
+                           {"to_waypoint", s + 2},
+                           {"checked", segment.checked},
+                           {"reason", reason}});
+  }
+  nlohmann::json steps = nlohmann::json::array();
+  for (const JointStepWarning& w : step_warnings(run)) {
+    steps.push_back({{"from_waypoint", w.from + 1},
+                     {"to_waypoint", w.from + 2},
+                     {"joint", w.joint + 1},
+                     {"step_deg", w.step * kDeg},
+                     {"message", w.message}});
   }
   nlohmann::json additions = nlohmann::json::array();  // scan points off the CAD, per cloud
   for (const ScanAdditions& a : run.scan_additions) {
@@ -217,7 +326,11 @@ nlohmann::json bridge_summary(const BridgeRun& run) {
           {"env_spheres", run.environment.spheres().size()},
           {"guaranteed_clearance_m", run.certificate.guaranteed_clearance},
           {"failed_waypoints", failures},
+          {"failure_groups", failure_groups(t)},
           {"uncertified_segments", uncertified},
+          {"unchecked_segment_groups", unchecked_segment_groups(t)},
+          {"max_joint_step_bound_deg", run.scene.task.max_joint_step * kDeg},
+          {"joint_step_warnings", steps},
           {"scan_additions", additions},
           {"verdict", bridge_verdict(run)}};
 }
@@ -225,6 +338,10 @@ nlohmann::json bridge_summary(const BridgeRun& run) {
 std::string bridge_verdict(const BridgeRun& run) {
   const TrackResult& t = run.track;
   const int n = static_cast<int>(t.waypoints.size());
+  // A certificate for larger robot spheres proves nothing for these: never SAFE.
+  const std::string uncertified =
+      uncertified_robot_sphere(run.spheres, run.certificate.robot_radius);
+  if (!uncertified.empty()) return uncertified + " (nothing is certified)";
   if (t.collision_free) {
     return "SAFE: all " + std::to_string(n) + " waypoints solved and verified, all " +
            std::to_string(t.segments.size()) + " segments certified collision-free";

@@ -176,4 +176,18 @@ RobotModel denso_vm6083(const Vec3& base_position_W) {
   return model;
 }
 
+Vec3 arm_origin_W(const RobotModel& model) {
+  if (model.joints.empty()) return model.X_WB.translation();
+  return (model.X_WB * model.joints.front().X_PJ).translation();
+}
+
+double tip_reach_bound(const RobotModel& model) {
+  double reach = model.tool.position_F.norm();
+  for (std::size_t j = 0; j < model.joints.size(); ++j) {
+    reach += model.joints[j].X_JL.translation().norm();
+    if (j > 0) reach += model.joints[j].X_PJ.translation().norm();
+  }
+  return reach;
+}
+
 }  // namespace sphereguard

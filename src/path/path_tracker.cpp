@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "sphereguard/path/joint_steps.hpp"
 #include "sphereguard/query/queries.hpp"
 
 namespace sphereguard {
@@ -41,10 +42,12 @@ WaypointResult solve_waypoint(const PoseProblem& problem, const PoseTarget& targ
     }
     if (attempt == 0 || result.cost < best.cost) best = std::move(result);
   }
-  out.q = best.q;
-  out.solved = best.success;
-  out.verification = best.verification;
-  out.failure = best.verification.failure;
+  // A random restart may land a full turn away: report the turn equivalent of every joint nearest
+  // the previous waypoint (the same pose), verified again at the angles reported.
+  out.q = nearest_turns(problem.model, warm, best.q);
+  out.verification = out.q == best.q ? best.verification : verify_pose(problem, target, out.q, ws);
+  out.solved = out.verification.ok;
+  out.failure = out.verification.failure;
   return out;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "sphereguard/query/queries.hpp"
 
@@ -78,6 +79,8 @@ SegmentCheck certify_segment(const PoseProblem& problem, const Eigen::MatrixXd& 
                              const Eigen::VectorXd& q_a, const Eigen::VectorXd& q_b,
                              const SegmentCheckOptions& options, PoseWorkspace& ws) {
   SegmentCheck check;
+  check.failure = uncertified_robot_sphere(problem.spheres, problem.certified_robot_radius);
+  if (!check.failure.empty()) return check;  // the certificate says nothing about this robot
   Eigen::VectorXd ca, cb;
   clearances_at(problem, q_a, ws, ca);
   clearances_at(problem, q_b, ws, cb);
@@ -85,6 +88,20 @@ SegmentCheck certify_segment(const PoseProblem& problem, const Eigen::MatrixXd& 
   check.min_clearance = std::min(ca.minCoeff(), cb.minCoeff());
   Bisection bisection{problem, lever_arms, options, ws, check};
   check.certified = bisection.run(q_a, ca, q_b, cb, 0);
+  if (!check.certified) {
+    char text[200];
+    if (check.min_clearance <= 0.0) {
+      std::snprintf(text, sizeof text,
+                    "a robot sphere touches the environment on the motion (clearance %.4f m)",
+                    check.min_clearance);
+    } else {
+      std::snprintf(text, sizeof text,
+                    "the motion bound does not hold after %d bisections (smallest clearance "
+                    "%.4f m)",
+                    options.max_depth, check.min_clearance);
+    }
+    check.failure = text;
+  }
   return check;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "sphereguard/core/error.hpp"
@@ -92,6 +93,27 @@ std::vector<Waypoint> make_surface_path(const SurfacePathSpec& spec) {
     wp.normal = n.normalized();
   }
   return out;
+}
+
+void require_path_on_structure(const SurfacePathSpec& spec, const std::vector<Waypoint>& path,
+                               const Structure& structure, double max_offset,
+                               const std::string& source) {
+  std::vector<Vec3> points = spec.corners;
+  for (const Waypoint& w : path) points.push_back(w.position);
+  const std::vector<StructurePart> nearest = nearest_structure_parts(structure, points);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (nearest[i].distance <= max_offset) continue;
+    const bool corner = i < spec.corners.size();
+    const std::string what = corner ? "task.path.corners[" + std::to_string(i) + "]"
+                                    : "waypoint " + std::to_string(i - spec.corners.size() + 1);
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "%s: %s at (%.3f, %.3f, %.3f) is %.3f m from the structure (nearest part "
+                  "'%s'): path points must lie within task.max_path_offset = %.3f m of a surface",
+                  source.c_str(), what.c_str(), points[i].x(), points[i].y(), points[i].z(),
+                  nearest[i].distance, nearest[i].name.c_str(), max_offset);
+    throw InputError(text);
+  }
 }
 
 SurfacePathSpec bridge_cleaning_path() {

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/pose/pose_solver.hpp"
 #include "sphereguard/query/queries.hpp"
 
 namespace sphereguard {
@@ -26,6 +28,19 @@ ConfigurationCheck check_configuration(const PoseProblem& problem, const Eigen::
       distance(problem.environment, ws.bodies, DistanceRequest{problem.distance_cutoff});
   out.min_clearance = d.min_clearance;
   out.min_body = d.min_body;
+  if (!out.joints_in_limits) {
+    for (int j = 0; j < problem.model.num_joints(); ++j) {
+      const Joint& joint = problem.model.joints[static_cast<std::size_t>(j)];
+      if (q[j] >= joint.min && q[j] <= joint.max) continue;
+      char text[200];
+      std::snprintf(text, sizeof text, "%s at %.1f deg, outside its limits [%.1f, %.1f] deg",
+                    joint_label(problem.model, static_cast<std::size_t>(j)).c_str(),
+                    q[j] * 180 / M_PI, joint.min * 180 / M_PI, joint.max * 180 / M_PI);
+      out.failure = text;
+      break;
+    }
+  }
+  if (!out.collision_free) out.failure = collision_message(problem, d.bodies, d.min_clearance);
   out.clearances = std::move(d.bodies);
   return out;
 }
@@ -34,7 +49,7 @@ ConfigurationCheck check_configuration(const PoseProblem& problem, const Eigen::
 
 TrajectoryCheck check_trajectory(const PoseProblem& problem,
                                  const std::vector<std::optional<Eigen::VectorXd>>& configurations,
-                                 const SegmentCheckOptions& options) {
+                                 const SegmentCheckOptions& options, double max_joint_step) {
   const int dof = problem.model.num_joints();
   for (std::size_t i = 0; i < configurations.size(); ++i) {
     if (configurations[i] && configurations[i]->size() != dof) {
@@ -45,6 +60,9 @@ TrajectoryCheck check_trajectory(const PoseProblem& problem,
   }
   PoseWorkspace ws = make_pose_workspace(problem);
   TrajectoryCheck out;
+  out.refused = uncertified_robot_sphere(problem.spheres, problem.certified_robot_radius);
+  out.step_warnings =
+      large_joint_steps(problem.model, configurations, max_joint_step, "configurations");
   for (const auto& q : configurations) {
     out.configurations.push_back(q ? check_configuration(problem, *q, ws) : ConfigurationCheck{});
     const ConfigurationCheck& c = out.configurations.back();
@@ -63,10 +81,26 @@ TrajectoryCheck check_trajectory(const PoseProblem& problem,
     out.segments.push_back(verdict);
   }
   const int n = static_cast<int>(configurations.size());
-  out.safe = n > 0 && out.collision_free == n && out.in_limits == n &&
+  out.safe = n > 0 && out.refused.empty() && out.collision_free == n && out.in_limits == n &&
              out.certified == static_cast<int>(out.segments.size());
   return out;
 }
+
+namespace {
+
+// "configuration 66 has no pose": why segment s -> s + 1 was not checked.
+std::string unchecked_reason(const TrajectoryCheck& check, std::size_t s) {
+  std::string out;
+  for (std::size_t i : {s, s + 1}) {
+    if (i < check.configurations.size() && !check.configurations[i].present) {
+      out += (out.empty() ? "" : ", ") + std::string("configuration ") + std::to_string(i + 1) +
+             " has no pose";
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 std::string trajectory_verdict(const TrajectoryCheck& check) {
   const std::size_t n = check.configurations.size(), segments = check.segments.size();
@@ -75,21 +109,20 @@ std::string trajectory_verdict(const TrajectoryCheck& check) {
            " configurations collision-free and within the joint limits, all " +
            std::to_string(segments) + " segments certified collision-free";
   }
-  std::string first;
+  std::string first = check.refused;
   for (std::size_t i = 0; i < n && first.empty(); ++i) {
     const ConfigurationCheck& c = check.configurations[i];
     const std::string at = "configuration " + std::to_string(i + 1);
     if (!c.present)
       first = at + " has no pose";
-    else if (!c.collision_free)
-      first = at + " collides";
-    else if (!c.joints_in_limits)
-      first = at + " is outside the joint limits";
+    else if (!c.collision_free || !c.joints_in_limits)
+      first = at + ": " + c.failure;
   }
   for (std::size_t s = 0; s < segments && first.empty(); ++s) {
     if (!check.segments[s].check.certified) {
       first = "segment " + std::to_string(s + 1) + " -> " + std::to_string(s + 2) +
-              (check.segments[s].checked ? " not certified" : " not checked");
+              (check.segments[s].checked ? " not certified: " + check.segments[s].check.failure
+                                         : " not checked: " + unchecked_reason(check, s));
     }
   }
   const int present =
@@ -116,6 +149,7 @@ nlohmann::json trajectory_check_json(const TrajectoryCheck& check, const RobotSp
       entry["collision_free"] = c.collision_free;
       entry["min_clearance_m"] = c.min_clearance;
       entry["min_sphere"] = sphere;
+      if (!c.failure.empty()) entry["failure"] = c.failure;
       if (c.min_clearance < best) {
         best = c.min_clearance;
         where = {{"configuration", i + 1}, {"sphere", sphere}};
@@ -128,12 +162,22 @@ nlohmann::json trajectory_check_json(const TrajectoryCheck& check, const RobotSp
     const SegmentVerdict& v = check.segments[s];
     nlohmann::json entry = {
         {"from", s + 1}, {"to", s + 2}, {"checked", v.checked}, {"certified", v.check.certified}};
+    if (!v.checked) entry["not_checked"] = unchecked_reason(check, s);
+    if (v.checked && !v.check.certified) entry["failure"] = v.check.failure;
     if (v.checked) {
       entry["min_clearance_m"] = v.check.min_clearance;
       entry["sub_segments"] = v.check.sub_segments;
       entry["evaluations"] = v.check.evaluations;
     }
     segments.push_back(entry);
+  }
+  nlohmann::json step_warnings = nlohmann::json::array();
+  for (const JointStepWarning& w : check.step_warnings) {
+    step_warnings.push_back({{"from", w.from + 1},
+                             {"to", w.from + 2},
+                             {"joint", w.joint + 1},
+                             {"step_deg", w.step * 180 / M_PI},
+                             {"message", w.message}});
   }
   return {{"configurations", check.configurations.size()},
           {"collision_free", check.collision_free},
@@ -143,6 +187,8 @@ nlohmann::json trajectory_check_json(const TrajectoryCheck& check, const RobotSp
           {"min_clearance_m", std::isfinite(best) ? nlohmann::json(best) : nlohmann::json()},
           {"min_clearance_at", where},
           {"safe", check.safe},
+          {"refused", check.refused.empty() ? nlohmann::json() : nlohmann::json(check.refused)},
+          {"joint_step_warnings", step_warnings},
           {"verdict", trajectory_verdict(check)},
           {"per_configuration", configurations},
           {"per_segment", segments}};

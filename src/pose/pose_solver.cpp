@@ -38,6 +38,35 @@ bool meets_tolerances(const PoseProblem& problem, const PoseTarget& target, cons
 
 }  // namespace
 
+std::string collision_message(const PoseProblem& problem,
+                              const std::vector<SphereClearance>& clearances,
+                              double min_clearance) {
+  std::size_t worst = 0;
+  for (std::size_t i = 1; i < clearances.size(); ++i) {
+    if (clearances[i].clearance < clearances[worst].clearance) worst = i;
+  }
+  char text[320];
+  std::snprintf(text, sizeof text, "collision (min robot-sphere clearance %.4f m)", min_clearance);
+  std::string out = text;
+  if (worst >= clearances.size() || worst >= problem.spheres.spheres.size()) return out;
+  out += ": robot sphere '" + problem.spheres.spheres[worst].name + "'";
+  const std::int64_t witness = clearances[worst].witness;
+  if (witness < 0) return out;
+  const Vec3 e = problem.environment.spheres().center(static_cast<std::size_t>(witness));
+  out += " touches the environment sphere at (";
+  std::snprintf(text, sizeof text, "%.3f, %.3f, %.3f)", e.x(), e.y(), e.z());
+  out += text;
+  if (problem.structure != nullptr) {
+    const StructurePart part = nearest_structure_part(*problem.structure, e);
+    if (!part.name.empty()) {
+      std::snprintf(text, sizeof text, " on '%s' (%.4f m from it)", part.name.c_str(),
+                    part.distance);
+      out += text;
+    }
+  }
+  return out;
+}
+
 PoseVerification verify_pose(const PoseProblem& problem, const PoseTarget& target,
                              const Eigen::VectorXd& q, PoseWorkspace& ws) {
   evaluate_pose_terms(problem, target, q, false, ws);
@@ -56,21 +85,57 @@ PoseVerification verify_pose(const PoseProblem& problem, const PoseTarget& targe
     v.min_clearance = std::min(v.min_clearance, c.clearance);
 
   const PoseTolerances& tol = problem.tolerances;
-  if (!v.joints_in_limits) {
-    v.failure = "joint outside its limits";
-  } else if (!v.collision_free) {
-    char text[96];
-    std::snprintf(text, sizeof text, "collision (min robot-sphere clearance %.4f m)",
-                  v.min_clearance);
+  const std::string uncertified =
+      uncertified_robot_sphere(problem.spheres, problem.certified_robot_radius);
+  // The tip must be within [standoff - tol, standoff + tol] of the target, so at least `need` from
+  // the arm's origin; the arm reaches at most tip_reach_bound.
+  const double base_distance = (target.target - arm_origin_W(problem.model)).norm();
+  const double need = std::max({0.0, base_distance - target.standoff - tol.standoff,
+                                target.standoff - tol.standoff - base_distance});
+  const double reach = tip_reach_bound(problem.model);
+  v.reach_margin = reach - need;
+  char text[320];
+  if (!uncertified.empty()) {
+    v.failure = uncertified;
+    v.failure_kind = "uncertified robot sphere";
+  } else if (v.reach_margin < 0.0) {
+    std::snprintf(text, sizeof text,
+                  "out of reach (margin %.3f m): the target is %.3f m from the arm's base, the "
+                  "nozzle tip must be %.3f m from it for the %.3f m stand-off and reaches at most "
+                  "%.3f m",
+                  v.reach_margin, base_distance, need, target.standoff, reach);
     v.failure = text;
+    v.failure_kind = "out of reach";
+  } else if (!v.joints_in_limits) {
+    v.failure = "joint outside its limits";
+    for (int j = 0; j < problem.model.num_joints(); ++j) {
+      const Joint& joint = problem.model.joints[static_cast<std::size_t>(j)];
+      if (q[j] < joint.min || q[j] > joint.max) {
+        std::snprintf(text, sizeof text, "%s at %.1f deg, outside its limits [%.1f, %.1f] deg",
+                      joint_label(problem.model, static_cast<std::size_t>(j)).c_str(),
+                      q[j] * 180 / M_PI, joint.min * 180 / M_PI, joint.max * 180 / M_PI);
+        v.failure = text;
+        break;
+      }
+    }
+    v.failure_kind = "joint limits";
+  } else if (!v.collision_free) {
+    v.failure = collision_message(problem, t.clearances, v.min_clearance);
+    v.failure_kind = "collision";
   } else if (!v.target_in_front) {
-    v.failure = "target behind the nozzle tip";
+    std::snprintf(text, sizeof text,
+                  "target behind the nozzle tip (%.3f m behind it along the nozzle axis)", -along);
+    v.failure = text;
+    v.failure_kind = "target behind the nozzle tip";
   } else if (v.aim_error > tol.aim) {
     v.failure = describe("aim error", v.aim_error * 1e3, tol.aim * 1e3, "mm");
+    v.failure_kind = "aim error";
   } else if (v.standoff_error > tol.standoff) {
     v.failure = describe("stand-off error", v.standoff_error * 1e3, tol.standoff * 1e3, "mm");
+    v.failure_kind = "stand-off error";
   } else if (v.cone_angle > target.cone) {
     v.failure = describe("cone angle", v.cone_angle * 180 / M_PI, target.cone * 180 / M_PI, "deg");
+    v.failure_kind = "cone angle";
   }
   v.ok = v.failure.empty();
   return v;

@@ -1,6 +1,7 @@
 #include "sphereguard/robot/robot_spheres.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -27,6 +28,20 @@ void validate_robot_spheres(const RobotSpheres& spheres, const RobotModel& model
     }
     require_positive(s.radius, what + " radius");
   }
+}
+
+std::string uncertified_robot_sphere(const RobotSpheres& spheres, double certified_radius) {
+  const RobotSphere* smallest = nullptr;
+  for (const RobotSphere& s : spheres.spheres) {
+    if (s.radius < certified_radius && (smallest == nullptr || s.radius < smallest->radius))
+      smallest = &s;
+  }
+  if (smallest == nullptr) return "";
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "UNSAFE: robot sphere '%s' radius %.4g m < certified robot radius %.4g m",
+                smallest->name.c_str(), smallest->radius, certified_radius);
+  return text;
 }
 
 void sphere_centres(const RobotSpheres& spheres, const KinematicsData& data,

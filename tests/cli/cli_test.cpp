@@ -244,3 +244,63 @@ TEST(Cli, CheckRechecksTheBridgeTrajectory) {
 }
 
 }  // namespace
+
+namespace {
+
+// A scene whose robot has smaller spheres than env_spheres.robot_radius: spherize spaces the set
+// for the robot's smallest sphere and says so; the certificate records that r.
+TEST(Cli, SpherizeSpacesForTheScenesSmallestRobotSphere) {
+  TempDir dir("spherize_robot_radius");
+  fs::create_directories(dir.path());
+  std::ofstream(dir.path() / "paper.yaml")
+      << "structure:\n  boxes:\n    - name: b\n      center: [0, 0, 0]\n"
+         "      half_extents: [0.2, 0.2, 0.2]\n";
+  std::ofstream(dir.path() / "covering.yaml")
+      << "structure:\n  boxes:\n    - name: b\n      center: [0, 0, 0]\n"
+         "      half_extents: [0.2, 0.2, 0.2]\nrobot:\n  spheres: covering\n";
+  auto certificate = [&](const std::string& scene, CliRun& run) {
+    run = run_cli("spherize --scene " + dir.quoted() + "/" + scene + " --out " + dir.quoted() +
+                  "/" + scene + ".out");
+    EXPECT_EQ(run.code, 0) << run.out;
+    return nlohmann::json::parse(read(dir.path() / (scene + ".out") / "certificate.json"));
+  };
+  CliRun covering_run, paper_run;
+  const nlohmann::json covering = certificate("covering.yaml", covering_run);
+  EXPECT_NEAR(covering["robot_radius"].get<double>(), 0.030, 1e-12);
+  EXPECT_NE(covering_run.out.find("note: the robot's smallest sphere"), std::string::npos)
+      << covering_run.out;
+  EXPECT_NE(covering_run.out.find("0.03 m"), std::string::npos) << covering_run.out;
+  EXPECT_NE(covering_run.out.find("0.044 m"), std::string::npos) << covering_run.out;
+  // Negative control: the paper's spheres (0.044 m) agree with the default r: no note.
+  const nlohmann::json paper = certificate("paper.yaml", paper_run);
+  EXPECT_DOUBLE_EQ(paper["robot_radius"].get<double>(), 0.044);
+  EXPECT_EQ(paper_run.out.find("note:"), std::string::npos) << paper_run.out;
+  EXPECT_GT(covering["sphere_count"].get<int>(), paper["sphere_count"].get<int>());
+}
+
+// `check` names what collides with what, never calls an unchecked segment uncertified, and
+// refuses degrees in radian columns.
+TEST(Cli, CheckSaysWhyAndRefusesDegreesInRadianColumns) {
+  TempDir dir("check_why");
+  fs::create_directories(dir.path());
+  // The zero pose collides with the bridge; the second row is missing.
+  std::ofstream(dir.path() / "t.csv") << "q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg\n"
+                                         "90,-10,75,0,90,0\n,,,,,\n0,0,0,0,0,0\n";
+  const CliRun r = run_cli("check --trajectory " + dir.quoted() + "/t.csv");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("not checked: segment 1 -> 2: configuration 2 has no pose"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("NOT CERTIFIED segment 1 -> 2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FAILED configuration 3 (line 4): collision"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(": robot sphere '"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(") on '"), std::string::npos) << r.out;
+
+  std::ofstream(dir.path() / "deg.csv") << "q1,q2,q3,q4,q5,q6\n1.57,-0.17,57.3,0,1.57,0\n";
+  const CliRun deg = run_cli("check --trajectory " + dir.quoted() + "/deg.csv");
+  EXPECT_EQ(deg.code, 2) << deg.out;
+  EXPECT_NE(deg.out.find("deg.csv:2: column q3 holds 57.3"), std::string::npos) << deg.out;
+  EXPECT_NE(deg.out.find("degrees? use q3_deg"), std::string::npos) << deg.out;
+}
+
+}  // namespace

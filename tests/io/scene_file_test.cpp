@@ -2,6 +2,7 @@
 #include "sphereguard/io/scene_file.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -257,6 +258,74 @@ TEST(SceneFile, LoadFromFile) {
     EXPECT_NE(std::string(e.what()).find("missing.yaml"), std::string::npos) << e.what();
   }
   std::filesystem::remove_all(dir);
+}
+
+// A DH table row as YAML, from the Denso's.
+std::string dh_yaml(const std::vector<DhJoint>& rows) {
+  std::string out = "  dh:\n";
+  char line[400];
+  for (const DhJoint& j : rows) {
+    std::snprintf(line, sizeof line,
+                  "    - {a: %.17g, alpha_deg: %.17g, d: %.17g, offset_deg: %.17g, min_deg: %.17g, "
+                  "max_deg: %.17g}\n",
+                  j.a, j.alpha * 180 / M_PI, j.d, j.offset * 180 / M_PI, j.min * 180 / M_PI,
+                  j.max * 180 / M_PI);
+    out += line;
+  }
+  return out;
+}
+
+// The Denso's spheres sit on the Denso's frames: a 'dh' table that is the Denso's may use them
+// (other limits allowed), another arm's is refused naming robot.spheres, with or without the key.
+TEST(SceneFile, DensoSpheresNeedTheDensoDhTable) {
+  const std::string head =
+      "structure:\n  boxes:\n    - name: b\n      center: [1, 0, 0]\n"
+      "      half_extents: [0.1, 0.1, 0.1]\nrobot:\n  model: dh\n";
+  std::vector<DhJoint> rows = denso_vm6083_dh();
+  rows[5].min = -2 * M_PI;
+  rows[5].max = 2 * M_PI;
+  for (const char* kind : {"paper", "covering"}) {
+    const Scene scene = parse_scene(head + dh_yaml(rows) + "  spheres: " + kind + "\n", "t.yaml");
+    EXPECT_EQ(scene.robot.sphere_model, kind);
+  }
+  std::vector<DhJoint> other = rows;
+  other[1].a = 0.5;
+  for (const std::string spheres : {"  spheres: paper\n", "  spheres: covering\n", ""}) {
+    const std::string message = error_of(head + dh_yaml(other) + spheres);
+    EXPECT_NE(message.find("test.yaml:"), std::string::npos) << message;
+    EXPECT_NE(message.find("robot.spheres"), std::string::npos) << message;
+    EXPECT_NE(message.find("joint 2 'j2' differs from the Denso's DH row"), std::string::npos)
+        << message;
+  }
+  // The arm's own spheres are fine.
+  const Scene own = parse_scene(head + dh_yaml(other) +
+                                    "  spheres: {list: [{name: s, link: 3, center: [0, 0, 0], "
+                                    "radius: 0.05}]}\n",
+                                "t.yaml");
+  EXPECT_EQ(own.robot.sphere_model, "list");
+}
+
+TEST(SceneFile, TaskBoundsNormalsAndStandOff) {
+  const std::string head =
+      "structure:\n  boxes:\n    - name: b\n      center: [0.6, 0, 0.9]\n"
+      "      half_extents: [0.3, 0.3, 0.01]\ntask:\n  path:\n"
+      "    corners: [[0.4, 0, 0.89], [0.8, 0, 0.89]]\n";
+  Scene scene = parse_scene(head + "    normals: [[0, 0, -1]]\n", "t.yaml");
+  EXPECT_NEAR(scene.task.max_joint_step, M_PI / 2, 1e-15);
+  EXPECT_DOUBLE_EQ(scene.task.max_path_offset, 0.05);
+  scene = parse_scene(head +
+                          "    normals: [[0, 0.0005, -1]]\n  max_joint_step_deg: 45\n"
+                          "  max_path_offset: 0.02\n",
+                      "t.yaml");
+  EXPECT_NEAR(scene.task.path.segment_normals[0].norm(), 1.0, 1e-15);  // rounding: normalised
+  EXPECT_NEAR(scene.task.max_joint_step, M_PI / 4, 1e-15);
+  EXPECT_DOUBLE_EQ(scene.task.max_path_offset, 0.02);
+  expect_error(head + "    normals: [[0, 1, 1]]\n", 9, "task.path.normals[0]",
+               "expected a unit normal (length 1), got length 1.414");
+  expect_error(head + "    normals: [[0, 0, -1]]\n  standoff: 100\n", 10, "task.standoff",
+               "did you mean 0.100 m?");
+  expect_error(head + "    normals: [[0, 0, -1]]\n  max_joint_step_deg: -5\n", 10,
+               "max_joint_step_deg");
 }
 
 }  // namespace

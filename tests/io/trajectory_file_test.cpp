@@ -69,5 +69,30 @@ TEST(TrajectoryFile, BadInputNamesTheFileLineAndWhatWasExpected) {
   EXPECT_THROW(load_trajectory_csv("no_such_trajectory.csv", 6), InputError);
 }
 
+// Degrees in a radian column are refused with a hint; plausible radians (up to one turn beyond the
+// limits, so that a value past a limit is still reported as outside it) and degree files pass.
+TEST(TrajectoryFile, DegreesInARadianColumnAreRefusedWithAHint) {
+  const std::vector<double> bounds = plausible_radians(denso_vm6083());
+  ASSERT_EQ(bounds.size(), 6u);
+  EXPECT_NEAR(bounds[0], 2 * M_PI + 170 * M_PI / 180, 1e-12);
+  const std::string header = "q1,q2,q3,q4,q5,q6\n";
+  try {
+    parse_trajectory_csv(header + "1.57,-0.17,57.3,0,1.57,0\n", "t.csv", 6, bounds);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("t.csv:2: column q3 holds 57.3"), std::string::npos) << message;
+    EXPECT_NE(message.find("degrees? use q3_deg"), std::string::npos) << message;
+  }
+  // Negative controls: past a limit but within a turn, degree columns, and no bounds given.
+  EXPECT_NO_THROW(
+      parse_trajectory_csv(header + "1.57,-0.17,4.0,0,1.57,-7.0\n", "t.csv", 6, bounds));
+  EXPECT_NO_THROW(
+      parse_trajectory_csv("q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg\n"
+                           "90,-10,75,0,90,0\n",
+                           "t.csv", 6, bounds));
+  EXPECT_NO_THROW(parse_trajectory_csv(header + "1.57,-0.17,57.3,0,1.57,0\n", "t.csv", 6));
+}
+
 }  // namespace
 }  // namespace sphereguard

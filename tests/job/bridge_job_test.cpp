@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/geometry/bridge.hpp"
+#include "sphereguard/path/trajectory_check.hpp"
 #include "support/cli_runner.hpp"
 
 namespace sphereguard {
@@ -110,6 +112,15 @@ TEST(BridgeJob, UnreachablePathIsReportedFailedNotKept) {
   const nlohmann::json summary = bridge_summary(run);
   EXPECT_EQ(summary["failed_waypoints"].size(), 88u);
   EXPECT_FALSE(summary["failed_waypoints"][0]["reason"].get<std::string>().empty());
+  // Why, once: the 88 failures are one range, out of reach with the margin, not an aim error.
+  ASSERT_EQ(summary["failure_groups"].size(), 1u) << summary["failure_groups"].dump(1);
+  const std::string group = summary["failure_groups"][0]["message"];
+  EXPECT_EQ(group.rfind("waypoints 1-88: out of reach (margin -", 0), 0u) << group;
+  EXPECT_NE(group.find("from the arm's base"), std::string::npos) << group;
+  ASSERT_EQ(summary["unchecked_segment_groups"].size(), 1u);
+  EXPECT_EQ(summary["unchecked_segment_groups"][0]["message"],
+            "not checked: segments 1 -> 2 .. 87 -> 88: waypoints 1-88 failed");
+  EXPECT_EQ(summary["uncertified_segments"][0]["reason"], "not checked: waypoints 1-2 failed");
   TempDir dir("bridge_failed");
   write_bridge_outputs(run, dir.path());
   std::istringstream rows(read_file(dir.path() / "trajectory.csv"));
@@ -125,18 +136,151 @@ TEST(BridgeJob, SceneWithoutTaskIsRejected) {
   EXPECT_THROW(run_bridge_job(scene, {}), InputError);
 }
 
+const BridgeRun& covering_run() {
+  static const BridgeRun run = [] {
+    TrackOptions fast;
+    fast.restarts = 4;
+    BridgeJobOptions options;
+    options.robot_spheres = "covering";
+    options.track = fast;
+    return run_bridge_job(default_scene(), options);
+  }();
+  return run;
+}
+
 TEST(BridgeJob, CoveringSpheresSetTheSpacingFromTheirSmallestRadius) {
-  Scene scene = default_scene();
-  TrackOptions fast;
-  fast.restarts = 4;
-  BridgeJobOptions options;
-  options.robot_spheres = "covering";
-  options.track = fast;
-  const BridgeRun run = run_bridge_job(scene, options);
+  const BridgeRun& run = covering_run();
   EXPECT_GT(run.spheres.spheres.size(), 5u);
   EXPECT_DOUBLE_EQ(run.certificate.robot_radius, run.spheres.min_radius());
   EXPECT_GT(run.environment.spheres().size(), default_run().environment.spheres().size());
   EXPECT_TRUE(run.certificate.safe);
+}
+
+// A certificate for r = 0.044 m proves nothing for the covering model's 0.030 m spheres: every
+// certified answer refuses them. Positive control: the same answers with the run's own r pass.
+TEST(BridgeJob, ACertificateForLargerRobotSpheresIsRefused) {
+  const BridgeRun& run = covering_run();
+  ASSERT_NEAR(run.certificate.robot_radius, 0.030, 1e-12);
+  std::size_t a = 0;
+  while (a + 1 < run.track.segments.size() && !run.track.segments[a].certified) ++a;
+  ASSERT_TRUE(run.track.segments[a].certified);
+  const Eigen::VectorXd qa = run.track.waypoints[a].q, qb = run.track.waypoints[a + 1].q;
+  PoseTarget target;
+  target.target = run.path[a].position;
+  target.normal = run.path[a].normal;
+  target.standoff = run.scene.task.standoff;
+  const std::string refusal =
+      "UNSAFE: robot sphere 'nozzle_0' radius 0.03 m < certified robot "
+      "radius 0.044 m";
+  for (const double certified : {run.certificate.robot_radius, 0.044}) {
+    SCOPED_TRACE(certified);
+    const bool refused = certified > run.certificate.robot_radius;
+    PoseProblem problem{run.scene.robot.model, run.spheres, run.environment, {}, {}, 1.0};
+    problem.certified_robot_radius = certified;
+    PoseWorkspace ws = make_pose_workspace(problem);
+    const PoseVerification v = verify_pose(problem, target, qa, ws);
+    EXPECT_EQ(v.ok, !refused) << v.failure;
+    EXPECT_EQ(v.failure, refused ? refusal : "");
+    const Eigen::MatrixXd lever = sphere_lever_arms(problem.model, problem.spheres);
+    const SegmentCheck segment = certify_segment(problem, lever, qa, qb, {}, ws);
+    EXPECT_EQ(segment.certified, !refused);
+    EXPECT_EQ(segment.failure, refused ? refusal : "");
+    const TrajectoryCheck check = check_trajectory(problem, {qa, qb});
+    EXPECT_EQ(check.safe, !refused) << trajectory_verdict(check);
+    if (refused) {
+      EXPECT_NE(trajectory_verdict(check).find(refusal), std::string::npos);
+    }
+  }
+  BridgeRun forged = run;
+  forged.certificate.robot_radius = 0.044;
+  EXPECT_EQ(bridge_verdict(forged).rfind(refusal, 0), 0u) << bridge_verdict(forged);
+}
+
+TEST(BridgeJob, ImplausibleStandOffAndPathsOffTheStructureAreRefused) {
+  Scene scene = default_scene();
+  scene.task.standoff = 1.9;  // beyond the arm's 1.678 m reach bound
+  try {
+    run_bridge_job(scene, {});
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("task.standoff 1.9 m is larger than the arm's reach"),
+              std::string::npos)
+        << e.what();
+  }
+  // Path points within task.max_path_offset of the beam pass, farther ones are refused.
+  const Scene base = default_scene();
+  const std::vector<Waypoint> path = make_surface_path(base.task.path);
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<Waypoint> moved = path;
+    const std::size_t w = std::uniform_int_distribution<std::size_t>(0, path.size() - 1)(rng);
+    const double offset = std::uniform_real_distribution<double>(0.0, 0.1)(rng);
+    moved[w].position += offset * Vec3(0, -1, 0);  // into the free space beside the web
+    const double distance = nearest_structure_part(base.structure, moved[w].position).distance;
+    if (std::abs(distance - base.task.max_path_offset) < 1e-6) continue;
+    if (distance <= base.task.max_path_offset) {
+      EXPECT_NO_THROW(require_path_on_structure(base.task.path, moved, base.structure,
+                                                base.task.max_path_offset, "s.yaml"));
+    } else {
+      EXPECT_THROW(require_path_on_structure(base.task.path, moved, base.structure,
+                                             base.task.max_path_offset, "s.yaml"),
+                   InputError);
+    }
+  }
+  scene = default_scene();
+  scene.task.path.corners.back() += Vec3(0, 0, -0.69);
+  try {
+    run_bridge_job(scene, {});
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("task.path.corners[6]"), std::string::npos) << message;
+    EXPECT_NE(message.find("0.690 m from the structure"), std::string::npos) << message;
+  }
+}
+
+// summary.json groups repeated failures and warns of large joint steps (made-up track results).
+TEST(BridgeJob, SummaryGroupsFailuresAndWarnsOfLargeJointSteps) {
+  BridgeRun run;
+  run.scene = default_scene();
+  run.spheres = paper_spheres(run.scene.robot.model);
+  run.certificate.robot_radius = 0.044;
+  const double deg = M_PI / 180;
+  auto waypoint = [&](double q4_deg, const std::string& kind, double margin) {
+    WaypointResult w;
+    w.q = Eigen::VectorXd::Zero(6);
+    w.q[3] = q4_deg * deg;
+    w.solved = kind.empty();
+    w.verification.failure_kind = kind;
+    w.verification.reach_margin = margin;
+    w.failure = kind.empty() ? "" : kind + " " + std::to_string(margin);
+    return w;
+  };
+  run.track.waypoints = {waypoint(0, "", 1),
+                         waypoint(0, "out of reach", -0.1),
+                         waypoint(0, "out of reach", -0.3),
+                         waypoint(0, "collision", 1),
+                         waypoint(0, "", 1),
+                         waypoint(95, "", 1),
+                         waypoint(100, "", 1)};
+  run.track.segments.resize(6);
+  for (std::size_t s = 4; s < 6; ++s) run.track.segments[s].checked = true;
+  const nlohmann::json summary = bridge_summary(run);
+  const nlohmann::json& groups = summary["failure_groups"];
+  ASSERT_EQ(groups.size(), 2u) << groups.dump(1);
+  EXPECT_EQ(groups[0]["message"], "waypoints 2-3: out of reach -0.300000");  // the worst margin
+  EXPECT_EQ(groups[0]["count"], 2);
+  EXPECT_EQ(groups[1]["message"], "waypoint 4: collision 1.000000");
+  ASSERT_EQ(summary["unchecked_segment_groups"].size(), 1u);
+  EXPECT_EQ(summary["unchecked_segment_groups"][0]["message"],
+            "not checked: segments 1 -> 2 .. 4 -> 5: waypoints 2-4 failed");
+  ASSERT_EQ(summary["joint_step_warnings"].size(), 1u);  // 95 deg from waypoint 5 to 6
+  EXPECT_EQ(summary["joint_step_warnings"][0]["from_waypoint"], 5);
+  EXPECT_EQ(summary["joint_step_warnings"][0]["joint"], 4);
+  EXPECT_DOUBLE_EQ(summary["max_joint_step_bound_deg"].get<double>(), 90.0);
+  // Negative control: a bound above the step warns of nothing.
+  run.scene.task.max_joint_step = 96 * deg;
+  EXPECT_TRUE(bridge_summary(run)["joint_step_warnings"].empty());
 }
 
 TEST(DefaultScene, EmbeddedFileMatchesTheBuiltInBridge) {
@@ -219,6 +363,10 @@ TEST(BridgeCli, ExitCodesAndOutputs) {
                            dir.quoted() + "/far");
   EXPECT_EQ(far.code, 1) << far.out;
   EXPECT_NE(far.out.find("UNSAFE"), std::string::npos);
+  EXPECT_NE(far.out.find("FAILED waypoints 1-88: out of reach (margin -"), std::string::npos)
+      << far.out;
+  EXPECT_EQ(far.out.find("NOT CERTIFIED"), std::string::npos) << far.out;  // none was checked
+  EXPECT_NE(far.out.find("not checked: segments 1 -> 2 .. 87 -> 88"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "far" / "summary.json"));
   // Bad input: exit code 2, nothing written.
   std::ofstream(dir.path() / "bad.yaml") << "structure: {boxes: [{name: b}]}\n";

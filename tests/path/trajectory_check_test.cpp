@@ -70,7 +70,15 @@ TEST(TrajectoryCheck, ACollidingMissingOrOutOfLimitsConfigurationIsUnsafe) {
   EXPECT_NE(verdict.find("UNSAFE: 86/88 configurations collision-free (87 present)"),
             std::string::npos)
       << verdict;
-  EXPECT_NE(verdict.find("first: configuration 5 collides"), std::string::npos) << verdict;
+  EXPECT_NE(verdict.find("first: configuration 5: collision (min robot-sphere clearance -"),
+            std::string::npos)
+      << verdict;
+  EXPECT_NE(verdict.find(": robot sphere 'wrist' touches the environment sphere at"),
+            std::string::npos)
+      << verdict;
+  EXPECT_NE(check.configurations[20].failure.find("joint 2 'j2' at 135.6 deg, outside its limits"),
+            std::string::npos)
+      << check.configurations[20].failure;
   const nlohmann::json json = trajectory_check_json(check, f.problem.spheres);
   EXPECT_FALSE(json["safe"].get<bool>());
   EXPECT_EQ(json["min_clearance_at"]["configuration"].get<int>(), 5);

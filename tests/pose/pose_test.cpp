@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -166,6 +167,89 @@ TEST(PoseSolver, FailedChecksAreReportedWithTheReason) {
   v = verify_pose(f.problem, target, up, ws);
   EXPECT_FALSE(v.collision_free);
   EXPECT_NE(v.failure.find("collision"), std::string::npos) << v.failure;
+}
+
+// The reach bound holds for every configuration (the tip is never farther from the arm's base),
+// and a target beyond it is reported out of reach with the margin instead of an aim error.
+TEST(PoseSolver, TargetsOutOfReachAreNamedWithTheMargin) {
+  Fixture& f = fixture();
+  PoseWorkspace ws = make_pose_workspace(f.problem);
+  const double reach = tip_reach_bound(f.robot);
+  const Vec3 base = arm_origin_W(f.robot);
+  std::mt19937 rng(11);
+  double farthest = 0.0;
+  for (int trial = 0; trial < 5000; ++trial) {
+    forward_kinematics(f.robot, random_q(rng, f.robot), ws.kinematics);
+    farthest = std::max(farthest, (ws.kinematics.X_WT.translation() - base).norm());
+  }
+  EXPECT_LE(farthest, reach);
+  EXPECT_GT(farthest, 0.8 * reach);  // and not uselessly loose
+  // Reachable targets (made from a pose) never count as out of reach.
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::VectorXd q = random_q(rng, f.robot);
+    const PoseTarget target = target_of(f, q, ws);
+    const PoseVerification v = verify_pose(f.problem, target, q, ws);
+    EXPECT_GE(v.reach_margin, 0.0);
+    EXPECT_NE(v.failure_kind, "out of reach") << v.failure;
+  }
+  PoseTarget far;
+  far.target = base + Vec3(reach + 0.3, 0.0, 0.0);  // 0.3 m beyond the tip's reach
+  far.normal = Vec3::UnitX();
+  const Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+  PoseVerification v = verify_pose(f.problem, far, q, ws);
+  EXPECT_FALSE(v.ok);
+  EXPECT_EQ(v.failure_kind, "out of reach");
+  EXPECT_NEAR(v.reach_margin, -0.3 + far.standoff + f.problem.tolerances.standoff, 1e-9);
+  EXPECT_EQ(v.failure.rfind("out of reach (margin -0.195 m)", 0), 0u) << v.failure;
+  // A stand-off larger than the arm can hold: also out of reach.
+  PoseTarget near = far;
+  near.target = base + Vec3(0.5, 0.0, 0.0);
+  near.standoff = 100.0;
+  v = verify_pose(f.problem, near, q, ws);
+  EXPECT_EQ(v.failure_kind, "out of reach") << v.failure;
+}
+
+// A collision names the robot sphere and the structure part its witness sphere lies on.
+TEST(PoseSolver, CollisionsNameTheRobotSphereAndTheStructurePart) {
+  Fixture& f = fixture();
+  const Structure structure = default_bridge_structure();
+  PoseProblem named = f.problem;
+  named.structure = &structure;
+  PoseWorkspace ws = make_pose_workspace(named);
+  std::mt19937 rng(5);
+  PoseTarget target;
+  int collisions = 0;
+  for (int trial = 0; trial < 400 && collisions < 20; ++trial) {
+    const Eigen::VectorXd q = random_q(rng, f.robot);
+    const PoseVerification v = verify_pose(named, target, q, ws);
+    if (v.collision_free || !v.joints_in_limits || v.failure_kind != "collision") continue;
+    ++collisions;
+    // The sphere with the smallest clearance and the box nearest its witness, by brute force.
+    std::size_t worst = 0;
+    for (std::size_t i = 0; i < ws.terms.clearances.size(); ++i) {
+      if (ws.terms.clearances[i].clearance < ws.terms.clearances[worst].clearance) worst = i;
+    }
+    const Vec3 e =
+        f.env.spheres().center(static_cast<std::size_t>(ws.terms.clearances[worst].witness));
+    std::string part;
+    double best = 1e9;
+    for (const Box& box : structure.boxes) {
+      const double d = std::max(0.0, signed_distance(box, e));
+      if (d < best) {
+        best = d;
+        part = box.name;
+      }
+    }
+    EXPECT_NE(v.failure.find("robot sphere '" + f.spheres.spheres[worst].name + "'"),
+              std::string::npos)
+        << v.failure;
+    EXPECT_NE(v.failure.find(" on '" + part + "'"), std::string::npos) << v.failure;
+    EXPECT_LT(best, 1e-6);  // centres lie on the surface
+    // Negative control: without the structure no part is named.
+    const PoseVerification bare = verify_pose(f.problem, target, q, ws);
+    EXPECT_EQ(bare.failure.find(" on '"), std::string::npos) << bare.failure;
+  }
+  EXPECT_GE(collisions, 5);
 }
 
 }  // namespace

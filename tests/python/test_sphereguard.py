@@ -5,6 +5,7 @@ Run by ctest (tests/CMakeLists.txt) with Debian's /usr/bin/python3 and PYTHONPAT
 import math
 import os
 import unittest
+import warnings
 
 import numpy as np
 
@@ -85,6 +86,22 @@ class SpherizeTest(unittest.TestCase):
         scene = sg.Scene.default()
         self.assertEqual(scene.env_radius, R)
         self.assertIn("boxes", scene.structure)
+
+    def test_spacing_follows_the_scenes_smallest_robot_sphere(self):
+        # The covering model's smallest sphere is 0.030 m, below env_spheres.robot_radius 0.044 m:
+        # the set is spaced (and certified) for 0.030 m, and a warning names both radii.
+        text = ("structure:\n  boxes:\n    - {name: b, center: [0, 0, 0], "
+                "half_extents: [0.2, 0.2, 0.2]}\n")
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            covering = sg.spherize(sg.Scene.parse(text + "robot:\n  spheres: covering\n"))
+            paper = sg.spherize(sg.Scene.parse(text))
+        self.assertAlmostEqual(covering.certificate["robot_radius"], 0.030, places=12)
+        self.assertEqual(paper.certificate["robot_radius"], 0.044)
+        self.assertEqual(len(caught), 1)  # negative control: the paper's spheres agree, no warning
+        self.assertIn("0.03 m", str(caught[0].message))
+        self.assertIn("0.044 m", str(caught[0].message))
+        self.assertGreater(len(covering), len(paper))
 
     def test_virtual_surface_lies_on_the_spheres(self):
         vertices, triangles = sg.virtual_surface(self.result, resolution=0.008)
@@ -350,13 +367,14 @@ class PoseSolverTest(unittest.TestCase):
         far = self.solver.solve_cold(np.array([10.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0]),
                                      attempts=2)
         self.assertFalse(far.success)
-        self.assertNotEqual(far.failure, "")
+        self.assertTrue(far.failure.startswith("out of reach (margin -"), far.failure)
         X = self.robot.tool_pose(self.job.trajectory[0])
         target = X[:3, 3] + 0.10 * X[:3, 2]
         bad = self.solver.verify(np.zeros(6), target, -X[:3, 2])
         self.assertFalse(bad.success)
         self.assertFalse(bad.collision_free)
         self.assertIn("collision", bad.failure)
+        self.assertRegex(bad.failure, r"robot sphere '\w+' touches .* on '[\w/]+'")
         with self.assertRaisesRegex(ValueError, "unit normal"):
             self.solver.solve(target, np.array([0.0, 0.0, 2.0]))
 

@@ -1,6 +1,7 @@
 #pragma once
 // A structure: the solid union of boxes (plates, I-beams, decks) and triangle meshes that the robot
 // must not touch.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -59,5 +60,20 @@ std::pair<Vec3, Vec3> structure_bounds(const Structure& structure);
 /// Distance from p_W to the union of the structure's boxes (m); 0 inside any box, +inf with no
 /// boxes (exact).
 double distance_outside_boxes(const Structure& structure, const Vec3& p_W);
+
+/// A named part of a structure and a point's exact distance to it.
+struct StructurePart {
+  std::string name;  ///< the box, mesh or cloud name; empty when the structure is empty
+  double distance = std::numeric_limits<double>::infinity();  ///< m
+};
+
+/// For each point (W, m), the part of the structure nearest to it by exact geometry: a box (0
+/// inside it), a mesh's surface (MeshDistance) or a cloud's nearest point. Linear in the cloud
+/// points: meant for messages and input checks, not for queries.
+std::vector<StructurePart> nearest_structure_parts(const Structure& structure,
+                                                   const std::vector<Vec3>& points_W);
+
+/// nearest_structure_parts for one point.
+StructurePart nearest_structure_part(const Structure& structure, const Vec3& p_W);
 
 }  // namespace sphereguard

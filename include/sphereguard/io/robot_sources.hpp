@@ -28,6 +28,17 @@ void set_robot_spheres(RobotConfig& robot, const std::string& kind,
 /// when kind is the robot's own file-based sphere model. Validated against robot.model.
 RobotSpheres robot_spheres_for(const RobotConfig& robot, const std::string& kind);
 
+/// The robot radius r that environment spheres checked against `spheres` are spaced for.
+struct SpacingRadius {
+  double radius = 0.0;  ///< min(env_spheres.robot_radius, the smallest of `spheres`) (m)
+  std::string note;     ///< names both radii when they differ; empty when they agree
+};
+
+/// The r of the spacing rule for the scene's env_spheres and the robot `spheres` (docs/safety.md
+/// section 1): the smaller of env.robot_radius and spheres.min_radius(), so that the certificate
+/// covers every robot sphere. Used by spherize, the bridge job, check and the Python module.
+SpacingRadius spacing_robot_radius(const EnvSpheresConfig& env, const RobotSpheres& spheres);
+
 /// Parses a cuRobo-style sphere file: `collision_spheres: {link_name: [{center: [x, y, z],
 /// radius: r}, ...]}` (m, centres in that link's frame), onto the chain through `frames`. Spheres
 /// are named "<link>_<i>", in file order. InputError "<source>:<line>:<col>: key: ..." for an

@@ -8,6 +8,7 @@
 
 #include "sphereguard/geometry/structure.hpp"
 #include "sphereguard/kinematics/robot_model.hpp"
+#include "sphereguard/path/joint_steps.hpp"
 #include "sphereguard/path/surface_path.hpp"
 #include "sphereguard/pose/pose_problem.hpp"
 #include "sphereguard/robot/link_frames.hpp"
@@ -58,6 +59,10 @@ struct TaskConfig {
   double cone = 45.0 * M_PI / 180;  ///< rad
   PoseWeights weights;
   PoseTolerances tolerances;
+  /// Joint steps between neighbouring waypoints above this are warned of (rad; 90 deg).
+  double max_joint_step = kDefaultMaxJointStep;
+  /// Path corners and waypoints farther than this from the structure are refused (m).
+  double max_path_offset = 0.05;
 };
 
 /// A resolved scene: where it came from, the structure, the sphere parameters, robot and task.

@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "sphereguard/kinematics/robot_model.hpp"
+
 namespace sphereguard {
 
 /// Configurations in file order (rad); a row whose joint cells are all empty is missing (nullopt),
@@ -22,9 +24,18 @@ struct JointTrajectory {
 /// (deg), in any order, one unit for all; other columns (waypoint, time) are ignored. Then one
 /// configuration a row. InputError "<source>:<line>: ..." for a bad header, a wrong cell count, a
 /// number that does not parse or is not finite, a row with some joint cells empty, or no rows.
-JointTrajectory parse_trajectory_csv(const std::string& text, const std::string& source, int dof);
+/// `max_abs_rad` (empty, or one bound per joint, rad) refuses a radian cell |q_k| above the bound
+/// with a hint: "column q3 holds 57.3: degrees? use q3_deg" (plausible_radians gives the bounds).
+JointTrajectory parse_trajectory_csv(const std::string& text, const std::string& source, int dof,
+                                     const std::vector<double>& max_abs_rad = {});
 
 /// Reads and parses a trajectory file (InputError naming the file as for parse_trajectory_csv).
-JointTrajectory load_trajectory_csv(const std::filesystem::path& path, int dof);
+JointTrajectory load_trajectory_csv(const std::filesystem::path& path, int dof,
+                                    const std::vector<double>& max_abs_rad = {});
+
+/// Per joint, the largest |q| (rad) a radian column can plausibly hold: one turn beyond the larger
+/// of |min| and |max| (values past the limits are then still reported as outside them, larger ones
+/// are degrees by mistake).
+std::vector<double> plausible_radians(const RobotModel& model);
 
 }  // namespace sphereguard

@@ -34,19 +34,23 @@ struct BridgeRun {
   double solve_ms = 0.0;  ///< path solve, verification and segment certification
 };
 
-/// The scene's environment spheres, spaced for the smallest of the robot's `spheres` (the r of the
-/// spacing rule); InputError when their certificate is not safe.
+/// The scene's environment spheres, spaced for spacing_robot_radius(scene.env, spheres) (the r of
+/// the spacing rule); InputError when their certificate is not safe.
 SpherizeResult certified_environment(const Scene& scene, const RobotSpheres& spheres);
 
-/// Runs the job; InputError for bad scenes (no task, unsafe sphere set, bad options).
+/// Runs the job; InputError for bad scenes (no task, a stand-off beyond the arm's reach, a path
+/// point farther than task.max_path_offset from the structure, unsafe sphere set, bad options).
 BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options);
 
 /// summary.json: waypoints, solved, collision_free, segments_certified, min_clearance_m (d1..),
 /// max_joint_step_deg, max_aim_error_m, max_standoff_error_m, max_cone_angle_deg,
-/// joint_limits_respected, solve_time_ms, verdict.
+/// joint_limits_respected, solve_time_ms, failed_waypoints, failure_groups (consecutive failures of
+/// one kind as waypoint ranges), uncertified_segments (with the reason), unchecked_segment_groups,
+/// joint_step_warnings (steps above scene.task.max_joint_step), verdict (docs/formats.md).
 nlohmann::json bridge_summary(const BridgeRun& run);
 
-/// One line: "SAFE: ..." or "UNSAFE: ..." naming what failed.
+/// One line: "SAFE: ..." or "UNSAFE: ..." naming what failed; UNSAFE whenever a robot sphere is
+/// smaller than the certificate's robot_radius.
 std::string bridge_verdict(const BridgeRun& run);
 
 /// Writes trajectory.csv, distances.csv, summary.json, env_spheres.csv, certificate.json and

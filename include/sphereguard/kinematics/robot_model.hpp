@@ -73,6 +73,16 @@ Eigen::Isometry3d joint_transform(const Joint& joint, double q);
 /// "joint k 'name'" (k 1-based) for messages about joint index i.
 std::string joint_label(const RobotModel& model, std::size_t i);
 
+/// The origin of joint 1's frame in W (m): fixed for every q, joint 1 turns about an axis through
+/// it. The arm's "base" for reach messages.
+Vec3 arm_origin_W(const RobotModel& model);
+
+/// An upper bound (m) on the distance of the nozzle tip from arm_origin_W over every q: the sum of
+/// the lengths of the fixed transforms after joint 1's rotation (X_JL of every joint, X_PJ of the
+/// later ones) and of the tool offset. A target farther than this plus the stand-off is out of
+/// reach.
+double tip_reach_bound(const RobotModel& model);
+
 /// Throws InputError (naming the field) for an empty chain, a non-finite joint value, limit or tool
 /// value, min > max, a tool axis whose norm is not 1 (to 1e-9), or an X_WB, X_PJ or X_JL that is
 /// not a rigid transform (rotation orthonormal with det +1 to 1e-9).

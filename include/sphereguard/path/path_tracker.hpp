@@ -66,7 +66,8 @@ struct TrackResult {
 std::vector<double> waypoint_distances(const PoseProblem& problem, const Eigen::VectorXd& q,
                                        PoseWorkspace& ws);
 
-/// Tracks the path from q_start (the first waypoint's warm start).
+/// Tracks the path from q_start (the first waypoint's warm start). Each solved waypoint is reported
+/// as the turn equivalent (nearest_turns) nearest the previous one in the pass (q_start first).
 TrackResult track_path(const PoseProblem& problem, const std::vector<Waypoint>& path,
                        const Eigen::VectorXd& q_start, const TrackOptions& options);
 

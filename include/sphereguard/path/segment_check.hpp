@@ -2,6 +2,7 @@
 // Certified collision checks of joint-space motion (DESIGN.md section 5): along a straight
 // joint-space segment a robot sphere centre moves at most L_i = sum_j |dq_j| rho_ij, so the segment
 // is collision-free when c_a + c_b > L_i for every sphere; otherwise it is bisected.
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -29,9 +30,11 @@ struct SegmentCheck {
   int sub_segments = 0;      ///< certified sub-segments
   int depth = 0;             ///< deepest bisection used
   double min_clearance = 0;  ///< smallest robot-sphere clearance at the checked configurations (m)
+  std::string failure;       ///< why it is not certified; empty when certified
 };
 
-/// Certifies the straight joint-space motion q_a -> q_b against problem.environment.
+/// Certifies the straight joint-space motion q_a -> q_b against problem.environment. Refused (not
+/// certified, nothing evaluated) when a robot sphere is below problem.certified_robot_radius.
 SegmentCheck certify_segment(const PoseProblem& problem, const Eigen::MatrixXd& lever_arms,
                              const Eigen::VectorXd& q_a, const Eigen::VectorXd& q_b,
                              const SegmentCheckOptions& options, PoseWorkspace& ws);

@@ -1,8 +1,10 @@
 #pragma once
 // Cleaning paths on the structure's surface: waypoints spread by arc length with smooth normals.
+#include <string>
 #include <vector>
 
 #include "sphereguard/core/types.hpp"
+#include "sphereguard/geometry/structure.hpp"
 
 namespace sphereguard {
 
@@ -26,6 +28,14 @@ struct Waypoint {
 /// over +-blend_length of arc; overlapping corners (the 20 mm flange tip) add their turns.
 /// InputError on bad specs (sizes, non-unit normals, zero-length segments, opposite normals).
 std::vector<Waypoint> make_surface_path(const SurfacePathSpec& spec);
+
+/// InputError unless every corner of `spec` and every waypoint of `path` lies within max_offset (m)
+/// of the structure (exact distance to its boxes, meshes and cloud points): the message names the
+/// point (task.path.corners[k] or waypoint k, 0- and 1-based as in the scene and the outputs), its
+/// distance and the nearest part. `source` prefixes the message (the scene file).
+void require_path_on_structure(const SurfacePathSpec& spec, const std::vector<Waypoint>& path,
+                               const Structure& structure, double max_offset,
+                               const std::string& source);
 
 /// The A-F path of DESIGN.md section 6 on the inner face of the beam whose web is at y = +0.70,
 /// in the plane x = 0: down the web, along the bottom flange's top face, around its tip, and along

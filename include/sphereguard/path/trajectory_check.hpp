@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json_fwd.hpp>
 
+#include "sphereguard/path/joint_steps.hpp"
 #include "sphereguard/path/segment_check.hpp"
 #include "sphereguard/pose/pose_problem.hpp"
 
@@ -22,6 +23,7 @@ struct ConfigurationCheck {
   double min_clearance = 0.0;     ///< smallest robot-sphere clearance (m), up to the cutoff
   int min_body = -1;              ///< the robot sphere with it
   std::vector<SphereClearance> clearances;  ///< one per robot sphere
+  std::string failure;  ///< why it fails: the joint outside its limits, or what collides with what
 };
 
 /// The motion from configuration s to s + 1.
@@ -38,14 +40,19 @@ struct TrajectoryCheck {
   int collision_free = 0;  ///< present, collision-free configurations
   int in_limits = 0;       ///< present configurations inside the joint limits
   int certified = 0;       ///< certified segments
+  /// Set when nothing can be certified: a robot sphere below problem.certified_robot_radius.
+  std::string refused;
+  std::vector<JointStepWarning> step_warnings;  ///< joint steps above the bound (not failures)
   bool safe = false;
 };
 
 /// Checks `configurations` (rad; nullopt = missing) with problem's robot, spheres and environment
-/// (distances exact to problem.distance_cutoff). InputError if a configuration has the wrong size.
+/// (distances exact to problem.distance_cutoff), warning of joint steps above max_joint_step (rad).
+/// InputError if a configuration has the wrong size.
 TrajectoryCheck check_trajectory(const PoseProblem& problem,
                                  const std::vector<std::optional<Eigen::VectorXd>>& configurations,
-                                 const SegmentCheckOptions& options = {});
+                                 const SegmentCheckOptions& options = {},
+                                 double max_joint_step = kDefaultMaxJointStep);
 
 /// One line: "SAFE: ..." or "UNSAFE: ..." with the counts of what failed and the first failure.
 std::string trajectory_verdict(const TrajectoryCheck& check);

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include "sphereguard/geometry/structure.hpp"
 #include "sphereguard/kinematics/forward_kinematics.hpp"
 #include "sphereguard/kinematics/jacobians.hpp"
 #include "sphereguard/kinematics/robot_model.hpp"
@@ -55,6 +56,13 @@ struct PoseProblem {
   /// Cutoff of the clearance queries inside f5 (m): beyond it exp(-k D) < exp(-k cutoff) is taken
   /// as constant (at the defaults, its weighted slope there is below 3e-5 per m).
   double obstacle_cutoff = 0.2;
+  /// r of the environment's certificate (m): a robot sphere smaller than it carries no guarantee,
+  /// so verify_pose, certify_segment and check_trajectory refuse it (uncertified_robot_sphere).
+  /// 0 = no certificate attached (a bare sphere set): only the queries' own answers are given.
+  double certified_robot_radius = 0.0;
+  /// The structure the environment was made from, used only to name the part a robot sphere hits
+  /// in failure messages (nearest_structure_part); null = unnamed. Must outlive the problem.
+  const Structure* structure = nullptr;
 };
 
 using Vector6 = Eigen::Matrix<double, 6, 1>;

@@ -29,8 +29,15 @@ struct PoseVerification {
   bool joints_in_limits = false;
   bool collision_free = false;  ///< collide() of the robot spheres is false
   double min_clearance = 0.0;   ///< smallest robot-sphere clearance (m), capped at obstacle_cutoff
-  bool ok = false;              ///< all of the above within tolerance
-  std::string failure;          ///< first failed check, empty when ok
+  /// tip_reach_bound minus the distance the tip must be from arm_origin_W to hold the stand-off
+  /// (m); negative: no pose can reach the target.
+  double reach_margin = 0.0;
+  bool ok = false;      ///< all of the above within tolerance
+  std::string failure;  ///< first failed check and why, empty when ok
+  /// The failed check's kind, for grouping repeated failures: "uncertified robot sphere", "out of
+  /// reach", "joint limits", "collision", "target behind the nozzle tip", "aim error", "stand-off
+  /// error", "cone angle"; empty when ok.
+  std::string failure_kind;
 };
 
 /// Outcome of one solve.
@@ -42,7 +49,16 @@ struct PoseResult {
   double cost = 0.0;  ///< 0.5 |r|^2 at q
 };
 
-/// Checks q against the target and the environment.
+/// "collision (min robot-sphere clearance -0.0123 m): robot sphere 'elbow' touches the environment
+/// sphere at (x, y, z) on 'deck' (0.0000 m from it)": the robot sphere with the smallest of
+/// `clearances` (one per problem.spheres, as distance_into gives them), its witness and (with
+/// problem.structure) the structure part nearest to the witness centre.
+std::string collision_message(const PoseProblem& problem,
+                              const std::vector<SphereClearance>& clearances, double min_clearance);
+
+/// Checks q against the target and the environment. The first failed check is named with why: a
+/// robot sphere below problem.certified_robot_radius, a target out of reach (with the margin), the
+/// colliding robot sphere and the structure part (when problem.structure is set), then the errors.
 PoseVerification verify_pose(const PoseProblem& problem, const PoseTarget& target,
                              const Eigen::VectorXd& q, PoseWorkspace& ws);
 

@@ -30,6 +30,12 @@ struct RobotSpheres {
 /// InputError unless every sphere has a link in [0, n], a finite centre and a finite radius > 0.
 void validate_robot_spheres(const RobotSpheres& spheres, const RobotModel& model);
 
+/// "" when every sphere has radius >= certified_radius (m), else the refusal for the smallest one:
+/// "UNSAFE: robot sphere 'nozzle' radius 0.03 m < certified robot radius 0.044 m" (a certificate
+/// for r proves nothing about smaller spheres, docs/safety.md section 2). certified_radius 0
+/// (no certificate attached) accepts every sphere.
+std::string uncertified_robot_sphere(const RobotSpheres& spheres, double certified_radius);
+
 /// p_W[i] = data.X_WL[link_i] * center_L_i (m, W), after forward_kinematics. Resizes p_W (no
 /// allocation once its capacity suffices). InputError if a sphere's link has no frame in data.
 void sphere_centres(const RobotSpheres& spheres, const KinematicsData& data,

@@ -1,0 +1,13 @@
+# A path corner 0.69 m below the plate it is meant to clean.
+structure:
+  boxes:
+    - name: plate
+      center: [0.6, 0, 0.9]
+      half_extents: [0.3, 0.3, 0.01]
+task:
+  path:
+    corners:
+      - [0.4, 0.0, 0.89]
+      - [0.8, 0.0, 0.20]
+    normals:
+      - [0, 0, -1]
