@@ -137,6 +137,13 @@ PoseVerification verify_pose(const PoseProblem& problem, const PoseTarget& targe
     v.failure = describe("cone angle", v.cone_angle * 180 / M_PI, target.cone * 180 / M_PI, "deg");
     v.failure_kind = "cone angle";
   }
+  // Near the reach bound a failed aim or stand-off is most likely the arm's reach: say so.
+  if ((v.failure_kind == "aim error" || v.failure_kind == "stand-off error" ||
+       v.failure_kind == "target behind the nozzle tip") &&
+      v.reach_margin < 0.1) {
+    std::snprintf(text, sizeof text, " (near the arm's reach: margin %.3f m)", v.reach_margin);
+    v.failure += text;
+  }
   v.ok = v.failure.empty();
   return v;
 }
