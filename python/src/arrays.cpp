@@ -47,9 +47,10 @@ py::array_t<double> centers_array(const SphereSet& set) {
   py::array_t<double> out({n, py::ssize_t{3}});
   auto o = out.mutable_unchecked<2>();
   for (py::ssize_t i = 0; i < n; ++i) {
-    o(i, 0) = set.x()[i];
-    o(i, 1) = set.y()[i];
-    o(i, 2) = set.z()[i];
+    const Vec3 c_W = set.center(i);
+    o(i, 0) = c_W.x();
+    o(i, 1) = c_W.y();
+    o(i, 2) = c_W.z();
   }
   return out;
 }

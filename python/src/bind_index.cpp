@@ -51,9 +51,17 @@ SphereIndex index_from_centers(const Doubles& centers, double radius) {
   if (centers.ndim() != 2 || centers.shape(1) != 3) {
     throw_shape("centers", "an array of shape (n, 3)", centers);
   }
-  SphereSet set(radius);
-  set.reserve(static_cast<std::size_t>(centers.shape(0)));
   const double* c = centers.data();
+  // The index frame at the centre of the centres' bounds, in whole metres (as spherize chooses).
+  Vec3 lo = Vec3::Constant(INFINITY), hi = -lo;
+  for (py::ssize_t i = 0; i < centers.shape(0); ++i) {
+    const Vec3 p(c[3 * i], c[3 * i + 1], c[3 * i + 2]);
+    if (!p.allFinite()) continue;  // add() below names it
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  SphereSet set(radius, index_origin_of_bounds(lo, hi));
+  set.reserve(static_cast<std::size_t>(centers.shape(0)));
   for (py::ssize_t i = 0; i < centers.shape(0); ++i)
     set.add(Vec3(c[3 * i], c[3 * i + 1], c[3 * i + 2]));
   py::gil_scoped_release release;

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/spheres/sphere_set.hpp"
 
 namespace sphereguard {
 
@@ -67,12 +68,17 @@ std::pair<Vec3, Vec3> structure_bounds(const Structure& structure) {
   }
   for (const PointCloudSolid& cloud : structure.clouds) {
     for (const Eigen::Vector3f& p : cloud.points) {
-      lo = lo.cwiseMin(p.cast<double>());
-      hi = hi.cwiseMax(p.cast<double>());
+      lo = lo.cwiseMin(cloud.origin_W + p.cast<double>());
+      hi = hi.cwiseMax(cloud.origin_W + p.cast<double>());
     }
   }
   if (!(lo.array() <= hi.array()).all()) return {Vec3::Zero(), Vec3::Zero()};  // no points
   return {lo, hi};
+}
+
+Vec3 index_origin(const Structure& structure) {
+  const auto [lo, hi] = structure_bounds(structure);
+  return index_origin_of_bounds(lo, hi);
 }
 
 double distance_outside_boxes(const Structure& structure, const Vec3& p_W) {

@@ -43,17 +43,20 @@ nlohmann::json scene_to_json(const Structure& structure, const SphereSet& sphere
             {"safety_distance", certificate.safety},
             {"robot_radius", certificate.robot_radius},
             {"count", spheres.size()},
+            {"index_origin", {spheres.origin().x(), spheres.origin().y(), spheres.origin().z()}},
             {"guaranteed_clearance", certificate.guaranteed_clearance},
             {"safe", certificate.safe}}}};
 }
 
 std::string spheres_to_csv(const SphereSet& spheres) {
   std::string out = "x,y,z,r\n";
-  out.reserve(out.size() + spheres.size() * 40);
+  out.reserve(out.size() + spheres.size() * 80);
   char line[128];
   for (std::size_t i = 0; i < spheres.size(); ++i) {
-    const int n = std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g,%.9g\n", spheres.x()[i],
-                                spheres.y()[i], spheres.z()[i], spheres.radius());
+    // World centres to 17 significant digits: parsing them gives back center(i) bit for bit.
+    const Vec3 c = spheres.center(i);
+    const int n = std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g\n", c.x(), c.y(), c.z(),
+                                spheres.radius());
     out.append(line, static_cast<std::size_t>(n));
   }
   return out;

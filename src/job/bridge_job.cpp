@@ -195,7 +195,7 @@ nlohmann::json bridge_summary(const BridgeRun& run) {
   }
   nlohmann::json additions = nlohmann::json::array();  // scan points off the CAD, per cloud
   for (const ScanAdditions& a : run.scan_additions) {
-    additions.push_back({{"cloud", a.cloud}, {"points", a.points_W.size()}});
+    additions.push_back({{"cloud", a.cloud}, {"points", a.points_C.size()}});
   }
   int intermediate = 0;
   for (const SegmentResult& s : t.segments) intermediate += s.intermediate_points;

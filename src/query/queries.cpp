@@ -36,20 +36,26 @@ void validate_collide(const CollideRequest& request) {
   if (request.contact_tolerance < 0.0) throw InputError("collide contact tolerance: expected >= 0");
 }
 
-void to_float(const Vec3& v, float* out) {
-  out[0] = static_cast<float>(v.x());
-  out[1] = static_cast<float>(v.y());
-  out[2] = static_cast<float>(v.z());
+// The query point p_W (m) in the index frame I as the float kernels take it: p_I = p_W - origin,
+// the difference in double, then rounded to float.
+void to_index_frame(const SphereIndex& index, const Vec3& p_W, float* p_I) {
+  const Vec3 d = p_W - index.spheres().origin();
+  p_I[0] = static_cast<float>(d.x());
+  p_I[1] = static_cast<float>(d.y());
+  p_I[2] = static_cast<float>(d.z());
 }
 
 bool collide_unchecked(const SphereIndex& index, std::span<const QuerySphere> bodies,
                        const CollideRequest& request) noexcept {
   if (index.empty()) return false;
   for (const QuerySphere& body : bodies) {
-    const double limit = body.radius + index.radius() + request.padding + request.contact_tolerance;
+    double limit = body.radius + index.radius() + request.padding + request.contact_tolerance;
     if (limit <= 0.0) continue;
+    // Widened by the float kernel's rounding bound, so that an exact (double) clearance below
+    // padding always counts as contact, at any distance of the set from the world origin.
+    limit += index.rounding_allowance(limit);
     float p[3];
-    to_float(body.center, p);
+    to_index_frame(index, body.center, p);
     if (internal::any_centre_within(index, p, static_cast<float>(limit * limit))) return true;
   }
   return false;
@@ -63,7 +69,7 @@ double distance_unchecked(const SphereIndex& index, std::span<const QuerySphere>
     const QuerySphere& body = bodies[i];
     const double limit = body.radius + R + request.cutoff;  // centre distance of the cutoff
     float p[3];
-    to_float(body.center, p);
+    to_index_frame(index, body.center, p);
     float best2 = static_cast<float>(limit * limit);
     std::int32_t witness = -1;
     // Near the set the grid cell's candidate list answers exactly; elsewhere the tree does. Bodies

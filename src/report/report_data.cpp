@@ -251,9 +251,10 @@ nlohmann::json viewer_data(const BridgeRun& run, const ReportOptions& options) {
   std::vector<float> centres;
   centres.reserve(3 * env.size());
   for (std::size_t i = 0; i < env.size(); ++i) {
-    centres.push_back(env.x()[i]);
-    centres.push_back(env.y()[i]);
-    centres.push_back(env.z()[i]);
+    const Vec3 c_W = env.center(i);  // the viewer draws in W (float32)
+    centres.push_back(static_cast<float>(c_W.x()));
+    centres.push_back(static_cast<float>(c_W.y()));
+    centres.push_back(static_cast<float>(c_W.z()));
   }
 
   const RobotModel& model = run.scene.robot.model;

@@ -2,7 +2,8 @@
 // Engine code: nearest-centre and any-centre-within searches of one query point in a SphereIndex's
 // tree. A node's 8 child boxes are tested in one SIMD step (simd/float8.hpp); the nearest search
 // visits children nearest first and skips any whose box is farther than the best centre found so
-// far. Tests check these kernels against brute force in double precision.
+// far. Points and centres are in the sphere set's index frame I (float offsets from its origin).
+// Tests check these kernels against brute force in double precision.
 #include <algorithm>
 #include <cstdint>
 

@@ -47,7 +47,7 @@ void median_order(const SphereSet& s, std::uint32_t* first, std::uint32_t* last)
 }  // namespace
 
 SphereIndex::SphereIndex(SphereSet spheres, const GridOptions& grid)
-    : spheres_(std::move(spheres)) {
+    : spheres_(std::move(spheres)), max_local_(spheres_.max_local_coordinate()) {
   if (spheres_.empty()) return;
   std::vector<std::uint32_t> order(spheres_.size());
   std::iota(order.begin(), order.end(), 0u);

@@ -56,8 +56,21 @@ struct CloudPlan {
   double cad_offset = 0.0;
 };
 
-CloudPlan plan_cloud(const PointCloudSolid& cloud, const CadModel& cad) {
+// Rounding of the cloud's centres when they move from the cloud frame C into the set's index frame
+// I (float(origin_C + p_C - origin_I)): half an ulp per axis of the binade of the largest |p_I|
+// (piecewise constant, so a translated scene gets the same bound); zero when the frames coincide.
+double restore_rounding(const PointCloudSolid& cloud, const Vec3& origin_I) {
+  if (cloud.origin_W == origin_I) return 0.0;
+  double max_abs = 0.0;
+  for (const Eigen::Vector3f& p : cloud.points) {
+    max_abs = std::max(max_abs, (cloud.origin_W + p.cast<double>() - origin_I).cwiseAbs().maxCoeff());
+  }
+  return max_abs > 0.0 ? std::sqrt(3.0) * std::ldexp(1.0, std::ilogb(max_abs) - 24) : 0.0;
+}
+
+CloudPlan plan_cloud(const PointCloudSolid& cloud, const CadModel& cad, const Vec3& origin_I) {
   const std::string where = "cloud '" + cloud.name + "'";
+  for (int k = 0; k < 3; ++k) require_finite(cloud.origin_W[k], where + " origin");
   require_finite(cloud.noise, where + " noise");
   require_finite(cloud.sampling_gap, where + " sampling_gap");
   require_finite(cloud.cad_tolerance, where + " cad_tolerance");
@@ -74,17 +87,19 @@ CloudPlan plan_cloud(const PointCloudSolid& cloud, const CadModel& cad) {
   for (const Eigen::Vector3f& p : cloud.points) {
     max_abs = std::max<double>(max_abs, p.cwiseAbs().maxCoeff());
   }
-  plan.rounding = float_rounding_bound(max_abs) + cloud.prior_rounding;
+  plan.rounding =
+      float_rounding_bound(max_abs) + cloud.prior_rounding + restore_rounding(cloud, origin_I);
   plan.tolerance =
       cloud.cad_tolerance > 0.0 ? cloud.cad_tolerance : plan.noise_bound + kAutoToleranceSlack;
   if (cad.empty()) return plan;  // every point is kept: the caller uses cloud.points
   const double infinity = std::numeric_limits<double>::infinity();
   for (const Eigen::Vector3f& p : cloud.points) {
     // Bounded just past the tolerance (a quick search); the exact distance only for kept points.
-    const double d = cad.distance(p.cast<double>(), 2.0 * plan.tolerance + 1e-9);
+    const Vec3 p_W = cloud.origin_W + p.cast<double>();
+    const double d = cad.distance(p_W, 2.0 * plan.tolerance + 1e-9);
     if (d > plan.tolerance) {
       plan.kept.push_back(p);
-      plan.kept_distance.push_back(static_cast<float>(cad.distance(p.cast<double>(), infinity)));
+      plan.kept_distance.push_back(static_cast<float>(cad.distance(p_W, infinity)));
     } else {
       ++plan.near_cad;
       plan.cad_offset = std::max(plan.cad_offset, d);
@@ -134,10 +149,11 @@ SpherizeResult spherize_with_clouds(const Structure& structure, const SpherizeOp
   }
   for (const MeshSolid& mesh : structure.meshes)
     cad.meshes.emplace_back(mesh.mesh, "mesh '" + mesh.name + "'");
+  const Vec3 origin_W = index_origin(structure);  // of the whole structure, clouds included
   std::vector<CloudPlan> plans;
   double inflation = 0.0, cad_margin = 0.0;
   for (const PointCloudSolid& cloud : structure.clouds) {
-    plans.push_back(plan_cloud(cloud, cad));
+    plans.push_back(plan_cloud(cloud, cad, origin_W));
     const CloudPlan& p = plans.back();
     inflation = std::max(inflation, p.noise_bound);
     if (p.near_cad > 0) {
@@ -148,15 +164,13 @@ SpherizeResult spherize_with_clouds(const Structure& structure, const SpherizeOp
 
   // The CAD part: spheres of the inflated radius, spaced to prove Ds plus the scan's offset from
   // the CAD (when that is provable at all; otherwise for Ds, and the certificate says unsafe).
-  SpherizeResult result{SphereSet(set_radius), {}, {}};
+  SpherizeResult result{SphereSet(set_radius, origin_W), {}, {}};
   if (!cad.empty()) {
-    Structure cad_structure = structure;
-    cad_structure.clouds.clear();
     SpherizeOptions cad_options = options;
     cad_options.env_radius = set_radius;
     const double wanted = options.safety + cad_margin;
     if (std::isfinite(wanted) && wanted < 0.95 * set_radius) cad_options.safety = wanted;
-    result = spherize(cad_structure, cad_options);
+    result = spherize_cad(structure, cad_options, origin_W);
   } else {
     result.certificate.layout = options.layout;
     result.certificate.bound_s = spacing_rule(set_radius, options.robot_radius, options.safety).s;
@@ -195,10 +209,17 @@ SpherizeResult spherize_with_clouds(const Structure& structure, const SpherizeOp
                                               : -options.robot_radius;
     cert.clouds.push_back(coverage);
     state_assumptions(cloud, plan, !cad.empty(), cert.assumptions);
-    for (const Eigen::Vector3f& p : spherizer.centres()) result.spheres.add(p.cast<double>());
+    // The spherizer works in the cloud frame C; its centres move into the set's frame I exactly
+    // when the frames coincide, else within the plan's restore rounding.
+    for (const Eigen::Vector3f& p : spherizer.centres()) {
+      if (cloud.origin_W == origin_W)
+        result.spheres.add_offset(p);
+      else
+        result.spheres.add(cloud.origin_W + p.cast<double>());
+    }
     if (!cad.empty()) {
       result.scan_additions.push_back(
-          {cloud.name, std::move(plan.kept), std::move(plan.kept_distance)});
+          {cloud.name, cloud.origin_W, std::move(plan.kept), std::move(plan.kept_distance)});
     }
   }
   cert.sphere_count = result.spheres.size();

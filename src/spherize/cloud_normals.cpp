@@ -96,7 +96,8 @@ std::vector<NormalEstimate> estimate_normals(const PointCloudSolid& cloud,
   std::vector<std::pair<double, std::uint32_t>> near;
   const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(neighbours), points.size());
   for (std::size_t q = 0; q < at_W.size(); ++q) {
-    nearest(buckets, points, at_W[q], k, near);
+    const Eigen::Vector3f at_C = (at_W[q].cast<double>() - cloud.origin_W).cast<float>();
+    nearest(buckets, points, at_C, k, near);
     if (near.size() < 3) continue;
     result[q].radius = static_cast<float>(std::sqrt(near.back().first));
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();

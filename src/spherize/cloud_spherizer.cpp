@@ -201,8 +201,8 @@ std::string scan_additions_csv(const std::vector<ScanAdditions>& additions) {
   std::string out = "cloud,x,y,z,distance_to_cad\n";
   char line[160];
   for (const ScanAdditions& a : additions) {
-    for (std::size_t i = 0; i < a.points_W.size(); ++i) {
-      const Eigen::Vector3f& p = a.points_W[i];
+    for (std::size_t i = 0; i < a.points_C.size(); ++i) {
+      const Vec3 p = a.origin_W + a.points_C[i].cast<double>();
       std::snprintf(line, sizeof line, ",%.6f,%.6f,%.6f,%.6f\n", p.x(), p.y(), p.z(),
                     a.distance_to_cad[i]);
       out += a.cloud;
@@ -216,23 +216,24 @@ std::string scan_additions_summary(const std::vector<ScanAdditions>& additions) 
   std::string out;
   char line[320];
   for (const ScanAdditions& a : additions) {
-    if (a.points_W.empty()) {
+    if (a.points_C.empty()) {
       std::snprintf(line, sizeof line,
                     "scan additions: cloud '%s': none (every point lies on the CAD)\n",
                     a.cloud.c_str());
       out += line;
       continue;
     }
-    Eigen::Vector3f lo = a.points_W[0], hi = lo;
-    for (const Eigen::Vector3f& p : a.points_W) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
+    Eigen::Vector3f lo_C = a.points_C[0], hi_C = lo_C;
+    for (const Eigen::Vector3f& p : a.points_C) {
+      lo_C = lo_C.cwiseMin(p);
+      hi_C = hi_C.cwiseMax(p);
     }
+    const Vec3 lo = a.origin_W + lo_C.cast<double>(), hi = a.origin_W + hi_C.cast<double>();
     const float far = *std::max_element(a.distance_to_cad.begin(), a.distance_to_cad.end());
     std::snprintf(line, sizeof line,
                   "scan additions: cloud '%s': %zu points off the CAD (up to %.1f mm) in x "
                   "[%.3f, %.3f] y [%.3f, %.3f] z [%.3f, %.3f] m\n",
-                  a.cloud.c_str(), a.points_W.size(), 1e3 * far, lo.x(), hi.x(), lo.y(), hi.y(),
+                  a.cloud.c_str(), a.points_C.size(), 1e3 * far, lo.x(), hi.x(), lo.y(), hi.y(),
                   lo.z(), hi.z());
     out += line;
   }

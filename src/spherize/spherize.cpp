@@ -18,6 +18,13 @@ namespace sphereguard {
 
 SpherizeResult spherize(const Structure& structure, const SpherizeOptions& options) {
   if (!structure.clouds.empty()) return internal::spherize_with_clouds(structure, options);
+  return internal::spherize_cad(structure, options, index_origin(structure));
+}
+
+namespace internal {
+
+SpherizeResult spherize_cad(const Structure& structure, const SpherizeOptions& options,
+                            const Vec3& origin_W) {
   const SpacingRule rule = spacing_rule(options.env_radius, options.robot_radius, options.safety);
   if (!(options.margin >= 0.0 && options.margin < 0.5)) {
     throw InputError("spherize margin: expected a number in [0, 0.5), got " +
@@ -33,7 +40,7 @@ SpherizeResult spherize(const Structure& structure, const SpherizeOptions& optio
   const double covering_target = rule.s * (1.0 - options.margin);
   for (const Box& box : structure.boxes) validate_box(box);
 
-  SpherizeResult result{SphereSet(options.env_radius), {}, {}};
+  SpherizeResult result{SphereSet(options.env_radius, origin_W), {}, {}};
   SafetyCertificate& cert = result.certificate;
   cert.env_radius = options.env_radius;
   cert.robot_radius = options.robot_radius;
@@ -80,5 +87,7 @@ SpherizeResult spherize(const Structure& structure, const SpherizeOptions& optio
   finalize_certificate(cert);
   return result;
 }
+
+}  // namespace internal
 
 }  // namespace sphereguard

@@ -112,7 +112,7 @@ class Extractor {
     last_layer_.resize(n);
     std::vector<std::size_t> count(static_cast<std::size_t>(nz_) + 1, 0);
     for (std::size_t s = 0; s < n; ++s) {
-      const double z = (spheres_.z()[s] - grid_.origin.z()) / grid_.resolution;
+      const double z = (spheres_.center(s).z() - grid_.origin.z()) / grid_.resolution;
       const double r = reach / grid_.resolution;
       first_layer_[s] =
           std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil(z - r)), 0, nz_ - 1);
@@ -140,7 +140,8 @@ class Extractor {
     const double reach2 = (R + 2.0 * h) * (R + 2.0 * h);
     const double z = grid_.origin.z() + static_cast<double>(k) * h;
     for (const std::uint32_t s : active_) {
-      const double cx = spheres_.x()[s], cy = spheres_.y()[s], cz = spheres_.z()[s];
+      const Vec3 c_W = spheres_.center(s);
+      const double cx = c_W.x(), cy = c_W.y(), cz = c_W.z();
       const double dz2 = (z - cz) * (z - cz);
       if (dz2 > reach2) continue;
       const double disk = std::sqrt(reach2 - dz2);

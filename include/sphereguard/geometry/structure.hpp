@@ -56,6 +56,10 @@ void add_plate(Structure& structure, const PlateSpec& spec);
 /// when empty.
 std::pair<Vec3, Vec3> structure_bounds(const Structure& structure);
 
+/// Origin of the index frame of the structure's sphere set (m, W): the centre of its bounds rounded
+/// to whole metres, so that float centre offsets stay small at any world coordinates.
+Vec3 index_origin(const Structure& structure);
+
 /// Distance from p_W to the union of the structure's boxes (m); 0 inside any box, +inf with no
 /// boxes (exact).
 double distance_outside_boxes(const Structure& structure, const Vec3& p_W);

@@ -19,7 +19,7 @@ struct GridOptions {
   std::int64_t sizing_samples = 4096;
 };
 
-/// Cells of edge `cell_size` (m, world frame) over [origin, origin + dims * cell_size). Cell c
+/// Cells of edge `cell_size` (m, the sphere set's index frame I) over [origin, origin + dims * cell_size). Cell c
 /// lists blocks base + entries[k] for k in [cells[c].first, cells[c].first + count(c)); block b is
 /// the spheres [8b, 8b + 8) of the index order. A cell whose base is kTree lists nothing: its
 /// queries walk the tree (its blocks were too far apart in index order for 16-bit entries).
@@ -34,10 +34,10 @@ class CandidateGrid {
   };
 
   bool empty() const noexcept { return cells_.empty(); }
-  /// Cell index of p_W (m), or -1 when p lies outside the grid (or is not finite).
-  std::int64_t cell_of(const float* p_W) const noexcept {
-    const float fx = (p_W[0] - origin_[0]) * inv_cell_, fy = (p_W[1] - origin_[1]) * inv_cell_,
-                fz = (p_W[2] - origin_[2]) * inv_cell_;
+  /// Cell index of p_I (m, frame I), or -1 when p lies outside the grid (or is not finite).
+  std::int64_t cell_of(const float* p_I) const noexcept {
+    const float fx = (p_I[0] - origin_[0]) * inv_cell_, fy = (p_I[1] - origin_[1]) * inv_cell_,
+                fz = (p_I[2] - origin_[2]) * inv_cell_;
     if (!(fx >= 0.0f && fy >= 0.0f && fz >= 0.0f && fx < dims_f_[0] && fy < dims_f_[1] &&
           fz < dims_f_[2]))
       return -1;

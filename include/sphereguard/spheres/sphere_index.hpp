@@ -22,7 +22,7 @@ class SphereIndex {
   /// Child slot value of an unused slot (its box is empty: lo = +inf, hi = -inf).
   static constexpr std::int32_t kNoChild = INT32_MIN;
 
-  /// Boxes of the centres below each child (world frame, m). child[k] >= 0: an inner node;
+  /// Boxes of the centres below each child (index frame I of the sphere set, m). child[k] >= 0: an inner node;
   /// child[k] = -(l + 1): leaf l, the spheres [l * kLeafSize, min(size, (l + 1) * kLeafSize)).
   struct alignas(32) Node {
     float lo_x[kWidth], lo_y[kWidth], lo_z[kWidth];
@@ -43,6 +43,19 @@ class SphereIndex {
   /// Spheres [first, end) of leaf `leaf`.
   std::uint32_t leaf_first(std::uint32_t leaf) const noexcept { return leaf * kLeafSize; }
   std::uint32_t leaf_end(std::uint32_t leaf) const noexcept;
+  /// Bound (m) on how much the float kernels can misjudge a centre distance of at most `limit` (m)
+  /// from a query point given in double: 8 float epsilons (2^-24 each) of the largest |local
+  /// coordinate| of the set plus the limit. collide() adds it to its contact tolerance. Derivation:
+  /// a query within `limit` of some centre has |p_I| <= L + limit per axis (L: the set's largest
+  /// |coordinate| in I), so rounding p_I to float moves it by <= sqrt(3) u (L + limit), u = 2^-24;
+  /// the float differences, squares and sums give d2 within a factor (1 + 5u), and the rounded
+  /// limit^2 loses a factor (1 - u): together < sqrt(3) u L + 6 u limit + O(u^2) <= 8 u (L + limit).
+  /// The stored offsets themselves are exact (center() is defined from them).
+  double rounding_allowance(double limit) const noexcept {
+    return kRoundingEpsilons * 0x1p-24 * (max_local_ + limit);
+  }
+  /// Float epsilons of rounding_allowance().
+  static constexpr double kRoundingEpsilons = 8.0;
   /// The candidate grid (empty when disabled or for an empty set).
   const CandidateGrid& grid() const noexcept { return grid_; }
   /// Bytes held by the tree and the grid (the sphere set is counted by SphereSet::memory_bytes).
@@ -53,6 +66,7 @@ class SphereIndex {
  private:
   std::int32_t build(std::uint32_t first_leaf, std::uint32_t leaf_count);
   SphereSet spheres_;
+  double max_local_ = 0.0;  ///< spheres_.max_local_coordinate() (m, frame I)
   std::vector<Node> nodes_;
   CandidateGrid grid_;
 };

@@ -73,7 +73,8 @@ class CloudSpherizer {
 /// nowhere (a refurbishment the drawings miss), so they add spheres.
 struct ScanAdditions {
   std::string cloud;                      ///< the cloud's name
-  std::vector<Eigen::Vector3f> points_W;  ///< the points (m)
+  Vec3 origin_W = Vec3::Zero();           ///< the cloud's frame C in W (m): p_W = origin_W + p_C
+  std::vector<Eigen::Vector3f> points_C;  ///< the points in the cloud frame C (m)
   std::vector<float> distance_to_cad;     ///< exact distance to the union of the boxes (m)
 };
 
