@@ -33,7 +33,8 @@ sphereguard_add_test(geometry_test geometry/structure_test.cpp geometry/box_dist
 sphereguard_add_test(spherize_test spherize/spacing_test.cpp spherize/face_lattice_test.cpp
                      spherize/exposed_faces_test.cpp spherize/spherize_test.cpp
                      spherize/safety_probe_test.cpp spherize/cloud_spherize_test.cpp
-                     spherize/cloud_normals_test.cpp spherize/centre_merger_test.cpp)
+                     spherize/cloud_normals_test.cpp spherize/centre_merger_test.cpp
+                     spherize/far_coordinates_test.cpp)
 sphereguard_add_test(io_test io/scene_file_test.cpp io/urdf_robot_test.cpp io/link_meshes_test.cpp
                      io/point_cloud_file_test.cpp io/trajectory_file_test.cpp)
 sphereguard_add_test(cli_test cli/cli_test.cpp cli/bad_files_test.cpp cli/cloud_cli_test.cpp)

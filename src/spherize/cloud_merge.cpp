@@ -57,15 +57,18 @@ struct CloudPlan {
 };
 
 // Rounding of the cloud's centres when they move from the cloud frame C into the set's index frame
-// I (float(origin_C + p_C - origin_I)): half an ulp per axis of the binade of the largest |p_I|
-// (piecewise constant, so a translated scene gets the same bound); zero when the frames coincide.
+// I (float(origin_C + p_C - origin_I)): half an ulp per axis of the binade of the largest |p_I|,
+// at least that of 1 m (piecewise constant, so a translated scene gets the same bound); zero when
+// the frames coincide.
 double restore_rounding(const PointCloudSolid& cloud, const Vec3& origin_I) {
   if (cloud.origin_W == origin_I) return 0.0;
   double max_abs = 0.0;
   for (const Eigen::Vector3f& p : cloud.points) {
-    max_abs = std::max(max_abs, (cloud.origin_W + p.cast<double>() - origin_I).cwiseAbs().maxCoeff());
+    max_abs =
+        std::max(max_abs, (cloud.origin_W + p.cast<double>() - origin_I).cwiseAbs().maxCoeff());
   }
-  return max_abs > 0.0 ? std::sqrt(3.0) * std::ldexp(1.0, std::ilogb(max_abs) - 24) : 0.0;
+  const int binade = max_abs >= 1.0 ? std::ilogb(max_abs) : 0;
+  return std::sqrt(3.0) * std::ldexp(1.0, binade - 24);
 }
 
 CloudPlan plan_cloud(const PointCloudSolid& cloud, const CadModel& cad, const Vec3& origin_I) {

@@ -23,8 +23,18 @@ SpherizeResult spherize(const Structure& structure, const SpherizeOptions& optio
 
 namespace internal {
 
-SpherizeResult spherize_cad(const Structure& structure, const SpherizeOptions& options,
+SpherizeResult spherize_cad(const Structure& world, const SpherizeOptions& options,
                             const Vec3& origin_W) {
+  // Everything is laid out and measured in the set's index frame I (the structure moved by
+  // -origin_W), so the double arithmetic of the lattices works on small numbers and a translated
+  // structure gives the same offsets; the set is moved to origin_W at the end (exactly: only its
+  // origin changes).
+  Structure structure = world;
+  structure.clouds.clear();
+  for (int k = 0; k < 3; ++k) require_finite(origin_W[k], "sphere set origin");
+  for (Box& box : structure.boxes) box.center -= origin_W;
+  for (MeshSolid& mesh : structure.meshes)
+    transform_mesh(mesh.mesh, Mat3::Identity(), -origin_W, 1.0);
   const SpacingRule rule = spacing_rule(options.env_radius, options.robot_radius, options.safety);
   if (!(options.margin >= 0.0 && options.margin < 0.5)) {
     throw InputError("spherize margin: expected a number in [0, 0.5), got " +
@@ -40,7 +50,7 @@ SpherizeResult spherize_cad(const Structure& structure, const SpherizeOptions& o
   const double covering_target = rule.s * (1.0 - options.margin);
   for (const Box& box : structure.boxes) validate_box(box);
 
-  SpherizeResult result{SphereSet(options.env_radius, origin_W), {}, {}};
+  SpherizeResult result{SphereSet(options.env_radius), {}, {}};
   SafetyCertificate& cert = result.certificate;
   cert.env_radius = options.env_radius;
   cert.robot_radius = options.robot_radius;
@@ -85,6 +95,7 @@ SpherizeResult spherize_cad(const Structure& structure, const SpherizeOptions& o
   }
   cert.sphere_count = result.spheres.size();
   finalize_certificate(cert);
+  result.spheres.translate(origin_W);
   return result;
 }
 

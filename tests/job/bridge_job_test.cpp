@@ -50,6 +50,35 @@ TEST(BridgeJob, DefaultSceneReproducesThePapersClaims) {
   EXPECT_EQ(bridge_verdict(run).rfind("SAFE", 0), 0u);
 }
 
+TEST(BridgeJob, VerdictIsTheSameAtGeoreferencedCoordinates) {
+  // The whole scene (structure, robot base, task path) moved to UTM coordinates: the sphere set
+  // keeps its float precision about its own origin, so the job gives the same verdict and the same
+  // distances (to float rounding of the solver's path) as at the origin.
+  const Vec3 utm(512345.6, 6012345.7, 45.2);
+  Scene far = default_scene();
+  for (Box& box : far.structure.boxes) box.center += utm;
+  for (MeshSolid& mesh : far.structure.meshes)
+    transform_mesh(mesh.mesh, Mat3::Identity(), utm, 1.0);
+  far.robot.model.X_WB.translation() += utm;
+  for (Vec3& c : far.task.path.corners) c += utm;
+  const BridgeRun moved = run_bridge_job(far, {});
+  const BridgeRun& here = default_run();
+  EXPECT_EQ(moved.certificate.sphere_count, here.certificate.sphere_count);
+  EXPECT_NEAR(moved.certificate.guaranteed_clearance, here.certificate.guaranteed_clearance, 1e-6);
+  EXPECT_EQ(moved.track.solved, here.track.solved);
+  EXPECT_EQ(moved.track.segments_certified, here.track.segments_certified);
+  EXPECT_EQ(moved.track.collision_free, here.track.collision_free);
+  EXPECT_EQ(bridge_verdict(moved), bridge_verdict(here));
+  ASSERT_EQ(moved.track.waypoints.size(), here.track.waypoints.size());
+  for (std::size_t w = 0; w < here.track.waypoints.size(); ++w) {
+    const auto& a = moved.track.waypoints[w].distances;
+    const auto& b = here.track.waypoints[w].distances;
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k)
+      EXPECT_NEAR(a[k], b[k], 1e-4) << "waypoint " << w + 1 << " distance " << k;
+  }
+}
+
 TEST(BridgeJob, SummaryHasTheDocumentedKeys) {
   const nlohmann::json s = bridge_summary(default_run());
   for (const char* key :

@@ -121,6 +121,19 @@ class IndexTest(unittest.TestCase):
         want = np.sort(self.env.astype(np.float32).astype(np.float64).view("f8,f8,f8"), axis=0)
         np.testing.assert_array_equal(got, want)
 
+    def test_far_from_the_origin_centres_and_distances_keep_their_precision(self):
+        # A georeferenced set (UTM): stored about its own origin, not as float world coordinates.
+        utm = np.array([512345.6, 6012345.7, 45.2])
+        far = sg.SphereIndex(self.env + utm, R)
+        got = np.sort(far.centers.view("f8,f8,f8"), axis=0).view("f8").reshape(-1, 3)
+        want = np.sort((self.env + utm).view("f8,f8,f8"), axis=0).view("f8").reshape(-1, 3)
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-6)
+        centers = self.rng.uniform(-1.3, 1.3, size=(200, 3)) + utm
+        radii = self.rng.uniform(0.0, 0.2, size=200)
+        want, _ = brute_clearance(centers, radii, far.centers, R)
+        np.testing.assert_allclose(far.distance(centers, radii, cutoff=10.0).clearance, want,
+                                   atol=1e-6)
+
     def test_distance_matches_brute_force(self):
         centers = self.rng.uniform(-1.3, 1.3, size=(200, 3))
         radii = self.rng.uniform(0.0, 0.2, size=200)

@@ -85,6 +85,83 @@ TEST(Queries, MoreBodiesThanLanes) {
   check_against_brute_force(index, random_bodies(rng, 37, 2.5), 1.0);
 }
 
+// Bodies placed at contact distance, +- `spread` (m), from random spheres of the set (W).
+std::vector<QuerySphere> bodies_at_contact(const SphereSet& set, std::mt19937& rng, std::size_t n,
+                                           double spread) {
+  std::uniform_int_distribution<std::size_t> pick(0, set.size() - 1);
+  std::uniform_real_distribution<double> delta(-spread, spread), radius(0.0, 0.2);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<QuerySphere> bodies(n);
+  for (QuerySphere& b : bodies) {
+    b.radius = rng() % 4 == 0 ? 0.0 : radius(rng);
+    const Vec3 u = Vec3(g(rng), g(rng), g(rng)).normalized();
+    b.center = set.center(pick(rng)) + (b.radius + set.radius() + delta(rng)) * u;
+  }
+  return bodies;
+}
+
+TEST(Queries, CollideIsConservativeFarFromTheOrigin) {
+  // Sets around georeferenced (UTM) and 1e5 m positions, stored about a nearby origin or, the old
+  // way, about the world origin (float steps of 7.8 mm and 0.5 m): collide must never say free when
+  // the exact clearance to the stored centres is below the padding, and must say free once it
+  // exceeds padding + contact tolerance + the index's rounding allowance.
+  std::mt19937 rng(77);
+  const SphereSet base = testing::random_plane_set(rng, 3000, 0.02);
+  for (const Vec3& at : {Vec3(512345.6, 6012345.7, 45.2), Vec3(1e5, 1e5, 0.0)}) {
+    for (const bool near_origin : {true, false}) {
+      SCOPED_TRACE(::testing::Message() << at.transpose() << (near_origin ? " near" : " origin 0"));
+      const Vec3 origin = near_origin ? Vec3(at.array().round()) : Vec3::Zero();
+      const SphereIndex index(testing::translated(base, at, origin));
+      const double allowance = index.rounding_allowance(0.3);
+      if (near_origin) EXPECT_LT(allowance, 1e-5);
+      for (const double padding : {0.0, 0.01}) {
+        const CollideRequest request{padding};
+        std::size_t hits = 0, misses = 0;
+        for (const QuerySphere& b :
+             bodies_at_contact(index.spheres(), rng, 3000, padding + 3.0 * allowance + 0.01)) {
+          const double c = brute_clearance(index.spheres(), b);
+          const bool hit = collide(index, std::span(&b, 1), request);
+          if (c < padding) {
+            EXPECT_TRUE(hit) << "clearance " << c;
+            ++hits;
+          } else if (c > padding + request.contact_tolerance + 2.0 * allowance) {
+            EXPECT_FALSE(hit) << "clearance " << c;
+            ++misses;
+          }
+        }
+        EXPECT_GT(hits, 100u);  // not vacuous: both sides of the padding are probed
+        EXPECT_GT(misses, 20u);
+      }
+    }
+  }
+}
+
+TEST(Queries, FloatKernelWithoutTheAllowanceMissesContactsAtFloatWorldCentres) {
+  // Negative control of the allowance: at 1e5 m with the centres stored about the world origin,
+  // the plain float test (query rounded to float, contact at r + R + tolerance) misses contacts
+  // that are real in double; collide, with its allowance, catches every one.
+  std::mt19937 rng(78);
+  const SphereSet base = testing::random_plane_set(rng, 500, 0.02);
+  const SphereIndex index(testing::translated(base, Vec3(1e5, 1e5, 0.0), Vec3::Zero()));
+  const SphereSet& s = index.spheres();
+  std::size_t missed = 0;
+  for (const QuerySphere& b : bodies_at_contact(s, rng, 3000, 0.01)) {
+    const double c = brute_clearance(s, b);
+    if (c >= 0.0) continue;
+    const float p[3] = {static_cast<float>(b.center.x()), static_cast<float>(b.center.y()),
+                        static_cast<float>(b.center.z())};
+    const double limit = b.radius + s.radius() + 1e-6;
+    bool plain = false;
+    for (std::size_t j = 0; j < s.size() && !plain; ++j) {
+      const float dx = s.x()[j] - p[0], dy = s.y()[j] - p[1], dz = s.z()[j] - p[2];
+      plain = dx * dx + dy * dy + dz * dz < static_cast<float>(limit * limit);
+    }
+    missed += !plain;
+    EXPECT_TRUE(collide(index, std::span(&b, 1))) << "clearance " << c;
+  }
+  EXPECT_GT(missed, 10u);
+}
+
 TEST(Queries, EmptySetIsBeyondCutoffAndNeverCollides) {
   SphereIndex index(SphereSet(0.02));
   const QuerySphere bodies[2] = {{Vec3(0, 0, 0), 0.1}, {Vec3(1, 2, 3), 0.0}};

@@ -333,7 +333,7 @@ TEST(CloudMerge, AdditionsAreExactlyThePointsOffTheCad) {
   ASSERT_EQ(merged.scan_additions.size(), 1u);
   const ScanAdditions& add = merged.scan_additions[0];
   EXPECT_EQ(add.cloud, "scan");
-  ASSERT_EQ(add.points_W, expected);
+  ASSERT_EQ(add.points_C, expected);  // the cloud frame is W here (origin 0)
   for (std::size_t i = 0; i < expected.size(); ++i) {
     EXPECT_NEAR(add.distance_to_cad[i], expected_d[i], 1e-7);
   }
@@ -404,7 +404,7 @@ TEST(CloudMerge, AMeshIsCadTooWithSurfaceDistances) {
   }
   ASSERT_EQ(merged.scan_additions.size(), 1u);
   const ScanAdditions& add = merged.scan_additions[0];
-  ASSERT_EQ(add.points_W, expected);
+  ASSERT_EQ(add.points_C, expected);  // the cloud frame is W here (origin 0)
   for (std::size_t i = 0; i < expected.size(); ++i) {
     EXPECT_NEAR(add.distance_to_cad[i], expected_d[i], 1e-7);
   }

@@ -40,4 +40,11 @@ inline SphereSet random_plane_set(std::mt19937& rng, std::size_t n, double radiu
   return set;
 }
 
+/// The spheres of `set` moved by `by` (m), stored in a set whose index frame is at origin_W (m).
+inline SphereSet translated(const SphereSet& set, const Vec3& by, const Vec3& origin_W) {
+  SphereSet out(set.radius(), origin_W);
+  for (std::size_t j = 0; j < set.size(); ++j) out.add(set.center(j) + by);
+  return out;
+}
+
 }  // namespace sphereguard::testing

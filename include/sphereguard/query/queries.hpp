@@ -9,8 +9,10 @@
 
 namespace sphereguard {
 
-/// True when some body has clearance < padding + contact_tolerance to some environment sphere.
-/// InputError on non-finite centres or negative radii.
+/// True when some body has clearance < padding + contact_tolerance (+ the index's float rounding
+/// allowance, SphereIndex::rounding_allowance) to some environment sphere; never false when an
+/// exact (double) clearance is < padding, at any coordinates. InputError on non-finite centres or
+/// negative radii.
 bool collide(const SphereIndex& index, std::span<const QuerySphere> bodies,
              const CollideRequest& request = {});
 

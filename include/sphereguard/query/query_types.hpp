@@ -37,8 +37,9 @@ struct DistanceResult {
 struct CollideRequest {
   /// Extra clearance demanded on top of contact (m): collide when clearance < padding.
   double padding = 0.0;
-  /// Float rounding allowance (m): clearances below padding + this also count as contact, so the
-  /// answer errs on the safe side. Exactly touching spheres collide.
+  /// Extra allowance (m): clearances below padding + this also count as contact, so the answer
+  /// errs on the safe side; collide adds the index's own float rounding bound on top
+  /// (SphereIndex::rounding_allowance). Exactly touching spheres collide.
   double contact_tolerance = 1e-6;
 };
 

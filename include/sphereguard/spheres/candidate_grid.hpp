@@ -19,10 +19,11 @@ struct GridOptions {
   std::int64_t sizing_samples = 4096;
 };
 
-/// Cells of edge `cell_size` (m, the sphere set's index frame I) over [origin, origin + dims * cell_size). Cell c
-/// lists blocks base + entries[k] for k in [cells[c].first, cells[c].first + count(c)); block b is
-/// the spheres [8b, 8b + 8) of the index order. A cell whose base is kTree lists nothing: its
-/// queries walk the tree (its blocks were too far apart in index order for 16-bit entries).
+/// Cells of edge `cell_size` (m, the sphere set's index frame I) over [origin, origin + dims *
+/// cell_size). Cell c lists blocks base + entries[k] for k in [cells[c].first, cells[c].first +
+/// count(c)); block b is the spheres [8b, 8b + 8) of the index order. A cell whose base is kTree
+/// lists nothing: its queries walk the tree (its blocks were too far apart in index order for
+/// 16-bit entries).
 class CandidateGrid {
  public:
   static constexpr std::uint32_t kBlock = 8;

@@ -22,8 +22,9 @@ class SphereIndex {
   /// Child slot value of an unused slot (its box is empty: lo = +inf, hi = -inf).
   static constexpr std::int32_t kNoChild = INT32_MIN;
 
-  /// Boxes of the centres below each child (index frame I of the sphere set, m). child[k] >= 0: an inner node;
-  /// child[k] = -(l + 1): leaf l, the spheres [l * kLeafSize, min(size, (l + 1) * kLeafSize)).
+  /// Boxes of the centres below each child (index frame I of the sphere set, m). child[k] >= 0: an
+  /// inner node; child[k] = -(l + 1): leaf l, the spheres [l * kLeafSize, min(size, (l + 1) *
+  /// kLeafSize)).
   struct alignas(32) Node {
     float lo_x[kWidth], lo_y[kWidth], lo_z[kWidth];
     float hi_x[kWidth], hi_y[kWidth], hi_z[kWidth];
@@ -49,8 +50,8 @@ class SphereIndex {
   /// a query within `limit` of some centre has |p_I| <= L + limit per axis (L: the set's largest
   /// |coordinate| in I), so rounding p_I to float moves it by <= sqrt(3) u (L + limit), u = 2^-24;
   /// the float differences, squares and sums give d2 within a factor (1 + 5u), and the rounded
-  /// limit^2 loses a factor (1 - u): together < sqrt(3) u L + 6 u limit + O(u^2) <= 8 u (L + limit).
-  /// The stored offsets themselves are exact (center() is defined from them).
+  /// limit^2 loses a factor (1 - u): together < sqrt(3) u L + 6 u limit + O(u^2) <= 8 u (L +
+  /// limit). The stored offsets themselves are exact (center() is defined from them).
   double rounding_allowance(double limit) const noexcept {
     return kRoundingEpsilons * 0x1p-24 * (max_local_ + limit);
   }

@@ -36,8 +36,8 @@ class SphereSet {
   /// World centre of sphere i (m, W): origin + the stored float offset, exactly what the queries
   /// and the certificate use.
   Vec3 center(std::size_t i) const {
-    return origin_W_ + Vec3(static_cast<double>(x_[i]), static_cast<double>(y_[i]),
-                            static_cast<double>(z_[i]));
+    return origin_W_ +
+           Vec3(static_cast<double>(x_[i]), static_cast<double>(y_[i]), static_cast<double>(z_[i]));
   }
   /// Stored centre offsets p_I (m, index frame I; add origin() for W).
   const float* x() const noexcept { return x_.data(); }
@@ -46,6 +46,8 @@ class SphereSet {
   /// Largest |coordinate| of the stored offsets (m, frame I); 0 for an empty set.
   double max_local_coordinate() const noexcept;
 
+  /// Moves every sphere by t_W (m): the origin moves, the stored offsets stay as they are.
+  void translate(const Vec3& t_W) { origin_W_ += t_W; }
   /// Reorders the spheres so that new position i holds old sphere order[i].
   void permute(std::span<const std::uint32_t> order);
   /// Bytes held by the centre arrays (capacity, not size).
