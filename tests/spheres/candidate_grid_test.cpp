@@ -16,14 +16,12 @@
 namespace sphereguard {
 namespace {
 
-// Squared distance to the nearest centre, and its index (double precision, first of ties).
+// Squared distance from p (m, W) to the nearest centre, and its index (double, first of ties).
 std::pair<double, std::size_t> brute_nearest(const SphereSet& s, const Vec3& p) {
   double best = std::numeric_limits<double>::infinity();
   std::size_t arg = 0;
-  const float *x = s.x(), *y = s.y(), *z = s.z();
   for (std::size_t j = 0; j < s.size(); ++j) {
-    const double dx = x[j] - p.x(), dy = y[j] - p.y(), dz = z[j] - p.z();
-    const double d2 = dx * dx + dy * dy + dz * dz;
+    const double d2 = (s.center(j) - p).squaredNorm();
     if (d2 < best) {
       best = d2;
       arg = j;
@@ -65,7 +63,7 @@ void expect_grid_exact(const SphereIndex& index, std::mt19937& rng, int points) 
     }
     ++inside;
     ASSERT_TRUE(answered);
-    const Vec3 q(pf[0], pf[1], pf[2]);
+    const Vec3 q = s.origin() + Vec3(pf[0], pf[1], pf[2]);  // the grid works in the set's frame I
     const auto [d2, nearest] = brute_nearest(s, q);
     // The true nearest centre's block is listed (or a tie of equal distance is found instead).
     const std::uint32_t block = static_cast<std::uint32_t>(nearest) / CandidateGrid::kBlock;
@@ -93,6 +91,15 @@ TEST(CandidateGrid, PlaneSetsMatchBruteForce) {
     }
     expect_grid_exact(index, rng, 3000);
   }
+}
+
+TEST(CandidateGrid, GeoreferencedSetMatchesBruteForce) {
+  // At UTM coordinates, stored about a nearby origin: the grid lives in the set's frame I.
+  std::mt19937 rng(8);
+  const Vec3 utm(512345.6, 6012345.7, 45.2);
+  const SphereSet near = testing::random_plane_set(rng, 3001, 0.02);
+  const SphereIndex index(testing::translated(near, utm, Vec3(utm.array().round())));
+  expect_grid_exact(index, rng, 3000);
 }
 
 TEST(CandidateGrid, CubeSetsAndCoincidentCentresMatchBruteForce) {
