@@ -4,12 +4,16 @@
 // keep its Ds there. Negative controls: the same probe on a set forced to origin 0 at 1e5 m (float
 // world centres), and with Ds raised above the certificate.
 #include <cmath>
+#include <cstdlib>
 #include <random>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "sphereguard/geometry/bridge.hpp"
+#include "sphereguard/io/scene_json.hpp"
 #include "sphereguard/query/queries.hpp"
 #include "sphereguard/spherize/spherize.hpp"
 #include "spherize/cloud_merge.hpp"
@@ -118,6 +122,25 @@ TEST(FarCoordinates, BridgeIsTranslationInvariant) {
 
 TEST(FarCoordinates, ScannedCloudIsTranslationInvariant) {
   expect_translation_invariant(scanned_plate(), SpherizeOptions{});
+}
+
+TEST(FarCoordinates, SphereCsvGivesBackTheStoredCentresExactly) {
+  const SpherizeResult far = spherize(translated(default_bridge_structure(), kUtm), {});
+  std::istringstream csv(spheres_to_csv(far.spheres));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "x,y,z,r");
+  std::size_t i = 0;
+  for (; std::getline(csv, line); ++i) {
+    ASSERT_LT(i, far.spheres.size());
+    const char* at = line.c_str();
+    char* end = nullptr;
+    Vec3 c;
+    for (int k = 0; k < 3; ++k, at = end + 1) c[k] = std::strtod(at, &end);
+    ASSERT_EQ(c, far.spheres.center(i)) << "row " << i + 1 << ": " << line;  // bit for bit
+    EXPECT_EQ(std::strtod(at, nullptr), far.spheres.radius());
+  }
+  EXPECT_EQ(i, far.spheres.size());
 }
 
 // ---- the probe on a cube mesh far from the origin ---------------------------------------------
