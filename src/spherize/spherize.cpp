@@ -18,6 +18,23 @@ namespace sphereguard {
 
 SpherizeResult spherize(const Structure& structure, const SpherizeOptions& options) {
   if (!structure.clouds.empty()) return internal::spherize_with_clouds(structure, options);
+  return internal::spherize_cad(structure, options, index_origin(structure));
+}
+
+namespace internal {
+
+SpherizeResult spherize_cad(const Structure& world, const SpherizeOptions& options,
+                            const Vec3& origin_W) {
+  // Everything is laid out and measured in the set's index frame I (the structure moved by
+  // -origin_W), so the double arithmetic of the lattices works on small numbers and a translated
+  // structure gives the same offsets; the set is moved to origin_W at the end (exactly: only its
+  // origin changes).
+  Structure structure = world;
+  structure.clouds.clear();
+  for (int k = 0; k < 3; ++k) require_finite(origin_W[k], "sphere set origin");
+  for (Box& box : structure.boxes) box.center -= origin_W;
+  for (MeshSolid& mesh : structure.meshes)
+    transform_mesh(mesh.mesh, Mat3::Identity(), -origin_W, 1.0);
   const SpacingRule rule = spacing_rule(options.env_radius, options.robot_radius, options.safety);
   if (!(options.margin >= 0.0 && options.margin < 0.5)) {
     throw InputError("spherize margin: expected a number in [0, 0.5), got " +
@@ -78,7 +95,10 @@ SpherizeResult spherize(const Structure& structure, const SpherizeOptions& optio
   }
   cert.sphere_count = result.spheres.size();
   finalize_certificate(cert);
+  result.spheres.translate(origin_W);
   return result;
 }
+
+}  // namespace internal
 
 }  // namespace sphereguard
