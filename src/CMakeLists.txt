@@ -2,6 +2,7 @@
 add_library(sphereguard
   core/error.cpp
   core/huge_page_allocator.cpp
+  core/world_range.cpp
   geometry/box.cpp
   geometry/structure.cpp
   geometry/bridge.cpp
@@ -17,6 +18,7 @@ add_library(sphereguard
   spherize/coverage.cpp
   spherize/certificate.cpp
   spherize/spherize.cpp
+  spherize/size_estimate.cpp
   surface/virtual_surface.cpp
   surface/mesh_io.cpp
   io/atomic_file.cpp

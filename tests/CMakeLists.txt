@@ -17,7 +17,7 @@ function(sphereguard_add_test name)
 endfunction()
 
 # --- module test executables (add new test files to the matching list) ---
-sphereguard_add_test(core_test core/huge_page_allocator_test.cpp)
+sphereguard_add_test(core_test core/huge_page_allocator_test.cpp core/world_range_test.cpp)
 sphereguard_add_test(spheres_test spheres/sphere_index_test.cpp spheres/candidate_grid_test.cpp)
 sphereguard_add_test(query_test query/queries_test.cpp)
 sphereguard_add_test(surface_test surface/virtual_surface_test.cpp surface/mesh_io_test.cpp)
@@ -36,7 +36,8 @@ sphereguard_add_test(spherize_test spherize/spacing_test.cpp spherize/face_latti
                      spherize/cloud_normals_test.cpp spherize/centre_merger_test.cpp)
 sphereguard_add_test(io_test io/scene_file_test.cpp io/urdf_robot_test.cpp io/link_meshes_test.cpp
                      io/point_cloud_file_test.cpp io/trajectory_file_test.cpp)
-sphereguard_add_test(cli_test cli/cli_test.cpp cli/bad_files_test.cpp cli/cloud_cli_test.cpp)
+sphereguard_add_test(cli_test cli/cli_test.cpp cli/bad_files_test.cpp cli/cloud_cli_test.cpp
+                     cli/input_limits_test.cpp)
 add_dependencies(cli_test sphereguard_cli)  # the tests run the built binary
 sphereguard_add_test(path_test path/surface_path_test.cpp path/trajectory_check_test.cpp)
 sphereguard_add_test(pose_test pose/pose_test.cpp)

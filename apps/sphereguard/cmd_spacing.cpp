@@ -8,8 +8,10 @@
 
 #include "commands.hpp"
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/core/world_range.hpp"
 #include "sphereguard/spherize/face_lattice.hpp"
 #include "sphereguard/spherize/spacing.hpp"
+#include "sphereguard/spherize/spherize.hpp"
 
 namespace sphereguard::cli {
 
@@ -18,7 +20,7 @@ namespace {
 struct SpacingArgs {
   double env_radius = 0.02, robot_radius = 0.044, safety = 0.006;
   std::vector<double> face;
-  bool json = false;
+  bool json = false, no_unit_check = false;
 };
 
 struct LayoutRow {
@@ -29,6 +31,12 @@ struct LayoutRow {
 };
 
 int run_spacing(const SpacingArgs& args) {
+  if (!args.no_unit_check) {
+    const std::string allow = "To use it as given, pass --no-unit-check.";
+    require_plausible_radius(args.env_radius, "--env-radius", allow);
+    require_plausible_radius(args.robot_radius, "--robot-radius", allow);
+    require_plausible_radius(args.safety, "--safety", allow);
+  }
   const SpacingRule rule = spacing_rule(args.env_radius, args.robot_radius, args.safety);
   nlohmann::json out = {{"env_radius", rule.env_radius},  {"robot_radius", rule.robot_radius},
                         {"safety_distance", rule.safety}, {"s", rule.s},
@@ -44,6 +52,13 @@ int run_spacing(const SpacingArgs& args) {
   }
   if (!args.face.empty()) {
     const double lu = args.face[0], lv = args.face[1];
+    // The square grid at sqrt(2) s is the densest layout printed: bound its count up front.
+    const double estimate = (lu / rule.square + 2.0) * (lv / rule.square + 2.0);
+    if (estimate > kDefaultMaxSpheres) {
+      throw InputError("--face: " + std::to_string(lu) + " x " + std::to_string(lv) +
+                       " m needs about " + std::to_string(estimate) +
+                       " spheres, more than the limit of 5e7: in millimetres? (m expected)");
+    }
     // The paper's Eq. 3 lays a square grid at its line spacing d: unsafe, shown for comparison.
     const LayoutRow rows[3] = {{"paper Eq. 3 (square at d = 2s)", Layout::kSquare, rule.line, true},
                                {"square (sqrt(2) s)", Layout::kSquare, rule.square, false},
@@ -99,11 +114,16 @@ Command add_spacing_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--face", args->face, "face size L1 L2 (m): print sphere counts of each layout")
       ->expected(2);
+  app->add_flag("--no-unit-check", args->no_unit_check,
+                "accept R, r or Ds above 1 m (refused by default as a likely unit mistake)");
   app->add_flag("--json", args->json,
                 "print JSON (keys s, line_spacing, square_spacing, hex_spacing)");
   return {app, [args] {
             if (!args->face.empty()) {
-              for (double v : args->face) require_positive(v, "--face");
+              for (double v : args->face) {
+                require_positive(v, "--face");
+                require_extent(v, "--face");
+              }
             }
             return run_spacing(*args);
           }};

@@ -83,8 +83,9 @@ int run_spherize(const SpherizeArgs& args) {
   if ((!args.meshes.empty() || !args.cloud.empty()) && args.scene.scene_file.empty())
     scene.structure = Structure{};
   for (const std::string& file : args.meshes) {
-    MeshSolid solid{std::filesystem::path(file).stem().string(), read_mesh_file(file)};
+    MeshSolid solid{std::filesystem::path(file).stem().string(), read_mesh_file(file), file};
     transform_mesh(solid.mesh, Mat3::Identity(), Vec3::Zero(), args.mesh_scale);
+    require_world_mesh(solid.mesh, file + " (after --mesh-scale)");
     scene.structure.meshes.push_back(std::move(solid));
   }
   add_cloud(args, scene);
@@ -105,10 +106,8 @@ int run_spherize(const SpherizeArgs& args) {
   }
   std::cout << ")\n" << certificate_summary(cert) << scan_additions_summary(result.scan_additions);
   if (!cert.safe && !args.allow_unsafe) {
-    throw InputError(
-        "refusing to write an unsafe sphere set: guaranteed clearance " +
-        std::to_string(cert.guaranteed_clearance) + " m < Ds " + std::to_string(cert.safety) +
-        " m (use a smaller --spacing or pass --allow-unsafe to write it marked unsafe)");
+    throw InputError("refusing to write an unsafe sphere set: " + unsafe_reason(cert) +
+                     " (use a smaller --spacing or pass --allow-unsafe to write it marked unsafe)");
   }
   const std::filesystem::path dir = args.out;
   write_file_atomic(dir / "env_spheres.csv", spheres_to_csv(result.spheres));

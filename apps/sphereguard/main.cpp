@@ -1,5 +1,7 @@
-// sphereguard: the command-line tool. Exit codes: 0 success, 1 unsafe/failed result, 2 bad input.
+// sphereguard: the command-line tool. Exit codes: 0 success, 1 unsafe/failed result, 2 bad input
+// (an input too large for memory included), 3 internal error (a bug). See docs/formats.md.
 #include <iostream>
+#include <new>
 #include <vector>
 
 #include "commands.hpp"
@@ -29,6 +31,11 @@ int main(int argc, char** argv) {
     }
   } catch (const InputError& e) {
     std::cerr << "sphereguard: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    // Inputs are bounded before the work (size estimates); this is the last resort.
+    std::cerr << "sphereguard: error: out of memory: input too large (check units and scale; see "
+                 "--max-spheres)\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "sphereguard: internal error: " << e.what() << "\n";

@@ -15,10 +15,13 @@ struct SceneOptions {
   std::string scene_file;
   std::optional<double> env_radius, robot_radius, safety;
   std::optional<std::string> layout;
+  bool no_unit_check = false;
+  std::optional<double> max_spheres;
 
   /// Registers the options on `app`.
   void add_to(CLI::App& app);
-  /// Loads the scene (or the default one) and applies the overrides; InputError on bad input.
+  /// Loads the scene (or the default one), applies the overrides and checks R, r and Ds
+  /// (check_env_spheres); InputError on bad input.
   Scene resolve() const;
 };
 

@@ -5,14 +5,16 @@
 #include <Eigen/LU>
 
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/core/world_range.hpp"
 
 namespace sphereguard {
 
 void validate_box(const Box& box) {
   const std::string where = "box '" + box.name + "'";
+  require_world_point(box.center, where + " center");
   for (int k = 0; k < 3; ++k) {
-    require_finite(box.center[k], where + " center");
     require_positive(box.half_extents[k], where + " half_extents");
+    require_extent(2.0 * box.half_extents[k], where + " size (2 half_extents)");
     for (int j = 0; j < 3; ++j) require_finite(box.rotation(k, j), where + " rotation");
   }
   const double orthogonality = (box.rotation.transpose() * box.rotation - Mat3::Identity()).norm();

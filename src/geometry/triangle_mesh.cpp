@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/core/world_range.hpp"
 
 namespace sphereguard {
 
@@ -65,6 +66,17 @@ void validate_mesh(const TriangleMesh& mesh, const std::string& where) {
                        " has zero area (expected three distinct, non-collinear vertices)");
     }
   }
+}
+
+void require_world_mesh(const TriangleMesh& mesh, const std::string& where) {
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    // The first vertex out of range is named; the bounds then check the mesh's size.
+    if (!(mesh.vertices[i].allFinite() &&
+          mesh.vertices[i].cwiseAbs().maxCoeff() <= kMaxWorldCoordinate))
+      require_world_point(mesh.vertices[i], where + ": vertex " + std::to_string(i));
+  }
+  const auto [lo, hi] = mesh_bounds(mesh);
+  require_world_bounds(lo, hi, where + ": mesh");
 }
 
 void transform_mesh(TriangleMesh& mesh, const Mat3& rotation, const Vec3& translation,

@@ -4,6 +4,7 @@
 
 #include "io/point_cloud_parse.hpp"
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/core/world_range.hpp"
 #include "sphereguard/io/point_cloud_file.hpp"
 #include "sphereguard/spherize/cloud_spherize.hpp"
 
@@ -26,15 +27,18 @@ PointCloudSolid load_cloud_solid(const CloudPlacement& placement) {
   for (const Eigen::Vector3f& p : solid.points)
     max_abs = std::max(max_abs, p.cwiseAbs().maxCoeff());
   solid.prior_rounding = float_rounding_bound(max_abs);
+  Vec3 lo = Vec3::Constant(kMaxWorldCoordinate), hi = -lo;
   for (Eigen::Vector3f& p : solid.points) {
     const Vec3 p_W = R * p.cast<double>() + t;
-    if (!(p_W.cwiseAbs().maxCoeff() <= internal::kMaxCoordinate)) {
-      throw InputError(solid.source + ": a point placed in the world lies beyond +-10 km (" +
-                       std::to_string(p_W.cwiseAbs().maxCoeff()) +
-                       " m): check the cloud's position");
+    if (!(p_W.allFinite() && p_W.cwiseAbs().maxCoeff() <= kMaxWorldCoordinate)) {
+      require_world_point(p_W, solid.source + ": point " + std::to_string(&p - solid.points.data()) +
+                                   " placed in the world (check the cloud's position)");
     }
+    lo = lo.cwiseMin(p_W);
+    hi = hi.cwiseMax(p_W);
     p = p_W.cast<float>();
   }
+  if (!solid.points.empty()) require_world_bounds(lo, hi, solid.source + ": cloud");
   solid.normals = std::move(cloud.normals);
   for (Eigen::Vector3f& n : solid.normals) n = (R * n.cast<double>()).cast<float>();
   const Vec3 view_C = placement.viewpoint_C ? *placement.viewpoint_C

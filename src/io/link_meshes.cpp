@@ -90,6 +90,7 @@ void load_link_meshes(std::vector<LinkGeometry>& geometry, const std::filesystem
       throw InputError(what + ": " + e.what());
     }
     for (Vec3& v : mesh.vertices) v = v.cwiseProduct(g.mesh_scale);
+    require_world_mesh(mesh, what + ": mesh " + file.string() + " (after its scale)");
     g.mesh =
         std::make_shared<const MeshDistance>(std::move(mesh), what + ": mesh " + file.string());
   }

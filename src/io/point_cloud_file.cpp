@@ -148,13 +148,14 @@ std::string bad_coordinate(double value, const char* name) {
   if (std::isnan(value) || std::isinf(value)) {
     std::snprintf(buffer, sizeof buffer, "%s: expected a finite number, got %s", name,
                   std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf"));
-  } else {
-    std::snprintf(buffer, sizeof buffer,
-                  "%s: %.6g m is beyond +-%.0f m (points are stored as float; move the cloud to a "
-                  "local origin)",
-                  name, value, kMaxCoordinate);
+    return buffer;
   }
-  return buffer;
+  try {
+    require_world_coordinate(value, name);  // the one coordinate rule, and its message
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return std::string(name) + ": expected a coordinate within the accepted range";
 }
 
 void CloudBuilder::reserve(std::size_t n) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/core/world_range.hpp"
 #include "sphereguard/io/point_cloud_file.hpp"
 
 namespace sphereguard::internal {
@@ -29,11 +30,14 @@ struct TextLine {
   std::size_t number = 0;
 };
 
-/// Walks `data` line by line from `offset`; tracks line numbers and the byte offset reached.
+/// Walks `data` line by line from `offset`; tracks line numbers and the byte offset reached. A
+/// UTF-8 byte-order mark at the very start (spreadsheet CSV exports write one) is skipped.
 class LineCursor {
  public:
   LineCursor(std::string_view data, std::size_t offset = 0, std::size_t line = 0)
-      : data_(data), pos_(offset), line_(line) {}
+      : data_(data), pos_(offset), line_(line) {
+    if (pos_ == 0 && data_.substr(0, 3) == "\xEF\xBB\xBF") pos_ = 3;
+  }
   /// The next line, or false at the end of the data.
   bool next(TextLine& out);
   std::size_t offset() const noexcept { return pos_; }
@@ -63,9 +67,9 @@ bool parse_count(std::string_view token, std::uint64_t& out) noexcept;
 [[noreturn]] void fail_at_byte(const std::string& source, std::size_t offset,
                                const std::string& where, const std::string& message);
 
-/// Largest accepted |coordinate| in a file (m): points are stored as float, whose rounding is
-/// 0.5 mm at 10 km.
-inline constexpr double kMaxCoordinate = 1e4;
+/// Largest accepted |coordinate| in a file (m): the one rule of core/world_range.hpp (points are
+/// stored as float; the certificate counts their rounding).
+inline constexpr double kMaxCoordinate = kMaxWorldCoordinate;
 
 /// The cloud being read: appends points, skipping or refusing non-finite values by the format's
 /// rule. `where` strings are only built on the error path.

@@ -9,6 +9,7 @@
 #include "io/scene_robot.hpp"
 #include "io/yaml_reader.hpp"
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/core/world_range.hpp"
 #include "sphereguard/io/file_bytes.hpp"
 #include "sphereguard/io/mesh_file.hpp"
 #include "sphereguard/io/point_cloud_file.hpp"
@@ -28,12 +29,15 @@ void read_structure(const YamlReader& in, const YAML::Node& node,
         MeshSolid solid;
         solid.name = in.string(item, "name", path);
         const std::filesystem::path file = folder / in.string(item, "file", path);
-        const Vec3 position = item["position"] ? in.vec3(item, "position", path) : Vec3::Zero();
+        solid.source = file.string();
+        const Vec3 position =
+            item["position"] ? in.world_point(item, "position", path) : Vec3::Zero();
         const Mat3 rotation = in.rotation_rpy_deg(item, "rotation_rpy_deg", path);
         const double scale = item["scale"] ? in.positive(item, "scale", path) : 1.0;
         in.wrap(item, path, [&] {
           solid.mesh = read_mesh_file(file);
           transform_mesh(solid.mesh, rotation, position, scale);
+          require_world_mesh(solid.mesh, file.string() + " (placed by position, rotation, scale)");
         });
         structure.meshes.push_back(std::move(solid));
       });
@@ -42,7 +46,7 @@ void read_structure(const YamlReader& in, const YAML::Node& node,
         in.check_keys(item, path, {"name", "center", "half_extents", "rotation_rpy_deg"});
         Box box;
         box.name = in.string(item, "name", path);
-        box.center = in.vec3(item, "center", path);
+        box.center = in.world_point(item, "center", path);
         box.half_extents = in.vec3(item, "half_extents", path);
         box.rotation = in.rotation_rpy_deg(item, "rotation_rpy_deg", path);
         in.wrap(item, path, [&] { validate_box(box); });
@@ -53,7 +57,7 @@ void read_structure(const YamlReader& in, const YAML::Node& node,
         in.check_keys(item, path, {"name", "center", "size", "thickness", "rotation_rpy_deg"});
         PlateSpec plate;
         plate.name = in.string(item, "name", path);
-        plate.center = in.vec3(item, "center", path);
+        plate.center = in.world_point(item, "center", path);
         const Eigen::Vector2d size = in.vec2(item, "size", path);
         plate.size_x = size.x();
         plate.size_y = size.y();
@@ -68,7 +72,7 @@ void read_structure(const YamlReader& in, const YAML::Node& node,
                                     "flange_width", "flange_thickness", "web_thickness"});
                      IBeamSpec beam;
                      beam.name = in.string(item, "name", path);
-                     beam.bottom_center = in.vec3(item, "bottom_center", path);
+                     beam.bottom_center = in.world_point(item, "bottom_center", path);
                      beam.rotation = in.rotation_rpy_deg(item, "rotation_rpy_deg", path);
                      beam.length = in.number(item, "length", path);
                      beam.depth = in.number(item, "depth", path);
@@ -92,16 +96,17 @@ void read_clouds(const YamlReader& in, const YAML::Node& node, const std::filesy
         placement.file = folder / in.string(item, "file", path);
         placement.X_WC.linear() = in.rotation_rpy_deg(item, "rotation_rpy_deg", path);
         placement.X_WC.translation() =
-            item["position"] ? in.vec3(item, "position", path) : Vec3::Zero();
+            item["position"] ? in.world_point(item, "position", path) : Vec3::Zero();
         auto non_negative = [&](const char* key) {
           const double value = in.number_or(item, key, path, 0.0);
-          if (value < 0.0) in.fail(item[key], path + "." + key, "expected a value >= 0 (m)");
+          if (!(value >= 0.0 && value <= kMaxExtent))
+            in.fail(item[key], path + "." + key, "expected a value >= 0 and <= 1e4 (m)");
           return value;
         };
         placement.noise = non_negative("noise");
         placement.sampling_gap = non_negative("sampling_gap");
         placement.cad_tolerance = non_negative("cad_tolerance");
-        if (item["viewpoint"]) placement.viewpoint_C = in.vec3(item, "viewpoint", path);
+        if (item["viewpoint"]) placement.viewpoint_C = in.world_point(item, "viewpoint", path);
         in.wrap(item, path, [&] { structure.clouds.push_back(load_cloud_solid(placement)); });
       });
 }
@@ -109,14 +114,38 @@ void read_clouds(const YamlReader& in, const YAML::Node& node, const std::filesy
 void read_env_spheres(const YamlReader& in, const YAML::Node& node, EnvSpheresConfig& env) {
   const std::string path = "env_spheres";
   in.expect_map(node, path);
-  in.check_keys(node, path, {"radius", "robot_radius", "safety_distance", "layout"});
-  if (node["radius"]) env.radius = in.positive(node, "radius", path);
-  if (node["robot_radius"]) env.robot_radius = in.positive(node, "robot_radius", path);
-  if (node["safety_distance"]) env.safety = in.positive(node, "safety_distance", path);
+  in.check_keys(node, path,
+                {"radius", "robot_radius", "safety_distance", "layout", "unit_check",
+                 "max_spheres"});
+  // "FILE:LINE:COL: env_spheres.KEY" of a value, for check_env_spheres' messages.
+  auto where = [&](const char* key) {
+    const YAML::Mark mark = node[key].Mark();
+    return in.source() + ":" + std::to_string(mark.line + 1) + ":" +
+           std::to_string(mark.column + 1) + ": " + path + "." + key;
+  };
+  if (node["radius"]) {
+    env.radius = in.positive(node, "radius", path);
+    env.sources.radius = where("radius");
+  }
+  if (node["robot_radius"]) {
+    env.robot_radius = in.positive(node, "robot_radius", path);
+    env.sources.robot_radius = where("robot_radius");
+  }
+  if (node["safety_distance"]) {
+    env.safety = in.positive(node, "safety_distance", path);
+    env.sources.safety = where("safety_distance");
+  }
   if (node["layout"]) {
     const std::string layout = in.string(node, "layout", path);
     in.wrap(node["layout"], path + ".layout", [&] { env.layout = parse_layout(layout.c_str()); });
   }
+  if (node["unit_check"]) {
+    bool value = true;
+    if (!node["unit_check"].IsScalar() || !YAML::convert<bool>::decode(node["unit_check"], value))
+      in.fail(node["unit_check"], path + ".unit_check", "expected true or false");
+    env.unit_check = value;
+  }
+  if (node["max_spheres"]) env.max_spheres = in.positive(node, "max_spheres", path);
 }
 
 }  // namespace
@@ -132,6 +161,12 @@ Scene parse_scene(const std::string& text, const std::string& source) {
   read_structure(in, root["structure"], std::filesystem::path(source).parent_path(),
                  scene.structure);
   read_clouds(in, root["structure"], std::filesystem::path(source).parent_path(), scene.structure);
+  const Structure& structure = scene.structure;
+  if (structure.boxes.empty() && structure.meshes.empty() && structure.clouds.empty()) {
+    in.fail(root["structure"], "structure",
+            "no boxes, plates, ibeams, meshes or clouds: nothing to protect (an empty structure is "
+            "never certified safe)");
+  }
   if (root["env_spheres"]) read_env_spheres(in, root["env_spheres"], scene.env);
   if (root["robot"]) {
     read_robot(in, root["robot"], scene.robot, std::filesystem::path(source).parent_path());
@@ -141,6 +176,24 @@ Scene parse_scene(const std::string& text, const std::string& source) {
     scene.has_task = true;
   }
   return scene;
+}
+
+void check_env_spheres(const EnvSpheresConfig& env) {
+  require_positive(env.radius, env.sources.radius);
+  require_positive(env.robot_radius, env.sources.robot_radius);
+  require_positive(env.safety, env.sources.safety);
+  if (!(env.radius > env.safety)) {
+    throw InputError(env.sources.radius + ": R = " + std::to_string(env.radius) +
+                     " m must be larger than the safety distance Ds = " +
+                     std::to_string(env.safety) + " m (" + env.sources.safety +
+                     "): no spacing can guarantee the clearance otherwise");
+  }
+  if (!env.unit_check) return;
+  const std::string allow =
+      "To use it as given, set env_spheres.unit_check: false in the scene or pass --no-unit-check.";
+  require_plausible_radius(env.radius, env.sources.radius, allow);
+  require_plausible_radius(env.robot_radius, env.sources.robot_radius, allow);
+  require_plausible_radius(env.safety, env.sources.safety, allow);
 }
 
 Scene load_scene_file(const std::filesystem::path& path) {

@@ -18,9 +18,9 @@ std::vector<Joint> read_dh(const YamlReader& in, const YAML::Node& node, const s
   in.for_each_item(node, "dh", path, [&](const YAML::Node& item, const std::string& where) {
     in.check_keys(item, where, {"a", "alpha_deg", "d", "offset_deg", "min_deg", "max_deg"});
     DhJoint joint;
-    joint.a = in.number(item, "a", where);
+    joint.a = in.length(item, "a", where);
     joint.alpha = in.number(item, "alpha_deg", where) * kDeg;
-    joint.d = in.number(item, "d", where);
+    joint.d = in.length(item, "d", where);
     joint.offset = in.number_or(item, "offset_deg", where, 0.0) * kDeg;
     joint.min = in.number(item, "min_deg", where) * kDeg;
     joint.max = in.number(item, "max_deg", where) * kDeg;
@@ -116,7 +116,8 @@ void read_robot(const YamlReader& in, const YAML::Node& node, RobotConfig& robot
   } else if (node["dh"]) {
     in.fail(node["dh"], path + ".dh", "a 'dh' list needs model: dh");
   }
-  if (node["base_position"]) robot.model.X_WB.translation() = in.vec3(node, "base_position", path);
+  if (node["base_position"])
+    robot.model.X_WB.translation() = in.world_point(node, "base_position", path);
   robot.model.X_WB.linear() = in.rotation_rpy_deg(node, "base_rotation_rpy_deg", path);
   if (model == "urdf") robot.model.tool = Tool{};
   if (node["tool"]) {

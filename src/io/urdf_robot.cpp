@@ -11,12 +11,14 @@
 #include <numbers>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include <console_bridge/console.h>
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/core/world_range.hpp"
 #include "sphereguard/io/file_bytes.hpp"
 #include "sphereguard/io/robot_sources.hpp"
 
@@ -114,10 +116,72 @@ void check_utf8(const std::string& text, const std::string& source) {
   }
 }
 
+constexpr int kMaxXmlDepth = 256;  // tinyxml parses elements recursively: bound its stack
+
+// Scans the markup before tinyxml sees it: element nesting deeper than kMaxXmlDepth (tinyxml
+// would overflow the stack) and DOCTYPE or ENTITY declarations (entity expansion, the "billion
+// laughs" file; a URDF needs neither) are refused with their line.
+void check_xml_shape(const std::string& text, const std::string& source) {
+  int line = 1, depth = 0;
+  auto fail = [&](const std::string& message) {
+    throw InputError(source + ":" + std::to_string(line) + ": " + message);
+  };
+  // Moves i past `end` (counting lines); false when the text ends first.
+  auto skip_past = [&](std::size_t& i, std::string_view end) {
+    const std::size_t at = text.find(end, i);
+    const std::size_t stop = at == std::string::npos ? text.size() : at + end.size();
+    for (; i < stop; ++i) line += text[i] == '\n';
+    return at != std::string::npos;
+  };
+  for (std::size_t i = 0; i < text.size();) {
+    if (text[i] != '<') {
+      line += text[i++] == '\n';
+      continue;
+    }
+    const std::string_view rest = std::string_view(text).substr(i);
+    if (rest.starts_with("<!--")) {
+      if (!skip_past(i, "-->")) return;
+    } else if (rest.starts_with("<![CDATA[")) {
+      if (!skip_past(i, "]]>")) return;
+    } else if (rest.starts_with("<!DOCTYPE") || rest.starts_with("<!ENTITY")) {
+      fail(std::string("a <!") + (rest[2] == 'D' ? "DOCTYPE" : "ENTITY") +
+           "> declaration: DOCTYPE and ENTITY declarations are not accepted (entity expansion, "
+           "as in a 'billion laughs' file); a URDF needs none");
+    } else if (rest.starts_with("<!") || rest.starts_with("<?") || rest.starts_with("</")) {
+      if (rest[1] == '/') --depth;
+      if (!skip_past(i, ">")) return;
+    } else {
+      // A start tag: up to its '>' outside quoted attribute values; "/>" closes it at once.
+      const int start_line = line;
+      char quote = 0, previous = 0;
+      for (++i; i < text.size(); ++i) {
+        const char c = text[i];
+        line += c == '\n';
+        if (quote != 0) {
+          if (c == quote) quote = 0;
+        } else if (c == '"' || c == '\'') {
+          quote = c;
+        } else if (c == '>') {
+          break;
+        }
+        previous = c;
+      }
+      if (i >= text.size()) return;  // unterminated: tinyxml reports it
+      ++i;
+      if (previous != '/' && ++depth > kMaxXmlDepth) {
+        line = start_line;
+        fail("XML nesting deeper than " + std::to_string(kMaxXmlDepth) +
+             " levels (expected a URDF: robot, link, collision, geometry, ...)");
+      }
+    }
+  }
+}
+
 // Parses the XML (InputError with line and column if it is not well formed) and records where
 // the robot's link and joint elements are.
 ElementLines xml_lines(const std::string& text, const std::string& source) {
   check_utf8(text, source);
+  check_xml_shape(text, source);
   TiXmlDocument doc;
   doc.Parse(text.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (doc.Error()) {
@@ -227,6 +291,7 @@ Eigen::Isometry3d to_isometry(const urdf::Pose& pose, const std::string& what) {
   for (double v : values) {
     if (!std::isfinite(v)) throw InputError(what + " origin: expected finite numbers");
   }
+  for (int k = 0; k < 3; ++k) require_extent(std::fabs(values[k]), what + " origin xyz");
   Eigen::Quaterniond rotation(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
   if (!(rotation.norm() > 0.5)) throw InputError(what + " origin: expected a valid rotation");
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -322,6 +387,7 @@ LinkGeometry make_collision(const urdf::Collision& c, const std::string& link_na
       throw InputError(what + " " + field + ": expected a positive number, got " +
                        std::to_string(value));
     }
+    require_extent(value, what + " " + field);
   };
   switch (c.geometry->type) {
     case urdf::Geometry::SPHERE: {

@@ -1,10 +1,14 @@
 #include "io/yaml_reader.hpp"
 
 #include <cmath>
+#include <map>
+#include <set>
+#include <utility>
 
 #include <Eigen/Geometry>
 
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/core/world_range.hpp"
 
 namespace sphereguard {
 
@@ -14,10 +18,41 @@ std::string child_path(const std::string& path, const char* key) {
 }
 }  // namespace
 
+void YamlReader::check_unique_keys(const YAML::Node& root) const {
+  // Iterative, and each container once (an alias repeats a node: its mark is the anchor's), so
+  // that neither deep nesting nor aliases of aliases make the walk expensive.
+  std::vector<YAML::Node> stack = {root};
+  std::set<std::pair<int, int>> seen;
+  while (!stack.empty()) {
+    const YAML::Node node = stack.back();
+    stack.pop_back();
+    if (!node.IsMap() && !node.IsSequence()) continue;
+    const YAML::Mark mark = node.Mark();
+    if (!mark.is_null() && !seen.insert({mark.pos, node.IsMap() ? 1 : 0}).second) continue;
+    if (node.IsSequence()) {
+      for (const YAML::Node& item : node) stack.push_back(item);
+      continue;
+    }
+    std::map<std::string, int> first_line;
+    for (const auto& entry : node) {
+      stack.push_back(entry.second);
+      if (!entry.first.IsScalar()) continue;
+      const int line = entry.first.Mark().line + 1;
+      const auto [at, inserted] = first_line.emplace(entry.first.Scalar(), line);
+      if (!inserted) {
+        throw InputError(location(entry.first) + ": duplicate key '" + entry.first.Scalar() +
+                         "' (first at line " + std::to_string(at->second) +
+                         "); expected each key once in a mapping");
+      }
+    }
+  }
+}
+
 YAML::Node YamlReader::parse(const std::string& text) const {
   try {
     YAML::Node root = YAML::Load(text);
     if (!root || root.IsNull()) throw InputError(source_ + ": empty file, expected a YAML mapping");
+    check_unique_keys(root);
     return root;
   } catch (const YAML::Exception& e) {
     throw InputError(source_ + ":" + std::to_string(e.mark.line + 1) + ":" +
@@ -119,6 +154,19 @@ Vec3 YamlReader::vec3(const YAML::Node& node, const char* key, const std::string
   return vector(node, key, path, 3);
 }
 
+Vec3 YamlReader::world_point(const YAML::Node& node, const char* key,
+                             const std::string& path) const {
+  const Vec3 p = vec3(node, key, path);
+  wrap(node[key], child_path(path, key), [&] { require_world_point(p, "point"); });
+  return p;
+}
+
+double YamlReader::length(const YAML::Node& node, const char* key, const std::string& path) const {
+  const double value = number(node, key, path);
+  wrap(node[key], child_path(path, key), [&] { require_extent(std::fabs(value), "length"); });
+  return value;
+}
+
 Eigen::Vector2d YamlReader::vec2(const YAML::Node& node, const char* key,
                                  const std::string& path) const {
   return vector(node, key, path, 2);
@@ -127,7 +175,11 @@ Eigen::Vector2d YamlReader::vec2(const YAML::Node& node, const char* key,
 Mat3 YamlReader::rotation_rpy_deg(const YAML::Node& node, const char* key,
                                   const std::string& path) const {
   if (!node[key]) return Mat3::Identity();
-  const Vec3 rpy = vec3(node, key, path) * (M_PI / 180.0);
+  const Vec3 rpy_deg = vec3(node, key, path);
+  wrap(node[key], child_path(path, key), [&] {
+    for (int k = 0; k < 3; ++k) require_angle_deg(rpy_deg[k], "angle " + std::to_string(k));
+  });
+  const Vec3 rpy = rpy_deg * (M_PI / 180.0);
   return (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
           Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
       .toRotationMatrix();

@@ -17,7 +17,11 @@ class YamlReader {
  public:
   explicit YamlReader(std::string source) : source_(std::move(source)) {}
 
+  /// Parses the text; InputError for bad YAML, an empty file or a key given twice in one mapping
+  /// (naming both lines).
   YAML::Node parse(const std::string& text) const;
+  /// The source named in errors (the file).
+  const std::string& source() const noexcept { return source_; }
   [[noreturn]] void fail(const YAML::Node& node, const std::string& path,
                          const std::string& message) const;
   void expect_map(const YAML::Node& node, const std::string& path) const;
@@ -29,6 +33,10 @@ class YamlReader {
   double positive(const YAML::Node& node, const char* key, const std::string& path) const;
   std::string string(const YAML::Node& node, const char* key, const std::string& path) const;
   Vec3 vec3(const YAML::Node& node, const char* key, const std::string& path) const;
+  /// A required [x, y, z] point in W within the coordinate rule (core/world_range.hpp).
+  Vec3 world_point(const YAML::Node& node, const char* key, const std::string& path) const;
+  /// A required length (m) with |value| <= 10 km (core/world_range.hpp); its sign is not checked.
+  double length(const YAML::Node& node, const char* key, const std::string& path) const;
   Eigen::Vector2d vec2(const YAML::Node& node, const char* key, const std::string& path) const;
   /// Optional [roll, pitch, yaw] in degrees as R = Rz(yaw) Ry(pitch) Rx(roll); identity if absent.
   Mat3 rotation_rpy_deg(const YAML::Node& node, const char* key, const std::string& path) const;
@@ -47,6 +55,7 @@ class YamlReader {
   void wrap(const YAML::Node& node, const std::string& path, const std::function<void()>& fn) const;
 
  private:
+  void check_unique_keys(const YAML::Node& root) const;
   const YAML::Node& require(const YAML::Node& node, const char* key, const std::string& path,
                             YAML::Node& out) const;
   std::string location(const YAML::Node& node) const;

@@ -38,7 +38,66 @@ void finalize_certificate(SafetyCertificate& c) {
   // An empty structure has no surface to approach: report R (the vertex bound) rather than
   // infinity.
   c.guaranteed_clearance = std::isfinite(clearance) ? clearance : c.env_radius;
-  c.safe = c.guaranteed_clearance >= c.safety;
+  // No sphere covers nothing: an empty set is never certified (nothing was protected).
+  c.safe = c.sphere_count > 0 && c.guaranteed_clearance >= c.safety;
+}
+
+std::string unsafe_reason(const SafetyCertificate& c) {
+  char text[512];
+  if (c.sphere_count == 0) return "no environment spheres: nothing to protect";
+  // The weakest cloud or CAD feature decides the guaranteed clearance.
+  const CloudCoverage* cloud = nullptr;
+  double worst = std::numeric_limits<double>::infinity();
+  for (const CloudCoverage& k : c.clouds) {
+    const double own = k.centres > 0 ? k.clearance : worst;
+    const double cad = k.near_cad > 0 ? k.cad_clearance : worst;
+    if (std::min(own, cad) < worst) {
+      worst = std::min(own, cad);
+      cloud = &k;
+    }
+  }
+  const FeatureCoverage* feature = nullptr;
+  for (const auto* list : {&c.faces, &c.edges, &c.vertices}) {
+    for (const FeatureCoverage& f : *list) {
+      if (f.clearance < worst) {
+        worst = f.clearance;
+        feature = &f;
+        cloud = nullptr;
+      }
+    }
+  }
+  if (cloud != nullptr) {
+    const std::string name = cloud->label + (cloud->source.empty() ? "" : " (" + cloud->source + ")");
+    if (cloud->centres > 0 && cloud->clearance <= worst) {
+      std::snprintf(text, sizeof text,
+                    ": clearance %.2f mm < Ds %.2f mm: sampling gap %.2f mm + noise bound %.2f mm "
+                    "+ float rounding %.2f mm + covering radius %.2f mm leave too little of the "
+                    "sphere radius %.2f mm",
+                    1e3 * cloud->clearance, 1e3 * c.safety, 1e3 * cloud->sampling_gap,
+                    1e3 * cloud->noise_bound, 1e3 * cloud->rounding, 1e3 * cloud->covering_radius,
+                    1e3 * c.env_radius);
+    } else {
+      std::snprintf(text, sizeof text,
+                    ": clearance %.2f mm < Ds %.2f mm where it lies on the CAD: the CAD's %.2f mm "
+                    "less sampling gap %.2f mm, noise bound %.2f mm, float rounding %.2f mm and "
+                    "offset from the CAD %.2f mm",
+                    1e3 * cloud->cad_clearance, 1e3 * c.safety, 1e3 * c.cad_clearance,
+                    1e3 * cloud->sampling_gap, 1e3 * cloud->noise_bound, 1e3 * cloud->rounding,
+                    1e3 * cloud->cad_offset);
+    }
+    return name + text;
+  }
+  if (feature != nullptr) {
+    std::snprintf(text, sizeof text,
+                  ": clearance %.2f mm < Ds %.2f mm (covering radius %.2f mm, centres up to "
+                  "%.2f mm off the surface; the bound s is %.2f mm)",
+                  1e3 * feature->clearance, 1e3 * c.safety, 1e3 * feature->covering_radius,
+                  1e3 * feature->off_surface, 1e3 * c.bound_s);
+    return feature->label + text;
+  }
+  std::snprintf(text, sizeof text, "guaranteed clearance %.2f mm < Ds %.2f mm",
+                1e3 * c.guaranteed_clearance, 1e3 * c.safety);
+  return text;
 }
 
 nlohmann::json certificate_to_json(const SafetyCertificate& c) {

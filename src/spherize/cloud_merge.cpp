@@ -184,6 +184,7 @@ SpherizeResult spherize_with_clouds(const Structure& structure, const SpherizeOp
                               : std::span<const Eigen::Vector3f>(plan.kept));
     CloudCoverage coverage = spherizer.coverage("cloud " + cloud.name);
     coverage.points = cloud.points.size();
+    coverage.source = cloud.source;
     coverage.sampling_gap = plan.gap;
     coverage.sampling_gap_estimated = plan.estimated;
     coverage.rounding = plan.rounding;

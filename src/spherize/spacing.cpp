@@ -1,6 +1,7 @@
 #include "sphereguard/spherize/spacing.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "sphereguard/core/error.hpp"
@@ -38,6 +39,17 @@ SpacingRule spacing_rule(double env_radius, double robot_radius, double safety) 
   rule.square = std::sqrt(2.0) * rule.s;
   rule.hex = std::sqrt(3.0) * rule.s;
   return rule;
+}
+
+void require_plausible_radius(double value, const std::string& what,
+                              const std::string& how_to_allow) {
+  if (!(value > kMaxPlausibleRadius)) return;
+  char text[160];
+  std::snprintf(text, sizeof text,
+                ": %g m is implausible (expected at most %g m): did you mean %.3f m (the value in "
+                "millimetres)? ",
+                value, kMaxPlausibleRadius, value * 1e-3);
+  throw InputError(what + text + how_to_allow);
 }
 
 double layout_spacing(const SpacingRule& rule, Layout layout) {

@@ -13,12 +13,15 @@
 #include "spherize/cloud_merge.hpp"
 #include "spherize/lattice_placement.hpp"
 #include "spherize/mesh_spherize.hpp"
+#include "spherize/size_estimate.hpp"
 
 namespace sphereguard {
 
-SpherizeResult spherize(const Structure& structure, const SpherizeOptions& options) {
-  if (!structure.clouds.empty()) return internal::spherize_with_clouds(structure, options);
-  const SpacingRule rule = spacing_rule(options.env_radius, options.robot_radius, options.safety);
+namespace {
+
+// The nominal face spacing of the options (m): the given one, or the layout's largest safe spacing
+// less the margin; InputError for a bad margin or spacing.
+double nominal_spacing(const SpacingRule& rule, const SpherizeOptions& options) {
   if (!(options.margin >= 0.0 && options.margin < 0.5)) {
     throw InputError("spherize margin: expected a number in [0, 0.5), got " +
                      std::to_string(options.margin));
@@ -26,12 +29,26 @@ SpherizeResult spherize(const Structure& structure, const SpherizeOptions& optio
   require_finite(options.spacing, "spacing");
   if (options.spacing < 0.0)
     throw InputError("spacing: expected 0 (automatic) or a positive value");
-  const double spacing = options.spacing > 0.0
-                             ? options.spacing
-                             : layout_spacing(rule, options.layout) * (1.0 - options.margin);
+  return options.spacing > 0.0 ? options.spacing
+                               : layout_spacing(rule, options.layout) * (1.0 - options.margin);
+}
+
+}  // namespace
+
+void check_structure_size(const Structure& structure, const SpherizeOptions& options) {
+  const SpacingRule rule = spacing_rule(options.env_radius, options.robot_radius, options.safety);
+  internal::check_structure_size(structure, nominal_spacing(rule, options), options.max_spheres);
+}
+
+SpherizeResult spherize(const Structure& structure, const SpherizeOptions& options) {
+  const SpacingRule rule = spacing_rule(options.env_radius, options.robot_radius, options.safety);
+  const double spacing = nominal_spacing(rule, options);
   // Automatic layouts are fitted per face to a covering radius just below s.
   const double covering_target = rule.s * (1.0 - options.margin);
-  for (const Box& box : structure.boxes) validate_box(box);
+  // Coordinates and the size of the work before any geometry (the clouds' CAD part comes back
+  // here with its own, inflated radius).
+  internal::check_structure_size(structure, spacing, options.max_spheres);
+  if (!structure.clouds.empty()) return internal::spherize_with_clouds(structure, options);
 
   SpherizeResult result{SphereSet(options.env_radius), {}, {}};
   SafetyCertificate& cert = result.certificate;

@@ -1,9 +1,12 @@
 // The bad-input corpus (tests/data/bad/MANIFEST.tsv): every file is refused with exit code 2, a
-// message naming the file and the expected fragment, and no output left behind.
+// message naming the file and the expected fragment, in bounded time, and no output left behind.
+// Files too large to commit (a 40,000-level URDF, a large FLT_MAX STL) are written at run time.
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <string>
@@ -23,6 +26,8 @@ struct BadFile {
 };
 
 const fs::path kBadDir = fs::path(SPHEREGUARD_TEST_DATA) / "bad";
+// Every refusal ends well within this (seconds); a hang ends the run with kTimedOut instead.
+constexpr int kRefusalSeconds = 120;
 
 std::vector<BadFile> read_manifest() {
   std::ifstream in(kBadDir / "MANIFEST.tsv");
@@ -69,7 +74,8 @@ TEST(BadFiles, EachIsRefusedWithItsNameAndExitCode2) {
     const std::string path = (kBadDir / row.file).string();
     std::string args = replace_all(row.args, "{file}", "'" + path + "'");
     args = replace_all(args, "{out}", out.quoted());
-    const auto run = run_cli(args);
+    const auto run = run_cli(args, kRefusalSeconds);
+    EXPECT_NE(run.code, sphereguard::testing::kTimedOut) << "no answer in " << kRefusalSeconds << " s";
     EXPECT_EQ(run.code, 2) << run.out;
     EXPECT_NE(run.out.find(row.file), std::string::npos) << "message must name the file:\n"
                                                          << run.out;
@@ -79,6 +85,66 @@ TEST(BadFiles, EachIsRefusedWithItsNameAndExitCode2) {
     const bool wrote = fs::exists(out.path()) && !fs::is_empty(out.path());
     EXPECT_FALSE(wrote) << "output left behind in " << out.path();
   }
+}
+
+// Runs one generated bad file: exit 2 in bounded time, the file and `expect` named.
+void expect_refused(const std::string& args, const std::string& file, const std::string& expect) {
+  const auto run = run_cli(args, kRefusalSeconds);
+  EXPECT_NE(run.code, sphereguard::testing::kTimedOut) << "no answer in " << kRefusalSeconds << " s";
+  EXPECT_EQ(run.code, 2) << run.out;
+  EXPECT_NE(run.out.find(file), std::string::npos) << "message must name the file:\n" << run.out;
+  EXPECT_NE(run.out.find(expect), std::string::npos) << "expected '" << expect << "' in:\n"
+                                                     << run.out;
+}
+
+TEST(BadFiles, DeeplyNestedUrdfIsRefusedBeforeTinyxmlRecursesIntoIt) {
+  TempDir dir("bad_deep_urdf");
+  fs::create_directories(dir.path());
+  const fs::path file = dir.path() / "deep.urdf";
+  {
+    std::ofstream out(file);
+    out << "<?xml version=\"1.0\"?>\n<robot name=\"deep\">\n<link name=\"link2\">\n";
+    for (int i = 0; i < 40000; ++i) out << "<a>";
+    for (int i = 0; i < 40000; ++i) out << "</a>";
+    out << "\n</link>\n</robot>\n";
+  }
+  expect_refused("robot --urdf '" + file.string() + "' --tip-link link2 --out " + dir.quoted() +
+                     "/out",
+                 "deep.urdf:3: XML nesting deeper than 256 levels", "levels");
+  // The negative control: 200 levels are read (and refused for what they are, not their depth).
+  {
+    std::ofstream out(file);
+    out << "<robot name=\"deep\">\n<link name=\"link2\">";
+    for (int i = 0; i < 200; ++i) out << "<a>";
+    for (int i = 0; i < 200; ++i) out << "</a>";
+    out << "</link>\n</robot>\n";
+  }
+  const auto run = run_cli("robot --urdf '" + file.string() + "' --tip-link link2 --out " +
+                               dir.quoted() + "/out",
+                           kRefusalSeconds);
+  EXPECT_EQ(run.out.find("nesting deeper"), std::string::npos) << run.out;
+}
+
+TEST(BadFiles, StlOfHugeCoordinatesEndsAtOnce) {
+  TempDir dir("bad_flt_max_stl");
+  fs::create_directories(dir.path());
+  const fs::path file = dir.path() / "flt_max.stl";
+  {
+    // 20,000 triangles spanning +-FLT_MAX: refused by the coordinate rule before any geometry.
+    std::ofstream out(file, std::ios::binary);
+    out << std::string(80, ' ');
+    const std::uint32_t count = 20000;
+    out.write(reinterpret_cast<const char*>(&count), 4);
+    const float m = std::numeric_limits<float>::max();
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const float s = (i % 2) ? 1.0f : -1.0f;
+      const float facet[12] = {0, 0, 0, m, -m, s * m, -m, m, m, m, s * m, -m};
+      out.write(reinterpret_cast<const char*>(facet), sizeof facet);
+      out.write("\0\0", 2);
+    }
+  }
+  expect_refused("spherize --mesh '" + file.string() + "' --out " + dir.quoted() + "/out",
+                 "flt_max.stl", "outside the accepted range |x| <= 1e7 m");
 }
 
 }  // namespace

@@ -181,6 +181,25 @@ TEST(PointCloudFile, XyzCommentsCommasAndExtraColumns) {
   EXPECT_EQ(cloud.points[3], Eigen::Vector3f(1e-3f, -200.0f, 0.5f));
 }
 
+TEST(PointCloudFile, XyzByteOrderMarkAndTheCoordinateRule) {
+  const PointCloud bom = parse_point_cloud("\xEF\xBB\xBF1 2 3\n4 5 6\n", CloudFormat::kXyz, "s.xyz");
+  ASSERT_EQ(bom.points.size(), 2u);
+  EXPECT_EQ(bom.points[0], Eigen::Vector3f(1, 2, 3));
+  // UTM-sized coordinates are read; beyond 1e7 m they are refused with the line and column.
+  const PointCloud utm =
+      parse_point_cloud("512345 6012345 10\n", CloudFormat::kXyz, "utm.xyz");
+  EXPECT_EQ(utm.points[0], Eigen::Vector3f(512345.0f, 6012345.0f, 10.0f));
+  try {
+    parse_point_cloud("0 0 0\n1 1.5e7 0\n", CloudFormat::kXyz, "far.xyz");
+    ADD_FAILURE() << "a point at 1.5e7 m was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("far.xyz:2: column 2 (y): y: 1.5e+07 m is outside the "
+                                         "accepted range |x| <= 1e7 m"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(PointCloudFile, FormatFromExtensionThenHeader) {
   EXPECT_EQ(detect_cloud_format("a/B.PLY", ""), CloudFormat::kPly);
   EXPECT_EQ(detect_cloud_format("b.pcd", ""), CloudFormat::kPcd);

@@ -129,7 +129,9 @@ TEST(SceneFile, OptionalPartsDefault) {
   EXPECT_DOUBLE_EQ(scene.env.robot_radius, 0.044);
   EXPECT_DOUBLE_EQ(scene.env.safety, 0.006);
   EXPECT_EQ(scene.env.layout, Layout::kHex);
-  EXPECT_TRUE(parse_scene("structure: {}\n", "empty.yaml").structure.boxes.empty());
+  // Nothing to protect is refused, not certified safe.
+  expect_error("structure: {}\n", 1, "structure", "nothing to protect");
+  expect_error("structure:\n  boxes: []\n", 2, "structure", "nothing to protect");
 }
 
 TEST(SceneFile, DefaultSceneIsTheBridge) {
@@ -232,6 +234,75 @@ TEST(SceneFile, InvalidValues) {
                "positive");
   expect_error(with_line(11, "      thickness: -0.2"), 8, "plates[0]");
   expect_error(with_line(16, "      depth: 0.03"), 13, "depth");
+}
+
+TEST(SceneFile, DuplicateKeysNameBothLines) {
+  expect_error(std::string(kValidScene) + "structure:\n  boxes: []\n", 25, "duplicate key 'structure'",
+               "(first at line 1)");
+  expect_error(with_line(6, "      center: [5, 0, 0]"), 6, "duplicate key 'center'",
+               "(first at line 4)");
+  // A nested mapping, and flow style.
+  expect_error(with_line(22, "  robot_radius: 0.05\n  radius: 0.03"), 23, "duplicate key 'radius'",
+               "(first at line 21)");
+  expect_error("structure: {boxes: [], boxes: []}\n", 1, "duplicate key 'boxes'", "first at line 1");
+  // Aliases repeat a node, not a key: accepted.
+  const Scene scene = parse_scene(
+      "structure:\n  boxes:\n    - &b {name: a, center: [0, 0, 0], half_extents: [1, 1, 1]}\n"
+      "    - *b\n",
+      "alias.yaml");
+  EXPECT_EQ(scene.structure.boxes.size(), 2u);
+}
+
+TEST(SceneFile, CoordinatesAndSizesFollowTheOneRule) {
+  // Within the rule: UTM-like centres (x ~ 5e5, y ~ 6e6) and a 10 km box.
+  const Scene utm = parse_scene(
+      "structure:\n  boxes:\n    - {name: a, center: [512345.5, 6012345.5, 10], "
+      "half_extents: [5000, 1, 1]}\n",
+      "utm.yaml");
+  EXPECT_DOUBLE_EQ(utm.structure.boxes[0].center.y(), 6012345.5);
+  expect_error(with_line(4, "      center: [1e300, 0.0, 0.25]"), 4, "center",
+               "outside the accepted range");
+  expect_error(with_line(4, "      center: [0, -1.0000001e7, 0]"), 4, "center y",
+               "outside the accepted range");
+  expect_error(with_line(5, "      half_extents: [1e6, 0.4, 0.25]"), 3, "half_extents",
+               "larger than the accepted 10 km");
+  expect_error(with_line(9, "      center: [0, 0, 2e7]"), 9, "plates[0].center", "outside");
+  expect_error(with_line(10, "      size: [2.0, 2e5]"), 8, "plates[0]", "10 km");
+  expect_error(with_line(14, "      bottom_center: [0, 1e8, 0.5]"), 14, "bottom_center", "outside");
+  expect_error(with_line(15, "      length: 2e4"), 13, "ibeams[0]", "10 km");
+  expect_error(with_line(6, "      rotation_rpy_deg: [90, 1e20, 90]"), 6, "rotation_rpy_deg",
+               "[-360, 360]");
+  expect_error(std::string(kValidScene) + "robot:\n  base_position: [0, 0, 1e9]\n", 26,
+               "base_position", "outside the accepted range");
+}
+
+TEST(SceneFile, EnvSphereValuesAreCheckedWhereTheyWereGiven) {
+  auto check_error = [](const std::string& text) {
+    try {
+      check_env_spheres(parse_scene(text, "test.yaml").env);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(check_error(kValidScene), "");
+  const std::string r_le_ds = check_error(with_line(21, "  radius: 0.004"));
+  EXPECT_NE(r_le_ds.find("test.yaml:21:11: env_spheres.radius"), std::string::npos) << r_le_ds;
+  EXPECT_NE(r_le_ds.find("test.yaml:23:20: env_spheres.safety_distance"), std::string::npos)
+      << r_le_ds;
+  const std::string mm = check_error(with_line(21, "  radius: 20"));
+  EXPECT_NE(mm.find("test.yaml:21:11: env_spheres.radius: 20 m is implausible"), std::string::npos)
+      << mm;
+  EXPECT_NE(mm.find("did you mean 0.020 m"), std::string::npos) << mm;
+  EXPECT_NE(check_error(with_line(22, "  robot_radius: 44")).find("did you mean 0.044 m"),
+            std::string::npos);
+  EXPECT_NE(check_error(with_line(23, "  safety_distance: 1.5")).find("env_spheres.safety_distance"),
+            std::string::npos);
+  // The override, and its negative control: exactly 1 m passes without it.
+  EXPECT_EQ(check_error(with_line(21, "  radius: 20\n  unit_check: false")), "");
+  EXPECT_EQ(check_error(with_line(21, "  radius: 1.0")), "");
+  expect_error(with_line(21, "  radius: 0.02\n  unit_check: maybe"), 22, "unit_check",
+               "true or false");
 }
 
 TEST(SceneFile, LoadFromFile) {

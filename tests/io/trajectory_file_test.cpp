@@ -48,6 +48,17 @@ TEST(TrajectoryFile, RadiansInAnyColumnOrder) {
   for (int j = 0; j < 6; ++j) EXPECT_DOUBLE_EQ((*t.configurations[0])[j], j + 1.0);
 }
 
+TEST(TrajectoryFile, ByteOrderMarkOfSpreadsheetExportsIsSkipped) {
+  const JointTrajectory t =
+      parse_trajectory_csv("\xEF\xBB\xBFq1,q2,q3,q4,q5,q6\r\n1,2,3,4,5,6\r\n", "t.csv", 6);
+  ASSERT_EQ(t.configurations.size(), 1u);
+  EXPECT_DOUBLE_EQ((*t.configurations[0])[0], 1.0);
+  EXPECT_EQ(t.lines, (std::vector<int>{2}));
+  // Only at the start of the file: elsewhere the bytes are a bad cell.
+  EXPECT_NE(error_of("q1,q2,q3,q4,q5,q6\n\xEF\xBB\xBF1,2,3,4,5,6\n").find("t.csv:2:"),
+            std::string::npos);
+}
+
 TEST(TrajectoryFile, BadInputNamesTheFileLineAndWhatWasExpected) {
   EXPECT_EQ(error_of(""), "t.csv: empty file, expected a CSV header q1..q6");
   EXPECT_EQ(error_of("a,b\n1,2\n"),

@@ -5,6 +5,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <random>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -231,10 +233,88 @@ TEST(Spherize, RejectsBadOptions) {
   EXPECT_THROW(spherize(bad, SpherizeOptions{}), InputError);
 }
 
-TEST(Spherize, EmptyStructureHasNoSpheres) {
-  const SpherizeResult r = spherize(Structure{}, SpherizeOptions{});
-  EXPECT_EQ(r.spheres.size(), 0u);
-  EXPECT_TRUE(r.certificate.safe);
+TEST(Spherize, EmptyStructureIsRefusedNotCertified) {
+  try {
+    spherize(Structure{}, SpherizeOptions{});
+    ADD_FAILURE() << "an empty structure was spherized";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("nothing to protect"), std::string::npos) << e.what();
+  }
+  // A certificate over no spheres is never safe, whatever its clearance.
+  SafetyCertificate empty;
+  empty.env_radius = 0.02;
+  empty.safety = 0.006;
+  finalize_certificate(empty);
+  EXPECT_FALSE(empty.safe);
+  EXPECT_NE(unsafe_reason(empty).find("nothing to protect"), std::string::npos);
+}
+
+TEST(Spherize, CoordinatesAreCheckedBeforeAnyGeometry) {
+  Structure far;
+  Box box;
+  box.name = "far";
+  box.half_extents = Vec3(0.5, 0.5, 0.5);
+  box.center = Vec3(1e300, 0, 0);
+  far.boxes.push_back(box);
+  EXPECT_THROW(spherize(far, SpherizeOptions{}), InputError);
+  far.boxes[0].center = Vec3(0, 0, 0);
+  far.boxes[0].half_extents = Vec3(1e6, 1, 1);
+  EXPECT_THROW(spherize(far, SpherizeOptions{}), InputError);
+  Structure mesh;
+  mesh.meshes.push_back({"huge", {}});
+  const double m = 3.4e38;
+  mesh.meshes[0].mesh.vertices = {Vec3(m, -m, m), Vec3(-m, m, m), Vec3(m, m, -m)};
+  mesh.meshes[0].mesh.triangles = {{0, 1, 2}};
+  try {
+    spherize(mesh, SpherizeOptions{});
+    ADD_FAILURE() << "a mesh at 3.4e38 m was spherized";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("mesh 'huge': vertex 0 x"), std::string::npos)
+        << e.what();
+  }
+}
+
+// The estimate bounds the spheres made from above, within a factor 10 (random boxes, both
+// layouts); absurd inputs are refused with the likely unit mistake.
+TEST(Spherize, SphereEstimateBoundsTheCountAndRefusesAbsurdInputs) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> half(0.01, 0.8), where(-2.0, 2.0), angle(-3.0, 3.0);
+  for (int trial = 0; trial < 12; ++trial) {
+    Structure s;
+    for (int b = 0; b < 1 + trial % 3; ++b) {
+      Box box;
+      box.name = "b" + std::to_string(b);
+      box.center = Vec3(where(rng), where(rng), where(rng));
+      box.half_extents = Vec3(half(rng), half(rng), half(rng));
+      box.rotation = Eigen::AngleAxisd(angle(rng), Vec3(where(rng), where(rng), 1).normalized())
+                         .toRotationMatrix();
+      s.boxes.push_back(box);
+    }
+    SpherizeOptions options;
+    options.layout = trial % 2 ? Layout::kHex : Layout::kSquare;
+    const std::size_t count = spherize(s, options).spheres.size();
+    // An upper bound: any limit below the real count refuses ...
+    options.max_spheres = static_cast<double>(count) - 1.0;
+    EXPECT_THROW(spherize(s, options), InputError) << "trial " << trial << ": " << count;
+    // ... and not a loose one: ten times the count passes.
+    options.max_spheres = 10.0 * static_cast<double>(count);
+    EXPECT_NO_THROW(spherize(s, options)) << "trial " << trial << ": " << count;
+  }
+  // A 2 m plate in millimetres read as metres: about 1e10 spheres, refused with the hint.
+  Structure plate;
+  Box mm;
+  mm.name = "plate_mm";
+  mm.half_extents = Vec3(1000, 1000, 5);
+  plate.boxes.push_back(mm);
+  try {
+    spherize(plate, SpherizeOptions{});
+    ADD_FAILURE() << "the millimetre plate was spherized";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("box 'plate_mm'"), std::string::npos) << message;
+    EXPECT_NE(message.find("in millimetres?"), std::string::npos) << message;
+    EXPECT_NE(message.find("--max-spheres"), std::string::npos) << message;
+  }
 }
 
 }  // namespace

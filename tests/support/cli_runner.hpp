@@ -17,9 +17,13 @@ struct CliRun {
   std::string out;
 };
 
-/// Runs `sphereguard <args>` through the shell.
-inline CliRun run_cli(const std::string& args) {
-  std::string command = "'";
+/// Exit code of a run that `timeout_s` stopped (coreutils timeout).
+inline constexpr int kTimedOut = 124;
+
+/// Runs `sphereguard <args>` through the shell; with timeout_s > 0 it is killed after that many
+/// seconds (exit code kTimedOut), so a hang fails the test instead of stalling it.
+inline CliRun run_cli(const std::string& args, int timeout_s = 0) {
+  std::string command = timeout_s > 0 ? "timeout -k 5 " + std::to_string(timeout_s) + " '" : "'";
   command += SPHEREGUARD_CLI;
   command += "' ";
   command += args;

@@ -15,7 +15,8 @@ struct Box {
 };
 
 /// Throws InputError if the box has non-finite values, non-positive extents or a non-rotation
-/// matrix.
+/// matrix, or breaks the coordinate rule (core/world_range.hpp: centre within +-1e7 m, sides up to
+/// 10 km).
 void validate_box(const Box& box);
 
 /// Distance from p_W to the box's surface (m): positive outside, negative inside (exact).

@@ -14,6 +14,7 @@ namespace sphereguard {
 struct MeshSolid {
   std::string name;   ///< Label used in outputs and certificates.
   TriangleMesh mesh;  ///< World-frame surface; closed meshes bound a solid, open ones a sheet.
+  std::string source;  ///< File it was read from (for messages); may be empty.
 };
 
 /// The solid structure: the union of its boxes and meshes (the CAD; world frame, metres), plus

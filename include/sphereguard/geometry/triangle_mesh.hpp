@@ -35,6 +35,10 @@ std::pair<Vec3, Vec3> mesh_bounds(const TriangleMesh& mesh);
 /// vertices, indices in range and no triangle of zero area (a repeated or collinear vertex).
 void validate_mesh(const TriangleMesh& mesh, const std::string& where);
 
+/// Throws InputError (prefixed by `where`) unless every vertex (m, W: after scale and placement)
+/// keeps the coordinate rule of core/world_range.hpp: within +-1e7 m, the mesh at most 10 km across.
+void require_world_mesh(const TriangleMesh& mesh, const std::string& where);
+
 /// Applies p_W = rotation * (scale * p_M) + translation to every vertex (m; scale > 0). A negative
 /// determinant is not allowed, so the triangles keep their orientation.
 void transform_mesh(TriangleMesh& mesh, const Mat3& rotation, const Vec3& translation,

@@ -18,23 +18,38 @@
 
 namespace sphereguard {
 
+/// Where each of R, r and Ds was given, for error messages ("FILE:LINE:COL: env_spheres.radius",
+/// or a command-line option).
+struct EnvSpheresSources {
+  std::string radius = "env radius R", robot_radius = "robot radius r",
+              safety = "safety distance Ds";
+};
+
 /// Environment-sphere parameters of a scene (metres).
 struct EnvSpheresConfig {
   double radius = 0.02;         ///< R
   double robot_radius = 0.044;  ///< r, smallest robot sphere
   double safety = 0.006;        ///< Ds
   Layout layout = Layout::kHex;
+  bool unit_check = true;  ///< refuse R, r or Ds above 1 m (a likely unit mistake)
+  double max_spheres = kDefaultMaxSpheres;  ///< spherize's limit on the estimated sphere count
+  EnvSpheresSources sources;
 };
 
-/// Spherize options with the scene's R, r, Ds and layout (other fields at their defaults).
+/// Spherize options with the scene's R, r, Ds, layout and sphere limit (others at their defaults).
 inline SpherizeOptions spherize_options(const EnvSpheresConfig& env) {
   SpherizeOptions options;
   options.env_radius = env.radius;
   options.robot_radius = env.robot_radius;
   options.safety = env.safety;
   options.layout = env.layout;
+  options.max_spheres = env.max_spheres;
   return options;
 }
+
+/// Checks R, r and Ds together, naming where each was given: R > Ds, and (with unit_check) none
+/// above 1 m (a hint for millimetres read as metres). InputError otherwise.
+void check_env_spheres(const EnvSpheresConfig& env);
 
 /// The robot of a scene: kinematic model, which sphere model, and the first warm start.
 struct RobotConfig {

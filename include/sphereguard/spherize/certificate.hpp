@@ -23,6 +23,7 @@ struct FeatureCoverage {
 /// measured point (noise_bound + rounding) -> centre (covering_radius, or the CAD via cad_offset).
 struct CloudCoverage {
   std::string label;          ///< "cloud <name>"
+  std::string source;         ///< the cloud's file ("" when not from a file)
   std::size_t points = 0;     ///< points used
   std::size_t centres = 0;    ///< spheres made from the points off the CAD
   std::size_t near_cad = 0;   ///< points left to the CAD (inside it or within cad_tolerance)
@@ -54,7 +55,7 @@ struct SafetyCertificate {
   double max_edge_covering_radius = 0.0;  ///< m
   double max_vertex_offset = 0.0;         ///< m
   double guaranteed_clearance = 0.0;      ///< min over all features (m); -r when unbounded
-  bool safe = false;                      ///< guaranteed_clearance >= safety
+  bool safe = false;  ///< guaranteed_clearance >= safety, and at least one sphere
   std::vector<CloudCoverage> clouds;      ///< scanned parts; their clearances count in the min
   std::vector<std::string> assumptions;   ///< what the proof takes on trust (clouds only)
   double cad_clearance = 0.0;  ///< min over the CAD features alone (m); filled by finalize
@@ -63,6 +64,10 @@ struct SafetyCertificate {
 /// Fills the maxima, cad_clearance, the clouds' cad_clearance, guaranteed_clearance and safe from
 /// the per-feature and per-cloud lists.
 void finalize_certificate(SafetyCertificate& certificate);
+
+/// Why the set is not certified, for a refusal: the weakest cloud (with its file) or feature and
+/// the terms of its bound (mm); "" is never returned.
+std::string unsafe_reason(const SafetyCertificate& certificate);
 
 /// JSON form written to certificate.json (metres; per-feature lists included).
 nlohmann::json certificate_to_json(const SafetyCertificate& certificate);

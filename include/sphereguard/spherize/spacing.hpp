@@ -1,6 +1,8 @@
 #pragma once
 // The safety spacing rule of DESIGN.md section 2 (the paper's Eq. 1, corrected for 2-D layouts).
 
+#include <string>
+
 namespace sphereguard {
 
 /// Face layouts for environment spheres.
@@ -24,6 +26,14 @@ struct SpacingRule {
 
 /// Computes the rule; InputError unless R, r, Ds are finite and positive and R > Ds.
 SpacingRule spacing_rule(double env_radius, double robot_radius, double safety);
+
+/// Largest plausible R, r and Ds (m): a larger value is most likely millimetres read as metres.
+inline constexpr double kMaxPlausibleRadius = 1.0;
+
+/// InputError "<what>: <value> m is implausible ...: did you mean <value / 1000> m? <how_to_allow>"
+/// when value > kMaxPlausibleRadius; `how_to_allow` names the key or flag that accepts it.
+void require_plausible_radius(double value, const std::string& what,
+                              const std::string& how_to_allow);
 
 /// Largest safe face spacing of a layout (m).
 double layout_spacing(const SpacingRule& rule, Layout layout);

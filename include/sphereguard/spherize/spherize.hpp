@@ -9,6 +9,10 @@
 
 namespace sphereguard {
 
+/// Default limit on the sphere count estimated before spherizing (size_estimate.cpp): 5e7 spheres
+/// are about 1 GB of set and index; more is almost always a unit mistake.
+inline constexpr double kDefaultMaxSpheres = 5e7;
+
 /// Spherize parameters; the defaults are the paper's R, r and Ds.
 struct SpherizeOptions {
   double env_radius = 0.02;     ///< R, environment sphere radius (m)
@@ -18,6 +22,8 @@ struct SpherizeOptions {
   double spacing =
       0.0;  ///< face in-row spacing (m); 0 = the layout's largest safe spacing less margin
   double margin = 1e-3;  ///< relative reduction of the default spacing that absorbs float rounding
+  /// Refuse (InputError) when the sphere count estimated from the surface exceeds this.
+  double max_spheres = kDefaultMaxSpheres;
 };
 
 /// The sphere set and the certificate measured on it.
@@ -26,6 +32,12 @@ struct SpherizeResult {
   SafetyCertificate certificate;
   std::vector<ScanAdditions> scan_additions;  ///< per cloud, when the structure has CAD boxes
 };
+
+/// Refuses (InputError) a structure that is empty, breaks the coordinate rule (core/world_range.hpp)
+/// or whose sphere count, estimated from its surface at the options' spacing, exceeds
+/// options.max_spheres (the message gives the estimate and the likely unit mistake). spherize
+/// calls it before any geometry; callers call it to name the scene in the message.
+void check_structure_size(const Structure& structure, const SpherizeOptions& options);
 
 /// Covers every exposed face of the structure with a closed lattice (corners and edges included),
 /// merges centres shared by neighbouring faces, covers every mesh (coplanar triangles merged into

@@ -1,0 +1,2 @@
+# Nothing to protect: not "certified safe".
+structure: {}

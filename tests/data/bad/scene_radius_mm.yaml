@@ -1,0 +1,8 @@
+# R written in millimetres.
+structure:
+  boxes:
+    - name: a
+      center: [0, 0, 0]
+      half_extents: [0.5, 0.5, 0.5]
+env_spheres:
+  radius: 20
