@@ -110,7 +110,7 @@ TEST(BadFiles, DeeplyNestedUrdfIsRefusedBeforeTinyxmlRecursesIntoIt) {
   }
   expect_refused("robot --urdf '" + file.string() + "' --tip-link link2 --out " + dir.quoted() +
                      "/out",
-                 "deep.urdf:3: XML nesting deeper than 256 levels", "levels");
+                 "deep.urdf:4: XML nesting deeper than 256 levels", "levels");
   // The negative control: 200 levels are read (and refused for what they are, not their depth).
   {
     std::ofstream out(file);

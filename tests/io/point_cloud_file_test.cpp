@@ -182,7 +182,7 @@ TEST(PointCloudFile, XyzCommentsCommasAndExtraColumns) {
 }
 
 TEST(PointCloudFile, XyzByteOrderMarkAndTheCoordinateRule) {
-  const PointCloud bom = parse_point_cloud("\xEF\xBB\xBF1 2 3\n4 5 6\n", CloudFormat::kXyz, "s.xyz");
+  const PointCloud bom = parse_point_cloud("\xEF\xBB\xBF" "1 2 3\n4 5 6\n", CloudFormat::kXyz, "s.xyz");
   ASSERT_EQ(bom.points.size(), 2u);
   EXPECT_EQ(bom.points[0], Eigen::Vector3f(1, 2, 3));
   // UTM-sized coordinates are read; beyond 1e7 m they are refused with the line and column.
@@ -226,7 +226,8 @@ TEST(PointCloudFile, PlyErrorsNameTheLineOrByteAndField) {
   EXPECT_ERROR(head3 + "1 2 3\nnan 0 0\n", CloudFormat::kPly, "nan.ply",
                "nan.ply:9: vertex #1 of 2, property 'x': x: expected a finite number, got nan");
   EXPECT_ERROR(head3 + "1 2 3\n0 -inf 0\n", CloudFormat::kPly, "inf.ply", "property 'y'");
-  EXPECT_ERROR(head3 + "1 2 3\n0 1e5 0\n", CloudFormat::kPly, "far.ply", "beyond +-10000 m");
+  EXPECT_ERROR(head3 + "1 2 3\n0 2e7 0\n", CloudFormat::kPly, "far.ply",
+               "y: 2e+07 m is outside the accepted range |x| <= 1e7 m");
   EXPECT_ERROR(head3 + "1 2 3\n", CloudFormat::kPly, "short.ply", "after 1 of 2 'vertex'");
   EXPECT_ERROR(head3 + "1 2 3\n1 2 3\n4 5 6\n", CloudFormat::kPly, "more.ply",
                "more.ply:10: data after the last element");

@@ -185,7 +185,9 @@ TEST(SceneFile, MissingRequiredKeys) {
   expect_error(with_line(11, ""), 8, "thickness", "missing required key");
   expect_error(with_line(4, ""), 3, "center", "missing required key");
   expect_error(with_line(19, ""), 13, "web_thickness", "missing required key");
-  expect_error(with_line(3, "    - center: [0.0, 0.0, 0.25]"), 3, "name", "missing required key");
+  std::string nameless = kValidScene;
+  nameless.replace(nameless.find("    - name: block\n      center"), 30, "    - center");
+  expect_error(nameless, 3, "name", "missing required key");
   const std::string message = error_of("env_spheres:\n  radius: 0.02\n");
   EXPECT_NE(message.find("test.yaml:1:"), std::string::npos) << message;
   EXPECT_NE(message.find("'structure'"), std::string::npos) << message;
@@ -262,7 +264,7 @@ TEST(SceneFile, CoordinatesAndSizesFollowTheOneRule) {
   EXPECT_DOUBLE_EQ(utm.structure.boxes[0].center.y(), 6012345.5);
   expect_error(with_line(4, "      center: [1e300, 0.0, 0.25]"), 4, "center",
                "outside the accepted range");
-  expect_error(with_line(4, "      center: [0, -1.0000001e7, 0]"), 4, "center y",
+  expect_error(with_line(4, "      center: [0, -1.0000001e7, 0]"), 4, "center: point y",
                "outside the accepted range");
   expect_error(with_line(5, "      half_extents: [1e6, 0.4, 0.25]"), 3, "half_extents",
                "larger than the accepted 10 km");
