@@ -31,7 +31,8 @@ PointCloudSolid load_cloud_solid(const CloudPlacement& placement) {
   for (Eigen::Vector3f& p : solid.points) {
     const Vec3 p_W = R * p.cast<double>() + t;
     if (!(p_W.allFinite() && p_W.cwiseAbs().maxCoeff() <= kMaxWorldCoordinate)) {
-      require_world_point(p_W, solid.source + ": point " + std::to_string(&p - solid.points.data()) +
+      require_world_point(p_W, solid.source + ": point " +
+                                   std::to_string(&p - solid.points.data()) +
                                    " placed in the world (check the cloud's position)");
     }
     lo = lo.cwiseMin(p_W);

@@ -114,9 +114,9 @@ void read_clouds(const YamlReader& in, const YAML::Node& node, const std::filesy
 void read_env_spheres(const YamlReader& in, const YAML::Node& node, EnvSpheresConfig& env) {
   const std::string path = "env_spheres";
   in.expect_map(node, path);
-  in.check_keys(node, path,
-                {"radius", "robot_radius", "safety_distance", "layout", "unit_check",
-                 "max_spheres"});
+  in.check_keys(
+      node, path,
+      {"radius", "robot_radius", "safety_distance", "layout", "unit_check", "max_spheres"});
   // "FILE:LINE:COL: env_spheres.KEY" of a value, for check_env_spheres' messages.
   auto where = [&](const char* key) {
     const YAML::Mark mark = node[key].Mark();
@@ -183,10 +183,10 @@ void check_env_spheres(const EnvSpheresConfig& env) {
   require_positive(env.robot_radius, env.sources.robot_radius);
   require_positive(env.safety, env.sources.safety);
   if (!(env.radius > env.safety)) {
-    throw InputError(env.sources.radius + ": R = " + std::to_string(env.radius) +
-                     " m must be larger than the safety distance Ds = " +
-                     std::to_string(env.safety) + " m (" + env.sources.safety +
-                     "): no spacing can guarantee the clearance otherwise");
+    throw InputError(
+        env.sources.radius + ": R = " + std::to_string(env.radius) +
+        " m must be larger than the safety distance Ds = " + std::to_string(env.safety) + " m (" +
+        env.sources.safety + "): no spacing can guarantee the clearance otherwise");
   }
   if (!env.unit_check) return;
   const std::string allow =

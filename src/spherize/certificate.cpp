@@ -67,7 +67,8 @@ std::string unsafe_reason(const SafetyCertificate& c) {
     }
   }
   if (cloud != nullptr) {
-    const std::string name = cloud->label + (cloud->source.empty() ? "" : " (" + cloud->source + ")");
+    const std::string name =
+        cloud->label + (cloud->source.empty() ? "" : " (" + cloud->source + ")");
     if (cloud->centres > 0 && cloud->clearance <= worst) {
       std::snprintf(text, sizeof text,
                     ": clearance %.2f mm < Ds %.2f mm: sampling gap %.2f mm + noise bound %.2f mm "

@@ -76,8 +76,8 @@ void check_structure_size(const Structure& structure, double spacing, double max
     require_world_mesh(solid.mesh, mesh_label(solid));
   }
   for (const PointCloudSolid& cloud : structure.clouds) {
-    const std::string where = "cloud '" + cloud.name + "'" +
-                              (cloud.source.empty() ? "" : " (" + cloud.source + ")");
+    const std::string where =
+        "cloud '" + cloud.name + "'" + (cloud.source.empty() ? "" : " (" + cloud.source + ")");
     if (cloud.points.empty()) continue;  // refused later, with the cloud's other checks
     Vec3 lo = Vec3::Constant(kMaxWorldCoordinate), hi = -lo;
     for (std::size_t i = 0; i < cloud.points.size(); ++i) {

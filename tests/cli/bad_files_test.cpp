@@ -3,8 +3,8 @@
 // Files too large to commit (a 40,000-level URDF, a large FLT_MAX STL) are written at run time.
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -75,7 +75,8 @@ TEST(BadFiles, EachIsRefusedWithItsNameAndExitCode2) {
     std::string args = replace_all(row.args, "{file}", "'" + path + "'");
     args = replace_all(args, "{out}", out.quoted());
     const auto run = run_cli(args, kRefusalSeconds);
-    EXPECT_NE(run.code, sphereguard::testing::kTimedOut) << "no answer in " << kRefusalSeconds << " s";
+    EXPECT_NE(run.code, sphereguard::testing::kTimedOut)
+        << "no answer in " << kRefusalSeconds << " s";
     EXPECT_EQ(run.code, 2) << run.out;
     EXPECT_NE(run.out.find(row.file), std::string::npos) << "message must name the file:\n"
                                                          << run.out;
@@ -90,7 +91,8 @@ TEST(BadFiles, EachIsRefusedWithItsNameAndExitCode2) {
 // Runs one generated bad file: exit 2 in bounded time, the file and `expect` named.
 void expect_refused(const std::string& args, const std::string& file, const std::string& expect) {
   const auto run = run_cli(args, kRefusalSeconds);
-  EXPECT_NE(run.code, sphereguard::testing::kTimedOut) << "no answer in " << kRefusalSeconds << " s";
+  EXPECT_NE(run.code, sphereguard::testing::kTimedOut)
+      << "no answer in " << kRefusalSeconds << " s";
   EXPECT_EQ(run.code, 2) << run.out;
   EXPECT_NE(run.out.find(file), std::string::npos) << "message must name the file:\n" << run.out;
   EXPECT_NE(run.out.find(expect), std::string::npos) << "expected '" << expect << "' in:\n"
@@ -108,9 +110,9 @@ TEST(BadFiles, DeeplyNestedUrdfIsRefusedBeforeTinyxmlRecursesIntoIt) {
     for (int i = 0; i < 40000; ++i) out << "</a>";
     out << "\n</link>\n</robot>\n";
   }
-  expect_refused("robot --urdf '" + file.string() + "' --tip-link link2 --out " + dir.quoted() +
-                     "/out",
-                 "deep.urdf:4: XML nesting deeper than 256 levels", "levels");
+  expect_refused(
+      "robot --urdf '" + file.string() + "' --tip-link link2 --out " + dir.quoted() + "/out",
+      "deep.urdf:4: XML nesting deeper than 256 levels", "levels");
   // The negative control: 200 levels are read (and refused for what they are, not their depth).
   {
     std::ofstream out(file);
@@ -119,9 +121,9 @@ TEST(BadFiles, DeeplyNestedUrdfIsRefusedBeforeTinyxmlRecursesIntoIt) {
     for (int i = 0; i < 200; ++i) out << "</a>";
     out << "</link>\n</robot>\n";
   }
-  const auto run = run_cli("robot --urdf '" + file.string() + "' --tip-link link2 --out " +
-                               dir.quoted() + "/out",
-                           kRefusalSeconds);
+  const auto run = run_cli(
+      "robot --urdf '" + file.string() + "' --tip-link link2 --out " + dir.quoted() + "/out",
+      kRefusalSeconds);
   EXPECT_EQ(run.out.find("nesting deeper"), std::string::npos) << run.out;
 }
 

@@ -28,7 +28,8 @@ void write_beam_obj(const fs::path& file, double scale, const Eigen::Vector3d& o
     const Eigen::Vector3d p = scale * v + offset;
     out << "v " << p.x() << " " << p.y() << " " << p.z() << "\n";
   }
-  for (const auto& t : mesh.triangles) out << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
+  for (const auto& t : mesh.triangles)
+    out << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
 }
 
 TEST(InputLimits, MeshInMillimetresIsRefusedWithAHintAndAcceptedWithItsScale) {
@@ -41,9 +42,9 @@ TEST(InputLimits, MeshInMillimetresIsRefusedWithAHintAndAcceptedWithItsScale) {
   EXPECT_EQ(refused.code, 2) << refused.out;
   EXPECT_NE(refused.out.find("beam_mm.obj"), std::string::npos) << refused.out;
   EXPECT_NE(refused.out.find("millimetres?"), std::string::npos) << refused.out;
-  const auto scaled = run_cli("spherize --mesh '" + mm.string() + "' --mesh-scale 0.001 --out " +
-                                  dir.quoted() + "/b",
-                              kSeconds);
+  const auto scaled = run_cli(
+      "spherize --mesh '" + mm.string() + "' --mesh-scale 0.001 --out " + dir.quoted() + "/b",
+      kSeconds);
   EXPECT_EQ(scaled.code, 0) << scaled.out;
   EXPECT_TRUE(fs::exists(dir.path() / "b" / "certificate.json"));
 }
@@ -70,7 +71,8 @@ TEST(InputLimits, UtmCoordinatesAreAccepted) {
     for (int i = 0; i <= 40; ++i)
       for (int j = 0; j <= 40; ++j) out << 512345 + 0.25 * i << " " << 6012345 + 0.25 * j << " 2\n";
   }
-  for (const std::string& input : {"--mesh '" + obj.string() + "'", "--cloud '" + xyz.string() + "'"}) {
+  for (const std::string& input :
+       {"--mesh '" + obj.string() + "'", "--cloud '" + xyz.string() + "'"}) {
     SCOPED_TRACE(input);
     const auto run =
         run_cli("spherize " + input + " --allow-unsafe --out " + dir.quoted() + "/out", kSeconds);
@@ -83,8 +85,8 @@ TEST(InputLimits, UtmCoordinatesAreAccepted) {
   // The negative control: one more step north of the range.
   const fs::path far = dir.path() / "far.xyz";
   std::ofstream(far) << "512345 16012345 2\n512346 16012345 2\n512345 16012346 2\n";
-  const auto run = run_cli("spherize --cloud '" + far.string() + "' --out " + dir.quoted() + "/x",
-                           kSeconds);
+  const auto run =
+      run_cli("spherize --cloud '" + far.string() + "' --out " + dir.quoted() + "/x", kSeconds);
   EXPECT_EQ(run.code, 2) << run.out;
   EXPECT_NE(run.out.find("far.xyz:1: column 2 (y)"), std::string::npos) << run.out;
 }
@@ -112,9 +114,8 @@ TEST(InputLimits, ImplausibleRadiiAreRefusedUnlessAllowed) {
 TEST(InputLimits, AnUnsafeCloudSetIsRefusedNamingTheCloudAndWhy) {
   TempDir dir("limits_unsafe_cloud");
   const fs::path scan = fs::path(SPHEREGUARD_SOURCE_DIR) / "scenes" / "scans" / "bridge_scan_a.ply";
-  const auto run = run_cli("spherize --cloud '" + scan.string() + "' --scan-gap 0.5 --out " +
-                               dir.quoted(),
-                           kSeconds);
+  const auto run = run_cli(
+      "spherize --cloud '" + scan.string() + "' --scan-gap 0.5 --out " + dir.quoted(), kSeconds);
   EXPECT_EQ(run.code, 2) << run.out;
   EXPECT_NE(run.out.find("refusing to write an unsafe sphere set: cloud bridge_scan_a ("),
             std::string::npos)
@@ -123,7 +124,8 @@ TEST(InputLimits, AnUnsafeCloudSetIsRefusedNamingTheCloudAndWhy) {
   EXPECT_NE(run.out.find("sampling gap 500.00 mm"), std::string::npos) << run.out;
   EXPECT_FALSE(fs::exists(dir.path()));
   // The negative control: the scan's own estimated gap gives a certified set.
-  const auto ok = run_cli("spherize --cloud '" + scan.string() + "' --out " + dir.quoted(), kSeconds);
+  const auto ok =
+      run_cli("spherize --cloud '" + scan.string() + "' --out " + dir.quoted(), kSeconds);
   EXPECT_EQ(ok.code, 0) << ok.out;
 }
 

@@ -56,10 +56,11 @@ TEST(WorldRange, ExtentsUpToTenKilometresWithAMillimetreHint) {
   EXPECT_NE(mm.find("12000 mm = 12 m (use scale: 0.001)"), std::string::npos) << mm;
   EXPECT_NE(error_of([] { require_extent(-1.0, "size"); }), "");
   // Bounds: both corners in range and each side at most 10 km.
-  EXPECT_EQ(error_of([] { require_world_bounds(Vec3(5e5, 6e6, 0), Vec3(5.1e5, 6e6 + 1, 30), "b"); }),
-            "");
-  EXPECT_NE(error_of([] { require_world_bounds(Vec3(0, 0, 0), Vec3(0, 2e4, 0), "b"); })
-                .find("b extent along y"),
+  EXPECT_EQ(
+      error_of([] { require_world_bounds(Vec3(5e5, 6e6, 0), Vec3(5.1e5, 6e6 + 1, 30), "b"); }), "");
+  EXPECT_NE(error_of([] {
+              require_world_bounds(Vec3(0, 0, 0), Vec3(0, 2e4, 0), "b");
+            }).find("b extent along y"),
             std::string::npos);
   EXPECT_NE(error_of([] { require_world_bounds(Vec3(0, 0, 0), Vec3(0, 0, 2e7), "b"); }), "");
 }

@@ -182,12 +182,14 @@ TEST(PointCloudFile, XyzCommentsCommasAndExtraColumns) {
 }
 
 TEST(PointCloudFile, XyzByteOrderMarkAndTheCoordinateRule) {
-  const PointCloud bom = parse_point_cloud("\xEF\xBB\xBF" "1 2 3\n4 5 6\n", CloudFormat::kXyz, "s.xyz");
+  const PointCloud bom = parse_point_cloud(
+      "\xEF\xBB\xBF"
+      "1 2 3\n4 5 6\n",
+      CloudFormat::kXyz, "s.xyz");
   ASSERT_EQ(bom.points.size(), 2u);
   EXPECT_EQ(bom.points[0], Eigen::Vector3f(1, 2, 3));
   // UTM-sized coordinates are read; beyond 1e7 m they are refused with the line and column.
-  const PointCloud utm =
-      parse_point_cloud("512345 6012345 10\n", CloudFormat::kXyz, "utm.xyz");
+  const PointCloud utm = parse_point_cloud("512345 6012345 10\n", CloudFormat::kXyz, "utm.xyz");
   EXPECT_EQ(utm.points[0], Eigen::Vector3f(512345.0f, 6012345.0f, 10.0f));
   try {
     parse_point_cloud("0 0 0\n1 1.5e7 0\n", CloudFormat::kXyz, "far.xyz");

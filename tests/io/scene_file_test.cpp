@@ -239,14 +239,15 @@ TEST(SceneFile, InvalidValues) {
 }
 
 TEST(SceneFile, DuplicateKeysNameBothLines) {
-  expect_error(std::string(kValidScene) + "structure:\n  boxes: []\n", 25, "duplicate key 'structure'",
-               "(first at line 1)");
+  expect_error(std::string(kValidScene) + "structure:\n  boxes: []\n", 25,
+               "duplicate key 'structure'", "(first at line 1)");
   expect_error(with_line(6, "      center: [5, 0, 0]"), 6, "duplicate key 'center'",
                "(first at line 4)");
   // A nested mapping, and flow style.
   expect_error(with_line(22, "  robot_radius: 0.05\n  radius: 0.03"), 23, "duplicate key 'radius'",
                "(first at line 21)");
-  expect_error("structure: {boxes: [], boxes: []}\n", 1, "duplicate key 'boxes'", "first at line 1");
+  expect_error("structure: {boxes: [], boxes: []}\n", 1, "duplicate key 'boxes'",
+               "first at line 1");
   // Aliases repeat a node, not a key: accepted.
   const Scene scene = parse_scene(
       "structure:\n  boxes:\n    - &b {name: a, center: [0, 0, 0], half_extents: [1, 1, 1]}\n"
@@ -298,8 +299,9 @@ TEST(SceneFile, EnvSphereValuesAreCheckedWhereTheyWereGiven) {
   EXPECT_NE(mm.find("did you mean 0.020 m"), std::string::npos) << mm;
   EXPECT_NE(check_error(with_line(22, "  robot_radius: 44")).find("did you mean 0.044 m"),
             std::string::npos);
-  EXPECT_NE(check_error(with_line(23, "  safety_distance: 1.5")).find("env_spheres.safety_distance"),
-            std::string::npos);
+  EXPECT_NE(
+      check_error(with_line(23, "  safety_distance: 1.5")).find("env_spheres.safety_distance"),
+      std::string::npos);
   // The override, and its negative control: exactly 1 m passes without it.
   EXPECT_EQ(check_error(with_line(21, "  radius: 20\n  unit_check: false")), "");
   EXPECT_EQ(check_error(with_line(21, "  radius: 1.0")), "");

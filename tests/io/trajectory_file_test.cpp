@@ -55,7 +55,9 @@ TEST(TrajectoryFile, ByteOrderMarkOfSpreadsheetExportsIsSkipped) {
   EXPECT_DOUBLE_EQ((*t.configurations[0])[0], 1.0);
   EXPECT_EQ(t.lines, (std::vector<int>{2}));
   // Only at the start of the file: elsewhere the bytes are a bad cell.
-  EXPECT_NE(error_of("q1,q2,q3,q4,q5,q6\n\xEF\xBB\xBF" "1,2,3,4,5,6\n").find("t.csv:2:"),
+  EXPECT_NE(error_of("q1,q2,q3,q4,q5,q6\n\xEF\xBB\xBF"
+                     "1,2,3,4,5,6\n")
+                .find("t.csv:2:"),
             std::string::npos);
 }
 

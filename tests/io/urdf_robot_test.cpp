@@ -338,7 +338,10 @@ TEST(SceneRobot, SphereListByIndexAndName) {
   EXPECT_EQ(spheres.spheres[1].link, 3);
   auto message = [&](const std::string& robot) {
     try {
-      parse_scene("structure: {boxes: [{name: b, center: [0, 0, 0], half_extents: [1, 1, 1]}]}\nrobot:\n" + robot, "x.yaml");
+      parse_scene(
+          "structure: {boxes: [{name: b, center: [0, 0, 0], half_extents: [1, 1, 1]}]}\nrobot:\n" +
+              robot,
+          "x.yaml");
     } catch (const InputError& e) {
       return std::string(e.what());
     }

@@ -269,8 +269,7 @@ TEST(Spherize, CoordinatesAreCheckedBeforeAnyGeometry) {
     spherize(mesh, SpherizeOptions{});
     ADD_FAILURE() << "a mesh at 3.4e38 m was spherized";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("mesh 'huge': vertex 0 x"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("mesh 'huge': vertex 0 x"), std::string::npos) << e.what();
   }
 }
 

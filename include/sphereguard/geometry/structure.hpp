@@ -12,8 +12,8 @@ namespace sphereguard {
 
 /// A named triangle-mesh surface of the structure (vertices in W, metres).
 struct MeshSolid {
-  std::string name;   ///< Label used in outputs and certificates.
-  TriangleMesh mesh;  ///< World-frame surface; closed meshes bound a solid, open ones a sheet.
+  std::string name;    ///< Label used in outputs and certificates.
+  TriangleMesh mesh;   ///< World-frame surface; closed meshes bound a solid, open ones a sheet.
   std::string source;  ///< File it was read from (for messages); may be empty.
 };
 

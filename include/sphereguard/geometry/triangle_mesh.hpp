@@ -36,7 +36,8 @@ std::pair<Vec3, Vec3> mesh_bounds(const TriangleMesh& mesh);
 void validate_mesh(const TriangleMesh& mesh, const std::string& where);
 
 /// Throws InputError (prefixed by `where`) unless every vertex (m, W: after scale and placement)
-/// keeps the coordinate rule of core/world_range.hpp: within +-1e7 m, the mesh at most 10 km across.
+/// keeps the coordinate rule of core/world_range.hpp: within +-1e7 m, the mesh at most 10 km
+/// across.
 void require_world_mesh(const TriangleMesh& mesh, const std::string& where);
 
 /// Applies p_W = rotation * (scale * p_M) + translation to every vertex (m; scale > 0). A negative

@@ -31,7 +31,7 @@ struct EnvSpheresConfig {
   double robot_radius = 0.044;  ///< r, smallest robot sphere
   double safety = 0.006;        ///< Ds
   Layout layout = Layout::kHex;
-  bool unit_check = true;  ///< refuse R, r or Ds above 1 m (a likely unit mistake)
+  bool unit_check = true;                   ///< refuse R, r or Ds above 1 m (a likely unit mistake)
   double max_spheres = kDefaultMaxSpheres;  ///< spherize's limit on the estimated sphere count
   EnvSpheresSources sources;
 };

@@ -55,9 +55,9 @@ struct SafetyCertificate {
   double max_edge_covering_radius = 0.0;  ///< m
   double max_vertex_offset = 0.0;         ///< m
   double guaranteed_clearance = 0.0;      ///< min over all features (m); -r when unbounded
-  bool safe = false;  ///< guaranteed_clearance >= safety, and at least one sphere
-  std::vector<CloudCoverage> clouds;      ///< scanned parts; their clearances count in the min
-  std::vector<std::string> assumptions;   ///< what the proof takes on trust (clouds only)
+  bool safe = false;                  ///< guaranteed_clearance >= safety, and at least one sphere
+  std::vector<CloudCoverage> clouds;  ///< scanned parts; their clearances count in the min
+  std::vector<std::string> assumptions;  ///< what the proof takes on trust (clouds only)
   double cad_clearance = 0.0;  ///< min over the CAD features alone (m); filled by finalize
 };
 

@@ -33,10 +33,11 @@ struct SpherizeResult {
   std::vector<ScanAdditions> scan_additions;  ///< per cloud, when the structure has CAD boxes
 };
 
-/// Refuses (InputError) a structure that is empty, breaks the coordinate rule (core/world_range.hpp)
-/// or whose sphere count, estimated from its surface at the options' spacing, exceeds
-/// options.max_spheres (the message gives the estimate and the likely unit mistake). spherize
-/// calls it before any geometry; callers call it to name the scene in the message.
+/// Refuses (InputError) a structure that is empty, breaks the coordinate rule
+/// (core/world_range.hpp) or whose sphere count, estimated from its surface at the options'
+/// spacing, exceeds options.max_spheres (the message gives the estimate and the likely unit
+/// mistake). spherize calls it before any geometry; callers call it to name the scene in the
+/// message.
 void check_structure_size(const Structure& structure, const SpherizeOptions& options);
 
 /// Covers every exposed face of the structure with a closed lattice (corners and edges included),
