@@ -17,7 +17,8 @@ function(sphereguard_add_test name)
 endfunction()
 
 # --- module test executables (add new test files to the matching list) ---
-sphereguard_add_test(core_test core/huge_page_allocator_test.cpp core/sha256_test.cpp)
+sphereguard_add_test(core_test core/huge_page_allocator_test.cpp core/sha256_test.cpp
+                     core/world_range_test.cpp)
 sphereguard_add_test(spheres_test spheres/sphere_index_test.cpp spheres/candidate_grid_test.cpp)
 sphereguard_add_test(query_test query/queries_test.cpp)
 sphereguard_add_test(surface_test surface/virtual_surface_test.cpp surface/mesh_io_test.cpp)
@@ -40,7 +41,7 @@ sphereguard_add_test(io_test io/scene_file_test.cpp io/urdf_robot_test.cpp io/li
                      io/point_cloud_file_test.cpp io/trajectory_file_test.cpp io/atomic_file_test.cpp
                      io/output_set_test.cpp)
 sphereguard_add_test(cli_test cli/cli_test.cpp cli/bad_files_test.cpp cli/cloud_cli_test.cpp
-                     cli/output_set_cli_test.cpp)
+                     cli/output_set_cli_test.cpp cli/input_limits_test.cpp)
 add_dependencies(cli_test sphereguard_cli)  # the tests run the built binary
 sphereguard_add_test(path_test path/surface_path_test.cpp path/trajectory_check_test.cpp
                      path/segment_check_test.cpp path/joint_steps_test.cpp)

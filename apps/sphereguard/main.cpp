@@ -1,6 +1,8 @@
-// sphereguard: the command-line tool. Exit codes: 0 success, 1 unsafe/failed result, 2 bad input,
-// 3 internal error, 4 an output file could not be written (IoError).
+// sphereguard: the command-line tool. Exit codes: 0 success, 1 unsafe/failed result, 2 bad input
+// (an input too large for memory included), 3 internal error (a bug), 4 an output file could not
+// be written (IoError). See docs/formats.md.
 #include <iostream>
+#include <new>
 #include <vector>
 
 #include "commands.hpp"
@@ -34,6 +36,11 @@ int main(int argc, char** argv) {
   } catch (const IoError& e) {
     std::cerr << "sphereguard: cannot write output: " << e.what() << "\n";
     return 4;
+  } catch (const std::bad_alloc&) {
+    // Inputs are bounded before the work (size estimates); this is the last resort.
+    std::cerr << "sphereguard: error: out of memory: input too large (check units and scale; see "
+                 "--max-spheres)\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "sphereguard: internal error: " << e.what() << "\n";
     return 3;

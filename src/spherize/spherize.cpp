@@ -13,10 +13,36 @@
 #include "spherize/cloud_merge.hpp"
 #include "spherize/lattice_placement.hpp"
 #include "spherize/mesh_spherize.hpp"
+#include "spherize/size_estimate.hpp"
 
 namespace sphereguard {
 
+namespace {
+
+// The nominal face spacing of the options (m): the given one, or the layout's largest safe spacing
+// less the margin; InputError for a bad margin or spacing.
+double nominal_spacing(const SpacingRule& rule, const SpherizeOptions& options) {
+  if (!(options.margin >= 0.0 && options.margin < 0.5)) {
+    throw InputError("spherize margin: expected a number in [0, 0.5), got " +
+                     std::to_string(options.margin));
+  }
+  require_finite(options.spacing, "spacing");
+  if (options.spacing < 0.0)
+    throw InputError("spacing: expected 0 (automatic) or a positive value");
+  return options.spacing > 0.0 ? options.spacing
+                               : layout_spacing(rule, options.layout) * (1.0 - options.margin);
+}
+
+}  // namespace
+
+void check_structure_size(const Structure& structure, const SpherizeOptions& options) {
+  const SpacingRule rule = spacing_rule(options.env_radius, options.robot_radius, options.safety);
+  internal::check_structure_size(structure, nominal_spacing(rule, options), options.max_spheres);
+}
+
 SpherizeResult spherize(const Structure& structure, const SpherizeOptions& options) {
+  // Coordinates and the size of the work before any geometry.
+  check_structure_size(structure, options);
   if (!structure.clouds.empty()) return internal::spherize_with_clouds(structure, options);
   return internal::spherize_cad(structure, options, index_origin(structure));
 }
@@ -36,16 +62,7 @@ SpherizeResult spherize_cad(const Structure& world, const SpherizeOptions& optio
   for (MeshSolid& mesh : structure.meshes)
     transform_mesh(mesh.mesh, Mat3::Identity(), -origin_W, 1.0);
   const SpacingRule rule = spacing_rule(options.env_radius, options.robot_radius, options.safety);
-  if (!(options.margin >= 0.0 && options.margin < 0.5)) {
-    throw InputError("spherize margin: expected a number in [0, 0.5), got " +
-                     std::to_string(options.margin));
-  }
-  require_finite(options.spacing, "spacing");
-  if (options.spacing < 0.0)
-    throw InputError("spacing: expected 0 (automatic) or a positive value");
-  const double spacing = options.spacing > 0.0
-                             ? options.spacing
-                             : layout_spacing(rule, options.layout) * (1.0 - options.margin);
+  const double spacing = nominal_spacing(rule, options);
   // Automatic layouts are fitted per face to a covering radius just below s.
   const double covering_target = rule.s * (1.0 - options.margin);
   for (const Box& box : structure.boxes) validate_box(box);
