@@ -58,6 +58,8 @@ target_link_libraries(sphereguard
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE sphereguard_flags yaml-cpp TBB::tbb)
 set_target_properties(sphereguard PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Eigen is in nearly every file of the library: parsed once (a build-time saving only).
+target_precompile_headers(sphereguard PRIVATE <Eigen/Core> <Eigen/Geometry> <string> <vector>)
 # kinematics and robot modules (issue 3)
 target_sources(sphereguard PRIVATE
   kinematics/robot_model.cpp

@@ -2,9 +2,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# sphereguard_add_test(<name> <sources...>): a GoogleTest executable registered with CTest.
-function(sphereguard_add_test name)
-  add_executable(${name} ${ARGN})
+# What every test translation unit is compiled with (the precompiled header needs them equal).
+function(sphereguard_test_settings name)
   target_link_libraries(${name} PRIVATE sphereguard sphereguard_flags GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE
@@ -12,6 +11,20 @@ function(sphereguard_add_test name)
     SPHEREGUARD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
     SPHEREGUARD_CLI="$<TARGET_FILE:sphereguard_cli>"
     $<$<BOOL:${SPHEREGUARD_SANITIZE}>:SPHEREGUARD_SANITIZED=1>)
+endfunction()
+
+# One precompiled header for all test executables: GoogleTest, Eigen and nlohmann::json are parsed
+# once per build instead of once per test file.
+add_library(sphereguard_test_pch OBJECT support/precompiled.cpp)
+sphereguard_test_settings(sphereguard_test_pch)
+target_precompile_headers(sphereguard_test_pch PRIVATE <gtest/gtest.h> <Eigen/Core>
+                          <Eigen/Geometry> <nlohmann/json.hpp> <random> <string> <vector>)
+
+# sphereguard_add_test(<name> <sources...>): a GoogleTest executable registered with CTest.
+function(sphereguard_add_test name)
+  add_executable(${name} ${ARGN})
+  sphereguard_test_settings(${name})
+  target_precompile_headers(${name} REUSE_FROM sphereguard_test_pch)
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizers/lsan.supp")
 endfunction()

@@ -3,6 +3,8 @@ add_executable(sphereguard_cli main.cpp scene_options.cpp cmd_bridge.cpp cmd_che
 set_target_properties(sphereguard_cli PROPERTIES OUTPUT_NAME sphereguard
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(sphereguard_cli PRIVATE sphereguard sphereguard_flags CLI11::CLI11)
+# CLI11 and nlohmann::json are header-only and large: parsed once for all subcommand files.
+target_precompile_headers(sphereguard_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core>)
 # `sphereguard bench` (issue 4) runs against FCL through the peer library (peer/), never the
 # sphereguard library itself.
 if(NOT TARGET sphereguard_fcl_peer)

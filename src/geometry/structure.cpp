@@ -112,8 +112,9 @@ std::vector<StructurePart> nearest_structure_parts(const Structure& structure,
     for (std::size_t i = 0; i < points_W.size(); ++i) {
       double d2 = out[i].distance * out[i].distance;
       bool closer = false;
+      const Vec3 p_C = points_W[i] - cloud.origin_W;  // the cloud's points are offsets p_C
       for (const Eigen::Vector3f& q : cloud.points) {
-        const double e2 = (q.cast<double>() - points_W[i]).squaredNorm();
+        const double e2 = (q.cast<double>() - p_C).squaredNorm();
         if (e2 < d2) {
           d2 = e2;
           closer = true;

@@ -21,14 +21,17 @@ PointCloudSolid load_cloud_solid(const CloudPlacement& placement) {
   const Mat3 R = placement.X_WC.linear();
   const Vec3 t = placement.X_WC.translation();
   // In place: a large cloud is not copied. The file's values were rounded to float once already
-  // (when they were doubles); placing them rounds again, which the spheres' bound adds.
+  // (when they were doubles); rotating them rounds again, which the spheres' bound adds. The cloud
+  // frame's origin is the placement's translation (exact, double) and the points are stored as
+  // float R p_file: a scan placed at georeferenced coordinates keeps the precision it has near the
+  // origin, and gives the same offsets wherever it is placed.
   solid.points = std::move(cloud.points);
   float max_abs = 0.0f;
   for (const Eigen::Vector3f& p : solid.points)
     max_abs = std::max(max_abs, p.cwiseAbs().maxCoeff());
   solid.prior_rounding = float_rounding_bound(max_abs);
   Vec3 lo = Vec3::Constant(kMaxWorldCoordinate), hi = -lo;
-  for (Eigen::Vector3f& p : solid.points) {
+  for (const Eigen::Vector3f& p : solid.points) {
     const Vec3 p_W = R * p.cast<double>() + t;
     if (!(p_W.allFinite() && p_W.cwiseAbs().maxCoeff() <= kMaxWorldCoordinate)) {
       require_world_point(p_W, solid.source + ": point " +
@@ -37,9 +40,10 @@ PointCloudSolid load_cloud_solid(const CloudPlacement& placement) {
     }
     lo = lo.cwiseMin(p_W);
     hi = hi.cwiseMax(p_W);
-    p = p_W.cast<float>();
   }
   if (!solid.points.empty()) require_world_bounds(lo, hi, solid.source + ": cloud");
+  solid.origin_W = t;
+  for (Eigen::Vector3f& p : solid.points) p = (R * p.cast<double>()).cast<float>();
   solid.normals = std::move(cloud.normals);
   for (Eigen::Vector3f& n : solid.normals) n = (R * n.cast<double>()).cast<float>();
   const Vec3 view_C = placement.viewpoint_C ? *placement.viewpoint_C

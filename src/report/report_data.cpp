@@ -147,7 +147,8 @@ nlohmann::json clouds_json(const std::vector<PointCloudSolid>& clouds, std::size
     if (stride > 0) {
       xyz.reserve(3 * ((cloud.points.size() + stride - 1) / stride));
       for (std::size_t i = 0; i < cloud.points.size(); i += stride) {
-        xyz.insert(xyz.end(), cloud.points[i].data(), cloud.points[i].data() + 3);
+        const Vec3 p_W = cloud.origin_W + cloud.points[i].cast<double>();
+        xyz.insert(xyz.end(), p_W.data(), p_W.data() + 3);
       }
     }
     out.push_back({{"name", cloud.name},

@@ -73,8 +73,7 @@ void nearest(const PointBuckets& b, std::span<const Eigen::Vector3f> points,
 }  // namespace
 
 std::vector<NormalEstimate> estimate_normals(const PointCloudSolid& cloud,
-                                             std::span<const Eigen::Vector3f> at_W,
-                                             int neighbours) {
+                                             std::span<const Vec3> at_W, int neighbours) {
   if (neighbours < 3) throw InputError("normals: expected at least 3 neighbours");
   std::vector<NormalEstimate> result(at_W.size());
   const std::span<const Eigen::Vector3f> points(cloud.points);
@@ -96,7 +95,7 @@ std::vector<NormalEstimate> estimate_normals(const PointCloudSolid& cloud,
   std::vector<std::pair<double, std::uint32_t>> near;
   const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(neighbours), points.size());
   for (std::size_t q = 0; q < at_W.size(); ++q) {
-    const Eigen::Vector3f at_C = (at_W[q].cast<double>() - cloud.origin_W).cast<float>();
+    const Eigen::Vector3f at_C = (at_W[q] - cloud.origin_W).cast<float>();
     nearest(buckets, points, at_C, k, near);
     if (near.size() < 3) continue;
     result[q].radius = static_cast<float>(std::sqrt(near.back().first));
@@ -118,7 +117,7 @@ std::vector<NormalEstimate> estimate_normals(const PointCloudSolid& cloud,
     if (file_normals) {
       for (const auto& [d2, i] : near) side += n.dot(cloud.normals[i].cast<double>());
     }
-    if (side == 0.0) side = n.dot(cloud.viewpoint_W - at_W[q].cast<double>());
+    if (side == 0.0) side = n.dot(cloud.viewpoint_W - at_W[q]);
     if (side < 0.0) n = -n;
     result[q].normal = n.cast<float>();
     result[q].flatness = static_cast<float>(1.0 - 3.0 * lambda(0) / trace);

@@ -15,6 +15,7 @@
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/point_cloud_file.hpp"
 #include "sphereguard/io/scene_file.hpp"
+#include "sphereguard/spherize/spherize.hpp"
 
 namespace {
 
@@ -329,8 +330,8 @@ TEST(PointCloudFile, SceneCloudsArePlacedByTheirPose) {
   EXPECT_DOUBLE_EQ(c.noise, 0.001);
   ASSERT_EQ(c.points.size(), 3u);
   // Yaw 90 deg maps x to y and y to -x.
-  EXPECT_LT((c.points[0] - Eigen::Vector3f(10, 21, 30)).norm(), 1e-5f);
-  EXPECT_LT((c.points[1] - Eigen::Vector3f(9, 20, 30)).norm(), 1e-5f);
+  EXPECT_LT((c.origin_W + c.points[0].cast<double>() - Vec3(10, 21, 30)).norm(), 1e-5);
+  EXPECT_LT((c.origin_W + c.points[1].cast<double>() - Vec3(9, 20, 30)).norm(), 1e-5);
   EXPECT_LT((c.normals[0] - Eigen::Vector3f(0, 1, 0)).norm(), 1e-6f);
   EXPECT_LT((c.viewpoint_W - Vec3(10, 20, 35)).norm(), 1e-12);
   // Errors name the scene's line and the cloud file.
@@ -345,6 +346,52 @@ TEST(PointCloudFile, SceneCloudsArePlacedByTheirPose) {
   std::ofstream(dir / "neg.yaml")
       << "structure:\n  clouds:\n    - name: x\n      file: scans/c.ply\n      noise: -1\n";
   EXPECT_THROW((void)load_scene_file(dir / "neg.yaml"), InputError);
+  std::filesystem::remove_all(dir);
+}
+
+// A scan placed at georeferenced coordinates keeps its precision: its points are stored as float
+// offsets from the cloud frame's origin, so the spheres, the certificate and the additions are
+// those of the same scan near the origin, moved by the placement.
+TEST(PointCloudFile, ACloudPlacedAtUtmCoordinatesGivesTheSameSpheres) {
+  const auto dir = std::filesystem::temp_directory_path() / "sphereguard_cloud_utm_test";
+  std::filesystem::create_directories(dir);
+  PointCloud plate;  // a 0.3 m x 0.3 m patch at 5 mm, with a bump
+  for (int i = 0; i <= 60; ++i) {
+    for (int j = 0; j <= 60; ++j) {
+      const float bump = (i - 30) * (i - 30) + (j - 30) * (j - 30) < 50 ? 0.02f : 0.0f;
+      plate.points.emplace_back(0.005f * i, 0.005f * j, bump);
+    }
+  }
+  std::ofstream(dir / "plate.ply", std::ios::binary)
+      << write_ply(plate, PlyEncoding::kBinaryLittleEndian);
+  const Vec3 utm(512345.6, 6012345.7, 45.2);
+  SpherizeResult results[2];
+  Vec3 origins[2];
+  for (int k = 0; k < 2; ++k) {
+    CloudPlacement placement;
+    placement.name = "plate";
+    placement.file = dir / "plate.ply";
+    placement.noise = 0.0003;
+    placement.X_WC.translation() = k == 0 ? Vec3::Zero() : utm;
+    Structure structure;
+    structure.clouds.push_back(load_cloud_solid(placement));
+    const PointCloudSolid& c = structure.clouds[0];
+    origins[k] = c.origin_W;
+    float largest = 0.0f;
+    for (const Eigen::Vector3f& p : c.points) largest = std::max(largest, p.cwiseAbs().maxCoeff());
+    EXPECT_LT(largest, 1.0f) << "points are stored as small offsets";
+    results[k] = spherize(structure, {});
+  }
+  const SpherizeResult &near = results[0], &far = results[1];
+  ASSERT_EQ(near.spheres.size(), far.spheres.size());
+  EXPECT_TRUE(far.certificate.safe) << certificate_summary(far.certificate);
+  EXPECT_NEAR(far.certificate.guaranteed_clearance, near.certificate.guaranteed_clearance, 1e-6);
+  for (std::size_t i = 0; i < near.spheres.size(); ++i) {
+    ASSERT_LT((far.spheres.center(i) - utm - near.spheres.center(i)).norm(), 1e-6) << i;
+  }
+  // Negative control: the same points held as float world coordinates are 0.5 m apart at UTM.
+  const float y = static_cast<float>(utm.y());
+  EXPECT_GT(std::nextafter(y, 1e8f) - y, 0.4f);
   std::filesystem::remove_all(dir);
 }
 

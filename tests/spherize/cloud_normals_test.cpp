@@ -27,7 +27,8 @@ TEST(CloudNormals, TiltedPlaneFacesTheViewpoint) {
   }
   for (const double side : {1.0, -1.0}) {
     cloud.viewpoint_W = Eigen::Vector3d(1, 2, 3) + side * 2.0 * n + 0.7 * u;
-    const std::vector<Eigen::Vector3f> at(cloud.points.begin(), cloud.points.begin() + 500);
+    std::vector<Eigen::Vector3d> at;
+    for (int i = 0; i < 500; ++i) at.push_back(cloud.points[i].cast<double>());
     const std::vector<NormalEstimate> normals = estimate_normals(cloud, at);
     ASSERT_EQ(normals.size(), at.size());
     for (const NormalEstimate& e : normals) {
@@ -49,25 +50,25 @@ TEST(CloudNormals, SphereNormalsAreRadial) {
     cloud.points.push_back(p.cast<float>());
     cloud.normals.push_back(p.cast<float>());  // the file says outward
   }
-  std::vector<Eigen::Vector3f> at;
-  for (int i = 0; i < n; i += 97) at.push_back(cloud.points[i]);
+  std::vector<Eigen::Vector3d> at;
+  for (int i = 0; i < n; i += 97) at.push_back(cloud.points[i].cast<double>());
   std::vector<NormalEstimate> normals = estimate_normals(cloud, at);
   for (std::size_t q = 0; q < at.size(); ++q) {
-    EXPECT_LT(angle(normals[q].normal, at[q].cast<double>()), 0.01) << q;  // < 0.6 deg
+    EXPECT_LT(angle(normals[q].normal, at[q]), 0.01) << q;  // < 0.6 deg
   }
   // Without file normals they face the viewpoint, here the centre: inward.
   cloud.normals.clear();
   cloud.viewpoint_W = Eigen::Vector3d::Zero();
   normals = estimate_normals(cloud, at);
   for (std::size_t q = 0; q < at.size(); ++q) {
-    EXPECT_LT(angle(normals[q].normal, -at[q].cast<double>()), 0.01) << q;
+    EXPECT_LT(angle(normals[q].normal, -at[q]), 0.01) << q;
   }
 }
 
 TEST(CloudNormals, CollinearOrTooFewPointsGiveNone) {
   PointCloudSolid line;
   for (int i = 0; i < 50; ++i) line.points.emplace_back(0.01f * i, 0.0f, 0.0f);
-  const std::vector<Eigen::Vector3f> at = {{0.2f, 0.0f, 0.0f}};
+  const std::vector<Eigen::Vector3d> at = {Eigen::Vector3d(0.2, 0.0, 0.0)};
   const NormalEstimate on_line = estimate_normals(line, at)[0];
   EXPECT_EQ(on_line.normal, Eigen::Vector3f::Zero());
   EXPECT_NEAR(on_line.radius, 0.08f, 1e-6f);  // 16 neighbours found: degenerate, not missing
@@ -83,7 +84,7 @@ TEST(CloudNormals, QueriesFarFromTheCloudStillGetTheirExactNeighbours) {
   for (int i = 0; i < 20; ++i)
     for (int j = 0; j < 20; ++j) patch.points.emplace_back(0.0005f * i, 0.0005f * j, 0.0f);
   patch.viewpoint_W = Eigen::Vector3d(0, 0, 10);
-  const std::vector<Eigen::Vector3f> at = {{0.005f, 0.005f, 5.0f}};
+  const std::vector<Eigen::Vector3d> at = {Eigen::Vector3d(0.005, 0.005, 5.0)};
   const NormalEstimate far = estimate_normals(patch, at)[0];
   EXPECT_LT(angle(far.normal, Eigen::Vector3d::UnitZ()), 1e-6);
   EXPECT_NEAR(far.radius, 5.0f, 1e-3f);

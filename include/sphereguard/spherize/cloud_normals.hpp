@@ -22,7 +22,6 @@ struct NormalEstimate {
 /// the point when it has them, else to face the cloud's viewpoint_W (the sensor). Zero where fewer
 /// than 3 points or a degenerate (collinear) neighbourhood. Exact k nearest (grid search).
 std::vector<NormalEstimate> estimate_normals(const PointCloudSolid& cloud,
-                                             std::span<const Eigen::Vector3f> at_W,
-                                             int neighbours = 16);
+                                             std::span<const Vec3> at_W, int neighbours = 16);
 
 }  // namespace sphereguard
