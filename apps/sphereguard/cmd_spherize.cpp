@@ -62,13 +62,13 @@ std::string cloud_normals_csv(const Structure& structure, const SpherizeResult& 
   char line[200];
   for (std::size_t k = 0; k < structure.clouds.size(); ++k) {
     const PointCloudSolid& cloud = structure.clouds[k];
-    std::vector<Eigen::Vector3f> centres;
+    std::vector<Vec3> centres;
     for (std::size_t i = 0; i < result.certificate.clouds[k].centres; ++i) {
-      centres.push_back(result.spheres.center(at++).cast<float>());
+      centres.push_back(result.spheres.center(at++));
     }
     const std::vector<NormalEstimate> normals = estimate_normals(cloud, centres);
     for (std::size_t i = 0; i < centres.size(); ++i) {
-      const Eigen::Vector3f& p = centres[i];
+      const Vec3& p = centres[i];
       const Eigen::Vector3f& n = normals[i].normal;
       std::snprintf(line, sizeof line, ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f\n", p.x(), p.y(), p.z(),
                     n.x(), n.y(), n.z(), normals[i].flatness);
