@@ -125,7 +125,7 @@ void BM_CloudMergeWithCad10M(benchmark::State& state) {
     benchmark::DoNotOptimize(r.spheres.size());
   }
   report(state, r, s.clouds[0].points.size());
-  state.counters["additions"] = static_cast<double>(r.scan_additions.at(0).points_W.size());
+  state.counters["additions"] = static_cast<double>(r.scan_additions.at(0).points_C.size());
 }
 BENCHMARK(BM_CloudMergeWithCad10M)->Unit(benchmark::kMillisecond)->Iterations(2);
 

@@ -202,8 +202,8 @@ SpherizeResult certified_environment(const Scene& scene, const RobotSpheres& sph
   env.robot_radius = spacing_robot_radius(scene.env, spheres).radius;
   SpherizeResult spherized = spherize(scene.structure, spherize_options(env));
   if (!spherized.certificate.safe) {
-    throw InputError("environment spheres are not certified safe (guaranteed clearance " +
-                     std::to_string(spherized.certificate.guaranteed_clearance) + " m < Ds)");
+    throw InputError(scene.source + ": environment spheres are not certified safe: " +
+                     unsafe_reason(spherized.certificate));
   }
   return spherized;
 }

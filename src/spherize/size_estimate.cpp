@@ -81,7 +81,7 @@ void check_structure_size(const Structure& structure, double spacing, double max
     if (cloud.points.empty()) continue;  // refused later, with the cloud's other checks
     Vec3 lo = Vec3::Constant(kMaxWorldCoordinate), hi = -lo;
     for (std::size_t i = 0; i < cloud.points.size(); ++i) {
-      const Vec3 p = cloud.points[i].cast<double>();
+      const Vec3 p = cloud.origin_W + cloud.points[i].cast<double>();  // in W
       if (!(p.allFinite() && p.cwiseAbs().maxCoeff() <= kMaxWorldCoordinate))
         require_world_point(p, where + ": point " + std::to_string(i));
       lo = lo.cwiseMin(p);
