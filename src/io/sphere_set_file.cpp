@@ -42,8 +42,10 @@ bool parse_row(const std::string& line, double (&v)[4]) {
   return *at == '\0';
 }
 
-// The CSV's spheres; InputError naming csv_path and the line for a bad row.
-SphereSet parse_spheres(const std::string& csv, const std::filesystem::path& csv_path) {
+// The CSV's spheres, stored in the frame whose origin (m, W) the certificate names, so that every
+// centre comes back as the one written; InputError naming csv_path and the line for a bad row.
+SphereSet parse_spheres(const std::string& csv, const std::filesystem::path& csv_path,
+                        const Vec3& origin_W) {
   std::istringstream lines(csv);
   std::string line;
   if (!std::getline(lines, line) || line != "x,y,z,r") {
@@ -56,7 +58,7 @@ SphereSet parse_spheres(const std::string& csv, const std::filesystem::path& csv
     if (!parse_row(line, v)) throw InputError(where + ": expected x,y,z,r (m)");
     if (spheres.empty() && spheres.radius() == 0.0) {
       require_positive(v[3], where + ": r");
-      spheres = SphereSet(v[3]);
+      spheres = SphereSet(v[3], origin_W);
     } else if (v[3] != spheres.radius()) {
       throw InputError(where + ": r: expected the common radius of the set");
     }
@@ -68,15 +70,19 @@ SphereSet parse_spheres(const std::string& csv, const std::filesystem::path& csv
 
 }  // namespace
 
-nlohmann::json sphere_file_json(std::string_view csv, std::size_t count) {
-  return {{"name", kSphereFile}, {"count", count}, {"sha256", sha256_hex(csv)}};
+nlohmann::json sphere_file_json(std::string_view csv, const SphereSet& spheres) {
+  const Vec3& o = spheres.origin();
+  return {{"name", kSphereFile},
+          {"count", spheres.size()},
+          {"sha256", sha256_hex(csv)},
+          {"origin", {o.x(), o.y(), o.z()}}};
 }
 
 void add_sphere_set(OutputSet& set, const SphereSet& spheres,
                     const SafetyCertificate& certificate) {
   std::string csv = spheres_to_csv(spheres);
   nlohmann::json cert = certificate_to_json(certificate);
-  cert["sphere_file"] = sphere_file_json(csv, spheres.size());
+  cert["sphere_file"] = sphere_file_json(csv, spheres);
   set.add(kSphereFile, std::move(csv));
   set.add(kSetMarker, cert.dump(2) + "\n");
 }
@@ -115,7 +121,18 @@ SphereSetFiles read_sphere_set(const std::filesystem::path& dir) {
                      "the sphere file's SHA-256 is not sphere_file.sha256 (files of "
                      "different runs, or an edited file)");
   }
-  set.spheres = parse_spheres(csv, csv_path);
+  Vec3 origin = Vec3::Zero();
+  if (named.contains("origin")) {
+    const nlohmann::json& o = named["origin"];
+    if (!o.is_array() || o.size() != 3 || !o[0].is_number() || !o[1].is_number() ||
+        !o[2].is_number()) {
+      throw InputError(cert_path.string() + ": sphere_file.origin: expected [x, y, z] (m)");
+    }
+    origin = Vec3(o[0].get<double>(), o[1].get<double>(), o[2].get<double>());
+    for (int k = 0; k < 3; ++k)
+      require_finite(origin[k], cert_path.string() + ": sphere_file.origin");
+  }
+  set.spheres = parse_spheres(csv, csv_path, origin);
   return set;
 }
 

@@ -159,8 +159,9 @@ double brute_min_clearance(const RobotModel& model, const RobotSpheres& spheres,
 }
 
 // Random arms among random obstacles (environment spheres placed near the centres of the outer
-// links' spheres at other random configurations, so that many segments pass through them). Every certified segment is
-// clear at joint steps of 0.05 deg; every segment that dense sampling finds colliding is refused.
+// links' spheres at other random configurations, so that many segments pass through them). Every
+// certified segment is clear at joint steps of 0.05 deg; every segment that dense sampling finds
+// colliding is refused.
 TEST(CertifySegment, CertifiedSegmentsAreClearUnderDenseSampling) {
   std::mt19937 rng(23);
   int certified = 0, refused = 0, colliding = 0;

@@ -130,7 +130,8 @@ void expect_cloud_embedded(const nlohmann::json& entry, const PointCloudSolid& c
   EXPECT_EQ(entry["drawn"], drawn);
   ASSERT_EQ(xyz.size(), 3 * drawn);
   for (std::size_t j = 0; j < drawn; ++j) {
-    for (int k = 0; k < 3; ++k) EXPECT_EQ(xyz[3 * j + k], cloud.points[j * stride][k]) << j;
+    const Vec3 p_W = cloud.origin_W + cloud.points[j * stride].cast<double>();
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(xyz[3 * j + k], static_cast<float>(p_W[k])) << j;
   }
 }
 

@@ -14,8 +14,8 @@
 namespace sphereguard {
 
 /// certificate.json's sphere_file: {"name": "env_spheres.csv", "count": rows, "sha256": the hex
-/// SHA-256 of the file's bytes `csv`}.
-nlohmann::json sphere_file_json(std::string_view csv, std::size_t count);
+/// SHA-256 of the file's bytes `csv`, "origin": the set's index origin [x, y, z] (m, W)}.
+nlohmann::json sphere_file_json(std::string_view csv, const SphereSet& spheres);
 
 /// Stages env_spheres.csv (spheres_to_csv, m, W) and certificate.json (certificate_to_json plus
 /// sphere_file naming that CSV) in `set`.
