@@ -1,4 +1,7 @@
-# The `sphereguard` Python module (pybind11, NumPy arrays in and out): docs/python.md.
+# The `sphereguard` Python package (pybind11, NumPy arrays in and out): docs/python.md. The compiled
+# extension sphereguard._sphereguard lands in <build>/python/sphereguard/ next to the package's
+# __init__.py, its type stubs (__init__.pyi) and the PEP 561 marker py.typed, so that
+# PYTHONPATH=<build>/python imports the same package that `make install` and `pip install .` install.
 # Debian's interpreter (/usr/bin/python3) sees Debian's python3-numpy; a pyenv python3 on PATH
 # does not, so it is preferred unless Python_EXECUTABLE is given.
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
@@ -11,6 +14,7 @@ find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(sphereguard_python MODULE
   src/module.cpp
   src/arrays.cpp
+  src/bind_records.cpp
   src/bind_spherize.cpp
   src/bind_index.cpp
   src/bind_robot.cpp
@@ -18,10 +22,28 @@ pybind11_add_module(sphereguard_python MODULE
   src/bind_pose.cpp)
 target_link_libraries(sphereguard_python PRIVATE sphereguard sphereguard_flags)
 target_compile_definitions(sphereguard_python PRIVATE SPHEREGUARD_VERSION="${PROJECT_VERSION}")
-# The importable name is `sphereguard`; the file lands in <build>/python/.
-set_target_properties(sphereguard_python PROPERTIES OUTPUT_NAME sphereguard
-                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
+set(SPHEREGUARD_PYTHON_PACKAGE ${PROJECT_BINARY_DIR}/python/sphereguard)
+set_target_properties(sphereguard_python PROPERTIES OUTPUT_NAME _sphereguard
+                      LIBRARY_OUTPUT_DIRECTORY ${SPHEREGUARD_PYTHON_PACKAGE})
+set(SPHEREGUARD_PYTHON_FILES sphereguard/__init__.py sphereguard/__init__.pyi sphereguard/py.typed)
+foreach(file IN LISTS SPHEREGUARD_PYTHON_FILES)
+  configure_file(${file} ${PROJECT_BINARY_DIR}/python/${file} COPYONLY)
+endforeach()
 
-set(SPHEREGUARD_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages"
-    CACHE STRING "Where `make install` puts the Python module (relative to the prefix)")
-install(TARGETS sphereguard_python LIBRARY DESTINATION ${SPHEREGUARD_PYTHON_INSTALL_DIR})
+# `make install` target: lib/python<major>.<minor>/<dist-packages|site-packages> under the prefix,
+# as the interpreter's own purelib path names it. With Debian's python3 that is
+# lib/python3.11/dist-packages, on sys.path for prefix /usr/local and for /usr (docs/python.md).
+execute_process(
+  COMMAND ${Python_EXECUTABLE} -c
+          "import sysconfig; print('dist-packages' if 'dist-packages' in sysconfig.get_path('purelib') else 'site-packages')"
+  OUTPUT_VARIABLE sphereguard_site_dir OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+# An old cache's default, lib/python3/dist-packages, is searched only for prefix /usr: replace it.
+if(SPHEREGUARD_PYTHON_INSTALL_DIR STREQUAL "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages")
+  unset(SPHEREGUARD_PYTHON_INSTALL_DIR CACHE)
+endif()
+set(SPHEREGUARD_PYTHON_INSTALL_DIR
+    "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/${sphereguard_site_dir}"
+    CACHE STRING "Where `make install` puts the sphereguard package (relative to the prefix)")
+install(TARGETS sphereguard_python LIBRARY DESTINATION ${SPHEREGUARD_PYTHON_INSTALL_DIR}/sphereguard)
+install(FILES ${SPHEREGUARD_PYTHON_FILES}
+        DESTINATION ${SPHEREGUARD_PYTHON_INSTALL_DIR}/sphereguard)

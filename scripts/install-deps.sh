@@ -7,6 +7,7 @@ pkgs=(cmake make g++ clang libclang-rt-14-dev clang-format pkg-config
       liburdfdom-dev  # URDF robots (pulls in urdfdom-headers, console-bridge, tinyxml)
       libassimp-dev  # structure meshes (STL, OBJ, PLY)
       pybind11-dev python3-dev python3-numpy  # the Python module (python/) and its tests
+      python3-venv python3-pip python3-setuptools python3-wheel  # pip install . (pyproject.toml)
       chromium)  # chromium: the report's browser test (tests/report/browser_test.mjs)
 missing=()
 for p in "${pkgs[@]}"; do

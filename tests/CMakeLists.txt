@@ -95,6 +95,11 @@ if(TARGET sphereguard_python)
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sphereguard.py -v)
   set_tests_properties(python_module PROPERTIES TIMEOUT 300
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+  # The same tests against the package as `pip install .` installs it (a venv, no PYTHONPATH).
+  add_test(NAME python_installed
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/installed_test.sh ${Python_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  set_tests_properties(python_installed PROPERTIES TIMEOUT 300)
 endif()
 # One clang-format for the whole tree: the tracked C++ files must be formatted with it.
 find_program(SPHEREGUARD_CLANG_FORMAT clang-format)

@@ -71,38 +71,82 @@ void require_batch(const Doubles& centers) {
 void bind_index(py::module_& m) {
   py::class_<Clearances>(
       m, "Clearances", "Clearance |c - e| - r - R of each body to its nearest environment sphere.")
-      .def_readonly("clearance", &Clearances::clearance, "m; equals the cutoff where beyond it")
-      .def_readonly("witness", &Clearances::witness, "nearest sphere (index order), -1 if none")
-      .def_readonly("beyond_cutoff", &Clearances::beyond_cutoff)
-      .def_readonly("min_clearance", &Clearances::min_clearance, "minimum over the bodies (m)")
-      .def_readonly("min_body", &Clearances::min_body, "body with the minimum, -1 if none");
+      .def_readonly("clearance", &Clearances::clearance,
+                    "Clearance of each body (m), shaped like the centres less their last axis; "
+                    "equals the cutoff where beyond it.")
+      .def_readonly("witness", &Clearances::witness,
+                    "Each body's nearest environment sphere (a row of SphereIndex.centers), -1 "
+                    "beyond the cutoff.")
+      .def_readonly("beyond_cutoff", &Clearances::beyond_cutoff,
+                    "True where no environment sphere is within the cutoff (clearance = cutoff).")
+      .def_readonly("min_clearance", &Clearances::min_clearance,
+                    "Minimum clearance over the bodies (m): a float, or an array (configs,) for "
+                    "distance_batch().")
+      .def_readonly("min_body", &Clearances::min_body,
+                    "The body with the minimum, -1 if none: an int, or an array (configs,) for "
+                    "distance_batch().")
+      .def(
+          "__repr__",
+          [](const Clearances& c) {
+            return "Clearances(bodies=" + std::to_string(c.clearance.size()) +
+                   ", min_clearance=" + py::repr(c.min_clearance).cast<std::string>() +
+                   ", min_body=" + py::repr(c.min_body).cast<std::string>() + ")";
+          },
+          "The body count and the minimum (m).");
   py::class_<SurfaceDistances>(m, "SurfaceDistances",
                                "Signed distance and gradient of the virtual surface at points.")
-      .def_readonly("distance", &SurfaceDistances::distance, "m; negative inside the spheres")
-      .def_readonly("gradient", &SurfaceDistances::gradient, "(n, 3) unit vectors")
-      .def_readonly("witness", &SurfaceDistances::witness)
-      .def_readonly("beyond_cutoff", &SurfaceDistances::beyond_cutoff);
+      .def_readonly("distance", &SurfaceDistances::distance,
+                    "Signed distance (n,) of each point to the virtual surface (m); negative "
+                    "inside the spheres, equal to the cutoff where beyond it.")
+      .def_readonly("gradient", &SurfaceDistances::gradient,
+                    "(n, 3) unit gradients of the distance (world frame): away from the nearest "
+                    "sphere's centre.")
+      .def_readonly("witness", &SurfaceDistances::witness,
+                    "Each point's nearest environment sphere (a row of SphereIndex.centers), -1 "
+                    "beyond the cutoff.")
+      .def_readonly("beyond_cutoff", &SurfaceDistances::beyond_cutoff,
+                    "True where no environment sphere is within the cutoff.")
+      .def(
+          "__repr__",
+          [](const SurfaceDistances& d) {
+            return "SurfaceDistances(points=" + std::to_string(d.distance.size()) + ")";
+          },
+          "The point count.");
 
   py::class_<SphereIndex>(m, "SphereIndex",
                           "Spatial index over equal-radius environment spheres (docs/queries.md). "
                           "Immutable; queries may run from several threads.")
       .def(py::init(&index_from_centers), py::arg("centers"), py::arg("radius"),
-           "Indexes spheres of one radius (m) at centres of shape (n, 3) (m, world frame).")
+           "Indexes spheres of one radius (m) at centres of shape (n, 3) (m, world frame). "
+           "ValueError for a bad shape, non-finite centres or a radius <= 0.")
       .def(py::init([](const SpherizeResult& result) {
              SphereSet set = result.spheres;
              py::gil_scoped_release release;
              return SphereIndex(std::move(set));
            }),
-           py::arg("spheres"), "Indexes the spheres of a spherize() result.")
-      .def("__len__", [](const SphereIndex& index) { return index.spheres().size(); })
-      .def_property_readonly("radius", &SphereIndex::radius)
+           py::arg("spheres"), "Indexes the spheres of a spherize() result (m, world frame).")
+      .def(
+          "__len__", [](const SphereIndex& index) { return index.spheres().size(); },
+          "The number of environment spheres.")
+      .def(
+          "__repr__",
+          [](const SphereIndex& index) {
+            return "<sphereguard.SphereIndex " + std::to_string(index.spheres().size()) +
+                   " spheres, radius " + py::repr(py::float_(index.radius())).cast<std::string>() +
+                   " m>";
+          },
+          "The sphere count and radius (m).")
+      .def_property_readonly("radius", &SphereIndex::radius,
+                             "The common radius R of the environment spheres (m).")
       .def_property_readonly(
           "centers", [](const SphereIndex& index) { return centers_array(index.spheres()); },
-          "Centres in index order (witnesses refer to these rows), shape (n, 3).")
-      .def_property_readonly("memory_bytes",
-                             [](const SphereIndex& index) {
-                               return index.memory_bytes() + index.spheres().memory_bytes();
-                             })
+          "Centres (n, 3) in index order (m, world frame); witnesses are rows of it.")
+      .def_property_readonly(
+          "memory_bytes",
+          [](const SphereIndex& index) {
+            return index.memory_bytes() + index.spheres().memory_bytes();
+          },
+          "Bytes held by the index and its sphere storage.")
       .def(
           "collide",
           [](const SphereIndex& index, const Doubles& centers, const py::object& radii,
@@ -114,8 +158,9 @@ void bind_index(py::module_& m) {
           },
           py::arg("centers"), py::arg("radii") = 0.0, py::kw_only(), py::arg("padding") = 0.0,
           py::arg("contact_tolerance") = 1e-6,
-          "True when some body (centres (n, 3), radii a number or (n,); 0 = points) comes closer "
-          "than padding (+ contact_tolerance) to an environment sphere. Touching collides.")
+          "True when some body (centres (n, 3) in m, world frame; radii (m) a number or (n,); 0 "
+          "= points) comes closer than padding (+ contact_tolerance) (m) to an environment "
+          "sphere. Touching collides.")
       .def(
           "distance",
           [](const SphereIndex& index, const Doubles& centers, const py::object& radii,
@@ -133,7 +178,8 @@ void bind_index(py::module_& m) {
             return out;
           },
           py::arg("centers"), py::arg("radii") = 0.0, py::kw_only(), py::arg("cutoff") = 1.0,
-          "Clearance of every body to its nearest environment sphere, exact below `cutoff` (m).")
+          "Clearances of bodies (centres (n, 3) in m, world frame; radii (m) a number or (n,)) "
+          "to their nearest environment spheres, exact below `cutoff` (m): a Clearances.")
       .def(
           "collide_batch",
           [](const SphereIndex& index, const Doubles& centers, const py::object& radii,
@@ -152,8 +198,9 @@ void bind_index(py::module_& m) {
           },
           py::arg("centers"), py::arg("radii") = 0.0, py::kw_only(), py::arg("padding") = 0.0,
           py::arg("contact_tolerance") = 1e-6, py::arg("threads") = 0,
-          "collide() for many configurations: centres (configs, bodies, 3), radii a number, "
-          "(bodies,) or (configs, bodies); one bool per configuration. threads 0 = all cores.")
+          "collide() for many configurations: centres (configs, bodies, 3) (m, world frame), radii "
+          "(m) a number, (bodies,) or (configs, bodies); a bool array (configs,). threads 0 = all "
+          "cores.")
       .def(
           "distance_batch",
           [](const SphereIndex& index, const Doubles& centers, const py::object& radii,
@@ -184,8 +231,9 @@ void bind_index(py::module_& m) {
           },
           py::arg("centers"), py::arg("radii") = 0.0, py::kw_only(), py::arg("cutoff") = 1.0,
           py::arg("threads") = 0,
-          "distance() for many configurations: arrays of shape (configs, bodies); min_clearance "
-          "and min_body per configuration.")
+          "distance() for many configurations, centres (configs, bodies, 3) (m, world frame): a "
+          "Clearances with arrays (configs, bodies) and min_clearance (m) and min_body per "
+          "configuration. threads 0 = all cores.")
       .def(
           "surface_distance",
           [](const SphereIndex& index, const Doubles& points, double cutoff) {
@@ -214,7 +262,8 @@ void bind_index(py::module_& m) {
             return out;
           },
           py::arg("points"), py::kw_only(), py::arg("cutoff") = 1.0,
-          "Signed distance (m) and gradient of the virtual surface at points (n, 3).");
+          "Signed distance (m) and gradient of the virtual surface at points (n, 3) (m, world "
+          "frame), exact below `cutoff` (m): a SurfaceDistances.");
 }
 
 }  // namespace sphereguard::python

@@ -35,13 +35,20 @@ py::array_t<double> waypoint_rows(const BridgeRun& run, std::size_t width, Row r
 
 void bind_job(py::module_& m) {
   py::class_<BridgeRun>(m, "BridgeRun", "The result of run_bridge(): poses, distances, verdict.")
-      .def_property_readonly("verdict", &bridge_verdict, "'SAFE: ...' or 'UNSAFE: ...'")
+      .def_property_readonly("verdict", &bridge_verdict,
+                             "One line: 'SAFE: ...' or 'UNSAFE: ...' with what failed.")
+      .def(
+          "__repr__",
+          [](const BridgeRun& run) {
+            return "<sphereguard.BridgeRun " + bridge_verdict(run) + ">";
+          },
+          "The verdict.")
       .def_property_readonly(
           "safe", [](const BridgeRun& run) { return run.track.collision_free; },
-          "every waypoint solved and verified, every segment certified")
+          "True when every waypoint is solved and verified and every segment certified.")
       .def_property_readonly(
           "summary", [](const BridgeRun& run) { return to_python(bridge_summary(run)); },
-          "summary.json as a dict")
+          "summary.json as written (docs/formats.md), a dict.")
       .def_property_readonly(
           "trajectory",
           [](const BridgeRun& run) {
@@ -49,7 +56,7 @@ void bind_job(py::module_& m) {
             return waypoint_rows(run, dof,
                                  [](const WaypointResult& w, std::size_t k) { return w.q[k]; });
           },
-          "(waypoints, dof) joint angles (rad); NaN rows for failed waypoints")
+          "Joint angles (waypoints, dof) (rad); NaN rows for failed waypoints.")
       .def_property_readonly(
           "distances",
           [](const BridgeRun& run) {
@@ -58,14 +65,15 @@ void bind_job(py::module_& m) {
               return k < w.distances.size() ? w.distances[k] : kNaN;
             });
           },
-          "(waypoints, k + 2) distances d1..dk (robot spheres), flange, nozzle tip (m); NaN rows "
-          "for failed waypoints")
-      .def_property_readonly("solved",
-                             [](const BridgeRun& run) {
-                               return array_of<bool>(
-                                   run.track.waypoints,
-                                   [](const WaypointResult& w) { return w.solved; });
-                             })
+          "Distances (waypoints, k + 2) (m) to the environment: d1..dk (robot spheres), flange, "
+          "nozzle tip; NaN rows for failed waypoints.")
+      .def_property_readonly(
+          "solved",
+          [](const BridgeRun& run) {
+            return array_of<bool>(run.track.waypoints,
+                                  [](const WaypointResult& w) { return w.solved; });
+          },
+          "A bool array (waypoints,): the waypoint's pose was solved and verified.")
       .def_property_readonly(
           "failures",
           [](const BridgeRun& run) {
@@ -73,14 +81,15 @@ void bind_job(py::module_& m) {
             for (const auto& w : run.track.waypoints) out.push_back(w.failure);
             return out;
           },
-          "per waypoint: empty when solved, else why it failed")
+          "Per waypoint: '' when solved, else why it failed.")
       .def_property_readonly(
           "segments_certified",
           [](const BridgeRun& run) {
             return array_of<bool>(run.track.segments,
                                   [](const SegmentResult& s) { return s.certified; });
           },
-          "per segment between waypoints w and w + 1: the motion bound holds on all of it")
+          "A bool array (waypoints - 1,): the motion bound holds on all of the segment between "
+          "waypoints w and w + 1.")
       .def(
           "write",
           [](const BridgeRun& run, const std::filesystem::path& dir) {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bindings.hpp"
+#include "records.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/io/scene_file.hpp"
@@ -75,23 +76,37 @@ PoseSolution solution(const PoseResult& r) {
 void bind_pose(py::module_& m) {
   py::class_<PoseSolution>(m, "PoseSolution",
                            "A pose solve or check: q and the checks of docs/design.md section 5.")
-      .def_readonly("q", &PoseSolution::q, "joint angles (rad); not a usable pose unless success")
-      .def_readonly("success", &PoseSolution::success, "every check holds")
-      .def_readonly("failure", &PoseSolution::failure, "the first failed check, '' on success")
-      .def_readonly("iterations", &PoseSolution::iterations)
-      .def_property_readonly("aim_error",
-                             [](const PoseSolution& s) { return s.verification.aim_error; })
-      .def_property_readonly("standoff_error",
-                             [](const PoseSolution& s) { return s.verification.standoff_error; })
-      .def_property_readonly("cone_angle",
-                             [](const PoseSolution& s) { return s.verification.cone_angle; })
-      .def_property_readonly("joints_in_limits",
-                             [](const PoseSolution& s) { return s.verification.joints_in_limits; })
-      .def_property_readonly("collision_free",
-                             [](const PoseSolution& s) { return s.verification.collision_free; })
+      .def_readonly("q", &PoseSolution::q,
+                    "Joint angles (dof,) (rad); not a usable pose unless success.")
+      .def_readonly("success", &PoseSolution::success, "True when every check holds.")
+      .def_readonly("failure", &PoseSolution::failure, "The first failed check, '' on success.")
+      .def_readonly("iterations", &PoseSolution::iterations,
+                    "Levenberg-Marquardt iterations used (0 for verify()).")
+      .def_property_readonly(
+          "aim_error", [](const PoseSolution& s) { return s.verification.aim_error; },
+          "Distance of the target from the nozzle axis (m).")
+      .def_property_readonly(
+          "standoff_error", [](const PoseSolution& s) { return s.verification.standoff_error; },
+          "| |target - tip| - standoff | (m).")
+      .def_property_readonly(
+          "cone_angle", [](const PoseSolution& s) { return s.verification.cone_angle; },
+          "Angle between the nozzle axis and -normal (rad).")
+      .def_property_readonly(
+          "joints_in_limits", [](const PoseSolution& s) { return s.verification.joints_in_limits; },
+          "Every joint angle within its limits (rad).")
+      .def_property_readonly(
+          "collision_free", [](const PoseSolution& s) { return s.verification.collision_free; },
+          "No robot sphere collides with the environment.")
       .def_property_readonly(
           "min_clearance", [](const PoseSolution& s) { return s.verification.min_clearance; },
-          "smallest robot-sphere clearance (m), capped at 0.2");
+          "Smallest robot-sphere clearance (m), capped at 0.2.")
+      .def(
+          "__repr__",
+          [](const PoseSolution& s) {
+            return std::string("<sphereguard.PoseSolution ") +
+                   (s.success ? "success" : "failed: " + s.failure) + ">";
+          },
+          "Success, or the first failed check.");
 
   py::class_<PoseSolver>(m, "PoseSolver",
                          "Nozzle poses for targets on a scene's structure: Levenberg-Marquardt on "
@@ -103,7 +118,8 @@ void bind_pose(py::module_& m) {
            "tolerances come from the scene's task (defaults 0.10 m, 45 deg without one).")
       .def_property_readonly(
           "environment", [](const PoseSolver& s) -> const SphereIndex& { return s.environment; },
-          py::return_value_policy::reference_internal, "the certified environment's SphereIndex")
+          py::return_value_policy::reference_internal,
+          "The certified environment's SphereIndex (m, world frame).")
       .def(
           "solve",
           [](PoseSolver& s, const Vec3& target, const Vec3& normal,
@@ -115,8 +131,9 @@ void bind_pose(py::module_& m) {
           },
           py::arg("target"), py::arg("normal"), py::arg("q_start") = py::none(), py::kw_only(),
           py::arg("standoff") = py::none(), py::arg("cone") = py::none(),
-          "Warm-started solve (q_start default: the scene's start pose) for the nozzle aimed at "
-          "`target` (m, W) against the outward unit `normal`.")
+          "Warm-started solve (q_start (dof,) rad, default: the scene's start pose) for the nozzle "
+          "aimed at `target` (3,) (m, world frame) against the outward unit `normal` (3,) (world "
+          "frame); standoff (m) and cone (rad) default to the task's. A PoseSolution.")
       .def(
           "solve_cold",
           [](PoseSolver& s, const Vec3& target, const Vec3& normal, int attempts,
@@ -127,8 +144,9 @@ void bind_pose(py::module_& m) {
           },
           py::arg("target"), py::arg("normal"), py::kw_only(), py::arg("attempts") = 16,
           py::arg("standoff") = py::none(), py::arg("cone") = py::none(),
-          "Solve without a warm start: the middle of the joint ranges, then random restarts "
-          "(reproducible per solver) until one verifies.")
+          "Solve without a warm start for `target` (m, world frame) and the unit `normal`: the "
+          "middle of the joint ranges, then up to `attempts` random restarts (reproducible per "
+          "solver) until one verifies. A PoseSolution.")
       .def(
           "verify",
           [](PoseSolver& s, const Eigen::VectorXd& q, const Vec3& target, const Vec3& normal,
@@ -143,7 +161,8 @@ void bind_pose(py::module_& m) {
           },
           py::arg("q"), py::arg("target"), py::arg("normal"), py::kw_only(),
           py::arg("standoff") = py::none(), py::arg("cone") = py::none(),
-          "Checks a given q against the target and the environment.")
+          "Checks joint angles q (dof,) (rad) against `target` (m, world frame), the unit "
+          "`normal` and the environment, without solving. A PoseSolution.")
       .def(
           "check_trajectory",
           [](PoseSolver& s, const Doubles& qs) {
@@ -165,11 +184,12 @@ void bind_pose(py::module_& m) {
               py::gil_scoped_release release;
               check = check_trajectory(*s.problem, configurations);
             }
-            return to_python(trajectory_check_json(check, s.spheres));
+            return TrajectoryCheckRecord{trajectory_check_json(check, s.spheres)};
           },
           py::arg("qs"),
           "Checks a joint trajectory (configs, dof) (rad; an all-NaN row is a missing pose) as "
-          "`sphereguard check` does: a dict as its --json file, 'safe' and 'verdict' included.");
+          "`sphereguard check` does: a TrajectoryCheck with its --json file's fields, 'safe' and "
+          "'verdict' included.");
 }
 
 }  // namespace sphereguard::python

@@ -70,9 +70,20 @@ void bind_robot(py::module_& m) {
            py::kw_only(), py::arg("sphere_model") = py::none(),
            "The robot of `scene`; sphere_model ('paper', 'covering', or the scene's file-based "
            "model) defaults to the scene's.")
-      .def_property_readonly("name", [](const Robot& r) { return r.model.name; })
-      .def_property_readonly("dof", [](const Robot& r) { return r.model.num_joints(); })
-      .def_readonly("sphere_model", &Robot::sphere_model)
+      .def_property_readonly(
+          "name", [](const Robot& r) { return r.model.name; }, "The arm's name.")
+      .def_property_readonly(
+          "dof", [](const Robot& r) { return r.model.num_joints(); }, "The number of joints.")
+      .def_readonly("sphere_model", &Robot::sphere_model,
+                    "The sphere model in use: 'paper', 'covering' or the scene's file-based one.")
+      .def(
+          "__repr__",
+          [](const Robot& r) {
+            return "<sphereguard.Robot " + r.model.name + ", " +
+                   std::to_string(r.model.num_joints()) + " joints, " +
+                   std::to_string(r.spheres.spheres.size()) + " spheres (" + r.sphere_model + ")>";
+          },
+          "The arm, its joint count and its spheres.")
       .def_property_readonly(
           "joint_limits",
           [](const Robot& r) {
@@ -85,13 +96,14 @@ void bind_robot(py::module_& m) {
             return out;
           },
           "(dof, 2): lower and upper limit of each joint (rad)")
-      .def_property_readonly("sphere_names",
-                             [](const Robot& r) {
-                               std::vector<std::string> names;
-                               for (const RobotSphere& s : r.spheres.spheres)
-                                 names.push_back(s.name);
-                               return names;
-                             })
+      .def_property_readonly(
+          "sphere_names",
+          [](const Robot& r) {
+            std::vector<std::string> names;
+            for (const RobotSphere& s : r.spheres.spheres) names.push_back(s.name);
+            return names;
+          },
+          "The collision spheres' names, in the order of sphere_radii.")
       .def_property_readonly(
           "sphere_radii",
           [](const Robot& r) {
@@ -126,7 +138,8 @@ void bind_robot(py::module_& m) {
             return out;
           },
           py::arg("qs"),
-          "Sphere centres (configs, k, 3) for joint angles (configs, dof): the layout of "
+          "Sphere centres (configs, k, 3) (m, world frame) for joint angles (configs, dof) (rad): "
+          "the layout of "
           "SphereIndex.collide_batch and distance_batch.")
       .def(
           "tool_pose",
@@ -134,7 +147,9 @@ void bind_robot(py::module_& m) {
             r.solve(q);
             return pose_array(r.data.X_WT);
           },
-          py::arg("q"), "X_WT (4, 4): the nozzle tip frame in W (z along the nozzle).")
+          py::arg("q"),
+          "X_WT (4, 4) at joint angles q (dof,) (rad): the nozzle tip frame in the world frame W "
+          "(translation in m, z along the nozzle).")
       .def(
           "link_poses",
           [](Robot& r, const Doubles& q) {
@@ -143,7 +158,9 @@ void bind_robot(py::module_& m) {
             for (const Eigen::Isometry3d& X : r.data.X_WL) out.append(pose_array(X));
             return out;
           },
-          py::arg("q"), "X_WL (4, 4) for link 0 (the base) to link dof (the flange).");
+          py::arg("q"),
+          "X_WL (4, 4) at joint angles q (dof,) (rad) for link 0 (the base) to link dof (the "
+          "flange): a list of dof + 1 poses in the world frame W (translations in m).");
 }
 
 }  // namespace sphereguard::python

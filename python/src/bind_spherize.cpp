@@ -20,17 +20,12 @@ void bind_spherize(py::module_& m) {
   m.def(
       "spacing",
       [](double env_radius, double robot_radius, double safety) {
-        const SpacingRule rule = spacing_rule(env_radius, robot_radius, safety);
-        py::dict out;
-        out["s"] = rule.s;
-        out["line_spacing"] = rule.line;
-        out["square_spacing"] = rule.square;
-        out["hex_spacing"] = rule.hex;
-        return out;
+        return spacing_rule(env_radius, robot_radius, safety);
       },
       py::arg("env_radius") = 0.02, py::arg("robot_radius") = 0.044, py::arg("safety") = 0.006,
-      "The spacing rule (docs/safety.md): the bound s and the largest safe spacings (m) for a line "
-      "of spheres, a square grid and a hexagonal lattice. ValueError unless 0 < Ds < R, r > 0.");
+      "The spacing rule (docs/safety.md) for R, r, Ds (m): a SpacingRule with the bound s and the "
+      "largest safe spacings (m) for a line of spheres, a square grid and a hexagonal lattice. "
+      "ValueError unless 0 < Ds < R, r > 0.");
 
   py::class_<Scene>(m, "Scene",
                     "A resolved scene file (docs/formats.md): structure, R, r, Ds, robot.")
@@ -39,25 +34,42 @@ void bind_spherize(py::module_& m) {
                   "Reads a scene YAML file; ValueError naming the file, line and key on bad input.")
       .def_static("parse", &parse_scene, py::arg("text"), py::arg("source") = "<string>",
                   "Parses scene YAML text; `source` names it in errors.")
-      .def_readonly("source", &Scene::source)
-      .def_property_readonly("env_radius", [](const Scene& s) { return s.env.radius; })
-      .def_property_readonly("robot_radius", [](const Scene& s) { return s.env.robot_radius; })
-      .def_property_readonly("safety", [](const Scene& s) { return s.env.safety; })
-      .def_property_readonly("layout", [](const Scene& s) { return layout_name(s.env.layout); })
+      .def_readonly("source", &Scene::source, "The file (or `source` name) it was read from.")
+      .def_property_readonly(
+          "env_radius", [](const Scene& s) { return s.env.radius; },
+          "R, the environment sphere radius (m).")
+      .def_property_readonly(
+          "robot_radius", [](const Scene& s) { return s.env.robot_radius; },
+          "r, the smallest robot sphere radius the spacing is proven for (m).")
+      .def_property_readonly(
+          "safety", [](const Scene& s) { return s.env.safety; }, "Ds, the required clearance (m).")
+      .def_property_readonly(
+          "layout", [](const Scene& s) { return layout_name(s.env.layout); },
+          "The face layout: 'hex' or 'square'.")
       .def_property_readonly(
           "structure", [](const Scene& s) { return to_python(structure_to_json(s.structure)); },
-          "The structure as scene.json writes it (boxes, meshes, clouds), a dict.")
-      .def_property_readonly("notes", [](const Scene& s) { return s.robot.notes; })
-      .def("__repr__", [](const Scene& s) { return "<sphereguard.Scene " + s.source + ">"; });
+          "The structure as scene.json writes it (boxes, meshes, clouds; m, world frame), a dict.")
+      .def_property_readonly(
+          "notes", [](const Scene& s) { return s.robot.notes; }, "The robot's notes from the file.")
+      .def(
+          "__repr__", [](const Scene& s) { return "<sphereguard.Scene " + s.source + ">"; },
+          "The scene's source.");
 
   py::class_<SpherizeResult>(m, "SpherizeResult",
-                             "Environment spheres and the safety certificate measured on them.")
+                             "Environment spheres (m, world frame) and the safety certificate "
+                             "measured on them.")
       .def_property_readonly(
           "centers", [](const SpherizeResult& r) { return centers_array(r.spheres); },
           "Sphere centres, shape (n, 3), m, world frame (a copy of the float storage).")
-      .def_property_readonly("radius", [](const SpherizeResult& r) { return r.spheres.radius(); })
-      .def("__len__", [](const SpherizeResult& r) { return r.spheres.size(); })
-      .def_property_readonly("safe", [](const SpherizeResult& r) { return r.certificate.safe; })
+      .def_property_readonly(
+          "radius", [](const SpherizeResult& r) { return r.spheres.radius(); },
+          "R, the common sphere radius (m).")
+      .def(
+          "__len__", [](const SpherizeResult& r) { return r.spheres.size(); },
+          "The number of spheres.")
+      .def_property_readonly(
+          "safe", [](const SpherizeResult& r) { return r.certificate.safe; },
+          "True when the measured guaranteed clearance is at least Ds.")
       .def_property_readonly(
           "guaranteed_clearance",
           [](const SpherizeResult& r) { return r.certificate.guaranteed_clearance; },
@@ -66,10 +78,13 @@ void bind_spherize(py::module_& m) {
           "certificate",
           [](const SpherizeResult& r) { return to_python(certificate_to_json(r.certificate)); },
           "The certificate as certificate.json writes it, a dict.")
-      .def("__repr__", [](const SpherizeResult& r) {
-        return "<sphereguard.SpherizeResult " + std::to_string(r.spheres.size()) + " spheres, " +
-               (r.certificate.safe ? "safe" : "UNSAFE") + ">";
-      });
+      .def(
+          "__repr__",
+          [](const SpherizeResult& r) {
+            return "<sphereguard.SpherizeResult " + std::to_string(r.spheres.size()) +
+                   " spheres, " + (r.certificate.safe ? "safe" : "UNSAFE") + ">";
+          },
+          "The sphere count and whether the set is safe.");
 
   m.def(
       "virtual_surface",
@@ -140,15 +155,12 @@ void bind_spherize(py::module_& m) {
           py::gil_scoped_release release;
           set = read_sphere_set(dir);
         }
-        py::dict out;
-        out["centers"] = centers_array(set.spheres);
-        out["radius"] = set.spheres.radius();
-        out["certificate"] = to_python(set.certificate);
-        return out;
+        return set;
       },
       py::arg("dir"),
       "The environment spheres of an output set (sphereguard spherize/bridge --out dir, or "
-      "BridgeRun.write): {'centers': (n, 3) m, 'radius': m, 'certificate': dict}. ValueError "
+      "BridgeRun.write): a SphereSetFiles, centers (n, 3) (m, world frame), radius (m) and "
+      "certificate (dict). ValueError "
       "naming both files unless env_spheres.csv is the file certificate.json names (count and "
       "SHA-256), or when the set is incomplete.");
 }

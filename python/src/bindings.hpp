@@ -47,6 +47,7 @@ py::object to_python(const nlohmann::json& value);
 /// `scene`, or (when null) the built-in default scene, made into `storage`.
 const Scene& scene_or_default(const Scene* scene, std::optional<Scene>& storage);
 
+void bind_records(py::module_& m);
 void bind_spherize(py::module_& m);
 void bind_index(py::module_& m);
 void bind_robot(py::module_& m);

@@ -3,29 +3,44 @@
 set -euo pipefail
 src="$1"; build="$2"; work="$3"
 rm -rf "$work" && mkdir -p "$work"
-cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
-# The installed Python module imports from the prefix (when the build has one).
-module=$(find "$work/prefix" -name 'sphereguard*.so' -path '*dist-packages*' | head -n 1)
+# `make install` for the default prefix /usr/local, staged under $work/root (DESTDIR); the
+# consumers below use the staged prefix.
+root="$work/root"
+DESTDIR="$root" cmake --install "$build" --prefix /usr/local > "$work/install.log"
+prefix="$root/usr/local"
+# The Python package (when the build has one) lands where Debian's python3 looks for prefix
+# /usr/local (site.getsitepackages(): what site puts on sys.path once the directory exists), with
+# its stubs and PEP 561 marker, and imports from there.
+module=$(find "$root" -name '_sphereguard*.so' -path '*/sphereguard/*' | head -n 1)
 if [ -n "$module" ]; then
-  PYTHONPATH="$(dirname "$module")" /usr/bin/python3 -c \
-    'import sphereguard as sg; r = sg.spherize(); assert r.safe and len(r) > 1000, r'
+  package=$(dirname "$module")
+  site_dir=${package%/sphereguard}
+  site_dir=${site_dir#"$root"}
+  /usr/bin/python3 -c 'import site, sys
+assert sys.argv[1] in site.getsitepackages(), f"{sys.argv[1]} is not searched: {site.getsitepackages()}"' \
+    "$site_dir"
+  for file in __init__.py __init__.pyi py.typed; do test -f "$package/$file"; done
+  # A real install would need no PYTHONPATH; the staged copy is outside the interpreter's paths.
+  PYTHONPATH="$root$site_dir" /usr/bin/python3 -c 'import sphereguard as sg, sys
+assert sg.__file__.startswith(sys.argv[1]), sg.__file__
+r = sg.spherize(); assert r.safe and len(r) > 1000, r' "$root"
 fi
 # The layout rule is enforced: a consumer compiled with AVX but without the exported Eigen setting
 # must not compile (negative control); with it, it does.
 probe='#include "sphereguard/kinematics/robot_model.hpp"'
-plain=(g++ -std=c++20 -fsyntax-only -mavx2 -mfma -I "$work/prefix/include" -I /usr/include/eigen3 -x c++ -)
+plain=(g++ -std=c++20 -fsyntax-only -mavx2 -mfma -I "$prefix/include" -I /usr/include/eigen3 -x c++ -)
 if echo "$probe" | "${plain[@]}" 2> "$work/avx_probe.log"; then
   echo "consumer: an AVX consumer without EIGEN_MAX_ALIGN_BYTES=16 compiled" >&2; exit 1
 fi
 grep -q 'EIGEN_MAX_ALIGN_BYTES=16' "$work/avx_probe.log"
 echo "$probe" | "${plain[@]}" -DEIGEN_MAX_ALIGN_BYTES=16
 # Plain flags (no -mavx2, unlike the library): every public type's layout must match the library's.
-cmake -S "$src/tests/consumer" -B "$work/installed" -DCMAKE_PREFIX_PATH="$work/prefix" \
+cmake -S "$src/tests/consumer" -B "$work/installed" -DCMAKE_PREFIX_PATH="$prefix" \
   -DCMAKE_BUILD_TYPE=Release > "$work/configure1.log"
 cmake --build "$work/installed" -j 2 > "$work/build1.log"
 "$work/installed/consumer"
 # The same consumer with AVX2 flags, against the same installed library.
-cmake -S "$src/tests/consumer" -B "$work/installed-avx" -DCMAKE_PREFIX_PATH="$work/prefix" \
+cmake -S "$src/tests/consumer" -B "$work/installed-avx" -DCMAKE_PREFIX_PATH="$prefix" \
   -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS="-mavx2 -mfma" > "$work/configure3.log"
 cmake --build "$work/installed-avx" -j 2 > "$work/build3.log"
 "$work/installed-avx/consumer"

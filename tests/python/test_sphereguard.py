@@ -1,9 +1,14 @@
 """Tests of the `sphereguard` Python module against brute force (NumPy) and the C++ library's rules.
 
-Run by ctest (tests/CMakeLists.txt) with Debian's /usr/bin/python3 and PYTHONPATH=<build>/python.
+Run by ctest (tests/CMakeLists.txt): `python_module` with Debian's /usr/bin/python3 and
+PYTHONPATH=<build>/python, `python_installed` with a venv's python into which pip installed the
+package (no PYTHONPATH).
 """
+import ast
 import math
 import os
+import pydoc
+import re
 import unittest
 
 import numpy as np
@@ -33,10 +38,17 @@ def box_signed_distance(box, points):
 class SpacingTest(unittest.TestCase):
     def test_paper_numbers(self):
         rule = sg.spacing(0.02, 0.044, 0.006)
-        self.assertAlmostEqual(rule["line_spacing"], 0.0799, places=4)
-        self.assertAlmostEqual(rule["square_spacing"], 0.0565, places=4)
-        self.assertAlmostEqual(rule["hex_spacing"], 0.0692, places=4)
-        self.assertAlmostEqual(rule["s"], math.sqrt(0.064**2 - 0.05**2), places=12)
+        self.assertIsInstance(rule, sg.SpacingRule)
+        self.assertAlmostEqual(rule.line_spacing, 0.0799, places=4)
+        self.assertAlmostEqual(rule.square_spacing, 0.0565, places=4)
+        self.assertAlmostEqual(rule.hex_spacing, 0.0692, places=4)
+        self.assertAlmostEqual(rule.s, math.sqrt(0.064**2 - 0.05**2), places=12)
+        self.assertEqual((rule.env_radius, rule.robot_radius, rule.safety), (0.02, 0.044, 0.006))
+        self.assertEqual(repr(rule), "SpacingRule(env_radius=0.02, robot_radius=0.044, safety=0.006, "
+                                     "s=0.0399625, line_spacing=0.079925, square_spacing=0.0565155, "
+                                     "hex_spacing=0.0692171)")
+        with self.assertRaises(AttributeError):  # read-only
+            rule.s = 1.0
 
     def test_bad_values_raise_value_error(self):
         with self.assertRaisesRegex(ValueError, "must be larger than the safety distance"):
@@ -272,8 +284,12 @@ class BridgeJobTest(unittest.TestCase):
                 self.assertTrue(os.path.getsize(os.path.join(out, name)) > 0, name)
             # The set reads back verified: the spheres are the run's, the certificate names them.
             read = sg.read_sphere_set(out)
-            self.assertEqual(read["centers"].shape, (self.job.summary["env_spheres"], 3))
-            self.assertEqual(read["certificate"]["sphere_file"]["count"], len(read["centers"]))
+            self.assertIsInstance(read, sg.SphereSetFiles)
+            self.assertEqual(read.centers.shape, (self.job.summary["env_spheres"], 3))
+            self.assertEqual(len(read), len(read.centers))
+            self.assertEqual(read.radius, R)
+            self.assertEqual(read.certificate["sphere_file"]["count"], len(read.centers))
+            self.assertEqual(repr(read), f"SphereSetFiles({len(read)} spheres, radius=0.02)")
             csv = os.path.join(out, "env_spheres.csv")
             with open(csv) as f:
                 rows = f.read().splitlines(keepends=True)
@@ -344,18 +360,35 @@ class PoseSolverTest(unittest.TestCase):
 
     def test_check_trajectory_as_the_command_line(self):
         good = self.solver.check_trajectory(self.job.trajectory)
-        self.assertTrue(good["safe"], good["verdict"])
-        self.assertEqual(good["segments_certified"], 87)
-        self.assertAlmostEqual(good["min_clearance_m"], np.nanmin(self.job.distances[:, :5]),
+        self.assertIsInstance(good, sg.TrajectoryCheck)
+        self.assertTrue(good.safe, good.verdict)
+        self.assertEqual((good.configurations, good.segments), (88, 87))
+        self.assertEqual(good.segments_certified, 87)
+        self.assertEqual((good.collision_free, good.joints_in_limits), (88, 88))
+        self.assertAlmostEqual(good.min_clearance_m, np.nanmin(self.job.distances[:, :5]),
                                delta=1e-9)
+        at, sphere = good.min_clearance_at
+        self.assertEqual(good.per_configuration[at - 1].min_clearance_m, good.min_clearance_m)
+        self.assertEqual(good.per_configuration[at - 1].min_sphere, sphere)
+        self.assertEqual(good.to_dict()["per_segment"][3]["from"], good.per_segment[3].from_)
+        self.assertEqual((good.per_segment[3].from_, good.per_segment[3].to), (4, 5))
+        self.assertTrue(all(s.checked and s.certified for s in good.per_segment))
+        self.assertEqual(repr(good), f"TrajectoryCheck({good.verdict})")
         qs = self.job.trajectory.copy()
         qs[4] = 0.0     # the zero pose collides
         qs[10] = np.nan  # a missing pose
         bad = self.solver.check_trajectory(qs)
-        self.assertFalse(bad["safe"])
-        self.assertEqual(bad["collision_free"], 86)
-        self.assertFalse(bad["per_configuration"][10]["present"])
-        self.assertTrue(bad["verdict"].startswith("UNSAFE"))
+        self.assertFalse(bad.safe)
+        self.assertEqual(bad.collision_free, 86)
+        missing = bad.per_configuration[10]
+        self.assertEqual((missing.configuration, missing.present), (11, False))
+        self.assertIsNone(missing.collision_free)
+        self.assertIsNone(missing.min_clearance_m)
+        self.assertIs(bad.per_configuration[4].collision_free, False)
+        self.assertLess(bad.per_configuration[4].min_clearance_m, 0.0)
+        self.assertFalse(bad.per_segment[9].checked)  # 10 -> 11: one end missing
+        self.assertIsNone(bad.per_segment[9].min_clearance_m)
+        self.assertTrue(bad.verdict.startswith("UNSAFE"))
 
     def test_failures_are_reported(self):
         far = self.solver.solve_cold(np.array([10.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0]),
@@ -370,6 +403,192 @@ class PoseSolverTest(unittest.TestCase):
         self.assertIn("collision", bad.failure)
         with self.assertRaisesRegex(ValueError, "unit normal"):
             self.solver.solve(target, np.array([0.0, 0.0, 2.0]))
+
+
+SIGNATURE_LINE = re.compile(r"^(\d+\. )?\w*\(.*\)( -> .*)?$")
+
+
+def split_parameters(signature):
+    """Parameter names of one pybind11 signature line, '*' marking the keyword-only ones."""
+    start = signature.index("(") + 1
+    depth, quote, pieces, current = 0, None, [], ""
+    for ch in signature[start:]:
+        if quote:
+            quote = None if ch == quote else quote
+        elif ch in "'\"":
+            quote = ch
+        elif ch in "([{":
+            depth += 1
+        elif ch in ")]}":
+            if depth == 0:
+                break
+            depth -= 1
+        elif ch == "," and depth == 0:
+            pieces.append(current)
+            current = ""
+            continue
+        current += ch
+    pieces.append(current)
+    names = [p.split(":")[0].split("=")[0].strip() for p in pieces if p.strip()]
+    return [n for n in names if n != "self"]
+
+
+def runtime_signatures(obj, name):
+    """The parameter lists of a pybind11 function, one per overload, from its docstring."""
+    lines = (obj.__doc__ or "").splitlines()
+    pattern = re.compile(rf"^(\d+\. )?{re.escape(name)}\(")
+    found = [line for line in lines if pattern.match(line)]
+    if len(found) > 1:  # "name(*args, **kwargs)" then "1. name(...)", "2. name(...)"
+        found = [line for line in found if line[0].isdigit()]
+    return [split_parameters(line) for line in found]
+
+
+def stub_parameters(node):
+    args = node.args
+    names = [a.arg for a in args.posonlyargs + args.args if a.arg != "self"]
+    if args.vararg:
+        names.append("*" + args.vararg.arg)
+    elif args.kwonlyargs:
+        names.append("*")
+    return names + [a.arg for a in args.kwonlyargs]
+
+
+def decorators(node):
+    return {d.id for d in node.decorator_list if isinstance(d, ast.Name)}
+
+
+def stub_members(class_node):
+    members = {}
+    for node in class_node.body:
+        if isinstance(node, ast.FunctionDef):
+            members.setdefault(node.name, []).append(node)
+    return members
+
+
+def bound_members(cls):
+    """What the bindings define on a class: public names and the dunder methods they add."""
+    return {name: value for name, value in vars(cls).items()
+            if not name.startswith("_") or (name.startswith("__") and callable(value)
+                                            and name not in ("__new__",))}
+
+
+def own_docs(doc):
+    """The parts of a pybind11 docstring that are not signatures, one per overload."""
+    if doc is None:
+        return [""]
+    chunks, current = [], []
+    for line in doc.splitlines():
+        if SIGNATURE_LINE.match(line.strip()):
+            chunks.append(current)
+            current = []
+        elif line.strip() != "Overloaded function.":
+            current.append(line)
+    chunks.append(current)
+    texts = ["\n".join(c).strip() for c in chunks]
+    # a plain docstring, or one text after each signature line (the first, "name(*args,
+    # **kwargs)" of an overloaded function, has none)
+    if len(texts) > 2 and "Overloaded function." in doc:
+        texts = texts[2:]
+    elif len(texts) == 2:
+        texts = [texts[0] + texts[1]]
+    return texts
+
+
+def public_names(names):
+    return {n for n in names if not n.startswith("_")}
+
+
+class StubTest(unittest.TestCase):
+    """The shipped type stubs (__init__.pyi, PEP 561 py.typed) match the compiled module."""
+
+    @classmethod
+    def setUpClass(cls):
+        package = os.path.dirname(sg.__file__)
+        cls.stub_path = os.path.join(package, "__init__.pyi")
+        cls.marker = os.path.join(package, "py.typed")
+        with open(cls.stub_path) as f:
+            cls.tree = ast.parse(f.read(), cls.stub_path)
+        cls.top = {}
+        for node in cls.tree.body:
+            if isinstance(node, (ast.ClassDef, ast.FunctionDef)):
+                cls.top.setdefault(node.name, []).append(node)
+            elif isinstance(node, ast.AnnAssign):
+                cls.top.setdefault(node.target.id, []).append(node)
+
+    def test_package_layout(self):
+        self.assertTrue(os.path.isfile(self.marker), self.marker)
+        self.assertEqual(sg.__version__, "0.1.0")
+        self.assertIn("__version__", self.top)
+        self.assertEqual(set(sg.__all__), public_names(dir(sg._sphereguard)))
+        for name in sg.__all__:
+            self.assertEqual(getattr(sg, name).__module__, "sphereguard", name)
+
+    def test_stub_names_the_public_names(self):
+        self.assertEqual(public_names(self.top), public_names(dir(sg)))
+
+    def test_stub_names_every_member_and_parameter(self):
+        for name in public_names(dir(sg)):
+            obj, nodes = getattr(sg, name), self.top[name]
+            if isinstance(obj, type) and issubclass(obj, Exception):
+                continue
+            if isinstance(obj, type):
+                members = stub_members(nodes[0])
+                bound = bound_members(obj)
+                self.assertEqual(set(members), set(bound), name)
+                for member, value in bound.items():
+                    where = f"{name}.{member}"
+                    is_property = isinstance(value, property)
+                    self.assertEqual(is_property, "property" in decorators(members[member][0]),
+                                     where)
+                    if not is_property:
+                        self.assertEqual(isinstance(value, staticmethod),
+                                         "staticmethod" in decorators(members[member][0]), where)
+                        self.assertEqual(runtime_signatures(getattr(obj, member), member),
+                                         [stub_parameters(n) for n in members[member]], where)
+            else:
+                self.assertEqual(runtime_signatures(obj, name),
+                                 [stub_parameters(n) for n in nodes], name)
+
+    def test_parameter_parsing_can_fail(self):
+        # negative control: a renamed parameter or a lost keyword-only marker is seen
+        sig = runtime_signatures(sg.SphereIndex.collide, "collide")
+        self.assertEqual(sig, [["centers", "radii", "*", "padding", "contact_tolerance"]])
+        self.assertNotEqual(sig, [["centers", "radius", "*", "padding", "contact_tolerance"]])
+        self.assertEqual(len(runtime_signatures(sg.SphereIndex.__init__, "__init__")), 2)
+
+
+class DocstringTest(unittest.TestCase):
+    """Every public class, function, method and property has a docstring of its own."""
+
+    def test_every_public_callable_is_documented(self):
+        self.assertTrue(sg.__doc__)
+        missing = []
+        for name in public_names(dir(sg)):
+            obj = getattr(sg, name)
+            docs = [(name, obj.__doc__ if isinstance(obj, type) else own_docs(obj.__doc__))]
+            if isinstance(obj, type) and not issubclass(obj, Exception):
+                for member, value in bound_members(obj).items():
+                    doc = value.__doc__ if isinstance(value, property) else getattr(obj, member).__doc__
+                    docs.append((f"{name}.{member}", own_docs(doc)))
+            for where, texts in docs:
+                if isinstance(texts, str) or texts is None:
+                    texts = [texts or ""]
+                if not all(t.strip() for t in texts):
+                    missing.append(where)
+        self.assertEqual(missing, [])
+
+    def test_an_undocumented_function_is_caught(self):
+        # negative control: pybind11's bare signature is not a docstring
+        self.assertEqual(own_docs("f(x: float) -> float\n"), [""])
+        self.assertEqual(own_docs("f(*args, **kwargs)\nOverloaded function.\n\n1. f(x: int) -> int"
+                                  "\n\nDoc.\n\n2. f(x: str) -> str\n"), ["Doc.", ""])
+        self.assertEqual(own_docs(None), [""])
+
+    def test_help_shows_units_and_frames(self):
+        text = pydoc.render_doc(sg.SphereIndex, renderer=pydoc.plaintext)
+        self.assertIn("world frame", text)
+        self.assertIn("(m)", text)
+        self.assertIn("rad", pydoc.render_doc(sg.Robot, renderer=pydoc.plaintext))
 
 
 if __name__ == "__main__":
