@@ -45,8 +45,8 @@ class SpacingTest(unittest.TestCase):
         self.assertAlmostEqual(rule.s, math.sqrt(0.064**2 - 0.05**2), places=12)
         self.assertEqual((rule.env_radius, rule.robot_radius, rule.safety), (0.02, 0.044, 0.006))
         self.assertEqual(repr(rule), "SpacingRule(env_radius=0.02, robot_radius=0.044, safety=0.006, "
-                                     "s=0.0399625, line_spacing=0.079925, square_spacing=0.0565155, "
-                                     "hex_spacing=0.0692171)")
+                                     "s=0.03995, line_spacing=0.0798999, square_spacing=0.0564978, "
+                                     "hex_spacing=0.0691954)")
         with self.assertRaises(AttributeError):  # read-only
             rule.s = 1.0
 
@@ -405,7 +405,8 @@ class PoseSolverTest(unittest.TestCase):
             self.solver.solve(target, np.array([0.0, 0.0, 2.0]))
 
 
-SIGNATURE_LINE = re.compile(r"^(\d+\. )?\w*\(.*\)( -> .*)?$")
+# "name(params) -> result", "(self: X) -> float" (a property) or "name(*args, **kwargs)"
+SIGNATURE_LINE = re.compile(r"^(\d+\. )?(\w*\(.*\) -> .+|\w+\(\*args, \*\*kwargs\))$")
 
 
 def split_parameters(signature):
@@ -465,11 +466,14 @@ def stub_members(class_node):
     return members
 
 
+BOUND_METHOD = type(vars(sg.SphereIndex)["collide"])  # pybind11's instancemethod
+
+
 def bound_members(cls):
-    """What the bindings define on a class: public names and the dunder methods they add."""
+    """What the bindings define on a class: public names and the dunder methods they add
+    (__init__, __len__, __repr__; not the slot wrappers every class has)."""
     return {name: value for name, value in vars(cls).items()
-            if not name.startswith("_") or (name.startswith("__") and callable(value)
-                                            and name not in ("__new__",))}
+            if not name.startswith("_") or isinstance(value, BOUND_METHOD)}
 
 
 def own_docs(doc):
@@ -583,6 +587,8 @@ class DocstringTest(unittest.TestCase):
         self.assertEqual(own_docs("f(*args, **kwargs)\nOverloaded function.\n\n1. f(x: int) -> int"
                                   "\n\nDoc.\n\n2. f(x: str) -> str\n"), ["Doc.", ""])
         self.assertEqual(own_docs(None), [""])
+        self.assertEqual(own_docs("(self: sphereguard.X) -> float\n"), [""])  # a bare property
+        self.assertEqual(own_docs("sqrt(2) s, the spacing (m)"), ["sqrt(2) s, the spacing (m)"])
 
     def test_help_shows_units_and_frames(self):
         text = pydoc.render_doc(sg.SphereIndex, renderer=pydoc.plaintext)
