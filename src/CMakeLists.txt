@@ -53,7 +53,7 @@ target_include_directories(sphereguard PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # One Eigen alignment for the library and its consumers, whatever their vector flags (-mavx2 here):
 # the public types' layout and their heap arrays do not depend on compiler flags
 # (include/sphereguard/core/types.hpp).
-target_compile_definitions(sphereguard PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
+target_compile_definitions(sphereguard PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=1)
 target_link_libraries(sphereguard
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE sphereguard_flags yaml-cpp TBB::tbb)

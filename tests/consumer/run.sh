@@ -33,7 +33,7 @@ if echo "$probe" | "${plain[@]}" 2> "$work/avx_probe.log"; then
   echo "consumer: an AVX consumer without EIGEN_MAX_ALIGN_BYTES=16 compiled" >&2; exit 1
 fi
 grep -q 'EIGEN_MAX_ALIGN_BYTES=16' "$work/avx_probe.log"
-echo "$probe" | "${plain[@]}" -DEIGEN_MAX_ALIGN_BYTES=16
+echo "$probe" | "${plain[@]}" -DEIGEN_MAX_ALIGN_BYTES=16 -DEIGEN_MALLOC_ALREADY_ALIGNED=1
 # Plain flags (no -mavx2, unlike the library): every public type's layout must match the library's.
 cmake -S "$src/tests/consumer" -B "$work/installed" -DCMAKE_PREFIX_PATH="$prefix" \
   -DCMAKE_BUILD_TYPE=Release > "$work/configure1.log"
