@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "sphereguard/path/joint_steps.hpp"
@@ -48,6 +49,17 @@ WaypointResult solve_waypoint(const PoseProblem& problem, const PoseTarget& targ
   out.verification = out.q == best.q ? best.verification : verify_pose(problem, target, out.q, ws);
   out.solved = out.verification.ok;
   out.failure = out.verification.failure;
+  out.solver = best.summary;
+  if (!out.solved) {
+    // Why the best attempt's solver stopped, so that a reader can tell "stuck at a joint limit"
+    // from "no descent" or "out of iterations".
+    char why[160];
+    std::snprintf(why, sizeof why, " [solver: %s after %d iterations, cost %.3g -> %.3g; %d %s]",
+                  to_string(best.summary.stop), best.summary.iterations, best.summary.initial_cost,
+                  best.summary.final_cost, out.attempts,
+                  out.attempts == 1 ? "attempt" : "attempts");
+    out.failure += why;
+  }
   return out;
 }
 

@@ -19,6 +19,7 @@
 #include "sphereguard/core/error.hpp"
 #include "support/cli_runner.hpp"
 #include "support/scratch_mount.hpp"
+#include "support/writer_race.hpp"
 
 namespace sphereguard {
 namespace {
@@ -118,31 +119,15 @@ TEST(AtomicFile, ConcurrentWritersLeaveOneWritersWholeFile) {
   constexpr int kWriters = 8, kRounds = 25;
   constexpr std::size_t kSize = 64 * 1024 + 7;  // several pages: a mixed file would show
   write_file_atomic(file, std::string(kSize, 'A'));
-  std::atomic<bool> done{false};
   std::atomic<int> torn{0}, reads{0};
-  std::thread reader([&] {  // every read sees one writer's whole content
-    while (!done) {
-      const std::string text = read_file(file);
-      ++reads;
-      if (text.size() != kSize || text.find_first_not_of(text[0]) != std::string::npos) ++torn;
-    }
-  });
-  std::vector<std::thread> writers;
-  std::atomic<int> failures{0};
-  for (int w = 0; w < kWriters; ++w) {
-    writers.emplace_back([&, w] {
-      for (int round = 0; round < kRounds; ++round) {
-        try {
-          write_file_atomic(file, std::string(kSize, static_cast<char>('a' + w)));
-        } catch (const std::exception&) {
-          ++failures;
-        }
-      }
-    });
-  }
-  for (std::thread& t : writers) t.join();
-  done = true;
-  reader.join();
+  const int failures = testing::race_writers_against_reader(
+      kWriters, kRounds,
+      [&](int w) { write_file_atomic(file, std::string(kSize, static_cast<char>('a' + w))); },
+      [&] {  // every read sees one writer's whole content
+        const std::string text = read_file(file);
+        ++reads;
+        if (text.size() != kSize || text.find_first_not_of(text[0]) != std::string::npos) ++torn;
+      });
   EXPECT_EQ(failures, 0);
   EXPECT_EQ(torn, 0) << "of " << reads << " reads";
   const std::string text = read_file(file);

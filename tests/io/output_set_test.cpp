@@ -19,6 +19,7 @@
 #include "sphereguard/io/sphere_set_file.hpp"
 #include "support/cli_runner.hpp"
 #include "support/scratch_mount.hpp"
+#include "support/writer_race.hpp"
 
 namespace sphereguard {
 namespace {
@@ -171,35 +172,18 @@ TEST(OutputSet, ConcurrentWritersAlwaysLeaveOneWholeSet) {
     return same_spheres(set.spheres, inputs.at(writer).spheres) ? writer : -1;
   };
   commit(dir.path(), inputs[0]);
-  std::atomic<bool> done{false};
   std::atomic<int> reads{0}, bad{0};
-  std::thread reader([&] {  // readers take the shared lock, so every read is a whole set
-    while (!done) {
-      try {
-        const OutputSetReadLock lock(dir.path());
-        if (writer_of(read_sphere_set(dir.path()), dir.path() / "scene.json") < 0) ++bad;
-      } catch (const std::exception&) {
-        ++bad;
-      }
-      ++reads;
-    }
-  });
-  std::vector<std::thread> writers;
-  std::atomic<int> failures{0};
-  for (int w = 0; w < kWriters; ++w) {
-    writers.emplace_back([&, w] {
-      for (int round = 0; round < kRounds; ++round) {
+  const int failures = testing::race_writers_against_reader(
+      kWriters, kRounds, [&](int w) { commit(dir.path(), inputs[w]); },
+      [&] {  // readers take the shared lock, so every read is a whole set
         try {
-          commit(dir.path(), inputs[w]);
+          const OutputSetReadLock lock(dir.path());
+          if (writer_of(read_sphere_set(dir.path()), dir.path() / "scene.json") < 0) ++bad;
         } catch (const std::exception&) {
-          ++failures;
+          ++bad;
         }
-      }
-    });
-  }
-  for (std::thread& t : writers) t.join();
-  done = true;
-  reader.join();
+        ++reads;
+      });
   EXPECT_EQ(failures, 0);
   EXPECT_EQ(bad, 0) << "of " << reads << " reads";
   EXPECT_GE(writer_of(read_sphere_set(dir.path()), dir.path() / "scene.json"), 0);

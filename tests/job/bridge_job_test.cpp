@@ -148,6 +148,12 @@ TEST(BridgeJob, UnreachablePathIsReportedFailedNotKept) {
   const nlohmann::json summary = bridge_summary(run);
   EXPECT_EQ(summary["failed_waypoints"].size(), 88u);
   EXPECT_FALSE(summary["failed_waypoints"][0]["reason"].get<std::string>().empty());
+  // Each failure says how the best solve ended (the solve summary), never "converged on task
+  // tolerances" for a target out of reach.
+  const std::string& first = run.track.waypoints[0].failure;
+  EXPECT_NE(first.find("[solver: "), std::string::npos) << first;
+  EXPECT_EQ(first.find("converged on task tolerances"), std::string::npos) << first;
+  EXPECT_EQ(run.track.waypoints[0].solver.iterations, run.track.waypoints[0].solver.jacobians - 1);
   // Why, once: the 88 failures are one range, out of reach with the margin, not an aim error.
   ASSERT_EQ(summary["failure_groups"].size(), 1u) << summary["failure_groups"].dump(1);
   const std::string group = summary["failure_groups"][0]["message"];

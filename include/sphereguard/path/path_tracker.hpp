@@ -38,6 +38,7 @@ struct WaypointResult {
   PoseVerification verification;
   std::vector<double> distances;  ///< d1..dk robot-sphere clearances, then flange point, nozzle tip
   int attempts = 0;               ///< solves tried (1 = the warm start worked)
+  SolveSummary solver;            ///< the summary of the solve whose pose is reported
 };
 
 /// One segment between waypoints w and w + 1.
