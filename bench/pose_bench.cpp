@@ -21,8 +21,7 @@ void BM_BridgePath(benchmark::State& state) {
   const sg::PoseProblem problem{scene.robot.model,  prepared.spheres,      prepared.environment,
                                 scene.task.weights, scene.task.tolerances, 1.0};
   sg::TrackOptions options;
-  options.standoff = scene.task.standoff;
-  options.cone = scene.task.cone;
+  options.task = scene.task.options;
   bool safe = false;
   for (auto _ : state) {
     const sg::TrackResult result =
@@ -60,7 +59,7 @@ void BM_ColdPoseSolves(benchmark::State& state) {
     if (sg::collide(env, bodies)) continue;
     sg::PoseTarget target;
     const sg::Vec3 axis = ws.kinematics.X_WT.linear().col(2);
-    target.target = ws.kinematics.X_WT.translation() + target.standoff * axis;
+    target.target = ws.kinematics.X_WT.translation() + target.task.standoff * axis;
     target.normal = -axis;
     targets.push_back(target);
   }

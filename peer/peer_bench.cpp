@@ -517,8 +517,7 @@ BenchReport run_peer_benchmark(const BenchOptions& options) {
   const PoseProblem problem{
       robot, bridge.spheres, bridge.environment, scene.task.weights, scene.task.tolerances, 1.0};
   TrackOptions track;
-  track.standoff = scene.task.standoff;
-  track.cone = scene.task.cone;
+  track.task = scene.task.options;
   report.env_spheres = bridge.environment.spheres().size();
   report.robot_spheres = bridge.spheres.spheres.size();
   report.robot_capsules = capsules.size();

@@ -82,7 +82,9 @@ target_sources(sphereguard PRIVATE
   io/robot_sources.cpp
   robot/link_frames.cpp
   robot/link_geometry.cpp
-  robot/geometry_spheres.cpp)
+  robot/geometry_spheres.cpp
+  robot/robot_config.cpp
+  robot/sphere_models.cpp)
 target_link_libraries(sphereguard PRIVATE urdfdom::urdfdom_model)
 # structure meshes (issue 6): STL/OBJ/PLY read with assimp, spherized with a measured certificate
 target_sources(sphereguard PRIVATE

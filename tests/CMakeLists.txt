@@ -62,7 +62,7 @@ sphereguard_add_test(pose_test pose/pose_test.cpp)
 sphereguard_add_test(kinematics_test kinematics/dh_chain_test.cpp kinematics/jacobians_test.cpp
                      kinematics/axis_joint_test.cpp)
 sphereguard_add_test(robot_test robot/robot_spheres_test.cpp robot/covering_spheres_test.cpp
-                     robot/geometry_spheres_test.cpp)
+                     robot/geometry_spheres_test.cpp robot/robot_config_test.cpp)
 sphereguard_add_test(job_test job/bridge_job_test.cpp)
 # The FCL peer of `sphereguard bench` (issue 4): tests/peer/ mirrors peer/.
 if(NOT TARGET sphereguard_fcl_peer)

@@ -21,7 +21,7 @@ namespace {
 
 struct BridgeArgs {
   SceneOptions scene;
-  std::string robot_spheres;
+  RobotSpheresOption robot_spheres;
   std::string out = "sphereguard-out";
   bool quiet = false;
 };
@@ -79,7 +79,7 @@ int run_bridge(const BridgeArgs& args) {
   for (const std::string& note : scene.robot.notes)
     std::fprintf(stderr, "note: %s\n", note.c_str());
   BridgeJobOptions options;
-  options.robot_spheres = args.robot_spheres;
+  options.robot_spheres = args.robot_spheres.resolve();
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   if (!args.quiet) {
     options.track.progress = [tty](int done, int total, bool backward) {
@@ -121,9 +121,7 @@ Command add_bridge_command(CLI::App& parent) {
       "waypoints is certified collision-free; 1 otherwise (the outputs are still written and the "
       "verdict says what failed); 2 for bad input; 4 when an output file cannot be written.");
   args->scene.add_to(*app);
-  app->add_option("--robot-spheres", args->robot_spheres,
-                  "robot sphere model: paper or covering (default: the scene's)")
-      ->check(CLI::IsMember({"paper", "covering"}));
+  args->robot_spheres.add_to(*app);
   app->add_option("--out", args->out, "output directory")->capture_default_str();
   app->add_flag("--quiet", args->quiet, "no progress lines");
   return {app, [args] { return run_bridge(*args); }};

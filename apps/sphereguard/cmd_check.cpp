@@ -11,6 +11,7 @@
 #include "sphereguard/io/trajectory_file.hpp"
 #include "sphereguard/job/bridge_job.hpp"
 #include "sphereguard/path/trajectory_check.hpp"
+#include "sphereguard/robot/sphere_models.hpp"
 
 namespace sphereguard::cli {
 
@@ -19,13 +20,13 @@ namespace {
 struct CheckArgs {
   SceneOptions scene;
   std::string trajectory;
-  std::string robot_spheres;
+  RobotSpheresOption robot_spheres;
   std::string json;
 };
 
 int run_check(const CheckArgs& args) {
   const Scene scene = args.scene.resolve();
-  const RobotSpheres spheres = robot_spheres_for(scene.robot, args.robot_spheres);
+  const RobotSpheres spheres = robot_spheres_for(scene.robot, args.robot_spheres.resolve());
   const JointTrajectory trajectory = load_trajectory_csv(
       args.trajectory, scene.robot.model.num_joints(), plausible_radians(scene.robot.model));
   const SpherizeResult environment = certified_environment(scene, spheres);
@@ -93,9 +94,7 @@ Command add_check_command(CLI::App& parent) {
       "2 for bad input.");
   args->scene.add_to(*app);
   app->add_option("--trajectory", args->trajectory, "joint trajectory CSV")->required();
-  app->add_option("--robot-spheres", args->robot_spheres,
-                  "robot sphere model: paper or covering (default: the scene's)")
-      ->check(CLI::IsMember({"paper", "covering"}));
+  args->robot_spheres.add_to(*app);
   app->add_option("--json", args->json, "also write the full result as JSON to this file");
   return {app, [args] { return run_check(*args); }};
 }

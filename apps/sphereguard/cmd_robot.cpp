@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "commands.hpp"
@@ -12,6 +13,7 @@
 #include "sphereguard/io/scene_file.hpp"
 #include "sphereguard/io/urdf_robot.hpp"
 #include "sphereguard/robot/geometry_spheres.hpp"
+#include "sphereguard/robot/sphere_models.hpp"
 
 namespace sphereguard::cli {
 
@@ -38,12 +40,14 @@ std::string spheres_csv(const RobotConfig& robot, const RobotSpheres& spheres) {
 
 int run_robot(const RobotArgs& args) {
   RobotConfig robot;
+  std::optional<SphereModel> make;  // the sphere model to make, if the robot's is not kept
+  if (!args.spheres.empty()) make = parse_sphere_model(args.spheres, "--spheres");
   if (!args.urdf.empty()) {
     if (args.tip_link.empty()) throw InputError("--urdf needs --tip-link");
     robot.model.X_WB = Eigen::Isometry3d::Identity();
     robot.model.tool = Tool{};
     use_urdf_robot(robot, load_urdf_robot(args.urdf, args.base_link, args.tip_link));
-    robot.sphere_model.clear();
+    if (!make) make = SphereModel::kUrdf;  // a bare URDF's own spheres
   } else if (!args.scene.empty()) {
     robot = load_scene_file(args.scene).robot;
   } else {
@@ -51,23 +55,21 @@ int run_robot(const RobotArgs& args) {
   }
   if (!args.curobo.empty()) {
     robot.spheres = load_curobo_spheres(args.curobo, robot.frames);
-    robot.sphere_model = "curobo";
-  } else if (!args.spheres.empty()) {
+    robot.sphere_model = SphereModel::kCurobo;
+  } else if (make) {
     GenerateOptions options;
     options.margin = args.margin;
-    set_robot_spheres(robot, args.spheres, options);
-  } else if (robot.sphere_model.empty()) {
-    set_robot_spheres(robot, "urdf");
+    load_robot_spheres(robot, *make, options);
   }
-  const RobotSpheres spheres = robot_spheres_for(robot, robot.sphere_model);
+  const RobotSpheres spheres = robot_spheres_for(robot);
   for (const std::string& note : robot.notes) std::fprintf(stderr, "note: %s\n", note.c_str());
-  std::printf("robot '%s' (%s): %d joints\n", robot.model.name.c_str(), robot.model_kind.c_str(),
+  std::printf("robot '%s' (%s): %d joints\n", robot.model.name.c_str(), to_string(robot.model_kind),
               robot.model.num_joints());
   for (std::size_t k = 0; k < robot.frames.chain.size(); ++k) {
     const std::string joint = k == 0 ? "" : "  after " + joint_label(robot.model, k - 1);
     std::printf("  link %zu: %s%s\n", k, robot.frames.chain[k].c_str(), joint.c_str());
   }
-  std::printf("spheres (%s): %zu, smallest r = %.4f m\n", robot.sphere_model.c_str(),
+  std::printf("spheres (%s): %zu, smallest r = %.4f m\n", to_string(robot.sphere_model),
               spheres.spheres.size(), spheres.min_radius());
   if (!robot.geometry.empty()) {
     const CoverageReport coverage = check_geometry_coverage(spheres, robot.geometry);
@@ -97,8 +99,7 @@ Command add_robot_command(CLI::App& parent) {
   app->add_option("--urdf", args->urdf, "URDF file (instead of a scene)")->excludes(scene);
   app->add_option("--base-link", args->base_link, "URDF base link")->capture_default_str();
   app->add_option("--tip-link", args->tip_link, "URDF tip link (the flange)");
-  app->add_option("--spheres", args->spheres, "paper, covering, urdf or generate")
-      ->check(CLI::IsMember({"paper", "covering", "urdf", "generate"}));
+  app->add_option("--spheres", args->spheres, "paper, covering, urdf or generate");
   app->add_option("--margin", args->margin, "generate: how far spheres may reach past a box (m)")
       ->capture_default_str();
   app->add_option("--curobo", args->curobo, "cuRobo-style collision_spheres YAML file");

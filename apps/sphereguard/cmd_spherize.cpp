@@ -17,6 +17,7 @@
 #include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/io/scene_json.hpp"
 #include "sphereguard/io/sphere_set_file.hpp"
+#include "sphereguard/robot/sphere_models.hpp"
 #include "sphereguard/spherize/cloud_normals.hpp"
 #include "sphereguard/spherize/spherize.hpp"
 
@@ -92,7 +93,7 @@ int run_spherize(const SpherizeArgs& args) {
   }
   add_cloud(args, scene);
   // Spaced for the scene robot's smallest sphere when it is below env_spheres.robot_radius.
-  const SpacingRadius r = spacing_robot_radius(scene.env, robot_spheres_for(scene.robot, ""));
+  const SpacingRadius r = spacing_robot_radius(scene.env, robot_spheres_for(scene.robot));
   SpherizeOptions options = spherize_options(scene.env);
   options.robot_radius = r.radius;
   options.spacing = args.spacing;

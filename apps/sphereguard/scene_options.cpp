@@ -49,4 +49,15 @@ Scene SceneOptions::resolve() const {
   return scene;
 }
 
+void RobotSpheresOption::add_to(CLI::App& app) {
+  app.add_option("--robot-spheres", name,
+                 "robot sphere model: paper, covering or the scene's own (urdf, generate, list, "
+                 "curobo); default: the scene's");
+}
+
+std::optional<SphereModel> RobotSpheresOption::resolve() const {
+  if (!name) return std::nullopt;
+  return parse_sphere_model(*name, "--robot-spheres");
+}
+
 }  // namespace sphereguard::cli

@@ -1,5 +1,6 @@
 #pragma once
-// Options shared by commands that load a scene: --scene and the environment-sphere overrides.
+// Options shared by commands that load a scene: --scene, the environment-sphere overrides and
+// --robot-spheres.
 #include <memory>
 #include <optional>
 #include <string>
@@ -7,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "sphereguard/io/scene_file.hpp"
+#include "sphereguard/robot/robot_config.hpp"
 
 namespace sphereguard::cli {
 
@@ -23,6 +25,17 @@ struct SceneOptions {
   /// Loads the scene (or the default one), applies the overrides and checks R, r and Ds
   /// (check_env_spheres); InputError on bad input.
   Scene resolve() const;
+};
+
+/// --robot-spheres NAME: a sphere model instead of the scene's (robot_spheres_for).
+struct RobotSpheresOption {
+  std::optional<std::string> name;
+
+  /// Registers the option on `app`.
+  void add_to(CLI::App& app);
+  /// The model named (nullopt when not given); InputError naming --robot-spheres and the
+  /// accepted names for an unknown one.
+  std::optional<SphereModel> resolve() const;
 };
 
 }  // namespace sphereguard::cli

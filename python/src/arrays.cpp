@@ -65,4 +65,10 @@ const Scene& scene_or_default(const Scene* scene, std::optional<Scene>& storage)
   return *storage;
 }
 
+std::optional<SphereModel> sphere_model_arg(const std::optional<std::string>& name,
+                                            const std::string& field) {
+  if (!name) return std::nullopt;
+  return parse_sphere_model(*name, field);
+}
+
 }  // namespace sphereguard::python

@@ -94,18 +94,19 @@ void bind_job(py::module_& m) {
 
   m.def(
       "run_bridge",
-      [](const Scene* scene, const std::string& robot_spheres) {
+      [](const Scene* scene, const std::optional<std::string>& robot_spheres) {
         std::optional<Scene> storage;
         const Scene& s = scene_or_default(scene, storage);
         BridgeJobOptions options;
-        options.robot_spheres = robot_spheres;
+        options.robot_spheres = sphere_model_arg(robot_spheres, "robot_spheres");
         py::gil_scoped_release release;
         return run_bridge_job(s, options);
       },
-      py::arg("scene") = nullptr, py::kw_only(), py::arg("robot_spheres") = "",
+      py::arg("scene") = nullptr, py::kw_only(), py::arg("robot_spheres") = py::none(),
       "The main job on a scene with a task (default: the built-in bridge): spherize, solve and "
       "verify every waypoint, certify the motion between them. robot_spheres: 'paper', "
-      "'covering' or '' (the scene's). ValueError for a scene without a task or an unsafe set.");
+      "'covering' or the scene's own model name; None (default) = the scene's. ValueError for a "
+      "scene without a task or an unsafe set.");
 }
 
 }  // namespace sphereguard::python

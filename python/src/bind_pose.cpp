@@ -15,6 +15,7 @@
 #include "sphereguard/job/bridge_job.hpp"
 #include "sphereguard/path/trajectory_check.hpp"
 #include "sphereguard/pose/pose_solver.hpp"
+#include "sphereguard/robot/sphere_models.hpp"
 
 namespace sphereguard::python {
 
@@ -38,7 +39,7 @@ struct PoseSolver {
     std::optional<Scene> storage;
     const Scene& s = scene_or_default(scene, storage);
     model = s.robot.model;
-    spheres = robot_spheres_for(s.robot, kind.value_or(""));
+    spheres = robot_spheres_for(s.robot, sphere_model_arg(kind, "sphere_model"));
     SpherizeResult certified = certified_environment(s, spheres);
     certified_radius = certified.certificate.robot_radius;
     environment = SphereIndex(std::move(certified.spheres));
@@ -60,7 +61,7 @@ struct PoseSolver {
     if (!t.allFinite() || !n.allFinite() || std::abs(n.norm() - 1.0) > 1e-6) {
       throw InputError("pose target: expected a finite point and a unit normal");
     }
-    return {t, n, standoff.value_or(task.standoff), cone.value_or(task.cone)};
+    return {t, n, {standoff.value_or(task.options.standoff), cone.value_or(task.options.cone)}};
   }
 };
 

@@ -9,6 +9,7 @@
 #include "sphereguard/io/scene_file.hpp"
 #include "sphereguard/kinematics/forward_kinematics.hpp"
 #include "sphereguard/robot/robot_spheres.hpp"
+#include "sphereguard/robot/sphere_models.hpp"
 
 namespace sphereguard::python {
 
@@ -26,8 +27,9 @@ struct Robot {
     std::optional<Scene> storage;
     const RobotConfig& config = scene_or_default(scene, storage).robot;
     model = config.model;
-    sphere_model = kind.value_or(config.sphere_model);
-    spheres = robot_spheres_for(config, sphere_model);
+    const std::optional<SphereModel> model_arg = sphere_model_arg(kind, "sphere_model");
+    sphere_model = to_string(model_arg.value_or(config.sphere_model));
+    spheres = robot_spheres_for(config, model_arg);
     data = make_kinematics_data(model);
   }
 

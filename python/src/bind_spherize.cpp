@@ -12,6 +12,7 @@
 #include "sphereguard/io/scene_file.hpp"
 #include "sphereguard/io/scene_json.hpp"
 #include "sphereguard/io/sphere_set_file.hpp"
+#include "sphereguard/robot/sphere_models.hpp"
 #include "sphereguard/spherize/spherize.hpp"
 #include "sphereguard/surface/virtual_surface.hpp"
 
@@ -109,7 +110,7 @@ void bind_spherize(py::module_& m) {
         EnvSpheresConfig env = s.env;
         if (robot_radius) env.robot_radius = *robot_radius;
         // Spaced for the scene robot's smallest sphere when it is below the requested r.
-        const SpacingRadius r = spacing_robot_radius(env, robot_spheres_for(s.robot, ""));
+        const SpacingRadius r = spacing_robot_radius(env, robot_spheres_for(s.robot));
         if (!r.note.empty()) {
           py::module_::import("warnings").attr("warn")("sphereguard.spherize: " + r.note);
         }

@@ -47,6 +47,11 @@ py::object to_python(const nlohmann::json& value);
 /// `scene`, or (when null) the built-in default scene, made into `storage`.
 const Scene& scene_or_default(const Scene* scene, std::optional<Scene>& storage);
 
+/// The sphere model a Python argument names (None = nullopt, the scene's); ValueError naming
+/// `field` and the accepted names for an unknown one.
+std::optional<SphereModel> sphere_model_arg(const std::optional<std::string>& name,
+                                            const std::string& field);
+
 void bind_spherize(py::module_& m);
 void bind_index(py::module_& m);
 void bind_robot(py::module_& m);

@@ -7,6 +7,7 @@
 #include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/io/urdf_robot.hpp"
 #include "sphereguard/robot/geometry_spheres.hpp"
+#include "sphereguard/robot/sphere_models.hpp"
 
 namespace sphereguard {
 
@@ -37,12 +38,13 @@ void read_spheres(const YamlReader& in, const YAML::Node& node, RobotConfig& rob
   const std::string path = "robot.spheres";
   const YAML::Node spheres = node["spheres"];
   if (!spheres) {
-    in.wrap(node, path + " (default paper)", [&] { set_robot_spheres(robot, "paper"); });
+    in.wrap(node, path + " (default paper)",
+            [&] { set_robot_spheres(robot, SphereModel::kPaper); });
     return;
   }
   if (spheres.IsScalar()) {
-    const std::string kind = spheres.Scalar();
-    in.wrap(spheres, path, [&] { set_robot_spheres(robot, kind); });
+    in.wrap(spheres, path,
+            [&] { load_robot_spheres(robot, parse_sphere_model(spheres.Scalar(), "")); });
     return;
   }
   in.check_keys(spheres, path, {"list", "curobo", "generate"});
@@ -54,12 +56,12 @@ void read_spheres(const YamlReader& in, const YAML::Node& node, RobotConfig& rob
     in.check_keys(g, where, {"margin"});
     GenerateOptions options;
     if (g["margin"]) options.margin = in.positive(g, "margin", where);
-    in.wrap(g, where, [&] { set_robot_spheres(robot, "generate", options); });
+    in.wrap(g, where, [&] { load_robot_spheres(robot, SphereModel::kGenerate, options); });
   } else if (spheres["curobo"]) {
     const std::filesystem::path file = base_dir / in.string(spheres, "curobo", path);
     in.wrap(spheres["curobo"], path + ".curobo",
             [&] { robot.spheres = load_curobo_spheres(file, robot.frames); });
-    robot.sphere_model = "curobo";
+    robot.sphere_model = SphereModel::kCurobo;
   } else {
     RobotSpheres list;
     in.for_each_item(spheres, "list", path, [&](const YAML::Node& item, const std::string& where) {
@@ -86,7 +88,7 @@ void read_spheres(const YamlReader& in, const YAML::Node& node, RobotConfig& rob
     });
     if (list.spheres.empty()) in.fail(spheres, path + ".list", "expected at least one sphere");
     robot.spheres = std::move(list);
-    robot.sphere_model = "list";
+    robot.sphere_model = SphereModel::kList;
   }
 }
 
@@ -98,19 +100,19 @@ void read_robot(const YamlReader& in, const YAML::Node& node, RobotConfig& robot
   in.check_keys(node, path,
                 {"model", "base_position", "base_rotation_rpy_deg", "dh", "urdf", "base_link",
                  "tip_link", "tool", "spheres", "start_deg"});
-  const std::string model = node["model"] ? in.string(node, "model", path) : "denso_vm6083";
-  if (model != "denso_vm6083" && model != "dh" && model != "urdf") {
-    in.fail(node["model"], path + ".model",
-            "expected 'denso_vm6083', 'dh' or 'urdf', got '" + model + "'");
+  RobotModelKind model = RobotModelKind::kDensoVm6083;
+  if (node["model"]) {
+    const std::string text = in.string(node, "model", path);
+    in.wrap(node["model"], path + ".model", [&] { model = parse_robot_model_kind(text, ""); });
   }
   for (const char* key : {"urdf", "base_link", "tip_link"}) {
-    if (model != "urdf" && node[key]) {
+    if (model != RobotModelKind::kUrdf && node[key]) {
       in.fail(node[key], path + "." + key, std::string("'") + key + "' needs model: urdf");
     }
   }
   robot.model = denso_vm6083();
   robot.model_kind = model;
-  if (model == "dh") {
+  if (model == RobotModelKind::kDh) {
     if (!node["dh"]) in.fail(node, path, "model 'dh' needs a 'dh' list of joints");
     robot.model.name = "dh";
     robot.model.joints = read_dh(in, node, path);
@@ -120,7 +122,7 @@ void read_robot(const YamlReader& in, const YAML::Node& node, RobotConfig& robot
   if (node["base_position"])
     robot.model.X_WB.translation() = in.world_point(node, "base_position", path);
   robot.model.X_WB.linear() = in.rotation_rpy_deg(node, "base_rotation_rpy_deg", path);
-  if (model == "urdf") robot.model.tool = Tool{};
+  if (model == RobotModelKind::kUrdf) robot.model.tool = Tool{};
   if (node["tool"]) {
     const YAML::Node tool = node["tool"];
     const std::string where = path + ".tool";
@@ -130,7 +132,7 @@ void read_robot(const YamlReader& in, const YAML::Node& node, RobotConfig& robot
     if (axis.norm() < 1e-9) in.fail(tool["axis"], where + ".axis", "expected a non-zero direction");
     robot.model.tool.axis_F = axis.normalized();
   }
-  if (model == "urdf") {
+  if (model == RobotModelKind::kUrdf) {
     if (!node["urdf"]) in.fail(node, path, "model 'urdf' needs 'urdf: FILE'");
     const std::filesystem::path file = base_dir / in.string(node, "urdf", path);
     const std::string base = node["base_link"] ? in.string(node, "base_link", path) : "base_link";
@@ -186,12 +188,13 @@ void read_task(const YamlReader& in, const YAML::Node& node, TaskConfig& task) {
   if (task.path.blend_length < 0)
     in.fail(node["blend_length"], path + ".blend_length", "expected >= 0");
   if (node["standoff"]) {
-    task.standoff = in.positive(node, "standoff", path);
-    if (task.standoff > 2.0) {  // metres; a stand-off in mm is the usual cause
+    double& standoff = task.options.standoff;
+    standoff = in.positive(node, "standoff", path);
+    if (standoff > 2.0) {  // metres; a stand-off in mm is the usual cause
       char hint[160];
       std::snprintf(hint, sizeof hint,
                     "a stand-off of %g m is implausible (more than 2 m): did you mean %.3f m?",
-                    task.standoff, task.standoff / 1000.0);
+                    standoff, standoff / 1000.0);
       in.fail(node["standoff"], path + ".standoff", hint);
     }
   }
@@ -200,8 +203,9 @@ void read_task(const YamlReader& in, const YAML::Node& node, TaskConfig& task) {
   }
   if (node["max_path_offset"]) task.max_path_offset = in.positive(node, "max_path_offset", path);
   if (node["cone_deg"]) {
-    task.cone = in.positive(node, "cone_deg", path) * kDeg;
-    if (task.cone >= M_PI / 2) in.fail(node["cone_deg"], path + ".cone_deg", "expected < 90");
+    task.options.cone = in.positive(node, "cone_deg", path) * kDeg;
+    if (task.options.cone >= M_PI / 2)
+      in.fail(node["cone_deg"], path + ".cone_deg", "expected < 90");
   }
   in.wrap(corners_node, where, [&] { make_surface_path(task.path); });
   if (node["weights"]) {

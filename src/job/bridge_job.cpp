@@ -14,6 +14,7 @@
 #include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/io/scene_json.hpp"
 #include "sphereguard/io/sphere_set_file.hpp"
+#include "sphereguard/robot/sphere_models.hpp"
 
 namespace sphereguard {
 
@@ -66,8 +67,8 @@ nlohmann::json path_json(const BridgeRun& run) {
   for (const Waypoint& w : run.path) {
     waypoints.push_back({{"position", vec(w.position)}, {"normal", vec(w.normal)}});
   }
-  return {{"standoff", run.scene.task.standoff},
-          {"cone_deg", run.scene.task.cone * kDeg},
+  return {{"standoff", run.scene.task.options.standoff},
+          {"cone_deg", run.scene.task.options.cone * kDeg},
           {"waypoints", waypoints}};
 }
 
@@ -213,12 +214,13 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
     throw InputError(scene.source + ": the scene has no 'task' section (a path to clean)");
   }
   const double reach = tip_reach_bound(scene.robot.model);
-  if (scene.task.standoff > reach) {
+  if (scene.task.options.standoff > reach) {
     char text[300];
     std::snprintf(text, sizeof text,
                   "%s: task.standoff %g m is larger than the arm's reach %.3f m: no target can be "
                   "reached (did you mean %.3f m?)",
-                  scene.source.c_str(), scene.task.standoff, reach, scene.task.standoff / 1000.0);
+                  scene.source.c_str(), scene.task.options.standoff, reach,
+                  scene.task.options.standoff / 1000.0);
     throw InputError(text);
   }
   BridgeRun run;
@@ -240,8 +242,7 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
   problem.certified_robot_radius = run.certificate.robot_radius;
   problem.structure = &run.scene.structure;  // names the part a colliding sphere touches
   TrackOptions track = options.track;
-  track.standoff = scene.task.standoff;
-  track.cone = scene.task.cone;
+  track.task = scene.task.options;
   Eigen::VectorXd q_start = scene.robot.start.size() == scene.robot.model.num_joints()
                                 ? scene.robot.start
                                 : Eigen::VectorXd::Zero(scene.robot.model.num_joints());

@@ -114,8 +114,7 @@ TrackResult track_pass(const PoseProblem& problem, const std::vector<Waypoint>& 
     PoseTarget target;
     target.target = path[w].position;
     target.normal = path[w].normal;
-    target.standoff = options.standoff;
-    target.cone = options.cone;
+    target.task = options.task;
     WaypointResult result = solve_waypoint(problem, target, warm, options, rng, ws);
     result.distances = waypoint_distances(problem, result.q, ws);
     if (result.solved) {

@@ -55,11 +55,12 @@ void evaluate_pose_terms(const PoseProblem& problem, const PoseTarget& target,
   const double a = std::atan2(s, c);
   out.cone_angle = a;
   const double k2 = w.cone_slope;
-  const double low = std::exp(-k2 * (a + target.cone)), high = std::exp(k2 * (a - target.cone));
+  const double low = std::exp(-k2 * (a + target.task.cone)),
+               high = std::exp(k2 * (a - target.task.cone));
   out.f[2] = low + high;
   // f3: stand-off distance.
   const double range = e.norm();
-  out.f[3] = range - target.standoff;
+  out.f[3] = range - target.task.standoff;
   // f4: joint limits.
   const double k4 = w.limit_slope;
   out.f[4] = 0.0;
@@ -90,7 +91,8 @@ void evaluate_pose_jacobian(const PoseProblem& problem, const PoseTarget& target
   const double s = cross.norm(), c = zt.dot(z), a = out.cone_angle, range = e.norm();
   const double k2 = problem.weights.cone_slope, k4 = problem.weights.limit_slope,
                k5 = problem.weights.obstacle_slope;
-  const double low = std::exp(-k2 * (a + target.cone)), high = std::exp(k2 * (a - target.cone));
+  const double low = std::exp(-k2 * (a + target.task.cone)),
+               high = std::exp(k2 * (a - target.task.cone));
   tool_jacobian(model, ws.kinematics, ws.J6);
   for (int j = 0; j < 6; ++j) {
     const Vec3 dp = ws.J6.block<3, 1>(0, j);

@@ -32,8 +32,8 @@ bool meets_tolerances(const PoseProblem& problem, const PoseTarget& target, cons
   const Vec3 e = target.target - terms.tip;
   const double along = e.dot(terms.axis);
   return along > 0.0 && (e - along * terms.axis).norm() < fraction * problem.tolerances.aim &&
-         std::abs(e.norm() - target.standoff) < fraction * problem.tolerances.standoff &&
-         terms.cone_angle < target.cone;
+         std::abs(e.norm() - target.task.standoff) < fraction * problem.tolerances.standoff &&
+         terms.cone_angle < target.task.cone;
 }
 
 }  // namespace
@@ -75,7 +75,7 @@ PoseVerification verify_pose(const PoseProblem& problem, const PoseTarget& targe
   const Vec3 e = target.target - t.tip;
   const double along = e.dot(t.axis);
   v.aim_error = (e - along * t.axis).norm();
-  v.standoff_error = std::abs(e.norm() - target.standoff);
+  v.standoff_error = std::abs(e.norm() - target.task.standoff);
   v.cone_angle = t.cone_angle;
   v.target_in_front = along > 0.0;
   v.joints_in_limits = joints_in_limits(problem.model, q);
@@ -90,8 +90,8 @@ PoseVerification verify_pose(const PoseProblem& problem, const PoseTarget& targe
   // The tip must be within [standoff - tol, standoff + tol] of the target, so at least `need` from
   // the arm's origin; the arm reaches at most tip_reach_bound.
   const double base_distance = (target.target - arm_origin_W(problem.model)).norm();
-  const double need = std::max({0.0, base_distance - target.standoff - tol.standoff,
-                                target.standoff - tol.standoff - base_distance});
+  const double need = std::max({0.0, base_distance - target.task.standoff - tol.standoff,
+                                target.task.standoff - tol.standoff - base_distance});
   const double reach = tip_reach_bound(problem.model);
   v.reach_margin = reach - need;
   char text[320];
@@ -103,7 +103,7 @@ PoseVerification verify_pose(const PoseProblem& problem, const PoseTarget& targe
                   "out of reach (margin %.3f m): the target is %.3f m from the arm's base, the "
                   "nozzle tip must be %.3f m from it for the %.3f m stand-off and reaches at most "
                   "%.3f m",
-                  v.reach_margin, base_distance, need, target.standoff, reach);
+                  v.reach_margin, base_distance, need, target.task.standoff, reach);
     v.failure = text;
     v.failure_kind = "out of reach";
   } else if (!v.joints_in_limits) {
@@ -133,8 +133,9 @@ PoseVerification verify_pose(const PoseProblem& problem, const PoseTarget& targe
   } else if (v.standoff_error > tol.standoff) {
     v.failure = describe("stand-off error", v.standoff_error * 1e3, tol.standoff * 1e3, "mm");
     v.failure_kind = "stand-off error";
-  } else if (v.cone_angle > target.cone) {
-    v.failure = describe("cone angle", v.cone_angle * 180 / M_PI, target.cone * 180 / M_PI, "deg");
+  } else if (v.cone_angle > target.task.cone) {
+    v.failure =
+        describe("cone angle", v.cone_angle * 180 / M_PI, target.task.cone * 180 / M_PI, "deg");
     v.failure_kind = "cone angle";
   }
   // Near the reach bound a failed aim or stand-off is most likely the arm's reach: say so.

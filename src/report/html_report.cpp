@@ -116,8 +116,8 @@ std::string summary_table(const BridgeRun& run, const nlohmann::json& s) {
   t += row("worst stand-off error",
            format("%.2f mm", 1e3 * s["max_standoff_error_m"].get<double>()));
   t += row("largest cone angle", format("%.1f deg", s["max_cone_angle_deg"].get<double>()) +
-                                     " (limit " + format("%.0f deg", run.scene.task.cone * kDeg) +
-                                     ")");
+                                     " (limit " +
+                                     format("%.0f deg", run.scene.task.options.cone * kDeg) + ")");
   t += row("joint limits respected", yes_no(s["joint_limits_respected"].get<bool>()));
   t += row("path tracked", s["tracked_backward"].get<bool>() ? "from its end" : "from its start");
   t += row("solve time", format("%.1f ms", run.solve_ms) + " (spherize " +

@@ -77,6 +77,33 @@ TEST(Cli, NoOrUnknownSubcommandExits2) {
   EXPECT_EQ(run_cli("frobnicate").code, 2);
 }
 
+// An unknown sphere model on the command line is bad input (exit 2) naming the option and the
+// accepted names, before anything is computed or written; a known one the robot lacks is refused
+// by the robot (its own model named), and the scene's own model is accepted (the control).
+TEST(Cli, UnknownSphereModelOptionIsRefused) {
+  const std::string names =
+      "expected 'paper', 'covering', 'urdf', 'generate', 'list' or 'curobo', got 'cubes'";
+  TempDir dir("unknown_sphere_model");
+  for (const std::string args :
+       {"bridge --quiet --robot-spheres cubes --out " + dir.quoted(),
+        "check --robot-spheres cubes --trajectory " + dir.quoted() + "/none.csv",
+        "robot --spheres cubes --out " + dir.quoted()}) {
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.code, 2) << args << ":\n" << r.out;
+    const std::string option = args.find("robot --") == 0 ? "--spheres" : "--robot-spheres";
+    EXPECT_NE(r.out.find(option + ": " + names), std::string::npos) << args << ":\n" << r.out;
+  }
+  EXPECT_FALSE(fs::exists(dir.path()));
+  const CliRun lacking = run_cli("bridge --quiet --robot-spheres list --out " + dir.quoted());
+  EXPECT_EQ(lacking.code, 2) << lacking.out;
+  EXPECT_NE(lacking.out.find("expected paper, covering or the scene's own (paper), got 'list'"),
+            std::string::npos)
+      << lacking.out;
+  const CliRun own = run_cli("robot --spheres covering");
+  EXPECT_EQ(own.code, 0) << own.out;
+  EXPECT_NE(own.out.find("spheres (covering): "), std::string::npos) << own.out;
+}
+
 TEST(Cli, SpherizeWritesTheThreeFiles) {
   TempDir dir("spherize");
   const CliRun r = run_cli("spherize --out " + dir.quoted());

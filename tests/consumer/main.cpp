@@ -37,7 +37,7 @@ int main() {
   sg::PoseTarget target;
   target.target = run.path.at(0).position;
   target.normal = run.path.at(0).normal;
-  target.standoff = run.scene.task.standoff;
+  target.task = run.scene.task.options;
   const sg::PoseResult pose = sg::solve_pose(problem, target, q0, {}, ws);
   const double tip_moved = (data.X_WT.translation() - ws.kinematics.X_WT.translation()).norm();
   std::printf("bridge %s\npose %s (tip %.2e m from the job's)\n", sg::bridge_verdict(run).c_str(),

@@ -100,7 +100,7 @@ TEST_F(LinkMeshes, GeneratedSpheresCoverAMeshLink) {
   use_urdf_robot(robot, load_urdf_robot(urdf(), "base_link", "tip"));
   GenerateOptions options;
   options.margin = 0.02;
-  set_robot_spheres(robot, "generate", options);
+  load_robot_spheres(robot, SphereModel::kGenerate, options);
   ASSERT_EQ(robot.geometry.size(), 1u);
   const LinkGeometry& g = robot.geometry[0];
   ASSERT_TRUE(g.mesh);
@@ -121,7 +121,7 @@ TEST_F(LinkMeshes, ABadMeshFileNamesTheCollisionAndTheFile) {
   RobotConfig robot;
   use_urdf_robot(robot, load_urdf_robot(urdf(), "base_link", "tip"));
   try {
-    set_robot_spheres(robot, "generate");
+    load_robot_spheres(robot, SphereModel::kGenerate);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     const std::string m = e.what();

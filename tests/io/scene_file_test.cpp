@@ -359,8 +359,9 @@ TEST(SceneFile, DensoSpheresNeedTheDensoDhTable) {
   std::vector<DhJoint> rows = denso_vm6083_dh();
   rows[5].min = -2 * M_PI;
   rows[5].max = 2 * M_PI;
-  for (const char* kind : {"paper", "covering"}) {
-    const Scene scene = parse_scene(head + dh_yaml(rows) + "  spheres: " + kind + "\n", "t.yaml");
+  for (const SphereModel kind : {SphereModel::kPaper, SphereModel::kCovering}) {
+    const Scene scene =
+        parse_scene(head + dh_yaml(rows) + "  spheres: " + to_string(kind) + "\n", "t.yaml");
     EXPECT_EQ(scene.robot.sphere_model, kind);
   }
   std::vector<DhJoint> other = rows;
@@ -377,7 +378,28 @@ TEST(SceneFile, DensoSpheresNeedTheDensoDhTable) {
                                     "  spheres: {list: [{name: s, link: 3, center: [0, 0, 0], "
                                     "radius: 0.05}]}\n",
                                 "t.yaml");
-  EXPECT_EQ(own.robot.sphere_model, "list");
+  EXPECT_EQ(own.robot.sphere_model, SphereModel::kList);
+}
+
+// An unknown robot model or sphere model is refused at its line, naming the key and the accepted
+// names; a map-only model (list, curobo) given as a name says how to give it.
+TEST(SceneFile, UnknownRobotModelAndSphereModelAreRefused) {
+  const std::string head =
+      "structure:\n  boxes:\n    - name: b\n      center: [1, 0, 0]\n"
+      "      half_extents: [0.1, 0.1, 0.1]\nrobot:\n";
+  expect_error(head + "  model: scara\n", 7, "robot.model: expected 'denso_vm6083', 'dh' or 'urdf'",
+               "got 'scara'");
+  expect_error(head + "  model: Denso_VM6083\n", 7, "robot.model", "got 'Denso_VM6083'");
+  expect_error(head + "  spheres: cubes\n", 7,
+               "robot.spheres: expected 'paper', 'covering', 'urdf', 'generate', 'list' or "
+               "'curobo'",
+               "got 'cubes'");
+  expect_error(head + "  spheres: list\n", 7, "robot.spheres", "{list: [...]}");
+  // The names themselves are accepted (the controls of the refusals above).
+  const Scene dh = parse_scene(
+      head + "  model: dh\n" + dh_yaml(denso_vm6083_dh()) + "  spheres: covering\n", "test.yaml");
+  EXPECT_EQ(dh.robot.model_kind, RobotModelKind::kDh);
+  EXPECT_EQ(dh.robot.sphere_model, SphereModel::kCovering);
 }
 
 TEST(SceneFile, TaskBoundsNormalsAndStandOff) {

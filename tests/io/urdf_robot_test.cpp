@@ -15,6 +15,7 @@
 #include "sphereguard/job/bridge_job.hpp"
 #include "sphereguard/kinematics/forward_kinematics.hpp"
 #include "sphereguard/robot/geometry_spheres.hpp"
+#include "sphereguard/robot/sphere_models.hpp"
 
 namespace sphereguard {
 namespace {
@@ -71,7 +72,7 @@ TEST(UrdfDenso, SameFlangePosesAndLimitsAsTheDhModel) {
 TEST(UrdfDenso, SphereElementsAreThePaperSpheres) {
   const Scene scene = load_scene_file(kScenes + "urdf_example.yaml");
   const RobotSpheres dh_spheres = paper_spheres(denso_vm6083());
-  const RobotSpheres urdf_spheres = robot_spheres_for(scene.robot, "urdf");
+  const RobotSpheres urdf_spheres = robot_spheres_for(scene.robot, SphereModel::kUrdf);
   ASSERT_EQ(urdf_spheres.spheres.size(), 5u);
   std::mt19937 rng(1);
   for (int trial = 0; trial < 200; ++trial) {
@@ -85,7 +86,7 @@ TEST(UrdfDenso, SphereElementsAreThePaperSpheres) {
     }
   }
   // paper/covering are refused on a URDF model: its link frames are not the DH ones.
-  EXPECT_THROW(robot_spheres_for(scene.robot, "paper"), InputError);
+  EXPECT_THROW(robot_spheres_for(scene.robot, SphereModel::kPaper), InputError);
 }
 
 TEST(UrdfDenso, ExampleSceneRunsTheDefaultJob) {
@@ -145,7 +146,7 @@ TEST(UrdfDenso, MeshLinksGetSpheresThatCoverThePrimitiveSolids) {
                  load_urdf_robot(kScenes + "denso_vm6083_meshes.urdf", "base_link", "flange"));
   use_urdf_robot(primitives, load_urdf_robot(kScenes + "denso_vm6083.urdf", "base_link", "flange"));
   ASSERT_EQ(meshes.geometry.size(), primitives.geometry.size());
-  set_robot_spheres(meshes, "generate");
+  load_robot_spheres(meshes, SphereModel::kGenerate);
   for (const LinkGeometry& g : meshes.geometry) {
     EXPECT_EQ(g.shape, LinkGeometry::Shape::kMesh);
     ASSERT_TRUE(g.mesh) << g.name;
@@ -331,8 +332,8 @@ TEST(SceneRobot, SphereListByIndexAndName) {
       "      - {name: s1, link: 2, center: [0, 0, 0.1], radius: 0.05}\n"
       "      - {name: s2, link: link3, center: [0.1, 0, 0], radius: 0.06}\n";
   const Scene s = parse_scene(scene, "x.yaml");
-  EXPECT_EQ(s.robot.sphere_model, "list");
-  const RobotSpheres spheres = robot_spheres_for(s.robot, "list");
+  EXPECT_EQ(s.robot.sphere_model, SphereModel::kList);
+  const RobotSpheres spheres = robot_spheres_for(s.robot, SphereModel::kList);
   ASSERT_EQ(spheres.spheres.size(), 2u);
   EXPECT_EQ(spheres.spheres[0].link, 2);
   EXPECT_EQ(spheres.spheres[1].link, 3);

@@ -177,7 +177,7 @@ const BridgeRun& covering_run() {
     TrackOptions fast;
     fast.restarts = 4;
     BridgeJobOptions options;
-    options.robot_spheres = "covering";
+    options.robot_spheres = SphereModel::kCovering;
     options.track = fast;
     return run_bridge_job(default_scene(), options);
   }();
@@ -204,7 +204,7 @@ TEST(BridgeJob, ACertificateForLargerRobotSpheresIsRefused) {
   PoseTarget target;
   target.target = run.path[a].position;
   target.normal = run.path[a].normal;
-  target.standoff = run.scene.task.standoff;
+  target.task = run.scene.task.options;
   const std::string refusal =
       "UNSAFE: robot sphere 'nozzle_0' radius 0.03 m < certified robot "
       "radius 0.044 m";
@@ -234,7 +234,7 @@ TEST(BridgeJob, ACertificateForLargerRobotSpheresIsRefused) {
 
 TEST(BridgeJob, ImplausibleStandOffAndPathsOffTheStructureAreRefused) {
   Scene scene = default_scene();
-  scene.task.standoff = 1.9;  // beyond the arm's 1.678 m reach bound
+  scene.task.options.standoff = 1.9;  // beyond the arm's 1.678 m reach bound
   try {
     run_bridge_job(scene, {});
     ADD_FAILURE() << "no error";

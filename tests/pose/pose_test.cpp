@@ -39,7 +39,7 @@ PoseTarget target_of(const Fixture& f, const Eigen::VectorXd& q, PoseWorkspace& 
   forward_kinematics(f.robot, q, ws.kinematics);
   PoseTarget target;
   const Vec3 axis = ws.kinematics.X_WT.linear().col(2);
-  target.target = ws.kinematics.X_WT.translation() + target.standoff * axis;
+  target.target = ws.kinematics.X_WT.translation() + target.task.standoff * axis;
   target.normal = -axis;
   return target;
 }
@@ -243,12 +243,12 @@ TEST(PoseSolver, TargetsOutOfReachAreNamedWithTheMargin) {
   PoseVerification v = verify_pose(f.problem, far, q, ws);
   EXPECT_FALSE(v.ok);
   EXPECT_EQ(v.failure_kind, "out of reach");
-  EXPECT_NEAR(v.reach_margin, -0.3 + far.standoff + f.problem.tolerances.standoff, 1e-9);
+  EXPECT_NEAR(v.reach_margin, -0.3 + far.task.standoff + f.problem.tolerances.standoff, 1e-9);
   EXPECT_EQ(v.failure.rfind("out of reach (margin -0.195 m)", 0), 0u) << v.failure;
   // A stand-off larger than the arm can hold: also out of reach.
   PoseTarget near = far;
   near.target = base + Vec3(0.5, 0.0, 0.0);
-  near.standoff = 100.0;
+  near.task.standoff = 100.0;
   v = verify_pose(f.problem, near, q, ws);
   EXPECT_EQ(v.failure_kind, "out of reach") << v.failure;
 }

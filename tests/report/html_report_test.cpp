@@ -296,7 +296,7 @@ TEST(HtmlReport, FailedRunStillGivesACompletePageWithTheUnsafeVerdict) {
     EXPECT_EQ(entry["d"].size(), run.spheres.spheres.size() + 2);
     // The nozzle tip is where the stand-off puts it: standoff from the target, within tolerance.
     const Vec3 tip(pose["tip"][0], pose["tip"][1], pose["tip"][2]);
-    EXPECT_NEAR((tip - run.path[w].position).norm(), run.scene.task.standoff, 0.006);
+    EXPECT_NEAR((tip - run.path[w].position).norm(), run.scene.task.options.standoff, 0.006);
   }
   EXPECT_EQ(failed, static_cast<int>(run.path.size()) - run.track.solved);
   EXPECT_GT(failed, 0);

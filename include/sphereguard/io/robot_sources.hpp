@@ -1,6 +1,6 @@
 #pragma once
-// Where a scene's robot comes from: a URDF chain, and its spheres from the paper's placement, the
-// capsule covering, a URDF's sphere elements, generated coverings or a cuRobo-style YAML file.
+// Where a scene's robot comes from: a URDF chain, and spheres from a cuRobo-style YAML file; the
+// spacing radius r for a robot's spheres. The sphere models themselves: robot/sphere_models.hpp.
 #include <filesystem>
 #include <string>
 
@@ -8,25 +8,18 @@
 #include "sphereguard/io/urdf_robot.hpp"
 #include "sphereguard/robot/geometry_spheres.hpp"
 #include "sphereguard/robot/link_frames.hpp"
+#include "sphereguard/robot/robot_config.hpp"
+#include "sphereguard/robot/robot_spheres.hpp"
 
 namespace sphereguard {
 
 /// Makes `robot` the URDF arm: its model (keeping robot's X_WB and tool), link names and
-/// collision geometry; model_kind "urdf"; urdfdom's warnings go to robot.notes.
+/// collision geometry; model_kind kUrdf; urdfdom's warnings go to robot.notes.
 void use_urdf_robot(RobotConfig& robot, const UrdfRobot& urdf);
 
-/// Sets robot.sphere_model = kind and fills robot.spheres for "urdf" (the URDF's sphere elements)
-/// or "generate" (spheres covering its collision geometry, with a sampled coverage report in
-/// robot.notes); for "paper" and "covering" only checks that the model is a DH one. InputError
-/// when the kind needs a URDF the robot lacks, finds no spheres, or names an unknown kind.
-void set_robot_spheres(RobotConfig& robot, const std::string& kind,
-                       const GenerateOptions& options = {});
-
-/// The spheres a job uses for sphere model `kind` ("" = robot.sphere_model): paper_spheres or
-/// covering_spheres of the DH
-/// model (InputError for a URDF model, whose link frames are not the DH ones), or robot.spheres
-/// when kind is the robot's own file-based sphere model. Validated against robot.model.
-RobotSpheres robot_spheres_for(const RobotConfig& robot, const std::string& kind);
+/// set_robot_spheres (robot/sphere_models.hpp) after reading what `kind` needs from files: the
+/// URDF's collision meshes for kGenerate (load_link_meshes, relative to robot.urdf_file).
+void load_robot_spheres(RobotConfig& robot, SphereModel kind, const GenerateOptions& options = {});
 
 /// The robot radius r that environment spheres checked against `spheres` are spaced for.
 struct SpacingRadius {

@@ -7,13 +7,11 @@
 #include <Eigen/Core>
 
 #include "sphereguard/geometry/structure.hpp"
-#include "sphereguard/kinematics/robot_model.hpp"
 #include "sphereguard/path/joint_steps.hpp"
 #include "sphereguard/path/surface_path.hpp"
 #include "sphereguard/pose/pose_problem.hpp"
-#include "sphereguard/robot/link_frames.hpp"
-#include "sphereguard/robot/link_geometry.hpp"
-#include "sphereguard/robot/robot_spheres.hpp"
+#include "sphereguard/pose/task_options.hpp"
+#include "sphereguard/robot/robot_config.hpp"
 #include "sphereguard/spherize/spacing.hpp"
 #include "sphereguard/spherize/spherize.hpp"
 
@@ -52,26 +50,10 @@ inline SpherizeOptions spherize_options(const EnvSpheresConfig& env) {
 /// above 1 m (a hint for millimetres read as metres). InputError otherwise.
 void check_env_spheres(const EnvSpheresConfig& env);
 
-/// The robot of a scene: kinematic model, which sphere model, and the first warm start.
-struct RobotConfig {
-  RobotModel model = denso_vm6083();
-  std::string model_kind = "denso_vm6083";  ///< "denso_vm6083", "dh" or "urdf"
-  /// "paper" or "covering" (made from the Denso DH frames when needed), or "urdf", "generate",
-  /// "list", "curobo" (made when the scene is read, into `spheres`). See docs/formats.md.
-  std::string sphere_model = "paper";
-  RobotSpheres spheres;                ///< the spheres of the file-based sphere models
-  LinkFrames frames;                   ///< link names ("base", "link1".. for DH models)
-  std::vector<LinkGeometry> geometry;  ///< the URDF's collision geometry (model urdf)
-  std::filesystem::path urdf_file;     ///< the URDF (model urdf): its meshes are relative to it
-  std::vector<std::string> notes;      ///< warnings and coverage lines for the user
-  Eigen::VectorXd start;               ///< warm start of the first waypoint (rad); empty = zeros
-};
-
 /// The cleaning task of a scene: the surface path and the pose problem's settings.
 struct TaskConfig {
   SurfacePathSpec path;
-  double standoff = 0.10;           ///< m
-  double cone = 45.0 * M_PI / 180;  ///< rad
+  TaskOptions options;  ///< stand-off (m) and cone (rad) of every target
   PoseWeights weights;
   PoseTolerances tolerances;
   /// Joint steps between neighbouring waypoints above this are warned of (rad; 90 deg).

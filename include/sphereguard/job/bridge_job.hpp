@@ -3,6 +3,7 @@
 // result with a clear verdict. Output files are written by write_bridge_outputs.
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json_fwd.hpp>
@@ -10,6 +11,7 @@
 #include "sphereguard/io/output_set.hpp"
 #include "sphereguard/io/scene_file.hpp"
 #include "sphereguard/path/path_tracker.hpp"
+#include "sphereguard/robot/robot_config.hpp"
 #include "sphereguard/robot/robot_spheres.hpp"
 #include "sphereguard/spheres/sphere_index.hpp"
 #include "sphereguard/spherize/spherize.hpp"
@@ -18,8 +20,9 @@ namespace sphereguard {
 
 /// Job settings on top of the scene.
 struct BridgeJobOptions {
-  std::string robot_spheres;  ///< "paper" or "covering"; empty = the scene's choice
-  TrackOptions track;         ///< standoff and cone are taken from the scene's task
+  /// Sphere model instead of the scene's (robot_spheres_for); nullopt = the scene's choice.
+  std::optional<SphereModel> robot_spheres;
+  TrackOptions track;  ///< its task (stand-off and cone) is the scene's task.options
 };
 
 /// Everything the job produced, kept for the outputs and the report.

@@ -9,6 +9,7 @@
 #include "sphereguard/path/segment_check.hpp"
 #include "sphereguard/path/surface_path.hpp"
 #include "sphereguard/pose/pose_solver.hpp"
+#include "sphereguard/pose/task_options.hpp"
 
 namespace sphereguard {
 
@@ -24,10 +25,9 @@ struct TrackOptions {
   /// `smooth_step`; the better pass is kept (collision-free first, then the smaller largest step).
   bool bidirectional = true;
   double smooth_step = 45.0 * M_PI / 180;  ///< rad
-  double standoff = 0.10;                  ///< m
+  TaskOptions task;                        ///< stand-off and cone of every waypoint's target
   /// Called after each waypoint: (waypoints done in this pass, total, pass runs backward).
   std::function<void(int, int, bool)> progress;
-  double cone = 45.0 * M_PI / 180;  ///< rad
 };
 
 /// One waypoint: the verified pose or the reason it failed, and the distances d1..d7 (m).

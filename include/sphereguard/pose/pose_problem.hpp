@@ -9,6 +9,7 @@
 #include "sphereguard/kinematics/forward_kinematics.hpp"
 #include "sphereguard/kinematics/jacobians.hpp"
 #include "sphereguard/kinematics/robot_model.hpp"
+#include "sphereguard/pose/task_options.hpp"
 #include "sphereguard/query/query_types.hpp"
 #include "sphereguard/robot/robot_spheres.hpp"
 #include "sphereguard/spheres/sphere_index.hpp"
@@ -19,8 +20,7 @@ namespace sphereguard {
 struct PoseTarget {
   Vec3 target = Vec3::Zero();
   Vec3 normal = Vec3::UnitZ();
-  double standoff = 0.10;           ///< wanted |t - p| (m)
-  double cone = 45.0 * M_PI / 180;  ///< largest angle between the nozzle axis z' and z (rad)
+  TaskOptions task;  ///< stand-off |t - p| and the cone around z
 };
 
 /// Weights w_i (residual r_i = w_i f_i) and slopes k of the barrier terms.
