@@ -10,7 +10,6 @@
 
 #include "bindings.hpp"
 #include "sphereguard/core/error.hpp"
-#include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/io/scene_file.hpp"
 #include "sphereguard/job/bridge_job.hpp"
 #include "sphereguard/path/trajectory_check.hpp"

@@ -5,7 +5,6 @@
 
 #include "bindings.hpp"
 #include "sphereguard/core/error.hpp"
-#include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/io/scene_file.hpp"
 #include "sphereguard/kinematics/forward_kinematics.hpp"
 #include "sphereguard/robot/robot_spheres.hpp"

@@ -254,6 +254,21 @@ class RobotTest(unittest.TestCase):
         tip = robot.tool_pose(q)
         self.assertLess(np.linalg.norm(tip[:3, 3] - centers[3]), 0.044)  # tip inside the nozzle
 
+    def test_sphere_model_names(self):
+        # The scene file's names are accepted; another is refused naming the argument and the names.
+        covering = sg.Robot(sphere_model="covering")
+        self.assertEqual(covering.sphere_model, "covering")
+        self.assertGreater(len(covering.sphere_radii), 5)
+        for bad in ("cubes", "", "Paper"):
+            with self.assertRaises(ValueError) as caught:
+                sg.Robot(sphere_model=bad)
+            message = str(caught.exception)
+            self.assertIn("sphere_model: expected 'paper', 'covering', 'urdf'", message)
+            self.assertIn("got '%s'" % bad, message)
+        with self.assertRaises(ValueError) as caught:
+            sg.run_bridge(robot_spheres="cubes")
+        self.assertIn("robot_spheres: expected 'paper'", str(caught.exception))
+
     def test_batch_centres_feed_the_batch_queries(self):
         robot = sg.Robot()
         rng = np.random.default_rng(9)
