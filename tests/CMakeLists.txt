@@ -49,7 +49,7 @@ sphereguard_add_test(spherize_test spherize/spacing_test.cpp spherize/face_latti
                      spherize/safety_probe_test.cpp spherize/cloud_spherize_test.cpp
                      spherize/cloud_normals_test.cpp spherize/centre_merger_test.cpp
                      spherize/mesh_regions_test.cpp
-                     spherize/far_coordinates_test.cpp)
+                     spherize/far_coordinates_test.cpp spherize/safety_property_test.cpp)
 sphereguard_add_test(io_test io/scene_file_test.cpp io/urdf_robot_test.cpp io/link_meshes_test.cpp
                      io/point_cloud_file_test.cpp io/trajectory_file_test.cpp io/atomic_file_test.cpp
                      io/output_set_test.cpp)

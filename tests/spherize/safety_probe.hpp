@@ -4,15 +4,18 @@
 // A probe sphere of the smallest robot radius r starts outside the structure and moves in a
 // straight line toward a point of the real surface. It stops at its first contact with an
 // environment sphere. Up to there it must never have come closer than Ds to the exact solid (the
-// union of boxes), and it must never reach the surface untouched. Targets: face interiors (grid and
-// random), box edges, vertices; directions: the normal, oblique ones up to 80 deg, and for edges
-// and vertices directions spread over the exterior; then a hill climb from the worst cases found.
+// union of boxes and triangle meshes), and it must never reach the surface untouched. Targets: face
+// interiors (grid and random on boxes, random on triangles), box and mesh edges, vertices;
+// directions: the normal, oblique ones up to 80 deg, and for edges and vertices directions spread
+// over the exterior; then a hill climb from the worst cases found.
 //
-// Everything here is a plain reference written for the tests: exact box distances, ray/sphere
-// roots, a uniform grid of the centres (checked against brute force), all in double precision on
+// Everything here is a plain reference written for the tests: exact box and triangle distances,
+// winding numbers for the inside of closed meshes, ray/sphere roots, a uniform grid of the centres (checked against brute force), all in double precision on
 // the world centres SphereSet::center() returns. The library only builds the sphere sets under
 // test.
 #include <algorithm>
+#include <array>
+#include <map>
 #include <cmath>
 #include <cstdint>
 #include <iostream>
@@ -22,6 +25,7 @@
 #include <vector>
 
 #include "sphereguard/geometry/bridge.hpp"
+#include "sphereguard/geometry/structure.hpp"
 #include "sphereguard/spherize/spherize.hpp"
 
 namespace sphereguard::testing::probe {
@@ -57,6 +61,9 @@ inline V unit(V a) {
 inline V from(const Vec3& p) {
   return {p.x(), p.y(), p.z()};
 }
+inline V cross(V a, V b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
 
 // ---- the exact solid: a union of oriented boxes ------------------------------------------------
 
@@ -78,6 +85,122 @@ struct LocalBox {
   }
 };
 
+// ---- the exact solid: triangle meshes ----------------------------------------------------------
+
+struct LocalTriangle {
+  V a, b, c;
+  V n;  // unit right-hand normal (outward for a closed mesh)
+  // Closest point of the closed triangle to p (Ericson, Real-Time Collision Detection 5.1.5).
+  V closest(V p) const {
+    const V ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+    if (d1 <= 0 && d2 <= 0) return a;
+    const V bp = p - b;
+    const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+    if (d3 >= 0 && d4 <= d3) return b;
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
+    const V cp = p - c;
+    const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+    if (d6 >= 0 && d5 <= d6) return c;
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+      return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+    const double den = 1.0 / (va + vb + vc);
+    return a + (vb * den) * ab + (vc * den) * ac;
+  }
+  double distance(V p) const { return norm(p - closest(p)); }
+  // Ray p + t d against the closed triangle (Moller-Trumbore): t, or kNone.
+  double ray(V p, V d) const {
+    const V e1 = b - a, e2 = c - a, h = cross(d, e2);
+    const double det = dot(e1, h);
+    if (std::abs(det) < 1e-300) return kNone;
+    const double f = 1.0 / det;
+    const V s = p - a;
+    const double u = f * dot(s, h);
+    if (u < -1e-12 || u > 1.0 + 1e-12) return kNone;
+    const V q = cross(s, e1);
+    const double v = f * dot(d, q);
+    if (v < -1e-12 || u + v > 1.0 + 1e-12) return kNone;
+    return f * dot(e2, q);
+  }
+  // Signed solid angle of the triangle seen from p (van Oosterom and Strackee).
+  double solid_angle(V p) const {
+    const V x = a - p, y = b - p, z = c - p;
+    const double lx = norm(x), ly = norm(y), lz = norm(z);
+    const double num = dot(x, cross(y, z));
+    const double den = lx * ly * lz + dot(x, y) * lz + dot(x, z) * ly + dot(y, z) * lx;
+    return 2.0 * std::atan2(num, den);
+  }
+};
+
+struct LocalMesh {
+  std::vector<LocalTriangle> triangles;
+  std::vector<std::array<V, 2>> edges;  // each edge once
+  std::vector<V> vertices;              // the vertices used by a triangle
+  bool closed = false;                  // every edge shared by exactly two triangles
+
+  explicit LocalMesh(const TriangleMesh& mesh) {
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
+    std::vector<char> used(mesh.vertices.size(), 0);
+    for (const auto& t : mesh.triangles) {
+      LocalTriangle lt{from(mesh.vertices[t[0]]), from(mesh.vertices[t[1]]),
+                       from(mesh.vertices[t[2]]), {}};
+      lt.n = unit(cross(lt.b - lt.a, lt.c - lt.a));
+      triangles.push_back(lt);
+      for (int k = 0; k < 3; ++k) {
+        used[t[k]] = 1;
+        ++uses[std::minmax(t[k], t[(k + 1) % 3])];
+      }
+    }
+    closed = true;
+    for (const auto& [edge, count] : uses) {
+      edges.push_back({from(mesh.vertices[edge.first]), from(mesh.vertices[edge.second])});
+      closed = closed && count == 2;
+    }
+    for (std::size_t i = 0; i < used.size(); ++i) {
+      if (used[i]) vertices.push_back(from(mesh.vertices[i]));
+    }
+  }
+  // Inside a closed mesh: winding number (the solid angles' sum over 4 pi) away from 0.
+  bool inside(V p) const {
+    if (!closed) return false;
+    double w = 0.0;
+    for (const LocalTriangle& t : triangles) w += t.solid_angle(p);
+    return std::abs(w) > 2.0 * M_PI;
+  }
+  double surface_distance(V p) const {
+    double d = kNone;
+    for (const LocalTriangle& t : triangles) d = std::min(d, t.distance(p));
+    return d;
+  }
+};
+
+// min over t in [0, t1] of a convex f by golden-section search; stops early once it reaches 0.
+template <class F>
+double golden_min(F f, double t1) {
+  constexpr double g = 0.6180339887498949;
+  double lo = 0.0, hi = t1;
+  double m1 = hi - g * (hi - lo), m2 = lo + g * (hi - lo);
+  double f1 = f(m1), f2 = f(m2);
+  double best = std::min({f(0.0), f(t1), f1, f2});
+  for (int it = 0; it < 64 && best > 0.0; ++it) {
+    if (f1 <= f2) {
+      hi = m2, m2 = m1, f2 = f1;
+      m1 = hi - g * (hi - lo), f1 = f(m1);
+    } else {
+      lo = m1, m1 = m2, f1 = f2;
+      m2 = lo + g * (hi - lo), f2 = f(m2);
+    }
+    best = std::min({best, f1, f2});
+  }
+  return best;
+}
+
+// The union of the boxes and meshes of a structure (its clouds are not exact: a test that scans a
+// known surface passes that surface as boxes or meshes).
 class Solid {
  public:
   explicit Solid(const Structure& s) {
@@ -90,13 +213,19 @@ class Solid {
       }
       boxes_.push_back(lb);
     }
+    for (const MeshSolid& m : s.meshes) meshes_.emplace_back(m.mesh);
   }
   const std::vector<LocalBox>& boxes() const { return boxes_; }
+  const std::vector<LocalMesh>& meshes() const { return meshes_; }
 
   // Distance from p to the union (0 inside).
   double distance(V p) const {
     double d = kNone;
     for (const LocalBox& b : boxes_) d = std::min(d, b.distance_local(b.to_local(p)));
+    for (const LocalMesh& m : meshes_) {
+      if (d == 0.0) break;
+      d = std::min(d, m.inside(p) ? 0.0 : m.surface_distance(p));
+    }
     return d;
   }
 
@@ -105,7 +234,6 @@ class Solid {
   // is skipped when its distances at the two ends already rule it out: the distance is 1-Lipschitz,
   // so on the segment it is >= (f(0) + f(t1) - t1 |d|) / 2.
   double min_distance_on_segment(V p0, V d, double t1) const {
-    constexpr double g = 0.6180339887498949;
     const double length = t1 * norm(d);
     struct Candidate {
       double bound;
@@ -130,22 +258,24 @@ class Solid {
     for (std::size_t n = 0; n < boxes_.size() && candidates[n].bound < best; ++n) {
       const LocalBox& b = boxes_[candidates[n].box];
       const V l0 = b.to_local(p0), ld = b.dir_local(d);
-      auto f = [&](double t) { return b.distance_local(l0 + t * ld); };
-      double lo = 0.0, hi = t1;
-      double m1 = hi - g * (hi - lo), m2 = lo + g * (hi - lo);
-      double f1 = f(m1), f2 = f(m2);
-      double box_best = std::min({f(0.0), f(t1), f1, f2});
-      for (int it = 0; it < 64 && box_best > 0.0; ++it) {
-        if (f1 <= f2) {
-          hi = m2, m2 = m1, f2 = f1;
-          m1 = hi - g * (hi - lo), f1 = f(m1);
-        } else {
-          lo = m1, m1 = m2, f1 = f2;
-          m2 = lo + g * (hi - lo), f2 = f(m2);
-        }
-        box_best = std::min({box_best, f1, f2});
-      }
+      const double box_best =
+          golden_min([&](double t) { return b.distance_local(l0 + t * ld); }, t1);
       best = std::min(best, box_best);
+    }
+    // Triangles: the distance to a triangle is convex along a line as well; the segment starts
+    // outside the solid, so entering a mesh means crossing its surface (distance 0).
+    std::vector<std::pair<double, const LocalTriangle*>> triangles;
+    for (const LocalMesh& m : meshes_) {
+      for (const LocalTriangle& tri : m.triangles) {
+        const double bound = 0.5 * (tri.distance(p0) + tri.distance(p0 + t1 * d) - length);
+        if (bound < best) triangles.emplace_back(bound, &tri);
+      }
+    }
+    std::sort(triangles.begin(), triangles.end(),
+              [](const auto& a, const auto& c) { return a.first < c.first; });
+    for (const auto& [bound, tri] : triangles) {
+      if (bound >= best) break;
+      best = std::min(best, golden_min([&](double t) { return tri->distance(p0 + t * d); }, t1));
     }
     return best;
   }
@@ -170,6 +300,12 @@ class Solid {
       if (miss || tin > tout || tout <= t_min) continue;
       first = std::min(first, std::max(tin, t_min));
     }
+    for (const LocalMesh& m : meshes_) {
+      for (const LocalTriangle& tri : m.triangles) {
+        const double t = tri.ray(p, d);
+        if (t > t_min) first = std::min(first, t);
+      }
+    }
     return first;
   }
 
@@ -178,6 +314,7 @@ class Solid {
 
  private:
   std::vector<LocalBox> boxes_;
+  std::vector<LocalMesh> meshes_;
 };
 
 // ---- environment spheres: first contact along a segment ----------------------------------------
@@ -277,21 +414,31 @@ struct Probe {
   std::size_t target_id = 0;
 };
 
+// The contact distance of a probe and an environment centre (R + r) and the probe radius r (m).
+struct Reach {
+  double rho = kRho;
+  double robot_radius = kRobotRadius;
+};
+inline Reach reach_of(const SphereSet& set, double robot_radius) {
+  return {set.radius() + robot_radius, robot_radius};
+}
+
 struct Outcome {
   bool valid = false;        // started outside the solid and touching no sphere
   bool contact = false;      // touched a sphere before reaching the target
   double clearance = kNone;  // min over the path up to contact of distance to the solid - r
 };
 
-inline Outcome run_probe(const Solid& solid, const CentreGrid& grid, const Probe& p) {
+inline Outcome run_probe(const Solid& solid, const CentreGrid& grid, const Probe& p,
+                         const Reach& reach = {}) {
   Outcome out;
   const V p0 = p.target + p.length * p.dir, d = (-p.length) * p.dir;
   if (!(solid.distance(p0) > 0.0)) return out;
-  const double t = grid.first_contact(p0, d, kRho);
+  const double t = grid.first_contact(p0, d, reach.rho);
   if (t == 0.0) return out;
   out.valid = true;
   out.contact = t <= 1.0;
-  out.clearance = solid.min_distance_on_segment(p0, d, out.contact ? t : 1.0) - kRobotRadius;
+  out.clearance = solid.min_distance_on_segment(p0, d, out.contact ? t : 1.0) - reach.robot_radius;
   return out;
 }
 
@@ -317,12 +464,46 @@ struct ProbeSet {
   std::size_t target_count = 0;
 };
 
+// Probes of every box and mesh of `solid`: face targets on a grid of grid_step (boxes) and at
+// random (random_per_m2, at least one per triangle), edge targets every edge_step (m) plus random
+// ones, each with edge_dirs directions, and vertex_dirs directions per vertex.
 inline ProbeSet make_probes(const Solid& solid, std::uint32_t seed, double grid_step,
-                            double random_per_m2, int edge_dirs, int vertex_dirs) {
+                            double random_per_m2, int edge_dirs, int vertex_dirs,
+                            double edge_step = 0.005) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit01(0.0, 1.0);
   ProbeSet set;
   const double deg = M_PI / 180.0;
+  // An edge target: edge_dirs directions drawn over the whole sphere, kept where they lead out.
+  auto edge_target = [&](V q) {
+    Probe p;
+    p.target = q;
+    p.kind = kEdge;
+    p.target_id = set.target_count;
+    int found = 0;
+    for (int tries = 0; tries < 40 && found < edge_dirs; ++tries) {
+      p.dir = random_unit(rng);
+      if (!finish_probe(solid, p)) continue;
+      set.probes.push_back(p);
+      ++found;
+    }
+    if (found > 0) ++set.targets[kEdge], ++set.target_count;
+  };
+  // A vertex target: vertex_dirs directions over its exterior.
+  auto vertex_target = [&](V q) {
+    Probe p;
+    p.target = q;
+    p.kind = kVertex;
+    p.target_id = set.target_count;
+    int found = 0;
+    for (int tries = 0; tries < 40 * vertex_dirs && found < vertex_dirs; ++tries) {
+      p.dir = random_unit(rng);
+      if (!finish_probe(solid, p)) continue;
+      set.probes.push_back(p);
+      ++found;
+    }
+    if (found > 0) ++set.targets[kVertex], ++set.target_count;
+  };
   for (const LocalBox& b : solid.boxes()) {
     auto world = [&](double l0, double l1, double l2) {
       return b.center + l0 * b.axis[0] + l1 * b.axis[1] + l2 * b.axis[2];
@@ -371,53 +552,68 @@ inline ProbeSet make_probes(const Solid& solid, std::uint32_t seed, double grid_
         }
       }
     }
-    // Edges: every 5 mm plus random points; directions drawn over the whole sphere, kept where
-    // they lead out of the solid.
+    // Edges: every edge_step plus random points.
     for (int axis = 0; axis < 3; ++axis) {
       const int i1 = (axis + 1) % 3, i2 = (axis + 2) % 3;
       for (const int s1 : {1, -1}) {
         for (const int s2 : {1, -1}) {
-          auto edge_target = [&](double a) {
+          auto box_edge = [&](double a) {
             double l[3];
             l[axis] = a;
             l[i1] = s1 * b.half[i1];
             l[i2] = s2 * b.half[i2];
-            Probe p;
-            p.target = world(l[0], l[1], l[2]);
-            p.kind = kEdge;
-            p.target_id = set.target_count;
-            int found = 0;
-            for (int tries = 0; tries < 40 && found < edge_dirs; ++tries) {
-              p.dir = random_unit(rng);
-              if (!finish_probe(solid, p)) continue;
-              set.probes.push_back(p);
-              ++found;
-            }
-            if (found > 0) ++set.targets[kEdge], ++set.target_count;
+            edge_target(world(l[0], l[1], l[2]));
           };
           const double h = b.half[axis];
-          const int steps = int(std::ceil(2 * h / 0.005));
-          for (int k = 0; k <= steps; ++k) edge_target(-h + 2 * h * k / steps);
-          for (int k = 0; k < int(2 * h / 0.01); ++k) edge_target(h * (2 * unit01(rng) - 1));
+          const int steps = int(std::ceil(2 * h / edge_step));
+          for (int k = 0; k <= steps; ++k) box_edge(-h + 2 * h * k / steps);
+          for (int k = 0; k < int(h / edge_step); ++k) box_edge(h * (2 * unit01(rng) - 1));
         }
       }
     }
     // Vertices: many directions over the exterior.
     for (int corner = 0; corner < 8; ++corner) {
-      Probe p;
-      p.target = world((corner & 1 ? 1 : -1) * b.half[0], (corner & 2 ? 1 : -1) * b.half[1],
-                       (corner & 4 ? 1 : -1) * b.half[2]);
-      p.kind = kVertex;
-      p.target_id = set.target_count;
-      int found = 0;
-      for (int tries = 0; tries < 40 * vertex_dirs && found < vertex_dirs; ++tries) {
-        p.dir = random_unit(rng);
-        if (!finish_probe(solid, p)) continue;
-        set.probes.push_back(p);
-        ++found;
-      }
-      if (found > 0) ++set.targets[kVertex], ++set.target_count;
+      vertex_target(world((corner & 1 ? 1 : -1) * b.half[0], (corner & 2 ? 1 : -1) * b.half[1],
+                          (corner & 4 ? 1 : -1) * b.half[2]));
     }
+  }
+  for (const LocalMesh& m : solid.meshes()) {
+    // Triangle interiors: uniform random points, each approached along both normals (one leads
+    // out of a closed mesh) and once obliquely.
+    for (const LocalTriangle& t : m.triangles) {
+      const double area = 0.5 * norm(cross(t.b - t.a, t.c - t.a));
+      const int count = std::max(1, int(random_per_m2 * area));
+      const V u = unit(t.b - t.a), v = cross(t.n, u);
+      for (int k = 0; k < count; ++k) {
+        double x = unit01(rng), y = unit01(rng);
+        if (x + y > 1.0) x = 1.0 - x, y = 1.0 - y;
+        for (const double sign : {1.0, -1.0}) {
+          Probe p;
+          p.target = t.a + x * (t.b - t.a) + y * (t.c - t.a);
+          p.kind = kFace;
+          p.u = u;
+          p.v = v;
+          const V n = sign * t.n;
+          p.dir = n;
+          p.normal = true;
+          if (!finish_probe(solid, p)) continue;
+          p.target_id = set.target_count++;
+          ++set.targets[kFace];
+          set.probes.push_back(p);
+          const double theta = (5.0 + 75.0 * unit01(rng)) * deg, phi = 2 * M_PI * unit01(rng);
+          p.dir = std::cos(theta) * n + std::sin(theta) * (std::cos(phi) * u + std::sin(phi) * v);
+          p.normal = false;
+          if (finish_probe(solid, p)) set.probes.push_back(p);
+        }
+      }
+    }
+    for (const auto& [a, c] : m.edges) {
+      const double length = norm(c - a);
+      const int steps = std::max(1, int(std::ceil(length / edge_step)));
+      for (int k = 0; k <= steps; ++k) edge_target(a + (double(k) / steps) * (c - a));
+      for (int k = 0; k < int(length / (2 * edge_step)); ++k) edge_target(a + unit01(rng) * (c - a));
+    }
+    for (const V& q : m.vertices) vertex_target(q);
   }
   return set;
 }
@@ -433,7 +629,7 @@ struct Stats {
 };
 
 inline Stats run_all(const Solid& solid, const CentreGrid& grid, const std::vector<Probe>& probes,
-                     double min_allowed) {
+                     double min_allowed, const Reach& reach = {}) {
   Stats stats;
   stats.outcomes.resize(probes.size());
   const unsigned threads = std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
@@ -441,7 +637,7 @@ inline Stats run_all(const Solid& solid, const CentreGrid& grid, const std::vect
   for (unsigned t = 0; t < threads; ++t) {
     pool.emplace_back([&, t] {
       for (std::size_t i = t; i < probes.size(); i += threads) {
-        stats.outcomes[i] = run_probe(solid, grid, probes[i]);
+        stats.outcomes[i] = run_probe(solid, grid, probes[i], reach);
       }
     });
   }
@@ -471,7 +667,7 @@ inline Stats run_all(const Solid& solid, const CentreGrid& grid, const std::vect
 // Hill climb from the worst face-normal probes: move the target in its face, keep improvements.
 inline Stats refine(const Solid& solid, const CentreGrid& grid, const std::vector<Probe>& probes,
                     const std::vector<Outcome>& outcomes, int seeds, int iterations,
-                    double min_allowed) {
+                    double min_allowed, const Reach& reach = {}) {
   std::vector<std::size_t> order;
   for (std::size_t i = 0; i < probes.size(); ++i) {
     if (outcomes[i].valid && probes[i].kind == kFace && probes[i].normal) order.push_back(i);
@@ -490,8 +686,9 @@ inline Stats refine(const Solid& solid, const CentreGrid& grid, const std::vecto
       const double sigma = 5e-3 * std::pow(1e-2, double(it) / iterations);  // 5 mm -> 0.05 mm
       Probe p = best;
       p.target = p.target + (sigma * g(rng)) * p.u + (sigma * g(rng)) * p.v;
-      if (solid.distance(p.target) > 1e-12 || !finish_probe(solid, p)) continue;  // off the face
-      const Outcome o = run_probe(solid, grid, p);
+      // Off the face (1e-7 m: far from the origin a moved target rounds to ~1e-9 m off its plane).
+      if (solid.distance(p.target) > 1e-7 || !finish_probe(solid, p)) continue;
+      const Outcome o = run_probe(solid, grid, p, reach);
       ++stats.run;
       if (!o.valid) continue;
       ++stats.valid;
