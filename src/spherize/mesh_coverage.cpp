@@ -285,7 +285,14 @@ FeatureResult measure_vertex(const Vec3& p, const NormalCap& cap, const VertexLi
       result.off = off;
     }
   }
-  if (params.stop_at_failure && result.clearance < params.target) result.failing = p;
+  if (params.stop_at_failure && result.clearance < params.target) {
+    // The caller adds a centre here and measures again. Like a failing triangle or edge corner,
+    // the value stays out of the sampled minima: it is stale once the centre is added, and
+    // features accepted against it (pieces within near_worst of it) would keep a bound far below
+    // their own, never measured again.
+    result.failing = p;
+    return result;
+  }
   upper.entry = std::min(upper.entry, result.clearance);
   upper.all = std::min(upper.all, result.clearance);
   return result;

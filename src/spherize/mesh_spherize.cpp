@@ -442,6 +442,8 @@ class Spherizer {
           pending.push_back({m, v, ElementType::kVertex});
       }
     }
+    const std::vector<Element> every = pending;
+    bool refined = false;
     // Rounds: measure, then put a centre at each failing point not already near a new one.
     const double new_gap = 0.25 * params_.face_covering;
     for (int round = 0; round < kMaxRefineRounds && !pending.empty(); ++round) {
@@ -458,12 +460,17 @@ class Spherizer {
         if (near) continue;
         add_centre(f.point);
         added.push_back(f.point);
+        refined = true;
       }
     }
-    // Whatever still fails gets its proven bound (no target): the certificate says so.
+    // Whatever still fails gets its proven bound (no target): the certificate says so. Once
+    // centres were added, every element is measured again against minima sampled on the final
+    // set: an element accepted earlier near a minimum that refinement has since raised keeps a
+    // valid but loose bound (docs/safety.md section 7).
     BoundParams final_bounds = bounds_;
     final_bounds.stop_at_failure = false;
-    (void)measure_all(pending, final_bounds);
+    if (refined) uppers_.assign(entries_.size(), kInf);
+    (void)measure_all(refined ? every : pending, final_bounds);
   }
 
   void collect(ElementType type, std::size_t m, const std::vector<double>& clear,

@@ -20,6 +20,7 @@ namespace {
 using testing::bridge_with_mesh_beams;
 using testing::subdivided_square;
 using testing::uv_sphere;
+using testing::wedge_mesh;
 
 Structure one_mesh(TriangleMesh mesh, const std::string& name = "m") {
   Structure s;
@@ -276,6 +277,36 @@ TEST(MeshSpherize, FinerCurvedMeshCentresLieOnTheSurface) {
   print("same, spacing 0.09 m", unsafe.certificate);
   EXPECT_FALSE(unsafe.certificate.safe);
   EXPECT_LT(unsafe.certificate.sphere_count, result.certificate.sphere_count);
+}
+
+TEST(MeshSpherize, AnotherMeshLowersNoCertificate) {
+  // Regression (found by the randomized property test): a curved mesh whose vertices need
+  // refinement, then a wedge with large triangles. The curved mesh's failing vertex values (stale
+  // once refinement adds a centre there) entered the sampled minima, the wedge's faces were
+  // accepted against them with their coarse root bound and never measured again: the pair was
+  // certified unsafe although each mesh alone is safe (and the probe finds >= 5 mm on the pair).
+  SpherizeOptions options;
+  options.env_radius = 0.0231879;
+  options.robot_radius = 0.0559009;
+  options.safety = 0.0046782;
+  options.layout = Layout::kSquare;
+  Structure both;
+  both.meshes.push_back({"sphere", uv_sphere(Vec3::Zero(), 0.1578, 11)});
+  TriangleMesh wedge = wedge_mesh(18.013895 * M_PI / 180.0, 0.228, 0.066);
+  transform_mesh(wedge, Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix(),
+                 Vec3(0.10, 0.05, 0.12), 1.0);
+  both.meshes.push_back({"wedge", wedge});
+  for (const MeshSolid& m : both.meshes) {
+    const SafetyCertificate c = spherize(one_mesh(m.mesh, m.name), options).certificate;
+    print(m.name.c_str(), c);
+    EXPECT_TRUE(c.safe) << m.name;
+  }
+  const SafetyCertificate c = spherize(both, options).certificate;
+  print("sphere + wedge", c);
+  // Before the fix: -3.62 mm, unsafe. The pair refines differently from either mesh alone, so its
+  // figure need not equal theirs; it must prove Ds.
+  EXPECT_TRUE(c.safe) << unsafe_reason(c);
+  EXPECT_GE(c.guaranteed_clearance, options.safety);
 }
 
 TEST(MeshSpherize, RejectsInvalidMeshes) {

@@ -1,6 +1,6 @@
 #pragma once
 // Meshes for the spherize tests: the default I-beam from scripts/make_example_mesh.py (read back
-// through the STL reader), a subdivided flat square, and a finely tessellated sphere.
+// through the STL reader), a subdivided flat square, a finely tessellated sphere and a wedge.
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -90,6 +90,21 @@ inline TriangleMesh uv_sphere(const Vec3& centre, double radius, int rings) {
   for (int i = 0; i < sectors; ++i)
     mesh.triangles.push_back({ring(rings - 1, i), bottom, ring(rings - 1, i + 1)});
   return mesh;
+}
+
+/// A closed triangular prism: a wedge of apex angle `apex` (rad) between two legs of `leg` (m) from
+/// the apex edge (along z, centred at the origin), `length` (m) long, facing outward.
+inline TriangleMesh wedge_mesh(double apex, double leg, double length) {
+  TriangleMesh m;
+  const double h = 0.5 * length;
+  const Vec3 a(0, 0, 0), b(leg, 0, 0), c(leg * std::cos(apex), leg * std::sin(apex), 0);
+  for (const double z : {-h, h}) {
+    for (const Vec3& p : {a, b, c}) m.vertices.push_back(p + Vec3(0, 0, z));
+  }
+  // 0 1 2 bottom (z = -h, facing -z), 3 4 5 top; sides a-b, b-c, c-a.
+  m.triangles = {{0, 2, 1}, {3, 4, 5}, {0, 1, 4}, {0, 4, 3},
+                 {1, 2, 5}, {1, 5, 4}, {2, 0, 3}, {2, 3, 5}};
+  return m;
 }
 
 }  // namespace sphereguard::testing

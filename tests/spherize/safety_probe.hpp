@@ -10,16 +10,16 @@
 // over the exterior; then a hill climb from the worst cases found.
 //
 // Everything here is a plain reference written for the tests: exact box and triangle distances,
-// winding numbers for the inside of closed meshes, ray/sphere roots, a uniform grid of the centres (checked against brute force), all in double precision on
-// the world centres SphereSet::center() returns. The library only builds the sphere sets under
-// test.
+// winding numbers for the inside of closed meshes, ray/sphere roots, a uniform grid of the centres
+// (checked against brute force), all in double precision on the world centres SphereSet::center()
+// returns. The library only builds the sphere sets under test.
 #include <algorithm>
 #include <array>
-#include <map>
 #include <cmath>
 #include <cstdint>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <random>
 #include <thread>
 #include <vector>
@@ -146,8 +146,8 @@ struct LocalMesh {
     std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
     std::vector<char> used(mesh.vertices.size(), 0);
     for (const auto& t : mesh.triangles) {
-      LocalTriangle lt{from(mesh.vertices[t[0]]), from(mesh.vertices[t[1]]),
-                       from(mesh.vertices[t[2]]), {}};
+      LocalTriangle lt{
+          from(mesh.vertices[t[0]]), from(mesh.vertices[t[1]]), from(mesh.vertices[t[2]]), {}};
       lt.n = unit(cross(lt.b - lt.a, lt.c - lt.a));
       triangles.push_back(lt);
       for (int k = 0; k < 3; ++k) {
@@ -611,7 +611,8 @@ inline ProbeSet make_probes(const Solid& solid, std::uint32_t seed, double grid_
       const double length = norm(c - a);
       const int steps = std::max(1, int(std::ceil(length / edge_step)));
       for (int k = 0; k <= steps; ++k) edge_target(a + (double(k) / steps) * (c - a));
-      for (int k = 0; k < int(length / (2 * edge_step)); ++k) edge_target(a + unit01(rng) * (c - a));
+      for (int k = 0; k < int(length / (2 * edge_step)); ++k)
+        edge_target(a + unit01(rng) * (c - a));
     }
     for (const V& q : m.vertices) vertex_target(q);
   }
