@@ -262,10 +262,11 @@ class Solid {
           golden_min([&](double t) { return b.distance_local(l0 + t * ld); }, t1);
       best = std::min(best, box_best);
     }
-    // Triangles: the distance to a triangle is convex along a line as well; the segment starts
-    // outside the solid, so entering a mesh means crossing its surface (distance 0).
+    // Triangles: the distance to a triangle is convex along a line as well. A segment that starts
+    // outside a mesh and enters it crosses its surface (distance 0 there).
     std::vector<std::pair<double, const LocalTriangle*>> triangles;
     for (const LocalMesh& m : meshes_) {
+      if (best > 0.0 && m.inside(p0)) return 0.0;
       for (const LocalTriangle& tri : m.triangles) {
         const double bound = 0.5 * (tri.distance(p0) + tri.distance(p0 + t1 * d) - length);
         if (bound < best) triangles.emplace_back(bound, &tri);

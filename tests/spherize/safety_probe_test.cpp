@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "geometry/mesh_shapes.hpp"
 #include "sphereguard/geometry/bridge.hpp"
 #include "sphereguard/spherize/spherize.hpp"
 #include "spherize/mesh_test_shapes.hpp"
@@ -57,6 +58,54 @@ TEST(SafetyProbeReference, SegmentDistanceMatchesDenseSampling) {
   EXPECT_EQ(solid.min_distance_on_segment({0, 0.5, 0.8}, {0, 0.4, 0}, 1.0), 0.0);
   EXPECT_NEAR(solid.ray_entry({0, 0, 0.8}, {0, 1, 0}, 0.0), 0.694, 1e-12);
   EXPECT_EQ(solid.ray_entry({0, 0, 1.31}, {0, 0, 1}, 0.0), kNone);
+}
+
+TEST(SafetyProbeReference, MeshSolidMatchesTheBoxItTessellates) {
+  // The mesh half of the reference (triangle distances, winding-number inside, ray entry) against
+  // the box half, on rotated boxes and their 12-triangle meshes, near the origin and at UTM.
+  std::mt19937 rng(8);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(-0.4, 0.4), h(0.02, 0.25);
+  for (int k = 0; k < 6; ++k) {
+    Box box;
+    box.center = k % 2 ? Vec3(512345.6, 6012345.7, 45.2) : Vec3(0.1, -0.2, 0.3);
+    box.half_extents = Vec3(h(rng), h(rng), h(rng));
+    box.rotation =
+        Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
+    Structure as_box, as_mesh;
+    as_box.boxes.push_back(box);
+    TriangleMesh mesh = testing::box_mesh(Vec3::Zero(), box.half_extents);
+    transform_mesh(mesh, box.rotation, box.center, 1.0);
+    as_mesh.meshes.push_back({"m", mesh});
+    const Solid a(as_box), b(as_mesh);
+    ASSERT_TRUE(b.meshes()[0].closed);
+    const V c = from(box.center);
+    for (int i = 0; i < 200; ++i) {
+      const V p = c + V{u(rng), u(rng), u(rng)}, q = c + V{u(rng), u(rng), u(rng)};
+      EXPECT_NEAR(a.distance(p), b.distance(p), 1e-9);
+      EXPECT_NEAR(a.min_distance_on_segment(p, q - p, 1.0),
+                  b.min_distance_on_segment(p, q - p, 1.0), 1e-8);
+      if (a.distance(p) > 1e-6) {
+        const double ta = a.ray_entry(p, unit(q - p), 0.0), tb = b.ray_entry(p, unit(q - p), 0.0);
+        if (ta == kNone) {
+          EXPECT_EQ(tb, kNone);
+        } else {
+          EXPECT_NEAR(ta, tb, 1e-8);
+        }
+      }
+    }
+    // Negative control: without two triangles the mesh is open and bounds no solid.
+    as_mesh.meshes[0].mesh.triangles.resize(10);
+    const Solid open(as_mesh);
+    EXPECT_FALSE(open.meshes()[0].closed);
+    EXPECT_GT(open.distance(c), 0.5 * box.half_extents.minCoeff());
+    EXPECT_EQ(b.distance(c), 0.0);
+    // Targets: every corner of the mesh is a vertex target; edges include the face diagonals.
+    const ProbeSet set = make_probes(b, 3, 0.05, 500.0, 2, 8);
+    EXPECT_EQ(set.targets[kVertex], 8u);
+    EXPECT_GT(set.targets[kEdge], 18u);
+    EXPECT_GT(set.targets[kFace], 12u);
+  }
 }
 
 // ---- the rule ----------------------------------------------------------------------------------
