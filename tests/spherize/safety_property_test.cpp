@@ -14,6 +14,7 @@
 #include <cmath>
 #include <iostream>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -232,6 +233,14 @@ std::string describe(const SpherizeOptions& o) {
   return os.str();
 }
 
+// A world point to 0.1 um at any coordinates.
+std::string at(V p) {
+  std::ostringstream os;
+  os.precision(13);
+  os << p;
+  return os.str();
+}
+
 // The label of the feature or cloud that sets the certificate's clearance.
 std::string weakest(const SafetyCertificate& c) {
   std::string label;
@@ -318,7 +327,7 @@ TEST(SafetyProperty, RandomScenesKeepTheirCertificate) {
     EXPECT_EQ(a.untouched(), 0u) << "a probe reached the surface untouched";
     EXPECT_EQ(a.too_close(), 0u) << "worst clearance " << 1e3 * a.worst() << " mm < certificate "
                                  << 1e3 * c.guaranteed_clearance << " mm; probe target "
-                                 << worst.target << " dir " << worst.dir << " length "
+                                 << at(worst.target) << " dir " << worst.dir << " length "
                                  << worst.length;
     EXPECT_GE(a.worst(), options.safety - 1e-9);
     // Negative control: demanding 1 mm more than the certificate, the same probes find a path.
@@ -328,7 +337,7 @@ TEST(SafetyProperty, RandomScenesKeepTheirCertificate) {
     std::cout << "[property] trial " << trial << " " << scene.description << "; "
               << describe(options) << ": " << c.sphere_count << " spheres, certificate "
               << 1e3 * c.guaranteed_clearance << " mm (" << weakest(c) << "), worst probe "
-              << 1e3 * a.worst() << " mm at " << worst.target << " (" << a.sweep.valid
+              << 1e3 * a.worst() << " mm at " << at(worst.target) << " (" << a.sweep.valid
               << " valid probes)\n";
   }
   int certified = 0;
