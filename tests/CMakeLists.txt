@@ -58,12 +58,12 @@ sphereguard_add_test(cli_test cli/cli_test.cpp cli/bad_files_test.cpp cli/cloud_
 add_dependencies(cli_test sphereguard_cli)  # the tests run the built binary
 sphereguard_add_test(path_test path/surface_path_test.cpp path/trajectory_check_test.cpp
                      path/segment_check_test.cpp path/joint_steps_test.cpp)
-sphereguard_add_test(pose_test pose/pose_test.cpp)
+sphereguard_add_test(pose_test pose/pose_test.cpp pose/pose_joints_test.cpp)
 sphereguard_add_test(kinematics_test kinematics/dh_chain_test.cpp kinematics/jacobians_test.cpp
                      kinematics/axis_joint_test.cpp)
 sphereguard_add_test(robot_test robot/robot_spheres_test.cpp robot/covering_spheres_test.cpp
                      robot/geometry_spheres_test.cpp)
-sphereguard_add_test(job_test job/bridge_job_test.cpp)
+sphereguard_add_test(job_test job/bridge_job_test.cpp job/bridge_job_joints_test.cpp)
 # The FCL peer of `sphereguard bench` (issue 4): tests/peer/ mirrors peer/.
 if(NOT TARGET sphereguard_fcl_peer)
   add_subdirectory(${PROJECT_SOURCE_DIR}/peer ${PROJECT_BINARY_DIR}/peer)

@@ -8,9 +8,10 @@
 namespace sphereguard {
 
 PoseWorkspace make_pose_workspace(const PoseProblem& problem) {
-  if (problem.model.num_joints() != 6) {
-    throw InputError("pose problem: expected a 6-joint robot, got " +
-                     std::to_string(problem.model.num_joints()) + " joints");
+  const int dof = problem.model.num_joints();
+  if (dof < 1 || dof > kMaxPoseJoints) {
+    throw InputError("pose problem: expected a robot with 1.." + std::to_string(kMaxPoseJoints) +
+                     " joints, got " + std::to_string(dof) + " joints");
   }
   validate_robot_spheres(problem.spheres, problem.model);
   PoseWorkspace ws;
@@ -18,8 +19,9 @@ PoseWorkspace make_pose_workspace(const PoseProblem& problem) {
   const std::size_t n = problem.spheres.spheres.size();
   ws.centres.reserve(n);
   ws.bodies.resize(n);
-  ws.J3.resize(3, 6);
-  ws.J6.resize(6, 6);
+  ws.J3.resize(3, dof);
+  ws.J6.resize(6, dof);
+  ws.terms.df.setZero(kPoseTermCount, dof);
   ws.terms.clearances.resize(n);
   return ws;
 }
@@ -63,7 +65,7 @@ void evaluate_pose_terms(const PoseProblem& problem, const PoseTarget& target,
   // f4: joint limits.
   const double k4 = w.limit_slope;
   out.f[4] = 0.0;
-  for (int j = 0; j < 6; ++j) {
+  for (int j = 0; j < model.num_joints(); ++j) {
     const Joint& joint = model.joints[static_cast<std::size_t>(j)];
     out.f[4] += std::exp(-k4 * (q[j] - joint.min)) + std::exp(k4 * (q[j] - joint.max));
   }
@@ -92,7 +94,7 @@ void evaluate_pose_jacobian(const PoseProblem& problem, const PoseTarget& target
                k5 = problem.weights.obstacle_slope;
   const double low = std::exp(-k2 * (a + target.cone)), high = std::exp(k2 * (a - target.cone));
   tool_jacobian(model, ws.kinematics, ws.J6);
-  for (int j = 0; j < 6; ++j) {
+  for (int j = 0; j < model.num_joints(); ++j) {
     const Vec3 dp = ws.J6.block<3, 1>(0, j);
     const Vec3 omega = ws.J6.block<3, 1>(3, j);
     // d(e . x') = -x' . dp + e . (omega x x') = -x' . dp + omega . (x' x e).
@@ -128,13 +130,16 @@ void evaluate_pose_jacobian(const PoseProblem& problem, const PoseTarget& target
 
 void weighted_residuals(const PoseWeights& w, const PoseTerms& terms, const Eigen::VectorXd& q,
                         const Eigen::VectorXd& q_start, Residuals& r, ResidualJacobian* J) {
-  Vector6 weight;
+  const Eigen::Index dof = q.size();
+  PoseTermVector weight;
   weight << w.aim, w.aim, w.cone, w.standoff, w.limits, w.obstacle;
-  r.head<6>() = weight.cwiseProduct(terms.f);
-  r.tail<6>() = w.continuity * (q - q_start);
+  r.resize(kPoseTermCount + dof);
+  r.head<kPoseTermCount>() = weight.cwiseProduct(terms.f);
+  r.tail(dof) = w.continuity * (q - q_start);
   if (J == nullptr) return;
-  J->topRows<6>() = weight.asDiagonal() * terms.df;
-  J->bottomRows<6>() = w.continuity * Matrix6::Identity();
+  J->resize(kPoseTermCount + dof, dof);
+  J->topRows<kPoseTermCount>() = weight.asDiagonal() * terms.df;
+  J->bottomRows(dof) = w.continuity * JointMatrix::Identity(dof, dof);
 }
 
 }  // namespace sphereguard

@@ -191,17 +191,17 @@ PoseResult solve_pose(const PoseProblem& problem, const PoseTarget& target,
   summary.stop = SolveStop::kMaxIterations;
   int iteration = 0;
   for (; iteration < options.max_iterations; ++iteration) {
-    const Matrix6 A = J.transpose() * J;
-    const Vector6 g = J.transpose() * r;
+    const JointMatrix A = J.transpose() * J;
+    const JointVector g = J.transpose() * r;
     bool accepted = false, clamped = false;
     double step = 0.0, cost_new = cost;
     while (lambda < 1e12) {
       // Marquardt scaling with a floor: a joint the residuals barely see (the nozzle roll, q6,
-      // when the nozzle lies on its axis) gets no large step from a tiny gradient.
-      Matrix6 damped = A;
+      // of the Denso, when the nozzle lies on its axis) gets no large step from a tiny gradient.
+      JointMatrix damped = A;
       const double floor = 1e-3 * A.diagonal().maxCoeff() + 1e-12;
-      for (int i = 0; i < 6; ++i) damped(i, i) += lambda * std::max(A(i, i), floor);
-      const Vector6 delta = -damped.llt().solve(g);  // damped: symmetric positive definite
+      for (Eigen::Index i = 0; i < A.rows(); ++i) damped(i, i) += lambda * std::max(A(i, i), floor);
+      const JointVector delta = -damped.llt().solve(g);  // damped: symmetric positive definite
       q_new = q + delta;
       clamp_to_limits(problem.model, q_new);
       clamped = (q_new - (q + delta)).squaredNorm() > 0.25 * delta.squaredNorm();

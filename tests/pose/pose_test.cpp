@@ -67,9 +67,9 @@ TEST(PoseTerms, AnalyticJacobianMatchesFiniteDifferences) {
     target.target += Vec3(0.03, -0.02, 0.05);
     target.normal = Vec3(0.3, -0.2, -0.9).normalized();
     evaluate_pose_terms(f.problem, target, q, true, ws);
-    const Matrix6 analytic = ws.terms.df;
-    const Vector6 f0 = ws.terms.f;
-    Matrix6 numeric;
+    const PoseTermJacobian analytic = ws.terms.df;
+    const PoseTermVector f0 = ws.terms.f;
+    PoseTermJacobian numeric(6, 6);
     const double h = 1e-6;
     bool witness_stable = true;
     for (int j = 0; j < 6; ++j) {
@@ -77,10 +77,10 @@ TEST(PoseTerms, AnalyticJacobianMatchesFiniteDifferences) {
       qp[j] += h;
       qm[j] -= h;
       evaluate_pose_terms(f.problem, target, qp, false, ws);
-      const Vector6 fp = ws.terms.f;
+      const PoseTermVector fp = ws.terms.f;
       const auto wp = ws.terms.clearances;
       evaluate_pose_terms(f.problem, target, qm, false, ws);
-      const Vector6 fm = ws.terms.f;
+      const PoseTermVector fm = ws.terms.f;
       for (std::size_t i = 0; i < wp.size(); ++i) {
         witness_stable = witness_stable && wp[i].witness == ws.terms.clearances[i].witness;
       }

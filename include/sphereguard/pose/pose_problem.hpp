@@ -34,7 +34,8 @@ struct PoseWeights {
   double limit_slope = 10.0;     ///< k_j of f4 (1/rad), the same for every joint
   double obstacle_slope = 50.0;  ///< k of f5 (1/m)
   /// Ours, not the paper's: residuals continuity * (q - q_start) (1/rad) keep joints the other
-  /// terms barely see (the nozzle roll q6) from drifting between waypoints. 0 disables them.
+  /// terms barely see (the nozzle roll, q6 of the Denso) from drifting between waypoints. 0
+  /// disables them.
   double continuity = 1e-3;
 };
 
@@ -65,19 +66,33 @@ struct PoseProblem {
   const Structure* structure = nullptr;
 };
 
-using Vector6 = Eigen::Matrix<double, 6, 1>;
-using Matrix6 = Eigen::Matrix<double, 6, 6>;
-using Residuals = Eigen::Matrix<double, 12, 1>;  ///< w_i f_i (6), then continuity (6)
-using ResidualJacobian = Eigen::Matrix<double, 12, 6>;
+/// The most joints a pose problem takes: its vectors and matrices are sized for it at compile time
+/// (no heap allocation per solve) and hold the robot's n <= kMaxPoseJoints joints.
+constexpr int kMaxPoseJoints = 12;
+constexpr int kPoseTermCount = 6;  ///< f0 .. f5
+using PoseTermVector = Eigen::Matrix<double, kPoseTermCount, 1>;
+/// d f_i / d q_j: 6 x n.
+using PoseTermJacobian =
+    Eigen::Matrix<double, kPoseTermCount, Eigen::Dynamic, 0, kPoseTermCount, kMaxPoseJoints>;
+/// A joint-space vector (rad), n entries.
+using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPoseJoints, 1>;
+/// A joint-space matrix, n x n.
+using JointMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxPoseJoints, kMaxPoseJoints>;
+/// w_i f_i (6), then continuity (n): 6 + n entries.
+using Residuals = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kPoseTermCount + kMaxPoseJoints, 1>;
+/// d r / d q: (6 + n) x n.
+using ResidualJacobian = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0,
+                                       kPoseTermCount + kMaxPoseJoints, kMaxPoseJoints>;
 
 /// The unweighted terms f0..f5 at one q, and the geometry they came from (W).
 struct PoseTerms {
-  Vector6 f = Vector6::Zero();              ///< f0 .. f5
-  Matrix6 df = Matrix6::Zero();             ///< d f_i / d q_j (6 joints)
-  Vec3 tip = Vec3::Zero();                  ///< nozzle tip p
-  Vec3 axis = Vec3::UnitZ();                ///< nozzle axis z'
-  double cone_angle = 0.0;                  ///< angle between z' and -n (rad)
-  std::vector<SphereClearance> clearances;  ///< one per robot sphere
+  PoseTermVector f = PoseTermVector::Zero();  ///< f0 .. f5
+  PoseTermJacobian df;                        ///< d f_i / d q_j (6 x n joints)
+  Vec3 tip = Vec3::Zero();                    ///< nozzle tip p
+  Vec3 axis = Vec3::UnitZ();                  ///< nozzle axis z'
+  double cone_angle = 0.0;                    ///< angle between z' and -n (rad)
+  std::vector<SphereClearance> clearances;    ///< one per robot sphere
 };
 
 /// Preallocated buffers for evaluating a PoseProblem (one per thread).
@@ -90,7 +105,8 @@ struct PoseWorkspace {
   PoseTerms terms;
 };
 
-/// Allocates a workspace for the problem's robot (InputError if it does not have 6 joints).
+/// Allocates a workspace for the problem's robot (InputError unless it has 1..kMaxPoseJoints
+/// joints).
 PoseWorkspace make_pose_workspace(const PoseProblem& problem);
 
 /// After forward_kinematics into ws.kinematics: the robot spheres' centres (W, m) into ws.centres
@@ -106,8 +122,8 @@ void evaluate_pose_terms(const PoseProblem& problem, const PoseTarget& target,
 void evaluate_pose_jacobian(const PoseProblem& problem, const PoseTarget& target,
                             const Eigen::VectorXd& q, PoseWorkspace& ws);
 
-/// Weighted residuals of the last evaluation at q: r = (W f, continuity (q - q_start)), and (when
-/// J is given) their Jacobian.
+/// Weighted residuals of the last evaluation at q: r = (W f, continuity (q - q_start)), 6 + n
+/// entries, and (when J is given) their (6 + n) x n Jacobian; r and J are resized to fit.
 void weighted_residuals(const PoseWeights& weights, const PoseTerms& terms,
                         const Eigen::VectorXd& q, const Eigen::VectorXd& q_start, Residuals& r,
                         ResidualJacobian* J);
