@@ -118,6 +118,10 @@ void bind_pose(py::module_& m) {
              std::optional<double> cone) {
             const PoseTarget t = s.target(target, normal, standoff, cone);
             const Eigen::VectorXd q0 = q_start.value_or(s.start);
+            if (q0.size() != s.model.num_joints()) {
+              throw py::value_error("q_start: expected " + std::to_string(s.model.num_joints()) +
+                                    " joint values, got " + std::to_string(q0.size()));
+            }
             return solution(solve_pose(*s.problem, t, q0, PoseSolverOptions{}, s.ws));
           },
           py::arg("target"), py::arg("normal"), py::arg("q_start") = py::none(), py::kw_only(),

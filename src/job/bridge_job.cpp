@@ -39,6 +39,13 @@ nlohmann::json pose_json(const Eigen::Isometry3d& X) {
   return {{"position", vec(X.translation())}, {"rotation", rotation}};
 }
 
+// The model's joint names in joint order (k-th column q<k>_deg of trajectory.csv).
+nlohmann::json joint_names(const RobotModel& model) {
+  nlohmann::json names = nlohmann::json::array();
+  for (const Joint& j : model.joints) names.push_back(j.name);
+  return names;
+}
+
 nlohmann::json robot_json(const RobotModel& model, const RobotSpheres& spheres) {
   nlohmann::json joints = nlohmann::json::array();
   for (const Joint& j : model.joints) {
@@ -55,6 +62,7 @@ nlohmann::json robot_json(const RobotModel& model, const RobotSpheres& spheres) 
         {{"name", s.name}, {"link", s.link}, {"center", vec(s.center_L)}, {"radius", s.radius}});
   }
   return {{"name", model.name},
+          {"joint_names", joint_names(model)},
           {"base", pose_json(model.X_WB)},
           {"joints", joints},
           {"tool", {{"position", vec(model.tool.position_F)}, {"axis", vec(model.tool.axis_F)}}},
@@ -77,12 +85,15 @@ std::size_t distance_columns(const BridgeRun& run) {
 }
 
 std::string trajectory_csv(const BridgeRun& run) {
-  std::string out = "waypoint,q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg\n";
+  const int dof = run.scene.robot.model.num_joints();
+  std::string out = "waypoint";
+  for (int j = 1; j <= dof; ++j) out += ",q" + std::to_string(j) + "_deg";
+  out += "\n";
   char cell[64];
   for (std::size_t w = 0; w < run.track.waypoints.size(); ++w) {
     const WaypointResult& r = run.track.waypoints[w];
     out += std::to_string(w + 1);
-    for (int j = 0; j < 6; ++j) {
+    for (int j = 0; j < dof; ++j) {
       // A failed waypoint has no pose: its cells stay empty (see summary.json for the reason).
       if (r.solved) {
         std::snprintf(cell, sizeof cell, ",%.6f", r.q[j] * kDeg);
@@ -309,7 +320,9 @@ nlohmann::json bridge_summary(const BridgeRun& run) {
   }
   int intermediate = 0;
   for (const SegmentResult& s : t.segments) intermediate += s.intermediate_points;
-  return {{"waypoints", t.waypoints.size()},
+  return {{"joints", run.scene.robot.model.num_joints()},
+          {"joint_names", joint_names(run.scene.robot.model)},
+          {"waypoints", t.waypoints.size()},
           {"solved", t.solved},
           {"collision_free", t.collision_free},
           {"segments", t.segments.size()},

@@ -31,10 +31,10 @@ std::vector<bool> failed_waypoints(const BridgeRun& run) {
 
 internal::LinePlot joints_plot(const BridgeRun& run) {
   internal::LinePlot plot;
-  plot.title = "Joint angles q1-q6 (the paper's Fig. 8)";
+  const int joints = run.scene.robot.model.num_joints();
+  plot.title = "Joint angles q1-q" + std::to_string(joints) + " (cf. the paper's Fig. 8)";
   plot.y_label = "joint angle (deg)";
   plot.failed = failed_waypoints(run);
-  const int joints = run.scene.robot.model.num_joints();
   for (int j = 0; j < joints; ++j) {
     internal::PlotSeries s{"q" + std::to_string(j + 1), kPalette[j % 10], {}};
     for (const WaypointResult& w : run.track.waypoints) {

@@ -403,5 +403,36 @@ class PoseSolverTest(unittest.TestCase):
             self.solver.solve(target, np.array([0.0, 0.0, 2.0]))
 
 
+class SevenJointArmTest(unittest.TestCase):
+    """A 7-joint URDF arm (tests/data/arms/iiwa_like.yaml): every array has 7 joint columns."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.scene = sg.Scene.load(os.path.join(ROOT, "tests", "data", "arms", "iiwa_like.yaml"))
+        cls.robot = sg.Robot(cls.scene)
+        cls.solver = sg.PoseSolver(cls.scene)
+        cls.job = sg.run_bridge(cls.scene)
+
+    def test_job_solver_and_check_take_seven_joints(self):
+        self.assertEqual(self.robot.dof, 7)
+        self.assertTrue(self.job.safe, self.job.verdict)
+        self.assertEqual(self.job.trajectory.shape, (12, 7))
+        self.assertEqual(self.job.summary["joints"], 7)
+        self.assertEqual(self.job.summary["joint_names"], ["a%d" % k for k in range(1, 8)])
+        X = self.robot.tool_pose(self.job.trajectory[3])
+        target = X[:3, 3] + 0.10 * X[:3, 2]
+        pose = self.solver.solve(target, -X[:3, 2], self.job.trajectory[2])
+        self.assertTrue(pose.success, pose.failure)
+        self.assertEqual(pose.q.shape, (7,))
+        self.assertTrue(self.solver.check_trajectory(self.job.trajectory)["safe"])
+        # Negative controls: six joint values are refused, and the arm lying in the block collides.
+        with self.assertRaisesRegex(ValueError, "q_start: expected 7 joint values, got 6"):
+            self.solver.solve(target, -X[:3, 2], np.zeros(6))
+        with self.assertRaisesRegex(ValueError, r"shape \(configs, 7\)"):
+            self.solver.check_trajectory(self.job.trajectory[:, :6])
+        flat = np.radians([[0.0, 90.0, 0.0, 0.0, 0.0, 0.0, 0.0]])
+        self.assertFalse(self.solver.check_trajectory(flat)["safe"])
+
+
 if __name__ == "__main__":
     unittest.main()
