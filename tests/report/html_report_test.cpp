@@ -431,6 +431,18 @@ TEST(HtmlReport, EmptyRunStillGivesAPage) {
   EXPECT_NE(joints_svg(empty).find("no solved waypoint"), std::string::npos);
 }
 
+// The joint plot has one line per joint of the model: 7 for the 7-joint arm, 6 for the Denso.
+TEST(HtmlReport, JointPlotHasOneLinePerJoint) {
+  const BridgeRun seven =
+      run_bridge_job(load_scene_file(SPHEREGUARD_TEST_DATA "/arms/iiwa_like.yaml"), {});
+  const std::string svg = joints_svg(seven);
+  EXPECT_EQ(count(svg, "<path fill=\"none\""), 7u);
+  EXPECT_NE(svg.find("Joint angles q1-q7"), std::string::npos);
+  EXPECT_NE(svg.find(">q7<"), std::string::npos);
+  EXPECT_EQ(svg.find(">q8<"), std::string::npos);
+  EXPECT_EQ(count(joints_svg(plate_run()), ">q7<"), 0u);  // the Denso: q1..q6 only
+}
+
 TEST(HtmlReport, WritesThePageAndBothPlotsInTheJobsOutputSet) {
   TempDir dir("report_write");
   OutputSet set(dir.path() / "out");
