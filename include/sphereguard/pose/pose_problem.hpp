@@ -67,7 +67,7 @@ struct PoseProblem {
 };
 
 /// The most joints a pose problem takes: its vectors and matrices are sized for it at compile time
-/// (no heap allocation per solve) and hold the robot's n <= kMaxPoseJoints joints.
+/// (on the stack: no heap allocation) and hold the robot's n <= kMaxPoseJoints joints.
 constexpr int kMaxPoseJoints = 12;
 constexpr int kPoseTermCount = 6;  ///< f0 .. f5
 using PoseTermVector = Eigen::Matrix<double, kPoseTermCount, 1>;
