@@ -50,7 +50,7 @@ PoseTarget target_of(const Arm& a, const Eigen::VectorXd& q, PoseWorkspace& ws) 
   forward_kinematics(a.problem.model, q, ws.kinematics);
   PoseTarget target;
   const Vec3 axis = ws.kinematics.X_WT.linear().col(2);
-  target.target = ws.kinematics.X_WT.translation() + target.standoff * axis;
+  target.target = ws.kinematics.X_WT.translation() + target.task.standoff * axis;
   target.normal = -axis;
   return target;
 }
