@@ -13,6 +13,7 @@
 #include "sphereguard/job/bridge_job.hpp"
 #include "sphereguard/pose/pose_solver.hpp"
 #include "sphereguard/query/queries.hpp"
+#include "sphereguard/robot/sphere_models.hpp"
 
 namespace sphereguard {
 namespace {
@@ -22,7 +23,7 @@ namespace {
 struct Arm {
   explicit Arm(const std::string& file)
       : scene(load_scene_file(std::string(SPHEREGUARD_TEST_DATA) + "/arms/" + file)),
-        spheres(robot_spheres_for(scene.robot, "")),
+        spheres(robot_spheres_for(scene.robot)),
         env(certified_environment(scene, spheres).spheres),
         problem{scene.robot.model, spheres, env, {}, {}, 1.0} {}
   Scene scene;

@@ -274,8 +274,9 @@ class Solid {
     }
     std::sort(triangles.begin(), triangles.end(),
               [](const auto& a, const auto& c) { return a.first < c.first; });
-    for (const auto& [bound, tri] : triangles) {
-      if (bound >= best) break;
+    for (const auto& entry : triangles) {  // (clang 14 cannot capture structured bindings)
+      if (entry.first >= best) break;
+      const LocalTriangle* tri = entry.second;
       best = std::min(best, golden_min([&](double t) { return tri->distance(p0 + t * d); }, t1));
     }
     return best;
