@@ -14,6 +14,7 @@
 #include "sphereguard/pose/pose_solver.hpp"
 #include "sphereguard/query/queries.hpp"
 #include "sphereguard/robot/sphere_models.hpp"
+#include "support/pose_targets.hpp"
 
 namespace sphereguard {
 namespace {
@@ -46,14 +47,8 @@ Eigen::VectorXd random_q(std::mt19937& rng, const RobotModel& robot) {
   return q;
 }
 
-// Target that q reaches exactly: stand-off ahead of the tip along the nozzle axis.
 PoseTarget target_of(const Arm& a, const Eigen::VectorXd& q, PoseWorkspace& ws) {
-  forward_kinematics(a.problem.model, q, ws.kinematics);
-  PoseTarget target;
-  const Vec3 axis = ws.kinematics.X_WT.linear().col(2);
-  target.target = ws.kinematics.X_WT.translation() + target.task.standoff * axis;
-  target.normal = -axis;
-  return target;
+  return testing::target_reached_at(a.problem.model, q, ws);
 }
 
 bool collision_free(const Arm& a, const Eigen::VectorXd& q, PoseWorkspace& ws) {

@@ -8,6 +8,7 @@
 #include "sphereguard/pose/pose_solver.hpp"
 #include "sphereguard/query/queries.hpp"
 #include "sphereguard/spherize/spherize.hpp"
+#include "support/pose_targets.hpp"
 
 namespace sphereguard {
 namespace {
@@ -34,14 +35,8 @@ Eigen::VectorXd random_q(std::mt19937& rng, const RobotModel& robot) {
   return q;
 }
 
-// Target that q reaches exactly: stand-off ahead of the tip along the nozzle axis.
 PoseTarget target_of(const Fixture& f, const Eigen::VectorXd& q, PoseWorkspace& ws) {
-  forward_kinematics(f.robot, q, ws.kinematics);
-  PoseTarget target;
-  const Vec3 axis = ws.kinematics.X_WT.linear().col(2);
-  target.target = ws.kinematics.X_WT.translation() + target.task.standoff * axis;
-  target.normal = -axis;
-  return target;
+  return testing::target_reached_at(f.robot, q, ws);
 }
 
 bool collision_free(const Fixture& f, const Eigen::VectorXd& q, PoseWorkspace& ws) {
@@ -52,6 +47,15 @@ bool collision_free(const Fixture& f, const Eigen::VectorXd& q, PoseWorkspace& w
     bodies.push_back({ws.centres[i], f.spheres.spheres[i].radius});
   }
   return !collide(f.env, bodies, CollideRequest{0.01});
+}
+
+// A random configuration within the limits whose spheres clear the bridge by 1 cm.
+Eigen::VectorXd random_free_q(const Fixture& f, std::mt19937& rng, PoseWorkspace& ws) {
+  Eigen::VectorXd q;
+  do {
+    q = random_q(rng, f.robot);
+  } while (!collision_free(f, q, ws));
+  return q;
 }
 
 TEST(PoseTerms, AnalyticJacobianMatchesFiniteDifferences) {
@@ -131,10 +135,7 @@ TEST(PoseSolver, FailedChecksAreReportedWithTheReason) {
   Fixture& f = fixture();
   PoseWorkspace ws = make_pose_workspace(f.problem);
   std::mt19937 rng(3);
-  Eigen::VectorXd q;
-  do {
-    q = random_q(rng, f.robot);
-  } while (!collision_free(f, q, ws));
+  const Eigen::VectorXd q = random_free_q(f, rng, ws);
   PoseTarget target = target_of(f, q, ws);
   PoseTarget sideways = target;
   const Vec3 axis = ws.kinematics.X_WT.linear().col(2);
@@ -174,10 +175,7 @@ TEST(PoseSolver, SummaryStatesWhyAndHowTheSolveStopped) {
   Fixture& f = fixture();
   PoseWorkspace ws = make_pose_workspace(f.problem);
   std::mt19937 rng(4);
-  Eigen::VectorXd q;
-  do {
-    q = random_q(rng, f.robot);
-  } while (!collision_free(f, q, ws));
+  const Eigen::VectorXd q = random_free_q(f, rng, ws);
   const PoseTarget target = target_of(f, q, ws);
   Eigen::VectorXd start = q;
   for (int j = 0; j < 6; ++j) start[j] += 0.1;
