@@ -359,9 +359,12 @@ TEST(SafetyProperty, RandomScenesKeepTheirCertificate) {
 
 TEST(SafetyProperty, ProbeFindsClearanceAboveTheCertificate) {
   // Negative control of the property: the same probe with Ds demanded 1 mm above the certificate
-  // finds a violation, on boxes and on meshes at far coordinates.
+  // finds a violation, on boxes at far coordinates. Box certificates are tight (the property test
+  // checks it); mesh certificates may be several mm conservative (per-face bounds ignore the
+  // neighbours' spheres), so a 1 mm over-demand need not be violated there: meshes get the
+  // too-wide-spacing control below.
   for (int trial = 0; trial < kControls; ++trial) {
-    const SceneKind kind = trial % 2 ? SceneKind::kMeshes : SceneKind::kBoxes;
+    const SceneKind kind = SceneKind::kBoxes;
     std::mt19937 rng(500 + trial);
     const Scene scene = random_scene(kind, rng, trial);
     SpherizeOptions options;  // the paper's R, r, Ds
