@@ -58,8 +58,8 @@ TEST(InputLimits, UtmCoordinatesAreAccepted) {
   {
     std::ofstream out(obj);
     for (int k = 0; k < 8; ++k) {
-      out << "v " << 512345 + 10 * (k & 1) << " " << 6012345 + 10 * ((k >> 1) & 1) << " "
-          << 2 * (k >> 2) << "\n";
+      // A 1 m cube (a few thousand spheres: quick under the sanitizers too).
+      out << "v " << 512345 + (k & 1) << " " << 6012345 + ((k >> 1) & 1) << " " << (k >> 2) << "\n";
     }
     // Outward, counter-clockwise quads of the cube with vertex k = x + 2 y + 4 z (1-based).
     out << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
