@@ -11,7 +11,9 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
 find_package(pybind11 CONFIG REQUIRED)
 
-pybind11_add_module(sphereguard_python MODULE
+# NO_EXTRAS: no link-time optimisation (its serial link took longer than the rest of the module;
+# the hot code is in the libraries, compiled with -O3 already) and no strip.
+pybind11_add_module(sphereguard_python MODULE NO_EXTRAS
   src/module.cpp
   src/arrays.cpp
   src/bind_records.cpp
@@ -21,6 +23,12 @@ pybind11_add_module(sphereguard_python MODULE
   src/bind_job.cpp
   src/bind_pose.cpp)
 target_link_libraries(sphereguard_python PRIVATE sphereguard sphereguard_flags)
+# pybind11's headers are large and inline: parsed once (the header) and compiled twice (two unity
+# sources of four files, on two cores), not eight times.
+target_precompile_headers(sphereguard_python PRIVATE <pybind11/pybind11.h> <pybind11/numpy.h>
+                          <pybind11/stl.h> <Eigen/Core> <nlohmann/json.hpp>)
+set_target_properties(sphereguard_python PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4
+                      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_compile_definitions(sphereguard_python PRIVATE SPHEREGUARD_VERSION="${PROJECT_VERSION}")
 set(SPHEREGUARD_PYTHON_PACKAGE ${PROJECT_BINARY_DIR}/python/sphereguard)
 set_target_properties(sphereguard_python PROPERTIES OUTPUT_NAME _sphereguard

@@ -25,6 +25,8 @@ function(sphereguard_add_test name)
   add_executable(${name} ${ARGN})
   sphereguard_test_settings(${name})
   target_precompile_headers(${name} REUSE_FROM sphereguard_test_pch)
+  # GoogleTest's and Eigen's inline code is compiled once per unity source, not once per file.
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizers/lsan.supp")
 endfunction()

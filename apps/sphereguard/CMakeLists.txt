@@ -16,3 +16,6 @@ set_target_properties(sphereguard_cli PROPERTIES OUTPUT_NAME sphereguard
 target_link_libraries(sphereguard_cli PRIVATE sphereguard sphereguard_flags CLI11::CLI11)
 # CLI11 and nlohmann::json are header-only and large: parsed once for all subcommand files.
 target_precompile_headers(sphereguard_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core>)
+# CLI11 is header-only and its functions are inline: each file that builds options compiles them
+# again. Two unity sources (five files each) compile them twice, on two cores in parallel.
+set_target_properties(sphereguard_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 5)

@@ -16,9 +16,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using sphereguard::testing::CliRun;
+using sphereguard::testing::read_file;
 using sphereguard::testing::run_cli;
 using sphereguard::testing::TempDir;
-const auto read = sphereguard::testing::read_file;
 
 TEST(Cli, SpacingJson) {
   const CliRun r = run_cli("spacing --json");
@@ -109,7 +109,7 @@ TEST(Cli, SpherizeWritesTheThreeFiles) {
   const CliRun r = run_cli("spherize --out " + dir.quoted());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("SAFE"), std::string::npos) << r.out;
-  const std::string csv = read(dir.path() / "env_spheres.csv");
+  const std::string csv = read_file(dir.path() / "env_spheres.csv");
   ASSERT_EQ(csv.rfind("x,y,z,r\n", 0), 0u) << csv.substr(0, 100);
   std::istringstream lines(csv);
   std::string line;
@@ -130,7 +130,7 @@ TEST(Cli, SpherizeWritesTheThreeFiles) {
   }
   EXPECT_GT(rows, 1000u);
 
-  const nlohmann::json scene = nlohmann::json::parse(read(dir.path() / "scene.json"));
+  const nlohmann::json scene = nlohmann::json::parse(read_file(dir.path() / "scene.json"));
   ASSERT_TRUE(scene.contains("structure"));
   const nlohmann::json& boxes = scene["structure"]["boxes"];
   ASSERT_EQ(boxes.size(), 7u);
@@ -156,7 +156,7 @@ TEST(Cli, SpherizeWritesTheThreeFiles) {
   EXPECT_DOUBLE_EQ(env["robot_radius"].get<double>(), 0.044);
   EXPECT_EQ(env["count"].get<std::size_t>(), rows);
 
-  const nlohmann::json cert = nlohmann::json::parse(read(dir.path() / "certificate.json"));
+  const nlohmann::json cert = nlohmann::json::parse(read_file(dir.path() / "certificate.json"));
   EXPECT_TRUE(cert["safe"].get<bool>());
   EXPECT_GE(cert["guaranteed_clearance"].get<double>(), 0.006);
   EXPECT_EQ(cert["sphere_count"].get<std::size_t>(), rows);
@@ -178,7 +178,8 @@ TEST(Cli, SpherizeSquareHasMoreSpheres) {
   ASSERT_EQ(run_cli("spherize --out " + hex.quoted()).code, 0);
   ASSERT_EQ(run_cli("spherize --layout square --out " + square.quoted()).code, 0);
   const auto count = [](const TempDir& d) {
-    return nlohmann::json::parse(read(d.path() / "scene.json"))["env_spheres"]["count"].get<int>();
+    return nlohmann::json::parse(read_file(d.path() / "scene.json"))["env_spheres"]["count"]
+        .get<int>();
   };
   EXPECT_GT(count(square), count(hex));
 }
@@ -200,10 +201,10 @@ TEST(Cli, SpherizeAllowUnsafeMarksTheCertificate) {
   // Written on request, and marked; the exit code says "unsafe result", not "bad input".
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("UNSAFE"), std::string::npos) << r.out;
-  const nlohmann::json cert = nlohmann::json::parse(read(dir.path() / "certificate.json"));
+  const nlohmann::json cert = nlohmann::json::parse(read_file(dir.path() / "certificate.json"));
   EXPECT_FALSE(cert["safe"].get<bool>());
   EXPECT_NEAR(cert["guaranteed_clearance"].get<double>(), -0.01407, 1e-4);
-  const nlohmann::json scene = nlohmann::json::parse(read(dir.path() / "scene.json"));
+  const nlohmann::json scene = nlohmann::json::parse(read_file(dir.path() / "scene.json"));
   EXPECT_FALSE(scene["env_spheres"]["safe"].get<bool>());
 }
 
@@ -238,7 +239,7 @@ TEST(Cli, SpherizeSceneFileErrorNamesTheLine) {
   const CliRun ok =
       run_cli("spherize --scene '" + scene.string() + "' --out " + dir.quoted() + "/out");
   ASSERT_EQ(ok.code, 0) << ok.out;
-  const nlohmann::json j = nlohmann::json::parse(read(dir.path() / "out" / "scene.json"));
+  const nlohmann::json j = nlohmann::json::parse(read_file(dir.path() / "out" / "scene.json"));
   EXPECT_EQ(j["structure"]["boxes"].size(), 1u);
 }
 
@@ -255,7 +256,7 @@ TEST(Cli, CheckRechecksTheBridgeTrajectory) {
   const CliRun safe = run_cli("check --trajectory '" + trajectory.string() + "'");
   EXPECT_EQ(safe.code, 0) << safe.out;
   // Every row is a configuration: home, the planned ones, the 88 waypoints, back, home.
-  std::istringstream lines(read(trajectory));
+  std::istringstream lines(read_file(trajectory));
   std::string text, line;
   int rows = -1, row5 = 0;
   for (int n = 1; std::getline(lines, line); ++n, ++rows) {
@@ -277,7 +278,7 @@ TEST(Cli, CheckRechecksTheBridgeTrajectory) {
   const std::string at =
       "configuration " + std::to_string(row5 - 1) + " (line " + std::to_string(row5) + ")";
   EXPECT_NE(unsafe.out.find("FAILED " + at + ": collision"), std::string::npos) << unsafe.out;
-  const nlohmann::json report = nlohmann::json::parse(read(json));
+  const nlohmann::json report = nlohmann::json::parse(read_file(json));
   EXPECT_FALSE(report["safe"].get<bool>());
   EXPECT_EQ(report["min_clearance_at"]["configuration"].get<int>(), row5 - 1);
   EXPECT_EQ(report["segments_certified"].get<int>(), rows - 3);
@@ -302,7 +303,7 @@ TEST(Cli, SpherizeSpacesForTheScenesSmallestRobotSphere) {
     run = run_cli("spherize --scene " + dir.quoted() + "/" + scene + " --out " + dir.quoted() +
                   "/" + scene + ".out");
     EXPECT_EQ(run.code, 0) << run.out;
-    return nlohmann::json::parse(read(dir.path() / (scene + ".out") / "certificate.json"));
+    return nlohmann::json::parse(read_file(dir.path() / (scene + ".out") / "certificate.json"));
   };
   CliRun covering_run, paper_run;
   const nlohmann::json covering = certificate("covering.yaml", covering_run);
@@ -357,16 +358,16 @@ TEST(Cli, PlanHomeToTheWebAndRefusals) {
       run_cli("plan --from home " + web + " --deg --seed 3 --out " + out.quoted());
   ASSERT_EQ(planned.code, 0) << planned.out;
   EXPECT_NE(planned.out.find("solved"), std::string::npos) << planned.out;
-  const std::string csv = read(out.path() / "plan.csv");
+  const std::string csv = read_file(out.path() / "plan.csv");
   EXPECT_EQ(csv.rfind("t_s,q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg,kind\n0.000000,0.000000,", 0),
             0u)
       << csv;
   EXPECT_NE(csv.find(",goal\n"), std::string::npos);
-  const nlohmann::json plan = nlohmann::json::parse(read(out.path() / "plan.json"));
+  const nlohmann::json plan = nlohmann::json::parse(read_file(out.path() / "plan.json"));
   EXPECT_EQ(plan["status"], "solved");
   EXPECT_EQ(plan["per_segment"].size(), plan["waypoints"].get<std::size_t>() - 1);
   EXPECT_GT(plan["duration_s"].get<double>(), 0.0);
-  EXPECT_TRUE(nlohmann::json::parse(read(out.path() / "scene.json")).contains("robot"));
+  EXPECT_TRUE(nlohmann::json::parse(read_file(out.path() / "scene.json")).contains("robot"));
   const CliRun check = run_cli("check --trajectory '" + (out.path() / "plan.csv").string() + "'");
   EXPECT_EQ(check.code, 0) << check.out;
 

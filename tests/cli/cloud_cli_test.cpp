@@ -17,9 +17,9 @@
 namespace {
 
 namespace fs = std::filesystem;
+using sphereguard::testing::read_file;
 using sphereguard::testing::run_cli;
 using sphereguard::testing::TempDir;
-const auto read = sphereguard::testing::read_file;
 
 std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
   std::vector<std::vector<std::string>> rows;
@@ -55,15 +55,15 @@ TEST(CloudCli, SpherizeCloudAloneWritesSpheresCertificateAndNormals) {
       run_cli("spherize --cloud '" + plane.string() + "' --noise 0.0005 --out " + out.quoted());
   ASSERT_EQ(run.code, 0) << run.out;
   EXPECT_NE(run.out.find("alone (no CAD)"), std::string::npos) << run.out;
-  const nlohmann::json cert = nlohmann::json::parse(read(out.path() / "certificate.json"));
+  const nlohmann::json cert = nlohmann::json::parse(read_file(out.path() / "certificate.json"));
   EXPECT_TRUE(cert["safe"].get<bool>());
   ASSERT_EQ(cert["clouds"].size(), 1u);
   EXPECT_EQ(cert["clouds"][0]["cloud"], "cloud plane");
   EXPECT_EQ(cert["clouds"][0]["points"], 101 * 101);
   EXPECT_NEAR(cert["env_radius"].get<double>(), 0.0215, 1e-12);
   EXPECT_FALSE(cert["assumptions"].empty());
-  const auto spheres = csv_rows(read(out.path() / "env_spheres.csv"));
-  const auto normals = csv_rows(read(out.path() / "cloud_normals.csv"));
+  const auto spheres = csv_rows(read_file(out.path() / "env_spheres.csv"));
+  const auto normals = csv_rows(read_file(out.path() / "cloud_normals.csv"));
   ASSERT_EQ(spheres.size(), cert["sphere_count"].get<std::size_t>() + 1);
   ASSERT_EQ(normals.size(), spheres.size());  // one normal per (cloud) sphere
   for (std::size_t i = 1; i < normals.size(); ++i) {
@@ -83,7 +83,7 @@ TEST(CloudCli, SparseCloudIsRefusedAsUnsafe) {
   const auto allowed =
       run_cli("spherize --cloud '" + plane.string() + "' --allow-unsafe --out " + out.quoted());
   EXPECT_EQ(allowed.code, 1) << allowed.out;
-  const nlohmann::json cert = nlohmann::json::parse(read(out.path() / "certificate.json"));
+  const nlohmann::json cert = nlohmann::json::parse(read_file(out.path() / "certificate.json"));
   EXPECT_FALSE(cert["safe"].get<bool>());
   EXPECT_NEAR(cert["clouds"][0]["sampling_gap"].get<double>(), 0.1, 1e-6);
 }
@@ -94,7 +94,7 @@ TEST(CloudCli, ExampleSceneAdditionsAreTheStiffener) {
   const auto run = run_cli("spherize --scene '" + scene + "' --out " + out.quoted());
   ASSERT_EQ(run.code, 0) << run.out;
   EXPECT_NE(run.out.find("scan additions: cloud 'station_a'"), std::string::npos) << run.out;
-  const auto rows = csv_rows(read(out.path() / "scan_additions.csv"));
+  const auto rows = csv_rows(read_file(out.path() / "scan_additions.csv"));
   ASSERT_GT(rows.size(), 1000u);
   EXPECT_EQ(rows[0], (std::vector<std::string>{"cloud", "x", "y", "z", "distance_to_cad"}));
   for (std::size_t i = 1; i < rows.size(); ++i) {
@@ -104,7 +104,7 @@ TEST(CloudCli, ExampleSceneAdditionsAreTheStiffener) {
         << "row " << i << ": " << x << " " << y << " " << z;
     EXPECT_GT(std::stod(rows[i][4]), 0.0025);  // beyond the automatic tolerance 3 sigma + 1 mm
   }
-  const nlohmann::json cert = nlohmann::json::parse(read(out.path() / "certificate.json"));
+  const nlohmann::json cert = nlohmann::json::parse(read_file(out.path() / "certificate.json"));
   EXPECT_TRUE(cert["safe"].get<bool>());
   ASSERT_EQ(cert["clouds"].size(), 2u);
 }
@@ -115,7 +115,7 @@ TEST(CloudCli, BridgeRunsTheExampleScene) {
   const auto run = run_cli("bridge --quiet --scene '" + scene + "' --out " + out.quoted());
   ASSERT_EQ(run.code, 0) << run.out;
   EXPECT_NE(run.out.find("scan additions: cloud 'station_b'"), std::string::npos) << run.out;
-  const nlohmann::json summary = nlohmann::json::parse(read(out.path() / "summary.json"));
+  const nlohmann::json summary = nlohmann::json::parse(read_file(out.path() / "summary.json"));
   ASSERT_EQ(summary["scan_additions"].size(), 2u);
   EXPECT_GT(summary["scan_additions"][0]["points"].get<int>(), 1000);
   EXPECT_TRUE(fs::exists(out.path() / "scan_additions.csv"));

@@ -16,19 +16,14 @@
 #include "sphereguard/kinematics/forward_kinematics.hpp"
 #include "sphereguard/robot/geometry_spheres.hpp"
 #include "sphereguard/robot/sphere_models.hpp"
+#include "support/random_configuration.hpp"
 
 namespace sphereguard {
 namespace {
 
 const std::string kScenes = std::string(SPHEREGUARD_SOURCE_DIR) + "/scenes/";
 
-Eigen::VectorXd random_q(const RobotModel& m, std::mt19937& rng) {
-  Eigen::VectorXd q(m.num_joints());
-  for (int j = 0; j < m.num_joints(); ++j) {
-    q[j] = std::uniform_real_distribution<double>(m.joints[j].min, m.joints[j].max)(rng);
-  }
-  return q;
-}
+using testing::random_q;
 
 // World centres of `spheres` on `model` at q.
 std::vector<Vec3> centres(const RobotModel& model, const RobotSpheres& spheres,
@@ -58,7 +53,7 @@ TEST(UrdfDenso, SameFlangePosesAndLimitsAsTheDhModel) {
     std::mt19937 rng(42);
     double worst = 0.0;
     for (int trial = 0; trial < 1000; ++trial) {
-      const Eigen::VectorXd q = random_q(dh, rng);
+      const Eigen::VectorXd q = random_q(rng, dh);
       forward_kinematics(a, q, da);
       forward_kinematics(dh, q, dd);
       worst = std::max(worst, (da.X_WL[6].matrix() - dd.X_WL[6].matrix()).cwiseAbs().maxCoeff());
@@ -76,7 +71,7 @@ TEST(UrdfDenso, SphereElementsAreThePaperSpheres) {
   ASSERT_EQ(urdf_spheres.spheres.size(), 5u);
   std::mt19937 rng(1);
   for (int trial = 0; trial < 200; ++trial) {
-    const Eigen::VectorXd q = random_q(scene.robot.model, rng);
+    const Eigen::VectorXd q = random_q(rng, scene.robot.model);
     const std::vector<Vec3> a = centres(scene.robot.model, urdf_spheres, q);
     const std::vector<Vec3> b = centres(denso_vm6083(), dh_spheres, q);
     for (std::size_t i = 0; i < 5; ++i) {
@@ -113,7 +108,7 @@ TEST(UrdfDenso, CuroboFileIsTheCapsuleCovering) {
   model.X_WB = dh.X_WB;
   std::mt19937 rng(2);
   for (int trial = 0; trial < 100; ++trial) {
-    const Eigen::VectorXd q = random_q(dh, rng);
+    const Eigen::VectorXd q = random_q(rng, dh);
     const std::vector<Vec3> a = centres(model, curobo, q), b = centres(dh, covering, q);
     for (std::size_t i = 0; i < a.size(); ++i) {
       EXPECT_NEAR(curobo.spheres[i].radius, covering.spheres[i].radius, 1e-15);

@@ -13,25 +13,24 @@
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/kinematics/forward_kinematics.hpp"
 #include "sphereguard/kinematics/robot_model.hpp"
+#include "support/matrix_checks.hpp"
 
 namespace sphereguard {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
-double max_abs(const Eigen::Matrix4d& m) {
-  return m.cwiseAbs().maxCoeff();
-}
+using testing::max_abs;
 
 Eigen::Isometry3d random_origin(std::mt19937& rng) {
-  std::uniform_real_distribution<double> len(-0.5, 0.5), ang(-kPi, kPi), unit(-1, 1);
+  std::uniform_real_distribution<double> len(-0.5, 0.5), ang(-std::numbers::pi, std::numbers::pi),
+      unit(-1, 1);
   return Eigen::Translation3d(len(rng), len(rng), len(rng)) *
          Eigen::AngleAxisd(ang(rng), Vec3(unit(rng), unit(rng), unit(rng)).normalized());
 }
 
 TEST(AxisJoint, IsOriginTimesRotationAboutTheAxis) {
   std::mt19937 rng(3);
-  std::uniform_real_distribution<double> ang(-2 * kPi, 2 * kPi), unit(-1, 1);
+  std::uniform_real_distribution<double> ang(-2 * std::numbers::pi, 2 * std::numbers::pi),
+      unit(-1, 1);
   const Vec3 axes[] = {Vec3::UnitX(),
                        Vec3::UnitY(),
                        Vec3::UnitZ(),
@@ -62,12 +61,13 @@ TEST(AxisJoint, IsOriginTimesRotationAboutTheAxis) {
 
 TEST(AxisJoint, ChainForwardKinematicsIsTheProductOfJointTransforms) {
   std::mt19937 rng(5);
-  std::uniform_real_distribution<double> ang(-kPi, kPi), unit(-1, 1);
+  std::uniform_real_distribution<double> ang(-std::numbers::pi, std::numbers::pi), unit(-1, 1);
   RobotModel m;
   m.name = "chain";
   for (int i = 0; i < 6; ++i) {
     m.joints.push_back(axis_joint(random_origin(rng),
-                                  Vec3(unit(rng), unit(rng), unit(rng)).normalized(), -kPi, kPi));
+                                  Vec3(unit(rng), unit(rng), unit(rng)).normalized(),
+                                  -std::numbers::pi, std::numbers::pi));
   }
   m.X_WB = random_origin(rng);
   KinematicsData data = make_kinematics_data(m);
@@ -91,9 +91,9 @@ TEST(DhJoint, FastPathMatchesDhTransformBitForBit) {
   // must equal the closed-form Rz Tz Tx Rx exactly, so that the default robot's numbers did not
   // change when the chain was generalised.
   std::mt19937 rng(9);
-  std::uniform_real_distribution<double> len(-0.5, 0.5), ang(-kPi, kPi);
+  std::uniform_real_distribution<double> len(-0.5, 0.5), ang(-std::numbers::pi, std::numbers::pi);
   for (int trial = 0; trial < 100; ++trial) {
-    const DhJoint dh{len(rng), ang(rng), len(rng), ang(rng), -kPi, kPi};
+    const DhJoint dh{len(rng), ang(rng), len(rng), ang(rng), -std::numbers::pi, std::numbers::pi};
     const double q = ang(rng);
     const double theta = q + dh.offset;
     const double ct = std::cos(theta), st = std::sin(theta);

@@ -12,22 +12,23 @@
 #include "sphereguard/kinematics/forward_kinematics.hpp"
 #include "sphereguard/kinematics/jacobians.hpp"
 #include "sphereguard/kinematics/robot_model.hpp"
+#include "support/matrix_checks.hpp"
 
 namespace sphereguard {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kStep = 1e-6;  // central-difference step (rad)
-constexpr double kTol = 1e-6;   // allowed |analytic - numeric| per entry
+constexpr double kStep = 1e-6;         // central-difference step (rad)
+constexpr double kJacobianTol = 1e-6;  // allowed |analytic - numeric| per entry
 constexpr int kSamples = 200;
 
 // A 7-joint chain with random DH parameters, a tilted nozzle and a rotated, shifted base.
 RobotModel random_chain(std::mt19937& rng) {
-  std::uniform_real_distribution<double> len(-0.5, 0.5), ang(-kPi, kPi);
+  std::uniform_real_distribution<double> len(-0.5, 0.5), ang(-std::numbers::pi, std::numbers::pi);
   RobotModel m;
   m.name = "random7";
   for (int i = 0; i < 7; ++i)
-    m.joints.push_back(dh_joint({len(rng), ang(rng), len(rng), ang(rng), -kPi, kPi}));
+    m.joints.push_back(
+        dh_joint({len(rng), ang(rng), len(rng), ang(rng), -std::numbers::pi, std::numbers::pi}));
   m.X_WB =
       Eigen::Translation3d(0.2, -0.1, 0.4) * Eigen::AngleAxisd(0.7, Vec3(1, -2, 0.5).normalized());
   m.tool.position_F = Vec3(0.03, -0.02, 0.2);
@@ -38,14 +39,16 @@ RobotModel random_chain(std::mt19937& rng) {
 // A 7-joint URDF-style chain: each joint a random origin (shift and rotation) and a unit axis,
 // axis-aligned (+-x, +-y, -z) for some joints and random for others; two DH joints mixed in.
 RobotModel random_axis_chain(std::mt19937& rng) {
-  std::uniform_real_distribution<double> len(-0.4, 0.4), ang(-kPi, kPi), unit(-1.0, 1.0);
+  std::uniform_real_distribution<double> len(-0.4, 0.4), ang(-std::numbers::pi, std::numbers::pi),
+      unit(-1.0, 1.0);
   const Vec3 fixed_axes[] = {Vec3::UnitX(), -Vec3::UnitY(), -Vec3::UnitZ(), Vec3::UnitY(),
                              -Vec3::UnitX()};
   RobotModel m;
   m.name = "random_axis7";
   for (int i = 0; i < 7; ++i) {
     if (i == 2 || i == 5) {
-      m.joints.push_back(dh_joint({len(rng), ang(rng), len(rng), ang(rng), -kPi, kPi}));
+      m.joints.push_back(
+          dh_joint({len(rng), ang(rng), len(rng), ang(rng), -std::numbers::pi, std::numbers::pi}));
       continue;
     }
     const Eigen::Isometry3d origin =
@@ -53,7 +56,8 @@ RobotModel random_axis_chain(std::mt19937& rng) {
         Eigen::AngleAxisd(ang(rng), Vec3(unit(rng), unit(rng), unit(rng)).normalized());
     const Vec3 axis =
         i % 2 == 0 ? fixed_axes[i / 2] : Vec3(unit(rng), unit(rng), unit(rng)).normalized();
-    m.joints.push_back(axis_joint(origin, axis, -kPi, kPi, "u" + std::to_string(i), ang(rng)));
+    m.joints.push_back(axis_joint(origin, axis, -std::numbers::pi, std::numbers::pi,
+                                  "u" + std::to_string(i), ang(rng)));
   }
   m.X_WB =
       Eigen::Translation3d(-0.3, 0.2, 0.1) * Eigen::AngleAxisd(-1.1, Vec3(0.3, 1, -2).normalized());
@@ -110,9 +114,7 @@ Jacobian3 numeric_angular(const RobotModel& m, const Eigen::VectorXd& q) {
   return J;
 }
 
-double max_abs(const Eigen::MatrixXd& m) {
-  return m.cwiseAbs().maxCoeff();
-}
+using testing::max_abs;
 
 class JacobianTest : public ::testing::TestWithParam<int> {
  protected:
@@ -142,7 +144,9 @@ TEST_P(JacobianTest, PointJacobianMatchesFiniteDifferences) {
           numeric<3>(m, q, [&](const KinematicsData& d) -> Vec3 { return d.X_WL[link] * p_L; });
       const double err = max_abs(J - Jn);
       worst = std::max(worst, err);
-      ASSERT_LE(err, kTol) << "sample " << sample << " link " << link << "\n" << J << "\n" << Jn;
+      ASSERT_LE(err, kJacobianTol) << "sample " << sample << " link " << link << "\n"
+                                   << J << "\n"
+                                   << Jn;
       // Joints after `link` do not move the point: exact zeros.
       for (int j = link; j < n; ++j) EXPECT_EQ(J.col(j).squaredNorm(), 0.0);
     }
@@ -167,7 +171,7 @@ TEST_P(JacobianTest, DirectionJacobianMatchesFiniteDifferences) {
     direction_jacobian(m, data, link, data.X_WL[link].linear() * v_L, J);
     const Jacobian3 Jn = numeric<3>(
         m, q, [&](const KinematicsData& d) -> Vec3 { return d.X_WL[link].linear() * v_L; });
-    ASSERT_LE(max_abs(J - Jn), kTol) << "sample " << sample << " link " << link;
+    ASSERT_LE(max_abs(J - Jn), kJacobianTol) << "sample " << sample << " link " << link;
   }
 }
 
@@ -183,8 +187,9 @@ TEST_P(JacobianTest, ToolJacobianMatchesFiniteDifferences) {
     tool_jacobian(m, data, J);
     const Jacobian3 linear =
         numeric<3>(m, q, [](const KinematicsData& d) -> Vec3 { return d.X_WT.translation(); });
-    ASSERT_LE(max_abs(J.topRows<3>() - linear), kTol) << "sample " << sample;
-    ASSERT_LE(max_abs(J.bottomRows<3>() - numeric_angular(m, q)), kTol) << "sample " << sample;
+    ASSERT_LE(max_abs(J.topRows<3>() - linear), kJacobianTol) << "sample " << sample;
+    ASSERT_LE(max_abs(J.bottomRows<3>() - numeric_angular(m, q)), kJacobianTol)
+        << "sample " << sample;
     // The tip is on the flange: its linear part equals point_jacobian of the tip on link n.
     Jacobian3 Jp(3, n);
     point_jacobian(m, data, n, data.X_WT.translation(), Jp);
@@ -208,7 +213,7 @@ TEST_P(JacobianTest, ToolAxisJacobiansMatchFiniteDifferences) {
       tool_axis_jacobian(m, data, e_T, J);
       const Jacobian3 Jn =
           numeric<3>(m, q, [&](const KinematicsData& d) -> Vec3 { return d.X_WT.linear() * e_T; });
-      ASSERT_LE(max_abs(J - Jn), kTol) << "sample " << sample << " e_T " << e_T.transpose();
+      ASSERT_LE(max_abs(J - Jn), kJacobianTol) << "sample " << sample << " e_T " << e_T.transpose();
     }
   }
 }

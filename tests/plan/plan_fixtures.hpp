@@ -18,6 +18,7 @@
 #include "sphereguard/query/queries.hpp"
 #include "sphereguard/robot/sphere_models.hpp"
 #include "support/brute_force.hpp"
+#include "support/random_configuration.hpp"
 
 namespace sphereguard::testing {
 
@@ -117,15 +118,7 @@ inline DenseCheck dense_check(const RobotModel& model, const RobotSpheres& spher
   return out;
 }
 
-/// A configuration drawn uniformly within the joint limits.
-inline Eigen::VectorXd random_q(std::mt19937& rng, const RobotModel& model) {
-  Eigen::VectorXd q(model.num_joints());
-  for (int j = 0; j < q.size(); ++j) {
-    const Joint& joint = model.joints[static_cast<std::size_t>(j)];
-    q[j] = std::uniform_real_distribution<double>(joint.min, joint.max)(rng);
-  }
-  return q;
-}
+using testing::random_q;
 
 /// A random configuration whose brute-force clearance exceeds `clear` (m); empty when 2000 draws
 /// find none.

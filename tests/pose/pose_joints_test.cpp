@@ -15,6 +15,7 @@
 #include "sphereguard/query/queries.hpp"
 #include "sphereguard/robot/sphere_models.hpp"
 #include "support/pose_targets.hpp"
+#include "support/random_configuration.hpp"
 
 namespace sphereguard {
 namespace {
@@ -38,14 +39,7 @@ const Arm& arm(const std::string& file) {
   return file == "iiwa_like.yaml" ? iiwa : dh5;
 }
 
-Eigen::VectorXd random_q(std::mt19937& rng, const RobotModel& robot) {
-  Eigen::VectorXd q(robot.num_joints());
-  for (int j = 0; j < q.size(); ++j) {
-    const Joint& joint = robot.joints[static_cast<std::size_t>(j)];
-    q[j] = std::uniform_real_distribution<double>(joint.min, joint.max)(rng);
-  }
-  return q;
-}
+using testing::random_q;
 
 PoseTarget target_of(const Arm& a, const Eigen::VectorXd& q, PoseWorkspace& ws) {
   return testing::target_reached_at(a.problem.model, q, ws);

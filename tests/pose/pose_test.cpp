@@ -9,6 +9,7 @@
 #include "sphereguard/query/queries.hpp"
 #include "sphereguard/spherize/spherize.hpp"
 #include "support/pose_targets.hpp"
+#include "support/random_configuration.hpp"
 
 namespace sphereguard {
 namespace {
@@ -25,15 +26,7 @@ Fixture& fixture() {
   return f;
 }
 
-Eigen::VectorXd random_q(std::mt19937& rng, const RobotModel& robot) {
-  Eigen::VectorXd q(6);
-  for (int j = 0; j < 6; ++j) {
-    const Joint& joint = robot.joints[static_cast<std::size_t>(j)];
-    std::uniform_real_distribution<double> u(joint.min, joint.max);
-    q[j] = u(rng);
-  }
-  return q;
-}
+using testing::random_q;
 
 PoseTarget target_of(const Fixture& f, const Eigen::VectorXd& q, PoseWorkspace& ws) {
   return testing::target_reached_at(f.robot, q, ws);
