@@ -14,3 +14,22 @@ target_link_libraries(sphereguard_fcl_peer PUBLIC sphereguard PRIVATE sphereguar
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(fcl_peer.cpp PROPERTIES COMPILE_OPTIONS "-mno-avx;-mno-fma")
 endif()
+
+# The OMPL peer of `sphereguard bench --plan` (issue 14, docs/planning.md "Benchmark"): OMPL 1.5's
+# RRTConnect with sphereguard's checks, the planning problem set and its benchmark harness. Only
+# this library links OMPL (and Boost through it); sphereguard-bench and the tests link it, the
+# sphereguard tool and libraries never do. It uses the FCL peer library's bench paths and machine
+# line. Only ompl_peer.cpp includes OMPL, and its interface holds no OMPL or Boost type. No ISA
+# flags as for FCL are needed: OMPL's headers hold Eigen only as dynamic vectors, and the project
+# pins Eigen to 16-byte alignment with plain malloc (core/types.hpp), which is what Debian's
+# baseline-x86-64 libompl was built with.
+find_package(ompl REQUIRED)
+# OMPL_LIBRARIES also names Boost's development libraries (libboost_serialization.so, ...), which
+# Debian's libompl-dev does not install; libompl.so records its own dependencies, and the OMPL
+# headers used here call no Boost library. So only libompl is linked.
+find_library(SPHEREGUARD_OMPL_LIBRARY NAMES ompl HINTS ${OMPL_LIBRARY_DIRS} REQUIRED)
+add_library(sphereguard_ompl_peer STATIC ompl_peer.cpp plan_problems.cpp plan_peer_bench.cpp)
+target_include_directories(sphereguard_ompl_peer PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(sphereguard_ompl_peer SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(sphereguard_ompl_peer PUBLIC sphereguard_fcl_peer sphereguard
+                      PRIVATE sphereguard_flags ${SPHEREGUARD_OMPL_LIBRARY})

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "peer/bench_paths.hpp"
+#include "peer/bench_stats.hpp"
 #include "peer/clearance_bound.hpp"
 #include "peer/fcl_peer.hpp"
 #include "peer/svg_plot.hpp"
@@ -41,50 +42,8 @@ double us_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 double reduction_pct(double ours, double theirs) {
   return 100.0 * (1.0 - ours / theirs);
-}
-
-std::string read_first_line(const char* path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  return line;
-}
-
-MachineInfo machine_info() {
-  MachineInfo m;
-  std::ifstream cpuinfo("/proc/cpuinfo");
-  for (std::string line; std::getline(cpuinfo, line);) {
-    if (line.rfind("model name", 0) == 0) {
-      const auto colon = line.find(':');
-      m.cpu = colon == std::string::npos ? line : line.substr(colon + 2);
-      break;
-    }
-  }
-  m.cores = std::thread::hardware_concurrency();
-#if defined(__clang__)
-  m.compiler = std::string("clang ") + __clang_version__;
-#elif defined(__GNUC__)
-  m.compiler = std::string("GCC ") + __VERSION__;
-#else
-  m.compiler = "unknown";
-#endif
-#ifdef NDEBUG
-  m.build_type = "optimised (NDEBUG)";
-#else
-  m.build_type = "debug (assertions on)";
-#endif
-  m.fcl_version = fcl_version();
-  m.loadavg_start = read_first_line("/proc/loadavg");
-  return m;
 }
 
 std::size_t resident_bytes() {
@@ -477,6 +436,41 @@ nlohmann::ordered_json agreement_json(const Agreement& a) {
 
 }  // namespace
 
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+MachineInfo machine_info() {
+  MachineInfo m;
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  for (std::string line; std::getline(cpuinfo, line);) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      m.cpu = colon == std::string::npos ? line : line.substr(colon + 2);
+      break;
+    }
+  }
+  m.cores = std::thread::hardware_concurrency();
+#if defined(__clang__)
+  m.compiler = std::string("clang ") + __clang_version__;
+#elif defined(__GNUC__)
+  m.compiler = std::string("GCC ") + __VERSION__;
+#else
+  m.compiler = "unknown";
+#endif
+#ifdef NDEBUG
+  m.build_type = "optimised (NDEBUG)";
+#else
+  m.build_type = "debug (assertions on)";
+#endif
+  m.fcl_version = fcl_version();
+  m.loadavg_start = load_average();
+  return m;
+}
+
 bool BenchReport::answers_agree() const {
   for (const Agreement* a : {&agreement, &random_agreement}) {
     if (a->bound_violations != 0 || a->mesh_only_collisions != 0) return false;
@@ -691,7 +685,7 @@ BenchReport run_peer_benchmark(const BenchOptions& options) {
           scaling_row(n, per_plate, bridge.spheres, fcl_max, queries, passes, rng, options));
     }
   }
-  report.machine.loadavg_end = read_first_line("/proc/loadavg");
+  report.machine.loadavg_end = load_average();
   report.total_seconds = us_since(start) / 1e6;
   return report;
 }

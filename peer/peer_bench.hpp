@@ -122,6 +122,12 @@ struct MachineInfo {
   std::string loadavg_start, loadavg_end;  ///< /proc/loadavg: the machine may be shared
 };
 
+/// The machine this process runs on (the load average now as loadavg_start).
+MachineInfo machine_info();
+
+/// The first line of /proc/loadavg: the machine may be shared.
+std::string load_average();
+
 /// Everything `sphereguard bench` measured.
 struct BenchReport {
   bool quick = false;

@@ -4,6 +4,7 @@ set -euo pipefail
 pkgs=(cmake make g++ clang libclang-rt-14-dev clang-format pkg-config
       libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
       libgtest-dev libgmock-dev libbenchmark-dev libtbb-dev libfcl-dev
+      libompl-dev  # OMPL 1.5, the planning peer of `sphereguard bench --plan` (peer/)
       liburdfdom-dev  # URDF robots (pulls in urdfdom-headers, console-bridge, tinyxml)
       libassimp-dev  # structure meshes (STL, OBJ, PLY)
       pybind11-dev python3-dev python3-numpy  # the Python module (python/) and its tests

@@ -61,22 +61,28 @@ sphereguard_add_test(report_test report/html_report_test.cpp)
 sphereguard_add_test(cli_test cli/cli_test.cpp cli/bad_files_test.cpp cli/cloud_cli_test.cpp
                      cli/output_set_cli_test.cpp cli/input_limits_test.cpp)
 add_dependencies(cli_test sphereguard_cli sphereguard_bench_cli)  # the tests run the built tools
-# The tool links no peer (FCL, libccd, octomap); sphereguard-bench does (the negative control).
+# The tool links no peer (FCL, libccd, octomap, OMPL); sphereguard-bench does (the negative
+# control).
 if(NOT SPHEREGUARD_SANITIZE)
-  set(peer_libraries "ldd \"$1\" | grep -E 'libfcl|libccd|liboctomap'")
+  set(peer_libraries "ldd \"$1\" | grep -E 'libfcl|libccd|liboctomap|libompl'")
   add_test(NAME cli_links_no_peer
            COMMAND sh -c "! (${peer_libraries})" sh $<TARGET_FILE:sphereguard_cli>)
   add_test(NAME bench_links_peer COMMAND sh -c "${peer_libraries}" sh
                                          $<TARGET_FILE:sphereguard_bench_cli>)
+  add_test(NAME bench_links_ompl COMMAND sh -c "ldd \"$1\" | grep libompl" sh
+                                         $<TARGET_FILE:sphereguard_bench_cli>)
   add_test(NAME cli_bench_forwards COMMAND $<TARGET_FILE:sphereguard_cli> bench --help)
   set_tests_properties(cli_bench_forwards PROPERTIES PASS_REGULAR_EXPRESSION "Usage: sphereguard-bench")
 endif()
-# The FCL peer of sphereguard-bench: tests/peer/ mirrors peer/.
+# The FCL and OMPL peers of sphereguard-bench: tests/peer/ mirrors peer/.
 if(NOT TARGET sphereguard_fcl_peer)
   add_subdirectory(${PROJECT_SOURCE_DIR}/peer ${PROJECT_BINARY_DIR}/peer)
 endif()
 sphereguard_add_test(bench_test peer/fcl_peer_test.cpp)
 target_link_libraries(bench_test PRIVATE sphereguard_fcl_peer)
+# The planning problem set and the OMPL peer of `sphereguard bench --plan`.
+sphereguard_add_test(plan_bench_test peer/plan_problems_test.cpp peer/ompl_peer_test.cpp)
+target_link_libraries(plan_bench_test PRIVATE sphereguard_ompl_peer)
 
 # --- report.html of real runs in headless Chromium ---
 if(NOT SPHEREGUARD_SANITIZE)
