@@ -1,6 +1,6 @@
 // `sphereguard bench`: runs the separate sphereguard-bench program (apps/sphereguard_bench, next to
 // this executable, built and installed with it) with the same arguments, so that the tool itself
-// never links FCL or the other peers.
+// never links FCL, OMPL or the other peers.
 #include <unistd.h>
 
 #include <cerrno>
@@ -42,8 +42,8 @@ Command add_bench_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "bench",
       "Benchmark against FCL 0.7 (the paper's Table 2), scaling, collide_batch throughput and the "
-      "path solve time: runs sphereguard-bench with these arguments (`sphereguard bench --help` "
-      "lists them).");
+      "path solve time, and motion planning against OMPL 1.5 (--plan runs only that): runs "
+      "sphereguard-bench with these arguments (`sphereguard bench --help` lists them).");
   app->prefix_command();  // every argument after `bench` is passed on, --help included
   app->set_help_flag();
   return {app, [app] { return run_bench(app->remaining()); }};
