@@ -28,7 +28,16 @@ find_package(ompl REQUIRED)
 # Debian's libompl-dev does not install; libompl.so records its own dependencies, and the OMPL
 # headers used here call no Boost library. So only libompl is linked.
 find_library(SPHEREGUARD_OMPL_LIBRARY NAMES ompl HINTS ${OMPL_LIBRARY_DIRS} REQUIRED)
-add_library(sphereguard_ompl_peer STATIC ompl_peer.cpp plan_problems.cpp plan_peer_bench.cpp)
+# The stored problem set is compiled in (stored_plan_problems()), so that every build plans the same
+# problems: regenerating them solves cleaning paths with the pose solver, whose poses may differ
+# between compilers.
+file(READ ${PROJECT_SOURCE_DIR}/bench/data/plan_problems.csv SPHEREGUARD_PLAN_PROBLEMS)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${PROJECT_SOURCE_DIR}/bench/data/plan_problems.csv)
+configure_file(stored_plan_problems.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/stored_plan_problems.cpp
+               @ONLY)
+add_library(sphereguard_ompl_peer STATIC ompl_peer.cpp plan_problems.cpp plan_peer_bench.cpp
+            ${CMAKE_CURRENT_BINARY_DIR}/stored_plan_problems.cpp)
 target_include_directories(sphereguard_ompl_peer PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(sphereguard_ompl_peer SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(sphereguard_ompl_peer PUBLIC sphereguard_fcl_peer sphereguard

@@ -180,11 +180,17 @@ PlanBenchReport run_plan_benchmark(const PlanBenchOptions& options) {
   report.ompl_version = ompl_version();
   seed_ompl(options.seed);
 
-  say("spherizing the default bridge, solving its paths and generating the problem set");
+  say("spherizing the default bridge and reading the problem set");
   const BridgePlanning& bridge = bridge_planning();
   auto t0 = Clock::now();
-  const std::vector<PlanningProblem> all = generate_plan_problems(bridge, options.problem_seed);
-  report.generate_ms = ms_since(t0);
+  const std::vector<PlanningProblem> all =
+      options.problem_seed == 0 ? stored_plan_problems()
+                                : generate_plan_problems(bridge, options.problem_seed);
+  report.problems_ms = ms_since(t0);
+  report.problem_source =
+      options.problem_seed == 0
+          ? "bench/data/plan_problems.csv (seed " + std::to_string(kPlanProblemSeed) + ")"
+          : "generated with seed " + std::to_string(options.problem_seed);
   report.problems_in_set = static_cast<int>(all.size());
   std::vector<PlanningProblem> problems;
   for (std::size_t k = 0; k < all.size(); ++k) {
@@ -270,6 +276,7 @@ std::string plan_report_text(const PlanBenchReport& r) {
       "%d run%s each, budget %.0f ms per request\n",
       r.quick ? " --quick" : "", r.problems, r.problems_in_set, r.narrow_problems, r.runs,
       r.runs == 1 ? "" : "s", r.time_limit_ms);
+  add("  problems: %s\n", r.problem_source.c_str());
   add("  machine: %s, %u cores, %s, OMPL %s\n", r.machine.cpu.c_str(), r.machine.cores,
       r.machine.compiler.c_str(), r.ompl_version.c_str());
   add("  load average at start: %s\n", r.machine.loadavg_start.c_str());
@@ -308,7 +315,7 @@ std::string plan_report_text(const PlanBenchReport& r) {
       r.planner.median_ms <= 1.0 ? "met" : "NOT met",
       r.planner.solved_pct_100ms >= 99.0 ? "met" : "NOT met",
       r.plans_certified() ? "met" : "NOT met", speedup >= 10.0 ? "met" : "NOT met");
-  add("  problem set built in %.0f ms; load average at end: %s; total %.1f s\n", r.generate_ms,
+  add("  problem set read in %.0f ms; load average at end: %s; total %.1f s\n", r.problems_ms,
       r.machine.loadavg_end.c_str(), r.total_seconds);
   return out;
 }
@@ -371,10 +378,11 @@ nlohmann::ordered_json plan_report_json(const PlanBenchReport& r) {
           {"settings",
            {{"quick", r.quick},
             {"problem_seed", r.problem_seed},
+            {"problem_source", r.problem_source},
             {"seed", r.seed},
             {"time_limit_ms", r.time_limit_ms},
             {"dense_step_deg", r.dense_step_deg},
-            {"generate_ms", r.generate_ms},
+            {"problems_ms", r.problems_ms},
             {"total_seconds", r.total_seconds}}}};
 }
 

@@ -19,8 +19,10 @@ namespace sphereguard::peer {
 
 /// Planning benchmark settings; zeros take the defaults of a full or a --quick run.
 struct PlanBenchOptions {
-  bool quick = false;                             ///< every 6th problem, one run each
-  std::uint32_t problem_seed = kPlanProblemSeed;  ///< the problem set's seed
+  bool quick = false;  ///< every 6th problem, one run each
+  /// 0: the stored set (stored_plan_problems()); else the set generate_plan_problems makes with
+  /// this seed.
+  std::uint32_t problem_seed = 0;
   std::uint64_t seed = 1;      ///< plan_motion's seed of the first run (+1 per run); OMPL's RNG
   int runs = 0;                ///< requests per problem and method (seeds): full 3, quick 1
   double time_limit_ms = 0.0;  ///< budget of every request, all methods: full 1000, quick 200
@@ -84,7 +86,8 @@ struct PlanBenchReport {
   double ompl_longest_valid_segment_rad = 0.0;  ///< (a)'s resolution (joint-space distance)
   double ompl_range_rad = 0.0;                  ///< RRTConnect's range
   MachineInfo machine;
-  double generate_ms = 0.0;  ///< solving the paths and building the problem set
+  std::string problem_source;  ///< "bench/data/plan_problems.csv (seed 14)" or "generated, seed N"
+  double problems_ms = 0.0;    ///< reading (or generating) the problem set
   double total_seconds = 0.0;
   std::vector<PlanRequestRow> requests;  ///< problem by problem, run by run, method by method
 

@@ -227,6 +227,10 @@ std::vector<PlanningProblem> generate_plan_problems(const BridgePlanning& bridge
   return out;
 }
 
+std::vector<PlanningProblem> stored_plan_problems() {
+  return parse_plan_problems_csv(stored_plan_problems_csv(), "bench/data/plan_problems.csv");
+}
+
 std::string plan_problems_csv(const std::vector<PlanningProblem>& problems) {
   const int n = problems.empty() ? 6 : static_cast<int>(problems.front().q_start.size());
   std::string out = "id,kind,narrow";

@@ -80,6 +80,14 @@ constexpr std::uint32_t kPlanProblemSeed = 14;
 std::vector<PlanningProblem> generate_plan_problems(const BridgePlanning& bridge,
                                                     std::uint32_t seed = kPlanProblemSeed);
 
+/// The text of bench/data/plan_problems.csv, compiled in.
+const char* stored_plan_problems_csv();
+
+/// The stored set (bench/data/plan_problems.csv, seed kPlanProblemSeed): what the benchmark plans.
+/// Regenerating it gives the same set with the GCC builds that wrote it; other compilers' rounding
+/// can make the pose solver settle some path waypoints in other (equally verified) poses.
+std::vector<PlanningProblem> stored_plan_problems();
+
 /// The CSV of a set: header `id,kind,narrow,q1_start_deg..q6_start_deg,q1_goal_deg..q6_goal_deg,
 /// note`, then one row a problem (degrees with 6 decimals, narrow 0 or 1).
 std::string plan_problems_csv(const std::vector<PlanningProblem>& problems);

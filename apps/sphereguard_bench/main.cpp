@@ -36,8 +36,9 @@ struct BenchArgs {
 
 int run_bench(BenchArgs& args) {
   if (!args.write_problems.empty()) {
-    const std::vector<peer::PlanningProblem> problems =
-        peer::generate_plan_problems(peer::bridge_planning(), args.plan.problem_seed);
+    const std::vector<peer::PlanningProblem> problems = peer::generate_plan_problems(
+        peer::bridge_planning(),
+        args.plan.problem_seed == 0 ? peer::kPlanProblemSeed : args.plan.problem_seed);
     write_file_atomic(args.write_problems, peer::plan_problems_csv(problems));
     std::printf("%zu planning problems: %s\n", problems.size(), args.write_problems.c_str());
     return 0;
@@ -117,12 +118,13 @@ void add_bench_options(CLI::App& app, BenchArgs& args) {
                  "to FILE")
       ->type_name("FILE");
   app.add_option("--write-plan-problems", args.write_problems,
-                 "write the planning problem set (bench/data/plan_problems.csv's content, from "
-                 "--plan-problem-seed) to FILE and exit")
+                 "generate the planning problem set (bench/data/plan_problems.csv's content) and "
+                 "write it to FILE, then exit")
       ->type_name("FILE");
   app.add_option("--plan-problem-seed", args.plan.problem_seed,
-                 "seed of the planning problem set (the stored set's is the default)")
-      ->capture_default_str();
+                 "plan on the problem set generated with this seed instead of the stored one "
+                 "(bench/data/plan_problems.csv, seed 14); with --write-plan-problems: its seed "
+                 "(default 14)");
   app.add_option("--plan-seed", args.plan.seed,
                  "plan_motion's seed of the first run (+1 per run) and OMPL's random seed")
       ->capture_default_str();

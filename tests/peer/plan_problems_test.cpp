@@ -1,7 +1,7 @@
 // The planning problem set of `sphereguard bench --plan`: regenerated with the stored seed it is
-// bench/data/plan_problems.csv; every start and goal is within the limits and clear by brute
-// force; the narrow problems' straight motions are not certified (and at least ten of them collide
-// at a densely sampled configuration), the others' are.
+// bench/data/plan_problems.csv (and so is the compiled-in copy); every start and goal is within the
+// limits and clear by brute force; the narrow problems' straight motions are not certified (and at
+// least ten of them collide at a densely sampled configuration), the others' are.
 #include "peer/plan_problems.hpp"
 
 #include <gtest/gtest.h>
@@ -36,24 +36,47 @@ const std::vector<PlanningProblem>& regenerated() {
   return problems;
 }
 
+// The stored set was written by the Release build (GCC 12). The sanitizer build (clang, -O1)
+// rounds differently, and there the pose solver settles some waypoints of the cleaning paths in
+// other, equally verified poses (J6 half a turn away, another elbow): it compares only what does
+// not depend on the pose solver, the home pose and the random pairs.
+#ifdef SPHEREGUARD_SANITIZED
+constexpr bool kPathPosesReproducible = false;
+#else
+constexpr bool kPathPosesReproducible = true;
+#endif
+
 TEST(PlanProblems, RegeneratedSetEqualsTheStoredCsv) {
   const std::vector<PlanningProblem>& fresh = regenerated();
   const std::vector<PlanningProblem> stored = stored_problems();
   ASSERT_EQ(fresh.size(), stored.size());
-  // The CSV holds degrees to 6 decimals; the pose solver's last digits may differ between builds
-  // (floating-point contraction, the sanitizers' -O1), far below this.
+  // The CSV holds degrees to 6 decimals.
   constexpr double kTolerance = 1e-4 * kDeg;
+  int compared = 0;
   for (std::size_t k = 0; k < fresh.size(); ++k) {
     SCOPED_TRACE("problem " + std::to_string(stored[k].id));
     EXPECT_EQ(fresh[k].id, stored[k].id);
     EXPECT_EQ(fresh[k].kind, stored[k].kind);
-    EXPECT_EQ(fresh[k].narrow, stored[k].narrow);
     EXPECT_EQ(fresh[k].note, stored[k].note);
     ASSERT_EQ(fresh[k].q_start.size(), 6);
     ASSERT_EQ(stored[k].q_start.size(), 6);
+    if (!kPathPosesReproducible && stored[k].kind != PlanProblemKind::kRandom) continue;
+    ++compared;
+    EXPECT_EQ(fresh[k].narrow, stored[k].narrow);
     EXPECT_LE((fresh[k].q_start - stored[k].q_start).cwiseAbs().maxCoeff(), kTolerance);
     EXPECT_LE((fresh[k].q_goal - stored[k].q_goal).cwiseAbs().maxCoeff(), kTolerance);
   }
+  EXPECT_GE(compared, 40);
+  for (const PlanningProblem& p : fresh) {  // the home pose in every build
+    if (p.kind == PlanProblemKind::kHomeToPath) {
+      EXPECT_EQ(p.q_start, plan_home_configuration());
+    }
+  }
+}
+
+TEST(PlanProblems, CompiledInSetIsTheStoredCsv) {
+  EXPECT_EQ(std::string(stored_plan_problems_csv()), read_text_file(kStoredCsv, "problem set"));
+  EXPECT_EQ(stored_plan_problems().size(), stored_problems().size());
 }
 
 TEST(PlanProblems, AnotherSeedGivesAnotherSet) {
