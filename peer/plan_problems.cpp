@@ -102,10 +102,11 @@ const BridgePlanning& bridge_planning() {
   return *bridge;
 }
 
-Eigen::VectorXd plan_home_configuration() {
-  Eigen::VectorXd q(6);
-  q << 0.0, -30.0 * kDeg, 150.0 * kDeg, 0.0, 60.0 * kDeg, 0.0;
-  return q;
+const Eigen::VectorXd& plan_home_configuration(const BridgePlanning& bridge) {
+  if (bridge.scene.robot.home.size() == 0) {
+    throw InputError("plan problems: the scene has no robot.home_deg");
+  }
+  return bridge.scene.robot.home;
 }
 
 const char* to_string(PlanProblemKind kind) {
@@ -162,7 +163,7 @@ std::vector<PlanningProblem> generate_plan_problems(const BridgePlanning& bridge
     out.push_back(std::move(p));
   };
 
-  const Eigen::VectorXd home = plan_home_configuration();
+  const Eigen::VectorXd& home = plan_home_configuration(bridge);
   for (const PathEnds& p : paths) {
     if (p.solved) add(PlanProblemKind::kHomeToPath, "home -> " + p.name + " start", home, p.first);
   }

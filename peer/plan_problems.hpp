@@ -38,11 +38,9 @@ struct BridgePlanning {
 /// The default bridge, built once (thread-safe).
 const BridgePlanning& bridge_planning();
 
-/// The home configuration of the problem set (rad): [0, -30, 150, 0, 60, 0] deg, the arm folded
-/// in the bay under the deck facing along the beams (elbow at z = 0.51 m, below the bottom
-/// flanges; every robot sphere at least 0.35 m from the environment spheres). The default scene
-/// has no home pose yet; this one stands in for it.
-Eigen::VectorXd plan_home_configuration();
+/// The home configuration of the problem set (rad): the default scene's `robot.home_deg`
+/// (scenes/bridge.yaml, [0, -30, 160, 0, 40, 0] deg), the arm folded in the bay under the deck.
+const Eigen::VectorXd& plan_home_configuration(const BridgePlanning& bridge);
 
 /// What a problem asks for.
 enum class PlanProblemKind {

@@ -103,7 +103,7 @@ TEST(OmplPeer, BadInputIsRefused) {
   bad.longest_valid_segment_fraction = 2.0;
   EXPECT_THROW(OmplPlanner(problem, bad), InputError);
   OmplPlanner planner(problem, {});
-  const Eigen::VectorXd home = plan_home_configuration();
+  const Eigen::VectorXd home = plan_home_configuration(bridge_planning());
   EXPECT_THROW(planner.plan(home, Eigen::VectorXd::Zero(5), 100.0), InputError);
   EXPECT_THROW(planner.plan(home, home, 0.0), InputError);
 }

@@ -69,7 +69,7 @@ TEST(PlanProblems, RegeneratedSetEqualsTheStoredCsv) {
   EXPECT_GE(compared, 40);
   for (const PlanningProblem& p : fresh) {  // the home pose in every build
     if (p.kind == PlanProblemKind::kHomeToPath) {
-      EXPECT_EQ(p.q_start, plan_home_configuration());
+      EXPECT_EQ(p.q_start, plan_home_configuration(bridge_planning()));
     }
   }
 }
@@ -104,8 +104,10 @@ TEST(PlanProblems, SetHasEveryKindAndEnoughNarrowProblems) {
   }
   EXPECT_GE(narrow, 10);
   for (int count : per_kind) EXPECT_GE(count, 10);
-  // Home is the documented folded pose.
-  EXPECT_LE((problems.front().q_start - plan_home_configuration()).cwiseAbs().maxCoeff(), 1e-9);
+  // Home is the default scene's robot.home_deg.
+  EXPECT_LE(
+      (problems.front().q_start - plan_home_configuration(bridge_planning())).cwiseAbs().maxCoeff(),
+      1e-9);
 }
 
 TEST(PlanProblems, EveryStartAndGoalIsWithinTheLimitsAndClearByBruteForce) {
