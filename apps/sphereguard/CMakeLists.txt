@@ -10,9 +10,11 @@ add_executable(sphereguard_cli
   cmd_robot.cpp
   cmd_spacing.cpp
   cmd_spherize.cpp
-  cmd_surface.cpp)
+  cmd_surface.cpp
+  ${PROJECT_SOURCE_DIR}/apps/common/run_main.cpp)
 set_target_properties(sphereguard_cli PROPERTIES OUTPUT_NAME sphereguard
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_include_directories(sphereguard_cli PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(sphereguard_cli PRIVATE sphereguard sphereguard_flags CLI11::CLI11)
 # CLI11 and nlohmann::json are header-only and large: parsed once for all subcommand files.
 target_precompile_headers(sphereguard_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core>)

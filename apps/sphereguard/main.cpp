@@ -1,12 +1,10 @@
 // sphereguard: the command-line tool. Exit codes: 0 success, 1 unsafe/failed result, 2 bad input
 // (an input too large for memory included), 3 internal error (a bug), 4 an output file could not
 // be written (IoError). See docs/formats.md.
-#include <iostream>
-#include <new>
 #include <vector>
 
 #include "commands.hpp"
-#include "sphereguard/core/error.hpp"
+#include "common/run_main.hpp"
 
 int main(int argc, char** argv) {
   using namespace sphereguard;
@@ -20,30 +18,13 @@ int main(int argc, char** argv) {
       cli::add_bench_command(app),    cli::add_bridge_command(app), cli::add_check_command(app),
       cli::add_plan_command(app),     cli::add_robot_command(app),  cli::add_spacing_command(app),
       cli::add_spherize_command(app), cli::add_surface_command(app)};
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
-  try {
-    for (const cli::Command& command : commands) {
-      if (command.app->parsed()) return command.run();
-    }
-  } catch (const InputError& e) {
-    std::cerr << "sphereguard: error: " << e.what() << "\n";
-    return 2;
-  } catch (const IoError& e) {
-    std::cerr << "sphereguard: cannot write output: " << e.what() << "\n";
-    return 4;
-  } catch (const std::bad_alloc&) {
-    // Inputs are bounded before the work (size estimates); this is the last resort.
-    std::cerr << "sphereguard: error: out of memory: input too large (check units and scale; see "
-                 "--max-spheres)\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "sphereguard: internal error: " << e.what() << "\n";
-    return 3;
-  }
-  return 2;
+  return app::run_main(
+      app, argc, argv, "sphereguard",
+      [&commands] {
+        for (const cli::Command& command : commands) {
+          if (command.app->parsed()) return command.run();
+        }
+        return 2;  // unreachable: require_subcommand(1)
+      },
+      "check units and scale; see --max-spheres");
 }

@@ -2,10 +2,9 @@
 // Table 2), scaling, batch throughput and the path solve time, and the planning benchmark against
 // OMPL 1.5 (--plan). The work is in peer/ (the FCL and OMPL peer libraries; the sphereguard tool
 // and libraries never link them); docs/benchmarks.md and docs/planning.md explain every number.
-// Exit codes: 0 done, 1 answers disagree or a planned path fails its re-check, 2 bad options, 3
-// internal error, 4 cannot write.
+// Exit codes (apps/common/run_main.hpp): 0 done, 1 answers disagree or a planned path fails its
+// re-check, 2 bad options (or out of memory), 3 internal error, 4 cannot write.
 #include <cstdio>
-#include <exception>
 #include <string>
 #include <vector>
 
@@ -13,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/run_main.hpp"
 #include "peer/peer_bench.hpp"
 #include "peer/plan_peer_bench.hpp"
 #include "sphereguard/core/atomic_file.hpp"
@@ -166,22 +166,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "sphereguard-bench 0.1.0");
   BenchArgs args;
   add_bench_options(app, args);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
-  try {
-    return run_bench(args);
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "sphereguard-bench: error: %s\n", e.what());
-    return 2;
-  } catch (const IoError& e) {
-    std::fprintf(stderr, "sphereguard-bench: cannot write output: %s\n", e.what());
-    return 4;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "sphereguard-bench: internal error: %s\n", e.what());
-    return 3;
-  }
+  return app::run_main(
+      app, argc, argv, "sphereguard-bench", [&args] { return run_bench(args); },
+      "check --max-env-spheres, --fcl-max-env-spheres and --batch");
 }
