@@ -32,20 +32,25 @@ struct Bisection {
   const Eigen::MatrixXd& lever;
   const SegmentCheckOptions& options;
   PoseWorkspace& ws;
+  SegmentWorkspace& buffers;
   SegmentCheck& check;
 
+  // qa -> qb at `depth`; a midpoint goes to buffers.q[depth] (the sub-segments use the deeper
+  // slots only, so the midpoint stays put for the second half).
   bool run(const Eigen::VectorXd& qa, const Eigen::VectorXd& ca, const Eigen::VectorXd& qb,
            const Eigen::VectorXd& cb, int depth) {
     check.depth = std::max(check.depth, depth);
     if (ca.minCoeff() <= 0.0 || cb.minCoeff() <= 0.0) return false;  // an end touches
-    const Eigen::VectorXd reach = lever * (qb - qa).cwiseAbs();      // L_i per sphere
-    if (((ca + cb).array() > reach.array() + options.margin).all()) {
+    buffers.dq = (qb - qa).cwiseAbs();
+    buffers.reach.noalias() = lever * buffers.dq;  // L_i per sphere
+    if (((ca + cb).array() > buffers.reach.array() + options.margin).all()) {
       ++check.sub_segments;
       return true;
     }
     if (depth >= options.max_depth) return false;
-    const Eigen::VectorXd qm = 0.5 * (qa + qb);
-    Eigen::VectorXd cm;
+    Eigen::VectorXd& qm = buffers.q[static_cast<std::size_t>(depth)];
+    Eigen::VectorXd& cm = buffers.c[static_cast<std::size_t>(depth)];
+    qm = 0.5 * (qa + qb);
     clearances_at(problem, qm, ws, cm);
     ++check.evaluations;
     check.min_clearance = std::min(check.min_clearance, cm.minCoeff());
@@ -78,15 +83,30 @@ Eigen::MatrixXd sphere_lever_arms(const RobotModel& model, const RobotSpheres& s
 SegmentCheck certify_segment(const PoseProblem& problem, const Eigen::MatrixXd& lever_arms,
                              const Eigen::VectorXd& q_a, const Eigen::VectorXd& q_b,
                              const SegmentCheckOptions& options, PoseWorkspace& ws) {
+  SegmentWorkspace buffers;
+  return certify_segment(problem, lever_arms, q_a, q_b, options, ws, buffers);
+}
+
+SegmentCheck certify_segment(const PoseProblem& problem, const Eigen::MatrixXd& lever_arms,
+                             const Eigen::VectorXd& q_a, const Eigen::VectorXd& q_b,
+                             const SegmentCheckOptions& options, PoseWorkspace& ws,
+                             SegmentWorkspace& buffers) {
   SegmentCheck check;
   check.failure = uncertified_robot_sphere(problem.spheres, problem.certified_robot_radius);
   if (!check.failure.empty()) return check;  // the certificate says nothing about this robot
-  Eigen::VectorXd ca, cb;
+  Eigen::VectorXd& ca = buffers.c_a;
+  Eigen::VectorXd& cb = buffers.c_b;
   clearances_at(problem, q_a, ws, ca);
   clearances_at(problem, q_b, ws, cb);
   check.evaluations = 2;
   check.min_clearance = std::min(ca.minCoeff(), cb.minCoeff());
-  Bisection bisection{problem, lever_arms, options, ws, check};
+  // One slot per depth, sized before the bisection: it holds references into them.
+  const auto depths = static_cast<std::size_t>(std::max(options.max_depth, 0));
+  if (buffers.q.size() < depths) {
+    buffers.q.resize(depths);
+    buffers.c.resize(depths);
+  }
+  Bisection bisection{problem, lever_arms, options, ws, buffers, check};
   check.certified = bisection.run(q_a, ca, q_b, cb, 0);
   if (!check.certified) {
     char text[200];

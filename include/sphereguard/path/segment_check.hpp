@@ -39,4 +39,19 @@ SegmentCheck certify_segment(const PoseProblem& problem, const Eigen::MatrixXd& 
                              const Eigen::VectorXd& q_a, const Eigen::VectorXd& q_b,
                              const SegmentCheckOptions& options, PoseWorkspace& ws);
 
+/// certify_segment's buffers (configurations and clearances per bisection depth, the reaches):
+/// kept by a caller that certifies many segments, so that a check allocates nothing once they
+/// have grown to the robot's size and the depth used.
+struct SegmentWorkspace {
+  std::vector<Eigen::VectorXd> q, c;  ///< [depth]: a bisection midpoint (rad), its clearances (m)
+  Eigen::VectorXd c_a, c_b;           ///< clearances at the ends (m)
+  Eigen::VectorXd dq, reach;          ///< |q_b - q_a| of a sub-segment (rad), L_i (m)
+};
+
+/// certify_segment with the caller's buffers: the same check, the same result.
+SegmentCheck certify_segment(const PoseProblem& problem, const Eigen::MatrixXd& lever_arms,
+                             const Eigen::VectorXd& q_a, const Eigen::VectorXd& q_b,
+                             const SegmentCheckOptions& options, PoseWorkspace& ws,
+                             SegmentWorkspace& buffers);
+
 }  // namespace sphereguard
