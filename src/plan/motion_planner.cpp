@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "plan/joint_tree.hpp"
 #include "plan/plan_checker.hpp"
@@ -144,13 +145,11 @@ class RrtConnect {
           if (Clock::now() >= deadline) break;
         }
         // Both trees' last nodes are now the same configuration, where they met.
-        found = e == Extension::kReached && certify_branch(from_start, from_start.last()) &&
-                certify_branch(from_goal, from_goal.last());
+        found = e == Extension::kReached && certify_path(from_start, from_goal, out);
       }
       if (!found) std::swap(grow, join);
     }
     stats.tree_nodes = from_start.size() + from_goal.size();
-    if (found) assemble(from_start, from_goal, out);
     return found;
   }
 
@@ -182,41 +181,66 @@ class RrtConnect {
     return reaches ? Extension::kReached : Extension::kAdvanced;
   }
 
-  // Certifies the edges from node i up to the root; at the first that fails, cuts it off (with
-  // everything below it) and returns false.
-  bool certify_branch(JointTree& tree, int i) {
-    for (; tree.parent(i) >= 0; i = tree.parent(i)) {
-      if (tree.certified(i)) continue;
-      tree.load(tree.parent(i), parent_q_);
-      tree.load(i, from_);
-      PlannedSegment edge;
-      if (!checker_.certify(parent_q_, from_, edge, false)) {
-        tree.cut(i);
-        return false;
-      }
-      tree.set_certified(i, edge);
-    }
-    return true;
-  }
-
-  // start root -> ... -> meeting node (the start tree's branch), then the goal tree's branch from
-  // the meeting node back to its root. A goal-tree edge certified as parent -> child also
+  // The path through both trees, start root -> meeting node -> goal root, pruned as it is
+  // certified: from each kept waypoint the farthest later one that certifies directly is the next
+  // (probes first, so most misses cost a few collide calls); where none does, the tree edge to the
+  // following waypoint is certified (once: the tree keeps its certificate). An edge that fails is
+  // cut off with its subtree and the search goes on (false). Only the segments of the returned
+  // path and the edges it keeps are certified. A goal-tree edge certified as parent -> child also
   // certifies child -> parent: certify_segment's bisection points, reaches and sums are the same
   // numbers in either direction.
-  void assemble(const JointTree& start_tree, const JointTree& goal_tree, PlanPath& out) {
-    std::vector<int> branch;
-    for (int i = start_tree.last(); i >= 0; i = start_tree.parent(i)) branch.push_back(i);
+  bool certify_path(JointTree& start_tree, JointTree& goal_tree, PlanPath& out) {
+    // Waypoint k and, for k + 1 < m, the tree and node whose edge joins waypoints k and k + 1.
+    branch_.clear();
+    for (int i = start_tree.last(); i >= 0; i = start_tree.parent(i)) branch_.push_back(i);
+    const int from_start = static_cast<int>(branch_.size());
+    std::vector<Eigen::VectorXd>& w = waypoints_;
+    w.clear();
+    owners_.clear();
     Eigen::VectorXd q(model_.num_joints());
-    for (auto it = branch.rbegin(); it != branch.rend(); ++it) {
-      start_tree.load(*it, q);
-      out.waypoints.push_back(q);
-      if (start_tree.parent(*it) >= 0) out.segments.push_back(start_tree.edge(*it));
+    for (int k = from_start - 1; k >= 0; --k) {
+      start_tree.load(branch_[static_cast<std::size_t>(k)], q);
+      w.push_back(q);
+      if (k > 0) owners_.push_back({&start_tree, branch_[static_cast<std::size_t>(k - 1)]});
     }
     for (int i = goal_tree.last(); goal_tree.parent(i) >= 0; i = goal_tree.parent(i)) {
-      out.segments.push_back(goal_tree.edge(i));
+      owners_.push_back({&goal_tree, i});
       goal_tree.load(goal_tree.parent(i), q);
-      out.waypoints.push_back(q);
+      w.push_back(q);
     }
+    PlanPath path;
+    const std::size_t m = w.size();
+    path.waypoints.push_back(w[0]);
+    for (std::size_t anchor = 0; anchor + 1 < m;) {
+      std::size_t next = anchor + 1;
+      PlannedSegment segment;
+      bool merged = false;
+      for (std::size_t j = m - 1; j > anchor + 1 && !merged; --j) {
+        if (checker_.certify(w[anchor], w[j], segment)) {
+          next = j;
+          merged = true;
+        }
+      }
+      if (!merged) {
+        const auto [tree, child] = owners_[anchor];
+        if (!tree->certified(child)) {
+          tree->load(tree->parent(child), parent_q_);
+          tree->load(child, from_);
+          PlannedSegment edge;
+          if (!checker_.certify(parent_q_, from_, edge, false)) {
+            tree->cut(child);
+            return false;
+          }
+          tree->set_certified(child, edge);
+        }
+        segment = tree->edge(child);
+      }
+      path.segments.push_back(segment);
+      path.waypoints.push_back(w[next]);
+      anchor = next;
+    }
+    out = std::move(path);
+    return true;
   }
 
   PlanChecker& checker_;
@@ -224,6 +248,9 @@ class RrtConnect {
   const PlanOptions& options_;
   PlanRandom& random_;
   Eigen::VectorXd from_, delta_, new_, sample_, target_, parent_q_;
+  std::vector<int> branch_;
+  std::vector<Eigen::VectorXd> waypoints_;
+  std::vector<std::pair<JointTree*, int>> owners_;
 };
 
 void finish(const PlanChecker& checker, Clock::time_point started, MotionPlan& plan) {
@@ -292,10 +319,21 @@ MotionPlan plan_motion(const PoseProblem& problem, const Eigen::VectorXd& q_star
       return plan;
     }
     const Clock::time_point smoothing = Clock::now();
+    // Shortcuts leave their pieces (parts of certified segments) deferred: most are replaced by
+    // later shortcuts or the pruning, and the rest are certified at the end. Should one fail
+    // there, the smoothing is redone from the search's path certifying every piece at once.
+    const PlanPath searched = path;
+    const PlanRandom shortcut_random = random;
+    const Clock::time_point deadline = after_ms(smoothing, options.shortcut_time_limit_ms);
+    plan_detail::shortcut_path(checker, random, options.shortcut_iterations, deadline, true, path);
     plan_detail::prune_waypoints(checker, path);
-    plan_detail::shortcut_path(checker, random, options.shortcut_iterations,
-                               after_ms(smoothing, options.shortcut_time_limit_ms), path);
-    plan_detail::prune_waypoints(checker, path);
+    if (!plan_detail::certify_deferred(checker, path)) {
+      path = searched;
+      random = shortcut_random;
+      plan_detail::shortcut_path(checker, random, options.shortcut_iterations, deadline, false,
+                                 path);
+      plan_detail::prune_waypoints(checker, path);
+    }
     plan.shortcut_ms = elapsed_ms(smoothing);
   }
   if (plan.plan_ms == 0.0) plan.plan_ms = elapsed_ms(started);

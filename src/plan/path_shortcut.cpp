@@ -15,29 +15,30 @@ constexpr double kMinGain = 0.01;
 void prune_waypoints(PlanChecker& checker, PlanPath& path) {
   const std::size_t m = path.waypoints.size();
   if (m < 3) return;
+  const std::vector<Eigen::VectorXd>& w = path.waypoints;
   PlanPath kept;
   kept.waypoints.reserve(m);
   kept.segments.reserve(m - 1);
-  kept.waypoints.push_back(path.waypoints[0]);
-  // `pending` certifies the last kept waypoint -> waypoints[i].
-  PlannedSegment pending = path.segments[0];
-  for (std::size_t i = 1; i + 1 < m; ++i) {
-    PlannedSegment merged;
-    if (checker.certify(kept.waypoints.back(), path.waypoints[i + 1], merged)) {
-      pending = merged;  // waypoints[i] is redundant
-      continue;
+  kept.waypoints.push_back(w[0]);
+  for (std::size_t anchor = 0; anchor + 1 < m;) {
+    // The farthest waypoint that certifies directly from the anchor, else the next one.
+    std::size_t next = anchor + 1;
+    PlannedSegment segment = path.segments[anchor];
+    for (std::size_t j = m - 1; j > anchor + 1; --j) {
+      if (checker.certify(w[anchor], w[j], segment)) {
+        next = j;
+        break;
+      }
     }
-    kept.waypoints.push_back(path.waypoints[i]);
-    kept.segments.push_back(pending);
-    pending = path.segments[i];
+    kept.segments.push_back(segment);
+    kept.waypoints.push_back(w[next]);
+    anchor = next;
   }
-  kept.waypoints.push_back(path.waypoints[m - 1]);
-  kept.segments.push_back(pending);
   path = std::move(kept);
 }
 
 void shortcut_path(PlanChecker& checker, PlanRandom& random, int iterations,
-                   Clock::time_point deadline, PlanPath& path) {
+                   Clock::time_point deadline, bool defer_pieces, PlanPath& path) {
   Eigen::VectorXd a, b;
   for (int it = 0; it < iterations && Clock::now() < deadline; ++it) {
     std::vector<Eigen::VectorXd>& w = path.waypoints;
@@ -57,8 +58,9 @@ void shortcut_path(PlanChecker& checker, PlanRandom& random, int iterations,
     if ((b - a).norm() > along - kMinGain * joint_path_length(w)) continue;
     PlannedSegment to_a, across, from_b;
     // The shortcut first (it is the one likely to fail); the pieces lie on certified segments.
-    if (!checker.certify(a, b, across) || !checker.certify(w[ui], a, to_a) ||
-        !checker.certify(b, w[uj + 1], from_b)) {
+    if (!checker.certify(a, b, across)) continue;
+    if (!defer_pieces &&
+        (!checker.certify(w[ui], a, to_a) || !checker.certify(b, w[uj + 1], from_b))) {
       continue;
     }
     PlanPath next;
@@ -75,6 +77,16 @@ void shortcut_path(PlanChecker& checker, PlanRandom& random, int iterations,
     next.segments.insert(next.segments.end(), path.segments.begin() + j + 1, path.segments.end());
     path = std::move(next);
   }
+}
+
+bool certify_deferred(PlanChecker& checker, PlanPath& path) {
+  for (std::size_t k = 0; k < path.segments.size(); ++k) {
+    if (certified(path.segments[k])) continue;
+    if (!checker.certify(path.waypoints[k], path.waypoints[k + 1], path.segments[k], false)) {
+      return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace sphereguard::plan_detail

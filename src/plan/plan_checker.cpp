@@ -43,7 +43,8 @@ bool PlanChecker::certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Pl
                           bool probe) {
   ++segments_checked;
   if (probe && !probes_clear(a, b)) return false;
-  const SegmentCheck check = certify_segment(problem_, lever_, a, b, segment_, ws_);
+  const SegmentCheck check =
+      certify_segment(problem_, lever_, a, b, segment_, ws_, segment_buffers_);
   evaluations += check.evaluations;
   if (!check.certified) return false;
   out = {check.min_clearance, check.sub_segments, check.evaluations, check.depth};

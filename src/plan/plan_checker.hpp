@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "sphereguard/path/segment_check.hpp"
 #include "sphereguard/plan/motion_plan.hpp"
 #include "sphereguard/pose/pose_problem.hpp"
 #include "sphereguard/query/query_types.hpp"
@@ -48,6 +49,12 @@ struct PlanPath {
   std::vector<PlannedSegment> segments;  ///< segments[k]: waypoints[k] -> waypoints[k + 1]
 };
 
+/// Whether a PlanPath segment holds a certificate: a deferred one (a piece of a certified segment
+/// that shortcut_path has not certified yet) is a default PlannedSegment, with no evaluations.
+inline bool certified(const PlannedSegment& segment) {
+  return segment.evaluations > 0;
+}
+
 /// Configuration and segment checks on one problem with one workspace; counts what it checks.
 class PlanChecker {
  public:
@@ -84,19 +91,26 @@ class PlanChecker {
   PoseWorkspace ws_;
   Eigen::MatrixXd lever_;
   SegmentCheckOptions segment_;
+  SegmentWorkspace segment_buffers_;
   CollideRequest request_;
   double probe_step_;
   Eigen::VectorXd probe_;
 };
 
-/// Drops every interior waypoint whose neighbours (the last kept one and the next) certify
-/// directly, in one pass from the start.
+/// Drops interior waypoints in one pass from the start: from each kept waypoint the next kept one
+/// is the farthest that certifies directly from it, else the following waypoint (its segment kept
+/// as it is, deferred or not).
 void prune_waypoints(PlanChecker& checker, PlanPath& path);
 
 /// Random shortcuts: up to `iterations` times (until `deadline`), two random points on the path
-/// are joined straight when that is shorter and certified (with the pieces from and to the path's
-/// neighbouring waypoints).
+/// are joined straight when that is shorter and certified. The pieces from and to the path's
+/// neighbouring waypoints lie on certified segments: with `defer_pieces` they are left deferred
+/// (see certified()), for certify_deferred once the path is final, else certified at once.
 void shortcut_path(PlanChecker& checker, PlanRandom& random, int iterations,
-                   Clock::time_point deadline, PlanPath& path);
+                   Clock::time_point deadline, bool defer_pieces, PlanPath& path);
+
+/// Certifies every deferred segment of the path; false when one is not certified (the path then
+/// holds uncertified segments and must not be returned).
+bool certify_deferred(PlanChecker& checker, PlanPath& path);
 
 }  // namespace sphereguard::plan_detail

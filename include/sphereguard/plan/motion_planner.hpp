@@ -13,14 +13,15 @@ namespace sphereguard {
 /// joint limits, clear of problem.environment with problem.spheres.
 ///
 /// The direct segment is tried first; otherwise RRT-Connect grows a tree from each end, checking
-/// new configurations with collide and new edges with collide probes, and certifies the edges of
-/// the path through both trees with certify_segment once they meet (an edge that fails is cut off
-/// with its subtree and the search goes on), until a path is certified or the budget
-/// (options.time_limit_ms, options.max_iterations) runs out (kTimeout, no waypoints). The path is
-/// then pruned (waypoints whose neighbours certify directly are dropped), shortcut (random pairs of
-/// points on it, a shortcut kept only when certified) and pruned again. Every returned segment is
-/// certified and its certificate is in MotionPlan::segments. A start or goal outside the limits or
-/// in collision gives kStartInvalid / kGoalInvalid naming the joint or the robot sphere.
+/// new configurations with collide and new edges with collide probes. Once the trees meet, the
+/// path through them is pruned as it is certified (from each kept waypoint the farthest later one
+/// whose segment certifies; else the tree edge, certified with certify_segment, and an edge that
+/// fails is cut off with its subtree and the search goes on), until a path is certified or the
+/// budget (options.time_limit_ms, options.max_iterations) runs out (kTimeout, no waypoints). The
+/// path is then shortcut (random pairs of points on it, a shortcut kept only when certified) and
+/// pruned again. Every returned segment is certified and its certificate is in
+/// MotionPlan::segments. A start or goal outside the limits or in collision gives kStartInvalid /
+/// kGoalInvalid naming the joint or the robot sphere.
 /// Deterministic for a given options.seed unless a time budget cuts the work short. Each call has
 /// its own workspace: calls on one problem may run on several threads at once.
 ///
