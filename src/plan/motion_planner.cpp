@@ -216,6 +216,7 @@ class RrtConnect {
       PlannedSegment segment;
       bool merged = false;
       for (std::size_t j = m - 1; j > anchor + 1 && !merged; --j) {
+        if (anchor == 0 && j == m - 1) continue;  // start -> goal: failed before the search
         if (checker_.certify(w[anchor], w[j], segment)) {
           next = j;
           merged = true;
