@@ -139,7 +139,7 @@ target_link_libraries(sphereguard_io
   PRIVATE yaml-cpp urdfdom::urdfdom_model assimp::assimp)
 
 # --- job: the bridge job ---
-sphereguard_layer(job job/bridge_job.cpp)
+sphereguard_layer(job job/bridge_job.cpp job/plan_job.cpp)
 target_link_libraries(sphereguard_job PUBLIC sphereguard_io)
 
 # --- report: report.html with the viewer bundle (viewer/, npm + esbuild) embedded ---

@@ -15,6 +15,7 @@
 #include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/io/scene_json.hpp"
 #include "sphereguard/io/sphere_set_file.hpp"
+#include "sphereguard/job/plan_job.hpp"
 #include "sphereguard/robot/sphere_models.hpp"
 
 namespace sphereguard {
@@ -93,10 +94,12 @@ std::string trajectory_csv(const BridgeRun& run) {
 }
 
 // The inner configurations of a solved plan (its ends are the rows around them) as planned rows.
-void add_planned_rows(const PlannedMotion* motion, std::vector<MotionRow>& rows) {
+void add_planned_rows(const BridgeRun& run, const PlannedMotion* motion,
+                      std::vector<MotionRow>& rows) {
   if (motion == nullptr || !motion->plan.solved()) return;
   const std::vector<Eigen::VectorXd>& q = motion->plan.waypoints;
-  for (std::size_t k = 1; k + 1 < q.size(); ++k) rows.push_back({q[k], "planned", 0});
+  const int index = static_cast<int>(motion - run.planned.data());
+  for (std::size_t k = 1; k + 1 < q.size(); ++k) rows.push_back({q[k], "planned", 0, -1.0, index});
 }
 
 // The executed motion: home, the home motion's planned configurations, the waypoints with the
@@ -112,14 +115,14 @@ std::vector<MotionRow> executed_motion(const BridgeRun& run) {
   }
   const bool home = run.scene.robot.home.size() == run.scene.robot.model.num_joints();
   if (home) rows.push_back({run.scene.robot.home, "home", 0});
-  add_planned_rows(out, rows);
+  add_planned_rows(run, out, rows);
   const std::vector<WaypointResult>& w = run.track.waypoints;
   for (std::size_t k = 0; k < w.size(); ++k) {
     rows.push_back({w[k].solved ? std::optional<Eigen::VectorXd>(w[k].q) : std::nullopt, "waypoint",
                     static_cast<int>(k + 1)});
-    if (k + 1 < w.size()) add_planned_rows(bridge_for_segment(run, k), rows);
+    if (k + 1 < w.size()) add_planned_rows(run, bridge_for_segment(run, k), rows);
   }
-  add_planned_rows(back, rows);
+  add_planned_rows(run, back, rows);
   if (home) rows.push_back({run.scene.robot.home, "home", 0});
   std::vector<Eigen::VectorXd> present;
   for (const MotionRow& row : rows) {
@@ -297,10 +300,7 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
   run.environment = SphereIndex(std::move(spherized.spheres));
   run.spherize_ms = elapsed_ms(start);
 
-  PoseProblem problem{scene.robot.model,  run.spheres,           run.environment,
-                      scene.task.weights, scene.task.tolerances, 1.0};
-  problem.certified_robot_radius = run.certificate.robot_radius;
-  problem.structure = &run.scene.structure;  // names the part a colliding sphere touches
+  const PoseProblem problem = bridge_pose_problem(run);
   TrackOptions track = options.track;
   track.task = scene.task.options;
   Eigen::VectorXd q_start = scene.robot.start.size() == scene.robot.model.num_joints()
@@ -310,11 +310,28 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
   run.track = track_path(problem, run.path, q_start, track);
   run.solve_ms = elapsed_ms(start);
 
-  start = std::chrono::steady_clock::now();
+  plan_bridge_motions(run, options);
+  return run;
+}
+
+PoseProblem bridge_pose_problem(const BridgeRun& run) {
+  PoseProblem problem{run.scene.robot.model,     run.spheres,
+                      run.environment,           run.scene.task.weights,
+                      run.scene.task.tolerances, 1.0};
+  problem.certified_robot_radius = run.certificate.robot_radius;
+  problem.structure = &run.scene.structure;  // names the part a colliding sphere touches
+  return problem;
+}
+
+void plan_bridge_motions(BridgeRun& run, const BridgeJobOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const Scene& scene = run.scene;
+  const PoseProblem problem = bridge_pose_problem(run);
+  run.planned.clear();
   run.limits = robot_dynamics_limits(scene.robot);
   if (options.plan_motions) {
     PlanOptions plan = options.plan;
-    plan.segment = track.segments;
+    plan.segment = options.track.segments;
     auto add = [&](int from, int to, const Eigen::VectorXd& a, const Eigen::VectorXd& b,
                    std::string why) {
       run.planned.push_back({from, to, std::move(why), plan_motion(problem, a, b, plan)});
@@ -335,7 +352,6 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
   }
   run.plan_ms = elapsed_ms(start);
   run.motion = executed_motion(run);
-  return run;
 }
 
 const PlannedMotion* bridge_for_segment(const BridgeRun& run, std::size_t w) {
@@ -369,16 +385,10 @@ int failed_home_motions(const BridgeRun& run) {
   return 2 - solved;
 }
 
-std::string waypoint_label(int w) {
-  return w == 0 ? "home" : "waypoint " + std::to_string(w);
-}
-
 nlohmann::json planned_motions_json(const BridgeRun& run) {
   nlohmann::json out = nlohmann::json::array();
   for (const PlannedMotion& m : run.planned) {
-    double clearance = std::numeric_limits<double>::infinity();
-    for (const PlannedSegment& s : m.plan.segments)
-      clearance = std::min(clearance, s.min_clearance);
+    const double clearance = plan_min_clearance(m.plan);
     // The motion's own duration: from its first configuration's time stamp to its last's.
     double duration = 0.0;
     if (m.plan.solved()) duration = time_parameterize(m.plan.waypoints, run.limits).duration_s();
@@ -386,8 +396,8 @@ nlohmann::json planned_motions_json(const BridgeRun& run) {
                                                           : nlohmann::json(m.from_waypoint)},
                    {"to_waypoint",
                     m.to_waypoint == 0 ? nlohmann::json(nullptr) : nlohmann::json(m.to_waypoint)},
-                   {"from", waypoint_label(m.from_waypoint)},
-                   {"to", waypoint_label(m.to_waypoint)},
+                   {"from", planned_end_label(m.from_waypoint)},
+                   {"to", planned_end_label(m.to_waypoint)},
                    {"status", to_string(m.plan.status)},
                    {"waypoints", m.plan.waypoints.size()},
                    {"segments_certified", m.plan.segments.size()},
@@ -403,6 +413,10 @@ nlohmann::json planned_motions_json(const BridgeRun& run) {
 }
 
 }  // namespace
+
+std::string planned_end_label(int waypoint) {
+  return waypoint == 0 ? "home" : "waypoint " + std::to_string(waypoint);
+}
 
 bool bridge_safe(const BridgeRun& run) {
   if (!uncertified_robot_sphere(run.spheres, run.certificate.robot_radius).empty()) return false;

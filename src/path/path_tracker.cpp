@@ -112,6 +112,25 @@ SegmentResult check_segment(const PoseProblem& problem, const Eigen::MatrixXd& l
   return segment;
 }
 
+// The segments of `track` checked against problem.environment, with the counts that follow.
+void check_segments(const PoseProblem& problem, TrackResult& track, const TrackOptions& options,
+                    PoseWorkspace& ws) {
+  const Eigen::MatrixXd lever = sphere_lever_arms(problem.model, problem.spheres);
+  track.segments.clear();
+  track.segments_certified = 0;
+  track.max_joint_step = 0.0;
+  for (std::size_t w = 0; w + 1 < track.waypoints.size(); ++w) {
+    SegmentResult segment =
+        check_segment(problem, lever, track.waypoints[w], track.waypoints[w + 1], options, ws);
+    if (segment.checked)
+      track.max_joint_step = std::max(track.max_joint_step, segment.max_joint_step);
+    track.segments_certified += segment.certified ? 1 : 0;
+    track.segments.push_back(segment);
+  }
+  track.collision_free = track.solved == static_cast<int>(track.waypoints.size()) &&
+                         track.segments_certified == static_cast<int>(track.segments.size());
+}
+
 // One pass over the waypoints in the given order; results are stored in path order.
 TrackResult track_pass(const PoseProblem& problem, const std::vector<Waypoint>& path,
                        const Eigen::VectorXd& q_start, const TrackOptions& options, bool backward,
@@ -137,16 +156,7 @@ TrackResult track_pass(const PoseProblem& problem, const std::vector<Waypoint>& 
     if (options.progress)
       options.progress(static_cast<int>(step + 1), static_cast<int>(path.size()), backward);
   }
-  const Eigen::MatrixXd lever = sphere_lever_arms(problem.model, problem.spheres);
-  for (std::size_t w = 0; w + 1 < out.waypoints.size(); ++w) {
-    SegmentResult segment =
-        check_segment(problem, lever, out.waypoints[w], out.waypoints[w + 1], options, ws);
-    if (segment.checked) out.max_joint_step = std::max(out.max_joint_step, segment.max_joint_step);
-    out.segments_certified += segment.certified ? 1 : 0;
-    out.segments.push_back(segment);
-  }
-  out.collision_free = out.solved == static_cast<int>(path.size()) &&
-                       out.segments_certified == static_cast<int>(out.segments.size());
+  check_segments(problem, out, options, ws);
   return out;
 }
 
@@ -159,6 +169,11 @@ bool better(const TrackResult& a, const TrackResult& b) {
 }
 
 }  // namespace
+
+void recheck_segments(const PoseProblem& problem, TrackResult& track, const TrackOptions& options) {
+  PoseWorkspace ws = make_pose_workspace(problem);
+  check_segments(problem, track, options, ws);
+}
 
 TrackResult track_path(const PoseProblem& problem, const std::vector<Waypoint>& path,
                        const Eigen::VectorXd& q_start, const TrackOptions& options) {

@@ -255,18 +255,20 @@ TEST(BridgeJob, HomeMotionsArePlannedAndCertified) {
       << bridge_verdict(unplanned);
 }
 
-// The default scene with 8 waypoints (long segments) and a small box where one robot sphere passes
-// mid-way through one segment, as far as can be from every sphere at every waypoint: the straight
-// motion of that segment collides, so the job bridges it with a planned motion, and the verdict is
-// SAFE with every motion re-checked. (On the 88-waypoint path no mid-segment point is clear of the
-// neighbouring waypoints' spheres.)
-// DISABLED: the tracker re-solves the poses around the added box, so the chosen segment comes out
-// certified (work in progress, see the report).
-TEST(BridgeJob, DISABLED_BlockedSegmentIsBridgedByThePlanner) {
+// The default scene with 8 waypoints (long segments), then a small box where one robot sphere
+// passes mid-way through one segment, as far as can be from every sphere at every waypoint. Were
+// the job re-run, the tracker would solve new poses around the box; here the poses are kept (the
+// box is a part added after the path was solved: recheck_segments), so that segment's straight
+// motion now collides, and the job's planning stage bridges it with a planned motion: the verdict
+// is SAFE with every motion re-checked. Only segments certified before the box are candidates (the
+// sparse path may already need a bridge). (On the 88-waypoint path no mid-segment point is clear
+// of the neighbouring waypoints' spheres.)
+TEST(BridgeJob, BlockedSegmentIsBridgedByThePlanner) {
   Scene sparse = default_scene();
   sparse.task.path.waypoints = 8;
   const BridgeRun base = run_bridge_job(sparse, {});
   ASSERT_EQ(base.track.solved, 8);
+  ASSERT_TRUE(bridge_safe(base)) << bridge_verdict(base);
   const RobotModel& model = base.scene.robot.model;
   KinematicsData data = make_kinematics_data(model);
   auto centres = [&](const Eigen::VectorXd& q) {
@@ -281,6 +283,7 @@ TEST(BridgeJob, DISABLED_BlockedSegmentIsBridgedByThePlanner) {
   std::size_t best_segment = 0;
   Vec3 best_point = Vec3::Zero();
   for (std::size_t s = 0; s + 1 < base.track.waypoints.size(); ++s) {
+    if (!base.track.segments[s].certified) continue;  // already bridged without the box
     const std::vector<Vec3> mid =
         centres(0.5 * (base.track.waypoints[s].q + base.track.waypoints[s + 1].q));
     for (const Vec3& p : mid) {
@@ -297,43 +300,73 @@ TEST(BridgeJob, DISABLED_BlockedSegmentIsBridgedByThePlanner) {
     }
   }
   // The box's environment spheres (centres on the box, radius R) stay clear of every waypoint's
-  // robot spheres, with 5 mm to spare.
+  // robot spheres, with 5 mm to spare: the kept poses stay collision-free.
   const double half = 0.005;
   ASSERT_GT(best, std::sqrt(3.0) * half + base.certificate.env_radius + 0.005)
       << "no segment passes far enough from every waypoint";
-  Scene scene = sparse;
+  BridgeRun run = base;
   Box box;
   box.name = "blocker";
   box.center = best_point;
   box.half_extents = Vec3::Constant(half);
   box.rotation = Mat3::Identity();
-  scene.structure.boxes.push_back(box);
-  const BridgeRun run = run_bridge_job(scene, {});
-  ASSERT_EQ(run.track.solved, 8);
+  run.scene.structure.boxes.push_back(box);
+  SpherizeResult env = certified_environment(run.scene, run.spheres);
+  ASSERT_GT(env.spheres.size(), base.environment.spheres().size());
+  run.certificate = env.certificate;
+  run.environment = SphereIndex(std::move(env.spheres));
+  const PoseProblem problem = bridge_pose_problem(run);
+  recheck_segments(problem, run.track, {});
+  for (std::size_t w = 0; w < run.track.waypoints.size(); ++w) {
+    const std::vector<std::optional<Eigen::VectorXd>> pose = {run.track.waypoints[w].q};
+    ASSERT_TRUE(check_trajectory(problem, pose).safe) << "waypoint " << w + 1;
+  }
+  // Negative control: the straight motion of that segment is no longer certified, and without
+  // the planner the run is UNSAFE there.
+  ASSERT_FALSE(run.track.segments[best_segment].certified);
+  ASSERT_LT(run.track.segments_certified, base.track.segments_certified);
+  const std::size_t blocked = static_cast<std::size_t>(7 - run.track.segments_certified);
+  BridgeJobOptions off;
+  off.plan_motions = false;
+  BridgeRun unplanned = run;
+  plan_bridge_motions(unplanned, off);
+  EXPECT_FALSE(bridge_safe(unplanned));
+  EXPECT_EQ(bridge_summary(unplanned)["uncertified_segments"].size(), blocked);
+
+  plan_bridge_motions(run, {});
+  ASSERT_EQ(run.planned.size(), 2 + blocked);  // home -> 1, the bridges, 8 -> home
   const PlannedMotion* bridge = bridge_for_segment(run, best_segment);
   ASSERT_NE(bridge, nullptr) << "segment " << best_segment + 1 << " was not planned";
-  EXPECT_FALSE(run.track.segments[best_segment].certified);
+  EXPECT_EQ(bridge_for_segment(base, best_segment), nullptr);  // the box made it a bridge
+  ASSERT_TRUE(bridge->plan.solved()) << bridge->plan.message;
   EXPECT_FALSE(bridge->straight_failure.empty());
   EXPECT_GT(bridge->plan.waypoints.size(), 2u);  // not the straight motion
   expect_planned_motions_certified(run);
   EXPECT_TRUE(bridge_safe(run)) << bridge_verdict(run);
-  EXPECT_NE(bridge_verdict(run).find("by a planned motion"), std::string::npos)
+  EXPECT_NE(bridge_verdict(run).find("(" + std::to_string(blocked) + " by a planned motion)"),
+            std::string::npos)
       << bridge_verdict(run);
   const nlohmann::json s = bridge_summary(run);
   EXPECT_EQ(s["planned_segments"].get<std::size_t>(), run.planned.size());
   EXPECT_TRUE(s["uncertified_segments"].empty()) << s["uncertified_segments"].dump();
-  // trajectory.csv holds the bridge's planned configurations after the segment's first waypoint.
+  // trajectory.csv holds the bridge's planned configurations after the segment's first waypoint,
+  // and the whole executed motion is SAFE by check_trajectory (the straight segment would not be).
   int planned_after = 0;
   bool after = false;
+  std::vector<std::optional<Eigen::VectorXd>> rows;
   for (const MotionRow& row : run.motion) {
     if (row.waypoint > 0) after = row.waypoint == static_cast<int>(best_segment + 1);
-    if (after && std::string(row.kind) == "planned") ++planned_after;
+    if (after && std::string(row.kind) == "planned") {
+      ++planned_after;
+      EXPECT_EQ(&run.planned[static_cast<std::size_t>(row.planned)], bridge);
+    }
+    rows.push_back(row.q);
   }
   EXPECT_EQ(planned_after, static_cast<int>(bridge->plan.waypoints.size()) - 2);
-  // Negative control: without the planner the same scene is UNSAFE at that segment.
-  BridgeJobOptions off;
-  off.plan_motions = false;
-  EXPECT_FALSE(bridge_safe(run_bridge_job(scene, off)));
+  EXPECT_TRUE(check_trajectory(problem, rows).safe);
+  std::vector<std::optional<Eigen::VectorXd>> straight;
+  for (const WaypointResult& w : run.track.waypoints) straight.push_back(w.q);
+  EXPECT_FALSE(check_trajectory(problem, straight).safe);
 }
 
 TEST(BridgeJob, SceneWithoutTaskIsRejected) {

@@ -52,6 +52,7 @@ struct MotionRow {
   const char* kind = "waypoint";     ///< "home", "waypoint" or "planned"
   int waypoint = 0;                  ///< 1-based cleaning waypoint of a "waypoint" row, else 0
   double t_s = -1.0;                 ///< time stamp (s), -1 for a row without a configuration
+  int planned = -1;                  ///< index in BridgeRun::planned of a "planned" row, else -1
 };
 
 /// Everything the job produced, kept for the outputs and the report.
@@ -83,8 +84,22 @@ SpherizeResult certified_environment(const Scene& scene, const RobotSpheres& sph
 /// point farther than task.max_path_offset from the structure, unsafe sphere set, bad options).
 BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options);
 
+/// The pose problem of the run's robot, sphere model and environment (what the job solves, checks
+/// and plans in); it refers to `run`, which must outlive it.
+PoseProblem bridge_pose_problem(const BridgeRun& run);
+
+/// The job's planning stage on a tracked run: plans home -> waypoint 1 and the last waypoint ->
+/// home (when the scene has a home) and a motion around every checked segment of run.track whose
+/// straight motion is not certified, then sets run.planned, run.limits, run.plan_ms and run.motion.
+/// run_bridge_job ends with it; call it again after changing run.track (e.g. recheck_segments in a
+/// changed environment).
+void plan_bridge_motions(BridgeRun& run, const BridgeJobOptions& options);
+
 /// The planned motion bridging segment w -> w + 1 (0-based w), or nullptr when none was planned.
 const PlannedMotion* bridge_for_segment(const BridgeRun& run, std::size_t w);
+
+/// The label of a planned motion's end: "home" for 0, else "waypoint W" (1-based).
+std::string planned_end_label(int waypoint);
 
 /// True when every waypoint is solved and every motion is certified: each segment straight or by a
 /// solved plan, and the home motions (when the scene has a home) solved.

@@ -72,4 +72,10 @@ std::vector<double> waypoint_distances(const PoseProblem& problem, const Eigen::
 TrackResult track_path(const PoseProblem& problem, const std::vector<Waypoint>& path,
                        const Eigen::VectorXd& q_start, const TrackOptions& options);
 
+/// Checks every segment of `track` again against problem.environment, keeping its poses (the
+/// intermediate points and the certified motion bound, as track_path does): for an environment that
+/// changed after the path was tracked. Recomputes segments, segments_certified, max_joint_step and
+/// collision_free; the waypoints (and their distances) are left as they are.
+void recheck_segments(const PoseProblem& problem, TrackResult& track, const TrackOptions& options);
+
 }  // namespace sphereguard
