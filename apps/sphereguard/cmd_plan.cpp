@@ -15,10 +15,10 @@
 #include "sphereguard/io/plan_json.hpp"
 #include "sphereguard/io/scene_json.hpp"
 #include "sphereguard/io/sphere_set_file.hpp"
-#include "sphereguard/job/bridge_job.hpp"
+#include "sphereguard/job/plan_job.hpp"
 #include "sphereguard/plan/motion_planner.hpp"
 #include "sphereguard/plan/time_parameterization.hpp"
-#include "sphereguard/robot/sphere_models.hpp"
+#include "sphereguard/report/html_report.hpp"
 
 namespace sphereguard::cli {
 
@@ -108,17 +108,14 @@ int run_plan(const PlanArgs& args) {
     throw InputError("--time-limit-ms: expected a number > 0, got " +
                      std::to_string(args.time_limit_ms));
   }
-  const RobotSpheres spheres = robot_spheres_for(scene.robot, args.robot_spheres.resolve());
-  const SpherizeResult environment = certified_environment(scene, spheres);
-  const SphereIndex index(environment.spheres);
-  PoseProblem problem{scene.robot.model, spheres, index, {}, {}, 1.0};
-  problem.certified_robot_radius = environment.certificate.robot_radius;
-  problem.structure = &scene.structure;  // names the part a colliding sphere touches
-  PlanOptions options;
-  options.seed = args.seed;
-  options.time_limit_ms = args.time_limit_ms;
-  const MotionPlan plan = plan_motion(problem, q_start, q_goal, options);
-  const JointDynamicsLimits limits = robot_dynamics_limits(scene.robot);
+  PlanJobOptions options;
+  options.robot_spheres = args.robot_spheres.resolve();
+  options.plan.seed = args.seed;
+  options.plan.time_limit_ms = args.time_limit_ms;
+  const PlanRun run = run_plan_job(scene, q_start, q_goal, options);
+  const MotionPlan& plan = run.plan;
+  const JointDynamicsLimits& limits = run.limits;
+  const SafetyCertificate& certificate = run.certificate;
   const int dof = scene.robot.model.num_joints();
 
   nlohmann::json document = motion_plan_json(plan);
@@ -131,20 +128,19 @@ int run_plan(const PlanArgs& args) {
   document["duration_s"] = nullptr;
   std::printf("sphereguard plan: %s\n", scene.source.c_str());
   std::printf("  %-22s %zu spheres, guaranteed clearance %.2f mm >= Ds %.2f mm\n", "environment",
-              index.spheres().size(), 1e3 * environment.certificate.guaranteed_clearance,
-              1e3 * environment.certificate.safety);
+              run.environment.spheres().size(), 1e3 * certificate.guaranteed_clearance,
+              1e3 * certificate.safety);
   std::printf("  %-22s %s\n", "status", to_string(plan.status));
   OutputSet set(args.out);  // plan.csv, plan.json, scene.json, report.html as one set
   std::string csv = "t_s";
   for (int j = 1; j <= dof; ++j) csv += ",q" + std::to_string(j) + "_deg";
   csv += ",kind\n";
   if (plan.solved()) {
-    const TimedPath timed = time_parameterize(plan.waypoints, limits);
+    const TimedPath& timed = run.timed;
     csv = plan_csv(plan, timed, dof);
     document["duration_s"] = timed.duration_s();
     document["t_s"] = timed.t_s;
-    double clearance = INFINITY;
-    for (const PlannedSegment& s : plan.segments) clearance = std::min(clearance, s.min_clearance);
+    const double clearance = plan_min_clearance(plan);
     std::printf("  %-22s %zu waypoints, %zu segments certified, length %.3f rad\n", "motion",
                 plan.waypoints.size(), plan.segments.size(), plan.length);
     std::printf("  %-22s %.4f m (sampled at the checked configurations)\n", "min clearance",
@@ -157,13 +153,16 @@ int run_plan(const PlanArgs& args) {
   set.add("plan.csv", csv);
   set.add("plan.json", document.dump(2) + "\n");
   nlohmann::json scene_json =
-      scene_to_json(scene.structure, environment.spheres, environment.certificate);
-  scene_json["robot"] = robot_scene_json(scene.robot.model, spheres);
+      scene_to_json(scene.structure, run.environment.spheres(), certificate);
+  scene_json["robot"] = robot_scene_json(scene.robot.model, run.spheres);
   set.add("scene.json", scene_json.dump(2) + "\n");
-  add_sphere_set(set, environment.spheres, environment.certificate);  // the set's certificate
+  add_sphere_set(set, run.environment.spheres(), certificate);  // the set's certificate
+  add_plan_report(run, set);
   set.commit();
-  std::printf("outputs in %s/: plan.csv plan.json scene.json env_spheres.csv certificate.json\n",
-              args.out.c_str());
+  std::printf(
+      "outputs in %s/: plan.csv plan.json scene.json env_spheres.csv certificate.json "
+      "report.html\n",
+      args.out.c_str());
   return plan.solved() ? 0 : 1;
 }
 
@@ -180,7 +179,8 @@ Command add_plan_command(CLI::App& parent) {
       "the scene's robot.home_deg. Outputs (one set): plan.csv (t_s, q1_deg..qN_deg, kind: "
       "start / planned / goal), plan.json (status, message, timings, per-segment certificates, "
       "duration), scene.json (structure, environment spheres, robot), env_spheres.csv and "
-      "certificate.json (the certified environment, as for spherize). Time stamps use the "
+      "certificate.json (the certified environment, as for spherize), report.html (the motion in "
+      "3D, one page that opens offline). Time stamps use the "
       "scene's velocity_limits_deg_s / acceleration_limits_deg_s2 (docs/planning.md). Exit code "
       "0 when planned; 1 when no plan was found within the budget or the start or goal is "
       "outside the joint limits or in collision (the message names the robot sphere); 2 for bad "

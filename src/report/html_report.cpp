@@ -196,31 +196,24 @@ constexpr const char* kErrorHook =
     "mark('unhandled rejection: '+(r&&r.message?r.message:r));});"
     "window.sphereguardMarkError=mark;})();";
 
-}  // namespace
+// The parts of a report page that differ between reports; page_html lays them out.
+struct PageParts {
+  std::string source;                    // the scene file
+  std::string robot;                     // the robot's name
+  std::string what;                      // after the robot in the header line, e.g. "88 waypoints"
+  std::string verdict;                   // one line
+  bool safe = false;                     // colours the verdict
+  std::string summary;                   // the summary table (HTML)
+  std::string plots;                     // the plots section's figures (HTML), "" for none
+  const nlohmann::json* data = nullptr;  // the viewer's data, with `motion` (the frames)
+};
 
-std::string joints_svg(const BridgeRun& run) {
-  return internal::line_plot_svg(joints_plot(run));
-}
-
-std::string distances_svg(const BridgeRun& run) {
-  return internal::line_plot_svg(distances_plot(run));
-}
-
-std::string bridge_report_html(const BridgeRun& run, const ReportOptions& options) {
-  const nlohmann::json data = internal::viewer_data(run, options);
-  const nlohmann::json& summary = data["summary"];
-  const bool safe = bridge_safe(run);
-  const std::string verdict = data["verdict"].get<std::string>();
-  const std::size_t n = run.path.size();
-  const std::string source = xml_escape(run.scene.source);
-
-  internal::LinePlot joints = joints_plot(run);
-  joints.id = "sg-plot-joints";
-  joints.cursor = true;
-  internal::LinePlot distances = distances_plot(run);
-  distances.id = "sg-plot-distances";
-  distances.cursor = true;
-
+// The page: header and verdict, the 3D view with its controls (a slider over the data's frames),
+// the summary, the current frame's table, the plots, the data and the viewer.
+std::string page_html(const PageParts& parts) {
+  const nlohmann::json& data = *parts.data;
+  const std::size_t frames = data["motion"].size();
+  const std::string source = xml_escape(parts.source);
   std::string html;
   html.reserve(8u << 20);
   html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
@@ -235,49 +228,141 @@ std::string bridge_report_html(const BridgeRun& run, const ReportOptions& option
           "</script>\n";
   html += "<header class=\"sg-header\">\n<h1>sphereguard report</h1>\n";
   html += "<div class=\"sg-source\">scene: " + source +
-          " &middot; robot: " + xml_escape(run.scene.robot.model.name) + " &middot; " +
-          std::to_string(n) + " waypoints</div>\n";
+          " &middot; robot: " + xml_escape(parts.robot) + " &middot; " + xml_escape(parts.what) +
+          "</div>\n";
   html += "<div id=\"sg-verdict\" class=\"sg-verdict " +
-          std::string(safe ? "sg-verdict-safe" : "sg-verdict-unsafe") + "\">" +
-          xml_escape(verdict) + "</div>\n</header>\n";
+          std::string(parts.safe ? "sg-verdict-safe" : "sg-verdict-unsafe") + "\">" +
+          xml_escape(parts.verdict) + "</div>\n</header>\n";
   html += "<main class=\"sg-main\">\n<section class=\"sg-view\">\n";
   html +=
       "<div id=\"sg-viewport\" class=\"sg-viewport\"><noscript>The 3D view needs JavaScript; the "
-      "plots and the summary below do not.</noscript></div>\n";
+      "plots and the summary below do not.</noscript><div id=\"sg-legend\" "
+      "class=\"sg-legend\"></div></div>\n";
   html += "<div class=\"sg-controls\">\n";
   html += "<button id=\"sg-play\" type=\"button\">&#9654; Play</button>\n";
   html += "<input id=\"sg-slider\" type=\"range\" min=\"1\" max=\"" +
-          std::to_string(std::max<std::size_t>(n, 1)) +
-          "\" value=\"1\" step=\"1\" aria-label=\"waypoint\">\n";
-  html += "<span id=\"sg-waypoint-label\" class=\"sg-waypoint-label\">waypoint 1 / " +
-          std::to_string(n) + "</span>\n";
+          std::to_string(std::max<std::size_t>(frames, 1)) +
+          "\" value=\"1\" step=\"1\" aria-label=\"frame of the motion\">\n";
+  html += "<span id=\"sg-waypoint-label\" class=\"sg-waypoint-label\">1 / " +
+          std::to_string(frames) + "</span>\n";
   html += "<span class=\"sg-toggles\">\n";
   const std::pair<const char*, const char*> toggles[] = {
       {"structure", "structure"},         {"meshes", "structure meshes"},
       {"clouds", "scanned clouds"},       {"env", "environment spheres"},
       {"surface", "virtual surface"},     {"robot", "robot"},
-      {"robot-spheres", "robot spheres"}, {"path", "path and nozzle"}};
+      {"robot-spheres", "robot spheres"}, {"path", "path and nozzle"},
+      {"planned", "planned motions"}};
   for (const auto& [id, label] : toggles) {
     const bool on = std::string(id) != "surface";
     html += "<label><input type=\"checkbox\" id=\"sg-toggle-" + std::string(id) + "\"" +
             (on ? " checked" : "") + "> " + label + "</label>\n";
   }
   html += "</span>\n</div>\n</section>\n";
-  html += "<aside class=\"sg-side\">\n<h2>Summary</h2>\n" + summary_table(run, summary);
-  html += "<h2>Waypoint <span id=\"sg-wp-number\">1</span></h2>\n";
+  html += "<aside class=\"sg-side\">\n<h2>Summary</h2>\n" + parts.summary;
+  html += "<h2 id=\"sg-frame-title\">Frame 1</h2>\n";
   html += "<table class=\"sg-table\" id=\"sg-wp-table\"></table>\n</aside>\n";
-  html += "<section class=\"sg-plots\">\n<figure>" + internal::line_plot_svg(joints) +
-          "<figcaption>Joint angles (deg) against the waypoint; shaded: failed "
-          "waypoints. Click to move the robot there.</figcaption></figure>\n";
-  html += "<figure>" + internal::line_plot_svg(distances) +
-          "<figcaption>Clearances (m) of the robot spheres and the flange and nozzle-tip "
-          "points to the environment spheres; below 0 means contact.</figcaption></figure>\n";
-  html += "</section>\n</main>\n";
+  if (!parts.plots.empty()) html += "<section class=\"sg-plots\">\n" + parts.plots + "</section>\n";
+  html += "</main>\n";
   html +=
       "<script type=\"application/json\" id=\"sg-data\">" + script_safe_json(data) + "</script>\n";
   html += "<script>\n" + guard_closing_tag(internal::viewer_script(), "script") + "\n</script>\n";
   html += "</body>\n</html>\n";
   return html;
+}
+
+// The plan report's summary: status, ends, certificates, clearance, timings, environment.
+std::string plan_summary_table(const PlanRun& run) {
+  const MotionPlan& plan = run.plan;
+  const SafetyCertificate& c = run.certificate;
+  auto joints = [](const Eigen::VectorXd& q) {
+    std::string text;
+    for (Eigen::Index j = 0; j < q.size(); ++j) {
+      text += (j ? ", " : "") + format("%.1f", q[j] * kDeg);
+    }
+    return text + " deg";
+  };
+  std::string t = "<table class=\"sg-table\" id=\"sg-summary\">\n";
+  t += row("status", to_string(plan.status), plan.solved() ? "sg-ok" : "sg-bad");
+  t += row("planned start -> goal", plan.message, plan.solved() ? "sg-ok" : "sg-bad");
+  t += row("start", joints(run.q_start));
+  t += row("goal", joints(run.q_goal));
+  if (plan.solved()) {
+    t += row("segments certified collision-free",
+             std::to_string(plan.segments.size()) + " / " + std::to_string(plan.segments.size()),
+             "sg-ok");
+    t += row("configurations", std::to_string(plan.waypoints.size()));
+    t += row("min clearance (checked configurations)", format("%.4f m", plan_min_clearance(plan)));
+    t += row("joint-space length", format("%.3f rad", plan.length));
+    t += row("duration", format("%.2f s", run.timed.duration_s()) + " (rest to rest per segment)");
+  }
+  t += row("plan time", format("%.2f ms", plan.total_ms) + " (" + std::to_string(plan.iterations) +
+                            " iterations)");
+  t += row("environment spheres", std::to_string(run.environment.spheres().size()) + " (R " +
+                                      format("%.3f m", c.env_radius) + ", " +
+                                      layout_name(c.layout) + " layout)");
+  t += row("guaranteed clearance",
+           format("%.2f mm", 1e3 * c.guaranteed_clearance) + " (Ds " +
+               format("%.2f mm", 1e3 * c.safety) + ")",
+           c.safe ? "sg-ok" : "sg-bad");
+  t += row("robot spheres", std::to_string(run.spheres.spheres.size()) + ", smallest r " +
+                                format("%.3f m", run.spheres.min_radius()));
+  t += "</table>\n";
+  return t;
+}
+
+}  // namespace
+
+std::string joints_svg(const BridgeRun& run) {
+  return internal::line_plot_svg(joints_plot(run));
+}
+
+std::string distances_svg(const BridgeRun& run) {
+  return internal::line_plot_svg(distances_plot(run));
+}
+
+std::string bridge_report_html(const BridgeRun& run, const ReportOptions& options) {
+  const nlohmann::json data = internal::viewer_data(run, options);
+  internal::LinePlot joints = joints_plot(run);
+  joints.id = "sg-plot-joints";
+  joints.cursor = true;
+  internal::LinePlot distances = distances_plot(run);
+  distances.id = "sg-plot-distances";
+  distances.cursor = true;
+  PageParts parts;
+  parts.source = run.scene.source;
+  parts.robot = run.scene.robot.model.name;
+  parts.what = std::to_string(run.path.size()) + " waypoints";
+  if (!run.planned.empty())
+    parts.what += ", " + std::to_string(run.planned.size()) + " planned motions";
+  parts.verdict = data["verdict"].get<std::string>();
+  parts.safe = bridge_safe(run);
+  parts.summary = summary_table(run, data["summary"]);
+  parts.plots = "<figure>" + internal::line_plot_svg(joints) +
+                "<figcaption>Joint angles (deg) against the waypoint; shaded: failed "
+                "waypoints. Click to move the robot there.</figcaption></figure>\n";
+  parts.plots +=
+      "<figure>" + internal::line_plot_svg(distances) +
+      "<figcaption>Clearances (m) of the robot spheres and the flange and nozzle-tip "
+      "points to the environment spheres; below 0 means contact.</figcaption></figure>\n";
+  parts.data = &data;
+  return page_html(parts);
+}
+
+std::string plan_report_html(const PlanRun& run, const ReportOptions& options) {
+  const nlohmann::json data = internal::plan_viewer_data(run, options);
+  PageParts parts;
+  parts.source = run.scene.source;
+  parts.robot = run.scene.robot.model.name;
+  parts.what = "planned motion start -> goal";
+  parts.verdict = data["verdict"].get<std::string>();
+  parts.safe = run.plan.solved();
+  parts.summary = plan_summary_table(run);
+  parts.data = &data;
+  return page_html(parts);
+}
+
+void add_plan_report(const PlanRun& run, OutputSet& set, const ReportOptions& options) {
+  set.add("report.html", plan_report_html(run, options));
 }
 
 void add_bridge_report(const BridgeRun& run, OutputSet& set, const ReportOptions& options) {

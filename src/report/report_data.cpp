@@ -56,12 +56,12 @@ std::vector<std::uint32_t> mesh_indices(const TriangleMesh& mesh) {
 // by the z offset of X_JL (d for a DH joint), then to the next link origin (along the common normal
 // by a for a DH joint)), the joint axes, the nozzle and the sphere centres. null when the waypoint
 // has no usable joint vector.
-nlohmann::json robot_pose(const BridgeRun& run, const Eigen::VectorXd& q, KinematicsData& data,
+nlohmann::json robot_pose(const ReportWorld& world, const Eigen::VectorXd& q, KinematicsData& data,
                           std::vector<Vec3>& centres) {
-  const RobotModel& model = run.scene.robot.model;
+  const RobotModel& model = world.scene.robot.model;
   if (q.size() != model.num_joints() || !q.allFinite()) return nullptr;
   forward_kinematics(model, q, data);
-  sphere_centres(run.spheres, data, centres);
+  sphere_centres(world.spheres, data, centres);
   nlohmann::json skeleton = nlohmann::json::array();
   nlohmann::json joints = nlohmann::json::array();
   Vec3 last = data.X_WL[0].translation();
@@ -90,8 +90,8 @@ nlohmann::json robot_pose(const BridgeRun& run, const Eigen::VectorXd& q, Kinema
           {"spheres", spheres}};
 }
 
-nlohmann::json surface_json(const BridgeRun& run, const ReportOptions& options) {
-  const SphereSet& spheres = run.environment.spheres();
+nlohmann::json surface_json(const SphereIndex& environment, const ReportOptions& options) {
+  const SphereSet& spheres = environment.spheres();
   if (!options.include_surface || spheres.empty()) return nullptr;
   VirtualSurfaceOptions surface;
   surface.resolution =
@@ -99,9 +99,8 @@ nlohmann::json surface_json(const BridgeRun& run, const ReportOptions& options) 
   TriangleMesh full, mesh;
   try {
     full = virtual_surface_mesh(spheres, surface);
-    mesh = options.surface_cells > 0
-               ? cluster_on_spheres(full, run.environment, options.surface_cells)
-               : full;
+    mesh = options.surface_cells > 0 ? cluster_on_spheres(full, environment, options.surface_cells)
+                                     : full;
   } catch (const InputError& error) {
     // The report is written for every run: a surface too large to sample is left out, saying why.
     return {{"omitted", error.what()}};
@@ -156,6 +155,31 @@ nlohmann::json clouds_json(const std::vector<PointCloudSolid>& clouds, std::size
                    {"drawn", xyz.size() / 3},
                    {"stride", stride},
                    {"points_f32", base64_float32(xyz)}});
+  }
+  return out;
+}
+
+nlohmann::json degrees(const Eigen::VectorXd& q) {
+  nlohmann::json out = nlohmann::json::array();
+  for (Eigen::Index j = 0; j < q.size(); ++j) out.push_back(number_or_null(q[j] * kDeg));
+  return out;
+}
+
+// The nozzle tip (W, m) along the straight joint-space segments between consecutive
+// configurations, sampled at most every 2 deg of the largest joint motion, ends included.
+nlohmann::json tip_path(const RobotModel& model, const std::vector<Eigen::VectorXd>& q,
+                        KinematicsData& data) {
+  constexpr double kStep = 2.0 / kDeg;
+  nlohmann::json out = nlohmann::json::array();
+  auto add = [&](const Eigen::VectorXd& c) {
+    forward_kinematics(model, c, data);
+    out.push_back(vec(data.X_WT.translation()));
+  };
+  if (!q.empty()) add(q[0]);
+  for (std::size_t k = 1; k < q.size(); ++k) {
+    const Eigen::VectorXd dq = q[k] - q[k - 1];
+    const int pieces = std::max(1, static_cast<int>(std::ceil(dq.cwiseAbs().maxCoeff() / kStep)));
+    for (int i = 1; i <= pieces; ++i) add(q[k - 1] + dq * (static_cast<double>(i) / pieces));
   }
   return out;
 }
@@ -239,7 +263,7 @@ std::vector<std::string> distance_labels(const BridgeRun& run) {
   return labels;
 }
 
-nlohmann::json viewer_data(const BridgeRun& run, const ReportOptions& options) {
+nlohmann::json world_data(const ReportWorld& world, const ReportOptions& options) {
   if (!std::isfinite(options.surface_resolution) || options.surface_resolution < 0.0) {
     throw InputError("report: surface_resolution must be finite and >= 0 m, got " +
                      std::to_string(options.surface_resolution));
@@ -248,7 +272,7 @@ nlohmann::json viewer_data(const BridgeRun& run, const ReportOptions& options) {
     throw InputError("report: surface_cells must be >= 0, got " +
                      std::to_string(options.surface_cells));
   }
-  const SphereSet& env = run.environment.spheres();
+  const SphereSet& env = world.environment.spheres();
   std::vector<float> centres;
   centres.reserve(3 * env.size());
   for (std::size_t i = 0; i < env.size(); ++i) {
@@ -257,14 +281,68 @@ nlohmann::json viewer_data(const BridgeRun& run, const ReportOptions& options) {
     centres.push_back(static_cast<float>(c_W.y()));
     centres.push_back(static_cast<float>(c_W.z()));
   }
-
-  const RobotModel& model = run.scene.robot.model;
+  const RobotModel& model = world.scene.robot.model;
   nlohmann::json robot_spheres = nlohmann::json::array();
-  for (const RobotSphere& s : run.spheres.spheres) {
+  for (const RobotSphere& s : world.spheres.spheres) {
     robot_spheres.push_back({{"name", s.name}, {"link", s.link}, {"radius", s.radius}});
   }
+  const Structure& structure = world.scene.structure;
+  return {{"format", 1},
+          {"source", world.scene.source},
+          {"boxes", structure_to_json(structure)["boxes"]},
+          {"meshes", meshes_json(structure.meshes, options.mesh_triangles)},
+          {"clouds", clouds_json(structure.clouds, options.cloud_points)},
+          {"env_spheres",
+           {{"radius", env.radius()},
+            {"count", env.size()},
+            {"safety_distance", world.certificate.safety},
+            {"centers_f32", base64_float32(centres)}}},
+          {"surface", surface_json(world.environment, options)},
+          {"robot",
+           {{"name", model.name},
+            {"joints", model.num_joints()},
+            {"base", vec(model.X_WB.translation())},
+            {"spheres", robot_spheres}}}};
+}
 
-  KinematicsData data = make_kinematics_data(model);
+void add_motion_data(const ReportWorld& world, const std::vector<MotionRow>& rows,
+                     const std::vector<ReportMotion>& motions, nlohmann::json& data) {
+  const RobotModel& model = world.scene.robot.model;
+  KinematicsData kinematics = make_kinematics_data(model);
+  std::vector<Vec3> centres;
+  nlohmann::json frames = nlohmann::json::array();
+  for (const MotionRow& row : rows) {
+    nlohmann::json frame = {{"kind", row.kind},
+                            {"waypoint", row.waypoint},
+                            {"t_s", row.q ? number_or_null(row.t_s) : nlohmann::json(nullptr)},
+                            {"planned", row.planned}};
+    if (row.waypoint == 0) {  // a waypoint row's pose is its waypoint's
+      frame["q_deg"] = row.q ? degrees(*row.q) : nlohmann::json::array();
+      frame["pose"] = row.q ? robot_pose(world, *row.q, kinematics, centres) : nullptr;
+    }
+    frames.push_back(std::move(frame));
+  }
+  nlohmann::json planned = nlohmann::json::array();
+  for (const ReportMotion& m : motions) {
+    const MotionPlan& plan = *m.plan;
+    const double clearance = plan_min_clearance(plan);
+    planned.push_back({{"from", m.from},
+                       {"to", m.to},
+                       {"status", to_string(plan.status)},
+                       {"solved", plan.solved()},
+                       {"message", plan.message},
+                       {"configurations", plan.waypoints.size()},
+                       {"min_clearance_m", number_or_null(clearance)},
+                       {"tip_path", tip_path(model, plan.waypoints, kinematics)}});
+  }
+  data["motion"] = std::move(frames);
+  data["planned"] = std::move(planned);
+}
+
+nlohmann::json viewer_data(const BridgeRun& run, const ReportOptions& options) {
+  const ReportWorld world{run.scene, run.spheres, run.environment, run.certificate};
+  nlohmann::json out = world_data(world, options);
+  KinematicsData data = make_kinematics_data(run.scene.robot.model);
   std::vector<Vec3> sphere_centres_W;
   nlohmann::json waypoints = nlohmann::json::array();
   for (std::size_t w = 0; w < run.path.size(); ++w) {
@@ -280,11 +358,9 @@ nlohmann::json viewer_data(const BridgeRun& run, const ReportOptions& options) {
     nlohmann::json q_deg = nlohmann::json::array();
     nlohmann::json d = nlohmann::json::array();
     if (result != nullptr) {
-      for (Eigen::Index j = 0; j < result->q.size(); ++j) {
-        q_deg.push_back(number_or_null(result->q[j] * kDeg));
-      }
+      q_deg = degrees(result->q);
       for (double v : result->distances) d.push_back(number_or_null(v));
-      entry["pose"] = robot_pose(run, result->q, data, sphere_centres_W);
+      entry["pose"] = robot_pose(world, result->q, data, sphere_centres_W);
       entry["attempts"] = result->attempts;
     } else {
       entry["pose"] = nullptr;
@@ -300,32 +376,42 @@ nlohmann::json viewer_data(const BridgeRun& run, const ReportOptions& options) {
                         {"max_joint_step_deg", round5(s.max_joint_step * kDeg)},
                         {"intermediate_points", s.intermediate_points}});
   }
+  out["verdict"] = bridge_verdict(run);
+  out["safe"] = bridge_safe(run);
+  out["summary"] = bridge_summary(run);
+  out["task"] = {{"standoff", run.scene.task.options.standoff},
+                 {"cone_deg", run.scene.task.options.cone * kDeg}};
+  out["distance_labels"] = distance_labels(run);
+  out["waypoints"] = waypoints;
+  out["segments"] = segments;
+  // Every frame of the executed motion; a run without one steps through its waypoints.
+  std::vector<MotionRow> rows = run.motion;
+  if (rows.empty()) {
+    for (std::size_t w = 0; w < run.path.size(); ++w) {
+      rows.push_back({std::nullopt, "waypoint", static_cast<int>(w + 1)});
+    }
+  }
+  std::vector<ReportMotion> motions;
+  for (const PlannedMotion& m : run.planned) {
+    motions.push_back(
+        {planned_end_label(m.from_waypoint), planned_end_label(m.to_waypoint), &m.plan});
+  }
+  add_motion_data(world, rows, motions, out);
+  return out;
+}
 
-  return {{"format", 1},
-          {"source", run.scene.source},
-          {"verdict", bridge_verdict(run)},
-          {"safe", bridge_safe(run)},
-          {"summary", bridge_summary(run)},
-          {"boxes", structure_to_json(run.scene.structure)["boxes"]},
-          {"meshes", meshes_json(run.scene.structure.meshes, options.mesh_triangles)},
-          {"clouds", clouds_json(run.scene.structure.clouds, options.cloud_points)},
-          {"env_spheres",
-           {{"radius", env.radius()},
-            {"count", env.size()},
-            {"safety_distance", run.certificate.safety},
-            {"centers_f32", base64_float32(centres)}}},
-          {"surface", surface_json(run, options)},
-          {"robot",
-           {{"name", model.name},
-            {"joints", model.num_joints()},
-            {"base", vec(model.X_WB.translation())},
-            {"spheres", robot_spheres}}},
-          {"task",
-           {{"standoff", run.scene.task.options.standoff},
-            {"cone_deg", run.scene.task.options.cone * kDeg}}},
-          {"distance_labels", distance_labels(run)},
-          {"waypoints", waypoints},
-          {"segments", segments}};
+nlohmann::json plan_viewer_data(const PlanRun& run, const ReportOptions& options) {
+  const ReportWorld world{run.scene, run.spheres, run.environment, run.certificate};
+  nlohmann::json out = world_data(world, options);
+  out["verdict"] = plan_verdict(run);
+  out["safe"] = run.plan.solved();
+  out["summary"] = nullptr;
+  out["task"] = nullptr;
+  out["distance_labels"] = nlohmann::json::array();
+  out["waypoints"] = nlohmann::json::array();
+  out["segments"] = nlohmann::json::array();
+  add_motion_data(world, run.motion, {{"start", "goal", &run.plan}}, out);
+  return out;
 }
 
 }  // namespace sphereguard::internal

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sphereguard/geometry/structure.hpp"
+#include "sphereguard/job/plan_job.hpp"
 #include "sphereguard/report/html_report.hpp"
 
 namespace sphereguard::internal {
@@ -29,10 +30,37 @@ std::string base64_uint32(const std::vector<std::uint32_t>& values);
 /// budget; 0 (draw none) when budget is less than the number of non-empty clouds.
 std::size_t cloud_stride(const std::vector<PointCloudSolid>& clouds, std::size_t budget);
 
+/// What every report draws: the structure, its certified environment spheres and the robot.
+struct ReportWorld {
+  const Scene& scene;
+  const RobotSpheres& spheres;
+  const SphereIndex& environment;
+  const SafetyCertificate& certificate;
+};
+
+/// A planned motion the report draws: the labels of its ends and its plan.
+struct ReportMotion {
+  std::string from, to;
+  const MotionPlan* plan = nullptr;
+};
+
+/// The scene part of the viewer's data: format, boxes, meshes, clouds, env_spheres, surface, robot.
+nlohmann::json world_data(const ReportWorld& world, const ReportOptions& options);
+
+/// The viewer's `motion` (one frame per row: kind, waypoint, t_s, planned, and for rows other
+/// than waypoints q_deg and pose) and `planned` (per motion: from, to, status, solved, message,
+/// configurations, colour index, tip_path: the nozzle tip along the joint-space segments, sampled
+/// every 2 deg of the largest joint motion).
+void add_motion_data(const ReportWorld& world, const std::vector<MotionRow>& rows,
+                     const std::vector<ReportMotion>& motions, nlohmann::json& data);
+
 /// Labels of the distance columns: "d1 shoulder", ..., then the flange and nozzle-tip points.
 std::vector<std::string> distance_labels(const BridgeRun& run);
 
 /// Everything the viewer shows (format 1, described in viewer/README.md).
 nlohmann::json viewer_data(const BridgeRun& run, const ReportOptions& options);
+
+/// The same for a planned motion on its own (no cleaning path: no waypoints, no segments).
+nlohmann::json plan_viewer_data(const PlanRun& run, const ReportOptions& options);
 
 }  // namespace sphereguard::internal

@@ -1,5 +1,6 @@
 // The sphereguard command line: exit codes, JSON output and the files `spherize` writes.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -389,6 +390,74 @@ TEST(Cli, PlanHomeToTheWebAndRefusals) {
   const CliRun help = run_cli("plan --help");
   EXPECT_EQ(help.code, 0);
   EXPECT_NE(help.out.find("--time-limit-ms"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("report.html"), std::string::npos) << help.out;
+}
+
+// The viewer's data block of a report page.
+nlohmann::json report_data(const std::string& html) {
+  const std::string open = "<script type=\"application/json\" id=\"sg-data\">";
+  const std::size_t begin = html.find(open);
+  if (begin == std::string::npos) return nullptr;
+  const std::size_t end = html.find("</script>", begin);
+  return nlohmann::json::parse(html.substr(begin + open.size(), end - begin - open.size()));
+}
+
+// `sphereguard plan` writes report.html in its set: the page names the planned motion, its data
+// draws it (the nozzle-tip path from the start's tip to the goal's) and steps through plan.csv's
+// rows; a refused plan still gets a page that says so.
+TEST(Cli, PlanWritesAReportOfThePlannedMotion) {
+  TempDir out("plan_report");
+  const std::string web = "--to 91.555092,-13.523382,70.502701,93.888438,-3.148224,205.751708";
+  const CliRun planned =
+      run_cli("plan --from home " + web + " --deg --seed 3 --out " + out.quoted());
+  ASSERT_EQ(planned.code, 0) << planned.out;
+  EXPECT_NE(planned.out.find("report.html"), std::string::npos) << planned.out;
+  const std::string html = read(out.path() / "report.html");
+  EXPECT_NE(html.find("planned motion start -&gt; goal"), std::string::npos);
+  EXPECT_NE(html.find("SAFE: motion planned, all "), std::string::npos);
+  const nlohmann::json data = report_data(html);
+  ASSERT_TRUE(data.is_object());
+  const nlohmann::json plan = nlohmann::json::parse(read(out.path() / "plan.json"));
+  ASSERT_EQ(data["planned"].size(), 1u);
+  const nlohmann::json& motion = data["planned"][0];
+  EXPECT_EQ(motion["from"], "start");
+  EXPECT_EQ(motion["to"], "goal");
+  EXPECT_EQ(motion["status"], "solved");
+  EXPECT_EQ(motion["configurations"], plan["waypoints"]);
+  EXPECT_GE(motion["tip_path"].size(), plan["waypoints"].get<std::size_t>());
+  // One frame per row of plan.csv, start first and goal last, with their poses; the tip path runs
+  // from the start pose's nozzle tip to the goal pose's.
+  const std::string csv = read(out.path() / "plan.csv");
+  const std::size_t rows = static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')) - 1;
+  const nlohmann::json& frames = data["motion"];
+  ASSERT_EQ(frames.size(), rows);
+  EXPECT_EQ(frames.front()["kind"], "start");
+  EXPECT_EQ(frames.back()["kind"], "goal");
+  for (std::size_t k = 1; k + 1 < rows; ++k) {
+    EXPECT_EQ(frames[k]["kind"], "planned");
+    EXPECT_EQ(frames[k]["planned"], 0);
+  }
+  for (const nlohmann::json& f : frames) ASSERT_TRUE(f["pose"].is_object()) << f.dump();
+  auto near = [](const nlohmann::json& a, const nlohmann::json& b) {
+    double d = 0.0;
+    for (int k = 0; k < 3; ++k) d += std::pow(a[k].get<double>() - b[k].get<double>(), 2);
+    return std::sqrt(d) < 1e-4;
+  };
+  EXPECT_TRUE(near(motion["tip_path"].front(), frames.front()["pose"]["tip"]));
+  EXPECT_TRUE(near(motion["tip_path"].back(), frames.back()["pose"]["tip"]));
+  EXPECT_EQ(data["waypoints"].size(), 0u);
+
+  // A colliding start: exit 1, and the page says the motion was not planned and why.
+  TempDir bad("plan_report_bad");
+  const CliRun colliding =
+      run_cli("plan --from 0,0,0,0,0,0 " + web + " --deg --out " + bad.quoted());
+  ASSERT_EQ(colliding.code, 1) << colliding.out;
+  const std::string refused = read(bad.path() / "report.html");
+  EXPECT_NE(refused.find("NOT PLANNED (start_invalid)"), std::string::npos);
+  const nlohmann::json refused_data = report_data(refused);
+  ASSERT_TRUE(refused_data.is_object());
+  EXPECT_EQ(refused_data["planned"][0]["solved"], false);
+  EXPECT_EQ(refused_data["motion"].size(), 2u);
 }
 
 }  // namespace

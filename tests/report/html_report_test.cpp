@@ -16,6 +16,7 @@
 #include "report/surface_simplify.hpp"
 #include "report/svg_plot.hpp"
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/kinematics/forward_kinematics.hpp"
 #include "sphereguard/query/queries.hpp"
 #include "sphereguard/surface/virtual_surface.hpp"
 #include "support/cli_runner.hpp"
@@ -311,6 +312,68 @@ TEST(HtmlReport, DefaultBridgeReportIsSafeAndSmall) {
   const nlohmann::json data = page_data(html);
   EXPECT_EQ(data["waypoints"].size(), 88u);
   EXPECT_EQ(data["env_spheres"]["count"], run.environment.spheres().size());
+
+  // The frames: one per row of the executed motion (trajectory.csv), planned rows with their
+  // motion and their pose. Each planned motion is drawn as its nozzle-tip path: it passes through
+  // the tip at every configuration of the plan (forward kinematics here), in small steps.
+  const nlohmann::json& frames = data["motion"];
+  ASSERT_EQ(frames.size(), run.motion.size());
+  ASSERT_EQ(data["planned"].size(), run.planned.size());
+  ASSERT_GE(run.planned.size(), 2u);  // the home motions
+  KinematicsData kinematics = make_kinematics_data(run.scene.robot.model);
+  auto tip = [&](const Eigen::VectorXd& q) {
+    forward_kinematics(run.scene.robot.model, q, kinematics);
+    return kinematics.X_WT.translation();
+  };
+  auto point = [](const nlohmann::json& p) {
+    return Vec3(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+  };
+  int planned_frames = 0;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const MotionRow& row = run.motion[k];
+    EXPECT_EQ(frames[k]["kind"], row.kind);
+    EXPECT_EQ(frames[k]["waypoint"], row.waypoint);
+    EXPECT_EQ(frames[k]["planned"], row.planned);
+    if (row.waypoint > 0) continue;
+    ASSERT_TRUE(row.q.has_value());
+    EXPECT_LT((point(frames[k]["pose"]["tip"]) - tip(*row.q)).norm(), 1e-4) << k;
+    planned_frames += std::string(row.kind) == "planned";
+  }
+  EXPECT_GT(planned_frames, 0);
+  for (std::size_t i = 0; i < run.planned.size(); ++i) {
+    const MotionPlan& plan = run.planned[i].plan;
+    const nlohmann::json& m = data["planned"][i];
+    ASSERT_TRUE(plan.solved());
+    EXPECT_EQ(m["from"], planned_end_label(run.planned[i].from_waypoint));
+    EXPECT_EQ(m["to"], planned_end_label(run.planned[i].to_waypoint));
+    const nlohmann::json& path = m["tip_path"];
+    ASSERT_GE(path.size(), plan.waypoints.size());
+    for (const Eigen::VectorXd& q : plan.waypoints) {
+      double nearest = INFINITY;
+      for (const nlohmann::json& p : path) nearest = std::min(nearest, (point(p) - tip(q)).norm());
+      EXPECT_LT(nearest, 1e-4);
+    }
+    EXPECT_LT((point(path.front()) - tip(plan.waypoints.front())).norm(), 1e-4);
+    EXPECT_LT((point(path.back()) - tip(plan.waypoints.back())).norm(), 1e-4);
+    for (std::size_t k = 1; k < path.size(); ++k) {
+      EXPECT_LT((point(path[k]) - point(path[k - 1])).norm(), 0.06) << "motion " << i;
+    }
+  }
+
+  // A planned motion's own page (sphereguard plan): home -> waypoint 1, no path and no plots.
+  const Eigen::VectorXd home = run.scene.robot.home;
+  const PlanRun plan = run_plan_job(run.scene, home, run.track.waypoints[0].q, {});
+  ASSERT_TRUE(plan.plan.solved()) << plan.plan.message;
+  const std::string page = plan_report_html(plan);
+  EXPECT_NE(page.find("sg-verdict-safe"), std::string::npos);
+  EXPECT_NE(page.find("planned motion start -&gt; goal"), std::string::npos);
+  EXPECT_EQ(page.find("sg-plot-joints"), std::string::npos);
+  const nlohmann::json plan_data = page_data(page);
+  EXPECT_EQ(plan_data["waypoints"].size(), 0u);
+  EXPECT_EQ(plan_data["motion"].size(), plan.plan.waypoints.size());
+  ASSERT_EQ(plan_data["planned"].size(), 1u);
+  EXPECT_EQ(plan_data["planned"][0]["from"], "start");
+  EXPECT_EQ(plan_data["env_spheres"]["count"], plan.environment.spheres().size());
 }
 
 TEST(HtmlReport, MixedSceneEmbedsItsMeshAndBothScans) {

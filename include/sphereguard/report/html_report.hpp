@@ -1,13 +1,14 @@
 #pragma once
-// The bridge job's report: one self-contained HTML page (3D view of the structure's boxes, meshes
-// and scanned clouds, environment spheres, virtual surface, robot and path; the paper's Fig. 8
-// plots; summary and verdict) that opens offline from disk, and the two Fig. 8 plots as SVG files
-// for slides and papers.
+// The reports: the bridge job's and a planned motion's, each one self-contained HTML page (3D view
+// of the structure's boxes, meshes and scanned clouds, environment spheres, virtual surface, robot,
+// path and planned motions; the paper's Fig. 8 plots for the job; summary and verdict) that opens
+// offline from disk, and the two Fig. 8 plots as SVG files for slides and papers.
 #include <cstddef>
 #include <filesystem>
 #include <string>
 
 #include "sphereguard/job/bridge_job.hpp"
+#include "sphereguard/job/plan_job.hpp"
 
 namespace sphereguard {
 
@@ -48,5 +49,12 @@ std::string bridge_report_html(const BridgeRun& run, const ReportOptions& option
 
 /// Stages report.html, joints.svg and distances.svg in `set` (with add_bridge_outputs: one set).
 void add_bridge_report(const BridgeRun& run, OutputSet& set, const ReportOptions& options = {});
+
+/// The page of one planned motion (`sphereguard plan`): the same 3D view, the motion's nozzle-tip
+/// path and a slider over its configurations, the plan's summary and verdict.
+std::string plan_report_html(const PlanRun& run, const ReportOptions& options = {});
+
+/// Stages report.html (plan_report_html) in `set`.
+void add_plan_report(const PlanRun& run, OutputSet& set, const ReportOptions& options = {});
 
 }  // namespace sphereguard
