@@ -88,7 +88,7 @@ if(NOT SPHEREGUARD_SANITIZE)
       --cli $<TARGET_FILE:sphereguard_cli> --chromium ${SPHEREGUARD_CHROMIUM})
   add_test(NAME report_browser_default
            COMMAND ${browser_test} --out ${PROJECT_BINARY_DIR}/report-artifacts/default
-                   --expect SAFE --waypoint 70)
+                   --expect SAFE --waypoint 70 --planned 2)
   add_test(NAME report_browser_plate_scene
            COMMAND ${browser_test} --out ${PROJECT_BINARY_DIR}/report-artifacts/plate
                    --scene ${PROJECT_SOURCE_DIR}/tests/data/report/plate.yaml --expect UNSAFE)

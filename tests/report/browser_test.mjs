@@ -3,18 +3,21 @@
 // headless Chromium (driven over the DevTools protocol on a pipe: no extra packages, no network),
 // and checks what a person would see:
 //   - <body> data-viewer-ready="true", data-env-spheres = rows of env_spheres.csv, data-waypoints =
-//     waypoint rows of trajectory.csv, data-meshes and data-cloud-points = the meshes and cloud points the
-//     page's data embeds (and --meshes / --cloud-points when given), no data-viewer-error;
+//     waypoint rows of trajectory.csv, data-frames = all its rows, data-planned-motions = the solved
+//     planned motions of summary.json (and --planned when given), data-meshes and data-cloud-points =
+//     the meshes and cloud points the page's data embeds (and --meshes / --cloud-points when given),
+//     no data-viewer-error;
 //   - the page's data counts the scene's meshes (scene.json) and cloud points (certificate.json);
 //   - no console errors, no uncaught exceptions, no request other than file:/data:/blob:;
 //   - the verdict on the page is summary.json's; the slider, play button, toggles and plot clicks
-//     move the robot without errors;
+//     move the robot without errors; the slider steps through the planned rows too; the legend
+//     names every planned motion; the planned motions' layer changes the view when switched off;
 //   - a screenshot is not blank (luminance spread over the page and over the 3D view).
 // The screenshot is kept as DIR/report.png (a test artifact).
 //
 // usage: node browser_test.mjs --cli PATH --out DIR [--scene FILE] [--chromium PATH]
 //        [--waypoint N] [--expect SAFE|UNSAFE] [--copy-screenshot PATH] [--no-webgl 1]
-//        [--meshes N] [--cloud-points N]
+//        [--meshes N] [--cloud-points N] [--planned N]
 // --no-webgl 1 starts Chromium without WebGL and expects the page's 2D fallback.
 import { spawn, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
@@ -73,6 +76,7 @@ const waypointRows = (name) => {
   return kind < 0 ? lines.length : lines.filter((l) => l.split(',')[kind] === 'waypoint').length;
 };
 const expectedWaypoints = waypointRows('trajectory.csv');
+const expectedFrames = rows('trajectory.csv');
 const summary = JSON.parse(fs.readFileSync(path.join(out, 'summary.json'), 'utf8'));
 check(summary.verdict.startsWith(run.status === 0 ? 'SAFE' : 'UNSAFE'), `exit code ${run.status} but verdict "${summary.verdict}"`);
 if (args.expect) check(summary.verdict.startsWith(`${args.expect}:`), `expected a ${args.expect} verdict, got "${summary.verdict}"`);
@@ -106,13 +110,26 @@ pageData.clouds.forEach((c, i) => {
   check(c.drawn <= c.points && c.points_f32.length === 16 * c.drawn, `page cloud ${c.name}: ${c.drawn} drawn, array of ${c.points_f32.length} base64 characters`);
 });
 const expectedMeshes = pageData.meshes.filter((m) => m.positions_f32).length;
+// The planned motions: summary.json's, in order; those solved are drawn.
+const plannedMotions = summary.planned_motions || [];
+const expectedPlanned = plannedMotions.filter((m) => m.status === 'solved').length;
+check(pageData.planned.length === plannedMotions.length, `the page has ${pageData.planned.length} planned motions, summary.json ${plannedMotions.length}`);
+pageData.planned.forEach((m, i) => {
+  const s = plannedMotions[i] || {};
+  check(m.from === s.from && m.to === s.to && m.status === s.status, `page planned motion ${i} (${m.from} -> ${m.to}, ${m.status}) is not summary.json's`);
+  check(!m.solved || m.tip_path.length >= s.waypoints, `page planned motion ${i}: ${m.tip_path.length} tip-path points for ${s.waypoints} configurations`);
+});
+check(pageData.motion.length === expectedFrames, `the page has ${pageData.motion.length} frames, trajectory.csv ${expectedFrames} rows`);
+if (args.planned !== undefined) check(expectedPlanned === Number(args.planned), `${expectedPlanned} planned motions solved, expected ${args.planned}`);
+// The slider's frame (1-based) of waypoint w (1-based).
+const frameOf = (w) => pageData.motion.findIndex((r) => r.waypoint === w) + 1;
 const expectedCloudPoints = pageData.clouds.reduce((n, c) => n + c.drawn, 0);
 if (args.meshes !== undefined) check(expectedMeshes === Number(args.meshes), `the page embeds ${expectedMeshes} meshes, expected ${args.meshes}`);
 if (args['cloud-points'] !== undefined) {
   check(expectedCloudPoints === Number(args['cloud-points']), `the page embeds ${expectedCloudPoints} cloud points, expected ${args['cloud-points']}`);
 }
 log(`report.html ${(html.length / 1e6).toFixed(2)} MB; expecting ${expectedEnv} env spheres, ${expectedWaypoints} waypoints, ` +
-  `${expectedMeshes} meshes, ${expectedCloudPoints} cloud points`);
+  `${expectedMeshes} meshes, ${expectedCloudPoints} cloud points, ${expectedFrames} frames, ${expectedPlanned} planned motions`);
 
 // 2. Headless Chromium with the DevTools protocol on fds 3 (to it) and 4 (from it).
 const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'sphereguard-chromium-'));
@@ -239,6 +256,8 @@ async function main() {
   // 3. Wait for the viewer to finish building its scene (or to report an error).
   const state = `(() => { const b = document.body; return b ? { ready: b.dataset.viewerReady, error: b.dataset.viewerError,
     env: b.dataset.envSpheres, meshes: b.dataset.meshes, cloudPoints: b.dataset.cloudPoints, waypoints: b.dataset.waypoints, renderer: b.dataset.renderer, gl: b.dataset.glRenderer,
+    frames: b.dataset.frames, planned: b.dataset.plannedMotions, frame: b.dataset.currentFrame, kind: b.dataset.currentKind,
+    label: (document.getElementById('sg-waypoint-label') || {}).textContent, legend: [...document.querySelectorAll('#sg-legend .sg-legend-item')].map((e) => e.textContent),
     current: b.dataset.currentWaypoint, verdict: (document.getElementById('sg-verdict') || {}).textContent,
     safe: !!document.querySelector('.sg-verdict-safe') } : {}; })()`;
   let s = {};
@@ -258,6 +277,13 @@ async function main() {
   check(s.meshes === String(expectedMeshes), `data-meshes=${s.meshes}, the page embeds ${expectedMeshes} meshes`);
   check(s.cloudPoints === String(expectedCloudPoints), `data-cloud-points=${s.cloudPoints}, the page embeds ${expectedCloudPoints} cloud points`);
   check(Number(s.waypoints) === expectedWaypoints, `data-waypoints=${s.waypoints}, trajectory.csv has ${expectedWaypoints} waypoint rows`);
+  check(Number(s.frames) === expectedFrames, `data-frames=${s.frames}, trajectory.csv has ${expectedFrames} rows`);
+  check(Number(s.planned) === expectedPlanned, `data-planned-motions=${s.planned}, summary.json has ${expectedPlanned} solved planned motions`);
+  // The legend: the cleaning path, then every planned motion by its ends.
+  check(s.legend.length === plannedMotions.length + 1, `the legend has ${s.legend.length} entries: ${JSON.stringify(s.legend)}`);
+  plannedMotions.forEach((m, i) => {
+    check((s.legend[i + 1] || '').includes(`${m.from} -> ${m.to}`), `legend entry ${i + 2} "${s.legend[i + 1]}" does not name ${m.from} -> ${m.to}`);
+  });
   check(s.verdict === summary.verdict, `page verdict "${s.verdict}" != summary.json "${summary.verdict}"`);
   check(s.safe === summary.verdict.startsWith('SAFE'), 'verdict colour does not match the verdict');
   if (args['no-webgl']) {
@@ -267,12 +293,28 @@ async function main() {
   }
 
   // 4. Use the controls: slider, play/pause, a click on a plot, every toggle.
+  // The slider steps through every row of trajectory.csv: home, planned, waypoints, planned, home.
   const n = expectedWaypoints;
   const mid = Math.max(1, Math.round(n / 2));
-  await evaluate(`(() => { const s = document.getElementById('sg-slider'); s.value = '${mid}';
+  const slideTo = (frame) => evaluate(`(() => { const s = document.getElementById('sg-slider'); s.value = '${frame}';
     s.dispatchEvent(new Event('input', { bubbles: true })); })()`);
+  await slideTo(frameOf(mid));
   s = await evaluate(state);
-  check(s.current === String(mid), `slider to ${mid}: data-current-waypoint=${s.current}`);
+  check(s.current === String(mid), `slider to the frame of waypoint ${mid}: data-current-waypoint=${s.current}`);
+  check(s.kind === 'waypoint' && s.label.startsWith(`waypoint ${mid} / ${n}`), `waypoint ${mid}: kind ${s.kind}, label "${s.label}"`);
+  const plannedFrame = pageData.motion.findIndex((r) => r.kind === 'planned') + 1;
+  if (expectedPlanned > 0) check(plannedFrame > 0, 'no planned row among the frames although motions were planned');
+  if (plannedFrame > 0) {
+    await slideTo(plannedFrame);
+    s = await evaluate(state);
+    const m = pageData.planned[pageData.motion[plannedFrame - 1].planned];
+    check(s.frame === String(plannedFrame) && s.kind === 'planned' && s.current === '0',
+      `slider to planned frame ${plannedFrame}: frame ${s.frame}, kind ${s.kind}, waypoint ${s.current}`);
+    check(s.label.startsWith(`planned ${m.from} -> ${m.to}`), `planned frame label "${s.label}"`);
+    const tableText = await evaluate(`document.getElementById('sg-wp-table').textContent`);
+    check(tableText.includes(`planned motion ${m.from} -> ${m.to}`), `the frame table does not name the planned motion: ${tableText.slice(0, 200)}`);
+    await slideTo(frameOf(mid));
+  }
   const rowsShown = await evaluate(`document.querySelectorAll('#sg-wp-table tr').length`);
   check(rowsShown >= 3, `the waypoint table shows ${rowsShown} rows`);
   if (n > 2) {
@@ -283,10 +325,10 @@ async function main() {
     do {
       await sleep(200);
       s = await evaluate(state);
-    } while (Number(s.current) <= mid && Date.now() - playing < 10000);
+    } while (Number(s.frame) <= frameOf(mid) && Date.now() - playing < 10000);
     await evaluate(`document.getElementById('sg-play').click()`);
     s = await evaluate(state);
-    check(Number(s.current) > mid, `play did not advance the waypoint (still ${s.current})`);
+    check(Number(s.frame) > frameOf(mid), `play did not advance the frame (still ${s.frame})`);
   }
   const clicked = await evaluate(`(() => { const svg = document.getElementById('sg-plot-joints');
     const r = svg.getBoundingClientRect(); const first = Number(svg.dataset.xFirst), last = Number(svg.dataset.xLast);
@@ -298,7 +340,7 @@ async function main() {
   check(n < 2 || Number(clicked.current) === Math.round(0.25 * (n - 1)) + 1, `plot click chose waypoint ${clicked.current}`);
   check(n < 2 || Math.abs(clicked.cursor - clicked.expected) <= 0.5 * clicked.spacing + 0.2,
     `plot cursor at ${clicked.cursor}, expected near ${clicked.expected.toFixed(1)}`);
-  for (const name of ['structure', 'meshes', 'clouds', 'env', 'surface', 'robot', 'robot-spheres', 'path']) {
+  for (const name of ['structure', 'meshes', 'clouds', 'env', 'surface', 'robot', 'robot-spheres', 'path', 'planned']) {
     await evaluate(`(() => { const b = document.getElementById('sg-toggle-${name}'); if (!b.disabled) { b.click(); b.click(); } })()`);
   }
   await evaluate(`document.getElementById('sg-toggle-surface').click()`);
@@ -315,7 +357,7 @@ async function main() {
   };
   const toggle = (name) => evaluate(`document.getElementById('sg-toggle-${name}').click()`);
   await toggle('env');
-  for (const [name, drawn] of [['meshes', expectedMeshes], ['clouds', expectedCloudPoints]]) {
+  for (const [name, drawn] of [['meshes', expectedMeshes], ['clouds', expectedCloudPoints], ['planned', expectedPlanned]]) {
     const disabled = await evaluate(`document.getElementById('sg-toggle-${name}').disabled`);
     check(disabled === (drawn === 0), `the ${name} toggle is ${disabled ? '' : 'not '}disabled with ${drawn} drawn`);
     if (drawn === 0) continue;
@@ -329,7 +371,7 @@ async function main() {
 
   // 5. The screenshot, at a waypoint worth showing.
   const shown = Math.min(n, Math.max(1, Number(args.waypoint || mid)));
-  await evaluate(`(() => { const s = document.getElementById('sg-slider'); s.value = '${shown}';
+  await evaluate(`(() => { const s = document.getElementById('sg-slider'); s.value = '${frameOf(shown)}';
     s.dispatchEvent(new Event('input', { bubbles: true })); window.scrollTo(0, 0); })()`);
   await frames();
   await sleep(300);

@@ -55,6 +55,10 @@ export function focusBounds(data) {
     add(w.target);
     if (w.pose) w.pose.skeleton.forEach(add);
   }
+  for (const row of data.motion || []) {
+    if (row.pose) row.pose.skeleton.forEach(add);
+  }
+  for (const m of data.planned || []) (m.tip_path || []).forEach(add);
   if (!Number.isFinite(min[0])) {
     for (const b of data.boxes) add(b.center);
   }
@@ -71,4 +75,74 @@ export function cloudColour(i) {
 /** The structure meshes that the report embeds (those without `omitted`). */
 export function drawnMeshes(data) {
   return (data.meshes || []).filter((m) => m.positions_f32 && m.indices_u32);
+}
+
+/** The colour of planned motion i (CSS hex), the same in the 3D and the 2D view and the legend. */
+export function plannedColour(i) {
+  const palette = ['#9333ea', '#0891b2', '#ea580c', '#be123c', '#4d7c0f', '#1d4ed8'];
+  return palette[i % palette.length];
+}
+
+/** The planned motions drawn: solved ones with a nozzle-tip path of two points or more. */
+export function drawnPlanned(data) {
+  return (data.planned || [])
+    .map((m, i) => ({ ...m, index: i }))
+    .filter((m) => m.solved && (m.tip_path || []).length > 1);
+}
+
+/**
+ * The frames the slider and the play button step through, one per row of the motion (the rows
+ * of trajectory.csv or plan.csv): {kind, waypoint (1-based, 0 = none), planned (index in
+ * data.planned, -1 = none), step and steps (of a planned row within its motion), t_s, pose,
+ * solved, q_deg, x (where the plots' cursor goes: the 0-based waypoint, fractional between two)}.
+ */
+export function motionFrames(data) {
+  const frames = (data.motion || []).map((row) => {
+    const w = row.waypoint > 0 ? data.waypoints[row.waypoint - 1] : null;
+    return {
+      kind: row.kind,
+      waypoint: row.waypoint,
+      planned: row.planned,
+      t_s: row.t_s,
+      pose: w ? w.pose : row.pose,
+      solved: w ? w.solved : !!row.pose,
+      q_deg: w ? w.q_deg : row.q_deg,
+      step: 0,
+      steps: 0,
+      x: 0,
+    };
+  });
+  // Planned rows: their place within their motion.
+  for (let i = 0; i < frames.length; ) {
+    let end = i;
+    if (frames[i].planned >= 0) {
+      while (end + 1 < frames.length && frames[end + 1].planned === frames[i].planned) ++end;
+      for (let k = i; k <= end; ++k) {
+        frames[k].step = k - i + 1;
+        frames[k].steps = end - i + 1;
+      }
+    }
+    i = end + 1;
+  }
+  // The plots' coordinate: a waypoint's own; between the waypoints around it for the other rows.
+  let previous = -1;
+  for (let i = 0; i < frames.length; ++i) {
+    if (frames[i].waypoint > 0) {
+      previous = i;
+      frames[i].x = frames[i].waypoint - 1;
+      continue;
+    }
+    let next = i + 1;
+    while (next < frames.length && !(frames[next].waypoint > 0)) ++next;
+    if (previous >= 0 && next < frames.length) {
+      const a = frames[previous].waypoint - 1;
+      const b = frames[next].waypoint - 1;
+      frames[i].x = a + ((b - a) * (i - previous)) / (next - previous);
+    } else if (next < frames.length) {
+      frames[i].x = frames[next].waypoint - 1;
+    } else if (previous >= 0) {
+      frames[i].x = frames[previous].waypoint - 1;
+    }
+  }
+  return frames;
 }

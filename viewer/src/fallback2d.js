@@ -1,7 +1,16 @@
 // Without WebGL: a 2D side view (y to the right, z up, seen from +x) on a canvas, with a notice:
 // boxes as their bounding rectangles, structure meshes as their filled triangles with outlines,
-// cloud points as dots. Same interface as the 3D view, so the rest of the page works unchanged.
-import { cloudColour, decodeFloat32, decodeUint32, drawnMeshes, focusBounds } from './data.js';
+// cloud points as dots, planned motions as their nozzle-tip paths. Same interface as the 3D view,
+// so the rest of the page works unchanged.
+import {
+  cloudColour,
+  decodeFloat32,
+  decodeUint32,
+  drawnMeshes,
+  drawnPlanned,
+  focusBounds,
+  plannedColour,
+} from './data.js';
 
 // Grows [min, max] in y and z (indices 1, 2) by the points of a flat x, y, z array.
 function growYz(min, max, xyz) {
@@ -35,7 +44,7 @@ function traceTriangles(ctx, mesh, X, Y) {
   }
 }
 
-export function createView2d(container, data, reason) {
+export function createView2d(container, data, frames, reason) {
   const notice = document.createElement('div');
   notice.className = 'sg-notice';
   notice.textContent = `WebGL is not available here (${reason}): a 2D side view (y right, z up) is shown instead.`;
@@ -52,8 +61,10 @@ export function createView2d(container, data, reason) {
   const cloudPoints = clouds.reduce((n, c) => n + Math.floor(c.points.length / 3), 0);
   const visible = {
     structure: true, meshes: true, clouds: true, env: true, surface: false, robot: true, 'robot-spheres': true, path: true,
+    planned: true,
   };
-  let current = 0;
+  const planned = drawnPlanned(data);
+  let current = null;
 
   // Frame the robot, the path and the structure (boxes, meshes, clouds).
   const { min, max } = focusBounds(data);
@@ -128,7 +139,17 @@ export function createView2d(container, data, reason) {
       data.waypoints.forEach((w, i) => (i ? ctx.lineTo : ctx.moveTo).call(ctx, X(w.target[1]), Y(w.target[2])));
       ctx.stroke();
     }
-    const w = data.waypoints[current];
+    if (visible.planned) {
+      ctx.lineWidth = 2.5;
+      for (const m of planned) {
+        ctx.strokeStyle = plannedColour(m.index);
+        ctx.beginPath();
+        m.tip_path.forEach((p, i) => (i ? ctx.lineTo : ctx.moveTo).call(ctx, X(p[1]), Y(p[2])));
+        ctx.stroke();
+      }
+      ctx.lineWidth = 1;
+    }
+    const w = current;
     if (w && w.pose) {
       if (visible.robot) {
         ctx.strokeStyle = w.solved ? '#374151' : '#dc2626';
@@ -156,9 +177,10 @@ export function createView2d(container, data, reason) {
     envCount,
     meshCount: meshes.length,
     cloudPoints,
+    plannedCount: planned.length,
     hasSurface: false,
-    setWaypoint(i) {
-      current = i;
+    setFrame(f) {
+      current = f;
       draw();
     },
     setVisible(name, on) {

@@ -1,13 +1,15 @@
 // The 3D view (three.js, WebGL 2): structure boxes and meshes, scanned clouds (one Points each),
 // environment spheres (one InstancedMesh), the virtual surface, the path with the nozzle direction
-// at every waypoint, and the robot (DH skeleton, joint axes, nozzle, collision spheres) at the
-// current waypoint. World frame z up, m.
+// at every waypoint, the nozzle-tip path of every planned motion (a tube in its colour), and the
+// robot (DH skeleton, joint axes, nozzle, collision spheres) at the current frame. World frame z
+// up, m.
 // Renders on demand only: nothing is drawn while nothing changes.
 import {
   AmbientLight,
   BoxGeometry,
   BufferAttribute,
   BufferGeometry,
+  CatmullRomCurve3,
   Color,
   ConeGeometry,
   CylinderGeometry,
@@ -30,12 +32,21 @@ import {
   Quaternion,
   Scene,
   SphereGeometry,
+  TubeGeometry,
   Vector3,
   WebGLRenderer,
 } from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 
-import { cloudColour, decodeFloat32, decodeUint32, drawnMeshes, focusBounds } from './data.js';
+import {
+  cloudColour,
+  decodeFloat32,
+  decodeUint32,
+  drawnMeshes,
+  drawnPlanned,
+  focusBounds,
+  plannedColour,
+} from './data.js';
 
 const UP = new Vector3(0, 1, 0);
 
@@ -188,7 +199,7 @@ function buildSurface(data) {
 // for a solved pose, else (dashed colour) the ideal approach along -normal.
 function buildPath(data) {
   const group = new Group();
-  const standoff = data.task.standoff || 0.1;
+  const standoff = (data.task && data.task.standoff) || 0.1;
   const points = data.waypoints.map((w) => v3(w.target));
   if (points.length > 1) {
     const line = new Line(
@@ -239,8 +250,30 @@ function buildPath(data) {
   return group;
 }
 
+// The nozzle-tip path of each drawn planned motion: a tube (6 mm) through its samples, in its
+// colour, with a small sphere at each end.
+function buildPlanned(data) {
+  const group = new Group();
+  const planned = drawnPlanned(data);
+  const end = new SphereGeometry(0.014, 16, 12);
+  for (const m of planned) {
+    const points = m.tip_path.map(v3);
+    const curve = new CatmullRomCurve3(points, false, 'centripetal');
+    const material = new MeshStandardMaterial({ color: new Color(plannedColour(m.index)), roughness: 0.5 });
+    const tube = new Mesh(new TubeGeometry(curve, Math.max(8, 3 * points.length), 0.006, 8, false), material);
+    tube.name = `planned ${m.from} -> ${m.to}`;
+    group.add(tube);
+    for (const p of [points[0], points[points.length - 1]]) {
+      const ball = new Mesh(end, material);
+      ball.position.copy(p);
+      group.add(ball);
+    }
+  }
+  return { group, count: planned.length };
+}
+
 class RobotView {
-  constructor(data) {
+  constructor(data, frames) {
     this.group = new Group(); // shown while the waypoint has a pose
     this.linksGroup = new Group(); // the 'robot' toggle
     this.spheresGroup = new Group(); // the 'robot spheres' toggle
@@ -251,7 +284,7 @@ class RobotView {
     const unitCylinder = new CylinderGeometry(1, 1, 1, 16);
     const maxSkeleton = Math.max(
       2,
-      ...data.waypoints.map((w) => (w.pose ? w.pose.skeleton.length : 0)),
+      ...frames.map((f) => (f.pose ? f.pose.skeleton.length : 0)),
     );
     this.links = [];
     for (let i = 0; i < maxSkeleton - 1; ++i) {
@@ -285,7 +318,7 @@ class RobotView {
     });
   }
 
-  /** Shows the robot at waypoint w (hidden when it has no joint vector). */
+  /** Shows the robot at frame w ({pose, solved}; hidden when it has no joint vector). */
   show(w) {
     const pose = w.pose;
     this.group.visible = !!pose;
@@ -320,10 +353,12 @@ class RobotView {
 }
 
 /**
- * Builds the WebGL view in `container` (no MSAA when `software`). Returns {setWaypoint(i), setVisible(name, on), envCount,
- * meshCount, cloudPoints (drawn), hasSurface, kind: 'webgl2', whenRendered(): Promise resolved after the first frame}.
+ * Builds the WebGL view in `container` (no MSAA when `software`) for the frames of motionFrames.
+ * Returns {setFrame(frame), setVisible(name, on), envCount, meshCount, cloudPoints (drawn),
+ * plannedCount (planned motions drawn), hasSurface, kind: 'webgl2', whenRendered(): Promise
+ * resolved after the first frame}.
  */
-export function createView3d(container, data, { software = false } = {}) {
+export function createView3d(container, data, frames, { software = false } = {}) {
   const renderer = new WebGLRenderer({ antialias: !software });
   renderer.setPixelRatio(window.devicePixelRatio || 1);
   renderer.setClearColor(0xf4f6f8);
@@ -346,10 +381,12 @@ export function createView3d(container, data, { software = false } = {}) {
   layers.env = env.mesh;
   layers.surface = buildSurface(data);
   layers.path = buildPath(data);
-  const robot = new RobotView(data);
+  const planned = buildPlanned(data);
+  layers.planned = planned.group;
+  const robot = new RobotView(data, frames);
   layers.robot = robot.linksGroup;
   layers['robot-spheres'] = robot.spheresGroup;
-  for (const name of ['structure', 'meshes', 'clouds', 'env', 'surface', 'path']) {
+  for (const name of ['structure', 'meshes', 'clouds', 'env', 'surface', 'path', 'planned']) {
     if (layers[name]) scene.add(layers[name]);
   }
   scene.add(robot.group);
@@ -406,12 +443,14 @@ export function createView3d(container, data, { software = false } = {}) {
     envCount: env.count,
     meshCount: meshes.count,
     cloudPoints: clouds.count,
+    plannedCount: planned.count,
     hasSurface: !!layers.surface,
-    setWaypoint(i) {
-      const w = data.waypoints[i];
-      if (!w) return;
-      robot.show(w);
-      marker.position.set(w.target[0], w.target[1], w.target[2]);
+    setFrame(f) {
+      if (!f) return;
+      robot.show(f);
+      const w = f.waypoint > 0 ? data.waypoints[f.waypoint - 1] : null;
+      marker.visible = !!w;
+      if (w) marker.position.set(w.target[0], w.target[1], w.target[2]);
       render();
     },
     setVisible(name, on) {

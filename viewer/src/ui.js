@@ -1,9 +1,11 @@
-// The page's controls: waypoint slider and play button, layer toggles (boxes, meshes, clouds,
-// environment spheres, surface, robot, its spheres, path), the current-waypoint table and the
-// cursors of the two Fig. 8 plots (inline SVG written by the C++ report).
+// The page's controls: the slider and play button over the motion's frames, layer toggles (boxes,
+// meshes, clouds, environment spheres, surface, robot, its spheres, path, planned motions), the
+// legend, the current-frame table and the cursors of the two Fig. 8 plots (inline SVG written by
+// the C++ report).
+import { drawnPlanned, plannedColour } from './data.js';
 
 /** The layers, by the ids of their toggles (#sg-toggle-NAME, written by the C++ report). */
-export const LAYERS = ['structure', 'meshes', 'clouds', 'env', 'surface', 'robot', 'robot-spheres', 'path'];
+export const LAYERS = ['structure', 'meshes', 'clouds', 'env', 'surface', 'robot', 'robot-spheres', 'path', 'planned'];
 
 // Why a layer's toggle is disabled (the view has nothing to show in it), or '' when it is not.
 function emptyLayerReason(name, view, data) {
@@ -17,6 +19,10 @@ function emptyLayerReason(name, view, data) {
     return omitted.length
       ? `structure meshes left out: ${omitted.map((m) => `${m.name}: ${m.omitted}`).join('; ')}`
       : 'this scene has no structure mesh';
+  }
+  if (name === 'path' && data.waypoints.length === 0) return 'this report has no cleaning path';
+  if (name === 'planned' && view.plannedCount === 0) {
+    return (data.planned || []).length ? 'no planned motion was solved' : 'this run planned no motion';
   }
   if (name === 'clouds' && view.cloudPoints === 0) {
     return (data.clouds || []).length ? 'no cloud point fits the report' : 'this scene has no scanned cloud';
@@ -48,15 +54,31 @@ function cell(row, tag, text, className) {
   row.appendChild(element);
 }
 
-/** Fills the current-waypoint table. */
-export function fillWaypointTable(table, data, i) {
-  const w = data.waypoints[i];
+/** One line naming frame f: "waypoint 5 / 88", "planned home -> waypoint 1 (2 / 4)", "home". */
+export function frameLabel(data, f) {
+  if (f.waypoint > 0) return `waypoint ${f.waypoint} / ${data.waypoints.length}${f.solved ? '' : ' (FAILED)'}`;
+  const m = f.planned >= 0 ? data.planned[f.planned] : null;
+  if (m) return `planned ${m.from} -> ${m.to} (${f.step} / ${f.steps})`;
+  return f.kind;
+}
+
+/** Fills the current-frame table: a waypoint's target, joints and distances, else the row's joints. */
+export function fillWaypointTable(table, data, f) {
   table.replaceChildren();
   const add = (key, value, className) => {
     const row = table.insertRow();
     cell(row, 'th', key);
     cell(row, 'td', value, className);
   };
+  if (f.t_s !== null && f.t_s !== undefined) add('t (s)', fmt(f.t_s, 3));
+  if (!(f.waypoint > 0)) {
+    const m = f.planned >= 0 ? data.planned[f.planned] : null;
+    add('kind', m ? `planned motion ${m.from} -> ${m.to}` : f.kind, 'sg-ok');
+    if (m) add('configuration', `${f.step} of ${f.steps} between its ends`);
+    (f.q_deg || []).forEach((q, j) => add(`q${j + 1} (deg)`, fmt(q, 1)));
+    return;
+  }
+  const w = data.waypoints[f.waypoint - 1];
   add('status', w.solved ? 'solved and verified' : `FAILED: ${w.failure || 'no pose'}`, w.solved ? 'sg-ok' : 'sg-bad');
   add('target (m)', w.target.map((v) => fmt(v, 3)).join(', '));
   add('normal', w.normal.map((v) => fmt(v, 2)).join(', '));
@@ -67,7 +89,33 @@ export function fillWaypointTable(table, data, i) {
   });
 }
 
-/** Moves the dashed cursor of every plot to waypoint i (0-based); clicks on a plot call pick(i). */
+/** The legend of the view: the cleaning path and each planned motion in its colour. */
+export function fillLegend(element, data) {
+  if (!element) return;
+  element.replaceChildren();
+  const entry = (colour, text, title) => {
+    const item = document.createElement('div');
+    item.className = 'sg-legend-item';
+    const swatch = document.createElement('span');
+    swatch.className = 'sg-swatch';
+    if (colour) swatch.style.background = colour;
+    else swatch.classList.add('sg-swatch-none');
+    item.append(swatch, document.createTextNode(text));
+    if (title) item.title = title;
+    element.appendChild(item);
+  };
+  if (data.waypoints.length) entry('#111827', 'cleaning path (targets)');
+  const drawn = new Set(drawnPlanned(data).map((m) => m.index));
+  (data.planned || []).forEach((m, i) => {
+    if (drawn.has(i)) entry(plannedColour(i), `planned ${m.from} -> ${m.to} (nozzle tip)`, m.message);
+    else entry(null, `${m.from} -> ${m.to}: ${m.status}, not drawn`, m.message);
+  });
+}
+
+/**
+ * Moves the dashed cursor of every plot to waypoint coordinate x (0-based, fractional between two
+ * waypoints); clicks on a plot call pick(i) with the waypoint i (0-based) nearest the click.
+ */
 export function setupPlots(root, count, pick) {
   const plots = [...root.querySelectorAll('svg[data-count]')];
   for (const svg of plots) {
@@ -82,21 +130,21 @@ export function setupPlots(root, count, pick) {
       pick(Math.min(count - 1, Math.max(0, Math.round(t * (count - 1)))));
     });
   }
-  return (i) => {
+  return (x) => {
     for (const svg of plots) {
       const first = Number(svg.dataset.xFirst);
       const last = Number(svg.dataset.xLast);
-      const x = count > 1 ? first + (i / (count - 1)) * (last - first) : (first + last) / 2;
+      const at = count > 1 ? first + (x / (count - 1)) * (last - first) : (first + last) / 2;
       const cursor = svg.querySelector('.sg-cursor');
       if (cursor) {
-        cursor.setAttribute('x1', x.toFixed(1));
-        cursor.setAttribute('x2', x.toFixed(1));
+        cursor.setAttribute('x1', at.toFixed(1));
+        cursor.setAttribute('x2', at.toFixed(1));
       }
     }
   };
 }
 
-/** Play/pause through the waypoints, one every `stepMs`; stops at the last one. */
+/** Play/pause through the frames, one every `stepMs`; stops at the last one. */
 export function setupPlayer(button, count, getCurrent, setCurrent, stepMs = 120) {
   let timer = null;
   const label = () => {
