@@ -268,7 +268,7 @@ TEST(BridgeJob, BlockedSegmentIsBridgedByThePlanner) {
   sparse.task.path.waypoints = 8;
   const BridgeRun base = run_bridge_job(sparse, {});
   ASSERT_EQ(base.track.solved, 8);
-  ASSERT_TRUE(bridge_safe(base)) << bridge_verdict(base);
+  EXPECT_TRUE(bridge_safe(base)) << bridge_verdict(base);
   const RobotModel& model = base.scene.robot.model;
   KinematicsData data = make_kinematics_data(model);
   auto centres = [&](const Eigen::VectorXd& q) {

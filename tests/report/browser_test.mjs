@@ -14,10 +14,13 @@
 //     names every planned motion; the planned motions' layer changes the view when switched off;
 //   - a screenshot is not blank (luminance spread over the page and over the 3D view).
 // The screenshot is kept as DIR/report.png (a test artifact).
+// With --plan-to Q (deg, comma-separated) it runs `sphereguard plan --from home --to Q --deg`
+// instead and checks that page: no waypoints, one planned motion (start -> goal, plan.json's), one
+// frame per row of plan.csv.
 //
 // usage: node browser_test.mjs --cli PATH --out DIR [--scene FILE] [--chromium PATH]
 //        [--waypoint N] [--expect SAFE|UNSAFE] [--copy-screenshot PATH] [--no-webgl 1]
-//        [--meshes N] [--cloud-points N] [--planned N]
+//        [--meshes N] [--cloud-points N] [--planned N] [--plan-to Q]
 // --no-webgl 1 starts Chromium without WebGL and expects the page's 2D fallback.
 import { spawn, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
@@ -53,17 +56,21 @@ if (!fs.existsSync(chromium)) {
   fail(`Chromium not found at ${chromium} (Debian: apt-get install chromium; scripts/install-deps.sh does this)`);
 }
 
-// 1. A real bridge run. Exit code 1 (UNSAFE) still writes every output, report included.
+// 1. A real bridge run (or plan run). Exit code 1 (UNSAFE) still writes every output, report included.
 const out = path.resolve(args.out);
 fs.rmSync(out, { recursive: true, force: true });
 fs.mkdirSync(out, { recursive: true });
-const cliArgs = ['bridge', '--quiet', '--out', out];
+const planMode = args['plan-to'] !== undefined;
+const command = planMode ? 'plan' : 'bridge';
+const cliArgs = planMode ? ['plan', '--from', 'home', '--to', args['plan-to'], '--deg', '--out', out] : ['bridge', '--quiet', '--out', out];
 if (args.scene) cliArgs.push('--scene', args.scene);
 const run = spawnSync(args.cli, cliArgs, { encoding: 'utf8' });
 if (run.error) fail(`could not run ${args.cli}: ${run.error.message}`);
-if (run.status !== 0 && run.status !== 1) fail(`sphereguard bridge exited ${run.status}:\n${run.stdout}${run.stderr}`);
-log(`sphereguard bridge exited ${run.status}`);
-for (const name of ['report.html', 'joints.svg', 'distances.svg', 'env_spheres.csv', 'trajectory.csv', 'summary.json']) {
+if (run.status !== 0 && run.status !== 1) fail(`sphereguard ${command} exited ${run.status}:\n${run.stdout}${run.stderr}`);
+log(`sphereguard ${command} exited ${run.status}`);
+const written = planMode ? ['report.html', 'env_spheres.csv', 'plan.csv', 'plan.json']
+  : ['report.html', 'joints.svg', 'distances.svg', 'env_spheres.csv', 'trajectory.csv', 'summary.json'];
+for (const name of written) {
   if (!fs.existsSync(path.join(out, name))) fail(`${name} was not written`);
 }
 const rows = (name) => fs.readFileSync(path.join(out, name), 'utf8').trim().split('\n').length - 1;
@@ -75,24 +82,29 @@ const waypointRows = (name) => {
   const kind = header.split(',').indexOf('kind');
   return kind < 0 ? lines.length : lines.filter((l) => l.split(',')[kind] === 'waypoint').length;
 };
-const expectedWaypoints = waypointRows('trajectory.csv');
-const expectedFrames = rows('trajectory.csv');
-const summary = JSON.parse(fs.readFileSync(path.join(out, 'summary.json'), 'utf8'));
-check(summary.verdict.startsWith(run.status === 0 ? 'SAFE' : 'UNSAFE'), `exit code ${run.status} but verdict "${summary.verdict}"`);
+const motionFile = planMode ? 'plan.csv' : 'trajectory.csv';
+const expectedWaypoints = planMode ? 0 : waypointRows(motionFile);
+const expectedFrames = rows(motionFile);
+const html = fs.readFileSync(path.join(out, 'report.html'), 'utf8');
+const dataOpen = '<script type="application/json" id="sg-data">';
+const dataBegin = html.indexOf(dataOpen) + dataOpen.length;
+const pageData = JSON.parse(html.slice(dataBegin, html.indexOf('</script>', dataBegin)));
+// A plan's page: its verdict and its one motion stand in for summary.json's.
+const planJson = planMode ? JSON.parse(fs.readFileSync(path.join(out, 'plan.json'), 'utf8')) : null;
+const summary = planMode
+  ? { verdict: pageData.verdict, planned_motions: [{ from: 'start', to: 'goal', status: planJson.status, waypoints: planJson.waypoints }] }
+  : JSON.parse(fs.readFileSync(path.join(out, 'summary.json'), 'utf8'));
+check(summary.verdict.startsWith(run.status === 0 ? 'SAFE' : planMode ? 'NOT PLANNED' : 'UNSAFE'), `exit code ${run.status} but verdict "${summary.verdict}"`);
 if (args.expect) check(summary.verdict.startsWith(`${args.expect}:`), `expected a ${args.expect} verdict, got "${summary.verdict}"`);
-for (const [name, series] of [['joints.svg', 6], ['distances.svg', summary.robot_spheres + 2]]) {
+for (const [name, series] of planMode ? [] : [['joints.svg', 6], ['distances.svg', summary.robot_spheres + 2]]) {
   const svg = fs.readFileSync(path.join(out, name), 'utf8');
   check(svg.startsWith('<?xml') && svg.includes('<svg') && svg.trimEnd().endsWith('</svg>'), `${name} is not a complete SVG`);
   const curves = (svg.match(/<path fill="none"/g) || []).length;
   check(curves === series, `${name}: ${curves} curves, expected ${series}`);
 }
-const html = fs.readFileSync(path.join(out, 'report.html'), 'utf8');
 check(!/(src|href)\s*=\s*["']?(https?:)?\/\//i.test(html), 'report.html references a remote resource');
 
 // The meshes and cloud points the page embeds, against the scene's own counts.
-const dataOpen = '<script type="application/json" id="sg-data">';
-const dataBegin = html.indexOf(dataOpen) + dataOpen.length;
-const pageData = JSON.parse(html.slice(dataBegin, html.indexOf('</script>', dataBegin)));
 const scene = JSON.parse(fs.readFileSync(path.join(out, 'scene.json'), 'utf8'));
 const certificate = JSON.parse(fs.readFileSync(path.join(out, 'certificate.json'), 'utf8'));
 const sceneMeshes = scene.structure.meshes || [];
@@ -119,7 +131,7 @@ pageData.planned.forEach((m, i) => {
   check(m.from === s.from && m.to === s.to && m.status === s.status, `page planned motion ${i} (${m.from} -> ${m.to}, ${m.status}) is not summary.json's`);
   check(!m.solved || m.tip_path.length >= s.waypoints, `page planned motion ${i}: ${m.tip_path.length} tip-path points for ${s.waypoints} configurations`);
 });
-check(pageData.motion.length === expectedFrames, `the page has ${pageData.motion.length} frames, trajectory.csv ${expectedFrames} rows`);
+check(pageData.motion.length === expectedFrames, `the page has ${pageData.motion.length} frames, ${motionFile} ${expectedFrames} rows`);
 if (args.planned !== undefined) check(expectedPlanned === Number(args.planned), `${expectedPlanned} planned motions solved, expected ${args.planned}`);
 // The slider's frame (1-based) of waypoint w (1-based).
 const frameOf = (w) => pageData.motion.findIndex((r) => r.waypoint === w) + 1;
@@ -277,12 +289,14 @@ async function main() {
   check(s.meshes === String(expectedMeshes), `data-meshes=${s.meshes}, the page embeds ${expectedMeshes} meshes`);
   check(s.cloudPoints === String(expectedCloudPoints), `data-cloud-points=${s.cloudPoints}, the page embeds ${expectedCloudPoints} cloud points`);
   check(Number(s.waypoints) === expectedWaypoints, `data-waypoints=${s.waypoints}, trajectory.csv has ${expectedWaypoints} waypoint rows`);
-  check(Number(s.frames) === expectedFrames, `data-frames=${s.frames}, trajectory.csv has ${expectedFrames} rows`);
+  check(Number(s.frames) === expectedFrames, `data-frames=${s.frames}, ${motionFile} has ${expectedFrames} rows`);
   check(Number(s.planned) === expectedPlanned, `data-planned-motions=${s.planned}, summary.json has ${expectedPlanned} solved planned motions`);
-  // The legend: the cleaning path, then every planned motion by its ends.
-  check(s.legend.length === plannedMotions.length + 1, `the legend has ${s.legend.length} entries: ${JSON.stringify(s.legend)}`);
+  // The legend: the cleaning path (when there is one), then every planned motion by its ends.
+  const pathEntries = expectedWaypoints > 0 ? 1 : 0;
+  check(s.legend.length === plannedMotions.length + pathEntries, `the legend has ${s.legend.length} entries: ${JSON.stringify(s.legend)}`);
   plannedMotions.forEach((m, i) => {
-    check((s.legend[i + 1] || '').includes(`${m.from} -> ${m.to}`), `legend entry ${i + 2} "${s.legend[i + 1]}" does not name ${m.from} -> ${m.to}`);
+    const entry = s.legend[i + pathEntries] || '';
+    check(entry.includes(`${m.from} -> ${m.to}`), `legend entry "${entry}" does not name ${m.from} -> ${m.to}`);
   });
   check(s.verdict === summary.verdict, `page verdict "${s.verdict}" != summary.json "${summary.verdict}"`);
   check(s.safe === summary.verdict.startsWith('SAFE'), 'verdict colour does not match the verdict');
@@ -296,12 +310,18 @@ async function main() {
   // The slider steps through every row of trajectory.csv: home, planned, waypoints, planned, home.
   const n = expectedWaypoints;
   const mid = Math.max(1, Math.round(n / 2));
+  // The frame to play from: waypoint mid's, or the first of a page without waypoints.
+  const startFrame = n > 0 ? frameOf(mid) : 1;
   const slideTo = (frame) => evaluate(`(() => { const s = document.getElementById('sg-slider'); s.value = '${frame}';
     s.dispatchEvent(new Event('input', { bubbles: true })); })()`);
-  await slideTo(frameOf(mid));
+  await slideTo(startFrame);
   s = await evaluate(state);
-  check(s.current === String(mid), `slider to the frame of waypoint ${mid}: data-current-waypoint=${s.current}`);
-  check(s.kind === 'waypoint' && s.label.startsWith(`waypoint ${mid} / ${n}`), `waypoint ${mid}: kind ${s.kind}, label "${s.label}"`);
+  if (n > 0) {
+    check(s.current === String(mid), `slider to the frame of waypoint ${mid}: data-current-waypoint=${s.current}`);
+    check(s.kind === 'waypoint' && s.label.startsWith(`waypoint ${mid} / ${n}`), `waypoint ${mid}: kind ${s.kind}, label "${s.label}"`);
+  } else {
+    check(s.frame === '1' && s.kind === pageData.motion[0].kind, `slider to frame 1: frame ${s.frame}, kind ${s.kind}`);
+  }
   const plannedFrame = pageData.motion.findIndex((r) => r.kind === 'planned') + 1;
   if (expectedPlanned > 0) check(plannedFrame > 0, 'no planned row among the frames although motions were planned');
   if (plannedFrame > 0) {
@@ -313,11 +333,11 @@ async function main() {
     check(s.label.startsWith(`planned ${m.from} -> ${m.to}`), `planned frame label "${s.label}"`);
     const tableText = await evaluate(`document.getElementById('sg-wp-table').textContent`);
     check(tableText.includes(`planned motion ${m.from} -> ${m.to}`), `the frame table does not name the planned motion: ${tableText.slice(0, 200)}`);
-    await slideTo(frameOf(mid));
+    await slideTo(startFrame);
   }
   const rowsShown = await evaluate(`document.querySelectorAll('#sg-wp-table tr').length`);
   check(rowsShown >= 3, `the waypoint table shows ${rowsShown} rows`);
-  if (n > 2) {
+  if (expectedFrames - startFrame >= 2) {
     // Playing steps every 120 ms, but a frame of a large scene on a software rasteriser can take
     // longer: wait (up to 10 s) for the first steps rather than a fixed time.
     await evaluate(`document.getElementById('sg-play').click()`);
@@ -325,20 +345,22 @@ async function main() {
     do {
       await sleep(200);
       s = await evaluate(state);
-    } while (Number(s.frame) <= frameOf(mid) && Date.now() - playing < 10000);
+    } while (Number(s.frame) <= startFrame && Date.now() - playing < 10000);
     await evaluate(`document.getElementById('sg-play').click()`);
     s = await evaluate(state);
-    check(Number(s.frame) > frameOf(mid), `play did not advance the frame (still ${s.frame})`);
+    check(Number(s.frame) > startFrame, `play did not advance the frame (still ${s.frame})`);
   }
-  const clicked = await evaluate(`(() => { const svg = document.getElementById('sg-plot-joints');
+  const hasPlots = await evaluate(`!!document.getElementById('sg-plot-joints')`);
+  check(hasPlots === !planMode, `the page ${hasPlots ? 'has' : 'has no'} plots`);
+  const clicked = !hasPlots ? { current: 0, cursor: 0, expected: 0, spacing: 1 } : await evaluate(`(() => { const svg = document.getElementById('sg-plot-joints');
     const r = svg.getBoundingClientRect(); const first = Number(svg.dataset.xFirst), last = Number(svg.dataset.xLast);
     const vb = svg.viewBox.baseVal; const x = r.left + (first + 0.25 * (last - first)) / vb.width * r.width;
     svg.dispatchEvent(new MouseEvent('click', { clientX: x, clientY: r.top + r.height / 2, bubbles: true }));
     const cursor = svg.querySelector('.sg-cursor').getAttribute('x1');
     return { current: document.body.dataset.currentWaypoint, cursor: Number(cursor),
       expected: first + 0.25 * (last - first), spacing: (last - first) / Math.max(1, ${n} - 1) }; })()`);
-  check(n < 2 || Number(clicked.current) === Math.round(0.25 * (n - 1)) + 1, `plot click chose waypoint ${clicked.current}`);
-  check(n < 2 || Math.abs(clicked.cursor - clicked.expected) <= 0.5 * clicked.spacing + 0.2,
+  check(!hasPlots || n < 2 || Number(clicked.current) === Math.round(0.25 * (n - 1)) + 1, `plot click chose waypoint ${clicked.current}`);
+  check(!hasPlots || n < 2 || Math.abs(clicked.cursor - clicked.expected) <= 0.5 * clicked.spacing + 0.2,
     `plot cursor at ${clicked.cursor}, expected near ${clicked.expected.toFixed(1)}`);
   for (const name of ['structure', 'meshes', 'clouds', 'env', 'surface', 'robot', 'robot-spheres', 'path', 'planned']) {
     await evaluate(`(() => { const b = document.getElementById('sg-toggle-${name}'); if (!b.disabled) { b.click(); b.click(); } })()`);
@@ -371,7 +393,8 @@ async function main() {
 
   // 5. The screenshot, at a waypoint worth showing.
   const shown = Math.min(n, Math.max(1, Number(args.waypoint || mid)));
-  await evaluate(`(() => { const s = document.getElementById('sg-slider'); s.value = '${frameOf(shown)}';
+  const shownFrame = n > 0 ? frameOf(shown) : Math.max(1, Math.round(expectedFrames / 2));
+  await evaluate(`(() => { const s = document.getElementById('sg-slider'); s.value = '${shownFrame}';
     s.dispatchEvent(new Event('input', { bubbles: true })); window.scrollTo(0, 0); })()`);
   await frames();
   await sleep(300);
