@@ -104,14 +104,18 @@ if(NOT SPHEREGUARD_SANITIZE)
   add_test(NAME report_browser_mixed_no_webgl
            COMMAND ${browser_test} --out ${PROJECT_BINARY_DIR}/report-artifacts/mixed-no-webgl
                    ${mixed_scene} --no-webgl 1)
-  # `sphereguard plan`'s page: home -> waypoint 1 of the default job (deg).
+  # `sphereguard plan`'s page: home -> waypoint 1 of the default job (deg), in WebGL and in 2D.
+  set(plan_to --expect SAFE --planned 1
+              --plan-to 91.555092,-13.523382,70.502701,93.888438,-3.148224,205.751708)
   add_test(NAME report_browser_plan
-           COMMAND ${browser_test} --out ${PROJECT_BINARY_DIR}/report-artifacts/plan --expect SAFE
-                   --plan-to 91.555092,-13.523382,70.502701,93.888438,-3.148224,205.751708
-                   --planned 1)
+           COMMAND ${browser_test} --out ${PROJECT_BINARY_DIR}/report-artifacts/plan ${plan_to})
+  add_test(NAME report_browser_plan_no_webgl
+           COMMAND ${browser_test} --out ${PROJECT_BINARY_DIR}/report-artifacts/plan-no-webgl
+                   ${plan_to} --no-webgl 1)
   # One Chromium at a time: each is heavy on a 2-core machine.
   set_tests_properties(report_browser_default report_browser_plate_scene report_browser_no_webgl
                        report_browser_mixed_scene report_browser_mixed_no_webgl report_browser_plan
+                       report_browser_plan_no_webgl
                        PROPERTIES TIMEOUT 150 RESOURCE_LOCK chromium)
 endif()
 
