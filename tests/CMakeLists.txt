@@ -61,7 +61,7 @@ sphereguard_add_test(report_test report/html_report_test.cpp)
 
 # --- the command-line tools ---
 sphereguard_add_test(cli_test cli/cli_test.cpp cli/bad_files_test.cpp cli/cloud_cli_test.cpp
-                     cli/output_set_cli_test.cpp cli/input_limits_test.cpp)
+                     cli/output_set_cli_test.cpp cli/input_limits_test.cpp cli/helpful_cli_test.cpp)
 add_dependencies(cli_test sphereguard_cli sphereguard_bench_cli)  # the tests run the built tools
 # The tool links no peer (FCL, libccd, octomap, OMPL); sphereguard-bench does (the negative
 # control).

@@ -4,15 +4,30 @@
 #include <exception>
 #include <new>
 
+#include "common/did_you_mean.hpp"
 #include "sphereguard/core/error.hpp"
 
 namespace sphereguard::app {
+
+const char* const kExitCodesHelp =
+    "Exit codes: 0 success; 1 an unsafe or failed result (the outputs are still written); 2 bad "
+    "input or a bad command line (the message names the file, line, field or option); 3 internal "
+    "error (a bug: please report it with the input); 4 an output file could not be written "
+    "(docs/formats.md, \"Exit codes\").";
 
 int run_main(CLI::App& app, int argc, char** argv, const char* program,
              const std::function<int()>& run, const char* memory_hint) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() != 0) {  // not --help or --version
+      const std::string unknown = unknown_name_message(app, argc, argv);
+      if (!unknown.empty()) {
+        std::fprintf(stderr, "%s: error: %s\nRun with --help for more information.\n", program,
+                     unknown.c_str());
+        return 2;
+      }
+    }
     const int code = app.exit(e);  // prints the help, the version or the parse error
     return code == 0 ? 0 : 2;
   }

@@ -12,6 +12,10 @@ namespace sphereguard::app {
 /// InputError 2; std::bad_alloc 2 ("out of memory: input too large", then `memory_hint`, e.g. the
 /// options that bound the input); an IoError 4 (an output that could not be written); any other
 /// exception 3 (an internal error, a bug).
+/// The exit codes above as one paragraph for a --help epilog, the same for every (sub)command:
+/// "Exit codes: 0 success; 1 ...; 2 ...; 3 internal error (a bug: ...); 4 ...".
+extern const char* const kExitCodesHelp;
+
 int run_main(CLI::App& app, int argc, char** argv, const char* program,
              const std::function<int()>& run, const char* memory_hint = "check units and scale");
 

@@ -3,6 +3,7 @@
 add_executable(sphereguard_cli
   main.cpp
   scene_options.cpp
+  out_path.cpp
   cmd_bench.cpp
   cmd_bridge.cpp
   cmd_check.cpp
@@ -11,6 +12,7 @@ add_executable(sphereguard_cli
   cmd_spacing.cpp
   cmd_spherize.cpp
   cmd_surface.cpp
+  ${PROJECT_SOURCE_DIR}/apps/common/did_you_mean.cpp
   ${PROJECT_SOURCE_DIR}/apps/common/run_main.cpp)
 set_target_properties(sphereguard_cli PROPERTIES OUTPUT_NAME sphereguard
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "out_path.hpp"
 #include "scene_options.hpp"
 #include "sphereguard/core/output_set.hpp"
 #include "sphereguard/io/robot_sources.hpp"
@@ -75,6 +76,7 @@ void print_summary(const BridgeRun& run, const nlohmann::json& summary) {
 }
 
 int run_bridge(const BridgeArgs& args) {
+  check_out_dir(args.out);
   const Scene scene = args.scene.resolve();
   for (const std::string& note : scene.robot.notes)
     std::fprintf(stderr, "note: %s\n", note.c_str());
@@ -119,7 +121,7 @@ Command add_bridge_command(CLI::App& parent) {
   app->footer(
       "Exit code 0 only when every waypoint is solved and verified and every segment between "
       "waypoints is certified collision-free; 1 otherwise (the outputs are still written and the "
-      "verdict says what failed); 2 for bad input; 4 when an output file cannot be written.");
+      "verdict says what failed).");
   args->scene.add_to(*app);
   args->robot_spheres.add_to(*app);
   app->add_option("--out", args->out, "output directory")->capture_default_str();

@@ -5,8 +5,10 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "out_path.hpp"
 #include "scene_options.hpp"
 #include "sphereguard/core/atomic_file.hpp"
+#include "sphereguard/core/error.hpp"
 #include "sphereguard/io/trajectory_check_json.hpp"
 #include "sphereguard/io/trajectory_file.hpp"
 #include "sphereguard/job/bridge_job.hpp"
@@ -24,11 +26,29 @@ struct CheckArgs {
   std::string json;
 };
 
+// The trajectory of --trajectory: a file, or standard input for "-" (named "stdin" in messages).
+JointTrajectory load_trajectory(const std::string& path, const RobotModel& model) {
+  const std::vector<double> bounds = plausible_radians(model);
+  const std::vector<std::string> names = joint_name_list(model);
+  if (path != "-") return load_trajectory_csv(path, model.num_joints(), bounds, names);
+  constexpr std::size_t kMaxBytes = std::size_t{64} << 20;  // as read_text_file
+  std::string text;
+  char buffer[1 << 16];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof buffer, stdin)) > 0) {
+    text.append(buffer, n);
+    if (text.size() > kMaxBytes) {
+      throw InputError("stdin: trajectory CSV larger than " + std::to_string(kMaxBytes) + " bytes");
+    }
+  }
+  return parse_trajectory_csv(text, "stdin", model.num_joints(), bounds, names);
+}
+
 int run_check(const CheckArgs& args) {
+  check_out_file(args.json, "--json");
   const Scene scene = args.scene.resolve();
   const RobotSpheres spheres = robot_spheres_for(scene.robot, args.robot_spheres.resolve());
-  const JointTrajectory trajectory = load_trajectory_csv(
-      args.trajectory, scene.robot.model.num_joints(), plausible_radians(scene.robot.model));
+  const JointTrajectory trajectory = load_trajectory(args.trajectory, scene.robot.model);
   const SpherizeResult environment = certified_environment(scene, spheres);
   const SphereIndex index(environment.spheres);
   PoseProblem problem{scene.robot.model, spheres, index, {}, {}, 1.0};
@@ -38,7 +58,8 @@ int run_check(const CheckArgs& args) {
       check_trajectory(problem, trajectory.configurations, {}, scene.task.max_joint_step);
   const nlohmann::json report = trajectory_check_json(check, spheres);
 
-  std::printf("sphereguard check: %s on %s\n", args.trajectory.c_str(), scene.source.c_str());
+  std::printf("sphereguard check: %s on %s\n",
+              args.trajectory == "-" ? "stdin" : args.trajectory.c_str(), scene.source.c_str());
   std::printf("  %-22s %zu spheres, guaranteed clearance %.2f mm >= Ds %.2f mm\n", "environment",
               index.spheres().size(), 1e3 * environment.certificate.guaranteed_clearance,
               1e3 * environment.certificate.safety);
@@ -87,13 +108,15 @@ Command add_check_command(CLI::App& parent) {
       "Check a joint trajectory from any planner: every configuration and the motion between "
       "neighbours against the scene's certified environment spheres.");
   app->footer(
-      "The trajectory is CSV with a header naming q1..qN (rad) or q1_deg..qN_deg (deg); other "
-      "columns are ignored, a row with empty joint cells is a missing pose (trajectory.csv of "
-      "`sphereguard bridge` is such a file). Exit code 0 only when every configuration is "
-      "collision-free and within the joint limits and every segment is certified; 1 otherwise; "
-      "2 for bad input.");
+      "The trajectory is CSV (a file, or - for standard input) with a header naming the joints "
+      "q1..qN (rad) or q1_deg..qN_deg (deg), or by the robot model's joint names (e.g. a URDF's "
+      "shoulder_pan_joint, or shoulder_pan_joint_deg); other columns are ignored, a row with "
+      "empty joint cells is a missing pose (trajectory.csv of `sphereguard bridge` is such a "
+      "file). Exit code 0 only when every configuration is collision-free and within the joint "
+      "limits and every segment is certified; 1 otherwise.");
   args->scene.add_to(*app);
-  app->add_option("--trajectory", args->trajectory, "joint trajectory CSV")->required();
+  app->add_option("--trajectory", args->trajectory, "joint trajectory CSV, - for stdin")
+      ->required();
   args->robot_spheres.add_to(*app);
   app->add_option("--json", args->json, "also write the full result as JSON to this file");
   return {app, [args] { return run_check(*args); }};

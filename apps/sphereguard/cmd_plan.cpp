@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "out_path.hpp"
 #include "scene_options.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/core/output_set.hpp"
@@ -99,6 +100,7 @@ nlohmann::json degrees_json(const Eigen::VectorXd& q) {
 }
 
 int run_plan(const PlanArgs& args) {
+  check_out_dir(args.out);
   const Scene scene = args.scene.resolve();
   for (const std::string& note : scene.robot.notes)
     std::fprintf(stderr, "note: %s\n", note.c_str());
@@ -183,8 +185,7 @@ Command add_plan_command(CLI::App& parent) {
       "3D, one page that opens offline). Time stamps use the "
       "scene's velocity_limits_deg_s / acceleration_limits_deg_s2 (docs/planning.md). Exit code "
       "0 when planned; 1 when no plan was found within the budget or the start or goal is "
-      "outside the joint limits or in collision (the message names the robot sphere); 2 for bad "
-      "input; 4 when an output file cannot be written.");
+      "outside the joint limits or in collision (the message names the robot sphere).");
   args->scene.add_to(*app);
   args->robot_spheres.add_to(*app);
   app->add_option("--from", args->from, "start configuration: N comma-separated values, or home")

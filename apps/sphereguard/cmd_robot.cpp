@@ -7,6 +7,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "out_path.hpp"
 #include "sphereguard/core/atomic_file.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/robot_sources.hpp"
@@ -39,6 +40,7 @@ std::string spheres_csv(const RobotConfig& robot, const RobotSpheres& spheres) {
 }
 
 int run_robot(const RobotArgs& args) {
+  check_out_dir(args.out);
   RobotConfig robot;
   std::optional<SphereModel> make;  // the sphere model to make, if the robot's is not kept
   if (!args.spheres.empty()) make = parse_sphere_model(args.spheres, "--spheres");

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "out_path.hpp"
 #include "scene_options.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/core/output_set.hpp"
@@ -81,6 +82,7 @@ std::string cloud_normals_csv(const Structure& structure, const SpherizeResult& 
 }
 
 int run_spherize(const SpherizeArgs& args) {
+  check_out_dir(args.out);
   Scene scene = args.scene.resolve();
   // Without --scene, --mesh and --cloud replace the built-in structure; with it they join it.
   if ((!args.meshes.empty() || !args.cloud.empty()) && args.scene.scene_file.empty())

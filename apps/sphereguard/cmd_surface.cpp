@@ -8,6 +8,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "out_path.hpp"
 #include "scene_options.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/spherize/spherize.hpp"
@@ -32,6 +33,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }
 
 int run_surface(const SurfaceArgs& args) {
+  check_out_file(args.out, "--out");
   const auto start = std::chrono::steady_clock::now();
   require_positive(args.resolution, "--resolution (m)");
   const std::filesystem::path out = args.out;

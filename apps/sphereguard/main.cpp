@@ -1,6 +1,7 @@
 // sphereguard: the command-line tool. Exit codes: 0 success, 1 unsafe/failed result, 2 bad input
 // (an input too large for memory included), 3 internal error (a bug), 4 an output file could not
 // be written (IoError). See docs/formats.md.
+#include <string>
 #include <vector>
 
 #include "commands.hpp"
@@ -18,6 +19,12 @@ int main(int argc, char** argv) {
       cli::add_bench_command(app),    cli::add_bridge_command(app), cli::add_check_command(app),
       cli::add_plan_command(app),     cli::add_robot_command(app),  cli::add_spacing_command(app),
       cli::add_spherize_command(app), cli::add_surface_command(app)};
+  app.footer(app::kExitCodesHelp);
+  for (const cli::Command& command : commands) {  // the same codes in every subcommand's --help
+    const std::string footer = command.app->get_footer();
+    command.app->footer(footer.empty() ? app::kExitCodesHelp
+                                       : footer + "\n\n" + app::kExitCodesHelp);
+  }
   return app::run_main(
       app, argc, argv, "sphereguard",
       [&commands] {

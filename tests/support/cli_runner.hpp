@@ -20,16 +20,10 @@ struct CliRun {
 /// Exit code of a run that `timeout_s` stopped (coreutils timeout).
 inline constexpr int kTimedOut = 124;
 
-/// Runs `sphereguard <args>` through the shell; with timeout_s > 0 it is killed after that many
-/// seconds (exit code kTimedOut), so a hang fails the test instead of stalling it.
-inline CliRun run_cli(const std::string& args, int timeout_s = 0) {
-  std::string command = timeout_s > 0 ? "timeout -k 5 " + std::to_string(timeout_s) + " '" : "'";
-  command += SPHEREGUARD_CLI;
-  command += "' ";
-  command += args;
-  command += " 2>&1";
+/// Runs a shell command line (stderr joined to stdout) to its end.
+inline CliRun run_shell(const std::string& command) {
   CliRun result;
-  FILE* pipe = ::popen(command.c_str(), "r");
+  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
   if (pipe == nullptr) return result;
   char buffer[4096];
   for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;)
@@ -37,6 +31,21 @@ inline CliRun run_cli(const std::string& args, int timeout_s = 0) {
   const int status = ::pclose(pipe);
   result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+/// Runs `sphereguard <args>` through the shell; with timeout_s > 0 it is killed after that many
+/// seconds (exit code kTimedOut), so a hang fails the test instead of stalling it.
+inline CliRun run_cli(const std::string& args, int timeout_s = 0) {
+  std::string command = timeout_s > 0 ? "timeout -k 5 " + std::to_string(timeout_s) + " '" : "'";
+  command += SPHEREGUARD_CLI;
+  command += "' ";
+  command += args;
+  return run_shell(command);
+}
+
+/// Runs `<producer> | sphereguard <args>`: the tool reading a pipe on its standard input.
+inline CliRun run_cli_piped(const std::string& producer, const std::string& args) {
+  return run_shell(producer + " | '" + SPHEREGUARD_CLI + "' " + args);
 }
 
 /// Whole file as text ("" when missing).
