@@ -105,7 +105,8 @@ if(NOT SPHEREGUARD_SANITIZE)
                    --scene ${PROJECT_SOURCE_DIR}/tests/data/report/plate.yaml --expect UNSAFE
                    --no-webgl 1)
   # A mesh beam and two scans (9834 points each, all drawn), in WebGL and in the 2D fallback.
-  set(mixed_scene --scene ${PROJECT_SOURCE_DIR}/scenes/mixed_example.yaml --meshes 1
+  # The largest page: up to 90 s on a loaded 2-core machine, hence 150 s of its own (ctest: 180).
+  set(mixed_scene --timeout 150000 --scene ${PROJECT_SOURCE_DIR}/scenes/mixed_example.yaml --meshes 1
                   --cloud-points 19668)
   add_test(NAME report_browser_mixed_scene
            COMMAND ${browser_test} --out ${PROJECT_BINARY_DIR}/report-artifacts/mixed ${mixed_scene})
@@ -124,7 +125,7 @@ if(NOT SPHEREGUARD_SANITIZE)
   set_tests_properties(report_browser_default report_browser_plate_scene report_browser_no_webgl
                        report_browser_mixed_scene report_browser_mixed_no_webgl report_browser_plan
                        report_browser_plan_no_webgl
-                       PROPERTIES TIMEOUT 150 RESOURCE_LOCK chromium)
+                       PROPERTIES TIMEOUT 180 RESOURCE_LOCK chromium)
 endif()
 
 # --- the layers: no module includes one above it (README "Layout"), with a negative control ---

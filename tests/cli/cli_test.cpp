@@ -413,12 +413,12 @@ TEST(Cli, PlanWritesAReportOfThePlannedMotion) {
       run_cli("plan --from home " + web + " --deg --seed 3 --out " + out.quoted());
   ASSERT_EQ(planned.code, 0) << planned.out;
   EXPECT_NE(planned.out.find("report.html"), std::string::npos) << planned.out;
-  const std::string html = read(out.path() / "report.html");
+  const std::string html = read_file(out.path() / "report.html");
   EXPECT_NE(html.find("planned motion start -&gt; goal"), std::string::npos);
   EXPECT_NE(html.find("SAFE: motion planned, all "), std::string::npos);
   const nlohmann::json data = report_data(html);
   ASSERT_TRUE(data.is_object());
-  const nlohmann::json plan = nlohmann::json::parse(read(out.path() / "plan.json"));
+  const nlohmann::json plan = nlohmann::json::parse(read_file(out.path() / "plan.json"));
   ASSERT_EQ(data["planned"].size(), 1u);
   const nlohmann::json& motion = data["planned"][0];
   EXPECT_EQ(motion["from"], "start");
@@ -428,7 +428,7 @@ TEST(Cli, PlanWritesAReportOfThePlannedMotion) {
   EXPECT_GE(motion["tip_path"].size(), plan["waypoints"].get<std::size_t>());
   // One frame per row of plan.csv, start first and goal last, with their poses; the tip path runs
   // from the start pose's nozzle tip to the goal pose's.
-  const std::string csv = read(out.path() / "plan.csv");
+  const std::string csv = read_file(out.path() / "plan.csv");
   const std::size_t rows = static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')) - 1;
   const nlohmann::json& frames = data["motion"];
   ASSERT_EQ(frames.size(), rows);
@@ -453,7 +453,7 @@ TEST(Cli, PlanWritesAReportOfThePlannedMotion) {
   const CliRun colliding =
       run_cli("plan --from 0,0,0,0,0,0 " + web + " --deg --out " + bad.quoted());
   ASSERT_EQ(colliding.code, 1) << colliding.out;
-  const std::string refused = read(bad.path() / "report.html");
+  const std::string refused = read_file(bad.path() / "report.html");
   EXPECT_NE(refused.find("NOT PLANNED (start_invalid)"), std::string::npos);
   const nlohmann::json refused_data = report_data(refused);
   ASSERT_TRUE(refused_data.is_object());
