@@ -96,7 +96,8 @@ void add_bench_options(CLI::App& app, BenchArgs& args) {
       "benchmark, and the JSON holds the planning results as its `plan` object. Timings are "
       "reported, never asserted. Exit code 1 when the answers of sphereguard and FCL disagree "
       "beyond the documented bound (docs/benchmarks.md) or when a path plan_motion returned fails "
-      "its independent re-check (docs/planning.md), 0 otherwise.");
+      "its independent re-check (docs/planning.md), 0 otherwise.\n\n" +
+      std::string(sphereguard::app::kExitCodesHelp));
   app.add_flag("--quick", args.options.quick,
                "smoke-test size: 5 runs per timing, environments up to 10^5 spheres, 10^5 batch "
                "configurations; planning: every 6th problem, one run, 200 ms budget");

@@ -107,5 +107,67 @@ TEST(TrajectoryFile, DegreesInARadianColumnAreRefusedWithAHint) {
   EXPECT_NO_THROW(parse_trajectory_csv(header + "1.57,-0.17,57.3,0,1.57,0\n", "t.csv", 6));
 }
 
+// Columns named by the robot's joints (a URDF's names), with or without _deg, in any order; the
+// q<k> names still work; a name the robot does not have is an ignored column.
+TEST(TrajectoryFile, JointNamesOfTheRobotHeadTheColumns) {
+  const std::vector<std::string> names = {"shoulder_pan_joint", "shoulder_lift_joint",
+                                          "elbow_joint",        "wrist_1_joint",
+                                          "wrist_2_joint",      "wrist_3_joint"};
+  const JointTrajectory rad = parse_trajectory_csv(
+      "time,wrist_3_joint,elbow_joint,shoulder_pan_joint,wrist_1_joint,shoulder_lift_joint,"
+      "wrist_2_joint\n0,6,3,1,4,2,5\n",
+      "t.csv", 6, {}, names);
+  ASSERT_EQ(rad.configurations.size(), 1u);
+  EXPECT_FALSE(rad.degrees);
+  for (int j = 0; j < 6; ++j) EXPECT_DOUBLE_EQ((*rad.configurations[0])[j], j + 1.0);
+  const JointTrajectory deg = parse_trajectory_csv(
+      "shoulder_pan_joint_deg,q2_deg,q3_deg,q4_deg,q5_deg,wrist_3_joint_deg\n180,0,0,0,0,90\n",
+      "t.csv", 6, {}, names);
+  EXPECT_TRUE(deg.degrees);
+  EXPECT_DOUBLE_EQ((*deg.configurations[0])[0], M_PI);
+  EXPECT_DOUBLE_EQ((*deg.configurations[0])[5], M_PI / 2);
+  const auto error = [&](const std::string& text, const std::vector<double>& bounds = {}) {
+    try {
+      parse_trajectory_csv(text, "t.csv", 6, bounds, names);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error("shoulder_pan_joint,q1,q2,q3,q4,q5,q6\n"),
+            "t.csv:1: joint column q1 ('shoulder_pan_joint') given twice");
+  EXPECT_EQ(error("elbow,q2,q3,q4,q5,q6\n1,2,3,4,5,6\n"),
+            "t.csv:1: header: expected joint columns q1..q6 (rad) or q1_deg..q6_deg or the robot's "
+            "joint names (+ _deg), missing q1 ('shoulder_pan_joint')");
+  EXPECT_NE(error("shoulder_pan_joint,q2,q3,q4,q5,q6_deg\n").find("mix q<k> (rad) and q<k>_deg"),
+            std::string::npos);
+  // Messages about a cell name its column as the header does.
+  EXPECT_EQ(error("q1,q2,elbow_joint,q4,q5,q6\n1,2,x,4,5,6\n"),
+            "t.csv:2: elbow_joint: expected a finite number, got 'x'");
+  EXPECT_NE(error("q1,q2,elbow_joint,q4,q5,q6\n0,0,57.3,0,0,0\n", plausible_radians(denso_vm6083()))
+                .find("column elbow_joint holds 57.3, more than the"),
+            std::string::npos);
+}
+
+// A row or header that is not comma-separated says which separator it seems to use.
+TEST(TrajectoryFile, AnotherSeparatorIsNamed) {
+  const std::string header = "q1,q2,q3,q4,q5,q6\n";
+  EXPECT_EQ(error_of(header + "1,2,3,4,5,6\n1;2;3;4;5;6\n"),
+            "t.csv:3: expected 6 comma-separated joint values, found ';'-separated fields");
+  EXPECT_EQ(error_of(header + "1\t2\t3\t4\t5\t6\n"),
+            "t.csv:2: expected 6 comma-separated joint values, found tab-separated fields");
+  EXPECT_EQ(error_of(header + "1 2 3 4 5 6\n"),
+            "t.csv:2: expected 6 comma-separated joint values, found space-separated fields");
+  EXPECT_EQ(error_of("t,q1,q2,q3,q4,q5,q6\n0|1|2|3|4|5|6\n"),
+            "t.csv:2: expected 7 comma-separated cells as in the header, found '|'-separated "
+            "fields");
+  EXPECT_EQ(error_of("q1;q2;q3;q4;q5;q6\n"),
+            "t.csv:1: header: expected comma-separated joint columns q1..q6 (rad) or "
+            "q1_deg..q6_deg, found ';'-separated fields");
+  // Negative control: commas but a cell short keeps the count message.
+  EXPECT_EQ(error_of(header + " 1, 2, 3, 4, 5\n"),
+            "t.csv:2: expected 6 cells as in the header, got 5");
+}
+
 }  // namespace
 }  // namespace sphereguard
