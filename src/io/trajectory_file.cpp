@@ -86,7 +86,7 @@ JointTrajectory parse_trajectory_csv(const std::string& text, const std::string&
   std::vector<std::string_view> cells;
   // Header: the first line that is not blank.
   std::vector<int> column_joint;         // per column: joint index 0..dof-1, or -1 (ignored)
-  std::vector<std::string> column_name;  // per column: its header cell
+  std::vector<std::string> column_name;  // per column: its header cell without "_deg"
   std::size_t header_line = 0;
   JointTrajectory out;
   while (lines.next(line)) {
@@ -98,7 +98,7 @@ JointTrajectory parse_trajectory_csv(const std::string& text, const std::string&
     for (const std::string_view cell : cells) {
       bool degrees = false;
       const int k = joint_column(cell, joint_names, degrees);
-      column_name.emplace_back(cell);
+      column_name.emplace_back(degrees ? cell.substr(0, cell.size() - 4) : cell);
       if (k == 0) {
         column_joint.push_back(-1);
         continue;

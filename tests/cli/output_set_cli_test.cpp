@@ -103,7 +103,9 @@ TEST(OutputSetCli, SigintDuringARerunLeavesTheOldSetOrNone) {
   expect_whole_set(dir.path());
 }
 
-TEST(OutputSetCli, AnUnwritableOutputIsExitCodeFour) {
+// A directory that cannot be written is refused before the work (exit 2, naming it); a write that
+// fails on the way (a full disk) is exit code 4.
+TEST(OutputSetCli, AnUnwritableOutputIsRefusedAtOnceAndAFailedWriteIsExitCodeFour) {
   TempDir dir("set_cli_read_only");
   std::optional<testing::TmpfsMount> mount;
   if (::geteuid() == 0) {  // root writes through chmod 0555: a read-only tmpfs refuses it
@@ -116,10 +118,20 @@ TEST(OutputSetCli, AnUnwritableOutputIsExitCodeFour) {
   }
   const CliRun run = run_cli("spherize --out " + dir.quoted() + "/out");
   if (!mount) fs::permissions(dir.path(), fs::perms::owner_all);
-  EXPECT_EQ(run.code, 4) << run.out;
-  EXPECT_NE(run.out.find("cannot write output"), std::string::npos) << run.out;
-  EXPECT_NE(run.out.find(dir.path().string()), std::string::npos) << run.out;
+  EXPECT_EQ(run.code, 2) << run.out;
+  EXPECT_NE(run.out.find("the directory " + dir.path().string() + " is not writable"),
+            std::string::npos)
+      << run.out;
+  EXPECT_EQ(run.out.find("environment spheres"), std::string::npos) << run.out;  // no work done
   EXPECT_EQ(run_cli("spherize --spacing -1 --out " + dir.quoted()).code, 2);  // bad input stays 2
+
+  TempDir full_dir("set_cli_full");
+  testing::TmpfsMount full(full_dir.path(), 64 * 1024);  // env_spheres.csv does not fit
+  if (!full.ok()) GTEST_SKIP() << full.error();
+  const CliRun full_run = run_cli("spherize --out " + full_dir.quoted());
+  EXPECT_EQ(full_run.code, 4) << full_run.out;
+  EXPECT_NE(full_run.out.find("cannot write output"), std::string::npos) << full_run.out;
+  EXPECT_NE(full_run.out.find(full_dir.path().string()), std::string::npos) << full_run.out;
 }
 
 }  // namespace
