@@ -25,6 +25,9 @@ function(sphereguard_layer name)
   # layer, since the layers' compile definitions differ, TBB's debug setting among them).
   target_precompile_headers(sphereguard_${name} PRIVATE <Eigen/Core> <Eigen/Geometry> <string>
                             <vector>)
+  # Unity sources of eight files: the inline code of Eigen, the standard library and the parsers'
+  # headers is compiled once per unity source instead of once per file.
+  set_target_properties(sphereguard_${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 endfunction()
 
 # --- core: the geometry and the maths, in data-flow order ---
@@ -152,6 +155,9 @@ if(SPHEREGUARD_BUILD_REPORT)
     report/html_report.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp)
   target_link_libraries(sphereguard_report PUBLIC sphereguard_job)
+  # A generated file of string literals only, built on its own.
+  set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp PROPERTIES
+                              SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
 
 # --- abi: the layouts of every public type of the layers built ---

@@ -8,7 +8,7 @@
 namespace sphereguard {
 
 namespace {
-std::string format_value(double value) {
+std::string format_g6(double value) {
   char text[40];
   std::snprintf(text, sizeof text, "%.6g", value);
   return text;
@@ -18,7 +18,7 @@ std::string format_value(double value) {
 void require_world_coordinate(double value, const std::string& what) {
   require_finite(value, what);
   if (!(std::fabs(value) <= kMaxWorldCoordinate)) {
-    throw InputError(what + ": " + format_value(value) +
+    throw InputError(what + ": " + format_g6(value) +
                      " m is outside the accepted range |x| <= 1e7 m (metres in the world frame; "
                      "a file in millimetres needs scale: 0.001)");
   }
@@ -31,13 +31,12 @@ void require_world_point(const Vec3& p_W, const std::string& what) {
 
 void require_extent(double size, const std::string& what) {
   require_finite(size, what);
-  if (size < 0.0) throw InputError(what + ": expected a size >= 0 m, got " + format_value(size));
+  if (size < 0.0) throw InputError(what + ": expected a size >= 0 m, got " + format_g6(size));
   if (size > kMaxExtent) {
-    throw InputError(what + ": " + format_value(size) +
+    throw InputError(what + ": " + format_g6(size) +
                      " m is larger than the accepted 10 km (1e4 m) for one item: in "
                      "millimetres? " +
-                     format_value(size) + " mm = " + format_value(size * 1e-3) +
-                     " m (use scale: 0.001)");
+                     format_g6(size) + " mm = " + format_g6(size * 1e-3) + " m (use scale: 0.001)");
   }
 }
 
@@ -51,7 +50,7 @@ void require_world_bounds(const Vec3& lo, const Vec3& hi, const std::string& wha
 void require_angle_deg(double angle_deg, const std::string& what) {
   require_finite(angle_deg, what);
   if (!(std::fabs(angle_deg) <= 360.0)) {
-    throw InputError(what + ": " + format_value(angle_deg) +
+    throw InputError(what + ": " + format_g6(angle_deg) +
                      " deg is outside the accepted range [-360, 360] deg");
   }
 }

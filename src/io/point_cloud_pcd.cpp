@@ -24,7 +24,7 @@ struct Field {
   std::size_t value = 0;   // index of its first value on an ascii line
 };
 
-struct Header {
+struct PcdHeader {
   std::vector<Field> fields;
   std::uint64_t width = 0, height = 1, points = 0;
   std::optional<Vec3> viewpoint;
@@ -67,7 +67,7 @@ class HeaderReader {
   HeaderReader(std::string_view bytes, const std::string& source)
       : cursor_(bytes), source_(source) {}
 
-  Header read() {
+  PcdHeader read() {
     TextLine line;
     std::vector<std::string_view> f;
     std::vector<std::size_t> size_line(3, 0);  // lines of SIZE, TYPE, COUNT (0 = absent)
@@ -221,12 +221,13 @@ class HeaderReader {
   };
   LineCursor cursor_;
   const std::string& source_;
-  Header header_;
+  PcdHeader header_;
   SeenKeys seen_;
 };
 
 // Index into header.fields of x y z normal_x normal_y normal_z (-1 = absent), checked.
-std::array<int, 6> locate_fields(const Header& header, const std::string& source, bool& normals) {
+std::array<int, 6> locate_fields(const PcdHeader& header, const std::string& source,
+                                 bool& normals) {
   std::array<int, 6> index{-1, -1, -1, -1, -1, -1};
   for (std::size_t i = 0; i < header.fields.size(); ++i) {
     for (int k = 0; k < 6; ++k) {
@@ -278,7 +279,7 @@ std::string point_name(std::uint64_t i, std::uint64_t n) {
   std::abort();  // fail always throws
 }
 
-PointCloud read_binary(std::string_view bytes, const Header& header,
+PointCloud read_binary(std::string_view bytes, const PcdHeader& header,
                        const std::array<int, 6>& index, bool normals, const std::string& source) {
   const std::size_t left = bytes.size() - header.data_offset;
   const std::size_t size = header.record_size;
@@ -323,8 +324,8 @@ PointCloud read_binary(std::string_view bytes, const Header& header,
   return cloud.finish(source);
 }
 
-PointCloud read_ascii(std::string_view bytes, const Header& header, const std::array<int, 6>& index,
-                      bool normals, const std::string& source) {
+PointCloud read_ascii(std::string_view bytes, const PcdHeader& header,
+                      const std::array<int, 6>& index, bool normals, const std::string& source) {
   CloudBuilder cloud(normals, true);
   cloud.reserve(static_cast<std::size_t>(
       std::min<std::uint64_t>(header.points, (bytes.size() - header.data_offset) / 2 + 1)));
@@ -380,7 +381,7 @@ PointCloud read_ascii(std::string_view bytes, const Header& header, const std::a
 }  // namespace
 
 PointCloud parse_pcd(std::string_view bytes, const std::string& source) {
-  const Header header = HeaderReader(bytes, source).read();
+  const PcdHeader header = HeaderReader(bytes, source).read();
   bool normals = false;
   const std::array<int, 6> index = locate_fields(header, source, normals);
   PointCloud cloud = header.binary ? read_binary(bytes, header, index, normals, source)

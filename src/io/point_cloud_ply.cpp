@@ -36,7 +36,7 @@ struct Element {
   }
 };
 
-struct Header {
+struct PlyHeader {
   Encoding encoding = Encoding::kAscii;
   std::vector<Element> elements;
   std::size_t data_offset = 0;  // first byte after "end_header\n"
@@ -74,14 +74,14 @@ bool scalar_from_name(std::string_view name, Scalar& out) {
 constexpr const char* kTypes =
     "char, uchar, short, ushort, int, uint, float, double (or int8 ... float64)";
 
-Header read_header(std::string_view bytes, const std::string& source) {
+PlyHeader read_header(std::string_view bytes, const std::string& source) {
   LineCursor cursor(bytes);
   TextLine line;
   std::vector<std::string_view> f;
   if (!cursor.next(line) || line.text != "ply") {
     fail_at_line(source, 1, "expected 'ply' (the PLY magic line)");
   }
-  Header header;
+  PlyHeader header;
   bool format_seen = false;
   while (true) {
     if (!cursor.next(line)) {
@@ -182,7 +182,7 @@ struct VertexLayout {
 
 constexpr std::array<const char*, 6> kVertexNames = {"x", "y", "z", "nx", "ny", "nz"};
 
-VertexLayout vertex_layout(const Header& header, const std::string& source) {
+VertexLayout vertex_layout(const PlyHeader& header, const std::string& source) {
   VertexLayout layout;
   bool found = false;
   for (std::size_t e = 0; e < header.elements.size(); ++e) {
@@ -231,7 +231,7 @@ std::string record_name(const Element& element, std::uint64_t i) {
 
 class BinaryReader {
  public:
-  BinaryReader(std::string_view bytes, const Header& header, const VertexLayout& layout,
+  BinaryReader(std::string_view bytes, const PlyHeader& header, const VertexLayout& layout,
                const std::string& source)
       : bytes_(bytes),
         header_(header),
@@ -373,7 +373,7 @@ class BinaryReader {
   }
 
   std::string_view bytes_;
-  const Header& header_;
+  const PlyHeader& header_;
   const VertexLayout& layout_;
   const std::string& source_;
   bool big_ = false;
@@ -382,7 +382,7 @@ class BinaryReader {
 
 // ---- ascii ----
 
-PointCloud read_ascii(std::string_view bytes, const Header& header, const VertexLayout& layout,
+PointCloud read_ascii(std::string_view bytes, const PlyHeader& header, const VertexLayout& layout,
                       const std::string& source) {
   CloudBuilder cloud(layout.normals, false);
   LineCursor cursor(bytes, header.data_offset, header.data_line);
@@ -471,7 +471,7 @@ PointCloud read_ascii(std::string_view bytes, const Header& header, const Vertex
 }  // namespace
 
 PointCloud parse_ply(std::string_view bytes, const std::string& source) {
-  const Header header = read_header(bytes, source);
+  const PlyHeader header = read_header(bytes, source);
   const VertexLayout layout = vertex_layout(header, source);
   if (header.encoding == Encoding::kAscii) return read_ascii(bytes, header, layout, source);
   return BinaryReader(bytes, header, layout, source).read();

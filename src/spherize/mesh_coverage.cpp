@@ -8,7 +8,6 @@ namespace sphereguard::internal {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kMaxFaceDepth = 24, kMaxEdgeDepth = 40;
 
 // Clearance bound from D^2 (squared bound on the distance from the point to the centre along the
@@ -75,7 +74,7 @@ FeatureResult branch_and_bound(const Vec3 (&root)[N], int max_depth,
   std::vector<std::vector<Vec3>> lists(1, centres);
   std::vector<std::size_t> free_lists;
   FeatureResult result;
-  result.clearance = kInf;
+  result.clearance = std::numeric_limits<double>::infinity();
   std::vector<Piece> stack;
   Piece first;
   for (int k = 0; k < N; ++k) first.p[k] = root[k];
@@ -83,7 +82,7 @@ FeatureResult branch_and_bound(const Vec3 (&root)[N], int max_depth,
   first.list = 0;
   stack.push_back(first);
   std::vector<int> users(1, 1);  // pieces on the stack per list
-  double local_upper = kInf;
+  double local_upper = std::numeric_limits<double>::infinity();
   auto release = [&](std::size_t list) {
     if (--users[list] == 0 && list != 0) {
       lists[list].clear();

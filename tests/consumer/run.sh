@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds tests/consumer against sphereguard: installed (find_package; plain and AVX2 flags),
-# and add_subdirectory with the report layer off and no usable npm; each also links core alone.
+# and add_subdirectory with the report layer off and no usable npm (configured, not rebuilt).
 set -euo pipefail
 src="$1"; build="$2"; work="$3"
 rm -rf "$work" && mkdir -p "$work"
@@ -47,12 +47,12 @@ cmake --build "$work/installed-avx" -j 2 > "$work/build3.log"
 "$work/installed-avx/consumer"
 "$work/installed/consumer_core"
 # add_subdirectory without the report layer: the configure step must not need node or npm (an npm
-# that cannot run must not matter) and must define every other layer. The core-only consumer is
-# built there (at -O0: the library's compile in this tree is only a build check).
+# that cannot run must not matter) and must define every other layer. Those layers' sources are
+# the ones the enclosing build compiled (the report layer is the only one that node changes), so
+# they are not compiled a second time here; the installed consumer_core above links core alone.
 cmake -S "$src/tests/consumer" -B "$work/subdir" -DSPHEREGUARD_SOURCE_DIR="$src" \
   -DSPHEREGUARD_BUILD_REPORT=OFF -DSPHEREGUARD_NPM=/nonexistent/npm \
-  -DSPHEREGUARD_NODE=/nonexistent/node -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O0 \
-  > "$work/configure2.log"
+  -DSPHEREGUARD_NODE=/nonexistent/node -DCMAKE_BUILD_TYPE=Release > "$work/configure2.log"
 targets=$(cmake --build "$work/subdir" --target help)
 for layer in sphereguard_core sphereguard_io sphereguard_job sphereguard_abi consumer; do
   grep -q "$layer\b" <<< "$targets" || { echo "consumer: no $layer target in $work/subdir" >&2; exit 1; }
@@ -60,5 +60,3 @@ done
 if grep -q "sphereguard_report" <<< "$targets"; then
   echo "consumer: SPHEREGUARD_BUILD_REPORT=OFF still has a report target" >&2; exit 1
 fi
-cmake --build "$work/subdir" -j 2 --target consumer_core > "$work/build2.log"
-"$work/subdir/consumer_core"
