@@ -21,6 +21,7 @@
 #include "peer/clearance_bound.hpp"
 #include "peer/fcl_peer.hpp"
 #include "peer/svg_plot.hpp"
+#include "peer/text_format.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/job/bridge_job.hpp"
 #include "sphereguard/query/queries.hpp"
@@ -371,11 +372,7 @@ nlohmann::ordered_json number_or_null(double v) {
 
 std::string agreement_text(const Agreement& a, const char* over) {
   std::string out;
-  char line[512];
-  auto add = [&out, &line](const char* fmt, auto... args) {
-    std::snprintf(line, sizeof line, fmt, args...);
-    out += line;
-  };
+  auto add = [&out](const char* fmt, auto... args) { append_format(out, fmt, args...); };
   add("Answers on %s: %zu configurations, %zu sphere queries\n", over, a.configurations,
       a.sphere_queries);
   add("  collisions: (a) %zu, (b) %zu, (c) %zu, (d) %zu; verdicts equal: (a)=(c) %zu/%zu, "
@@ -692,11 +689,7 @@ BenchReport run_peer_benchmark(const BenchOptions& options) {
 
 std::string report_text(const BenchReport& r) {
   std::string out;
-  char line[512];
-  auto add = [&out, &line](const char* fmt, auto... args) {
-    std::snprintf(line, sizeof line, fmt, args...);
-    out += line;
-  };
+  auto add = [&out](const char* fmt, auto... args) { append_format(out, fmt, args...); };
   add("sphereguard bench%s: distance queries + collision detection for every configuration of six\n"
       "random cleaning paths on the default bridge (median of %d runs per path and method)\n",
       r.quick ? " --quick" : "", r.repetitions);

@@ -9,6 +9,7 @@
 
 #include "peer/bench_stats.hpp"
 #include "peer/ompl_peer.hpp"
+#include "peer/text_format.hpp"
 #include "sphereguard/plan/motion_planner.hpp"
 #include "sphereguard/query/queries.hpp"
 
@@ -267,11 +268,7 @@ std::string plan_requests_csv(const PlanBenchReport& r) {
 
 std::string plan_report_text(const PlanBenchReport& r) {
   std::string out;
-  char line[512];
-  auto add = [&out, &line](const char* fmt, auto... args) {
-    std::snprintf(line, sizeof line, fmt, args...);
-    out += line;
-  };
+  auto add = [&out](const char* fmt, auto... args) { append_format(out, fmt, args...); };
   add("sphereguard bench --plan%s: %d of %d planning problems on the default bridge (%d narrow), "
       "%d run%s each, budget %.0f ms per request\n",
       r.quick ? " --quick" : "", r.problems, r.problems_in_set, r.narrow_problems, r.runs,

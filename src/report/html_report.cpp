@@ -79,6 +79,20 @@ std::string yes_no(bool v) {
   return v ? "yes" : "no";
 }
 
+// The rows of both pages on the models: environment spheres, their certificate, robot spheres.
+std::string model_rows(const SphereIndex& environment, const SafetyCertificate& c,
+                       const RobotSpheres& robot) {
+  return row("environment spheres", std::to_string(environment.spheres().size()) + " (R " +
+                                        format("%.3f m", c.env_radius) + ", " +
+                                        layout_name(c.layout) + " layout)") +
+         row("guaranteed clearance",
+             format("%.2f mm", 1e3 * c.guaranteed_clearance) + " (Ds " +
+                 format("%.2f mm", 1e3 * c.safety) + ")",
+             c.safe ? "sg-ok" : "sg-bad") +
+         row("robot spheres", std::to_string(robot.spheres.size()) + ", smallest r " +
+                                  format("%.3f m", robot.min_radius()));
+}
+
 std::string summary_table(const BridgeRun& run, const nlohmann::json& s) {
   const SafetyCertificate& c = run.certificate;
   const int waypoints = s["waypoints"].get<int>();
@@ -94,15 +108,7 @@ std::string summary_table(const BridgeRun& run, const nlohmann::json& s) {
            certified == segments ? "sg-ok" : "sg-bad");
   t +=
       row("intermediate points (10-deg rule)", std::to_string(s["intermediate_points"].get<int>()));
-  t += row("environment spheres", std::to_string(run.environment.spheres().size()) + " (R " +
-                                      format("%.3f m", c.env_radius) + ", " +
-                                      layout_name(c.layout) + " layout)");
-  t += row("guaranteed clearance",
-           format("%.2f mm", 1e3 * c.guaranteed_clearance) + " (Ds " +
-               format("%.2f mm", 1e3 * c.safety) + ")",
-           c.safe ? "sg-ok" : "sg-bad");
-  t += row("robot spheres", std::to_string(run.spheres.spheres.size()) + ", smallest r " +
-                                format("%.3f m", run.spheres.min_radius()));
+  t += model_rows(run.environment, c, run.spheres);
   const std::vector<std::string> labels = internal::distance_labels(run);
   std::size_t k = 0;
   for (const auto& [key, value] : s["min_clearance_m"].items()) {
@@ -297,15 +303,7 @@ std::string plan_summary_table(const PlanRun& run) {
   }
   t += row("plan time", format("%.2f ms", plan.total_ms) + " (" + std::to_string(plan.iterations) +
                             " iterations)");
-  t += row("environment spheres", std::to_string(run.environment.spheres().size()) + " (R " +
-                                      format("%.3f m", c.env_radius) + ", " +
-                                      layout_name(c.layout) + " layout)");
-  t += row("guaranteed clearance",
-           format("%.2f mm", 1e3 * c.guaranteed_clearance) + " (Ds " +
-               format("%.2f mm", 1e3 * c.safety) + ")",
-           c.safe ? "sg-ok" : "sg-bad");
-  t += row("robot spheres", std::to_string(run.spheres.spheres.size()) + ", smallest r " +
-                                format("%.3f m", run.spheres.min_radius()));
+  t += model_rows(run.environment, c, run.spheres);
   t += "</table>\n";
   return t;
 }
