@@ -108,6 +108,10 @@ target_compile_definitions(sphereguard_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16
                            EIGEN_MALLOC_ALREADY_ALIGNED=1)
 target_link_libraries(sphereguard_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb)
 
+# The grid builder (a friend class, external linkage) runs lambdas over a file-local type: fine in
+# a file of its own, a -Wsubobject-linkage warning from GCC inside a unity source.
+set_source_files_properties(spheres/candidate_grid.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+
 # --- io: files in and out ---
 # The default scene file is compiled in (default_scene()).
 file(READ ${PROJECT_SOURCE_DIR}/scenes/bridge.yaml SPHEREGUARD_DEFAULT_SCENE)

@@ -85,7 +85,7 @@ TEST(Cli, UnknownSphereModelOptionIsRefused) {
   const std::string names =
       "expected 'paper', 'covering', 'urdf', 'generate', 'list' or 'curobo', got 'cubes'";
   TempDir dir("unknown_sphere_model");
-  for (const std::string args :
+  for (const std::string& args :
        {"bridge --quiet --robot-spheres cubes --out " + dir.quoted(),
         "check --robot-spheres cubes --trajectory " + dir.quoted() + "/none.csv",
         "robot --spheres cubes --out " + dir.quoted()}) {
