@@ -441,12 +441,12 @@ TEST(ReportData, MeshesOverTheTriangleBudgetAreLeftOutWholeWithANote) {
   BridgeRun run;
   for (int i = 0; i < 3; ++i) {  // 12 triangles each
     run.scene.structure.meshes.push_back(
-        {"box" + std::to_string(i), testing::box_mesh(Vec3(i, 0, 0), Vec3(0.1, 0.2, 0.3))});
+        {"box" + std::to_string(i), testing::box_mesh(Vec3(i, 0, 0), Vec3(0.1, 0.2, 0.3)), ""});
   }
   TriangleMesh tetra;
   tetra.vertices = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
   tetra.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
-  run.scene.structure.meshes.push_back({"tetra", tetra});
+  run.scene.structure.meshes.push_back({"tetra", tetra, ""});
   ReportOptions options;
   options.include_surface = false;
   options.mesh_triangles = 30;  // two boxes (24), then 6 left: the third box is out, tetra is in
