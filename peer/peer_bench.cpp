@@ -815,14 +815,7 @@ nlohmann::ordered_json report_json(const BenchReport& r) {
         {"runs", r.path_solve.runs},
         {"median_ms", r.path_solve.median_ms},
         {"min_ms", r.path_solve.min_ms}}},
-      {"machine",
-       {{"cpu", r.machine.cpu},
-        {"cores", r.machine.cores},
-        {"compiler", r.machine.compiler},
-        {"build", r.machine.build_type},
-        {"fcl_version", r.machine.fcl_version},
-        {"loadavg_start", r.machine.loadavg_start},
-        {"loadavg_end", r.machine.loadavg_end}}},
+      {"machine", machine_json(r.machine, "fcl_version", r.machine.fcl_version)},
       {"settings",
        {{"quick", r.quick},
         {"seed", r.seed},
@@ -833,6 +826,17 @@ nlohmann::ordered_json report_json(const BenchReport& r) {
         {"robot_capsules", r.robot_capsules},
         {"sphereguard_distance_cutoff_m", r.distance_cutoff_m},
         {"total_seconds", r.total_seconds}}}};
+}
+
+nlohmann::ordered_json machine_json(const MachineInfo& machine, const char* peer_key,
+                                    const std::string& peer_version) {
+  return {{"cpu", machine.cpu},
+          {"cores", machine.cores},
+          {"compiler", machine.compiler},
+          {"build", machine.build_type},
+          {peer_key, peer_version},
+          {"loadavg_start", machine.loadavg_start},
+          {"loadavg_end", machine.loadavg_end}};
 }
 
 std::string scaling_svg(const BenchReport& r) {

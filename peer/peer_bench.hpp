@@ -167,6 +167,11 @@ std::string report_text(const BenchReport& report);
 /// machine, agreement, scaling, batch, path_solve, settings.
 nlohmann::ordered_json report_json(const BenchReport& report);
 
+/// The machine line as JSON: cpu, cores, compiler, build, then `peer_key` (the peer's version) and
+/// the load averages at start and end.
+nlohmann::ordered_json machine_json(const MachineInfo& machine, const char* peer_key,
+                                    const std::string& peer_version);
+
 /// The scaling plot (log-log SVG): per-configuration query time against environment size.
 std::string scaling_svg(const BenchReport& report);
 
