@@ -372,24 +372,31 @@ nlohmann::ordered_json number_or_null(double v) {
 
 std::string agreement_text(const Agreement& a, const char* over) {
   std::string out;
-  auto add = [&out](const char* fmt, auto... args) { append_format(out, fmt, args...); };
-  add("Answers on %s: %zu configurations, %zu sphere queries\n", over, a.configurations,
-      a.sphere_queries);
-  add("  collisions: (a) %zu, (b) %zu, (c) %zu, (d) %zu; verdicts equal: (a)=(c) %zu/%zu, "
+  append_format(out, "Answers on %s: %zu configurations, %zu sphere queries\n", over,
+                a.configurations, a.sphere_queries);
+  append_format(
+      out,
+      "  collisions: (a) %zu, (b) %zu, (c) %zu, (d) %zu; verdicts equal: (a)=(c) %zu/%zu, "
       "(d)=(b) %zu/%zu\n",
       a.collisions_sphereguard, a.collisions_fcl_mesh, a.collisions_fcl_spheres,
       a.collisions_fcl_capsules, a.verdicts_equal_sg_fcl_spheres, a.configurations,
       a.verdicts_equal_capsules_mesh, a.configurations);
-  add("  (a)=(b) %zu/%zu with every centre outside the solid: %zu collide for (a) only "
-      "(conservative), %zu for (b) only (must be 0)\n",
-      a.verdicts_equal_sg_fcl_mesh, a.mesh_verdicts_compared, a.sg_only_collisions,
-      a.mesh_only_collisions);
-  add("  (a) vs (c), same spheres: max |difference| %.2e m\n", a.max_abs_diff_sg_fcl_spheres_m);
-  add("  (a) vs (b), sphere set vs exact mesh (%zu spheres): d_s - (D - R) in [%.2f, %.2f] mm, "
+  append_format(out,
+                "  (a)=(b) %zu/%zu with every centre outside the solid: %zu collide for (a) only "
+                "(conservative), %zu for (b) only (must be 0)\n",
+                a.verdicts_equal_sg_fcl_mesh, a.mesh_verdicts_compared, a.sg_only_collisions,
+                a.mesh_only_collisions);
+  append_format(out, "  (a) vs (c), same spheres: max |difference| %.2e m\n",
+                a.max_abs_diff_sg_fcl_spheres_m);
+  append_format(
+      out,
+      "  (a) vs (b), sphere set vs exact mesh (%zu spheres): d_s - (D - R) in [%.2f, %.2f] mm, "
       "allowed [0, %.2f] mm (rho = %.2f mm), %zu outside the bound\n",
       a.bound_checks, 1e3 * a.min_excess_m, 1e3 * a.max_excess_m, 1e3 * a.max_allowed_excess_m,
       1e3 * a.covering_radius_m, a.bound_violations);
-  add("  smallest clearance: (a) %.1f mm, (b) exact %.1f mm, (d) capsules %.1f mm (of bodies "
+  append_format(
+      out,
+      "  smallest clearance: (a) %.1f mm, (b) exact %.1f mm, (d) capsules %.1f mm (of bodies "
       "clear of the mesh); certificate %.2f mm\n",
       1e3 * a.min_sphere_clearance_m, 1e3 * a.min_exact_clearance_m,
       1e3 * a.min_capsule_clearance_m, 1e3 * a.guaranteed_clearance_m);
@@ -689,63 +696,80 @@ BenchReport run_peer_benchmark(const BenchOptions& options) {
 
 std::string report_text(const BenchReport& r) {
   std::string out;
-  auto add = [&out](const char* fmt, auto... args) { append_format(out, fmt, args...); };
-  add("sphereguard bench%s: distance queries + collision detection for every configuration of six\n"
+  append_format(
+      out,
+      "sphereguard bench%s: distance queries + collision detection for every configuration of six\n"
       "random cleaning paths on the default bridge (median of %d runs per path and method)\n",
       r.quick ? " --quick" : "", r.repetitions);
-  add("  machine: %s, %u cores, %s, FCL %s\n", r.machine.cpu.c_str(), r.machine.cores,
-      r.machine.compiler.c_str(), r.machine.fcl_version.c_str());
-  add("  load average at start: %s\n", r.machine.loadavg_start.c_str());
-  add("  environment: %zu spheres (R = %.3f m) | mesh: %zu triangles | robot: %zu spheres, %zu "
+  append_format(out, "  machine: %s, %u cores, %s, FCL %s\n", r.machine.cpu.c_str(),
+                r.machine.cores, r.machine.compiler.c_str(), r.machine.fcl_version.c_str());
+  append_format(out, "  load average at start: %s\n", r.machine.loadavg_start.c_str());
+  append_format(
+      out,
+      "  environment: %zu spheres (R = %.3f m) | mesh: %zu triangles | robot: %zu spheres, %zu "
       "capsules\n\n",
       r.env_spheres, r.agreement.env_radius_m, r.mesh_triangles, r.robot_spheres, r.robot_capsules);
-  add("Table 2: total time per path (us); reduction = 100 (1 - sphereguard / FCL)\n");
-  add("  (a) sphereguard, (b) FCL spheres vs mesh (PQP's method), (c) FCL spheres vs env spheres\n"
+  append_format(out,
+                "Table 2: total time per path (us); reduction = 100 (1 - sphereguard / FCL)\n");
+  append_format(
+      out,
+      "  (a) sphereguard, (b) FCL spheres vs mesh (PQP's method), (c) FCL spheres vs env spheres\n"
       "  (broadphase), (d) FCL capsules vs mesh\n");
-  add("%-4s %-44s %7s %11s %11s %11s %11s %8s %8s %8s\n", "path", "cleans", "configs", "FCL (b)",
-      "FCL (c)", "FCL (d)", "sg (a)", "vs (b)", "vs (c)", "vs (d)");
+  append_format(out, "%-4s %-44s %7s %11s %11s %11s %11s %8s %8s %8s\n", "path", "cleans",
+                "configs", "FCL (b)", "FCL (c)", "FCL (d)", "sg (a)", "vs (b)", "vs (c)", "vs (d)");
   for (const PathRow& p : r.paths) {
-    add("%-4d %-44s %3zu/%-3d %11.1f %11.1f %11.1f %11.1f %7.2f%% %7.2f%% %7.2f%%\n", p.path,
-        p.name.c_str(), p.configurations, p.waypoints, p.fcl_mesh_us, p.fcl_spheres_us,
-        p.fcl_capsules_us, p.sphereguard_us, p.reduction_vs_fcl_mesh_pct,
-        p.reduction_vs_fcl_spheres_pct, p.reduction_vs_fcl_capsules_pct);
+    append_format(out, "%-4d %-44s %3zu/%-3d %11.1f %11.1f %11.1f %11.1f %7.2f%% %7.2f%% %7.2f%%\n",
+                  p.path, p.name.c_str(), p.configurations, p.waypoints, p.fcl_mesh_us,
+                  p.fcl_spheres_us, p.fcl_capsules_us, p.sphereguard_us,
+                  p.reduction_vs_fcl_mesh_pct, p.reduction_vs_fcl_spheres_pct,
+                  p.reduction_vs_fcl_capsules_pct);
   }
-  add("%-4s %-44s %7s %11s %11s %11s %11s %7.2f%% %7.2f%% %7.2f%%\n", "mean", "", "", "", "", "",
-      "", r.mean_reduction_vs_fcl_mesh_pct, r.mean_reduction_vs_fcl_spheres_pct,
-      r.mean_reduction_vs_fcl_capsules_pct);
-  add("  targets (reported, not asserted): >= 99%% vs (b): %s; >= 95%% vs (c): %s\n\n",
-      r.mean_reduction_vs_fcl_mesh_pct >= 99.0 ? "met" : "NOT met",
-      r.mean_reduction_vs_fcl_spheres_pct >= 95.0 ? "met" : "NOT met");
+  append_format(out, "%-4s %-44s %7s %11s %11s %11s %11s %7.2f%% %7.2f%% %7.2f%%\n", "mean", "", "",
+                "", "", "", "", r.mean_reduction_vs_fcl_mesh_pct,
+                r.mean_reduction_vs_fcl_spheres_pct, r.mean_reduction_vs_fcl_capsules_pct);
+  append_format(out,
+                "  targets (reported, not asserted): >= 99%% vs (b): %s; >= 95%% vs (c): %s\n\n",
+                r.mean_reduction_vs_fcl_mesh_pct >= 99.0 ? "met" : "NOT met",
+                r.mean_reduction_vs_fcl_spheres_pct >= 95.0 ? "met" : "NOT met");
 
   out += agreement_text(r.agreement, "the six paths");
   out += agreement_text(r.random_agreement,
                         "random configurations of the whole joint range (untimed)");
   out += "\n";
-  add("Scaling: time per configuration (5 spheres, distance + collide, us), plates of spheres\n");
-  add("%12s %7s %12s %12s %12s %14s %12s\n", "env spheres", "plates", "sg (a)", "FCL (c)",
-      "sg build ms", "FCL build ms", "FCL B/sphere");
+  append_format(
+      out,
+      "Scaling: time per configuration (5 spheres, distance + collide, us), plates of spheres\n");
+  append_format(out, "%12s %7s %12s %12s %12s %14s %12s\n", "env spheres", "plates", "sg (a)",
+                "FCL (c)", "sg build ms", "FCL build ms", "FCL B/sphere");
   for (const ScalingRow& s : r.scaling) {
     if (s.fcl_measured) {
-      add("%12zu %7zu %12.2f %12.2f %12.1f %14.1f %12.0f\n", s.env_spheres, s.plates,
-          s.sphereguard_us, s.fcl_spheres_us, s.spherize_ms + s.index_build_ms, s.fcl_build_ms,
-          s.fcl_bytes_per_sphere);
+      append_format(out, "%12zu %7zu %12.2f %12.2f %12.1f %14.1f %12.0f\n", s.env_spheres, s.plates,
+                    s.sphereguard_us, s.fcl_spheres_us, s.spherize_ms + s.index_build_ms,
+                    s.fcl_build_ms, s.fcl_bytes_per_sphere);
     } else {
-      add("%12zu %7zu %12.2f %12s %12.1f %14s %12s\n", s.env_spheres, s.plates, s.sphereguard_us,
-          "not run", s.spherize_ms + s.index_build_ms, "-", "-");
+      append_format(out, "%12zu %7zu %12.2f %12s %12.1f %14s %12s\n", s.env_spheres, s.plates,
+                    s.sphereguard_us, "not run", s.spherize_ms + s.index_build_ms, "-", "-");
     }
   }
-  add("\nBatch: collide_batch of random configurations (whole joint range) on the default "
+  append_format(
+      out,
+      "\nBatch: collide_batch of random configurations (whole joint range) on the default "
       "bridge\n");
   for (const BatchRow& b : r.batch) {
-    add("  %d thread%s: %zu configurations in %.3f s = %.2f M configurations/s (%.1f%% collide)\n",
+    append_format(
+        out,
+        "  %d thread%s: %zu configurations in %.3f s = %.2f M configurations/s (%.1f%% collide)\n",
         b.threads, b.threads == 1 ? " " : "s", b.configurations, b.seconds,
         b.configurations_per_second / 1e6, 100.0 * b.collision_fraction);
   }
-  add("\nPath solve: track_path, %d waypoints of the default scene: median %.2f ms (min %.2f, %d "
+  append_format(
+      out,
+      "\nPath solve: track_path, %d waypoints of the default scene: median %.2f ms (min %.2f, %d "
       "runs), %d solved%s\n",
       r.path_solve.waypoints, r.path_solve.median_ms, r.path_solve.min_ms, r.path_solve.runs,
       r.path_solve.solved, r.path_solve.collision_free ? ", collision-free" : "");
-  add("  load average at end: %s; total %.1f s\n", r.machine.loadavg_end.c_str(), r.total_seconds);
+  append_format(out, "  load average at end: %s; total %.1f s\n", r.machine.loadavg_end.c_str(),
+                r.total_seconds);
   return out;
 }
 

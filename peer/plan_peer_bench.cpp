@@ -268,52 +268,64 @@ std::string plan_requests_csv(const PlanBenchReport& r) {
 
 std::string plan_report_text(const PlanBenchReport& r) {
   std::string out;
-  auto add = [&out](const char* fmt, auto... args) { append_format(out, fmt, args...); };
-  add("sphereguard bench --plan%s: %d of %d planning problems on the default bridge (%d narrow), "
+  append_format(
+      out,
+      "sphereguard bench --plan%s: %d of %d planning problems on the default bridge (%d narrow), "
       "%d run%s each, budget %.0f ms per request\n",
       r.quick ? " --quick" : "", r.problems, r.problems_in_set, r.narrow_problems, r.runs,
       r.runs == 1 ? "" : "s", r.time_limit_ms);
-  add("  problems: %s\n", r.problem_source.c_str());
-  add("  machine: %s, %u cores, %s, OMPL %s\n", r.machine.cpu.c_str(), r.machine.cores,
-      r.machine.compiler.c_str(), r.ompl_version.c_str());
-  add("  load average at start: %s\n", r.machine.loadavg_start.c_str());
-  add("  OMPL: RRTConnect range %.3f rad, DiscreteMotionValidator resolution %.4f rad "
-      "(longest valid segment)\n",
-      r.ompl_range_rad, r.ompl_longest_valid_segment_rad);
-  add("  re-check of every returned path: certify_segment per segment; collide every %.2f deg "
+  append_format(out, "  problems: %s\n", r.problem_source.c_str());
+  append_format(out, "  machine: %s, %u cores, %s, OMPL %s\n", r.machine.cpu.c_str(),
+                r.machine.cores, r.machine.compiler.c_str(), r.ompl_version.c_str());
+  append_format(out, "  load average at start: %s\n", r.machine.loadavg_start.c_str());
+  append_format(out,
+                "  OMPL: RRTConnect range %.3f rad, DiscreteMotionValidator resolution %.4f rad "
+                "(longest valid segment)\n",
+                r.ompl_range_rad, r.ompl_longest_valid_segment_rad);
+  append_format(
+      out,
+      "  re-check of every returned path: certify_segment per segment; collide every %.2f deg "
       "(largest joint move)\n\n",
       r.dense_step_deg);
-  add("%-52s %7s %8s %9s %9s %9s %9s %10s %9s %9s\n", "method", "solved", "<=100ms", "median ms",
-      "p95 ms", "max ms", "narrow ms", "certified", "colliding", "length");
+  append_format(out, "%-52s %7s %8s %9s %9s %9s %9s %10s %9s %9s\n", "method", "solved", "<=100ms",
+                "median ms", "p95 ms", "max ms", "narrow ms", "certified", "colliding", "length");
   for (const PlanMethodResult* m : {&r.planner, &r.ompl_discrete, &r.ompl_certified}) {
-    add("%-52s %3d/%-3d %7.1f%% %9.3f %9.3f %9.2f %9.3f %9.1f%% %9d %9.2f\n", m->name.c_str(),
-        m->solved, m->requests, m->solved_pct_100ms, m->median_ms, m->p95_ms, m->max_ms,
-        m->narrow_median_ms, m->certified_pct, m->paths_colliding, m->median_length_rad);
+    append_format(out, "%-52s %3d/%-3d %7.1f%% %9.3f %9.3f %9.2f %9.3f %9.1f%% %9d %9.2f\n",
+                  m->name.c_str(), m->solved, m->requests, m->solved_pct_100ms, m->median_ms,
+                  m->p95_ms, m->max_ms, m->narrow_median_ms, m->certified_pct, m->paths_colliding,
+                  m->median_length_rad);
   }
-  add("  (certified: solved paths whose every segment certify_segment certifies; colliding: solved "
+  append_format(
+      out,
+      "  (certified: solved paths whose every segment certify_segment certifies; colliding: solved "
       "paths where the dense re-check finds a collision; length: median joint-space length, "
       "rad)\n");
-  add("  plan_motion's search alone (before shortcutting): median %.3f ms\n",
-      r.planner.median_search_ms);
-  add("  segments certified: plan_motion %lld/%lld, OMPL (a) %lld/%lld, OMPL (b) %lld/%lld\n",
+  append_format(out, "  plan_motion's search alone (before shortcutting): median %.3f ms\n",
+                r.planner.median_search_ms);
+  append_format(
+      out, "  segments certified: plan_motion %lld/%lld, OMPL (a) %lld/%lld, OMPL (b) %lld/%lld\n",
       static_cast<long long>(r.planner.segments_certified),
       static_cast<long long>(r.planner.segments),
       static_cast<long long>(r.ompl_discrete.segments_certified),
       static_cast<long long>(r.ompl_discrete.segments),
       static_cast<long long>(r.ompl_certified.segments_certified),
       static_cast<long long>(r.ompl_certified.segments));
-  add("  median time, OMPL / plan_motion (above 1: plan_motion is faster): %.2f with OMPL's "
+  append_format(
+      out,
+      "  median time, OMPL / plan_motion (above 1: plan_motion is faster): %.2f with OMPL's "
       "validator, %.2f with certify_segment as OMPL's validator\n",
       ratio(r.ompl_discrete.median_ms, r.planner.median_ms),
       ratio(r.ompl_certified.median_ms, r.planner.median_ms));
   const double speedup = ratio(r.ompl_discrete.median_ms, r.planner.median_ms);
-  add("  targets (reported, not asserted): median <= 1 ms: %s; >= 99%% solved within 100 ms: %s; "
+  append_format(
+      out,
+      "  targets (reported, not asserted): median <= 1 ms: %s; >= 99%% solved within 100 ms: %s; "
       "100%% certified: %s; >= 10x faster than OMPL RRTConnect: %s\n",
       r.planner.median_ms <= 1.0 ? "met" : "NOT met",
       r.planner.solved_pct_100ms >= 99.0 ? "met" : "NOT met",
       r.plans_certified() ? "met" : "NOT met", speedup >= 10.0 ? "met" : "NOT met");
-  add("  problem set read in %.0f ms; load average at end: %s; total %.1f s\n", r.problems_ms,
-      r.machine.loadavg_end.c_str(), r.total_seconds);
+  append_format(out, "  problem set read in %.0f ms; load average at end: %s; total %.1f s\n",
+                r.problems_ms, r.machine.loadavg_end.c_str(), r.total_seconds);
   return out;
 }
 
