@@ -16,8 +16,10 @@ if(SPHEREGUARD_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   target_compile_options(sphereguard_flags INTERFACE -mavx2 -mfma)
 endif()
 if(SPHEREGUARD_FUZZ)
-  # libFuzzer builds (clang): the whole library is instrumented for coverage and sanitized.
-  target_compile_options(sphereguard_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+  # libFuzzer builds (clang): everything is sanitized; only the parsers (the io layer, see
+  # src/CMakeLists.txt) and the fuzz targets get libFuzzer's coverage instrumentation, which would
+  # slow every other test of the same build (a callback per comparison).
+  target_compile_options(sphereguard_flags INTERFACE -fsanitize=address,undefined
                          -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(sphereguard_flags INTERFACE -fsanitize=address,undefined)
 endif()

@@ -1,5 +1,6 @@
 # libFuzzer targets, one per parser (issue 6). Configure with clang and -DSPHEREGUARD_FUZZ=ON (see
-# `make fuzz`): the library is then built with -fsanitize=fuzzer-no-link,address,undefined.
+# `make fuzz`): the library is then sanitized, and its parsers (the io layer) are instrumented with
+# -fsanitize=fuzzer-no-link for coverage.
 # sphereguard_add_fuzzer(<name> <source>): a fuzz target linked with libFuzzer's main.
 function(sphereguard_add_fuzzer name source)
   add_executable(${name} ${source})

@@ -144,6 +144,10 @@ sphereguard_layer(io
 target_link_libraries(sphereguard_io
   PUBLIC sphereguard_core nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp urdfdom::urdfdom_model assimp::assimp)
+# Fuzz builds: the parsers guide libFuzzer by their coverage (fuzz/README.md).
+if(SPHEREGUARD_FUZZ)
+  target_compile_options(sphereguard_io PRIVATE -fsanitize=fuzzer-no-link)
+endif()
 
 # --- job: the bridge job ---
 sphereguard_layer(job job/bridge_job.cpp job/plan_job.cpp)

@@ -123,13 +123,35 @@ double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, cons
   return best;
 }
 
+double triangle_distance(const TriangleMesh& mesh, std::size_t t, const Vec3& p) {
+  const auto& tri = mesh.triangles[t];
+  return point_triangle_distance(p, mesh.vertices[tri[0]], mesh.vertices[tri[1]],
+                                 mesh.vertices[tri[2]]);
+}
+
 double mesh_distance(const TriangleMesh& mesh, const Vec3& p) {
   double best = std::numeric_limits<double>::infinity();
-  for (const auto& t : mesh.triangles) {
-    best = std::min(best, point_triangle_distance(p, mesh.vertices[t[0]], mesh.vertices[t[1]],
-                                                  mesh.vertices[t[2]]));
-  }
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    best = std::min(best, triangle_distance(mesh, t, p));
   return best;
+}
+
+// The triangles that can be nearest to some point of the segment ab (brute force, exactly culled):
+// with m its midpoint and h its half length, any point s of it has d(s) <= d(m) + h, and a
+// triangle inside the ball (c, r) is at least |m - c| - h - r from s.
+std::vector<std::size_t> triangles_near_segment(const TriangleMesh& mesh, const Vec3& a,
+                                                const Vec3& b) {
+  const Vec3 m = 0.5 * (a + b);
+  const double h = 0.5 * (b - a).norm(), reach = mesh_distance(mesh, m) + h;
+  std::vector<std::size_t> near;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    const Vec3 c = (mesh.vertices[tri[0]] + mesh.vertices[tri[1]] + mesh.vertices[tri[2]]) / 3.0;
+    double r = 0.0;
+    for (const auto v : tri) r = std::max(r, (mesh.vertices[v] - c).norm());
+    if ((m - c).norm() - h - r <= reach) near.push_back(t);
+  }
+  return near;
 }
 
 TEST(MeshSpherize, PointTriangleDistanceMatchesSampling) {
@@ -176,9 +198,12 @@ ProbeRun run_probe(const TriangleMesh& mesh, const std::vector<Vec3>& centres, d
   const double end = std::min(first, 1.0);
   out.clearance = std::numeric_limits<double>::infinity();
   // The approach nears the surface at its end: sample the last 30 % densely, and the end.
+  const std::vector<std::size_t> near =
+      triangles_near_segment(mesh, p0 + 0.7 * end * d, p0 + end * d);
   for (int i = 0; i <= 60; ++i) {
-    const double s = end * (0.7 + 0.3 * i / 60.0);
-    out.clearance = std::min(out.clearance, mesh_distance(mesh, p0 + s * d) - robot_radius);
+    const Vec3 p = p0 + end * (0.7 + 0.3 * i / 60.0) * d;
+    for (const std::size_t t : near)
+      out.clearance = std::min(out.clearance, triangle_distance(mesh, t, p) - robot_radius);
   }
   return out;
 }

@@ -315,7 +315,9 @@ TEST(SafetyProperty, RandomScenesKeepTheirCertificate) {
                 << describe(options) << ": unsafe: " << unsafe_reason(c) << "; worst probe "
                 << 1e3 * a.worst() << " mm\n";
       EXPECT_EQ(a.too_close(), 0u) << "worst probe " << 1e3 * a.worst() << " mm";
-      if (c.guaranteed_clearance > 0.0) EXPECT_EQ(a.untouched(), 0u);
+      if (c.guaranteed_clearance > 0.0) {
+        EXPECT_EQ(a.untouched(), 0u);
+      }
       continue;
     }
     ++t.certified;
