@@ -9,8 +9,13 @@ JOBS       ?= $(shell nproc)
 deps:
 	@scripts/install-deps.sh
 
+# Ninja keeps both cores of a small machine busy: a target's objects compile while the libraries it
+# links are still being built (the Makefile generator waits for them). A build directory keeps the
+# generator it was configured with.
+GENERATOR ?= Ninja
+
 $(BUILD)/CMakeCache.txt: | deps
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+	cmake -G "$(GENERATOR)" -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
 
 build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
@@ -18,7 +23,7 @@ build: deps $(BUILD)/CMakeCache.txt
 # The sanitizer build uses clang: AddressSanitizer and UndefinedBehaviorSanitizer for the tests, and
 # libFuzzer's instrumentation so that the same build holds the fuzz targets (fuzz/README.md).
 $(ASAN_BUILD)/CMakeCache.txt: | deps
-	CXX=clang++ cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DSPHEREGUARD_SANITIZE=ON \
+	CXX=clang++ cmake -G "$(GENERATOR)" -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DSPHEREGUARD_SANITIZE=ON \
 	  -DSPHEREGUARD_FUZZ=ON -DSPHEREGUARD_BUILD_BENCH=OFF
 
 build-asan: deps $(ASAN_BUILD)/CMakeCache.txt

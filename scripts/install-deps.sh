@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages sphereguard needs, only those that are missing.
 set -euo pipefail
-pkgs=(cmake make g++ clang libclang-rt-14-dev clang-format pkg-config
+pkgs=(cmake make ninja-build g++ clang libclang-rt-14-dev clang-format pkg-config
       libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
       libgtest-dev libgmock-dev libbenchmark-dev libtbb-dev libfcl-dev
       libompl-dev  # OMPL 1.5, the planning peer of `sphereguard bench --plan` (peer/)

@@ -126,6 +126,9 @@ if(NOT SPHEREGUARD_SANITIZE)
                        report_browser_mixed_scene report_browser_mixed_no_webgl report_browser_plan
                        report_browser_plan_no_webgl
                        PROPERTIES TIMEOUT 180 RESOURCE_LOCK chromium)
+  # The browser tests run one after another: started first (ctest runs costly tests first), they
+  # overlap the unit tests instead of ending the run alone.
+  set_tests_properties(report_browser_default report_browser_mixed_scene PROPERTIES COST 100)
 endif()
 
 # --- the layers: no module includes one above it (README "Layout"), with a negative control ---
@@ -141,7 +144,7 @@ if(NOT SPHEREGUARD_SANITIZE)
   add_test(NAME consumer_find_package_and_subdirectory
            COMMAND ${PROJECT_SOURCE_DIR}/tests/consumer/run.sh ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/consumer)
-  set_tests_properties(consumer_find_package_and_subdirectory PROPERTIES TIMEOUT 600)
+  set_tests_properties(consumer_find_package_and_subdirectory PROPERTIES TIMEOUT 600 COST 90)
 endif()
 # The Python module (python/), tested with Debian's interpreter against NumPy brute force.
 if(TARGET sphereguard_python)
@@ -153,7 +156,7 @@ if(TARGET sphereguard_python)
   add_test(NAME python_installed
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/installed_test.sh ${Python_EXECUTABLE}
                    ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-  set_tests_properties(python_installed PROPERTIES TIMEOUT 300)
+  set_tests_properties(python_installed PROPERTIES TIMEOUT 300 COST 80)
 endif()
 # One clang-format for the whole tree: the tracked C++ files must be formatted with it.
 find_program(SPHEREGUARD_CLANG_FORMAT clang-format)
