@@ -13,9 +13,9 @@ namespace sphereguard {
 
 /// A named triangle-mesh surface of the structure (vertices in W, metres).
 struct MeshSolid {
-  std::string name;    ///< Label used in outputs and certificates.
-  TriangleMesh mesh;   ///< World-frame surface; closed meshes bound a solid, open ones a sheet.
-  std::string source;  ///< File it was read from (for messages); may be empty.
+  std::string name;   ///< Label used in outputs and certificates.
+  TriangleMesh mesh;  ///< World-frame surface; closed meshes bound a solid, open ones a sheet.
+  std::string source = {};  ///< File it was read from (for messages); may be empty.
 };
 
 /// The solid structure: the union of its boxes and meshes (the CAD; world frame, metres), plus
