@@ -63,6 +63,7 @@ task:
       - [0, -1, 0]
       - [0, 0, -1]
       - [0, 0, -1]
+    corner_labels: [A, B, "", C, D, E, F]   # the plots' x-axis marks ("" = none; default A, B, C, ...)
   waypoints: 88                         # spread evenly by arc length
   blend_length: 0.05                    # half-width of the normal turn at each corner (m)
   standoff: 0.10                        # nozzle tip to target (m)

@@ -150,7 +150,7 @@ if(SPHEREGUARD_FUZZ)
 endif()
 
 # --- job: the bridge job ---
-sphereguard_layer(job job/bridge_job.cpp job/plan_job.cpp)
+sphereguard_layer(job job/bridge_job.cpp job/clearance_groups.cpp job/plan_job.cpp)
 target_link_libraries(sphereguard_job PUBLIC sphereguard_io)
 
 # --- report: report.html with the viewer bundle (viewer/, npm + esbuild) embedded ---

@@ -1,5 +1,7 @@
 // `sphereguard bridge`: the main job: a verified, certified joint trajectory for the cleaning path.
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -14,6 +16,7 @@
 #include "sphereguard/core/output_set.hpp"
 #include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/job/bridge_job.hpp"
+#include "sphereguard/job/clearance_groups.hpp"
 #include "sphereguard/report/html_report.hpp"
 
 namespace sphereguard::cli {
@@ -26,6 +29,45 @@ struct BridgeArgs {
   std::string out = "sphereguard-out";
   bool quiet = false;
 };
+
+// The views' smallest clearances (job/clearance_groups.hpp) as "key=value" words, wrapped under
+// the label: the paper's d1..d7, or per moving link then flange and tip; every sphere's minimum
+// stays in summary.json.
+void print_clearances(const BridgeRun& run) {
+  constexpr std::size_t kIndent = 25, kWidth = 100;
+  std::string line = "  " + std::string("min clearance (m)");
+  line.resize(kIndent, ' ');
+  std::size_t column = kIndent;
+  char word[160];
+  for (const ClearanceGroup& group : clearance_groups(run)) {
+    const double d = group_min_clearance(run, group);
+    if (std::isfinite(d)) {
+      std::snprintf(word, sizeof word, "%s=%.3f", group.key.c_str(), d);
+    } else {
+      std::snprintf(word, sizeof word, "%s=-", group.key.c_str());
+    }
+    const std::size_t length = std::strlen(word);
+    if (column > kIndent && column + 1 + length > kWidth) {
+      line += "\n" + std::string(kIndent, ' ');
+      column = kIndent;
+    }
+    if (column > kIndent) {
+      line += ' ';
+      ++column;
+    }
+    line += word;
+    column += length;
+  }
+  std::printf("%s\n", line.c_str());
+  if (paper_distance_view(run)) return;
+  int moving = 0, fixed = 0;
+  for (const SphereLink& link : sphere_links(run)) {
+    (link.moves ? moving : fixed) += static_cast<int>(link.spheres.size());
+  }
+  std::printf("%*s(smallest per moving link, %d spheres", static_cast<int>(kIndent), "", moving);
+  if (fixed > 0) std::printf("; %d on links that never move left out", fixed);
+  std::printf("; each sphere's in summary.json)\n");
+}
 
 void print_summary(const BridgeRun& run, const nlohmann::json& summary) {
   const SafetyCertificate& c = run.certificate;
@@ -42,17 +84,8 @@ void print_summary(const BridgeRun& run, const nlohmann::json& summary) {
               summary["intermediate_points"].get<int>());
   std::printf("  %-22s %.1f deg%s\n", "largest joint step", run.track.max_joint_step * 180 / M_PI,
               run.track.backward ? " (path tracked from its end)" : "");
-  std::printf("  %-22s", "min clearance (m)");
-  const nlohmann::json& clearances = summary["min_clearance_m"];
-  for (std::size_t k = 1; k <= clearances.size(); ++k) {  // d1, d2, ... in order
-    const nlohmann::json& value = clearances["d" + std::to_string(k)];
-    if (value.is_null()) {
-      std::printf(" d%zu=-", k);
-    } else {
-      std::printf(" d%zu=%.3f", k, value.get<double>());
-    }
-  }
-  std::printf("\n  %-22s aim %.2f mm, stand-off %.2f mm, cone %.1f deg\n", "worst pose errors",
+  print_clearances(run);
+  std::printf("  %-22s aim %.2f mm, stand-off %.2f mm, cone %.1f deg\n", "worst pose errors",
               1e3 * summary["max_aim_error_m"].get<double>(),
               1e3 * summary["max_standoff_error_m"].get<double>(),
               summary["max_cone_angle_deg"].get<double>());

@@ -185,9 +185,19 @@ void read_task(const YamlReader& in, const YAML::Node& node, TaskConfig& task) {
   if (!node["path"]) in.fail(node, path, "missing required key 'path'");
   const YAML::Node corners_node = node["path"];
   const std::string where = path + ".path";
-  in.check_keys(corners_node, where, {"corners", "normals"});
+  in.check_keys(corners_node, where, {"corners", "normals", "corner_labels"});
   task.path.corners = in.vec3_list(corners_node, "corners", where);
   task.path.segment_normals = in.vec3_list(corners_node, "normals", where);
+  in.for_each_item(corners_node, "corner_labels", where,
+                   [&](const YAML::Node& item, const std::string& field) {
+                     if (!item.IsScalar()) in.fail(item, field, "expected a label (text)");
+                     task.path.corner_labels.push_back(item.as<std::string>());
+                   });
+  if (corners_node["corner_labels"] && task.path.corner_labels.size() != task.path.corners.size()) {
+    in.fail(corners_node["corner_labels"], where + ".corner_labels",
+            "expected one label per corner (" + std::to_string(task.path.corners.size()) +
+                "), got " + std::to_string(task.path.corner_labels.size()));
+  }
   // Normals are unit vectors: within 1e-3 of length 1 they are normalised (rounded input such as
   // [0.7071, 0, 0.7071]); anything else is refused rather than silently rescaled.
   for (std::size_t k = 0; k < task.path.segment_normals.size(); ++k) {

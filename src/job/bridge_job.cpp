@@ -15,6 +15,7 @@
 #include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/io/scene_json.hpp"
 #include "sphereguard/io/sphere_set_file.hpp"
+#include "sphereguard/job/clearance_groups.hpp"
 #include "sphereguard/job/plan_job.hpp"
 #include "sphereguard/robot/sphere_models.hpp"
 
@@ -292,6 +293,7 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
   require_path_on_structure(scene.task.path, run.path, scene.structure, scene.task.max_path_offset,
                             scene.source);
   run.spheres = robot_spheres_for(scene.robot, options.robot_spheres);
+  run.sphere_model = options.robot_spheres.value_or(scene.robot.sphere_model);
   run.scene.env.robot_radius = spacing_robot_radius(scene.env, run.spheres).radius;
   auto start = std::chrono::steady_clock::now();
   SpherizeResult spherized = certified_environment(scene, run.spheres);
@@ -445,6 +447,22 @@ nlohmann::json bridge_summary(const BridgeRun& run) {
     clearance["d" + std::to_string(k + 1)] =
         std::isfinite(minimum[k]) ? nlohmann::json(minimum[k]) : nlohmann::json(nullptr);
   }
+  nlohmann::json by_link = nlohmann::json::array();  // every link with spheres, the base too
+  for (const SphereLink& link : sphere_links(run)) {
+    std::size_t closest = 0;
+    const double d =
+        group_min_clearance(run, {link.name, link.name, link.link, link.spheres}, &closest);
+    const bool found = std::isfinite(d);
+    by_link.push_back(
+        {{"link", link.link},
+         {"name", link.name},
+         {"spheres", link.spheres.size()},
+         {"moves", link.moves},
+         {"min_clearance_m", found ? nlohmann::json(d) : nlohmann::json(nullptr)},
+         {"closest", found ? nlohmann::json("d" + std::to_string(closest + 1)) : nlohmann::json()},
+         {"closest_sphere",
+          found ? nlohmann::json(distance_column_name(run, closest)) : nlohmann::json()}});
+  }
   nlohmann::json failures = nlohmann::json::array();
   for (std::size_t w = 0; w < t.waypoints.size(); ++w) {
     if (!t.waypoints[w].solved) {
@@ -494,6 +512,8 @@ nlohmann::json bridge_summary(const BridgeRun& run) {
           {"segments_certified", t.segments_certified},
           {"intermediate_points", intermediate},
           {"min_clearance_m", clearance},
+          {"sphere_model", to_string(run.sphere_model)},
+          {"min_clearance_by_link", by_link},
           {"max_joint_step_deg", t.max_joint_step * kDeg},
           {"max_aim_error_m", aim},
           {"max_standoff_error_m", standoff},

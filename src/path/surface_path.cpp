@@ -132,6 +132,7 @@ SurfacePathSpec bridge_cleaning_path() {
   };
   spec.segment_normals = {-Vec3::UnitY(), -Vec3::UnitY(), Vec3::UnitZ(),
                           -Vec3::UnitY(), -Vec3::UnitZ(), -Vec3::UnitZ()};
+  spec.corner_labels = {"A", "B", "", "C", "D", "E", "F"};  // the paper's names
   return spec;
 }
 

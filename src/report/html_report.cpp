@@ -12,6 +12,7 @@
 #include "report/svg_plot.hpp"
 #include "report/viewer_assets.hpp"
 #include "sphereguard/core/output_set.hpp"
+#include "sphereguard/job/clearance_groups.hpp"
 
 namespace sphereguard {
 
@@ -23,14 +24,45 @@ constexpr double kDeg = 180.0 / M_PI;
 constexpr const char* kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
                                     "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
 
+std::string format(const char* pattern, double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, pattern, value);
+  return buffer;
+}
+
 std::vector<bool> failed_waypoints(const BridgeRun& run) {
   std::vector<bool> failed;
   for (const WaypointResult& w : run.track.waypoints) failed.push_back(!w.solved);
   return failed;
 }
 
+// The path's corners (task.path.corner_labels, else A, B, ...; 1, 2, ... past Z; none for a ""
+// label) at their waypoint numbers, fractional where a corner falls between two waypoints
+// (interpolated in arc length).
+std::vector<internal::PlotMarker> corner_markers(const BridgeRun& run) {
+  std::vector<internal::PlotMarker> markers;
+  const std::vector<Vec3>& corners = run.scene.task.path.corners;
+  const std::vector<Waypoint>& path = run.path;
+  if (path.size() < 2 || corners.size() < 2) return markers;
+  double s = 0.0;
+  for (std::size_t k = 0; k < corners.size(); ++k) {
+    if (k > 0) s += (corners[k] - corners[k - 1]).norm();
+    std::size_t i = 1;  // path[i - 1].arc_length <= s <= path[i].arc_length, clamped to the ends
+    while (i + 1 < path.size() && path[i].arc_length < s) ++i;
+    const double a = path[i - 1].arc_length, b = path[i].arc_length;
+    const double t = b > a ? std::clamp((s - a) / (b - a), 0.0, 1.0) : 0.0;
+    const std::vector<std::string>& names = run.scene.task.path.corner_labels;
+    const std::string label = k < names.size()       ? names[k]
+                              : corners.size() <= 26 ? std::string(1, static_cast<char>('A' + k))
+                                                     : std::to_string(k + 1);
+    if (!label.empty()) markers.push_back({static_cast<double>(i) + t, label});
+  }
+  return markers;
+}
+
 internal::LinePlot joints_plot(const BridgeRun& run) {
   internal::LinePlot plot;
+  plot.markers = corner_markers(run);
   const int joints = run.scene.robot.model.num_joints();
   plot.title = "Joint angles q1-q" + std::to_string(joints) + " (cf. the paper's Fig. 8)";
   plot.y_label = "joint angle (deg)";
@@ -46,28 +78,34 @@ internal::LinePlot joints_plot(const BridgeRun& run) {
   return plot;
 }
 
+// The Fig. 8 distances: one curve per column of clearance_groups (the paper's d1..d7, else the
+// smallest clearance per moving link, then the flange and the nozzle tip), a dashed line at Ds.
 internal::LinePlot distances_plot(const BridgeRun& run) {
   internal::LinePlot plot;
-  plot.title = "Distances d1-d7 to the environment (the paper's Fig. 8)";
+  const std::vector<ClearanceGroup> groups = clearance_groups(run);
+  if (paper_distance_view(run)) {
+    plot.title = "Distances d1-d" + std::to_string(groups.size()) +
+                 " to the environment (the paper's Fig. 8)";
+  } else {
+    plot.title = "Smallest clearance per link to the environment (" +
+                 std::to_string(run.spheres.spheres.size()) + " robot spheres)";
+  }
   plot.y_label = "clearance (m)";
   plot.failed = failed_waypoints(run);
   plot.zero_line = true;
-  const std::vector<std::string> labels = internal::distance_labels(run);
-  for (std::size_t k = 0; k < labels.size(); ++k) {
-    internal::PlotSeries s{labels[k], kPalette[k % 10], {}};
+  plot.markers = corner_markers(run);
+  if (run.certificate.safety > 0.0) {
+    plot.levels.push_back({run.certificate.safety,
+                           "Ds " + format("%.1f mm", 1e3 * run.certificate.safety), "#b91c1c"});
+  }
+  for (std::size_t k = 0; k < groups.size(); ++k) {
+    internal::PlotSeries s{groups[k].label, kPalette[k % 10], {}};
     for (const WaypointResult& w : run.track.waypoints) {
-      s.y.push_back(w.solved && k < w.distances.size() ? w.distances[k]
-                                                       : std::numeric_limits<double>::quiet_NaN());
+      s.y.push_back(group_clearance(w, groups[k]));
     }
     plot.series.push_back(std::move(s));
   }
   return plot;
-}
-
-std::string format(const char* pattern, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, pattern, value);
-  return buffer;
 }
 
 std::string row(const std::string& key, const std::string& value, const std::string& cls = "") {
@@ -109,13 +147,23 @@ std::string summary_table(const BridgeRun& run, const nlohmann::json& s) {
   t +=
       row("intermediate points (10-deg rule)", std::to_string(s["intermediate_points"].get<int>()));
   t += model_rows(run.environment, c, run.spheres);
-  const std::vector<std::string> labels = internal::distance_labels(run);
-  std::size_t k = 0;
-  for (const auto& [key, value] : s["min_clearance_m"].items()) {
-    const std::string label = k < labels.size() ? labels[k] : key;
-    ++k;
-    t += row("min " + label, value.is_null() ? "-" : format("%.4f m", value.get<double>()),
-             !value.is_null() && value.get<double>() <= 0.0 ? "sg-bad" : "");
+  // The plot's columns (the paper's d1..d7, else per moving link); every sphere's in summary.json.
+  for (const ClearanceGroup& group : clearance_groups(run)) {
+    std::size_t closest = 0;
+    const double d = group_min_clearance(run, group, &closest);
+    std::string value = std::isfinite(d) ? format("%.4f m", d) : "-";
+    if (std::isfinite(d) && group.columns.size() > 1) {
+      value += " (d" + std::to_string(closest + 1) + " " + distance_column_name(run, closest) + ")";
+    }
+    t += row("min " + group.label, value, std::isfinite(d) && d <= 0.0 ? "sg-bad" : "");
+  }
+  if (!paper_distance_view(run)) {
+    std::size_t fixed = 0;
+    for (const SphereLink& link : sphere_links(run)) fixed += link.moves ? 0 : link.spheres.size();
+    if (fixed > 0) {
+      t += row("spheres that never move",
+               std::to_string(fixed) + " (left out above; in summary.json and distances.csv)");
+    }
   }
   t += row("largest joint step", format("%.1f deg", s["max_joint_step_deg"].get<double>()));
   t += row("worst aim error", format("%.2f mm", 1e3 * s["max_aim_error_m"].get<double>()));
@@ -337,11 +385,18 @@ std::string bridge_report_html(const BridgeRun& run, const ReportOptions& option
   parts.summary = summary_table(run, data["summary"]);
   parts.plots = "<figure>" + internal::line_plot_svg(joints) +
                 "<figcaption>Joint angles (deg) against the waypoint; shaded: failed "
-                "waypoints. Click to move the robot there.</figcaption></figure>\n";
+                "waypoints; A, B, ...: the path's corners. Click to move the robot there."
+                "</figcaption></figure>\n";
   parts.plots +=
-      "<figure>" + internal::line_plot_svg(distances) +
-      "<figcaption>Clearances (m) of the robot spheres and the flange and nozzle-tip "
-      "points to the environment spheres; below 0 means contact.</figcaption></figure>\n";
+      "<figure>" + internal::line_plot_svg(distances) + "<figcaption>" +
+      std::string(paper_distance_view(run)
+                      ? "Clearances (m) of the robot spheres and the flange and nozzle-tip points"
+                      : "The smallest clearance (m) of each moving link's robot spheres (their "
+                        "number in brackets; every sphere's in distances.csv), and of the flange "
+                        "and nozzle-tip points,") +
+      " to the environment spheres; below 0 means contact, and while a robot sphere stays above "
+      "0 the real structure is at least Ds (dashed) away. A, B, ...: the path's corners."
+      "</figcaption></figure>\n";
   parts.data = &data;
   return page_html(parts);
 }

@@ -8,6 +8,7 @@
 #include "report/surface_simplify.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/scene_json.hpp"
+#include "sphereguard/job/clearance_groups.hpp"
 #include "sphereguard/kinematics/forward_kinematics.hpp"
 #include "sphereguard/surface/virtual_surface.hpp"
 
@@ -254,13 +255,18 @@ std::size_t cloud_stride(const std::vector<PointCloudSolid>& clouds, std::size_t
 
 std::vector<std::string> distance_labels(const BridgeRun& run) {
   std::vector<std::string> labels;
-  std::size_t k = 1;
-  for (const RobotSphere& s : run.spheres.spheres) {
-    labels.push_back("d" + std::to_string(k++) + " " + s.name);
+  for (std::size_t k = 0; k < run.spheres.spheres.size() + 2; ++k) {
+    labels.push_back("d" + std::to_string(k + 1) + " " + distance_column_name(run, k));
   }
-  labels.push_back("d" + std::to_string(k++) + " flange");
-  labels.push_back("d" + std::to_string(k) + " nozzle tip");
   return labels;
+}
+
+nlohmann::json distance_groups(const BridgeRun& run) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const ClearanceGroup& g : clearance_groups(run)) {
+    out.push_back({{"label", g.label}, {"link", g.link}, {"columns", g.columns}});
+  }
+  return out;
 }
 
 nlohmann::json world_data(const ReportWorld& world, const ReportOptions& options) {
@@ -382,6 +388,7 @@ nlohmann::json viewer_data(const BridgeRun& run, const ReportOptions& options) {
   out["task"] = {{"standoff", run.scene.task.options.standoff},
                  {"cone_deg", run.scene.task.options.cone * kDeg}};
   out["distance_labels"] = distance_labels(run);
+  out["distance_groups"] = distance_groups(run);
   out["waypoints"] = waypoints;
   out["segments"] = segments;
   // Every frame of the executed motion; a run without one steps through its waypoints.
@@ -408,6 +415,7 @@ nlohmann::json plan_viewer_data(const PlanRun& run, const ReportOptions& options
   out["summary"] = nullptr;
   out["task"] = nullptr;
   out["distance_labels"] = nlohmann::json::array();
+  out["distance_groups"] = nlohmann::json::array();
   out["waypoints"] = nlohmann::json::array();
   out["segments"] = nlohmann::json::array();
   add_motion_data(world, run.motion, {{"start", "goal", &run.plan}}, out);

@@ -57,6 +57,10 @@ void add_motion_data(const ReportWorld& world, const std::vector<MotionRow>& row
 /// Labels of the distance columns: "d1 shoulder", ..., then the flange and nozzle-tip points.
 std::vector<std::string> distance_labels(const BridgeRun& run);
 
+/// The views' distance columns (clearance_groups): [{label, link (-1 for none), columns (0-based
+/// indices in a waypoint's d)}].
+nlohmann::json distance_groups(const BridgeRun& run);
+
 /// Everything the viewer shows (format 1, described in viewer/README.md).
 nlohmann::json viewer_data(const BridgeRun& run, const ReportOptions& options);
 

@@ -10,8 +10,10 @@ namespace sphereguard::internal {
 namespace {
 
 // Plot area margins (px): room for tick labels and the axis label on the left, the legend on
-// the right, the title on top and the x label below.
-constexpr double kLeft = 62, kRight = 118, kTop = 34, kBottom = 46;
+// the right (at least), the title on top and the x label below (and the markers' labels).
+constexpr double kLeft = 62, kRight = 118, kTop = 34, kBottom = 46, kMarkerRow = 14;
+constexpr double kLegendRow = 18;   // px an entry
+constexpr double kCharWidth = 6.8;  // px, about, of a 12 px Helvetica character
 
 std::string num(double v) {
   char buffer[32];
@@ -86,8 +88,19 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
 std::string line_plot_svg(const LinePlot& plot) {
   std::size_t n = plot.failed.size();
   for (const PlotSeries& s : plot.series) n = std::max(n, s.y.size());
-  const double w = plot.width, h = plot.height;
-  const double plot_w = w - kLeft - kRight, plot_h = h - kTop - kBottom;
+  const bool any_failed =
+      std::find(plot.failed.begin(), plot.failed.end(), true) != plot.failed.end();
+  // The legend sets the right margin (its longest label) and the least height (its entries).
+  std::size_t longest = 0;
+  for (const PlotSeries& s : plot.series) longest = std::max(longest, s.label.size());
+  for (const PlotLevel& l : plot.levels) longest = std::max(longest, l.label.size());
+  const std::size_t entries = plot.series.size() + plot.levels.size() + (any_failed ? 1 : 0);
+  const double right = std::max(kRight, std::ceil(36 + kCharWidth * static_cast<double>(longest)));
+  const double bottom = kBottom + (plot.markers.empty() ? 0.0 : kMarkerRow);
+  const double w = std::round(plot.width - kRight + right);
+  const double h =
+      std::max<double>(plot.height, kTop + kLegendRow * static_cast<double>(entries) + bottom);
+  const double plot_w = w - kLeft - right, plot_h = h - kTop - bottom;
   const double x_first = kLeft, x_last = kLeft + plot_w;
 
   // The y range: every finite value, on round ticks.
@@ -109,6 +122,11 @@ std::string line_plot_svg(const LinePlot& plot) {
     lo = std::min(lo, 0.0);
     hi = std::max(hi, 0.0);
   }
+  for (const PlotLevel& l : plot.levels) {
+    if (!std::isfinite(l.y)) continue;
+    lo = std::min(lo, l.y);
+    hi = std::max(hi, l.y);
+  }
   const std::vector<double> y_ticks = nice_ticks(lo, hi, 6);
   const double y_lo = y_ticks.front(), y_hi = y_ticks.back();
   const double y_step = y_ticks.size() > 1 ? y_ticks[1] - y_ticks[0] : 1.0;
@@ -119,9 +137,10 @@ std::string line_plot_svg(const LinePlot& plot) {
 
   std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\"";
   if (!plot.id.empty()) svg += " id=\"" + xml_escape(plot.id) + "\"";
-  svg += " width=\"" + std::to_string(plot.width) + "\" height=\"" + std::to_string(plot.height) +
-         "\" viewBox=\"0 0 " + std::to_string(plot.width) + " " + std::to_string(plot.height) +
-         "\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"12\"";
+  const std::string width = std::to_string(static_cast<int>(w));
+  const std::string height = std::to_string(static_cast<int>(h));
+  svg += " width=\"" + width + "\" height=\"" + height + "\" viewBox=\"0 0 " + width + " " +
+         height + "\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"12\"";
   if (plot.cursor) {
     svg += " data-x-first=\"" + num(x_first) + "\" data-x-last=\"" + num(x_last) +
            "\" data-count=\"" + std::to_string(n) + "\"";
@@ -169,10 +188,29 @@ std::string line_plot_svg(const LinePlot& plot) {
     svg += "<text x=\"" + num(px(t)) + "\" y=\"" + num(kTop + plot_h + 16) + "\">" +
            tick_label(t, 1.0) + "</text>\n";
   }
+  for (const PlotMarker& m : plot.markers) {  // the path's corners, under the tick labels
+    if (!(m.x >= 1.0 && m.x <= static_cast<double>(std::max<std::size_t>(n, 1)))) continue;
+    svg += "<text class=\"sg-marker\" x=\"" + num(px(m.x)) + "\" y=\"" +
+           num(kTop + plot_h + 16 + kMarkerRow) + "\" font-weight=\"bold\">" + xml_escape(m.label) +
+           "</text>\n";
+  }
   svg += "<text x=\"" + num(x_first + plot_w / 2) + "\" y=\"" + num(h - 10) + "\">" +
          xml_escape(plot.x_label) + "</text>\n";
   svg += "<text transform=\"translate(16 " + num(kTop + plot_h / 2) + ") rotate(-90)\">" +
          xml_escape(plot.y_label) + "</text>\n</g>\n";
+  for (const PlotMarker& m : plot.markers) {
+    if (!(m.x >= 1.0 && m.x <= static_cast<double>(std::max<std::size_t>(n, 1)))) continue;
+    svg += "<line class=\"sg-marker-line\" x1=\"" + num(px(m.x)) + "\" x2=\"" + num(px(m.x)) +
+           "\" y1=\"" + num(kTop) + "\" y2=\"" + num(kTop + plot_h) +
+           "\" stroke=\"#9ca3af\" stroke-width=\"1\" stroke-dasharray=\"2 3\"/>\n";
+  }
+  for (const PlotLevel& l : plot.levels) {
+    if (!std::isfinite(l.y)) continue;
+    svg += "<line class=\"sg-level\" x1=\"" + num(x_first) + "\" x2=\"" + num(x_last) + "\" y1=\"" +
+           num(py(l.y)) + "\" y2=\"" + num(py(l.y)) + "\" stroke=\"" + xml_escape(l.color) +
+           "\" stroke-width=\"1.2\" stroke-dasharray=\"6 4\"><title>" + xml_escape(l.label) +
+           "</title></line>\n";
+  }
   if (plot.zero_line && y_lo < 0.0 && y_hi > 0.0) {
     svg += "<line x1=\"" + num(x_first) + "\" x2=\"" + num(x_last) + "\" y1=\"" + num(py(0)) +
            "\" y2=\"" + num(py(0)) + "\" stroke=\"#555555\" stroke-width=\"1.2\"/>\n";
@@ -207,14 +245,22 @@ std::string line_plot_svg(const LinePlot& plot) {
   // Legend, right of the plot area.
   const double legend_x = x_last + 12;
   for (std::size_t k = 0; k < plot.series.size(); ++k) {
-    const double y = kTop + 8 + 18.0 * static_cast<double>(k);
+    const double y = kTop + 8 + kLegendRow * static_cast<double>(k);
     svg += "<line x1=\"" + num(legend_x) + "\" x2=\"" + num(legend_x + 18) + "\" y1=\"" + num(y) +
            "\" y2=\"" + num(y) + "\" stroke=\"" + xml_escape(plot.series[k].color) +
            "\" stroke-width=\"2.5\"/><text x=\"" + num(legend_x + 24) + "\" y=\"" + num(y + 4) +
            "\">" + xml_escape(plot.series[k].label) + "</text>\n";
   }
-  if (std::find(plot.failed.begin(), plot.failed.end(), true) != plot.failed.end()) {
-    const double y = kTop + 8 + 18.0 * static_cast<double>(plot.series.size());
+  for (std::size_t k = 0; k < plot.levels.size(); ++k) {
+    const double y = kTop + 8 + kLegendRow * static_cast<double>(plot.series.size() + k);
+    svg += "<line x1=\"" + num(legend_x) + "\" x2=\"" + num(legend_x + 18) + "\" y1=\"" + num(y) +
+           "\" y2=\"" + num(y) + "\" stroke=\"" + xml_escape(plot.levels[k].color) +
+           "\" stroke-width=\"1.5\" stroke-dasharray=\"6 4\"/><text x=\"" + num(legend_x + 24) +
+           "\" y=\"" + num(y + 4) + "\">" + xml_escape(plot.levels[k].label) + "</text>\n";
+  }
+  if (any_failed) {
+    const double y =
+        kTop + 8 + kLegendRow * static_cast<double>(plot.series.size() + plot.levels.size());
     svg += "<rect x=\"" + num(legend_x) + "\" y=\"" + num(y - 6) +
            "\" width=\"18\" height=\"12\" fill=\"#fbd5d5\"/><text x=\"" + num(legend_x + 24) +
            "\" y=\"" + num(y + 4) + "\">failed</text>\n";

@@ -13,16 +13,34 @@ struct PlotSeries {
   std::vector<double> y;
 };
 
+/// A vertical line at x (waypoint number, fractional between two) labelled under the x axis: a
+/// corner of the cleaning path.
+struct PlotMarker {
+  double x = 1.0;
+  std::string label;
+};
+
+/// A horizontal dashed reference line at y, with a legend entry.
+struct PlotLevel {
+  double y = 0.0;
+  std::string label;
+  std::string color;  ///< CSS colour
+};
+
 /// A line plot against the waypoint number 1..n.
 struct LinePlot {
   std::string title;
   std::string x_label = "waypoint";
   std::string y_label;
   std::vector<PlotSeries> series;
-  std::vector<bool> failed;  ///< per x: shaded as a failed waypoint
-  bool zero_line = false;    ///< emphasise y = 0 (contact, for clearances)
-  int width = 720;           ///< px
-  int height = 380;          ///< px
+  std::vector<bool> failed;         ///< per x: shaded as a failed waypoint
+  bool zero_line = false;           ///< emphasise y = 0 (contact, for clearances)
+  std::vector<PlotMarker> markers;  ///< x in [1, n]; others are not drawn
+  std::vector<PlotLevel> levels;    ///< inside the y range
+  /// px; the legend's column widens the SVG for labels longer than about 13 characters
+  int width = 720;
+  /// px; the SVG grows when the legend needs more room (about 18 px an entry)
+  int height = 380;
   /// For the HTML page: an id on <svg>, the mapping from waypoint to pixel as data attributes
   /// (data-x-first, data-x-last, data-count) and a movable cursor line (class "sg-cursor").
   std::string id;

@@ -96,11 +96,22 @@ const summary = planMode
   : JSON.parse(fs.readFileSync(path.join(out, 'summary.json'), 'utf8'));
 check(summary.verdict.startsWith(run.status === 0 ? 'SAFE' : planMode ? 'NOT PLANNED' : 'UNSAFE'), `exit code ${run.status} but verdict "${summary.verdict}"`);
 if (args.expect) check(summary.verdict.startsWith(`${args.expect}:`), `expected a ${args.expect} verdict, got "${summary.verdict}"`);
-for (const [name, series] of planMode ? [] : [['joints.svg', 6], ['distances.svg', summary.robot_spheres + 2]]) {
+// distances.svg: the paper's d1..d7 for its model, else one curve per moving link with spheres
+// (summary.json's min_clearance_by_link) and the flange and nozzle tip; both plots mark the path's
+// corners A, B, ... on the x axis, the distances a dashed line at Ds.
+const distanceCurves = planMode ? 0 : summary.sphere_model === 'paper' ? summary.robot_spheres + 2
+  : summary.min_clearance_by_link.filter((l) => l.moves).length + 2;
+for (const [name, series] of planMode ? [] : [['joints.svg', 6], ['distances.svg', distanceCurves]]) {
   const svg = fs.readFileSync(path.join(out, name), 'utf8');
   check(svg.startsWith('<?xml') && svg.includes('<svg') && svg.trimEnd().endsWith('</svg>'), `${name} is not a complete SVG`);
   const curves = (svg.match(/<path fill="none"/g) || []).length;
   check(curves === series, `${name}: ${curves} curves, expected ${series}`);
+  const markers = [...svg.matchAll(/<text class="sg-marker"[^>]*>([^<]*)</g)].map((m) => m[1]);
+  check(markers.length >= 2 && markers[0] === 'A', `${name}: corner markers ${JSON.stringify(markers)}`);
+  if (name === 'distances.svg') check(/class="sg-level"[^>]*><title>Ds /.test(svg), `${name} has no line at Ds`);
+}
+if (!planMode) {
+  check(pageData.distance_groups.length === distanceCurves, `the page has ${pageData.distance_groups.length} distance groups, expected ${distanceCurves}`);
 }
 check(!/(src|href)\s*=\s*["']?(https?:)?\/\//i.test(html), 'report.html references a remote resource');
 
@@ -305,6 +316,16 @@ async function main() {
   } else if (s.renderer !== 'webgl2') {
     console.warn(`WARNING: WebGL 2 was not available, the page used its 2D fallback (${s.renderer})`);
   }
+
+  // The axes triad (x, y, z) and the scale bar over the view: a round length, 30-300 px long.
+  const overlay = await evaluate(`(() => { const bar = document.querySelector('#sg-viewport .sg-scalebar');
+    return { axes: [...document.querySelectorAll('#sg-viewport .sg-axes line')].map((l) => l.dataset.axis).sort().join(','),
+      metres: bar ? Number(bar.dataset.lengthM) : 0, px: bar ? Number(bar.dataset.px) : 0,
+      label: bar ? bar.textContent : '' }; })()`);
+  check(overlay.axes === 'x,y,z', `the view's axes triad has axes "${overlay.axes}"`);
+  const digits = Number(String(overlay.metres).replace(/[0.]/g, '').slice(0, 1));
+  check(overlay.metres > 0 && [1, 2, 5].includes(digits) && overlay.px >= 30 && overlay.px <= 300 && / m+$/.test(overlay.label),
+    `the scale bar: ${overlay.metres} m, ${overlay.px} px, "${overlay.label}"`);
 
   // 4. Use the controls: slider, play/pause, a click on a plot, every toggle.
   // The slider steps through every row of trajectory.csv: home, planned, waypoints, planned, home.

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <string_view>
 
 #include <gtest/gtest.h>
@@ -16,6 +17,7 @@
 #include "report/surface_simplify.hpp"
 #include "report/svg_plot.hpp"
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/job/clearance_groups.hpp"
 #include "sphereguard/kinematics/forward_kinematics.hpp"
 #include "sphereguard/query/queries.hpp"
 #include "sphereguard/surface/virtual_surface.hpp"
@@ -32,6 +34,42 @@ const BridgeRun& plate_run() {
   static const BridgeRun run =
       run_bridge_job(load_scene_file(SPHEREGUARD_TEST_DATA "/report/plate.yaml"), {});
   return run;
+}
+
+// The 7-joint URDF arm: one sphere on its base link, one on each moving link.
+const BridgeRun& iiwa_run() {
+  static const BridgeRun run =
+      run_bridge_job(load_scene_file(SPHEREGUARD_TEST_DATA "/arms/iiwa_like.yaml"), {});
+  return run;
+}
+
+// The plate scene with the covering spheres: several spheres on each link.
+const BridgeRun& covering_plate_run() {
+  static const BridgeRun run = [] {
+    BridgeJobOptions options;
+    options.robot_spheres = SphereModel::kCovering;
+    return run_bridge_job(load_scene_file(SPHEREGUARD_TEST_DATA "/report/plate.yaml"), options);
+  }();
+  return run;
+}
+
+// The test's own grouping: robot sphere indices per link, for the links after a joint (> 0).
+std::map<int, std::vector<std::size_t>> spheres_per_moving_link(const BridgeRun& run) {
+  std::map<int, std::vector<std::size_t>> links;
+  for (std::size_t i = 0; i < run.spheres.spheres.size(); ++i) {
+    if (run.spheres.spheres[i].link > 0) links[run.spheres.spheres[i].link].push_back(i);
+  }
+  return links;
+}
+
+// The smallest d over `columns` and over the solved waypoints, by brute force.
+double brute_min(const BridgeRun& run, const std::vector<std::size_t>& columns) {
+  double best = INFINITY;
+  for (const WaypointResult& w : run.track.waypoints) {
+    if (!w.solved) continue;
+    for (std::size_t k : columns) best = std::min(best, w.distances.at(k));
+  }
+  return best;
 }
 
 std::size_t count(const std::string& text, const std::string& needle) {
@@ -206,6 +244,54 @@ TEST(SvgPlot, GapsLonePointsCursorAndEscaping) {
   EXPECT_NE(svg.find("class=\"sg-cursor\""), std::string::npos);
 }
 
+// Corner markers sit at their (fractional) waypoint number under the axis, markers outside 1..n
+// are dropped; a level line widens the y range to include it and gets a legend entry; a long
+// legend grows the SVG instead of running off it.
+TEST(SvgPlot, MarkersLevelsAndALegendThatFits) {
+  internal::LinePlot plot;
+  plot.series = {{"a", "#000", {0.10, 0.12, 0.20, 0.15}}};
+  plot.markers = {{1.0, "A"}, {2.5, "B"}, {4.0, "C"}, {0.5, "early"}, {4.5, "late"}};
+  plot.levels = {{-0.05, "Ds 50 mm", "#b91c1c"}};
+  plot.cursor = true;
+  const std::string svg = internal::line_plot_svg(plot);
+  EXPECT_EQ(count(svg, "class=\"sg-marker\""), 3u);
+  EXPECT_EQ(count(svg, "class=\"sg-marker-line\""), 3u);
+  EXPECT_EQ(svg.find(">early<"), std::string::npos);
+  EXPECT_EQ(svg.find(">late<"), std::string::npos);
+  // The number in attribute `name` of the first element at or after `from` that has one.
+  auto attribute = [](const std::string& text, std::size_t from, const std::string& name) {
+    const std::size_t at = text.find(" " + name + "=\"", from) + name.size() + 3;
+    return std::stod(text.substr(at, text.find('"', at) - at));
+  };
+  const double first = attribute(svg, 0, "data-x-first"), last = attribute(svg, 0, "data-x-last");
+  const std::size_t b = svg.rfind("<text", svg.find(">B</text>"));
+  EXPECT_NEAR(attribute(svg, b, "x"), first + (2.5 - 1.0) / 3.0 * (last - first), 0.06);
+  // The level is drawn and labelled, and the y axis now reaches below 0 to it.
+  EXPECT_EQ(count(svg, "class=\"sg-level\""), 1u);
+  EXPECT_NE(svg.find(">Ds 50 mm</text>"), std::string::npos);
+  EXPECT_NE(svg.find(">-0.05</text>"), std::string::npos);
+  internal::LinePlot bare = plot;
+  bare.levels.clear();
+  EXPECT_EQ(internal::line_plot_svg(bare).find(">-0.05</text>"), std::string::npos);  // control
+  EXPECT_EQ(attribute(svg, 0, "width"), 720.0);  // a short legend keeps the plot's size
+  EXPECT_EQ(attribute(svg, 0, "height"), 380.0);
+
+  internal::LinePlot many;
+  for (int k = 0; k < 30; ++k) {
+    many.series.push_back({"series " + std::to_string(k), "#000", {1.0, 2.0}});
+  }
+  const std::string label = "a label much longer than the legend column";
+  many.series.back().label = label;
+  const std::string big = internal::line_plot_svg(many);
+  const double big_height = attribute(big, 0, "height"), big_width = attribute(big, 0, "width");
+  EXPECT_GE(big_height, 30 * 18.0);
+  EXPECT_GT(big_width, 720.0);
+  // Every legend entry lies inside the SVG: the last one's row and the long label's end.
+  const std::size_t long_label = big.rfind("<text", big.find(">" + label + "<"));
+  EXPECT_LE(attribute(big, long_label, "x") + 6.8 * static_cast<double>(label.size()), big_width);
+  EXPECT_LE(attribute(big, long_label, "y"), big_height - 46.0);
+}
+
 TEST(SvgPlot, NoDataSaysSo) {
   internal::LinePlot plot;
   plot.series = {{"d1", "#000", {std::numeric_limits<double>::quiet_NaN()}}};
@@ -312,6 +398,34 @@ TEST(HtmlReport, DefaultBridgeReportIsSafeAndSmall) {
   const nlohmann::json data = page_data(html);
   EXPECT_EQ(data["waypoints"].size(), 88u);
   EXPECT_EQ(data["env_spheres"]["count"], run.environment.spheres().size());
+  // The A-F corners on both plots' x axes, where their arc length falls among the 88 waypoints
+  // (spread evenly by arc length from A to F).
+  const std::vector<Vec3>& corners = run.scene.task.path.corners;
+  const std::vector<std::string> names = {"A", "B", "", "C", "D", "E", "F"};  // scenes/bridge.yaml
+  ASSERT_EQ(corners.size(), names.size());
+  EXPECT_EQ(run.scene.task.path.corner_labels, names);
+  std::vector<double> arc = {0.0};
+  for (std::size_t k = 1; k < corners.size(); ++k) {
+    arc.push_back(arc.back() + (corners[k] - corners[k - 1]).norm());
+  }
+  for (const std::string& svg : {joints_svg(run), distances_svg(run)}) {
+    EXPECT_EQ(count(svg, "class=\"sg-marker\""), 6u);
+    auto number = [&](std::size_t from, const std::string& name) {
+      const std::size_t at = svg.find(" " + name + "=\"", from) + name.size() + 3;
+      return std::stod(svg.substr(at));
+    };
+    // Without a cursor the plot area runs from the y-axis line (x1 of the grid) to its right end.
+    const std::size_t frame = svg.find("fill=\"none\" stroke=\"#888888\"");
+    const std::size_t rect = svg.rfind("<rect", frame);
+    const double left = number(rect, "x"), right = left + number(rect, "width");
+    for (std::size_t k = 0; k < corners.size(); ++k) {
+      const std::string& letter = names[k];
+      if (letter.empty()) continue;  // the web / flange junction is not named
+      const std::size_t text = svg.rfind("<text", svg.find(">" + letter + "</text>"));
+      const double expected = left + arc[k] / arc.back() * (right - left);
+      EXPECT_NEAR(number(text, "x"), expected, 0.11 * (right - left) / 87.0 + 0.06) << letter;
+    }
+  }
 
   // The frames: one per row of the executed motion (trajectory.csv), planned rows with their
   // motion and their pose. Each planned motion is drawn as its nozzle-tip path: it passes through
@@ -497,8 +611,7 @@ TEST(HtmlReport, EmptyRunStillGivesAPage) {
 
 // The joint plot has one line per joint of the model: 7 for the 7-joint arm, 6 for the Denso.
 TEST(HtmlReport, JointPlotHasOneLinePerJoint) {
-  const BridgeRun seven =
-      run_bridge_job(load_scene_file(SPHEREGUARD_TEST_DATA "/arms/iiwa_like.yaml"), {});
+  const BridgeRun& seven = iiwa_run();
   const std::string svg = joints_svg(seven);
   EXPECT_EQ(count(svg, "<path fill=\"none\""), 7u);
   EXPECT_NE(svg.find("Joint angles q1-q7"), std::string::npos);
@@ -530,6 +643,143 @@ TEST(HtmlReport, WritesThePageAndBothPlotsInTheJobsOutputSet) {
   EXPECT_EQ(count(read_file(dir.path() / "out" / "joints.svg"), "<path fill=\"none\""), 6u);
   EXPECT_EQ(count(read_file(dir.path() / "out" / "distances.svg"), "<path fill=\"none\""),
             plate_run().spheres.spheres.size() + 2);
+}
+
+}  // namespace
+}  // namespace sphereguard
+
+namespace sphereguard {
+namespace {
+
+// A model of many spheres: one curve per moving link (the smallest of its spheres, checked against
+// brute force at every waypoint), then the flange and the tip; legend, summary table and viewer
+// data the same; summary.json and distances.csv still have every sphere.
+TEST(HtmlReport, ManySphereModelShowsOneCurvePerMovingLink) {
+  const BridgeRun& run = covering_plate_run();
+  const std::size_t n = run.spheres.spheres.size();
+  const std::map<int, std::vector<std::size_t>> links = spheres_per_moving_link(run);
+  ASSERT_GT(n, 20u);
+  ASSERT_EQ(links.size(), 5u);  // the covering capsules sit on links 1, 2, 3, 5 and 6
+  ASSERT_GT(run.track.solved, 0);
+
+  const std::string svg = distances_svg(run);
+  EXPECT_EQ(count(svg, "<path fill=\"none\""), links.size() + 2);
+  EXPECT_EQ(count(svg, "stroke-width=\"2.5\""), links.size() + 2);  // legend entries
+  EXPECT_EQ(svg.find(">d1 "), std::string::npos);
+  EXPECT_NE(svg.find("Smallest clearance per link"), std::string::npos);
+  for (const auto& [link, spheres] : links) {
+    const std::string label =
+        "link" + std::to_string(link) + " (" + std::to_string(spheres.size()) + ")";
+    EXPECT_NE(svg.find(">" + label + "</text>"), std::string::npos) << label;
+  }
+  EXPECT_NE(svg.find(">flange point</text>"), std::string::npos);
+  EXPECT_NE(svg.find(">nozzle tip</text>"), std::string::npos);
+
+  const std::vector<ClearanceGroup> groups = clearance_groups(run);
+  ASSERT_EQ(groups.size(), links.size() + 2);
+  for (const WaypointResult& w : run.track.waypoints) {
+    std::size_t g = 0;
+    for (const auto& [link, spheres] : links) {
+      double best = INFINITY;
+      for (std::size_t i : spheres) best = std::min(best, w.distances.at(i));
+      if (w.solved) {
+        EXPECT_EQ(group_clearance(w, groups[g]), best) << "link " << link;
+      } else {
+        EXPECT_TRUE(std::isnan(group_clearance(w, groups[g])));
+      }
+      ++g;
+    }
+    if (w.solved) EXPECT_EQ(group_clearance(w, groups[g + 1]), w.distances.at(n + 1));
+  }
+
+  // summary.json: every sphere's minimum as before, and one entry per link with its minimum.
+  const nlohmann::json summary = bridge_summary(run);
+  EXPECT_EQ(summary["sphere_model"], "covering");
+  EXPECT_EQ(summary["min_clearance_m"].size(), n + 2);
+  const nlohmann::json& by_link = summary["min_clearance_by_link"];
+  ASSERT_EQ(by_link.size(), links.size());
+  std::size_t e = 0;
+  for (const auto& [link, spheres] : links) {
+    const nlohmann::json& entry = by_link[e++];
+    EXPECT_EQ(entry["link"], link);
+    EXPECT_EQ(entry["name"], "link" + std::to_string(link));
+    EXPECT_EQ(entry["spheres"], spheres.size());
+    EXPECT_TRUE(entry["moves"].get<bool>());
+    EXPECT_EQ(entry["min_clearance_m"].get<double>(), brute_min(run, spheres));
+    const std::string closest = entry["closest"].get<std::string>();
+    EXPECT_EQ(summary["min_clearance_m"][closest].get<double>(), brute_min(run, spheres));
+  }
+  TempDir dir("report_many_spheres");
+  write_bridge_outputs(run, dir.path() / "out");
+  const std::string csv = read_file(dir.path() / "out" / "distances.csv");
+  EXPECT_NE(csv.find(",d" + std::to_string(n + 2) + "\n"), std::string::npos);
+
+  // The page: a summary row per moving link naming its closest sphere, the frame table's groups.
+  const std::string html = bridge_report_html(run);
+  for (const ClearanceGroup& group : groups) {
+    EXPECT_NE(html.find("<th>min " + group.label + "</th>"), std::string::npos) << group.label;
+  }
+  EXPECT_EQ(html.find("<th>min d1 "), std::string::npos);
+  const nlohmann::json data = page_data(html);
+  EXPECT_EQ(data["distance_groups"].size(), groups.size());
+  EXPECT_EQ(data["distance_labels"].size(), n + 2);
+  EXPECT_EQ(data["distance_groups"][0]["columns"].size(), links.begin()->second.size());
+}
+
+// Spheres that never move (the base's) are left out of the plot and the table, not the files.
+TEST(HtmlReport, SpheresThatNeverMoveAreLeftOutOfTheViewsNotTheFiles) {
+  const BridgeRun& run = iiwa_run();
+  const std::size_t n = run.spheres.spheres.size();
+  std::vector<std::size_t> base;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (run.spheres.spheres[i].link == 0) base.push_back(i);
+  }
+  ASSERT_EQ(base.size(), 1u);
+  const std::map<int, std::vector<std::size_t>> links = spheres_per_moving_link(run);
+  EXPECT_EQ(count(distances_svg(run), "<path fill=\"none\""), links.size() + 2);
+  EXPECT_EQ(distances_svg(run).find(">base_link"), std::string::npos);
+  EXPECT_NE(distances_svg(run).find(">link_3 (1)</text>"), std::string::npos);
+
+  const nlohmann::json summary = bridge_summary(run);
+  EXPECT_EQ(summary["min_clearance_m"].size(), n + 2);
+  const nlohmann::json& first = summary["min_clearance_by_link"][0];
+  EXPECT_EQ(first["link"], 0);
+  EXPECT_EQ(first["name"], "base_link");
+  EXPECT_FALSE(first["moves"].get<bool>());
+  EXPECT_EQ(first["min_clearance_m"].get<double>(), brute_min(run, base));
+  EXPECT_EQ(summary["min_clearance_by_link"].size(), links.size() + 1);
+
+  const std::string html = bridge_report_html(run);
+  EXPECT_EQ(html.find("<th>min base_link"), std::string::npos);
+  EXPECT_NE(html.find("<th>spheres that never move</th><td>1 "), std::string::npos);
+}
+
+// The paper's model keeps the paper's d1..d7; both plots mark the path's corners and the
+// distances draw Ds.
+TEST(HtmlReport, PaperModelKeepsD1ToD7WithTheDsLineAndTheCorners) {
+  const BridgeRun& run = plate_run();
+  ASSERT_EQ(run.sphere_model, SphereModel::kPaper);
+  const std::string svg = distances_svg(run);
+  EXPECT_EQ(count(svg, "<path fill=\"none\""), 7u);
+  EXPECT_NE(svg.find("Distances d1-d7"), std::string::npos);
+  const char* labels[] = {"d1 shoulder", "d2 elbow",  "d3 forearm",   "d4 nozzle",
+                          "d5 wrist",    "d6 flange", "d7 nozzle tip"};
+  for (const char* label : labels) {
+    EXPECT_NE(svg.find(std::string(">") + label + "</text>"), std::string::npos) << label;
+  }
+  const std::string html = bridge_report_html(run);
+  EXPECT_NE(html.find("<th>min d7 nozzle tip</th>"), std::string::npos);
+  EXPECT_EQ(html.find("spheres that never move"), std::string::npos);
+  char ds[64];
+  std::snprintf(ds, sizeof ds, "<title>Ds %.1f mm</title>", 1e3 * run.certificate.safety);
+  EXPECT_EQ(count(svg, "class=\"sg-level\""), 1u);
+  EXPECT_NE(svg.find(ds), std::string::npos);
+  EXPECT_EQ(count(joints_svg(run), "class=\"sg-level\""), 0u);
+  for (const std::string& plot : {svg, joints_svg(run)}) {  // two corners: A at 1, B at the end
+    EXPECT_EQ(count(plot, "class=\"sg-marker\""), 2u);
+    EXPECT_NE(plot.find(">A</text>"), std::string::npos);
+    EXPECT_NE(plot.find(">B</text>"), std::string::npos);
+  }
 }
 
 }  // namespace

@@ -11,6 +11,14 @@ import {
   focusBounds,
   plannedColour,
 } from './data.js';
+import { createOverlay } from './overlay.js';
+
+// Seen from +x: y to the right, z up, x towards the viewer.
+const SIDE_AXES = [
+  { screen: [0, 0], towards: true },
+  { screen: [1, 0], towards: false },
+  { screen: [0, -1], towards: false },
+];
 
 // Grows [min, max] in y and z (indices 1, 2) by the points of a flat x, y, z array.
 function growYz(min, max, xyz) {
@@ -51,6 +59,7 @@ export function createView2d(container, data, frames, reason) {
   const canvas = document.createElement('canvas');
   container.append(canvas, notice);
   const ctx = canvas.getContext('2d');
+  const overlay = createOverlay(container);
   const env = decodeFloat32(data.env_spheres.centers_f32);
   const envCount = Math.floor(env.length / 3);
   const meshes = drawnMeshes(data).map((m) => ({
@@ -96,6 +105,7 @@ export function createView2d(container, data, frames, reason) {
     const cz = (min[2] + max[2]) / 2;
     const X = (y) => width / 2 + (y - cy) * scale;
     const Y = (z) => top + (height - top) / 2 - (z - cz) * scale;
+    overlay.update(SIDE_AXES, scale);
     if (visible.structure) {
       ctx.fillStyle = '#9aa3ad';
       for (const b of data.boxes) {

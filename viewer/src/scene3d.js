@@ -6,6 +6,7 @@
 // Renders on demand only: nothing is drawn while nothing changes.
 import {
   AmbientLight,
+  AxesHelper,
   BoxGeometry,
   BufferAttribute,
   BufferGeometry,
@@ -47,6 +48,7 @@ import {
   focusBounds,
   plannedColour,
 } from './data.js';
+import { createOverlay } from './overlay.js';
 
 const UP = new Vector3(0, 1, 0);
 
@@ -390,6 +392,10 @@ export function createView3d(container, data, frames, { software = false } = {})
     if (layers[name]) scene.add(layers[name]);
   }
   scene.add(robot.group);
+  const origin = new AxesHelper(0.2); // the world frame at its origin: x red, y green, z blue
+  origin.name = 'world axes';
+  scene.add(origin);
+  const overlay = createOverlay(container);
   const marker = new Mesh(
     new SphereGeometry(0.012, 16, 12),
     new MeshStandardMaterial({ color: 0x111827 }),
@@ -420,11 +426,23 @@ export function createView3d(container, data, frames, { software = false } = {})
     requestAnimationFrame(() => {
       pending = false;
       renderer.render(scene, camera);
+      updateOverlay();
       if (!rendered) {
         rendered = true;
         waiting.splice(0).forEach((resolve) => resolve());
       }
     });
+  };
+  // The triad from the camera's rotation; the scale at the orbit centre's distance.
+  const updateOverlay = () => {
+    camera.updateMatrixWorld();
+    const axes = [new Vector3(1, 0, 0), new Vector3(0, 1, 0), new Vector3(0, 0, 1)].map((e) => {
+      const v = e.transformDirection(camera.matrixWorldInverse);
+      return { screen: [v.x, -v.y], towards: v.z > 0 };
+    });
+    const depth = camera.position.distanceTo(controls.target);
+    const height = Math.max(1, container.clientHeight);
+    overlay.update(axes, height / (2 * depth * Math.tan((camera.fov * Math.PI) / 360)));
   };
   const resize = () => {
     const width = Math.max(1, container.clientWidth);

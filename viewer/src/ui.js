@@ -83,9 +83,32 @@ export function fillWaypointTable(table, data, f) {
   add('target (m)', w.target.map((v) => fmt(v, 3)).join(', '));
   add('normal', w.normal.map((v) => fmt(v, 2)).join(', '));
   w.q_deg.forEach((q, j) => add(`q${j + 1} (deg)`, w.solved ? fmt(q, 1) : `${fmt(q, 1)} (last iterate)`));
-  w.d.forEach((d, k) => {
-    const label = data.distance_labels[k] || `d${k + 1}`;
-    add(`${label} (m)`, fmt(d, 4), d !== null && d <= 0 ? 'sg-bad' : '');
+  distanceRows(data, w.d).forEach(([label, d, closest]) => {
+    add(`${label} (m)`, closest ? `${fmt(d, 4)} (${closest})` : fmt(d, 4), d !== null && d <= 0 ? 'sg-bad' : '');
+  });
+}
+
+/**
+ * The current frame's distances as [label, value (m) or null, closest column's label or ''] rows:
+ * one per distance group (the paper's d1..d7, else the smallest per moving link, then the flange and
+ * the nozzle tip), or one per column in data without groups.
+ */
+export function distanceRows(data, d) {
+  const groups = data.distance_groups && data.distance_groups.length
+    ? data.distance_groups
+    : d.map((_, k) => ({ label: data.distance_labels[k] || `d${k + 1}`, columns: [k] }));
+  return groups.map((g) => {
+    let best = null;
+    let closest = -1;
+    for (const k of g.columns) {
+      const v = d[k];
+      if (v !== null && v !== undefined && (best === null || v < best)) {
+        best = v;
+        closest = k;
+      }
+    }
+    const name = g.columns.length > 1 && closest >= 0 ? data.distance_labels[closest] || `d${closest + 1}` : '';
+    return [g.label, best, name];
   });
 }
 

@@ -59,6 +59,8 @@ struct MotionRow {
 struct BridgeRun {
   Scene scene;
   RobotSpheres spheres;
+  /// The sphere model `spheres` came from (BridgeJobOptions::robot_spheres, else the scene's).
+  SphereModel sphere_model = SphereModel::kPaper;
   SafetyCertificate certificate;
   SphereIndex environment;
   std::vector<ScanAdditions> scan_additions;  ///< scan points off the CAD, per cloud (scene clouds)
@@ -106,6 +108,8 @@ std::string planned_end_label(int waypoint);
 bool bridge_safe(const BridgeRun& run);
 
 /// summary.json: waypoints, solved, collision_free, segments_certified, min_clearance_m (d1..),
+/// sphere_model, min_clearance_by_link (every link carrying spheres: the smallest clearance of its
+/// spheres, which one, whether the link moves; job/clearance_groups.hpp),
 /// max_joint_step_deg, max_aim_error_m, max_standoff_error_m, max_cone_angle_deg,
 /// joint_limits_respected, solve_time_ms, failed_waypoints, failure_groups (consecutive failures of
 /// one kind as waypoint ranges), uncertified_segments (with the reason), unchecked_segment_groups,

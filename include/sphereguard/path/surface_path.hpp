@@ -14,6 +14,8 @@ struct SurfacePathSpec {
   std::vector<Vec3> segment_normals;  ///< outward unit normal of each segment (corners - 1 of them)
   int waypoints = 88;                 ///< number of waypoints, spread evenly by arc length (>= 2)
   double blend_length = 0.05;         ///< half-width of each corner's turning window (m, >= 0)
+  /// The corners' names on the plots' x axis, one per corner ("" for none); empty = A, B, C, ...
+  std::vector<std::string> corner_labels;
 };
 
 /// A target on the surface: position and blended outward unit normal (W), arc length from start.
