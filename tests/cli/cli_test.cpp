@@ -462,3 +462,56 @@ TEST(Cli, PlanWritesAReportOfThePlannedMotion) {
 }
 
 }  // namespace
+
+namespace {
+
+// The terminal's clearance line: the paper's d1..d7 for its model; per moving link (then the
+// flange point and the tip) for a model of many spheres, each value summary.json's; the files keep
+// every sphere.
+TEST(Cli, BridgePrintsPerLinkClearancesForManySpheres) {
+  const std::string plate = std::string(SPHEREGUARD_TEST_DATA) + "/report/plate.yaml";
+  TempDir dir("bridge_clearance_line");
+  const CliRun paper =
+      run_cli("bridge --quiet --scene '" + plate + "' --out " + dir.quoted() + "/paper");
+  ASSERT_EQ(paper.code, 1) << paper.out;  // the plate path leaves the arm's reach
+  for (int k = 1; k <= 7; ++k) {
+    EXPECT_NE(paper.out.find(" d" + std::to_string(k) + "="), std::string::npos) << paper.out;
+  }
+  EXPECT_EQ(paper.out.find(" d8="), std::string::npos) << paper.out;
+  EXPECT_EQ(paper.out.find("per moving link"), std::string::npos) << paper.out;
+
+  const CliRun many = run_cli("bridge --quiet --robot-spheres covering --scene '" + plate +
+                              "' --out " + dir.quoted() + "/covering");
+  ASSERT_EQ(many.code, 1) << many.out;
+  const nlohmann::json summary =
+      nlohmann::json::parse(read_file(dir.path() / "covering" / "summary.json"));
+  const std::size_t spheres = summary["robot_spheres"].get<std::size_t>();
+  ASSERT_GT(spheres, 20u);
+  EXPECT_EQ(summary["min_clearance_m"].size(), spheres + 2);  // the file keeps every sphere
+  EXPECT_EQ(many.out.find(" d1="), std::string::npos) << many.out;
+  EXPECT_EQ(many.out.find(" d" + std::to_string(spheres) + "="), std::string::npos);
+  int links = 0;
+  for (const nlohmann::json& link : summary["min_clearance_by_link"]) {
+    ASSERT_TRUE(link["moves"].get<bool>());
+    char word[80];
+    std::snprintf(word, sizeof word, " %s=%.3f", link["name"].get<std::string>().c_str(),
+                  link["min_clearance_m"].get<double>());
+    EXPECT_NE(many.out.find(word), std::string::npos) << word << "\n" << many.out;
+    ++links;
+  }
+  EXPECT_EQ(links, 5);
+  char tip[80];
+  std::snprintf(tip, sizeof tip, " tip=%.3f",
+                summary["min_clearance_m"]["d" + std::to_string(spheres + 2)].get<double>());
+  EXPECT_NE(many.out.find(tip), std::string::npos) << many.out;
+  EXPECT_NE(many.out.find("(smallest per moving link, " + std::to_string(spheres) + " spheres"),
+            std::string::npos)
+      << many.out;
+  // No line runs past 100 columns.
+  std::istringstream lines(many.out);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("  min clearance", 0) == 0) EXPECT_LE(line.size(), 100u) << line;
+  }
+}
+
+}  // namespace

@@ -96,6 +96,23 @@ TEST(BridgeJob, SummaryHasTheDocumentedKeys) {
   }
   EXPECT_EQ(s["waypoints"], 88);
   EXPECT_TRUE(s["joint_limits_respected"].get<bool>());
+  // Per link: the paper's five spheres each alone on its link, so each link's minimum is its
+  // sphere's d, and every link moves.
+  EXPECT_EQ(s["sphere_model"], "paper");
+  const RobotSpheres& spheres = default_run().spheres;
+  const nlohmann::json& by_link = s["min_clearance_by_link"];
+  ASSERT_EQ(by_link.size(), spheres.spheres.size());
+  for (std::size_t i = 0; i < spheres.spheres.size(); ++i) {
+    const auto entry = std::find_if(by_link.begin(), by_link.end(), [&](const nlohmann::json& e) {
+      return e["link"].get<int>() == spheres.spheres[i].link;
+    });
+    ASSERT_NE(entry, by_link.end()) << spheres.spheres[i].name;
+    EXPECT_EQ((*entry)["spheres"], 1);
+    EXPECT_TRUE((*entry)["moves"].get<bool>());
+    EXPECT_EQ((*entry)["closest"], "d" + std::to_string(i + 1));
+    EXPECT_EQ((*entry)["closest_sphere"], spheres.spheres[i].name);
+    EXPECT_EQ((*entry)["min_clearance_m"], s["min_clearance_m"]["d" + std::to_string(i + 1)]);
+  }
 }
 
 TEST(BridgeJob, OutputFilesHaveTheDocumentedFormat) {
@@ -542,6 +559,7 @@ TEST(DefaultScene, EmbeddedFileMatchesTheBuiltInBridge) {
   for (std::size_t i = 0; i < builtin.corners.size(); ++i) {
     EXPECT_LT((scene.task.path.corners[i] - builtin.corners[i]).norm(), 1e-12);
   }
+  EXPECT_EQ(scene.task.path.corner_labels, builtin.corner_labels);
   EXPECT_LT((scene.robot.model.X_WB.translation() - Vec3(0, 0, -0.30)).norm(), 1e-12);
   // The shipped file is the embedded one.
   EXPECT_EQ(read_file(std::string(SPHEREGUARD_SOURCE_DIR) + "/scenes/bridge.yaml"),
