@@ -23,7 +23,7 @@ export function scaleBarLength(pxPerMetre, targetPx = 100) {
     if (Math.abs(Math.log(m * power / raw)) < Math.abs(Math.log(best / raw))) best = m * power;
   }
   const metres = Number(best.toPrecision(1));
-  const label = metres >= 1 ? `${metres} m` : `${Number((metres * 1000).toPrecision(1))} mm`;
+  const label = metres >= 0.1 ? `${metres} m` : `${Number((metres * 1000).toPrecision(1))} mm`;
   return { metres, label };
 }
 
