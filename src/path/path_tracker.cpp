@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <random>
 
+#include "query/unchecked_queries.hpp"
 #include "sphereguard/path/joint_steps.hpp"
 #include "sphereguard/query/queries.hpp"
 
@@ -105,7 +106,8 @@ SegmentResult check_segment(const PoseProblem& problem, const Eigen::MatrixXd& l
       ws.bodies[i] = {ws.centres[i], problem.spheres.spheres[i].radius};
     }
     segment.intermediate_collision_free =
-        segment.intermediate_collision_free && !collide(problem.environment, ws.bodies);
+        segment.intermediate_collision_free &&
+        !internal::collide_unchecked(problem.environment, ws.bodies, {});
   }
   segment.check = certify_segment(problem, lever, a.q, b.q, options.segments, ws);
   segment.certified = segment.check.certified && segment.intermediate_collision_free;

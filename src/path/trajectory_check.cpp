@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "query/unchecked_queries.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/pose/pose_solver.hpp"
 #include "sphereguard/query/queries.hpp"
@@ -21,7 +22,7 @@ ConfigurationCheck check_configuration(const PoseProblem& problem, const Eigen::
   out.joints_in_limits = joints_in_limits(problem.model, q);
   forward_kinematics(problem.model, q, ws.kinematics);
   set_robot_bodies(problem, ws);
-  out.collision_free = !collide(problem.environment, ws.bodies);
+  out.collision_free = !internal::collide_unchecked(problem.environment, ws.bodies, {});
   DistanceResult d =
       distance(problem.environment, ws.bodies, DistanceRequest{problem.distance_cutoff});
   out.min_clearance = d.min_clearance;
@@ -46,6 +47,14 @@ TrajectoryCheck check_trajectory(const PoseProblem& problem,
       throw InputError("check_trajectory: configuration " + std::to_string(i + 1) + " has " +
                        std::to_string(configurations[i]->size()) + " joint values, expected " +
                        std::to_string(dof));
+    }
+    // Checked here once, so the per-configuration queries need not.
+    if (configurations[i] && !configurations[i]->allFinite()) {
+      for (int j = 0; j < dof; ++j) {
+        require_finite((*configurations[i])[j], "check_trajectory: configuration " +
+                                                    std::to_string(i + 1) + " joint " +
+                                                    std::to_string(j + 1));
+      }
     }
   }
   PoseWorkspace ws = make_pose_workspace(problem);

@@ -1,5 +1,6 @@
 #include "plan/plan_checker.hpp"
 
+#include "query/unchecked_queries.hpp"
 #include "sphereguard/query/queries.hpp"
 
 namespace sphereguard::plan_detail {
@@ -36,7 +37,7 @@ bool PlanChecker::state_valid(const Eigen::VectorXd& q) {
   ++states_checked;
   forward_kinematics(problem_.model, q, ws_.kinematics);
   set_robot_bodies(problem_, ws_);
-  return !collide(problem_.environment, ws_.bodies, request_);
+  return !internal::collide_unchecked(problem_.environment, ws_.bodies, request_);
 }
 
 bool PlanChecker::certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, PlannedSegment& out,

@@ -7,6 +7,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "query/unchecked_queries.hpp"
 #include "sphereguard/query/queries.hpp"
 
 namespace sphereguard {
@@ -79,7 +80,7 @@ PoseVerification verify_pose(const PoseProblem& problem, const PoseTarget& targe
   v.cone_angle = t.cone_angle;
   v.target_in_front = along > 0.0;
   v.joints_in_limits = joints_in_limits(problem.model, q);
-  v.collision_free = !collide(problem.environment, ws.bodies);
+  v.collision_free = !internal::collide_unchecked(problem.environment, ws.bodies, {});
   v.min_clearance = problem.obstacle_cutoff;  // clearances above it are reported as the cutoff
   for (const SphereClearance& c : t.clearances)
     v.min_clearance = std::min(v.min_clearance, c.clearance);

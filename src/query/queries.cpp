@@ -1,12 +1,14 @@
 #include "sphereguard/query/queries.hpp"
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "query/unchecked_queries.hpp"
 #include "sphereguard/core/error.hpp"
 #include "spheres/bvh_search.hpp"
 #include "spheres/grid_search.hpp"
@@ -15,7 +17,19 @@ namespace sphereguard {
 
 namespace {
 
-void validate_bodies(std::span<const QuerySphere> bodies) {
+// Cheap entry checks, one pass with no early exit: the detailed ones below run only on failure.
+bool bodies_valid(std::span<const QuerySphere> bodies) noexcept {
+  constexpr double kMax = std::numeric_limits<double>::max();
+  bool ok = true;
+  for (const QuerySphere& b : bodies) {
+    ok &= (std::abs(b.center.x()) <= kMax) & (std::abs(b.center.y()) <= kMax) &
+          (std::abs(b.center.z()) <= kMax) & (b.radius >= 0.0) & (b.radius <= kMax);
+  }
+  return ok;
+}
+
+// Throws InputError naming the first bad body (and returns when all are good).
+[[gnu::cold]] void validate_bodies(std::span<const QuerySphere> bodies) {
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     const QuerySphere& b = bodies[i];
     if (b.center.allFinite() && std::isfinite(b.radius) && b.radius >= 0.0) continue;
@@ -26,14 +40,23 @@ void validate_bodies(std::span<const QuerySphere> bodies) {
   }
 }
 
+void check_bodies(std::span<const QuerySphere> bodies) {
+  if (!bodies_valid(bodies)) validate_bodies(bodies);
+}
+
 void validate_cutoff(const DistanceRequest& request) {
+  if (request.cutoff > 0.0 && request.cutoff <= std::numeric_limits<double>::max()) return;
   require_positive(request.cutoff, "distance cutoff");
 }
 
 void validate_collide(const CollideRequest& request) {
+  constexpr double kMax = std::numeric_limits<double>::max();
+  if (std::abs(request.padding) <= kMax && request.contact_tolerance >= 0.0 &&
+      request.contact_tolerance <= kMax)
+    return;
   require_finite(request.padding, "collide padding");
   require_finite(request.contact_tolerance, "collide contact tolerance");
-  if (request.contact_tolerance < 0.0) throw InputError("collide contact tolerance: expected >= 0");
+  throw InputError("collide contact tolerance: expected >= 0");
 }
 
 // The query point p_W (m) in the index frame I as the float kernels take it: p_I = p_W - origin,
@@ -43,22 +66,6 @@ void to_index_frame(const SphereIndex& index, const Vec3& p_W, float* p_I) {
   p_I[0] = static_cast<float>(d.x());
   p_I[1] = static_cast<float>(d.y());
   p_I[2] = static_cast<float>(d.z());
-}
-
-bool collide_unchecked(const SphereIndex& index, std::span<const QuerySphere> bodies,
-                       const CollideRequest& request) noexcept {
-  if (index.empty()) return false;
-  for (const QuerySphere& body : bodies) {
-    double limit = body.radius + index.radius() + request.padding + request.contact_tolerance;
-    if (limit <= 0.0) continue;
-    // Widened by the float kernel's rounding bound, so that an exact (double) clearance below
-    // padding always counts as contact, at any distance of the set from the world origin.
-    limit += index.rounding_allowance(limit);
-    float p[3];
-    to_index_frame(index, body.center, p);
-    if (internal::any_centre_within(index, p, static_cast<float>(limit * limit))) return true;
-  }
-  return false;
 }
 
 double distance_unchecked(const SphereIndex& index, std::span<const QuerySphere> bodies,
@@ -116,21 +123,48 @@ void validate_batch(std::span<const QuerySphere> bodies, std::size_t per_config)
                      " bodies is not a whole number of configurations of " +
                      std::to_string(per_config));
   }
-  validate_bodies(bodies);
+  check_bodies(bodies);
 }
 
 }  // namespace
 
+namespace internal {
+
+bool collide_unchecked(const SphereIndex& index, std::span<const QuerySphere> bodies,
+                       const CollideRequest& request) noexcept {
+  if (index.empty()) return false;
+  for (const QuerySphere& body : bodies) {
+    double limit = body.radius + index.radius() + request.padding + request.contact_tolerance;
+    if (limit <= 0.0) continue;
+    // Widened by the float kernel's rounding bound, so that an exact (double) clearance below
+    // padding always counts as contact, at any distance of the set from the world origin.
+    limit += index.rounding_allowance(limit);
+    float p[3];
+    to_index_frame(index, body.center, p);
+    const auto reach2 = static_cast<float>(limit * limit);
+    // Near the set p's grid cell answers (its clearance floor, else its blocks until the first
+    // contact); outside the grid, or in a cell that defers to it, the tree does.
+    const int near = grid_any_centre_within(index, p, static_cast<float>(limit), reach2);
+    if (near > 0) return true;
+    if (near == 0) continue;
+    if (!body.center.allFinite()) return true;  // no clearance can be shown: the safe side
+    if (any_centre_within(index, p, reach2)) return true;
+  }
+  return false;
+}
+
+}  // namespace internal
+
 bool collide(const SphereIndex& index, std::span<const QuerySphere> bodies,
              const CollideRequest& request) {
-  validate_bodies(bodies);
+  check_bodies(bodies);
   validate_collide(request);
-  return collide_unchecked(index, bodies, request);
+  return internal::collide_unchecked(index, bodies, request);
 }
 
 double distance_into(const SphereIndex& index, std::span<const QuerySphere> bodies,
                      const DistanceRequest& request, std::span<SphereClearance> out) {
-  validate_bodies(bodies);
+  check_bodies(bodies);
   validate_cutoff(request);
   if (out.size() != bodies.size())
     throw InputError("distance_into: out must have one entry a body");
@@ -183,8 +217,8 @@ std::vector<std::uint8_t> collide_batch(const SphereIndex& index,
   const std::size_t configs = bodies.size() / bodies_per_config;
   std::vector<std::uint8_t> out(configs, 0);
   parallel_configs(configs, options, [&](std::size_t c) {
-    out[c] =
-        collide_unchecked(index, bodies.subspan(c * bodies_per_config, bodies_per_config), request);
+    out[c] = internal::collide_unchecked(
+        index, bodies.subspan(c * bodies_per_config, bodies_per_config), request);
   });
   return out;
 }

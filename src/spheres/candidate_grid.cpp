@@ -252,6 +252,33 @@ class Builder {
   std::vector<std::int32_t> lattice_;  // nearest centre of each half-cell lattice point
 };
 
+// The clearance floor of the cell box [lo, lo + cell)^3 (m, frame I) listing `blocks`: the
+// smallest distance from the box to a centre of those blocks, which hold the nearest centre of
+// every point of the box, so no centre is nearer. Lowered by `slack` (m) and a relative 1e-5 for
+// the float rounding of the cell lookup and of the query's squared distances, then rounded down to
+// whole units (saturating at the largest 16-bit value).
+std::uint16_t clearance_floor(const SphereSet& s, const std::vector<std::uint32_t>& blocks,
+                              const double lo[3], double cell, double slack, double unit) {
+  const auto n = static_cast<std::uint32_t>(s.size());
+  const float* axes[3] = {s.x(), s.y(), s.z()};
+  double best2 = std::numeric_limits<double>::infinity();
+  for (const std::uint32_t b : blocks) {
+    const std::uint32_t end = std::min(n, (b + 1) * CandidateGrid::kBlock);
+    for (std::uint32_t j = b * CandidateGrid::kBlock; j < end; ++j) {
+      double d2 = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        const double c = axes[a][j];
+        const double d = std::max({lo[a] - c, 0.0, c - (lo[a] + cell)});
+        d2 += d * d;
+      }
+      best2 = std::min(best2, d2);
+    }
+  }
+  const double floor = std::sqrt(best2) * (1.0 - 1e-5) - slack;
+  if (!(floor > 0.0)) return 0;
+  return static_cast<std::uint16_t>(std::min(std::floor(floor / unit), 65535.0));
+}
+
 }  // namespace
 
 class CandidateGridBuilder {
@@ -303,7 +330,8 @@ class CandidateGridBuilder {
     double sum = 0.0;
     for (const std::size_t e : entries) sum += static_cast<double>(e);
     return static_cast<double>(total + 1) * sizeof(CandidateGrid::Cell) +
-           sum / static_cast<double>(n) * static_cast<double>(total) * sizeof(std::uint16_t);
+           (sum / static_cast<double>(n) + 1.0) * static_cast<double>(total) *
+               sizeof(std::uint16_t);  // entries and the clearance floor
   }
 
   static CandidateGrid build(const SphereIndex& index, const GridOptions& options, double cell) {
@@ -313,6 +341,16 @@ class CandidateGridBuilder {
     // Per z-slab lists, built in parallel, then concatenated in cell order.
     std::vector<std::vector<CandidateGrid::Cell>> slab_cells(static_cast<std::size_t>(nz));
     std::vector<std::vector<std::uint16_t>> slab_entries(static_cast<std::size_t>(nz));
+    grid.floors_.assign(static_cast<std::size_t>(nx * ny * nz), 0);
+    grid.floor_unit_ = static_cast<float>(cell / CandidateGrid::kFloorSteps);
+    const double unit = grid.floor_unit_;
+    // Absolute slack of the floors: the lookup's float rounding at the grid's coordinates.
+    double reach = cell;
+    for (int a = 0; a < 3; ++a) {
+      reach = std::max(reach, std::abs(static_cast<double>(grid.origin_[a])) +
+                                  static_cast<double>(grid.dims_[a]) * cell);
+    }
+    const double slack = 1e-6 * reach;
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nz, 1), [&](const auto& range) {
       std::vector<std::uint32_t> blocks;
       for (std::int64_t iz = range.begin(); iz != range.end(); ++iz) {
@@ -330,6 +368,11 @@ class CandidateGridBuilder {
               cellrec.base = blocks.front();
               for (const std::uint32_t b : blocks)
                 entries.push_back(static_cast<std::uint16_t>(b - cellrec.base));
+              const double lo[3] = {grid.origin_[0] + static_cast<double>(ix) * cell,
+                                    grid.origin_[1] + static_cast<double>(iy) * cell,
+                                    grid.origin_[2] + static_cast<double>(iz) * cell};
+              grid.floors_[static_cast<std::size_t>((iz * ny + iy) * nx + ix)] =
+                  clearance_floor(index.spheres(), blocks, lo, cell, slack, unit);
             }
             cells.push_back(cellrec);
           }

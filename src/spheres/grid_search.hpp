@@ -1,6 +1,7 @@
 #pragma once
-// Engine code: the nearest centre of a query point from its candidate-grid cell (one cell lookup,
-// then one SIMD step per listed 8-sphere block). Tests check it against brute force.
+// Engine code: the nearest centre of a query point, and whether some centre lies within reach,
+// from its candidate-grid cell (one cell lookup, then one SIMD step per listed 8-sphere block).
+// Tests check both against brute force.
 #include <cstdint>
 
 #include "simd/float8.hpp"
@@ -64,6 +65,42 @@ inline bool grid_nearest_centre(const SphereIndex& index, const float* p, float&
     witness = tail_id;
   }
   return true;
+}
+
+/// As any_centre_within (some centre with squared distance < limit2 from p), answered from p's grid
+/// cell: 1 when there is one, 0 when there is none, -1 (not answered) when p lies outside the grid
+/// or its cell defers to the tree. `limit` (m) is the reach: when the cell's clearance floor is no
+/// smaller, nothing is scanned. Otherwise the cell's blocks are scanned until the first contact:
+/// they hold p's nearest centre, so a centre within reach exists exactly when one of them is.
+inline int grid_any_centre_within(const SphereIndex& index, const float* p, float limit,
+                                  float limit2) noexcept {
+  const CandidateGrid& grid = index.grid();
+  if (grid.empty()) return -1;
+  const std::int64_t c = grid.cell_of(p);
+  if (c < 0) return -1;
+  if (grid.clearance_floor(c) >= limit) return 0;
+  const CandidateGrid::Cell& cell = grid.cell(c);
+  if (cell.base == CandidateGrid::kTree) return -1;
+  const SphereSet& s = index.spheres();
+  const auto n = static_cast<std::uint32_t>(s.size());
+  const float *xs = s.x(), *ys = s.y(), *zs = s.z();
+  const detail::Point8 q = detail::broadcast_point(p);
+  const simd::Float8 reach2 = simd::broadcast(limit2);
+  const std::uint16_t* const entries = grid.entries() + cell.first;
+  const std::uint32_t count = grid.count(c);
+  for (std::uint32_t e = 0; e < count; ++e) {
+    const std::uint32_t first = (cell.base + entries[e]) * CandidateGrid::kBlock;
+    if (first + CandidateGrid::kBlock > n) {
+      for (std::uint32_t j = first; j < n; ++j) {
+        if (detail::scalar_distance2(s, j, p) < limit2) return 1;
+      }
+      continue;
+    }
+    const simd::Float8 dx = simd::loadu(xs + first) - q.x, dy = simd::loadu(ys + first) - q.y,
+                       dz = simd::loadu(zs + first) - q.z;
+    if (simd::less_mask(dx * dx + dy * dy + dz * dz, reach2) != 0) return 1;
+  }
+  return 0;
 }
 
 }  // namespace sphereguard::internal

@@ -1,6 +1,7 @@
 #pragma once
 // The candidate grid: a uniform grid over the space around a sphere set whose every cell lists the
-// 8-sphere blocks that can hold the nearest centre of some point of the cell (docs/queries.md).
+// 8-sphere blocks that can hold the nearest centre of some point of the cell, and a lower bound on
+// the distance from the cell to every centre (docs/queries.md).
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -23,7 +24,8 @@ struct GridOptions {
 /// cell_size). Cell c lists blocks base + entries[k] for k in [cells[c].first, cells[c].first +
 /// count(c)); block b is the spheres [8b, 8b + 8) of the index order. A cell whose base is kTree
 /// lists nothing: its queries walk the tree (its blocks were too far apart in index order for
-/// 16-bit entries).
+/// 16-bit entries). Every cell also keeps its clearance floor: a lower bound on the distance from
+/// any point of the cell to any centre (0 for a tree cell).
 class CandidateGrid {
  public:
   static constexpr std::uint32_t kBlock = 8;
@@ -54,6 +56,15 @@ class CandidateGrid {
            cells_[static_cast<std::size_t>(c)].first;
   }
   const std::uint16_t* entries() const noexcept { return entries_.data(); }
+  /// Lower bound (m, frame I) on the distance from every point p_I that cell_of() maps to cell c
+  /// to every centre of the set, float rounding of the lookup included: a query whose reach does
+  /// not exceed it touches nothing.
+  float clearance_floor(std::int64_t c) const noexcept {
+    return static_cast<float>(floors_[static_cast<std::size_t>(c)]) * floor_unit_;
+  }
+  /// The unit (m) of the stored floors (cell_size / kFloorSteps); floors saturate at 65535 units.
+  float floor_unit() const noexcept { return floor_unit_; }
+  static constexpr double kFloorSteps = 1024.0;
   double cell_size() const noexcept { return cell_size_; }
   const std::int64_t* dims() const noexcept { return dims_; }
   const float* origin() const noexcept { return origin_; }
@@ -61,18 +72,21 @@ class CandidateGrid {
   std::size_t entry_count() const noexcept { return entries_.size(); }
   /// Bytes held by the grid.
   std::size_t memory_bytes() const noexcept {
-    return cells_.capacity() * sizeof(Cell) + entries_.capacity() * sizeof(std::uint16_t);
+    return cells_.capacity() * sizeof(Cell) +
+           (entries_.capacity() + floors_.capacity()) * sizeof(std::uint16_t);
   }
 
  private:
   friend class CandidateGridBuilder;
   float origin_[3] = {0, 0, 0};
   float inv_cell_ = 0.0f;
+  float floor_unit_ = 0.0f;
   float dims_f_[3] = {0, 0, 0};
   double cell_size_ = 0.0;
   std::int64_t dims_[3] = {0, 0, 0};
   std::vector<Cell> cells_;  ///< one per cell plus an end sentinel
   std::vector<std::uint16_t> entries_;
+  std::vector<std::uint16_t> floors_;  ///< one per cell: the clearance floor in floor_unit_ steps
 };
 
 }  // namespace sphereguard
