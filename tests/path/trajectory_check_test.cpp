@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <nlohmann/json.hpp>
 
 #include "sphereguard/core/error.hpp"
@@ -109,6 +111,19 @@ TEST(TrajectoryCheck, AMotionThroughACollisionIsNeverCertified) {
   }
   EXPECT_GE(found, 1);
   EXPECT_THROW(check_trajectory(f.problem, {Eigen::VectorXd::Zero(5)}), InputError);
+}
+
+TEST(TrajectoryCheck, ANonFiniteJointValueIsRefusedAtTheEntry) {
+  // The per-configuration collide skips its own checks: the entry names the bad value instead.
+  const Fixture& f = fixture();
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(f.problem.model.num_joints());
+  q[2] = std::numeric_limits<double>::quiet_NaN();
+  try {
+    check_trajectory(f.problem, {Eigen::VectorXd::Zero(q.size()), q});
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("configuration 2 joint 3"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -139,6 +139,44 @@ TEST(CandidateGrid, SampledSizingFitsTheBudgetAndMatchesBruteForce) {
   EXPECT_NEAR(grid.cell_size(), exact.grid().cell_size(), 0.15 * exact.grid().cell_size());
 }
 
+// Every point of a cell is at least the cell's clearance floor from every centre (double, against
+// brute force); returns how many sampled points had a positive floor.
+int expect_floors_bound(const SphereIndex& index, std::mt19937& rng, int points) {
+  const CandidateGrid& grid = index.grid();
+  const SphereSet& s = index.spheres();
+  int positive = 0;
+  for (int t = 0; t < points; ++t) {
+    const Vec3 p = random_point_in_grid(grid, rng);
+    const float pf[3] = {static_cast<float>(p.x()), static_cast<float>(p.y()),
+                         static_cast<float>(p.z())};
+    const std::int64_t c = grid.cell_of(pf);
+    if (c < 0) continue;
+    const double floor = grid.clearance_floor(c);
+    if (grid.cell(c).base == CandidateGrid::kTree) EXPECT_EQ(floor, 0.0);
+    const Vec3 q = s.origin() + Vec3(pf[0], pf[1], pf[2]);
+    const double nearest = std::sqrt(brute_nearest(s, q).first);
+    EXPECT_LE(floor, nearest) << "point " << q.transpose() << " cell " << c;
+    // Tight enough to matter: within a cell diagonal (and a floor unit) of the point's distance.
+    if (floor < 65535.0 * grid.floor_unit()) {
+      EXPECT_GE(floor, nearest - std::sqrt(3.0) * grid.cell_size() - grid.floor_unit());
+    }
+    positive += floor > 0.0;
+  }
+  return positive;
+}
+
+TEST(CandidateGrid, ClearanceFloorsBoundTheNearestCentre) {
+  std::mt19937 rng(9);
+  const SphereIndex plane(testing::random_plane_set(rng, 3001, 0.02));
+  EXPECT_GT(expect_floors_bound(plane, rng, 4000), 1000);
+  const SphereIndex cube(testing::random_cube_set(rng, 2000, 0.01, 1.0));
+  EXPECT_GT(expect_floors_bound(cube, rng, 3000), 500);
+  const Vec3 utm(512345.6, 6012345.7, 45.2);
+  const SphereIndex georeferenced(testing::translated(testing::random_plane_set(rng, 3001, 0.02),
+                                                      utm, Vec3(utm.array().round())));
+  EXPECT_GT(expect_floors_bound(georeferenced, rng, 4000), 1000);
+}
+
 TEST(CandidateGrid, DisabledOrEmptyMeansNoGrid) {
   std::mt19937 rng(6);
   GridOptions off;

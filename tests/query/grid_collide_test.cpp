@@ -1,0 +1,218 @@
+// collide, which the candidate grid answers near the set, against brute force on randomized scenes:
+// random rotations, offsets (far from the world origin too, stored about a nearby origin X_WI or
+// about the world origin), set radii, body radii and paddings; and against the tree alone.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "query/unchecked_queries.hpp"
+#include "sphereguard/query/queries.hpp"
+#include "spheres/grid_search.hpp"
+#include "support/brute_force.hpp"
+
+namespace sphereguard {
+namespace {
+
+using testing::brute_clearance;
+
+// A plane set of n spheres of a random radius (5 to 50 mm) over about 2 m, turned by a random
+// rotation about the world origin, moved by `offset` and stored about origin_W.
+SphereSet random_scene(std::mt19937& rng, std::size_t n, const Vec3& offset, const Vec3& origin_W) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  const Eigen::Quaterniond turn = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized();
+  const double radius = std::uniform_real_distribution<double>(0.005, 0.05)(rng);
+  const SphereSet flat = testing::random_plane_set(rng, n, radius);
+  SphereSet out(radius, origin_W);
+  for (std::size_t j = 0; j < flat.size(); ++j) out.add(turn * flat.center(j) + offset);
+  return out;
+}
+
+// Bodies of random radius (a quarter of them points): half at contact distance +- `spread` from a
+// random sphere, half anywhere in the set's bounds grown by 1 m (beyond the grid's 0.6 m margin
+// too).
+std::vector<QuerySphere> scene_bodies(const SphereSet& set, std::mt19937& rng, std::size_t n,
+                                      double spread) {
+  Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+  for (std::size_t j = 0; j < set.size(); ++j) {
+    lo = lo.cwiseMin(set.center(j));
+    hi = hi.cwiseMax(set.center(j));
+  }
+  std::uniform_int_distribution<std::size_t> pick(0, set.size() - 1);
+  std::uniform_real_distribution<double> delta(-spread, spread), radius(0.0, 0.2), u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<QuerySphere> bodies(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    QuerySphere& b = bodies[i];
+    b.radius = rng() % 4 == 0 ? 0.0 : radius(rng);
+    if (i % 2 == 0) {
+      const Vec3 dir = Vec3(g(rng), g(rng), g(rng)).normalized();
+      b.center = set.center(pick(rng)) + (b.radius + set.radius() + delta(rng)) * dir;
+    } else {
+      for (int a = 0; a < 3; ++a) b.center[a] = lo[a] - 1.0 + u(rng) * (hi[a] - lo[a] + 2.0);
+    }
+  }
+  return bodies;
+}
+
+// How the grid treats one body: -1 not answered (tree), 0 floor says free, 1 contact in the scan,
+// 2 free after the scan; `reach` is collide's contact distance, allowance included.
+int grid_path(const SphereIndex& index, const QuerySphere& b, const CollideRequest& request,
+              double& reach) {
+  reach = b.radius + index.radius() + request.padding + request.contact_tolerance;
+  reach += index.rounding_allowance(reach);
+  const Vec3 d = b.center - index.spheres().origin();
+  const float p[3] = {static_cast<float>(d.x()), static_cast<float>(d.y()),
+                      static_cast<float>(d.z())};
+  const CandidateGrid& grid = index.grid();
+  const std::int64_t c = grid.cell_of(p);
+  if (c < 0) return -1;
+  if (grid.clearance_floor(c) >= static_cast<float>(reach)) return 0;
+  const int near = internal::grid_any_centre_within(index, p, static_cast<float>(reach),
+                                                    static_cast<float>(reach * reach));
+  return near < 0 ? -1 : near == 1 ? 1 : 2;
+}
+
+struct Tally {
+  int paths[4] = {0, 0, 0, 0};  // tree, floor, scan contact, scan free
+  int hits = 0, misses = 0;
+};
+
+// Single bodies and 5-body configurations: collide must say contact whenever an exact clearance is
+// below the padding and free once every clearance exceeds padding + tolerance + 2 allowances; the
+// grid-backed answer must equal the tree's (index without grid) outside that band.
+void expect_exact(const SphereIndex& index, const SphereIndex& tree, std::mt19937& rng,
+                  Tally& tally) {
+  const SphereSet& s = index.spheres();
+  for (const double padding : {0.0, 0.004, 0.03}) {
+    const CollideRequest request{padding};
+    const std::vector<QuerySphere> bodies = scene_bodies(s, rng, 2000, 0.02);
+    std::vector<double> clearance(bodies.size());
+    double band = 0.0;
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      clearance[i] = brute_clearance(s, bodies[i]);
+      double reach = 0.0;
+      ++tally.paths[grid_path(index, bodies[i], request, reach) + 1];
+      band = std::max(band, request.contact_tolerance + 2.0 * index.rounding_allowance(reach));
+    }
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      const std::span<const QuerySphere> one(&bodies[i], 1);
+      const bool hit = collide(index, one, request);
+      const double c = clearance[i];
+      if (c < padding) {
+        EXPECT_TRUE(hit) << "body " << i << " clearance " << c << " padding " << padding;
+        ++tally.hits;
+      } else if (c > padding + band) {
+        EXPECT_FALSE(hit) << "body " << i << " clearance " << c << " padding " << padding;
+        ++tally.misses;
+      }
+      if (c < padding - 1e-7 || c > padding + band)
+        EXPECT_EQ(hit, collide(tree, one, request)) << "body " << i << " clearance " << c;
+    }
+    for (std::size_t first = 0; first + 5 <= bodies.size(); first += 5) {
+      const std::span<const QuerySphere> config(bodies.data() + first, 5);
+      const double c =
+          *std::min_element(clearance.begin() + static_cast<std::ptrdiff_t>(first),
+                            clearance.begin() + static_cast<std::ptrdiff_t>(first + 5));
+      const bool hit = collide(index, config, request);
+      if (c < padding) EXPECT_TRUE(hit) << "configuration " << first / 5 << " clearance " << c;
+      if (c > padding + band) EXPECT_FALSE(hit) << "configuration " << first / 5;
+    }
+  }
+}
+
+TEST(GridCollide, RandomScenesMatchBruteForceAndTheTree) {
+  std::mt19937 rng(1501);
+  GridOptions no_grid;
+  no_grid.enabled = false;
+  Tally tally;
+  for (int scene = 0; scene < 4; ++scene) {
+    SCOPED_TRACE(scene);
+    std::uniform_real_distribution<double> u(-3.0, 3.0);
+    const Vec3 offset(u(rng), u(rng), u(rng));
+    const SphereSet set =
+        random_scene(rng, 1500 + 1000 * static_cast<std::size_t>(scene), offset, Vec3::Zero());
+    const SphereIndex index(set), tree(set, no_grid);
+    ASSERT_FALSE(index.grid().empty());
+    expect_exact(index, tree, rng, tally);
+  }
+  // Not vacuous: both sides of the padding, and every path of the grid search, are exercised.
+  EXPECT_GT(tally.hits, 2000);
+  EXPECT_GT(tally.misses, 2000);
+  for (int k = 0; k < 4; ++k) EXPECT_GT(tally.paths[k], 100) << "path " << k;
+}
+
+TEST(GridCollide, FarFromTheOriginMatchesBruteForceAndTheTree) {
+  // Georeferenced (UTM) and 1e5 m scenes stored about a nearby origin X_WI (the grid then works in
+  // small local coordinates), and one stored about the world origin (coarse float steps: the floors
+  // shrink by the lookup's rounding and the scan decides).
+  std::mt19937 rng(1502);
+  GridOptions no_grid;
+  no_grid.enabled = false;
+  struct Case {
+    Vec3 at;
+    bool near_origin;
+  };
+  for (const Case& k : {Case{Vec3(512345.6, 6012345.7, 45.2), true},
+                        Case{Vec3(1e5, -2e5, 30.0), true}, Case{Vec3(1e5, 1e5, 0.0), false}}) {
+    SCOPED_TRACE(::testing::Message() << k.at.transpose() << (k.near_origin ? " near" : " zero"));
+    const Vec3 origin = k.near_origin ? Vec3(k.at.array().round()) : Vec3::Zero();
+    const SphereSet set = random_scene(rng, 3000, k.at, origin);
+    const SphereIndex index(set), tree(set, no_grid);
+    ASSERT_FALSE(index.grid().empty());
+    Tally tally;
+    expect_exact(index, tree, rng, tally);
+    EXPECT_GT(tally.hits, 1000);
+    EXPECT_GT(tally.misses, 1000);
+    EXPECT_GT(tally.paths[2], 100);                     // contacts found by the grid's scan
+    if (k.near_origin) EXPECT_GT(tally.paths[1], 100);  // free by the clearance floor
+  }
+}
+
+TEST(GridCollide, TooHighFloorsOrAShortScanWouldBeCaught) {
+  // Negative controls: on the bodies the tests above use, a clearance floor half a cell too high,
+  // or a scan of only the cell's first block, would say free for bodies that overlap the set.
+  std::mt19937 rng(1503);
+  const SphereIndex index(random_scene(rng, 3000, Vec3(0.5, -1.0, 2.0), Vec3::Zero()));
+  const CandidateGrid& grid = index.grid();
+  const SphereSet& s = index.spheres();
+  int high_floor_misses = 0, short_scan_misses = 0;
+  for (const QuerySphere& b : scene_bodies(s, rng, 4000, 0.02)) {
+    if (brute_clearance(s, b) >= 0.0) continue;
+    double reach = 0.0;
+    const int path = grid_path(index, b, {}, reach);
+    ASSERT_NE(path, 0) << "the real floor says free for an overlapping body";
+    if (path < 0) continue;
+    const Vec3 d = b.center - s.origin();
+    const float p[3] = {static_cast<float>(d.x()), static_cast<float>(d.y()),
+                        static_cast<float>(d.z())};
+    const std::int64_t c = grid.cell_of(p);
+    high_floor_misses += grid.clearance_floor(c) + 0.5 * grid.cell_size() >= reach;
+    const std::uint32_t first = (grid.cell(c).base + grid.entries()[grid.cell(c).first]) * 8;
+    bool found = false;
+    for (std::uint32_t j = first; j < std::min<std::uint32_t>(first + 8, s.size()); ++j)
+      found = found || (s.center(j) - b.center).norm() < reach;
+    short_scan_misses += !found;
+  }
+  EXPECT_GT(high_floor_misses, 20);
+  EXPECT_GT(short_scan_misses, 20);
+}
+
+TEST(GridCollide, UncheckedCollideCountsNonFiniteCentresAsContact) {
+  // The library's own loops skip the entry checks; a centre that is not finite still never reads as
+  // free. The public collide rejects it.
+  std::mt19937 rng(1504);
+  const SphereIndex index(testing::random_plane_set(rng, 2000, 0.02));
+  for (const double bad : {NAN, INFINITY, -INFINITY}) {
+    const QuerySphere body{Vec3(0.1, bad, 0.2), 0.05};
+    EXPECT_TRUE(internal::collide_unchecked(index, std::span(&body, 1), {}));
+    EXPECT_THROW(collide(index, std::span(&body, 1)), InputError);
+  }
+  const QuerySphere far{Vec3(50.0, 0.0, 0.0), 0.05};
+  EXPECT_FALSE(internal::collide_unchecked(index, std::span(&far, 1), {}));
+}
+
+}  // namespace
+}  // namespace sphereguard
