@@ -252,13 +252,13 @@ class Builder {
   std::vector<std::int32_t> lattice_;  // nearest centre of each half-cell lattice point
 };
 
-// The clearance floor of the cell box [lo, lo + cell)^3 (m, frame I) listing `blocks`: the
-// smallest distance from the box to a centre of those blocks, which hold the nearest centre of
-// every point of the box, so no centre is nearer. Lowered by `slack` (m) and a relative 1e-5 for
+// The clearance floor of the box [lo, lo + side)^3 (m, frame I) inside a cell listing `blocks`
+// (which hold the nearest centre of every point of the cell): the smallest distance from the box to
+// a centre of those blocks, so no centre is nearer. Lowered by `slack` (m) and a relative 1e-5 for
 // the float rounding of the cell lookup and of the query's squared distances, then rounded down to
-// whole units (saturating at the largest 16-bit value).
-std::uint16_t clearance_floor(const SphereSet& s, const std::vector<std::uint32_t>& blocks,
-                              const double lo[3], double cell, double slack, double unit) {
+// whole units (saturating at 255).
+std::uint8_t clearance_floor(const SphereSet& s, const std::vector<std::uint32_t>& blocks,
+                             const double lo[3], double side, double slack, double unit) {
   const auto n = static_cast<std::uint32_t>(s.size());
   const float* axes[3] = {s.x(), s.y(), s.z()};
   double best2 = std::numeric_limits<double>::infinity();
@@ -268,7 +268,7 @@ std::uint16_t clearance_floor(const SphereSet& s, const std::vector<std::uint32_
       double d2 = 0.0;
       for (int a = 0; a < 3; ++a) {
         const double c = axes[a][j];
-        const double d = std::max({lo[a] - c, 0.0, c - (lo[a] + cell)});
+        const double d = std::max({lo[a] - c, 0.0, c - (lo[a] + side)});
         d2 += d * d;
       }
       best2 = std::min(best2, d2);
@@ -276,7 +276,7 @@ std::uint16_t clearance_floor(const SphereSet& s, const std::vector<std::uint32_
   }
   const double floor = std::sqrt(best2) * (1.0 - 1e-5) - slack;
   if (!(floor > 0.0)) return 0;
-  return static_cast<std::uint16_t>(std::min(std::floor(floor / unit), 65535.0));
+  return static_cast<std::uint8_t>(std::min(std::floor(floor / unit), 255.0));
 }
 
 }  // namespace
@@ -329,9 +329,9 @@ class CandidateGridBuilder {
     });
     double sum = 0.0;
     for (const std::size_t e : entries) sum += static_cast<double>(e);
+    // A cell: its record, 8 one-byte floors and its two-byte entries.
     return static_cast<double>(total + 1) * sizeof(CandidateGrid::Cell) +
-           (sum / static_cast<double>(n) + 1.0) * static_cast<double>(total) *
-               sizeof(std::uint16_t);  // entries and the clearance floor
+           static_cast<double>(total) * (8.0 + 2.0 * sum / static_cast<double>(n));
   }
 
   static CandidateGrid build(const SphereIndex& index, const GridOptions& options, double cell) {
@@ -341,7 +341,7 @@ class CandidateGridBuilder {
     // Per z-slab lists, built in parallel, then concatenated in cell order.
     std::vector<std::vector<CandidateGrid::Cell>> slab_cells(static_cast<std::size_t>(nz));
     std::vector<std::vector<std::uint16_t>> slab_entries(static_cast<std::size_t>(nz));
-    grid.floors_.assign(static_cast<std::size_t>(nx * ny * nz), 0);
+    grid.floors_.assign(8 * static_cast<std::size_t>(nx * ny * nz), 0);
     grid.floor_unit_ = static_cast<float>(cell / CandidateGrid::kFloorSteps);
     const double unit = grid.floor_unit_;
     // Absolute slack of the floors: the lookup's float rounding at the grid's coordinates.
@@ -368,11 +368,15 @@ class CandidateGridBuilder {
               cellrec.base = blocks.front();
               for (const std::uint32_t b : blocks)
                 entries.push_back(static_cast<std::uint16_t>(b - cellrec.base));
-              const double lo[3] = {grid.origin_[0] + static_cast<double>(ix) * cell,
-                                    grid.origin_[1] + static_cast<double>(iy) * cell,
-                                    grid.origin_[2] + static_cast<double>(iz) * cell};
-              grid.floors_[static_cast<std::size_t>((iz * ny + iy) * nx + ix)] =
-                  clearance_floor(index.spheres(), blocks, lo, cell, slack, unit);
+              const auto id = static_cast<std::size_t>((iz * ny + iy) * nx + ix);
+              for (unsigned o = 0; o < 8; ++o) {  // octant o: bit a set for the upper half on a
+                const double lo[3] = {
+                    grid.origin_[0] + (static_cast<double>(ix) + 0.5 * (o & 1)) * cell,
+                    grid.origin_[1] + (static_cast<double>(iy) + 0.5 * ((o >> 1) & 1)) * cell,
+                    grid.origin_[2] + (static_cast<double>(iz) + 0.5 * (o >> 2)) * cell};
+                grid.floors_[8 * id + o] =
+                    clearance_floor(index.spheres(), blocks, lo, 0.5 * cell, slack, unit);
+              }
             }
             cells.push_back(cellrec);
           }

@@ -69,16 +69,18 @@ inline bool grid_nearest_centre(const SphereIndex& index, const float* p, float&
 
 /// As any_centre_within (some centre with squared distance < limit2 from p), answered from p's grid
 /// cell: 1 when there is one, 0 when there is none, -1 (not answered) when p lies outside the grid
-/// or its cell defers to the tree. `limit` (m) is the reach: when the cell's clearance floor is no
-/// smaller, nothing is scanned. Otherwise the cell's blocks are scanned until the first contact:
-/// they hold p's nearest centre, so a centre within reach exists exactly when one of them is.
+/// or its cell defers to the tree. `limit` (m) is the reach: when the clearance floor of p's octant
+/// of the cell is no smaller, nothing is scanned. Otherwise the cell's blocks are scanned until the
+/// first contact: they hold p's nearest centre, so a centre within reach exists exactly when one of
+/// them is.
 inline int grid_any_centre_within(const SphereIndex& index, const float* p, float limit,
                                   float limit2) noexcept {
   const CandidateGrid& grid = index.grid();
   if (grid.empty()) return -1;
-  const std::int64_t c = grid.cell_of(p);
+  unsigned octant = 0;
+  const std::int64_t c = grid.cell_of(p, octant);
   if (c < 0) return -1;
-  if (grid.clearance_floor(c) >= limit) return 0;
+  if (grid.clearance_floor(c, octant) >= limit) return 0;
   const CandidateGrid::Cell& cell = grid.cell(c);
   if (cell.base == CandidateGrid::kTree) return -1;
   const SphereSet& s = index.spheres();

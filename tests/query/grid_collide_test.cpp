@@ -67,9 +67,10 @@ int grid_path(const SphereIndex& index, const QuerySphere& b, const CollideReque
   const float p[3] = {static_cast<float>(d.x()), static_cast<float>(d.y()),
                       static_cast<float>(d.z())};
   const CandidateGrid& grid = index.grid();
-  const std::int64_t c = grid.cell_of(p);
+  unsigned octant = 0;
+  const std::int64_t c = grid.cell_of(p, octant);
   if (c < 0) return -1;
-  if (grid.clearance_floor(c) >= static_cast<float>(reach)) return 0;
+  if (grid.clearance_floor(c, octant) >= static_cast<float>(reach)) return 0;
   const int near = internal::grid_any_centre_within(index, p, static_cast<float>(reach),
                                                     static_cast<float>(reach * reach));
   return near < 0 ? -1 : near == 1 ? 1 : 2;
@@ -188,8 +189,9 @@ TEST(GridCollide, TooHighFloorsOrAShortScanWouldBeCaught) {
     const Vec3 d = b.center - s.origin();
     const float p[3] = {static_cast<float>(d.x()), static_cast<float>(d.y()),
                         static_cast<float>(d.z())};
-    const std::int64_t c = grid.cell_of(p);
-    high_floor_misses += grid.clearance_floor(c) + 0.5 * grid.cell_size() >= reach;
+    unsigned octant = 0;
+    const std::int64_t c = grid.cell_of(p, octant);
+    high_floor_misses += grid.clearance_floor(c, octant) + 0.5 * grid.cell_size() >= reach;
     const std::uint32_t first = (grid.cell(c).base + grid.entries()[grid.cell(c).first]) * 8;
     bool found = false;
     for (std::uint32_t j = first; j < std::min<std::uint32_t>(first + 8, s.size()); ++j)

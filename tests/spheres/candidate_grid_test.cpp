@@ -139,8 +139,8 @@ TEST(CandidateGrid, SampledSizingFitsTheBudgetAndMatchesBruteForce) {
   EXPECT_NEAR(grid.cell_size(), exact.grid().cell_size(), 0.15 * exact.grid().cell_size());
 }
 
-// Every point of a cell is at least the cell's clearance floor from every centre (double, against
-// brute force); returns how many sampled points had a positive floor.
+// Every point of a cell's octant is at least the octant's clearance floor from every centre
+// (double, against brute force); returns how many sampled points had a positive floor.
 int expect_floors_bound(const SphereIndex& index, std::mt19937& rng, int points) {
   const CandidateGrid& grid = index.grid();
   const SphereSet& s = index.spheres();
@@ -149,16 +149,18 @@ int expect_floors_bound(const SphereIndex& index, std::mt19937& rng, int points)
     const Vec3 p = random_point_in_grid(grid, rng);
     const float pf[3] = {static_cast<float>(p.x()), static_cast<float>(p.y()),
                          static_cast<float>(p.z())};
-    const std::int64_t c = grid.cell_of(pf);
+    unsigned octant = 0;
+    const std::int64_t c = grid.cell_of(pf, octant);
     if (c < 0) continue;
-    const double floor = grid.clearance_floor(c);
+    const double floor = grid.clearance_floor(c, octant);
     if (grid.cell(c).base == CandidateGrid::kTree) EXPECT_EQ(floor, 0.0);
     const Vec3 q = s.origin() + Vec3(pf[0], pf[1], pf[2]);
     const double nearest = std::sqrt(brute_nearest(s, q).first);
     EXPECT_LE(floor, nearest) << "point " << q.transpose() << " cell " << c;
-    // Tight enough to matter: within a cell diagonal (and a floor unit) of the point's distance.
-    if (floor < 65535.0 * grid.floor_unit()) {
-      EXPECT_GE(floor, nearest - std::sqrt(3.0) * grid.cell_size() - grid.floor_unit());
+    // Tight enough to matter: within an octant's diagonal (and a floor unit) of the point's
+    // distance, unless saturated.
+    if (floor < 254.5 * grid.floor_unit() && grid.cell(c).base != CandidateGrid::kTree) {
+      EXPECT_GE(floor, nearest - 0.5 * std::sqrt(3.0) * grid.cell_size() - grid.floor_unit());
     }
     positive += floor > 0.0;
   }

@@ -24,8 +24,8 @@ struct GridOptions {
 /// cell_size). Cell c lists blocks base + entries[k] for k in [cells[c].first, cells[c].first +
 /// count(c)); block b is the spheres [8b, 8b + 8) of the index order. A cell whose base is kTree
 /// lists nothing: its queries walk the tree (its blocks were too far apart in index order for
-/// 16-bit entries). Every cell also keeps its clearance floor: a lower bound on the distance from
-/// any point of the cell to any centre (0 for a tree cell).
+/// 16-bit entries). Each octant of a cell keeps its clearance floor: a lower bound on the distance
+/// from its points to any centre (0 for a tree cell).
 class CandidateGrid {
  public:
   static constexpr std::uint32_t kBlock = 8;
@@ -39,6 +39,12 @@ class CandidateGrid {
   bool empty() const noexcept { return cells_.empty(); }
   /// Cell index of p_I (m, frame I), or -1 when p lies outside the grid (or is not finite).
   std::int64_t cell_of(const float* p_I) const noexcept {
+    unsigned octant = 0;
+    return cell_of(p_I, octant);
+  }
+  /// As cell_of(p_I), and p's octant of the cell: bit a set when p lies in the upper half of the
+  /// cell along axis a (x, y, z).
+  std::int64_t cell_of(const float* p_I, unsigned& octant) const noexcept {
     const float fx = (p_I[0] - origin_[0]) * inv_cell_, fy = (p_I[1] - origin_[1]) * inv_cell_,
                 fz = (p_I[2] - origin_[2]) * inv_cell_;
     if (!(fx >= 0.0f && fy >= 0.0f && fz >= 0.0f && fx < dims_f_[0] && fy < dims_f_[1] &&
@@ -47,6 +53,9 @@ class CandidateGrid {
     const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy),
                iz = static_cast<std::int64_t>(fz);
     if (ix >= dims_[0] || iy >= dims_[1] || iz >= dims_[2]) return -1;
+    octant = static_cast<unsigned>(fx - static_cast<float>(ix) >= 0.5f) |
+             static_cast<unsigned>(fy - static_cast<float>(iy) >= 0.5f) << 1 |
+             static_cast<unsigned>(fz - static_cast<float>(iz) >= 0.5f) << 2;
     return (iz * dims_[1] + iy) * dims_[0] + ix;
   }
   const Cell& cell(std::int64_t c) const noexcept { return cells_[static_cast<std::size_t>(c)]; }
@@ -56,15 +65,15 @@ class CandidateGrid {
            cells_[static_cast<std::size_t>(c)].first;
   }
   const std::uint16_t* entries() const noexcept { return entries_.data(); }
-  /// Lower bound (m, frame I) on the distance from every point p_I that cell_of() maps to cell c
-  /// to every centre of the set, float rounding of the lookup included: a query whose reach does
-  /// not exceed it touches nothing.
-  float clearance_floor(std::int64_t c) const noexcept {
-    return static_cast<float>(floors_[static_cast<std::size_t>(c)]) * floor_unit_;
+  /// Lower bound (m, frame I) on the distance from every point p_I that cell_of() maps to octant
+  /// `octant` of cell c to every centre of the set, float rounding of the lookup included: a query
+  /// whose reach does not exceed it touches nothing.
+  float clearance_floor(std::int64_t c, unsigned octant) const noexcept {
+    return static_cast<float>(floors_[8 * static_cast<std::size_t>(c) + octant]) * floor_unit_;
   }
-  /// The unit (m) of the stored floors (cell_size / kFloorSteps); floors saturate at 65535 units.
+  /// The unit (m) of the stored floors (cell_size / kFloorSteps); floors saturate at 255 units.
   float floor_unit() const noexcept { return floor_unit_; }
-  static constexpr double kFloorSteps = 1024.0;
+  static constexpr double kFloorSteps = 128.0;
   double cell_size() const noexcept { return cell_size_; }
   const std::int64_t* dims() const noexcept { return dims_; }
   const float* origin() const noexcept { return origin_; }
@@ -72,8 +81,8 @@ class CandidateGrid {
   std::size_t entry_count() const noexcept { return entries_.size(); }
   /// Bytes held by the grid.
   std::size_t memory_bytes() const noexcept {
-    return cells_.capacity() * sizeof(Cell) +
-           (entries_.capacity() + floors_.capacity()) * sizeof(std::uint16_t);
+    return cells_.capacity() * sizeof(Cell) + entries_.capacity() * sizeof(std::uint16_t) +
+           floors_.capacity();
   }
 
  private:
@@ -86,7 +95,7 @@ class CandidateGrid {
   std::int64_t dims_[3] = {0, 0, 0};
   std::vector<Cell> cells_;  ///< one per cell plus an end sentinel
   std::vector<std::uint16_t> entries_;
-  std::vector<std::uint16_t> floors_;  ///< one per cell: the clearance floor in floor_unit_ steps
+  std::vector<std::uint8_t> floors_;  ///< 8 per cell (octant order): clearance floors in units
 };
 
 }  // namespace sphereguard
