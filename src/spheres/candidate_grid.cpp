@@ -351,6 +351,17 @@ class CandidateGridBuilder {
                                   static_cast<double>(grid.dims_[a]) * cell);
     }
     const double slack = 1e-6 * reach;
+    // Outside the grid: at least the smallest gap between the centres' bounds and a face.
+    const SphereSet& set = index.spheres();
+    const float* axes[3] = {set.x(), set.y(), set.z()};
+    double gap = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      const double lo = *std::min_element(axes[a], axes[a] + set.size());
+      const double hi = *std::max_element(axes[a], axes[a] + set.size());
+      gap = std::min({gap, lo - grid.origin_[a],
+                      grid.origin_[a] + static_cast<double>(grid.dims_[a]) * cell - hi});
+    }
+    grid.outside_floor_ = static_cast<float>(std::max(0.0, gap * (1.0 - 1e-5) - slack));
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nz, 1), [&](const auto& range) {
       std::vector<std::uint32_t> blocks;
       for (std::int64_t iz = range.begin(); iz != range.end(); ++iz) {

@@ -68,18 +68,21 @@ inline bool grid_nearest_centre(const SphereIndex& index, const float* p, float&
 }
 
 /// As any_centre_within (some centre with squared distance < limit2 from p), answered from p's grid
-/// cell: 1 when there is one, 0 when there is none, -1 (not answered) when p lies outside the grid
-/// or its cell defers to the tree. `limit` (m) is the reach: when the clearance floor of p's octant
-/// of the cell is no smaller, nothing is scanned. Otherwise the cell's blocks are scanned until the
-/// first contact: they hold p's nearest centre, so a centre within reach exists exactly when one of
-/// them is.
+/// cell: 1 when there is one, 0 when there is none, -1 (not answered) when p is not finite, lies in
+/// a cell that defers to the tree, or lies outside the grid with a reach beyond the grid's outside
+/// floor. `limit` (m) is the reach: when the clearance floor of p's octant of the cell is no
+/// smaller, nothing is scanned. Otherwise the cell's blocks are scanned until the first contact:
+/// they hold p's nearest centre, so a centre within reach exists exactly when one of them is.
 inline int grid_any_centre_within(const SphereIndex& index, const float* p, float limit,
                                   float limit2) noexcept {
   const CandidateGrid& grid = index.grid();
   if (grid.empty()) return -1;
   unsigned octant = 0;
   const std::int64_t c = grid.cell_of(p, octant);
-  if (c < 0) return -1;
+  if (c < 0) {
+    const bool finite = p[0] - p[0] == 0.0f && p[1] - p[1] == 0.0f && p[2] - p[2] == 0.0f;
+    return finite && grid.outside_floor() >= limit ? 0 : -1;
+  }
   if (grid.clearance_floor(c, octant) >= limit) return 0;
   const CandidateGrid::Cell& cell = grid.cell(c);
   if (cell.base == CandidateGrid::kTree) return -1;

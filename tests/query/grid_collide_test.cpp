@@ -69,7 +69,7 @@ int grid_path(const SphereIndex& index, const QuerySphere& b, const CollideReque
   const CandidateGrid& grid = index.grid();
   unsigned octant = 0;
   const std::int64_t c = grid.cell_of(p, octant);
-  if (c < 0) return -1;
+  if (c < 0) return grid.outside_floor() >= static_cast<float>(reach) ? 0 : -1;
   if (grid.clearance_floor(c, octant) >= static_cast<float>(reach)) return 0;
   const int near = internal::grid_any_centre_within(index, p, static_cast<float>(reach),
                                                     static_cast<float>(reach * reach));
@@ -87,7 +87,8 @@ struct Tally {
 void expect_exact(const SphereIndex& index, const SphereIndex& tree, std::mt19937& rng,
                   Tally& tally) {
   const SphereSet& s = index.spheres();
-  for (const double padding : {0.0, 0.004, 0.03}) {
+  // The largest padding takes some bodies outside the grid beyond its outside floor (the tree).
+  for (const double padding : {0.0, 0.004, 0.03, 0.7}) {
     const CollideRequest request{padding};
     const std::vector<QuerySphere> bodies = scene_bodies(s, rng, 2000, 0.02);
     std::vector<double> clearance(bodies.size());

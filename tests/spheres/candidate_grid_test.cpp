@@ -151,11 +151,14 @@ int expect_floors_bound(const SphereIndex& index, std::mt19937& rng, int points)
                          static_cast<float>(p.z())};
     unsigned octant = 0;
     const std::int64_t c = grid.cell_of(pf, octant);
-    if (c < 0) continue;
-    const double floor = grid.clearance_floor(c, octant);
-    if (grid.cell(c).base == CandidateGrid::kTree) EXPECT_EQ(floor, 0.0);
     const Vec3 q = s.origin() + Vec3(pf[0], pf[1], pf[2]);
     const double nearest = std::sqrt(brute_nearest(s, q).first);
+    if (c < 0) {
+      EXPECT_LE(grid.outside_floor(), nearest) << "point " << q.transpose() << " outside";
+      continue;
+    }
+    const double floor = grid.clearance_floor(c, octant);
+    if (grid.cell(c).base == CandidateGrid::kTree) EXPECT_EQ(floor, 0.0);
     EXPECT_LE(floor, nearest) << "point " << q.transpose() << " cell " << c;
     // Tight enough to matter: within an octant's diagonal (and a floor unit) of the point's
     // distance, unless saturated.
@@ -171,6 +174,9 @@ TEST(CandidateGrid, ClearanceFloorsBoundTheNearestCentre) {
   std::mt19937 rng(9);
   const SphereIndex plane(testing::random_plane_set(rng, 3001, 0.02));
   EXPECT_GT(expect_floors_bound(plane, rng, 4000), 1000);
+  // Outside the grid: about the margin (0.6 m), less the lookup's rounding.
+  EXPECT_GT(plane.grid().outside_floor(), 0.59f);
+  EXPECT_LE(plane.grid().outside_floor(), 0.6f);
   const SphereIndex cube(testing::random_cube_set(rng, 2000, 0.01, 1.0));
   EXPECT_GT(expect_floors_bound(cube, rng, 3000), 500);
   const Vec3 utm(512345.6, 6012345.7, 45.2);

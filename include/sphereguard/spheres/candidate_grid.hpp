@@ -71,6 +71,9 @@ class CandidateGrid {
   float clearance_floor(std::int64_t c, unsigned octant) const noexcept {
     return static_cast<float>(floors_[8 * static_cast<std::size_t>(c) + octant]) * floor_unit_;
   }
+  /// Lower bound (m) on the distance from every finite point that cell_of() leaves outside the
+  /// grid to every centre (about the margin, the float rounding of the lookup included).
+  float outside_floor() const noexcept { return outside_floor_; }
   /// The unit (m) of the stored floors (cell_size / kFloorSteps); floors saturate at 255 units.
   float floor_unit() const noexcept { return floor_unit_; }
   static constexpr double kFloorSteps = 128.0;
@@ -90,6 +93,7 @@ class CandidateGrid {
   float origin_[3] = {0, 0, 0};
   float inv_cell_ = 0.0f;
   float floor_unit_ = 0.0f;
+  float outside_floor_ = 0.0f;
   float dims_f_[3] = {0, 0, 0};
   double cell_size_ = 0.0;
   std::int64_t dims_[3] = {0, 0, 0};
