@@ -93,17 +93,29 @@ inline int grid_any_centre_within(const SphereIndex& index, const float* p, floa
   const simd::Float8 reach2 = simd::broadcast(limit2);
   const std::uint16_t* const entries = grid.entries() + cell.first;
   const std::uint32_t count = grid.count(c);
-  for (std::uint32_t e = 0; e < count; ++e) {
-    const std::uint32_t first = (cell.base + entries[e]) * CandidateGrid::kBlock;
-    if (first + CandidateGrid::kBlock > n) {
-      for (std::uint32_t j = first; j < n; ++j) {
-        if (detail::scalar_distance2(s, j, p) < limit2) return 1;
-      }
-      continue;
-    }
+  // Lanes within reach of the block starting at sphere `first` (a full block).
+  auto near = [&](std::uint32_t first) {
     const simd::Float8 dx = simd::loadu(xs + first) - q.x, dy = simd::loadu(ys + first) - q.y,
                        dz = simd::loadu(zs + first) - q.z;
-    if (simd::less_mask(dx * dx + dy * dy + dz * dz, reach2) != 0) return 1;
+    return simd::less_mask(dx * dx + dy * dy + dz * dz, reach2);
+  };
+  // Two blocks a step, one branch for both; the set's last block, when short, on its own.
+  std::uint32_t e = 0;
+  for (; e + 2 <= count; e += 2) {
+    const std::uint32_t a = (cell.base + entries[e]) * CandidateGrid::kBlock,
+                        b = (cell.base + entries[e + 1]) * CandidateGrid::kBlock;
+    if (b + CandidateGrid::kBlock > n) break;  // entries ascend: only b can be the short one
+    if ((near(a) | near(b)) != 0) return 1;
+  }
+  for (; e < count; ++e) {
+    const std::uint32_t first = (cell.base + entries[e]) * CandidateGrid::kBlock;
+    if (first + CandidateGrid::kBlock <= n) {
+      if (near(first) != 0) return 1;
+      continue;
+    }
+    for (std::uint32_t j = first; j < n; ++j) {
+      if (detail::scalar_distance2(s, j, p) < limit2) return 1;
+    }
   }
   return 0;
 }
