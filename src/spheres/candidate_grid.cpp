@@ -252,31 +252,58 @@ class Builder {
   std::vector<std::int32_t> lattice_;  // nearest centre of each half-cell lattice point
 };
 
-// The clearance floor of the box [lo, lo + side)^3 (m, frame I) inside a cell listing `blocks`
-// (which hold the nearest centre of every point of the cell): the smallest distance from the box to
-// a centre of those blocks, so no centre is nearer. Lowered by `slack` (m) and a relative 1e-5 for
-// the float rounding of the cell lookup and of the query's squared distances, then rounded down to
-// whole units (saturating at 255).
-std::uint8_t clearance_floor(const SphereSet& s, const std::vector<std::uint32_t>& blocks,
-                             const double lo[3], double side, double slack, double unit) {
+// The clearance floors of the 8 octants of the cell [lo, lo + cell)^3 (m, frame I) listing
+// `blocks` (which hold the nearest centre of every point of the cell), packed as CandidateGrid
+// stores them: per octant the smallest distance from its box to a centre of those blocks, so no
+// centre is nearer. Lowered by `slack` (m) and a relative 1e-5 for the float rounding of the cell
+// lookup and of the query's squared distances, then rounded down to whole units (saturating).
+std::uint64_t octant_floors(const SphereSet& s, const std::vector<std::uint32_t>& blocks,
+                            const double lo[3], double cell, double slack, double unit) {
   const auto n = static_cast<std::uint32_t>(s.size());
   const float* axes[3] = {s.x(), s.y(), s.z()};
-  double best2 = std::numeric_limits<double>::infinity();
+  // Per axis the cell's lower half [lo, mid] and upper half [mid, hi], in float (the slack covers
+  // the rounding).
+  Float8 low[3], mid[3], high[3];
+  for (int a = 0; a < 3; ++a) {
+    low[a] = simd::broadcast(static_cast<float>(lo[a]));
+    mid[a] = simd::broadcast(static_cast<float>(lo[a] + 0.5 * cell));
+    high[a] = simd::broadcast(static_cast<float>(lo[a] + cell));
+  }
+  const Float8 zero = simd::zero();
+  Float8 best2[8];
+  for (Float8& b : best2) b = simd::broadcast(std::numeric_limits<float>::infinity());
   for (const std::uint32_t b : blocks) {
-    const std::uint32_t end = std::min(n, (b + 1) * CandidateGrid::kBlock);
-    for (std::uint32_t j = b * CandidateGrid::kBlock; j < end; ++j) {
-      double d2 = 0.0;
-      for (int a = 0; a < 3; ++a) {
-        const double c = axes[a][j];
-        const double d = std::max({lo[a] - c, 0.0, c - (lo[a] + side)});
-        d2 += d * d;
+    const std::uint32_t first = b * CandidateGrid::kBlock;
+    const std::uint32_t valid = std::min<std::uint32_t>(CandidateGrid::kBlock, n - first);
+    // Per axis, the squared distance of each centre to the lower and to the upper half.
+    Float8 d2[3][2];
+    for (int a = 0; a < 3; ++a) {
+      Float8 c;
+      if (valid == CandidateGrid::kBlock) {
+        c = simd::loadu(axes[a] + first);
+      } else {  // the set's short last block: its last centre repeated
+        alignas(32) float v[8];
+        for (std::uint32_t l = 0; l < 8; ++l) v[l] = axes[a][first + std::min(l, valid - 1)];
+        c = simd::load(v);
       }
-      best2 = std::min(best2, d2);
+      const Float8 below = simd::max(simd::max(low[a] - c, c - mid[a]), zero);
+      const Float8 above = simd::max(simd::max(mid[a] - c, c - high[a]), zero);
+      d2[a][0] = below * below;
+      d2[a][1] = above * above;
+    }
+    for (unsigned o = 0; o < 8; ++o) {
+      best2[o] = simd::min(best2[o], d2[0][o & 1] + d2[1][(o >> 1) & 1] + d2[2][o >> 2]);
     }
   }
-  const double floor = std::sqrt(best2) * (1.0 - 1e-5) - slack;
-  if (!(floor > 0.0)) return 0;
-  return static_cast<std::uint8_t>(std::min(std::floor(floor / unit), 255.0));
+  std::uint64_t packed = 0;
+  for (unsigned o = 0; o < 8; ++o) {
+    const double nearest = std::sqrt(static_cast<double>(simd::first(simd::hmin(best2[o]))));
+    const double floor = nearest * (1.0 - 1e-5) - slack;
+    const double steps =
+        floor > 0.0 ? std::min(std::floor(floor / unit), double{CandidateGrid::kFloorMax}) : 0.0;
+    packed |= static_cast<std::uint64_t>(steps) << (CandidateGrid::kFloorBits * o);
+  }
+  return packed;
 }
 
 }  // namespace
@@ -329,9 +356,10 @@ class CandidateGridBuilder {
     });
     double sum = 0.0;
     for (const std::size_t e : entries) sum += static_cast<double>(e);
-    // A cell: its record, 8 one-byte floors and its two-byte entries.
+    // A cell: its record, its octant floors and its two-byte entries.
     return static_cast<double>(total + 1) * sizeof(CandidateGrid::Cell) +
-           static_cast<double>(total) * (8.0 + 2.0 * sum / static_cast<double>(n));
+           static_cast<double>(total) *
+               (sizeof(std::uint64_t) + 2.0 * sum / static_cast<double>(n));
   }
 
   static CandidateGrid build(const SphereIndex& index, const GridOptions& options, double cell) {
@@ -341,7 +369,7 @@ class CandidateGridBuilder {
     // Per z-slab lists, built in parallel, then concatenated in cell order.
     std::vector<std::vector<CandidateGrid::Cell>> slab_cells(static_cast<std::size_t>(nz));
     std::vector<std::vector<std::uint16_t>> slab_entries(static_cast<std::size_t>(nz));
-    grid.floors_.assign(8 * static_cast<std::size_t>(nx * ny * nz), 0);
+    grid.floors_.assign(static_cast<std::size_t>(nx * ny * nz), 0);
     grid.floor_unit_ = static_cast<float>(cell / CandidateGrid::kFloorSteps);
     const double unit = grid.floor_unit_;
     // Absolute slack of the floors: the lookup's float rounding at the grid's coordinates.
@@ -379,15 +407,11 @@ class CandidateGridBuilder {
               cellrec.base = blocks.front();
               for (const std::uint32_t b : blocks)
                 entries.push_back(static_cast<std::uint16_t>(b - cellrec.base));
-              const auto id = static_cast<std::size_t>((iz * ny + iy) * nx + ix);
-              for (unsigned o = 0; o < 8; ++o) {  // octant o: bit a set for the upper half on a
-                const double lo[3] = {
-                    grid.origin_[0] + (static_cast<double>(ix) + 0.5 * (o & 1)) * cell,
-                    grid.origin_[1] + (static_cast<double>(iy) + 0.5 * ((o >> 1) & 1)) * cell,
-                    grid.origin_[2] + (static_cast<double>(iz) + 0.5 * (o >> 2)) * cell};
-                grid.floors_[8 * id + o] =
-                    clearance_floor(index.spheres(), blocks, lo, 0.5 * cell, slack, unit);
-              }
+              const double lo[3] = {grid.origin_[0] + static_cast<double>(ix) * cell,
+                                    grid.origin_[1] + static_cast<double>(iy) * cell,
+                                    grid.origin_[2] + static_cast<double>(iz) * cell};
+              grid.floors_[static_cast<std::size_t>((iz * ny + iy) * nx + ix)] =
+                  octant_floors(index.spheres(), blocks, lo, cell, slack, unit);
             }
             cells.push_back(cellrec);
           }

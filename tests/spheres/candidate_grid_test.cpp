@@ -162,7 +162,8 @@ int expect_floors_bound(const SphereIndex& index, std::mt19937& rng, int points)
     EXPECT_LE(floor, nearest) << "point " << q.transpose() << " cell " << c;
     // Tight enough to matter: within an octant's diagonal (and a floor unit) of the point's
     // distance, unless saturated.
-    if (floor < 254.5 * grid.floor_unit() && grid.cell(c).base != CandidateGrid::kTree) {
+    if (floor < (CandidateGrid::kFloorMax - 0.5) * grid.floor_unit() &&
+        grid.cell(c).base != CandidateGrid::kTree) {
       EXPECT_GE(floor, nearest - 0.5 * std::sqrt(3.0) * grid.cell_size() - grid.floor_unit());
     }
     positive += floor > 0.0;

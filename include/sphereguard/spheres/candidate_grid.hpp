@@ -69,13 +69,19 @@ class CandidateGrid {
   /// `octant` of cell c to every centre of the set, float rounding of the lookup included: a query
   /// whose reach does not exceed it touches nothing.
   float clearance_floor(std::int64_t c, unsigned octant) const noexcept {
-    return static_cast<float>(floors_[8 * static_cast<std::size_t>(c) + octant]) * floor_unit_;
+    const std::uint64_t steps =
+        floors_[static_cast<std::size_t>(c)] >> (kFloorBits * octant) & kFloorMax;
+    return static_cast<float>(steps) * floor_unit_;
   }
   /// Lower bound (m) on the distance from every finite point that cell_of() leaves outside the
   /// grid to every centre (about the margin, the float rounding of the lookup included).
   float outside_floor() const noexcept { return outside_floor_; }
-  /// The unit (m) of the stored floors (cell_size / kFloorSteps); floors saturate at 255 units.
+  /// The unit (m) of the stored floors (cell_size / kFloorSteps); floors saturate at kFloorMax.
   float floor_unit() const noexcept { return floor_unit_; }
+  /// A cell's 8 octant floors share 64 bits: 8 bits each, in units of cell_size / 128 (so up to
+  /// 255/128 of a cell).
+  static constexpr unsigned kFloorBits = 8;
+  static constexpr std::uint64_t kFloorMax = (1u << kFloorBits) - 1;
   static constexpr double kFloorSteps = 128.0;
   double cell_size() const noexcept { return cell_size_; }
   const std::int64_t* dims() const noexcept { return dims_; }
@@ -85,7 +91,7 @@ class CandidateGrid {
   /// Bytes held by the grid.
   std::size_t memory_bytes() const noexcept {
     return cells_.capacity() * sizeof(Cell) + entries_.capacity() * sizeof(std::uint16_t) +
-           floors_.capacity();
+           floors_.capacity() * sizeof(std::uint64_t);
   }
 
  private:
@@ -99,7 +105,7 @@ class CandidateGrid {
   std::int64_t dims_[3] = {0, 0, 0};
   std::vector<Cell> cells_;  ///< one per cell plus an end sentinel
   std::vector<std::uint16_t> entries_;
-  std::vector<std::uint8_t> floors_;  ///< 8 per cell (octant order): clearance floors in units
+  std::vector<std::uint64_t> floors_;  ///< per cell: its octant floors, kFloorBits each
 };
 
 }  // namespace sphereguard
