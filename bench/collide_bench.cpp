@@ -7,6 +7,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "query/unchecked_queries.hpp"
 #include "sphereguard/job/bridge_job.hpp"
 #include "sphereguard/kinematics/forward_kinematics.hpp"
 #include "sphereguard/query/queries.hpp"
@@ -42,14 +43,17 @@ std::vector<sg::QuerySphere> bodies_of(const std::vector<Eigen::VectorXd>& qs) {
   return out;
 }
 
-// Times collide over the configurations in turn.
+// Times collide over the configurations in turn; `checked` false: the library loops' form without
+// the entry checks (internal::collide_unchecked), so the difference is what the checks cost.
 void time_collide(benchmark::State& state, const std::vector<sg::QuerySphere>& bodies,
-                  std::size_t configs) {
+                  std::size_t configs, bool checked = true) {
   const sg::SphereIndex& index = bridge_run().environment;
   const std::size_t per = bodies.size() / configs;
   std::size_t c = 0, hits = 0;
   for (auto _ : state) {
-    hits += sg::collide(index, std::span<const sg::QuerySphere>(bodies.data() + per * c, per));
+    const std::span<const sg::QuerySphere> config(bodies.data() + per * c, per);
+    hits += checked ? sg::collide(index, config)
+                    : sg::internal::collide_unchecked(index, config, sg::CollideRequest{});
     if (++c == configs) c = 0;
   }
   state.counters["bodies"] = static_cast<double>(per);
@@ -57,7 +61,7 @@ void time_collide(benchmark::State& state, const std::vector<sg::QuerySphere>& b
       static_cast<double>(hits) / static_cast<double>(state.iterations());
 }
 
-// 1024 random configurations of the whole joint range (seeded).
+// 1024 random configurations of the whole joint range (seeded); Arg 0: without the entry checks.
 void BM_CollideRandomConfigurations(benchmark::State& state) {
   const sg::RobotModel& robot = bridge_run().scene.robot.model;
   std::mt19937 rng(11);
@@ -69,9 +73,9 @@ void BM_CollideRandomConfigurations(benchmark::State& state) {
     }
     qs.push_back(q);
   }
-  time_collide(state, bodies_of(qs), qs.size());
+  time_collide(state, bodies_of(qs), qs.size(), state.range(0) != 0);
 }
-BENCHMARK(BM_CollideRandomConfigurations);
+BENCHMARK(BM_CollideRandomConfigurations)->Arg(1)->Arg(0);
 
 // The job's solved waypoint configurations (88 on the default scene).
 void BM_CollideCleaningPoses(benchmark::State& state) {

@@ -22,8 +22,9 @@ bool bodies_valid(std::span<const QuerySphere> bodies) noexcept {
   constexpr double kMax = std::numeric_limits<double>::max();
   bool ok = true;
   for (const QuerySphere& b : bodies) {
-    ok &= (std::abs(b.center.x()) <= kMax) & (std::abs(b.center.y()) <= kMax) &
-          (std::abs(b.center.z()) <= kMax) & (b.radius >= 0.0) & (b.radius <= kMax);
+    const bool good = std::abs(b.center.x()) <= kMax && std::abs(b.center.y()) <= kMax &&
+                      std::abs(b.center.z()) <= kMax && b.radius >= 0.0 && b.radius <= kMax;
+    ok &= good;
   }
   return ok;
 }
