@@ -17,16 +17,17 @@ namespace sphereguard {
 
 namespace {
 
-// Cheap entry checks, one pass with no early exit: the detailed ones below run only on failure.
+// Cheap entry checks, one pass with no branch: v - v is 0 for a finite v and NaN otherwise, so the
+// sum is 0 exactly when every centre and radius is finite; the detailed checks below run only when
+// this one fails.
 bool bodies_valid(std::span<const QuerySphere> bodies) noexcept {
-  constexpr double kMax = std::numeric_limits<double>::max();
-  bool ok = true;
+  double zero = 0.0, smallest = 0.0;
   for (const QuerySphere& b : bodies) {
-    const bool good = std::abs(b.center.x()) <= kMax && std::abs(b.center.y()) <= kMax &&
-                      std::abs(b.center.z()) <= kMax && b.radius >= 0.0 && b.radius <= kMax;
-    ok &= good;
+    zero += ((b.center.x() - b.center.x()) + (b.center.y() - b.center.y())) +
+            ((b.center.z() - b.center.z()) + (b.radius - b.radius));
+    smallest = std::min(smallest, b.radius);
   }
-  return ok;
+  return zero == 0.0 && smallest >= 0.0;
 }
 
 // Throws InputError naming the first bad body (and returns when all are good).

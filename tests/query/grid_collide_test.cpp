@@ -5,10 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "query/unchecked_queries.hpp"
+#include "sphereguard/core/error.hpp"
 #include "sphereguard/query/queries.hpp"
 #include "spheres/grid_search.hpp"
 #include "support/brute_force.hpp"
@@ -215,6 +218,36 @@ TEST(GridCollide, UncheckedCollideCountsNonFiniteCentresAsContact) {
   }
   const QuerySphere far{Vec3(50.0, 0.0, 0.0), 0.05};
   EXPECT_FALSE(internal::collide_unchecked(index, std::span(&far, 1), {}));
+}
+
+TEST(GridCollide, TheEntryCheckNamesTheBadBodyAmongGoodOnes) {
+  // The one-pass check at the public entry finds a bad value in any body and any field; the error
+  // names that body. A radius of -0 is a point, as before.
+  std::mt19937 rng(1505);
+  const SphereIndex index(testing::random_plane_set(rng, 500, 0.02));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<QuerySphere> bodies(5, QuerySphere{Vec3(5.0, 5.0, 5.0), 0.1});
+  for (int field = 0; field < 4; ++field) {
+    for (const double bad : {nan, inf, -inf, -0.5}) {
+      if (field < 3 && bad == -0.5) continue;  // a negative coordinate is fine
+      std::vector<QuerySphere> b = bodies;
+      if (field < 3) {
+        b[3].center[field] = bad;
+      } else {
+        b[3].radius = bad;
+      }
+      try {
+        collide(index, b);
+        ADD_FAILURE() << "no InputError, field " << field << " value " << bad;
+      } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("query body 3"), std::string::npos) << e.what();
+      }
+      EXPECT_THROW(distance(index, b), InputError);
+    }
+  }
+  bodies[2].radius = -0.0;
+  EXPECT_FALSE(collide(index, bodies));
 }
 
 }  // namespace
