@@ -252,6 +252,60 @@ class Builder {
   std::vector<std::int32_t> lattice_;  // nearest centre of each half-cell lattice point
 };
 
+// The clearance floors of the 8 octants of the cell [lo, lo + cell)^3 (m, frame I) listing
+// `blocks` (which hold the nearest centre of every point of the cell), packed as CandidateGrid
+// stores them: per octant the smallest distance from its box to a centre of those blocks, so no
+// centre is nearer. Lowered by `slack` (m) and a relative 1e-5 for the float rounding of the cell
+// lookup and of the query's squared distances, then rounded down to whole units (saturating).
+std::uint64_t octant_floors(const SphereSet& s, const std::vector<std::uint32_t>& blocks,
+                            const double lo[3], double cell, double slack, double unit) {
+  const auto n = static_cast<std::uint32_t>(s.size());
+  const float* axes[3] = {s.x(), s.y(), s.z()};
+  // Per axis the cell's lower half [lo, mid] and upper half [mid, hi], in float (the slack covers
+  // the rounding).
+  Float8 low[3], mid[3], high[3];
+  for (int a = 0; a < 3; ++a) {
+    low[a] = simd::broadcast(static_cast<float>(lo[a]));
+    mid[a] = simd::broadcast(static_cast<float>(lo[a] + 0.5 * cell));
+    high[a] = simd::broadcast(static_cast<float>(lo[a] + cell));
+  }
+  const Float8 zero = simd::zero();
+  Float8 best2[8];
+  for (Float8& b : best2) b = simd::broadcast(std::numeric_limits<float>::infinity());
+  for (const std::uint32_t b : blocks) {
+    const std::uint32_t first = b * CandidateGrid::kBlock;
+    const std::uint32_t valid = std::min<std::uint32_t>(CandidateGrid::kBlock, n - first);
+    // Per axis, the squared distance of each centre to the lower and to the upper half.
+    Float8 d2[3][2];
+    for (int a = 0; a < 3; ++a) {
+      Float8 c;
+      if (valid == CandidateGrid::kBlock) {
+        c = simd::loadu(axes[a] + first);
+      } else {  // the set's short last block: its last centre repeated
+        alignas(32) float v[8];
+        for (std::uint32_t l = 0; l < 8; ++l) v[l] = axes[a][first + std::min(l, valid - 1)];
+        c = simd::load(v);
+      }
+      const Float8 below = simd::max(simd::max(low[a] - c, c - mid[a]), zero);
+      const Float8 above = simd::max(simd::max(mid[a] - c, c - high[a]), zero);
+      d2[a][0] = below * below;
+      d2[a][1] = above * above;
+    }
+    for (unsigned o = 0; o < 8; ++o) {
+      best2[o] = simd::min(best2[o], d2[0][o & 1] + d2[1][(o >> 1) & 1] + d2[2][o >> 2]);
+    }
+  }
+  std::uint64_t packed = 0;
+  for (unsigned o = 0; o < 8; ++o) {
+    const double nearest = std::sqrt(static_cast<double>(simd::first(simd::hmin(best2[o]))));
+    const double floor = nearest * (1.0 - 1e-5) - slack;
+    const double steps =
+        floor > 0.0 ? std::min(std::floor(floor / unit), double{CandidateGrid::kFloorMax}) : 0.0;
+    packed |= static_cast<std::uint64_t>(steps) << (CandidateGrid::kFloorBits * o);
+  }
+  return packed;
+}
+
 }  // namespace
 
 class CandidateGridBuilder {
@@ -302,8 +356,10 @@ class CandidateGridBuilder {
     });
     double sum = 0.0;
     for (const std::size_t e : entries) sum += static_cast<double>(e);
+    // A cell: its record, its octant floors and its two-byte entries.
     return static_cast<double>(total + 1) * sizeof(CandidateGrid::Cell) +
-           sum / static_cast<double>(n) * static_cast<double>(total) * sizeof(std::uint16_t);
+           static_cast<double>(total) *
+               (sizeof(std::uint64_t) + 2.0 * sum / static_cast<double>(n));
   }
 
   static CandidateGrid build(const SphereIndex& index, const GridOptions& options, double cell) {
@@ -313,6 +369,27 @@ class CandidateGridBuilder {
     // Per z-slab lists, built in parallel, then concatenated in cell order.
     std::vector<std::vector<CandidateGrid::Cell>> slab_cells(static_cast<std::size_t>(nz));
     std::vector<std::vector<std::uint16_t>> slab_entries(static_cast<std::size_t>(nz));
+    grid.floors_.assign(static_cast<std::size_t>(nx * ny * nz), 0);
+    grid.floor_unit_ = static_cast<float>(cell / CandidateGrid::kFloorSteps);
+    const double unit = grid.floor_unit_;
+    // Absolute slack of the floors: the lookup's float rounding at the grid's coordinates.
+    double reach = cell;
+    for (int a = 0; a < 3; ++a) {
+      reach = std::max(reach, std::abs(static_cast<double>(grid.origin_[a])) +
+                                  static_cast<double>(grid.dims_[a]) * cell);
+    }
+    const double slack = 1e-6 * reach;
+    // Outside the grid: at least the smallest gap between the centres' bounds and a face.
+    const SphereSet& set = index.spheres();
+    const float* axes[3] = {set.x(), set.y(), set.z()};
+    double gap = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      const double lo = *std::min_element(axes[a], axes[a] + set.size());
+      const double hi = *std::max_element(axes[a], axes[a] + set.size());
+      gap = std::min({gap, lo - grid.origin_[a],
+                      grid.origin_[a] + static_cast<double>(grid.dims_[a]) * cell - hi});
+    }
+    grid.outside_floor_ = static_cast<float>(std::max(0.0, gap * (1.0 - 1e-5) - slack));
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nz, 1), [&](const auto& range) {
       std::vector<std::uint32_t> blocks;
       for (std::int64_t iz = range.begin(); iz != range.end(); ++iz) {
@@ -330,6 +407,11 @@ class CandidateGridBuilder {
               cellrec.base = blocks.front();
               for (const std::uint32_t b : blocks)
                 entries.push_back(static_cast<std::uint16_t>(b - cellrec.base));
+              const double lo[3] = {grid.origin_[0] + static_cast<double>(ix) * cell,
+                                    grid.origin_[1] + static_cast<double>(iy) * cell,
+                                    grid.origin_[2] + static_cast<double>(iz) * cell};
+              grid.floors_[static_cast<std::size_t>((iz * ny + iy) * nx + ix)] =
+                  octant_floors(index.spheres(), blocks, lo, cell, slack, unit);
             }
             cells.push_back(cellrec);
           }

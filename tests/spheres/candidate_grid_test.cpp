@@ -139,6 +139,53 @@ TEST(CandidateGrid, SampledSizingFitsTheBudgetAndMatchesBruteForce) {
   EXPECT_NEAR(grid.cell_size(), exact.grid().cell_size(), 0.15 * exact.grid().cell_size());
 }
 
+// Every point of a cell's octant is at least the octant's clearance floor from every centre
+// (double, against brute force); returns how many sampled points had a positive floor.
+int expect_floors_bound(const SphereIndex& index, std::mt19937& rng, int points) {
+  const CandidateGrid& grid = index.grid();
+  const SphereSet& s = index.spheres();
+  int positive = 0;
+  for (int t = 0; t < points; ++t) {
+    const Vec3 p = random_point_in_grid(grid, rng);
+    const float pf[3] = {static_cast<float>(p.x()), static_cast<float>(p.y()),
+                         static_cast<float>(p.z())};
+    unsigned octant = 0;
+    const std::int64_t c = grid.cell_of(pf, octant);
+    const Vec3 q = s.origin() + Vec3(pf[0], pf[1], pf[2]);
+    const double nearest = std::sqrt(brute_nearest(s, q).first);
+    if (c < 0) {
+      EXPECT_LE(grid.outside_floor(), nearest) << "point " << q.transpose() << " outside";
+      continue;
+    }
+    const double floor = grid.clearance_floor(c, octant);
+    if (grid.cell(c).base == CandidateGrid::kTree) EXPECT_EQ(floor, 0.0);
+    EXPECT_LE(floor, nearest) << "point " << q.transpose() << " cell " << c;
+    // Tight enough to matter: within an octant's diagonal (and a floor unit) of the point's
+    // distance, unless saturated.
+    if (floor < (CandidateGrid::kFloorMax - 0.5) * grid.floor_unit() &&
+        grid.cell(c).base != CandidateGrid::kTree) {
+      EXPECT_GE(floor, nearest - 0.5 * std::sqrt(3.0) * grid.cell_size() - grid.floor_unit());
+    }
+    positive += floor > 0.0;
+  }
+  return positive;
+}
+
+TEST(CandidateGrid, ClearanceFloorsBoundTheNearestCentre) {
+  std::mt19937 rng(9);
+  const SphereIndex plane(testing::random_plane_set(rng, 3001, 0.02));
+  EXPECT_GT(expect_floors_bound(plane, rng, 4000), 1000);
+  // Outside the grid: about the margin (0.6 m), less the lookup's rounding.
+  EXPECT_GT(plane.grid().outside_floor(), 0.59f);
+  EXPECT_LE(plane.grid().outside_floor(), 0.6f);
+  const SphereIndex cube(testing::random_cube_set(rng, 2000, 0.01, 1.0));
+  EXPECT_GT(expect_floors_bound(cube, rng, 3000), 500);
+  const Vec3 utm(512345.6, 6012345.7, 45.2);
+  const SphereIndex georeferenced(testing::translated(testing::random_plane_set(rng, 3001, 0.02),
+                                                      utm, Vec3(utm.array().round())));
+  EXPECT_GT(expect_floors_bound(georeferenced, rng, 4000), 1000);
+}
+
 TEST(CandidateGrid, DisabledOrEmptyMeansNoGrid) {
   std::mt19937 rng(6);
   GridOptions off;
