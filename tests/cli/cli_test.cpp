@@ -510,7 +510,9 @@ TEST(Cli, BridgePrintsPerLinkClearancesForManySpheres) {
   // No line runs past 100 columns.
   std::istringstream lines(many.out);
   for (std::string line; std::getline(lines, line);) {
-    if (line.rfind("  min clearance", 0) == 0) EXPECT_LE(line.size(), 100u) << line;
+    if (line.rfind("  min clearance", 0) == 0) {
+      EXPECT_LE(line.size(), 100u) << line;
+    }
   }
 }
 

@@ -113,7 +113,9 @@ TEST(Queries, CollideIsConservativeFarFromTheOrigin) {
       const Vec3 origin = near_origin ? Vec3(at.array().round()) : Vec3::Zero();
       const SphereIndex index(testing::translated(base, at, origin));
       const double allowance = index.rounding_allowance(0.3);
-      if (near_origin) EXPECT_LT(allowance, 1e-5);
+      if (near_origin) {
+        EXPECT_LT(allowance, 1e-5);
+      }
       for (const double padding : {0.0, 0.01}) {
         const CollideRequest request{padding};
         std::size_t hits = 0, misses = 0;

@@ -689,7 +689,9 @@ TEST(HtmlReport, ManySphereModelShowsOneCurvePerMovingLink) {
       }
       ++g;
     }
-    if (w.solved) EXPECT_EQ(group_clearance(w, groups[g + 1]), w.distances.at(n + 1));
+    if (w.solved) {
+      EXPECT_EQ(group_clearance(w, groups[g + 1]), w.distances.at(n + 1));
+    }
   }
 
   // summary.json: every sphere's minimum as before, and one entry per link with its minimum.
