@@ -113,8 +113,9 @@ void expect_exact(const SphereIndex& index, const SphereIndex& tree, std::mt1993
         EXPECT_FALSE(hit) << "body " << i << " clearance " << c << " padding " << padding;
         ++tally.misses;
       }
-      if (c < padding - 1e-7 || c > padding + band)
+      if (c < padding - 1e-7 || c > padding + band) {
         EXPECT_EQ(hit, collide(tree, one, request)) << "body " << i << " clearance " << c;
+      }
     }
     for (std::size_t first = 0; first + 5 <= bodies.size(); first += 5) {
       const std::span<const QuerySphere> config(bodies.data() + first, 5);
@@ -122,8 +123,12 @@ void expect_exact(const SphereIndex& index, const SphereIndex& tree, std::mt1993
           *std::min_element(clearance.begin() + static_cast<std::ptrdiff_t>(first),
                             clearance.begin() + static_cast<std::ptrdiff_t>(first + 5));
       const bool hit = collide(index, config, request);
-      if (c < padding) EXPECT_TRUE(hit) << "configuration " << first / 5 << " clearance " << c;
-      if (c > padding + band) EXPECT_FALSE(hit) << "configuration " << first / 5;
+      if (c < padding) {
+        EXPECT_TRUE(hit) << "configuration " << first / 5 << " clearance " << c;
+      }
+      if (c > padding + band) {
+        EXPECT_FALSE(hit) << "configuration " << first / 5;
+      }
     }
   }
 }
@@ -171,8 +176,10 @@ TEST(GridCollide, FarFromTheOriginMatchesBruteForceAndTheTree) {
     expect_exact(index, tree, rng, tally);
     EXPECT_GT(tally.hits, 1000);
     EXPECT_GT(tally.misses, 1000);
-    EXPECT_GT(tally.paths[2], 100);                     // contacts found by the grid's scan
-    if (k.near_origin) EXPECT_GT(tally.paths[1], 100);  // free by the clearance floor
+    EXPECT_GT(tally.paths[2], 100);  // contacts found by the grid's scan
+    if (k.near_origin) {
+      EXPECT_GT(tally.paths[1], 100);  // free by the clearance floor
+    }
   }
 }
 
