@@ -22,6 +22,12 @@ using simd::Float8;
 constexpr float kRelativeSlack = 1e-5f;
 constexpr float kAbsoluteSlack = 1e-10f;
 
+// The sampled sizing aims its estimate at this fraction of the budget, within kSizingTolerance
+// (relative): the margin absorbs the sample's error, so the full build fits the first time.
+constexpr double kSizingTarget = 0.975;
+constexpr double kSizingTolerance = 0.0075;
+constexpr int kSizingSteps = 10;  // at most this many estimates
+
 // Points of one sub-cell box: its 8 corners (broadcast for SIMD) and up to 9 dominating centres
 // with each corner's squared distance to them (slack included).
 struct SubCell {
@@ -310,6 +316,9 @@ std::uint64_t octant_floors(const SphereSet& s, const std::vector<std::uint32_t>
 
 class CandidateGridBuilder {
  public:
+  // Records that `grid` took `builds` full builds to fit its budget.
+  static void count_builds(CandidateGrid& grid, int builds) { grid.builds_ = builds; }
+
   // An empty grid of cells of side `cell` over the set's bounds plus the margin.
   static CandidateGrid frame(const SphereIndex& index, const GridOptions& options, double cell) {
     const SphereSet& s = index.spheres();
@@ -341,14 +350,22 @@ class CandidateGridBuilder {
     const std::int64_t n = samples;
     const Builder builder(index, grid.origin_, cell, grid.dims_, /*cache=*/false);
     std::vector<std::size_t> entries(static_cast<std::size_t>(n));
+    // Cells at the points of the R3 low-discrepancy sequence over the grid's box: evenly spread
+    // (less noise than random cells), deterministic, and at the same places for every cell size,
+    // so that successive estimates differ by the cell size, not by the sample.
+    constexpr double kG = 1.22074408460575947536;  // the real root of g^4 = g + 1
+    constexpr double kStep[3] = {1.0 / kG, 1.0 / (kG * kG), 1.0 / (kG * kG * kG)};
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n), [&](const auto& range) {
       std::vector<std::uint32_t> blocks;
       for (std::int64_t t = range.begin(); t != range.end(); ++t) {
-        // Cells drawn by a fixed hash of t (deterministic, spread over the whole grid).
-        std::uint64_t h = static_cast<std::uint64_t>(t) * 0x9e3779b97f4a7c15ULL;
-        h = (h ^ (h >> 31)) * 0xbf58476d1ce4e5b9ULL;
-        const auto c =
-            static_cast<std::int64_t>((h ^ (h >> 29)) % static_cast<std::uint64_t>(total));
+        std::int64_t ijk[3];
+        for (int a = 0; a < 3; ++a) {
+          const double u = 0.5 + kStep[a] * static_cast<double>(t);
+          ijk[a] = std::min(
+              grid.dims_[a] - 1,
+              static_cast<std::int64_t>((u - std::floor(u)) * static_cast<double>(grid.dims_[a])));
+        }
+        const std::int64_t c = (ijk[2] * ny + ijk[1]) * nx + ijk[0];
         builder.cell_blocks(c % nx, (c / nx) % ny, c / (nx * ny), blocks);
         const bool tree = blocks.empty() || blocks.back() - blocks.front() > UINT16_MAX;
         entries[static_cast<std::size_t>(t)] = tree ? 0 : blocks.size();
@@ -456,23 +473,66 @@ CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& 
       options.bytes_per_sphere * static_cast<double>(s.size()) - static_cast<double>(tree_bytes);
   if (budget < 64.0) return {};  // no room: the tree answers alone
   double cell = std::cbrt(volume / std::max(1.0, budget / 32.0));
-  // Size the cells on an estimate from a sample of cells (cheap), aiming just below the budget, so
-  // that one full build usually fits; then grow them by the measured excess if it does not.
+  // Size the cells on estimates from a sample of cells (cheap), aiming a little below the budget
+  // so that the one full build fits despite the sample's error. The bytes fall more slowly than
+  // cell^-3 near surfaces (the cells list more blocks as they grow) and jump where a dimension of
+  // the grid changes by one cell (a thin set spans few cells), so: secant steps in log-log (the
+  // exponent measured between the last two estimates, cell^-3 at first) until the target is
+  // bracketed, then safeguarded interpolation inside the bracket; without a cell size that lands
+  // near the target, the smallest that fits.
   const std::int64_t samples = std::max<std::int64_t>(16, options.sizing_samples);
-  for (int step = 0; step < 4; ++step) {
-    const CandidateGrid frame = CandidateGridBuilder::frame(index, options, cell);
+  const double target = kSizingTarget * budget;
+  double exponent = 3.0;  // bytes ~ cell^-exponent
+  double last_cell = 0.0, last_bytes = 0.0;
+  double fine = 0.0, fine_bytes = 0.0;      // largest cell estimated over the target
+  double coarse = 0.0, coarse_bytes = 0.0;  // smallest cell estimated under it
+  {
+    const CandidateGrid first = CandidateGridBuilder::frame(index, options, cell);
     // Small grids: a full build costs less than the sample (whose lattice points are not shared).
-    if (frame.dims()[0] * frame.dims()[1] * frame.dims()[2] <= 32 * samples) break;
-    const double estimate = CandidateGridBuilder::estimate_bytes(index, frame, samples);
-    const double ratio = estimate / (0.97 * budget);
-    if (ratio > 0.97 && ratio < 1.0) break;
-    cell *= std::cbrt(ratio);
+    const bool sampled = first.dims()[0] * first.dims()[1] * first.dims()[2] > 32 * samples;
+    for (int step = 0; sampled && step < kSizingSteps; ++step) {
+      const CandidateGrid frame = CandidateGridBuilder::frame(index, options, cell);
+      const double estimate = CandidateGridBuilder::estimate_bytes(index, frame, samples);
+      if (std::abs(estimate / target - 1.0) < kSizingTolerance) break;
+      if (last_cell > 0.0 && std::abs(std::log(cell / last_cell)) > 1e-3) {
+        exponent =
+            std::clamp(-std::log(estimate / last_bytes) / std::log(cell / last_cell), 1.0, 4.0);
+      }
+      last_cell = cell;
+      last_bytes = estimate;
+      if (estimate > target && cell > fine) {
+        fine = cell;
+        fine_bytes = estimate;
+      } else if (estimate < target && (coarse == 0.0 || cell < coarse)) {
+        coarse = cell;
+        coarse_bytes = estimate;
+      }
+      if (fine > 0.0 && coarse > 0.0) {
+        if (coarse / fine < 1.001) break;  // a jump across the target: take the side that fits
+        // Log-log interpolation, kept off the bracket's ends so that it shrinks every step.
+        const double t = std::clamp(
+            std::log(fine_bytes / target) / std::log(fine_bytes / coarse_bytes), 0.15, 0.85);
+        cell = fine * std::pow(coarse / fine, t);
+      } else {
+        cell *= std::pow(estimate / target, 1.0 / exponent);
+      }
+      if (step + 1 == kSizingSteps && coarse > 0.0) cell = coarse;  // out of steps: one that fits
+    }
+    if (fine > 0.0 && coarse > 0.0 && coarse / fine < 1.001) cell = coarse;
   }
-  for (int attempt = 0;; ++attempt) {
+  // The full build; should the estimate have been off by more than the margin, one correction by
+  // the measured excess (with the measured exponent, and aiming at the target again).
+  for (int attempt = 1;; ++attempt) {
     CandidateGrid grid = CandidateGridBuilder::build(index, options, cell);
+    CandidateGridBuilder::count_builds(grid, attempt);
     const double bytes = static_cast<double>(grid.memory_bytes());
     if (bytes <= budget || attempt == 6) return grid;
-    cell *= std::cbrt(bytes / budget) * 1.02;
+    if (attempt > 1 && std::abs(std::log(cell / last_cell)) > 1e-3) {
+      exponent = std::clamp(-std::log(bytes / last_bytes) / std::log(cell / last_cell), 0.5, 4.0);
+    }
+    last_cell = cell;
+    last_bytes = bytes;
+    cell *= std::pow(bytes / target, 1.0 / exponent) * (attempt == 1 ? 1.0 : 1.02);
   }
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
 #include "sphereguard/geometry/bridge.hpp"
 #include "sphereguard/spheres/sphere_index.hpp"
@@ -137,6 +138,49 @@ TEST(CandidateGrid, SampledSizingFitsTheBudgetAndMatchesBruteForce) {
   // The sampled sizing lands near the exact one: cells within 15 % of the exhaustive sizing's.
   const SphereIndex exact(set);
   EXPECT_NEAR(grid.cell_size(), exact.grid().cell_size(), 0.15 * exact.grid().cell_size());
+}
+
+TEST(CandidateGrid, SampledSizingBuildsOnce) {
+  // A row of thin plates (as the scaling benchmarks use): the grid spans few cells across them, so
+  // its size jumps where that count changes. 256 samples: grids of more than 8192 cells are sized
+  // on the estimate; it must land within the budget on the first full build.
+  Structure structure;
+  for (int i = 0; i < 40; ++i) {
+    PlateSpec plate;
+    plate.name = "plate" + std::to_string(i);
+    plate.center = Vec3(2.5 * (i % 8), 2.5 * (i / 8), 0.0);
+    plate.size_x = plate.size_y = 2.0;
+    plate.thickness = 0.01;
+    add_plate(structure, plate);
+  }
+  const SphereSet set = spherize(structure, {}).spheres;
+  GridOptions sampled;
+  sampled.sizing_samples = 256;
+  const SphereIndex index(set, sampled);
+  const CandidateGrid& grid = index.grid();
+  ASSERT_GT(grid.cell_count(), 32u * 256u);
+  EXPECT_EQ(grid.builds(), 1);
+  const double per_sphere =
+      static_cast<double>(index.memory_bytes()) / static_cast<double>(set.size());
+  EXPECT_LE(per_sphere, 8.0);
+  // Not far below it either (the cells stay small): at least 80 % of the budget.
+  EXPECT_GT(per_sphere, 0.8 * 8.0);
+  std::mt19937 rng(12);
+  expect_grid_exact(index, rng, 300);
+  // A random cube set, whose size falls smoothly with the cell size (128 samples, for grids of
+  // more than 4096 cells): also one build.
+  const SphereSet plane = testing::random_cube_set(rng, 60000, 0.01, 1.0);
+  GridOptions fewer;
+  fewer.sizing_samples = 128;
+  const SphereIndex smooth(plane, fewer);
+  ASSERT_GT(smooth.grid().cell_count(), 32u * 128u);
+  EXPECT_EQ(smooth.grid().builds(), 1);
+  EXPECT_LE(static_cast<double>(smooth.memory_bytes()) / static_cast<double>(plane.size()), 8.0);
+  expect_grid_exact(smooth, rng, 300);
+  // No grid, no build.
+  GridOptions off;
+  off.enabled = false;
+  EXPECT_EQ(SphereIndex(set, off).grid().builds(), 0);
 }
 
 // Every point of a cell's octant is at least the octant's clearance floor from every centre

@@ -88,6 +88,9 @@ class CandidateGrid {
   const float* origin() const noexcept { return origin_; }
   std::size_t cell_count() const noexcept { return cells_.empty() ? 0 : cells_.size() - 1; }
   std::size_t entry_count() const noexcept { return entries_.size(); }
+  /// Full builds the sizing made before this grid fitted its budget (1 unless the estimate of
+  /// its size was off by more than its margin; 0 for an empty grid).
+  int builds() const noexcept { return builds_; }
   /// Bytes held by the grid.
   std::size_t memory_bytes() const noexcept {
     return cells_.capacity() * sizeof(Cell) + entries_.capacity() * sizeof(std::uint16_t) +
@@ -102,6 +105,7 @@ class CandidateGrid {
   float outside_floor_ = 0.0f;
   float dims_f_[3] = {0, 0, 0};
   double cell_size_ = 0.0;
+  int builds_ = 0;
   std::int64_t dims_[3] = {0, 0, 0};
   std::vector<Cell> cells_;  ///< one per cell plus an end sentinel
   std::vector<std::uint16_t> entries_;
