@@ -461,11 +461,12 @@ CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& 
   require_positive(options.bytes_per_sphere, "grid bytes per sphere");
   const SphereSet& s = index.spheres();
   const float* axes[3] = {s.x(), s.y(), s.z()};
-  double volume = 1.0;
+  double volume = 1.0, extent[3];  // extent: the grid's span along each axis (m), as frame() has
   for (int a = 0; a < 3; ++a) {
     const double lo = *std::min_element(axes[a], axes[a] + s.size());
     const double hi = *std::max_element(axes[a], axes[a] + s.size());
-    volume *= hi - lo + 2.0 * options.margin + 1e-3;
+    extent[a] = hi - lo + 2.0 * options.margin;
+    volume *= extent[a] + 1e-3;
   }
   // First guess: 8 bytes of cell record and about 12 two-byte entries a cell; then grow the cells
   // until the measured size fits the budget.
@@ -486,14 +487,20 @@ CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& 
   double last_cell = 0.0, last_bytes = 0.0;
   double fine = 0.0, fine_bytes = 0.0;      // largest cell estimated over the target
   double coarse = 0.0, coarse_bytes = 0.0;  // smallest cell estimated under it
+  std::int64_t fine_dims[3] = {0, 0, 0}, coarse_dims[3] = {0, 0, 0};
+  bool settled = false;
+  const auto cells = [](const CandidateGrid& frame) {
+    return static_cast<double>(frame.dims()[0] * frame.dims()[1] * frame.dims()[2]);
+  };
+  // Small grids: a full build costs less than the sample (whose lattice points are not shared).
+  const bool sampled = cells(CandidateGridBuilder::frame(index, options, cell)) >
+                       32.0 * static_cast<double>(samples);
   {
-    const CandidateGrid first = CandidateGridBuilder::frame(index, options, cell);
-    // Small grids: a full build costs less than the sample (whose lattice points are not shared).
-    const bool sampled = first.dims()[0] * first.dims()[1] * first.dims()[2] > 32 * samples;
     for (int step = 0; sampled && step < kSizingSteps; ++step) {
       const CandidateGrid frame = CandidateGridBuilder::frame(index, options, cell);
       const double estimate = CandidateGridBuilder::estimate_bytes(index, frame, samples);
-      if (std::abs(estimate / target - 1.0) < kSizingTolerance) break;
+      settled = std::abs(estimate / target - 1.0) < kSizingTolerance;
+      if (settled) break;
       if (last_cell > 0.0 && std::abs(std::log(cell / last_cell)) > 1e-3) {
         exponent =
             std::clamp(-std::log(estimate / last_bytes) / std::log(cell / last_cell), 1.0, 4.0);
@@ -503,36 +510,67 @@ CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& 
       if (estimate > target && cell > fine) {
         fine = cell;
         fine_bytes = estimate;
+        std::copy_n(frame.dims(), 3, fine_dims);
       } else if (estimate < target && (coarse == 0.0 || cell < coarse)) {
         coarse = cell;
         coarse_bytes = estimate;
+        std::copy_n(frame.dims(), 3, coarse_dims);
       }
       if (fine > 0.0 && coarse > 0.0) {
         if (coarse / fine < 1.001) break;  // a jump across the target: take the side that fits
+        // Where the grid loses a layer along an axis of few cells inside the bracket (the
+        // smallest cell with coarse's count along it), the size jumps by more than the tolerance:
+        // try that cell first.
+        double jump = 0.0;
+        std::int64_t layers = std::numeric_limits<std::int64_t>::max();
+        for (int a = 0; a < 3; ++a) {
+          if (fine_dims[a] <= coarse_dims[a] || coarse_dims[a] >= layers ||
+              1.0 / static_cast<double>(coarse_dims[a]) < 2.0 * kSizingTolerance)
+            continue;
+          const double at = extent[a] / static_cast<double>(coarse_dims[a]) * (1.0 + 1e-9);
+          if (at > fine && at <= coarse * (1.0 + 1e-6)) {
+            jump = at;
+            layers = coarse_dims[a];
+          }
+        }
+        if (jump > 0.0 && coarse / jump > 1.001) {
+          cell = jump;
+          continue;
+        }
+        double upper = coarse, upper_bytes = coarse_bytes;
+        if (jump > 0.0) {
+          // coarse sits on the jump: the size just below it, scaled by the cell counts.
+          const double below = jump / (1.0 + 1e-6);
+          upper_bytes = coarse_bytes * cells(CandidateGridBuilder::frame(index, options, below)) /
+                        cells(CandidateGridBuilder::frame(index, options, coarse));
+          if (upper_bytes > target) break;  // no cell lands near the target: take coarse
+          upper = below;
+        }
         // Log-log interpolation, kept off the bracket's ends so that it shrinks every step.
         const double t = std::clamp(
-            std::log(fine_bytes / target) / std::log(fine_bytes / coarse_bytes), 0.15, 0.85);
-        cell = fine * std::pow(coarse / fine, t);
+            std::log(fine_bytes / target) / std::log(fine_bytes / upper_bytes), 0.15, 0.85);
+        cell = fine * std::pow(upper / fine, t);
       } else {
         cell *= std::pow(estimate / target, 1.0 / exponent);
       }
-      if (step + 1 == kSizingSteps && coarse > 0.0) cell = coarse;  // out of steps: one that fits
     }
-    if (fine > 0.0 && coarse > 0.0 && coarse / fine < 1.001) cell = coarse;
+    // Not settled near the target (a jump across it, or out of steps): the smallest that fit.
+    if (!settled && coarse > 0.0) cell = coarse;
   }
-  // The full build; should the estimate have been off by more than the margin, one correction by
-  // the measured excess (with the measured exponent, and aiming at the target again).
+  // The full build; should it exceed the budget (the estimate off by more than the margin, or no
+  // estimate), corrected by the measured excess.
   for (int attempt = 1;; ++attempt) {
     CandidateGrid grid = CandidateGridBuilder::build(index, options, cell);
     CandidateGridBuilder::count_builds(grid, attempt);
     const double bytes = static_cast<double>(grid.memory_bytes());
     if (bytes <= budget || attempt == 6) return grid;
-    if (attempt > 1 && std::abs(std::log(cell / last_cell)) > 1e-3) {
-      exponent = std::clamp(-std::log(bytes / last_bytes) / std::log(cell / last_cell), 0.5, 4.0);
+    // After a sampled sizing, once by the measured exponent to the target; otherwise (and then)
+    // by cell^-3 to the budget, 2 % more.
+    if (sampled && attempt == 1) {
+      cell *= std::pow(bytes / target, 1.0 / exponent);
+    } else {
+      cell *= std::cbrt(bytes / budget) * 1.02;
     }
-    last_cell = cell;
-    last_bytes = bytes;
-    cell *= std::pow(bytes / target, 1.0 / exponent) * (attempt == 1 ? 1.0 : 1.02);
   }
 }
 
