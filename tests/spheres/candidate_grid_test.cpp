@@ -202,7 +202,9 @@ int expect_floors_bound(const SphereIndex& index, std::mt19937& rng, int points)
       continue;
     }
     const double floor = grid.clearance_floor(c, octant);
-    if (grid.cell(c).base == CandidateGrid::kTree) EXPECT_EQ(floor, 0.0);
+    if (grid.cell(c).base == CandidateGrid::kTree) {
+      EXPECT_EQ(floor, 0.0);
+    }
     EXPECT_LE(floor, nearest) << "point " << q.transpose() << " cell " << c;
     // Tight enough to matter: within an octant's diagonal (and a floor unit) of the point's
     // distance, unless saturated.
