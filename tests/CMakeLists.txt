@@ -138,6 +138,16 @@ add_test(NAME layers COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/
 add_test(NAME layers_negative_control
          COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py --self-test)
 
+# --- the README's commands run as written (a failing command fails the test), with a negative control ---
+if(NOT SPHEREGUARD_SANITIZE)
+  add_test(NAME readme_commands
+           COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_commands.py
+                   ${PROJECT_SOURCE_DIR} $<TARGET_FILE_DIR:sphereguard_cli>)
+  set_tests_properties(readme_commands PROPERTIES TIMEOUT 300)
+endif()
+add_test(NAME readme_commands_negative_control
+         COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_commands.py --self-test)
+
 # --- downstream use ---
 # Downstream use: find_package after install, and add_subdirectory (Release builds only).
 if(NOT SPHEREGUARD_SANITIZE)
