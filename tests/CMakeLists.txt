@@ -138,15 +138,18 @@ add_test(NAME layers COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/
 add_test(NAME layers_negative_control
          COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py --self-test)
 
-# --- the README's commands run as written (a failing command fails the test), with a negative control ---
-if(NOT SPHEREGUARD_SANITIZE)
-  add_test(NAME readme_commands
-           COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_commands.py
+# --- the commands of README.md and docs/*.md run as written (shell blocks) and name only options
+# their --help lists (inline spans), with negative controls. The docs run the CLI, the benchmarks
+# and the Python module, so the test needs all three built.
+if(NOT SPHEREGUARD_SANITIZE AND SPHEREGUARD_BUILD_APP AND SPHEREGUARD_BUILD_BENCH
+   AND TARGET sphereguard_python)
+  add_test(NAME doc_commands
+           COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/doc_commands.py
                    ${PROJECT_SOURCE_DIR} $<TARGET_FILE_DIR:sphereguard_cli>)
-  set_tests_properties(readme_commands PROPERTIES TIMEOUT 300)
+  set_tests_properties(doc_commands PROPERTIES TIMEOUT 300 COST 20)
 endif()
-add_test(NAME readme_commands_negative_control
-         COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_commands.py --self-test)
+add_test(NAME doc_commands_negative_control
+         COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/doc_commands.py --self-test)
 
 # --- downstream use ---
 # Downstream use: find_package after install, and add_subdirectory (Release builds only).
