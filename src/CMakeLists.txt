@@ -46,6 +46,7 @@ sphereguard_layer(core
   geometry/bridge.cpp
   geometry/triangle_mesh.cpp
   geometry/mesh_distance.cpp
+  geometry/enclosing_meshes.cpp
   # spheres: the SoA set, the 8-wide BVH, the candidate grid
   spheres/sphere_set.cpp
   spheres/sphere_index.cpp
@@ -129,6 +130,7 @@ sphereguard_layer(io
   io/link_meshes.cpp
   # structure meshes (STL/OBJ/PLY, assimp) and point clouds (PLY/PCD/XYZ)
   io/mesh_file.cpp
+  io/moveit_scene.cpp
   io/point_cloud_file.cpp
   io/point_cloud_ply.cpp
   io/point_cloud_pcd.cpp
@@ -136,6 +138,7 @@ sphereguard_layer(io
   io/cloud_placement.cpp
   # outputs: trajectories, sphere sets, JSON records
   io/trajectory_file.cpp
+  io/joint_trajectory_yaml.cpp
   io/sphere_set_file.cpp
   io/scene_json.cpp
   io/certificate_json.cpp

@@ -35,7 +35,7 @@ endfunction()
 sphereguard_add_test(core_test core/huge_page_allocator_test.cpp core/sha256_test.cpp
                      core/world_range_test.cpp core/atomic_file_test.cpp core/output_set_test.cpp)
 sphereguard_add_test(geometry_test geometry/structure_test.cpp geometry/box_distance_test.cpp
-                     geometry/mesh_distance_test.cpp)
+                     geometry/mesh_distance_test.cpp geometry/enclosing_meshes_test.cpp)
 sphereguard_add_test(spheres_test spheres/sphere_index_test.cpp spheres/candidate_grid_test.cpp)
 sphereguard_add_test(query_test query/queries_test.cpp query/grid_collide_test.cpp)
 sphereguard_add_test(spherize_test spherize/spacing_test.cpp spherize/face_lattice_test.cpp
@@ -55,7 +55,9 @@ sphereguard_add_test(path_test path/surface_path_test.cpp path/trajectory_check_
 sphereguard_add_test(plan_test plan/motion_planner_test.cpp plan/time_parameterization_test.cpp
                      plan/joint_tree_test.cpp plan/path_shortcut_test.cpp)
 sphereguard_add_test(io_test io/scene_file_test.cpp io/urdf_robot_test.cpp io/link_meshes_test.cpp
-                     io/point_cloud_file_test.cpp io/trajectory_file_test.cpp io/mesh_file_test.cpp)
+                     io/point_cloud_file_test.cpp io/trajectory_file_test.cpp io/mesh_file_test.cpp
+                     io/moveit_scene_test.cpp io/joint_trajectory_yaml_test.cpp)
+target_link_libraries(io_test PRIVATE yaml-cpp)  # reads joint_trajectory.yaml back
 sphereguard_add_test(job_test job/bridge_job_test.cpp job/bridge_job_joints_test.cpp)
 sphereguard_add_test(report_test report/html_report_test.cpp)
 

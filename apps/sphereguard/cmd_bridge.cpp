@@ -139,8 +139,9 @@ int run_bridge(const BridgeArgs& args) {
   set.commit();
   std::printf(
       "outputs in %s/: trajectory.csv distances.csv summary.json env_spheres.csv "
-      "certificate.json scene.json report.html joints.svg distances.svg%s\n",
-      args.out.c_str(), run.scan_additions.empty() ? "" : " scan_additions.csv");
+      "certificate.json scene.json report.html joints.svg distances.svg%s%s\n",
+      args.out.c_str(), run.scan_additions.empty() ? "" : " scan_additions.csv",
+      bridge_safe(run) ? " joint_trajectory.yaml" : "");
   return bridge_safe(run) ? 0 : 1;
 }
 

@@ -13,6 +13,7 @@
 #include "scene_options.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/core/output_set.hpp"
+#include "sphereguard/io/joint_trajectory_yaml.hpp"
 #include "sphereguard/io/plan_json.hpp"
 #include "sphereguard/io/scene_json.hpp"
 #include "sphereguard/io/sphere_set_file.hpp"
@@ -140,6 +141,9 @@ int run_plan(const PlanArgs& args) {
   if (plan.solved()) {
     const TimedPath& timed = run.timed;
     csv = plan_csv(plan, timed, dof);
+    std::vector<std::string> names;
+    for (const Joint& j : scene.robot.model.joints) names.push_back(j.name);
+    set.add("joint_trajectory.yaml", joint_trajectory_yaml(names, plan.waypoints, timed.t_s, ""));
     document["duration_s"] = timed.duration_s();
     document["t_s"] = timed.t_s;
     const double clearance = plan_min_clearance(plan);
@@ -163,8 +167,8 @@ int run_plan(const PlanArgs& args) {
   set.commit();
   std::printf(
       "outputs in %s/: plan.csv plan.json scene.json env_spheres.csv certificate.json "
-      "report.html\n",
-      args.out.c_str());
+      "report.html%s\n",
+      args.out.c_str(), plan.solved() ? " joint_trajectory.yaml" : "");
   return plan.solved() ? 0 : 1;
 }
 
@@ -182,7 +186,8 @@ Command add_plan_command(CLI::App& parent) {
       "start / planned / goal), plan.json (status, message, timings, per-segment certificates, "
       "duration), scene.json (structure, environment spheres, robot), env_spheres.csv and "
       "certificate.json (the certified environment, as for spherize), report.html (the motion in "
-      "3D, one page that opens offline). Time stamps use the "
+      "3D, one page that opens offline), joint_trajectory.yaml when planned (the motion as a ROS 2 "
+      "trajectory_msgs/JointTrajectory). Time stamps use the "
       "scene's velocity_limits_deg_s / acceleration_limits_deg_s2 (docs/planning.md). Exit code "
       "0 when planned; 1 when no plan was found within the budget or the start or goal is "
       "outside the joint limits or in collision (the message names the robot sphere).");

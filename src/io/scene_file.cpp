@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <initializer_list>
+#include <iterator>
 
 #include <yaml-cpp/yaml.h>
 #include <Eigen/Geometry>
@@ -12,6 +13,7 @@
 #include "sphereguard/core/file_bytes.hpp"
 #include "sphereguard/core/world_range.hpp"
 #include "sphereguard/io/mesh_file.hpp"
+#include "sphereguard/io/moveit_scene.hpp"
 #include "sphereguard/io/point_cloud_file.hpp"
 
 namespace sphereguard {
@@ -21,7 +23,24 @@ namespace {
 void read_structure(const YamlReader& in, const YAML::Node& node,
                     const std::filesystem::path& folder, Structure& structure) {
   in.expect_map(node, "structure");
-  in.check_keys(node, "structure", {"boxes", "plates", "ibeams", "meshes", "clouds"});
+  in.check_keys(node, "structure",
+                {"boxes", "plates", "ibeams", "meshes", "moveit_scenes", "clouds"});
+  // MoveIt .scene files, relative to the scene file's folder, placed by a pose (the file's frame
+  // in W).
+  in.for_each_item(
+      node, "moveit_scenes", "structure", [&](const YAML::Node& item, const std::string& path) {
+        in.check_keys(item, path, {"file", "position", "rotation_rpy_deg"});
+        const std::filesystem::path file = folder / in.string(item, "file", path);
+        Pose3 X_WS = Pose3::Identity();
+        if (item["position"]) X_WS.translation() = in.world_point(item, "position", path);
+        X_WS.linear() = in.rotation_rpy_deg(item, "rotation_rpy_deg", path);
+        in.wrap(item, path, [&] {
+          Structure parts = read_moveit_scene(file, X_WS);
+          for (MeshSolid& m : parts.meshes) m.source = file.string();
+          structure.boxes.insert(structure.boxes.end(), parts.boxes.begin(), parts.boxes.end());
+          std::move(parts.meshes.begin(), parts.meshes.end(), std::back_inserter(structure.meshes));
+        });
+      });
   // Mesh files (STL, OBJ, PLY), relative to the scene file's folder, placed by a pose and scale.
   in.for_each_item(
       node, "meshes", "structure", [&](const YAML::Node& item, const std::string& path) {
@@ -164,7 +183,8 @@ Scene parse_scene(const std::string& text, const std::string& source) {
   const Structure& structure = scene.structure;
   if (structure.boxes.empty() && structure.meshes.empty() && structure.clouds.empty()) {
     in.fail(root["structure"], "structure",
-            "no boxes, plates, ibeams, meshes or clouds: nothing to protect (an empty structure is "
+            "no boxes, plates, ibeams, meshes, moveit_scenes or clouds: nothing to protect (an "
+            "empty structure is "
             "never certified safe)");
   }
   if (root["env_spheres"]) read_env_spheres(in, root["env_spheres"], scene.env);

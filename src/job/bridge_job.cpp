@@ -11,6 +11,7 @@
 
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/core/output_set.hpp"
+#include "sphereguard/io/joint_trajectory_yaml.hpp"
 #include "sphereguard/io/plan_json.hpp"
 #include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/io/scene_json.hpp"
@@ -63,6 +64,19 @@ nlohmann::json path_json(const BridgeRun& run) {
 // Labels of the distance columns: d1..dk robot spheres, then the flange and nozzle-tip points.
 std::size_t distance_columns(const BridgeRun& run) {
   return run.spheres.spheres.size() + 2;
+}
+
+std::string bridge_joint_trajectory_yaml(const BridgeRun& run) {
+  std::vector<Eigen::VectorXd> q;
+  std::vector<double> t_s;
+  for (const MotionRow& row : run.motion) {
+    if (!row.q) continue;
+    q.push_back(*row.q);
+    t_s.push_back(row.t_s);
+  }
+  std::vector<std::string> names;
+  for (const Joint& j : run.scene.robot.model.joints) names.push_back(j.name);
+  return joint_trajectory_yaml(names, q, t_s, "");
 }
 
 std::string trajectory_csv(const BridgeRun& run) {
@@ -572,6 +586,8 @@ std::string bridge_verdict(const BridgeRun& run) {
 
 void add_bridge_outputs(const BridgeRun& run, OutputSet& set) {
   set.add("trajectory.csv", trajectory_csv(run));
+  // For replay elsewhere only a motion that is certified whole: an unsafe run has none.
+  if (bridge_safe(run)) set.add("joint_trajectory.yaml", bridge_joint_trajectory_yaml(run));
   set.add("distances.csv", distances_csv(run));
   set.add("summary.json", bridge_summary(run).dump(2) + "\n");
   add_sphere_set(set, run.environment.spheres(), run.certificate);

@@ -256,6 +256,9 @@ TEST(Cli, CheckRechecksTheBridgeTrajectory) {
   const fs::path trajectory = out.path() / "trajectory.csv";
   const CliRun safe = run_cli("check --trajectory '" + trajectory.string() + "'");
   EXPECT_EQ(safe.code, 0) << safe.out;
+  // A safe run also writes its motion for ROS (one point per configuration row).
+  const std::string ros = read_file(out.path() / "joint_trajectory.yaml");
+  const std::string csv = read_file(trajectory);
   // Every row is a configuration: home, the planned ones, the 88 waypoints, back, home.
   std::istringstream lines(read_file(trajectory));
   std::string text, line;
@@ -271,6 +274,13 @@ TEST(Cli, CheckRechecksTheBridgeTrajectory) {
   EXPECT_NE(safe.out.find("SAFE: all " + std::to_string(rows) + " configurations"),
             std::string::npos)
       << safe.out;
+  std::size_t points = 0;
+  for (std::size_t at = ros.find("- positions:"); at != std::string::npos;
+       at = ros.find("- positions:", at + 1)) {
+    ++points;
+  }
+  EXPECT_EQ(points, static_cast<std::size_t>(rows)) << csv.substr(0, 200);
+  EXPECT_NE(ros.find("joint_names: [\"j1\", \"j2\""), std::string::npos) << ros.substr(0, 300);
   const fs::path bad = out.path() / "bad.csv", json = out.path() / "check.json";
   std::ofstream(bad) << text;
   const CliRun unsafe =
@@ -371,6 +381,8 @@ TEST(Cli, PlanHomeToTheWebAndRefusals) {
   EXPECT_TRUE(nlohmann::json::parse(read_file(out.path() / "scene.json")).contains("robot"));
   const CliRun check = run_cli("check --trajectory '" + (out.path() / "plan.csv").string() + "'");
   EXPECT_EQ(check.code, 0) << check.out;
+  EXPECT_NE(read_file(out.path() / "joint_trajectory.yaml").find("time_from_start"),
+            std::string::npos);
 
   // The zero pose collides (the check test above): refused, naming the sphere.
   TempDir bad("plan_bad");
@@ -379,6 +391,7 @@ TEST(Cli, PlanHomeToTheWebAndRefusals) {
   EXPECT_EQ(colliding.code, 1) << colliding.out;
   EXPECT_NE(colliding.out.find("start_invalid"), std::string::npos) << colliding.out;
   EXPECT_NE(colliding.out.find("sphere"), std::string::npos) << colliding.out;
+  EXPECT_FALSE(fs::exists(bad.path() / "joint_trajectory.yaml"));  // no motion, nothing to replay
 
   const CliRun few = run_cli("plan --from 1,2,3 --to home --out " + bad.quoted());
   EXPECT_EQ(few.code, 2) << few.out;
