@@ -2,7 +2,7 @@
 # links only the layers below it; tests/layers checks that no module includes one above it.
 #
 #   sphereguard::core    geometry, spheres, query, spherize, surface, kinematics, robot, pose,
-#                        path, scene, plan (Eigen and TBB only; no JSON, YAML or file formats but PLY)
+#                        path, scene, plan, control (Eigen and TBB only; no JSON, YAML or file formats but PLY)
 #   sphereguard::io      scene files, URDF, meshes, clouds, trajectories, JSON/CSV outputs
 #   sphereguard::job     the bridge job
 #   sphereguard::report  the HTML report and its viewer (node and npm at build time; optional)
@@ -101,7 +101,10 @@ sphereguard_layer(core
   plan/plan_checker.cpp
   plan/path_shortcut.cpp
   plan/motion_planner.cpp
-  plan/time_parameterization.cpp)
+  plan/time_parameterization.cpp
+  # control: the dense QP and the velocity-level controller with velocity dampers
+  control/dense_qp.cpp
+  control/velocity_controller.cpp)
 # One Eigen alignment for the library and its consumers, whatever their vector flags (-mavx2 here):
 # the public types' layout and their heap arrays do not depend on compiler flags
 # (include/sphereguard/core/types.hpp).
