@@ -55,13 +55,53 @@ py::array_t<double> centers_array(const SphereSet& set) {
   return out;
 }
 
+namespace {
+
+// `text` in lines of at most `width` columns (longer words stay whole), every line after the
+// first indented by `indent`.
+std::string wrap(const std::string& text, std::size_t width, const std::string& indent) {
+  std::istringstream words(text);
+  std::string out, line, word;
+  while (words >> word) {
+    if (!line.empty() && line.size() + 1 + word.size() > width) {
+      out += line + "\n";
+      line = indent;
+    } else if (!line.empty() && line != indent) {
+      line += ' ';
+    }
+    line += word;
+  }
+  return out + line;
+}
+
+}  // namespace
+
+std::string doc(const std::string& summary, const std::vector<std::string>& args) {
+  std::string out = wrap(summary, 92, "");
+  if (!args.empty()) out += "\n\nArgs:";
+  for (const std::string& arg : args) out += "\n    " + wrap(arg, 88, "        ");
+  return out;
+}
+
+std::string metres(double value) {
+  std::ostringstream out;
+  out.precision(6);
+  out << value;
+  return out.str();
+}
+
 py::object to_python(const nlohmann::json& value) {
   return py::module_::import("json").attr("loads")(value.dump());
 }
 
-const Scene& scene_or_default(const Scene* scene, std::optional<Scene>& storage) {
-  if (scene) return *scene;
-  storage = default_scene();
+const Scene& scene_arg(const SceneArg& scene, std::optional<Scene>& storage) {
+  if (const auto* path = std::get_if<std::filesystem::path>(&scene)) {
+    storage = load_scene_file(*path);
+  } else if (const Scene* given = std::get<const Scene*>(scene)) {
+    return *given;
+  } else {
+    storage = default_scene();
+  }
   return *storage;
 }
 

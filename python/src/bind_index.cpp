@@ -1,6 +1,9 @@
 // Python: the sphere index and its collide, distance and surface-distance queries.
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "bindings.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/core/world_range.hpp"
@@ -69,6 +72,19 @@ SphereIndex index_from_centers(const Doubles& centers, double radius) {
   return SphereIndex(std::move(set));
 }
 
+// doc() entries of the query arguments.
+constexpr const char* kRadiiArg =
+    "radii: the bodies' radii (m): a number for all or one per body (n,); 0 = points.";
+constexpr const char* kCutoffArg =
+    "cutoff: clearances are exact below it, reported as it beyond (m).";
+constexpr const char* kBatchCentersArg =
+    "centers: (configs, bodies, 3) body centres (m, world frame).";
+constexpr const char* kBatchRadiiArg =
+    "radii: the bodies' radii (m): a number, one per body of a configuration (bodies,), or "
+    "(configs, bodies).";
+constexpr const char* kThreadsArg =
+    "threads: worker threads, 0 = all cores; ValueError when negative.";
+
 void require_batch(const Doubles& centers) {
   if (centers.ndim() != 3 || centers.shape(2) != 3) {
     throw_shape("centers", "an array of shape (configs, bodies, 3)", centers);
@@ -97,11 +113,15 @@ void bind_index(py::module_& m) {
       .def(
           "__repr__",
           [](const Clearances& c) {
+            if (c.clearance.ndim() == 2) {  // a batch: one minimum per configuration
+              return "Clearances(configs=" + std::to_string(c.clearance.shape(0)) +
+                     ", bodies=" + std::to_string(c.clearance.shape(1)) + ")";
+            }
             return "Clearances(bodies=" + std::to_string(c.clearance.size()) +
-                   ", min_clearance=" + py::repr(c.min_clearance).cast<std::string>() +
-                   ", min_body=" + py::repr(c.min_body).cast<std::string>() + ")";
+                   ", min_clearance=" + metres(c.min_clearance.cast<double>()) +
+                   ", min_body=" + std::to_string(c.min_body.cast<int>()) + ")";
           },
-          "The body count and the minimum (m).");
+          "The body count and the minimum (m), or the batch's shape.");
   py::class_<SurfaceDistances>(m, "SurfaceDistances",
                                "Signed distance and gradient of the virtual surface at points.")
       .def_readonly("distance", &SurfaceDistances::distance,
@@ -118,22 +138,32 @@ void bind_index(py::module_& m) {
       .def(
           "__repr__",
           [](const SurfaceDistances& d) {
-            return "SurfaceDistances(points=" + std::to_string(d.distance.size()) + ")";
+            const auto n = static_cast<std::size_t>(d.distance.size());
+            const double nearest =
+                n ? *std::min_element(d.distance.data(), d.distance.data() + n) : NAN;
+            return "SurfaceDistances(points=" + std::to_string(n) +
+                   ", min_distance=" + metres(nearest) + ")";
           },
-          "The point count.");
+          "The point count and the smallest signed distance (m).");
 
   py::class_<SphereIndex>(m, "SphereIndex",
                           "Spatial index over equal-radius environment spheres (docs/queries.md). "
                           "Immutable; queries may run from several threads.")
       .def(py::init(&index_from_centers), py::arg("centers"), py::arg("radius"),
-           "Indexes spheres of one radius (m) at centres of shape (n, 3) (m, world frame). "
-           "ValueError for a bad shape, non-finite centres or a radius <= 0.")
+           doc("Indexes spheres of one radius. ValueError for a bad shape, non-finite centres or "
+               "a radius <= 0.",
+               {"centers: (n, 3) sphere centres (m, world frame).",
+                "radius: R, the spheres' common radius (m)."})
+               .c_str())
       .def(py::init([](const SpherizeResult& result) {
              SphereSet set = result.spheres;
              py::gil_scoped_release release;
              return SphereIndex(std::move(set));
            }),
-           py::arg("spheres"), "Indexes the spheres of a spherize() result (m, world frame).")
+           py::arg("spheres"),
+           doc("Indexes the spheres of a spherize() result.",
+               {"spheres: the SpherizeResult (m, world frame)."})
+               .c_str())
       .def(
           "__len__", [](const SphereIndex& index) { return index.spheres().size(); },
           "The number of environment spheres.")
@@ -167,9 +197,12 @@ void bind_index(py::module_& m) {
           },
           py::arg("centers"), py::arg("radii") = 0.0, py::kw_only(), py::arg("padding") = 0.0,
           py::arg("contact_tolerance") = 1e-6,
-          "True when some body (centres (n, 3) in m, world frame; radii (m) a number or (n,); 0 "
-          "= points) comes closer than padding (+ contact_tolerance) (m) to an environment "
-          "sphere. Touching collides.")
+          doc("True when some body comes closer than padding (+ contact_tolerance) to an "
+              "environment sphere; touching collides.",
+              {"centers: (n, 3) body centres (m, world frame).", kRadiiArg,
+               "padding: the clearance a body must keep (m).",
+               "contact_tolerance: how close counts as touching (m); conservative."})
+              .c_str())
       .def(
           "distance",
           [](const SphereIndex& index, const Doubles& centers, const py::object& radii,
@@ -187,8 +220,9 @@ void bind_index(py::module_& m) {
             return out;
           },
           py::arg("centers"), py::arg("radii") = 0.0, py::kw_only(), py::arg("cutoff") = 1.0,
-          "Clearances of bodies (centres (n, 3) in m, world frame; radii (m) a number or (n,)) "
-          "to their nearest environment spheres, exact below `cutoff` (m): a Clearances.")
+          doc("Clearances of bodies to their nearest environment spheres: a Clearances.",
+              {"centers: (n, 3) body centres (m, world frame).", kRadiiArg, kCutoffArg})
+              .c_str())
       .def(
           "collide_batch",
           [](const SphereIndex& index, const Doubles& centers, const py::object& radii,
@@ -207,9 +241,10 @@ void bind_index(py::module_& m) {
           },
           py::arg("centers"), py::arg("radii") = 0.0, py::kw_only(), py::arg("padding") = 0.0,
           py::arg("contact_tolerance") = 1e-6, py::arg("threads") = 0,
-          "collide() for many configurations: centres (configs, bodies, 3) (m, world frame), radii "
-          "(m) a number, (bodies,) or (configs, bodies); a bool array (configs,). threads 0 = all "
-          "cores.")
+          doc("collide() for many configurations: a bool array (configs,).",
+              {kBatchCentersArg, kBatchRadiiArg, "padding: as collide() (m).",
+               "contact_tolerance: as collide() (m).", kThreadsArg})
+              .c_str())
       .def(
           "distance_batch",
           [](const SphereIndex& index, const Doubles& centers, const py::object& radii,
@@ -240,9 +275,10 @@ void bind_index(py::module_& m) {
           },
           py::arg("centers"), py::arg("radii") = 0.0, py::kw_only(), py::arg("cutoff") = 1.0,
           py::arg("threads") = 0,
-          "distance() for many configurations, centres (configs, bodies, 3) (m, world frame): a "
-          "Clearances with arrays (configs, bodies) and min_clearance (m) and min_body per "
-          "configuration. threads 0 = all cores.")
+          doc("distance() for many configurations: a Clearances with arrays (configs, bodies), "
+              "and min_clearance (m) and min_body per configuration.",
+              {kBatchCentersArg, kBatchRadiiArg, kCutoffArg, kThreadsArg})
+              .c_str())
       .def(
           "surface_distance",
           [](const SphereIndex& index, const Doubles& points, double cutoff) {
@@ -271,8 +307,11 @@ void bind_index(py::module_& m) {
             return out;
           },
           py::arg("points"), py::kw_only(), py::arg("cutoff") = 1.0,
-          "Signed distance (m) and gradient of the virtual surface at points (n, 3) (m, world "
-          "frame), exact below `cutoff` (m): a SurfaceDistances.");
+          doc("Signed distance (m) and gradient of the virtual surface at points: a "
+              "SurfaceDistances.",
+              {"points: (n, 3) query points (m, world frame).",
+               "cutoff: distances are exact below it, reported as it beyond (m)."})
+              .c_str());
 }
 
 }  // namespace sphereguard::python

@@ -8,7 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "bindings.hpp"
+#include "sphereguard/core/output_set.hpp"
 #include "sphereguard/job/bridge_job.hpp"
+#include "sphereguard/report/html_report.hpp"
 
 namespace sphereguard::python {
 
@@ -40,9 +42,12 @@ void bind_job(py::module_& m) {
       .def(
           "__repr__",
           [](const BridgeRun& run) {
-            return "<sphereguard.BridgeRun " + bridge_verdict(run) + ">";
+            return "<sphereguard.BridgeRun " + std::to_string(run.track.waypoints.size()) +
+                   " waypoints, " + std::to_string(run.spheres.spheres.size()) +
+                   " robot spheres, " + std::to_string(run.environment.spheres().size()) +
+                   " environment spheres; " + bridge_verdict(run) + ">";
           },
-          "The verdict.")
+          "The waypoint and sphere counts and the verdict.")
       .def_property_readonly(
           "safe", [](const BridgeRun& run) { return bridge_safe(run); },
           "True when every waypoint is solved and verified and every segment certified.")
@@ -92,30 +97,41 @@ void bind_job(py::module_& m) {
           "waypoints w and w + 1.")
       .def(
           "write",
-          [](const BridgeRun& run, const std::filesystem::path& dir) {
+          [](const BridgeRun& run, const std::filesystem::path& dir, bool report) {
             py::gil_scoped_release release;
-            write_bridge_outputs(run, dir);
+            OutputSet set(dir);
+            add_bridge_outputs(run, set);
+            if (report) add_bridge_report(run, set);
+            set.commit();
           },
-          py::arg("dir"),
-          "Writes trajectory.csv, distances.csv, summary.json, env_spheres.csv, certificate.json "
-          "and scene.json into dir as one output set (docs/formats.md); IoError (an OSError) "
-          "when they cannot be written.");
+          py::arg("dir"), py::kw_only(), py::arg("report") = true,
+          doc("Writes the files of `sphereguard bridge --out dir` as one output set "
+              "(docs/formats.md): trajectory.csv, distances.csv, summary.json, env_spheres.csv, "
+              "certificate.json, scene.json (scan_additions.csv when scans added spheres), and "
+              "report.html, joints.svg, distances.svg. IoError (an OSError) when they cannot be "
+              "written.",
+              {"dir: the directory, str or pathlib.Path; made when missing.",
+               "report: False leaves out report.html and the two SVG plots (faster)."})
+              .c_str());
 
   m.def(
       "run_bridge",
-      [](const Scene* scene, const std::optional<std::string>& robot_spheres) {
+      [](const SceneArg& scene, const std::optional<std::string>& robot_spheres) {
         std::optional<Scene> storage;
-        const Scene& s = scene_or_default(scene, storage);
+        const Scene& s = scene_arg(scene, storage);
         BridgeJobOptions options;
         options.robot_spheres = sphere_model_arg(robot_spheres, "robot_spheres");
         py::gil_scoped_release release;
         return run_bridge_job(s, options);
       },
-      py::arg("scene") = nullptr, py::kw_only(), py::arg("robot_spheres") = py::none(),
-      "The main job on a scene with a task (default: the built-in bridge): spherize, solve and "
-      "verify every waypoint, certify the motion between them. robot_spheres: 'paper', "
-      "'covering' or the scene's own model name; None (default) = the scene's. ValueError for a "
-      "scene without a task or an unsafe set.");
+      py::arg("scene") = py::none(), py::kw_only(), py::arg("robot_spheres") = py::none(),
+      doc("The main job (`sphereguard bridge`) on a scene with a task: spherize, solve and verify "
+          "every waypoint, certify the motion between them; a BridgeRun. ValueError for a scene "
+          "without a task or an unsafe set.",
+          {kSceneArg,
+           "robot_spheres: 'paper', 'covering' or the scene's own model name; None = the "
+           "scene's."})
+          .c_str());
 }
 
 }  // namespace sphereguard::python

@@ -2,6 +2,7 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <random>
@@ -25,6 +26,15 @@ namespace sphereguard::python {
 
 namespace {
 
+// doc() entries of the target arguments of solve, solve_cold and verify.
+constexpr const char* kTargetArg = "target: the point to aim at (3,) (m, world frame).";
+constexpr const char* kNormalArg =
+    "normal: the surface's outward unit normal at the target (3,) (world frame).";
+constexpr const char* kStandoffArg =
+    "standoff: the nozzle tip's distance from the target (m); None = the task's.";
+constexpr const char* kConeArg =
+    "cone: the largest angle of the nozzle axis to -normal (rad); None = the task's.";
+
 /// A scene's robot, its spheres and its certified environment, with the task's weights and
 /// tolerances: everything a pose solve reads. Not copyable (the problem refers to the members).
 struct PoseSolver {
@@ -41,9 +51,9 @@ struct PoseSolver {
   PoseWorkspace ws;
   std::mt19937 rng{1};
 
-  PoseSolver(const Scene* scene, const std::optional<std::string>& kind) {
+  PoseSolver(const SceneArg& scene, const std::optional<std::string>& kind) {
     std::optional<Scene> storage;
-    const Scene& s = scene_or_default(scene, storage);
+    const Scene& s = scene_arg(scene, storage);
     model = s.robot.model;
     spheres = robot_spheres_for(s.robot, sphere_model_arg(kind, "sphere_model"));
     SpherizeResult certified = certified_environment(s, spheres);
@@ -119,18 +129,35 @@ void bind_pose(py::module_& m) {
           "__repr__",
           [](const PoseSolution& s) {
             return std::string("<sphereguard.PoseSolution ") +
-                   (s.success ? "success" : "failed: " + s.failure) + ">";
+                   (s.success ? "success" : "failed: " + s.failure) + "; " +
+                   std::to_string(s.q.size()) + " joints, aim error " +
+                   metres(s.verification.aim_error) + " m, min clearance " +
+                   metres(s.verification.min_clearance) + " m, " + std::to_string(s.iterations) +
+                   " iterations>";
           },
-          "Success, or the first failed check.");
+          "Success or the first failed check, the joint count, aim error and clearance (m).");
 
   py::class_<PoseSolver>(m, "PoseSolver",
                          "Nozzle poses for targets on a scene's structure: Levenberg-Marquardt on "
                          "the residuals f0..f5, then verification (docs/bridge.md).")
-      .def(py::init<const Scene*, const std::optional<std::string>&>(), py::arg("scene") = nullptr,
-           py::kw_only(), py::arg("sphere_model") = py::none(),
-           "Spherizes the scene (default: the built-in bridge) for its robot's spheres; "
-           "ValueError if the set is not certified safe. Stand-off, cone, weights and "
-           "tolerances come from the scene's task (defaults 0.10 m, 45 deg without one).")
+      .def(py::init<const SceneArg&, const std::optional<std::string>&>(),
+           py::arg("scene") = py::none(), py::kw_only(), py::arg("sphere_model") = py::none(),
+           doc("Spherizes the scene for its robot's spheres; ValueError if the set is not "
+               "certified safe. Stand-off, cone, weights and tolerances come from the scene's "
+               "task (0.10 m and 45 deg without one).",
+               {kSceneArg, kSphereModelArg})
+               .c_str())
+      .def(
+          "__repr__",
+          [](const PoseSolver& s) {
+            return "<sphereguard.PoseSolver " + s.model.name + ": " +
+                   std::to_string(s.model.num_joints()) + " joints, " +
+                   std::to_string(s.spheres.spheres.size()) + " robot spheres, " +
+                   std::to_string(s.environment.spheres().size()) +
+                   " environment spheres; standoff " + metres(s.task.options.standoff) +
+                   " m, cone " + metres(s.task.options.cone * 180.0 / M_PI) + " deg>";
+          },
+          "The arm, the sphere counts, the task's stand-off (m) and cone (deg).")
       .def_property_readonly(
           "environment", [](const PoseSolver& s) -> const SphereIndex& { return s.environment; },
           py::return_value_policy::reference_internal,
@@ -150,9 +177,11 @@ void bind_pose(py::module_& m) {
           },
           py::arg("target"), py::arg("normal"), py::arg("q_start") = py::none(), py::kw_only(),
           py::arg("standoff") = py::none(), py::arg("cone") = py::none(),
-          "Warm-started solve (q_start (dof,) rad, default: the scene's start pose) for the nozzle "
-          "aimed at `target` (3,) (m, world frame) against the outward unit `normal` (3,) (world "
-          "frame); standoff (m) and cone (rad) default to the task's. A PoseSolution.")
+          doc("Warm-started solve for the nozzle aimed at a target: a PoseSolution.",
+              {kTargetArg, kNormalArg,
+               "q_start: the first iterate (dof,) (rad); None = the scene's start pose.",
+               kStandoffArg, kConeArg})
+              .c_str())
       .def(
           "solve_cold",
           [](PoseSolver& s, const Vec3& target, const Vec3& normal, int attempts,
@@ -163,9 +192,11 @@ void bind_pose(py::module_& m) {
           },
           py::arg("target"), py::arg("normal"), py::kw_only(), py::arg("attempts") = 16,
           py::arg("standoff") = py::none(), py::arg("cone") = py::none(),
-          "Solve without a warm start for `target` (m, world frame) and the unit `normal`: the "
-          "middle of the joint ranges, then up to `attempts` random restarts (reproducible per "
-          "solver) until one verifies. A PoseSolution.")
+          doc("Solve without a warm start: the middle of the joint ranges, then random restarts "
+              "(reproducible per solver) until one verifies; a PoseSolution.",
+              {kTargetArg, kNormalArg, "attempts: random restarts at most.", kStandoffArg,
+               kConeArg})
+              .c_str())
       .def(
           "verify",
           [](PoseSolver& s, const Eigen::VectorXd& q, const Vec3& target, const Vec3& normal,
@@ -180,8 +211,10 @@ void bind_pose(py::module_& m) {
           },
           py::arg("q"), py::arg("target"), py::arg("normal"), py::kw_only(),
           py::arg("standoff") = py::none(), py::arg("cone") = py::none(),
-          "Checks joint angles q (dof,) (rad) against `target` (m, world frame), the unit "
-          "`normal` and the environment, without solving. A PoseSolution.")
+          doc("Checks joint angles against a target and the environment without solving: a "
+              "PoseSolution.",
+              {"q: joint angles (dof,) (rad).", kTargetArg, kNormalArg, kStandoffArg, kConeArg})
+              .c_str())
       .def(
           "check_trajectory",
           [](PoseSolver& s, const Doubles& qs) {
@@ -206,9 +239,11 @@ void bind_pose(py::module_& m) {
             return TrajectoryCheckRecord{trajectory_check_json(check, s.spheres)};
           },
           py::arg("qs"),
-          "Checks a joint trajectory (configs, dof) (rad; an all-NaN row is a missing pose) as "
-          "`sphereguard check` does: a TrajectoryCheck with its --json file's fields, 'safe' and "
-          "'verdict' included.")
+          doc("Checks a joint trajectory as `sphereguard check` does, every configuration and "
+              "every motion between neighbours: a TrajectoryCheck with its --json file's fields, "
+              "'safe' and 'verdict' included.",
+              {"qs: joint angles (configs, dof) (rad); an all-NaN row is a missing pose."})
+              .c_str())
       .def_property_readonly(
           "home",
           [](const PoseSolver& s) -> std::optional<Eigen::VectorXd> {
@@ -275,14 +310,22 @@ void bind_pose(py::module_& m) {
           py::arg("q_start"), py::arg("q_goal"), py::kw_only(), py::arg("seed") = 1,
           py::arg("time_limit_ms") = 1000.0, py::arg("max_iterations") = 100000,
           py::arg("clearance") = 0.0,
-          "Plans a collision-free motion from q_start to q_goal ((dof,) rad) with every straight "
-          "segment certified (docs/planning.md). A dict: status ('solved', 'timeout', "
-          "'start_invalid', 'goal_invalid'), solved, message (names the colliding robot sphere "
-          "for an invalid end), waypoints (k, dof) (rad; empty unless solved), t_s (k,) time "
-          "stamps (s) within the scene's joint limits, duration_s, min_clearance_m (k-1,) and "
-          "sub_segments (k-1,) per segment, length_rad, timings_ms {plan, shortcut, total}, "
-          "iterations, invalid_joint / invalid_sphere (0-based or None), segments_checked. "
-          "ValueError for wrong sizes or bad options.");
+          doc("Plans a collision-free motion with every straight segment certified "
+              "(docs/planning.md); the GIL is released while it plans. A dict: status ('solved', "
+              "'timeout', 'start_invalid', 'goal_invalid'), solved, message (names the colliding "
+              "robot sphere for an invalid end), waypoints (k, dof) (rad; empty unless solved), "
+              "t_s (k,) time stamps (s) within the scene's joint limits, duration_s, "
+              "min_clearance_m (k-1,) and sub_segments (k-1,) per segment, length_rad, "
+              "timings_ms {plan, shortcut, total}, iterations, invalid_joint / invalid_sphere "
+              "(0-based or None), segments_checked. ValueError for wrong sizes or bad options.",
+              {"q_start: the start's joint angles (dof,) (rad).",
+               "q_goal: the goal's joint angles (dof,) (rad).",
+               "seed: the sampler's seed; the same seed gives the same plan.",
+               "time_limit_ms: the search's wall-clock budget (ms).",
+               "max_iterations: samples drawn by the search at most.",
+               "clearance: every robot sphere keeps at least this from every environment sphere "
+               "along the whole motion (m)."})
+              .c_str());
 }
 
 }  // namespace sphereguard::python

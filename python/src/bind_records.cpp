@@ -3,7 +3,6 @@
 #include <pybind11/stl.h>
 
 #include <optional>
-#include <sstream>
 #include <string>
 #include <utility>
 
@@ -34,13 +33,6 @@ std::optional<T> optional_field(const json& entry, const char* key) {
   const auto it = entry.find(key);
   if (it == entry.end() || it->is_null()) return std::nullopt;
   return it->get<T>();
-}
-
-std::string metres(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
 }
 
 }  // namespace
@@ -132,9 +124,16 @@ void bind_records(py::module_& m) {
       .def(
           "__repr__",
           [](const ConfigurationRecord& r) {
-            return "ConfigurationCheck(" + r.document.dump() + ")";
+            const json& d = r.document;
+            std::string out =
+                "ConfigurationCheck(" + std::to_string(d.at("configuration").get<int>());
+            if (!d.at("present").get<bool>()) return out + ": missing)";
+            out += d.at("collision_free").get<bool>() ? ": collision-free" : ": COLLIDES";
+            out += d.at("joints_in_limits").get<bool>() ? ", in limits" : ", OUT OF LIMITS";
+            return out + ", min_clearance_m=" + metres(d.at("min_clearance_m").get<double>()) +
+                   " at '" + d.at("min_sphere").get<std::string>() + "')";
           },
-          "The check.json entry.");
+          "The configuration's number, its checks and its smallest clearance (m).");
 
   py::class_<SegmentRecord>(m, "SegmentCheck",
                             "The joint-space motion between two neighbouring configurations (an "
@@ -169,8 +168,16 @@ void bind_records(py::module_& m) {
           "Configurations whose clearances were queried (ends included); None unless checked.")
       .def(
           "__repr__",
-          [](const SegmentRecord& r) { return "SegmentCheck(" + r.document.dump() + ")"; },
-          "The check.json entry.");
+          [](const SegmentRecord& r) {
+            const json& d = r.document;
+            std::string out = "SegmentCheck(" + std::to_string(d.at("from").get<int>()) + " -> " +
+                              std::to_string(d.at("to").get<int>());
+            if (!d.at("checked").get<bool>()) return out + ": not checked)";
+            return out + (d.at("certified").get<bool>() ? ": certified" : ": NOT certified") +
+                   ", min_clearance_m=" + metres(d.at("min_clearance_m").get<double>()) + ", " +
+                   std::to_string(d.at("sub_segments").get<int>()) + " sub-segments)";
+          },
+          "The two configurations' numbers, whether the motion is certified, its clearance (m).");
 
   py::class_<TrajectoryCheckRecord>(
       m, "TrajectoryCheck",
@@ -246,9 +253,11 @@ void bind_records(py::module_& m) {
       .def(
           "__repr__",
           [](const TrajectoryCheckRecord& r) {
-            return "TrajectoryCheck(" + r.document.at("verdict").get<std::string>() + ")";
+            return "TrajectoryCheck(" + std::to_string(r.document.at("configurations").get<int>()) +
+                   " configurations, " + std::to_string(r.document.at("segments").get<int>()) +
+                   " segments; " + r.document.at("verdict").get<std::string>() + ")";
           },
-          "The verdict.");
+          "The configuration and segment counts and the verdict.");
 }
 
 }  // namespace sphereguard::python

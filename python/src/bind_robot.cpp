@@ -1,11 +1,14 @@
 // Python: the robot of a scene, its joint limits and its collision spheres in the world frame.
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include <optional>
 
 #include "bindings.hpp"
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/io/scene_file.hpp"
+#include "sphereguard/io/urdf_robot.hpp"
 #include "sphereguard/kinematics/forward_kinematics.hpp"
 #include "sphereguard/robot/robot_spheres.hpp"
 #include "sphereguard/robot/sphere_models.hpp"
@@ -14,7 +17,8 @@ namespace sphereguard::python {
 
 namespace {
 
-/// A scene's arm: the immutable model, the sphere model's spheres and one FK workspace.
+/// A scene's (or a URDF's) arm: the immutable model, the sphere model's spheres and one FK
+/// workspace.
 struct Robot {
   RobotModel model;
   RobotSpheres spheres;
@@ -22,14 +26,31 @@ struct Robot {
   KinematicsData data;
   std::vector<Vec3> centers_W;
 
-  Robot(const Scene* scene, const std::optional<std::string>& kind) {
+  // The arm of `config` with sphere model `kind` (nullopt: the config's own).
+  Robot(const RobotConfig& config, std::optional<SphereModel> kind)
+      : model(config.model),
+        spheres(robot_spheres_for(config, kind)),
+        sphere_model(to_string(kind.value_or(config.sphere_model))),
+        data(make_kinematics_data(model)) {}
+
+  static Robot of_scene(const SceneArg& scene, const std::optional<std::string>& kind) {
     std::optional<Scene> storage;
-    const RobotConfig& config = scene_or_default(scene, storage).robot;
-    model = config.model;
-    const std::optional<SphereModel> model_arg = sphere_model_arg(kind, "sphere_model");
-    sphere_model = to_string(model_arg.value_or(config.sphere_model));
-    spheres = robot_spheres_for(config, model_arg);
-    data = make_kinematics_data(model);
+    return Robot(scene_arg(scene, storage).robot, sphere_model_arg(kind, "sphere_model"));
+  }
+
+  // The chain base_link..tip_link of a URDF file at X_WB = I with the default tool, as
+  // `sphereguard robot --urdf` loads it; its spheres made for `kind` (default: its <sphere>s).
+  static Robot of_urdf(const std::filesystem::path& path, const std::string& tip_link,
+                       const std::string& base_link, const std::string& kind) {
+    RobotConfig config;
+    config.model.X_WB = Eigen::Isometry3d::Identity();
+    config.model.tool = Tool{};
+    use_urdf_robot(config, load_urdf_robot(path, base_link, tip_link));
+    load_robot_spheres(config, parse_sphere_model(kind, "sphere_model"));
+    for (const std::string& note : config.notes) {
+      py::module_::import("warnings").attr("warn")("sphereguard.Robot.from_urdf: " + note);
+    }
+    return Robot(config, std::nullopt);
   }
 
   // Forward kinematics for q of shape (dof,) (rad).
@@ -52,6 +73,8 @@ struct Robot {
   }
 };
 
+constexpr const char* kQArg = "q: joint angles (dof,) (rad).";
+
 py::array_t<double> pose_array(const Eigen::Isometry3d& X) {
   py::array_t<double> out({py::ssize_t{4}, py::ssize_t{4}});
   auto o = out.mutable_unchecked<2>();
@@ -67,10 +90,23 @@ void bind_robot(py::module_& m) {
   py::class_<Robot>(m, "Robot",
                     "A scene's arm (default: the Denso VM-6083 of the built-in bridge) with its "
                     "collision spheres. Joint angles in rad; poses and centres in the world frame.")
-      .def(py::init<const Scene*, const std::optional<std::string>&>(), py::arg("scene") = nullptr,
-           py::kw_only(), py::arg("sphere_model") = py::none(),
-           "The robot of `scene`; sphere_model ('paper', 'covering', or the scene's file-based "
-           "model) defaults to the scene's.")
+      .def(py::init(&Robot::of_scene), py::arg("scene") = py::none(), py::kw_only(),
+           py::arg("sphere_model") = py::none(),
+           doc("The robot of a scene with its collision spheres.", {kSceneArg, kSphereModelArg})
+               .c_str())
+      .def_static("from_urdf", &Robot::of_urdf, py::arg("path"), py::arg("tip_link"), py::kw_only(),
+                  py::arg("base_link") = "base_link", py::arg("sphere_model") = "urdf",
+                  doc("The arm of a URDF file without a scene, as `sphereguard robot --urdf` "
+                      "loads it (docs/robot.md): its base frame is the world frame, the nozzle "
+                      "tip at the tip link's origin along its z. ValueError naming the file for "
+                      "a bad URDF or link name; urdfdom's warnings and the coverage of generated "
+                      "spheres come as UserWarnings.",
+                      {"path: the URDF file, str or pathlib.Path (meshes are relative to it).",
+                       "tip_link: the chain's last link (the flange).",
+                       "base_link: the chain's first link, fixed in the world.",
+                       "sphere_model: 'urdf' (its <sphere> collision elements) or 'generate' "
+                       "(spheres covering its collision geometry, meshes included)."})
+                      .c_str())
       .def_property_readonly(
           "name", [](const Robot& r) { return r.model.name; }, "The arm's name.")
       .def_property_readonly(
@@ -80,11 +116,12 @@ void bind_robot(py::module_& m) {
       .def(
           "__repr__",
           [](const Robot& r) {
-            return "<sphereguard.Robot " + r.model.name + ", " +
+            return "<sphereguard.Robot " + r.model.name + ": " +
                    std::to_string(r.model.num_joints()) + " joints, " +
-                   std::to_string(r.spheres.spheres.size()) + " spheres (" + r.sphere_model + ")>";
+                   std::to_string(r.spheres.spheres.size()) + " spheres (" + r.sphere_model +
+                   "), smallest radius " + metres(r.spheres.min_radius()) + " m>";
           },
-          "The arm, its joint count and its spheres.")
+          "The arm, its joint count, its spheres and the smallest radius (m).")
       .def_property_readonly(
           "joint_limits",
           [](const Robot& r) {
@@ -121,7 +158,9 @@ void bind_robot(py::module_& m) {
             r.write_centers(out.mutable_data());
             return out;
           },
-          py::arg("q"), "Sphere centres (k, 3) (m, world frame) at joint angles q (dof,).")
+          py::arg("q"),
+          doc("Sphere centres (k, 3) (m, world frame), in the order of sphere_radii.", {kQArg})
+              .c_str())
       .def(
           "sphere_centers_batch",
           [](Robot& r, const Doubles& qs) {
@@ -139,9 +178,10 @@ void bind_robot(py::module_& m) {
             return out;
           },
           py::arg("qs"),
-          "Sphere centres (configs, k, 3) (m, world frame) for joint angles (configs, dof) (rad): "
-          "the layout of "
-          "SphereIndex.collide_batch and distance_batch.")
+          doc("Sphere centres (configs, k, 3) (m, world frame), the layout of "
+              "SphereIndex.collide_batch and distance_batch.",
+              {"qs: joint angles (configs, dof) (rad)."})
+              .c_str())
       .def(
           "tool_pose",
           [](Robot& r, const Doubles& q) {
@@ -149,8 +189,10 @@ void bind_robot(py::module_& m) {
             return pose_array(r.data.X_WT);
           },
           py::arg("q"),
-          "X_WT (4, 4) at joint angles q (dof,) (rad): the nozzle tip frame in the world frame W "
-          "(translation in m, z along the nozzle).")
+          doc("X_WT (4, 4): the nozzle tip frame in the world frame W (translation in m, z along "
+              "the nozzle).",
+              {kQArg})
+              .c_str())
       .def(
           "link_poses",
           [](Robot& r, const Doubles& q) {
@@ -160,8 +202,10 @@ void bind_robot(py::module_& m) {
             return out;
           },
           py::arg("q"),
-          "X_WL (4, 4) at joint angles q (dof,) (rad) for link 0 (the base) to link dof (the "
-          "flange): a list of dof + 1 poses in the world frame W (translations in m).");
+          doc("X_WL (4, 4) for link 0 (the base) to link dof (the flange): a list of dof + 1 "
+              "poses in the world frame W (translations in m).",
+              {kQArg})
+              .c_str());
 }
 
 }  // namespace sphereguard::python

@@ -26,17 +26,29 @@ void bind_spherize(py::module_& m) {
         return spacing_rule(env_radius, robot_radius, safety);
       },
       py::arg("env_radius") = 0.02, py::arg("robot_radius") = 0.044, py::arg("safety") = 0.006,
-      "The spacing rule (docs/safety.md) for R, r, Ds (m): a SpacingRule with the bound s and the "
-      "largest safe spacings (m) for a line of spheres, a square grid and a hexagonal lattice. "
-      "ValueError unless 0 < Ds < R, r > 0.");
+      doc("The spacing rule (docs/safety.md): a SpacingRule with the bound s and the largest safe "
+          "spacings (m) for a line of spheres, a square grid and a hexagonal lattice. ValueError "
+          "unless 0 < Ds < R and r > 0.",
+          {"env_radius: R, the environment spheres' radius (m).",
+           "robot_radius: r, the smallest robot sphere's radius (m).",
+           "safety: Ds, the clearance to prove (m)."})
+          .c_str());
 
   py::class_<Scene>(m, "Scene",
                     "A resolved scene file (docs/formats.md): structure, R, r, Ds, robot.")
       .def_static("default", &default_scene, "The built-in default bridge (scenes/bridge.yaml).")
       .def_static("load", &load_scene_file, py::arg("path"),
-                  "Reads a scene YAML file; ValueError naming the file, line and key on bad input.")
+                  doc("Reads a scene YAML file (docs/formats.md). ValueError naming the file, "
+                      "line and key on bad input.",
+                      {"path: the file, str or pathlib.Path; the meshes, clouds and URDFs it names "
+                       "are relative to its folder."})
+                      .c_str())
       .def_static("parse", &parse_scene, py::arg("text"), py::arg("source") = "<string>",
-                  "Parses scene YAML text; `source` names it in errors.")
+                  doc("Parses scene YAML text (docs/formats.md).",
+                      {"text: the YAML; the files it names are relative to the working "
+                       "directory.",
+                       "source: its name in error messages."})
+                      .c_str())
       .def_readonly("source", &Scene::source, "The file (or `source` name) it was read from.")
       .def_property_readonly(
           "env_radius", [](const Scene& s) { return s.env.radius; },
@@ -55,8 +67,16 @@ void bind_spherize(py::module_& m) {
       .def_property_readonly(
           "notes", [](const Scene& s) { return s.robot.notes; }, "The robot's notes from the file.")
       .def(
-          "__repr__", [](const Scene& s) { return "<sphereguard.Scene " + s.source + ">"; },
-          "The scene's source.");
+          "__repr__",
+          [](const Scene& s) {
+            return "<sphereguard.Scene " + s.source + ": " +
+                   std::to_string(s.structure.boxes.size()) + " boxes, " +
+                   std::to_string(s.structure.meshes.size()) + " meshes, " +
+                   std::to_string(s.structure.clouds.size()) + " clouds; robot " +
+                   s.robot.model.name + " (" + std::to_string(s.robot.model.num_joints()) +
+                   " joints); " + (s.has_task ? "a task" : "no task") + ">";
+          },
+          "The source, the structure's parts, the robot and whether it has a task.");
 
   py::class_<SpherizeResult>(m, "SpherizeResult",
                              "Environment spheres (m, world frame) and the safety certificate "
@@ -85,9 +105,11 @@ void bind_spherize(py::module_& m) {
           "__repr__",
           [](const SpherizeResult& r) {
             return "<sphereguard.SpherizeResult " + std::to_string(r.spheres.size()) +
-                   " spheres, " + (r.certificate.safe ? "safe" : "UNSAFE") + ">";
+                   " spheres, radius " + metres(r.spheres.radius()) + " m, " +
+                   (r.certificate.safe ? "safe" : "UNSAFE") + ": guaranteed clearance " +
+                   metres(r.certificate.guaranteed_clearance) + " m>";
           },
-          "The sphere count and whether the set is safe.");
+          "The sphere count, radius, verdict and guaranteed clearance (m).");
 
   m.def(
       "virtual_surface",
@@ -112,17 +134,20 @@ void bind_spherize(py::module_& m) {
         return py::make_tuple(vertices, triangles);
       },
       py::arg("spheres"), py::kw_only(), py::arg("resolution") = VirtualSurfaceOptions{}.resolution,
-      "The virtual surface (boundary of the union of the spheres) as (vertices (n, 3) m, "
-      "triangles (t, 3) indices, counter-clockwise from outside), as `sphereguard surface` "
-      "writes it. resolution: the sampling grid spacing (m), keep it below R.");
+      doc("The virtual surface (boundary of the union of the spheres) as (vertices (n, 3) m, "
+          "triangles (t, 3) indices, counter-clockwise from outside), as `sphereguard surface` "
+          "writes it.",
+          {"spheres: a spherize() result.",
+           "resolution: the sampling grid's spacing (m); keep it below R."})
+          .c_str());
 
   m.def(
       "spherize",
-      [](const Scene* scene, std::optional<double> env_radius, std::optional<double> robot_radius,
-         std::optional<double> safety, std::optional<std::string> layout, double spacing,
-         bool allow_unsafe) {
+      [](const SceneArg& scene, std::optional<double> env_radius,
+         std::optional<double> robot_radius, std::optional<double> safety,
+         std::optional<std::string> layout, double spacing, bool allow_unsafe) {
         std::optional<Scene> storage;
-        const Scene& s = scene_or_default(scene, storage);
+        const Scene& s = scene_arg(scene, storage);
         EnvSpheresConfig env = s.env;
         if (robot_radius) env.robot_radius = *robot_radius;
         // Spaced for the scene robot's smallest sphere when it is below the requested r.
@@ -149,15 +174,22 @@ void bind_spherize(py::module_& m) {
         }
         return result;
       },
-      py::arg("scene") = nullptr, py::kw_only(), py::arg("env_radius") = py::none(),
+      py::arg("scene") = py::none(), py::kw_only(), py::arg("env_radius") = py::none(),
       py::arg("robot_radius") = py::none(), py::arg("safety") = py::none(),
       py::arg("layout") = py::none(), py::arg("spacing") = 0.0, py::arg("allow_unsafe") = false,
-      "Covers the scene's structure (default: the built-in bridge) with environment spheres. "
-      "R, r, Ds and the layout ('hex' or 'square') default to the scene's; r is lowered to the "
-      "scene robot's smallest sphere when that is smaller (with a warning naming both); a "
-      "non-zero "
-      "spacing (m) fixes the face spacing; 0 fits each face to the rule. ValueError when the "
-      "certificate is unsafe (measured on the set made), unless allow_unsafe=True.");
+      doc("Covers the scene's structure with environment spheres and measures their "
+          "certificate on them: a SpherizeResult. ValueError when the certificate is unsafe, "
+          "unless allow_unsafe.",
+          {kSceneArg, "env_radius: R, the spheres' radius (m); None = the scene's.",
+           "robot_radius: r, the smallest robot sphere to prove the spacing for (m); None = the "
+           "scene's. Lowered to the scene robot's smallest sphere when that is smaller (a "
+           "UserWarning names both).",
+           "safety: Ds, the clearance to prove (m); None = the scene's.",
+           "layout: 'hex' or 'square' face lattices; None = the scene's.",
+           "spacing: a fixed face spacing (m); 0 fits each face to the spacing rule.",
+           "allow_unsafe: keep a set whose certificate is unsafe (safe is then False) instead of "
+           "raising ValueError."})
+          .c_str());
 
   m.def(
       "read_sphere_set",
@@ -170,11 +202,13 @@ void bind_spherize(py::module_& m) {
         return set;
       },
       py::arg("dir"),
-      "The environment spheres of an output set (sphereguard spherize/bridge --out dir, or "
-      "BridgeRun.write): a SphereSetFiles, centers (n, 3) (m, world frame), radius (m) and "
-      "certificate (dict). ValueError "
-      "naming both files unless env_spheres.csv is the file certificate.json names (count and "
-      "SHA-256), or when the set is incomplete.");
+      doc("The environment spheres of an output set: a SphereSetFiles, centers (n, 3) (m, world "
+          "frame), radius (m) and certificate (dict). ValueError naming both files unless "
+          "env_spheres.csv is the file certificate.json names (count and SHA-256), or when the "
+          "set is incomplete.",
+          {"dir: the set's directory (str or pathlib.Path), as `sphereguard spherize/bridge "
+           "--out dir` or BridgeRun.write wrote it."})
+          .c_str());
 }
 
 }  // namespace sphereguard::python

@@ -5,8 +5,10 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include <filesystem>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "sphereguard/io/scene_file.hpp"
@@ -23,6 +25,11 @@ using Doubles = py::array_t<double, py::array::c_style | py::array::forcecast>;
 /// ValueError "<what>: expected <expected>, got shape (a, b, ...)".
 [[noreturn]] void throw_shape(const std::string& what, const std::string& expected,
                               const py::array& got);
+
+/// The doc() entry of a `sphere_model` argument (Robot, PoseSolver).
+inline constexpr const char* kSphereModelArg =
+    "sphere_model: 'paper', 'covering' (the Denso's DH frames) or the scene's file-based model "
+    "('urdf', 'generate', 'list', 'curobo'); None = the scene's.";
 
 /// Query bodies from centres of shape (..., 3) (m, world frame) and radii: a number for all, or an
 /// array of the centres' leading shape, or of its last leading dimension (the same radii for every
@@ -41,11 +48,28 @@ py::array_t<T> array_of(const Items& items, Value value) {
   return out;
 }
 
+/// A number (a length in m, in reprs) with 6 significant digits: 0.02, 0.0358123.
+std::string metres(double value);
+
 /// A JSON value as Python objects (dicts, lists, numbers), through the json module.
 py::object to_python(const nlohmann::json& value);
 
-/// `scene`, or (when null) the built-in default scene, made into `storage`.
-const Scene& scene_or_default(const Scene* scene, std::optional<Scene>& storage);
+/// A `scene` argument: a Scene, a scene file's path (str or os.PathLike), or None (nullptr).
+using SceneArg = std::variant<const Scene*, std::filesystem::path>;
+
+/// The scene `scene` names: the Scene itself, the file read with load_scene_file, or (None) the
+/// built-in default scene; the last two are made into `storage`.
+const Scene& scene_arg(const SceneArg& scene, std::optional<Scene>& storage);
+
+/// A function's docstring as help() shows it: `summary`, then "Args:" with one "name: what it
+/// is" entry per argument, in signature order (tests/python checks that every argument has one),
+/// each paragraph wrapped at 92 columns.
+std::string doc(const std::string& summary, const std::vector<std::string>& args);
+
+/// The doc() entry of a `scene` argument (every function that takes one).
+inline constexpr const char* kSceneArg =
+    "scene: a Scene, a scene file's path (str or pathlib.Path, read as Scene.load), or None for "
+    "the built-in bridge (scenes/bridge.yaml).";
 
 void bind_records(py::module_& m);
 /// The sphere model a Python argument names (None = nullopt, the scene's); ValueError naming

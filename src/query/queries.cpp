@@ -118,8 +118,13 @@ void parallel_configs(std::size_t configs, const BatchOptions& options, Fn&& fn)
   });
 }
 
-void validate_batch(std::span<const QuerySphere> bodies, std::size_t per_config) {
+void validate_batch(std::span<const QuerySphere> bodies, std::size_t per_config,
+                    const BatchOptions& options) {
   if (per_config == 0) throw InputError("batch: bodies_per_config must be positive");
+  if (options.threads < 0) {
+    throw InputError("threads: expected 0 (all cores) or a positive count, got " +
+                     std::to_string(options.threads));
+  }
   if (bodies.size() % per_config != 0) {
     throw InputError("batch: " + std::to_string(bodies.size()) +
                      " bodies is not a whole number of configurations of " +
@@ -214,7 +219,7 @@ std::vector<std::uint8_t> collide_batch(const SphereIndex& index,
                                         std::size_t bodies_per_config,
                                         const CollideRequest& request,
                                         const BatchOptions& options) {
-  validate_batch(bodies, bodies_per_config);
+  validate_batch(bodies, bodies_per_config, options);
   validate_collide(request);
   const std::size_t configs = bodies.size() / bodies_per_config;
   std::vector<std::uint8_t> out(configs, 0);
@@ -230,7 +235,7 @@ std::vector<SphereClearance> distance_batch(const SphereIndex& index,
                                             std::size_t bodies_per_config,
                                             const DistanceRequest& request,
                                             const BatchOptions& options) {
-  validate_batch(bodies, bodies_per_config);
+  validate_batch(bodies, bodies_per_config, options);
   validate_cutoff(request);
   const std::size_t configs = bodies.size() / bodies_per_config;
   std::vector<SphereClearance> out(bodies.size());

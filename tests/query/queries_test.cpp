@@ -310,6 +310,11 @@ TEST(Batch, MatchesSingleQueriesOnOneAndTwoThreads) {
   }
   EXPECT_THROW(collide_batch(index, bodies, 0), InputError);
   EXPECT_THROW(collide_batch(index, bodies, 11), InputError);
+  // A negative thread count is refused (it used to mean all cores, silently).
+  for (const int threads : {-1, -8}) {
+    EXPECT_THROW(collide_batch(index, bodies, per_config, {}, BatchOptions{threads}), InputError);
+    EXPECT_THROW(distance_batch(index, bodies, per_config, {}, BatchOptions{threads}), InputError);
+  }
 }
 
 }  // namespace

@@ -53,7 +53,7 @@ struct SurfaceDistance {
 
 /// Settings of batch queries over many configurations.
 struct BatchOptions {
-  int threads = 0;  ///< worker threads; 0 = all cores
+  int threads = 0;  ///< worker threads; 0 = all cores, > 0 that many (InputError when < 0)
 };
 
 }  // namespace sphereguard
