@@ -7,8 +7,11 @@ package (no PYTHONPATH).
 import ast
 import math
 import os
+import pathlib
 import pydoc
 import re
+import tempfile
+import types
 import unittest
 import warnings
 
@@ -207,6 +210,18 @@ class IndexTest(unittest.TestCase):
             self.assertEqual(batch.min_body[c], one.min_body)
             self.assertEqual(batch.min_clearance[c], one.min_clearance)
 
+    def test_negative_thread_counts_are_refused(self):
+        configs = self.rng.uniform(-1.2, 1.2, size=(8, 3, 3))
+        for threads in (-1, -2, -64):
+            with self.assertRaisesRegex(ValueError, rf"threads: expected 0 \(all cores\) or a "
+                                                    rf"positive count, got {threads}"):
+                self.index.collide_batch(configs, 0.05, threads=threads)
+            with self.assertRaisesRegex(ValueError, "threads"):
+                self.index.distance_batch(configs, 0.05, threads=threads)
+        # negative control: 0 (all cores) and 1 are accepted and agree
+        np.testing.assert_array_equal(self.index.collide_batch(configs, 0.05, threads=0),
+                                      self.index.collide_batch(configs, 0.05, threads=1))
+
     def test_surface_distance_and_gradient(self):
         points = self.rng.uniform(-1.2, 1.2, size=(100, 3))
         got = self.index.surface_distance(points, cutoff=10.0)
@@ -321,12 +336,22 @@ class BridgeJobTest(unittest.TestCase):
         self.assertGreaterEqual(np.nanmin(run.distances[:, :5]), 0.0)
 
     def test_outputs_are_written(self):
-        import tempfile
-
         with tempfile.TemporaryDirectory() as out:
-            self.job.write(out)
-            for name in ["trajectory.csv", "distances.csv", "summary.json", "certificate.json"]:
+            self.job.write(pathlib.Path(out))
+            # the files of `sphereguard bridge --out` (docs/python.md), the report and plots included
+            for name in ["trajectory.csv", "distances.csv", "summary.json", "certificate.json",
+                         "env_spheres.csv", "scene.json", "report.html", "joints.svg",
+                         "distances.svg"]:
                 self.assertTrue(os.path.getsize(os.path.join(out, name)) > 0, name)
+            with open(os.path.join(out, "report.html")) as f:
+                self.assertIn(self.job.verdict.split(":")[0], f.read())
+            with open(os.path.join(out, "distances.svg")) as f:
+                self.assertTrue(f.read().startswith("<?xml"))
+            # report=False: one output set without the report; the old report files are removed
+            self.job.write(out, report=False)
+            for name in ["report.html", "joints.svg", "distances.svg"]:
+                self.assertFalse(os.path.exists(os.path.join(out, name)), name)
+            self.assertTrue(os.path.exists(os.path.join(out, "trajectory.csv")))
             # The set reads back verified: the spheres are the run's, the certificate names them.
             read = sg.read_sphere_set(out)
             self.assertIsInstance(read, sg.SphereSetFiles)
@@ -418,7 +443,7 @@ class PoseSolverTest(unittest.TestCase):
         self.assertEqual(good.to_dict()["per_segment"][3]["from"], good.per_segment[3].from_)
         self.assertEqual((good.per_segment[3].from_, good.per_segment[3].to), (4, 5))
         self.assertTrue(all(s.checked and s.certified for s in good.per_segment))
-        self.assertEqual(repr(good), f"TrajectoryCheck({good.verdict})")
+        self.assertEqual(repr(good), f"TrajectoryCheck(88 configurations, 87 segments; {good.verdict})")
         qs = self.job.trajectory.copy()
         qs[4] = 0.0     # the zero pose collides
         qs[10] = np.nan  # a missing pose
@@ -510,6 +535,146 @@ class SevenJointArmTest(unittest.TestCase):
             self.solver.check_trajectory(self.job.trajectory[:, :6])
         flat = np.radians([[0.0, 90.0, 0.0, 0.0, 0.0, 0.0, 0.0]])
         self.assertFalse(self.solver.check_trajectory(flat).safe)
+
+
+class PathArgumentTest(unittest.TestCase):
+    """Scene arguments take a Scene, a file path (str or pathlib.Path) or None (the default)."""
+
+    SCENE = os.path.join(ROOT, "scenes", "bridge.yaml")
+
+    def test_spherize_robot_and_solver_take_paths(self):
+        want = sg.spherize(sg.Scene.load(self.SCENE))
+        for path in (self.SCENE, pathlib.Path(self.SCENE)):
+            got = sg.spherize(path)
+            np.testing.assert_array_equal(got.centers, want.centers)
+            self.assertEqual(sg.Robot(path).dof, 6)
+        # the default bridge is the same scene as its file
+        self.assertEqual(len(sg.spherize()), len(want))
+        arm = os.path.join(ROOT, "tests", "data", "arms", "iiwa_like.yaml")
+        self.assertEqual(sg.Robot(pathlib.Path(arm)).dof, 7)  # negative control: another scene
+        self.assertEqual(len(sg.PoseSolver(pathlib.Path(arm)).environment),
+                         len(sg.spherize(sg.Scene.load(arm))))
+
+    def test_run_bridge_takes_a_path(self):
+        run = sg.run_bridge(pathlib.Path(self.SCENE))
+        self.assertTrue(run.safe, run.verdict)
+        np.testing.assert_array_equal(run.trajectory, sg.run_bridge().trajectory)
+
+    def test_bad_paths_and_types_are_refused(self):
+        for call in (sg.spherize, sg.run_bridge, sg.Robot, sg.PoseSolver):
+            with self.assertRaisesRegex(ValueError, "no_such_scene.yaml"):
+                call(pathlib.Path("no_such_scene.yaml"))
+            with self.assertRaises(TypeError):
+                call(42)
+
+
+class UrdfRobotTest(unittest.TestCase):
+    """Robot.from_urdf: a URDF arm without a scene, its base frame the world frame."""
+
+    URDF = os.path.join(ROOT, "scenes", "denso_vm6083_spheres.urdf")
+
+    def test_the_denso_urdf_has_the_dh_models_spheres(self):
+        # scenes/denso_vm6083_spheres.urdf is the built-in DH Denso with the paper's five spheres;
+        # the default scene's base is 0.30 m below the world origin, the bare URDF's at it.
+        dh = sg.Robot()
+        rng = np.random.default_rng(17)
+        for path in (self.URDF, pathlib.Path(self.URDF)):
+            urdf = sg.Robot.from_urdf(path, "flange")
+            self.assertEqual((urdf.dof, urdf.sphere_model), (6, "urdf"))
+            np.testing.assert_allclose(urdf.sphere_radii, dh.sphere_radii)
+            np.testing.assert_allclose(urdf.joint_limits, dh.joint_limits, atol=1e-12)
+        lo, hi = dh.joint_limits.T
+        for q in rng.uniform(lo, hi, size=(20, 6)):
+            np.testing.assert_allclose(urdf.sphere_centers(q),
+                                       dh.sphere_centers(q) + [0.0, 0.0, 0.30], atol=1e-9)
+        np.testing.assert_allclose(urdf.link_poses(np.zeros(6))[0], np.eye(4), atol=1e-12)
+        # the default tool: the tip at the flange's origin
+        flange = urdf.link_poses(q)[-1]
+        np.testing.assert_allclose(urdf.tool_pose(q), flange, atol=1e-12)
+
+    def test_generated_spheres_and_errors(self):
+        bare = os.path.join(ROOT, "scenes", "denso_vm6083.urdf")
+        with warnings.catch_warnings(record=True):
+            warnings.simplefilter("always")
+            generated = sg.Robot.from_urdf(bare, "flange", sphere_model="generate")
+        self.assertEqual(generated.sphere_model, "generate")
+        self.assertGreater(len(generated.sphere_radii), 5)
+        with self.assertRaisesRegex(ValueError, "no_such_link"):
+            sg.Robot.from_urdf(self.URDF, "no_such_link")
+        with self.assertRaisesRegex(ValueError, "no_such.urdf"):
+            sg.Robot.from_urdf("no_such.urdf", "flange")
+        with self.assertRaisesRegex(ValueError, "sphere_model: expected"):
+            sg.Robot.from_urdf(self.URDF, "flange", sphere_model="cubes")
+        with self.assertRaises(ValueError):  # a bare URDF has no <sphere> elements
+            sg.Robot.from_urdf(bare, "flange")
+
+
+class ReprTest(unittest.TestCase):
+    """Every public class has a readable repr() with its key facts (not "<... object at 0x>")."""
+
+    @classmethod
+    def setUpClass(cls):
+        job = sg.run_bridge()
+        solver = sg.PoseSolver()
+        index = sg.SphereIndex(sg.spherize())
+        robot = sg.Robot()
+        qs = job.trajectory[:3].copy()
+        qs[1] = 0.0  # the zero pose collides
+        check = solver.check_trajectory(qs)
+        cls.tmp = tempfile.TemporaryDirectory()
+        job.write(cls.tmp.name, report=False)
+        cls.instances = {
+            "SpacingRule": sg.spacing(), "Scene": sg.Scene.default(), "SpherizeResult": sg.spherize(),
+            "SphereIndex": index, "Robot": robot, "BridgeRun": job, "PoseSolver": solver,
+            "Clearances": index.distance(robot.sphere_centers(qs[1]), robot.sphere_radii),
+            "SurfaceDistances": index.surface_distance(np.zeros((2, 3))),
+            "PoseSolution": solver.verify(qs[1], np.array([0.0, 0.76, 0.5]), np.array([0, 0, -1.0])),
+            "TrajectoryCheck": check, "ConfigurationCheck": check.per_configuration[1],
+            "SegmentCheck": check.per_segment[0], "SphereSetFiles": sg.read_sphere_set(cls.tmp.name),
+        }
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_every_class_has_a_readable_repr(self):
+        classes = {name for name in sg.__all__ if isinstance(getattr(sg, name), type)
+                   and not issubclass(getattr(sg, name), Exception)}
+        self.assertEqual(set(self.instances), classes)
+        for name, obj in self.instances.items():
+            self.assertIsInstance(obj, getattr(sg, name))
+            text = repr(obj)
+            self.assertNotIn("object at 0x", text, name)
+            self.assertIn(name, text)
+        # negative control: a class without its own __repr__ is seen
+        self.assertIn("object at 0x", repr(type("X", (), {})()))
+
+    def test_reprs_show_the_key_facts(self):
+        i = self.instances
+        self.assertEqual(repr(i["Robot"]), "<sphereguard.Robot denso_vm6083: 6 joints, 5 spheres "
+                                           "(paper), smallest radius 0.044 m>")
+        n = len(i["SpherizeResult"])
+        self.assertRegex(repr(i["SpherizeResult"]), rf"^<sphereguard.SpherizeResult {n} spheres, "
+                         r"radius 0.02 m, safe: guaranteed clearance 0.006\d* m>$")
+        self.assertEqual(repr(i["SphereIndex"]), f"<sphereguard.SphereIndex {n} spheres, radius 0.02 m>")
+        self.assertIn("7 boxes, 0 meshes, 0 clouds; robot denso_vm6083 (6 joints); a task",
+                      repr(i["Scene"]))
+        self.assertEqual(repr(i["BridgeRun"]), "<sphereguard.BridgeRun 88 waypoints, 5 robot "
+                         f"spheres, {n} environment spheres; {i['BridgeRun'].verdict}>")
+        self.assertIn("6 joints, 5 robot spheres", repr(i["PoseSolver"]))
+        self.assertIn("standoff 0.1 m, cone 45 deg", repr(i["PoseSolver"]))
+        c = i["Clearances"]
+        self.assertEqual(repr(c), f"Clearances(bodies=5, min_clearance={c.min_clearance:.6g}, "
+                                  f"min_body={c.min_body})")
+        self.assertRegex(repr(i["PoseSolution"]), r"^<sphereguard.PoseSolution failed: .*; 6 joints")
+        self.assertTrue(repr(i["TrajectoryCheck"]).startswith(
+            "TrajectoryCheck(3 configurations, 2 segments; UNSAFE"))
+        self.assertRegex(repr(i["ConfigurationCheck"]),
+                         r"^ConfigurationCheck\(2: COLLIDES, in limits, min_clearance_m=-")
+        self.assertTrue(repr(i["SegmentCheck"]).startswith("SegmentCheck(1 -> 2: "))
+        self.assertEqual(repr(i["SurfaceDistances"]),
+                         "SurfaceDistances(points=2, min_distance=%.6g)"
+                         % i["SurfaceDistances"].distance.min())
 
 
 # "name(params) -> result", "(self: X) -> float" (a property) or "name(*args, **kwargs)"
@@ -668,25 +833,77 @@ class StubTest(unittest.TestCase):
         self.assertEqual(len(runtime_signatures(sg.SphereIndex.__init__, "__init__")), 2)
 
 
-class DocstringTest(unittest.TestCase):
-    """Every public class, function, method and property has a docstring of its own."""
+# An entry of a docstring's "Args:" section (python/src/arrays.cpp, doc()).
+ARGS_ENTRY = re.compile(r"^    (\w+): \S")
 
-    def test_every_public_callable_is_documented(self):
-        self.assertTrue(sg.__doc__)
-        missing = []
-        for name in public_names(dir(sg)):
-            obj = getattr(sg, name)
-            docs = [(name, obj.__doc__ if isinstance(obj, type) else own_docs(obj.__doc__))]
-            if isinstance(obj, type) and not issubclass(obj, Exception):
-                for member, value in bound_members(obj).items():
-                    doc = value.__doc__ if isinstance(value, property) else getattr(obj, member).__doc__
-                    docs.append((f"{name}.{member}", own_docs(doc)))
-            for where, texts in docs:
-                if isinstance(texts, str) or texts is None:
-                    texts = [texts or ""]
-                if not all(t.strip() for t in texts):
+
+def documented_arguments(text):
+    """The argument names of an own docstring's "Args:" section, in order ([] without one)."""
+    lines = text.splitlines()
+    if "Args:" not in lines:
+        return []
+    return [m.group(1) for m in map(ARGS_ENTRY.match, lines[lines.index("Args:") + 1:]) if m]
+
+
+def undocumented(namespace):
+    """What lacks documentation among a module's public classes, functions, methods and
+    properties: a name without a docstring of its own, or "name(a, b)" where the "Args:" entries
+    are not the arguments a, b (one per argument, in signature order)."""
+    missing = []
+    for name in sorted(public_names(dir(namespace))):
+        obj = getattr(namespace, name)
+        if isinstance(obj, type):
+            if not (obj.__doc__ or "").strip():
+                missing.append(name)
+            if issubclass(obj, Exception):
+                continue
+            members = [(f"{name}.{m}", raw, getattr(obj, m)) for m, raw in bound_members(obj).items()]
+        else:
+            members = [(name, obj, obj)]
+        for where, raw, value in members:
+            if isinstance(raw, property):
+                if not all(t.strip() for t in own_docs(raw.__doc__)):
                     missing.append(where)
-        self.assertEqual(missing, [])
+                continue
+            texts = own_docs(value.__doc__)
+            if not all(t.strip() for t in texts):
+                missing.append(where)
+            for params, text in zip(runtime_signatures(value, where.split(".")[-1]), texts):
+                arguments = [p for p in params if p != "*"]
+                if documented_arguments(text) != arguments:
+                    missing.append(f"{where}({', '.join(arguments)})")
+    return missing
+
+
+class DocstringTest(unittest.TestCase):
+    """Every public class, function, method and property has a docstring of its own, and every
+    argument an "Args:" entry: help() explains each."""
+
+    def test_every_public_callable_and_argument_is_documented(self):
+        self.assertTrue(sg.__doc__)
+        self.assertEqual(undocumented(sg), [])
+        self.assertEqual(documented_arguments(sg.SphereIndex.collide.__doc__),
+                         ["centers", "radii", "padding", "contact_tolerance"])
+
+    def test_the_checker_flags_an_undocumented_dummy(self):
+        # negative control: a module whose functions lack a docstring or an argument's entry
+        dummy = types.ModuleType("dummy")
+
+        def function(doc):
+            f = lambda *args: None  # noqa: E731
+            f.__doc__ = doc
+            return f
+
+        dummy.documented = function("documented(x: float) -> float\n\nIt.\n\nArgs:\n    x: an x.")
+        dummy.half = function("half(x: float, y: float) -> float\n\nIt.\n\nArgs:\n    x: an x.")
+        dummy.swapped = function("swapped(x: float, y: float) -> float\n\nIt.\n\nArgs:\n"
+                                 "    y: a y.\n    x: an x.")
+        dummy.bare = function("bare(x: float) -> float\n")
+        dummy.NoDoc = type("NoDoc", (), {"__doc__": None,
+                                         "method": function("method(self: NoDoc, k: int) -> int\n\n"
+                                                            "It.")})
+        self.assertEqual(undocumented(dummy), ["NoDoc", "NoDoc.method(k)", "bare", "bare(x)",
+                                               "half(x, y)", "swapped(x, y)"])
 
     def test_an_undocumented_function_is_caught(self):
         # negative control: pybind11's bare signature is not a docstring
