@@ -167,6 +167,11 @@ if(TARGET sphereguard_python)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/installed_test.sh ${Python_EXECUTABLE}
                    ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
   set_tests_properties(python_installed PROPERTIES TIMEOUT 300 COST 80)
+  # The examples of docs/python.md (python/examples/), run as written and their output checked.
+  add_test(NAME python_examples
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_examples.py -v)
+  set_tests_properties(python_examples PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
 endif()
 # One clang-format for the whole tree: the tracked C++ files must be formatted with it.
 find_program(SPHEREGUARD_CLANG_FORMAT clang-format)
