@@ -147,9 +147,16 @@ if(NOT SPHEREGUARD_SANITIZE)
 endif()
 add_test(NAME readme_commands_negative_control
          COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_commands.py --self-test)
+# The README's C++ block is examples/distance_collide.cpp's marked region, with a negative control.
+add_test(NAME readme_cpp_snippet
+         COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_snippet.py
+                 ${PROJECT_SOURCE_DIR})
+add_test(NAME readme_cpp_snippet_negative_control
+         COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_snippet.py --self-test)
 
 # --- downstream use ---
-# Downstream use: find_package after install, and add_subdirectory (Release builds only).
+# Downstream use: find_package after install (with the examples/ programs, run and checked), and
+# add_subdirectory (Release builds only).
 if(NOT SPHEREGUARD_SANITIZE)
   add_test(NAME consumer_find_package_and_subdirectory
            COMMAND ${PROJECT_SOURCE_DIR}/tests/consumer/run.sh ${PROJECT_SOURCE_DIR}

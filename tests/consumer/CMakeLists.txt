@@ -15,3 +15,8 @@ add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE sphereguard::sphereguard)
 add_executable(consumer_core core_main.cpp)
 target_link_libraries(consumer_core PRIVATE sphereguard::core)
+# The C++ examples (examples/), built and run by run.sh with the plain-flags consumer.
+option(SPHEREGUARD_CONSUMER_EXAMPLES "Build the examples/ programs too" ON)
+if(SPHEREGUARD_CONSUMER_EXAMPLES)
+  add_subdirectory(${CMAKE_CURRENT_LIST_DIR}/../../examples examples)
+endif()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Builds tests/consumer against sphereguard: installed (find_package; plain and AVX2 flags),
-# and add_subdirectory with the report layer off and no usable npm (configured, not rebuilt).
+# Builds tests/consumer against sphereguard: installed (find_package; plain and AVX2 flags; with
+# plain flags the examples/ programs too, run and checked), and add_subdirectory with the report
+# layer off and no usable npm (configured, not rebuilt).
 set -euo pipefail
 src="$1"; build="$2"; work="$3"
 rm -rf "$work" && mkdir -p "$work"
@@ -40,9 +41,20 @@ cmake -S "$src/tests/consumer" -B "$work/installed" -DCMAKE_PREFIX_PATH="$prefix
   -DCMAKE_BUILD_TYPE=Release > "$work/configure1.log"
 cmake --build "$work/installed" -j 2 > "$work/build1.log"
 "$work/installed/consumer"
+# The C++ examples (examples/), built above with the same plain flags: what they print is checked
+# against the staged Python module and brute force (without a module they only run).
+if [ -n "$module" ]; then
+  PYTHONPATH="$root$site_dir" /usr/bin/python3 "$src/tests/consumer/check_examples.py" \
+    "$work/installed/examples" "$work"
+else
+  echo "consumer: no Python module to check the examples against; running them only" >&2
+  "$work/installed/examples/distance_collide"
+  "$work/installed/examples/solve_pose"
+fi
 # The same consumer with AVX2 flags, against the same installed library.
 cmake -S "$src/tests/consumer" -B "$work/installed-avx" -DCMAKE_PREFIX_PATH="$prefix" \
-  -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS="-mavx2 -mfma" > "$work/configure3.log"
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS="-mavx2 -mfma" -DSPHEREGUARD_CONSUMER_EXAMPLES=OFF \
+  > "$work/configure3.log"
 cmake --build "$work/installed-avx" -j 2 > "$work/build3.log"
 "$work/installed-avx/consumer"
 "$work/installed/consumer_core"
@@ -52,7 +64,8 @@ cmake --build "$work/installed-avx" -j 2 > "$work/build3.log"
 # they are not compiled a second time here; the installed consumer_core above links core alone.
 cmake -S "$src/tests/consumer" -B "$work/subdir" -DSPHEREGUARD_SOURCE_DIR="$src" \
   -DSPHEREGUARD_BUILD_REPORT=OFF -DSPHEREGUARD_NPM=/nonexistent/npm \
-  -DSPHEREGUARD_NODE=/nonexistent/node -DCMAKE_BUILD_TYPE=Release > "$work/configure2.log"
+  -DSPHEREGUARD_NODE=/nonexistent/node -DCMAKE_BUILD_TYPE=Release \
+  -DSPHEREGUARD_CONSUMER_EXAMPLES=OFF > "$work/configure2.log"
 targets=$(cmake --build "$work/subdir" --target help)
 for layer in sphereguard_core sphereguard_io sphereguard_job sphereguard_abi consumer; do
   grep -q "$layer\b" <<< "$targets" || { echo "consumer: no $layer target in $work/subdir" >&2; exit 1; }
