@@ -150,8 +150,8 @@ void bind_index(py::module_& m) {
                           "Spatial index over equal-radius environment spheres (docs/queries.md). "
                           "Immutable; queries may run from several threads.")
       .def(py::init(&index_from_centers), py::arg("centers"), py::arg("radius"),
-           doc("Indexes spheres of one radius. ValueError for a bad shape, non-finite centres or "
-               "a radius <= 0.",
+           doc("Indexes spheres of one radius. ValueError for a bad shape, non-finite centres or a "
+               "radius that is not positive.",
                {"centers: (n, 3) sphere centres (m, world frame).",
                 "radius: R, the spheres' common radius (m)."})
                .c_str())
