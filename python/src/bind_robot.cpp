@@ -88,8 +88,9 @@ py::array_t<double> pose_array(const Eigen::Isometry3d& X) {
 
 void bind_robot(py::module_& m) {
   py::class_<Robot>(m, "Robot",
-                    "A scene's arm (default: the Denso VM-6083 of the built-in bridge) with its "
-                    "collision spheres. Joint angles in rad; poses and centres in the world frame.")
+                    "A scene's arm (default: the Denso VM-6083 of the built-in bridge), or a URDF "
+                    "file's (Robot.from_urdf), with its collision spheres. Joint angles in rad; "
+                    "poses and centres in the world frame.")
       .def(py::init(&Robot::of_scene), py::arg("scene") = py::none(), py::kw_only(),
            py::arg("sphere_model") = py::none(),
            doc("The robot of a scene with its collision spheres.", {kSceneArg, kSphereModelArg})
