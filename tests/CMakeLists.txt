@@ -153,9 +153,16 @@ if(NOT SPHEREGUARD_SANITIZE AND SPHEREGUARD_BUILD_APP AND SPHEREGUARD_BUILD_BENC
 endif()
 add_test(NAME doc_commands_negative_control
          COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/doc_commands.py --self-test)
+# The README's C++ block is examples/distance_collide.cpp's marked region, with a negative control.
+add_test(NAME readme_cpp_snippet
+         COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_snippet.py
+                 ${PROJECT_SOURCE_DIR})
+add_test(NAME readme_cpp_snippet_negative_control
+         COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_snippet.py --self-test)
 
 # --- downstream use ---
-# Downstream use: find_package after install, and add_subdirectory (Release builds only).
+# Downstream use: find_package after install (with the examples/ programs, run and checked), and
+# add_subdirectory (Release builds only).
 if(NOT SPHEREGUARD_SANITIZE)
   add_test(NAME consumer_find_package_and_subdirectory
            COMMAND ${PROJECT_SOURCE_DIR}/tests/consumer/run.sh ${PROJECT_SOURCE_DIR}
@@ -173,6 +180,11 @@ if(TARGET sphereguard_python)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/installed_test.sh ${Python_EXECUTABLE}
                    ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
   set_tests_properties(python_installed PROPERTIES TIMEOUT 300 COST 80)
+  # The examples of docs/python.md (python/examples/), run as written and their output checked.
+  add_test(NAME python_examples
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_examples.py -v)
+  set_tests_properties(python_examples PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
 endif()
 # One clang-format for the whole tree: the tracked C++ files must be formatted with it.
 find_program(SPHEREGUARD_CLANG_FORMAT clang-format)
