@@ -21,8 +21,8 @@ void check_inputs(const PoseProblem& problem, const Eigen::VectorXd& q,
     throw InputError("control_step: one positive velocity limit per joint expected (rad/s)");
   }
   if (!(o.safety < o.influence) || !(o.env_margin < o.influence) || !(o.env_margin >= 0.0) ||
-      !(o.influence <= problem.obstacle_cutoff) ||
-      !(o.damper_speed > 0.0) || !(o.task_gain >= 0.0) || !(o.damping > 0.0)) {
+      !(o.influence <= problem.obstacle_cutoff) || !(o.damper_speed > 0.0) ||
+      !(o.task_gain >= 0.0) || !(o.damping > 0.0)) {
     throw InputError(
         "control_step: need 0 <= env_margin, safety < influence <= the problem's obstacle_cutoff "
         "(m), "

@@ -24,9 +24,9 @@ struct MovingSphere {
 
 /// Settings of the controller.
 struct ControllerOptions {
-  double task_gain = 10.0;     ///< 1/s: the task residual is asked to decay as exp(-gain t)
-  double damping = 1e-4;       ///< weight of |dq/dt|^2 against the task (s^2/rad^2 . m^2)
-  double influence = 0.05;     ///< d_i: a body closer than this gets a damper (m)
+  double task_gain = 10.0;  ///< 1/s: the task residual is asked to decay as exp(-gain t)
+  double damping = 1e-4;    ///< weight of |dq/dt|^2 against the task (s^2/rad^2 . m^2)
+  double influence = 0.05;  ///< d_i: a body closer than this gets a damper (m)
   /// d_s for the environment spheres (m): the clearance kept to them. Their certificate turns any
   /// clearance >= 0 into >= Ds from the real surface; this is the margin for the discrete steps.
   double env_margin = 0.001;
@@ -43,13 +43,13 @@ struct ControlStep {
   Eigen::VectorXd qdot;  ///< joint velocities to apply for the next period (rad/s)
   QpStatus qp = QpStatus::kSolved;
   int qp_iterations = 0;
-  int dampers = 0;             ///< bodies within the influence distance (environment and moving)
+  int dampers = 0;  ///< bodies within the influence distance (environment and moving)
   /// Smallest robot-sphere clearance to the environment spheres now (m; the pose problem's
   /// obstacle_cutoff when none is nearer): >= 0 means >= Ds from the real surface.
   double env_clearance = 0.0;
   /// Smallest robot-sphere clearance to a moving sphere now (m; +infinity without any).
   double moving_clearance = 0.0;
-  double task_error = 0.0;     ///< |weighted task residual| now (aim, cone, stand-off)
+  double task_error = 0.0;  ///< |weighted task residual| now (aim, cone, stand-off)
   /// The damper rows could not all be met (a moving sphere closes in faster than the arm can
   /// withdraw, or the clearance is already below d_s): qdot is the least-violating one.
   bool infeasible = false;
