@@ -2,7 +2,7 @@
 # links only the layers below it; tests/layers checks that no module includes one above it.
 #
 #   sphereguard::core    geometry, spheres, query, spherize, surface, kinematics, robot, pose,
-#                        path, scene, plan, control (Eigen and TBB only; no JSON, YAML or file formats but PLY)
+#                        path, scene, plan, control, live (Eigen and TBB only; no JSON, YAML or file formats but PLY)
 #   sphereguard::io      scene files, URDF, meshes, clouds, trajectories, JSON/CSV outputs
 #   sphereguard::job     the bridge job
 #   sphereguard::report  the HTML report and its viewer (node and npm at build time; optional)
@@ -104,7 +104,11 @@ sphereguard_layer(core
   plan/time_parameterization.cpp
   # control: the dense QP and the velocity-level controller with velocity dampers
   control/dense_qp.cpp
-  control/velocity_controller.cpp)
+  control/velocity_controller.cpp
+  # live: environment parts added and removed without a rebuild, each with its certificate
+  live/live_index.cpp
+  live/live_queries.cpp
+  live/live_environment.cpp)
 # One Eigen alignment for the library and its consumers, whatever their vector flags (-mavx2 here):
 # the public types' layout and their heap arrays do not depend on compiler flags
 # (include/sphereguard/core/types.hpp).

@@ -55,6 +55,7 @@ sphereguard_add_test(path_test path/surface_path_test.cpp path/trajectory_check_
 sphereguard_add_test(plan_test plan/motion_planner_test.cpp plan/time_parameterization_test.cpp
                      plan/joint_tree_test.cpp plan/path_shortcut_test.cpp)
 sphereguard_add_test(control_test control/dense_qp_test.cpp control/velocity_controller_test.cpp)
+sphereguard_add_test(live_test live/live_index_test.cpp live/live_environment_test.cpp)
 sphereguard_add_test(io_test io/scene_file_test.cpp io/urdf_robot_test.cpp io/link_meshes_test.cpp
                      io/point_cloud_file_test.cpp io/trajectory_file_test.cpp io/mesh_file_test.cpp
                      io/moveit_scene_test.cpp io/joint_trajectory_yaml_test.cpp)

@@ -4,10 +4,7 @@
 #include <limits>
 #include <string>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
+#include "query/entry_checks.hpp"
 #include "query/unchecked_queries.hpp"
 #include "sphereguard/core/error.hpp"
 #include "spheres/bvh_search.hpp"
@@ -40,25 +37,6 @@ bool bodies_valid(std::span<const QuerySphere> bodies) noexcept {
     require_finite(b.radius, what + " radius");
     throw InputError(what + " radius: expected >= 0, got " + std::to_string(b.radius));
   }
-}
-
-void check_bodies(std::span<const QuerySphere> bodies) {
-  if (!bodies_valid(bodies)) validate_bodies(bodies);
-}
-
-void validate_cutoff(const DistanceRequest& request) {
-  if (request.cutoff > 0.0 && request.cutoff <= std::numeric_limits<double>::max()) return;
-  require_positive(request.cutoff, "distance cutoff");
-}
-
-void validate_collide(const CollideRequest& request) {
-  constexpr double kMax = std::numeric_limits<double>::max();
-  if (std::abs(request.padding) <= kMax && request.contact_tolerance >= 0.0 &&
-      request.contact_tolerance <= kMax)
-    return;
-  require_finite(request.padding, "collide padding");
-  require_finite(request.contact_tolerance, "collide contact tolerance");
-  throw InputError("collide contact tolerance: expected >= 0");
 }
 
 // The query point p_W (m) in the index frame I as the float kernels take it: p_I = p_W - origin,
@@ -106,16 +84,27 @@ double distance_unchecked(const SphereIndex& index, std::span<const QuerySphere>
   return minimum;
 }
 
-template <typename Fn>
-void parallel_configs(std::size_t configs, const BatchOptions& options, Fn&& fn) {
-  const int threads = options.threads > 0 ? options.threads : tbb::task_arena::automatic;
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, configs, 64),
-                      [&](const tbb::blocked_range<std::size_t>& range) {
-                        for (std::size_t c = range.begin(); c != range.end(); ++c) fn(c);
-                      });
-  });
+}  // namespace
+
+namespace internal {
+
+void check_bodies(std::span<const QuerySphere> bodies) {
+  if (!bodies_valid(bodies)) validate_bodies(bodies);
+}
+
+void validate_cutoff(const DistanceRequest& request) {
+  if (request.cutoff > 0.0 && request.cutoff <= std::numeric_limits<double>::max()) return;
+  require_positive(request.cutoff, "distance cutoff");
+}
+
+void validate_collide(const CollideRequest& request) {
+  constexpr double kMax = std::numeric_limits<double>::max();
+  if (std::abs(request.padding) <= kMax && request.contact_tolerance >= 0.0 &&
+      request.contact_tolerance <= kMax)
+    return;
+  require_finite(request.padding, "collide padding");
+  require_finite(request.contact_tolerance, "collide contact tolerance");
+  throw InputError("collide contact tolerance: expected >= 0");
 }
 
 void validate_batch(std::span<const QuerySphere> bodies, std::size_t per_config,
@@ -132,10 +121,6 @@ void validate_batch(std::span<const QuerySphere> bodies, std::size_t per_config,
   }
   check_bodies(bodies);
 }
-
-}  // namespace
-
-namespace internal {
 
 bool collide_unchecked(const SphereIndex& index, std::span<const QuerySphere> bodies,
                        const CollideRequest& request) noexcept {
@@ -164,15 +149,15 @@ bool collide_unchecked(const SphereIndex& index, std::span<const QuerySphere> bo
 
 bool collide(const SphereIndex& index, std::span<const QuerySphere> bodies,
              const CollideRequest& request) {
-  check_bodies(bodies);
-  validate_collide(request);
+  internal::check_bodies(bodies);
+  internal::validate_collide(request);
   return internal::collide_unchecked(index, bodies, request);
 }
 
 double distance_into(const SphereIndex& index, std::span<const QuerySphere> bodies,
                      const DistanceRequest& request, std::span<SphereClearance> out) {
-  check_bodies(bodies);
-  validate_cutoff(request);
+  internal::check_bodies(bodies);
+  internal::validate_cutoff(request);
   if (out.size() != bodies.size())
     throw InputError("distance_into: out must have one entry a body");
   return distance_unchecked(index, bodies, request, out);
@@ -219,11 +204,11 @@ std::vector<std::uint8_t> collide_batch(const SphereIndex& index,
                                         std::size_t bodies_per_config,
                                         const CollideRequest& request,
                                         const BatchOptions& options) {
-  validate_batch(bodies, bodies_per_config, options);
-  validate_collide(request);
+  internal::validate_batch(bodies, bodies_per_config, options);
+  internal::validate_collide(request);
   const std::size_t configs = bodies.size() / bodies_per_config;
   std::vector<std::uint8_t> out(configs, 0);
-  parallel_configs(configs, options, [&](std::size_t c) {
+  internal::parallel_configs(configs, options, [&](std::size_t c) {
     out[c] = internal::collide_unchecked(
         index, bodies.subspan(c * bodies_per_config, bodies_per_config), request);
   });
@@ -235,11 +220,11 @@ std::vector<SphereClearance> distance_batch(const SphereIndex& index,
                                             std::size_t bodies_per_config,
                                             const DistanceRequest& request,
                                             const BatchOptions& options) {
-  validate_batch(bodies, bodies_per_config, options);
-  validate_cutoff(request);
+  internal::validate_batch(bodies, bodies_per_config, options);
+  internal::validate_cutoff(request);
   const std::size_t configs = bodies.size() / bodies_per_config;
   std::vector<SphereClearance> out(bodies.size());
-  parallel_configs(configs, options, [&](std::size_t c) {
+  internal::parallel_configs(configs, options, [&](std::size_t c) {
     const std::size_t first = c * bodies_per_config;
     distance_unchecked(index, bodies.subspan(first, bodies_per_config), request,
                        std::span<SphereClearance>(out).subspan(first, bodies_per_config));

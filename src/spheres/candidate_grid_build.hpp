@@ -1,6 +1,8 @@
 #pragma once
 // Builds a SphereIndex's candidate grid (called by the SphereIndex constructor once the tree
 // exists).
+#include <span>
+
 #include "sphereguard/spheres/candidate_grid.hpp"
 #include "sphereguard/spheres/sphere_index.hpp"
 
@@ -12,5 +14,12 @@ namespace sphereguard {
 /// as every other centre (a superset found by a conservative dominance test; docs/queries.md).
 CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& options,
                                    std::size_t tree_bytes);
+
+}  // namespace sphereguard
+
+namespace sphereguard {
+
+/// Makes every cell of `grid` that lists one of `blocks` (sorted, unique) defer to the tree.
+void defer_blocks_to_tree(CandidateGrid& grid, std::span<const std::uint32_t> blocks);
 
 }  // namespace sphereguard

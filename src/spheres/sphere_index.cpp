@@ -46,13 +46,18 @@ void median_order(const SphereSet& s, std::uint32_t* first, std::uint32_t* last)
 
 }  // namespace
 
-SphereIndex::SphereIndex(SphereSet spheres, const GridOptions& grid)
+SphereIndex::SphereIndex(SphereSet spheres, const GridOptions& grid,
+                         std::vector<std::uint32_t>* order_out)
     : spheres_(std::move(spheres)), max_local_(spheres_.max_local_coordinate()) {
-  if (spheres_.empty()) return;
+  if (spheres_.empty()) {
+    if (order_out != nullptr) order_out->clear();
+    return;
+  }
   std::vector<std::uint32_t> order(spheres_.size());
   std::iota(order.begin(), order.end(), 0u);
   median_order(spheres_, order.data(), order.data() + order.size());
   spheres_.permute(order);
+  if (order_out != nullptr) *order_out = order;
   const auto leaves = static_cast<std::uint32_t>((spheres_.size() + kLeafSize - 1) / kLeafSize);
   nodes_.reserve(leaves / 2 + 2);
   if (leaves == 1) {
@@ -125,6 +130,23 @@ std::int32_t SphereIndex::build(std::uint32_t first_leaf, std::uint32_t leaf_cou
     node.child[k] = child;
   }
   return index;
+}
+
+}  // namespace sphereguard
+
+namespace sphereguard {
+
+void SphereIndex::bury(std::span<const std::uint32_t> positions) {
+  std::vector<std::uint32_t> blocks;
+  blocks.reserve(positions.size());
+  for (const std::uint32_t i : positions) {
+    spheres_.bury(i);
+    blocks.push_back(i / CandidateGrid::kBlock);
+  }
+  if (grid_.empty() || blocks.empty()) return;
+  std::sort(blocks.begin(), blocks.end());
+  blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
+  defer_blocks_to_tree(grid_, blocks);
 }
 
 }  // namespace sphereguard

@@ -15,7 +15,7 @@ LAYERS = [
     ("core", "core"), ("simd", "core"), ("geometry", "core"), ("spheres", "core"),
     ("query", "core"), ("spherize", "core"), ("surface", "core"), ("kinematics", "core"),
     ("robot", "core"), ("pose", "core"), ("path", "core"), ("scene", "core"), ("plan", "core"),
-    ("control", "core"),
+    ("control", "core"), ("live", "core"),
     ("io", "io"), ("job", "job"), ("report", "report"), ("abi", "abi"),
 ]
 RANK = {module: i for i, (module, _) in enumerate(LAYERS)}

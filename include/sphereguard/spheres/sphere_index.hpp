@@ -2,6 +2,7 @@
 // Spatial index for equal-radius spheres: an 8-wide bounding-volume hierarchy over their centres.
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "sphereguard/spheres/candidate_grid.hpp"
@@ -14,7 +15,7 @@ namespace sphereguard {
 /// consecutive spheres (each half of a leaf, an 8-sphere block, is a median split too). A node
 /// holds the boxes of up to 8 children in SoA form, so one SIMD step tests a query against all of
 /// them. A CandidateGrid over the space near the set answers most nearest-centre searches with one
-/// cell lookup. Immutable once built.
+/// cell lookup. Immutable once built, but for bury().
 class SphereIndex {
  public:
   static constexpr std::uint32_t kLeafSize = 16;
@@ -33,7 +34,9 @@ class SphereIndex {
 
   SphereIndex() = default;
   /// Reorders `spheres` and builds the tree (O(n log n)) and, unless disabled, the candidate grid.
-  explicit SphereIndex(SphereSet spheres, const GridOptions& grid = {});
+  /// `order`, when given, receives the reordering: position i holds input sphere (*order)[i].
+  explicit SphereIndex(SphereSet spheres, const GridOptions& grid = {},
+                       std::vector<std::uint32_t>* order = nullptr);
 
   /// The indexed spheres, in index order: witnesses and CSV rows use these positions.
   const SphereSet& spheres() const noexcept { return spheres_; }
@@ -59,6 +62,12 @@ class SphereIndex {
   static constexpr double kRoundingEpsilons = 8.0;
   /// The candidate grid (empty when disabled or for an empty set).
   const CandidateGrid& grid() const noexcept { return grid_; }
+  /// Tombstones the spheres at the given positions (index order): their stored centres move to
+  /// SphereSet::kBuried, where no search finds them; the tree's boxes stay (still lower bounds on
+  /// every live centre), and every grid cell that lists a block of a buried sphere then defers to
+  /// the tree (its list may no longer hold the nearest live centre; its floors stay valid). Cost:
+  /// one pass over the grid's entries. Used by LiveIndex (docs/queries.md, "Live updates").
+  void bury(std::span<const std::uint32_t> positions);
   /// Bytes held by the tree and the grid (the sphere set is counted by SphereSet::memory_bytes).
   std::size_t memory_bytes() const noexcept {
     return nodes_.capacity() * sizeof(Node) + grid_.memory_bytes();

@@ -48,6 +48,13 @@ class SphereSet {
 
   /// Moves every sphere by t_W (m): the origin moves, the stored offsets stay as they are.
   void translate(const Vec3& t_W) { origin_W_ += t_W; }
+  /// Stored offset of a buried sphere (m, frame I, on every axis): far enough that every float
+  /// squared distance to it overflows to +inf, so no search finds it.
+  static constexpr float kBuried = 1e30f;
+  /// Moves sphere i's stored offset to kBuried (a tombstone: LiveIndex removals).
+  void bury(std::size_t i) noexcept { x_[i] = y_[i] = z_[i] = kBuried; }
+  /// True when sphere i was buried.
+  bool buried(std::size_t i) const noexcept { return x_[i] == kBuried; }
   /// Reorders the spheres so that new position i holds old sphere order[i].
   void permute(std::span<const std::uint32_t> order);
   /// Bytes held by the centre arrays (capacity, not size).

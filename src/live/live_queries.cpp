@@ -1,0 +1,146 @@
+#include "sphereguard/live/live_queries.hpp"
+
+#include <cmath>
+
+#include "query/entry_checks.hpp"
+#include "query/unchecked_queries.hpp"
+#include "sphereguard/core/error.hpp"
+#include "sphereguard/query/queries.hpp"
+#include "spheres/bvh_search.hpp"
+#include "spheres/grid_search.hpp"
+
+namespace sphereguard {
+
+namespace {
+
+// The nearest live centre to p_I (frame I, float) with squared distance < best2 over every run:
+// best2 shrinks, `run` and `position` name the winner (unchanged when no run has a nearer one).
+void nearest_live(const LiveIndex& index, const float* p_I, float& best2, std::size_t& run,
+                  std::int32_t& position) noexcept {
+  const auto& runs = index.runs();
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    std::int32_t witness = -1;
+    const SphereIndex& part = runs[r]->index;
+    if (!internal::grid_nearest_centre(part, p_I, best2, witness))
+      internal::nearest_centre(part, p_I, best2, witness);
+    if (witness >= 0) {
+      run = r;
+      position = witness;
+    }
+  }
+}
+
+double live_distance_unchecked(const LiveIndex& index, std::span<const QuerySphere> bodies,
+                               const DistanceRequest& request, std::span<SphereClearance> out) {
+  const double R = index.radius();
+  double minimum = request.cutoff;
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const QuerySphere& body = bodies[i];
+    const double limit = body.radius + R + request.cutoff;
+    const Vec3 d = body.center - index.origin();  // in double, then rounded as the runs store
+    const float p[3] = {static_cast<float>(d.x()), static_cast<float>(d.y()),
+                        static_cast<float>(d.z())};
+    float best2 = static_cast<float>(limit * limit);
+    std::size_t run = 0;
+    std::int32_t position = -1;
+    nearest_live(index, p, best2, run, position);
+    SphereClearance& c = out[i];
+    c.beyond_cutoff = position < 0;
+    c.witness = -1;
+    if (c.beyond_cutoff) {
+      c.clearance = request.cutoff;
+      continue;
+    }
+    const LiveRun& winner = *index.runs()[run];
+    c.witness = winner.ids[static_cast<std::size_t>(position)];
+    const Vec3 e = winner.index.spheres().center(static_cast<std::size_t>(position));
+    c.clearance = (body.center - e).norm() - body.radius - R;
+    minimum = std::min(minimum, c.clearance);
+  }
+  return minimum;
+}
+
+bool live_collide_unchecked(const LiveIndex& index, std::span<const QuerySphere> bodies,
+                            const CollideRequest& request) noexcept {
+  for (const auto& run : index.runs()) {
+    if (internal::collide_unchecked(run->index, bodies, request)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+bool collide(const LiveIndex& index, std::span<const QuerySphere> bodies,
+             const CollideRequest& request) {
+  internal::check_bodies(bodies);
+  internal::validate_collide(request);
+  return live_collide_unchecked(index, bodies, request);
+}
+
+double distance_into(const LiveIndex& index, std::span<const QuerySphere> bodies,
+                     const DistanceRequest& request, std::span<SphereClearance> out) {
+  internal::check_bodies(bodies);
+  internal::validate_cutoff(request);
+  if (out.size() != bodies.size())
+    throw InputError("distance_into: out must have one entry a body");
+  return live_distance_unchecked(index, bodies, request, out);
+}
+
+DistanceResult distance(const LiveIndex& index, std::span<const QuerySphere> bodies,
+                        const DistanceRequest& request) {
+  DistanceResult result;
+  result.bodies.resize(bodies.size());
+  result.min_clearance = distance_into(index, bodies, request, result.bodies);
+  result.min_body = nearest_body(result.bodies);
+  return result;
+}
+
+SurfaceDistance surface_distance(const LiveIndex& index, const Vec3& p_W,
+                                 const DistanceRequest& request) {
+  const QuerySphere point{p_W, 0.0};
+  SphereClearance clearance;
+  distance_into(index, std::span<const QuerySphere>(&point, 1), request,
+                std::span<SphereClearance>(&clearance, 1));
+  SurfaceDistance out;
+  out.distance = clearance.clearance;
+  out.witness = clearance.witness;
+  out.beyond_cutoff = clearance.beyond_cutoff;
+  if (!clearance.beyond_cutoff) {
+    const Vec3 away = p_W - index.center(clearance.witness);
+    const double norm = away.norm();
+    if (norm > 0.0) out.gradient = away / norm;
+  }
+  return out;
+}
+
+std::vector<std::uint8_t> collide_batch(const LiveIndex& index, std::span<const QuerySphere> bodies,
+                                        std::size_t bodies_per_config,
+                                        const CollideRequest& request,
+                                        const BatchOptions& options) {
+  internal::validate_batch(bodies, bodies_per_config, options);
+  internal::validate_collide(request);
+  std::vector<std::uint8_t> out(bodies.size() / bodies_per_config, 0);
+  internal::parallel_configs(out.size(), options, [&](std::size_t c) {
+    out[c] = live_collide_unchecked(index, bodies.subspan(c * bodies_per_config, bodies_per_config),
+                                    request);
+  });
+  return out;
+}
+
+std::vector<SphereClearance> distance_batch(const LiveIndex& index,
+                                            std::span<const QuerySphere> bodies,
+                                            std::size_t bodies_per_config,
+                                            const DistanceRequest& request,
+                                            const BatchOptions& options) {
+  internal::validate_batch(bodies, bodies_per_config, options);
+  internal::validate_cutoff(request);
+  std::vector<SphereClearance> out(bodies.size());
+  internal::parallel_configs(bodies.size() / bodies_per_config, options, [&](std::size_t c) {
+    const std::size_t first = c * bodies_per_config;
+    live_distance_unchecked(index, bodies.subspan(first, bodies_per_config), request,
+                            std::span<SphereClearance>(out).subspan(first, bodies_per_config));
+  });
+  return out;
+}
+
+}  // namespace sphereguard
