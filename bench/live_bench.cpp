@@ -141,16 +141,18 @@ void BM_LiveHundredUpdates(benchmark::State& state) {
 }
 BENCHMARK(BM_LiveHundredUpdates)->Arg(0)->Arg(1)->Iterations(3)->Unit(benchmark::kMillisecond);
 
-// The live index after 100 updates (seed 7) and a fresh SphereIndex over the same live spheres.
+// The live index after 100 updates (seed 7), as the 100th left it or once the background rebuild
+// it started is installed (`settled`), and a fresh SphereIndex over the same live spheres.
 struct AfterUpdates {
   Updated updated;
   sg::SphereIndex fresh;
 };
-const AfterUpdates& after_updates(int scene) {
+const AfterUpdates& after_updates(int scene, bool settled) {
   static std::map<int, std::unique_ptr<AfterUpdates>> cache;
-  auto& slot = cache[scene];
+  auto& slot = cache[2 * scene + settled];
   if (!slot) {
     Updated u = hundred_updates(live_base(scene), scene, 7);
+    if (settled) u.live->wait_for_compaction();
     sg::SphereSet all(u.live->radius(), u.live->origin());
     for (const sg::PartId id : u.live->parts()) {
       const sg::SphereSet& s = u.live->part_spheres(id);
@@ -178,11 +180,11 @@ std::vector<sg::QuerySphere> scene_bodies(int scene) {
 }
 
 // Args: the scene; 0 distance (7 bodies) or 1 collide (the 5 spheres); 0 the fresh SphereIndex,
-// 1 the live index after 100 updates.
+// 1 the live index as the 100th update left it, 2 the same once its rebuild is installed.
 void BM_LiveQuery(benchmark::State& state) {
   const int scene = static_cast<int>(state.range(0));
   const bool collide = state.range(1) != 0, live = state.range(2) != 0;
-  const AfterUpdates& after = after_updates(scene);
+  const AfterUpdates& after = after_updates(scene, state.range(2) == 2);
   const auto bodies = scene_bodies(scene);
   std::vector<sg::SphereClearance> out(7);
   std::size_t c = 0, hits = 0;
@@ -203,6 +205,33 @@ void BM_LiveQuery(benchmark::State& state) {
   state.counters["collision_fraction"] =
       static_cast<double>(hits) / static_cast<double>(state.iterations());
 }
-BENCHMARK(BM_LiveQuery)->ArgsProduct({{0, 1}, {0, 1}, {0, 1}})->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_LiveQuery)->ArgsProduct({{0, 1}, {0, 1}, {0, 1, 2}})->Unit(benchmark::kNanosecond);
+
+}  // namespace
+
+namespace {
+
+// Arg 0: the scene. compact() of the live index after 100 updates (base run with its grid).
+void BM_LiveCompact(benchmark::State& state) {
+  const int scene = static_cast<int>(state.range(0));
+  Updated u = hundred_updates(live_base(scene), scene, 7);
+  u.live->wait_for_compaction();
+  for (auto _ : state) u.live->compact();
+  state.counters["env_spheres"] = static_cast<double>(u.live->size());
+}
+BENCHMARK(BM_LiveCompact)->Arg(0)->Arg(1)->Iterations(3)->Unit(benchmark::kMillisecond);
+
+// Args: 1,000 spheres of a patch; 0 tree only, 1 with the candidate grid. SphereIndex build.
+void BM_PatchIndexBuild(benchmark::State& state) {
+  std::mt19937 rng(1);
+  const sg::SphereSet patch = random_patch(0, rng);
+  sg::GridOptions grid;
+  grid.enabled = state.range(0) != 0;
+  for (auto _ : state) {
+    const sg::SphereIndex index(patch, grid);
+    benchmark::DoNotOptimize(index.nodes().data());
+  }
+}
+BENCHMARK(BM_PatchIndexBuild)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

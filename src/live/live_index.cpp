@@ -1,6 +1,7 @@
 #include "sphereguard/live/live_index.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <string>
 
 #include "sphereguard/core/error.hpp"
@@ -53,8 +54,10 @@ void LiveIndex::remove(PartId id) {
   run->live -= it->second.where.size();
   live_ -= it->second.where.size();
   if (run->live == 0) {
-    runs_.erase(
-        std::find_if(runs_.begin(), runs_.end(), [&](const auto& r) { return r.get() == run; }));
+    const auto at =
+        std::find_if(runs_.begin(), runs_.end(), [&](const auto& r) { return r.get() == run; });
+    if (static_cast<std::size_t>(at - runs_.begin()) < first_new_) --first_new_;
+    runs_.erase(at);
   } else {
     run->index.bury(it->second.where);
   }
@@ -63,17 +66,31 @@ void LiveIndex::remove(PartId id) {
 }
 
 void LiveIndex::compact() {
-  runs_.clear();
-  if (parts_.empty()) return;
-  runs_.push_back(build_run(parts(), true));
+  if (pending_.valid()) pending_.get();  // superseded
+  first_new_ = runs_.size();
+  std::vector<std::int64_t> source;
+  SphereSet set = gather(parts(), source);
+  install(make_run(std::move(set), std::move(source), options_.grid));
 }
 
-std::unique_ptr<LiveRun> LiveIndex::build_run(const std::vector<PartId>& ids, bool with_grid) {
+bool LiveIndex::poll() {
+  if (!pending_.valid() || pending_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
+    return false;
+  install(pending_.get());
+  return true;
+}
+
+void LiveIndex::wait_for_compaction() {
+  if (pending_.valid()) install(pending_.get());
+}
+
+SphereSet LiveIndex::gather(const std::vector<PartId>& ids,
+                            std::vector<std::int64_t>& source) const {
   std::size_t n = 0;
   for (const PartId id : ids) n += parts_.at(id).spheres.size();
   SphereSet set(radius_, origin_W_);
   set.reserve(n);
-  std::vector<std::int64_t> source;
+  source.clear();
   source.reserve(n);
   for (const PartId id : ids) {
     const SphereSet& s = parts_.at(id).spheres;
@@ -82,23 +99,75 @@ std::unique_ptr<LiveRun> LiveIndex::build_run(const std::vector<PartId>& ids, bo
       source.push_back(live_sphere_id(id, static_cast<std::uint32_t>(k)));
     }
   }
-  GridOptions grid = options_.grid;
-  grid.enabled = grid.enabled && with_grid;
+  return set;
+}
+
+std::unique_ptr<LiveRun> LiveIndex::make_run(SphereSet set, std::vector<std::int64_t> source,
+                                             const GridOptions& grid) {
+  const std::size_t n = set.size();
   std::vector<std::uint32_t> order;
   auto run = std::make_unique<LiveRun>(LiveRun{SphereIndex(std::move(set), grid, &order), {}, n});
   run->ids.resize(n);
-  for (const PartId id : ids) {
-    Part& part = parts_.at(id);
-    part.run = run.get();
-    part.where.assign(part.spheres.size(), 0);
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int64_t live_id = source[order[i]];
-    run->ids[i] = live_id;
-    parts_.at(static_cast<PartId>(live_id >> 32)).where[live_id & 0xffffffff] =
-        static_cast<std::uint32_t>(i);
-  }
+  for (std::size_t i = 0; i < n; ++i) run->ids[i] = source[order[i]];
   return run;
+}
+
+void LiveIndex::adopt(LiveRun& run) {
+  std::vector<std::uint32_t> gone;
+  for (std::size_t i = 0; i < run.ids.size(); ++i) {
+    const std::int64_t id = run.ids[i];
+    const auto it = parts_.find(static_cast<PartId>(id >> 32));
+    if (it == parts_.end()) {
+      gone.push_back(static_cast<std::uint32_t>(i));
+      continue;
+    }
+    Part& part = it->second;
+    if (part.run != &run) {
+      part.run = &run;
+      part.where.assign(part.spheres.size(), 0);
+    }
+    part.where[static_cast<std::size_t>(id & 0xffffffff)] = static_cast<std::uint32_t>(i);
+  }
+  run.live = run.ids.size() - gone.size();
+  if (!gone.empty()) run.index.bury(gone);
+}
+
+std::unique_ptr<LiveRun> LiveIndex::build_run(const std::vector<PartId>& ids, bool with_grid) {
+  std::vector<std::int64_t> source;
+  SphereSet set = gather(ids, source);
+  GridOptions grid = options_.grid;
+  grid.enabled = grid.enabled && with_grid;
+  auto run = make_run(std::move(set), std::move(source), grid);
+  adopt(*run);
+  return run;
+}
+
+void LiveIndex::start_compaction() {
+  std::vector<std::int64_t> source;
+  SphereSet set = gather(parts(), source);
+  first_new_ = runs_.size();
+  if (!options_.background) {
+    install(make_run(std::move(set), std::move(source), options_.grid));
+    return;
+  }
+  // The thread reads only its own copies: the runs in place keep answering meanwhile.
+  pending_ = std::async(std::launch::async, [set = std::move(set), source = std::move(source),
+                                             grid = options_.grid]() mutable {
+    return make_run(std::move(set), std::move(source), grid);
+  });
+}
+
+void LiveIndex::install(std::unique_ptr<LiveRun> base) {
+  // The rebuild holds the parts live when it started: those still live move to it (their old runs,
+  // all made before it started, go), those removed since are buried in it; the runs made since
+  // stay as overlays.
+  std::vector<std::unique_ptr<LiveRun>> runs;
+  runs.push_back(std::move(base));
+  for (std::size_t r = first_new_; r < runs_.size(); ++r) runs.push_back(std::move(runs_[r]));
+  adopt(*runs.front());
+  if (runs.front()->live == 0) runs.erase(runs.begin());
+  runs_ = std::move(runs);
+  first_new_ = 0;
 }
 
 void LiveIndex::merge_last_two() {
@@ -114,14 +183,18 @@ void LiveIndex::merge_last_two() {
 
 void LiveIndex::maintain() {
   if (!options_.auto_maintain) return;
-  // runs_[0] is the base: only overlays merge.
-  while (runs_.size() >= 3 && static_cast<double>(runs_[runs_.size() - 2]->live) <=
-                                  options_.merge_ratio * static_cast<double>(runs_.back()->live))
+  poll();
+  // runs_[0] is the base, and while a rebuild runs only the runs made since it started merge.
+  const std::size_t first = std::max<std::size_t>(1, compacting() ? first_new_ : 1);
+  while (runs_.size() >= first + 2 &&
+         static_cast<double>(runs_[runs_.size() - 2]->live) <=
+             options_.merge_ratio * static_cast<double>(runs_.back()->live))
     merge_last_two();
+  if (compacting() || runs_.empty()) return;
   std::size_t stale = buried_count();
   for (std::size_t r = 1; r < runs_.size(); ++r) stale += runs_[r]->live;
   if (static_cast<double>(stale) > options_.compact_fraction * static_cast<double>(live_))
-    compact();
+    start_compaction();
 }
 
 std::vector<PartId> LiveIndex::parts() const {

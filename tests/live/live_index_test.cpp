@@ -92,6 +92,42 @@ TEST(LiveIndex, RandomUpdatesMatchBruteForce) {
   EXPECT_GT(stats.most_buried, 500u);  // and removals from shared runs
 }
 
+TEST(LiveIndex, RandomUpdatesWithForegroundCompactionMatchBruteForce) {
+  LiveIndexOptions options;
+  options.background = false;
+  EXPECT_GT(run_sequence(options, Vec3::Zero(), 1500, 11).most_buried, 500u);
+}
+
+// A rebuild that finishes while parts come and go: every update waits for the one it started, so
+// each install meets removals and additions made while it ran.
+TEST(LiveIndex, CompactionInstalledAfterUpdatesMatchesBruteForce) {
+  std::mt19937 rng(12);
+  LiveIndexOptions options;
+  options.compact_fraction = 0.1;
+  LiveIndex index(kR, Vec3::Zero(), options);
+  std::map<PartId, SphereSet> reference;
+  int installs = 0;
+  for (int op = 0; op < 400; ++op) {
+    if (reference.size() < 6 || rng() % 2 == 0) {
+      SphereSet part = random_part(rng, Vec3::Zero());
+      reference.emplace(index.add(part), std::move(part));
+    } else {
+      auto it = reference.begin();
+      std::advance(it, rng() % reference.size());
+      index.remove(it->first);
+      reference.erase(it);
+    }
+    if (op % 3 == 2 && index.compacting()) {  // two more updates made while it ran
+      index.wait_for_compaction();
+      ++installs;
+    }
+    const std::vector<Vec3> centres = reference_centres(reference);
+    const std::string failure = check_live(index, centres, live_bodies(rng, centres, 12));
+    ASSERT_EQ(failure, "") << "after operation " << op;
+  }
+  EXPECT_GT(installs, 20);
+}
+
 TEST(LiveIndex, RandomUpdatesWithoutMaintenanceMatchBruteForce) {
   LiveIndexOptions options;
   options.auto_maintain = false;  // every part its own run: many overlays
@@ -103,6 +139,7 @@ TEST(LiveIndex, RandomUpdatesWithEagerCompactionMatchBruteForce) {
   LiveIndexOptions options;
   options.compact_fraction = 0.05;
   options.merge_ratio = 8.0;
+  options.background = false;
   // Every add compacts: removals bury in the base run's grid.
   EXPECT_GT(run_sequence(options, Vec3::Zero(), 300, 3).most_buried, 50u);
 }

@@ -3,6 +3,7 @@
 // and go without a full rebuild (docs/queries.md, "Live updates").
 #include <cstddef>
 #include <cstdint>
+#include <future>
 #include <map>
 #include <memory>
 #include <vector>
@@ -28,7 +29,10 @@ struct LiveIndexOptions {
   double merge_ratio = 2.0;
   /// Everything is rebuilt into one base run (with its grid) once the overlays' spheres plus the
   /// buried ones exceed this fraction of the live spheres.
-  double compact_fraction = 1.0;
+  double compact_fraction = 0.25;
+  /// true: that rebuild runs on a thread of its own while the runs in place keep answering; it is
+  /// installed by the first add, remove or poll() after it is done. false: add or remove waits.
+  bool background = true;
   bool auto_maintain = true;  ///< false: add and remove never merge or compact (call compact())
 };
 
@@ -57,8 +61,15 @@ class LiveIndex {
   PartId add(const SphereSet& part);
   /// Removes part `id` (InputError when it is not live).
   void remove(PartId id);
-  /// Rebuilds every live part into one base run with its grid.
+  /// Rebuilds every live part into one base run with its grid, now (a pending background rebuild
+  /// is waited for and dropped).
   void compact();
+  /// Installs a finished background rebuild; true when one was installed.
+  bool poll();
+  /// Waits for a pending background rebuild and installs it (no-op without one).
+  void wait_for_compaction();
+  /// True while a background rebuild runs or waits to be installed.
+  bool compacting() const noexcept { return pending_.valid(); }
 
   bool contains(PartId id) const noexcept { return parts_.count(id) != 0; }
   /// The live parts, ascending.
@@ -84,7 +95,16 @@ class LiveIndex {
     LiveRun* run = nullptr;            ///< the run holding its spheres
     std::vector<std::uint32_t> where;  ///< position in that run of each sphere
   };
+  /// The spheres of parts `ids` (this order) and their live ids.
+  SphereSet gather(const std::vector<PartId>& ids, std::vector<std::int64_t>& source) const;
+  /// A run over `set` (ids `source`), built where the caller runs it: reads nothing of *this.
+  static std::unique_ptr<LiveRun> make_run(SphereSet set, std::vector<std::int64_t> source,
+                                           const GridOptions& grid);
+  /// Points the parts of `run` (those still live; removed ones are buried there) at it.
+  void adopt(LiveRun& run);
   std::unique_ptr<LiveRun> build_run(const std::vector<PartId>& ids, bool with_grid);
+  void start_compaction();
+  void install(std::unique_ptr<LiveRun> base);
   void merge_last_two();
   void maintain();
   double radius_ = 0.0;
@@ -93,7 +113,9 @@ class LiveIndex {
   PartId next_ = 0;
   std::size_t live_ = 0;
   std::map<PartId, Part> parts_;
-  std::vector<std::unique_ptr<LiveRun>> runs_;  ///< runs_[0]: the base (it has the grid)
+  std::vector<std::unique_ptr<LiveRun>> runs_;     ///< runs_[0]: the base (it has the grid)
+  std::future<std::unique_ptr<LiveRun>> pending_;  ///< a background rebuild of every live part
+  std::size_t first_new_ = 0;  ///< runs_[first_new_..]: made after it started (they may merge)
 };
 
 }  // namespace sphereguard
