@@ -81,7 +81,11 @@ bool LiveIndex::poll() {
 }
 
 void LiveIndex::wait_for_compaction() {
-  if (pending_.valid()) install(pending_.get());
+  // An installed rebuild may leave enough buried (parts removed while it ran) to start the next.
+  while (pending_.valid()) {
+    install(pending_.get());
+    maintain();
+  }
 }
 
 SphereSet LiveIndex::gather(const std::vector<PartId>& ids,

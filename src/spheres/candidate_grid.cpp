@@ -316,9 +316,10 @@ std::uint64_t octant_floors(const SphereSet& s, const std::vector<std::uint32_t>
 
 class CandidateGridBuilder {
  public:
-  // Cells listing one of `blocks` (sorted, unique) defer to the tree; their entries stay unused.
-  // A cell's entries ascend, so a cell whose block range misses [blocks.front(), blocks.back()] is
-  // passed over in O(1); the others test each entry against a bitmap of the blocks.
+  // Cells listing one of `blocks` (sorted, unique) become stale: their lists still bound the
+  // nearest live centre from above, the tree decides. A cell's entries ascend, so a cell whose
+  // block range misses [blocks.front(), blocks.back()] is passed over in O(1); the others test each
+  // entry against a bitmap of the blocks.
   static void defer(CandidateGrid& grid, std::span<const std::uint32_t> blocks) {
     if (blocks.empty()) return;
     const std::uint32_t low = blocks.front(), high = blocks.back();
@@ -328,13 +329,13 @@ class CandidateGridBuilder {
     for (std::size_t c = 0; c < cells; ++c) {
       CandidateGrid::Cell& cell = grid.cells_[c];
       const std::uint32_t begin = cell.first, end = grid.cells_[c + 1].first;
-      if (cell.base == CandidateGrid::kTree || begin == end) continue;
+      if (cell.base >= CandidateGrid::kStale || begin == end) continue;  // tree or stale
       if (cell.base + grid.entries_[end - 1] < low || cell.base + grid.entries_[begin] > high)
         continue;
       for (std::uint32_t e = begin; e < end; ++e) {
         const std::uint32_t b = cell.base + grid.entries_[e];
         if (b >= low && b <= high && listed[b - low]) {
-          cell.base = CandidateGrid::kTree;
+          cell.base |= CandidateGrid::kStale;
           break;
         }
       }

@@ -11,7 +11,8 @@
 namespace sphereguard::internal {
 
 /// As nearest_centre, answered from p's grid cell: false (best2 and witness untouched) when p lies
-/// outside the grid or its cell defers to the tree.
+/// outside the grid or its cell defers to the tree; false too for a stale cell (a bury), after
+/// lowering best2 to its list's nearest live centre: a bound for the tree walk that must follow.
 inline bool grid_nearest_centre(const SphereIndex& index, const float* p, float& best2,
                                 std::int32_t& witness) noexcept {
   const CandidateGrid& grid = index.grid();
@@ -20,6 +21,7 @@ inline bool grid_nearest_centre(const SphereIndex& index, const float* p, float&
   if (c < 0) return false;
   const CandidateGrid::Cell& cell = grid.cell(c);
   if (cell.base == CandidateGrid::kTree) return false;
+  const std::uint32_t base = cell.base & ~CandidateGrid::kStale;
   const SphereSet& s = index.spheres();
   const auto n = static_cast<std::uint32_t>(s.size());
   const float *xs = s.x(), *ys = s.y(), *zs = s.z();
@@ -33,7 +35,7 @@ inline bool grid_nearest_centre(const SphereIndex& index, const float* p, float&
   const std::uint16_t* const entries = grid.entries() + cell.first;
   const std::uint32_t count = grid.count(c);
   for (std::uint32_t e = 0; e < count; ++e, entry_number = simd::add(entry_number, one)) {
-    const std::uint32_t first = (cell.base + entries[e]) * CandidateGrid::kBlock;
+    const std::uint32_t first = (base + entries[e]) * CandidateGrid::kBlock;
     if (first + CandidateGrid::kBlock > n) {
       for (std::uint32_t j = first; j < n; ++j) {
         const float d2 = detail::scalar_distance2(s, j, p);
@@ -56,7 +58,7 @@ inline bool grid_nearest_centre(const SphereIndex& index, const float* p, float&
     alignas(32) std::int32_t which[8];
     simd::store_int(which, best_entry);
     const int lane = __builtin_ctz(static_cast<unsigned>(simd::equal_mask(best, m)));
-    witness = static_cast<std::int32_t>((cell.base + entries[which[lane]]) * CandidateGrid::kBlock +
+    witness = static_cast<std::int32_t>((base + entries[which[lane]]) * CandidateGrid::kBlock +
                                         static_cast<std::uint32_t>(lane));
     best2 = nearest;
   }
@@ -64,7 +66,7 @@ inline bool grid_nearest_centre(const SphereIndex& index, const float* p, float&
     best2 = tail2;
     witness = tail_id;
   }
-  return true;
+  return cell.base < CandidateGrid::kStale;
 }
 
 /// As any_centre_within (some centre with squared distance < limit2 from p), answered from p's grid
@@ -86,6 +88,9 @@ inline int grid_any_centre_within(const SphereIndex& index, const float* p, floa
   if (grid.clearance_floor(c, octant) >= limit) return 0;
   const CandidateGrid::Cell& cell = grid.cell(c);
   if (cell.base == CandidateGrid::kTree) return -1;
+  // A stale cell (a bury): a contact in its list is real, its absence proves nothing.
+  const std::uint32_t base = cell.base & ~CandidateGrid::kStale;
+  const int none = cell.base < CandidateGrid::kStale ? 0 : -1;
   const SphereSet& s = index.spheres();
   const auto n = static_cast<std::uint32_t>(s.size());
   const float *xs = s.x(), *ys = s.y(), *zs = s.z();
@@ -102,13 +107,13 @@ inline int grid_any_centre_within(const SphereIndex& index, const float* p, floa
   // Two blocks a step, one branch for both; the set's last block, when short, on its own.
   std::uint32_t e = 0;
   for (; e + 2 <= count; e += 2) {
-    const std::uint32_t a = (cell.base + entries[e]) * CandidateGrid::kBlock,
-                        b = (cell.base + entries[e + 1]) * CandidateGrid::kBlock;
+    const std::uint32_t a = (base + entries[e]) * CandidateGrid::kBlock,
+                        b = (base + entries[e + 1]) * CandidateGrid::kBlock;
     if (b + CandidateGrid::kBlock > n) break;  // entries ascend: only b can be the short one
     if ((near(a) | near(b)) != 0) return 1;
   }
   for (; e < count; ++e) {
-    const std::uint32_t first = (cell.base + entries[e]) * CandidateGrid::kBlock;
+    const std::uint32_t first = (base + entries[e]) * CandidateGrid::kBlock;
     if (first + CandidateGrid::kBlock <= n) {
       if (near(first) != 0) return 1;
       continue;
@@ -117,7 +122,7 @@ inline int grid_any_centre_within(const SphereIndex& index, const float* p, floa
       if (detail::scalar_distance2(s, j, p) < limit2) return 1;
     }
   }
-  return 0;
+  return none;
 }
 
 }  // namespace sphereguard::internal

@@ -44,6 +44,22 @@ inline std::vector<QuerySphere> live_bodies(std::mt19937& rng, const std::vector
   return out;
 }
 
+/// Bodies at up to `count` centres of a removed part, each just reaching (0.1 mm overlap) its
+/// nearest live sphere: the adversarial case of a removal, whose nearest live centre a stale grid
+/// cell need not list.
+inline std::vector<QuerySphere> grazing_bodies(const std::vector<Vec3>& centres, double R,
+                                               const SphereSet& removed, std::size_t count) {
+  std::vector<QuerySphere> out;
+  if (centres.empty()) return out;
+  for (std::size_t k = 0; k < removed.size() && out.size() < count;
+       k += std::max<std::size_t>(1, removed.size() / count)) {
+    const Vec3 c = removed.center(k);
+    const double gap = brute_live_clearance(centres, R, {c, 0.0});
+    if (gap + 1e-4 >= 0.0) out.push_back({c, gap + 1e-4});
+  }
+  return out;
+}
+
 /// "" when every live query on `index` matches brute force over `centres` at `bodies`; else what
 /// differed. Distance (cutoff 1 m): the clearance within kLiveTolerance, the witness's centre
 /// giving it, beyond_cutoff exactly when nothing is within the cutoff (outside a tolerance band);

@@ -66,6 +66,7 @@ SequenceStats run_sequence(const LiveIndexOptions& options, const Vec3& origin_W
   SequenceStats stats;
   for (int op = 0; op < ops; ++op) {
     std::uniform_real_distribution<double> u(0.0, 1.0);
+    SphereSet removed;
     if (reference.empty() || (reference.size() < 40 && u(rng) < 0.55)) {
       SphereSet part = random_part(rng, origin_W);
       reference.emplace(index.add(part), std::move(part));
@@ -73,13 +74,17 @@ SequenceStats run_sequence(const LiveIndexOptions& options, const Vec3& origin_W
       auto it = reference.begin();
       std::advance(it, std::uniform_int_distribution<std::size_t>(0, reference.size() - 1)(rng));
       index.remove(it->first);
+      removed = std::move(it->second);
       reference.erase(it);
     }
     stats.most_runs = std::max(stats.most_runs, index.runs().size());
     stats.most_buried = std::max(stats.most_buried, index.buried_count());
     const std::vector<Vec3> centres = reference_centres(reference);
     EXPECT_EQ(index.size(), centres.size());
-    const std::string failure = check_live(index, centres, live_bodies(rng, centres, 12));
+    std::vector<QuerySphere> bodies = live_bodies(rng, centres, 12);
+    for (const QuerySphere& b : testing::grazing_bodies(centres, kR, removed, 6))
+      bodies.push_back(b);
+    const std::string failure = check_live(index, centres, bodies);
     EXPECT_EQ(failure, "") << "after operation " << op;
     if (!failure.empty()) break;
   }

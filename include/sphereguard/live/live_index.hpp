@@ -66,7 +66,8 @@ class LiveIndex {
   void compact();
   /// Installs a finished background rebuild; true when one was installed.
   bool poll();
-  /// Waits for a pending background rebuild and installs it (no-op without one).
+  /// Waits for the pending background rebuild and installs it, and so on while an install leaves
+  /// another one due (no-op without one): afterwards no rebuild runs or is due.
   void wait_for_compaction();
   /// True while a background rebuild runs or waits to be installed.
   bool compacting() const noexcept { return pending_.valid(); }

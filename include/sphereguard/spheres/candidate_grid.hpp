@@ -24,16 +24,20 @@ struct GridOptions {
 /// cell_size). Cell c lists blocks base + entries[k] for k in [cells[c].first, cells[c].first +
 /// count(c)); block b is the spheres [8b, 8b + 8) of the index order. A cell whose base is kTree
 /// lists nothing: its queries walk the tree (its blocks were too far apart in index order for
-/// 16-bit entries). Each octant of a cell keeps its clearance floor: a lower bound on the distance
-/// from its points to any centre (0 for a tree cell).
+/// 16-bit entries). A cell whose base has the kStale bit set lists, from base & ~kStale, blocks
+/// that hold live centres but maybe not the nearest (SphereIndex::bury removed centres it listed):
+/// its answers bound the tree walk that decides. Each octant of a cell keeps its clearance floor: a
+/// lower bound on the distance from its points to any centre (0 for a tree cell).
 class CandidateGrid {
  public:
   static constexpr std::uint32_t kBlock = 8;
   static constexpr std::uint32_t kTree = UINT32_MAX;
+  /// Flag of a stale cell's base (block numbers stay below 2^29).
+  static constexpr std::uint32_t kStale = 0x80000000u;
 
   struct Cell {
     std::uint32_t first = 0;  ///< first entry
-    std::uint32_t base = 0;   ///< block of entry value 0, or kTree
+    std::uint32_t base = 0;   ///< block of entry value 0 (| kStale when stale), or kTree
   };
 
   bool empty() const noexcept { return cells_.empty(); }

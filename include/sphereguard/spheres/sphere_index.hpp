@@ -64,9 +64,10 @@ class SphereIndex {
   const CandidateGrid& grid() const noexcept { return grid_; }
   /// Tombstones the spheres at the given positions (index order): their stored centres move to
   /// SphereSet::kBuried, where no search finds them; the tree's boxes stay (still lower bounds on
-  /// every live centre), and every grid cell that lists a block of a buried sphere then defers to
-  /// the tree (its list may no longer hold the nearest live centre; its floors stay valid). Cost:
-  /// one pass over the grid's entries. Used by LiveIndex (docs/queries.md, "Live updates").
+  /// every live centre), and every grid cell that lists a block of a buried sphere becomes stale
+  /// (CandidateGrid::kStale): its list may no longer hold the nearest live centre, so its answers
+  /// only bound the tree walk that decides; its floors stay valid. Cost: one pass over the grid's
+  /// cells. Used by LiveIndex (docs/queries.md, "Live updates").
   void bury(std::span<const std::uint32_t> positions);
   /// Bytes held by the tree and the grid (the sphere set is counted by SphereSet::memory_bytes).
   std::size_t memory_bytes() const noexcept {
