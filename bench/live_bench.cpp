@@ -47,9 +47,9 @@ sg::SphereSet random_patch(int scene, std::mt19937& rng) {
   return patch;
 }
 
-std::unique_ptr<sg::LiveIndex> live_base(int scene) {
+std::unique_ptr<sg::LiveIndex> live_base(int scene, const sg::LiveIndexOptions& options = {}) {
   const sg::SphereSet& base = base_set(scene);
-  auto live = std::make_unique<sg::LiveIndex>(base.radius(), base.origin());
+  auto live = std::make_unique<sg::LiveIndex>(base.radius(), base.origin(), options);
   live->add(base);
   return live;
 }
@@ -122,14 +122,17 @@ BENCHMARK(BM_LiveRemovePatch)
     ->Iterations(20)
     ->Unit(benchmark::kMicrosecond);
 
-// Arg 0: the scene. 100 mixed updates (merges and compactions included); time per iteration.
+// Args: the scene; 0 foreground or 1 background rebuilds. 100 mixed updates (merges and
+// compactions included; a background rebuild still running at the end is not waited for).
 void BM_LiveHundredUpdates(benchmark::State& state) {
   const int scene = static_cast<int>(state.range(0));
+  sg::LiveIndexOptions options;
+  options.background = state.range(1) != 0;
   double slowest = 0.0;
   std::uint32_t seed = 10;
   for (auto _ : state) {
     state.PauseTiming();
-    auto base = live_base(scene);  // the base's build is not an update
+    auto base = live_base(scene, options);  // the base's build is not an update
     state.ResumeTiming();
     Updated u = hundred_updates(std::move(base), scene, seed++);
     slowest = std::max(slowest, u.slowest);
@@ -139,20 +142,26 @@ void BM_LiveHundredUpdates(benchmark::State& state) {
   }
   state.counters["slowest_update_ms"] = 1e3 * slowest;
 }
-BENCHMARK(BM_LiveHundredUpdates)->Arg(0)->Arg(1)->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LiveHundredUpdates)
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond);
 
-// The live index after 100 updates (seed 7), as the 100th left it or once the background rebuild
-// it started is installed (`settled`), and a fresh SphereIndex over the same live spheres.
+// The live index after 100 updates (seed 7) and a fresh SphereIndex over the same live spheres.
+// Mode 1: rebuilds in the foreground, the index as the 100th update left it (deterministic);
+// mode 2: rebuilds in the background, once the last one is installed (wait_for_compaction).
 struct AfterUpdates {
   Updated updated;
   sg::SphereIndex fresh;
 };
-const AfterUpdates& after_updates(int scene, bool settled) {
+const AfterUpdates& after_updates(int scene, int mode) {
   static std::map<int, std::unique_ptr<AfterUpdates>> cache;
-  auto& slot = cache[2 * scene + settled];
+  auto& slot = cache[3 * scene + mode];
   if (!slot) {
-    Updated u = hundred_updates(live_base(scene), scene, 7);
-    if (settled) u.live->wait_for_compaction();
+    sg::LiveIndexOptions options;
+    options.background = mode == 2;
+    Updated u = hundred_updates(live_base(scene, options), scene, 7);
+    u.live->wait_for_compaction();
     sg::SphereSet all(u.live->radius(), u.live->origin());
     for (const sg::PartId id : u.live->parts()) {
       const sg::SphereSet& s = u.live->part_spheres(id);
@@ -180,11 +189,11 @@ std::vector<sg::QuerySphere> scene_bodies(int scene) {
 }
 
 // Args: the scene; 0 distance (7 bodies) or 1 collide (the 5 spheres); 0 the fresh SphereIndex,
-// 1 the live index as the 100th update left it, 2 the same once its rebuild is installed.
+// 1 the live index after 100 updates with foreground rebuilds, 2 with background rebuilds, settled.
 void BM_LiveQuery(benchmark::State& state) {
   const int scene = static_cast<int>(state.range(0));
   const bool collide = state.range(1) != 0, live = state.range(2) != 0;
-  const AfterUpdates& after = after_updates(scene, state.range(2) == 2);
+  const AfterUpdates& after = after_updates(scene, static_cast<int>(state.range(2)));
   const auto bodies = scene_bodies(scene);
   std::vector<sg::SphereClearance> out(7);
   std::size_t c = 0, hits = 0;
@@ -217,6 +226,8 @@ void BM_LiveCompact(benchmark::State& state) {
   Updated u = hundred_updates(live_base(scene), scene, 7);
   u.live->wait_for_compaction();
   for (auto _ : state) u.live->compact();
+  state.counters["spheres_per_second"] = benchmark::Counter(
+      static_cast<double>(u.live->size()) * state.iterations(), benchmark::Counter::kIsRate);
   state.counters["env_spheres"] = static_cast<double>(u.live->size());
 }
 BENCHMARK(BM_LiveCompact)->Arg(0)->Arg(1)->Iterations(3)->Unit(benchmark::kMillisecond);
