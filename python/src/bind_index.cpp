@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "bindings.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/core/world_range.hpp"
+#include "sphereguard/live/live_queries.hpp"
 #include "sphereguard/query/queries.hpp"
 #include "sphereguard/spherize/spherize.hpp"
 
@@ -90,6 +92,56 @@ void require_batch(const Doubles& centers) {
     throw_shape("centers", "an array of shape (configs, bodies, 3)", centers);
   }
 }
+
+// Spheres (n, 3) (m, world frame) of one radius in the frame I at origin_W, for LiveIndex.add.
+SphereSet set_from_centers(const Doubles& centers, double radius, const Vec3& origin_W) {
+  if (centers.ndim() != 2 || centers.shape(1) != 3) {
+    throw_shape("centers", "an array of shape (n, 3)", centers);
+  }
+  const double* c = centers.data();
+  SphereSet set(radius, origin_W);
+  set.reserve(static_cast<std::size_t>(centers.shape(0)));
+  for (py::ssize_t i = 0; i < centers.shape(0); ++i)
+    set.add(Vec3(c[3 * i], c[3 * i + 1], c[3 * i + 2]));
+  return set;
+}
+
+// collide() of an index (SphereIndex or LiveIndex) for (n, 3) centres; `release`: drop the GIL.
+template <class Index>
+bool collide_bodies(const Index& index, const Doubles& centers, const py::object& radii,
+                    double padding, double contact_tolerance, bool release) {
+  if (centers.ndim() != 2) throw_shape("centers", "an array of shape (n, 3)", centers);
+  const std::vector<QuerySphere> bodies = query_bodies(centers, radii);
+  std::optional<py::gil_scoped_release> unlocked;
+  if (release) unlocked.emplace();
+  return collide(index, bodies, CollideRequest{padding, contact_tolerance});
+}
+
+// distance() of an index for (n, 3) centres as Clearances; `release`: drop the GIL.
+template <class Index>
+Clearances distance_bodies(const Index& index, const Doubles& centers, const py::object& radii,
+                           double cutoff, bool release) {
+  if (centers.ndim() != 2) throw_shape("centers", "an array of shape (n, 3)", centers);
+  const std::vector<QuerySphere> bodies = query_bodies(centers, radii);
+  DistanceResult result;
+  {
+    std::optional<py::gil_scoped_release> unlocked;
+    if (release) unlocked.emplace();
+    result = distance(index, bodies, DistanceRequest{cutoff});
+  }
+  Clearances out = clearance_arrays(result.bodies, leading_shape(centers));
+  out.min_clearance = py::float_(result.min_clearance);
+  out.min_body = py::int_(result.min_body);
+  return out;
+}
+
+constexpr const char* kCentersArg = "centers: (n, 3) body centres (m, world frame).";
+constexpr const char* kPaddingArg = "padding: the clearance a body must keep (m).";
+constexpr const char* kToleranceArg =
+    "contact_tolerance: how close counts as touching (m); conservative.";
+constexpr const char* kCollideDoc =
+    "True when some body comes closer than padding (+ contact_tolerance) to an environment "
+    "sphere; touching collides.";
 
 }  // namespace
 
@@ -190,38 +242,18 @@ void bind_index(py::module_& m) {
           "collide",
           [](const SphereIndex& index, const Doubles& centers, const py::object& radii,
              double padding, double contact_tolerance) {
-            if (centers.ndim() != 2) throw_shape("centers", "an array of shape (n, 3)", centers);
-            const std::vector<QuerySphere> bodies = query_bodies(centers, radii);
-            py::gil_scoped_release release;
-            return collide(index, bodies, CollideRequest{padding, contact_tolerance});
+            return collide_bodies(index, centers, radii, padding, contact_tolerance, true);
           },
           py::arg("centers"), py::arg("radii") = 0.0, py::kw_only(), py::arg("padding") = 0.0,
           py::arg("contact_tolerance") = 1e-6,
-          doc("True when some body comes closer than padding (+ contact_tolerance) to an "
-              "environment sphere; touching collides.",
-              {"centers: (n, 3) body centres (m, world frame).", kRadiiArg,
-               "padding: the clearance a body must keep (m).",
-               "contact_tolerance: how close counts as touching (m); conservative."})
-              .c_str())
+          doc(kCollideDoc, {kCentersArg, kRadiiArg, kPaddingArg, kToleranceArg}).c_str())
       .def(
           "distance",
           [](const SphereIndex& index, const Doubles& centers, const py::object& radii,
-             double cutoff) {
-            if (centers.ndim() != 2) throw_shape("centers", "an array of shape (n, 3)", centers);
-            const std::vector<QuerySphere> bodies = query_bodies(centers, radii);
-            DistanceResult result;
-            {
-              py::gil_scoped_release release;
-              result = distance(index, bodies, DistanceRequest{cutoff});
-            }
-            Clearances out = clearance_arrays(result.bodies, leading_shape(centers));
-            out.min_clearance = py::float_(result.min_clearance);
-            out.min_body = py::int_(result.min_body);
-            return out;
-          },
+             double cutoff) { return distance_bodies(index, centers, radii, cutoff, true); },
           py::arg("centers"), py::arg("radii") = 0.0, py::kw_only(), py::arg("cutoff") = 1.0,
           doc("Clearances of bodies to their nearest environment spheres: a Clearances.",
-              {"centers: (n, 3) body centres (m, world frame).", kRadiiArg, kCutoffArg})
+              {kCentersArg, kRadiiArg, kCutoffArg})
               .c_str())
       .def(
           "collide_batch",
@@ -311,6 +343,85 @@ void bind_index(py::module_& m) {
               "SurfaceDistances.",
               {"points: (n, 3) query points (m, world frame).",
                "cutoff: distances are exact below it, reported as it beyond (m)."})
+              .c_str());
+  bind_live_index(m);
+}
+
+void bind_live_index(py::module_& m) {
+  py::class_<LiveIndex>(m, "LiveIndex",
+                        "Environment spheres in parts (the CAD, scan patches, objects) added and "
+                        "removed without a rebuild (docs/queries.md, Live updates). Its calls hold "
+                        "the GIL: updates and queries never overlap.")
+      .def(py::init([](double radius, const std::optional<std::vector<double>>& origin) {
+             Vec3 o = Vec3::Zero();
+             if (origin) {
+               if (origin->size() != 3) throw InputError("origin: expected 3 numbers (m)");
+               o = Vec3((*origin)[0], (*origin)[1], (*origin)[2]);
+             }
+             return LiveIndex(radius, o);
+           }),
+           py::arg("radius"), py::arg("origin") = py::none(),
+           doc("An empty live index of spheres of one radius.",
+               {"radius: R, the spheres' common radius (m).",
+                "origin: its float frame's origin (3,) (m, world frame), near the spheres; None "
+                "= (0, 0, 0)."})
+               .c_str())
+      .def(
+          "add",
+          [](LiveIndex& index, const Doubles& centers) {
+            return index.add(set_from_centers(centers, index.radius(), index.origin()));
+          },
+          py::arg("centers"),
+          doc("Adds a part and returns its id (int); a rebuild it makes due runs in the "
+              "background.",
+              {"centers: (n, 3) sphere centres of the part (m, world frame), n >= 1."})
+              .c_str())
+      .def("remove", &LiveIndex::remove, py::arg("part"),
+           doc("Removes a part (its object is gone); ValueError for an unknown one.",
+               {"part: the id add() returned."})
+               .c_str())
+      .def("compact", &LiveIndex::compact, "Rebuilds every live part into one gridded run now.")
+      .def("wait_for_compaction", &LiveIndex::wait_for_compaction,
+           "Waits until no background rebuild runs or is due.")
+      .def(
+          "__len__", [](const LiveIndex& index) { return index.size(); },
+          "The number of live spheres.")
+      .def(
+          "__repr__",
+          [](const LiveIndex& index) {
+            return "<sphereguard.LiveIndex " + std::to_string(index.size()) + " spheres in " +
+                   std::to_string(index.parts().size()) + " parts, " +
+                   std::to_string(index.runs().size()) + " runs>";
+          },
+          "The live sphere, part and run counts.")
+      .def_property_readonly("parts", &LiveIndex::parts, "The live parts' ids, ascending.")
+      .def(
+          "part_centers",
+          [](const LiveIndex& index, PartId part) {
+            return centers_array(index.part_spheres(part));
+          },
+          py::arg("part"),
+          doc("Centres (n, 3) of a part as stored (m, world frame); sphere k of the part has the "
+              "witness id part * 2**32 + k.",
+              {"part: the id add() returned."})
+              .c_str())
+      .def(
+          "collide",
+          [](const LiveIndex& index, const Doubles& centers, const py::object& radii,
+             double padding, double contact_tolerance) {
+            return collide_bodies(index, centers, radii, padding, contact_tolerance, false);
+          },
+          py::arg("centers"), py::arg("radii") = 0.0, py::kw_only(), py::arg("padding") = 0.0,
+          py::arg("contact_tolerance") = 1e-6,
+          doc(kCollideDoc, {kCentersArg, kRadiiArg, kPaddingArg, kToleranceArg}).c_str())
+      .def(
+          "distance",
+          [](const LiveIndex& index, const Doubles& centers, const py::object& radii,
+             double cutoff) { return distance_bodies(index, centers, radii, cutoff, false); },
+          py::arg("centers"), py::arg("radii") = 0.0, py::kw_only(), py::arg("cutoff") = 1.0,
+          doc("Clearances of bodies to their nearest live spheres: a Clearances whose witnesses "
+              "are live ids, part * 2**32 + k (k: the row of part_centers(part)).",
+              {kCentersArg, kRadiiArg, kCutoffArg})
               .c_str());
 }
 

@@ -79,6 +79,7 @@ std::optional<SphereModel> sphere_model_arg(const std::optional<std::string>& na
 
 void bind_spherize(py::module_& m);
 void bind_index(py::module_& m);
+void bind_live_index(py::module_& m);
 void bind_robot(py::module_& m);
 void bind_job(py::module_& m);
 void bind_pose(py::module_& m);

@@ -262,6 +262,75 @@ class IndexTest(unittest.TestCase):
         self.assertEqual(none.min_body, -1)
 
 
+class LiveIndexTest(unittest.TestCase):
+    """LiveIndex against NumPy brute force over the live parts, through adds and removals."""
+
+    def check(self, live, parts, rng, origin):
+        env = np.concatenate([parts[p] for p in sorted(parts)]) if parts else np.zeros((0, 3))
+        bodies = origin + rng.uniform(-1.2, 1.2, size=(40, 3))
+        radii = rng.uniform(0.0, 0.2, size=40)
+        got = live.distance(bodies, radii)
+        if len(env) == 0:
+            self.assertTrue(got.beyond_cutoff.all())
+            return
+        want, _ = brute_clearance(bodies, radii, env, R)
+        near = want < 0.99
+        np.testing.assert_allclose(got.clearance[near], want[near], atol=2e-6)
+        # The witness is a live id: part * 2**32 + row of part_centers(part).
+        for i in np.flatnonzero(near):
+            part, k = divmod(int(got.witness[i]), 2**32)
+            e = live.part_centers(part)[k]
+            self.assertAlmostEqual(np.linalg.norm(bodies[i] - e) - radii[i] - R,
+                                   got.clearance[i], delta=1e-9)
+        for i in range(len(bodies)):
+            hit = live.collide(bodies[i:i + 1], radii[i])
+            if want[i] < 0.0:
+                self.assertTrue(hit, i)
+            if want[i] > 2e-5:
+                self.assertFalse(hit, i)
+
+    def run_updates(self, origin, seed):
+        rng = np.random.default_rng(seed)
+        live = sg.LiveIndex(R, origin)
+        parts = {}
+        for step in range(120):
+            if len(parts) < 4 or rng.uniform() < 0.5:
+                centre = origin + rng.uniform(-1.0, 1.0, size=3)
+                patch = centre + rng.uniform(-0.15, 0.15, size=(int(rng.integers(1, 400)), 3))
+                part = live.add(patch)
+                parts[part] = live.part_centers(part)
+                np.testing.assert_allclose(parts[part], patch, atol=1e-5)
+            else:
+                part = int(rng.choice(sorted(parts)))
+                live.remove(part)
+                del parts[part]
+            self.assertEqual(live.parts, sorted(parts))
+            self.assertEqual(len(live), sum(len(c) for c in parts.values()))
+            self.check(live, parts, rng, origin)
+        live.wait_for_compaction()
+        self.check(live, parts, rng, origin)
+        live.compact()
+        self.check(live, parts, rng, origin)
+
+    def test_updates_match_brute_force(self):
+        self.run_updates(np.zeros(3), 1)
+
+    def test_updates_match_brute_force_at_utm_coordinates(self):
+        self.run_updates(np.array([512345.6, 6012345.7, 45.2]), 2)
+
+    def test_bad_calls(self):
+        live = sg.LiveIndex(R)
+        with self.assertRaises(ValueError):
+            live.remove(0)
+        with self.assertRaises(ValueError):
+            live.add(np.zeros((0, 3)))
+        with self.assertRaises(ValueError):
+            live.add(np.zeros((4, 2)))
+        with self.assertRaises(ValueError):
+            sg.LiveIndex(R, [0.0, 1.0])
+        self.assertIn("0 spheres", repr(live))
+
+
 class RobotTest(unittest.TestCase):
     def test_denso_spheres_against_the_bridge(self):
         robot = sg.Robot()
@@ -631,7 +700,9 @@ class ReprTest(unittest.TestCase):
             "PoseSolution": solver.verify(qs[1], np.array([0.0, 0.76, 0.5]), np.array([0, 0, -1.0])),
             "TrajectoryCheck": check, "ConfigurationCheck": check.per_configuration[1],
             "SegmentCheck": check.per_segment[0], "SphereSetFiles": sg.read_sphere_set(cls.tmp.name),
+            "LiveIndex": sg.LiveIndex(R),
         }
+        cls.instances["LiveIndex"].add(np.zeros((2, 3)))
 
     @classmethod
     def tearDownClass(cls):
@@ -657,6 +728,7 @@ class ReprTest(unittest.TestCase):
         self.assertRegex(repr(i["SpherizeResult"]), rf"^<sphereguard.SpherizeResult {n} spheres, "
                          r"radius 0.02 m, safe: guaranteed clearance 0.006\d* m>$")
         self.assertEqual(repr(i["SphereIndex"]), f"<sphereguard.SphereIndex {n} spheres, radius 0.02 m>")
+        self.assertEqual(repr(i["LiveIndex"]), "<sphereguard.LiveIndex 2 spheres in 1 parts, 1 runs>")
         self.assertIn("7 boxes, 0 meshes, 0 clouds; robot denso_vm6083 (6 joints); a task",
                       repr(i["Scene"]))
         self.assertEqual(repr(i["BridgeRun"]), "<sphereguard.BridgeRun 88 waypoints, 5 robot "
