@@ -104,7 +104,8 @@ sphereguard_layer(core
   plan/time_parameterization.cpp
   # control: the dense QP and the velocity-level controller with velocity dampers
   control/dense_qp.cpp
-  control/velocity_controller.cpp)
+  control/velocity_controller.cpp
+  control/intruder.cpp)
 # One Eigen alignment for the library and its consumers, whatever their vector flags (-mavx2 here):
 # the public types' layout and their heap arrays do not depend on compiler flags
 # (include/sphereguard/core/types.hpp).
@@ -142,6 +143,7 @@ sphereguard_layer(io
   # outputs: trajectories, sphere sets, JSON records
   io/trajectory_file.cpp
   io/joint_trajectory_yaml.cpp
+  io/intruder_file.cpp
   io/sphere_set_file.cpp
   io/scene_json.cpp
   io/certificate_json.cpp
@@ -156,7 +158,8 @@ if(SPHEREGUARD_FUZZ)
 endif()
 
 # --- job: the bridge job ---
-sphereguard_layer(job job/bridge_job.cpp job/clearance_groups.cpp job/plan_job.cpp)
+sphereguard_layer(job job/bridge_job.cpp job/clearance_groups.cpp job/plan_job.cpp
+  job/simulate_job.cpp)
 target_link_libraries(sphereguard_job PUBLIC sphereguard_io)
 
 # --- report: report.html with the viewer bundle (viewer/, npm + esbuild) embedded ---
@@ -167,6 +170,7 @@ if(SPHEREGUARD_BUILD_REPORT)
     report/surface_simplify.cpp
     report/report_data.cpp
     report/html_report.cpp
+    report/simulation_report.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp)
   target_link_libraries(sphereguard_report PUBLIC sphereguard_job)
   # A generated file of string literals only, built on its own.

@@ -57,9 +57,11 @@ sphereguard_add_test(plan_test plan/motion_planner_test.cpp plan/time_parameteri
 sphereguard_add_test(control_test control/dense_qp_test.cpp control/velocity_controller_test.cpp)
 sphereguard_add_test(io_test io/scene_file_test.cpp io/urdf_robot_test.cpp io/link_meshes_test.cpp
                      io/point_cloud_file_test.cpp io/trajectory_file_test.cpp io/mesh_file_test.cpp
-                     io/moveit_scene_test.cpp io/joint_trajectory_yaml_test.cpp)
+                     io/moveit_scene_test.cpp io/joint_trajectory_yaml_test.cpp
+                     io/intruder_file_test.cpp)
 target_link_libraries(io_test PRIVATE yaml-cpp)  # reads joint_trajectory.yaml back
-sphereguard_add_test(job_test job/bridge_job_test.cpp job/bridge_job_joints_test.cpp)
+sphereguard_add_test(job_test job/bridge_job_test.cpp job/bridge_job_joints_test.cpp
+                     job/simulate_job_test.cpp)
 sphereguard_add_test(report_test report/html_report_test.cpp)
 
 # --- the command-line tools ---

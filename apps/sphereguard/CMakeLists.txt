@@ -9,6 +9,7 @@ add_executable(sphereguard_cli
   cmd_check.cpp
   cmd_plan.cpp
   cmd_robot.cpp
+  cmd_simulate.cpp
   cmd_spacing.cpp
   cmd_spherize.cpp
   cmd_surface.cpp

@@ -17,6 +17,7 @@ Command add_bridge_command(CLI::App& parent);
 Command add_check_command(CLI::App& parent);
 Command add_plan_command(CLI::App& parent);
 Command add_robot_command(CLI::App& parent);
+Command add_simulate_command(CLI::App& parent);
 Command add_spacing_command(CLI::App& parent);
 Command add_spherize_command(CLI::App& parent);
 Command add_surface_command(CLI::App& parent);

@@ -47,10 +47,12 @@ bool is_staged(const std::vector<std::pair<std::string, std::string>>& files,
 
 const std::vector<std::string>& output_set_file_names() {
   static const std::vector<std::string> names = {
-      "env_spheres.csv",    "certificate.json",     "scene.json",    "cloud_normals.csv",
-      "scan_additions.csv", "trajectory.csv",       "distances.csv", "summary.json",
-      "report.html",        "joints.svg",           "distances.svg", "plan.csv",
-      "plan.json",          "joint_trajectory.yaml"};
+      "env_spheres.csv",   "certificate.json",      "scene.json",
+      "cloud_normals.csv", "scan_additions.csv",    "trajectory.csv",
+      "distances.csv",     "summary.json",          "report.html",
+      "joints.svg",        "distances.svg",         "plan.csv",
+      "plan.json",         "joint_trajectory.yaml", "simulation.csv",
+      "simulation.json"};
   return names;
 }
 

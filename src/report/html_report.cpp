@@ -109,8 +109,7 @@ internal::LinePlot distances_plot(const BridgeRun& run) {
 }
 
 std::string row(const std::string& key, const std::string& value, const std::string& cls = "") {
-  return "<tr" + (cls.empty() ? std::string() : " class=\"" + cls + "\"") + "><th>" +
-         xml_escape(key) + "</th><td>" + xml_escape(value) + "</td></tr>\n";
+  return internal::table_row(key, value, cls);
 }
 
 std::string yes_no(bool v) {

@@ -166,7 +166,7 @@ std::string line_plot_svg(const LinePlot& plot) {
            "\" y2=\"" + num(py(t)) + "\"/>\n";
   }
   std::vector<double> x_ticks;
-  if (n >= 1) {
+  if (n >= 1 && plot.x_ticks) {
     x_ticks.push_back(1.0);
     const double step = n > 1 ? tick_step(static_cast<double>(n - 1), 8) : 1.0;
     const double x_step = std::max(1.0, std::round(step));
@@ -263,7 +263,7 @@ std::string line_plot_svg(const LinePlot& plot) {
         kTop + 8 + kLegendRow * static_cast<double>(plot.series.size() + plot.levels.size());
     svg += "<rect x=\"" + num(legend_x) + "\" y=\"" + num(y - 6) +
            "\" width=\"18\" height=\"12\" fill=\"#fbd5d5\"/><text x=\"" + num(legend_x + 24) +
-           "\" y=\"" + num(y + 4) + "\">failed</text>\n";
+           "\" y=\"" + num(y + 4) + "\">" + xml_escape(plot.shade_label) + "</text>\n";
   }
   if (plot.cursor) {
     svg += "<line class=\"sg-cursor\" x1=\"" + num(px(1)) + "\" x2=\"" + num(px(1)) + "\" y1=\"" +
@@ -272,6 +272,11 @@ std::string line_plot_svg(const LinePlot& plot) {
   }
   svg += "</svg>\n";
   return svg;
+}
+
+std::string table_row(const std::string& key, const std::string& value, const std::string& cls) {
+  return "<tr" + (cls.empty() ? std::string() : " class=\"" + cls + "\"") + "><th>" +
+         xml_escape(key) + "</th><td>" + xml_escape(value) + "</td></tr>\n";
 }
 
 }  // namespace sphereguard::internal

@@ -33,8 +33,10 @@ struct LinePlot {
   std::string x_label = "waypoint";
   std::string y_label;
   std::vector<PlotSeries> series;
-  std::vector<bool> failed;         ///< per x: shaded as a failed waypoint
-  bool zero_line = false;           ///< emphasise y = 0 (contact, for clearances)
+  std::vector<bool> failed;            ///< per x: shaded as a failed waypoint
+  std::string shade_label = "failed";  ///< the legend entry of the shaded x
+  bool x_ticks = true;     ///< numbered x ticks (off when the markers label the axis, e.g. in time)
+  bool zero_line = false;  ///< emphasise y = 0 (contact, for clearances)
   std::vector<PlotMarker> markers;  ///< x in [1, n]; others are not drawn
   std::vector<PlotLevel> levels;    ///< inside the y range
   /// px; the legend's column widens the SVG for labels longer than about 13 characters
@@ -53,6 +55,9 @@ std::string line_plot_svg(const LinePlot& plot);
 /// Round tick values covering [lo, hi] (about `target` of them, steps of 1, 2 or 5 times 10^k).
 std::vector<double> nice_ticks(double lo, double hi, int target = 6);
 
+/// One row of an HTML summary table: <tr class="cls"><th>key</th><td>value</td></tr> (escaped).
+std::string table_row(const std::string& key, const std::string& value,
+                      const std::string& cls = "");
 /// Escapes &, <, >, " and ' for XML/HTML text and attribute values.
 std::string xml_escape(const std::string& text);
 

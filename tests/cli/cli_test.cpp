@@ -530,3 +530,36 @@ TEST(Cli, BridgePrintsPerLinkClearancesForManySpheres) {
 }
 
 }  // namespace
+
+namespace {
+
+// `sphereguard simulate` on the example intruder: SAFE (exit 0) with its outputs; not told of it,
+// the arm is hit (exit 1); a bad intruder file is refused naming it (exit 2).
+TEST(Cli, SimulateTheExampleIntruder) {
+  TempDir out("simulate");
+  const std::string intruder =
+      std::string(SPHEREGUARD_SOURCE_DIR) + "/scenes/intruder_example.yaml";
+  const CliRun safe =
+      run_cli("simulate --intruder '" + intruder + "' --to-s 9 --out " + out.quoted());
+  ASSERT_EQ(safe.code, 0) << safe.out;
+  EXPECT_NE(safe.out.find("SAFE (reactive, not certified)"), std::string::npos) << safe.out;
+  const nlohmann::json s = nlohmann::json::parse(read_file(out.path() / "simulation.json"));
+  EXPECT_TRUE(s["completed"].get<bool>());
+  EXPECT_GE(s["min_intruder_clearance_m"].get<double>(), 0.006);
+  EXPECT_EQ(read_file(out.path() / "simulation.csv").rfind("t_s,ref_t_s,q1_deg", 0), 0u);
+  EXPECT_NE(read_file(out.path() / "report.html").find("Clearances during the run"),
+            std::string::npos);
+  const CliRun hit =
+      run_cli("simulate --intruder '" + intruder + "' --to-s 9 --no-avoid --out " + out.quoted());
+  EXPECT_EQ(hit.code, 1) << hit.out;
+  EXPECT_NE(hit.out.find("UNSAFE"), std::string::npos) << hit.out;
+  const fs::path bad = out.path() / "bad.yaml";
+  std::ofstream(bad) << "intruders:\n  - name: x\n    sphere: {radius: 0}\n"
+                        "    path: [{t_s: 0, position: [0, 0, 0]}]\n";
+  const CliRun refused =
+      run_cli("simulate --intruder '" + bad.string() + "' --out " + out.quoted());
+  EXPECT_EQ(refused.code, 2) << refused.out;
+  EXPECT_NE(refused.out.find("bad.yaml:3"), std::string::npos) << refused.out;
+}
+
+}  // namespace

@@ -100,15 +100,16 @@ TEST(VelocityController, DamperRowsHoldAgainstFiniteDifferences) {
     const PoseTerms terms = ws.terms;  // the clearances and witnesses at q
     const double h = 1e-7;
     const std::vector<Vec3> c1 = centres_at(f, q + h * s.qdot);
-    const auto bound = [&](double d, double d_s) {
-      return -options.damper_speed * (d - d_s) / (options.influence - d_s);
+    const auto bound = [&](double d, double d_s, double d_i) {
+      return -options.damper_speed * (d - d_s) / (d_i - d_s);
     };
     for (std::size_t i = 0; i < c0.size(); ++i) {
       const SphereClearance& c = terms.clearances[i];
-      if (!c.beyond_cutoff && c.clearance < options.influence) {
+      if (!c.beyond_cutoff && c.clearance < options.env_influence) {
         const Vec3 e = f.env.spheres().center(static_cast<std::size_t>(c.witness));
         const double rate = ((c1[i] - e).norm() - (c0[i] - e).norm()) / h;
-        EXPECT_GE(rate, bound(c.clearance, options.env_margin) - 1e-5) << trial << " " << i;
+        EXPECT_GE(rate, bound(c.clearance, options.env_margin, options.env_influence) - 1e-5)
+            << trial << " " << i;
         ++env_rows;
       }
       const double d = (c0[i] - mover.center).norm() - f.spheres.spheres[i].radius - mover.radius;
@@ -117,7 +118,7 @@ TEST(VelocityController, DamperRowsHoldAgainstFiniteDifferences) {
       const Vec3 n = (c0[i] - mover.center).normalized();
       const double rate = ((c1[i] - mover.center).norm() - (c0[i] - mover.center).norm()) / h -
                           n.dot(mover.velocity);
-      const double b = bound(d, options.safety);
+      const double b = bound(d, options.safety, options.influence);
       EXPECT_GE(rate, b - 1e-5) << trial << " " << i;
       binding += std::abs(rate - b) < 1e-5;
     }

@@ -20,13 +20,20 @@ struct MovingSphere {
   Vec3 center = Vec3::Zero();    ///< m, W
   double radius = 0.0;           ///< m, >= 0
   Vec3 velocity = Vec3::Zero();  ///< m/s, W
+  /// The clearance its dampers keep (m); negative: ControllerOptions::safety (an exact body).
+  /// A sphere of a certified covering of a moving solid keeps env_margin instead, like the
+  /// environment's.
+  double keep = -1.0;
 };
 
 /// Settings of the controller.
 struct ControllerOptions {
   double task_gain = 10.0;  ///< 1/s: the task residual is asked to decay as exp(-gain t)
   double damping = 1e-4;    ///< weight of |dq/dt|^2 against the task (s^2/rad^2 . m^2)
-  double influence = 0.05;  ///< d_i: a body closer than this gets a damper (m)
+  double influence = 0.05;  ///< d_i for moving spheres: one closer than this gets a damper (m)
+  /// d_i for the environment spheres (m): smaller, so that a planned motion that passes them
+  /// closely (its certificate allows any clearance >= 0) is not slowed down.
+  double env_influence = 0.02;
   /// d_s for the environment spheres (m): the clearance kept to them. Their certificate turns any
   /// clearance >= 0 into >= Ds from the real surface; this is the margin for the discrete steps.
   double env_margin = 0.001;
@@ -49,7 +56,9 @@ struct ControlStep {
   double env_clearance = 0.0;
   /// Smallest robot-sphere clearance to a moving sphere now (m; +infinity without any).
   double moving_clearance = 0.0;
-  double task_error = 0.0;  ///< |weighted task residual| now (aim, cone, stand-off)
+  /// The task's error now: |weighted residual| (aim, cone, stand-off) for a nozzle target, |q_ref
+  /// - q| (rad) for a joint reference.
+  double task_error = 0.0;
   /// The damper rows could not all be met (a moving sphere closes in faster than the arm can
   /// withdraw, or the clearance is already below d_s): qdot is the least-violating one.
   bool infeasible = false;
@@ -66,5 +75,14 @@ ControlStep control_step(const PoseProblem& problem, const PoseTarget& target,
                          const Eigen::VectorXd& q, const std::vector<MovingSphere>& moving,
                          const JointDynamicsLimits& limits, const ControllerOptions& options,
                          PoseWorkspace& ws);
+
+/// The same step tracking a joint-space reference instead (a timed trajectory's state: q_ref,
+/// qd_ref): min |qdot - qd_ref - k (q_ref - q)|^2 + damping |qdot|^2 under the same dampers and
+/// joint rows. InputError as control_step, or when the reference does not fit the robot.
+ControlStep control_step_to_reference(const PoseProblem& problem, const PathState& reference,
+                                      const Eigen::VectorXd& q,
+                                      const std::vector<MovingSphere>& moving,
+                                      const JointDynamicsLimits& limits,
+                                      const ControllerOptions& options, PoseWorkspace& ws);
 
 }  // namespace sphereguard

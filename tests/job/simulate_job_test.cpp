@@ -1,0 +1,110 @@
+// The bridge run executed under the reactive controller with intruders (issue 16 point 5): one the
+// arm avoids while continuing, one it can only avoid by stopping, a box found late that appears on
+// its way; the exact clearance to every intruder is checked at every control step. Negative
+// control: the controller not told about the intruder, the same run comes closer than Ds.
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "sphereguard/core/error.hpp"
+#include "sphereguard/job/simulate_job.hpp"
+
+namespace sphereguard {
+namespace {
+
+const BridgeRun& run() {
+  static const BridgeRun r = run_bridge_job(default_scene(), {});
+  return r;
+}
+
+// A sphere crossing the wrist's way along -x from t = 3 s to 7 s at 0.25 m/s: without a dodge it
+// would overlap the wrist sphere by 2 cm.
+Intruder crossing() {
+  Intruder in;
+  in.name = "hose";
+  in.radius = 0.04;
+  in.t_s = {3.0, 7.0};
+  in.path = {Vec3(0.5, 0.26, 0.86), Vec3(-0.5, 0.26, 0.86)};
+  return in;
+}
+
+void print(const char* what, const SimulationResult& r) {
+  std::cout << "[simulate] " << what << ": " << r.verdict << "; max tip deviation "
+            << 1e3 * r.max_tip_deviation << " mm, " << r.samples.size() << " steps\n";
+}
+
+TEST(Simulate, AvoidsACrossingIntruderAndCompletesThePlan) {
+  SimulateOptions o;
+  o.end_s = 9.0;
+  const SimulationResult r = simulate_bridge_run(run(), {crossing()}, o);
+  print("crossing", r);
+  EXPECT_TRUE(r.completed) << r.verdict;
+  EXPECT_FALSE(r.stopped);
+  EXPECT_GE(r.min_intruder_clearance, run().certificate.safety);
+  EXPECT_GE(r.min_env_clearance, 0.0);
+  ASSERT_FALSE(r.deviations.empty());                // it deviated ...
+  EXPECT_LT(r.samples.back().tip_deviation, 0.002);  // ... and returned
+  EXPECT_EQ(r.verdict.rfind("SAFE", 0), 0u);
+}
+
+TEST(Simulate, NotToldOfTheIntruderTheArmIsHit) {
+  SimulateOptions o;
+  o.end_s = 9.0;
+  o.avoid = false;
+  const SimulationResult r = simulate_bridge_run(run(), {crossing()}, o);
+  print("crossing, not avoided", r);
+  EXPECT_LT(r.min_intruder_clearance, run().certificate.safety);
+  EXPECT_EQ(r.verdict.rfind("UNSAFE", 0), 0u);
+}
+
+TEST(Simulate, StopsBeforeAStaticIntruderOnItsWay) {
+  Intruder block;
+  block.name = "ladder";
+  block.radius = 0.03;
+  block.t_s = {0.0};
+  block.path = {Vec3(-0.02, 0.556, 0.75)};  // where the nozzle sphere passes at t = 10 s
+  SimulateOptions o;
+  o.end_s = 16.0;
+  const SimulationResult r = simulate_bridge_run(run(), {block}, o);
+  print("blocking", r);
+  EXPECT_TRUE(r.stopped) << r.verdict;
+  EXPECT_FALSE(r.completed);
+  EXPECT_GE(r.min_intruder_clearance, run().certificate.safety);
+  EXPECT_EQ(r.verdict.rfind("STOPPED", 0), 0u);
+  EXPECT_EQ(std::string(r.samples.back().state), "stopped");
+}
+
+TEST(Simulate, ABoxFoundLateStopsTheArm) {
+  Intruder box;
+  box.name = "bracket";
+  box.is_box = true;
+  box.half_extents = Vec3(0.03, 0.03, 0.03);
+  box.appears_s = 8.0;
+  box.t_s = {0.0};
+  box.path = {Vec3(-0.022, 0.56, 0.68)};
+  SimulateOptions o;
+  o.end_s = 16.0;
+  const SimulationResult r = simulate_bridge_run(run(), {box}, o);
+  print("box found late", r);
+  EXPECT_TRUE(r.stopped) << r.verdict;
+  EXPECT_GT(r.stopped_at_s, 8.0);
+  EXPECT_GE(r.min_intruder_clearance, run().certificate.safety);
+  for (const SimulationSample& s : r.samples) {
+    if (s.t_s < 8.0) EXPECT_TRUE(std::isinf(s.intruder_clearance));  // absent before it appears
+  }
+}
+
+TEST(Simulate, RefusesBadIntrudersAndOptions) {
+  Intruder bad = crossing();
+  bad.t_s = {3.0, 3.0};
+  EXPECT_THROW(simulate_bridge_run(run(), {bad}, {}), InputError);
+  bad = crossing();
+  bad.radius = 0.0;
+  EXPECT_THROW(simulate_bridge_run(run(), {bad}, {}), InputError);
+  SimulateOptions o;
+  o.resume_rad = o.pause_rad;
+  EXPECT_THROW(simulate_bridge_run(run(), {}, o), InputError);
+}
+
+}  // namespace
+}  // namespace sphereguard
