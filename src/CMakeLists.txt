@@ -94,6 +94,7 @@ sphereguard_layer(core
   path/joint_steps.cpp
   path/path_tracker.cpp
   path/trajectory_check.cpp
+  path/swept_index.cpp
   # scene: a resolved scene (structure, sphere parameters, robot, task)
   scene/scene.cpp
   # plan: RRT-Connect with certified edges, shortcutting, time parameterisation

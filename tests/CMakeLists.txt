@@ -51,7 +51,7 @@ sphereguard_add_test(robot_test robot/robot_spheres_test.cpp robot/covering_sphe
                      robot/geometry_spheres_test.cpp robot/robot_config_test.cpp)
 sphereguard_add_test(pose_test pose/pose_test.cpp pose/pose_joints_test.cpp)
 sphereguard_add_test(path_test path/surface_path_test.cpp path/trajectory_check_test.cpp
-                     path/segment_check_test.cpp path/joint_steps_test.cpp)
+                     path/segment_check_test.cpp path/joint_steps_test.cpp path/swept_index_test.cpp)
 sphereguard_add_test(plan_test plan/motion_planner_test.cpp plan/time_parameterization_test.cpp
                      plan/joint_tree_test.cpp plan/path_shortcut_test.cpp)
 sphereguard_add_test(control_test control/dense_qp_test.cpp control/velocity_controller_test.cpp)
