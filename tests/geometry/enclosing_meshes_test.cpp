@@ -4,6 +4,7 @@
 // same containment check (negative control).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -14,14 +15,30 @@
 namespace sphereguard {
 namespace {
 
-// Largest signed distance of p above any face plane (<= 0: p is inside the convex mesh).
-double outside_by(const TriangleMesh& m, const Vec3& p) {
-  double worst = -std::numeric_limits<double>::infinity();
+// The face planes (unit outward normal n, offset n . a) of a mesh, coplanar faces once.
+std::vector<Eigen::Vector4d> planes_of(const TriangleMesh& m) {
+  std::vector<Eigen::Vector4d> planes;
   for (const auto& [a, b, c] : m.triangles) {
     const Vec3 n =
         (m.vertices[b] - m.vertices[a]).cross(m.vertices[c] - m.vertices[a]).normalized();
-    worst = std::max(worst, n.dot(p - m.vertices[a]));
+    planes.emplace_back(n.x(), n.y(), n.z(), n.dot(m.vertices[a]));
   }
+  // Sorted, coplanar faces (equal to rounding) are neighbours: keep one of each.
+  const auto less = [](const Eigen::Vector4d& p, const Eigen::Vector4d& q) {
+    return std::lexicographical_compare(p.data(), p.data() + 4, q.data(), q.data() + 4);
+  };
+  std::sort(planes.begin(), planes.end(), less);
+  const auto same = [](const Eigen::Vector4d& p, const Eigen::Vector4d& q) {
+    return (p - q).cwiseAbs().maxCoeff() < 1e-12;
+  };
+  planes.erase(std::unique(planes.begin(), planes.end(), same), planes.end());
+  return planes;
+}
+
+// Largest signed distance of p above any face plane (<= 0: p is inside the convex mesh).
+double outside_by(const std::vector<Eigen::Vector4d>& planes, const Vec3& p) {
+  double worst = -std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector4d& q : planes) worst = std::max(worst, q.head<3>().dot(p) - q[3]);
   return worst;
 }
 
@@ -59,9 +76,10 @@ TEST(EnclosingMeshes, CylinderContainsTheCylinderWithinTolerance) {
   for (int trial = 0; trial < 40; ++trial) {
     const Sizes s = random_sizes(rng);
     const TriangleMesh m = enclosing_cylinder(s.r, s.l, s.tol);
+    const std::vector<Eigen::Vector4d> planes = planes_of(m);
     EXPECT_GE(mesh_volume(m), std::numbers::pi * s.r * s.r * s.l);  // outward faces, encloses
     for (int k = 0; k < 300; ++k) {
-      EXPECT_LE(outside_by(m, cylinder_point(s.r, s.l, u(rng), u(rng), u(rng))), 1e-12 * s.r);
+      EXPECT_LE(outside_by(planes, cylinder_point(s.r, s.l, u(rng), u(rng), u(rng))), 1e-12 * s.r);
     }
     for (const Vec3& v : m.vertices) {
       const double radial = std::hypot(v.x(), v.y());
@@ -79,9 +97,10 @@ TEST(EnclosingMeshes, ConeContainsTheConeWithinTolerance) {
   for (int trial = 0; trial < 40; ++trial) {
     const Sizes s = random_sizes(rng);
     const TriangleMesh m = enclosing_cone(s.r, s.l, s.tol);
+    const std::vector<Eigen::Vector4d> planes = planes_of(m);
     EXPECT_GE(mesh_volume(m), std::numbers::pi * s.r * s.r * s.l / 3);
     for (int k = 0; k < 300; ++k) {
-      EXPECT_LE(outside_by(m, cone_point(s.r, s.l, u(rng), u(rng), u(rng))), 1e-12 * s.r);
+      EXPECT_LE(outside_by(planes, cone_point(s.r, s.l, u(rng), u(rng), u(rng))), 1e-12 * s.r);
     }
     for (const Vec3& v : m.vertices) EXPECT_LE(std::hypot(v.x(), v.y()) - s.r, s.tol + 1e-12);
   }
@@ -93,9 +112,10 @@ TEST(EnclosingMeshes, SphereContainsTheSphereWithinTolerance) {
   for (int trial = 0; trial < 12; ++trial) {
     const Sizes s = random_sizes(rng);
     const TriangleMesh m = enclosing_sphere(s.r, s.tol);
+    const std::vector<Eigen::Vector4d> planes = planes_of(m);
     EXPECT_GE(mesh_volume(m), 4.0 / 3.0 * std::numbers::pi * std::pow(s.r, 3));
     for (int k = 0; k < 300; ++k) {
-      EXPECT_LE(outside_by(m, sphere_point(s.r, u(rng), u(rng))), 1e-12 * s.r);
+      EXPECT_LE(outside_by(planes, sphere_point(s.r, u(rng), u(rng))), 1e-12 * s.r);
     }
     // Within the tolerance, or the finest subdivision (20480 faces) for a large ratio.
     double farthest = 0;
@@ -114,8 +134,9 @@ TEST(EnclosingMeshes, InscribedPolygonFailsTheContainmentCheck) {
   std::mt19937 rng(10);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   double worst = -1;
+  const std::vector<Eigen::Vector4d> planes = planes_of(m);
   for (int k = 0; k < 2000; ++k) {
-    worst = std::max(worst, outside_by(m, cylinder_point(0.1, 0.5, u(rng), u(rng), 0.0)));
+    worst = std::max(worst, outside_by(planes, cylinder_point(0.1, 0.5, u(rng), u(rng), 0.0)));
   }
   EXPECT_GT(worst, 1e-5);
 }
