@@ -136,6 +136,7 @@ sphereguard_layer(io
   io/cloud_placement.cpp
   # outputs: trajectories, sphere sets, JSON records
   io/trajectory_file.cpp
+  io/targets_file.cpp
   io/sphere_set_file.cpp
   io/scene_json.cpp
   io/certificate_json.cpp

@@ -55,8 +55,10 @@ sphereguard_add_test(path_test path/surface_path_test.cpp path/trajectory_check_
 sphereguard_add_test(plan_test plan/motion_planner_test.cpp plan/time_parameterization_test.cpp
                      plan/joint_tree_test.cpp plan/path_shortcut_test.cpp)
 sphereguard_add_test(io_test io/scene_file_test.cpp io/urdf_robot_test.cpp io/link_meshes_test.cpp
-                     io/point_cloud_file_test.cpp io/trajectory_file_test.cpp io/mesh_file_test.cpp)
-sphereguard_add_test(job_test job/bridge_job_test.cpp job/bridge_job_joints_test.cpp)
+                     io/point_cloud_file_test.cpp io/trajectory_file_test.cpp io/mesh_file_test.cpp
+                     io/targets_file_test.cpp)
+sphereguard_add_test(job_test job/bridge_job_test.cpp job/bridge_job_joints_test.cpp
+                     job/targets_job_test.cpp)
 sphereguard_add_test(report_test report/html_report_test.cpp)
 
 # --- the command-line tools ---

@@ -15,6 +15,7 @@
 #include "scene_options.hpp"
 #include "sphereguard/core/output_set.hpp"
 #include "sphereguard/io/robot_sources.hpp"
+#include "sphereguard/io/targets_file.hpp"
 #include "sphereguard/job/bridge_job.hpp"
 #include "sphereguard/job/clearance_groups.hpp"
 #include "sphereguard/report/html_report.hpp"
@@ -26,6 +27,7 @@ namespace {
 struct BridgeArgs {
   SceneOptions scene;
   RobotSpheresOption robot_spheres;
+  std::string targets;  ///< a targets CSV replacing the scene's path ("" = the scene's)
   std::string out = "sphereguard-out";
   bool quiet = false;
 };
@@ -110,7 +112,8 @@ void print_summary(const BridgeRun& run, const nlohmann::json& summary) {
 
 int run_bridge(const BridgeArgs& args) {
   check_out_dir(args.out);
-  const Scene scene = args.scene.resolve();
+  Scene scene = args.scene.resolve();
+  if (!args.targets.empty()) set_task_targets(scene, load_targets_csv(args.targets));
   for (const std::string& note : scene.robot.notes)
     std::fprintf(stderr, "note: %s\n", note.c_str());
   BridgeJobOptions options;
@@ -157,6 +160,9 @@ Command add_bridge_command(CLI::App& parent) {
       "verdict says what failed).");
   args->scene.add_to(*app);
   args->robot_spheres.add_to(*app);
+  app->add_option("--targets", args->targets,
+                  "your own targets instead of the scene's path: CSV with columns x,y,z,nx,ny,nz "
+                  "(m, world frame) and optionally name,segment");
   app->add_option("--out", args->out, "output directory")->capture_default_str();
   app->add_flag("--quiet", args->quiet, "no progress lines");
   return {app, [args] { return run_bridge(*args); }};

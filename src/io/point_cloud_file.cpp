@@ -94,6 +94,22 @@ void split_fields(std::string_view line, std::vector<std::string_view>& out, boo
   }
 }
 
+void split_cells(std::string_view line, std::vector<std::string_view>& out) {
+  out.clear();
+  auto trim = [](std::string_view cell) {
+    while (!cell.empty() && (cell.front() == ' ' || cell.front() == '\t')) cell.remove_prefix(1);
+    while (!cell.empty() && (cell.back() == ' ' || cell.back() == '\t')) cell.remove_suffix(1);
+    return cell;
+  };
+  std::size_t start = 0;
+  for (std::size_t i = 0; i <= line.size(); ++i) {
+    if (i == line.size() || line[i] == ',') {
+      out.push_back(trim(line.substr(start, i - start)));
+      start = i + 1;
+    }
+  }
+}
+
 bool parse_double(std::string_view token, double& out) noexcept {
   if (!token.empty() && token.front() == '+') token.remove_prefix(1);
   if (token.empty()) return false;

@@ -52,6 +52,10 @@ class LineCursor {
 /// Splits on spaces, tabs (and commas when `commas`) into `out` (reused; views into `line`).
 void split_fields(std::string_view line, std::vector<std::string_view>& out, bool commas = false);
 
+/// Comma-separated cells into `out` (reused; views into `line`), empty ones kept, spaces and tabs
+/// around each trimmed: the CSV rows of trajectories and targets.
+void split_cells(std::string_view line, std::vector<std::string_view>& out);
+
 /// Parses a whole token as a double (std::from_chars; a leading '+' is accepted). NaN and
 /// infinities parse; callers decide about them.
 bool parse_double(std::string_view token, double& out) noexcept;

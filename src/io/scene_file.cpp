@@ -172,7 +172,7 @@ Scene parse_scene(const std::string& text, const std::string& source) {
     read_robot(in, root["robot"], scene.robot, std::filesystem::path(source).parent_path());
   }
   if (root["task"]) {
-    read_task(in, root["task"], scene.task);
+    read_task(in, root["task"], scene.task, std::filesystem::path(source).parent_path());
     scene.has_task = true;
   }
   return scene;

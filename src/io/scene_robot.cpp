@@ -5,6 +5,7 @@
 
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/robot_sources.hpp"
+#include "sphereguard/io/targets_file.hpp"
 #include "sphereguard/io/urdf_robot.hpp"
 #include "sphereguard/robot/geometry_spheres.hpp"
 #include "sphereguard/robot/sphere_models.hpp"
@@ -177,31 +178,28 @@ void read_robot(const YamlReader& in, const YAML::Node& node, RobotConfig& robot
   limits("acceleration_limits_deg_s2", robot.acceleration_limits);
 }
 
-void read_task(const YamlReader& in, const YAML::Node& node, TaskConfig& task) {
-  const std::string path = "task";
-  in.check_keys(node, path,
-                {"path", "waypoints", "blend_length", "standoff", "cone_deg", "weights",
-                 "tolerances", "max_joint_step_deg", "max_path_offset"});
-  if (!node["path"]) in.fail(node, path, "missing required key 'path'");
-  const YAML::Node corners_node = node["path"];
-  const std::string where = path + ".path";
+namespace {
+
+// task.path: the corner polyline, its segment normals (unit, rounded input normalised) and labels.
+void read_corner_path(const YamlReader& in, const YAML::Node& corners_node, SurfacePathSpec& spec) {
+  const std::string where = "task.path";
   in.check_keys(corners_node, where, {"corners", "normals", "corner_labels"});
-  task.path.corners = in.vec3_list(corners_node, "corners", where);
-  task.path.segment_normals = in.vec3_list(corners_node, "normals", where);
+  spec.corners = in.vec3_list(corners_node, "corners", where);
+  spec.segment_normals = in.vec3_list(corners_node, "normals", where);
   in.for_each_item(corners_node, "corner_labels", where,
                    [&](const YAML::Node& item, const std::string& field) {
                      if (!item.IsScalar()) in.fail(item, field, "expected a label (text)");
-                     task.path.corner_labels.push_back(item.as<std::string>());
+                     spec.corner_labels.push_back(item.as<std::string>());
                    });
-  if (corners_node["corner_labels"] && task.path.corner_labels.size() != task.path.corners.size()) {
+  if (corners_node["corner_labels"] && spec.corner_labels.size() != spec.corners.size()) {
     in.fail(corners_node["corner_labels"], where + ".corner_labels",
-            "expected one label per corner (" + std::to_string(task.path.corners.size()) +
-                "), got " + std::to_string(task.path.corner_labels.size()));
+            "expected one label per corner (" + std::to_string(spec.corners.size()) + "), got " +
+                std::to_string(spec.corner_labels.size()));
   }
   // Normals are unit vectors: within 1e-3 of length 1 they are normalised (rounded input such as
   // [0.7071, 0, 0.7071]); anything else is refused rather than silently rescaled.
-  for (std::size_t k = 0; k < task.path.segment_normals.size(); ++k) {
-    Vec3& n = task.path.segment_normals[k];
+  for (std::size_t k = 0; k < spec.segment_normals.size(); ++k) {
+    Vec3& n = spec.segment_normals[k];
     const std::string field = where + ".normals[" + std::to_string(k) + "]";
     if (std::abs(n.norm() - 1.0) > 1e-3) {
       char got[120];
@@ -210,6 +208,72 @@ void read_task(const YamlReader& in, const YAML::Node& node, TaskConfig& task) {
       in.fail(corners_node["normals"][k], field, got);
     }
     n.normalize();
+  }
+}
+
+// An optional text field of a target ("" when absent).
+std::string optional_text(const YamlReader& in, const YAML::Node& item, const char* key,
+                          const std::string& where) {
+  return item[key] ? in.string(item, key, where) : std::string();
+}
+
+// task.targets: a targets CSV file (relative to base_dir) or a list of {position, normal, name,
+// segment} (m, W; each normal normalised, a zero one refused).
+void read_targets(const YamlReader& in, const YAML::Node& node,
+                  const std::filesystem::path& base_dir, SurfacePathSpec& spec) {
+  const std::string where = "task.targets";
+  if (node.IsScalar()) {
+    const std::filesystem::path file = base_dir / node.as<std::string>();
+    in.wrap(node, where, [&] { spec.targets = load_targets_csv(file); });
+    return;
+  }
+  if (!node.IsSequence()) {
+    in.fail(node, where,
+            "expected a targets CSV file or a list of {position: [x, y, z], normal: [nx, ny, nz], "
+            "name, segment}");
+  }
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node item = node[i];
+    const std::string at = where + "[" + std::to_string(i) + "]";
+    in.check_keys(item, at, {"position", "normal", "name", "segment"});
+    const Vec3 p = in.vec3(item, "position", at), n = in.vec3(item, "normal", at);
+    PathTarget target;
+    in.wrap(item, at, [&] { target = make_path_target(p, n, "target " + std::to_string(i)); });
+    target.name = optional_text(in, item, "name", at);
+    target.segment = optional_text(in, item, "segment", at);
+    spec.targets.push_back(std::move(target));
+  }
+}
+
+}  // namespace
+
+void read_task(const YamlReader& in, const YAML::Node& node, TaskConfig& task,
+               const std::filesystem::path& base_dir) {
+  const std::string path = "task";
+  in.check_keys(node, path,
+                {"path", "targets", "waypoints", "blend_length", "standoff", "cone_deg", "weights",
+                 "tolerances", "max_joint_step_deg", "max_path_offset"});
+  if (node["path"] && node["targets"]) {
+    in.fail(node["targets"], path + ".targets",
+            "give either task.path (a corner polyline) or task.targets (your own targets), not "
+            "both");
+  }
+  if (!node["path"] && !node["targets"]) {
+    in.fail(node, path,
+            "missing required key 'path' (a corner polyline) or 'targets' (your own targets)");
+  }
+  for (const char* key : {"waypoints", "blend_length"}) {
+    if (node["targets"] && node[key]) {
+      in.fail(node[key], path + "." + key,
+              "not used with task.targets (the targets are the waypoints): remove it");
+    }
+  }
+  const bool corners = static_cast<bool>(node["path"]);
+  const YAML::Node path_node = corners ? node["path"] : node["targets"];
+  if (corners) {
+    read_corner_path(in, path_node, task.path);
+  } else {
+    read_targets(in, path_node, base_dir, task.path);
   }
   if (node["waypoints"]) {
     const double waypoints = in.number(node, "waypoints", path);
@@ -241,7 +305,7 @@ void read_task(const YamlReader& in, const YAML::Node& node, TaskConfig& task) {
     if (task.options.cone >= M_PI / 2)
       in.fail(node["cone_deg"], path + ".cone_deg", "expected < 90");
   }
-  in.wrap(corners_node, where, [&] { make_surface_path(task.path); });
+  in.wrap(path_node, corners ? "task.path" : "task.targets", [&] { make_surface_path(task.path); });
   if (node["weights"]) {
     const YAML::Node w = node["weights"];
     const std::string wp = path + ".weights";

@@ -14,7 +14,10 @@ namespace sphereguard {
 void read_robot(const YamlReader& in, const YAML::Node& node, RobotConfig& robot,
                 const std::filesystem::path& base_dir);
 
-/// task: path (corners, normals), waypoints, blend_length, standoff, cone_deg, weights, tolerances.
-void read_task(const YamlReader& in, const YAML::Node& node, TaskConfig& task);
+/// task: path (corners, normals, corner_labels) or targets (a CSV file relative to base_dir, the
+/// scene file's folder, or an inline list), waypoints, blend_length, standoff, cone_deg,
+/// max_joint_step_deg, max_path_offset, weights, tolerances.
+void read_task(const YamlReader& in, const YAML::Node& node, TaskConfig& task,
+               const std::filesystem::path& base_dir);
 
 }  // namespace sphereguard

@@ -14,23 +14,7 @@ namespace sphereguard {
 namespace {
 
 using internal::fail_at_line;
-
-// Comma-separated cells, empty ones kept, spaces and tabs around each trimmed.
-void split_cells(std::string_view line, std::vector<std::string_view>& out) {
-  out.clear();
-  auto trim = [](std::string_view cell) {
-    while (!cell.empty() && (cell.front() == ' ' || cell.front() == '\t')) cell.remove_prefix(1);
-    while (!cell.empty() && (cell.back() == ' ' || cell.back() == '\t')) cell.remove_suffix(1);
-    return cell;
-  };
-  std::size_t start = 0;
-  for (std::size_t i = 0; i <= line.size(); ++i) {
-    if (i == line.size() || line[i] == ',') {
-      out.push_back(trim(line.substr(start, i - start)));
-      start = i + 1;
-    }
-  }
-}
+using internal::split_cells;
 
 // Joint k (1-based) of a header cell "q<k>" or "q<k>_deg", or a joint's name (`names`, one a
 // joint or empty) with or without "_deg"; 0 for another column.

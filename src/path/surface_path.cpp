@@ -6,6 +6,7 @@
 #include <string>
 
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/core/world_range.hpp"
 
 namespace sphereguard {
 
@@ -36,6 +37,31 @@ void validate(const SurfacePathSpec& spec) {
   }
 }
 
+// The targets as waypoints, arc length along the straight lines between them.
+std::vector<Waypoint> target_waypoints(const std::vector<PathTarget>& targets) {
+  if (targets.size() < 2) throw InputError("path targets: expected at least 2 targets");
+  std::vector<Waypoint> out;
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    const PathTarget& t = targets[i];
+    if (!t.position.allFinite()) {
+      throw InputError("path target " + std::to_string(i) + ": position not finite");
+    }
+    if (!t.normal.allFinite() || std::abs(t.normal.norm() - 1.0) > 1e-6) {
+      throw InputError("path target " + std::to_string(i) + ": expected a unit normal");
+    }
+    const double s =
+        out.empty() ? 0.0 : out.back().arc_length + (t.position - out.back().position).norm();
+    out.push_back({t.position, t.normal, s});
+  }
+  return out;
+}
+
+// "A", "B", ... for corner k of n (1, 2, ... past 26 corners) unless `labels` names it.
+std::string corner_label(std::size_t k, std::size_t n, const std::vector<std::string>& labels) {
+  if (k < labels.size()) return labels[k];
+  return n <= 26 ? std::string(1, static_cast<char>('A' + k)) : std::to_string(k + 1);
+}
+
 // Smooth step from 0 (t <= -b) to 1 (t >= b), C1: the fraction of a corner's turn done at t.
 double smooth_fraction(double t, double b) {
   const double x = std::clamp(0.5 + 0.5 * t / b, 0.0, 1.0);
@@ -44,7 +70,20 @@ double smooth_fraction(double t, double b) {
 
 }  // namespace
 
+PathTarget make_path_target(const Vec3& p_W, const Vec3& n_W, const std::string& where) {
+  require_world_point(p_W, where + ": position");
+  if (!n_W.allFinite()) throw InputError(where + ": normal: expected finite numbers");
+  const double length = n_W.norm();
+  if (!(length > 1e-12)) {
+    throw InputError(where +
+                     ": normal (nx, ny, nz) is zero: expected the surface's outward normal "
+                     "(any length > 0, it is normalised)");
+  }
+  return {p_W, n_W / length, "", ""};
+}
+
 std::vector<Waypoint> make_surface_path(const SurfacePathSpec& spec) {
+  if (!spec.targets.empty()) return target_waypoints(spec.targets);
   validate(spec);
   const std::size_t segments = spec.segment_normals.size();
   std::vector<double> start(segments + 1, 0.0);  // arc length at each corner
@@ -95,6 +134,32 @@ std::vector<Waypoint> make_surface_path(const SurfacePathSpec& spec) {
   return out;
 }
 
+std::vector<PathMark> path_marks(const SurfacePathSpec& spec, const std::vector<Waypoint>& path) {
+  std::vector<PathMark> marks;
+  if (!spec.targets.empty()) {
+    for (std::size_t i = 0; i < spec.targets.size(); ++i) {
+      const std::string& segment = spec.targets[i].segment;
+      if (!segment.empty() && (i == 0 || segment != spec.targets[i - 1].segment)) {
+        marks.push_back({static_cast<double>(i + 1), segment});
+      }
+    }
+    return marks;
+  }
+  const std::vector<Vec3>& corners = spec.corners;
+  if (path.size() < 2 || corners.size() < 2) return marks;
+  double s = 0.0;
+  for (std::size_t k = 0; k < corners.size(); ++k) {
+    if (k > 0) s += (corners[k] - corners[k - 1]).norm();
+    std::size_t i = 1;  // path[i - 1].arc_length <= s <= path[i].arc_length, clamped to the ends
+    while (i + 1 < path.size() && path[i].arc_length < s) ++i;
+    const double a = path[i - 1].arc_length, b = path[i].arc_length;
+    const double t = b > a ? std::clamp((s - a) / (b - a), 0.0, 1.0) : 0.0;
+    const std::string label = corner_label(k, corners.size(), spec.corner_labels);
+    if (!label.empty()) marks.push_back({static_cast<double>(i) + t, label});
+  }
+  return marks;
+}
+
 void require_path_on_structure(const SurfacePathSpec& spec, const std::vector<Waypoint>& path,
                                const Structure& structure, double max_offset,
                                const std::string& source) {
@@ -104,8 +169,12 @@ void require_path_on_structure(const SurfacePathSpec& spec, const std::vector<Wa
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (nearest[i].distance <= max_offset) continue;
     const bool corner = i < spec.corners.size();
-    const std::string what = corner ? "task.path.corners[" + std::to_string(i) + "]"
-                                    : "waypoint " + std::to_string(i - spec.corners.size() + 1);
+    const std::size_t w = i - spec.corners.size();  // 0-based waypoint, when not a corner
+    std::string what = corner ? "task.path.corners[" + std::to_string(i) + "]"
+                              : "waypoint " + std::to_string(w + 1);
+    if (!corner && w < spec.targets.size() && !spec.targets[w].name.empty()) {
+      what += " (target '" + spec.targets[w].name + "')";
+    }
     char text[400];
     std::snprintf(text, sizeof text,
                   "%s: %s at (%.3f, %.3f, %.3f) is %.3f m from the structure (nearest part "

@@ -36,26 +36,11 @@ std::vector<bool> failed_waypoints(const BridgeRun& run) {
   return failed;
 }
 
-// The path's corners (task.path.corner_labels, else A, B, ...; 1, 2, ... past Z; none for a ""
-// label) at their waypoint numbers, fractional where a corner falls between two waypoints
-// (interpolated in arc length).
+// The path's marks (path_marks: its corners, or the first target of each named segment).
 std::vector<internal::PlotMarker> corner_markers(const BridgeRun& run) {
   std::vector<internal::PlotMarker> markers;
-  const std::vector<Vec3>& corners = run.scene.task.path.corners;
-  const std::vector<Waypoint>& path = run.path;
-  if (path.size() < 2 || corners.size() < 2) return markers;
-  double s = 0.0;
-  for (std::size_t k = 0; k < corners.size(); ++k) {
-    if (k > 0) s += (corners[k] - corners[k - 1]).norm();
-    std::size_t i = 1;  // path[i - 1].arc_length <= s <= path[i].arc_length, clamped to the ends
-    while (i + 1 < path.size() && path[i].arc_length < s) ++i;
-    const double a = path[i - 1].arc_length, b = path[i].arc_length;
-    const double t = b > a ? std::clamp((s - a) / (b - a), 0.0, 1.0) : 0.0;
-    const std::vector<std::string>& names = run.scene.task.path.corner_labels;
-    const std::string label = k < names.size()       ? names[k]
-                              : corners.size() <= 26 ? std::string(1, static_cast<char>('A' + k))
-                                                     : std::to_string(k + 1);
-    if (!label.empty()) markers.push_back({static_cast<double>(i) + t, label});
+  for (const PathMark& m : path_marks(run.scene.task.path, run.path)) {
+    markers.push_back({m.waypoint, m.label});
   }
   return markers;
 }

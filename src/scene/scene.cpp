@@ -23,4 +23,12 @@ void check_env_spheres(const EnvSpheresConfig& env) {
   require_plausible_radius(env.safety, env.sources.safety, allow);
 }
 
+void set_task_targets(Scene& scene, std::vector<PathTarget> targets) {
+  SurfacePathSpec path;
+  path.targets = std::move(targets);
+  make_surface_path(path);  // refuses bad targets before the scene changes
+  scene.task.path = std::move(path);
+  scene.has_task = true;
+}
+
 }  // namespace sphereguard

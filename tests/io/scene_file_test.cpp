@@ -354,6 +354,58 @@ TEST(SceneFile, EnvSphereValuesAreCheckedWhereTheyWereGiven) {
                "true or false");
 }
 
+TEST(SceneFile, TaskTargetsInlineOrAsAFile) {
+  const std::string head =
+      "structure:\n  boxes:\n    - name: b\n      center: [0.6, 0, 0.9]\n"
+      "      half_extents: [0.3, 0.3, 0.01]\ntask:\n";
+  const std::string two =
+      "  targets:\n    - {position: [0.4, 0, 0.89], normal: [0, 0, -2], segment: under}\n"
+      "    - {position: [0.8, 0, 0.89], normal: [0, 0, -1], name: end}\n";
+  const Scene scene = parse_scene(head + two + "  standoff: 0.12\n", "test.yaml");
+  ASSERT_EQ(scene.task.path.targets.size(), 2u);
+  EXPECT_EQ(scene.task.path.targets[0].normal, Vec3(0, 0, -1));  // normalised
+  EXPECT_EQ(scene.task.path.targets[0].segment, "under");
+  EXPECT_EQ(scene.task.path.targets[1].name, "end");
+  EXPECT_DOUBLE_EQ(scene.task.options.standoff, 0.12);
+  expect_error(head +
+                   "  targets:\n    - {position: [0.4, 0, 0.89], normal: [0, 0, 0]}\n"
+                   "    - {position: [0.8, 0, 0.89], normal: [0, 0, -1]}\n",
+               8, "task.targets[0]", "normal (nx, ny, nz) is zero");
+  expect_error(head + "  targets:\n    - {position: [0.4, 0, 0.89], normal: [0, 0, -1]}\n", 8,
+               "task.targets", "at least 2 targets");
+  expect_error(head + "  targets:\n    - {position: [0.4, 0], normal: [0, 0, -1]}\n", 8,
+               "task.targets[0].position");
+  expect_error(head + two + "  waypoints: 10\n", 10, "task.waypoints",
+               "not used with task.targets");
+  expect_error(head + two +
+                   "  path:\n    corners: [[0.4, 0, 0.89], [0.8, 0, 0.89]]\n"
+                   "    normals: [[0, 0, -1]]\n",
+               8, "task.targets", "not both");
+  expect_error(head + "  standoff: 0.1\n", 7, "task", "'path' (a corner polyline) or 'targets'");
+  // A file, relative to the scene's folder; its errors name the file and its line.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("sphereguard_targets_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "t.csv") << "x,y,z,nx,ny,nz,segment\n0.4,0,0.89,0,0,-1,a\n"
+                                  "0.6,0,0.89,0,0,-1,a\n0.8,0,0.89,0,0,-1,b\n";
+  std::ofstream(dir / "bad.csv") << "x,y,z,nx,ny,nz\n0.4,0,0.89,0,0,-1\n0.8,0,oops,0,0,-1\n";
+  std::ofstream(dir / "s.yaml") << head + "  targets: t.csv\n";
+  std::ofstream(dir / "b.yaml") << head + "  targets: bad.csv\n";
+  const Scene from_file = load_scene_file(dir / "s.yaml");
+  ASSERT_EQ(from_file.task.path.targets.size(), 3u);
+  EXPECT_EQ(from_file.task.path.targets[2].segment, "b");
+  try {
+    load_scene_file(dir / "b.yaml");
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("task.targets"), std::string::npos) << message;
+    EXPECT_NE(message.find((dir / "bad.csv").string() + ":3: column z"), std::string::npos)
+        << message;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(SceneFile, LoadFromFile) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /
                                     ("sphereguard_scene_test_" + std::to_string(::getpid()));

@@ -87,5 +87,70 @@ TEST(SurfacePath, RejectsBadSpecs) {
   EXPECT_THROW(make_surface_path(fold), InputError);
 }
 
+TEST(SurfacePath, TargetsAreTheWaypointsWithChordArcLength) {
+  SurfacePathSpec spec = bridge_cleaning_path();  // its corners are ignored once targets are given
+  const Vec3 p[] = {Vec3(0, 0, 0), Vec3(0.3, 0, 0), Vec3(0.3, 0.4, 0), Vec3(0.3, 0.4, 1.2)};
+  double s = 0.0;
+  for (int i = 0; i < 4; ++i) spec.targets.push_back({p[i], Vec3::UnitZ(), "", ""});
+  const std::vector<Waypoint> path = make_surface_path(spec);
+  ASSERT_EQ(path.size(), 4u);
+  const double expected[] = {0.0, 0.3, 0.7, 1.9};  // by hand: 0.3, then 0.4, then 1.2
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(path[i].position, p[i]);
+    EXPECT_NEAR(path[i].arc_length, expected[i], 1e-15);
+    s = path[i].arc_length;
+  }
+  EXPECT_NEAR(s, 1.9, 1e-15);
+  spec.targets[2].normal = Vec3(0, 0, 2);  // not normalised: make_path_target does that
+  EXPECT_THROW(make_surface_path(spec), InputError);
+  spec.targets.resize(1);
+  EXPECT_THROW(make_surface_path(spec), InputError);
+}
+
+TEST(SurfacePath, MakePathTargetNormalisesAndRefusesZeroNormals) {
+  const PathTarget t = make_path_target(Vec3(1, 2, 3), Vec3(0, 3, 4), "here");
+  EXPECT_LT((t.normal - Vec3(0, 0.6, 0.8)).norm(), 1e-15);
+  EXPECT_EQ(t.position, Vec3(1, 2, 3));
+  for (const Vec3& n : {Vec3(0, 0, 0), Vec3(0, std::nan(""), 1), Vec3(1e-300, 0, 0)}) {
+    try {
+      make_path_target(Vec3::Zero(), n, "here");
+      ADD_FAILURE() << "accepted normal " << n.transpose();
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("here: normal", 0), 0u) << e.what();
+    }
+  }
+  EXPECT_THROW(make_path_target(Vec3(0, 0, 2e7), Vec3::UnitZ(), "here"), InputError);
+}
+
+TEST(SurfacePath, MarksAreCornersOrTheStartOfEachNamedSegment) {
+  // Corners: the default path's seven corners, the unnamed junction left out, at arc lengths.
+  const SurfacePathSpec corners = bridge_cleaning_path();
+  const std::vector<Waypoint> path = make_surface_path(corners);
+  const std::vector<PathMark> marks = path_marks(corners, path);
+  ASSERT_EQ(marks.size(), 6u);
+  EXPECT_EQ(marks.front().label, "A");
+  EXPECT_DOUBLE_EQ(marks.front().waypoint, 1.0);
+  EXPECT_EQ(marks.back().label, "F");
+  EXPECT_DOUBLE_EQ(marks.back().waypoint, 88.0);
+  // B is 0.52 m along the path of 0.954 m, at waypoint 1 + 87 * 0.52 / 0.954.
+  EXPECT_NEAR(marks[1].waypoint, 1.0 + 87.0 * 0.52 / 0.954, 1e-9);
+  // Targets: a mark where a segment name starts; none for unnamed targets.
+  SurfacePathSpec targets;
+  const char* segments[] = {"web", "web", "tip", "tip", "", "under"};
+  for (int i = 0; i < 6; ++i) {
+    targets.targets.push_back({Vec3(0, 0, 0.1 * i), Vec3::UnitX(), "", segments[i]});
+  }
+  const std::vector<PathMark> named = path_marks(targets, make_surface_path(targets));
+  ASSERT_EQ(named.size(), 3u);
+  EXPECT_EQ(named[0].label, "web");
+  EXPECT_DOUBLE_EQ(named[0].waypoint, 1.0);
+  EXPECT_EQ(named[1].label, "tip");
+  EXPECT_DOUBLE_EQ(named[1].waypoint, 3.0);
+  EXPECT_EQ(named[2].label, "under");
+  EXPECT_DOUBLE_EQ(named[2].waypoint, 6.0);
+  for (PathTarget& t : targets.targets) t.segment.clear();
+  EXPECT_TRUE(path_marks(targets, make_surface_path(targets)).empty());
+}
+
 }  // namespace
 }  // namespace sphereguard

@@ -69,4 +69,9 @@ struct Scene {
   TaskConfig task;
 };
 
+/// Gives the scene the user's targets as its cleaning path (replacing task.path's corners; the
+/// task's other settings kept, their defaults when the scene had no task). InputError for fewer
+/// than 2 targets or bad ones (make_surface_path).
+void set_task_targets(Scene& scene, std::vector<PathTarget> targets);
+
 }  // namespace sphereguard
