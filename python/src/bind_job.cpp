@@ -31,6 +31,21 @@ py::array_t<double> waypoint_rows(const BridgeRun& run, std::size_t width, Row r
   return out;
 }
 
+// The rows of an (N, 6) array [x, y, z, nx, ny, nz] (m, W) as targets, normals normalised;
+// ValueError for another shape, a non-finite value or a zero normal (naming targets[i]).
+std::vector<PathTarget> targets_arg(const Doubles& rows) {
+  if (rows.ndim() != 2 || rows.shape(1) != 6) {
+    throw_shape("targets", "an array of shape (n, 6): x, y, z, nx, ny, nz (m)", rows);
+  }
+  std::vector<PathTarget> out;
+  const double* v = rows.data();
+  for (py::ssize_t i = 0; i < rows.shape(0); ++i, v += 6) {
+    out.push_back(make_path_target(Vec3(v[0], v[1], v[2]), Vec3(v[3], v[4], v[5]),
+                                   "targets[" + std::to_string(i) + "]"));
+  }
+  return out;
+}
+
 }  // namespace
 
 void bind_job(py::module_& m) {
@@ -103,19 +118,28 @@ void bind_job(py::module_& m) {
 
   m.def(
       "run_bridge",
-      [](const Scene* scene, const std::optional<std::string>& robot_spheres) {
+      [](const Scene* scene, const std::optional<std::string>& robot_spheres,
+         const std::optional<Doubles>& targets) {
         std::optional<Scene> storage;
-        const Scene& s = scene_or_default(scene, storage);
+        const Scene& given = scene_or_default(scene, storage);
+        std::optional<Scene> with_targets;
+        if (targets) {
+          with_targets = given;
+          set_task_targets(*with_targets, targets_arg(*targets));
+        }
         BridgeJobOptions options;
         options.robot_spheres = sphere_model_arg(robot_spheres, "robot_spheres");
         py::gil_scoped_release release;
-        return run_bridge_job(s, options);
+        return run_bridge_job(with_targets ? *with_targets : given, options);
       },
       py::arg("scene") = nullptr, py::kw_only(), py::arg("robot_spheres") = py::none(),
+      py::arg("targets") = py::none(),
       "The main job on a scene with a task (default: the built-in bridge): spherize, solve and "
       "verify every waypoint, certify the motion between them. robot_spheres: 'paper', "
-      "'covering' or the scene's own model name; None (default) = the scene's. ValueError for a "
-      "scene without a task or an unsafe set.");
+      "'covering' or the scene's own model name; None (default) = the scene's. targets: your own "
+      "targets instead of the scene's path, an (N, 6) array of x, y, z, nx, ny, nz (m, world "
+      "frame; normals normalised), N >= 2. ValueError for a scene without a task (and no "
+      "targets), bad targets or an unsafe set.");
 }
 
 }  // namespace sphereguard::python

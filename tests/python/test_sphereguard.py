@@ -361,6 +361,35 @@ class BridgeJobTest(unittest.TestCase):
         self.assertTrue(all(run.failures[w] for w in np.flatnonzero(failed)))
         self.assertFalse(run.segments_certified[failed[:-1] | failed[1:]].any())
 
+    def test_own_targets_array_reproduces_the_corner_path(self):
+        import json
+        import tempfile
+
+        # The default run's waypoints (scene.json, exact JSON doubles) as an (N, 6) array.
+        with tempfile.TemporaryDirectory() as out:
+            self.job.write(out)
+            with open(os.path.join(out, "scene.json")) as f:
+                waypoints = json.load(f)["path"]["waypoints"]
+        targets = np.array([w["position"] + w["normal"] for w in waypoints])
+        self.assertEqual(targets.shape, (88, 6))
+        run = sg.run_bridge(targets=targets)
+        self.assertTrue(run.safe, run.verdict)
+        self.assertEqual(run.summary["waypoints"], 88)
+        np.testing.assert_allclose(run.trajectory, self.job.trajectory, atol=1e-6)
+        # A few targets of its own, normals of any length; bad arrays are refused by name.
+        few = np.array([[0.0, 0.694, 1.0 - 0.08 * i, 0.0, -2.0, 0.0] for i in range(6)])
+        small = sg.run_bridge(None, targets=few)
+        self.assertEqual(small.trajectory.shape, (6, 6))
+        self.assertTrue(small.solved.all(), small.failures)
+        with self.assertRaisesRegex(ValueError, r"targets\[2\]: normal \(nx, ny, nz\) is zero"):
+            bad = few.copy()
+            bad[2, 3:] = 0.0
+            sg.run_bridge(targets=bad)
+        with self.assertRaisesRegex(ValueError, r"targets: expected an array of shape \(n, 6\)"):
+            sg.run_bridge(targets=few[:, :5])
+        with self.assertRaisesRegex(ValueError, "at least 2 targets"):
+            sg.run_bridge(targets=few[:1])
+
     def test_scene_without_task_is_refused(self):
         plate = "structure:\n  plates:\n    - {name: p, center: [0, 0, 1], size: [1, 1], thickness: 0.1}\n"
         with self.assertRaisesRegex(ValueError, "task"):
