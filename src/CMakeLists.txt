@@ -68,6 +68,7 @@ sphereguard_layer(core
   spherize/cloud_spherizer.cpp
   spherize/cloud_normals.cpp
   spherize/cloud_merge.cpp
+  spherize/scan_regions.cpp
   # surface: the virtual surface as a mesh
   surface/virtual_surface.cpp
   surface/mesh_io.cpp
@@ -151,7 +152,8 @@ if(SPHEREGUARD_FUZZ)
 endif()
 
 # --- job: the bridge job ---
-sphereguard_layer(job job/bridge_job.cpp job/clearance_groups.cpp job/plan_job.cpp)
+sphereguard_layer(job job/bridge_job.cpp job/clearance_groups.cpp job/plan_job.cpp
+                  job/check_run.cpp)
 target_link_libraries(sphereguard_job PUBLIC sphereguard_io)
 
 # --- report: report.html with the viewer bundle (viewer/, npm + esbuild) embedded ---

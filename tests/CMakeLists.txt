@@ -43,7 +43,8 @@ sphereguard_add_test(spherize_test spherize/spacing_test.cpp spherize/face_latti
                      spherize/safety_probe_test.cpp spherize/cloud_spherize_test.cpp
                      spherize/cloud_normals_test.cpp spherize/centre_merger_test.cpp
                      spherize/mesh_regions_test.cpp spherize/mesh_spherize_test.cpp
-                     spherize/far_coordinates_test.cpp spherize/safety_property_test.cpp)
+                     spherize/far_coordinates_test.cpp spherize/safety_property_test.cpp
+                     spherize/scan_regions_test.cpp)
 sphereguard_add_test(surface_test surface/virtual_surface_test.cpp surface/mesh_io_test.cpp)
 sphereguard_add_test(kinematics_test kinematics/dh_chain_test.cpp kinematics/jacobians_test.cpp
                      kinematics/axis_joint_test.cpp)
@@ -59,7 +60,7 @@ sphereguard_add_test(io_test io/scene_file_test.cpp io/urdf_robot_test.cpp io/li
                      io/targets_file_test.cpp)
 sphereguard_add_test(job_test job/bridge_job_test.cpp job/bridge_job_joints_test.cpp
                      job/targets_job_test.cpp)
-sphereguard_add_test(report_test report/html_report_test.cpp)
+sphereguard_add_test(report_test report/html_report_test.cpp report/check_report_test.cpp)
 
 # --- the command-line tools ---
 sphereguard_add_test(cli_test cli/cli_test.cpp cli/bad_files_test.cpp cli/cloud_cli_test.cpp
@@ -109,7 +110,7 @@ if(NOT SPHEREGUARD_SANITIZE)
   # A mesh beam and two scans (9834 points each, all drawn), in WebGL and in the 2D fallback.
   # The largest page: up to 90 s on a loaded 2-core machine, hence 150 s of its own (ctest: 180).
   set(mixed_scene --timeout 150000 --scene ${PROJECT_SOURCE_DIR}/scenes/mixed_example.yaml --meshes 1
-                  --cloud-points 19668)
+                  --cloud-points 19668 --scan-regions 2)
   add_test(NAME report_browser_mixed_scene
            COMMAND ${browser_test} --out ${PROJECT_BINARY_DIR}/report-artifacts/mixed ${mixed_scene})
   add_test(NAME report_browser_mixed_no_webgl

@@ -107,6 +107,7 @@ void print_summary(const BridgeRun& run, const nlohmann::json& summary) {
     std::printf("  WARNING large joint step: %s\n", warning["message"].get<std::string>().c_str());
   }
   std::printf("%s", scan_additions_summary(run.scan_additions).c_str());
+  std::printf("%s", scan_regions_summary(scan_regions(run.scan_additions)).c_str());
   std::printf("  %-22s %s\n", "verdict", summary["verdict"].get<std::string>().c_str());
 }
 

@@ -9,10 +9,13 @@
 #include "scene_options.hpp"
 #include "sphereguard/core/atomic_file.hpp"
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/core/output_set.hpp"
 #include "sphereguard/io/trajectory_check_json.hpp"
 #include "sphereguard/io/trajectory_file.hpp"
 #include "sphereguard/job/bridge_job.hpp"
+#include "sphereguard/job/check_run.hpp"
 #include "sphereguard/path/trajectory_check.hpp"
+#include "sphereguard/report/html_report.hpp"
 #include "sphereguard/robot/sphere_models.hpp"
 
 namespace sphereguard::cli {
@@ -24,7 +27,26 @@ struct CheckArgs {
   std::string trajectory;
   RobotSpheresOption robot_spheres;
   std::string json;
+  std::string out;  ///< report directory ("" = none)
 };
+
+// The report of the checked trajectory (the bridge job's page) and its files, as one output set.
+void write_check_report(const Scene& scene, const RobotSpheres& spheres,
+                        const std::optional<SphereModel>& model, SpherizeResult environment,
+                        const JointTrajectory& trajectory, const TrajectoryCheck& check,
+                        const nlohmann::json& report, const std::string& dir) {
+  const BridgeRun run =
+      checked_trajectory_run(scene, spheres, model.value_or(scene.robot.sphere_model),
+                             std::move(environment), trajectory.configurations, check);
+  OutputSet set(dir);
+  add_checked_outputs(run, report, set);
+  add_bridge_report(run, set);  // report.html, joints.svg, distances.svg
+  set.commit();
+  std::printf(
+      "outputs in %s/: check.json env_spheres.csv certificate.json report.html joints.svg "
+      "distances.svg%s\n",
+      dir.c_str(), run.scan_additions.empty() ? "" : " scan_additions.csv");
+}
 
 // The trajectory of --trajectory: a file, or standard input for "-" (named "stdin" in messages).
 JointTrajectory load_trajectory(const std::string& path, const RobotModel& model) {
@@ -46,10 +68,12 @@ JointTrajectory load_trajectory(const std::string& path, const RobotModel& model
 
 int run_check(const CheckArgs& args) {
   check_out_file(args.json, "--json");
+  if (!args.out.empty()) check_out_dir(args.out);
   const Scene scene = args.scene.resolve();
-  const RobotSpheres spheres = robot_spheres_for(scene.robot, args.robot_spheres.resolve());
+  const std::optional<SphereModel> model = args.robot_spheres.resolve();
+  const RobotSpheres spheres = robot_spheres_for(scene.robot, model);
   const JointTrajectory trajectory = load_trajectory(args.trajectory, scene.robot.model);
-  const SpherizeResult environment = certified_environment(scene, spheres);
+  SpherizeResult environment = certified_environment(scene, spheres);
   const SphereIndex index(environment.spheres);
   PoseProblem problem{scene.robot.model, spheres, index, {}, {}, 1.0};
   problem.certified_robot_radius = environment.certificate.robot_radius;
@@ -95,7 +119,12 @@ int run_check(const CheckArgs& args) {
     std::printf("  WARNING large joint step: %s\n", w.message.c_str());
   }
   std::printf("  %-22s %s\n", "verdict", report["verdict"].get<std::string>().c_str());
+  std::printf("%s", scan_regions_summary(scan_regions(environment.scan_additions)).c_str());
   if (!args.json.empty()) write_file_atomic(args.json, report.dump(2) + "\n");
+  if (!args.out.empty()) {
+    write_check_report(scene, spheres, model, std::move(environment), trajectory, check, report,
+                       args.out);
+  }
   return check.safe ? 0 : 1;
 }
 
@@ -119,6 +148,9 @@ Command add_check_command(CLI::App& parent) {
       ->required();
   args->robot_spheres.add_to(*app);
   app->add_option("--json", args->json, "also write the full result as JSON to this file");
+  app->add_option("--out", args->out,
+                  "also write the report (report.html, the bridge job's page for this trajectory, "
+                  "with joints.svg, distances.svg) and check.json into this directory");
   return {app, [args] { return run_check(*args); }};
 }
 

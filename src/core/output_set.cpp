@@ -50,7 +50,7 @@ const std::vector<std::string>& output_set_file_names() {
       "env_spheres.csv",    "certificate.json", "scene.json",    "cloud_normals.csv",
       "scan_additions.csv", "trajectory.csv",   "distances.csv", "summary.json",
       "report.html",        "joints.svg",       "distances.svg", "plan.csv",
-      "plan.json"};
+      "plan.json",          "check.json"};
   return names;
 }
 

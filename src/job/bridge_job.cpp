@@ -421,6 +421,7 @@ std::string planned_end_label(int waypoint) {
 }
 
 bool bridge_safe(const BridgeRun& run) {
+  if (run.checked) return run.checked->safe;
   if (!uncertified_robot_sphere(run.spheres, run.certificate.robot_radius).empty()) return false;
   return run.track.solved == static_cast<int>(run.track.waypoints.size()) &&
          unbridged_segments(run) == 0 && failed_home_motions(run) == 0;
@@ -531,6 +532,7 @@ nlohmann::json bridge_summary(const BridgeRun& run) {
           {"max_joint_step_bound_deg", run.scene.task.max_joint_step * kDeg},
           {"joint_step_warnings", steps},
           {"scan_additions", additions},
+          {"scan_regions", scan_regions_json(scan_regions(run.scan_additions))},
           {"planned_segments", run.planned.size()},
           {"planned_motions", planned_motions_json(run)},
           {"plan_time_ms", run.plan_ms},
@@ -539,7 +541,22 @@ nlohmann::json bridge_summary(const BridgeRun& run) {
           {"verdict", bridge_verdict(run)}};
 }
 
+nlohmann::json scan_regions_json(const std::vector<ScanRegion>& regions) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const ScanRegion& r : regions) {
+    out.push_back({{"cloud", r.cloud},
+                   {"points", r.points},
+                   {"max_deviation_m", r.max_deviation},
+                   {"farthest", vec(r.farthest_W)},
+                   {"min", vec(r.lo_W)},
+                   {"max", vec(r.hi_W)},
+                   {"size_m", vec(r.hi_W - r.lo_W)}});
+  }
+  return out;
+}
+
 std::string bridge_verdict(const BridgeRun& run) {
+  if (run.checked) return run.checked->verdict;
   const TrackResult& t = run.track;
   const int n = static_cast<int>(t.waypoints.size());
   // A certificate for larger robot spheres proves nothing for these: never SAFE.

@@ -116,6 +116,25 @@ std::string model_rows(const SphereIndex& environment, const SafetyCertificate& 
                                   format("%.3f m", robot.min_radius()));
 }
 
+// One row a scan region (summary.json's scan_regions): where the scans found more than the CAD.
+std::string scan_region_rows(const nlohmann::json& regions) {
+  std::string rows;
+  for (std::size_t k = 0; k < regions.size(); ++k) {
+    const nlohmann::json& r = regions[k];
+    const auto size = r["size_m"].get<std::vector<double>>();
+    const auto lo = r["min"].get<std::vector<double>>();
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "cloud '%s': %zu points up to %.1f mm off the CAD, %.3f x %.3f x %.3f m from "
+                  "(%.3f, %.3f, %.3f) m",
+                  r["cloud"].get<std::string>().c_str(), r["points"].get<std::size_t>(),
+                  1e3 * r["max_deviation_m"].get<double>(), size[0], size[1], size[2], lo[0], lo[1],
+                  lo[2]);
+    rows += row("scan region " + std::to_string(k + 1), text, "sg-scan");
+  }
+  return rows;
+}
+
 std::string summary_table(const BridgeRun& run, const nlohmann::json& s) {
   const SafetyCertificate& c = run.certificate;
   const int waypoints = s["waypoints"].get<int>();
@@ -123,7 +142,8 @@ std::string summary_table(const BridgeRun& run, const nlohmann::json& s) {
   const int segments = s["segments"].get<int>();
   const int certified = s["segments_certified"].get<int>();
   std::string t = "<table class=\"sg-table\" id=\"sg-summary\">\n";
-  t += row("waypoints solved and verified",
+  t += row(run.checked ? "configurations collision-free and within the limits"
+                       : "waypoints solved and verified",
            std::to_string(solved) + " / " + std::to_string(waypoints),
            solved == waypoints ? "sg-ok" : "sg-bad");
   t += row("segments certified collision-free",
@@ -180,6 +200,7 @@ std::string summary_table(const BridgeRun& run, const nlohmann::json& s) {
   if (!s["planned_motions"].empty()) {
     t += row("motion duration", format("%.2f s", s["duration_s"].get<double>()));
   }
+  t += scan_region_rows(s["scan_regions"]);
   for (const auto& f : s["failed_waypoints"]) {
     t += row("FAILED waypoint " + std::to_string(f["waypoint"].get<int>()),
              f["reason"].get<std::string>(), "sg-bad");
@@ -290,7 +311,7 @@ std::string page_html(const PageParts& parts) {
       {"clouds", "scanned clouds"},       {"env", "environment spheres"},
       {"surface", "virtual surface"},     {"robot", "robot"},
       {"robot-spheres", "robot spheres"}, {"path", "path and nozzle"},
-      {"planned", "planned motions"}};
+      {"planned", "planned motions"},     {"scan-regions", "scan regions"}};
   for (const auto& [id, label] : toggles) {
     const bool on = std::string(id) != "surface";
     html += "<label><input type=\"checkbox\" id=\"sg-toggle-" + std::string(id) + "\"" +
@@ -362,7 +383,9 @@ std::string bridge_report_html(const BridgeRun& run, const ReportOptions& option
   PageParts parts;
   parts.source = run.scene.source;
   parts.robot = run.scene.robot.model.name;
-  parts.what = std::to_string(run.path.size()) + " waypoints";
+  parts.what =
+      std::to_string(run.path.size()) +
+      (run.checked ? " configurations checked (a trajectory planned elsewhere)" : " waypoints");
   if (!run.planned.empty())
     parts.what += ", " + std::to_string(run.planned.size()) + " planned motions";
   parts.verdict = data["verdict"].get<std::string>();

@@ -385,6 +385,7 @@ nlohmann::json viewer_data(const BridgeRun& run, const ReportOptions& options) {
   out["verdict"] = bridge_verdict(run);
   out["safe"] = bridge_safe(run);
   out["summary"] = bridge_summary(run);
+  out["scan_regions"] = out["summary"]["scan_regions"];
   out["task"] = {{"standoff", run.scene.task.options.standoff},
                  {"cone_deg", run.scene.task.options.cone * kDeg}};
   out["distance_labels"] = distance_labels(run);

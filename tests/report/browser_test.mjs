@@ -6,6 +6,7 @@
 //     waypoint rows of trajectory.csv, data-frames = all its rows, data-planned-motions = the solved
 //     planned motions of summary.json (and --planned when given), data-meshes and data-cloud-points =
 //     the meshes and cloud points the page's data embeds (and --meshes / --cloud-points when given),
+//     data-scan-regions = summary.json's scan regions (and --scan-regions when given),
 //     no data-viewer-error;
 //   - the page's data counts the scene's meshes (scene.json) and cloud points (certificate.json);
 //   - no console errors, no uncaught exceptions, no request other than file:/data:/blob:;
@@ -20,7 +21,7 @@
 //
 // usage: node browser_test.mjs --cli PATH --out DIR [--scene FILE] [--chromium PATH]
 //        [--waypoint N] [--expect SAFE|UNSAFE] [--copy-screenshot PATH] [--no-webgl 1]
-//        [--meshes N] [--cloud-points N] [--planned N] [--plan-to Q]
+//        [--meshes N] [--cloud-points N] [--scan-regions N] [--planned N] [--plan-to Q]
 // --no-webgl 1 starts Chromium without WebGL and expects the page's 2D fallback.
 import { spawn, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
@@ -148,6 +149,10 @@ if (args.planned !== undefined) check(expectedPlanned === Number(args.planned), 
 const frameOf = (w) => pageData.motion.findIndex((r) => r.waypoint === w) + 1;
 const expectedCloudPoints = pageData.clouds.reduce((n, c) => n + c.drawn, 0);
 if (args.meshes !== undefined) check(expectedMeshes === Number(args.meshes), `the page embeds ${expectedMeshes} meshes, expected ${args.meshes}`);
+// The scan regions: summary.json's, all drawn (--scan-regions N when given).
+const expectedRegions = (summary.scan_regions || []).length;
+check((pageData.scan_regions || []).length === expectedRegions, `the page has ${(pageData.scan_regions || []).length} scan regions, summary.json ${expectedRegions}`);
+if (args['scan-regions'] !== undefined) check(expectedRegions === Number(args['scan-regions']), `${expectedRegions} scan regions, expected ${args['scan-regions']}`);
 if (args['cloud-points'] !== undefined) {
   check(expectedCloudPoints === Number(args['cloud-points']), `the page embeds ${expectedCloudPoints} cloud points, expected ${args['cloud-points']}`);
 }
@@ -278,7 +283,7 @@ async function main() {
 
   // 3. Wait for the viewer to finish building its scene (or to report an error).
   const state = `(() => { const b = document.body; return b ? { ready: b.dataset.viewerReady, error: b.dataset.viewerError,
-    env: b.dataset.envSpheres, meshes: b.dataset.meshes, cloudPoints: b.dataset.cloudPoints, waypoints: b.dataset.waypoints, renderer: b.dataset.renderer, gl: b.dataset.glRenderer,
+    env: b.dataset.envSpheres, meshes: b.dataset.meshes, cloudPoints: b.dataset.cloudPoints, regions: b.dataset.scanRegions, waypoints: b.dataset.waypoints, renderer: b.dataset.renderer, gl: b.dataset.glRenderer,
     frames: b.dataset.frames, planned: b.dataset.plannedMotions, frame: b.dataset.currentFrame, kind: b.dataset.currentKind,
     label: (document.getElementById('sg-waypoint-label') || {}).textContent, legend: [...document.querySelectorAll('#sg-legend .sg-legend-item')].map((e) => e.textContent),
     current: b.dataset.currentWaypoint, verdict: (document.getElementById('sg-verdict') || {}).textContent,
@@ -299,6 +304,7 @@ async function main() {
   check(Number(s.env) === expectedEnv, `data-env-spheres=${s.env}, env_spheres.csv has ${expectedEnv} rows`);
   check(s.meshes === String(expectedMeshes), `data-meshes=${s.meshes}, the page embeds ${expectedMeshes} meshes`);
   check(s.cloudPoints === String(expectedCloudPoints), `data-cloud-points=${s.cloudPoints}, the page embeds ${expectedCloudPoints} cloud points`);
+  check(s.regions === String(expectedRegions), `data-scan-regions=${s.regions}, summary.json has ${expectedRegions} scan regions`);
   check(Number(s.waypoints) === expectedWaypoints, `data-waypoints=${s.waypoints}, trajectory.csv has ${expectedWaypoints} waypoint rows`);
   check(Number(s.frames) === expectedFrames, `data-frames=${s.frames}, ${motionFile} has ${expectedFrames} rows`);
   check(Number(s.planned) === expectedPlanned, `data-planned-motions=${s.planned}, summary.json has ${expectedPlanned} solved planned motions`);
@@ -383,7 +389,7 @@ async function main() {
   check(!hasPlots || n < 2 || Number(clicked.current) === Math.round(0.25 * (n - 1)) + 1, `plot click chose waypoint ${clicked.current}`);
   check(!hasPlots || n < 2 || Math.abs(clicked.cursor - clicked.expected) <= 0.5 * clicked.spacing + 0.2,
     `plot cursor at ${clicked.cursor}, expected near ${clicked.expected.toFixed(1)}`);
-  for (const name of ['structure', 'meshes', 'clouds', 'env', 'surface', 'robot', 'robot-spheres', 'path', 'planned']) {
+  for (const name of ['structure', 'meshes', 'clouds', 'scan-regions', 'env', 'surface', 'robot', 'robot-spheres', 'path', 'planned']) {
     await evaluate(`(() => { const b = document.getElementById('sg-toggle-${name}'); if (!b.disabled) { b.click(); b.click(); } })()`);
   }
   await evaluate(`document.getElementById('sg-toggle-surface').click()`);
@@ -400,7 +406,7 @@ async function main() {
   };
   const toggle = (name) => evaluate(`document.getElementById('sg-toggle-${name}').click()`);
   await toggle('env');
-  for (const [name, drawn] of [['meshes', expectedMeshes], ['clouds', expectedCloudPoints], ['planned', expectedPlanned]]) {
+  for (const [name, drawn] of [['meshes', expectedMeshes], ['clouds', expectedCloudPoints], ['scan-regions', expectedRegions], ['planned', expectedPlanned]]) {
     const disabled = await evaluate(`document.getElementById('sg-toggle-${name}').disabled`);
     check(disabled === (drawn === 0), `the ${name} toggle is ${disabled ? '' : 'not '}disabled with ${drawn} drawn`);
     if (drawn === 0) continue;

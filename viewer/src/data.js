@@ -72,6 +72,14 @@ export function cloudColour(i) {
   return palette[i % palette.length];
 }
 
+/** The colour of the scan regions (where the scans found more than the CAD), both views. */
+export const SCAN_REGION_COLOUR = '#f59f00';
+
+/** The scan regions of the data: [{cloud, points, max_deviation_m, min, max, ...}], [] for none. */
+export function scanRegions(data) {
+  return (data.scan_regions || []).filter((r) => Array.isArray(r.min) && Array.isArray(r.max));
+}
+
 /** The structure meshes that the report embeds (those without `omitted`). */
 export function drawnMeshes(data) {
   return (data.meshes || []).filter((m) => m.positions_f32 && m.indices_u32);

@@ -1,6 +1,7 @@
 // Without WebGL: a 2D side view (y to the right, z up, seen from +x) on a canvas, with a notice:
 // boxes as their bounding rectangles, structure meshes as their filled triangles with outlines,
-// cloud points as dots, planned motions as their nozzle-tip paths. Same interface as the 3D view,
+// cloud points as dots, scan regions as outlined rectangles, planned motions as their nozzle-tip
+// paths. Same interface as the 3D view,
 // so the rest of the page works unchanged.
 import {
   cloudColour,
@@ -10,6 +11,8 @@ import {
   drawnPlanned,
   focusBounds,
   plannedColour,
+  SCAN_REGION_COLOUR,
+  scanRegions,
 } from './data.js';
 import { createOverlay } from './overlay.js';
 
@@ -69,10 +72,11 @@ export function createView2d(container, data, frames, reason) {
   const clouds = (data.clouds || []).map((c, i) => ({ points: decodeFloat32(c.points_f32), colour: cloudColour(i) }));
   const cloudPoints = clouds.reduce((n, c) => n + Math.floor(c.points.length / 3), 0);
   const visible = {
-    structure: true, meshes: true, clouds: true, env: true, surface: false, robot: true, 'robot-spheres': true, path: true,
+    structure: true, meshes: true, clouds: true, 'scan-regions': true, env: true, surface: false, robot: true, 'robot-spheres': true, path: true,
     planned: true,
   };
   const planned = drawnPlanned(data);
+  const regions = scanRegions(data);
   let current = null;
 
   // Frame the robot, the path and the structure (boxes, meshes, clouds).
@@ -134,6 +138,14 @@ export function createView2d(container, data, frames, reason) {
         }
       }
     }
+    if (visible['scan-regions']) {
+      ctx.strokeStyle = SCAN_REGION_COLOUR;
+      ctx.lineWidth = 2;
+      for (const r of regions) {
+        ctx.strokeRect(X(r.min[1]) - 1, Y(r.max[2]) - 1, (r.max[1] - r.min[1]) * scale + 2, (r.max[2] - r.min[2]) * scale + 2);
+      }
+      ctx.lineWidth = 1;
+    }
     if (visible.env) {
       ctx.fillStyle = 'rgba(224, 160, 64, 0.5)';
       const r = Math.max(1, data.env_spheres.radius * scale);
@@ -187,6 +199,7 @@ export function createView2d(container, data, frames, reason) {
     envCount,
     meshCount: meshes.length,
     cloudPoints,
+    scanRegions: regions.length,
     plannedCount: planned.length,
     hasSurface: false,
     setFrame(f) {

@@ -82,6 +82,7 @@ async function start() {
   body.dataset.envSpheres = String(view.envCount);
   body.dataset.meshes = String(view.meshCount);
   body.dataset.cloudPoints = String(view.cloudPoints);
+  body.dataset.scanRegions = String(view.scanRegions);
   body.dataset.waypoints = String(waypoints);
   body.dataset.frames = String(count);
   body.dataset.plannedMotions = String(view.plannedCount);

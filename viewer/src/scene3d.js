@@ -47,6 +47,8 @@ import {
   drawnPlanned,
   focusBounds,
   plannedColour,
+  SCAN_REGION_COLOUR,
+  scanRegions,
 } from './data.js';
 import { createOverlay } from './overlay.js';
 
@@ -138,6 +140,23 @@ function buildMeshes(data) {
     group.add(mesh, new LineSegments(new EdgesGeometry(geometry, 30), edges));
   }
   return { group, count: meshes.length };
+}
+
+// The scan regions as outlined boxes (their points' bounds, 5 mm larger so a flat region shows),
+// in their own colour, drawn over the structure.
+function buildScanRegions(data) {
+  const group = new Group();
+  const material = new LineBasicMaterial({ color: new Color(SCAN_REGION_COLOUR), depthTest: false });
+  const regions = scanRegions(data);
+  for (const r of regions) {
+    const size = [0, 1, 2].map((k) => r.max[k] - r.min[k] + 0.005);
+    const outline = new LineSegments(new EdgesGeometry(new BoxGeometry(...size)), material);
+    outline.position.set(...[0, 1, 2].map((k) => (r.min[k] + r.max[k]) / 2));
+    outline.renderOrder = 1;
+    outline.name = `scan region: ${r.cloud}`;
+    group.add(outline);
+  }
+  return { group, count: regions.length };
 }
 
 // One Points per scanned cloud (the embedded subsample), 2 px a point, a colour per cloud.
@@ -357,7 +376,7 @@ class RobotView {
 /**
  * Builds the WebGL view in `container` (no MSAA when `software`) for the frames of motionFrames.
  * Returns {setFrame(frame), setVisible(name, on), envCount, meshCount, cloudPoints (drawn),
- * plannedCount (planned motions drawn), hasSurface, kind: 'webgl2', whenRendered(): Promise
+ * scanRegions (drawn), plannedCount (planned motions drawn), hasSurface, kind: 'webgl2', whenRendered(): Promise
  * resolved after the first frame}.
  */
 export function createView3d(container, data, frames, { software = false } = {}) {
@@ -379,6 +398,8 @@ export function createView3d(container, data, frames, { software = false } = {})
   layers.meshes = meshes.group;
   const clouds = buildClouds(data);
   layers.clouds = clouds.group;
+  const regions = buildScanRegions(data);
+  layers['scan-regions'] = regions.group;
   const env = buildEnvSpheres(data);
   layers.env = env.mesh;
   layers.surface = buildSurface(data);
@@ -388,7 +409,7 @@ export function createView3d(container, data, frames, { software = false } = {})
   const robot = new RobotView(data, frames);
   layers.robot = robot.linksGroup;
   layers['robot-spheres'] = robot.spheresGroup;
-  for (const name of ['structure', 'meshes', 'clouds', 'env', 'surface', 'path', 'planned']) {
+  for (const name of ['structure', 'meshes', 'clouds', 'scan-regions', 'env', 'surface', 'path', 'planned']) {
     if (layers[name]) scene.add(layers[name]);
   }
   scene.add(robot.group);
@@ -461,6 +482,7 @@ export function createView3d(container, data, frames, { software = false } = {})
     envCount: env.count,
     meshCount: meshes.count,
     cloudPoints: clouds.count,
+    scanRegions: regions.count,
     plannedCount: planned.count,
     hasSurface: !!layers.surface,
     setFrame(f) {

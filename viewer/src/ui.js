@@ -1,11 +1,13 @@
 // The page's controls: the slider and play button over the motion's frames, layer toggles (boxes,
-// meshes, clouds, environment spheres, surface, robot, its spheres, path, planned motions), the
+// meshes, clouds, scan regions, environment spheres, surface, robot, its spheres, path, planned motions), the
 // legend, the current-frame table and the cursors of the two Fig. 8 plots (inline SVG written by
 // the C++ report).
-import { drawnPlanned, plannedColour } from './data.js';
+import { drawnPlanned, plannedColour, SCAN_REGION_COLOUR, scanRegions } from './data.js';
 
 /** The layers, by the ids of their toggles (#sg-toggle-NAME, written by the C++ report). */
-export const LAYERS = ['structure', 'meshes', 'clouds', 'env', 'surface', 'robot', 'robot-spheres', 'path', 'planned'];
+export const LAYERS = [
+  'structure', 'meshes', 'clouds', 'scan-regions', 'env', 'surface', 'robot', 'robot-spheres', 'path', 'planned',
+];
 
 // Why a layer's toggle is disabled (the view has nothing to show in it), or '' when it is not.
 function emptyLayerReason(name, view, data) {
@@ -23,6 +25,9 @@ function emptyLayerReason(name, view, data) {
   if (name === 'path' && data.waypoints.length === 0) return 'this report has no cleaning path';
   if (name === 'planned' && view.plannedCount === 0) {
     return (data.planned || []).length ? 'no planned motion was solved' : 'this run planned no motion';
+  }
+  if (name === 'scan-regions' && view.scanRegions === 0) {
+    return (data.clouds || []).length ? 'the scans found nothing off the CAD' : 'this scene has no scanned cloud';
   }
   if (name === 'clouds' && view.cloudPoints === 0) {
     return (data.clouds || []).length ? 'no cloud point fits the report' : 'this scene has no scanned cloud';
@@ -112,7 +117,7 @@ export function distanceRows(data, d) {
   });
 }
 
-/** The legend of the view: the cleaning path and each planned motion in its colour. */
+/** The legend of the view: the cleaning path, the scan regions and each planned motion in its colour. */
 export function fillLegend(element, data) {
   if (!element) return;
   element.replaceChildren();
@@ -128,6 +133,11 @@ export function fillLegend(element, data) {
     element.appendChild(item);
   };
   if (data.waypoints.length) entry('#111827', 'cleaning path (targets)');
+  const regions = scanRegions(data);
+  if (regions.length) {
+    const far = Math.max(...regions.map((r) => r.max_deviation_m));
+    entry(SCAN_REGION_COLOUR, `scan regions off the CAD (${regions.length}, up to ${(1e3 * far).toFixed(0)} mm)`);
+  }
   const drawn = new Set(drawnPlanned(data).map((m) => m.index));
   (data.planned || []).forEach((m, i) => {
     if (drawn.has(i)) entry(plannedColour(i), `planned ${m.from} -> ${m.to} (nozzle tip)`, m.message);

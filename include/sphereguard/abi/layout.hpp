@@ -41,6 +41,7 @@
 #include "sphereguard/spherize/exposed_faces.hpp"
 #include "sphereguard/spherize/face_lattice.hpp"
 #include "sphereguard/spherize/spacing.hpp"
+#include "sphereguard/spherize/scan_regions.hpp"
 #include "sphereguard/spherize/spherize.hpp"
 #include "sphereguard/surface/virtual_surface.hpp"
 #ifdef SPHEREGUARD_HAS_REPORT  // defined by sphereguard::abi when sphereguard::report is built
@@ -73,6 +74,7 @@ namespace sphereguard {
   X(UrdfRobot)                      \
   X(BridgeJobOptions)               \
   X(BridgeRun)                      \
+  X(CheckedTrajectory)              \
   X(KinematicsData)                 \
   X(DhJoint)                        \
   X(Joint)                          \
@@ -85,6 +87,8 @@ namespace sphereguard {
   X(SegmentCheck)                   \
   X(SegmentCheckOptions)            \
   X(SurfacePathSpec)                \
+  X(PathTarget)                     \
+  X(PathMark)                       \
   X(Waypoint)                       \
   X(ConfigurationCheck)             \
   X(SegmentVerdict)                 \
@@ -131,6 +135,7 @@ namespace sphereguard {
   X(CloudSpherizeOptions)           \
   X(CloudSpherizer)                 \
   X(ScanAdditions)                  \
+  X(ScanRegion)                     \
   X(ExposedRect)                    \
   X(FaceLattice)                    \
   X(SpacingRule)                    \

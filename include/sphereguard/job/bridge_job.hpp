@@ -16,6 +16,7 @@
 #include "sphereguard/robot/robot_config.hpp"
 #include "sphereguard/robot/robot_spheres.hpp"
 #include "sphereguard/spheres/sphere_index.hpp"
+#include "sphereguard/spherize/scan_regions.hpp"
 #include "sphereguard/spherize/spherize.hpp"
 
 namespace sphereguard {
@@ -55,6 +56,12 @@ struct MotionRow {
   int planned = -1;                  ///< index in BridgeRun::planned of a "planned" row, else -1
 };
 
+/// The outcome of `sphereguard check` on a trajectory planned elsewhere (job/check_run.hpp).
+struct CheckedTrajectory {
+  bool safe = false;
+  std::string verdict;  ///< the check's one line, "SAFE: ..." or "UNSAFE: ..."
+};
+
 /// Everything the job produced, kept for the outputs and the report.
 struct BridgeRun {
   Scene scene;
@@ -72,6 +79,9 @@ struct BridgeRun {
   double plan_ms = 0.0;                ///< all planning
   JointDynamicsLimits limits;          ///< the robot's (robot_dynamics_limits)
   std::vector<MotionRow> motion;       ///< the whole executed motion, with time stamps
+  /// Set for a checked trajectory (checked_trajectory_run): nothing was solved or planned here,
+  /// and bridge_safe and bridge_verdict return the check's outcome.
+  std::optional<CheckedTrajectory> checked;
 };
 
 /// scene.json's robot object: name, joint_names, base, joints (X_PJ, X_JL, offset, limits in deg),
@@ -104,7 +114,8 @@ const PlannedMotion* bridge_for_segment(const BridgeRun& run, std::size_t w);
 std::string planned_end_label(int waypoint);
 
 /// True when every waypoint is solved and every motion is certified: each segment straight or by a
-/// solved plan, and the home motions (when the scene has a home) solved.
+/// solved plan, and the home motions (when the scene has a home) solved; for a checked trajectory,
+/// the check's safe.
 bool bridge_safe(const BridgeRun& run);
 
 /// summary.json: waypoints, solved, collision_free, segments_certified, min_clearance_m (d1..),
@@ -113,12 +124,17 @@ bool bridge_safe(const BridgeRun& run);
 /// max_joint_step_deg, max_aim_error_m, max_standoff_error_m, max_cone_angle_deg,
 /// joint_limits_respected, solve_time_ms, failed_waypoints, failure_groups (consecutive failures of
 /// one kind as waypoint ranges), uncertified_segments (with the reason), unchecked_segment_groups,
-/// joint_step_warnings (steps above scene.task.max_joint_step), planned_segments (the count) and
-/// planned_motions, duration_s, motions_certified, verdict (docs/formats.md).
+/// joint_step_warnings (steps above scene.task.max_joint_step), scan_additions (off-CAD points per
+/// cloud), scan_regions (scan_regions_json of scan_regions(run.scan_additions)), planned_segments
+/// (the count) and planned_motions, duration_s, motions_certified, verdict (docs/formats.md).
 nlohmann::json bridge_summary(const BridgeRun& run);
 
+/// summary.json's scan_regions: [{cloud, points, max_deviation_m, farthest, min, max, size_m}]
+/// (m, W), one a region of scan_regions.
+nlohmann::json scan_regions_json(const std::vector<ScanRegion>& regions);
+
 /// One line: "SAFE: ..." or "UNSAFE: ..." naming what failed; UNSAFE whenever a robot sphere is
-/// smaller than the certificate's robot_radius.
+/// smaller than the certificate's robot_radius; for a checked trajectory, the check's verdict.
 std::string bridge_verdict(const BridgeRun& run);
 
 /// Stages trajectory.csv, distances.csv, summary.json, env_spheres.csv, certificate.json (with
