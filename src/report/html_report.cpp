@@ -135,6 +135,21 @@ std::string scan_region_rows(const nlohmann::json& regions) {
   return rows;
 }
 
+// The rows on the poses the job solved (none for a checked trajectory): errors, cone, how the
+// path was tracked, timings.
+std::string solve_rows(const BridgeRun& run, const nlohmann::json& s) {
+  return row("worst aim error", format("%.2f mm", 1e3 * s["max_aim_error_m"].get<double>())) +
+         row("worst stand-off error",
+             format("%.2f mm", 1e3 * s["max_standoff_error_m"].get<double>())) +
+         row("largest cone angle",
+             format("%.1f deg", s["max_cone_angle_deg"].get<double>()) + " (limit " +
+                 format("%.0f deg", run.scene.task.options.cone * kDeg) + ")") +
+         row("path tracked",
+             s["tracked_backward"].get<bool>() ? "from its end" : "from its start") +
+         row("solve time", format("%.1f ms", run.solve_ms) + " (spherize " +
+                               format("%.1f ms", run.spherize_ms) + ")");
+}
+
 std::string summary_table(const BridgeRun& run, const nlohmann::json& s) {
   const SafetyCertificate& c = run.certificate;
   const int waypoints = s["waypoints"].get<int>();
@@ -149,8 +164,10 @@ std::string summary_table(const BridgeRun& run, const nlohmann::json& s) {
   t += row("segments certified collision-free",
            std::to_string(certified) + " / " + std::to_string(segments),
            certified == segments ? "sg-ok" : "sg-bad");
-  t +=
-      row("intermediate points (10-deg rule)", std::to_string(s["intermediate_points"].get<int>()));
+  if (!run.checked) {
+    t += row("intermediate points (10-deg rule)",
+             std::to_string(s["intermediate_points"].get<int>()));
+  }
   t += model_rows(run.environment, c, run.spheres);
   // The plot's columns (the paper's d1..d7, else per moving link); every sphere's in summary.json.
   for (const ClearanceGroup& group : clearance_groups(run)) {
@@ -171,16 +188,8 @@ std::string summary_table(const BridgeRun& run, const nlohmann::json& s) {
     }
   }
   t += row("largest joint step", format("%.1f deg", s["max_joint_step_deg"].get<double>()));
-  t += row("worst aim error", format("%.2f mm", 1e3 * s["max_aim_error_m"].get<double>()));
-  t += row("worst stand-off error",
-           format("%.2f mm", 1e3 * s["max_standoff_error_m"].get<double>()));
-  t += row("largest cone angle", format("%.1f deg", s["max_cone_angle_deg"].get<double>()) +
-                                     " (limit " +
-                                     format("%.0f deg", run.scene.task.options.cone * kDeg) + ")");
+  if (!run.checked) t += solve_rows(run, s);
   t += row("joint limits respected", yes_no(s["joint_limits_respected"].get<bool>()));
-  t += row("path tracked", s["tracked_backward"].get<bool>() ? "from its end" : "from its start");
-  t += row("solve time", format("%.1f ms", run.solve_ms) + " (spherize " +
-                             format("%.1f ms", run.spherize_ms) + ")");
   for (const auto& m : s["planned_motions"]) {
     const bool solved = m["status"].get<std::string>() == "solved";
     std::string what = m["status"].get<std::string>();

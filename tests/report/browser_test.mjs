@@ -308,11 +308,17 @@ async function main() {
   check(Number(s.waypoints) === expectedWaypoints, `data-waypoints=${s.waypoints}, trajectory.csv has ${expectedWaypoints} waypoint rows`);
   check(Number(s.frames) === expectedFrames, `data-frames=${s.frames}, ${motionFile} has ${expectedFrames} rows`);
   check(Number(s.planned) === expectedPlanned, `data-planned-motions=${s.planned}, summary.json has ${expectedPlanned} solved planned motions`);
-  // The legend: the cleaning path (when there is one), then every planned motion by its ends.
+  // The legend: the cleaning path (when there is one), the scan regions (when there are any), then
+  // every planned motion by its ends.
   const pathEntries = expectedWaypoints > 0 ? 1 : 0;
-  check(s.legend.length === plannedMotions.length + pathEntries, `the legend has ${s.legend.length} entries: ${JSON.stringify(s.legend)}`);
+  const regionEntries = expectedRegions > 0 ? 1 : 0;
+  check(s.legend.length === plannedMotions.length + pathEntries + regionEntries, `the legend has ${s.legend.length} entries: ${JSON.stringify(s.legend)}`);
+  if (regionEntries) {
+    const entry = s.legend[pathEntries] || '';
+    check(entry.startsWith(`scan regions off the CAD (${expectedRegions},`), `legend entry "${entry}" does not name the ${expectedRegions} scan regions`);
+  }
   plannedMotions.forEach((m, i) => {
-    const entry = s.legend[i + pathEntries] || '';
+    const entry = s.legend[i + pathEntries + regionEntries] || '';
     check(entry.includes(`${m.from} -> ${m.to}`), `legend entry "${entry}" does not name ${m.from} -> ${m.to}`);
   });
   check(s.verdict === summary.verdict, `page verdict "${s.verdict}" != summary.json "${summary.verdict}"`);

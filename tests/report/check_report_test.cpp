@@ -58,6 +58,8 @@ TEST(CheckReport, DefaultTrajectoryCheckedAgainGivesTheJobsDistancesAndTips) {
   EXPECT_TRUE(path_marks(run.scene.task.path, run.path).empty());  // no corners on a tip path
   const std::string html = bridge_report_html(run);
   EXPECT_NE(html.find("88 configurations checked"), std::string::npos);
+  EXPECT_EQ(html.find("worst aim error"), std::string::npos);  // nothing was solved here
+  EXPECT_NE(bridge_report_html(job).find("worst aim error"), std::string::npos);  // control
   EXPECT_EQ(check_page_data(html)["waypoints"].size(), 88u);
   // Negative control: a missing configuration is a failed "waypoint" on the page.
   std::vector<std::optional<Eigen::VectorXd>> bad = q;

@@ -73,7 +73,7 @@ export function cloudColour(i) {
 }
 
 /** The colour of the scan regions (where the scans found more than the CAD), both views. */
-export const SCAN_REGION_COLOUR = '#f59f00';
+export const SCAN_REGION_COLOUR = '#00b4d8'; // cyan: apart from the orange spheres and the clouds
 
 /** The scan regions of the data: [{cloud, points, max_deviation_m, min, max, ...}], [] for none. */
 export function scanRegions(data) {

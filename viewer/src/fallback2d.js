@@ -138,14 +138,6 @@ export function createView2d(container, data, frames, reason) {
         }
       }
     }
-    if (visible['scan-regions']) {
-      ctx.strokeStyle = SCAN_REGION_COLOUR;
-      ctx.lineWidth = 2;
-      for (const r of regions) {
-        ctx.strokeRect(X(r.min[1]) - 1, Y(r.max[2]) - 1, (r.max[1] - r.min[1]) * scale + 2, (r.max[2] - r.min[2]) * scale + 2);
-      }
-      ctx.lineWidth = 1;
-    }
     if (visible.env) {
       ctx.fillStyle = 'rgba(224, 160, 64, 0.5)';
       const r = Math.max(1, data.env_spheres.radius * scale);
@@ -154,6 +146,14 @@ export function createView2d(container, data, frames, reason) {
         ctx.arc(X(env[3 * i + 1]), Y(env[3 * i + 2]), r, 0, 2 * Math.PI);
         ctx.fill();
       }
+    }
+    if (visible['scan-regions']) {
+      ctx.strokeStyle = SCAN_REGION_COLOUR;
+      ctx.lineWidth = 2;
+      for (const r of regions) {
+        ctx.strokeRect(X(r.min[1]) - 1, Y(r.max[2]) - 1, (r.max[1] - r.min[1]) * scale + 2, (r.max[2] - r.min[2]) * scale + 2);
+      }
+      ctx.lineWidth = 1;
     }
     if (visible.path) {
       ctx.strokeStyle = '#111827';
