@@ -40,8 +40,8 @@
 #include "sphereguard/spherize/cloud_spherize.hpp"
 #include "sphereguard/spherize/exposed_faces.hpp"
 #include "sphereguard/spherize/face_lattice.hpp"
-#include "sphereguard/spherize/spacing.hpp"
 #include "sphereguard/spherize/scan_regions.hpp"
+#include "sphereguard/spherize/spacing.hpp"
 #include "sphereguard/spherize/spherize.hpp"
 #include "sphereguard/surface/virtual_surface.hpp"
 #ifdef SPHEREGUARD_HAS_REPORT  // defined by sphereguard::abi when sphereguard::report is built
