@@ -104,6 +104,8 @@ TEST(TargetsJob, CliRefusesBadTargetsFilesNamingTheLine) {
       {head + good + "0,0.694,abc,0,-1,0\n", "t.csv:3: column z: expected a finite number"},
       {head + good + "0,0.694,0.9,0,0,0\n", "t.csv:3: normal (nx, ny, nz) is zero"},
       {"", "t.csv: empty file"},
+      {"name,x,y,z,nx,ny,nz\nnear," + good + "far,0,0,0.2,0,-1,0\n",
+       "waypoint 2 (target 'far') at (0.000, 0.000, 0.200) is"},
   };
   for (const auto& c : cases) {
     std::ofstream(dir.path() / "t.csv", std::ios::trunc) << c.text;
