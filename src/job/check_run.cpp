@@ -37,6 +37,46 @@ Waypoint tip_waypoint(const RobotModel& model, const Eigen::VectorXd& q, Kinemat
   return {X_WT.translation(), -X_WT.linear().col(2), 0.0};
 }
 
+// The configurations as the run's waypoints: their checks, distances and nozzle tips.
+void add_configurations(BridgeRun& run,
+                        const std::vector<std::optional<Eigen::VectorXd>>& configurations,
+                        const TrajectoryCheck& check) {
+  const PoseProblem problem = bridge_pose_problem(run);
+  PoseWorkspace ws = make_pose_workspace(problem);
+  KinematicsData data = make_kinematics_data(run.scene.robot.model);
+  for (std::size_t i = 0; i < configurations.size(); ++i) {
+    const std::optional<Eigen::VectorXd>& q = configurations[i];
+    WaypointResult w = configuration_result(problem, check.configurations[i], q, ws);
+    Waypoint target = q ? tip_waypoint(run.scene.robot.model, *q, data) : Waypoint{};
+    if (!run.path.empty()) {
+      if (!q) target = run.path.back();  // a missing pose: drawn where the last one was
+      target.arc_length =
+          run.path.back().arc_length + (target.position - run.path.back().position).norm();
+    }
+    run.track.solved += w.solved ? 1 : 0;
+    run.track.waypoints.push_back(std::move(w));
+    run.path.push_back(target);
+  }
+}
+
+// The check's segments as the run's: checked, certified, the largest joint step (rad).
+void add_segments(BridgeRun& run, const std::vector<std::optional<Eigen::VectorXd>>& configurations,
+                  const TrajectoryCheck& check) {
+  for (std::size_t i = 0; i < check.segments.size(); ++i) {
+    const SegmentVerdict& s = check.segments[i];
+    SegmentResult segment;
+    segment.checked = s.checked;
+    segment.certified = s.checked && s.check.certified;
+    segment.check = s.check;
+    if (s.checked) {  // both ends are present
+      segment.max_joint_step = (*configurations[i + 1] - *configurations[i]).cwiseAbs().maxCoeff();
+      run.track.max_joint_step = std::max(run.track.max_joint_step, segment.max_joint_step);
+    }
+    run.track.segments_certified += segment.certified ? 1 : 0;
+    run.track.segments.push_back(segment);
+  }
+}
+
 }  // namespace
 
 BridgeRun checked_trajectory_run(const Scene& scene, const RobotSpheres& spheres,
@@ -51,34 +91,8 @@ BridgeRun checked_trajectory_run(const Scene& scene, const RobotSpheres& spheres
   run.scan_additions = std::move(environment.scan_additions);
   run.environment = SphereIndex(std::move(environment.spheres));
   run.limits = robot_dynamics_limits(scene.robot);
-  const PoseProblem problem = bridge_pose_problem(run);
-  PoseWorkspace ws = make_pose_workspace(problem);
-  KinematicsData data = make_kinematics_data(scene.robot.model);
-  for (std::size_t i = 0; i < configurations.size(); ++i) {
-    const std::optional<Eigen::VectorXd>& q = configurations[i];
-    WaypointResult w = configuration_result(problem, check.configurations[i], q, ws);
-    Waypoint target = q ? tip_waypoint(scene.robot.model, *q, data) : Waypoint{};
-    if (!q && !run.path.empty()) target = run.path.back();  // a missing pose: where the last was
-    target.arc_length = run.path.empty() ? 0.0
-                                         : run.path.back().arc_length +
-                                               (target.position - run.path.back().position).norm();
-    run.track.solved += w.solved ? 1 : 0;
-    run.track.waypoints.push_back(std::move(w));
-    run.path.push_back(target);
-  }
-  for (std::size_t i = 0; i < check.segments.size(); ++i) {
-    const SegmentVerdict& s = check.segments[i];
-    SegmentResult segment;
-    segment.checked = s.checked;
-    segment.certified = s.checked && s.check.certified;
-    segment.check = s.check;
-    if (s.checked) {
-      segment.max_joint_step = (*configurations[i + 1] - *configurations[i]).cwiseAbs().maxCoeff();
-      run.track.max_joint_step = std::max(run.track.max_joint_step, segment.max_joint_step);
-    }
-    run.track.segments_certified += segment.certified ? 1 : 0;
-    run.track.segments.push_back(segment);
-  }
+  add_configurations(run, configurations, check);
+  add_segments(run, configurations, check);
   run.track.collision_free = check.safe;
   // The run's path is the nozzle tip's: no corners to mark on the plots.
   run.scene.task.path = SurfacePathSpec{};
