@@ -47,6 +47,9 @@ robot:
 
 # The cleaning task: the A-F path on the inner face of the beam at y = +0.70, in the plane x = 0.
 task:
+  # Instead of `path`, your own targets (docs/formats.md, "The task section"): a CSV file
+  #   targets: example_targets.csv      # x,y,z,nx,ny,nz[,name,segment], m; or `bridge --targets`
+  # or a list: targets: [{position: [0.0, 0.694, 1.0], normal: [0, -1, 0], segment: web}, ...]
   path:
     corners:                            # polyline on the real surface (m)
       - [0.0, 0.694, 1.06]              # A: web, 20 mm below the top flange
