@@ -2,7 +2,7 @@
 # links only the layers below it; tests/layers checks that no module includes one above it.
 #
 #   sphereguard::core    geometry, spheres, query, spherize, surface, kinematics, robot, pose,
-#                        path, scene, plan (Eigen and TBB only; no JSON, YAML or file formats but PLY)
+#                        path, scene, plan, control (Eigen and TBB only; no JSON, YAML or file formats but PLY)
 #   sphereguard::io      scene files, URDF, meshes, clouds, trajectories, JSON/CSV outputs
 #   sphereguard::job     the bridge job
 #   sphereguard::report  the HTML report and its viewer (node and npm at build time; optional)
@@ -46,6 +46,7 @@ sphereguard_layer(core
   geometry/bridge.cpp
   geometry/triangle_mesh.cpp
   geometry/mesh_distance.cpp
+  geometry/enclosing_meshes.cpp
   # spheres: the SoA set, the 8-wide BVH, the candidate grid
   spheres/sphere_set.cpp
   spheres/sphere_index.cpp
@@ -101,7 +102,11 @@ sphereguard_layer(core
   plan/plan_checker.cpp
   plan/path_shortcut.cpp
   plan/motion_planner.cpp
-  plan/time_parameterization.cpp)
+  plan/time_parameterization.cpp
+  # control: the dense QP and the velocity-level controller with velocity dampers
+  control/dense_qp.cpp
+  control/velocity_controller.cpp
+  control/intruder.cpp)
 # One Eigen alignment for the library and its consumers, whatever their vector flags (-mavx2 here):
 # the public types' layout and their heap arrays do not depend on compiler flags
 # (include/sphereguard/core/types.hpp).
@@ -130,6 +135,7 @@ sphereguard_layer(io
   io/link_meshes.cpp
   # structure meshes (STL/OBJ/PLY, assimp) and point clouds (PLY/PCD/XYZ)
   io/mesh_file.cpp
+  io/moveit_scene.cpp
   io/point_cloud_file.cpp
   io/point_cloud_ply.cpp
   io/point_cloud_pcd.cpp
@@ -138,6 +144,8 @@ sphereguard_layer(io
   # outputs: trajectories, sphere sets, JSON records
   io/trajectory_file.cpp
   io/targets_file.cpp
+  io/joint_trajectory_yaml.cpp
+  io/intruder_file.cpp
   io/sphere_set_file.cpp
   io/scene_json.cpp
   io/certificate_json.cpp
@@ -153,7 +161,7 @@ endif()
 
 # --- job: the bridge job ---
 sphereguard_layer(job job/bridge_job.cpp job/clearance_groups.cpp job/plan_job.cpp
-                  job/check_run.cpp)
+  job/simulate_job.cpp job/check_run.cpp)
 target_link_libraries(sphereguard_job PUBLIC sphereguard_io)
 
 # --- report: report.html with the viewer bundle (viewer/, npm + esbuild) embedded ---
@@ -164,6 +172,7 @@ if(SPHEREGUARD_BUILD_REPORT)
     report/surface_simplify.cpp
     report/report_data.cpp
     report/html_report.cpp
+    report/simulation_report.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp)
   target_link_libraries(sphereguard_report PUBLIC sphereguard_job)
   # A generated file of string literals only, built on its own.

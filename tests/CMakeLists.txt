@@ -35,7 +35,7 @@ endfunction()
 sphereguard_add_test(core_test core/huge_page_allocator_test.cpp core/sha256_test.cpp
                      core/world_range_test.cpp core/atomic_file_test.cpp core/output_set_test.cpp)
 sphereguard_add_test(geometry_test geometry/structure_test.cpp geometry/box_distance_test.cpp
-                     geometry/mesh_distance_test.cpp)
+                     geometry/mesh_distance_test.cpp geometry/enclosing_meshes_test.cpp)
 sphereguard_add_test(spheres_test spheres/sphere_index_test.cpp spheres/candidate_grid_test.cpp)
 sphereguard_add_test(query_test query/queries_test.cpp query/grid_collide_test.cpp)
 sphereguard_add_test(spherize_test spherize/spacing_test.cpp spherize/face_lattice_test.cpp
@@ -55,11 +55,14 @@ sphereguard_add_test(path_test path/surface_path_test.cpp path/trajectory_check_
                      path/segment_check_test.cpp path/joint_steps_test.cpp)
 sphereguard_add_test(plan_test plan/motion_planner_test.cpp plan/time_parameterization_test.cpp
                      plan/joint_tree_test.cpp plan/path_shortcut_test.cpp)
+sphereguard_add_test(control_test control/dense_qp_test.cpp control/velocity_controller_test.cpp)
 sphereguard_add_test(io_test io/scene_file_test.cpp io/urdf_robot_test.cpp io/link_meshes_test.cpp
                      io/point_cloud_file_test.cpp io/trajectory_file_test.cpp io/mesh_file_test.cpp
-                     io/targets_file_test.cpp)
+                     io/moveit_scene_test.cpp io/joint_trajectory_yaml_test.cpp
+                     io/intruder_file_test.cpp io/targets_file_test.cpp)
+target_link_libraries(io_test PRIVATE yaml-cpp)  # reads joint_trajectory.yaml back
 sphereguard_add_test(job_test job/bridge_job_test.cpp job/bridge_job_joints_test.cpp
-                     job/targets_job_test.cpp)
+                     job/simulate_job_test.cpp job/targets_job_test.cpp)
 sphereguard_add_test(report_test report/html_report_test.cpp report/check_report_test.cpp)
 
 # --- the command-line tools ---
@@ -141,18 +144,28 @@ add_test(NAME layers COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/
 add_test(NAME layers_negative_control
          COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py --self-test)
 
-# --- the README's commands run as written (a failing command fails the test), with a negative control ---
-if(NOT SPHEREGUARD_SANITIZE)
-  add_test(NAME readme_commands
-           COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_commands.py
+# --- the commands of README.md and docs/*.md run as written (shell blocks) and name only options
+# their --help lists (inline spans), with negative controls. The docs run the CLI, the benchmarks
+# and the Python module, so the test needs all three built.
+if(NOT SPHEREGUARD_SANITIZE AND SPHEREGUARD_BUILD_APP AND SPHEREGUARD_BUILD_BENCH
+   AND TARGET sphereguard_python)
+  add_test(NAME doc_commands
+           COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/doc_commands.py
                    ${PROJECT_SOURCE_DIR} $<TARGET_FILE_DIR:sphereguard_cli>)
-  set_tests_properties(readme_commands PROPERTIES TIMEOUT 300)
+  set_tests_properties(doc_commands PROPERTIES TIMEOUT 300 COST 20)
 endif()
-add_test(NAME readme_commands_negative_control
-         COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_commands.py --self-test)
+add_test(NAME doc_commands_negative_control
+         COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/doc_commands.py --self-test)
+# The README's C++ block is examples/distance_collide.cpp's marked region, with a negative control.
+add_test(NAME readme_cpp_snippet
+         COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_snippet.py
+                 ${PROJECT_SOURCE_DIR})
+add_test(NAME readme_cpp_snippet_negative_control
+         COMMAND ${SPHEREGUARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_snippet.py --self-test)
 
 # --- downstream use ---
-# Downstream use: find_package after install, and add_subdirectory (Release builds only).
+# Downstream use: find_package after install (with the examples/ programs, run and checked), and
+# add_subdirectory (Release builds only).
 if(NOT SPHEREGUARD_SANITIZE)
   add_test(NAME consumer_find_package_and_subdirectory
            COMMAND ${PROJECT_SOURCE_DIR}/tests/consumer/run.sh ${PROJECT_SOURCE_DIR}
@@ -170,6 +183,11 @@ if(TARGET sphereguard_python)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/installed_test.sh ${Python_EXECUTABLE}
                    ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
   set_tests_properties(python_installed PROPERTIES TIMEOUT 300 COST 80)
+  # The examples of docs/python.md (python/examples/), run as written and their output checked.
+  add_test(NAME python_examples
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_examples.py -v)
+  set_tests_properties(python_examples PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
 endif()
 # One clang-format for the whole tree: the tracked C++ files must be formatted with it.
 find_program(SPHEREGUARD_CLANG_FORMAT clang-format)

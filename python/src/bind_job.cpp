@@ -8,7 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "bindings.hpp"
+#include "sphereguard/core/output_set.hpp"
 #include "sphereguard/job/bridge_job.hpp"
+#include "sphereguard/report/html_report.hpp"
 
 namespace sphereguard::python {
 
@@ -55,9 +57,12 @@ void bind_job(py::module_& m) {
       .def(
           "__repr__",
           [](const BridgeRun& run) {
-            return "<sphereguard.BridgeRun " + bridge_verdict(run) + ">";
+            return "<sphereguard.BridgeRun " + std::to_string(run.track.waypoints.size()) +
+                   " waypoints, " + std::to_string(run.spheres.spheres.size()) +
+                   " robot spheres, " + std::to_string(run.environment.spheres().size()) +
+                   " environment spheres; " + bridge_verdict(run) + ">";
           },
-          "The verdict.")
+          "The waypoint and sphere counts and the verdict.")
       .def_property_readonly(
           "safe", [](const BridgeRun& run) { return bridge_safe(run); },
           "True when every waypoint is solved and verified and every segment certified.")
@@ -107,21 +112,29 @@ void bind_job(py::module_& m) {
           "waypoints w and w + 1.")
       .def(
           "write",
-          [](const BridgeRun& run, const std::filesystem::path& dir) {
+          [](const BridgeRun& run, const std::filesystem::path& dir, bool report) {
             py::gil_scoped_release release;
-            write_bridge_outputs(run, dir);
+            OutputSet set(dir);
+            add_bridge_outputs(run, set);
+            if (report) add_bridge_report(run, set);
+            set.commit();
           },
-          py::arg("dir"),
-          "Writes trajectory.csv, distances.csv, summary.json, env_spheres.csv, certificate.json "
-          "and scene.json into dir as one output set (docs/formats.md); IoError (an OSError) "
-          "when they cannot be written.");
+          py::arg("dir"), py::kw_only(), py::arg("report") = true,
+          doc("Writes the files of `sphereguard bridge --out dir` as one output set "
+              "(docs/formats.md): trajectory.csv, distances.csv, summary.json, env_spheres.csv, "
+              "certificate.json, scene.json (scan_additions.csv when scans added spheres), and "
+              "report.html, joints.svg, distances.svg. IoError (an OSError) when they cannot be "
+              "written.",
+              {"dir: the directory, str or pathlib.Path; made when missing.",
+               "report: False leaves out report.html and the two SVG plots (faster)."})
+              .c_str());
 
   m.def(
       "run_bridge",
-      [](const Scene* scene, const std::optional<std::string>& robot_spheres,
+      [](const SceneArg& scene, const std::optional<std::string>& robot_spheres,
          const std::optional<Doubles>& targets) {
         std::optional<Scene> storage;
-        const Scene& given = scene_or_default(scene, storage);
+        const Scene& given = scene_arg(scene, storage);
         std::optional<Scene> with_targets;
         if (targets) {
           with_targets = given;
@@ -132,14 +145,18 @@ void bind_job(py::module_& m) {
         py::gil_scoped_release release;
         return run_bridge_job(with_targets ? *with_targets : given, options);
       },
-      py::arg("scene") = nullptr, py::kw_only(), py::arg("robot_spheres") = py::none(),
+      py::arg("scene") = py::none(), py::kw_only(), py::arg("robot_spheres") = py::none(),
       py::arg("targets") = py::none(),
-      "The main job on a scene with a task (default: the built-in bridge): spherize, solve and "
-      "verify every waypoint, certify the motion between them. robot_spheres: 'paper', "
-      "'covering' or the scene's own model name; None (default) = the scene's. targets: your own "
-      "targets instead of the scene's path, an (N, 6) array of x, y, z, nx, ny, nz (m, world "
-      "frame; normals normalised), N >= 2. ValueError for a scene without a task (and no "
-      "targets), bad targets or an unsafe set.");
+      doc("The main job (`sphereguard bridge`) on a scene with a task: spherize, solve and verify "
+          "every waypoint, certify the motion between them; a BridgeRun. ValueError for a scene "
+          "without a task (and no targets), bad targets or an unsafe set.",
+          {kSceneArg,
+           "robot_spheres: 'paper', 'covering' or the scene's own model name; None = the "
+           "scene's.",
+           "targets: your own targets instead of the scene's path, an (N, 6) array of x, y, z, "
+           "nx, ny, nz (m, world frame; normals normalised, a zero one refused), N >= 2; None = "
+           "the scene's path."})
+          .c_str());
 }
 
 }  // namespace sphereguard::python

@@ -256,6 +256,9 @@ TEST(Cli, CheckRechecksTheBridgeTrajectory) {
   const fs::path trajectory = out.path() / "trajectory.csv";
   const CliRun safe = run_cli("check --trajectory '" + trajectory.string() + "'");
   EXPECT_EQ(safe.code, 0) << safe.out;
+  // A safe run also writes its motion for ROS (one point per configuration row).
+  const std::string ros = read_file(out.path() / "joint_trajectory.yaml");
+  const std::string csv = read_file(trajectory);
   // Every row is a configuration: home, the planned ones, the 88 waypoints, back, home.
   std::istringstream lines(read_file(trajectory));
   std::string text, line;
@@ -271,6 +274,13 @@ TEST(Cli, CheckRechecksTheBridgeTrajectory) {
   EXPECT_NE(safe.out.find("SAFE: all " + std::to_string(rows) + " configurations"),
             std::string::npos)
       << safe.out;
+  std::size_t points = 0;
+  for (std::size_t at = ros.find("- positions:"); at != std::string::npos;
+       at = ros.find("- positions:", at + 1)) {
+    ++points;
+  }
+  EXPECT_EQ(points, static_cast<std::size_t>(rows)) << csv.substr(0, 200);
+  EXPECT_NE(ros.find("joint_names: [\"j1\", \"j2\""), std::string::npos) << ros.substr(0, 300);
   const fs::path bad = out.path() / "bad.csv", json = out.path() / "check.json";
   std::ofstream(bad) << text;
   const CliRun unsafe =
@@ -371,6 +381,8 @@ TEST(Cli, PlanHomeToTheWebAndRefusals) {
   EXPECT_TRUE(nlohmann::json::parse(read_file(out.path() / "scene.json")).contains("robot"));
   const CliRun check = run_cli("check --trajectory '" + (out.path() / "plan.csv").string() + "'");
   EXPECT_EQ(check.code, 0) << check.out;
+  EXPECT_NE(read_file(out.path() / "joint_trajectory.yaml").find("time_from_start"),
+            std::string::npos);
 
   // The zero pose collides (the check test above): refused, naming the sphere.
   TempDir bad("plan_bad");
@@ -379,6 +391,7 @@ TEST(Cli, PlanHomeToTheWebAndRefusals) {
   EXPECT_EQ(colliding.code, 1) << colliding.out;
   EXPECT_NE(colliding.out.find("start_invalid"), std::string::npos) << colliding.out;
   EXPECT_NE(colliding.out.find("sphere"), std::string::npos) << colliding.out;
+  EXPECT_FALSE(fs::exists(bad.path() / "joint_trajectory.yaml"));  // no motion, nothing to replay
 
   const CliRun few = run_cli("plan --from 1,2,3 --to home --out " + bad.quoted());
   EXPECT_EQ(few.code, 2) << few.out;
@@ -514,6 +527,39 @@ TEST(Cli, BridgePrintsPerLinkClearancesForManySpheres) {
       EXPECT_LE(line.size(), 100u) << line;
     }
   }
+}
+
+}  // namespace
+
+namespace {
+
+// `sphereguard simulate` on the example intruder: SAFE (exit 0) with its outputs; not told of it,
+// the arm is hit (exit 1); a bad intruder file is refused naming it (exit 2).
+TEST(Cli, SimulateTheExampleIntruder) {
+  TempDir out("simulate");
+  const std::string intruder =
+      std::string(SPHEREGUARD_SOURCE_DIR) + "/scenes/intruder_example.yaml";
+  const CliRun safe =
+      run_cli("simulate --intruder '" + intruder + "' --to-s 9 --out " + out.quoted());
+  ASSERT_EQ(safe.code, 0) << safe.out;
+  EXPECT_NE(safe.out.find("SAFE (reactive, not certified)"), std::string::npos) << safe.out;
+  const nlohmann::json s = nlohmann::json::parse(read_file(out.path() / "simulation.json"));
+  EXPECT_TRUE(s["completed"].get<bool>());
+  EXPECT_GE(s["min_intruder_clearance_m"].get<double>(), 0.006);
+  EXPECT_EQ(read_file(out.path() / "simulation.csv").rfind("t_s,ref_t_s,q1_deg", 0), 0u);
+  EXPECT_NE(read_file(out.path() / "report.html").find("Clearances during the run"),
+            std::string::npos);
+  const CliRun hit =
+      run_cli("simulate --intruder '" + intruder + "' --to-s 9 --no-avoid --out " + out.quoted());
+  EXPECT_EQ(hit.code, 1) << hit.out;
+  EXPECT_NE(hit.out.find("UNSAFE"), std::string::npos) << hit.out;
+  const fs::path bad = out.path() / "bad.yaml";
+  std::ofstream(bad) << "intruders:\n  - name: x\n    sphere: {radius: 0}\n"
+                        "    path: [{t_s: 0, position: [0, 0, 0]}]\n";
+  const CliRun refused =
+      run_cli("simulate --intruder '" + bad.string() + "' --out " + out.quoted());
+  EXPECT_EQ(refused.code, 2) << refused.out;
+  EXPECT_NE(refused.out.find("bad.yaml:3"), std::string::npos) << refused.out;
 }
 
 }  // namespace
