@@ -69,6 +69,7 @@ sphereguard_layer(core
   spherize/cloud_spherizer.cpp
   spherize/cloud_normals.cpp
   spherize/cloud_merge.cpp
+  spherize/scan_regions.cpp
   # surface: the virtual surface as a mesh
   surface/virtual_surface.cpp
   surface/mesh_io.cpp
@@ -143,6 +144,7 @@ sphereguard_layer(io
   io/cloud_placement.cpp
   # outputs: trajectories, sphere sets, JSON records
   io/trajectory_file.cpp
+  io/targets_file.cpp
   io/joint_trajectory_yaml.cpp
   io/intruder_file.cpp
   io/sphere_set_file.cpp
@@ -160,7 +162,7 @@ endif()
 
 # --- job: the bridge job ---
 sphereguard_layer(job job/bridge_job.cpp job/clearance_groups.cpp job/plan_job.cpp
-  job/simulate_job.cpp)
+  job/simulate_job.cpp job/check_run.cpp)
 target_link_libraries(sphereguard_job PUBLIC sphereguard_io)
 
 # --- report: report.html with the viewer bundle (viewer/, npm + esbuild) embedded ---
