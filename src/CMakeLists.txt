@@ -75,6 +75,8 @@ sphereguard_layer(core
   kinematics/robot_model.cpp
   kinematics/forward_kinematics.cpp
   kinematics/jacobians.cpp
+  kinematics/block_kinematics.cpp
+  kinematics/block_kinematics_kernel.cpp
   # robot: sphere models of the arm
   robot/robot_spheres.cpp
   robot/paper_spheres.cpp
@@ -84,6 +86,7 @@ sphereguard_layer(core
   robot/geometry_spheres.cpp
   robot/robot_config.cpp
   robot/sphere_models.cpp
+  robot/configuration_queries.cpp
   # pose: residuals f0-f5, the LM solver, verification
   pose/pose_problem.cpp
   pose/pose_solver.cpp
@@ -111,6 +114,10 @@ target_link_libraries(sphereguard_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb)
 # The grid builder (a friend class, external linkage) runs lambdas over a file-local type: fine in
 # a file of its own, a -Wsubobject-linkage warning from GCC inside a unity source.
 set_source_files_properties(spheres/candidate_grid.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# The SIMD kernels stay translation units of their own (only simd/float8.hpp inside), ready to be
+# compiled once per instruction set.
+set_source_files_properties(kinematics/block_kinematics_kernel.cpp PROPERTIES
+                            SKIP_UNITY_BUILD_INCLUSION ON)
 
 # --- io: files in and out ---
 # The default scene file is compiled in (default_scene()).

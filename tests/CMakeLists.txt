@@ -46,9 +46,10 @@ sphereguard_add_test(spherize_test spherize/spacing_test.cpp spherize/face_latti
                      spherize/far_coordinates_test.cpp spherize/safety_property_test.cpp)
 sphereguard_add_test(surface_test surface/virtual_surface_test.cpp surface/mesh_io_test.cpp)
 sphereguard_add_test(kinematics_test kinematics/dh_chain_test.cpp kinematics/jacobians_test.cpp
-                     kinematics/axis_joint_test.cpp)
+                     kinematics/axis_joint_test.cpp kinematics/block_kinematics_test.cpp)
 sphereguard_add_test(robot_test robot/robot_spheres_test.cpp robot/covering_spheres_test.cpp
-                     robot/geometry_spheres_test.cpp robot/robot_config_test.cpp)
+                     robot/geometry_spheres_test.cpp robot/robot_config_test.cpp
+                     robot/configuration_queries_test.cpp)
 sphereguard_add_test(pose_test pose/pose_test.cpp pose/pose_joints_test.cpp)
 sphereguard_add_test(path_test path/surface_path_test.cpp path/trajectory_check_test.cpp
                      path/segment_check_test.cpp path/joint_steps_test.cpp)

@@ -8,10 +8,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "query/point_queries.hpp"
 #include "query/unchecked_queries.hpp"
 #include "sphereguard/core/error.hpp"
-#include "spheres/bvh_search.hpp"
-#include "spheres/grid_search.hpp"
 
 namespace sphereguard {
 
@@ -81,16 +80,9 @@ double distance_unchecked(const SphereIndex& index, std::span<const QuerySphere>
     to_index_frame(index, body.center, p);
     float best2 = static_cast<float>(limit * limit);
     std::int32_t witness = -1;
-    // Near the set the grid cell's candidate list answers exactly; elsewhere the tree does. Bodies
-    // of one robot sit close together: the previous body's witness leaf gives a tight starting
-    // bound for the tree (an upper bound by real centres, so the search stays exact).
-    if (!internal::grid_nearest_centre(index, p, best2, witness)) {
-      if (i > 0 && out[i - 1].witness >= 0) {
-        internal::seed_from_leaf(index, static_cast<std::uint32_t>(out[i - 1].witness), p, best2,
-                                 witness);
-      }
-      internal::nearest_centre(index, p, best2, witness);
-    }
+    // Bodies of one robot sit close together: the previous body's witness leaf gives a tight
+    // starting bound for the tree (an upper bound by real centres, so the search stays exact).
+    internal::point_nearest(index, p, best2, witness, i > 0 ? out[i - 1].witness : -1);
     SphereClearance& c = out[i];
     c.witness = witness;
     c.beyond_cutoff = witness < 0;
@@ -143,14 +135,9 @@ bool collide_unchecked(const SphereIndex& index, std::span<const QuerySphere> bo
     limit += index.rounding_allowance(limit);
     float p[3];
     to_index_frame(index, body.center, p);
-    const auto reach2 = static_cast<float>(limit * limit);
-    // Near the set p's grid cell answers (its clearance floor, else its blocks until the first
-    // contact); outside the grid, or in a cell that defers to it, the tree does.
-    const int near = grid_any_centre_within(index, p, static_cast<float>(limit), reach2);
-    if (near > 0) return true;
-    if (near == 0) continue;
     if (!body.center.allFinite()) return true;  // no clearance can be shown: the safe side
-    if (any_centre_within(index, p, reach2)) return true;
+    if (point_collides(index, p, static_cast<float>(limit), static_cast<float>(limit * limit)))
+      return true;
   }
   return false;
 }

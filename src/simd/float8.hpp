@@ -45,6 +45,9 @@ inline int equal_mask(Float8 a, Float8 b) {
 inline void store(float* p, Float8 a) {
   _mm256_store_ps(p, a.v);
 }
+inline void storeu(float* p, Float8 a) {
+  _mm256_storeu_ps(p, a.v);
+}
 inline Float8 broadcast(float x) {
   return {_mm256_set1_ps(x)};
 }
@@ -62,6 +65,14 @@ inline Float8 max(Float8 a, Float8 b) {
 }
 inline Float8 zero() {
   return {_mm256_setzero_ps()};
+}
+/// a * b + c per lane: one rounding with FMA, two without.
+inline Float8 fmadd(Float8 a, Float8 b, Float8 c) {
+#if defined(__FMA__)
+  return {_mm256_fmadd_ps(a.v, b.v, c.v)};
+#else
+  return {_mm256_add_ps(_mm256_mul_ps(a.v, b.v), c.v)};
+#endif
 }
 inline Float8 abs(Float8 a) {
   return {_mm256_andnot_ps(_mm256_set1_ps(-0.0f), a.v)};
@@ -132,6 +143,9 @@ inline int equal_mask(Float8 a, Float8 b) {
 inline void store(float* p, Float8 a) {
   std::copy(a.v, a.v + 8, p);
 }
+inline void storeu(float* p, Float8 a) {
+  store(p, a);
+}
 inline Float8 broadcast(float x) {
   return lanes<Float8>([&](int) { return x; });
 }
@@ -149,6 +163,9 @@ inline Float8 max(Float8 a, Float8 b) {
 }
 inline Float8 zero() {
   return broadcast(0.0f);
+}
+inline Float8 fmadd(Float8 a, Float8 b, Float8 c) {
+  return lanes<Float8>([&](int l) { return a.v[l] * b.v[l] + c.v[l]; });
 }
 inline Float8 abs(Float8 a) {
   return lanes<Float8>([&](int l) { return a.v[l] < 0.0f ? -a.v[l] : a.v[l]; });

@@ -28,6 +28,7 @@
 #include "sphereguard/pose/pose_problem.hpp"
 #include "sphereguard/pose/pose_solver.hpp"
 #include "sphereguard/query/query_types.hpp"
+#include "sphereguard/robot/configuration_queries.hpp"
 #include "sphereguard/robot/geometry_spheres.hpp"
 #include "sphereguard/robot/link_frames.hpp"
 #include "sphereguard/robot/link_geometry.hpp"
@@ -116,6 +117,8 @@ namespace sphereguard {
   X(LinkAttachment)                 \
   X(LinkFrames)                     \
   X(LinkGeometry)                   \
+  X(BatchRobot)                     \
+  X(ConfigurationDistance)          \
   X(CoveringOptions)                \
   X(LinkCapsule)                    \
   X(RobotSphere)                    \

@@ -1,0 +1,247 @@
+#include "sphereguard/robot/configuration_queries.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "kinematics/block_kinematics.hpp"
+#include "query/point_queries.hpp"
+#include "sphereguard/core/error.hpp"
+
+namespace sphereguard {
+
+using internal::kBlockLanes;
+
+BatchRobot::BatchRobot(const RobotModel& model, const RobotSpheres& spheres) {
+  validate_robot_model(model);
+  validate_robot_spheres(spheres, model);
+  std::vector<int> links;
+  std::vector<Vec3> points;
+  for (const RobotSphere& s : spheres.spheres) {
+    links.push_back(s.link);
+    points.push_back(s.center_L);
+    radii_.push_back(s.radius);
+  }
+  chain_ = std::make_unique<internal::BlockChain>(internal::make_block_chain(model, links, points));
+}
+
+BatchRobot::~BatchRobot() = default;
+BatchRobot::BatchRobot(BatchRobot&&) noexcept = default;
+BatchRobot& BatchRobot::operator=(BatchRobot&&) noexcept = default;
+
+int BatchRobot::num_joints() const noexcept {
+  return chain_->joints;
+}
+
+double batch_error_bound(const BatchRobot& robot, const Vec3& origin_W) {
+  const internal::PlacedChain placed = internal::place_chain(robot.chain(), origin_W);
+  double bound = 0.0;
+  for (double b : placed.error_bound) bound = std::max(bound, b);
+  return bound;
+}
+
+namespace {
+
+constexpr double kMaxAngle = 1e6;  // rad: the angle reduction stays exact to ~1e-10 rad below it
+
+// The number of configurations in q; InputError unless q is whole configurations of finite angles
+// within kMaxAngle (one pass, the detailed message only on failure).
+std::size_t validate_configurations(const BatchRobot& robot, std::span<const double> q) {
+  const auto n = static_cast<std::size_t>(robot.num_joints());
+  if (q.size() % n != 0) {
+    throw InputError("configurations: " + std::to_string(q.size()) +
+                     " joint values is not a whole number of configurations of " +
+                     std::to_string(n) + " joints");
+  }
+  bool ok = true;
+  for (double v : q) ok &= std::abs(v) <= kMaxAngle;  // false for NaN too
+  if (!ok) {
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      if (std::abs(q[i]) <= kMaxAngle) continue;
+      const std::string what =
+          "configuration " + std::to_string(i / n) + " joint " + std::to_string(i % n + 1);
+      require_finite(q[i], what);
+      throw InputError(what + ": expected |q| <= 1e6 rad, got " + std::to_string(q[i]));
+    }
+  }
+  return q.size() / n;
+}
+
+// Runs fn(first, count, scratch) over the blocks of 8 configurations, on options.threads threads
+// (1: the calling thread only). `scratch` holds the block's points (3 x 8 floats a sphere) and
+// angles.
+struct BlockScratch {
+  std::vector<float> points, r, a, b;
+};
+
+template <typename Fn>
+void for_blocks(const BatchRobot& robot, std::size_t configs, const BatchOptions& options,
+                Fn&& fn) {
+  const std::size_t blocks = (configs + kBlockLanes - 1) / kBlockLanes;
+  auto run = [&](std::size_t begin, std::size_t end) {
+    BlockScratch scratch;
+    scratch.points.resize(robot.num_spheres() * 3 * kBlockLanes);
+    scratch.r.resize(static_cast<std::size_t>(robot.num_joints()) * kBlockLanes);
+    scratch.a.resize(scratch.r.size());
+    scratch.b.resize(scratch.r.size());
+    for (std::size_t block = begin; block < end; ++block) {
+      const std::size_t first = block * kBlockLanes;
+      fn(first, std::min<std::size_t>(kBlockLanes, configs - first), scratch);
+    }
+  };
+  if (options.threads == 1 || blocks <= 1) {
+    run(0, blocks);
+    return;
+  }
+  const int threads = options.threads > 0 ? options.threads : tbb::task_arena::automatic;
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, blocks, 16),
+        [&](const tbb::blocked_range<std::size_t>& range) { run(range.begin(), range.end()); });
+  });
+}
+
+// The points of configurations first .. first + count - 1 into scratch.points.
+void compute_block(const BatchRobot& robot, const internal::PlacedChain& placed,
+                   std::span<const double> q, std::size_t first, std::size_t count,
+                   BlockScratch& scratch) {
+  const internal::BlockChain& chain = robot.chain();
+  internal::block_angles(chain, q.data() + first * static_cast<std::size_t>(chain.joints), count,
+                         scratch.r.data(), scratch.a.data(), scratch.b.data());
+  internal::block_points(chain, placed, scratch.r.data(), scratch.a.data(), scratch.b.data(),
+                         scratch.points.data());
+}
+
+// Point i of lane l in scratch.points.
+void lane_point(const BlockScratch& scratch, std::size_t i, std::size_t lane, float* p) {
+  for (std::size_t k = 0; k < 3; ++k) p[k] = scratch.points[(i * 3 + k) * kBlockLanes + lane];
+}
+
+void validate_collide_request(const CollideRequest& request) {
+  constexpr double kMax = std::numeric_limits<double>::max();
+  if (std::abs(request.padding) <= kMax && request.contact_tolerance >= 0.0 &&
+      request.contact_tolerance <= kMax)
+    return;
+  require_finite(request.padding, "collide padding");
+  require_finite(request.contact_tolerance, "collide contact tolerance");
+  throw InputError("collide contact tolerance: expected >= 0");
+}
+
+}  // namespace
+
+std::vector<Vec3> batch_sphere_centres(const BatchRobot& robot, std::span<const double> q,
+                                       const BatchOptions& options) {
+  const std::size_t configs = validate_configurations(robot, q);
+  const internal::BlockChain& chain = robot.chain();
+  // Points relative to joint 1's frame: small coordinates, so floats keep them exact to the bound.
+  const internal::PlacedChain placed = internal::place_chain(chain, chain.X_WJ0.translation());
+  const std::size_t k = robot.num_spheres();
+  std::vector<Vec3> out(configs * k);
+  for_blocks(robot, configs, options, [&](std::size_t first, std::size_t count, BlockScratch& s) {
+    compute_block(robot, placed, q, first, count, s);
+    for (std::size_t lane = 0; lane < count; ++lane) {
+      for (std::size_t i = 0; i < k; ++i) {
+        float p[3];
+        lane_point(s, i, lane, p);
+        out[(first + lane) * k + i] = placed.origin_W + Vec3(p[0], p[1], p[2]);
+      }
+    }
+  });
+  return out;
+}
+
+std::vector<std::uint8_t> collide_configurations(const SphereIndex& index, const BatchRobot& robot,
+                                                 std::span<const double> q,
+                                                 const CollideRequest& request,
+                                                 const BatchOptions& options) {
+  const std::size_t configs = validate_configurations(robot, q);
+  validate_collide_request(request);
+  std::vector<std::uint8_t> out(configs, 0);
+  if (index.empty() || robot.num_spheres() == 0) return out;
+  // Points computed in the index frame I directly; each sphere's reach widened by the index's
+  // float rounding allowance and by the kinematics' error bound of that sphere.
+  const internal::PlacedChain placed =
+      internal::place_chain(robot.chain(), index.spheres().origin());
+  const std::size_t k = robot.num_spheres();
+  std::vector<float> reach(k), reach2(k);
+  std::vector<std::uint8_t> active(k);
+  for (std::size_t i = 0; i < k; ++i) {
+    double limit = robot.radii()[i] + index.radius() + request.padding + request.contact_tolerance;
+    active[i] = limit > 0.0;
+    limit += index.rounding_allowance(limit) + placed.error_bound[i];
+    reach[i] = static_cast<float>(limit);
+    reach2[i] = static_cast<float>(limit * limit);
+  }
+  for_blocks(robot, configs, options, [&](std::size_t first, std::size_t count, BlockScratch& s) {
+    compute_block(robot, placed, q, first, count, s);
+    for (std::size_t lane = 0; lane < count; ++lane) {
+      for (std::size_t i = 0; i < k; ++i) {
+        if (!active[i]) continue;
+        float p[3];
+        lane_point(s, i, lane, p);
+        if (internal::point_collides(index, p, reach[i], reach2[i])) {
+          out[first + lane] = 1;
+          break;
+        }
+      }
+    }
+  });
+  return out;
+}
+
+std::vector<ConfigurationDistance> distance_configurations(const SphereIndex& index,
+                                                           const BatchRobot& robot,
+                                                           std::span<const double> q,
+                                                           const DistanceRequest& request,
+                                                           const BatchOptions& options) {
+  const std::size_t configs = validate_configurations(robot, q);
+  if (!(request.cutoff > 0.0 && request.cutoff <= std::numeric_limits<double>::max())) {
+    require_positive(request.cutoff, "distance cutoff");
+  }
+  const std::size_t k = robot.num_spheres();
+  std::vector<ConfigurationDistance> out(configs);
+  for (ConfigurationDistance& d : out) {
+    d.min_clearance = request.cutoff;
+    d.min_body = k > 0 ? 0 : -1;
+  }
+  if (index.empty() || k == 0) return out;
+  const Vec3 origin = index.spheres().origin();
+  const internal::PlacedChain placed = internal::place_chain(robot.chain(), origin);
+  const double R = index.radius();
+  for_blocks(robot, configs, options, [&](std::size_t first, std::size_t count, BlockScratch& s) {
+    compute_block(robot, placed, q, first, count, s);
+    for (std::size_t lane = 0; lane < count; ++lane) {
+      ConfigurationDistance& d = out[first + lane];
+      std::int64_t seed = -1;
+      for (std::size_t i = 0; i < k; ++i) {
+        float p[3];
+        lane_point(s, i, lane, p);
+        const double limit = robot.radii()[i] + R + request.cutoff;
+        float best2 = static_cast<float>(limit * limit);
+        std::int32_t witness = -1;
+        internal::point_nearest(index, p, best2, witness, seed);
+        if (witness < 0) continue;
+        seed = witness;
+        // In double from the float centre, so the value is not limited by float squares.
+        const Vec3 c = origin + Vec3(p[0], p[1], p[2]);
+        const double clearance =
+            (c - index.spheres().center(static_cast<std::size_t>(witness))).norm() -
+            robot.radii()[i] - R;
+        if (d.beyond_cutoff || clearance < d.min_clearance) {
+          d.min_clearance = clearance;
+          d.min_body = static_cast<int>(i);
+          d.witness = witness;
+          d.beyond_cutoff = false;
+        }
+      }
+    }
+  });
+  return out;
+}
+
+}  // namespace sphereguard
