@@ -1,12 +1,15 @@
 // Python: the robot of a scene, its joint limits and its collision spheres in the world frame.
 #include <pybind11/stl.h>
 
+#include <memory>
 #include <optional>
+#include <span>
 
 #include "bindings.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/scene_file.hpp"
 #include "sphereguard/kinematics/forward_kinematics.hpp"
+#include "sphereguard/robot/configuration_queries.hpp"
 #include "sphereguard/robot/robot_spheres.hpp"
 #include "sphereguard/robot/sphere_models.hpp"
 
@@ -21,6 +24,7 @@ struct Robot {
   std::string sphere_model;
   KinematicsData data;
   std::vector<Vec3> centers_W;
+  std::shared_ptr<const BatchRobot> batch;  // the float block kinematics of the batch queries
 
   Robot(const Scene* scene, const std::optional<std::string>& kind) {
     std::optional<Scene> storage;
@@ -30,6 +34,16 @@ struct Robot {
     sphere_model = to_string(model_arg.value_or(config.sphere_model));
     spheres = robot_spheres_for(config, model_arg);
     data = make_kinematics_data(model);
+    batch = std::make_shared<const BatchRobot>(model, spheres);
+  }
+
+  // The rows of qs, shape (configs, dof) (rad), as one row-major span.
+  std::span<const double> rows(const Doubles& qs) const {
+    if (qs.ndim() != 2 || qs.shape(1) != model.num_joints()) {
+      throw_shape("qs", "an array of shape (configs, " + std::to_string(model.num_joints()) + ")",
+                  qs);
+    }
+    return {qs.data(), static_cast<std::size_t>(qs.size())};
   }
 
   // Forward kinematics for q of shape (dof,) (rad).
@@ -61,9 +75,51 @@ py::array_t<double> pose_array(const Eigen::Isometry3d& X) {
   return out;
 }
 
+/// Per configuration: the smallest clearance of the robot's spheres and where it is.
+struct ConfigurationDistances {
+  py::array_t<double> min_clearance;  // m; cutoff where beyond
+  py::array_t<std::int64_t> min_body;
+  py::array_t<std::int64_t> witness;
+  py::array_t<bool> beyond_cutoff;
+};
+
+ConfigurationDistances distance_arrays(const std::vector<ConfigurationDistance>& d) {
+  const auto n = static_cast<py::ssize_t>(d.size());
+  ConfigurationDistances out{py::array_t<double>(n), py::array_t<std::int64_t>(n),
+                             py::array_t<std::int64_t>(n), py::array_t<bool>(n)};
+  for (py::ssize_t c = 0; c < n; ++c) {
+    out.min_clearance.mutable_data()[c] = d[c].min_clearance;
+    out.min_body.mutable_data()[c] = d[c].min_body;
+    out.witness.mutable_data()[c] = d[c].witness;
+    out.beyond_cutoff.mutable_data()[c] = d[c].beyond_cutoff;
+  }
+  return out;
+}
+
 }  // namespace
 
 void bind_robot(py::module_& m) {
+  py::class_<ConfigurationDistances>(
+      m, "ConfigurationDistances",
+      "Per configuration the smallest clearance |c - e| - r - R of the robot's spheres "
+      "(Robot.distance_configurations).")
+      .def_readonly("min_clearance", &ConfigurationDistances::min_clearance,
+                    "(configs,) smallest clearance of each configuration (m); the cutoff where "
+                    "beyond it.")
+      .def_readonly("min_body", &ConfigurationDistances::min_body,
+                    "(configs,) the robot sphere with the minimum (first of equals).")
+      .def_readonly("witness", &ConfigurationDistances::witness,
+                    "(configs,) its nearest environment sphere (a row of SphereIndex.centers), -1 "
+                    "beyond the cutoff.")
+      .def_readonly("beyond_cutoff", &ConfigurationDistances::beyond_cutoff,
+                    "(configs,) True where no environment sphere is within the cutoff of any "
+                    "robot sphere.")
+      .def(
+          "__repr__",
+          [](const ConfigurationDistances& d) {
+            return "ConfigurationDistances(configs=" + std::to_string(d.min_clearance.size()) + ")";
+          },
+          "The configuration count.");
   py::class_<Robot>(m, "Robot",
                     "A scene's arm (default: the Denso VM-6083 of the built-in bridge) with its "
                     "collision spheres. Joint angles in rad; poses and centres in the world frame.")
@@ -142,6 +198,44 @@ void bind_robot(py::module_& m) {
           "Sphere centres (configs, k, 3) (m, world frame) for joint angles (configs, dof) (rad): "
           "the layout of "
           "SphereIndex.collide_batch and distance_batch.")
+      .def(
+          "collide_configurations",
+          [](const Robot& r, const SphereIndex& index, const Doubles& qs, double padding,
+             double contact_tolerance, int threads) {
+            const std::span<const double> q = r.rows(qs);
+            std::vector<std::uint8_t> hits;
+            {
+              py::gil_scoped_release release;
+              hits = collide_configurations(index, *r.batch, q,
+                                            CollideRequest{padding, contact_tolerance},
+                                            BatchOptions{threads});
+            }
+            return array_of<bool>(hits, [](std::uint8_t hit) { return hit != 0; });
+          },
+          py::arg("index"), py::arg("qs"), py::kw_only(), py::arg("padding") = 0.0,
+          py::arg("contact_tolerance") = 1e-6, py::arg("threads") = 0,
+          "Forward kinematics + collide for configurations qs (configs, dof) (rad) against "
+          "`index`: a bool array (configs,), True where a robot sphere comes closer than padding "
+          "(+ contact_tolerance + the float kinematics' bound) (m). Never False where the exact "
+          "kinematics overlap. threads 0 = all cores.")
+      .def(
+          "distance_configurations",
+          [](const Robot& r, const SphereIndex& index, const Doubles& qs, double cutoff,
+             int threads) {
+            const std::span<const double> q = r.rows(qs);
+            std::vector<ConfigurationDistance> d;
+            {
+              py::gil_scoped_release release;
+              d = distance_configurations(index, *r.batch, q, DistanceRequest{cutoff},
+                                          BatchOptions{threads});
+            }
+            return distance_arrays(d);
+          },
+          py::arg("index"), py::arg("qs"), py::kw_only(), py::arg("cutoff") = 1.0,
+          py::arg("threads") = 0,
+          "Forward kinematics + distance for configurations qs (configs, dof) (rad): a "
+          "ConfigurationDistances (m), clearances within ~1e-5 m of the exact kinematics', exact "
+          "below `cutoff` (m). threads 0 = all cores.")
       .def(
           "tool_pose",
           [](Robot& r, const Doubles& q) {

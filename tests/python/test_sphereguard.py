@@ -297,6 +297,44 @@ class RobotTest(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, r"q: expected an array of shape \(6,\)"):
             robot.sphere_centers(np.zeros(5))
 
+    def test_configuration_queries_match_the_per_configuration_api(self):
+        # FK + collide / distance of whole arrays against sphere_centers + collide / distance per
+        # row, for the paper and the covering spheres, 1 and 2 threads.
+        index = sg.SphereIndex(sg.spherize())
+        rng = np.random.default_rng(15)
+        for model in ("paper", "covering"):
+            robot = sg.Robot(sphere_model=model)
+            lo, hi = robot.joint_limits.T
+            qs = rng.uniform(lo, hi, size=(203, 6))
+            hits = robot.collide_configurations(index, qs, threads=1)
+            self.assertEqual(hits.shape, (203,))
+            self.assertEqual(hits.dtype, np.bool_)
+            np.testing.assert_array_equal(hits, robot.collide_configurations(index, qs, threads=2))
+            d = robot.distance_configurations(index, qs, cutoff=2.0)
+            self.assertEqual(d.min_clearance.shape, (203,))
+            agree = 0
+            for c in range(203):
+                centers = robot.sphere_centers(qs[c])
+                single = index.distance(centers, robot.sphere_radii, cutoff=2.0)
+                self.assertAlmostEqual(d.min_clearance[c], single.min_clearance, delta=1e-5)
+                if abs(single.min_clearance) > 1e-4:  # the float kinematics may flip a touch
+                    self.assertEqual(hits[c], index.collide(centers, robot.sphere_radii))
+                    agree += 1
+                if single.min_clearance < 0:
+                    self.assertTrue(hits[c])
+            self.assertGreater(agree, 190)
+            self.assertTrue(hits.any() and not hits.all())
+        # Negative control: other configurations give other clearances.
+        other = robot.distance_configurations(index, qs[::-1].copy(), cutoff=2.0)
+        self.assertFalse(np.allclose(other.min_clearance, d.min_clearance, atol=1e-3))
+        with self.assertRaisesRegex(ValueError, r"qs: expected an array of shape \(configs, 6\)"):
+            robot.collide_configurations(index, np.zeros((4, 5)))
+        bad = np.zeros((2, 6))
+        bad[1, 2] = np.nan
+        with self.assertRaisesRegex(ValueError, "configuration 1 joint 3"):
+            robot.distance_configurations(index, bad)
+        self.assertEqual(robot.collide_configurations(index, np.zeros((0, 6))).shape, (0,))
+
 
 class BridgeJobTest(unittest.TestCase):
     @classmethod
