@@ -3,7 +3,8 @@
 # FCL; the sphereguard library never does. Added by apps/sphereguard and tests (whichever comes
 # first), so it exists whenever the tool or the tests are built.
 find_package(fcl REQUIRED)
-add_library(sphereguard_fcl_peer STATIC fcl_peer.cpp bench_paths.cpp peer_bench.cpp svg_plot.cpp)
+add_library(sphereguard_fcl_peer STATIC fcl_peer.cpp bench_paths.cpp peer_bench.cpp speed_bench.cpp
+            svg_plot.cpp)
 target_include_directories(sphereguard_fcl_peer PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sphereguard_fcl_peer PUBLIC sphereguard PRIVATE sphereguard_flags fcl)
 # Debian's libfcl is built for baseline x86-64, where Eigen aligns 4x4 matrices (fcl::Transform3d,

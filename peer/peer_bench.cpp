@@ -671,6 +671,11 @@ BenchReport run_peer_benchmark(const BenchOptions& options) {
     }
   }
 
+  // The hot queries, one thread: the `speed` object.
+  say("speed: collide, FK + collide (per configuration and in batches), distance, brute force");
+  report.speed =
+      run_speed_benchmark(scene, bridge, options.quick, options.seed, options.quick ? 5 : 15);
+
   // Scaling with environment size.
   {
     Structure one;
@@ -762,6 +767,7 @@ std::string report_text(const BenchReport& r) {
         b.threads, b.threads == 1 ? " " : "s", b.configurations, b.seconds,
         b.configurations_per_second / 1e6, 100.0 * b.collision_fraction);
   }
+  out += speed_text(r.speed);
   append_format(
       out,
       "\nPath solve: track_path, %d waypoints of the default scene: median %.2f ms (min %.2f, %d "
@@ -832,6 +838,7 @@ nlohmann::ordered_json report_json(const BenchReport& r) {
       {"answers_agree", r.answers_agree()},
       {"scaling", scaling},
       {"batch", batch},
+      {"speed", speed_json(r.speed)},
       {"path_solve",
        {{"waypoints", r.path_solve.waypoints},
         {"solved", r.path_solve.solved},

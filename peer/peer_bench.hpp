@@ -17,6 +17,8 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "peer/speed_bench.hpp"
+
 namespace sphereguard::peer {
 
 /// Benchmark settings; zeros take the defaults of a full or a --quick run.
@@ -147,6 +149,7 @@ struct BenchReport {
   std::vector<ScalingRow> scaling;
   std::vector<BatchRow> batch;
   PathSolveTiming path_solve;
+  SpeedReport speed;  ///< the hot queries, one thread (speed_bench.hpp)
   MachineInfo machine;
   double total_seconds = 0.0;
 
@@ -164,7 +167,7 @@ std::string report_text(const BenchReport& report);
 
 /// The JSON report: `paths` [{path, fcl_mesh_us, fcl_spheres_us, fcl_capsules_us,
 /// sphereguard_us, ...}], mean_reduction_vs_fcl_mesh_pct, mean_reduction_vs_fcl_spheres_pct,
-/// machine, agreement, scaling, batch, path_solve, settings.
+/// machine, agreement, scaling, batch, path_solve, speed, settings.
 nlohmann::ordered_json report_json(const BenchReport& report);
 
 /// The machine line as JSON: cpu, cores, compiler, build, then `peer_key` (the peer's version) and

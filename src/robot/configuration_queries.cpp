@@ -10,6 +10,7 @@
 
 #include "kinematics/block_kinematics.hpp"
 #include "query/point_queries.hpp"
+#include "robot/batch_model.hpp"
 #include "sphereguard/core/error.hpp"
 
 namespace sphereguard {
@@ -26,7 +27,48 @@ BatchRobot::BatchRobot(const RobotModel& model, const RobotSpheres& spheres) {
     points.push_back(s.center_L);
     radii_.push_back(s.radius);
   }
-  chain_ = std::make_unique<internal::BlockChain>(internal::make_block_chain(model, links, points));
+  model_ = std::make_unique<internal::BatchModel>();
+  internal::BatchModel& m = *model_;
+  // Groups: runs of up to kGroupSize spheres of one link, in sphere order; a run of one stays
+  // ungrouped. The bounding centre is the middle of the members' box, its radius the farthest
+  // member surface (rounded up by 1e-9 m).
+  m.group_first.push_back(0);
+  std::vector<std::uint32_t> ungrouped;
+  for (std::size_t i = 0; i < spheres.spheres.size();) {
+    std::size_t end = i + 1;
+    while (end < spheres.spheres.size() && end - i < internal::BatchModel::kGroupSize &&
+           spheres.spheres[end].link == spheres.spheres[i].link)
+      ++end;
+    if (end - i == 1) {
+      ungrouped.push_back(static_cast<std::uint32_t>(i));
+    } else {
+      Vec3 lo = points[i], hi = points[i];
+      for (std::size_t j = i; j < end; ++j) {
+        lo = lo.cwiseMin(points[j]);
+        hi = hi.cwiseMax(points[j]);
+      }
+      const Vec3 centre = 0.5 * (lo + hi);
+      double radius = 0.0;
+      for (std::size_t j = i; j < end; ++j) {
+        radius = std::max(radius, (points[j] - centre).norm() + radii_[j]);
+        m.group_member.push_back(static_cast<std::uint32_t>(j));
+      }
+      m.group_slot.push_back(static_cast<std::uint32_t>(links.size()));
+      m.group_radius.push_back(radius + 1e-9);
+      m.group_first.push_back(static_cast<std::uint32_t>(m.group_member.size()));
+      links.push_back(spheres.spheres[i].link);
+      points.push_back(centre);
+    }
+    i = end;
+  }
+  // The ungrouped spheres as groups of themselves, tested without a bound (group_slot = member).
+  for (std::uint32_t i : ungrouped) {
+    m.group_slot.push_back(i);
+    m.group_radius.push_back(radii_[i]);
+    m.group_member.push_back(i);
+    m.group_first.push_back(static_cast<std::uint32_t>(m.group_member.size()));
+  }
+  m.chain = internal::make_block_chain(model, links, points);
 }
 
 BatchRobot::~BatchRobot() = default;
@@ -34,13 +76,18 @@ BatchRobot::BatchRobot(BatchRobot&&) noexcept = default;
 BatchRobot& BatchRobot::operator=(BatchRobot&&) noexcept = default;
 
 int BatchRobot::num_joints() const noexcept {
-  return chain_->joints;
+  return model_->chain.joints;
+}
+
+const internal::BlockChain& BatchRobot::chain() const noexcept {
+  return model_->chain;
 }
 
 double batch_error_bound(const BatchRobot& robot, const Vec3& origin_W) {
   const internal::PlacedChain placed = internal::place_chain(robot.chain(), origin_W);
   double bound = 0.0;
-  for (double b : placed.error_bound) bound = std::max(bound, b);
+  for (std::size_t i = 0; i < robot.num_spheres(); ++i)
+    bound = std::max(bound, placed.error_bound[i]);
   return bound;
 }
 
@@ -84,7 +131,7 @@ void for_blocks(const BatchRobot& robot, std::size_t configs, const BatchOptions
   const std::size_t blocks = (configs + kBlockLanes - 1) / kBlockLanes;
   auto run = [&](std::size_t begin, std::size_t end) {
     BlockScratch scratch;
-    scratch.points.resize(robot.num_spheres() * 3 * kBlockLanes);
+    scratch.points.resize(robot.chain().slots * 3 * kBlockLanes);
     scratch.r.resize(static_cast<std::size_t>(robot.num_joints()) * kBlockLanes);
     scratch.a.resize(scratch.r.size());
     scratch.b.resize(scratch.r.size());
@@ -163,32 +210,45 @@ std::vector<std::uint8_t> collide_configurations(const SphereIndex& index, const
   validate_collide_request(request);
   std::vector<std::uint8_t> out(configs, 0);
   if (index.empty() || robot.num_spheres() == 0) return out;
-  // Points computed in the index frame I directly; each sphere's reach widened by the index's
-  // float rounding allowance and by the kinematics' error bound of that sphere.
+  // Points computed in the index frame I directly; each point's reach widened by the index's
+  // float rounding allowance and by the kinematics' error bound of that point.
   const internal::PlacedChain placed =
       internal::place_chain(robot.chain(), index.spheres().origin());
-  const std::size_t k = robot.num_spheres();
-  std::vector<float> reach(k), reach2(k);
-  std::vector<std::uint8_t> active(k);
-  for (std::size_t i = 0; i < k; ++i) {
-    double limit = robot.radii()[i] + index.radius() + request.padding + request.contact_tolerance;
-    active[i] = limit > 0.0;
-    limit += index.rounding_allowance(limit) + placed.error_bound[i];
-    reach[i] = static_cast<float>(limit);
-    reach2[i] = static_cast<float>(limit * limit);
-  }
+  const internal::BatchModel& m = robot.model();
+  const double extra = index.radius() + request.padding + request.contact_tolerance;
+  std::vector<float> reach(robot.chain().slots), reach2(reach.size());
+  std::vector<std::uint8_t> active(reach.size(), 1);
+  auto set_reach = [&](std::size_t slot, double radius) {
+    double limit = radius + extra;
+    active[slot] = limit > 0.0;
+    limit += index.rounding_allowance(limit) + placed.error_bound[slot];
+    reach[slot] = static_cast<float>(limit);
+    reach2[slot] = static_cast<float>(limit * limit);
+  };
+  for (std::size_t i = 0; i < robot.num_spheres(); ++i) set_reach(i, robot.radii()[i]);
+  const std::size_t groups = m.group_radius.size();
+  for (std::size_t g = 0; g < groups; ++g) set_reach(m.group_slot[g], m.group_radius[g]);
   for_blocks(robot, configs, options, [&](std::size_t first, std::size_t count, BlockScratch& s) {
     compute_block(robot, placed, q, first, count, s);
+    auto within = [&](std::size_t slot, std::size_t lane) {
+      if (!active[slot]) return false;
+      float p[3];
+      lane_point(s, slot, lane, p);
+      return internal::point_collides(index, p, reach[slot], reach2[slot]);
+    };
     for (std::size_t lane = 0; lane < count; ++lane) {
-      for (std::size_t i = 0; i < k; ++i) {
-        if (!active[i]) continue;
-        float p[3];
-        lane_point(s, i, lane, p);
-        if (internal::point_collides(index, p, reach[i], reach2[i])) {
-          out[first + lane] = 1;
+      bool hit = false;
+      for (std::size_t g = 0; g < groups && !hit; ++g) {
+        // A group's bounding sphere out of reach: every member is (it holds them).
+        if (!within(m.group_slot[g], lane)) continue;
+        const std::uint32_t begin = m.group_first[g], end = m.group_first[g + 1];
+        if (end - begin == 1) {
+          hit = true;  // an ungrouped sphere: the bound was the sphere itself
           break;
         }
+        for (std::uint32_t e = begin; e < end && !hit; ++e) hit = within(m.group_member[e], lane);
       }
+      out[first + lane] = hit;
     }
   });
   return out;

@@ -20,7 +20,8 @@ namespace sphereguard {
 
 namespace internal {
 struct BlockChain;
-}
+struct BatchModel;
+}  // namespace internal
 
 /// A robot model with its spheres, validated (validate_robot_model, validate_robot_spheres) and
 /// prepared for configuration batches: the chain's constants rounded to float once. Immutable;
@@ -38,10 +39,12 @@ class BatchRobot {
   /// Sphere radii (m), in the order of the robot's spheres.
   const std::vector<double>& radii() const noexcept { return radii_; }
   /// The engine's constants (block_kinematics.hpp).
-  const internal::BlockChain& chain() const noexcept { return *chain_; }
+  const internal::BlockChain& chain() const noexcept;
+  /// The kinematics and the sphere groups of the collide test (src/robot/batch_model.hpp).
+  const internal::BatchModel& model() const noexcept { return *model_; }
 
  private:
-  std::unique_ptr<internal::BlockChain> chain_;
+  std::unique_ptr<internal::BatchModel> model_;
   std::vector<double> radii_;
 };
 

@@ -1,0 +1,43 @@
+#pragma once
+// The `speed` object of `sphereguard bench` (issue 15): the hot queries on the default bridge,
+// measured in the same run, one thread unless named, medians of repeated passes (wall clock) with
+// the process CPU time beside them. docs/benchmarks.md explains every key.
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "sphereguard/job/bridge_job.hpp"
+
+namespace sphereguard::peer {
+
+/// Nanoseconds per configuration (wall and CPU), keyed as in the JSON.
+struct SpeedReport {
+  std::size_t configurations = 0;  ///< random configurations of the whole joint range
+  std::size_t poses = 0;           ///< solved cleaning poses of the default path
+  std::size_t brute_force_configurations = 0;
+  std::size_t env_spheres = 0;
+  std::size_t covering_spheres = 0;
+  int passes = 0;
+  std::map<std::string, double> wall_ns, cpu_ns;  ///< e.g. "fk_collide_ns"
+  double batch_fk_collide_per_s = 0.0;            ///< one thread, wall clock
+  double batch_fk_collide_per_s_2_threads = 0.0;
+  double collision_fraction = 0.0;            ///< of the random configurations (paper spheres)
+  std::size_t brute_force_disagreements = 0;  ///< brute force vs collide_configurations verdicts
+};
+
+/// Runs the speed rows on the job's environment and robot (a second or so; --quick less).
+SpeedReport run_speed_benchmark(const Scene& scene, const BridgeRun& bridge, bool quick,
+                                std::uint32_t seed, int passes);
+
+/// The terminal lines.
+std::string speed_text(const SpeedReport& speed);
+
+/// The `speed` object: collide_random_ns, collide_poses_ns, fk_collide_ns, fk_collide_covering_ns,
+/// distance_ns, batch_fk_collide_per_s, brute_force_collide_ns, the previous per-configuration
+/// figures, cpu_ns {same keys} and the sizes.
+nlohmann::ordered_json speed_json(const SpeedReport& speed);
+
+}  // namespace sphereguard::peer
