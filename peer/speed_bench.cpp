@@ -156,6 +156,8 @@ SpeedReport run_speed_benchmark(const Scene& scene, const BridgeRun& bridge, boo
     if (h > n) std::abort();
   });
   const BatchRobot batch_paper(robot, paper), batch_covering(robot, covering);
+  report.fk_error_bound_m = batch_error_bound(batch_paper, index.spheres().origin());
+  report.fk_error_bound_covering_m = batch_error_bound(batch_covering, index.spheres().origin());
   std::vector<std::uint8_t> batch_hits;
   time_row(report, "fk_collide_ns", n, [&] {
     batch_hits = collide_configurations(index, batch_paper, rows, {}, BatchOptions{1});
@@ -214,9 +216,11 @@ std::string speed_text(const SpeedReport& r) {
   }
   append_format(out,
                 "  batch FK + collide: %.1f M configurations/s on 1 thread, %.1f M/s on 2; "
-                "brute force disagrees on %zu of %zu\n",
+                "brute force disagrees on %zu of %zu; float FK error bound %.2g m (covering "
+                "%.2g m)\n",
                 r.batch_fk_collide_per_s / 1e6, r.batch_fk_collide_per_s_2_threads / 1e6,
-                r.brute_force_disagreements, r.brute_force_configurations);
+                r.brute_force_disagreements, r.brute_force_configurations, r.fk_error_bound_m,
+                r.fk_error_bound_covering_m);
   return out;
 }
 
@@ -234,6 +238,8 @@ nlohmann::ordered_json speed_json(const SpeedReport& r) {
   out["cpu_ns"] = r.cpu_ns;
   out["collision_fraction"] = r.collision_fraction;
   out["brute_force_disagreements"] = r.brute_force_disagreements;
+  out["fk_error_bound_m"] = r.fk_error_bound_m;
+  out["fk_error_bound_covering_m"] = r.fk_error_bound_covering_m;
   out["configurations"] = r.configurations;
   out["poses"] = r.poses;
   out["brute_force_configurations"] = r.brute_force_configurations;

@@ -26,6 +26,8 @@ struct SpeedReport {
   double batch_fk_collide_per_s_2_threads = 0.0;
   double collision_fraction = 0.0;            ///< of the random configurations (paper spheres)
   std::size_t brute_force_disagreements = 0;  ///< brute force vs collide_configurations verdicts
+  /// batch_error_bound in the index frame (m): paper and covering spheres.
+  double fk_error_bound_m = 0.0, fk_error_bound_covering_m = 0.0;
 };
 
 /// Runs the speed rows on the job's environment and robot (a second or so; --quick less).
