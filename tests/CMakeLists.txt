@@ -76,6 +76,13 @@ if(NOT SPHEREGUARD_SANITIZE)
                                          $<TARGET_FILE:sphereguard_bench_cli>)
   add_test(NAME cli_bench_forwards COMMAND $<TARGET_FILE:sphereguard_cli> bench --help)
   set_tests_properties(cli_bench_forwards PROPERTIES PASS_REGULAR_EXPRESSION "Usage: sphereguard-bench")
+  # The `speed` object of the bench JSON (keys present, brute force agrees), with a negative control.
+  find_program(SPHEREGUARD_BENCH_PYTHON3 python3 HINTS /usr/bin REQUIRED)
+  add_test(NAME bench_speed_object COMMAND ${SPHEREGUARD_BENCH_PYTHON3}
+           ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_speed_check.py $<TARGET_FILE:sphereguard_bench_cli>)
+  add_test(NAME bench_speed_object_negative_control COMMAND ${SPHEREGUARD_BENCH_PYTHON3}
+           ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_speed_check.py --self-test)
+  set_tests_properties(bench_speed_object PROPERTIES TIMEOUT 300 COST 60)
 endif()
 # The FCL and OMPL peers of sphereguard-bench: tests/peer/ mirrors peer/.
 if(NOT TARGET sphereguard_fcl_peer)

@@ -161,7 +161,9 @@ int main(int argc, char** argv) {
   CLI::App app{
       "sphereguard-bench (also `sphereguard bench`): benchmark against FCL 0.7: six random paths "
       "on the default bridge (the paper's Table 2), scaling with environment size, collide_batch "
-      "throughput and the path solve time; and motion planning against OMPL 1.5 RRTConnect on "
+      "throughput, the hot queries on one thread (the JSON's `speed` object: collide, forward "
+      "kinematics + collide per configuration and in batches, distance, a brute-force reference) "
+      "and the path solve time; and motion planning against OMPL 1.5 RRTConnect on "
       "the planning problem set (--plan).",
       "sphereguard-bench"};
   app.set_version_flag("--version", "sphereguard-bench 0.1.0");
