@@ -46,18 +46,11 @@ void check_bodies(std::span<const QuerySphere> bodies) {
 }
 
 void validate_cutoff(const DistanceRequest& request) {
-  if (request.cutoff > 0.0 && request.cutoff <= std::numeric_limits<double>::max()) return;
-  require_positive(request.cutoff, "distance cutoff");
+  internal::validate_distance_request(request);
 }
 
 void validate_collide(const CollideRequest& request) {
-  constexpr double kMax = std::numeric_limits<double>::max();
-  if (std::abs(request.padding) <= kMax && request.contact_tolerance >= 0.0 &&
-      request.contact_tolerance <= kMax)
-    return;
-  require_finite(request.padding, "collide padding");
-  require_finite(request.contact_tolerance, "collide contact tolerance");
-  throw InputError("collide contact tolerance: expected >= 0");
+  internal::validate_collide_request(request);
 }
 
 // The query point p_W (m) in the index frame I as the float kernels take it: p_I = p_W - origin,
@@ -123,6 +116,21 @@ void validate_batch(std::span<const QuerySphere> bodies, std::size_t per_config)
 }  // namespace
 
 namespace internal {
+
+void validate_distance_request(const DistanceRequest& request) {
+  if (request.cutoff > 0.0 && request.cutoff <= std::numeric_limits<double>::max()) return;
+  require_positive(request.cutoff, "distance cutoff");
+}
+
+void validate_collide_request(const CollideRequest& request) {
+  constexpr double kMax = std::numeric_limits<double>::max();
+  if (std::abs(request.padding) <= kMax && request.contact_tolerance >= 0.0 &&
+      request.contact_tolerance <= kMax)
+    return;
+  require_finite(request.padding, "collide padding");
+  require_finite(request.contact_tolerance, "collide contact tolerance");
+  throw InputError("collide contact tolerance: expected >= 0");
+}
 
 bool collide_unchecked(const SphereIndex& index, std::span<const QuerySphere> bodies,
                        const CollideRequest& request) noexcept {

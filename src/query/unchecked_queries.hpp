@@ -16,4 +16,10 @@ namespace sphereguard::internal {
 bool collide_unchecked(const SphereIndex& index, std::span<const QuerySphere> bodies,
                        const CollideRequest& request) noexcept;
 
+/// The entry checks of collide() and distance() on their requests, for other entries (the
+/// configuration batches): InputError for a non-finite padding, a contact tolerance that is not
+/// finite and >= 0, or a cutoff that is not finite and > 0.
+void validate_collide_request(const CollideRequest& request);
+void validate_distance_request(const DistanceRequest& request);
+
 }  // namespace sphereguard::internal

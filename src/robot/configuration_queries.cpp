@@ -1,7 +1,6 @@
 #include "sphereguard/robot/configuration_queries.hpp"
 
 #include <cmath>
-#include <limits>
 #include <string>
 
 #include <tbb/blocked_range.h>
@@ -10,6 +9,7 @@
 
 #include "kinematics/block_kinematics.hpp"
 #include "query/point_queries.hpp"
+#include "query/unchecked_queries.hpp"
 #include "robot/batch_model.hpp"
 #include "sphereguard/core/error.hpp"
 
@@ -118,12 +118,13 @@ std::size_t validate_configurations(const BatchRobot& robot, std::span<const dou
   return q.size() / n;
 }
 
-// Runs fn(first, count, scratch) over the blocks of 8 configurations, on options.threads threads
-// (1: the calling thread only). `scratch` holds the block's points (3 x 8 floats a sphere) and
-// angles.
+// A block's points (3 x 8 floats a slot) and angles, one per thread's range of blocks.
 struct BlockScratch {
   std::vector<float> points, r, a, b;
 };
+
+// Runs fn(first, count, scratch) over the blocks of 8 configurations, on options.threads threads
+// (1: the calling thread only).
 
 template <typename Fn>
 void for_blocks(const BatchRobot& robot, std::size_t configs, const BatchOptions& options,
@@ -169,16 +170,6 @@ void lane_point(const BlockScratch& scratch, std::size_t i, std::size_t lane, fl
   for (std::size_t k = 0; k < 3; ++k) p[k] = scratch.points[(i * 3 + k) * kBlockLanes + lane];
 }
 
-void validate_collide_request(const CollideRequest& request) {
-  constexpr double kMax = std::numeric_limits<double>::max();
-  if (std::abs(request.padding) <= kMax && request.contact_tolerance >= 0.0 &&
-      request.contact_tolerance <= kMax)
-    return;
-  require_finite(request.padding, "collide padding");
-  require_finite(request.contact_tolerance, "collide contact tolerance");
-  throw InputError("collide contact tolerance: expected >= 0");
-}
-
 }  // namespace
 
 std::vector<Vec3> batch_sphere_centres(const BatchRobot& robot, std::span<const double> q,
@@ -207,7 +198,7 @@ std::vector<std::uint8_t> collide_configurations(const SphereIndex& index, const
                                                  const CollideRequest& request,
                                                  const BatchOptions& options) {
   const std::size_t configs = validate_configurations(robot, q);
-  validate_collide_request(request);
+  internal::validate_collide_request(request);
   std::vector<std::uint8_t> out(configs, 0);
   if (index.empty() || robot.num_spheres() == 0) return out;
   // Points computed in the index frame I directly; each point's reach widened by the index's
@@ -260,9 +251,7 @@ std::vector<ConfigurationDistance> distance_configurations(const SphereIndex& in
                                                            const DistanceRequest& request,
                                                            const BatchOptions& options) {
   const std::size_t configs = validate_configurations(robot, q);
-  if (!(request.cutoff > 0.0 && request.cutoff <= std::numeric_limits<double>::max())) {
-    require_positive(request.cutoff, "distance cutoff");
-  }
+  internal::validate_distance_request(request);
   const std::size_t k = robot.num_spheres();
   std::vector<ConfigurationDistance> out(configs);
   for (ConfigurationDistance& d : out) {
