@@ -11,10 +11,12 @@
 #include "query/point_queries.hpp"
 #include "query/unchecked_queries.hpp"
 #include "robot/batch_model.hpp"
+#include "robot/configuration_collider.hpp"
 #include "sphereguard/core/error.hpp"
 
 namespace sphereguard {
 
+using internal::BlockScratch;
 using internal::kBlockLanes;
 
 BatchRobot::BatchRobot(const RobotModel& model, const RobotSpheres& spheres) {
@@ -118,10 +120,14 @@ std::size_t validate_configurations(const BatchRobot& robot, std::span<const dou
   return q.size() / n;
 }
 
-// A block's points (3 x 8 floats a slot) and angles, one per thread's range of blocks.
-struct BlockScratch {
-  std::vector<float> points, r, a, b;
-};
+BlockScratch make_block_scratch(const BatchRobot& robot) {
+  BlockScratch scratch;
+  scratch.points.resize(robot.chain().slots * 3 * kBlockLanes);
+  scratch.r.resize(static_cast<std::size_t>(robot.num_joints()) * kBlockLanes);
+  scratch.a.resize(scratch.r.size());
+  scratch.b.resize(scratch.r.size());
+  return scratch;
+}
 
 // Runs fn(first, count, scratch) over the blocks of 8 configurations, on options.threads threads
 // (1: the calling thread only).
@@ -131,11 +137,7 @@ void for_blocks(const BatchRobot& robot, std::size_t configs, const BatchOptions
                 Fn&& fn) {
   const std::size_t blocks = (configs + kBlockLanes - 1) / kBlockLanes;
   auto run = [&](std::size_t begin, std::size_t end) {
-    BlockScratch scratch;
-    scratch.points.resize(robot.chain().slots * 3 * kBlockLanes);
-    scratch.r.resize(static_cast<std::size_t>(robot.num_joints()) * kBlockLanes);
-    scratch.a.resize(scratch.r.size());
-    scratch.b.resize(scratch.r.size());
+    BlockScratch scratch = make_block_scratch(robot);
     for (std::size_t block = begin; block < end; ++block) {
       const std::size_t first = block * kBlockLanes;
       fn(first, std::min<std::size_t>(kBlockLanes, configs - first), scratch);
@@ -154,15 +156,13 @@ void for_blocks(const BatchRobot& robot, std::size_t configs, const BatchOptions
   });
 }
 
-// The points of configurations first .. first + count - 1 into scratch.points.
+// The points of configurations first .. first + count - 1 of q into scratch.points.
 void compute_block(const BatchRobot& robot, const internal::PlacedChain& placed,
                    std::span<const double> q, std::size_t first, std::size_t count,
                    BlockScratch& scratch) {
-  const internal::BlockChain& chain = robot.chain();
-  internal::block_angles(chain, q.data() + first * static_cast<std::size_t>(chain.joints), count,
-                         scratch.r.data(), scratch.a.data(), scratch.b.data());
-  internal::block_points(chain, placed, scratch.r.data(), scratch.a.data(), scratch.b.data(),
-                         scratch.points.data());
+  internal::compute_block(robot, placed,
+                          q.data() + first * static_cast<std::size_t>(robot.num_joints()), count,
+                          scratch);
 }
 
 // Point i of lane l in scratch.points.
@@ -201,49 +201,78 @@ std::vector<std::uint8_t> collide_configurations(const SphereIndex& index, const
   internal::validate_collide_request(request);
   std::vector<std::uint8_t> out(configs, 0);
   if (index.empty() || robot.num_spheres() == 0) return out;
-  // Points computed in the index frame I directly; each point's reach widened by the index's
-  // float rounding allowance and by the kinematics' error bound of that point.
-  const internal::PlacedChain placed =
-      internal::place_chain(robot.chain(), index.spheres().origin());
-  const internal::BatchModel& m = robot.model();
-  const double extra = index.radius() + request.padding + request.contact_tolerance;
-  std::vector<float> reach(robot.chain().slots), reach2(reach.size());
-  std::vector<std::uint8_t> active(reach.size(), 1);
-  auto set_reach = [&](std::size_t slot, double radius) {
-    double limit = radius + extra;
-    active[slot] = limit > 0.0;
-    limit += index.rounding_allowance(limit) + placed.error_bound[slot];
-    reach[slot] = static_cast<float>(limit);
-    reach2[slot] = static_cast<float>(limit * limit);
-  };
-  for (std::size_t i = 0; i < robot.num_spheres(); ++i) set_reach(i, robot.radii()[i]);
-  const std::size_t groups = m.group_radius.size();
-  for (std::size_t g = 0; g < groups; ++g) set_reach(m.group_slot[g], m.group_radius[g]);
+  const internal::ConfigurationCollider collider(index, robot, request);
   for_blocks(robot, configs, options, [&](std::size_t first, std::size_t count, BlockScratch& s) {
-    compute_block(robot, placed, q, first, count, s);
-    auto within = [&](std::size_t slot, std::size_t lane) {
-      if (!active[slot]) return false;
-      float p[3];
-      lane_point(s, slot, lane, p);
-      return internal::point_collides(index, p, reach[slot], reach2[slot]);
-    };
-    for (std::size_t lane = 0; lane < count; ++lane) {
-      bool hit = false;
-      for (std::size_t g = 0; g < groups && !hit; ++g) {
-        // A group's bounding sphere out of reach: every member is (it holds them).
-        if (!within(m.group_slot[g], lane)) continue;
-        const std::uint32_t begin = m.group_first[g], end = m.group_first[g + 1];
-        if (end - begin == 1) {
-          hit = true;  // an ungrouped sphere: the bound was the sphere itself
-          break;
-        }
-        for (std::uint32_t e = begin; e < end && !hit; ++e) hit = within(m.group_member[e], lane);
-      }
-      out[first + lane] = hit;
-    }
+    collider.collide_block(q.data() + first * static_cast<std::size_t>(robot.num_joints()), count,
+                           s, out.data() + first);
   });
   return out;
 }
+
+namespace internal {
+
+void compute_block(const BatchRobot& robot, const PlacedChain& placed, const double* rows,
+                   std::size_t count, BlockScratch& scratch) {
+  const BlockChain& chain = robot.chain();
+  block_angles(chain, rows, count, scratch.r.data(), scratch.a.data(), scratch.b.data());
+  block_points(chain, placed, scratch.r.data(), scratch.a.data(), scratch.b.data(),
+               scratch.points.data());
+}
+
+// Points computed in the index frame I directly; each point's reach widened by the index's float
+// rounding allowance and by the kinematics' error bound of that point.
+ConfigurationCollider::ConfigurationCollider(const SphereIndex& index, const BatchRobot& robot,
+                                             const CollideRequest& request)
+    : index_(index), robot_(robot), placed_(place_chain(robot.chain(), index.spheres().origin())) {
+  const BatchModel& m = robot.model();
+  const double extra = index.radius() + request.padding + request.contact_tolerance;
+  reach_.resize(robot.chain().slots);
+  reach2_.resize(reach_.size());
+  active_.assign(reach_.size(), 1);
+  auto set_reach = [&](std::size_t slot, double radius) {
+    double limit = radius + extra;
+    active_[slot] = limit > 0.0 && !index.empty();
+    limit += index.rounding_allowance(limit) + placed_.error_bound[slot];
+    reach_[slot] = static_cast<float>(limit);
+    reach2_[slot] = static_cast<float>(limit * limit);
+  };
+  for (std::size_t i = 0; i < robot.num_spheres(); ++i) set_reach(i, robot.radii()[i]);
+  for (std::size_t g = 0; g < m.group_radius.size(); ++g)
+    set_reach(m.group_slot[g], m.group_radius[g]);
+}
+
+BlockScratch ConfigurationCollider::make_scratch() const {
+  return make_block_scratch(robot_);
+}
+
+void ConfigurationCollider::collide_block(const double* rows, std::size_t count, BlockScratch& s,
+                                          std::uint8_t* out) const {
+  const BatchModel& m = robot_.model();
+  compute_block(robot_, placed_, rows, count, s);
+  auto within = [&](std::size_t slot, std::size_t lane) {
+    if (!active_[slot]) return false;
+    float p[3];
+    lane_point(s, slot, lane, p);
+    return point_collides(index_, p, reach_[slot], reach2_[slot]);
+  };
+  const std::size_t groups = m.group_radius.size();
+  for (std::size_t lane = 0; lane < count; ++lane) {
+    bool hit = false;
+    for (std::size_t g = 0; g < groups && !hit; ++g) {
+      // A group's bounding sphere out of reach: every member is (it holds them).
+      if (!within(m.group_slot[g], lane)) continue;
+      const std::uint32_t begin = m.group_first[g], end = m.group_first[g + 1];
+      if (end - begin == 1) {
+        hit = true;  // an ungrouped sphere: the bound was the sphere itself
+        break;
+      }
+      for (std::uint32_t e = begin; e < end && !hit; ++e) hit = within(m.group_member[e], lane);
+    }
+    out[lane] = hit;
+  }
+}
+
+}  // namespace internal
 
 std::vector<ConfigurationDistance> distance_configurations(const SphereIndex& index,
                                                            const BatchRobot& robot,
