@@ -8,10 +8,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "query/point_queries.hpp"
 #include "query/unchecked_queries.hpp"
 #include "sphereguard/core/error.hpp"
-#include "spheres/bvh_search.hpp"
-#include "spheres/grid_search.hpp"
 
 namespace sphereguard {
 
@@ -47,18 +46,11 @@ void check_bodies(std::span<const QuerySphere> bodies) {
 }
 
 void validate_cutoff(const DistanceRequest& request) {
-  if (request.cutoff > 0.0 && request.cutoff <= std::numeric_limits<double>::max()) return;
-  require_positive(request.cutoff, "distance cutoff");
+  internal::validate_distance_request(request);
 }
 
 void validate_collide(const CollideRequest& request) {
-  constexpr double kMax = std::numeric_limits<double>::max();
-  if (std::abs(request.padding) <= kMax && request.contact_tolerance >= 0.0 &&
-      request.contact_tolerance <= kMax)
-    return;
-  require_finite(request.padding, "collide padding");
-  require_finite(request.contact_tolerance, "collide contact tolerance");
-  throw InputError("collide contact tolerance: expected >= 0");
+  internal::validate_collide_request(request);
 }
 
 // The query point p_W (m) in the index frame I as the float kernels take it: p_I = p_W - origin,
@@ -81,16 +73,9 @@ double distance_unchecked(const SphereIndex& index, std::span<const QuerySphere>
     to_index_frame(index, body.center, p);
     float best2 = static_cast<float>(limit * limit);
     std::int32_t witness = -1;
-    // Near the set the grid cell's candidate list answers exactly; elsewhere the tree does. Bodies
-    // of one robot sit close together: the previous body's witness leaf gives a tight starting
-    // bound for the tree (an upper bound by real centres, so the search stays exact).
-    if (!internal::grid_nearest_centre(index, p, best2, witness)) {
-      if (i > 0 && out[i - 1].witness >= 0) {
-        internal::seed_from_leaf(index, static_cast<std::uint32_t>(out[i - 1].witness), p, best2,
-                                 witness);
-      }
-      internal::nearest_centre(index, p, best2, witness);
-    }
+    // Bodies of one robot sit close together: the previous body's witness leaf gives a tight
+    // starting bound for the tree (an upper bound by real centres, so the search stays exact).
+    internal::point_nearest(index, p, best2, witness, i > 0 ? out[i - 1].witness : -1);
     SphereClearance& c = out[i];
     c.witness = witness;
     c.beyond_cutoff = witness < 0;
@@ -137,6 +122,21 @@ void validate_batch(std::span<const QuerySphere> bodies, std::size_t per_config,
 
 namespace internal {
 
+void validate_distance_request(const DistanceRequest& request) {
+  if (request.cutoff > 0.0 && request.cutoff <= std::numeric_limits<double>::max()) return;
+  require_positive(request.cutoff, "distance cutoff");
+}
+
+void validate_collide_request(const CollideRequest& request) {
+  constexpr double kMax = std::numeric_limits<double>::max();
+  if (std::abs(request.padding) <= kMax && request.contact_tolerance >= 0.0 &&
+      request.contact_tolerance <= kMax)
+    return;
+  require_finite(request.padding, "collide padding");
+  require_finite(request.contact_tolerance, "collide contact tolerance");
+  throw InputError("collide contact tolerance: expected >= 0");
+}
+
 bool collide_unchecked(const SphereIndex& index, std::span<const QuerySphere> bodies,
                        const CollideRequest& request) noexcept {
   if (index.empty()) return false;
@@ -148,14 +148,9 @@ bool collide_unchecked(const SphereIndex& index, std::span<const QuerySphere> bo
     limit += index.rounding_allowance(limit);
     float p[3];
     to_index_frame(index, body.center, p);
-    const auto reach2 = static_cast<float>(limit * limit);
-    // Near the set p's grid cell answers (its clearance floor, else its blocks until the first
-    // contact); outside the grid, or in a cell that defers to it, the tree does.
-    const int near = grid_any_centre_within(index, p, static_cast<float>(limit), reach2);
-    if (near > 0) return true;
-    if (near == 0) continue;
     if (!body.center.allFinite()) return true;  // no clearance can be shown: the safe side
-    if (any_centre_within(index, p, reach2)) return true;
+    if (point_collides(index, p, static_cast<float>(limit), static_cast<float>(limit * limit)))
+      return true;
   }
   return false;
 }
