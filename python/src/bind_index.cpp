@@ -82,8 +82,6 @@ constexpr const char* kBatchCentersArg =
 constexpr const char* kBatchRadiiArg =
     "radii: the bodies' radii (m): a number, one per body of a configuration (bodies,), or "
     "(configs, bodies).";
-constexpr const char* kThreadsArg =
-    "threads: worker threads, 0 = all cores; ValueError when negative.";
 
 void require_batch(const Doubles& centers) {
   if (centers.ndim() != 3 || centers.shape(2) != 3) {

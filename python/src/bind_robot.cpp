@@ -88,6 +88,8 @@ struct Robot {
 };
 
 constexpr const char* kQArg = "q: joint angles (dof,) (rad).";
+constexpr const char* kQsArg = "qs: joint angles (configs, dof) (rad).";
+constexpr const char* kIndexArg = "index: the environment's SphereIndex.";
 
 py::array_t<double> pose_array(const Eigen::Isometry3d& X) {
   py::array_t<double> out({py::ssize_t{4}, py::ssize_t{4}});
@@ -140,7 +142,8 @@ void bind_robot(py::module_& m) {
       .def(
           "__repr__",
           [](const ConfigurationDistances& d) {
-            return "ConfigurationDistances(configs=" + std::to_string(d.min_clearance.size()) + ")";
+            return "<sphereguard.ConfigurationDistances " + std::to_string(d.min_clearance.size()) +
+                   " configurations>";
           },
           "The configuration count.");
   py::class_<Robot>(m, "Robot",
@@ -237,7 +240,7 @@ void bind_robot(py::module_& m) {
           py::arg("qs"),
           doc("Sphere centres (configs, k, 3) (m, world frame), the layout of "
               "SphereIndex.collide_batch and distance_batch.",
-              {"qs: joint angles (configs, dof) (rad)."})
+              {kQsArg})
               .c_str())
       .def(
           "collide_configurations",
@@ -255,10 +258,13 @@ void bind_robot(py::module_& m) {
           },
           py::arg("index"), py::arg("qs"), py::kw_only(), py::arg("padding") = 0.0,
           py::arg("contact_tolerance") = 1e-6, py::arg("threads") = 0,
-          "Forward kinematics + collide for configurations qs (configs, dof) (rad) against "
-          "`index`: a bool array (configs,), True where a robot sphere comes closer than padding "
-          "(+ contact_tolerance + the float kinematics' bound) (m). Never False where the exact "
-          "kinematics overlap. threads 0 = all cores.")
+          doc("Forward kinematics + collide for configurations qs against `index`: a bool array "
+              "(configs,), True where a robot sphere comes closer than padding (+ "
+              "contact_tolerance + the float kinematics' bound) (m). Never False where the exact "
+              "kinematics overlap.",
+              {kIndexArg, kQsArg, "padding: clearance demanded on top of contact (m).",
+               "contact_tolerance: extra allowance counted as contact (m).", kThreadsArg})
+              .c_str())
       .def(
           "distance_configurations",
           [](const Robot& r, const SphereIndex& index, const Doubles& qs, double cutoff,
@@ -274,9 +280,11 @@ void bind_robot(py::module_& m) {
           },
           py::arg("index"), py::arg("qs"), py::kw_only(), py::arg("cutoff") = 1.0,
           py::arg("threads") = 0,
-          "Forward kinematics + distance for configurations qs (configs, dof) (rad): a "
-          "ConfigurationDistances (m), clearances within ~1e-5 m of the exact kinematics', exact "
-          "below `cutoff` (m). threads 0 = all cores.")
+          doc("Forward kinematics + distance for configurations qs: a ConfigurationDistances, "
+              "clearances within ~1e-5 m of the exact kinematics'.",
+              {kIndexArg, kQsArg,
+               "cutoff: clearances are exact below it, reported as it beyond (m).", kThreadsArg})
+              .c_str())
       .def(
           "tool_pose",
           [](Robot& r, const Doubles& q) {

@@ -71,6 +71,10 @@ inline constexpr const char* kSceneArg =
     "scene: a Scene, a scene file's path (str or pathlib.Path, read as Scene.load), or None for "
     "the built-in bridge (scenes/bridge.yaml).";
 
+/// The doc() entry of a batch query's `threads` argument.
+inline constexpr const char* kThreadsArg =
+    "threads: worker threads, 0 = all cores; ValueError when negative.";
+
 void bind_records(py::module_& m);
 /// The sphere model a Python argument names (None = nullopt, the scene's); ValueError naming
 /// `field` and the accepted names for an unknown one.

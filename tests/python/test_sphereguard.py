@@ -698,6 +698,7 @@ class ReprTest(unittest.TestCase):
             "PoseSolution": solver.verify(qs[1], np.array([0.0, 0.76, 0.5]), np.array([0, 0, -1.0])),
             "TrajectoryCheck": check, "ConfigurationCheck": check.per_configuration[1],
             "SegmentCheck": check.per_segment[0], "SphereSetFiles": sg.read_sphere_set(cls.tmp.name),
+            "ConfigurationDistances": robot.distance_configurations(index, qs[:3]),
         }
 
     @classmethod
