@@ -69,6 +69,7 @@ sphereguard_layer(core
   spherize/cloud_spherizer.cpp
   spherize/cloud_normals.cpp
   spherize/cloud_merge.cpp
+  spherize/scan_regions.cpp
   # surface: the virtual surface as a mesh
   surface/virtual_surface.cpp
   surface/mesh_io.cpp
@@ -76,6 +77,8 @@ sphereguard_layer(core
   kinematics/robot_model.cpp
   kinematics/forward_kinematics.cpp
   kinematics/jacobians.cpp
+  kinematics/block_kinematics.cpp
+  kinematics/block_kinematics_kernel.cpp
   # robot: sphere models of the arm
   robot/robot_spheres.cpp
   robot/paper_spheres.cpp
@@ -85,6 +88,7 @@ sphereguard_layer(core
   robot/geometry_spheres.cpp
   robot/robot_config.cpp
   robot/sphere_models.cpp
+  robot/configuration_queries.cpp
   # pose: residuals f0-f5, the LM solver, verification
   pose/pose_problem.cpp
   pose/pose_solver.cpp
@@ -94,6 +98,7 @@ sphereguard_layer(core
   path/joint_steps.cpp
   path/path_tracker.cpp
   path/trajectory_check.cpp
+  path/swept_index.cpp
   # scene: a resolved scene (structure, sphere parameters, robot, task)
   scene/scene.cpp
   # plan: RRT-Connect with certified edges, shortcutting, time parameterisation
@@ -105,6 +110,7 @@ sphereguard_layer(core
   # control: the dense QP and the velocity-level controller with velocity dampers
   control/dense_qp.cpp
   control/velocity_controller.cpp
+  control/intruder.cpp
   # live: environment parts added and removed without a rebuild, each with its certificate
   live/live_index.cpp
   live/live_queries.cpp
@@ -119,6 +125,10 @@ target_link_libraries(sphereguard_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb)
 # The grid builder (a friend class, external linkage) runs lambdas over a file-local type: fine in
 # a file of its own, a -Wsubobject-linkage warning from GCC inside a unity source.
 set_source_files_properties(spheres/candidate_grid.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# The SIMD kernels stay translation units of their own (only simd/float8.hpp inside), ready to be
+# compiled once per instruction set.
+set_source_files_properties(kinematics/block_kinematics_kernel.cpp PROPERTIES
+                            SKIP_UNITY_BUILD_INCLUSION ON)
 
 # --- io: files in and out ---
 # The default scene file is compiled in (default_scene()).
@@ -145,7 +155,9 @@ sphereguard_layer(io
   io/cloud_placement.cpp
   # outputs: trajectories, sphere sets, JSON records
   io/trajectory_file.cpp
+  io/targets_file.cpp
   io/joint_trajectory_yaml.cpp
+  io/intruder_file.cpp
   io/sphere_set_file.cpp
   io/scene_json.cpp
   io/certificate_json.cpp
@@ -160,7 +172,8 @@ if(SPHEREGUARD_FUZZ)
 endif()
 
 # --- job: the bridge job ---
-sphereguard_layer(job job/bridge_job.cpp job/clearance_groups.cpp job/plan_job.cpp)
+sphereguard_layer(job job/bridge_job.cpp job/clearance_groups.cpp job/plan_job.cpp
+  job/simulate_job.cpp job/check_run.cpp)
 target_link_libraries(sphereguard_job PUBLIC sphereguard_io)
 
 # --- report: report.html with the viewer bundle (viewer/, npm + esbuild) embedded ---
@@ -171,6 +184,7 @@ if(SPHEREGUARD_BUILD_REPORT)
     report/surface_simplify.cpp
     report/report_data.cpp
     report/html_report.cpp
+    report/simulation_report.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp)
   target_link_libraries(sphereguard_report PUBLIC sphereguard_job)
   # A generated file of string literals only, built on its own.

@@ -43,25 +43,41 @@ sphereguard_add_test(spherize_test spherize/spacing_test.cpp spherize/face_latti
                      spherize/safety_probe_test.cpp spherize/cloud_spherize_test.cpp
                      spherize/cloud_normals_test.cpp spherize/centre_merger_test.cpp
                      spherize/mesh_regions_test.cpp spherize/mesh_spherize_test.cpp
-                     spherize/far_coordinates_test.cpp spherize/safety_property_test.cpp)
+                     spherize/far_coordinates_test.cpp spherize/safety_property_test.cpp
+                     spherize/scan_regions_test.cpp)
 sphereguard_add_test(surface_test surface/virtual_surface_test.cpp surface/mesh_io_test.cpp)
 sphereguard_add_test(kinematics_test kinematics/dh_chain_test.cpp kinematics/jacobians_test.cpp
-                     kinematics/axis_joint_test.cpp)
+                     kinematics/axis_joint_test.cpp kinematics/block_kinematics_test.cpp)
 sphereguard_add_test(robot_test robot/robot_spheres_test.cpp robot/covering_spheres_test.cpp
-                     robot/geometry_spheres_test.cpp robot/robot_config_test.cpp)
+                     robot/geometry_spheres_test.cpp robot/robot_config_test.cpp
+                     robot/configuration_queries_test.cpp)
+# The block kinematics' kernel compiled without AVX (simd/float8.hpp's plain loops), linked in
+# place of the library's AVX2 one (its object comes first, so the archive's is not pulled): the
+# kernel and the configuration batches tested on the scalar path too.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  sphereguard_add_test(scalar_kernel_test kinematics/block_kinematics_test.cpp
+                       robot/configuration_queries_test.cpp
+                       ${PROJECT_SOURCE_DIR}/src/kinematics/block_kinematics_kernel.cpp)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/kinematics/block_kinematics_kernel.cpp
+                              PROPERTIES
+                              COMPILE_OPTIONS "-mno-avx;-mno-avx2;-mno-fma"
+                              SKIP_UNITY_BUILD_INCLUSION ON SKIP_PRECOMPILE_HEADERS ON)
+endif()
 sphereguard_add_test(pose_test pose/pose_test.cpp pose/pose_joints_test.cpp)
 sphereguard_add_test(path_test path/surface_path_test.cpp path/trajectory_check_test.cpp
-                     path/segment_check_test.cpp path/joint_steps_test.cpp)
+                     path/segment_check_test.cpp path/joint_steps_test.cpp path/swept_index_test.cpp)
 sphereguard_add_test(plan_test plan/motion_planner_test.cpp plan/time_parameterization_test.cpp
                      plan/joint_tree_test.cpp plan/path_shortcut_test.cpp)
 sphereguard_add_test(control_test control/dense_qp_test.cpp control/velocity_controller_test.cpp)
 sphereguard_add_test(live_test live/live_index_test.cpp live/live_environment_test.cpp)
 sphereguard_add_test(io_test io/scene_file_test.cpp io/urdf_robot_test.cpp io/link_meshes_test.cpp
                      io/point_cloud_file_test.cpp io/trajectory_file_test.cpp io/mesh_file_test.cpp
-                     io/moveit_scene_test.cpp io/joint_trajectory_yaml_test.cpp)
+                     io/moveit_scene_test.cpp io/joint_trajectory_yaml_test.cpp
+                     io/intruder_file_test.cpp io/targets_file_test.cpp)
 target_link_libraries(io_test PRIVATE yaml-cpp)  # reads joint_trajectory.yaml back
-sphereguard_add_test(job_test job/bridge_job_test.cpp job/bridge_job_joints_test.cpp)
-sphereguard_add_test(report_test report/html_report_test.cpp)
+sphereguard_add_test(job_test job/bridge_job_test.cpp job/bridge_job_joints_test.cpp
+                     job/simulate_job_test.cpp job/targets_job_test.cpp)
+sphereguard_add_test(report_test report/html_report_test.cpp report/check_report_test.cpp)
 
 # --- the command-line tools ---
 sphereguard_add_test(cli_test cli/cli_test.cpp cli/bad_files_test.cpp cli/cloud_cli_test.cpp
@@ -79,6 +95,13 @@ if(NOT SPHEREGUARD_SANITIZE)
                                          $<TARGET_FILE:sphereguard_bench_cli>)
   add_test(NAME cli_bench_forwards COMMAND $<TARGET_FILE:sphereguard_cli> bench --help)
   set_tests_properties(cli_bench_forwards PROPERTIES PASS_REGULAR_EXPRESSION "Usage: sphereguard-bench")
+  # The `speed` object of the bench JSON (keys present, brute force agrees), with a negative control.
+  find_program(SPHEREGUARD_BENCH_PYTHON3 python3 HINTS /usr/bin REQUIRED)
+  add_test(NAME bench_speed_object COMMAND ${SPHEREGUARD_BENCH_PYTHON3}
+           ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_speed_check.py $<TARGET_FILE:sphereguard_bench_cli>)
+  add_test(NAME bench_speed_object_negative_control COMMAND ${SPHEREGUARD_BENCH_PYTHON3}
+           ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_speed_check.py --self-test)
+  set_tests_properties(bench_speed_object PROPERTIES TIMEOUT 300 COST 60)
 endif()
 # The FCL and OMPL peers of sphereguard-bench: tests/peer/ mirrors peer/.
 if(NOT TARGET sphereguard_fcl_peer)
@@ -111,7 +134,7 @@ if(NOT SPHEREGUARD_SANITIZE)
   # A mesh beam and two scans (9834 points each, all drawn), in WebGL and in the 2D fallback.
   # The largest page: up to 90 s on a loaded 2-core machine, hence 150 s of its own (ctest: 180).
   set(mixed_scene --timeout 150000 --scene ${PROJECT_SOURCE_DIR}/scenes/mixed_example.yaml --meshes 1
-                  --cloud-points 19668)
+                  --cloud-points 19668 --scan-regions 2)
   add_test(NAME report_browser_mixed_scene
            COMMAND ${browser_test} --out ${PROJECT_BINARY_DIR}/report-artifacts/mixed ${mixed_scene})
   add_test(NAME report_browser_mixed_no_webgl

@@ -73,14 +73,14 @@ bool live_collide_unchecked(const LiveIndex& index, std::span<const QuerySphere>
 bool collide(const LiveIndex& index, std::span<const QuerySphere> bodies,
              const CollideRequest& request) {
   internal::check_bodies(bodies);
-  internal::validate_collide(request);
+  internal::validate_collide_request(request);
   return live_collide_unchecked(index, bodies, request);
 }
 
 double distance_into(const LiveIndex& index, std::span<const QuerySphere> bodies,
                      const DistanceRequest& request, std::span<SphereClearance> out) {
   internal::check_bodies(bodies);
-  internal::validate_cutoff(request);
+  internal::validate_distance_request(request);
   if (out.size() != bodies.size())
     throw InputError("distance_into: out must have one entry a body");
   return live_distance_unchecked(index, bodies, request, out);
@@ -118,7 +118,7 @@ std::vector<std::uint8_t> collide_batch(const LiveIndex& index, std::span<const 
                                         const CollideRequest& request,
                                         const BatchOptions& options) {
   internal::validate_batch(bodies, bodies_per_config, options);
-  internal::validate_collide(request);
+  internal::validate_collide_request(request);
   std::vector<std::uint8_t> out(bodies.size() / bodies_per_config, 0);
   internal::parallel_configs(out.size(), options, [&](std::size_t c) {
     out[c] = live_collide_unchecked(index, bodies.subspan(c * bodies_per_config, bodies_per_config),
@@ -133,7 +133,7 @@ std::vector<SphereClearance> distance_batch(const LiveIndex& index,
                                             const DistanceRequest& request,
                                             const BatchOptions& options) {
   internal::validate_batch(bodies, bodies_per_config, options);
-  internal::validate_cutoff(request);
+  internal::validate_distance_request(request);
   std::vector<SphereClearance> out(bodies.size());
   internal::parallel_configs(bodies.size() / bodies_per_config, options, [&](std::size_t c) {
     const std::size_t first = c * bodies_per_config;

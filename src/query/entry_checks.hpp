@@ -1,6 +1,6 @@
 #pragma once
-// Engine code: the public queries' entry checks and the batches' thread loop, shared with the live
-// index's queries (src/live).
+// Engine code: the public queries' body and batch checks and the batches' thread loop, shared
+// with the live index's queries (src/live); the request checks are in unchecked_queries.hpp.
 #include <cstddef>
 #include <span>
 
@@ -14,10 +14,6 @@ namespace sphereguard::internal {
 
 /// InputError naming the first body with a non-finite centre or radius or a negative radius.
 void check_bodies(std::span<const QuerySphere> bodies);
-/// InputError unless request.cutoff is finite and > 0.
-void validate_cutoff(const DistanceRequest& request);
-/// InputError unless the padding is finite and the contact tolerance finite and >= 0.
-void validate_collide(const CollideRequest& request);
 /// InputError for a bad batch: per_config 0, bodies not a multiple of it, threads < 0, bad bodies.
 void validate_batch(std::span<const QuerySphere> bodies, std::size_t per_config,
                     const BatchOptions& options);

@@ -36,26 +36,11 @@ std::vector<bool> failed_waypoints(const BridgeRun& run) {
   return failed;
 }
 
-// The path's corners (task.path.corner_labels, else A, B, ...; 1, 2, ... past Z; none for a ""
-// label) at their waypoint numbers, fractional where a corner falls between two waypoints
-// (interpolated in arc length).
+// The path's marks (path_marks: its corners, or the first target of each named segment).
 std::vector<internal::PlotMarker> corner_markers(const BridgeRun& run) {
   std::vector<internal::PlotMarker> markers;
-  const std::vector<Vec3>& corners = run.scene.task.path.corners;
-  const std::vector<Waypoint>& path = run.path;
-  if (path.size() < 2 || corners.size() < 2) return markers;
-  double s = 0.0;
-  for (std::size_t k = 0; k < corners.size(); ++k) {
-    if (k > 0) s += (corners[k] - corners[k - 1]).norm();
-    std::size_t i = 1;  // path[i - 1].arc_length <= s <= path[i].arc_length, clamped to the ends
-    while (i + 1 < path.size() && path[i].arc_length < s) ++i;
-    const double a = path[i - 1].arc_length, b = path[i].arc_length;
-    const double t = b > a ? std::clamp((s - a) / (b - a), 0.0, 1.0) : 0.0;
-    const std::vector<std::string>& names = run.scene.task.path.corner_labels;
-    const std::string label = k < names.size()       ? names[k]
-                              : corners.size() <= 26 ? std::string(1, static_cast<char>('A' + k))
-                                                     : std::to_string(k + 1);
-    if (!label.empty()) markers.push_back({static_cast<double>(i) + t, label});
+  for (const PathMark& m : path_marks(run.scene.task.path, run.path)) {
+    markers.push_back({m.waypoint, m.label});
   }
   return markers;
 }
@@ -109,8 +94,7 @@ internal::LinePlot distances_plot(const BridgeRun& run) {
 }
 
 std::string row(const std::string& key, const std::string& value, const std::string& cls = "") {
-  return "<tr" + (cls.empty() ? std::string() : " class=\"" + cls + "\"") + "><th>" +
-         xml_escape(key) + "</th><td>" + xml_escape(value) + "</td></tr>\n";
+  return internal::table_row(key, value, cls);
 }
 
 std::string yes_no(bool v) {
@@ -131,6 +115,40 @@ std::string model_rows(const SphereIndex& environment, const SafetyCertificate& 
                                   format("%.3f m", robot.min_radius()));
 }
 
+// One row a scan region (summary.json's scan_regions): where the scans found more than the CAD.
+std::string scan_region_rows(const nlohmann::json& regions) {
+  std::string rows;
+  for (std::size_t k = 0; k < regions.size(); ++k) {
+    const nlohmann::json& r = regions[k];
+    const auto size = r["size_m"].get<std::vector<double>>();
+    const auto lo = r["min"].get<std::vector<double>>();
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "cloud '%s': %zu points up to %.1f mm off the CAD, %.3f x %.3f x %.3f m from "
+                  "(%.3f, %.3f, %.3f) m",
+                  r["cloud"].get<std::string>().c_str(), r["points"].get<std::size_t>(),
+                  1e3 * r["max_deviation_m"].get<double>(), size[0], size[1], size[2], lo[0], lo[1],
+                  lo[2]);
+    rows += row("scan region " + std::to_string(k + 1), text, "sg-scan");
+  }
+  return rows;
+}
+
+// The rows on the poses the job solved (none for a checked trajectory): errors, cone, how the
+// path was tracked, timings.
+std::string solve_rows(const BridgeRun& run, const nlohmann::json& s) {
+  return row("worst aim error", format("%.2f mm", 1e3 * s["max_aim_error_m"].get<double>())) +
+         row("worst stand-off error",
+             format("%.2f mm", 1e3 * s["max_standoff_error_m"].get<double>())) +
+         row("largest cone angle",
+             format("%.1f deg", s["max_cone_angle_deg"].get<double>()) + " (limit " +
+                 format("%.0f deg", run.scene.task.options.cone * kDeg) + ")") +
+         row("path tracked",
+             s["tracked_backward"].get<bool>() ? "from its end" : "from its start") +
+         row("solve time", format("%.1f ms", run.solve_ms) + " (spherize " +
+                               format("%.1f ms", run.spherize_ms) + ")");
+}
+
 std::string summary_table(const BridgeRun& run, const nlohmann::json& s) {
   const SafetyCertificate& c = run.certificate;
   const int waypoints = s["waypoints"].get<int>();
@@ -138,14 +156,17 @@ std::string summary_table(const BridgeRun& run, const nlohmann::json& s) {
   const int segments = s["segments"].get<int>();
   const int certified = s["segments_certified"].get<int>();
   std::string t = "<table class=\"sg-table\" id=\"sg-summary\">\n";
-  t += row("waypoints solved and verified",
+  t += row(run.checked ? "configurations collision-free and within the limits"
+                       : "waypoints solved and verified",
            std::to_string(solved) + " / " + std::to_string(waypoints),
            solved == waypoints ? "sg-ok" : "sg-bad");
   t += row("segments certified collision-free",
            std::to_string(certified) + " / " + std::to_string(segments),
            certified == segments ? "sg-ok" : "sg-bad");
-  t +=
-      row("intermediate points (10-deg rule)", std::to_string(s["intermediate_points"].get<int>()));
+  if (!run.checked) {
+    t += row("intermediate points (10-deg rule)",
+             std::to_string(s["intermediate_points"].get<int>()));
+  }
   t += model_rows(run.environment, c, run.spheres);
   // The plot's columns (the paper's d1..d7, else per moving link); every sphere's in summary.json.
   for (const ClearanceGroup& group : clearance_groups(run)) {
@@ -166,16 +187,8 @@ std::string summary_table(const BridgeRun& run, const nlohmann::json& s) {
     }
   }
   t += row("largest joint step", format("%.1f deg", s["max_joint_step_deg"].get<double>()));
-  t += row("worst aim error", format("%.2f mm", 1e3 * s["max_aim_error_m"].get<double>()));
-  t += row("worst stand-off error",
-           format("%.2f mm", 1e3 * s["max_standoff_error_m"].get<double>()));
-  t += row("largest cone angle", format("%.1f deg", s["max_cone_angle_deg"].get<double>()) +
-                                     " (limit " +
-                                     format("%.0f deg", run.scene.task.options.cone * kDeg) + ")");
+  if (!run.checked) t += solve_rows(run, s);
   t += row("joint limits respected", yes_no(s["joint_limits_respected"].get<bool>()));
-  t += row("path tracked", s["tracked_backward"].get<bool>() ? "from its end" : "from its start");
-  t += row("solve time", format("%.1f ms", run.solve_ms) + " (spherize " +
-                             format("%.1f ms", run.spherize_ms) + ")");
   for (const auto& m : s["planned_motions"]) {
     const bool solved = m["status"].get<std::string>() == "solved";
     std::string what = m["status"].get<std::string>();
@@ -195,6 +208,7 @@ std::string summary_table(const BridgeRun& run, const nlohmann::json& s) {
   if (!s["planned_motions"].empty()) {
     t += row("motion duration", format("%.2f s", s["duration_s"].get<double>()));
   }
+  t += scan_region_rows(s["scan_regions"]);
   for (const auto& f : s["failed_waypoints"]) {
     t += row("FAILED waypoint " + std::to_string(f["waypoint"].get<int>()),
              f["reason"].get<std::string>(), "sg-bad");
@@ -305,7 +319,7 @@ std::string page_html(const PageParts& parts) {
       {"clouds", "scanned clouds"},       {"env", "environment spheres"},
       {"surface", "virtual surface"},     {"robot", "robot"},
       {"robot-spheres", "robot spheres"}, {"path", "path and nozzle"},
-      {"planned", "planned motions"}};
+      {"planned", "planned motions"},     {"scan-regions", "scan regions"}};
   for (const auto& [id, label] : toggles) {
     const bool on = std::string(id) != "surface";
     html += "<label><input type=\"checkbox\" id=\"sg-toggle-" + std::string(id) + "\"" +
@@ -377,7 +391,9 @@ std::string bridge_report_html(const BridgeRun& run, const ReportOptions& option
   PageParts parts;
   parts.source = run.scene.source;
   parts.robot = run.scene.robot.model.name;
-  parts.what = std::to_string(run.path.size()) + " waypoints";
+  parts.what =
+      std::to_string(run.path.size()) +
+      (run.checked ? " configurations checked (a trajectory planned elsewhere)" : " waypoints");
   if (!run.planned.empty())
     parts.what += ", " + std::to_string(run.planned.size()) + " planned motions";
   parts.verdict = data["verdict"].get<std::string>();

@@ -381,6 +381,44 @@ class RobotTest(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, r"q: expected an array of shape \(6,\)"):
             robot.sphere_centers(np.zeros(5))
 
+    def test_configuration_queries_match_the_per_configuration_api(self):
+        # FK + collide / distance of whole arrays against sphere_centers + collide / distance per
+        # row, for the paper and the covering spheres, 1 and 2 threads.
+        index = sg.SphereIndex(sg.spherize())
+        rng = np.random.default_rng(15)
+        for model in ("paper", "covering"):
+            robot = sg.Robot(sphere_model=model)
+            lo, hi = robot.joint_limits.T
+            qs = rng.uniform(lo, hi, size=(203, 6))
+            hits = robot.collide_configurations(index, qs, threads=1)
+            self.assertEqual(hits.shape, (203,))
+            self.assertEqual(hits.dtype, np.bool_)
+            np.testing.assert_array_equal(hits, robot.collide_configurations(index, qs, threads=2))
+            d = robot.distance_configurations(index, qs, cutoff=2.0)
+            self.assertEqual(d.min_clearance.shape, (203,))
+            agree = 0
+            for c in range(203):
+                centers = robot.sphere_centers(qs[c])
+                single = index.distance(centers, robot.sphere_radii, cutoff=2.0)
+                self.assertAlmostEqual(d.min_clearance[c], single.min_clearance, delta=1e-5)
+                if abs(single.min_clearance) > 1e-4:  # the float kinematics may flip a touch
+                    self.assertEqual(hits[c], index.collide(centers, robot.sphere_radii))
+                    agree += 1
+                if single.min_clearance < 0:
+                    self.assertTrue(hits[c])
+            self.assertGreater(agree, 190)
+            self.assertTrue(hits.any() and not hits.all())
+        # Negative control: other configurations give other clearances.
+        other = robot.distance_configurations(index, qs[::-1].copy(), cutoff=2.0)
+        self.assertFalse(np.allclose(other.min_clearance, d.min_clearance, atol=1e-3))
+        with self.assertRaisesRegex(ValueError, r"qs: expected an array of shape \(configs, 6\)"):
+            robot.collide_configurations(index, np.zeros((4, 5)))
+        bad = np.zeros((2, 6))
+        bad[1, 2] = np.nan
+        with self.assertRaisesRegex(ValueError, "configuration 1 joint 3"):
+            robot.distance_configurations(index, bad)
+        self.assertEqual(robot.collide_configurations(index, np.zeros((0, 6))).shape, (0,))
+
 
 class BridgeJobTest(unittest.TestCase):
     @classmethod
@@ -454,6 +492,35 @@ class BridgeJobTest(unittest.TestCase):
         self.assertFalse(np.isnan(run.trajectory[run.solved]).any())
         self.assertTrue(all(run.failures[w] for w in np.flatnonzero(failed)))
         self.assertFalse(run.segments_certified[failed[:-1] | failed[1:]].any())
+
+    def test_own_targets_array_reproduces_the_corner_path(self):
+        import json
+        import tempfile
+
+        # The default run's waypoints (scene.json, exact JSON doubles) as an (N, 6) array.
+        with tempfile.TemporaryDirectory() as out:
+            self.job.write(out)
+            with open(os.path.join(out, "scene.json")) as f:
+                waypoints = json.load(f)["path"]["waypoints"]
+        targets = np.array([w["position"] + w["normal"] for w in waypoints])
+        self.assertEqual(targets.shape, (88, 6))
+        run = sg.run_bridge(targets=targets)
+        self.assertTrue(run.safe, run.verdict)
+        self.assertEqual(run.summary["waypoints"], 88)
+        np.testing.assert_allclose(run.trajectory, self.job.trajectory, atol=1e-6)
+        # A few targets of its own, normals of any length; bad arrays are refused by name.
+        few = np.array([[0.0, 0.694, 1.0 - 0.08 * i, 0.0, -2.0, 0.0] for i in range(6)])
+        small = sg.run_bridge(None, targets=few)
+        self.assertEqual(small.trajectory.shape, (6, 6))
+        self.assertTrue(small.solved.all(), small.failures)
+        with self.assertRaisesRegex(ValueError, r"targets\[2\]: normal \(nx, ny, nz\) is zero"):
+            bad = few.copy()
+            bad[2, 3:] = 0.0
+            sg.run_bridge(targets=bad)
+        with self.assertRaisesRegex(ValueError, r"targets: expected an array of shape \(n, 6\)"):
+            sg.run_bridge(targets=few[:, :5])
+        with self.assertRaisesRegex(ValueError, "at least 2 targets"):
+            sg.run_bridge(targets=few[:1])
 
     def test_scene_without_task_is_refused(self):
         plate = "structure:\n  plates:\n    - {name: p, center: [0, 0, 1], size: [1, 1], thickness: 0.1}\n"
@@ -700,6 +767,7 @@ class ReprTest(unittest.TestCase):
             "PoseSolution": solver.verify(qs[1], np.array([0.0, 0.76, 0.5]), np.array([0, 0, -1.0])),
             "TrajectoryCheck": check, "ConfigurationCheck": check.per_configuration[1],
             "SegmentCheck": check.per_segment[0], "SphereSetFiles": sg.read_sphere_set(cls.tmp.name),
+            "ConfigurationDistances": robot.distance_configurations(index, qs[:3]),
             "LiveIndex": sg.LiveIndex(R),
         }
         cls.instances["LiveIndex"].add(np.zeros((2, 3)))

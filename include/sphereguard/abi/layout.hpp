@@ -28,6 +28,7 @@
 #include "sphereguard/pose/pose_problem.hpp"
 #include "sphereguard/pose/pose_solver.hpp"
 #include "sphereguard/query/query_types.hpp"
+#include "sphereguard/robot/configuration_queries.hpp"
 #include "sphereguard/robot/geometry_spheres.hpp"
 #include "sphereguard/robot/link_frames.hpp"
 #include "sphereguard/robot/link_geometry.hpp"
@@ -40,6 +41,7 @@
 #include "sphereguard/spherize/cloud_spherize.hpp"
 #include "sphereguard/spherize/exposed_faces.hpp"
 #include "sphereguard/spherize/face_lattice.hpp"
+#include "sphereguard/spherize/scan_regions.hpp"
 #include "sphereguard/spherize/spacing.hpp"
 #include "sphereguard/spherize/spherize.hpp"
 #include "sphereguard/surface/virtual_surface.hpp"
@@ -73,6 +75,7 @@ namespace sphereguard {
   X(UrdfRobot)                      \
   X(BridgeJobOptions)               \
   X(BridgeRun)                      \
+  X(CheckedTrajectory)              \
   X(KinematicsData)                 \
   X(DhJoint)                        \
   X(Joint)                          \
@@ -85,6 +88,8 @@ namespace sphereguard {
   X(SegmentCheck)                   \
   X(SegmentCheckOptions)            \
   X(SurfacePathSpec)                \
+  X(PathTarget)                     \
+  X(PathMark)                       \
   X(Waypoint)                       \
   X(ConfigurationCheck)             \
   X(SegmentVerdict)                 \
@@ -116,6 +121,8 @@ namespace sphereguard {
   X(LinkAttachment)                 \
   X(LinkFrames)                     \
   X(LinkGeometry)                   \
+  X(BatchRobot)                     \
+  X(ConfigurationDistance)          \
   X(CoveringOptions)                \
   X(LinkCapsule)                    \
   X(RobotSphere)                    \
@@ -131,6 +138,7 @@ namespace sphereguard {
   X(CloudSpherizeOptions)           \
   X(CloudSpherizer)                 \
   X(ScanAdditions)                  \
+  X(ScanRegion)                     \
   X(ExposedRect)                    \
   X(FaceLattice)                    \
   X(SpacingRule)                    \
