@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "query/entry_checks.hpp"
+#include "query/surface_distance_of.hpp"
 #include "query/unchecked_queries.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/query/queries.hpp"
@@ -97,20 +98,8 @@ DistanceResult distance(const LiveIndex& index, std::span<const QuerySphere> bod
 
 SurfaceDistance surface_distance(const LiveIndex& index, const Vec3& p_W,
                                  const DistanceRequest& request) {
-  const QuerySphere point{p_W, 0.0};
-  SphereClearance clearance;
-  distance_into(index, std::span<const QuerySphere>(&point, 1), request,
-                std::span<SphereClearance>(&clearance, 1));
-  SurfaceDistance out;
-  out.distance = clearance.clearance;
-  out.witness = clearance.witness;
-  out.beyond_cutoff = clearance.beyond_cutoff;
-  if (!clearance.beyond_cutoff) {
-    const Vec3 away = p_W - index.center(clearance.witness);
-    const double norm = away.norm();
-    if (norm > 0.0) out.gradient = away / norm;
-  }
-  return out;
+  return internal::surface_distance_of(index, p_W, request,
+                                       [&](std::int64_t w) { return index.center(w); });
 }
 
 std::vector<std::uint8_t> collide_batch(const LiveIndex& index, std::span<const QuerySphere> bodies,

@@ -6,6 +6,7 @@
 
 #include "query/entry_checks.hpp"
 #include "query/point_queries.hpp"
+#include "query/surface_distance_of.hpp"
 #include "query/unchecked_queries.hpp"
 #include "sphereguard/core/error.hpp"
 
@@ -178,20 +179,9 @@ int nearest_body(std::span<const SphereClearance> clearances) {
 
 SurfaceDistance surface_distance(const SphereIndex& index, const Vec3& p_W,
                                  const DistanceRequest& request) {
-  const QuerySphere point{p_W, 0.0};
-  SphereClearance clearance;
-  distance_into(index, std::span<const QuerySphere>(&point, 1), request,
-                std::span<SphereClearance>(&clearance, 1));
-  SurfaceDistance out;
-  out.distance = clearance.clearance;
-  out.witness = clearance.witness;
-  out.beyond_cutoff = clearance.beyond_cutoff;
-  if (!clearance.beyond_cutoff) {
-    const Vec3 away = p_W - index.spheres().center(static_cast<std::size_t>(clearance.witness));
-    const double norm = away.norm();
-    if (norm > 0.0) out.gradient = away / norm;
-  }
-  return out;
+  return internal::surface_distance_of(index, p_W, request, [&](std::int64_t w) {
+    return index.spheres().center(static_cast<std::size_t>(w));
+  });
 }
 
 std::vector<std::uint8_t> collide_batch(const SphereIndex& index,

@@ -13,17 +13,14 @@
 #include "sphereguard/geometry/bridge.hpp"
 #include "sphereguard/query/queries.hpp"
 #include "sphereguard/spherize/spherize.hpp"
+#include "support/bridge_problem.hpp"
 #include "support/pose_targets.hpp"
 #include "support/random_configuration.hpp"
 
 namespace sphereguard {
 namespace {
 
-struct Fixture {
-  RobotModel robot = denso_vm6083();
-  RobotSpheres spheres = paper_spheres(robot);
-  SphereIndex env{spherize(default_bridge_structure(), {}).spheres};
-  PoseProblem problem{robot, spheres, env, {}, {}, 1.0};
+struct Fixture : testing::BridgeProblem {
   JointDynamicsLimits limits = denso_vm6083_dynamics_limits();
 };
 Fixture& fixture() {

@@ -8,18 +8,14 @@
 #include "sphereguard/pose/pose_solver.hpp"
 #include "sphereguard/query/queries.hpp"
 #include "sphereguard/spherize/spherize.hpp"
+#include "support/bridge_problem.hpp"
 #include "support/pose_targets.hpp"
 #include "support/random_configuration.hpp"
 
 namespace sphereguard {
 namespace {
 
-struct Fixture {
-  RobotModel robot = denso_vm6083();
-  RobotSpheres spheres = paper_spheres(robot);
-  SphereIndex env{spherize(default_bridge_structure(), {}).spheres};
-  PoseProblem problem{robot, spheres, env, {}, {}, 1.0};
-};
+using Fixture = testing::BridgeProblem;
 
 Fixture& fixture() {
   static Fixture f;
