@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "query/entry_checks.hpp"
-#include "query/surface_distance_of.hpp"
+#include "query/queries_of.hpp"
 #include "query/unchecked_queries.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/query/queries.hpp"
@@ -89,11 +89,7 @@ double distance_into(const LiveIndex& index, std::span<const QuerySphere> bodies
 
 DistanceResult distance(const LiveIndex& index, std::span<const QuerySphere> bodies,
                         const DistanceRequest& request) {
-  DistanceResult result;
-  result.bodies.resize(bodies.size());
-  result.min_clearance = distance_into(index, bodies, request, result.bodies);
-  result.min_body = nearest_body(result.bodies);
-  return result;
+  return internal::distance_of(index, bodies, request);
 }
 
 SurfaceDistance surface_distance(const LiveIndex& index, const Vec3& p_W,

@@ -6,7 +6,7 @@
 
 #include "query/entry_checks.hpp"
 #include "query/point_queries.hpp"
-#include "query/surface_distance_of.hpp"
+#include "query/queries_of.hpp"
 #include "query/unchecked_queries.hpp"
 #include "sphereguard/core/error.hpp"
 
@@ -161,11 +161,7 @@ double distance_into(const SphereIndex& index, std::span<const QuerySphere> bodi
 
 DistanceResult distance(const SphereIndex& index, std::span<const QuerySphere> bodies,
                         const DistanceRequest& request) {
-  DistanceResult result;
-  result.bodies.resize(bodies.size());
-  result.min_clearance = distance_into(index, bodies, request, result.bodies);
-  result.min_body = nearest_body(result.bodies);
-  return result;
+  return internal::distance_of(index, bodies, request);
 }
 
 int nearest_body(std::span<const SphereClearance> clearances) {

@@ -1,13 +1,26 @@
 #pragma once
-// surface_distance for any index with a distance_into and a way to name a witness's centre: the
-// one body of the point p, then the gradient away from the witness (W, m). Internal.
+// The queries built on distance_into, for any index that has one (SphereIndex, LiveIndex): one
+// body of code for both. Internal; W frame, metres.
 #include <cmath>
 #include <cstdint>
 #include <span>
 
+#include "sphereguard/query/queries.hpp"
 #include "sphereguard/query/query_types.hpp"
 
 namespace sphereguard::internal {
+
+/// distance(): every body's clearance (distance_into, which checks the input), the minimum and
+/// the body that has it.
+template <class Index>
+DistanceResult distance_of(const Index& index, std::span<const QuerySphere> bodies,
+                           const DistanceRequest& request) {
+  DistanceResult result;
+  result.bodies.resize(bodies.size());
+  result.min_clearance = distance_into(index, bodies, request, result.bodies);
+  result.min_body = nearest_body(result.bodies);
+  return result;
+}
 
 /// The signed distance of the virtual surface at p_W: `distance_into(index, ...)` for the point,
 /// `centre_of(witness)` the witness sphere's centre (W, m).
