@@ -4,10 +4,12 @@ add_executable(sphereguard_cli
   main.cpp
   scene_options.cpp
   out_path.cpp
+  bridge_print.cpp
   cmd_bench.cpp
   cmd_bridge.cpp
   cmd_check.cpp
   cmd_plan.cpp
+  cmd_replan.cpp
   cmd_robot.cpp
   cmd_simulate.cpp
   cmd_spacing.cpp

@@ -16,6 +16,7 @@ Command add_bench_command(CLI::App& parent);
 Command add_bridge_command(CLI::App& parent);
 Command add_check_command(CLI::App& parent);
 Command add_plan_command(CLI::App& parent);
+Command add_replan_command(CLI::App& parent);
 Command add_robot_command(CLI::App& parent);
 Command add_simulate_command(CLI::App& parent);
 Command add_spacing_command(CLI::App& parent);

@@ -16,9 +16,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "sphereguard 0.1.0");
   const std::vector<cli::Command> commands = {
-      cli::add_bench_command(app),   cli::add_bridge_command(app),   cli::add_check_command(app),
-      cli::add_plan_command(app),    cli::add_robot_command(app),    cli::add_simulate_command(app),
-      cli::add_spacing_command(app), cli::add_spherize_command(app), cli::add_surface_command(app)};
+      cli::add_bench_command(app),    cli::add_bridge_command(app),  cli::add_check_command(app),
+      cli::add_plan_command(app),     cli::add_replan_command(app),  cli::add_robot_command(app),
+      cli::add_simulate_command(app), cli::add_spacing_command(app), cli::add_spherize_command(app),
+      cli::add_surface_command(app)};
   app.footer(app::kExitCodesHelp);
   for (const cli::Command& command : commands) {  // the same codes in every subcommand's --help
     const std::string footer = command.app->get_footer();

@@ -54,7 +54,7 @@ const std::vector<std::string>& output_set_file_names() {
                                                  "distances.svg",      "plan.csv",
                                                  "plan.json",          "joint_trajectory.yaml",
                                                  "simulation.csv",     "simulation.json",
-                                                 "check.json"};
+                                                 "check.json",         "added_spheres.csv"};
   return names;
 }
 

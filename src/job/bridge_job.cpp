@@ -339,17 +339,43 @@ PoseProblem bridge_pose_problem(const BridgeRun& run) {
   return problem;
 }
 
-void plan_bridge_motions(BridgeRun& run, const BridgeJobOptions& options) {
+namespace {
+
+// The motion of `reuse` from -> to between exactly a and b that is solved, or nullptr.
+const PlannedMotion* reusable(const std::vector<PlannedMotion>& reuse, int from, int to,
+                              const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  for (const PlannedMotion& m : reuse) {
+    if (m.from_waypoint != from || m.to_waypoint != to || !m.plan.solved()) continue;
+    const std::vector<Eigen::VectorXd>& q = m.plan.waypoints;
+    if (q.size() >= 2 && q.front() == a && q.back() == b) return &m;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+std::vector<int> plan_bridge_motions(BridgeRun& run, const BridgeJobOptions& options,
+                                     const std::vector<PlannedMotion>& reuse) {
   const auto start = std::chrono::steady_clock::now();
   const Scene& scene = run.scene;
   const PoseProblem problem = bridge_pose_problem(run);
   run.planned.clear();
   run.limits = robot_dynamics_limits(scene.robot);
+  std::vector<int> kept;
   if (options.plan_motions) {
     PlanOptions plan = options.plan;
     plan.segment = options.track.segments;
     auto add = [&](int from, int to, const Eigen::VectorXd& a, const Eigen::VectorXd& b,
                    std::string why) {
+      if (const PlannedMotion* old = reusable(reuse, from, to, a, b)) {
+        PlannedMotion again = *old;
+        again.straight_failure = std::move(why);
+        if (recertify_plan(problem, again.plan, plan)) {
+          kept.push_back(static_cast<int>(run.planned.size()));
+          run.planned.push_back(std::move(again));
+          return;
+        }
+      }
       run.planned.push_back({from, to, std::move(why), plan_motion(problem, a, b, plan)});
     };
     const std::vector<WaypointResult>& w = run.track.waypoints;
@@ -368,6 +394,7 @@ void plan_bridge_motions(BridgeRun& run, const BridgeJobOptions& options) {
   }
   run.plan_ms = elapsed_ms(start);
   run.motion = executed_motion(run);
+  return kept;
 }
 
 const PlannedMotion* bridge_for_segment(const BridgeRun& run, std::size_t w) {

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "query/unchecked_queries.hpp"
+#include "sphereguard/core/error.hpp"
 #include "sphereguard/path/joint_steps.hpp"
 #include "sphereguard/query/queries.hpp"
 
@@ -175,6 +176,68 @@ bool better(const TrackResult& a, const TrackResult& b) {
 void recheck_segments(const PoseProblem& problem, TrackResult& track, const TrackOptions& options) {
   PoseWorkspace ws = make_pose_workspace(problem);
   check_segments(problem, track, options, ws);
+}
+
+std::vector<int> update_waypoints(const PoseProblem& problem, const std::vector<Waypoint>& path,
+                                  TrackResult& track, const std::vector<int>& resolve,
+                                  const TrackOptions& options) {
+  const std::size_t n = track.waypoints.size();
+  if (path.size() != n) {
+    throw InputError("update_waypoints: the path has " + std::to_string(path.size()) +
+                     " waypoints, the track " + std::to_string(n));
+  }
+  std::vector<char> again(n, 0);
+  for (int w : resolve) {
+    if (w < 0 || static_cast<std::size_t>(w) >= n) {
+      throw InputError("update_waypoints: waypoint index " + std::to_string(w) +
+                       " is outside the track (0.." + std::to_string(n) + ")");
+    }
+    again[static_cast<std::size_t>(w)] = 1;
+  }
+  PoseWorkspace ws = make_pose_workspace(problem);
+  auto target_of = [&](std::size_t w) {
+    PoseTarget target;
+    target.target = path[w].position;
+    target.normal = path[w].normal;
+    target.task = options.task;
+    return target;
+  };
+  // The kept poses first, so that a waypoint solved again can start from a verified neighbour.
+  for (std::size_t w = 0; w < n; ++w) {
+    WaypointResult& r = track.waypoints[w];
+    if (again[w] || !r.solved) {
+      again[w] = 1;
+      continue;
+    }
+    r.verification = verify_pose(problem, target_of(w), r.q, ws);
+    r.distances = waypoint_distances(problem, r.q, ws);
+    if (!r.verification.ok) again[w] = 1;
+  }
+  std::vector<int> solved_again;
+  std::mt19937 rng(options.seed);
+  for (std::size_t w = 0; w < n; ++w) {
+    if (!again[w]) continue;
+    Eigen::VectorXd warm = track.waypoints[w].q;
+    if (!track.waypoints[w].solved) {  // the nearest neighbour that holds a kept pose
+      for (std::size_t d = 1; d < n; ++d) {
+        if (w >= d && !again[w - d]) {
+          warm = track.waypoints[w - d].q;
+          break;
+        }
+        if (w + d < n && !again[w + d]) {
+          warm = track.waypoints[w + d].q;
+          break;
+        }
+      }
+    }
+    WaypointResult result = solve_waypoint(problem, target_of(w), warm, options, rng, ws);
+    result.distances = waypoint_distances(problem, result.q, ws);
+    track.waypoints[w] = std::move(result);
+    solved_again.push_back(static_cast<int>(w));
+  }
+  track.solved = 0;
+  for (const WaypointResult& r : track.waypoints) track.solved += r.solved ? 1 : 0;
+  return solved_again;
 }
 
 TrackResult track_path(const PoseProblem& problem, const std::vector<Waypoint>& path,

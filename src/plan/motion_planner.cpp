@@ -350,4 +350,21 @@ MotionPlan plan_motion(const PoseProblem& problem, const Eigen::VectorXd& q_star
   return plan;
 }
 
+bool recertify_plan(const PoseProblem& problem, MotionPlan& plan, const PlanOptions& options) {
+  validate_options(options);
+  if (!plan.solved() || plan.waypoints.size() < 2) return false;
+  if (!uncertified_robot_sphere(problem.spheres, problem.certified_robot_radius).empty()) {
+    return false;
+  }
+  PlanChecker checker(problem, options);
+  std::vector<PlannedSegment> segments(plan.waypoints.size() - 1);
+  for (std::size_t k = 0; k + 1 < plan.waypoints.size(); ++k) {
+    if (!checker.certify(plan.waypoints[k], plan.waypoints[k + 1], segments[k], false)) {
+      return false;
+    }
+  }
+  plan.segments = std::move(segments);
+  return true;
+}
+
 }  // namespace sphereguard

@@ -104,8 +104,12 @@ PoseProblem bridge_pose_problem(const BridgeRun& run);
 /// home (when the scene has a home) and a motion around every checked segment of run.track whose
 /// straight motion is not certified, then sets run.planned, run.limits, run.plan_ms and run.motion.
 /// run_bridge_job ends with it; call it again after changing run.track (e.g. recheck_segments in a
-/// changed environment).
-void plan_bridge_motions(BridgeRun& run, const BridgeJobOptions& options);
+/// changed environment). A needed motion that `reuse` (an earlier run's planned motions) holds
+/// solved, with the same ends (waypoint numbers and configurations, bit for bit), is kept instead
+/// of planned again when it still certifies in run.environment (recertify_plan, which renews its
+/// certificates). Returns the indices in run.planned of the kept motions.
+std::vector<int> plan_bridge_motions(BridgeRun& run, const BridgeJobOptions& options,
+                                     const std::vector<PlannedMotion>& reuse = {});
 
 /// The planned motion bridging segment w -> w + 1 (0-based w), or nullptr when none was planned.
 const PlannedMotion* bridge_for_segment(const BridgeRun& run, std::size_t w);

@@ -78,4 +78,15 @@ TrackResult track_path(const PoseProblem& problem, const std::vector<Waypoint>& 
 /// collision_free; the waypoints (and their distances) are left as they are.
 void recheck_segments(const PoseProblem& problem, TrackResult& track, const TrackOptions& options);
 
+/// Brings the waypoints of `track` (tracked along `path`) up to date with problem.environment, an
+/// environment that changed after the path was tracked: the waypoints in `resolve` (0-based), and
+/// every other one that no longer verifies, are solved again, warm-started from their previous
+/// pose when it was solved, else from the nearest solved neighbour's (or their own last iterate).
+/// Every other pose is kept as it is (bit for bit) and verified again, with its distances. Updates
+/// `solved`; the segments are left as they are (recheck_segments). Returns the waypoints solved
+/// again (sorted). InputError when `resolve` names a waypoint outside the track.
+std::vector<int> update_waypoints(const PoseProblem& problem, const std::vector<Waypoint>& path,
+                                  TrackResult& track, const std::vector<int>& resolve,
+                                  const TrackOptions& options);
+
 }  // namespace sphereguard

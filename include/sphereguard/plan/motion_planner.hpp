@@ -32,4 +32,11 @@ namespace sphereguard {
 MotionPlan plan_motion(const PoseProblem& problem, const Eigen::VectorXd& q_start,
                        const Eigen::VectorXd& q_goal, const PlanOptions& options = {});
 
+/// Certifies a solved plan's segments again against problem.environment by the planner's rule
+/// (options.segment, the margin raised by twice options.clearance): true, with the new
+/// certificates in plan.segments, when every segment certifies; false otherwise (and for a plan
+/// that is not solved), the plan then left as it was. Its waypoints are never changed. InputError
+/// for bad options, as plan_motion.
+bool recertify_plan(const PoseProblem& problem, MotionPlan& plan, const PlanOptions& options = {});
+
 }  // namespace sphereguard
