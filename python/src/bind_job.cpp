@@ -10,6 +10,7 @@
 #include "bindings.hpp"
 #include "sphereguard/core/output_set.hpp"
 #include "sphereguard/job/bridge_job.hpp"
+#include "sphereguard/job/replan_job.hpp"
 #include "sphereguard/report/html_report.hpp"
 
 namespace sphereguard::python {
@@ -125,6 +126,60 @@ void bind_job(py::module_& m) {
               "certificate.json, scene.json (scan_additions.csv when scans added spheres), and "
               "report.html, joints.svg, distances.svg. IoError (an OSError) when they cannot be "
               "written.",
+              {"dir: the directory, str or pathlib.Path; made when missing.",
+               "report: False leaves out report.html and the two SVG plots (faster)."})
+              .c_str())
+      .def(
+          "replan",
+          [](const BridgeRun& run, const SceneArg& scene) {
+            std::optional<Scene> storage;
+            const Scene& updated = scene_arg(scene, storage);
+            py::gil_scoped_release release;
+            return replan_bridge_run(run, updated, {});
+          },
+          py::arg("scene"),
+          doc("`sphereguard replan`: this run brought up to date with an updated scene (the same "
+              "robot, robot spheres and cleaning path, a changed structure): only what the change "
+              "broke is solved or planned again, the rest kept bit for bit; every pose and motion "
+              "is checked in the updated environment (docs/changes.md). A Replan. ValueError for "
+              "another robot or path, or an unsafe set.",
+              {kSceneArg})
+              .c_str());
+
+  py::class_<ReplanResult>(m, "Replan",
+                           "The result of BridgeRun.replan(): the updated run and "
+                           "what changed.")
+      .def_property_readonly(
+          "run", [](const ReplanResult& r) -> const BridgeRun& { return r.run; },
+          py::return_value_policy::reference_internal, "The updated BridgeRun.")
+      .def_property_readonly(
+          "changes", [](const ReplanResult& r) { return to_python(replan_json(r)); },
+          "summary.json's replan object (docs/formats.md), a dict: spheres added and removed, "
+          "the swept lookup's counts, waypoints broken and solved again, segments broken, "
+          "motions kept and planned, timings.")
+      .def(
+          "__repr__",
+          [](const ReplanResult& r) {
+            return "<sphereguard.Replan " + std::to_string(r.changes.added.size()) +
+                   " spheres added, " + std::to_string(r.changes.resolved_waypoints.size()) +
+                   " waypoints solved again, " +
+                   std::to_string(r.changes.replanned_motions.size()) + " motions planned; " +
+                   bridge_verdict(r.run) + ">";
+          },
+          "The counts of what changed and the updated run's verdict.")
+      .def(
+          "write",
+          [](const ReplanResult& r, const std::filesystem::path& dir, bool report) {
+            py::gil_scoped_release release;
+            OutputSet set(dir);
+            add_replan_outputs(r, set);
+            if (report) add_bridge_report(r.run, set);
+            set.commit();
+          },
+          py::arg("dir"), py::kw_only(), py::arg("report") = true,
+          doc("Writes the files of `sphereguard replan --out dir` as one output set: those of "
+              "BridgeRun.write, with summary.json's replan object and added_spheres.csv. IoError "
+              "(an OSError) when they cannot be written.",
               {"dir: the directory, str or pathlib.Path; made when missing.",
                "report: False leaves out report.html and the two SVG plots (faster)."})
               .c_str());

@@ -5,6 +5,7 @@ PYTHONPATH=<build>/python, `python_installed` with a venv's python into which pi
 package (no PYTHONPATH).
 """
 import ast
+import json
 import math
 import os
 import pathlib
@@ -704,6 +705,38 @@ class PathArgumentTest(unittest.TestCase):
                 call(42)
 
 
+class ReplanTest(unittest.TestCase):
+    """BridgeRun.replan: a bracket added on the web breaks some waypoints; only they change."""
+
+    def test_replan_changes_only_what_the_bracket_broke(self):
+        with open(os.path.join(ROOT, "scenes", "bridge.yaml")) as f:
+            text = f.read()
+        bracket = ("  boxes:\n    - name: bracket\n      center: [0.10, 0.60, 0.80]\n"
+                   "      half_extents: [0.04, 0.09, 0.04]\n")
+        text = re.sub(r"^  boxes: \[\].*\n", bracket, text, count=1, flags=re.M)
+        self.assertIn("bracket", text)
+        with tempfile.TemporaryDirectory() as tmp:
+            scene = pathlib.Path(tmp) / "updated.yaml"
+            scene.write_text(text)
+            old = sg.run_bridge()
+            r = old.replan(scene)
+            changes = r.changes
+            self.assertGreater(changes["added_spheres"], 0)
+            self.assertTrue(changes["broken_waypoints"])  # the bracket is in the wrist's way
+            self.assertEqual(changes["missed_by_lookup"], 0)
+            self.assertTrue(r.run.safe, r.run.verdict)
+            resolved = [w - 1 for w in changes["resolved_waypoints"]]
+            kept = np.setdiff1d(np.arange(len(old.trajectory)), resolved)
+            np.testing.assert_array_equal(r.run.trajectory[kept], old.trajectory[kept])
+            self.assertFalse(np.array_equal(r.run.trajectory[resolved], old.trajectory[resolved]))
+            r.write(pathlib.Path(tmp) / "out", report=False)
+            with open(pathlib.Path(tmp) / "out" / "summary.json") as f:
+                self.assertEqual(json.load(f)["replan"]["broken_waypoints"],
+                                 changes["broken_waypoints"])
+        with self.assertRaisesRegex(ValueError, "no_such_scene.yaml"):
+            old.replan(pathlib.Path("no_such_scene.yaml"))
+
+
 class UrdfRobotTest(unittest.TestCase):
     """Robot.from_urdf: a URDF arm without a scene, its base frame the world frame."""
 
@@ -768,6 +801,7 @@ class ReprTest(unittest.TestCase):
             "TrajectoryCheck": check, "ConfigurationCheck": check.per_configuration[1],
             "SegmentCheck": check.per_segment[0], "SphereSetFiles": sg.read_sphere_set(cls.tmp.name),
             "ConfigurationDistances": robot.distance_configurations(index, qs[:3]),
+            "Replan": job.replan(None),
             "LiveIndex": sg.LiveIndex(R),
         }
         cls.instances["LiveIndex"].add(np.zeros((2, 3)))
@@ -801,6 +835,8 @@ class ReprTest(unittest.TestCase):
                       repr(i["Scene"]))
         self.assertEqual(repr(i["BridgeRun"]), "<sphereguard.BridgeRun 88 waypoints, 5 robot "
                          f"spheres, {n} environment spheres; {i['BridgeRun'].verdict}>")
+        self.assertEqual(repr(i["Replan"]), "<sphereguard.Replan 0 spheres added, 0 waypoints "
+                         f"solved again, 0 motions planned; {i['BridgeRun'].verdict}>")
         self.assertIn("6 joints, 5 robot spheres", repr(i["PoseSolver"]))
         self.assertIn("standoff 0.1 m, cone 45 deg", repr(i["PoseSolver"]))
         c = i["Clearances"]
