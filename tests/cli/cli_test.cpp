@@ -64,8 +64,8 @@ TEST(Cli, SpacingBadInputExits2) {
 }
 
 TEST(Cli, HelpExits0) {
-  for (const char* args :
-       {"--help", "spacing --help", "spherize --help", "check --help", "--version"}) {
+  for (const char* args : {"--help", "spacing --help", "spherize --help", "check --help",
+                           "replan --help", "--version"}) {
     const CliRun r = run_cli(args);
     EXPECT_EQ(r.code, 0) << args << ":\n" << r.out;
     EXPECT_FALSE(r.out.empty()) << args;
@@ -563,3 +563,40 @@ TEST(Cli, SimulateTheExampleIntruder) {
 }
 
 }  // namespace
+
+TEST(Cli, ReplanAfterABracketAndRefusals) {
+  TempDir dir("cli_replan");
+  const std::string run = dir.quoted() + "/run", out = dir.quoted() + "/replanned";
+  const std::string bracket = std::string(SPHEREGUARD_SOURCE_DIR) + "/scenes/bracket_example.yaml";
+  ASSERT_EQ(run_cli("bridge --quiet --out " + run).code, 0);
+  const CliRun r = run_cli("replan --run " + run + " --scene '" + bracket + "' --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("waypoints solved again 1, 53, 54, 55, 56"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("verdict                SAFE"), std::string::npos) << r.out;
+  const nlohmann::json summary =
+      nlohmann::json::parse(read_file(dir.path() / "replanned" / "summary.json"));
+  EXPECT_EQ(summary["replan"]["missed_by_lookup"], 0);
+  EXPECT_GT(summary["replan"]["added_spheres"].get<int>(), 0);
+  EXPECT_TRUE(fs::exists(dir.path() / "replanned" / "added_spheres.csv"));
+  EXPECT_TRUE(fs::exists(dir.path() / "replanned" / "report.html"));
+  // The replanned trajectory, checked independently in the updated scene; the old one fails there.
+  EXPECT_EQ(run_cli("check --scene '" + bracket + "' --trajectory " + out + "/trajectory.csv").code,
+            0);
+  EXPECT_EQ(run_cli("check --scene '" + bracket + "' --trajectory " + run + "/trajectory.csv").code,
+            1);
+  // Bad input: exit 2 with a message naming what is wrong.
+  const CliRun same = run_cli("replan --run " + run + " --scene '" + bracket + "' --out " + run);
+  EXPECT_EQ(same.code, 2);
+  EXPECT_NE(same.out.find("is the --run directory"), std::string::npos) << same.out;
+  const CliRun missing =
+      run_cli("replan --run " + dir.quoted() + "/none --scene '" + bracket + "' --out " + out);
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.out.find("summary.json"), std::string::npos) << missing.out;
+  const std::string targets = std::string(SPHEREGUARD_SOURCE_DIR) + "/scenes/example_targets.csv";
+  ASSERT_EQ(
+      run_cli("bridge --quiet --targets '" + targets + "' --out " + dir.quoted() + "/own").code, 0);
+  const CliRun other =
+      run_cli("replan --run " + dir.quoted() + "/own --scene '" + bracket + "' --out " + out);
+  EXPECT_EQ(other.code, 2);
+  EXPECT_NE(other.out.find("cleaning path"), std::string::npos) << other.out;
+}
