@@ -24,6 +24,7 @@ struct ReplanArgs {
   SceneOptions scene;
   RobotSpheresOption robot_spheres;
   std::string out = "sphereguard-replan";
+  bool list_broken = false;  ///< only list what the change breaks
 };
 
 // "3, 4, 5" of 1-based numbers, or "none".
@@ -34,8 +35,8 @@ std::string number_list(const std::vector<int>& numbers) {
   return out;
 }
 
-void print_changes(const ReplanResult& result) {
-  const ReplanChanges& c = result.changes;
+// The change and the swept lookup's counts.
+void print_lookup(const ReplanChanges& c) {
   std::printf("  %-22s %zu spheres added, %zu removed (%zu -> %zu)", "change", c.added.size(),
               c.removed, c.old_spheres, c.new_spheres);
   if (!c.added.empty()) {
@@ -48,6 +49,29 @@ void print_changes(const ReplanResult& result) {
       "(%.2f ms)\n",
       "swept lookup", c.candidate_rows, c.motion_rows, c.candidate_motions, c.broken_rows.size(),
       c.broken_motions.size(), c.lookup_ms);
+}
+
+// What the change breaks, one line each (the --list-broken output).
+int print_broken(const ReplanResult& result) {
+  const ReplanChanges& c = result.changes;
+  std::printf("sphereguard replan --list-broken: %s\n", result.run.scene.source.c_str());
+  print_lookup(c);
+  for (const std::string& row : c.broken_row_labels) {
+    std::printf("  BROKEN configuration %s: collides in the updated environment\n", row.c_str());
+  }
+  for (const std::string& motion : c.broken_motion_labels) {
+    std::printf("  BROKEN motion %s: no longer certified\n", motion.c_str());
+  }
+  const bool none = c.broken_rows.empty() && c.broken_motions.empty();
+  std::printf("  %-22s %s\n", "verdict",
+              none ? "nothing the run does touches the change"
+                   : "the run needs replanning (run without --list-broken)");
+  return none ? 0 : 1;
+}
+
+void print_changes(const ReplanResult& result) {
+  const ReplanChanges& c = result.changes;
+  print_lookup(c);
   std::printf("  %-22s %s\n", "waypoints broken", number_list(c.broken_waypoints).c_str());
   std::printf("  %-22s %s (%.1f ms)\n", "waypoints solved again",
               number_list(c.resolved_waypoints).c_str(), c.resolve_ms);
@@ -74,6 +98,7 @@ int run_replan(const ReplanArgs& args) {
   BridgeJobOptions options;
   options.robot_spheres = args.robot_spheres.resolve();
   const BridgeRun old = read_bridge_run(args.run, scene, options);
+  if (args.list_broken) return print_broken(find_what_breaks(old, scene));
   const ReplanResult result = replan_bridge_run(old, scene, options);
   const nlohmann::json summary = bridge_summary(result.run);
   print_bridge_summary(result.run, summary, "replan");
@@ -115,6 +140,9 @@ Command add_replan_command(CLI::App& parent) {
   args->robot_spheres.add_to(*app);
   app->add_option("--out", args->out, "output directory (not the --run directory)")
       ->capture_default_str();
+  app->add_flag("--list-broken", args->list_broken,
+                "only list the configurations and motions of the run that the change breaks "
+                "(the swept lookup), write nothing; exit code 0 when nothing breaks, 1 otherwise");
   return {app, [args] { return run_replan(*args); }};
 }
 

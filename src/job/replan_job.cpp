@@ -133,8 +133,16 @@ void lookup_broken(const BridgeRun& old, const BridgeRun& run, ReplanChanges& ch
   std::vector<Eigen::VectorXd> rows;
   std::vector<int> waypoint;  // 1-based cleaning waypoint of each row, 0 for another kind
   std::vector<char> joined;   // row k -> k + 1 is a motion (no failed waypoint between them)
+  std::vector<std::string> label;
   bool gap = false;
+  std::string end = "home";  // the last home or waypoint row
+  int inner = 0;             // planned rows since it
   for (const MotionRow& row : old.motion) {
+    const std::string kind = row.kind;
+    if (kind != "planned") {
+      end = kind == "home" ? "home" : "waypoint " + std::to_string(row.waypoint);
+      inner = 0;
+    }
     if (!row.q) {
       gap = true;
       continue;
@@ -142,7 +150,10 @@ void lookup_broken(const BridgeRun& old, const BridgeRun& run, ReplanChanges& ch
     if (!rows.empty()) joined.push_back(gap ? 0 : 1);
     gap = false;
     rows.push_back(*row.q);
-    waypoint.push_back(std::string(row.kind) == "waypoint" ? row.waypoint : 0);
+    waypoint.push_back(kind == "waypoint" ? row.waypoint : 0);
+    label.push_back(kind == "planned"
+                        ? "planned configuration " + std::to_string(++inner) + " after " + end
+                        : end);
   }
   changes.motion_rows = rows.size();
   if (rows.empty() || changes.added.empty()) return;
@@ -161,6 +172,13 @@ void lookup_broken(const BridgeRun& old, const BridgeRun& run, ReplanChanges& ch
   changes.broken_rows = broken.configurations;
   changes.broken_motions = broken.segments;
   for (const int k : broken.configurations) {
+    changes.broken_row_labels.push_back(label[static_cast<std::size_t>(k)]);
+  }
+  for (const int k : broken.segments) {
+    const auto a = static_cast<std::size_t>(k);
+    changes.broken_motion_labels.push_back(label[a] + " -> " + label[a + 1]);
+  }
+  for (const int k : broken.configurations) {
     const int w = waypoint[static_cast<std::size_t>(k)];
     if (w > 0) changes.broken_waypoints.push_back(w);
   }
@@ -168,8 +186,7 @@ void lookup_broken(const BridgeRun& old, const BridgeRun& run, ReplanChanges& ch
 
 }  // namespace
 
-ReplanResult replan_bridge_run(const BridgeRun& old, const Scene& updated,
-                               const BridgeJobOptions& options) {
+ReplanResult find_what_breaks(const BridgeRun& old, const Scene& updated) {
   if (!updated.has_task) {
     throw InputError(updated.source + ": the scene has no 'task' section (a path to clean)");
   }
@@ -198,6 +215,15 @@ ReplanResult replan_bridge_run(const BridgeRun& old, const Scene& updated,
   start = std::chrono::steady_clock::now();
   lookup_broken(old, run, changes);
   changes.lookup_ms = ms_since(start);
+  return out;
+}
+
+ReplanResult replan_bridge_run(const BridgeRun& old, const Scene& updated,
+                               const BridgeJobOptions& options) {
+  ReplanResult out = find_what_breaks(old, updated);
+  ReplanChanges& changes = out.changes;
+  BridgeRun& run = out.run;
+  auto start = std::chrono::steady_clock::now();
 
   // Waypoints: the broken ones solved again (warm from their old poses), every other one kept and
   // verified again in the updated environment.
@@ -430,8 +456,8 @@ nlohmann::json replan_json(const ReplanResult& result) {
           {"motion_rows", c.motion_rows},
           {"candidate_rows", c.candidate_rows},
           {"candidate_motions", c.candidate_motions},
-          {"broken_rows", c.broken_rows.size()},
-          {"broken_motions", c.broken_motions.size()},
+          {"broken_rows", c.broken_row_labels},
+          {"broken_motions", c.broken_motion_labels},
           {"broken_waypoints", c.broken_waypoints},
           {"resolved_waypoints", c.resolved_waypoints},
           {"missed_by_lookup", c.missed_by_lookup},

@@ -584,6 +584,16 @@ TEST(Cli, ReplanAfterABracketAndRefusals) {
             0);
   EXPECT_EQ(run_cli("check --scene '" + bracket + "' --trajectory " + run + "/trajectory.csv").code,
             1);
+  // --list-broken: what breaks, nothing written; exit 0 only when nothing does.
+  const CliRun list = run_cli("replan --list-broken --run " + run + " --scene '" + bracket + "'");
+  EXPECT_EQ(list.code, 1) << list.out;
+  EXPECT_NE(list.out.find("BROKEN configuration waypoint 53"), std::string::npos) << list.out;
+  EXPECT_NE(list.out.find("BROKEN motion waypoint 52 -> waypoint 53"), std::string::npos);
+  const std::string plain = std::string(SPHEREGUARD_SOURCE_DIR) + "/scenes/bridge.yaml";
+  const CliRun unchanged =
+      run_cli("replan --list-broken --run " + run + " --scene '" + plain + "'");
+  EXPECT_EQ(unchanged.code, 0) << unchanged.out;
+  EXPECT_EQ(unchanged.out.find("BROKEN"), std::string::npos) << unchanged.out;
   // Bad input: exit 2 with a message naming what is wrong.
   const CliRun same = run_cli("replan --run " + run + " --scene '" + bracket + "' --out " + run);
   EXPECT_EQ(same.code, 2);

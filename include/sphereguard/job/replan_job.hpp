@@ -24,6 +24,9 @@ struct ReplanChanges {
   /// re-checked, and those that no longer hold in the updated environment.
   std::size_t motion_rows = 0, candidate_rows = 0, candidate_motions = 0;
   std::vector<int> broken_rows, broken_motions;  ///< row k; motion k: row k -> k + 1
+  /// The same as labels: "home", "waypoint 53", "planned configuration 2 after home"; a motion
+  /// as "waypoint 53 -> waypoint 54".
+  std::vector<std::string> broken_row_labels, broken_motion_labels;
   /// 1-based cleaning waypoints whose pose collides now (from broken_rows), and those solved
   /// again (the broken ones, the ones that had failed, and any other that no longer verified).
   std::vector<int> broken_waypoints, resolved_waypoints;
@@ -51,6 +54,12 @@ struct ReplanResult {
   BridgeRun run;
   ReplanChanges changes;
 };
+
+/// What a change breaks, and nothing more: spherizes `updated` (InputError when its environment
+/// is not certified, or for another robot or cleaning path, as replan_bridge_run), compares its
+/// spheres with old's and runs the swept lookup (changes up to lookup_ms). The run holds the
+/// updated scene, environment and certificate only: no poses, no motions.
+ReplanResult find_what_breaks(const BridgeRun& old, const Scene& updated);
 
 /// Replans `old` (a run of run_bridge_job, or read_bridge_run) in `updated`: the same robot and
 /// cleaning path, another structure. Spherizes the updated scene (InputError when its environment
