@@ -46,9 +46,9 @@ void print_lookup(const ReplanChanges& c) {
   }
   std::printf(
       "\n  %-22s %zu of %zu configurations and %zu motions re-checked, %zu and %zu broken "
-      "(%.2f ms)\n",
+      "(%.2f ms; the run's swept index %.2f ms)\n",
       "swept lookup", c.candidate_rows, c.motion_rows, c.candidate_motions, c.broken_rows.size(),
-      c.broken_motions.size(), c.lookup_ms);
+      c.broken_motions.size(), c.lookup_ms, c.index_ms);
 }
 
 // What the change breaks, one line each (the --list-broken output).

@@ -161,7 +161,9 @@ void lookup_broken(const BridgeRun& old, const BridgeRun& run, ReplanChanges& ch
   std::vector<Vec3> centres;
   centres.reserve(changes.added.size());
   for (const int i : changes.added) centres.push_back(env.center(static_cast<std::size_t>(i)));
+  const auto built = std::chrono::steady_clock::now();
   const SweptIndex swept(old.scene.robot.model, old.spheres, rows);
+  changes.index_ms = ms_since(built);
   SweptCandidates candidates = swept.candidates(centres, env.radius());
   std::erase_if(candidates.segments,
                 [&](int k) { return joined[static_cast<std::size_t>(k)] == 0; });
@@ -214,7 +216,7 @@ ReplanResult find_what_breaks(const BridgeRun& old, const Scene& updated) {
   changes.diff_ms = ms_since(start);
   start = std::chrono::steady_clock::now();
   lookup_broken(old, run, changes);
-  changes.lookup_ms = ms_since(start);
+  changes.lookup_ms = ms_since(start) - changes.index_ms;
   return out;
 }
 
@@ -465,6 +467,7 @@ nlohmann::json replan_json(const ReplanResult& result) {
           {"kept_motions", kept},
           {"replanned_motions", planned},
           {"diff_ms", c.diff_ms},
+          {"index_ms", c.index_ms},
           {"lookup_ms", c.lookup_ms},
           {"resolve_ms", c.resolve_ms},
           {"recheck_ms", c.recheck_ms},

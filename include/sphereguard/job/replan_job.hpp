@@ -39,7 +39,8 @@ struct ReplanChanges {
   std::vector<int> kept_motions;       ///< indices into the new run's planned: kept bit for bit
   std::vector<int> replanned_motions;  ///< indices into the new run's planned: planned now
   double diff_ms = 0.0;                ///< matching the two sphere sets
-  double lookup_ms = 0.0;              ///< swept index, candidates and their re-check
+  double index_ms = 0.0;    ///< building the swept index of the old motion (once per run)
+  double lookup_ms = 0.0;   ///< the candidates of the added spheres and their re-check
   double resolve_ms = 0.0;  ///< re-verifying every kept pose and re-solving the broken ones
   double recheck_ms = 0.0;  ///< re-certifying every segment and kept planned motion
   double plan_ms = 0.0;     ///< planning the motions that were not kept
