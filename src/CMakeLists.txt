@@ -173,7 +173,7 @@ endif()
 
 # --- job: the bridge job ---
 sphereguard_layer(job job/bridge_job.cpp job/clearance_groups.cpp job/plan_job.cpp
-  job/simulate_job.cpp job/check_run.cpp job/replan_job.cpp)
+  job/simulate_job.cpp job/simulate_replan.cpp job/check_run.cpp job/replan_job.cpp)
 target_link_libraries(sphereguard_job PUBLIC sphereguard_io)
 
 # --- report: report.html with the viewer bundle (viewer/, npm + esbuild) embedded ---

@@ -24,6 +24,7 @@ struct SimulateArgs {
   std::string intruder;
   SimulateOptions options;
   bool no_avoid = false;
+  bool no_replan = false;
   std::string out = "sphereguard-sim";
 };
 
@@ -40,7 +41,9 @@ int run_simulate(SimulateArgs args) {
   args.options.avoid = !args.no_avoid;
   args.options.controller.safety = run.certificate.safety + args.options.controller.env_margin;
   std::fprintf(stderr, "simulating at %.0f Hz ...\n", args.options.rate_hz);
-  const SimulationResult result = simulate_bridge_run(run, intruders, args.options);
+  const SimulationResult result = args.no_replan
+                                      ? simulate_bridge_run(run, intruders, args.options)
+                                      : simulate_with_replan(run, intruders, args.options);
   std::printf("sphereguard simulate: %s with %s (%zu intruder%s)\n", scene.source.c_str(),
               args.intruder.c_str(), intruders.size(), intruders.size() == 1 ? "" : "s");
   std::printf("  %-22s %zu control steps, %.2f s\n", "simulated", result.samples.size(),
@@ -53,6 +56,10 @@ int run_simulate(SimulateArgs args) {
               1e3 * result.min_env_clearance, intruder);
   std::printf("  %-22s %.1f mm (%zu deviation(s))\n", "largest tip deviation",
               1e3 * result.max_tip_deviation, result.deviations.size());
+  if (result.handover) {
+    std::printf("  %-22s %s\n", result.handover->succeeded ? "replan" : "replan not possible",
+                result.handover->message.c_str());
+  }
   std::printf("  %-22s %s\n", "verdict", result.verdict.c_str());
   OutputSet set(args.out);
   set.add("simulation.csv", simulation_csv(result));
@@ -80,7 +87,8 @@ Command add_simulate_command(CLI::App& parent) {
       "The arm tracks the certified trajectory; velocity dampers keep every robot sphere off the "
       "environment spheres and at least Ds (+ 1 mm) from each intruder; the trajectory's clock "
       "pauses while the arm is pushed more than --pause-rad off it, and after --stop-after-s "
-      "paused the arm stops (blocked: re-planning needed). A reactive motion is not certified. "
+      "paused the arm stops (blocked); intruders that then stand still join the scene and "
+      "`replan` takes over (unless --no-replan). A reactive motion is not certified. "
       "Outputs (one set): simulation.csv (t_s, ref_t_s, q1_deg..qN_deg, env_clearance_m, "
       "intruder_clearance_m, joint_error_rad, tip_deviation_m, dampers, state), simulation.json "
       "(the summary and verdict), report.html (the clearances and the deviation over time), "
@@ -102,6 +110,10 @@ Command add_simulate_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--to-s", args->options.end_s,
                   "end at this time of the trajectory (s; default its end)");
+  app->add_flag("--no-replan", args->no_replan,
+                "stop when blocked; without it, when the arm stops before intruders that stand "
+                "still, `replan` takes over: they join the scene, the run is replanned around "
+                "them and the arm continues on a certified motion to the next waypoint");
   app->add_flag("--no-avoid", args->no_avoid,
                 "do not tell the controller about the intruders (a control run: the arm is hit)");
   app->add_option("--out", args->out, "output directory")->capture_default_str();

@@ -80,7 +80,9 @@ Vec3 tip_at(const RobotModel& model, const Eigen::VectorXd& q, KinematicsData& d
   return data.X_WT.translation();
 }
 
-std::string verdict_of(const SimulationResult& r, const BridgeRun& run) {
+}  // namespace
+
+std::string simulation_verdict(const SimulationResult& r, const BridgeRun& run) {
   char text[400];
   const double ds = run.certificate.safety;
   const bool none = std::isinf(r.min_intruder_clearance);
@@ -106,8 +108,6 @@ std::string verdict_of(const SimulationResult& r, const BridgeRun& run) {
                 intruder, r.deviations.size());
   return text;
 }
-
-}  // namespace
 
 SimulationResult simulate_bridge_run(const BridgeRun& run, const std::vector<Intruder>& intruders,
                                      const SimulateOptions& options) {
@@ -192,7 +192,7 @@ SimulationResult simulate_bridge_run(const BridgeRun& run, const std::vector<Int
   }
   if (deviation_start >= 0.0) r.deviations.emplace_back(deviation_start, r.samples.back().t_s);
   r.completed = !r.stopped && tau >= end;
-  r.verdict = verdict_of(r, run);
+  r.verdict = simulation_verdict(r, run);
   return r;
 }
 
@@ -228,6 +228,20 @@ std::string simulation_summary_json(const SimulationResult& r, const SimulateOpt
   const auto finite_or_null = [](double v) {
     return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
   };
+  nlohmann::json handover = nullptr;
+  if (r.handover) {
+    const SimulationHandover& h = *r.handover;
+    handover = {{"at_s", h.at_s},
+                {"added", h.added},
+                {"added_spheres", h.added_spheres},
+                {"resolved_waypoints", h.resolved_waypoints},
+                {"rejoin_waypoint", h.rejoin_waypoint == 0 ? nlohmann::json(nullptr)
+                                                           : nlohmann::json(h.rejoin_waypoint)},
+                {"replan_ms", h.replan_ms},
+                {"join_ms", h.join_ms},
+                {"succeeded", h.succeeded},
+                {"message", h.message}};
+  }
   const nlohmann::json s = {
       {"rate_hz", o.rate_hz},
       {"steps", r.samples.size()},
@@ -241,6 +255,7 @@ std::string simulation_summary_json(const SimulationResult& r, const SimulateOpt
       {"infeasible_steps", r.infeasible_steps},
       {"deviations", deviations},
       {"certified", false},
+      {"handover", handover},
       {"verdict", r.verdict}};
   return s.dump(2) + "\n";
 }

@@ -94,6 +94,63 @@ TEST(Simulate, ABoxFoundLateStopsTheArm) {
   }
 }
 
+// A bracket found late in the wrist's way (not over a target): the arm stops before it, then
+// replan takes over and the run is completed on the replanned trajectory.
+Intruder bracket_found_late() {
+  Intruder box;
+  box.name = "bracket";
+  box.is_box = true;
+  box.half_extents = Vec3(0.06, 0.09, 0.06);
+  box.appears_s = 5.0;
+  box.t_s = {0.0};
+  box.path = {Vec3(0.10, 0.60, 0.80)};
+  return box;
+}
+
+TEST(Simulate, ReplanTakesOverAfterAStopBeforeABracket) {
+  const SimulationResult stopped = simulate_bridge_run(run(), {bracket_found_late()}, {});
+  ASSERT_TRUE(stopped.stopped) << stopped.verdict;  // the controller alone cannot pass it
+  const SimulationResult r = simulate_with_replan(run(), {bracket_found_late()}, {});
+  print("bracket found late, replanned", r);
+  ASSERT_TRUE(r.handover.has_value());
+  EXPECT_TRUE(r.handover->succeeded) << r.handover->message;
+  EXPECT_EQ(r.handover->added, std::vector<std::string>{"bracket"});
+  EXPECT_FALSE(r.handover->resolved_waypoints.empty());
+  EXPECT_GT(r.handover->rejoin_waypoint, 0);
+  EXPECT_TRUE(r.completed) << r.verdict;
+  EXPECT_FALSE(r.stopped);
+  EXPECT_GE(r.min_intruder_clearance, run().certificate.safety);
+  EXPECT_GE(r.min_env_clearance, 0.0);
+  EXPECT_EQ(r.verdict.rfind("SAFE", 0), 0u) << r.verdict;
+  EXPECT_NE(r.verdict.find("replan took over"), std::string::npos);
+  // The log goes on from the stop, in time order, past where the stopped run ended.
+  EXPECT_GT(r.samples.back().t_s, stopped.samples.back().t_s);
+  for (std::size_t k = 1; k < r.samples.size(); ++k) {
+    ASSERT_GT(r.samples[k].t_s, r.samples[k - 1].t_s) << k;
+  }
+}
+
+TEST(Simulate, ReplanNeverPretendsWhenATargetIsCovered) {
+  // The late box of ABoxFoundLateStopsTheArm sits over targets of the path: no SAFE replan
+  // exists, so the run stays stopped and says why.
+  Intruder box;
+  box.name = "bracket";
+  box.is_box = true;
+  box.half_extents = Vec3(0.03, 0.03, 0.03);
+  box.appears_s = 8.0;
+  box.t_s = {0.0};
+  box.path = {Vec3(-0.022, 0.56, 0.68)};
+  SimulateOptions o;
+  o.end_s = 16.0;
+  const SimulationResult r = simulate_with_replan(run(), {box}, o);
+  ASSERT_TRUE(r.handover.has_value());
+  EXPECT_FALSE(r.handover->succeeded);
+  EXPECT_NE(r.handover->message.find("no SAFE run"), std::string::npos) << r.handover->message;
+  EXPECT_TRUE(r.stopped);
+  EXPECT_FALSE(r.completed);
+  EXPECT_EQ(r.verdict.rfind("STOPPED", 0), 0u) << r.verdict;
+}
+
 TEST(Simulate, RefusesBadIntrudersAndOptions) {
   Intruder bad = crossing();
   bad.t_s = {3.0, 3.0};

@@ -2,6 +2,7 @@
 // The robot executing a planned bridge run under the reactive controller while intruders (a
 // sphere or a box: a hose, a bracket found late) move into its way: a log at the control rate
 // and a verdict (docs/control.md, "Simulation"). W frame; metres, radians, seconds.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,19 @@ struct SimulationSample {
   bool infeasible = false;
 };
 
+/// What happened when `replan` took over a stopped run (simulate_with_replan).
+struct SimulationHandover {
+  double at_s = 0.0;                    ///< simulation time at which the continuation starts (s)
+  std::vector<std::string> added;       ///< the intruders added to the scene where they stood
+  std::size_t added_spheres = 0;        ///< environment spheres the change added
+  std::vector<int> resolved_waypoints;  ///< waypoints replan solved again (1-based)
+  int rejoin_waypoint = 0;  ///< the replanned trajectory is rejoined at this waypoint (0 = home)
+  double replan_ms = 0.0;   ///< replan_bridge_run
+  double join_ms = 0.0;     ///< planning the motion from the stop to the rejoin point
+  bool succeeded = false;   ///< replanned SAFE, joined by a certified motion, and continued
+  std::string message;      ///< what was done, or why it was not
+};
+
 /// What happened, and the verdict.
 struct SimulationResult {
   std::vector<SimulationSample> samples;
@@ -53,12 +67,28 @@ struct SimulationResult {
   /// [start, end] (s) of the spans where the tip was more than 5 mm off the plan.
   std::vector<std::pair<double, double>> deviations;
   std::string verdict;
+  /// Set by simulate_with_replan when the run stopped before intruders that no longer move.
+  std::optional<SimulationHandover> handover;
 };
 
 /// Simulates a SAFE bridge run (InputError otherwise: only a certified trajectory is executed)
 /// with the intruders.
 SimulationResult simulate_bridge_run(const BridgeRun& run, const std::vector<Intruder>& intruders,
                                      const SimulateOptions& options);
+
+/// The verdict line of a simulation of `run`: SAFE / STOPPED / UNSAFE (reactive, not certified),
+/// with the closest approaches and the deviations.
+std::string simulation_verdict(const SimulationResult& result, const BridgeRun& run);
+
+/// simulate_bridge_run; when the arm stops before intruders that no longer move, `replan` takes
+/// over: those intruders join the scene where they stand (a box as it is, a sphere as the cube
+/// around it), the run is replanned in it (replan_bridge_run: certified in the updated scene), a
+/// motion from where the arm stopped to the replanned run's next cleaning waypoint is planned
+/// (plan_motion, certified), and that continuation is simulated with the same intruders, its log
+/// appended from the stop on. result.handover says what was done; without a SAFE replan and a
+/// planned join the result is the stopped run's, with handover's message saying why.
+SimulationResult simulate_with_replan(const BridgeRun& run, const std::vector<Intruder>& intruders,
+                                      const SimulateOptions& options);
 
 /// simulation.csv: t_s, ref_t_s, q1_deg..qN_deg, env_clearance_m, intruder_clearance_m,
 /// joint_error_rad, tip_deviation_m, dampers, state (one row per control step).
