@@ -287,6 +287,16 @@ SpherizeResult certified_environment(const Scene& scene, const RobotSpheres& sph
   return spherized;
 }
 
+void spherize_run_environment(BridgeRun& run) {
+  run.scene.env.robot_radius = spacing_robot_radius(run.scene.env, run.spheres).radius;
+  const auto start = std::chrono::steady_clock::now();
+  SpherizeResult spherized = certified_environment(run.scene, run.spheres);
+  run.certificate = spherized.certificate;
+  run.scan_additions = std::move(spherized.scan_additions);
+  run.environment = SphereIndex(std::move(spherized.spheres));
+  run.spherize_ms = elapsed_ms(start);
+}
+
 BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
   if (!scene.has_task) {
     throw InputError(scene.source + ": the scene has no 'task' section (a path to clean)");
@@ -308,13 +318,7 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
                             scene.source);
   run.spheres = robot_spheres_for(scene.robot, options.robot_spheres);
   run.sphere_model = options.robot_spheres.value_or(scene.robot.sphere_model);
-  run.scene.env.robot_radius = spacing_robot_radius(scene.env, run.spheres).radius;
-  auto start = std::chrono::steady_clock::now();
-  SpherizeResult spherized = certified_environment(scene, run.spheres);
-  run.certificate = spherized.certificate;
-  run.scan_additions = std::move(spherized.scan_additions);
-  run.environment = SphereIndex(std::move(spherized.spheres));
-  run.spherize_ms = elapsed_ms(start);
+  spherize_run_environment(run);
 
   const PoseProblem problem = bridge_pose_problem(run);
   TrackOptions track = options.track;
@@ -322,7 +326,7 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
   Eigen::VectorXd q_start = scene.robot.start.size() == scene.robot.model.num_joints()
                                 ? scene.robot.start
                                 : Eigen::VectorXd::Zero(scene.robot.model.num_joints());
-  start = std::chrono::steady_clock::now();
+  const auto start = std::chrono::steady_clock::now();
   run.track = track_path(problem, run.path, q_start, track);
   run.solve_ms = elapsed_ms(start);
 

@@ -203,15 +203,9 @@ ReplanResult find_what_breaks(const BridgeRun& old, const Scene& updated) {
                             updated.task.max_path_offset, updated.source);
   run.spheres = old.spheres;
   run.sphere_model = old.sphere_model;
-  run.scene.env.robot_radius = spacing_robot_radius(updated.env, run.spheres).radius;
-  auto start = std::chrono::steady_clock::now();
-  SpherizeResult spherized = certified_environment(updated, run.spheres);
-  run.certificate = spherized.certificate;
-  run.scan_additions = std::move(spherized.scan_additions);
-  run.environment = SphereIndex(std::move(spherized.spheres));
-  run.spherize_ms = ms_since(start);
+  spherize_run_environment(run);
 
-  start = std::chrono::steady_clock::now();
+  auto start = std::chrono::steady_clock::now();
   diff_spheres(old.environment.spheres(), run.environment.spheres(), changes);
   changes.diff_ms = ms_since(start);
   start = std::chrono::steady_clock::now();

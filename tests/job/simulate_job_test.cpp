@@ -74,7 +74,8 @@ TEST(Simulate, StopsBeforeAStaticIntruderOnItsWay) {
   EXPECT_EQ(std::string(r.samples.back().state), "stopped");
 }
 
-TEST(Simulate, ABoxFoundLateStopsTheArm) {
+// A 6 cm box that appears at 8 s on the nozzle's way, over targets of the path.
+Intruder box_over_targets() {
   Intruder box;
   box.name = "bracket";
   box.is_box = true;
@@ -82,9 +83,13 @@ TEST(Simulate, ABoxFoundLateStopsTheArm) {
   box.appears_s = 8.0;
   box.t_s = {0.0};
   box.path = {Vec3(-0.022, 0.56, 0.68)};
+  return box;
+}
+
+TEST(Simulate, ABoxFoundLateStopsTheArm) {
   SimulateOptions o;
   o.end_s = 16.0;
-  const SimulationResult r = simulate_bridge_run(run(), {box}, o);
+  const SimulationResult r = simulate_bridge_run(run(), {box_over_targets()}, o);
   print("box found late", r);
   EXPECT_TRUE(r.stopped) << r.verdict;
   EXPECT_GT(r.stopped_at_s, 8.0);
@@ -131,18 +136,10 @@ TEST(Simulate, ReplanTakesOverAfterAStopBeforeABracket) {
 }
 
 TEST(Simulate, ReplanNeverPretendsWhenATargetIsCovered) {
-  // The late box of ABoxFoundLateStopsTheArm sits over targets of the path: no SAFE replan
-  // exists, so the run stays stopped and says why.
-  Intruder box;
-  box.name = "bracket";
-  box.is_box = true;
-  box.half_extents = Vec3(0.03, 0.03, 0.03);
-  box.appears_s = 8.0;
-  box.t_s = {0.0};
-  box.path = {Vec3(-0.022, 0.56, 0.68)};
+  // No SAFE replan exists around a box over targets: the run stays stopped and says why.
   SimulateOptions o;
   o.end_s = 16.0;
-  const SimulationResult r = simulate_with_replan(run(), {box}, o);
+  const SimulationResult r = simulate_with_replan(run(), {box_over_targets()}, o);
   ASSERT_TRUE(r.handover.has_value());
   EXPECT_FALSE(r.handover->succeeded);
   EXPECT_NE(r.handover->message.find("no SAFE run"), std::string::npos) << r.handover->message;

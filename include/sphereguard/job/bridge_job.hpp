@@ -92,6 +92,11 @@ nlohmann::json robot_scene_json(const RobotModel& model, const RobotSpheres& sph
 /// the spacing rule); InputError when their certificate is not safe.
 SpherizeResult certified_environment(const Scene& scene, const RobotSpheres& spheres);
 
+/// Spherizes run.scene for run.spheres (certified_environment): sets run.environment,
+/// run.certificate, run.scan_additions, run.spherize_ms and run.scene.env.robot_radius (the r of
+/// the spacing rule). InputError when the environment is not certified safe.
+void spherize_run_environment(BridgeRun& run);
+
 /// Runs the job; InputError for bad scenes (no task, a stand-off beyond the arm's reach, a path
 /// point farther than task.max_path_offset from the structure, unsafe sphere set, bad options).
 BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options);
