@@ -74,16 +74,21 @@ TEST(Simulate, StopsBeforeAStaticIntruderOnItsWay) {
   EXPECT_EQ(std::string(r.samples.back().state), "stopped");
 }
 
-// A 6 cm box that appears at 8 s on the nozzle's way, over targets of the path.
-Intruder box_over_targets() {
+// A box named "bracket" (half sides m) that appears at `appears_s` and stays at `centre` (W, m).
+Intruder late_box(const Vec3& half_extents, double appears_s, const Vec3& centre) {
   Intruder box;
   box.name = "bracket";
   box.is_box = true;
-  box.half_extents = Vec3(0.03, 0.03, 0.03);
-  box.appears_s = 8.0;
+  box.half_extents = half_extents;
+  box.appears_s = appears_s;
   box.t_s = {0.0};
-  box.path = {Vec3(-0.022, 0.56, 0.68)};
+  box.path = {centre};
   return box;
+}
+
+// A 6 cm box that appears at 8 s on the nozzle's way, over targets of the path.
+Intruder box_over_targets() {
+  return late_box(Vec3(0.03, 0.03, 0.03), 8.0, Vec3(-0.022, 0.56, 0.68));
 }
 
 TEST(Simulate, ABoxFoundLateStopsTheArm) {
@@ -102,14 +107,7 @@ TEST(Simulate, ABoxFoundLateStopsTheArm) {
 // A bracket found late in the wrist's way (not over a target): the arm stops before it, then
 // replan takes over and the run is completed on the replanned trajectory.
 Intruder bracket_found_late() {
-  Intruder box;
-  box.name = "bracket";
-  box.is_box = true;
-  box.half_extents = Vec3(0.06, 0.09, 0.06);
-  box.appears_s = 5.0;
-  box.t_s = {0.0};
-  box.path = {Vec3(0.10, 0.60, 0.80)};
-  return box;
+  return late_box(Vec3(0.06, 0.09, 0.06), 5.0, Vec3(0.10, 0.60, 0.80));
 }
 
 TEST(Simulate, ReplanTakesOverAfterAStopBeforeABracket) {
