@@ -8,7 +8,9 @@ namespace sphereguard::internal {
 
 namespace {
 
-constexpr int kMaxFaceDepth = 24, kMaxEdgeDepth = 40;
+// A face piece halves its longest edge per level: 48 levels reach the size 24 levels of
+// four-way splits did.
+constexpr int kMaxFaceDepth = 48, kMaxEdgeDepth = 40;
 
 // Clearance bound from D^2 (squared bound on the distance from the point to the centre along the
 // surface) and Z (bound on the centre's offset along the normal): a robot sphere that touches the
@@ -210,11 +212,21 @@ FeatureResult measure_triangle(const Vec3& a, const Vec3& b, const Vec3& c, cons
     z = std::abs(along);
     d2 = std::max(d.squaredNorm() - along * along, 0.0);
   };
+  // Longest-edge bisection: a sliver (a 2 m by 2 cm face) is cut across its length first, so its
+  // pieces shrink towards the spacing in far fewer steps than four similar quarters would take.
   auto split = [](const Vec3(&t)[3], auto&& emit) {
-    const Vec3 ab = 0.5 * (t[0] + t[1]), bc = 0.5 * (t[1] + t[2]), ca = 0.5 * (t[2] + t[0]);
-    const Vec3 c0[3] = {t[0], ab, ca}, c1[3] = {ab, t[1], bc}, c2[3] = {ca, bc, t[2]},
-               c3[3] = {ab, bc, ca};
-    emit(c0), emit(c1), emit(c2), emit(c3);
+    int k = 0;  // the edge t[k] -> t[k + 1] is the longest
+    double longest = -1.0;
+    for (int e = 0; e < 3; ++e) {
+      const double l = (t[(e + 1) % 3] - t[e]).squaredNorm();
+      if (l > longest) longest = l, k = e;
+    }
+    const Vec3& p = t[k];
+    const Vec3& q = t[(k + 1) % 3];
+    const Vec3& r = t[(k + 2) % 3];
+    const Vec3 m = 0.5 * (p + q);
+    const Vec3 c0[3] = {p, m, r}, c1[3] = {m, q, r};
+    emit(c0), emit(c1);
   };
   const Vec3 root[3] = {a, b, c};
   return branch_and_bound(root, kMaxFaceDepth, centres, 1, params, upper, terms, split);

@@ -216,20 +216,21 @@ constexpr int kCurvedProbes = 300, kClimbSeeds = 3;
 constexpr int kCurvedProbes = 1200, kClimbSeeds = 12;
 #endif
 
-TEST(MeshSpherize, CurvedMeshCertificateHoldsAgainstProbes) {
-  // A UV sphere of radius 0.25 m (16 rings: 480 triangles, every edge a shallow crease).
-  const TriangleMesh mesh = uv_sphere(Vec3(0.1, -0.2, 0.3), 0.25, 16);
-  const SpherizeResult result = spherize(one_mesh(mesh), SpherizeOptions{});
+// Probes of a mesh's certificate: random points of random triangles approached along the normal
+// or up to 80 deg off it, then a hill climb of the worst normal approaches (the target moved
+// within its triangle's plane).
+struct MeshProbes {
+  std::size_t valid = 0, untouched = 0;
+  double worst = std::numeric_limits<double>::infinity();  // smallest clearance reached (m)
+};
+
+MeshProbes probe_mesh(const TriangleMesh& mesh, const SpherizeResult& result, unsigned seed) {
   const SafetyCertificate& c = result.certificate;
-  print("uv sphere r 0.25, 16 rings", c);
-  ASSERT_TRUE(c.safe);
   std::vector<Vec3> centres;
   for (std::size_t i = 0; i < result.spheres.size(); ++i)
     centres.push_back(result.spheres.center(i));
   const double rho = c.env_radius + c.robot_radius;
-  // Random points of random triangles, approached along the normal or up to 80 deg off it; then
-  // a hill climb of the worst normal approaches (target moved within its triangle's plane).
-  std::mt19937 rng(17);
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::uniform_int_distribution<std::size_t> pick(0, mesh.triangles.size() - 1);
@@ -238,8 +239,7 @@ TEST(MeshSpherize, CurvedMeshCertificateHoldsAgainstProbes) {
     Vec3 target, normal;
   };
   std::vector<Seed> seeds;
-  double worst = std::numeric_limits<double>::infinity();
-  std::size_t untouched = 0, valid = 0;
+  MeshProbes out;
   for (int probe = 0; probe < kCurvedProbes; ++probe) {
     const auto& t = mesh.triangles[pick(rng)];
     const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &cc = mesh.vertices[t[2]];
@@ -254,34 +254,80 @@ TEST(MeshSpherize, CurvedMeshCertificateHoldsAgainstProbes) {
         std::cos(theta) * n + std::sin(theta) * (std::cos(phi) * side + std::sin(phi) * other);
     const ProbeRun run = run_probe(mesh, centres, rho, c.robot_radius, target, dir);
     if (!run.valid) continue;
-    ++valid;
-    untouched += run.untouched;
-    worst = std::min(worst, run.clearance);
+    ++out.valid;
+    out.untouched += run.untouched;
+    out.worst = std::min(out.worst, run.clearance);
     if (theta == 0.0) seeds.push_back({run.clearance, target, n});
   }
   std::sort(seeds.begin(), seeds.end(),
             [](const Seed& a, const Seed& b) { return a.clearance < b.clearance; });
   seeds.resize(std::min<std::size_t>(seeds.size(), kClimbSeeds));
-  for (Seed& seed : seeds) {
+  for (Seed& s : seeds) {
     for (int it = 0; it < 80; ++it) {
       const double sigma = 5e-3 * std::pow(1e-2, it / 80.0);
-      const Vec3 side = seed.normal.unitOrthogonal(), other = seed.normal.cross(side);
-      const Vec3 target = seed.target + sigma * gauss(rng) * side + sigma * gauss(rng) * other;
+      const Vec3 side = s.normal.unitOrthogonal(), other = s.normal.cross(side);
+      const Vec3 target = s.target + sigma * gauss(rng) * side + sigma * gauss(rng) * other;
       if (mesh_distance(mesh, target) > 1e-9) continue;  // left the triangle's plane
-      const ProbeRun run = run_probe(mesh, centres, rho, c.robot_radius, target, seed.normal);
+      const ProbeRun run = run_probe(mesh, centres, rho, c.robot_radius, target, s.normal);
       if (!run.valid) continue;
-      untouched += run.untouched;
-      worst = std::min(worst, run.clearance);
-      if (run.clearance < seed.clearance) seed.clearance = run.clearance, seed.target = target;
+      out.untouched += run.untouched;
+      out.worst = std::min(out.worst, run.clearance);
+      if (run.clearance < s.clearance) s.clearance = run.clearance, s.target = target;
     }
   }
-  std::cout << "[mesh] curved probes: " << valid << " valid, worst clearance " << 1e3 * worst
-            << " mm; certificate " << 1e3 * c.guaranteed_clearance << " mm\n";
-  EXPECT_GT(valid, static_cast<std::size_t>(kCurvedProbes) * 5 / 6);
-  EXPECT_EQ(untouched, 0u);
+  return out;
+}
+
+TEST(MeshSpherize, CurvedMeshCertificateHoldsAgainstProbes) {
+  // A UV sphere of radius 0.25 m (16 rings: 480 triangles, every edge a shallow crease).
+  const TriangleMesh mesh = uv_sphere(Vec3(0.1, -0.2, 0.3), 0.25, 16);
+  const SpherizeResult result = spherize(one_mesh(mesh), SpherizeOptions{});
+  const SafetyCertificate& c = result.certificate;
+  print("uv sphere r 0.25, 16 rings", c);
+  ASSERT_TRUE(c.safe);
+  const MeshProbes probes = probe_mesh(mesh, result, 17);
+  std::cout << "[mesh] curved probes: " << probes.valid << " valid, worst clearance "
+            << 1e3 * probes.worst << " mm; certificate " << 1e3 * c.guaranteed_clearance << " mm\n";
+  EXPECT_GT(probes.valid, static_cast<std::size_t>(kCurvedProbes) * 5 / 6);
+  EXPECT_EQ(probes.untouched, 0u);
   // Samples only overestimate the path's minimum: a sample below the certificate refutes it.
-  EXPECT_GE(worst, c.guaranteed_clearance - 1e-9);
-  EXPECT_LE(worst, c.guaranteed_clearance + 3e-3);  // and the probes get near it
+  EXPECT_GE(probes.worst, c.guaranteed_clearance - 1e-9);
+  EXPECT_LE(probes.worst, c.guaranteed_clearance + 3e-3);  // and the probes get near it
+}
+
+TEST(MeshSpherize, SliverTrianglesAreCertifiedAndHoldAgainstProbes) {
+  // A 1.5 m x 1 cm x 1 cm bar of 12 triangles (its long faces are slivers 150 times longer than
+  // wide), turned and moved at random: the face pieces are cut across their length.
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI), offset(-50.0, 50.0);
+  for (int trial = 0; trial < 2; ++trial) {
+    const Eigen::Matrix3d R = (Eigen::AngleAxisd(angle(rng), Vec3::UnitZ()) *
+                               Eigen::AngleAxisd(angle(rng), Vec3::UnitY()) *
+                               Eigen::AngleAxisd(angle(rng), Vec3::UnitX()))
+                                  .toRotationMatrix();
+    const Vec3 t(offset(rng), offset(rng), offset(rng));
+    TriangleMesh mesh;
+    for (int k = 0; k < 8; ++k) {
+      const Vec3 corner(k & 1 ? 1.5 : 0.0, k & 2 ? 0.01 : 0.0, k & 4 ? 0.01 : 0.0);
+      mesh.vertices.push_back(R * corner + t);
+    }
+    // Outward-facing quads of the bar (corner bits x, y, z), two triangles each.
+    const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                             {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    for (const auto& q : quads) {
+      mesh.triangles.push_back({static_cast<std::uint32_t>(q[0]), static_cast<std::uint32_t>(q[1]),
+                                static_cast<std::uint32_t>(q[2])});
+      mesh.triangles.push_back({static_cast<std::uint32_t>(q[0]), static_cast<std::uint32_t>(q[2]),
+                                static_cast<std::uint32_t>(q[3])});
+    }
+    const SpherizeResult result = spherize(one_mesh(mesh), SpherizeOptions{});
+    print("sliver bar", result.certificate);
+    ASSERT_TRUE(result.certificate.safe);
+    const MeshProbes probes = probe_mesh(mesh, result, 29 + trial);
+    EXPECT_GT(probes.valid, static_cast<std::size_t>(kCurvedProbes) / 2);
+    EXPECT_EQ(probes.untouched, 0u);
+    EXPECT_GE(probes.worst, result.certificate.guaranteed_clearance - 1e-9) << trial;
+  }
 }
 
 TEST(MeshSpherize, FinerCurvedMeshCentresLieOnTheSurface) {
