@@ -11,7 +11,8 @@ add_executable(sphereguard_micro_bench
   collide_bench.cpp
   control_bench.cpp
   change_bench.cpp
-  live_bench.cpp)
+  live_bench.cpp
+  cold_bench.cpp)
 target_link_libraries(sphereguard_micro_bench PRIVATE sphereguard sphereguard_flags benchmark::benchmark)
 target_include_directories(sphereguard_micro_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(sphereguard_micro_bench PRIVATE SPHEREGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -97,21 +97,29 @@ BENCHMARK(BM_Spherize)->Arg(100000)->Arg(2000000)->Unit(benchmark::kMillisecond)
 void BM_IndexBuild(benchmark::State& state) {
   const sg::SphereSet set =
       sg::spherize(plate_stack(static_cast<std::size_t>(state.range(0))), {}).spheres;
-  double builds = 0.0, cell = 0.0, bytes = 0.0;
+  double builds = 0.0, cell = 0.0, bytes = 0.0, held = 0.0;
   for (auto _ : state) {
     sg::SphereIndex index(set);
     benchmark::DoNotOptimize(index.nodes().data());
     builds = index.grid().builds();
     cell = index.grid().cell_size();
     bytes = static_cast<double>(index.memory_bytes());
+    held = static_cast<double>(index.spheres().memory_bytes());
   }
   state.counters["grid_builds"] = builds;  // full grid builds of the last index
   state.counters["cell_m"] = cell;
   state.counters["index_bytes_per_sphere"] = bytes / static_cast<double>(set.size());
+  // All in: the index's own copy of the centres (12 bytes a sphere) and its tree and grid.
+  state.counters["all_in_bytes_per_sphere"] = (bytes + held) / static_cast<double>(set.size());
   state.counters["spheres_per_second"] = benchmark::Counter(
       static_cast<double>(set.size()) * state.iterations(), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_IndexBuild)->Arg(1000000)->Arg(2000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IndexBuild)
+    ->Arg(1000000)
+    ->Arg(2000000)
+    ->Arg(10000000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

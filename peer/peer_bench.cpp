@@ -275,9 +275,10 @@ PlateField plate_field(std::size_t target, std::size_t spheres_per_plate) {
   return field;
 }
 
-// Configurations of the 5 robot spheres near a random plate: clearances from -1 cm to 10 cm.
+// Configurations of the 5 robot spheres near a random plate: clearances from -1 cm to 10 cm; with
+// `points`, each pose's bodies end with two points (flange and tip) 15 to 40 cm off the plate.
 std::vector<RobotPoses> plate_queries(const PlateField& field, const RobotSpheres& robot,
-                                      std::size_t count, std::mt19937& rng) {
+                                      std::size_t count, std::mt19937& rng, bool points = false) {
   std::uniform_int_distribution<std::size_t> pick(0, field.centres.size() - 1);
   std::uniform_real_distribution<double> unit(-1.0, 1.0), gap(-0.01, 0.10);
   const double half = 0.45 * field.side;
@@ -291,6 +292,10 @@ std::vector<RobotPoses> plate_queries(const PlateField& field, const RobotSphere
       const Vec3 c = plate + Vec3(x, y, side * (0.005 + s.radius + gap(rng)));
       pose.bodies.push_back({c, s.radius});
       pose.centres.push_back(c);
+    }
+    for (int k = 0; points && k < 2; ++k) {
+      const Vec3 c(u + 0.2 * unit(rng), v + 0.2 * unit(rng), side * (0.275 + 0.125 * unit(rng)));
+      pose.bodies.push_back({plate + c, 0.0});
     }
   }
   return out;
@@ -329,6 +334,17 @@ ScalingRow scaling_row(std::size_t target, std::size_t per_plate, const RobotSph
     sink = sink + hits;
   }
   row.sphereguard_us = median(sg_times);
+
+  // Cold caches: distance (5 spheres + 2 points) and collide (the spheres) alone, each
+  // configuration at a random plate and used once a pass, over many more configurations than the
+  // warm rows (docs/benchmarks.md, "Cold-cache scaling").
+  const std::size_t cold_count = options.quick ? 2000 : 20000;
+  std::vector<QuerySphere> cold_bodies;
+  std::mt19937 cold_rng(static_cast<std::uint32_t>(target) + options.seed);  // warm rows unchanged
+  for (const RobotPoses& p : plate_queries(field, robot, cold_count, cold_rng, true))
+    cold_bodies.insert(cold_bodies.end(), p.bodies.begin(), p.bodies.end());
+  row.cold = time_cold_queries(index, cold_bodies, robot.spheres.size() + 2, robot.spheres.size(),
+                               options.quick ? 3 : 5);
   if (target > fcl_max) return row;  // the nominal size: 10^5 plates hold 100044 spheres
 
   if (options.progress) {
@@ -692,6 +708,7 @@ BenchReport run_peer_benchmark(const BenchOptions& options) {
       say("scaling: about " + std::to_string(n) + " environment spheres");
       report.scaling.push_back(
           scaling_row(n, per_plate, bridge.spheres, fcl_max, queries, passes, rng, options));
+      report.speed.cold[n] = report.scaling.back().cold;
     }
   }
   report.machine.loadavg_end = load_average();
@@ -756,6 +773,14 @@ std::string report_text(const BenchReport& r) {
                     s.sphereguard_us, "not run", s.spherize_ms + s.index_build_ms, "-", "-");
     }
   }
+  append_format(out,
+                "Cold caches (ns per configuration, wall / CPU; a random plate each, used once a "
+                "pass): distance (5 spheres + 2 points), collide (5 spheres)\n");
+  for (const ScalingRow& s : r.scaling) {
+    append_format(out, "%12zu  distance %8.1f / %8.1f   collide %8.1f / %8.1f (%.0f%% collide)\n",
+                  s.env_spheres, s.cold.distance_ns, s.cold.distance_cpu_ns, s.cold.collide_ns,
+                  s.cold.collide_cpu_ns, 100.0 * s.cold.collision_fraction);
+  }
   append_format(
       out,
       "\nBatch: collide_batch of random configurations (whole joint range) on the default "
@@ -812,6 +837,8 @@ nlohmann::ordered_json report_json(const BenchReport& r) {
                                          : nlohmann::ordered_json(nullptr)},
          {"fcl_bytes_per_sphere", s.fcl_measured ? nlohmann::ordered_json(s.fcl_bytes_per_sphere)
                                                  : nlohmann::ordered_json(nullptr)},
+         {"cold_distance_ns", s.cold.distance_ns},
+         {"cold_collide_ns", s.cold.collide_ns},
          {"verdicts_equal", s.verdicts_equal},
          {"max_abs_diff_m", s.max_abs_diff_m}});
   }

@@ -93,6 +93,7 @@ struct ScalingRow {
   double max_abs_diff_m = 0.0;        ///< |(a) - (c)| over the scaling queries
   std::size_t verdicts_equal = 0;
   std::size_t configurations = 0;
+  ColdTiming cold;  ///< the cold-cache distance and collide rows at this size
 };
 
 /// collide_batch throughput on random configurations of the default bridge.

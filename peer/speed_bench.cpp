@@ -84,6 +84,34 @@ bool brute_force_collide(const SphereIndex& index, std::span<const QuerySphere> 
 
 }  // namespace
 
+ColdTiming time_cold_queries(const SphereIndex& index, std::span<const QuerySphere> bodies,
+                             std::size_t per_config, std::size_t spheres, int passes) {
+  SpeedReport rows;
+  rows.passes = passes;
+  ColdTiming out;
+  out.configurations = bodies.size() / per_config;
+  const std::size_t n = out.configurations;
+  std::size_t hits = 0;
+  time_row(rows, "distance", n, [&] {
+    std::vector<SphereClearance> clearances(per_config);
+    double sum = 0.0;
+    for (std::size_t c = 0; c < n; ++c)
+      sum += distance_into(index, bodies.subspan(c * per_config, per_config), {}, clearances);
+    if (!(sum == sum)) std::abort();
+  });
+  time_row(rows, "collide", n, [&] {
+    hits = 0;
+    for (std::size_t c = 0; c < n; ++c)
+      hits += collide(index, bodies.subspan(c * per_config, spheres));
+  });
+  out.distance_ns = rows.wall_ns["distance"];
+  out.distance_cpu_ns = rows.cpu_ns["distance"];
+  out.collide_ns = rows.wall_ns["collide"];
+  out.collide_cpu_ns = rows.cpu_ns["collide"];
+  out.collision_fraction = n > 0 ? static_cast<double>(hits) / static_cast<double>(n) : 0.0;
+  return out;
+}
+
 SpeedReport run_speed_benchmark(const Scene& scene, const BridgeRun& bridge, bool quick,
                                 std::uint32_t seed, int passes) {
   SpeedReport report;
@@ -221,6 +249,15 @@ std::string speed_text(const SpeedReport& r) {
                 r.batch_fk_collide_per_s / 1e6, r.batch_fk_collide_per_s_2_threads / 1e6,
                 r.brute_force_disagreements, r.brute_force_configurations, r.fk_error_bound_m,
                 r.fk_error_bound_covering_m);
+  if (!r.cold.empty()) {
+    const auto& [small, first] = *r.cold.begin();
+    const auto& [large, last] = *r.cold.rbegin();
+    append_format(out,
+                  "  cold caches: distance %.1f ns at %zu spheres, %.1f ns at %zu (growth %.2fx); "
+                  "collide %.1f ns at %zu (rows in the scaling section)\n",
+                  first.distance_ns, small, last.distance_ns, large,
+                  last.distance_ns / first.distance_ns, last.collide_ns, large);
+  }
   return out;
 }
 
@@ -236,6 +273,22 @@ nlohmann::ordered_json speed_json(const SpeedReport& r) {
   out["fk_collide_2_threads_ns"] = r.wall_ns.at("fk_collide_2_threads_ns");
   out["batch_fk_collide_per_s_2_threads"] = r.batch_fk_collide_per_s_2_threads;
   out["cpu_ns"] = r.cpu_ns;
+  if (!r.cold.empty()) {
+    nlohmann::ordered_json distance, collide, distance_cpu, collide_cpu;
+    for (const auto& [size, t] : r.cold) {
+      const std::string key = std::to_string(size);
+      distance[key] = t.distance_ns;
+      collide[key] = t.collide_ns;
+      distance_cpu[key] = t.distance_cpu_ns;
+      collide_cpu[key] = t.collide_cpu_ns;
+    }
+    out["cold_distance_ns"] = distance;
+    out["cold_distance_growth"] =
+        r.cold.rbegin()->second.distance_ns / r.cold.begin()->second.distance_ns;
+    out["cold_collide_ns"] = collide;
+    out["cold_collide_largest_ns"] = r.cold.rbegin()->second.collide_ns;
+    out["cold_cpu_ns"] = {{"distance", distance_cpu}, {"collide", collide_cpu}};
+  }
   out["collision_fraction"] = r.collision_fraction;
   out["brute_force_disagreements"] = r.brute_force_disagreements;
   out["fk_error_bound_m"] = r.fk_error_bound_m;
