@@ -1,8 +1,9 @@
 // Cold-cache scaling (issue 15 point 5): distance and collide of robot bodies near a random plate
 // of a plate stack of 10^3 .. 10^7 spheres. Consecutive queries sit at unrelated plates and 65,536
-// distinct configurations cycle, so at 10^6 and 10^7 spheres (about 20 and 200 MB of spheres and
-// index, against a 32 MB L3 per core complex) nearly every cache line a query touches comes from
-// memory; at 10^3 the whole structure stays in L1/L2 (docs/benchmarks.md, "Cold-cache scaling").
+// distinct configurations cycle, so at 10^6 and 10^7 spheres (about 22 and 224 MB of spheres and
+// index, against the 8 to 16 MB of last-level cache one core of the development machine gets)
+// nearly every cache line a query touches comes from memory; at 10^3 the whole structure stays in
+// L1/L2 (docs/benchmarks.md, "Cold-cache scaling").
 #include <algorithm>
 #include <cmath>
 #include <map>
