@@ -185,6 +185,7 @@ if(SPHEREGUARD_BUILD_REPORT)
     report/report_data.cpp
     report/html_report.cpp
     report/simulation_report.cpp
+    report/replan_report.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp)
   target_link_libraries(sphereguard_report PUBLIC sphereguard_job)
   # A generated file of string literals only, built on its own.

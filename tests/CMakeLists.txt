@@ -77,7 +77,8 @@ sphereguard_add_test(io_test io/scene_file_test.cpp io/urdf_robot_test.cpp io/li
 target_link_libraries(io_test PRIVATE yaml-cpp)  # reads joint_trajectory.yaml back
 sphereguard_add_test(job_test job/bridge_job_test.cpp job/bridge_job_joints_test.cpp
                      job/simulate_job_test.cpp job/targets_job_test.cpp job/replan_job_test.cpp)
-sphereguard_add_test(report_test report/html_report_test.cpp report/check_report_test.cpp)
+sphereguard_add_test(report_test report/html_report_test.cpp report/check_report_test.cpp
+                     report/replan_report_test.cpp)
 
 # --- the command-line tools ---
 sphereguard_add_test(cli_test cli/cli_test.cpp cli/bad_files_test.cpp cli/cloud_cli_test.cpp
@@ -148,10 +149,20 @@ if(NOT SPHEREGUARD_SANITIZE)
   add_test(NAME report_browser_plan_no_webgl
            COMMAND ${browser_test} --out ${PROJECT_BINARY_DIR}/report-artifacts/plan-no-webgl
                    ${plan_to} --no-webgl 1)
+  # `sphereguard replan`'s page: the plate run updated with a bracket under the plate, in WebGL
+  # and in 2D.
+  set(replan_plate --scene ${PROJECT_SOURCE_DIR}/tests/data/report/plate.yaml --expect UNSAFE
+                   --replan ${PROJECT_SOURCE_DIR}/tests/data/report/plate_bracket.yaml)
+  add_test(NAME report_browser_replan
+           COMMAND ${browser_test} --out ${PROJECT_BINARY_DIR}/report-artifacts/replan ${replan_plate})
+  add_test(NAME report_browser_replan_no_webgl
+           COMMAND ${browser_test} --out ${PROJECT_BINARY_DIR}/report-artifacts/replan-no-webgl
+                   ${replan_plate} --no-webgl 1)
   # One Chromium at a time: each is heavy on a 2-core machine.
   set_tests_properties(report_browser_default report_browser_plate_scene report_browser_no_webgl
                        report_browser_mixed_scene report_browser_mixed_no_webgl report_browser_plan
-                       report_browser_plan_no_webgl
+                       report_browser_plan_no_webgl report_browser_replan
+                       report_browser_replan_no_webgl
                        PROPERTIES TIMEOUT 180 RESOURCE_LOCK chromium)
   # The browser tests run one after another: started first (ctest runs costly tests first), they
   # overlap the unit tests instead of ending the run alone.

@@ -13,7 +13,7 @@
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/core/output_set.hpp"
 #include "sphereguard/job/replan_job.hpp"
-#include "sphereguard/report/html_report.hpp"
+#include "sphereguard/report/replan_report.hpp"
 
 namespace sphereguard::cli {
 
@@ -81,7 +81,7 @@ int run_replan(const ReplanArgs& args) {
   OutputSet set(args.out);
   add_replan_outputs(result, set);
   ReportOptions report;
-  add_bridge_report(result.run, set, report);
+  add_replan_report(result, set, report);
   set.commit();
   std::printf(
       "outputs in %s/: trajectory.csv distances.csv summary.json env_spheres.csv "

@@ -175,6 +175,7 @@ ReplanResult replan_bridge_run(const BridgeRun& old, const Scene& updated,
   }
   require_same_robot(old.scene.robot.model, updated.robot.model, updated.source);
   ReplanResult out;
+  out.old_motion = old.motion;
   ReplanChanges& changes = out.changes;
   BridgeRun& run = out.run;
   run.scene = updated;

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "report/report_data.hpp"
+#include "report/report_page.hpp"
 #include "report/svg_plot.hpp"
 #include "report/viewer_assets.hpp"
 #include "sphereguard/core/output_set.hpp"
@@ -264,21 +265,9 @@ constexpr const char* kErrorHook =
     "mark('unhandled rejection: '+(r&&r.message?r.message:r));});"
     "window.sphereguardMarkError=mark;})();";
 
-// The parts of a report page that differ between reports; page_html lays them out.
-struct PageParts {
-  std::string source;                    // the scene file
-  std::string robot;                     // the robot's name
-  std::string what;                      // after the robot in the header line, e.g. "88 waypoints"
-  std::string verdict;                   // one line
-  bool safe = false;                     // colours the verdict
-  std::string summary;                   // the summary table (HTML)
-  std::string plots;                     // the plots section's figures (HTML), "" for none
-  const nlohmann::json* data = nullptr;  // the viewer's data, with `motion` (the frames)
-};
+}  // namespace
 
-// The page: header and verdict, the 3D view with its controls (a slider over the data's frames),
-// the summary, the current frame's table, the plots, the data and the viewer.
-std::string page_html(const PageParts& parts) {
+std::string internal::page_html(const internal::PageParts& parts) {
   const nlohmann::json& data = *parts.data;
   const std::size_t frames = data["motion"].size();
   const std::string source = xml_escape(parts.source);
@@ -320,13 +309,16 @@ std::string page_html(const PageParts& parts) {
       {"surface", "virtual surface"},     {"robot", "robot"},
       {"robot-spheres", "robot spheres"}, {"path", "path and nozzle"},
       {"planned", "planned motions"},     {"scan-regions", "scan regions"}};
-  for (const auto& [id, label] : toggles) {
-    const bool on = std::string(id) != "surface";
-    html += "<label><input type=\"checkbox\" id=\"sg-toggle-" + std::string(id) + "\"" +
-            (on ? " checked" : "") + "> " + label + "</label>\n";
+  std::vector<internal::PageToggle> all;
+  for (const auto& [id, label] : toggles) all.push_back({id, label, std::string(id) != "surface"});
+  all.insert(all.end(), parts.toggles.begin(), parts.toggles.end());
+  for (const internal::PageToggle& t : all) {
+    html += "<label><input type=\"checkbox\" id=\"sg-toggle-" + xml_escape(t.id) + "\"" +
+            (t.on ? " checked" : "") + "> " + xml_escape(t.label) + "</label>\n";
   }
   html += "</span>\n</div>\n</section>\n";
-  html += "<aside class=\"sg-side\">\n<h2>Summary</h2>\n" + parts.summary;
+  html +=
+      "<aside class=\"sg-side\">\n" + parts.before_summary + "<h2>Summary</h2>\n" + parts.summary;
   html += "<h2 id=\"sg-frame-title\">Frame 1</h2>\n";
   html += "<table class=\"sg-table\" id=\"sg-wp-table\"></table>\n</aside>\n";
   if (!parts.plots.empty()) html += "<section class=\"sg-plots\">\n" + parts.plots + "</section>\n";
@@ -337,6 +329,8 @@ std::string page_html(const PageParts& parts) {
   html += "</body>\n</html>\n";
   return html;
 }
+
+namespace {
 
 // The plan report's summary: status, ends, certificates, clearance, timings, environment.
 std::string plan_summary_table(const PlanRun& run) {
@@ -380,15 +374,14 @@ std::string distances_svg(const BridgeRun& run) {
   return internal::line_plot_svg(distances_plot(run));
 }
 
-std::string bridge_report_html(const BridgeRun& run, const ReportOptions& options) {
-  const nlohmann::json data = internal::viewer_data(run, options);
+internal::PageParts internal::bridge_page_parts(const BridgeRun& run, const nlohmann::json& data) {
   internal::LinePlot joints = joints_plot(run);
   joints.id = "sg-plot-joints";
   joints.cursor = true;
   internal::LinePlot distances = distances_plot(run);
   distances.id = "sg-plot-distances";
   distances.cursor = true;
-  PageParts parts;
+  internal::PageParts parts;
   parts.source = run.scene.source;
   parts.robot = run.scene.robot.model.name;
   parts.what =
@@ -414,12 +407,17 @@ std::string bridge_report_html(const BridgeRun& run, const ReportOptions& option
       "0 the real structure is at least Ds (dashed) away. A, B, ...: the path's corners."
       "</figcaption></figure>\n";
   parts.data = &data;
-  return page_html(parts);
+  return parts;
+}
+
+std::string bridge_report_html(const BridgeRun& run, const ReportOptions& options) {
+  const nlohmann::json data = internal::viewer_data(run, options);
+  return internal::page_html(internal::bridge_page_parts(run, data));
 }
 
 std::string plan_report_html(const PlanRun& run, const ReportOptions& options) {
   const nlohmann::json data = internal::plan_viewer_data(run, options);
-  PageParts parts;
+  internal::PageParts parts;
   parts.source = run.scene.source;
   parts.robot = run.scene.robot.model.name;
   parts.what = "planned motion start -> goal";
@@ -427,16 +425,20 @@ std::string plan_report_html(const PlanRun& run, const ReportOptions& options) {
   parts.safe = run.plan.solved();
   parts.summary = plan_summary_table(run);
   parts.data = &data;
-  return page_html(parts);
+  return internal::page_html(parts);
 }
 
 void add_plan_report(const PlanRun& run, OutputSet& set, const ReportOptions& options) {
   set.add("report.html", plan_report_html(run, options));
 }
 
-void add_bridge_report(const BridgeRun& run, OutputSet& set, const ReportOptions& options) {
+void internal::add_plot_files(const BridgeRun& run, OutputSet& set) {
   set.add("joints.svg", "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + joints_svg(run));
   set.add("distances.svg", "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + distances_svg(run));
+}
+
+void add_bridge_report(const BridgeRun& run, OutputSet& set, const ReportOptions& options) {
+  internal::add_plot_files(run, set);
   set.add("report.html", bridge_report_html(run, options));
 }
 

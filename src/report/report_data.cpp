@@ -253,6 +253,26 @@ std::size_t cloud_stride(const std::vector<PointCloudSolid>& clouds, std::size_t
   return lo;
 }
 
+nlohmann::json motion_tip_paths(const ReportWorld& world, const std::vector<MotionRow>& rows) {
+  const RobotModel& model = world.scene.robot.model;
+  KinematicsData kinematics = make_kinematics_data(model);
+  nlohmann::json out = nlohmann::json::array();
+  std::vector<Eigen::VectorXd> piece;
+  const auto end_piece = [&] {
+    if (!piece.empty()) out.push_back(tip_path(model, piece, kinematics));
+    piece.clear();
+  };
+  for (const MotionRow& row : rows) {
+    if (row.q && row.q->size() == model.num_joints() && row.q->allFinite()) {
+      piece.push_back(*row.q);
+    } else {
+      end_piece();
+    }
+  }
+  end_piece();
+  return out;
+}
+
 std::vector<std::string> distance_labels(const BridgeRun& run) {
   std::vector<std::string> labels;
   for (std::size_t k = 0; k < run.spheres.spheres.size() + 2; ++k) {
@@ -405,6 +425,18 @@ nlohmann::json viewer_data(const BridgeRun& run, const ReportOptions& options) {
         {planned_end_label(m.from_waypoint), planned_end_label(m.to_waypoint), &m.plan});
   }
   add_motion_data(world, rows, motions, out);
+  return out;
+}
+
+nlohmann::json replan_viewer_data(const ReplanResult& result, const ReportOptions& options) {
+  const BridgeRun& run = result.run;
+  nlohmann::json out = viewer_data(run, options);
+  const ReportWorld world{run.scene, run.spheres, run.environment, run.certificate};
+  const std::vector<std::uint32_t> added(result.changes.added.begin(), result.changes.added.end());
+  out["replan"] = {{"changes", replan_json(result)},
+                   {"added_u32", base64_uint32(added)},
+                   {"old_tip_paths", motion_tip_paths(world, result.old_motion)},
+                   {"new_tip_paths", motion_tip_paths(world, run.motion)}};
   return out;
 }
 

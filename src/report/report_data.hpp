@@ -12,6 +12,7 @@
 
 #include "sphereguard/geometry/structure.hpp"
 #include "sphereguard/job/plan_job.hpp"
+#include "sphereguard/job/replan_job.hpp"
 #include "sphereguard/report/html_report.hpp"
 
 namespace sphereguard::internal {
@@ -54,6 +55,11 @@ nlohmann::json world_data(const ReportWorld& world, const ReportOptions& options
 void add_motion_data(const ReportWorld& world, const std::vector<MotionRow>& rows,
                      const std::vector<ReportMotion>& motions, nlohmann::json& data);
 
+/// The nozzle tip (W, m) along an executed motion: one polyline per run of rows with a
+/// configuration (a row without one, a failed waypoint, ends a polyline), sampled as the planned
+/// motions' tip_path along the straight joint-space motions between the rows.
+nlohmann::json motion_tip_paths(const ReportWorld& world, const std::vector<MotionRow>& rows);
+
 /// Labels of the distance columns: "d1 shoulder", ..., then the flange and nozzle-tip points.
 std::vector<std::string> distance_labels(const BridgeRun& run);
 
@@ -63,6 +69,12 @@ nlohmann::json distance_groups(const BridgeRun& run);
 
 /// Everything the viewer shows (format 1, described in viewer/README.md).
 nlohmann::json viewer_data(const BridgeRun& run, const ReportOptions& options);
+
+/// The bridge page's data for the updated run of a replan, with `replan`: `changes`
+/// (replan_json), `added_u32` (the added spheres: indices into env_spheres' centres, base64),
+/// `old_tip_paths` and `new_tip_paths` (motion_tip_paths of the old and the updated run's
+/// executed motions).
+nlohmann::json replan_viewer_data(const ReplanResult& result, const ReportOptions& options);
 
 /// The same for a planned motion on its own (no cleaning path: no waypoints, no segments).
 nlohmann::json plan_viewer_data(const PlanRun& run, const ReportOptions& options);

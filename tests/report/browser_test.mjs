@@ -18,10 +18,18 @@
 // With --plan-to Q (deg, comma-separated) it runs `sphereguard plan --from home --to Q --deg`
 // instead and checks that page: no waypoints, one planned motion (start -> goal, plan.json's), one
 // frame per row of plan.csv.
+// With --replan FILE it runs `sphereguard bridge` into DIR-run, then `sphereguard replan --run
+// DIR-run --scene FILE --out DIR`, and checks the replan's page as a bridge page and besides:
+// data-added-spheres = rows of added_spheres.csv = summary.json's replan.added_spheres, the old
+// and updated motions drawn (data-old-motion-points, data-new-motion-points = the page data's
+// polylines), the legend's "added by the change (N spheres)" and the two motions, the "What
+// changed" table, and the three layers changing the view. Every other page must have
+// data-added-spheres="0", no such toggles and no such legend entry (the negative control).
 //
 // usage: node browser_test.mjs --cli PATH --out DIR [--scene FILE] [--chromium PATH]
 //        [--waypoint N] [--expect SAFE|UNSAFE] [--copy-screenshot PATH] [--no-webgl 1]
 //        [--meshes N] [--cloud-points N] [--scan-regions N] [--planned N] [--plan-to Q]
+//        [--replan FILE]
 // --no-webgl 1 starts Chromium without WebGL and expects the page's 2D fallback.
 import { spawn, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
@@ -62,15 +70,25 @@ const out = path.resolve(args.out);
 fs.rmSync(out, { recursive: true, force: true });
 fs.mkdirSync(out, { recursive: true });
 const planMode = args['plan-to'] !== undefined;
-const command = planMode ? 'plan' : 'bridge';
-const cliArgs = planMode ? ['plan', '--from', 'home', '--to', args['plan-to'], '--deg', '--out', out] : ['bridge', '--quiet', '--out', out];
+const replanMode = args.replan !== undefined;
+const command = planMode ? 'plan' : replanMode ? 'replan' : 'bridge';
+const runDir = `${out}-run`; // the run a replan updates
+const cliArgs = planMode ? ['plan', '--from', 'home', '--to', args['plan-to'], '--deg', '--out', out]
+  : ['bridge', '--quiet', '--out', replanMode ? runDir : out];
 if (args.scene) cliArgs.push('--scene', args.scene);
-const run = spawnSync(args.cli, cliArgs, { encoding: 'utf8' });
-if (run.error) fail(`could not run ${args.cli}: ${run.error.message}`);
-if (run.status !== 0 && run.status !== 1) fail(`sphereguard ${command} exited ${run.status}:\n${run.stdout}${run.stderr}`);
-log(`sphereguard ${command} exited ${run.status}`);
+const spawnCli = (argv, name) => {
+  const result = spawnSync(args.cli, argv, { encoding: 'utf8' });
+  if (result.error) fail(`could not run ${args.cli}: ${result.error.message}`);
+  if (result.status !== 0 && result.status !== 1) fail(`sphereguard ${name} exited ${result.status}:\n${result.stdout}${result.stderr}`);
+  log(`sphereguard ${name} exited ${result.status}`);
+  return result;
+};
+if (replanMode) fs.rmSync(runDir, { recursive: true, force: true });
+let run = spawnCli(cliArgs, planMode ? 'plan' : 'bridge');
+if (replanMode) run = spawnCli(['replan', '--run', runDir, '--scene', args.replan, '--out', out], 'replan');
 const written = planMode ? ['report.html', 'env_spheres.csv', 'plan.csv', 'plan.json']
-  : ['report.html', 'joints.svg', 'distances.svg', 'env_spheres.csv', 'trajectory.csv', 'summary.json'];
+  : ['report.html', 'joints.svg', 'distances.svg', 'env_spheres.csv', 'trajectory.csv', 'summary.json',
+    ...(replanMode ? ['added_spheres.csv'] : [])];
 for (const name of written) {
   if (!fs.existsSync(path.join(out, name))) fail(`${name} was not written`);
 }
@@ -155,6 +173,16 @@ check((pageData.scan_regions || []).length === expectedRegions, `the page has ${
 if (args['scan-regions'] !== undefined) check(expectedRegions === Number(args['scan-regions']), `${expectedRegions} scan regions, expected ${args['scan-regions']}`);
 if (args['cloud-points'] !== undefined) {
   check(expectedCloudPoints === Number(args['cloud-points']), `the page embeds ${expectedCloudPoints} cloud points, expected ${args['cloud-points']}`);
+}
+// A replan's page: its added spheres (summary.json's, added_spheres.csv's rows) and both motions.
+const expectedAdded = replanMode ? rows('added_spheres.csv') : 0;
+const polylinePoints = (paths) => (paths || []).filter((l) => l.length > 1).reduce((n, l) => n + l.length, 0);
+const expectedOldPoints = replanMode ? polylinePoints(pageData.replan?.old_tip_paths) : 0;
+const expectedNewPoints = replanMode ? polylinePoints(pageData.replan?.new_tip_paths) : 0;
+check(replanMode === (pageData.replan !== undefined), `the page ${pageData.replan ? 'has' : 'has no'} replan data`);
+if (replanMode) {
+  check(summary.replan && summary.replan.added_spheres === expectedAdded, `summary.json's replan.added_spheres ${summary.replan?.added_spheres}, added_spheres.csv ${expectedAdded} rows`);
+  check(expectedOldPoints > 1 && expectedNewPoints > 1, `the page's motions: ${expectedOldPoints} old, ${expectedNewPoints} updated points`);
 }
 log(`report.html ${(html.length / 1e6).toFixed(2)} MB; expecting ${expectedEnv} env spheres, ${expectedWaypoints} waypoints, ` +
   `${expectedMeshes} meshes, ${expectedCloudPoints} cloud points, ${expectedFrames} frames, ${expectedPlanned} planned motions`);
@@ -284,7 +312,8 @@ async function main() {
   // 3. Wait for the viewer to finish building its scene (or to report an error).
   const state = `(() => { const b = document.body; return b ? { ready: b.dataset.viewerReady, error: b.dataset.viewerError,
     env: b.dataset.envSpheres, meshes: b.dataset.meshes, cloudPoints: b.dataset.cloudPoints, regions: b.dataset.scanRegions, waypoints: b.dataset.waypoints, renderer: b.dataset.renderer, gl: b.dataset.glRenderer,
-    frames: b.dataset.frames, planned: b.dataset.plannedMotions, frame: b.dataset.currentFrame, kind: b.dataset.currentKind,
+    frames: b.dataset.frames, planned: b.dataset.plannedMotions, added: b.dataset.addedSpheres,
+    oldPoints: b.dataset.oldMotionPoints, newPoints: b.dataset.newMotionPoints, frame: b.dataset.currentFrame, kind: b.dataset.currentKind,
     label: (document.getElementById('sg-waypoint-label') || {}).textContent, legend: [...document.querySelectorAll('#sg-legend .sg-legend-item')].map((e) => e.textContent),
     current: b.dataset.currentWaypoint, verdict: (document.getElementById('sg-verdict') || {}).textContent,
     safe: !!document.querySelector('.sg-verdict-safe') } : {}; })()`;
@@ -308,11 +337,31 @@ async function main() {
   check(Number(s.waypoints) === expectedWaypoints, `data-waypoints=${s.waypoints}, trajectory.csv has ${expectedWaypoints} waypoint rows`);
   check(Number(s.frames) === expectedFrames, `data-frames=${s.frames}, ${motionFile} has ${expectedFrames} rows`);
   check(Number(s.planned) === expectedPlanned, `data-planned-motions=${s.planned}, summary.json has ${expectedPlanned} solved planned motions`);
+  check(s.added === String(expectedAdded), `data-added-spheres=${s.added}, expected ${expectedAdded}`);
+  check(s.oldPoints === String(expectedOldPoints) && s.newPoints === String(expectedNewPoints),
+    `data-old-motion-points=${s.oldPoints}, data-new-motion-points=${s.newPoints}, expected ${expectedOldPoints}, ${expectedNewPoints}`);
   // The legend: the cleaning path (when there is one), the scan regions (when there are any), then
   // every planned motion by its ends.
   const pathEntries = expectedWaypoints > 0 ? 1 : 0;
   const regionEntries = expectedRegions > 0 ? 1 : 0;
-  check(s.legend.length === plannedMotions.length + pathEntries + regionEntries, `the legend has ${s.legend.length} entries: ${JSON.stringify(s.legend)}`);
+  const replanEntries = replanMode ? 3 : 0;
+  check(s.legend.length === plannedMotions.length + pathEntries + regionEntries + replanEntries, `the legend has ${s.legend.length} entries: ${JSON.stringify(s.legend)}`);
+  const addedEntry = s.legend.filter((e) => e.startsWith('added by the change'));
+  check(replanMode ? addedEntry.length === 1 && addedEntry[0] === `added by the change (${expectedAdded} spheres)` : addedEntry.length === 0,
+    `legend entries for the added spheres: ${JSON.stringify(addedEntry)}`);
+  if (replanMode) {
+    const tail = s.legend.slice(-2);
+    check(tail[0].startsWith("old run's motion") && tail[1].startsWith("updated run's motion"), `the legend's motions: ${JSON.stringify(tail)}`);
+    const changes = await evaluate(`(() => { const t = document.getElementById('sg-changes'); if (!t) return null;
+      const cell = (key) => { const row = [...t.rows].find((r) => r.cells[0].textContent === key); return row ? row.cells[1].textContent : null; };
+      return { title: (document.getElementById('sg-changes-title') || {}).textContent, added: cell('spheres added'), broken: cell('waypoints broken') }; })()`);
+    check(changes && changes.title === 'What changed', `the "What changed" table: ${JSON.stringify(changes)}`);
+    const broken = summary.replan.broken_waypoints.length ? summary.replan.broken_waypoints.join(', ') : 'none';
+    check(changes && changes.added.startsWith(`${expectedAdded}`) && changes.broken === broken,
+      `the "What changed" table says ${JSON.stringify(changes)}, summary.json ${expectedAdded} added, waypoints broken ${broken}`);
+  }
+  const replanToggles = await evaluate(`['added', 'old-motion', 'new-motion'].filter((n) => document.getElementById('sg-toggle-' + n)).length`);
+  check(replanToggles === (replanMode ? 3 : 0), `the page has ${replanToggles} of the replan's toggles`);
   if (regionEntries) {
     const entry = s.legend[pathEntries] || '';
     check(entry.startsWith(`scan regions off the CAD (${expectedRegions},`), `legend entry "${entry}" does not name the ${expectedRegions} scan regions`);
@@ -395,7 +444,9 @@ async function main() {
   check(!hasPlots || n < 2 || Number(clicked.current) === Math.round(0.25 * (n - 1)) + 1, `plot click chose waypoint ${clicked.current}`);
   check(!hasPlots || n < 2 || Math.abs(clicked.cursor - clicked.expected) <= 0.5 * clicked.spacing + 0.2,
     `plot cursor at ${clicked.cursor}, expected near ${clicked.expected.toFixed(1)}`);
-  for (const name of ['structure', 'meshes', 'clouds', 'scan-regions', 'env', 'surface', 'robot', 'robot-spheres', 'path', 'planned']) {
+  const layerNames = ['structure', 'meshes', 'clouds', 'scan-regions', 'env', 'surface', 'robot', 'robot-spheres', 'path', 'planned',
+    ...(replanMode ? ['added', 'old-motion', 'new-motion'] : [])];
+  for (const name of layerNames) {
     await evaluate(`(() => { const b = document.getElementById('sg-toggle-${name}'); if (!b.disabled) { b.click(); b.click(); } })()`);
   }
   await evaluate(`document.getElementById('sg-toggle-surface').click()`);
@@ -412,7 +463,9 @@ async function main() {
   };
   const toggle = (name) => evaluate(`document.getElementById('sg-toggle-${name}').click()`);
   await toggle('env');
-  for (const [name, drawn] of [['meshes', expectedMeshes], ['clouds', expectedCloudPoints], ['scan-regions', expectedRegions], ['planned', expectedPlanned]]) {
+  const drawnLayers = [['meshes', expectedMeshes], ['clouds', expectedCloudPoints], ['scan-regions', expectedRegions], ['planned', expectedPlanned],
+    ...(replanMode ? [['added', expectedAdded], ['old-motion', expectedOldPoints], ['new-motion', expectedNewPoints]] : [])];
+  for (const [name, drawn] of drawnLayers) {
     const disabled = await evaluate(`document.getElementById('sg-toggle-${name}').disabled`);
     check(disabled === (drawn === 0), `the ${name} toggle is ${disabled ? '' : 'not '}disabled with ${drawn} drawn`);
     if (drawn === 0) continue;

@@ -12,23 +12,16 @@
 #include "sphereguard/job/check_run.hpp"
 #include "sphereguard/report/html_report.hpp"
 #include "support/cli_runner.hpp"
+#include "support/report_page.hpp"
 
 namespace sphereguard {
 namespace {
 
 using testing::CliRun;
+using testing::page_data;
 using testing::read_file;
 using testing::run_cli;
 using testing::TempDir;
-
-// The page's embedded viewer data.
-nlohmann::json check_page_data(const std::string& html) {
-  const std::string open = "<script type=\"application/json\" id=\"sg-data\">";
-  const std::size_t begin = html.find(open);
-  EXPECT_NE(begin, std::string::npos);
-  const std::size_t end = html.find("</script>", begin);
-  return nlohmann::json::parse(html.substr(begin + open.size(), end - begin - open.size()));
-}
 
 TEST(CheckReport, DefaultTrajectoryCheckedAgainGivesTheJobsDistancesAndTips) {
   const Scene scene = default_scene();
@@ -60,7 +53,7 @@ TEST(CheckReport, DefaultTrajectoryCheckedAgainGivesTheJobsDistancesAndTips) {
   EXPECT_NE(html.find("88 configurations checked"), std::string::npos);
   EXPECT_EQ(html.find("worst aim error"), std::string::npos);  // nothing was solved here
   EXPECT_NE(bridge_report_html(job).find("worst aim error"), std::string::npos);  // control
-  EXPECT_EQ(check_page_data(html)["waypoints"].size(), 88u);
+  EXPECT_EQ(page_data(html)["waypoints"].size(), 88u);
   // Negative control: a missing configuration is a failed "waypoint" on the page.
   std::vector<std::optional<Eigen::VectorXd>> bad = q;
   bad[40] = std::nullopt;
@@ -93,7 +86,7 @@ TEST(CheckReport, CliWritesTheReportWithTheScanRegions) {
   EXPECT_NE(html.find("configurations checked (a trajectory planned elsewhere)"),
             std::string::npos);
   EXPECT_NE(html.find("<th>scan region 2</th>"), std::string::npos);
-  const nlohmann::json data = check_page_data(html);
+  const nlohmann::json data = page_data(html);
   EXPECT_EQ(data["scan_regions"], summary["scan_regions"]);  // the same regions as the job's
   EXPECT_EQ(data["verdict"].get<std::string>().rfind("SAFE: all 88 configurations", 0), 0u);
   const nlohmann::json check = nlohmann::json::parse(read_file(dir.path() / "check/check.json"));

@@ -154,3 +154,32 @@ export function motionFrames(data) {
   }
   return frames;
 }
+
+/** The colour of the environment spheres a change added (a replan's report), both views and the legend. */
+export const ADDED_COLOUR = '#ff1744'; // red: apart from the orange spheres, the scan regions and the motions
+
+/** The colours of the executed nozzle-tip paths on a replan's report: the old run's (muted, dashed), the updated run's. */
+export const OLD_MOTION_COLOUR = '#4b5563';
+export const NEW_MOTION_COLOUR = '#0f766e';
+
+/**
+ * A replan's report: {added (Set of the added spheres' indices into env_spheres' centres),
+ * oldPaths and newPaths (the old and the updated run's nozzle-tip polylines, 2 points or more),
+ * changes (summary.json's replan object)}; null for any other report.
+ */
+export function replanData(data) {
+  const r = data.replan;
+  if (!r) return null;
+  const lines = (paths) => (paths || []).filter((line) => line.length > 1);
+  return {
+    added: new Set(decodeUint32(r.added_u32)),
+    oldPaths: lines(r.old_tip_paths),
+    newPaths: lines(r.new_tip_paths),
+    changes: r.changes || {},
+  };
+}
+
+/** The points of a list of polylines. */
+export function pathPoints(paths) {
+  return paths.reduce((n, line) => n + line.length, 0);
+}

@@ -1,16 +1,22 @@
 // Without WebGL: a 2D side view (y to the right, z up, seen from +x) on a canvas, with a notice:
 // boxes as their bounding rectangles, structure meshes as their filled triangles with outlines,
 // cloud points as dots, scan regions as outlined rectangles, planned motions as their nozzle-tip
-// paths. Same interface as the 3D view,
+// paths; on a replan's report the added spheres in their own colour and the old (dashed) and
+// updated runs' nozzle-tip paths. Same interface as the 3D view,
 // so the rest of the page works unchanged.
 import {
+  ADDED_COLOUR,
   cloudColour,
   decodeFloat32,
   decodeUint32,
   drawnMeshes,
   drawnPlanned,
   focusBounds,
+  NEW_MOTION_COLOUR,
+  OLD_MOTION_COLOUR,
+  pathPoints,
   plannedColour,
+  replanData,
   SCAN_REGION_COLOUR,
   scanRegions,
 } from './data.js';
@@ -73,8 +79,11 @@ export function createView2d(container, data, frames, reason) {
   const cloudPoints = clouds.reduce((n, c) => n + Math.floor(c.points.length / 3), 0);
   const visible = {
     structure: true, meshes: true, clouds: true, 'scan-regions': true, env: true, surface: false, robot: true, 'robot-spheres': true, path: true,
-    planned: true,
+    planned: true, added: true, 'old-motion': true, 'new-motion': true,
   };
+  const replan = replanData(data);
+  const added = replan ? replan.added : new Set();
+  const addedCount = [...added].filter((i) => i < envCount).length;
   const planned = drawnPlanned(data);
   const regions = scanRegions(data);
   let current = null;
@@ -138,14 +147,25 @@ export function createView2d(container, data, frames, reason) {
         }
       }
     }
+    const r = Math.max(1, data.env_spheres.radius * scale);
+    const disc = (i) => {
+      ctx.beginPath();
+      ctx.arc(X(env[3 * i + 1]), Y(env[3 * i + 2]), r, 0, 2 * Math.PI);
+      ctx.fill();
+    };
     if (visible.env) {
       ctx.fillStyle = 'rgba(224, 160, 64, 0.5)';
-      const r = Math.max(1, data.env_spheres.radius * scale);
       for (let i = 0; i < envCount; ++i) {
-        ctx.beginPath();
-        ctx.arc(X(env[3 * i + 1]), Y(env[3 * i + 2]), r, 0, 2 * Math.PI);
-        ctx.fill();
+        if (!added.has(i)) disc(i);
       }
+    }
+    if (visible.added && addedCount) {
+      ctx.fillStyle = ADDED_COLOUR;
+      ctx.globalAlpha = 0.7;
+      for (const i of added) {
+        if (i < envCount) disc(i);
+      }
+      ctx.globalAlpha = 1;
     }
     if (visible['scan-regions']) {
       ctx.strokeStyle = SCAN_REGION_COLOUR;
@@ -170,6 +190,22 @@ export function createView2d(container, data, frames, reason) {
         ctx.stroke();
       }
       ctx.lineWidth = 1;
+    }
+    if (replan) {
+      const polylines = (paths, colour, dash) => {
+        ctx.strokeStyle = colour;
+        ctx.lineWidth = 2;
+        ctx.setLineDash(dash);
+        for (const line of paths) {
+          ctx.beginPath();
+          line.forEach((p, i) => (i ? ctx.lineTo : ctx.moveTo).call(ctx, X(p[1]), Y(p[2])));
+          ctx.stroke();
+        }
+        ctx.setLineDash([]);
+        ctx.lineWidth = 1;
+      };
+      if (visible['new-motion']) polylines(replan.newPaths, NEW_MOTION_COLOUR, []);
+      if (visible['old-motion']) polylines(replan.oldPaths, OLD_MOTION_COLOUR, [6, 4]);
     }
     const w = current;
     if (w && w.pose) {
@@ -201,6 +237,9 @@ export function createView2d(container, data, frames, reason) {
     cloudPoints,
     scanRegions: regions.length,
     plannedCount: planned.length,
+    addedCount,
+    oldMotionPoints: replan ? pathPoints(replan.oldPaths) : 0,
+    newMotionPoints: replan ? pathPoints(replan.newPaths) : 0,
     hasSurface: false,
     setFrame(f) {
       current = f;

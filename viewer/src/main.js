@@ -1,7 +1,8 @@
 // The report viewer: reads the embedded data, builds the 3D view (or a 2D fallback without WebGL),
 // wires the controls, and marks <body> with data-viewer-ready, data-env-spheres, data-meshes,
-// data-cloud-points, data-waypoints, data-frames, data-planned-motions (and data-viewer-error on
-// any error) for people and browser tests alike.
+// data-cloud-points, data-waypoints, data-frames, data-planned-motions, data-added-spheres,
+// data-old-motion-points, data-new-motion-points (and data-viewer-error on any error) for people
+// and browser tests alike.
 import './style.css';
 
 import { motionFrames, readReportData } from './data.js';
@@ -86,6 +87,9 @@ async function start() {
   body.dataset.waypoints = String(waypoints);
   body.dataset.frames = String(count);
   body.dataset.plannedMotions = String(view.plannedCount);
+  body.dataset.addedSpheres = String(view.addedCount || 0);
+  body.dataset.oldMotionPoints = String(view.oldMotionPoints || 0);
+  body.dataset.newMotionPoints = String(view.newMotionPoints || 0);
   body.dataset.viewerReady = 'true';
 }
 

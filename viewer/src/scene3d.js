@@ -1,5 +1,6 @@
 // The 3D view (three.js, WebGL 2): structure boxes and meshes, scanned clouds (one Points each),
-// environment spheres (one InstancedMesh), the virtual surface, the path with the nozzle direction
+// environment spheres (one InstancedMesh; on a replan's report the added ones another, in their
+// own colour, and the old and updated runs' nozzle-tip paths), the virtual surface, the path with the nozzle direction
 // at every waypoint, the nozzle-tip path of every planned motion (a tube in its colour), and the
 // robot (DH skeleton, joint axes, nozzle, collision spheres) at the current frame. World frame z
 // up, m.
@@ -38,15 +39,23 @@ import {
   WebGLRenderer,
 } from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { Line2 } from 'three/addons/lines/Line2.js';
+import { LineGeometry } from 'three/addons/lines/LineGeometry.js';
+import { LineMaterial } from 'three/addons/lines/LineMaterial.js';
 
 import {
+  ADDED_COLOUR,
   cloudColour,
   decodeFloat32,
   decodeUint32,
   drawnMeshes,
   drawnPlanned,
   focusBounds,
+  NEW_MOTION_COLOUR,
+  OLD_MOTION_COLOUR,
+  pathPoints,
   plannedColour,
+  replanData,
   SCAN_REGION_COLOUR,
   scanRegions,
 } from './data.js';
@@ -179,22 +188,59 @@ function buildClouds(data) {
   return { group, count };
 }
 
-function buildEnvSpheres(data) {
+// The environment spheres as one InstancedMesh, and those a change added (indices in `added`, a
+// replan's report) as another in their own colour; count: all drawn, addedCount: the added ones.
+function buildEnvSpheres(data, added) {
   const env = data.env_spheres;
   const centres = decodeFloat32(env.centers_f32);
-  const count = Math.floor(centres.length / 3);
+  const total = Math.floor(centres.length / 3);
   const geometry = new SphereGeometry(env.radius, 10, 6);
-  const material = new MeshLambertMaterial({ color: 0xe0a040 });
-  const mesh = new InstancedMesh(geometry, material, Math.max(count, 1));
-  mesh.count = count;
-  const m = new Matrix4();
-  for (let i = 0; i < count; ++i) {
-    m.makeTranslation(centres[3 * i], centres[3 * i + 1], centres[3 * i + 2]);
-    mesh.setMatrixAt(i, m);
-  }
-  mesh.instanceMatrix.needsUpdate = true;
-  mesh.computeBoundingSphere();
-  return { mesh, count };
+  const kept = [];
+  const extra = [];
+  for (let i = 0; i < total; ++i) (added.has(i) ? extra : kept).push(i);
+  const instanced = (indices, colour) => {
+    const mesh = new InstancedMesh(geometry, new MeshLambertMaterial({ color: colour }), Math.max(indices.length, 1));
+    mesh.count = indices.length;
+    const m = new Matrix4();
+    indices.forEach((i, k) => {
+      m.makeTranslation(centres[3 * i], centres[3 * i + 1], centres[3 * i + 2]);
+      mesh.setMatrixAt(k, m);
+    });
+    mesh.instanceMatrix.needsUpdate = true;
+    mesh.computeBoundingSphere();
+    return mesh;
+  };
+  return {
+    mesh: instanced(kept, 0xe0a040),
+    added: extra.length ? instanced(extra, new Color(ADDED_COLOUR)) : null,
+    count: total,
+    addedCount: extra.length,
+  };
+}
+
+// A replan's executed nozzle-tip paths, 3 px wide (Line2): the updated run's solid (inside the
+// planned motions' tubes there), the old run's dashed in a muted colour over everything else, so
+// that neither the spheres nor the robot hide it (where a motion was kept the two coincide and the
+// dashes alternate with the updated one's colour). null where there is none.
+function buildMotionPaths(replan) {
+  const build = (paths, colour, dashed) => {
+    if (!paths.length) return null;
+    const material = new LineMaterial({
+      color: new Color(colour), linewidth: 3, dashed, dashSize: 0.025, gapSize: 0.015, depthTest: !dashed,
+    });
+    const group = new Group();
+    for (const path of paths) {
+      const geometry = new LineGeometry();
+      geometry.setPositions(path.flat());
+      const line = new Line2(geometry, material);
+      line.computeLineDistances();
+      line.renderOrder = dashed ? 2 : 0;
+      group.add(line);
+    }
+    return group;
+  };
+  if (!replan) return { old: null, updated: null };
+  return { old: build(replan.oldPaths, OLD_MOTION_COLOUR, true), updated: build(replan.newPaths, NEW_MOTION_COLOUR, false) };
 }
 
 function buildSurface(data) {
@@ -375,9 +421,11 @@ class RobotView {
 
 /**
  * Builds the WebGL view in `container` (no MSAA when `software`) for the frames of motionFrames.
- * Returns {setFrame(frame), setVisible(name, on), envCount, meshCount, cloudPoints (drawn),
- * scanRegions (drawn), plannedCount (planned motions drawn), hasSurface, kind: 'webgl2', whenRendered(): Promise
- * resolved after the first frame}.
+ * Returns {setFrame(frame), setVisible(name, on), envCount (all drawn), meshCount, cloudPoints
+ * (drawn), scanRegions (drawn), plannedCount (planned motions drawn), addedCount (environment
+ * spheres a change added, drawn in their own colour), oldMotionPoints and newMotionPoints (the
+ * points of a replan's old and updated nozzle-tip paths), hasSurface, kind: 'webgl2',
+ * whenRendered(): Promise resolved after the first frame}.
  */
 export function createView3d(container, data, frames, { software = false } = {}) {
   const renderer = new WebGLRenderer({ antialias: !software });
@@ -400,8 +448,13 @@ export function createView3d(container, data, frames, { software = false } = {})
   layers.clouds = clouds.group;
   const regions = buildScanRegions(data);
   layers['scan-regions'] = regions.group;
-  const env = buildEnvSpheres(data);
+  const replan = replanData(data);
+  const env = buildEnvSpheres(data, replan ? replan.added : new Set());
   layers.env = env.mesh;
+  layers.added = env.added;
+  const motions = buildMotionPaths(replan);
+  layers['old-motion'] = motions.old;
+  layers['new-motion'] = motions.updated;
   layers.surface = buildSurface(data);
   layers.path = buildPath(data);
   const planned = buildPlanned(data);
@@ -409,7 +462,7 @@ export function createView3d(container, data, frames, { software = false } = {})
   const robot = new RobotView(data, frames);
   layers.robot = robot.linksGroup;
   layers['robot-spheres'] = robot.spheresGroup;
-  for (const name of ['structure', 'meshes', 'clouds', 'scan-regions', 'env', 'surface', 'path', 'planned']) {
+  for (const name of ['structure', 'meshes', 'clouds', 'scan-regions', 'env', 'added', 'surface', 'path', 'planned', 'old-motion', 'new-motion']) {
     if (layers[name]) scene.add(layers[name]);
   }
   scene.add(robot.group);
@@ -484,6 +537,9 @@ export function createView3d(container, data, frames, { software = false } = {})
     cloudPoints: clouds.count,
     scanRegions: regions.count,
     plannedCount: planned.count,
+    addedCount: env.addedCount,
+    oldMotionPoints: replan ? pathPoints(replan.oldPaths) : 0,
+    newMotionPoints: replan ? pathPoints(replan.newPaths) : 0,
     hasSurface: !!layers.surface,
     setFrame(f) {
       if (!f) return;

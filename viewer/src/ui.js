@@ -2,11 +2,21 @@
 // meshes, clouds, scan regions, environment spheres, surface, robot, its spheres, path, planned motions), the
 // legend, the current-frame table and the cursors of the two Fig. 8 plots (inline SVG written by
 // the C++ report).
-import { drawnPlanned, plannedColour, SCAN_REGION_COLOUR, scanRegions } from './data.js';
+import {
+  ADDED_COLOUR,
+  drawnPlanned,
+  NEW_MOTION_COLOUR,
+  OLD_MOTION_COLOUR,
+  plannedColour,
+  replanData,
+  SCAN_REGION_COLOUR,
+  scanRegions,
+} from './data.js';
 
 /** The layers, by the ids of their toggles (#sg-toggle-NAME, written by the C++ report). */
 export const LAYERS = [
   'structure', 'meshes', 'clouds', 'scan-regions', 'env', 'surface', 'robot', 'robot-spheres', 'path', 'planned',
+  'added', 'old-motion', 'new-motion', // a replan's report only
 ];
 
 // Why a layer's toggle is disabled (the view has nothing to show in it), or '' when it is not.
@@ -29,6 +39,9 @@ function emptyLayerReason(name, view, data) {
   if (name === 'scan-regions' && view.scanRegions === 0) {
     return (data.clouds || []).length ? 'the scans found nothing off the CAD' : 'this scene has no scanned cloud';
   }
+  if (name === 'added' && !view.addedCount) return 'the change added no environment sphere';
+  if (name === 'old-motion' && !view.oldMotionPoints) return 'the old run has no executed motion to draw';
+  if (name === 'new-motion' && !view.newMotionPoints) return 'the updated run has no executed motion to draw';
   if (name === 'clouds' && view.cloudPoints === 0) {
     return (data.clouds || []).length ? 'no cloud point fits the report' : 'this scene has no scanned cloud';
   }
@@ -117,17 +130,23 @@ export function distanceRows(data, d) {
   });
 }
 
-/** The legend of the view: the cleaning path, the scan regions and each planned motion in its colour. */
+/**
+ * The legend of the view: the cleaning path, the scan regions, each planned motion in its colour,
+ * and on a replan's report the added spheres and the old and updated motions.
+ */
 export function fillLegend(element, data) {
   if (!element) return;
   element.replaceChildren();
-  const entry = (colour, text, title) => {
+  const entry = (colour, text, title, dashed = false) => {
     const item = document.createElement('div');
     item.className = 'sg-legend-item';
     const swatch = document.createElement('span');
     swatch.className = 'sg-swatch';
-    if (colour) swatch.style.background = colour;
-    else swatch.classList.add('sg-swatch-none');
+    if (!colour) swatch.classList.add('sg-swatch-none');
+    else if (dashed) {
+      swatch.classList.add('sg-swatch-dashed');
+      swatch.style.borderTopColor = colour;
+    } else swatch.style.background = colour;
     item.append(swatch, document.createTextNode(text));
     if (title) item.title = title;
     element.appendChild(item);
@@ -143,6 +162,13 @@ export function fillLegend(element, data) {
     if (drawn.has(i)) entry(plannedColour(i), `planned ${m.from} -> ${m.to} (nozzle tip)`, m.message);
     else entry(null, `${m.from} -> ${m.to}: ${m.status}, not drawn`, m.message);
   });
+  const replan = replanData(data);
+  if (replan) {
+    const n = replan.changes.added_spheres ?? replan.added.size;
+    entry(ADDED_COLOUR, `added by the change (${n} spheres)`);
+    entry(OLD_MOTION_COLOUR, "old run's motion (nozzle tip, dashed)", '', true);
+    entry(NEW_MOTION_COLOUR, "updated run's motion (nozzle tip)");
+  }
 }
 
 /**

@@ -50,6 +50,8 @@ constexpr double kSameSphere = 1e-6;
 struct ReplanResult {
   BridgeRun run;
   ReplanChanges changes;
+  /// The old run's executed motion (its rows of trajectory.csv, rad), for the replan's report.
+  std::vector<MotionRow> old_motion;
 };
 
 /// Replans `old` (a run of run_bridge_job, or read_bridge_run) in `updated`: the same robot and
