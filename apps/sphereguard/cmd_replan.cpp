@@ -107,8 +107,9 @@ Command add_replan_command(CLI::App& parent) {
       "their old poses; every kept pose, segment and planned motion is checked again against the "
       "updated environment, and a motion that no longer certifies is planned again. Untouched "
       "poses and motions are kept bit for bit. Outputs as `sphereguard bridge`, with "
-      "summary.json's replan object and added_spheres.csv. Exit code 0 only when the updated run "
-      "is SAFE; 1 otherwise; 2 for bad input.");
+      "summary.json's replan object and added_spheres.csv; report.html also shows the change "
+      "(the added spheres in their own colour, the old motion beside the updated one, what "
+      "changed). Exit code 0 only when the updated run is SAFE; 1 otherwise; 2 for bad input.");
   app->add_option("--run", args->run, "output directory of the `sphereguard bridge` run to update")
       ->required();
   args->scene.add_to(*app);
