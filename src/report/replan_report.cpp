@@ -32,11 +32,11 @@ std::string replan_point(const nlohmann::json& p) {
   return text;
 }
 
-// " (12.3 ms)" of a duration in ms.
-std::string replan_ms(double ms) {
+// " (12.3 ms)", or " (12.3 ms, what)", of a duration in ms.
+std::string replan_ms(double ms, const std::string& what = "") {
   char text[48];
-  std::snprintf(text, sizeof text, " (%.1f ms)", ms);
-  return text;
+  std::snprintf(text, sizeof text, " (%.1f ms", ms);
+  return text + (what.empty() ? "" : ", " + what) + ")";
 }
 
 // The "What changed" table from summary.json's replan object (replan_json): the same numbers.
@@ -50,7 +50,7 @@ std::string changes_table(const nlohmann::json& c) {
   t += table_row("environment spheres",
                  std::to_string(c["old_env_spheres"].get<std::size_t>()) + " in the run, " +
                      std::to_string(c["new_env_spheres"].get<std::size_t>()) + " now" +
-                     replan_ms(c["diff_ms"].get<double>()));
+                     replan_ms(c["diff_ms"].get<double>(), "compared"));
   t += table_row(
       "spheres added",
       std::to_string(added) + (added == 0 ? std::string()
@@ -67,7 +67,8 @@ std::string changes_table(const nlohmann::json& c) {
   t += table_row("swept lookup", lookup + replan_ms(c["lookup_ms"].get<double>()));
   t += table_row("waypoints broken", replan_list(c["broken_waypoints"]));
   t += table_row("waypoints solved again",
-                 replan_list(c["resolved_waypoints"]) + replan_ms(c["resolve_ms"].get<double>()));
+                 replan_list(c["resolved_waypoints"]) +
+                     replan_ms(c["resolve_ms"].get<double>(), "every kept pose verified again"));
   if (c["missed_by_lookup"].get<int>() > 0) {
     t += table_row("missed by the lookup",
                    std::to_string(c["missed_by_lookup"].get<int>()) +
@@ -78,8 +79,9 @@ std::string changes_table(const nlohmann::json& c) {
   for (const auto& w : c["broken_segments"]) {
     segments.push_back(std::to_string(w.get<int>()) + " -> " + std::to_string(w.get<int>() + 1));
   }
-  t += table_row("segments broken",
-                 replan_list(segments) + replan_ms(c["recheck_ms"].get<double>()));
+  t += table_row("segments broken", replan_list(segments) +
+                                        replan_ms(c["recheck_ms"].get<double>(),
+                                                  "every segment and kept motion certified again"));
   const nlohmann::json& kept = c["kept_motions"];
   const nlohmann::json& planned = c["replanned_motions"];
   t += table_row("planned motions kept",

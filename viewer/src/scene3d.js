@@ -1,9 +1,9 @@
 // The 3D view (three.js, WebGL 2): structure boxes and meshes, scanned clouds (one Points each),
 // environment spheres (one InstancedMesh; on a replan's report the added ones another, in their
-// own colour, and the old and updated runs' nozzle-tip paths), the virtual surface, the path with the nozzle direction
-// at every waypoint, the nozzle-tip path of every planned motion (a tube in its colour), and the
-// robot (DH skeleton, joint axes, nozzle, collision spheres) at the current frame. World frame z
-// up, m.
+// own colour, and the old and updated runs' nozzle-tip paths), the virtual surface, the path with
+// the nozzle direction at every waypoint, the nozzle-tip path of every planned motion (a tube in
+// its colour), and the robot (DH skeleton, joint axes, nozzle, collision spheres) at the current
+// frame. World frame z up, m.
 // Renders on demand only: nothing is drawn while nothing changes.
 import {
   AmbientLight,
