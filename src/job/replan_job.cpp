@@ -133,8 +133,16 @@ void lookup_broken(const BridgeRun& old, const BridgeRun& run, ReplanChanges& ch
   std::vector<Eigen::VectorXd> rows;
   std::vector<int> waypoint;  // 1-based cleaning waypoint of each row, 0 for another kind
   std::vector<char> joined;   // row k -> k + 1 is a motion (no failed waypoint between them)
+  std::vector<std::string> label;
   bool gap = false;
+  std::string end = "home";  // the last home or waypoint row
+  int inner = 0;             // planned rows since it
   for (const MotionRow& row : old.motion) {
+    const std::string kind = row.kind;
+    if (kind != "planned") {
+      end = kind == "home" ? "home" : "waypoint " + std::to_string(row.waypoint);
+      inner = 0;
+    }
     if (!row.q) {
       gap = true;
       continue;
@@ -142,7 +150,10 @@ void lookup_broken(const BridgeRun& old, const BridgeRun& run, ReplanChanges& ch
     if (!rows.empty()) joined.push_back(gap ? 0 : 1);
     gap = false;
     rows.push_back(*row.q);
-    waypoint.push_back(std::string(row.kind) == "waypoint" ? row.waypoint : 0);
+    waypoint.push_back(kind == "waypoint" ? row.waypoint : 0);
+    label.push_back(kind == "planned"
+                        ? "planned configuration " + std::to_string(++inner) + " after " + end
+                        : end);
   }
   changes.motion_rows = rows.size();
   if (rows.empty() || changes.added.empty()) return;
@@ -150,7 +161,9 @@ void lookup_broken(const BridgeRun& old, const BridgeRun& run, ReplanChanges& ch
   std::vector<Vec3> centres;
   centres.reserve(changes.added.size());
   for (const int i : changes.added) centres.push_back(env.center(static_cast<std::size_t>(i)));
+  const auto built = std::chrono::steady_clock::now();
   const SweptIndex swept(old.scene.robot.model, old.spheres, rows);
+  changes.index_ms = ms_since(built);
   SweptCandidates candidates = swept.candidates(centres, env.radius());
   std::erase_if(candidates.segments,
                 [&](int k) { return joined[static_cast<std::size_t>(k)] == 0; });
@@ -161,6 +174,13 @@ void lookup_broken(const BridgeRun& old, const BridgeRun& run, ReplanChanges& ch
   changes.broken_rows = broken.configurations;
   changes.broken_motions = broken.segments;
   for (const int k : broken.configurations) {
+    changes.broken_row_labels.push_back(label[static_cast<std::size_t>(k)]);
+  }
+  for (const int k : broken.segments) {
+    const auto a = static_cast<std::size_t>(k);
+    changes.broken_motion_labels.push_back(label[a] + " -> " + label[a + 1]);
+  }
+  for (const int k : broken.configurations) {
     const int w = waypoint[static_cast<std::size_t>(k)];
     if (w > 0) changes.broken_waypoints.push_back(w);
   }
@@ -168,8 +188,7 @@ void lookup_broken(const BridgeRun& old, const BridgeRun& run, ReplanChanges& ch
 
 }  // namespace
 
-ReplanResult replan_bridge_run(const BridgeRun& old, const Scene& updated,
-                               const BridgeJobOptions& options) {
+ReplanResult find_what_breaks(const BridgeRun& old, const Scene& updated) {
   if (!updated.has_task) {
     throw InputError(updated.source + ": the scene has no 'task' section (a path to clean)");
   }
@@ -185,20 +204,23 @@ ReplanResult replan_bridge_run(const BridgeRun& old, const Scene& updated,
                             updated.task.max_path_offset, updated.source);
   run.spheres = old.spheres;
   run.sphere_model = old.sphere_model;
-  run.scene.env.robot_radius = spacing_robot_radius(updated.env, run.spheres).radius;
-  auto start = std::chrono::steady_clock::now();
-  SpherizeResult spherized = certified_environment(updated, run.spheres);
-  run.certificate = spherized.certificate;
-  run.scan_additions = std::move(spherized.scan_additions);
-  run.environment = SphereIndex(std::move(spherized.spheres));
-  run.spherize_ms = ms_since(start);
+  spherize_run_environment(run);
 
-  start = std::chrono::steady_clock::now();
+  auto start = std::chrono::steady_clock::now();
   diff_spheres(old.environment.spheres(), run.environment.spheres(), changes);
   changes.diff_ms = ms_since(start);
   start = std::chrono::steady_clock::now();
   lookup_broken(old, run, changes);
-  changes.lookup_ms = ms_since(start);
+  changes.lookup_ms = ms_since(start) - changes.index_ms;
+  return out;
+}
+
+ReplanResult replan_bridge_run(const BridgeRun& old, const Scene& updated,
+                               const BridgeJobOptions& options) {
+  ReplanResult out = find_what_breaks(old, updated);
+  ReplanChanges& changes = out.changes;
+  BridgeRun& run = out.run;
+  auto start = std::chrono::steady_clock::now();
 
   // Waypoints: the broken ones solved again (warm from their old poses), every other one kept and
   // verified again in the updated environment.
@@ -431,8 +453,8 @@ nlohmann::json replan_json(const ReplanResult& result) {
           {"motion_rows", c.motion_rows},
           {"candidate_rows", c.candidate_rows},
           {"candidate_motions", c.candidate_motions},
-          {"broken_rows", c.broken_rows.size()},
-          {"broken_motions", c.broken_motions.size()},
+          {"broken_rows", c.broken_row_labels},
+          {"broken_motions", c.broken_motion_labels},
           {"broken_waypoints", c.broken_waypoints},
           {"resolved_waypoints", c.resolved_waypoints},
           {"missed_by_lookup", c.missed_by_lookup},
@@ -440,6 +462,7 @@ nlohmann::json replan_json(const ReplanResult& result) {
           {"kept_motions", kept},
           {"replanned_motions", planned},
           {"diff_ms", c.diff_ms},
+          {"index_ms", c.index_ms},
           {"lookup_ms", c.lookup_ms},
           {"resolve_ms", c.resolve_ms},
           {"recheck_ms", c.recheck_ms},
