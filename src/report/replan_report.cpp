@@ -60,11 +60,14 @@ std::string changes_table(const nlohmann::json& c) {
   t += table_row("spheres removed", std::to_string(c["removed_spheres"].get<std::size_t>()));
   char lookup[256];
   std::snprintf(lookup, sizeof lookup,
-                "%zu of %zu configurations and %zu motions re-checked, %zu and %zu broken",
+                "%zu of %zu configurations and %zu motions re-checked, %zu and %zu broken (%.2f "
+                "ms; the run's swept index %.2f ms)",
                 c["candidate_rows"].get<std::size_t>(), c["motion_rows"].get<std::size_t>(),
-                c["candidate_motions"].get<std::size_t>(), c["broken_rows"].get<std::size_t>(),
-                c["broken_motions"].get<std::size_t>());
-  t += table_row("swept lookup", lookup + replan_ms(c["lookup_ms"].get<double>()));
+                c["candidate_motions"].get<std::size_t>(), c["broken_rows"].size(),
+                c["broken_motions"].size(), c["lookup_ms"].get<double>(),
+                c["index_ms"].get<double>());
+  t += table_row("swept lookup", lookup);
+  t += table_row("motions broken", replan_list(c["broken_motions"]));
   t += table_row("waypoints broken", replan_list(c["broken_waypoints"]));
   t += table_row("waypoints solved again",
                  replan_list(c["resolved_waypoints"]) +

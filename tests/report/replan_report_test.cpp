@@ -167,6 +167,13 @@ TEST(ReplanReport, DrawsTheAddedSpheresAndBothMotionsOnTheBridgePage) {
             0u)
       << cell("swept lookup");
   EXPECT_EQ(cell("waypoints broken"), replan_numbers(c.broken_waypoints));
+  std::string motions;  // "a -&gt; b, ..." (escaped), or "none"
+  for (const std::string& m : c.broken_motion_labels) {
+    motions += (motions.empty() ? "" : ", ") + m.substr(0, m.find(" -> ")) + " -&gt; " +
+               m.substr(m.find(" -> ") + 4);
+  }
+  EXPECT_FALSE(c.broken_motion_labels.empty());
+  EXPECT_EQ(cell("motions broken"), motions.empty() ? "none" : motions);
   EXPECT_EQ(cell("waypoints solved again").rfind(replan_numbers(c.resolved_waypoints) + " (", 0),
             0u);
   EXPECT_EQ(cell("planned motions kept").rfind(std::to_string(c.kept_motions.size()), 0), 0u);
