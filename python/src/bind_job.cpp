@@ -12,6 +12,7 @@
 #include "sphereguard/job/bridge_job.hpp"
 #include "sphereguard/job/replan_job.hpp"
 #include "sphereguard/report/html_report.hpp"
+#include "sphereguard/report/replan_report.hpp"
 
 namespace sphereguard::python {
 
@@ -173,12 +174,13 @@ void bind_job(py::module_& m) {
             py::gil_scoped_release release;
             OutputSet set(dir);
             add_replan_outputs(r, set);
-            if (report) add_bridge_report(r.run, set);
+            if (report) add_replan_report(r, set);
             set.commit();
           },
           py::arg("dir"), py::kw_only(), py::arg("report") = true,
           doc("Writes the files of `sphereguard replan --out dir` as one output set: those of "
-              "BridgeRun.write, with summary.json's replan object and added_spheres.csv. IoError "
+              "BridgeRun.write, with summary.json's replan object and added_spheres.csv, and the "
+              "replan's report.html (the change drawn on it). IoError "
               "(an OSError) when they cannot be written.",
               {"dir: the directory, str or pathlib.Path; made when missing.",
                "report: False leaves out report.html and the two SVG plots (faster)."})

@@ -733,6 +733,16 @@ class ReplanTest(unittest.TestCase):
             with open(pathlib.Path(tmp) / "out" / "summary.json") as f:
                 self.assertEqual(json.load(f)["replan"]["broken_waypoints"],
                                  changes["broken_waypoints"])
+            self.assertFalse((pathlib.Path(tmp) / "out" / "report.html").exists())
+            # With the report: the replan's page, the change drawn on it (the CLI's page).
+            r.write(pathlib.Path(tmp) / "with_report")
+            page = (pathlib.Path(tmp) / "with_report" / "report.html").read_text()
+            self.assertIn('id="sg-changes"', page)
+            self.assertIn('"added_u32"', page)
+            old.write(pathlib.Path(tmp) / "old")  # negative control: the plain bridge page
+            plain = (pathlib.Path(tmp) / "old" / "report.html").read_text()
+            self.assertNotIn('id="sg-changes"', plain)
+            self.assertNotIn('"added_u32"', plain)
         with self.assertRaisesRegex(ValueError, "no_such_scene.yaml"):
             old.replan(pathlib.Path("no_such_scene.yaml"))
 
