@@ -13,7 +13,7 @@
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/core/output_set.hpp"
 #include "sphereguard/job/replan_job.hpp"
-#include "sphereguard/report/html_report.hpp"
+#include "sphereguard/report/replan_report.hpp"
 
 namespace sphereguard::cli {
 
@@ -106,7 +106,7 @@ int run_replan(const ReplanArgs& args) {
   OutputSet set(args.out);
   add_replan_outputs(result, set);
   ReportOptions report;
-  add_bridge_report(result.run, set, report);
+  add_replan_report(result, set, report);
   set.commit();
   std::printf(
       "outputs in %s/: trajectory.csv distances.csv summary.json env_spheres.csv "
@@ -132,8 +132,9 @@ Command add_replan_command(CLI::App& parent) {
       "their old poses; every kept pose, segment and planned motion is checked again against the "
       "updated environment, and a motion that no longer certifies is planned again. Untouched "
       "poses and motions are kept bit for bit. Outputs as `sphereguard bridge`, with "
-      "summary.json's replan object and added_spheres.csv. Exit code 0 only when the updated run "
-      "is SAFE; 1 otherwise; 2 for bad input.");
+      "summary.json's replan object and added_spheres.csv; report.html also shows the change "
+      "(the added spheres in their own colour, the old motion beside the updated one, what "
+      "changed). Exit code 0 only when the updated run is SAFE; 1 otherwise; 2 for bad input.");
   app->add_option("--run", args->run, "output directory of the `sphereguard bridge` run to update")
       ->required();
   args->scene.add_to(*app);

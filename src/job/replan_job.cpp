@@ -194,6 +194,7 @@ ReplanResult find_what_breaks(const BridgeRun& old, const Scene& updated) {
   }
   require_same_robot(old.scene.robot.model, updated.robot.model, updated.source);
   ReplanResult out;
+  out.old_motion = old.motion;
   ReplanChanges& changes = out.changes;
   BridgeRun& run = out.run;
   run.scene = updated;

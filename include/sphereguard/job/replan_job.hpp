@@ -54,6 +54,8 @@ constexpr double kSameSphere = 1e-6;
 struct ReplanResult {
   BridgeRun run;
   ReplanChanges changes;
+  /// The old run's executed motion (its rows of trajectory.csv, rad), for the replan's report.
+  std::vector<MotionRow> old_motion;
 };
 
 /// What a change breaks, and nothing more: spherizes `updated` (InputError when its environment
