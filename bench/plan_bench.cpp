@@ -67,12 +67,14 @@ std::pair<Eigen::VectorXd, Eigen::VectorXd> problem_of(int index) {
   return {a, b};
 }
 
+// With a MotionPlanner prepared once (as a job or the plan benchmark holds one).
 void BM_PlanBridge(benchmark::State& state) {
   const Bridge& b = bridge();
   const auto [start, goal] = problem_of(static_cast<int>(state.range(0)));
+  sg::MotionPlanner planner(b.problem);
   sg::MotionPlan plan;
   for (auto _ : state) {
-    plan = sg::plan_motion(b.problem, start, goal, {});
+    plan = planner.plan(start, goal, {});
     benchmark::DoNotOptimize(plan.waypoints.data());
   }
   state.counters["solved"] = plan.solved() ? 1 : 0;
@@ -81,6 +83,17 @@ void BM_PlanBridge(benchmark::State& state) {
   state.counters["length_rad"] = plan.length;
 }
 BENCHMARK(BM_PlanBridge)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+
+// plan_motion, which prepares its checks on every call: problem 0 (the direct segment).
+void BM_PlanMotionUnprepared(benchmark::State& state) {
+  const Bridge& b = bridge();
+  const auto [start, goal] = problem_of(0);
+  for (auto _ : state) {
+    const sg::MotionPlan plan = sg::plan_motion(b.problem, start, goal, {});
+    benchmark::DoNotOptimize(plan.waypoints.data());
+  }
+}
+BENCHMARK(BM_PlanMotionUnprepared)->Unit(benchmark::kMicrosecond);
 
 // Random collision-free pairs across the whole joint range (seeded): each plan timed alone;
 // counters give the solved share within the default 100 ms, the median and the p95.
@@ -105,12 +118,13 @@ void BM_PlanBridgeRandomPairs(benchmark::State& state) {
   for (int i = 0; i < state.range(0); ++i) pairs.emplace_back(random_free(), random_free());
   std::vector<double> ms;
   int solved = 0;
+  sg::MotionPlanner planner(b.problem);
   for (auto _ : state) {
     ms.clear();
     solved = 0;
     for (const auto& [start, goal] : pairs) {
       const auto t0 = std::chrono::steady_clock::now();
-      const sg::MotionPlan plan = sg::plan_motion(b.problem, start, goal, {});
+      const sg::MotionPlan plan = planner.plan(start, goal, {});
       ms.push_back(
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       solved += plan.solved() ? 1 : 0;

@@ -15,6 +15,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/path/segment_certifier.hpp"
 #include "sphereguard/query/queries.hpp"
 
 namespace sphereguard::peer {
@@ -50,18 +51,14 @@ std::uint64_t seed_ompl(std::uint64_t seed) {
 
 namespace {
 
-// The checks OMPL calls back, on one problem with one workspace, and their counters.
+// The checks OMPL calls back, on one problem, and their counters: the same as plan_motion's (one
+// SegmentCertifier: collide on the float block kinematics for states, the inflated test for
+// motions).
 struct OmplChecks {
   OmplChecks(const PoseProblem& p, const OmplOptions& o)
-      : problem(p),
-        ws(make_pose_workspace(p)),
-        lever(sphere_lever_arms(p.model, p.spheres)),
-        segment(o.segment),
+      : certifier(p, o.segment, o.clearance),
         q_a(p.model.num_joints()),
-        q_b(p.model.num_joints()) {
-    segment.margin += 2.0 * o.clearance;
-    request.padding = o.clearance;
-  }
+        q_b(p.model.num_joints()) {}
 
   static void to_vector(const ob::State* state, Eigen::VectorXd& q) {
     const auto* s = state->as<ob::RealVectorStateSpace::StateType>();
@@ -72,22 +69,16 @@ struct OmplChecks {
   bool valid(const ob::State* state) {
     ++states;
     to_vector(state, q_a);
-    forward_kinematics(problem.model, q_a, ws.kinematics);
-    set_robot_bodies(problem, ws);
-    return !collide(problem.environment, ws.bodies, request);
+    return certifier.state_valid(q_a);
   }
 
   bool certified(const ob::State* a, const ob::State* b) {
     to_vector(a, q_a);
     to_vector(b, q_b);
-    return certify_segment(problem, lever, q_a, q_b, segment, ws).certified;
+    return certifier.certify(q_a, q_b).certified;
   }
 
-  const PoseProblem& problem;
-  PoseWorkspace ws;
-  Eigen::MatrixXd lever;
-  SegmentCheckOptions segment;
-  CollideRequest request;
+  SegmentCertifier certifier;
   Eigen::VectorXd q_a, q_b;
   std::int64_t states = 0;
 };
@@ -102,9 +93,9 @@ class CollideChecker : public ob::StateValidityChecker {
   OmplChecks& checks_;
 };
 
-// (b): a motion is valid when certify_segment certifies it (its ends included: an end that
-// touches fails the check). The last valid state of a rejected motion is its start (t = 0), the
-// only point the check vouches for.
+// (b): a motion is valid when plan_motion's SegmentCertifier certifies it (its ends included: an
+// end that touches fails the check). The last valid state of a rejected motion is its start (t =
+// 0), the only point the check vouches for.
 class CertifiedMotionValidator : public ob::MotionValidator {
  public:
   CertifiedMotionValidator(const ob::SpaceInformationPtr& si, OmplChecks& checks)
@@ -187,7 +178,7 @@ double OmplPlanner::range() const {
 
 OmplPlan OmplPlanner::plan(const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
                            double time_limit_ms) {
-  const int n = impl_->checks.problem.model.num_joints();
+  const auto n = static_cast<int>(impl_->checks.q_a.size());
   if (q_start.size() != n || q_goal.size() != n) {
     throw InputError("OMPL peer: expected start and goal with " + std::to_string(n) +
                      " joint values");

@@ -1,8 +1,9 @@
 #pragma once
 // The OMPL peer of `sphereguard bench --plan` (issue 14, docs/planning.md "Benchmark"): OMPL 1.5's
-// RRTConnect in the Denso's joint space with sphereguard's collide as its state validity checker,
-// and as its motion validator either (a) OMPL's default DiscreteMotionValidator (states every
-// longest-valid-segment length along a motion) or (b) sphereguard's certify_segment. Only
+// RRTConnect in the Denso's joint space with plan_motion's state check (collide on the float block
+// kinematics) as its state validity checker, and as its motion validator either (a) OMPL's default
+// DiscreteMotionValidator (states every longest-valid-segment length along a motion) or (b)
+// plan_motion's certified segment check (SegmentCertifier). Only
 // ompl_peer.cpp includes OMPL (and with it Boost): this interface holds no OMPL type.
 #include <cstdint>
 #include <memory>
@@ -22,18 +23,18 @@ std::string ompl_version();
 /// How OMPL checks the motion between two states.
 enum class OmplMotionCheck {
   kDiscrete,   ///< (a) ompl::base::DiscreteMotionValidator, OMPL's default
-  kCertified,  ///< (b) certify_segment (the motion bound, bisected): a motion is valid when
-               ///< certified
+  kCertified,  ///< (b) SegmentCertifier (the motion bound, inflated collide tests): a motion is
+               ///< valid when certified
 };
 
 /// Settings of OmplPlanner. Lengths in metres, joint values in radians, times in milliseconds.
 struct OmplOptions {
   OmplMotionCheck motion = OmplMotionCheck::kDiscrete;
   /// Every configuration OMPL checks keeps every robot sphere more than this from the environment
-  /// (collide padded by it, m >= 0); certified motions get the margin raised by twice it, as in
-  /// plan_motion (PlanOptions::clearance).
+  /// (collide padded by it, m >= 0); certified motions keep it too, as in plan_motion
+  /// (PlanOptions::clearance).
   double clearance = 0.0;
-  SegmentCheckOptions segment;  ///< of (b)'s certify_segment
+  SegmentCheckOptions segment;  ///< of (b)'s SegmentCertifier
   /// RRTConnect's range (rad, joint-space distance); 0 = OMPL's default (0.2 of the space's
   /// maximum extent).
   double range = 0.0;

@@ -206,12 +206,14 @@ PlanBenchReport run_plan_benchmark(const PlanBenchOptions& options) {
   OmplOptions discrete_options, certified_options;
   certified_options.motion = OmplMotionCheck::kCertified;
   OmplPlanner discrete(problem, discrete_options), certified(problem, certified_options);
+  // Prepared once per problem, as the OMPL planners are (their spaces, checkers and validators).
+  MotionPlanner planner(problem);
   report.ompl_longest_valid_segment_rad = discrete.longest_valid_segment();
   report.ompl_range_rad = discrete.range();
 
   // One untimed request per method first (caches, OMPL's lazy set-up).
   if (!problems.empty()) {
-    plan_motion(problem, problems[0].q_start, problems[0].q_goal, plan_options);
+    planner.plan(problems[0].q_start, problems[0].q_goal, plan_options);
     discrete.plan(problems[0].q_start, problems[0].q_goal, report.time_limit_ms);
     certified.plan(problems[0].q_start, problems[0].q_goal, report.time_limit_ms);
   }
@@ -224,7 +226,7 @@ PlanBenchReport run_plan_benchmark(const PlanBenchOptions& options) {
       // The methods interleaved per request: load changes on a shared machine hit all alike.
       plan_options.seed = options.seed + static_cast<std::uint64_t>(run);
       t0 = Clock::now();
-      MotionPlan plan = plan_motion(problem, p.q_start, p.q_goal, plan_options);
+      MotionPlan plan = planner.plan(p.q_start, p.q_goal, plan_options);
       const double ms = ms_since(t0);
       ours.push_back({&p, run, plan.solved(), ms, plan.plan_ms, std::move(plan.waypoints)});
       for (auto [planner, out] :

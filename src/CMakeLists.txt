@@ -95,6 +95,7 @@ sphereguard_layer(core
   # path: surface path, certified segments, the tracker, trajectory checks
   path/surface_path.cpp
   path/segment_check.cpp
+  path/segment_certifier.cpp
   path/joint_steps.cpp
   path/path_tracker.cpp
   path/trajectory_check.cpp

@@ -65,7 +65,8 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCH
 endif()
 sphereguard_add_test(pose_test pose/pose_test.cpp pose/pose_joints_test.cpp)
 sphereguard_add_test(path_test path/surface_path_test.cpp path/trajectory_check_test.cpp
-                     path/segment_check_test.cpp path/joint_steps_test.cpp path/swept_index_test.cpp)
+                     path/segment_check_test.cpp path/segment_certifier_test.cpp
+                     path/joint_steps_test.cpp path/swept_index_test.cpp)
 sphereguard_add_test(plan_test plan/motion_planner_test.cpp plan/time_parameterization_test.cpp
                      plan/joint_tree_test.cpp plan/path_shortcut_test.cpp)
 sphereguard_add_test(control_test control/dense_qp_test.cpp control/velocity_controller_test.cpp)

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -80,9 +81,12 @@ bool check_end(PlanChecker& checker, const Eigen::VectorXd& q, const PlanOptions
     return false;
   }
   if (checker.state_valid(q)) return true;
-  // state_valid left the robot's bodies at q: name the sphere with the smallest clearance.
-  const DistanceResult d = distance(problem.environment, checker.workspace().bodies,
-                                    DistanceRequest{problem.distance_cutoff});
+  // Name the sphere with the smallest clearance (double forward kinematics and distance).
+  PoseWorkspace& ws = checker.workspace();
+  forward_kinematics(problem.model, q, ws.kinematics);
+  set_robot_bodies(problem, ws);
+  const DistanceResult d =
+      distance(problem.environment, ws.bodies, DistanceRequest{problem.distance_cutoff});
   plan.invalid_sphere = d.min_body;
   plan.invalid_clearance = d.min_clearance;
   const RobotSphere& sphere = problem.spheres.spheres[static_cast<std::size_t>(d.min_body)];
@@ -228,7 +232,7 @@ class RrtConnect {
           tree->load(tree->parent(child), parent_q_);
           tree->load(child, from_);
           PlannedSegment edge;
-          if (!checker_.certify(parent_q_, from_, edge, false)) {
+          if (!checker_.certify(parent_q_, from_, edge)) {
             tree->cut(child);
             return false;
           }
@@ -264,17 +268,46 @@ void finish(const PlanChecker& checker, Clock::time_point started, MotionPlan& p
 
 }  // namespace
 
-MotionPlan plan_motion(const PoseProblem& problem, const Eigen::VectorXd& q_start,
-                       const Eigen::VectorXd& q_goal, const PlanOptions& options) {
-  const Clock::time_point started = Clock::now();
-  validate_options(options);
+namespace {
+
+// The checker of a problem: InputError for no robot spheres, an uncertified one, a bad joint count
+// or bad spheres.
+std::unique_ptr<PlanChecker> make_checker(const PoseProblem& problem) {
   if (problem.spheres.spheres.empty()) {
     throw InputError("plan_motion: problem.spheres: expected at least one robot sphere, got none");
   }
   const std::string uncertified =
       uncertified_robot_sphere(problem.spheres, problem.certified_robot_radius);
   if (!uncertified.empty()) throw InputError("plan_motion: " + uncertified);
-  PlanChecker checker(problem, options);  // InputError for a bad joint count or bad spheres
+  return std::make_unique<PlanChecker>(problem);
+}
+
+}  // namespace
+
+MotionPlan plan_motion(const PoseProblem& problem, const Eigen::VectorXd& q_start,
+                       const Eigen::VectorXd& q_goal, const PlanOptions& options) {
+  const Clock::time_point started = Clock::now();
+  validate_options(options);
+  MotionPlanner planner(problem);
+  const double preparing_ms = elapsed_ms(started);  // counted as part of the search's time
+  MotionPlan plan = planner.plan(q_start, q_goal, options);
+  plan.plan_ms += preparing_ms;
+  plan.total_ms += preparing_ms;
+  return plan;
+}
+
+MotionPlanner::MotionPlanner(const PoseProblem& problem) : checker_(make_checker(problem)) {}
+MotionPlanner::~MotionPlanner() = default;
+MotionPlanner::MotionPlanner(MotionPlanner&&) noexcept = default;
+MotionPlanner& MotionPlanner::operator=(MotionPlanner&&) noexcept = default;
+
+MotionPlan MotionPlanner::plan(const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
+                               const PlanOptions& options) {
+  const Clock::time_point started = Clock::now();
+  validate_options(options);
+  PlanChecker& checker = *checker_;
+  checker.configure(options);
+  const PoseProblem& problem = checker.problem();
   const int dof = problem.model.num_joints();
   require_joint_vector(q_start, dof, "q_start");
   require_joint_vector(q_goal, dof, "q_goal");
@@ -338,6 +371,7 @@ MotionPlan plan_motion(const PoseProblem& problem, const Eigen::VectorXd& q_star
     plan.shortcut_ms = elapsed_ms(smoothing);
   }
   if (plan.plan_ms == 0.0) plan.plan_ms = elapsed_ms(started);
+  checker.measure_clearances(path.waypoints, path.segments);
   plan.status = PlanStatus::kSolved;
   plan.waypoints = std::move(path.waypoints);
   plan.segments = std::move(path.segments);

@@ -82,7 +82,7 @@ void shortcut_path(PlanChecker& checker, PlanRandom& random, int iterations,
 bool certify_deferred(PlanChecker& checker, PlanPath& path) {
   for (std::size_t k = 0; k < path.segments.size(); ++k) {
     if (certified(path.segments[k])) continue;
-    if (!checker.certify(path.waypoints[k], path.waypoints[k + 1], path.segments[k], false)) {
+    if (!checker.certify(path.waypoints[k], path.waypoints[k + 1], path.segments[k])) {
       return false;
     }
   }

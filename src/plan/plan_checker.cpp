@@ -1,6 +1,7 @@
 #include "plan/plan_checker.hpp"
 
-#include "query/unchecked_queries.hpp"
+#include <algorithm>
+
 #include "sphereguard/query/queries.hpp"
 
 namespace sphereguard::plan_detail {
@@ -8,14 +9,15 @@ namespace sphereguard::plan_detail {
 PlanChecker::PlanChecker(const PoseProblem& problem, const PlanOptions& options)
     : problem_(problem),
       ws_(make_pose_workspace(problem)),
-      lever_(sphere_lever_arms(problem.model, problem.spheres)),
-      segment_(options.segment) {
-  // c_a + c_b > L_i + margin + 2 clearance keeps every point of the segment above the clearance
-  // (docs/planning.md, "The guarantee").
-  segment_.margin += 2.0 * options.clearance;
-  request_.padding = options.clearance;
+      certifier_(problem, options.segment, options.clearance),
+      probe_step_(options.probe_step) {}
+
+void PlanChecker::configure(const PlanOptions& options) {
+  certifier_.set_options(options.segment, options.clearance);
   probe_step_ = options.probe_step;
-  probe_.resize(problem.model.num_joints());
+  states_checked = 0;
+  segments_checked = 0;
+  evaluations = 0;
 }
 
 bool PlanChecker::probes_clear(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
@@ -23,33 +25,59 @@ bool PlanChecker::probes_clear(const Eigen::VectorXd& a, const Eigen::VectorXd& 
   const double span = (b - a).cwiseAbs().maxCoeff();
   int levels = 0;
   while (span / static_cast<double>(1 << levels) > probe_step_ && levels < 16) ++levels;
+  if (levels == 0) return true;
+  // Level by level, coarse to fine: the points k / 2^level with k odd, as (1 - t) a + t b.
+  const auto n = static_cast<std::size_t>(a.size());
+  const int count = (1 << levels) - 1;
+  probes_.resize(static_cast<std::size_t>(count) * n);
+  double* row = probes_.data();
   for (int level = 1; level <= levels; ++level) {
-    const int count = 1 << level;
-    for (int k = 1; k < count; k += 2) {
-      probe_ = a + (static_cast<double>(k) / count) * (b - a);
-      if (!state_valid(probe_)) return false;
+    const int points = 1 << level;
+    for (int k = 1; k < points; k += 2, row += n) {
+      const double t = static_cast<double>(k) / points;
+      for (std::size_t j = 0; j < n; ++j) {
+        const auto jj = static_cast<Eigen::Index>(j);
+        row[j] = (1.0 - t) * a[jj] + t * b[jj];
+      }
     }
   }
-  return true;
+  const int invalid = certifier_.first_invalid(probes_.data(), count);
+  // Every configuration of the blocks up to the first invalid one was checked.
+  states_checked += invalid < 0 ? count : std::min(count, (invalid / 8 + 1) * 8);
+  return invalid < 0;
 }
 
 bool PlanChecker::state_valid(const Eigen::VectorXd& q) {
   ++states_checked;
-  forward_kinematics(problem_.model, q, ws_.kinematics);
-  set_robot_bodies(problem_, ws_);
-  return !internal::collide_unchecked(problem_.environment, ws_.bodies, request_);
+  return certifier_.first_invalid(q.data(), 1) < 0;
 }
 
-bool PlanChecker::certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, PlannedSegment& out,
-                          bool probe) {
+bool PlanChecker::certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, PlannedSegment& out) {
   ++segments_checked;
-  if (probe && !probes_clear(a, b)) return false;
-  const SegmentCheck check =
-      certify_segment(problem_, lever_, a, b, segment_, ws_, segment_buffers_);
+  const SegmentCheck check = certifier_.certify(a, b);
   evaluations += check.evaluations;
   if (!check.certified) return false;
   out = {check.min_clearance, check.sub_segments, check.evaluations, check.depth};
   return true;
+}
+
+double PlanChecker::min_clearance_at(const Eigen::VectorXd& q) {
+  forward_kinematics(problem_.model, q, ws_.kinematics);
+  set_robot_bodies(problem_, ws_);
+  return distance_into(problem_.environment, ws_.bodies, DistanceRequest{problem_.distance_cutoff},
+                       ws_.terms.clearances);
+}
+
+void PlanChecker::measure_clearances(const std::vector<Eigen::VectorXd>& waypoints,
+                                     std::vector<PlannedSegment>& segments) {
+  if (waypoints.empty()) return;
+  double at_start = min_clearance_at(waypoints[0]);
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    mid_ = 0.5 * (waypoints[k] + waypoints[k + 1]);
+    const double at_end = min_clearance_at(waypoints[k + 1]);
+    segments[k].min_clearance = std::min({at_start, min_clearance_at(mid_), at_end});
+    at_start = at_end;
+  }
 }
 
 }  // namespace sphereguard::plan_detail

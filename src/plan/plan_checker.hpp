@@ -1,7 +1,7 @@
 #pragma once
 // Internal to the plan module: the two checks every planning stage shares (a configuration with
-// collide, a segment with certify_segment) with their counters, the planner's random numbers and
-// its clock.
+// collide, a segment with the SegmentCertifier) with their counters, the planner's random numbers
+// and its clock.
 #include <chrono>
 #include <cstdint>
 #include <random>
@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "sphereguard/path/segment_check.hpp"
+#include "sphereguard/path/segment_certifier.hpp"
 #include "sphereguard/plan/motion_plan.hpp"
 #include "sphereguard/pose/pose_problem.hpp"
 #include "sphereguard/query/query_types.hpp"
@@ -55,29 +55,37 @@ inline bool certified(const PlannedSegment& segment) {
   return segment.evaluations > 0;
 }
 
-/// Configuration and segment checks on one problem with one workspace; counts what it checks.
+/// Configuration and segment checks on one problem, both through one SegmentCertifier (the float
+/// block kinematics and collide, 8 configurations at a time); counts what it checks.
 class PlanChecker {
  public:
-  /// Precomputes the lever arms and the workspace. InputError for a robot with other than
+  /// Prepares the certifier for `options` (valid). InputError for a robot with other than
   /// 1..kMaxPoseJoints joints or bad spheres.
-  PlanChecker(const PoseProblem& problem, const PlanOptions& options);
+  PlanChecker(const PoseProblem& problem, const PlanOptions& options = {});
+
+  /// The settings of `options` (valid) for the next checks; the counters start again from 0.
+  void configure(const PlanOptions& options);
 
   /// True when no robot sphere at q (rad) is within options.clearance of the environment (collide
-  /// padded by it): the configuration passes certify_segment's end checks. Leaves the workspace's
-  /// bodies at q.
+  /// padded by it, as collide_configurations decides).
   bool state_valid(const Eigen::VectorXd& q);
 
   /// True when state_valid holds at the points of a -> b spaced at most options.probe_step per
-  /// joint (dyadic points k / 2^level, coarse to fine: an obstacle in the middle is found first;
-  /// the ends are not checked). Always true for probe_step 0. A quick filter, not a certificate.
+  /// joint (dyadic points k / 2^level, coarse to fine, 8 per block: an obstacle in the middle is
+  /// found first; the ends are not checked). Always true for probe_step 0. A quick filter for the
+  /// search's new edges, not a certificate.
   bool probes_clear(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
 
-  /// certify_segment of a -> b with the planner's segment options (margin raised by twice the
-  /// clearance); on success its certificate goes to `out`. A segment whose probes are not clear is
-  /// rejected first without the (then costly) bisection, unless `probe` is false (the caller
-  /// probed it already). Both ends must be valid states.
-  bool certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, PlannedSegment& out,
-               bool probe = true);
+  /// SegmentCertifier::certify of a -> b with the planner's segment options and clearance; on
+  /// success its certificate goes to `out` (min_clearance not measured: NaN, see
+  /// measure_clearances). Its coarse-to-fine pieces test a colliding point no later than the probes
+  /// would, so no probes run first. Both ends must be valid states.
+  bool certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, PlannedSegment& out);
+
+  /// Sets each segment's min_clearance to the smallest robot-sphere clearance (m, double forward
+  /// kinematics and distance, up to the problem's cutoff) at its two ends and its midpoint.
+  void measure_clearances(const std::vector<Eigen::VectorXd>& waypoints,
+                          std::vector<PlannedSegment>& segments);
 
   const PoseProblem& problem() const { return problem_; }
   PoseWorkspace& workspace() { return ws_; }
@@ -87,14 +95,14 @@ class PlanChecker {
   std::int64_t evaluations = 0;
 
  private:
+  double min_clearance_at(const Eigen::VectorXd& q);
+
   const PoseProblem& problem_;
   PoseWorkspace ws_;
-  Eigen::MatrixXd lever_;
-  SegmentCheckOptions segment_;
-  SegmentWorkspace segment_buffers_;
-  CollideRequest request_;
+  SegmentCertifier certifier_;
   double probe_step_;
-  Eigen::VectorXd probe_;
+  std::vector<double> probes_;  // probe configurations, row after row (rad)
+  Eigen::VectorXd mid_;
 };
 
 /// Drops interior waypoints in one pass from the start: from each kept waypoint the next kept one

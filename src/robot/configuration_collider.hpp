@@ -15,6 +15,13 @@
 
 namespace sphereguard::internal {
 
+/// The centre-distance reach (m) that a collide test of a point gives a body: `limit` (m, its
+/// radius + the index radius + padding + contact tolerance) widened by the index's float rounding
+/// allowance and by the point's float kinematics error bound (m, PlacedChain::error_bound).
+inline double widened_reach(const SphereIndex& index, double limit, double error_bound) {
+  return limit + index.rounding_allowance(limit) + error_bound;
+}
+
 /// A block's points (3 x 8 floats a slot) and angles; one per thread.
 struct BlockScratch {
   std::vector<float> points, r, a, b;

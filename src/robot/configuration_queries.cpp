@@ -232,7 +232,7 @@ ConfigurationCollider::ConfigurationCollider(const SphereIndex& index, const Bat
   auto set_reach = [&](std::size_t slot, double radius) {
     double limit = radius + extra;
     active_[slot] = limit > 0.0 && !index.empty();
-    limit += index.rounding_allowance(limit) + placed_.error_bound[slot];
+    limit = widened_reach(index, limit, placed_.error_bound[slot]);
     reach_[slot] = static_cast<float>(limit);
     reach2_[slot] = static_cast<float>(limit * limit);
   };

@@ -7,10 +7,13 @@
 #include <cmath>
 #include <random>
 
-#include "support/brute_force.hpp"
+#include "support/dense_segment_check.hpp"
 
 namespace sphereguard {
 namespace {
+
+using testing::brute_min_clearance;
+using testing::centres_at;
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -61,14 +64,6 @@ Eigen::VectorXd random_q(std::mt19937& rng) {
   Eigen::VectorXd q(6);
   for (int j = 0; j < 6; ++j) q[j] = u(rng);
   return q;
-}
-
-std::vector<Vec3> centres_at(const RobotModel& model, const RobotSpheres& spheres,
-                             const Eigen::VectorXd& q, KinematicsData& data) {
-  forward_kinematics(model, q, data);
-  std::vector<Vec3> p;
-  sphere_centres(spheres, data, p);
-  return p;
 }
 
 // For joint j alone, the centre speed |d c_i / d q_j| (central differences) never exceeds rho_ij,
@@ -145,17 +140,6 @@ TEST(SphereLeverArms, BoundSampledDisplacementsAlongSegments) {
       }
     }
   }
-}
-
-// The smallest brute-force clearance of any robot sphere at q (m).
-double brute_min_clearance(const RobotModel& model, const RobotSpheres& spheres,
-                           const SphereSet& env, const Eigen::VectorXd& q, KinematicsData& data) {
-  const std::vector<Vec3> p = centres_at(model, spheres, q, data);
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    best = std::min(best, testing::brute_clearance(env, {p[i], spheres.spheres[i].radius}));
-  }
-  return best;
 }
 
 // Random arms among random obstacles (environment spheres placed near the centres of the outer

@@ -14,6 +14,7 @@
 #include "plan/plan_fixtures.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/plan_json.hpp"
+#include "sphereguard/path/segment_certifier.hpp"
 #include "sphereguard/path/trajectory_check.hpp"
 #include "sphereguard/robot/robot_spheres.hpp"
 
@@ -48,9 +49,10 @@ PlanOptions generous(std::uint64_t seed = 1) {
 }
 
 // Everything a solved plan must satisfy, checked without the planner: the ends are the request's,
-// one certificate per segment and each equal to certify_segment's own of that segment (with the
-// planner's margin), check_trajectory calls it safe, and dense sampling (0.05 deg joint steps,
-// brute-force clearances) finds every robot sphere at least `clearance` clear.
+// one certificate per segment and each equal to SegmentCertifier's own of that segment (with the
+// planner's options), check_trajectory (the distance-based certify_segment) calls it safe, and
+// dense sampling (0.05 deg joint steps, brute-force clearances) finds every robot sphere at least
+// `clearance` clear.
 void expect_certified_and_clear(const PoseProblem& problem, const MotionPlan& plan,
                                 const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
                                 const PlanOptions& options = {}) {
@@ -59,15 +61,12 @@ void expect_certified_and_clear(const PoseProblem& problem, const MotionPlan& pl
   ASSERT_EQ(plan.segments.size(), plan.waypoints.size() - 1);
   EXPECT_EQ(plan.waypoints.front(), q_start);
   EXPECT_EQ(plan.waypoints.back(), q_goal);
-  const Eigen::MatrixXd lever = sphere_lever_arms(problem.model, problem.spheres);
-  PoseWorkspace ws = make_pose_workspace(problem);
-  SegmentCheckOptions segment = options.segment;
-  segment.margin += 2 * options.clearance;
+  SegmentCertifier certifier(problem, options.segment, options.clearance);
   for (std::size_t k = 0; k < plan.segments.size(); ++k) {
-    const SegmentCheck c =
-        certify_segment(problem, lever, plan.waypoints[k], plan.waypoints[k + 1], segment, ws);
+    const SegmentCheck c = certifier.certify(plan.waypoints[k], plan.waypoints[k + 1]);
     ASSERT_TRUE(c.certified) << "segment " << k << ": " << c.failure;
-    EXPECT_EQ(plan.segments[k].min_clearance, c.min_clearance) << "segment " << k;
+    // Measured at the segment's ends and midpoint, all on the certified motion.
+    EXPECT_GT(plan.segments[k].min_clearance, options.clearance) << "segment " << k;
     EXPECT_EQ(plan.segments[k].sub_segments, c.sub_segments) << "segment " << k;
     EXPECT_EQ(plan.segments[k].evaluations, c.evaluations) << "segment " << k;
     EXPECT_EQ(plan.segments[k].depth, c.depth) << "segment " << k;

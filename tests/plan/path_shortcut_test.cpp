@@ -38,8 +38,7 @@ TEST(PathShortcut, DeferredPiecesGiveThePathAndCertificatesOfCertifyingAtOnce) {
   const PoseProblem& problem = bridge().problem;
   const PlanOptions options;
   const Clock::time_point no_deadline = Clock::now() + std::chrono::hours(1);
-  const Eigen::MatrixXd lever = sphere_lever_arms(problem.model, problem.spheres);
-  PoseWorkspace ws = make_pose_workspace(problem);
+  SegmentCertifier certifier(problem, options.segment, options.clearance);
   int deferred_seen = 0, compared = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
@@ -55,14 +54,13 @@ TEST(PathShortcut, DeferredPiecesGiveThePathAndCertificatesOfCertifyingAtOnce) {
     ASSERT_EQ(lazy.waypoints, eager.waypoints);
     ASSERT_EQ(lazy.segments.size(), eager.segments.size());
     for (std::size_t k = 0; k < lazy.segments.size(); ++k) {
-      // Each certificate is certify_segment's own of that segment.
-      const SegmentCheck c = certify_segment(problem, lever, lazy.waypoints[k],
-                                             lazy.waypoints[k + 1], options.segment, ws);
+      // Each certificate is the SegmentCertifier's own of that segment.
+      const SegmentCheck c = certifier.certify(lazy.waypoints[k], lazy.waypoints[k + 1]);
       ASSERT_TRUE(c.certified) << "segment " << k;
       EXPECT_EQ(lazy.segments[k].evaluations, c.evaluations) << "segment " << k;
       EXPECT_EQ(eager.segments[k].evaluations, c.evaluations) << "segment " << k;
-      EXPECT_EQ(lazy.segments[k].min_clearance, c.min_clearance) << "segment " << k;
       EXPECT_EQ(lazy.segments[k].sub_segments, c.sub_segments) << "segment " << k;
+      EXPECT_EQ(lazy.segments[k].depth, c.depth) << "segment " << k;
     }
     ++compared;
   }
@@ -83,7 +81,8 @@ TEST(PathShortcut, DeferredSegmentThroughTheBeamIsRefused) {
   EXPECT_FALSE(certified(searched.segments[0]));
   ASSERT_TRUE(certify_deferred(checker, searched));
   EXPECT_EQ(searched.segments[0].evaluations, expected.evaluations);
-  EXPECT_EQ(searched.segments[0].min_clearance, expected.min_clearance);
+  EXPECT_EQ(searched.segments[0].sub_segments, expected.sub_segments);
+  EXPECT_EQ(searched.segments[0].depth, expected.depth);
 }
 
 }  // namespace

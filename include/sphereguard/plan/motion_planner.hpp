@@ -1,7 +1,9 @@
 #pragma once
 // Collision-free motion planning in joint space (docs/planning.md): bidirectional RRT-Connect
-// whose every edge is certified by the motion bound (certify_segment), then shortcutting and
+// whose every edge is certified by the motion bound (SegmentCertifier), then shortcutting and
 // waypoint pruning that keep every segment certified.
+#include <memory>
+
 #include <Eigen/Core>
 
 #include "sphereguard/plan/motion_plan.hpp"
@@ -15,7 +17,7 @@ namespace sphereguard {
 /// The direct segment is tried first; otherwise RRT-Connect grows a tree from each end, checking
 /// new configurations with collide and new edges with collide probes. Once the trees meet, the
 /// path through them is pruned as it is certified (from each kept waypoint the farthest later one
-/// whose segment certifies; else the tree edge, certified with certify_segment, and an edge that
+/// whose segment certifies; else the tree edge, certified with SegmentCertifier, and an edge that
 /// fails is cut off with its subtree and the search goes on), until a path is certified or the
 /// budget (options.time_limit_ms, options.max_iterations) runs out (kTimeout, no waypoints). The
 /// path is then shortcut (random pairs of points on it, a shortcut kept only when certified) and
@@ -29,7 +31,32 @@ namespace sphereguard {
 /// (negative or non-finite values, max_iterations < 1, segment depth outside 0..30), for a robot
 /// with other than 1..kMaxPoseJoints joints, or when a robot sphere is below
 /// problem.certified_robot_radius (nothing could be certified).
+/// Each call prepares the checks anew (MotionPlanner keeps them).
 MotionPlan plan_motion(const PoseProblem& problem, const Eigen::VectorXd& q_start,
                        const Eigen::VectorXd& q_goal, const PlanOptions& options = {});
+
+namespace plan_detail {
+class PlanChecker;
+}  // namespace plan_detail
+
+/// plan_motion prepared for one problem: its checks (the float chain of the robot's spheres, the
+/// lever arms, the workspace) are built once, for a caller that plans many motions on one problem
+/// (the bridge job, the benchmark). plan() gives what plan_motion gives. Not thread-safe: one per
+/// thread. The problem must outlive it.
+class MotionPlanner {
+ public:
+  /// InputError as plan_motion for the robot and its spheres.
+  explicit MotionPlanner(const PoseProblem& problem);
+  ~MotionPlanner();
+  MotionPlanner(MotionPlanner&&) noexcept;
+  MotionPlanner& operator=(MotionPlanner&&) noexcept;
+
+  /// plan_motion(problem, q_start, q_goal, options); InputError as it for the rest.
+  MotionPlan plan(const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
+                  const PlanOptions& options = {});
+
+ private:
+  std::unique_ptr<plan_detail::PlanChecker> checker_;
+};
 
 }  // namespace sphereguard

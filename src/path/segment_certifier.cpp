@@ -1,0 +1,338 @@
+// The fast certified segment check: pieces of the segment tested at their midpoints with robot
+// spheres inflated by the piece's motion bound, 8 midpoints per block of the float kinematics,
+// coarse to fine (docs/planning.md, "The segment check").
+#include "sphereguard/path/segment_certifier.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "query/point_queries.hpp"
+#include "robot/batch_model.hpp"
+#include "robot/configuration_collider.hpp"
+#include "sphereguard/core/error.hpp"
+#include "sphereguard/robot/configuration_queries.hpp"
+
+namespace sphereguard {
+
+namespace {
+
+using internal::kBlockLanes;
+
+constexpr int kCertifierMaxDepth = 30;
+constexpr double kCertifierMaxAngle = 1e6;  // rad: block_angles' domain
+// Sphere groups tracked one bit each in a piece's mask; groups past the last bit share it.
+constexpr int kCertifierMaskBits = 64;
+
+std::uint64_t certifier_group_bit(std::size_t g) {
+  return std::uint64_t{1} << std::min<std::size_t>(g, kCertifierMaskBits - 1);
+}
+
+void require_certifier_joints(const Eigen::VectorXd& q, int n, const char* what) {
+  if (q.size() != n) {
+    throw InputError(std::string("certify: ") + what + ": expected " + std::to_string(n) +
+                     " joint values (rad), got " + std::to_string(q.size()));
+  }
+  for (Eigen::Index j = 0; j < q.size(); ++j) {
+    if (!(std::abs(q[j]) <= kCertifierMaxAngle)) {
+      const std::string field = std::string("certify: ") + what + " joint " + std::to_string(j + 1);
+      require_finite(q[j], field);
+      throw InputError(field + ": expected |q| <= 1e6 rad, got " + std::to_string(q[j]));
+    }
+  }
+}
+
+}  // namespace
+
+struct SegmentCertifier::Impl {
+  // A piece [t, t + 2^-depth] of the segment (t in [0, 1), dyadic) and its groups still to certify.
+  struct Piece {
+    double t = 0.0;
+    int depth = 0;
+    std::uint64_t pending = 0;
+  };
+
+  // A piece in a block: from the queue (parent -1), or a child of an earlier lane tested only when
+  // that lane fails (speculative: its kinematics are free in the block, its queries are not run
+  // unless needed).
+  struct Lane {
+    Piece piece;
+    int parent = -1;
+    int child[2] = {-1, -1};
+    enum State : std::uint8_t { kSkipped, kPassed, kFailed } state = kSkipped;
+    std::uint64_t failed = 0;  // groups whose inflated test failed
+  };
+
+  Impl(const PoseProblem& p, const SegmentCheckOptions& o, double clearance)
+      : problem(p),
+        robot(p.model, p.spheres),
+        lever(sphere_lever_arms(p.model, p.spheres)),
+        placed(internal::place_chain(robot.chain(), p.environment.spheres().origin())),
+        refusal(uncertified_robot_sphere(p.spheres, p.certified_robot_radius)) {
+    const std::size_t slots = robot.chain().slots;
+    base.assign(slots, 0.0);
+    plain_reach.resize(slots);
+    plain_reach2.resize(slots);
+    reach.assign(slots, 0.0);
+    rows.resize(static_cast<std::size_t>(kBlockLanes * robot.num_joints()));
+    const internal::BatchModel& m = robot.model();
+    for (std::size_t g = 0; g < m.group_radius.size(); ++g) all |= certifier_group_bit(g);
+    configure(o, clearance);
+    scratch = plain->make_scratch();
+  }
+
+  // The reaches of options `o` and clearance (m): the plain collider is rebuilt only when the
+  // clearance changes.
+  void configure(const SegmentCheckOptions& o, double clearance) {
+    if (!plain || clearance != padding) {
+      plain.emplace(problem.environment, robot, CollideRequest{clearance});
+      padding = clearance;
+    }
+    options = o;
+    const internal::BatchModel& m = robot.model();
+    // Per slot: radius + R + clearance + margin + contact tolerance (m), as collide pads a body.
+    const double extra =
+        problem.environment.radius() + clearance + o.margin + CollideRequest{}.contact_tolerance;
+    for (std::size_t i = 0; i < robot.num_spheres(); ++i) base[i] = robot.radii()[i] + extra;
+    for (std::size_t g = 0; g < m.group_radius.size(); ++g)
+      base[m.group_slot[g]] = m.group_radius[g] + extra;
+    for (std::size_t s = 0; s < base.size(); ++s) {
+      const double limit =
+          internal::widened_reach(problem.environment, base[s], placed.error_bound[s]);
+      plain_reach[s] = static_cast<float>(limit);
+      plain_reach2[s] = static_cast<float>(limit * limit);
+    }
+  }
+
+  // Whether the point of `slot` in `lane` lies within `limit` (widened, m) of an env centre.
+  bool within(std::size_t slot, std::size_t lane, float limit, float limit2) const {
+    if (problem.environment.empty()) return false;
+    float p[3];
+    for (std::size_t a = 0; a < 3; ++a) p[a] = scratch.points[(slot * 3 + a) * kBlockLanes + lane];
+    return internal::point_collides(problem.environment, p, limit, limit2);
+  }
+
+  // Whether `slot` in `lane`, inflated by reach[slot] * scale (m), may touch the environment.
+  bool inflated(std::size_t slot, std::size_t lane, double scale) const {
+    const double limit = internal::widened_reach(
+        problem.environment, base[slot] + reach[slot] * scale, placed.error_bound[slot]);
+    return within(slot, lane, static_cast<float>(limit), static_cast<float>(limit * limit));
+  }
+
+  // The groups of `pending` whose inflated test fails at `lane` (inflation scale = 2^-(depth+1)
+  // of the segment's reach); `touching` gets the first sphere that fails without inflation (the
+  // check then ends), else stays -1.
+  std::uint64_t test_lane(std::size_t lane, std::uint64_t pending, double scale, int& touching) {
+    const internal::BatchModel& m = robot.model();
+    std::uint64_t failed = 0;
+    for (std::size_t g = 0; g < m.group_radius.size(); ++g) {
+      if ((pending & certifier_group_bit(g)) == 0) continue;
+      const std::uint32_t slot = m.group_slot[g];
+      const std::uint32_t begin = m.group_first[g], end = m.group_first[g + 1];
+      // A group's bounding sphere clear with the largest inflation of its members: all are.
+      if (!inflated(slot, lane, scale)) continue;
+      for (std::uint32_t e = begin; e < end; ++e) {
+        const std::uint32_t i = m.group_member[e];
+        if (end - begin > 1 && !inflated(i, lane, scale)) continue;  // (ungrouped: tested above)
+        failed |= certifier_group_bit(g);
+        if (within(i, lane, plain_reach[i], plain_reach2[i])) {
+          touching = static_cast<int>(i);
+          return failed;
+        }
+      }
+    }
+    return failed;
+  }
+
+  SegmentCheck certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    SegmentCheck check;
+    check.min_clearance = std::numeric_limits<double>::quiet_NaN();
+    const int n = robot.num_joints();
+    require_certifier_joints(a, n, "q_a");
+    require_certifier_joints(b, n, "q_b");
+    if (!refusal.empty()) {
+      check.failure = refusal;
+      return check;
+    }
+    // The segment's reach per slot (m): L_i = sum_j |b_j - a_j| rho_ij for a sphere, the largest
+    // of its members' for a group's bounding sphere.
+    const internal::BatchModel& m = robot.model();
+    const Eigen::Index k = lever.rows();
+    for (Eigen::Index i = 0; i < k; ++i) {
+      double L = 0.0;
+      for (Eigen::Index j = 0; j < n; ++j) L += lever(i, j) * std::abs(b[j] - a[j]);
+      reach[static_cast<std::size_t>(i)] = L;
+    }
+    for (std::size_t g = 0; g < m.group_radius.size(); ++g) {
+      const std::uint32_t begin = m.group_first[g], end = m.group_first[g + 1];
+      if (end - begin == 1) continue;
+      double L = 0.0;
+      for (std::uint32_t e = begin; e < end; ++e) L = std::max(L, reach[m.group_member[e]]);
+      reach[m.group_slot[g]] = L;
+    }
+    queue.clear();
+    queue.push_back({0.0, 0, all});
+    std::size_t head = 0;
+    Lane lanes[kBlockLanes];
+    while (head < queue.size()) {
+      // The block: queued pieces first, then children of its lanes, breadth first.
+      int used = 0;
+      while (used < kBlockLanes && head < queue.size()) lanes[used++] = Lane{queue[head++]};
+      for (int p = 0; p < used && used < kBlockLanes; ++p) {
+        const Piece& parent = lanes[p].piece;
+        if (parent.depth >= options.max_depth) continue;
+        const double half = std::ldexp(1.0, -(parent.depth + 1));
+        for (int c = 0; c < 2 && used < kBlockLanes; ++c) {
+          lanes[p].child[c] = used;
+          lanes[used++] = Lane{{parent.t + c * half, parent.depth + 1, 0}, p};
+        }
+      }
+      if (head == queue.size()) {
+        queue.clear();
+        head = 0;
+      }
+      for (int l = 0; l < used; ++l) {
+        const Piece& piece = lanes[l].piece;
+        const double t = piece.t + std::ldexp(1.0, -(piece.depth + 1));
+        double* row = rows.data() + static_cast<std::size_t>(l * n);
+        for (int j = 0; j < n; ++j) row[j] = (1.0 - t) * a[j] + t * b[j];
+      }
+      internal::compute_block(robot, placed, rows.data(), static_cast<std::size_t>(used), scratch);
+      for (int l = 0; l < used; ++l) {
+        Lane& lane = lanes[l];
+        std::uint64_t pending = lane.piece.pending;
+        if (lane.parent >= 0) {
+          const Lane& parent = lanes[lane.parent];
+          if (parent.state != Lane::kFailed) continue;  // not needed: stays kSkipped
+          pending = parent.failed;
+        }
+        const int depth = lane.piece.depth;
+        int touching = -1;
+        lane.failed = test_lane(static_cast<std::size_t>(l), pending, std::ldexp(1.0, -(depth + 1)),
+                                touching);
+        ++check.evaluations;
+        check.depth = std::max(check.depth, depth);
+        if (touching >= 0) {
+          fail(check,
+               "robot sphere %d is within the clearance of the environment at t = %.6f of "
+               "the motion",
+               touching, lane.piece.t + std::ldexp(1.0, -(depth + 1)));
+          return check;
+        }
+        if (lane.failed == 0) {
+          lane.state = Lane::kPassed;
+          ++check.sub_segments;
+          continue;
+        }
+        lane.state = Lane::kFailed;
+        if (depth >= options.max_depth) {
+          fail(check, "the motion bound does not hold after %d bisections (near t = %.6f)",
+               options.max_depth, lane.piece.t);
+          return check;
+        }
+        const double half = std::ldexp(1.0, -(depth + 1));
+        for (int c = 0; c < 2; ++c) {
+          if (lane.child[c] < 0) queue.push_back({lane.piece.t + c * half, depth + 1, lane.failed});
+        }
+      }
+    }
+    check.certified = true;
+    return check;
+  }
+
+  template <typename... Args>
+  static void fail(SegmentCheck& check, const char* format, Args... args) {
+    char text[200];
+    std::snprintf(text, sizeof text, format, args...);
+    check.failure = text;
+  }
+
+  int first_invalid(const double* q, int count) {
+    const auto n = static_cast<std::size_t>(robot.num_joints());
+    std::uint8_t out[kBlockLanes];
+    for (int first = 0; first < count; first += kBlockLanes) {
+      const int block = std::min(kBlockLanes, count - first);
+      plain->collide_block(q + static_cast<std::size_t>(first) * n, static_cast<std::size_t>(block),
+                           scratch, out);
+      for (int l = 0; l < block; ++l) {
+        if (out[l]) return first + l;
+      }
+    }
+    return -1;
+  }
+
+  const PoseProblem& problem;
+  BatchRobot robot;
+  Eigen::MatrixXd lever;
+  SegmentCheckOptions options;
+  internal::PlacedChain placed;
+  std::optional<internal::ConfigurationCollider> plain;  // uninflated, padded by the clearance
+  double padding = 0.0;                                  // plain's clearance (m)
+  internal::BlockScratch scratch;
+  std::string refusal;
+  std::vector<double> base;  // per slot: radius + R + clearance + margin + tolerance (m)
+  std::vector<float> plain_reach, plain_reach2;  // base, widened (m, m^2)
+  std::vector<double> reach;                     // per slot: the segment's motion bound L (m)
+  std::vector<double> rows;                      // a block's configurations (rad)
+  std::vector<Piece> queue;
+  std::uint64_t all = 0;
+};
+
+namespace {
+
+void validate_certifier_options(const SegmentCheckOptions& options, double clearance) {
+  require_finite(clearance, "SegmentCertifier: clearance");
+  require_finite(options.margin, "SegmentCertifier: options.margin");
+  if (clearance < 0.0 || options.margin < 0.0) {
+    throw InputError("SegmentCertifier: clearance and options.margin: expected values >= 0");
+  }
+  if (options.max_depth < 0 || options.max_depth > kCertifierMaxDepth) {
+    throw InputError("SegmentCertifier: options.max_depth: expected 0.." +
+                     std::to_string(kCertifierMaxDepth) + ", got " +
+                     std::to_string(options.max_depth));
+  }
+}
+
+}  // namespace
+
+SegmentCertifier::SegmentCertifier(const PoseProblem& problem, const SegmentCheckOptions& options,
+                                   double clearance) {
+  const int n = problem.model.num_joints();
+  if (n < 1 || n > kMaxPoseJoints) {
+    throw InputError("SegmentCertifier: expected a robot of 1.." + std::to_string(kMaxPoseJoints) +
+                     " joints, got " + std::to_string(n));
+  }
+  validate_certifier_options(options, clearance);
+  impl_ = std::make_unique<Impl>(problem, options, clearance);
+}
+
+void SegmentCertifier::set_options(const SegmentCheckOptions& options, double clearance) {
+  validate_certifier_options(options, clearance);
+  impl_->configure(options, clearance);
+}
+
+SegmentCertifier::~SegmentCertifier() = default;
+SegmentCertifier::SegmentCertifier(SegmentCertifier&&) noexcept = default;
+SegmentCertifier& SegmentCertifier::operator=(SegmentCertifier&&) noexcept = default;
+
+SegmentCheck SegmentCertifier::certify(const Eigen::VectorXd& q_a, const Eigen::VectorXd& q_b) {
+  return impl_->certify(q_a, q_b);
+}
+
+bool SegmentCertifier::state_valid(const Eigen::VectorXd& q) {
+  require_certifier_joints(q, impl_->robot.num_joints(), "q");
+  return impl_->first_invalid(q.data(), 1) < 0;
+}
+
+int SegmentCertifier::first_invalid(const double* rows, int count) {
+  return impl_->first_invalid(rows, count);
+}
+
+const Eigen::MatrixXd& SegmentCertifier::lever_arms() const {
+  return impl_->lever;
+}
+
+}  // namespace sphereguard
