@@ -246,7 +246,7 @@ PlanBenchReport run_plan_benchmark(const PlanBenchOptions& options) {
       summarise("sphereguard plan_motion", "sphereguard", ours, recheck, report.requests);
   report.ompl_discrete = summarise("OMPL RRTConnect, collide + DiscreteMotionValidator",
                                    "ompl_discrete", theirs_discrete, recheck, report.requests);
-  report.ompl_certified = summarise("OMPL RRTConnect, collide + certify_segment", "ompl_certified",
+  report.ompl_certified = summarise("OMPL RRTConnect, collide + SegmentCertifier", "ompl_certified",
                                     theirs_certified, recheck, report.requests);
   report.machine.loadavg_end = load_average();
   report.total_seconds = ms_since(start) / 1e3;
@@ -315,7 +315,7 @@ std::string plan_report_text(const PlanBenchReport& r) {
   append_format(
       out,
       "  median time, OMPL / plan_motion (above 1: plan_motion is faster): %.2f with OMPL's "
-      "validator, %.2f with certify_segment as OMPL's validator\n",
+      "validator, %.2f with plan_motion's SegmentCertifier as OMPL's validator\n",
       ratio(r.ompl_discrete.median_ms, r.planner.median_ms),
       ratio(r.ompl_certified.median_ms, r.planner.median_ms));
   const double speedup = ratio(r.ompl_discrete.median_ms, r.planner.median_ms);

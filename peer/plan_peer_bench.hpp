@@ -1,10 +1,10 @@
 #pragma once
 // `sphereguard bench --plan` (issue 14, docs/planning.md "Benchmark"): plan_motion on the problem
-// set of plan_problems.hpp, side by side with OMPL 1.5's RRTConnect using sphereguard's collide as
-// its state validity checker and (a) OMPL's DiscreteMotionValidator or (b) certify_segment as its
-// motion validator. Every returned path is re-checked independently: each segment with
-// certify_segment, and the whole path by dense sampling (forward kinematics and collide every
-// 0.05 deg of the largest joint move).
+// set of plan_problems.hpp, side by side with OMPL 1.5's RRTConnect using plan_motion's collide
+// as its state validity checker and (a) OMPL's DiscreteMotionValidator or (b) plan_motion's
+// SegmentCertifier as its motion validator. Every returned path is re-checked independently: each
+// segment with certify_segment, and the whole path by dense sampling (forward kinematics and
+// collide every 0.05 deg of the largest joint move).
 #include <cstdint>
 #include <functional>
 #include <string>

@@ -104,7 +104,8 @@ void add_bench_options(CLI::App& app, BenchArgs& args) {
   auto* plan = app.add_flag(
       "--plan", args.plan_only,
       "only the planning benchmark: plan_motion against OMPL RRTConnect (collide as its state "
-      "checker; OMPL's discrete motion validator, and certify_segment) on the 104 problems of "
+      "checker; OMPL's discrete motion validator, and plan_motion's SegmentCertifier) on the 104 "
+      "problems of "
       "bench/data/plan_problems.csv, every returned path re-checked (certify_segment, collide "
       "every 0.05 deg)");
   app.add_flag("--no-plan", args.no_plan, "only the FCL comparison")->excludes(plan);

@@ -348,9 +348,11 @@ void plan_bridge_motions(BridgeRun& run, const BridgeJobOptions& options) {
   if (options.plan_motions) {
     PlanOptions plan = options.plan;
     plan.segment = options.track.segments;
+    std::optional<MotionPlanner> planner;  // prepared at the first motion, for all of them
     auto add = [&](int from, int to, const Eigen::VectorXd& a, const Eigen::VectorXd& b,
                    std::string why) {
-      run.planned.push_back({from, to, std::move(why), plan_motion(problem, a, b, plan)});
+      if (!planner) planner.emplace(problem);
+      run.planned.push_back({from, to, std::move(why), planner->plan(a, b, plan)});
     };
     const std::vector<WaypointResult>& w = run.track.waypoints;
     const bool home = scene.robot.home.size() == scene.robot.model.num_joints();

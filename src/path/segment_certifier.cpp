@@ -27,6 +27,11 @@ constexpr double kCertifierMaxAngle = 1e6;  // rad: block_angles' domain
 // Sphere groups tracked one bit each in a piece's mask; groups past the last bit share it.
 constexpr int kCertifierMaskBits = 64;
 
+// 2^-(depth + 1): half the length of a piece of `depth` (0..kCertifierMaxDepth), exact.
+double certifier_half_of(int depth) {
+  return static_cast<double>(1u << (kCertifierMaxDepth - depth)) * 0x1p-31;
+}
+
 std::uint64_t certifier_group_bit(std::size_t g) {
   return std::uint64_t{1} << std::min<std::size_t>(g, kCertifierMaskBits - 1);
 }
@@ -184,7 +189,7 @@ struct SegmentCertifier::Impl {
       for (int p = 0; p < used && used < kBlockLanes; ++p) {
         const Piece& parent = lanes[p].piece;
         if (parent.depth >= options.max_depth) continue;
-        const double half = std::ldexp(1.0, -(parent.depth + 1));
+        const double half = certifier_half_of(parent.depth);
         for (int c = 0; c < 2 && used < kBlockLanes; ++c) {
           lanes[p].child[c] = used;
           lanes[used++] = Lane{{parent.t + c * half, parent.depth + 1, 0}, p};
@@ -196,7 +201,7 @@ struct SegmentCertifier::Impl {
       }
       for (int l = 0; l < used; ++l) {
         const Piece& piece = lanes[l].piece;
-        const double t = piece.t + std::ldexp(1.0, -(piece.depth + 1));
+        const double t = piece.t + certifier_half_of(piece.depth);
         double* row = rows.data() + static_cast<std::size_t>(l * n);
         for (int j = 0; j < n; ++j) row[j] = (1.0 - t) * a[j] + t * b[j];
       }
@@ -211,15 +216,15 @@ struct SegmentCertifier::Impl {
         }
         const int depth = lane.piece.depth;
         int touching = -1;
-        lane.failed = test_lane(static_cast<std::size_t>(l), pending, std::ldexp(1.0, -(depth + 1)),
-                                touching);
+        lane.failed =
+            test_lane(static_cast<std::size_t>(l), pending, certifier_half_of(depth), touching);
         ++check.evaluations;
         check.depth = std::max(check.depth, depth);
         if (touching >= 0) {
           fail(check,
                "robot sphere %d is within the clearance of the environment at t = %.6f of "
                "the motion",
-               touching, lane.piece.t + std::ldexp(1.0, -(depth + 1)));
+               touching, lane.piece.t + certifier_half_of(depth));
           return check;
         }
         if (lane.failed == 0) {
@@ -233,7 +238,7 @@ struct SegmentCertifier::Impl {
                options.max_depth, lane.piece.t);
           return check;
         }
-        const double half = std::ldexp(1.0, -(depth + 1));
+        const double half = certifier_half_of(depth);
         for (int c = 0; c < 2; ++c) {
           if (lane.child[c] < 0) queue.push_back({lane.piece.t + c * half, depth + 1, lane.failed});
         }

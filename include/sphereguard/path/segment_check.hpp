@@ -29,7 +29,9 @@ struct SegmentCheck {
   int evaluations = 0;       ///< configurations whose clearances were queried (ends included)
   int sub_segments = 0;      ///< certified sub-segments
   int depth = 0;             ///< deepest bisection used
-  double min_clearance = 0;  ///< smallest robot-sphere clearance at the checked configurations (m)
+  /// Smallest robot-sphere clearance at the checked configurations (m); NaN from SegmentCertifier,
+  /// which measures none.
+  double min_clearance = 0;
   std::string failure;       ///< why it is not certified; empty when certified
 };
 

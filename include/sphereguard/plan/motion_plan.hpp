@@ -30,13 +30,12 @@ struct PlanOptions {
   double shortcut_time_limit_ms = 20.0;
   /// Every configuration of every returned motion keeps every robot sphere at least this far from
   /// every environment sphere (m, >= 0): states are checked with collide padded by it, segments are
-  /// certified with the bound's margin raised by twice it (c_a + c_b > L_i + margin + 2 clearance
-  /// puts the whole segment above it, docs/planning.md).
+  /// certified with the robot spheres inflated by it on top of the motion bound (docs/planning.md).
   double clearance = 0.0;
-  SegmentCheckOptions segment;  ///< bisection depth and rounding margin of every segment check
-  /// Before a segment is certified, collide is run at evenly spaced points on it, at most this far
-  /// apart per joint (rad, >= 0; 0 = none), and a segment with a colliding point is rejected
-  /// without its (then costly) bisection. A speed heuristic only: what is returned is certified.
+  SegmentCheckOptions segment;  ///< depth limit and margin of every segment check
+  /// A new tree edge is checked with collide at evenly spaced points on it, at most this far apart
+  /// per joint (rad, >= 0; 0 = none), and an edge with a colliding point is not added. A speed
+  /// heuristic only: what is returned is certified.
   double probe_step = 0.2;
 };
 
@@ -51,14 +50,16 @@ enum class PlanStatus {
 /// "solved", "timeout", "start_invalid", "goal_invalid".
 const char* to_string(PlanStatus status);
 
-/// The certificate of one returned segment (certify_segment's outcome, certified by construction).
+/// The certificate of one returned segment (SegmentCertifier's outcome, certified by
+/// construction).
 struct PlannedSegment {
-  /// Smallest robot-sphere clearance at the configurations the check evaluated (m): a sample of
-  /// the segment, not a lower bound (the bound guarantees PlanOptions::clearance everywhere).
+  /// Smallest robot-sphere clearance at the segment's two ends and its midpoint (m), measured once
+  /// the plan is found: a sample of the segment, not a lower bound (the bound guarantees
+  /// PlanOptions::clearance everywhere). NaN while the planner holds it unmeasured.
   double min_clearance = 0.0;
-  int sub_segments = 0;  ///< sub-segments the bisection certified
-  int evaluations = 0;   ///< configurations whose clearances were queried (ends included)
-  int depth = 0;         ///< deepest bisection used
+  int sub_segments = 0;  ///< pieces the check certified
+  int evaluations = 0;   ///< configurations the check tested
+  int depth = 0;         ///< deepest piece tested (2^-depth of the segment)
 };
 
 /// The result of plan_motion.
@@ -82,8 +83,8 @@ struct MotionPlan {
   int iterations = 0;              ///< samples drawn by the search
   int tree_nodes = 0;              ///< configurations in both trees at the end of the search
   int states_checked = 0;          ///< configurations checked with collide
-  int segments_checked = 0;        ///< certify_segment calls (search, shortcutting, pruning)
-  std::int64_t evaluations = 0;    ///< clearance evaluations of all segment checks
+  int segments_checked = 0;        ///< segment checks (search, shortcutting, pruning)
+  std::int64_t evaluations = 0;    ///< configurations tested by all segment checks
   double length = 0.0;  ///< joint-space length: sum of |waypoints[k + 1] - waypoints[k]| (rad)
 
   bool solved() const { return status == PlanStatus::kSolved; }
