@@ -191,8 +191,8 @@ class RrtConnect {
   // following waypoint is certified (once: the tree keeps its certificate). An edge that fails is
   // cut off with its subtree and the search goes on (false). Only the segments of the returned
   // path and the edges it keeps are certified. A goal-tree edge certified as parent -> child also
-  // certifies child -> parent: certify_segment's bisection points, reaches and sums are the same
-  // numbers in either direction.
+  // certifies child -> parent: the segment check's midpoints and inflations are the same numbers
+  // in either direction.
   bool certify_path(JointTree& start_tree, JointTree& goal_tree, PlanPath& out) {
     // Waypoint k and, for k + 1 < m, the tree and node whose edge joins waypoints k and k + 1.
     branch_.clear();

@@ -25,14 +25,14 @@ struct SegmentCheckOptions {
 
 /// Outcome of certifying one segment.
 struct SegmentCheck {
-  bool certified = false;    ///< every sub-segment satisfied the motion bound
-  int evaluations = 0;       ///< configurations whose clearances were queried (ends included)
-  int sub_segments = 0;      ///< certified sub-segments
-  int depth = 0;             ///< deepest bisection used
+  bool certified = false;  ///< every sub-segment satisfied the motion bound
+  int evaluations = 0;     ///< configurations whose clearances were queried (ends included)
+  int sub_segments = 0;    ///< certified sub-segments
+  int depth = 0;           ///< deepest bisection used
   /// Smallest robot-sphere clearance at the checked configurations (m); NaN from SegmentCertifier,
   /// which measures none.
   double min_clearance = 0;
-  std::string failure;       ///< why it is not certified; empty when certified
+  std::string failure;  ///< why it is not certified; empty when certified
 };
 
 /// Certifies the straight joint-space motion q_a -> q_b against problem.environment. Refused (not
