@@ -206,12 +206,14 @@ PlanBenchReport run_plan_benchmark(const PlanBenchOptions& options) {
   OmplOptions discrete_options, certified_options;
   certified_options.motion = OmplMotionCheck::kCertified;
   OmplPlanner discrete(problem, discrete_options), certified(problem, certified_options);
+  // Prepared once per problem, as the OMPL planners are (their spaces, checkers and validators).
+  MotionPlanner planner(problem);
   report.ompl_longest_valid_segment_rad = discrete.longest_valid_segment();
   report.ompl_range_rad = discrete.range();
 
   // One untimed request per method first (caches, OMPL's lazy set-up).
   if (!problems.empty()) {
-    plan_motion(problem, problems[0].q_start, problems[0].q_goal, plan_options);
+    planner.plan(problems[0].q_start, problems[0].q_goal, plan_options);
     discrete.plan(problems[0].q_start, problems[0].q_goal, report.time_limit_ms);
     certified.plan(problems[0].q_start, problems[0].q_goal, report.time_limit_ms);
   }
@@ -224,7 +226,7 @@ PlanBenchReport run_plan_benchmark(const PlanBenchOptions& options) {
       // The methods interleaved per request: load changes on a shared machine hit all alike.
       plan_options.seed = options.seed + static_cast<std::uint64_t>(run);
       t0 = Clock::now();
-      MotionPlan plan = plan_motion(problem, p.q_start, p.q_goal, plan_options);
+      MotionPlan plan = planner.plan(p.q_start, p.q_goal, plan_options);
       const double ms = ms_since(t0);
       ours.push_back({&p, run, plan.solved(), ms, plan.plan_ms, std::move(plan.waypoints)});
       for (auto [planner, out] :
@@ -244,7 +246,7 @@ PlanBenchReport run_plan_benchmark(const PlanBenchOptions& options) {
       summarise("sphereguard plan_motion", "sphereguard", ours, recheck, report.requests);
   report.ompl_discrete = summarise("OMPL RRTConnect, collide + DiscreteMotionValidator",
                                    "ompl_discrete", theirs_discrete, recheck, report.requests);
-  report.ompl_certified = summarise("OMPL RRTConnect, collide + certify_segment", "ompl_certified",
+  report.ompl_certified = summarise("OMPL RRTConnect, collide + SegmentCertifier", "ompl_certified",
                                     theirs_certified, recheck, report.requests);
   report.machine.loadavg_end = load_average();
   report.total_seconds = ms_since(start) / 1e3;
@@ -313,7 +315,7 @@ std::string plan_report_text(const PlanBenchReport& r) {
   append_format(
       out,
       "  median time, OMPL / plan_motion (above 1: plan_motion is faster): %.2f with OMPL's "
-      "validator, %.2f with certify_segment as OMPL's validator\n",
+      "validator, %.2f with plan_motion's SegmentCertifier as OMPL's validator\n",
       ratio(r.ompl_discrete.median_ms, r.planner.median_ms),
       ratio(r.ompl_certified.median_ms, r.planner.median_ms));
   const double speedup = ratio(r.ompl_discrete.median_ms, r.planner.median_ms);
