@@ -152,6 +152,18 @@ TEST(Replan, UntouchedPosesAndMotionsAreKeptBitForBit) {
     ASSERT_NE(before, old_run().planned.end());
     EXPECT_EQ(now.plan.waypoints, before->plan.waypoints);
   }
+  // A motion planned again had an old version that the updated environment breaks (recertify_plan
+  // refused it): the old waypoints fail an independent check there.
+  ASSERT_FALSE(r.changes.replanned_motions.empty());
+  for (const int m : r.changes.replanned_motions) {
+    const PlannedMotion& now = r.run.planned[static_cast<std::size_t>(m)];
+    for (const PlannedMotion& p : old_run().planned) {
+      if (p.from_waypoint != now.from_waypoint || p.to_waypoint != now.to_waypoint) continue;
+      std::vector<std::optional<Eigen::VectorXd>> q(p.plan.waypoints.begin(),
+                                                    p.plan.waypoints.end());
+      EXPECT_FALSE(check_trajectory(bridge_pose_problem(r.run), q).safe);
+    }
+  }
 }
 
 TEST(Replan, NoChangeKeepsEverything) {
