@@ -12,7 +12,6 @@ option(SPHEREGUARD_BUILD_REPORT
        "Build sphereguard::report (the HTML report; needs node and npm at build time). The tool, the
        tests and the Python module need it; without it the core, io, job and abi libraries build"
        ON)
-option(SPHEREGUARD_AVX2 "Compile the query kernels for AVX2/FMA (x86-64)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -13,6 +13,7 @@
 
 #include "kinematics/block_kinematics.hpp"
 #include "query/unchecked_queries.hpp"
+#include "simd/kernels.hpp"
 #include "sphereguard/job/bridge_job.hpp"
 #include "sphereguard/kinematics/forward_kinematics.hpp"
 #include "sphereguard/query/queries.hpp"
@@ -184,7 +185,7 @@ void BM_BlockKinematics(benchmark::State& state) {
   for (auto _ : state) {
     for (std::size_t first = 0; first < qs.size(); first += 8) {
       sg::internal::block_angles(chain, rows.data() + first * n, 8, r.data(), a.data(), b.data());
-      sg::internal::block_points(chain, placed, r.data(), a.data(), b.data(), out.data());
+      sg::internal::kernels().block_points(chain, placed, r.data(), a.data(), b.data(), out.data());
       benchmark::DoNotOptimize(out.data());
     }
   }

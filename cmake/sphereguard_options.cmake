@@ -12,9 +12,6 @@ if(SPHEREGUARD_SANITIZE)
                          $<$<CXX_COMPILER_ID:Clang>:-gline-tables-only>)
   target_link_options(sphereguard_flags INTERFACE -fsanitize=address,undefined)
 endif()
-if(SPHEREGUARD_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  target_compile_options(sphereguard_flags INTERFACE -mavx2 -mfma)
-endif()
 if(SPHEREGUARD_FUZZ)
   # libFuzzer builds (clang): everything is sanitized; only the parsers (the io layer, see
   # src/CMakeLists.txt) and the fuzz targets get libFuzzer's coverage instrumentation, which would

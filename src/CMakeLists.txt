@@ -30,6 +30,38 @@ function(sphereguard_layer name)
   set_target_properties(sphereguard_${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 endfunction()
 
+# The SIMD kernels' instruction sets: scalar everywhere; on x86-64 with GCC or Clang also AVX2 + FMA
+# and AVX-512 (F, VL, BW, DQ). The library itself is compiled for the baseline ISA; simd/dispatch.cpp
+# picks one set of kernels at run time (simd/kernels.hpp).
+set(SPHEREGUARD_SIMD_ISAS scalar)
+set(SPHEREGUARD_SIMD_FLAGS_scalar "")
+set(SPHEREGUARD_SIMD_LEVEL_scalar 0)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  list(APPEND SPHEREGUARD_SIMD_ISAS avx2 avx512)
+  set(SPHEREGUARD_SIMD_FLAGS_avx2 -mavx2 -mfma)
+  set(SPHEREGUARD_SIMD_LEVEL_avx2 1)
+  set(SPHEREGUARD_SIMD_FLAGS_avx512 -mavx2 -mfma -mavx512f -mavx512vl -mavx512bw -mavx512dq)
+  set(SPHEREGUARD_SIMD_LEVEL_avx512 2)
+endif()
+
+# sphereguard_simd_kernels(<target> <sources...>): the kernel sources compiled once per instruction
+# set (an object library each, with that set's flags and SPHEREGUARD_SIMD_ISA, simd/isa.hpp), the
+# objects added to <target>. Only the kernels and the headers they need are inside.
+function(sphereguard_simd_kernels target)
+  foreach(isa IN LISTS SPHEREGUARD_SIMD_ISAS)
+    set(objects ${target}_kernels_${isa})
+    add_library(${objects} OBJECT ${ARGN})
+    set_target_properties(${objects} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_include_directories(${objects} PRIVATE ${PROJECT_SOURCE_DIR}/include
+                               ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(${objects} PRIVATE SPHEREGUARD_SIMD_ISA=${SPHEREGUARD_SIMD_LEVEL_${isa}}
+                               EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=1)
+    target_compile_options(${objects} PRIVATE ${SPHEREGUARD_SIMD_FLAGS_${isa}})
+    target_link_libraries(${objects} PRIVATE sphereguard_flags Eigen3::Eigen)
+    target_sources(${target} PRIVATE $<TARGET_OBJECTS:${objects}>)
+  endforeach()
+endfunction()
+
 # --- core: the geometry and the maths, in data-flow order ---
 sphereguard_layer(core
   # core: errors, the coordinate rule, allocator, SHA-256, file reading and atomic writes
@@ -40,6 +72,8 @@ sphereguard_layer(core
   core/file_bytes.cpp
   core/atomic_file.cpp
   core/output_set.cpp
+  # simd: the run-time choice of the kernels' instruction set
+  simd/dispatch.cpp
   # geometry: boxes, I-beams, meshes, the bridge
   geometry/box.cpp
   geometry/structure.cpp
@@ -78,7 +112,6 @@ sphereguard_layer(core
   kinematics/forward_kinematics.cpp
   kinematics/jacobians.cpp
   kinematics/block_kinematics.cpp
-  kinematics/block_kinematics_kernel.cpp
   # robot: sphere models of the arm
   robot/robot_spheres.cpp
   robot/paper_spheres.cpp
@@ -115,7 +148,8 @@ sphereguard_layer(core
   live/live_index.cpp
   live/live_queries.cpp
   live/live_environment.cpp)
-# One Eigen alignment for the library and its consumers, whatever their vector flags (-mavx2 here):
+# One Eigen alignment for the library and its consumers, whatever their vector flags (the AVX
+# kernels here, -mavx consumers):
 # the public types' layout and their heap arrays do not depend on compiler flags
 # (include/sphereguard/core/types.hpp).
 target_compile_definitions(sphereguard_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16
@@ -125,10 +159,12 @@ target_link_libraries(sphereguard_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb)
 # The grid builder (a friend class, external linkage) runs lambdas over a file-local type: fine in
 # a file of its own, a -Wsubobject-linkage warning from GCC inside a unity source.
 set_source_files_properties(spheres/candidate_grid.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-# The SIMD kernels stay translation units of their own (only simd/float8.hpp inside), ready to be
-# compiled once per instruction set.
-set_source_files_properties(kinematics/block_kinematics_kernel.cpp PROPERTIES
-                            SKIP_UNITY_BUILD_INCLUSION ON)
+# The SIMD kernels: the query loops and the block kinematics, once per instruction set.
+sphereguard_simd_kernels(sphereguard_core query/query_kernels.cpp
+                         kinematics/block_kinematics_kernel.cpp)
+if("avx2" IN_LIST SPHEREGUARD_SIMD_ISAS)
+  target_compile_definitions(sphereguard_core PRIVATE SPHEREGUARD_X86_KERNELS=1)
+endif()
 
 # --- io: files in and out ---
 # The default scene file is compiled in (default_scene()).

@@ -51,18 +51,6 @@ sphereguard_add_test(kinematics_test kinematics/dh_chain_test.cpp kinematics/jac
 sphereguard_add_test(robot_test robot/robot_spheres_test.cpp robot/covering_spheres_test.cpp
                      robot/geometry_spheres_test.cpp robot/robot_config_test.cpp
                      robot/configuration_queries_test.cpp)
-# The block kinematics' kernel compiled without AVX (simd/float8.hpp's plain loops), linked in
-# place of the library's AVX2 one (its object comes first, so the archive's is not pulled): the
-# kernel and the configuration batches tested on the scalar path too.
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  sphereguard_add_test(scalar_kernel_test kinematics/block_kinematics_test.cpp
-                       robot/configuration_queries_test.cpp
-                       ${PROJECT_SOURCE_DIR}/src/kinematics/block_kinematics_kernel.cpp)
-  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/kinematics/block_kinematics_kernel.cpp
-                              PROPERTIES
-                              COMPILE_OPTIONS "-mno-avx;-mno-avx2;-mno-fma"
-                              SKIP_UNITY_BUILD_INCLUSION ON SKIP_PRECOMPILE_HEADERS ON)
-endif()
 sphereguard_add_test(pose_test pose/pose_test.cpp pose/pose_joints_test.cpp)
 sphereguard_add_test(path_test path/surface_path_test.cpp path/trajectory_check_test.cpp
                      path/segment_check_test.cpp path/joint_steps_test.cpp path/swept_index_test.cpp)

@@ -3,8 +3,9 @@
 // of 8 configurations at once, one configuration per float lane (structure of arrays over
 // configurations). The chain's constants are computed in double once per model and rounded to
 // float; per block only the angles enter. block_points (block_kinematics_kernel.cpp) is the SIMD
-// kernel and uses nothing but simd/float8.hpp, so that it can be compiled once per instruction set;
-// points_reference is the scalar reference of the same arithmetic, one configuration at a time.
+// kernel and uses nothing but simd/float8.hpp; it is compiled once per instruction set and called
+// through kernels().block_points (simd/kernels.hpp); points_reference is the scalar reference of
+// the same arithmetic, one configuration at a time.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -71,10 +72,9 @@ PlacedChain place_chain(const BlockChain& chain, const Vec3& origin_W);
 void block_angles(const BlockChain& chain, const double* q, std::size_t count, float* r, float* a,
                   float* b);
 
-/// The SIMD kernel: every point of 8 configurations in O, written to out[(slot * 3 + axis) * 8 +
-/// lane] (m). r, a, b from block_angles.
-void block_points(const BlockChain& chain, const PlacedChain& placed, const float* r,
-                  const float* a, const float* b, float* out);
+// The SIMD kernel, kernels().block_points(chain, placed, r, a, b, out) (simd/kernels.hpp): every
+// point of 8 configurations in O, written to out[(slot * 3 + axis) * 8 + lane] (m); r, a, b from
+// block_angles.
 
 /// Scalar reference of block_points for one configuration (chain.joints angles, rad): the same
 /// float arithmetic one lane at a time; out[slot * 3 + axis] in O (m).

@@ -1,9 +1,10 @@
 // The SIMD kernel of block forward kinematics: eight configurations in the float lanes. Uses only
-// simd/float8.hpp (no intrinsics), so that it can be compiled once per instruction set.
+// simd/float8.hpp (no intrinsics); compiled once per instruction set (simd/kernels.hpp).
 #include "kinematics/block_kinematics.hpp"
 #include "simd/float8.hpp"
+#include "simd/kernels.hpp"
 
-namespace sphereguard::internal {
+namespace sphereguard::internal::SPHEREGUARD_KERNELS_NS {
 
 namespace {
 
@@ -78,4 +79,4 @@ void block_points(const BlockChain& chain, const PlacedChain& placed, const floa
   }
 }
 
-}  // namespace sphereguard::internal
+}  // namespace sphereguard::internal::SPHEREGUARD_KERNELS_NS

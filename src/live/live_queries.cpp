@@ -5,10 +5,9 @@
 #include "query/entry_checks.hpp"
 #include "query/queries_of.hpp"
 #include "query/unchecked_queries.hpp"
+#include "simd/kernels.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/query/queries.hpp"
-#include "spheres/bvh_search.hpp"
-#include "spheres/grid_search.hpp"
 
 namespace sphereguard {
 
@@ -21,9 +20,7 @@ void nearest_live(const LiveIndex& index, const float* p_I, float& best2, std::s
   const auto& runs = index.runs();
   for (std::size_t r = 0; r < runs.size(); ++r) {
     std::int32_t witness = -1;
-    const SphereIndex& part = runs[r]->index;
-    if (!internal::grid_nearest_centre(part, p_I, best2, witness))
-      internal::nearest_centre(part, p_I, best2, witness);
+    internal::kernels().nearest_points(runs[r]->index, p_I, 3, 1, 1, &best2, &witness);
     if (witness >= 0) {
       run = r;
       position = witness;

@@ -8,6 +8,7 @@
 #include "spheres/grid_search.hpp"
 
 namespace sphereguard::internal {
+inline namespace SPHEREGUARD_ISA_NS {  // one copy per instruction set (simd/isa.hpp)
 
 /// True when some environment centre lies within `limit` (m, the widened centre-distance reach;
 /// limit2 its square) of p (frame I). p must be finite (callers check where it enters).
@@ -31,4 +32,5 @@ inline void point_nearest(const SphereIndex& index, const float* p, float& best2
   nearest_centre(index, p, best2, witness);
 }
 
+}  // namespace SPHEREGUARD_ISA_NS
 }  // namespace sphereguard::internal

@@ -5,9 +5,9 @@
 #include <string>
 
 #include "query/entry_checks.hpp"
-#include "query/point_queries.hpp"
 #include "query/queries_of.hpp"
 #include "query/unchecked_queries.hpp"
+#include "simd/kernels.hpp"
 #include "sphereguard/core/error.hpp"
 
 namespace sphereguard {
@@ -47,42 +47,10 @@ void validate_collide(const CollideRequest& request) {
   internal::validate_collide_request(request);
 }
 
-// The query point p_W (m) in the index frame I as the float kernels take it: p_I = p_W - origin,
-// the difference in double, then rounded to float.
-void to_index_frame(const SphereIndex& index, const Vec3& p_W, float* p_I) {
-  const Vec3 d = p_W - index.spheres().origin();
-  p_I[0] = static_cast<float>(d.x());
-  p_I[1] = static_cast<float>(d.y());
-  p_I[2] = static_cast<float>(d.z());
-}
-
+// distance_into without its checks: the kernels of this process's instruction set.
 double distance_unchecked(const SphereIndex& index, std::span<const QuerySphere> bodies,
                           const DistanceRequest& request, std::span<SphereClearance> out) noexcept {
-  const double R = index.radius();
-  double minimum = request.cutoff;
-  for (std::size_t i = 0; i < bodies.size(); ++i) {
-    const QuerySphere& body = bodies[i];
-    const double limit = body.radius + R + request.cutoff;  // centre distance of the cutoff
-    float p[3];
-    to_index_frame(index, body.center, p);
-    float best2 = static_cast<float>(limit * limit);
-    std::int32_t witness = -1;
-    // Bodies of one robot sit close together: the previous body's witness leaf gives a tight
-    // starting bound for the tree (an upper bound by real centres, so the search stays exact).
-    internal::point_nearest(index, p, best2, witness, i > 0 ? out[i - 1].witness : -1);
-    SphereClearance& c = out[i];
-    c.witness = witness;
-    c.beyond_cutoff = witness < 0;
-    if (c.beyond_cutoff) {
-      c.clearance = request.cutoff;
-      continue;
-    }
-    // Recompute the winner in double so the reported value is not limited by float squares.
-    const Vec3 e = index.spheres().center(static_cast<std::size_t>(witness));
-    c.clearance = (body.center - e).norm() - body.radius - R;
-    minimum = std::min(minimum, c.clearance);
-  }
-  return minimum;
+  return internal::kernels().distance_bodies(index, bodies, request, out);
 }
 
 }  // namespace
@@ -125,20 +93,7 @@ void validate_collide_request(const CollideRequest& request) {
 
 bool collide_unchecked(const SphereIndex& index, std::span<const QuerySphere> bodies,
                        const CollideRequest& request) noexcept {
-  if (index.empty()) return false;
-  for (const QuerySphere& body : bodies) {
-    double limit = body.radius + index.radius() + request.padding + request.contact_tolerance;
-    if (limit <= 0.0) continue;
-    // Widened by the float kernel's rounding bound, so that an exact (double) clearance below
-    // padding always counts as contact, at any distance of the set from the world origin.
-    limit += index.rounding_allowance(limit);
-    float p[3];
-    to_index_frame(index, body.center, p);
-    if (!body.center.allFinite()) return true;  // no clearance can be shown: the safe side
-    if (point_collides(index, p, static_cast<float>(limit), static_cast<float>(limit * limit)))
-      return true;
-  }
-  return false;
+  return kernels().collide_bodies(index, bodies, request);
 }
 
 }  // namespace internal

@@ -15,9 +15,11 @@
 
 namespace sphereguard::internal {
 
-/// A block's points (3 x 8 floats a slot) and angles; one per thread.
+/// A block's points (3 x 8 floats a slot) and angles, and one lane's nearest-centre searches (a
+/// squared distance and a witness per sphere); one per thread.
 struct BlockScratch {
-  std::vector<float> points, r, a, b;
+  std::vector<float> points, r, a, b, best2;
+  std::vector<std::int32_t> witness;
 };
 
 class ConfigurationCollider {

@@ -1,5 +1,6 @@
 #include "sphereguard/robot/configuration_queries.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -8,16 +9,17 @@
 #include <tbb/task_arena.h>
 
 #include "kinematics/block_kinematics.hpp"
-#include "query/point_queries.hpp"
 #include "query/unchecked_queries.hpp"
 #include "robot/batch_model.hpp"
 #include "robot/configuration_collider.hpp"
+#include "simd/kernels.hpp"
 #include "sphereguard/core/error.hpp"
 
 namespace sphereguard {
 
 using internal::BlockScratch;
 using internal::kBlockLanes;
+static_assert(kBlockLanes == internal::kBlockWidth);
 
 BatchRobot::BatchRobot(const RobotModel& model, const RobotSpheres& spheres) {
   validate_robot_model(model);
@@ -126,6 +128,8 @@ BlockScratch make_block_scratch(const BatchRobot& robot) {
   scratch.r.resize(static_cast<std::size_t>(robot.num_joints()) * kBlockLanes);
   scratch.a.resize(scratch.r.size());
   scratch.b.resize(scratch.r.size());
+  scratch.best2.resize(robot.num_spheres());
+  scratch.witness.resize(robot.num_spheres());
   return scratch;
 }
 
@@ -215,8 +219,8 @@ void compute_block(const BatchRobot& robot, const PlacedChain& placed, const dou
                    std::size_t count, BlockScratch& scratch) {
   const BlockChain& chain = robot.chain();
   block_angles(chain, rows, count, scratch.r.data(), scratch.a.data(), scratch.b.data());
-  block_points(chain, placed, scratch.r.data(), scratch.a.data(), scratch.b.data(),
-               scratch.points.data());
+  kernels().block_points(chain, placed, scratch.r.data(), scratch.a.data(), scratch.b.data(),
+                         scratch.points.data());
 }
 
 // Points computed in the index frame I directly; each point's reach widened by the index's float
@@ -249,27 +253,15 @@ void ConfigurationCollider::collide_block(const double* rows, std::size_t count,
                                           std::uint8_t* out) const {
   const BatchModel& m = robot_.model();
   compute_block(robot_, placed_, rows, count, s);
-  auto within = [&](std::size_t slot, std::size_t lane) {
-    if (!active_[slot]) return false;
-    float p[3];
-    lane_point(s, slot, lane, p);
-    return point_collides(index_, p, reach_[slot], reach2_[slot]);
-  };
-  const std::size_t groups = m.group_radius.size();
-  for (std::size_t lane = 0; lane < count; ++lane) {
-    bool hit = false;
-    for (std::size_t g = 0; g < groups && !hit; ++g) {
-      // A group's bounding sphere out of reach: every member is (it holds them).
-      if (!within(m.group_slot[g], lane)) continue;
-      const std::uint32_t begin = m.group_first[g], end = m.group_first[g + 1];
-      if (end - begin == 1) {
-        hit = true;  // an ungrouped sphere: the bound was the sphere itself
-        break;
-      }
-      for (std::uint32_t e = begin; e < end && !hit; ++e) hit = within(m.group_member[e], lane);
-    }
-    out[lane] = hit;
-  }
+  LaneGroups groups;
+  groups.slot = m.group_slot.data();
+  groups.first = m.group_first.data();
+  groups.member = m.group_member.data();
+  groups.count = m.group_radius.size();
+  groups.reach = reach_.data();
+  groups.reach2 = reach2_.data();
+  groups.active = active_.data();
+  kernels().collide_lanes(index_, groups, s.points.data(), count, out);
 }
 
 }  // namespace internal
@@ -291,20 +283,26 @@ std::vector<ConfigurationDistance> distance_configurations(const SphereIndex& in
   const Vec3 origin = index.spheres().origin();
   const internal::PlacedChain placed = internal::place_chain(robot.chain(), origin);
   const double R = index.radius();
+  std::vector<float> start2(k);  // per sphere: the squared centre distance of the cutoff
+  for (std::size_t i = 0; i < k; ++i) {
+    const double limit = robot.radii()[i] + R + request.cutoff;
+    start2[i] = static_cast<float>(limit * limit);
+  }
   for_blocks(robot, configs, options, [&](std::size_t first, std::size_t count, BlockScratch& s) {
     compute_block(robot, placed, q, first, count, s);
     for (std::size_t lane = 0; lane < count; ++lane) {
       ConfigurationDistance& d = out[first + lane];
-      std::int64_t seed = -1;
+      std::copy(start2.begin(), start2.end(), s.best2.begin());
+      std::fill(s.witness.begin(), s.witness.end(), -1);
+      // The lane's k points (slot i at points[(i * 3 + axis) * 8 + lane]), each seeded by the
+      // last witness found.
+      internal::kernels().nearest_points(index, s.points.data() + lane, 3 * kBlockLanes,
+                                         kBlockLanes, k, s.best2.data(), s.witness.data());
       for (std::size_t i = 0; i < k; ++i) {
+        const std::int32_t witness = s.witness[i];
+        if (witness < 0) continue;
         float p[3];
         lane_point(s, i, lane, p);
-        const double limit = robot.radii()[i] + R + request.cutoff;
-        float best2 = static_cast<float>(limit * limit);
-        std::int32_t witness = -1;
-        internal::point_nearest(index, p, best2, witness, seed);
-        if (witness < 0) continue;
-        seed = witness;
         // In double from the float centre, so the value is not limited by float squares.
         const Vec3 c = origin + Vec3(p[0], p[1], p[2]);
         const double clearance =

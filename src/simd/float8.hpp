@@ -1,16 +1,21 @@
 #pragma once
-// Eight float lanes. The only file that touches intrinsics: AVX2 when compiled for it, otherwise
-// plain loops with the same meaning (the scalar build is what the tests run without -mavx2).
+// Eight float lanes. The only file that touches intrinsics, chosen by SPHEREGUARD_SIMD_ISA
+// (simd/isa.hpp): AVX2 + FMA; AVX-512VL, the same 256-bit lanes with the compares and blends in
+// mask registers; otherwise (the scalar kernels and every file outside them) plain loops with the
+// same meaning.
 #include <algorithm>
 #include <cstdint>
 
-#if defined(__AVX2__)
+#include "simd/isa.hpp"
+
+#if SPHEREGUARD_SIMD_ISA >= 1
 #include <immintrin.h>
 #endif
 
 namespace sphereguard::simd {
+inline namespace SPHEREGUARD_ISA_NS {
 
-#if defined(__AVX2__)
+#if SPHEREGUARD_SIMD_ISA >= 1
 
 struct Float8 {
   __m256 v;
@@ -40,7 +45,11 @@ inline float first(Float8 a) {
 }
 /// Bit l set where a[l] == b[l].
 inline int equal_mask(Float8 a, Float8 b) {
+#if SPHEREGUARD_SIMD_ISA == 2
+  return _mm256_cmp_ps_mask(a.v, b.v, _CMP_EQ_OQ);
+#else
   return _mm256_movemask_ps(_mm256_cmp_ps(a.v, b.v, _CMP_EQ_OQ));
+#endif
 }
 inline void store(float* p, Float8 a) {
   _mm256_store_ps(p, a.v);
@@ -66,24 +75,28 @@ inline Float8 max(Float8 a, Float8 b) {
 inline Float8 zero() {
   return {_mm256_setzero_ps()};
 }
-/// a * b + c per lane: one rounding with FMA, two without.
+/// a * b + c per lane (one rounding).
 inline Float8 fmadd(Float8 a, Float8 b, Float8 c) {
-#if defined(__FMA__)
   return {_mm256_fmadd_ps(a.v, b.v, c.v)};
-#else
-  return {_mm256_add_ps(_mm256_mul_ps(a.v, b.v), c.v)};
-#endif
 }
 inline Float8 abs(Float8 a) {
   return {_mm256_andnot_ps(_mm256_set1_ps(-0.0f), a.v)};
 }
 /// Bit l set where a[l] < b[l].
 inline int less_mask(Float8 a, Float8 b) {
+#if SPHEREGUARD_SIMD_ISA == 2
+  return _mm256_cmp_ps_mask(a.v, b.v, _CMP_LT_OQ);
+#else
   return _mm256_movemask_ps(_mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ));
+#endif
 }
 /// Where a < limit take x, else y (per lane).
 inline Float8 select_less(Float8 a, Float8 limit, Float8 x, Float8 y) {
+#if SPHEREGUARD_SIMD_ISA == 2
+  return {_mm256_mask_blend_ps(_mm256_cmp_ps_mask(a.v, limit.v, _CMP_LT_OQ), y.v, x.v)};
+#else
   return {_mm256_blendv_ps(y.v, x.v, _mm256_cmp_ps(a.v, limit.v, _CMP_LT_OQ))};
+#endif
 }
 inline Int8 load_int(const std::int32_t* p) {
   return {_mm256_load_si256(reinterpret_cast<const __m256i*>(p))};
@@ -98,9 +111,13 @@ inline Int8 add(Int8 a, Int8 b) {
   return {_mm256_add_epi32(a.v, b.v)};
 }
 inline Int8 select_less(Float8 a, Float8 limit, Int8 x, Int8 y) {
+#if SPHEREGUARD_SIMD_ISA == 2
+  return {_mm256_mask_blend_epi32(_mm256_cmp_ps_mask(a.v, limit.v, _CMP_LT_OQ), y.v, x.v)};
+#else
   const __m256 mask = _mm256_cmp_ps(a.v, limit.v, _CMP_LT_OQ);
   return {_mm256_castps_si256(
       _mm256_blendv_ps(_mm256_castsi256_ps(y.v), _mm256_castsi256_ps(x.v), mask))};
+#endif
 }
 
 #else
@@ -196,4 +213,5 @@ inline Int8 select_less(Float8 a, Float8 limit, Int8 x, Int8 y) {
 
 #endif
 
+}  // namespace SPHEREGUARD_ISA_NS
 }  // namespace sphereguard::simd

@@ -11,6 +11,7 @@
 #include "sphereguard/spheres/sphere_index.hpp"
 
 namespace sphereguard::internal {
+inline namespace SPHEREGUARD_ISA_NS {  // one copy per instruction set (simd/isa.hpp)
 
 namespace detail {
 
@@ -168,4 +169,5 @@ inline bool any_centre_within(const SphereIndex& index, const float* p, float li
   return false;
 }
 
+}  // namespace SPHEREGUARD_ISA_NS
 }  // namespace sphereguard::internal

@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 
 #include "simd/float8.hpp"
+#include "simd/kernels.hpp"
 #include "sphereguard/core/error.hpp"
 #include "spheres/bvh_search.hpp"
 #include "spheres/candidate_grid_build.hpp"
@@ -120,9 +121,7 @@ class Builder {
   static std::int32_t nearest(const SphereIndex& index, const float* p, std::int32_t near) {
     float best2 = std::numeric_limits<float>::infinity();
     std::int32_t witness = -1;
-    if (near >= 0)
-      internal::seed_from_leaf(index, static_cast<std::uint32_t>(near), p, best2, witness);
-    internal::nearest_centre(index, p, best2, witness);
+    internal::kernels().tree_nearest(index, p, best2, witness, near);
     return witness;
   }
   // Nearest centre of lattice point (i, j, k).

@@ -9,6 +9,7 @@
 #include "spheres/bvh_search.hpp"
 
 namespace sphereguard::internal {
+inline namespace SPHEREGUARD_ISA_NS {  // one copy per instruction set (simd/isa.hpp)
 
 /// As nearest_centre, answered from p's grid cell: false (best2 and witness untouched) when p lies
 /// outside the grid or its cell defers to the tree; false too for a stale cell (a bury), after
@@ -125,4 +126,5 @@ inline int grid_any_centre_within(const SphereIndex& index, const float* p, floa
   return none;
 }
 
+}  // namespace SPHEREGUARD_ISA_NS
 }  // namespace sphereguard::internal

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "kinematics/block_kinematics.hpp"
+#include "simd/kernels.hpp"
 #include "sphereguard/kinematics/forward_kinematics.hpp"
 #include "support/random_robot.hpp"
 
@@ -54,7 +55,7 @@ std::vector<std::vector<Vec3>> kernel_points(const internal::BlockChain& chain,
   std::vector<float> r(n * kBlockLanes), a(r.size()), b(r.size());
   std::vector<float> out(chain.slots * 3 * kBlockLanes);
   internal::block_angles(chain, q, count, r.data(), a.data(), b.data());
-  internal::block_points(chain, placed, r.data(), a.data(), b.data(), out.data());
+  internal::kernels().block_points(chain, placed, r.data(), a.data(), b.data(), out.data());
   std::vector<std::vector<Vec3>> points(count);
   for (std::size_t lane = 0; lane < count; ++lane) {
     for (std::size_t i = 0; i < chain.slots; ++i) {

@@ -1,0 +1,112 @@
+// The query kernels: collide and distance over a body list, the nearest centres of a point list,
+// the collide step of a configuration block and the grid builder's tree search. Compiled once per
+// instruction set (simd/kernels.hpp); the searches are the header kernels of spheres/ and query/.
+#include "query/point_queries.hpp"
+#include "simd/kernels.hpp"
+#include "sphereguard/query/query_types.hpp"
+#include "sphereguard/spheres/sphere_index.hpp"
+
+namespace sphereguard::internal::SPHEREGUARD_KERNELS_NS {
+
+namespace {
+
+// The query point p_W (m) in the index frame I as the float kernels take it: p_I = p_W - origin,
+// the difference in double, then rounded to float.
+void to_index_frame(const SphereIndex& index, const Vec3& p_W, float* p_I) {
+  const Vec3 d = p_W - index.spheres().origin();
+  p_I[0] = static_cast<float>(d.x());
+  p_I[1] = static_cast<float>(d.y());
+  p_I[2] = static_cast<float>(d.z());
+}
+
+}  // namespace
+
+bool collide_bodies(const SphereIndex& index, std::span<const QuerySphere> bodies,
+                    const CollideRequest& request) noexcept {
+  if (index.empty()) return false;
+  for (const QuerySphere& body : bodies) {
+    double limit = body.radius + index.radius() + request.padding + request.contact_tolerance;
+    if (limit <= 0.0) continue;
+    // Widened by the float kernel's rounding bound, so that an exact (double) clearance below
+    // padding always counts as contact, at any distance of the set from the world origin.
+    limit += index.rounding_allowance(limit);
+    float p[3];
+    to_index_frame(index, body.center, p);
+    if (!body.center.allFinite()) return true;  // no clearance can be shown: the safe side
+    if (point_collides(index, p, static_cast<float>(limit), static_cast<float>(limit * limit)))
+      return true;
+  }
+  return false;
+}
+
+double distance_bodies(const SphereIndex& index, std::span<const QuerySphere> bodies,
+                       const DistanceRequest& request, std::span<SphereClearance> out) noexcept {
+  const double R = index.radius();
+  double minimum = request.cutoff;
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const QuerySphere& body = bodies[i];
+    const double limit = body.radius + R + request.cutoff;  // centre distance of the cutoff
+    float p[3];
+    to_index_frame(index, body.center, p);
+    float best2 = static_cast<float>(limit * limit);
+    std::int32_t witness = -1;
+    // Bodies of one robot sit close together: the previous body's witness leaf gives a tight
+    // starting bound for the tree (an upper bound by real centres, so the search stays exact).
+    point_nearest(index, p, best2, witness, i > 0 ? out[i - 1].witness : -1);
+    SphereClearance& c = out[i];
+    c.witness = witness;
+    c.beyond_cutoff = witness < 0;
+    if (c.beyond_cutoff) {
+      c.clearance = request.cutoff;
+      continue;
+    }
+    // Recompute the winner in double so the reported value is not limited by float squares.
+    const Vec3 e = index.spheres().center(static_cast<std::size_t>(witness));
+    c.clearance = (body.center - e).norm() - body.radius - R;
+    minimum = std::min(minimum, c.clearance);
+  }
+  return minimum;
+}
+
+void nearest_points(const SphereIndex& index, const float* p, std::size_t point_stride,
+                    std::size_t axis_stride, std::size_t n, float* best2,
+                    std::int32_t* witness) noexcept {
+  std::int64_t seed = -1;
+  for (std::size_t i = 0; i < n; ++i, p += point_stride) {
+    const float q[3] = {p[0], p[axis_stride], p[2 * axis_stride]};
+    point_nearest(index, q, best2[i], witness[i], seed);
+    if (witness[i] >= 0) seed = witness[i];
+  }
+}
+
+void tree_nearest(const SphereIndex& index, const float* p, float& best2, std::int32_t& witness,
+                  std::int64_t seed) noexcept {
+  if (seed >= 0) seed_from_leaf(index, static_cast<std::uint32_t>(seed), p, best2, witness);
+  nearest_centre(index, p, best2, witness);
+}
+
+void collide_lanes(const SphereIndex& index, const LaneGroups& g, const float* points,
+                   std::size_t count, std::uint8_t* out) noexcept {
+  auto within = [&](std::size_t slot, std::size_t lane) {
+    if (!g.active[slot]) return false;
+    const float* s = points + slot * 3 * kBlockWidth + lane;
+    const float p[3] = {s[0], s[kBlockWidth], s[2 * kBlockWidth]};
+    return point_collides(index, p, g.reach[slot], g.reach2[slot]);
+  };
+  for (std::size_t lane = 0; lane < count; ++lane) {
+    bool hit = false;
+    for (std::size_t k = 0; k < g.count && !hit; ++k) {
+      // A group's bounding sphere out of reach: every member is (it holds them).
+      if (!within(g.slot[k], lane)) continue;
+      const std::uint32_t begin = g.first[k], end = g.first[k + 1];
+      if (end - begin == 1) {
+        hit = true;  // an ungrouped sphere: the bound was the sphere itself
+        break;
+      }
+      for (std::uint32_t e = begin; e < end && !hit; ++e) hit = within(g.member[e], lane);
+    }
+    out[lane] = hit;
+  }
+}
+
+}  // namespace sphereguard::internal::SPHEREGUARD_KERNELS_NS
