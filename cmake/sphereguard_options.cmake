@@ -20,3 +20,18 @@ if(SPHEREGUARD_FUZZ)
                          -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(sphereguard_flags INTERFACE -fsanitize=address,undefined)
 endif()
+
+# The SIMD kernels' instruction sets: scalar everywhere; on x86-64 with GCC or Clang also AVX2 + FMA
+# and AVX-512 (F, VL, BW, DQ). The library itself is compiled for the baseline ISA;
+# src/simd/dispatch.cpp picks one set of kernels at run time (src/simd/kernels.hpp); the kernel
+# sources are compiled once per set by sphereguard_simd_kernels (src/CMakeLists.txt).
+set(SPHEREGUARD_SIMD_ISAS scalar)
+set(SPHEREGUARD_SIMD_FLAGS_scalar "")
+set(SPHEREGUARD_SIMD_LEVEL_scalar 0)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  list(APPEND SPHEREGUARD_SIMD_ISAS avx2 avx512)
+  set(SPHEREGUARD_SIMD_FLAGS_avx2 -mavx2 -mfma)
+  set(SPHEREGUARD_SIMD_LEVEL_avx2 1)
+  set(SPHEREGUARD_SIMD_FLAGS_avx512 -mavx2 -mfma -mavx512f -mavx512vl -mavx512bw -mavx512dq)
+  set(SPHEREGUARD_SIMD_LEVEL_avx512 2)
+endif()

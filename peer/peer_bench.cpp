@@ -25,6 +25,7 @@
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/job/bridge_job.hpp"
 #include "sphereguard/query/queries.hpp"
+#include "sphereguard/simd/kernel_isa.hpp"
 
 namespace sphereguard::peer {
 
@@ -458,6 +459,7 @@ MachineInfo machine_info() {
     }
   }
   m.cores = std::thread::hardware_concurrency();
+  m.isa = std::string(kernel_isa());
 #if defined(__clang__)
   m.compiler = std::string("clang ") + __clang_version__;
 #elif defined(__GNUC__)
@@ -706,8 +708,9 @@ std::string report_text(const BenchReport& r) {
       "sphereguard bench%s: distance queries + collision detection for every configuration of six\n"
       "random cleaning paths on the default bridge (median of %d runs per path and method)\n",
       r.quick ? " --quick" : "", r.repetitions);
-  append_format(out, "  machine: %s, %u cores, %s, FCL %s\n", r.machine.cpu.c_str(),
-                r.machine.cores, r.machine.compiler.c_str(), r.machine.fcl_version.c_str());
+  append_format(out, "  machine: %s, %u cores, %s, kernels %s, FCL %s\n", r.machine.cpu.c_str(),
+                r.machine.cores, r.machine.compiler.c_str(), r.machine.isa.c_str(),
+                r.machine.fcl_version.c_str());
   append_format(out, "  load average at start: %s\n", r.machine.loadavg_start.c_str());
   append_format(
       out,
@@ -865,6 +868,7 @@ nlohmann::ordered_json machine_json(const MachineInfo& machine, const char* peer
           {"cores", machine.cores},
           {"compiler", machine.compiler},
           {"build", machine.build_type},
+          {"isa", machine.isa},
           {peer_key, peer_version},
           {"loadavg_start", machine.loadavg_start},
           {"loadavg_end", machine.loadavg_end}};

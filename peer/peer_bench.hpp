@@ -120,6 +120,7 @@ struct MachineInfo {
   unsigned cores = 0;
   std::string compiler;
   std::string build_type;
+  std::string isa;  ///< the kernels' instruction set (kernel_isa(): avx512, avx2 or scalar)
   std::string fcl_version;
   std::string loadavg_start, loadavg_end;  ///< /proc/loadavg: the machine may be shared
 };

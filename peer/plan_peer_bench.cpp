@@ -275,8 +275,9 @@ std::string plan_report_text(const PlanBenchReport& r) {
       r.quick ? " --quick" : "", r.problems, r.problems_in_set, r.narrow_problems, r.runs,
       r.runs == 1 ? "" : "s", r.time_limit_ms);
   append_format(out, "  problems: %s\n", r.problem_source.c_str());
-  append_format(out, "  machine: %s, %u cores, %s, OMPL %s\n", r.machine.cpu.c_str(),
-                r.machine.cores, r.machine.compiler.c_str(), r.ompl_version.c_str());
+  append_format(out, "  machine: %s, %u cores, %s, kernels %s, OMPL %s\n", r.machine.cpu.c_str(),
+                r.machine.cores, r.machine.compiler.c_str(), r.machine.isa.c_str(),
+                r.ompl_version.c_str());
   append_format(out, "  load average at start: %s\n", r.machine.loadavg_start.c_str());
   append_format(out,
                 "  OMPL: RRTConnect range %.3f rad, DiscreteMotionValidator resolution %.4f rad "

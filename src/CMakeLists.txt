@@ -30,20 +30,6 @@ function(sphereguard_layer name)
   set_target_properties(sphereguard_${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 endfunction()
 
-# The SIMD kernels' instruction sets: scalar everywhere; on x86-64 with GCC or Clang also AVX2 + FMA
-# and AVX-512 (F, VL, BW, DQ). The library itself is compiled for the baseline ISA; simd/dispatch.cpp
-# picks one set of kernels at run time (simd/kernels.hpp).
-set(SPHEREGUARD_SIMD_ISAS scalar)
-set(SPHEREGUARD_SIMD_FLAGS_scalar "")
-set(SPHEREGUARD_SIMD_LEVEL_scalar 0)
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  list(APPEND SPHEREGUARD_SIMD_ISAS avx2 avx512)
-  set(SPHEREGUARD_SIMD_FLAGS_avx2 -mavx2 -mfma)
-  set(SPHEREGUARD_SIMD_LEVEL_avx2 1)
-  set(SPHEREGUARD_SIMD_FLAGS_avx512 -mavx2 -mfma -mavx512f -mavx512vl -mavx512bw -mavx512dq)
-  set(SPHEREGUARD_SIMD_LEVEL_avx512 2)
-endif()
-
 # sphereguard_simd_kernels(<target> <sources...>): the kernel sources compiled once per instruction
 # set (an object library each, with that set's flags and SPHEREGUARD_SIMD_ISA, simd/isa.hpp), the
 # objects added to <target>. Only the kernels and the headers they need are inside.

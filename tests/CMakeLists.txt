@@ -34,6 +34,20 @@ endfunction()
 # --- module test executables, in data-flow order (add new test files to the matching list) ---
 sphereguard_add_test(core_test core/huge_page_allocator_test.cpp core/sha256_test.cpp
                      core/world_range_test.cpp core/atomic_file_test.cpp core/output_set_test.cpp)
+sphereguard_add_test(simd_test simd/isa_kernels_test.cpp)
+# The AVX kernel objects share no inline code with the baseline objects (tests/simd/
+# kernel_symbols.sh): checked in optimised builds, where common headers' inline functions are
+# inlined into the kernels; -O0 builds emit them out of line (debugging on this CPU only).
+if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug" AND "avx2" IN_LIST SPHEREGUARD_SIMD_ISAS)
+  foreach(isa avx2 avx512)
+    add_test(NAME simd_kernel_symbols_${isa}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/simd/kernel_symbols.sh ${isa}
+                     "$<TARGET_OBJECTS:sphereguard_core_kernels_${isa}>")
+  endforeach()
+  add_test(NAME simd_kernel_symbols_self_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/simd/kernel_symbols.sh --self-test avx512
+                   "$<TARGET_OBJECTS:sphereguard_core_kernels_avx2>")
+endif()
 sphereguard_add_test(geometry_test geometry/structure_test.cpp geometry/box_distance_test.cpp
                      geometry/mesh_distance_test.cpp geometry/enclosing_meshes_test.cpp)
 sphereguard_add_test(spheres_test spheres/sphere_index_test.cpp spheres/candidate_grid_test.cpp)

@@ -6,6 +6,7 @@
 
 #include "common/did_you_mean.hpp"
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/simd/kernel_isa.hpp"
 
 namespace sphereguard::app {
 
@@ -32,6 +33,7 @@ int run_main(CLI::App& app, int argc, char** argv, const char* program,
     return code == 0 ? 0 : 2;
   }
   try {
+    kernel_isa();  // a bad SPHEREGUARD_ISA is refused here, before any query can meet it
     return run();
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s: error: %s\n", program, e.what());

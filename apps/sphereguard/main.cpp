@@ -6,6 +6,8 @@
 
 #include "commands.hpp"
 #include "common/run_main.hpp"
+#include "sphereguard/core/error.hpp"
+#include "sphereguard/simd/kernel_isa.hpp"
 
 int main(int argc, char** argv) {
   using namespace sphereguard;
@@ -14,7 +16,16 @@ int main(int argc, char** argv) {
       "planning for robot arms in tight structures.\nUnits: metres and radians inside; degrees "
       "only where an option or column says _deg."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "sphereguard 0.1.0");
+  // The version and the kernels' instruction set (a refused SPHEREGUARD_ISA says why instead).
+  app.set_version_flag("--version", [] {
+    std::string version = "sphereguard 0.1.0";
+    try {
+      version += " (kernels: " + std::string(kernel_isa()) + ")";
+    } catch (const InputError& e) {
+      version += std::string(" (") + e.what() + ")";
+    }
+    return version;
+  });
   const std::vector<cli::Command> commands = {
       cli::add_bench_command(app),   cli::add_bridge_command(app),   cli::add_check_command(app),
       cli::add_plan_command(app),    cli::add_robot_command(app),    cli::add_simulate_command(app),

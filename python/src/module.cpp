@@ -1,9 +1,12 @@
 // The compiled part of the `sphereguard` package (python/sphereguard/__init__.py re-exports it):
 // spacing rule, spherize, index queries, robot spheres, pose solves, the job.
+#include <string>
+
 #include <pybind11/pybind11.h>
 
 #include "bindings.hpp"
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/simd/kernel_isa.hpp"
 
 #ifndef SPHEREGUARD_VERSION
 #define SPHEREGUARD_VERSION "unknown"
@@ -27,6 +30,11 @@ PYBIND11_MODULE(_sphereguard, m) {
       "message names the field or file and line and what was expected.";
   auto io_error = pybind11::register_exception<sphereguard::IoError>(m, "IoError", PyExc_OSError);
   io_error.attr("__doc__") = "A file or directory could not be read or written; an OSError.";
+  m.def(
+      "kernel_isa", [] { return std::string(sphereguard::kernel_isa()); },
+      "The instruction set of the query and kinematics kernels in this process: 'avx512', "
+      "'avx2' or 'scalar' (the fastest the CPU runs, unless the environment variable "
+      "SPHEREGUARD_ISA forces one; an unknown or unavailable value is an InputError).");
   sgp::bind_records(m);  // first: the other bindings' signatures name these classes
   sgp::bind_spherize(m);
   sgp::bind_index(m);

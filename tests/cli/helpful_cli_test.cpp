@@ -160,4 +160,19 @@ TEST(HelpfulCli, EveryHelpListsTheSameExitCodes) {
   }
 }
 
+// The kernels' instruction set: --version names it; SPHEREGUARD_ISA forces one, and an unknown
+// name is refused with exit code 2 and a message that says what is accepted.
+TEST(HelpfulCli, VersionNamesTheKernelsAndABadIsaSettingIsRefused) {
+  const CliRun version = run_cli("--version");
+  EXPECT_EQ(version.code, 0) << version.out;
+  EXPECT_TRUE(has(version, "(kernels: ")) << version.out;
+  const CliRun scalar = sphereguard::testing::run_shell(
+      "SPHEREGUARD_ISA=scalar '" + std::string(SPHEREGUARD_CLI) + "' --version");
+  EXPECT_TRUE(has(scalar, "(kernels: scalar)")) << scalar.out;
+  const CliRun bad = sphereguard::testing::run_shell("SPHEREGUARD_ISA=sse9 '" +
+                                                     std::string(SPHEREGUARD_CLI) + "' spacing");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_TRUE(has(bad, "SPHEREGUARD_ISA=sse9: expected scalar, avx2 or avx512")) << bad.out;
+}
+
 }  // namespace

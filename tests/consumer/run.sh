@@ -36,7 +36,8 @@ if echo "$probe" | "${plain[@]}" 2> "$work/avx_probe.log"; then
 fi
 grep -q 'EIGEN_MAX_ALIGN_BYTES=16' "$work/avx_probe.log"
 echo "$probe" | "${plain[@]}" -DEIGEN_MAX_ALIGN_BYTES=16 -DEIGEN_MALLOC_ALREADY_ALIGNED=1
-# Plain flags (no -mavx2, unlike the library): every public type's layout must match the library's.
+# Plain flags (baseline x86-64, as the library but for its kernel objects): every public type's
+# layout must match the library's.
 cmake -S "$src/tests/consumer" -B "$work/installed" -DCMAKE_PREFIX_PATH="$prefix" \
   -DCMAKE_BUILD_TYPE=Release > "$work/configure1.log"
 cmake --build "$work/installed" -j 2 > "$work/build1.log"
@@ -51,7 +52,7 @@ else
   "$work/installed/examples/distance_collide"
   "$work/installed/examples/solve_pose"
 fi
-# The same consumer with AVX2 flags, against the same installed library.
+# The same consumer with AVX2 flags (unlike the library), against the same installed library.
 cmake -S "$src/tests/consumer" -B "$work/installed-avx" -DCMAKE_PREFIX_PATH="$prefix" \
   -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS="-mavx2 -mfma" -DSPHEREGUARD_CONSUMER_EXAMPLES=OFF \
   > "$work/configure3.log"

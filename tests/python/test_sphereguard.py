@@ -934,6 +934,11 @@ class StubTest(unittest.TestCase):
     def test_package_layout(self):
         self.assertTrue(os.path.isfile(self.marker), self.marker)
         self.assertEqual(sg.__version__, "0.1.0")
+        # The kernels' instruction set: the forced one when SPHEREGUARD_ISA is set.
+        forced = os.environ.get("SPHEREGUARD_ISA")
+        self.assertIn(sg.kernel_isa(), ("avx512", "avx2", "scalar"))
+        if forced:
+            self.assertEqual(sg.kernel_isa(), forced)
         self.assertIn("__version__", self.top)
         self.assertEqual(set(sg.__all__), public_names(dir(sg._sphereguard)))
         for name in sg.__all__:

@@ -1,6 +1,6 @@
 #pragma once
 // Layout of every public type as compiled by the caller and as compiled inside the library: equal
-// sizes and alignments prove that a consumer built with other compiler flags (no -mavx2, say)
+// sizes and alignments prove that a consumer built with other compiler flags (-mavx2, say)
 // shares the library's ABI (docs/design.md, "Conventions").
 #include <cstddef>
 #include <string>
