@@ -145,6 +145,7 @@ void block_angles(const BlockChain& chain, const double* q, std::size_t count, f
                   float* b) {
   constexpr double kTwoOverPi = 0.63661977236758134308;
   constexpr double kPiOver2Hi = 1.5707963267948966, kPiOver2Lo = 6.123233995736766e-17;
+  constexpr double kRoundShift = 0x1.8p52;
   static constexpr float kA[4] = {1.0f, 0.0f, -1.0f, 0.0f}, kB[4] = {0.0f, 1.0f, 0.0f, -1.0f};
   const auto n = static_cast<std::size_t>(chain.joints);
   for (int lane = 0; lane < kBlockLanes; ++lane) {
@@ -152,7 +153,9 @@ void block_angles(const BlockChain& chain, const double* q, std::size_t count, f
     const double* qr = q + row * n;
     for (std::size_t j = 0; j < n; ++j) {
       const double theta = qr[j] + chain.offset[j];
-      const double k = std::nearbyint(theta * kTwoOverPi);
+      // Round to nearest (even), as std::nearbyint in the default mode, without its library call
+      // at baseline x86-64 (no SSE4.1 round): exact for |x| < 2^51 (|q| <= 1e6 here).
+      const double k = (theta * kTwoOverPi + kRoundShift) - kRoundShift;
       const std::size_t slot = j * kBlockLanes + static_cast<std::size_t>(lane);
       r[slot] = static_cast<float>((theta - k * kPiOver2Hi) - k * kPiOver2Lo);
       const auto quadrant = static_cast<unsigned>(static_cast<long long>(k) & 3);

@@ -15,6 +15,7 @@
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/core/file_bytes.hpp"
 #include "sphereguard/query/queries.hpp"
+#include "sphereguard/simd/kernel_isa.hpp"
 
 namespace sphereguard::peer {
 namespace {
@@ -36,15 +37,19 @@ const std::vector<PlanningProblem>& regenerated() {
   return problems;
 }
 
-// The stored set was written by the Release build (GCC 12). The sanitizer build (clang, -O1)
-// rounds differently, and there the pose solver settles some waypoints of the cleaning paths in
-// other, equally verified poses (J6 half a turn away, another elbow): it compares only what does
-// not depend on the pose solver, the home pose and the random pairs.
+// The stored set was written by the Release build (GCC 12, baseline x86-64) on the AVX-512 kernels,
+// which give the same set as the AVX2 ones. The sanitizer build (clang, -O1) and the scalar kernels
+// (SPHEREGUARD_ISA=scalar: no FMA in the float kinematics) round differently, and there the pose
+// solver settles some waypoints of the cleaning paths in other, equally verified poses (J6 half a
+// turn away, another elbow): they compare only what does not depend on the pose solver, the home
+// pose and the random pairs.
+bool path_poses_reproducible() {
 #ifdef SPHEREGUARD_SANITIZED
-constexpr bool kPathPosesReproducible = false;
+  return false;
 #else
-constexpr bool kPathPosesReproducible = true;
+  return kernel_isa() != "scalar";
 #endif
+}
 
 TEST(PlanProblems, RegeneratedSetEqualsTheStoredCsv) {
   const std::vector<PlanningProblem>& fresh = regenerated();
@@ -60,7 +65,7 @@ TEST(PlanProblems, RegeneratedSetEqualsTheStoredCsv) {
     EXPECT_EQ(fresh[k].note, stored[k].note);
     ASSERT_EQ(fresh[k].q_start.size(), 6);
     ASSERT_EQ(stored[k].q_start.size(), 6);
-    if (!kPathPosesReproducible && stored[k].kind != PlanProblemKind::kRandom) continue;
+    if (!path_poses_reproducible() && stored[k].kind != PlanProblemKind::kRandom) continue;
     ++compared;
     EXPECT_EQ(fresh[k].narrow, stored[k].narrow);
     EXPECT_LE((fresh[k].q_start - stored[k].q_start).cwiseAbs().maxCoeff(), kTolerance);
