@@ -290,8 +290,11 @@ TEST(IsaKernels, ConfigurationBlockCollideStepMatchesBruteForceOnAnyIsa) {
           clearance = std::min(clearance, testing::brute_clearance(s, {s.origin() + c, radius[m]}));
         }
         const std::string where = name(k) + " trial " + std::to_string(trial);
-        if (clearance < 0.0) EXPECT_EQ(out[lane], 1) << where;
-        if (clearance > 1e-5) EXPECT_EQ(out[lane], 0) << where;
+        if (clearance < 0.0) {
+          EXPECT_EQ(out[lane], 1) << where;  // overlapping: never free
+        } else if (clearance > 1e-5) {
+          EXPECT_EQ(out[lane], 0) << where;
+        }
         hits += k == all.front() && out[lane];
       }
     }
