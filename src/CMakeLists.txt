@@ -195,7 +195,7 @@ endif()
 
 # --- job: the bridge job ---
 sphereguard_layer(job job/bridge_job.cpp job/clearance_groups.cpp job/plan_job.cpp
-  job/simulate_job.cpp job/check_run.cpp)
+  job/simulate_job.cpp job/simulate_replan.cpp job/check_run.cpp job/replan_job.cpp)
 target_link_libraries(sphereguard_job PUBLIC sphereguard_io)
 
 # --- report: report.html with the viewer bundle (viewer/, npm + esbuild) embedded ---
@@ -207,6 +207,7 @@ if(SPHEREGUARD_BUILD_REPORT)
     report/report_data.cpp
     report/html_report.cpp
     report/simulation_report.cpp
+    report/replan_report.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp)
   target_link_libraries(sphereguard_report PUBLIC sphereguard_job)
   # A generated file of string literals only, built on its own.

@@ -287,6 +287,16 @@ SpherizeResult certified_environment(const Scene& scene, const RobotSpheres& sph
   return spherized;
 }
 
+void spherize_run_environment(BridgeRun& run) {
+  run.scene.env.robot_radius = spacing_robot_radius(run.scene.env, run.spheres).radius;
+  const auto start = std::chrono::steady_clock::now();
+  SpherizeResult spherized = certified_environment(run.scene, run.spheres);
+  run.certificate = spherized.certificate;
+  run.scan_additions = std::move(spherized.scan_additions);
+  run.environment = SphereIndex(std::move(spherized.spheres));
+  run.spherize_ms = elapsed_ms(start);
+}
+
 BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
   if (!scene.has_task) {
     throw InputError(scene.source + ": the scene has no 'task' section (a path to clean)");
@@ -308,13 +318,7 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
                             scene.source);
   run.spheres = robot_spheres_for(scene.robot, options.robot_spheres);
   run.sphere_model = options.robot_spheres.value_or(scene.robot.sphere_model);
-  run.scene.env.robot_radius = spacing_robot_radius(scene.env, run.spheres).radius;
-  auto start = std::chrono::steady_clock::now();
-  SpherizeResult spherized = certified_environment(scene, run.spheres);
-  run.certificate = spherized.certificate;
-  run.scan_additions = std::move(spherized.scan_additions);
-  run.environment = SphereIndex(std::move(spherized.spheres));
-  run.spherize_ms = elapsed_ms(start);
+  spherize_run_environment(run);
 
   const PoseProblem problem = bridge_pose_problem(run);
   TrackOptions track = options.track;
@@ -322,7 +326,7 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
   Eigen::VectorXd q_start = scene.robot.start.size() == scene.robot.model.num_joints()
                                 ? scene.robot.start
                                 : Eigen::VectorXd::Zero(scene.robot.model.num_joints());
-  start = std::chrono::steady_clock::now();
+  const auto start = std::chrono::steady_clock::now();
   run.track = track_path(problem, run.path, q_start, track);
   run.solve_ms = elapsed_ms(start);
 
@@ -339,17 +343,43 @@ PoseProblem bridge_pose_problem(const BridgeRun& run) {
   return problem;
 }
 
-void plan_bridge_motions(BridgeRun& run, const BridgeJobOptions& options) {
+namespace {
+
+// The motion of `reuse` from -> to between exactly a and b that is solved, or nullptr.
+const PlannedMotion* reusable(const std::vector<PlannedMotion>& reuse, int from, int to,
+                              const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  for (const PlannedMotion& m : reuse) {
+    if (m.from_waypoint != from || m.to_waypoint != to || !m.plan.solved()) continue;
+    const std::vector<Eigen::VectorXd>& q = m.plan.waypoints;
+    if (q.size() >= 2 && q.front() == a && q.back() == b) return &m;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+std::vector<int> plan_bridge_motions(BridgeRun& run, const BridgeJobOptions& options,
+                                     const std::vector<PlannedMotion>& reuse) {
   const auto start = std::chrono::steady_clock::now();
   const Scene& scene = run.scene;
   const PoseProblem problem = bridge_pose_problem(run);
   run.planned.clear();
   run.limits = robot_dynamics_limits(scene.robot);
+  std::vector<int> kept;
   if (options.plan_motions) {
     PlanOptions plan = options.plan;
     plan.segment = options.track.segments;
     auto add = [&](int from, int to, const Eigen::VectorXd& a, const Eigen::VectorXd& b,
                    std::string why) {
+      if (const PlannedMotion* old = reusable(reuse, from, to, a, b)) {
+        PlannedMotion again = *old;
+        again.straight_failure = std::move(why);
+        if (recertify_plan(problem, again.plan, plan)) {
+          kept.push_back(static_cast<int>(run.planned.size()));
+          run.planned.push_back(std::move(again));
+          return;
+        }
+      }
       run.planned.push_back({from, to, std::move(why), plan_motion(problem, a, b, plan)});
     };
     const std::vector<WaypointResult>& w = run.track.waypoints;
@@ -368,6 +398,7 @@ void plan_bridge_motions(BridgeRun& run, const BridgeJobOptions& options) {
   }
   run.plan_ms = elapsed_ms(start);
   run.motion = executed_motion(run);
+  return kept;
 }
 
 const PlannedMotion* bridge_for_segment(const BridgeRun& run, std::size_t w) {

@@ -92,6 +92,11 @@ nlohmann::json robot_scene_json(const RobotModel& model, const RobotSpheres& sph
 /// the spacing rule); InputError when their certificate is not safe.
 SpherizeResult certified_environment(const Scene& scene, const RobotSpheres& spheres);
 
+/// Spherizes run.scene for run.spheres (certified_environment): sets run.environment,
+/// run.certificate, run.scan_additions, run.spherize_ms and run.scene.env.robot_radius (the r of
+/// the spacing rule). InputError when the environment is not certified safe.
+void spherize_run_environment(BridgeRun& run);
+
 /// Runs the job; InputError for bad scenes (no task, a stand-off beyond the arm's reach, a path
 /// point farther than task.max_path_offset from the structure, unsafe sphere set, bad options).
 BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options);
@@ -104,8 +109,12 @@ PoseProblem bridge_pose_problem(const BridgeRun& run);
 /// home (when the scene has a home) and a motion around every checked segment of run.track whose
 /// straight motion is not certified, then sets run.planned, run.limits, run.plan_ms and run.motion.
 /// run_bridge_job ends with it; call it again after changing run.track (e.g. recheck_segments in a
-/// changed environment).
-void plan_bridge_motions(BridgeRun& run, const BridgeJobOptions& options);
+/// changed environment). A needed motion that `reuse` (an earlier run's planned motions) holds
+/// solved, with the same ends (waypoint numbers and configurations, bit for bit), is kept instead
+/// of planned again when it still certifies in run.environment (recertify_plan, which renews its
+/// certificates). Returns the indices in run.planned of the kept motions.
+std::vector<int> plan_bridge_motions(BridgeRun& run, const BridgeJobOptions& options,
+                                     const std::vector<PlannedMotion>& reuse = {});
 
 /// The planned motion bridging segment w -> w + 1 (0-based w), or nullptr when none was planned.
 const PlannedMotion* bridge_for_segment(const BridgeRun& run, std::size_t w);
