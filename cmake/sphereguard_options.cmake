@@ -12,9 +12,6 @@ if(SPHEREGUARD_SANITIZE)
                          $<$<CXX_COMPILER_ID:Clang>:-gline-tables-only>)
   target_link_options(sphereguard_flags INTERFACE -fsanitize=address,undefined)
 endif()
-if(SPHEREGUARD_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  target_compile_options(sphereguard_flags INTERFACE -mavx2 -mfma)
-endif()
 if(SPHEREGUARD_FUZZ)
   # libFuzzer builds (clang): everything is sanitized; only the parsers (the io layer, see
   # src/CMakeLists.txt) and the fuzz targets get libFuzzer's coverage instrumentation, which would
@@ -22,4 +19,19 @@ if(SPHEREGUARD_FUZZ)
   target_compile_options(sphereguard_flags INTERFACE -fsanitize=address,undefined
                          -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(sphereguard_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# The SIMD kernels' instruction sets: scalar everywhere; on x86-64 with GCC or Clang also AVX2 + FMA
+# and AVX-512 (F, VL, BW, DQ). The library itself is compiled for the baseline ISA;
+# src/simd/dispatch.cpp picks one set of kernels at run time (src/simd/kernels.hpp); the kernel
+# sources are compiled once per set by sphereguard_simd_kernels (src/CMakeLists.txt).
+set(SPHEREGUARD_SIMD_ISAS scalar)
+set(SPHEREGUARD_SIMD_FLAGS_scalar "")
+set(SPHEREGUARD_SIMD_LEVEL_scalar 0)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  list(APPEND SPHEREGUARD_SIMD_ISAS avx2 avx512)
+  set(SPHEREGUARD_SIMD_FLAGS_avx2 -mavx2 -mfma)
+  set(SPHEREGUARD_SIMD_LEVEL_avx2 1)
+  set(SPHEREGUARD_SIMD_FLAGS_avx512 -mavx2 -mfma -mavx512f -mavx512vl -mavx512bw -mavx512dq)
+  set(SPHEREGUARD_SIMD_LEVEL_avx512 2)
 endif()

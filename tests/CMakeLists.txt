@@ -34,6 +34,20 @@ endfunction()
 # --- module test executables, in data-flow order (add new test files to the matching list) ---
 sphereguard_add_test(core_test core/huge_page_allocator_test.cpp core/sha256_test.cpp
                      core/world_range_test.cpp core/atomic_file_test.cpp core/output_set_test.cpp)
+sphereguard_add_test(simd_test simd/isa_kernels_test.cpp)
+# The AVX kernel objects share no inline code with the baseline objects (tests/simd/
+# kernel_symbols.sh): checked in optimised builds, where common headers' inline functions are
+# inlined into the kernels; -O0 builds emit them out of line (debugging on this CPU only).
+if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug" AND "avx2" IN_LIST SPHEREGUARD_SIMD_ISAS)
+  foreach(isa avx2 avx512)
+    add_test(NAME simd_kernel_symbols_${isa}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/simd/kernel_symbols.sh ${isa}
+                     "$<TARGET_OBJECTS:sphereguard_core_kernels_${isa}>")
+  endforeach()
+  add_test(NAME simd_kernel_symbols_self_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/simd/kernel_symbols.sh --self-test avx512
+                   "$<TARGET_OBJECTS:sphereguard_core_kernels_avx2>")
+endif()
 sphereguard_add_test(geometry_test geometry/structure_test.cpp geometry/box_distance_test.cpp
                      geometry/mesh_distance_test.cpp geometry/enclosing_meshes_test.cpp)
 sphereguard_add_test(spheres_test spheres/sphere_index_test.cpp spheres/candidate_grid_test.cpp)
@@ -51,18 +65,6 @@ sphereguard_add_test(kinematics_test kinematics/dh_chain_test.cpp kinematics/jac
 sphereguard_add_test(robot_test robot/robot_spheres_test.cpp robot/covering_spheres_test.cpp
                      robot/geometry_spheres_test.cpp robot/robot_config_test.cpp
                      robot/configuration_queries_test.cpp)
-# The block kinematics' kernel compiled without AVX (simd/float8.hpp's plain loops), linked in
-# place of the library's AVX2 one (its object comes first, so the archive's is not pulled): the
-# kernel and the configuration batches tested on the scalar path too.
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  sphereguard_add_test(scalar_kernel_test kinematics/block_kinematics_test.cpp
-                       robot/configuration_queries_test.cpp
-                       ${PROJECT_SOURCE_DIR}/src/kinematics/block_kinematics_kernel.cpp)
-  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/kinematics/block_kinematics_kernel.cpp
-                              PROPERTIES
-                              COMPILE_OPTIONS "-mno-avx;-mno-avx2;-mno-fma"
-                              SKIP_UNITY_BUILD_INCLUSION ON SKIP_PRECOMPILE_HEADERS ON)
-endif()
 sphereguard_add_test(pose_test pose/pose_test.cpp pose/pose_joints_test.cpp)
 sphereguard_add_test(path_test path/surface_path_test.cpp path/trajectory_check_test.cpp
                      path/segment_check_test.cpp path/segment_certifier_test.cpp

@@ -10,9 +10,9 @@
 #include <optional>
 #include <vector>
 
-#include "query/point_queries.hpp"
 #include "robot/batch_model.hpp"
 #include "robot/configuration_collider.hpp"
+#include "simd/kernels.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/robot/configuration_queries.hpp"
 
@@ -117,7 +117,7 @@ struct SegmentCertifier::Impl {
     if (problem.environment.empty()) return false;
     float p[3];
     for (std::size_t a = 0; a < 3; ++a) p[a] = scratch.points[(slot * 3 + a) * kBlockLanes + lane];
-    return internal::point_collides(problem.environment, p, limit, limit2);
+    return internal::kernels().point_collides(problem.environment, p, limit, limit2);
   }
 
   // Whether `slot` in `lane`, inflated by reach[slot] * scale (m), may touch the environment.
