@@ -29,7 +29,15 @@ set(SPHEREGUARD_SIMD_ISAS scalar)
 set(SPHEREGUARD_SIMD_FLAGS_scalar "")
 set(SPHEREGUARD_SIMD_LEVEL_scalar 0)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  list(APPEND SPHEREGUARD_SIMD_ISAS avx2 avx512)
+  list(APPEND SPHEREGUARD_SIMD_ISAS avx2)
+  # AVX-512 only in optimised builds: unoptimised ones (Debug, the sanitizer build at -O1) also emit
+  # Eigen's and the standard library's inline functions out of line in a kernel object, and the
+  # linker may keep that copy for the whole program, which then needs the kernel's instruction set
+  # (tests/simd/kernel_symbols.sh checks the optimised builds). Every build keeps the AVX2 kernels,
+  # as the whole library needed AVX2 before the dispatch.
+  if(NOT SPHEREGUARD_SANITIZE AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo|MinSizeRel)$")
+    list(APPEND SPHEREGUARD_SIMD_ISAS avx512)
+  endif()
   set(SPHEREGUARD_SIMD_FLAGS_avx2 -mavx2 -mfma)
   set(SPHEREGUARD_SIMD_LEVEL_avx2 1)
   set(SPHEREGUARD_SIMD_FLAGS_avx512 -mavx2 -mfma -mavx512f -mavx512vl -mavx512bw -mavx512dq)

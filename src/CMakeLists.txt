@@ -152,6 +152,9 @@ sphereguard_simd_kernels(sphereguard_core query/query_kernels.cpp
 if("avx2" IN_LIST SPHEREGUARD_SIMD_ISAS)
   target_compile_definitions(sphereguard_core PRIVATE SPHEREGUARD_X86_KERNELS=1)
 endif()
+if("avx512" IN_LIST SPHEREGUARD_SIMD_ISAS)
+  target_compile_definitions(sphereguard_core PRIVATE SPHEREGUARD_AVX512_KERNELS=1)
+endif()
 
 # --- io: files in and out ---
 # The default scene file is compiled in (default_scene()).

@@ -23,6 +23,8 @@ namespace {
 constexpr Kernels kScalar = SPHEREGUARD_KERNEL_TABLE(Isa::scalar, kernels_scalar);
 #if SPHEREGUARD_X86_KERNELS
 constexpr Kernels kAvx2 = SPHEREGUARD_KERNEL_TABLE(Isa::avx2, kernels_avx2);
+#endif
+#if SPHEREGUARD_AVX512_KERNELS
 constexpr Kernels kAvx512 = SPHEREGUARD_KERNEL_TABLE(Isa::avx512, kernels_avx512);
 #endif
 
@@ -63,8 +65,10 @@ std::string_view isa_name(Isa isa) noexcept {
 
 const Kernels* kernels_for(Isa isa) noexcept {
   if (!cpu_runs(isa)) return nullptr;
-#if SPHEREGUARD_X86_KERNELS
+#if SPHEREGUARD_AVX512_KERNELS
   if (isa == Isa::avx512) return &kAvx512;
+#endif
+#if SPHEREGUARD_X86_KERNELS
   if (isa == Isa::avx2) return &kAvx2;
 #endif
   return isa == Isa::scalar ? &kScalar : nullptr;
