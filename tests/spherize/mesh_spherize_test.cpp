@@ -327,6 +327,14 @@ TEST(MeshSpherize, SliverTrianglesAreCertifiedAndHoldAgainstProbes) {
     EXPECT_GT(probes.valid, static_cast<std::size_t>(kCurvedProbes) / 2);
     EXPECT_EQ(probes.untouched, 0u);
     EXPECT_GE(probes.worst, result.certificate.guaranteed_clearance - 1e-9) << trial;
+    if (trial > 0) continue;
+    // Negative control: every third sphere taken away, the probes find the certificate broken.
+    SpherizeResult thinned = result;
+    thinned.spheres = SphereSet(result.spheres.radius(), result.spheres.origin());
+    for (std::size_t i = 0; i < result.spheres.size(); ++i) {
+      if (i % 3 != 1) thinned.spheres.add(result.spheres.center(i));
+    }
+    EXPECT_LT(probe_mesh(mesh, thinned, 29).worst, result.certificate.guaranteed_clearance);
   }
 }
 
