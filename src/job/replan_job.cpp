@@ -220,7 +220,6 @@ ReplanResult replan_bridge_run(const BridgeRun& old, const Scene& updated,
   ReplanResult out = find_what_breaks(old, updated);
   ReplanChanges& changes = out.changes;
   BridgeRun& run = out.run;
-  auto start = std::chrono::steady_clock::now();
 
   // Waypoints: the broken ones solved again (warm from their old poses), every other one kept and
   // verified again in the updated environment.
@@ -230,7 +229,7 @@ ReplanResult replan_bridge_run(const BridgeRun& old, const Scene& updated,
   run.track = old.track;
   std::vector<int> resolve;
   for (const int w : changes.broken_waypoints) resolve.push_back(w - 1);
-  start = std::chrono::steady_clock::now();
+  auto start = std::chrono::steady_clock::now();
   const std::vector<int> again = update_waypoints(problem, run.path, run.track, resolve, track);
   changes.resolve_ms = ms_since(start);
   for (const int w : again) {
