@@ -322,6 +322,22 @@ std::vector<Vec3> block_points(const Kernels& k, const internal::BlockChain& cha
   return points;
 }
 
+// The float chain of a robot's spheres, placed at its first joint's origin.
+struct SphereChain {
+  std::vector<int> links;
+  std::vector<Vec3> points_L;
+  internal::BlockChain chain;
+  internal::PlacedChain placed;
+  SphereChain(const RobotModel& model, const RobotSpheres& spheres) {
+    for (const RobotSphere& s : spheres.spheres) {
+      links.push_back(s.link);
+      points_L.push_back(s.center_L);
+    }
+    chain = internal::make_block_chain(model, links, points_L);
+    placed = internal::place_chain(chain, chain.X_WJ0.translation());
+  }
+};
+
 // Worst distance (m) between each ISA's block kinematics and the double kinematics on random DH
 // and URDF chains of 1-8 joints; `perturb` (rad) is added to joint 1 of the double reference.
 double worst_block_error(const Kernels& k, double perturb) {
@@ -332,14 +348,11 @@ double worst_block_error(const Kernels& k, double perturb) {
     const RobotModel model =
         testing::random_robot(rng, joints, trial % 2 == 0, Vec3(0.5 * trial, -0.3, 0.2));
     const RobotSpheres spheres = testing::random_spheres(rng, model, 1 + trial % 17);
-    std::vector<int> links;
-    std::vector<Vec3> points_L;
-    for (const RobotSphere& s : spheres.spheres) {
-      links.push_back(s.link);
-      points_L.push_back(s.center_L);
-    }
-    const internal::BlockChain chain = internal::make_block_chain(model, links, points_L);
-    const internal::PlacedChain placed = internal::place_chain(chain, chain.X_WJ0.translation());
+    const SphereChain sc(model, spheres);
+    const std::vector<int>& links = sc.links;
+    const std::vector<Vec3>& points_L = sc.points_L;
+    const internal::BlockChain& chain = sc.chain;
+    const internal::PlacedChain& placed = sc.placed;
     const std::size_t count = 1 + static_cast<std::size_t>(trial) % internal::kBlockLanes;
     const std::vector<double> q = testing::random_rows(rng, joints, count, 7.0);
     const std::vector<Vec3> got = block_points(k, chain, placed, q.data(), count);
@@ -368,14 +381,9 @@ TEST(IsaKernels, BlockKinematicsMatchTheDoubleKinematicsOnAnyIsa) {
   std::mt19937 rng(20);
   const RobotModel model = testing::random_robot(rng, 7, false, Vec3(1.0, 2.0, 0.5));
   const RobotSpheres spheres = testing::random_spheres(rng, model, 33);
-  std::vector<int> links;
-  std::vector<Vec3> points_L;
-  for (const RobotSphere& s : spheres.spheres) {
-    links.push_back(s.link);
-    points_L.push_back(s.center_L);
-  }
-  const internal::BlockChain chain = internal::make_block_chain(model, links, points_L);
-  const internal::PlacedChain placed = internal::place_chain(chain, chain.X_WJ0.translation());
+  const SphereChain sc(model, spheres);
+  const internal::BlockChain& chain = sc.chain;
+  const internal::PlacedChain& placed = sc.placed;
   const std::vector<double> q = testing::random_rows(rng, 7, internal::kBlockLanes, 3.0);
   const std::vector<Vec3> first = block_points(*all.front(), chain, placed, q.data(), 8);
   for (const Kernels* k : all) {
