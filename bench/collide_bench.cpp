@@ -184,7 +184,8 @@ void BM_BlockKinematics(benchmark::State& state) {
   std::vector<float> r(n * 8), a(r.size()), b(r.size()), out(chain.slots * 24);
   for (auto _ : state) {
     for (std::size_t first = 0; first < qs.size(); first += 8) {
-      sg::internal::block_angles(chain, rows.data() + first * n, 8, r.data(), a.data(), b.data());
+      sg::internal::kernels().block_angles(chain, rows.data() + first * n, 8, r.data(), a.data(),
+                                           b.data());
       sg::internal::kernels().block_points(chain, placed, r.data(), a.data(), b.data(), out.data());
       benchmark::DoNotOptimize(out.data());
     }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "simd/float8.hpp"
+
 namespace sphereguard::internal {
 
 namespace {
@@ -143,25 +145,13 @@ PlacedChain place_chain(const BlockChain& chain, const Vec3& origin_W) {
 
 void block_angles(const BlockChain& chain, const double* q, std::size_t count, float* r, float* a,
                   float* b) {
-  constexpr double kTwoOverPi = 0.63661977236758134308;
-  constexpr double kPiOver2Hi = 1.5707963267948966, kPiOver2Lo = 6.123233995736766e-17;
-  constexpr double kRoundShift = 0x1.8p52;
-  static constexpr float kA[4] = {1.0f, 0.0f, -1.0f, 0.0f}, kB[4] = {0.0f, 1.0f, 0.0f, -1.0f};
   const auto n = static_cast<std::size_t>(chain.joints);
-  for (int lane = 0; lane < kBlockLanes; ++lane) {
-    const std::size_t row = std::min<std::size_t>(static_cast<std::size_t>(lane), count - 1);
-    const double* qr = q + row * n;
-    for (std::size_t j = 0; j < n; ++j) {
-      const double theta = qr[j] + chain.offset[j];
-      // Round to nearest (even), as std::nearbyint in the default mode, without its library call
-      // at baseline x86-64 (no SSE4.1 round): exact for |x| < 2^51 (|q| <= 1e6 here).
-      const double k = (theta * kTwoOverPi + kRoundShift) - kRoundShift;
-      const std::size_t slot = j * kBlockLanes + static_cast<std::size_t>(lane);
-      r[slot] = static_cast<float>((theta - k * kPiOver2Hi) - k * kPiOver2Lo);
-      const auto quadrant = static_cast<unsigned>(static_cast<long long>(k) & 3);
-      a[slot] = kA[quadrant];
-      b[slot] = kB[quadrant];
-    }
+  double theta[kBlockLanes];
+  for (std::size_t j = 0; j < n; ++j) {
+    for (std::size_t lane = 0; lane < kBlockLanes; ++lane)
+      theta[lane] = q[std::min(lane, count - 1) * n + j] + chain.offset[j];
+    // The scalar form of the reduction (this file is compiled for baseline x86-64).
+    simd::quarter_turns(theta, r + j * kBlockLanes, a + j * kBlockLanes, b + j * kBlockLanes);
   }
 }
 

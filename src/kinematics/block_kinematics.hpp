@@ -69,6 +69,8 @@ PlacedChain place_chain(const BlockChain& chain, const Vec3& origin_W);
 /// takes them: per joint and lane theta = q + offset = k pi/2 + r with |r| <= pi/4, r rounded to
 /// float, and sin(theta) = a sin(r) + b cos(r), cos(theta) = a cos(r) - b sin(r) (a, b in {-1, 0,
 /// 1}). Arrays [joints][8]; lanes past `count` repeat the last configuration. Finite |q| <= 1e6.
+/// This is the scalar form; kernels().block_angles (simd/kernels.hpp) reduces the 8 lanes of a
+/// joint in one SIMD step with the same bits (the reduction is simd::quarter_turns).
 void block_angles(const BlockChain& chain, const double* q, std::size_t count, float* r, float* a,
                   float* b);
 

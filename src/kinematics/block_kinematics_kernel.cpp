@@ -1,5 +1,8 @@
-// The SIMD kernel of block forward kinematics: eight configurations in the float lanes. Uses only
-// simd/float8.hpp (no intrinsics); compiled once per instruction set (simd/kernels.hpp).
+// The SIMD kernels of block forward kinematics: eight configurations in the float lanes, and their
+// angles' quarter-turn reduction. Use only simd/float8.hpp (no intrinsics); compiled once per
+// instruction set (simd/kernels.hpp).
+#include <algorithm>
+
 #include "kinematics/block_kinematics.hpp"
 #include "simd/float8.hpp"
 #include "simd/kernels.hpp"
@@ -76,6 +79,18 @@ void block_points(const BlockChain& chain, const PlacedChain& placed, const floa
             M.m[6 + row], w, simd::fmadd(M.m[3 + row], y, simd::fmadd(M.m[row], x, start)));
       }
     }
+  }
+}
+
+void block_angles(const BlockChain& chain, const double* q, std::size_t count, float* r, float* a,
+                  float* b) {
+  const auto n = static_cast<std::size_t>(chain.joints);
+  alignas(32) double theta[kBlockLanes];
+  for (std::size_t j = 0; j < n; ++j) {
+    // theta = q + offset per lane as the scalar form adds it; lanes past count repeat the last.
+    for (std::size_t lane = 0; lane < kBlockLanes; ++lane)
+      theta[lane] = q[std::min(lane, count - 1) * n + j] + chain.offset[j];
+    simd::quarter_turns(theta, r + j * kBlockLanes, a + j * kBlockLanes, b + j * kBlockLanes);
   }
 }
 

@@ -49,6 +49,7 @@ class ConfigurationCollider {
   PlacedChain placed_;
   std::vector<float> reach_, reach2_;
   std::vector<std::uint8_t> active_;
+  std::vector<std::uint32_t> min_steps_;  ///< per slot: the floor units that clear its reach
 };
 
 /// The points of the rows (count <= 8 configurations) into scratch.points.

@@ -218,7 +218,7 @@ namespace internal {
 void compute_block(const BatchRobot& robot, const PlacedChain& placed, const double* rows,
                    std::size_t count, BlockScratch& scratch) {
   const BlockChain& chain = robot.chain();
-  block_angles(chain, rows, count, scratch.r.data(), scratch.a.data(), scratch.b.data());
+  kernels().block_angles(chain, rows, count, scratch.r.data(), scratch.a.data(), scratch.b.data());
   kernels().block_points(chain, placed, scratch.r.data(), scratch.a.data(), scratch.b.data(),
                          scratch.points.data());
 }
@@ -233,12 +233,14 @@ ConfigurationCollider::ConfigurationCollider(const SphereIndex& index, const Bat
   reach_.resize(robot.chain().slots);
   reach2_.resize(reach_.size());
   active_.assign(reach_.size(), 1);
+  min_steps_.resize(reach_.size());
   auto set_reach = [&](std::size_t slot, double radius) {
     double limit = radius + extra;
     active_[slot] = limit > 0.0 && !index.empty();
     limit = widened_reach(index, limit, placed_.error_bound[slot]);
     reach_[slot] = static_cast<float>(limit);
     reach2_[slot] = static_cast<float>(limit * limit);
+    min_steps_[slot] = index.grid().floor_steps_reaching(reach_[slot]);
   };
   for (std::size_t i = 0; i < robot.num_spheres(); ++i) set_reach(i, robot.radii()[i]);
   for (std::size_t g = 0; g < m.group_radius.size(); ++g)
@@ -261,6 +263,7 @@ void ConfigurationCollider::collide_block(const double* rows, std::size_t count,
   groups.reach = reach_.data();
   groups.reach2 = reach2_.data();
   groups.active = active_.data();
+  groups.min_steps = min_steps_.data();
   kernels().collide_lanes(index_, groups, s.points.data(), count, out);
 }
 

@@ -17,7 +17,7 @@ namespace {
 #define SPHEREGUARD_KERNEL_TABLE(isa, ns)                                                   \
   Kernels {                                                                                 \
     isa, &ns::collide_bodies, &ns::distance_bodies, &ns::nearest_points, &ns::tree_nearest, \
-        &ns::collide_lanes, &ns::point_collides_at, &ns::block_points                       \
+        &ns::collide_lanes, &ns::point_collides_at, &ns::block_points, &ns::block_angles    \
   }
 
 constexpr Kernels kScalar = SPHEREGUARD_KERNEL_TABLE(Isa::scalar, kernels_scalar);

@@ -119,6 +119,45 @@ inline Int8 select_less(Float8 a, Float8 limit, Int8 x, Int8 y) {
       _mm256_blendv_ps(_mm256_castsi256_ps(y.v), _mm256_castsi256_ps(x.v), mask))};
 #endif
 }
+/// Bit l set where a[l] >= b[l] (false for NaN).
+inline int greater_equal_mask(Float8 a, Float8 b) {
+#if SPHEREGUARD_SIMD_ISA == 2
+  return _mm256_cmp_ps_mask(a.v, b.v, _CMP_GE_OQ);
+#else
+  return _mm256_movemask_ps(_mm256_cmp_ps(a.v, b.v, _CMP_GE_OQ));
+#endif
+}
+/// Each lane truncated toward zero (lanes in int32 range).
+inline Int8 truncate(Float8 a) {
+  return {_mm256_cvttps_epi32(a.v)};
+}
+/// Each lane as float.
+inline Float8 to_float(Int8 a) {
+  return {_mm256_cvtepi32_ps(a.v)};
+}
+/// The quarter-turn reduction of 8 angles theta (rad, |theta| < 2^51, in double): per lane k =
+/// theta * 2/pi rounded to nearest even (by the 1.5 * 2^52 shift), r = float((theta - k hi) - k lo)
+/// with hi + lo = pi/2, and a, b the quadrant k mod 4's sin and cos factors ({1, 0, -1, 0} and {0,
+/// 1, 0, -1}): sin theta = a sin r + b cos r. Every step one IEEE double operation, as the scalar
+/// form below, so both give the same bits.
+inline void quarter_turns(const double* theta, float* r, float* a, float* b) {
+  const __m256d two_over_pi = _mm256_set1_pd(0.63661977236758134308),
+                shift = _mm256_set1_pd(0x1.8p52), hi = _mm256_set1_pd(1.5707963267948966),
+                lo = _mm256_set1_pd(6.123233995736766e-17);
+  __m128 rr[2];
+  __m128i quadrant[2];
+  for (int h = 0; h < 2; ++h) {
+    const __m256d t = _mm256_loadu_pd(theta + 4 * h);
+    const __m256d k = _mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(t, two_over_pi), shift), shift);
+    rr[h] = _mm256_cvtpd_ps(
+        _mm256_sub_pd(_mm256_sub_pd(t, _mm256_mul_pd(k, hi)), _mm256_mul_pd(k, lo)));
+    quadrant[h] = _mm_and_si128(_mm256_cvttpd_epi32(k), _mm_set1_epi32(3));
+  }
+  const __m256i q = _mm256_setr_m128i(quadrant[0], quadrant[1]);
+  _mm256_storeu_ps(r, _mm256_setr_m128(rr[0], rr[1]));
+  _mm256_storeu_ps(a, _mm256_permutevar8x32_ps(_mm256_setr_ps(1, 0, -1, 0, 1, 0, -1, 0), q));
+  _mm256_storeu_ps(b, _mm256_permutevar8x32_ps(_mm256_setr_ps(0, 1, 0, -1, 0, 1, 0, -1), q));
+}
 
 #else
 
@@ -209,6 +248,31 @@ inline Int8 add(Int8 a, Int8 b) {
 }
 inline Int8 select_less(Float8 a, Float8 limit, Int8 x, Int8 y) {
   return lanes<Int8>([&](int l) { return a.v[l] < limit.v[l] ? x.v[l] : y.v[l]; });
+}
+inline int greater_equal_mask(Float8 a, Float8 b) {
+  int mask = 0;
+  for (int l = 0; l < 8; ++l) mask |= (a.v[l] >= b.v[l]) << l;
+  return mask;
+}
+inline Int8 truncate(Float8 a) {
+  return lanes<Int8>([&](int l) { return static_cast<std::int32_t>(a.v[l]); });
+}
+inline Float8 to_float(Int8 a) {
+  return lanes<Float8>([&](int l) { return static_cast<float>(a.v[l]); });
+}
+inline void quarter_turns(const double* theta, float* r, float* a, float* b) {
+  constexpr double kTwoOverPi = 0.63661977236758134308, kShift = 0x1.8p52;
+  constexpr double kPiOver2Hi = 1.5707963267948966, kPiOver2Lo = 6.123233995736766e-17;
+  static constexpr float kA[4] = {1.0f, 0.0f, -1.0f, 0.0f}, kB[4] = {0.0f, 1.0f, 0.0f, -1.0f};
+  for (int l = 0; l < 8; ++l) {
+    // Round to nearest (even), as std::nearbyint in the default mode, without its library call
+    // at baseline x86-64 (no SSE4.1 round): exact for |x| < 2^51.
+    const double k = (theta[l] * kTwoOverPi + kShift) - kShift;
+    r[l] = static_cast<float>((theta[l] - k * kPiOver2Hi) - k * kPiOver2Lo);
+    const auto quadrant = static_cast<unsigned>(static_cast<long long>(k) & 3);
+    a[l] = kA[quadrant];
+    b[l] = kB[quadrant];
+  }
 }
 
 #endif

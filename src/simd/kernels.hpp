@@ -44,6 +44,8 @@ struct LaneGroups {
   const float* reach = nullptr;
   const float* reach2 = nullptr;
   const std::uint8_t* active = nullptr;
+  /// Per slot: CandidateGrid::floor_steps_reaching(reach), the floor that clears it.
+  const std::uint32_t* min_steps = nullptr;
 };
 
 /// One instruction set's kernels.
@@ -78,6 +80,10 @@ struct Kernels {
   /// block_points (kinematics/block_kinematics.hpp).
   void (*block_points)(const BlockChain& chain, const PlacedChain& placed, const float* r,
                        const float* a, const float* b, float* out);
+  /// block_angles (kinematics/block_kinematics.hpp) with the lanes' quarter-turn reduction in one
+  /// step per joint: the same bits as the scalar block_angles.
+  void (*block_angles)(const BlockChain& chain, const double* q, std::size_t count, float* r,
+                       float* a, float* b);
 };
 
 /// The kernels of `isa`; nullptr when they were not built or this CPU lacks the instruction set.
@@ -113,7 +119,9 @@ inline const Kernels& kernels() noexcept {
   bool point_collides_at(const SphereIndex& index, const float* p, float limit,                    \
                          float limit2) noexcept;                                                   \
   void block_points(const BlockChain& chain, const PlacedChain& placed, const float* r,            \
-                    const float* a, const float* b, float* out);
+                    const float* a, const float* b, float* out);                                   \
+  void block_angles(const BlockChain& chain, const double* q, std::size_t count, float* r,         \
+                    float* a, float* b);
 
 namespace kernels_scalar {
 SPHEREGUARD_KERNEL_ENTRIES

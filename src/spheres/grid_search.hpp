@@ -70,6 +70,49 @@ inline bool grid_nearest_centre(const SphereIndex& index, const float* p, float&
   return cell.base < CandidateGrid::kStale;
 }
 
+/// Of the lanes `wanted` of 8 points (x[l], y[l], z[l], frame I), those that the point's octant
+/// floor does not clear: bit l is clear exactly when the point lies in a grid cell whose octant
+/// floor is at least `min_steps` floor units (CandidateGrid::floor_steps_reaching of the reach),
+/// where grid_any_centre_within answers 0 without a scan; set otherwise (outside the grid, a NaN
+/// lane, an empty grid), where the full test decides. The cell and octant are cell_of's, computed
+/// in the lanes with its float steps.
+inline unsigned grid_floor_misses(const CandidateGrid& grid, const float* x, const float* y,
+                                  const float* z, std::uint32_t min_steps,
+                                  unsigned wanted) noexcept {
+  if (grid.empty()) return wanted;
+  const float* o = grid.origin();
+  const float* df = grid.dims_f();
+  const simd::Float8 inv = simd::broadcast(grid.inv_cell()), zero = simd::zero(),
+                     half = simd::broadcast(0.5f);
+  const simd::Float8 f[3] = {(simd::loadu(x) - simd::broadcast(o[0])) * inv,
+                             (simd::loadu(y) - simd::broadcast(o[1])) * inv,
+                             (simd::loadu(z) - simd::broadcast(o[2])) * inv};
+  unsigned inside = 0xffu, upper[3];
+  alignas(32) std::int32_t cell[3][8];
+  for (int a = 0; a < 3; ++a) {
+    const simd::Float8 dims = simd::broadcast(df[a]);
+    inside &=
+        static_cast<unsigned>(simd::greater_equal_mask(f[a], zero) & simd::less_mask(f[a], dims));
+    // Clamped first, so that no lane converts out of range (max(0, NaN) is 0 in every ISA).
+    const simd::Int8 i = simd::truncate(simd::min(dims, simd::max(zero, f[a])));
+    simd::store_int(cell[a], i);
+    upper[a] = static_cast<unsigned>(simd::greater_equal_mask(f[a] - simd::to_float(i), half));
+  }
+  const std::int64_t* dims = grid.dims();
+  unsigned misses = ~inside & wanted;
+  for (unsigned m = inside & wanted; m != 0; m &= m - 1) {
+    const unsigned l = static_cast<unsigned>(__builtin_ctz(m));
+    const std::int64_t ix = cell[0][l], iy = cell[1][l], iz = cell[2][l];
+    const unsigned octant =
+        (upper[0] >> l & 1u) | (upper[1] >> l & 1u) << 1 | (upper[2] >> l & 1u) << 2;
+    const bool in_grid = ix < dims[0] && iy < dims[1] && iz < dims[2];
+    const bool clear =
+        in_grid && grid.floor_steps((iz * dims[1] + iy) * dims[0] + ix, octant) >= min_steps;
+    misses |= static_cast<unsigned>(!clear) << l;
+  }
+  return misses;
+}
+
 /// As any_centre_within (some centre with squared distance < limit2 from p), answered from p's grid
 /// cell: 1 when there is one, 0 when there is none, -1 (not answered) when p is not finite, lies in
 /// a cell that defers to the tree, or lies outside the grid with a reach beyond the grid's outside

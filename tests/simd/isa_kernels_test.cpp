@@ -5,6 +5,8 @@
 // and negative controls (a wrongly padded collide and a perturbed angle are caught).
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <numbers>
 #include <optional>
 #include <random>
 #include <string>
@@ -237,6 +239,7 @@ TEST(IsaKernels, ConfigurationBlockCollideStepMatchesBruteForceOnAnyIsa) {
     const SphereSet& s = index.spheres();
     std::vector<float> points(kSlots * 3 * kLanes), reach(kSlots), reach2(kSlots);
     std::vector<std::uint8_t> active(kSlots, 1);
+    std::vector<std::uint32_t> min_steps(kSlots);
     std::vector<double> radius(kSlots);
     const std::vector<QuerySphere> bodies = random_bodies(rng, index, 6 * kLanes);
     for (std::size_t lane = 0; lane < kLanes; ++lane) {
@@ -267,6 +270,7 @@ TEST(IsaKernels, ConfigurationBlockCollideStepMatchesBruteForceOnAnyIsa) {
       limit += index.rounding_allowance(limit) + 1e-6;
       reach[slot] = static_cast<float>(limit);
       reach2[slot] = static_cast<float>(limit * limit);
+      min_steps[slot] = index.grid().floor_steps_reaching(reach[slot]);
     }
     const std::vector<std::uint32_t> slot = {0, 1, 2, 6}, first = {0, 1, 2, 3, 6},
                                      member = {0, 1, 2, 3, 4, 5};
@@ -278,6 +282,7 @@ TEST(IsaKernels, ConfigurationBlockCollideStepMatchesBruteForceOnAnyIsa) {
     groups.reach = reach.data();
     groups.reach2 = reach2.data();
     groups.active = active.data();
+    groups.min_steps = min_steps.data();
     for (const Kernels* k : all) {
       std::uint8_t out[kLanes];
       k->collide_lanes(index, groups, points.data(), kLanes, out);
@@ -390,6 +395,47 @@ TEST(IsaKernels, BlockKinematicsMatchTheDoubleKinematicsOnAnyIsa) {
     const std::vector<Vec3> other = block_points(*k, chain, placed, q.data(), 8);
     for (std::size_t i = 0; i < first.size(); ++i)
       EXPECT_LE((other[i] - first[i]).norm(), 2e-6) << name(k);
+  }
+}
+
+// Lanes of r, a, b where kernel `k`'s block_angles differs in any bit from the scalar block_angles
+// on random rows, rows of angles near quarter-turn boundaries and rows up to |q| = 1e6; `flip`
+// changes the reference's r of one lane by one float step first (the negative control).
+int angle_mismatches(const Kernels& k, bool flip) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> tiny(-1e-15, 1e-15);
+  int mismatches = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int joints = 1 + trial % 8;
+    const RobotModel model = testing::random_robot(rng, joints, trial % 2 == 0, Vec3::Zero());
+    const SphereChain sc(model, testing::random_spheres(rng, model, 3));
+    const std::size_t count = 1 + static_cast<std::size_t>(trial) % internal::kBlockLanes;
+    const double scale = trial % 3 == 0 ? 1e6 : 7.0;
+    std::vector<double> q = testing::random_rows(rng, joints, count, scale);
+    if (trial % 3 == 1) {  // theta = q + offset just beside an odd multiple of pi/4
+      for (std::size_t i = 0; i < q.size(); ++i) {
+        const auto j = i % static_cast<std::size_t>(joints);
+        q[i] = (2.0 * static_cast<double>(i % 9) - 7.0) * std::numbers::pi / 4 -
+               sc.chain.offset[j] + tiny(rng);
+      }
+    }
+    const std::size_t n = static_cast<std::size_t>(joints) * internal::kBlockLanes;
+    std::vector<float> r(n), a(n), b(n), r2(n), a2(n), b2(n);
+    internal::block_angles(sc.chain, q.data(), count, r.data(), a.data(), b.data());
+    if (flip) r[n / 2] = std::nextafter(r[n / 2], 1.0f);
+    k.block_angles(sc.chain, q.data(), count, r2.data(), a2.data(), b2.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      mismatches +=
+          std::memcmp(&r[i], &r2[i], sizeof(float)) != 0 || a[i] != a2[i] || b[i] != b2[i];
+    }
+  }
+  return mismatches;
+}
+
+TEST(IsaKernels, BlockAnglesGiveTheScalarBitsOnAnyIsa) {
+  for (const Kernels* k : available()) {
+    EXPECT_EQ(angle_mismatches(*k, false), 0) << name(k);
+    EXPECT_EQ(angle_mismatches(*k, true), 40) << name(k);  // negative control: one lane a trial
   }
 }
 

@@ -232,6 +232,89 @@ TEST(CandidateGrid, ClearanceFloorsBoundTheNearestCentre) {
   EXPECT_GT(expect_floors_bound(georeferenced, rng, 4000), 1000);
 }
 
+// grid_floor_misses on blocks of 8 random points (some on cell and octant boundaries, some
+// outside the grid) against cell_of and clearance_floor one point at a time; returns how many
+// lanes the floors cleared.
+int expect_floor_misses_exact(const SphereIndex& index, std::mt19937& rng, int blocks) {
+  const CandidateGrid& grid = index.grid();
+  std::uniform_real_distribution<float> reach(0.0f, 0.5f);
+  std::uniform_int_distribution<int> wanted_bits(0, 255);
+  int cleared = 0;
+  for (int t = 0; t < blocks; ++t) {
+    alignas(32) float xyz[3][8];
+    for (int l = 0; l < 8; ++l) {
+      Vec3 p = random_point_in_grid(grid, rng);
+      if (l % 4 == 1) {  // on a cell boundary along x, on an octant boundary along y
+        p.x() = grid.origin()[0] +
+                std::round((p.x() - grid.origin()[0]) / grid.cell_size()) * grid.cell_size();
+        p.y() =
+            grid.origin()[1] +
+            (std::floor((p.y() - grid.origin()[1]) / grid.cell_size()) + 0.5) * grid.cell_size();
+      }
+      for (int a = 0; a < 3; ++a) xyz[a][l] = static_cast<float>(p[a]);
+    }
+    const float limit = reach(rng);
+    const std::uint32_t steps = grid.floor_steps_reaching(limit);
+    const auto wanted = static_cast<unsigned>(wanted_bits(rng));
+    const unsigned misses =
+        internal::grid_floor_misses(grid, xyz[0], xyz[1], xyz[2], steps, wanted);
+    for (int l = 0; l < 8; ++l) {
+      const float p[3] = {xyz[0][l], xyz[1][l], xyz[2][l]};
+      unsigned octant = 0;
+      const std::int64_t c = grid.cell_of(p, octant);
+      const bool clear = c >= 0 && grid.clearance_floor(c, octant) >= limit;
+      const bool want = (wanted >> l & 1u) != 0;
+      EXPECT_EQ((misses >> l & 1u) != 0, want && !clear) << "block " << t << " lane " << l;
+      cleared += want && clear;
+    }
+  }
+  return cleared;
+}
+
+TEST(CandidateGrid, FloorMissesOfEightLanesMatchTheCellLookup) {
+  std::mt19937 rng(12);
+  const SphereIndex plane(testing::random_plane_set(rng, 3001, 0.02));
+  EXPECT_GT(expect_floor_misses_exact(plane, rng, 600), 300);
+  const SphereIndex cube(testing::random_cube_set(rng, 2000, 0.01, 1.0));
+  EXPECT_GT(expect_floor_misses_exact(cube, rng, 600), 100);
+  const Vec3 utm(512345.6, 6012345.7, 45.2);
+  const SphereIndex georeferenced(testing::translated(testing::random_plane_set(rng, 3001, 0.02),
+                                                      utm, Vec3(utm.array().round())));
+  EXPECT_GT(expect_floor_misses_exact(georeferenced, rng, 600), 300);
+  // floor_steps_reaching is the least count of floor units reaching the limit.
+  const CandidateGrid& grid = plane.grid();
+  for (float limit : {0.0f, 0.01f, grid.floor_unit(), 3.5f * grid.floor_unit(), 0.3f}) {
+    const std::uint32_t steps = grid.floor_steps_reaching(limit);
+    EXPECT_GE(static_cast<float>(steps) * grid.floor_unit(), limit);
+    if (steps > 0) EXPECT_LT(static_cast<float>(steps - 1) * grid.floor_unit(), limit);
+  }
+  EXPECT_EQ(grid.floor_steps_reaching(1e9f), CandidateGrid::kFloorMax + 1);
+}
+
+TEST(CandidateGrid, NegativeControlFloorMissesOfAnUnreachableFloorOrNoLanes) {
+  // No floor reaches kFloorMax + 1 units: every wanted lane is a miss; no wanted lane, no miss;
+  // outside the grid every wanted lane misses even with a zero reach.
+  std::mt19937 rng(13);
+  const SphereIndex index(testing::random_plane_set(rng, 3001, 0.02));
+  const CandidateGrid& grid = index.grid();
+  alignas(32) float xyz[3][8];
+  for (int l = 0; l < 8; ++l) {
+    const Vec3 p = random_point_in_grid(grid, rng);
+    for (int a = 0; a < 3; ++a) xyz[a][l] = static_cast<float>(p[a]);
+  }
+  EXPECT_EQ(internal::grid_floor_misses(grid, xyz[0], xyz[1], xyz[2], CandidateGrid::kFloorMax + 1,
+                                        0xffu),
+            0xffu);
+  EXPECT_EQ(internal::grid_floor_misses(grid, xyz[0], xyz[1], xyz[2], 0, 0u), 0u);
+  for (int l = 0; l < 8; ++l) xyz[0][l] = grid.origin()[0] - 1.0f - static_cast<float>(l);
+  xyz[0][3] = NAN;
+  EXPECT_EQ(internal::grid_floor_misses(grid, xyz[0], xyz[1], xyz[2], 0, 0xa5u), 0xa5u);
+  GridOptions off;
+  off.enabled = false;
+  const SphereIndex no_grid(testing::random_plane_set(rng, 500, 0.02), off);
+  EXPECT_EQ(internal::grid_floor_misses(no_grid.grid(), xyz[0], xyz[1], xyz[2], 0, 0x3cu), 0x3cu);
+}
+
 TEST(CandidateGrid, DisabledOrEmptyMeansNoGrid) {
   std::mt19937 rng(6);
   GridOptions off;

@@ -73,10 +73,23 @@ class CandidateGrid {
   /// `octant` of cell c to every centre of the set, float rounding of the lookup included: a query
   /// whose reach does not exceed it touches nothing.
   float clearance_floor(std::int64_t c, unsigned octant) const noexcept {
-    const std::uint64_t steps =
-        floors_[static_cast<std::size_t>(c)] >> (kFloorBits * octant) & kFloorMax;
-    return static_cast<float>(steps) * floor_unit_;
+    return static_cast<float>(floor_steps(c, octant)) * floor_unit_;
   }
+  /// The stored floor of octant `octant` of cell c in floor units: clearance_floor is it times
+  /// floor_unit().
+  std::uint32_t floor_steps(std::int64_t c, unsigned octant) const noexcept {
+    return static_cast<std::uint32_t>(
+        floors_[static_cast<std::size_t>(c)] >> (kFloorBits * octant) & kFloorMax);
+  }
+  /// The fewest floor units whose clearance_floor is >= limit (m): kFloorMax + 1 when none is.
+  std::uint32_t floor_steps_reaching(float limit) const noexcept {
+    std::uint32_t steps = 0;
+    while (steps <= kFloorMax && static_cast<float>(steps) * floor_unit_ < limit) ++steps;
+    return steps;
+  }
+  /// 1 / cell_size as cell_of() multiplies by it (float), and the grid's dimensions as floats.
+  float inv_cell() const noexcept { return inv_cell_; }
+  const float* dims_f() const noexcept { return dims_f_; }
   /// Lower bound (m) on the distance from every finite point that cell_of() leaves outside the
   /// grid to every centre (about the margin, the float rounding of the lookup included).
   float outside_floor() const noexcept { return outside_floor_; }
