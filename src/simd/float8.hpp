@@ -144,13 +144,19 @@ inline void quarter_turns(const double* theta, float* r, float* a, float* b) {
   const __m256d two_over_pi = _mm256_set1_pd(0.63661977236758134308),
                 shift = _mm256_set1_pd(0x1.8p52), hi = _mm256_set1_pd(1.5707963267948966),
                 lo = _mm256_set1_pd(6.123233995736766e-17);
+  // The compiler would fuse a product and a sum into one FMA (one rounding, other bits): each
+  // product passes through an empty asm that it cannot see into.
+  auto product = [](__m256d x, __m256d y) {
+    __m256d p = _mm256_mul_pd(x, y);
+    __asm__("" : "+x"(p));
+    return p;
+  };
   __m128 rr[2];
   __m128i quadrant[2];
   for (int h = 0; h < 2; ++h) {
     const __m256d t = _mm256_loadu_pd(theta + 4 * h);
-    const __m256d k = _mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(t, two_over_pi), shift), shift);
-    rr[h] = _mm256_cvtpd_ps(
-        _mm256_sub_pd(_mm256_sub_pd(t, _mm256_mul_pd(k, hi)), _mm256_mul_pd(k, lo)));
+    const __m256d k = _mm256_sub_pd(_mm256_add_pd(product(t, two_over_pi), shift), shift);
+    rr[h] = _mm256_cvtpd_ps(_mm256_sub_pd(_mm256_sub_pd(t, product(k, hi)), product(k, lo)));
     quadrant[h] = _mm_and_si128(_mm256_cvttpd_epi32(k), _mm_set1_epi32(3));
   }
   const __m256i q = _mm256_setr_m128i(quadrant[0], quadrant[1]);
