@@ -146,9 +146,10 @@ target_link_libraries(sphereguard_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb)
 # The grid builder (a friend class, external linkage) runs lambdas over a file-local type: fine in
 # a file of its own, a -Wsubobject-linkage warning from GCC inside a unity source.
 set_source_files_properties(spheres/candidate_grid.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-# The SIMD kernels: the query loops and the block kinematics, once per instruction set.
+# The SIMD kernels: the query loops, the grid builder's loops and the block kinematics, once per
+# instruction set.
 sphereguard_simd_kernels(sphereguard_core query/query_kernels.cpp
-                         kinematics/block_kinematics_kernel.cpp)
+                         spheres/candidate_grid_kernel.cpp kinematics/block_kinematics_kernel.cpp)
 if("avx2" IN_LIST SPHEREGUARD_SIMD_ISAS)
   target_compile_definitions(sphereguard_core PRIVATE SPHEREGUARD_X86_KERNELS=1)
 endif()

@@ -34,7 +34,7 @@ endfunction()
 # --- module test executables, in data-flow order (add new test files to the matching list) ---
 sphereguard_add_test(core_test core/huge_page_allocator_test.cpp core/sha256_test.cpp
                      core/world_range_test.cpp core/atomic_file_test.cpp core/output_set_test.cpp)
-sphereguard_add_test(simd_test simd/isa_kernels_test.cpp)
+sphereguard_add_test(simd_test simd/isa_kernels_test.cpp simd/grid_kernels_test.cpp)
 # The AVX kernel objects share no inline code with the baseline objects (tests/simd/
 # kernel_symbols.sh): checked in optimised builds, where common headers' inline functions are
 # inlined into the kernels; -O0 builds emit them out of line (debugging on this CPU only).

@@ -14,10 +14,11 @@ namespace internal {
 
 namespace {
 
-#define SPHEREGUARD_KERNEL_TABLE(isa, ns)                                                   \
-  Kernels {                                                                                 \
-    isa, &ns::collide_bodies, &ns::distance_bodies, &ns::nearest_points, &ns::tree_nearest, \
-        &ns::collide_lanes, &ns::point_collides_at, &ns::block_points                       \
+#define SPHEREGUARD_KERNEL_TABLE(isa, ns)                                                     \
+  Kernels {                                                                                   \
+    isa, &ns::collide_bodies, &ns::distance_bodies, &ns::nearest_points, &ns::tree_nearest,   \
+        &ns::collide_lanes, &ns::point_collides_at, &ns::block_points, &ns::grid_cell_blocks, \
+        &ns::grid_octant_nearest2                                                             \
   }
 
 constexpr Kernels kScalar = SPHEREGUARD_KERNEL_TABLE(Isa::scalar, kernels_scalar);

@@ -1,10 +1,11 @@
 #pragma once
 // Engine code: the run-time choice of instruction set. The SIMD kernels (the query loops of
-// collide and distance, the collide step of configuration blocks, the tree search of the grid
-// builder, the block kinematics) are compiled once per instruction set (src/CMakeLists.txt,
-// sphereguard_simd_kernels), each copy in namespace kernels_<isa>; kernels() is the table of the
-// copy this process uses, chosen once from the CPU's features (__builtin_cpu_supports) or forced
-// by the environment variable SPHEREGUARD_ISA=scalar|avx2|avx512.
+// collide and distance, the collide step of configuration blocks, the grid builder's tree search,
+// tree walk and octant floors, the block kinematics) are compiled once per instruction set
+// (src/CMakeLists.txt, sphereguard_simd_kernels), each copy in namespace kernels_<isa>; kernels()
+// is the table of the copy this process uses, chosen once from the CPU's features
+// (__builtin_cpu_supports) or forced by the environment variable
+// SPHEREGUARD_ISA=scalar|avx2|avx512.
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -22,6 +23,7 @@ namespace sphereguard::internal {
 
 struct BlockChain;
 struct PlacedChain;
+struct GridBox;
 
 /// The instruction sets, slowest first.
 enum class Isa { scalar, avx2, avx512 };
@@ -78,6 +80,21 @@ struct Kernels {
   /// block_points (kinematics/block_kinematics.hpp).
   void (*block_points)(const BlockChain& chain, const PlacedChain& placed, const float* r,
                        const float* a, const float* b, float* out);
+  /// The grid builder's tree walk for one cell (spheres/grid_box.hpp; frame I): the blocks with a
+  /// sphere that no dominator of `whole` beats everywhere in it and a sphere that no dominator of
+  /// some sub-cell subs[k] (k < 8) beats everywhere in that sub-cell, child boxes beaten at all 8
+  /// corners of `whole` passed over. Writes up to `capacity` block numbers (in walk order,
+  /// unsorted) to `blocks` and returns how many there are (more than capacity: call again with room
+  /// for all).
+  std::size_t (*grid_cell_blocks)(const SphereIndex& index, const GridBox& whole,
+                                  const GridBox* subs, std::uint32_t* blocks,
+                                  std::size_t capacity) noexcept;
+  /// Per octant o of a cell (bit a of o: the upper half [mid, high] along axis a, else [low,
+  /// mid]; m, frame I), best2[o] = the smallest squared distance (m^2, float) from that box to a
+  /// centre of blocks[i], i < count (infinity for none); a short last block counts its spheres.
+  void (*grid_octant_nearest2)(const SphereIndex& index, const std::uint32_t* blocks,
+                               std::size_t count, const float* low, const float* mid,
+                               const float* high, float* best2) noexcept;
 };
 
 /// The kernels of `isa`; nullptr when they were not built or this CPU lacks the instruction set.
@@ -113,7 +130,13 @@ inline const Kernels& kernels() noexcept {
   bool point_collides_at(const SphereIndex& index, const float* p, float limit,                    \
                          float limit2) noexcept;                                                   \
   void block_points(const BlockChain& chain, const PlacedChain& placed, const float* r,            \
-                    const float* a, const float* b, float* out);
+                    const float* a, const float* b, float* out);                                   \
+  std::size_t grid_cell_blocks(const SphereIndex& index, const GridBox& whole,                     \
+                               const GridBox* subs, std::uint32_t* blocks,                         \
+                               std::size_t capacity) noexcept;                                     \
+  void grid_octant_nearest2(const SphereIndex& index, const std::uint32_t* blocks,                 \
+                            std::size_t count, const float* low, const float* mid,                 \
+                            const float* high, float* best2) noexcept;
 
 namespace kernels_scalar {
 SPHEREGUARD_KERNEL_ENTRIES

@@ -6,22 +6,16 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "simd/float8.hpp"
 #include "simd/kernels.hpp"
 #include "sphereguard/core/error.hpp"
-#include "spheres/bvh_search.hpp"
 #include "spheres/candidate_grid_build.hpp"
+#include "spheres/grid_box.hpp"
 
 namespace sphereguard {
 
 namespace {
 
-using simd::Float8;
-
-// Relative and absolute slack of the dominance test: a sphere is dropped only when it is farther
-// than the dominator by clearly more than float rounding (keeps the lists supersets).
-constexpr float kRelativeSlack = 1e-5f;
-constexpr float kAbsoluteSlack = 1e-10f;
+using internal::GridBox;
 
 // The sampled sizing aims its estimate at this fraction of the budget, within kSizingTolerance
 // (relative): the margin absorbs the sample's error, so the full build fits the first time.
@@ -29,64 +23,14 @@ constexpr double kSizingTarget = 0.975;
 constexpr double kSizingTolerance = 0.0075;
 constexpr int kSizingSteps = 10;  // at most this many estimates
 
-// Points of one sub-cell box: its 8 corners (broadcast for SIMD) and up to 9 dominating centres
-// with each corner's squared distance to them (slack included).
-struct SubCell {
-  internal::detail::Point8 corner[8];
-  float corner_xyz[8][3];
-  int dominators = 0;
-  float limit2[9][8];  // per dominator and corner: its squared distance, slack included
-  // For the sphere test, relative to the sub-cell's centre m: the half-size e (every corner is
-  // m + (+-e, +-e, +-e) to float rounding), each dominator c - m and |c - m|^2.
-  float centre[3];
-  float half;
-  float dom[9][3];
-  float dom2[9];
-};
-
-// Lanes (spheres at x, y, z; l = x - the sub-cell's centre) that some dominator c beats everywhere
-// in the sub-cell. |x - l|^2 - |x - c|^2 = 2 x.(c - l) + |l|^2 - |c|^2 is affine in x; its minimum
-// over the cube [-e, e]^3 is |l|^2 - |c|^2 - 2 e |c - l|_1, so l is beaten when that exceeds the
-// slack.
-unsigned dominated_spheres(const SubCell& sub, Float8 x, Float8 y, Float8 z) {
-  const Float8 lx = x - simd::broadcast(sub.centre[0]), ly = y - simd::broadcast(sub.centre[1]),
-               lz = z - simd::broadcast(sub.centre[2]);
-  const Float8 l2 = lx * lx + ly * ly + lz * lz;
-  const Float8 two_e = simd::broadcast(2.0f * sub.half);
-  unsigned excluded = 0;
-  for (int t = 0; t < sub.dominators; ++t) {
-    const Float8 cx = simd::broadcast(sub.dom[t][0]), cy = simd::broadcast(sub.dom[t][1]),
-                 cz = simd::broadcast(sub.dom[t][2]), c2 = simd::broadcast(sub.dom2[t]);
-    const Float8 l1 = simd::abs(cx - lx) + simd::abs(cy - ly) + simd::abs(cz - lz);
-    const Float8 slack =
-        simd::broadcast(kRelativeSlack) * (l2 + c2) + simd::broadcast(kAbsoluteSlack);
-    excluded |= static_cast<unsigned>(simd::less_mask(c2 + two_e * l1 + slack, l2));
-  }
-  return excluded;
-}
-
-// Lanes (children or spheres) whose squared distances d2[k] to every corner k exceed the limits of
-// one dominator: points of the sub-cell are all strictly nearer to that dominator.
-unsigned dominated_lanes(const SubCell& sub, const Float8 (&d2)[8]) {
-  unsigned excluded = 0;
-  for (int t = 0; t < sub.dominators; ++t) {
-    unsigned dominated = 0xffu;
-    for (int k = 0; k < 8; ++k) {
-      // dominated at corner k: d2 > limit (false for NaN, which keeps the lane)
-      dominated &= static_cast<unsigned>(simd::less_mask(simd::broadcast(sub.limit2[t][k]), d2[k]));
-    }
-    excluded |= dominated;
-  }
-  return excluded;
-}
-
 class Builder {
  public:
   // `cache`: find the nearest centre of every lattice point up front (a full build); otherwise
   // search them as cells ask (a sample of cells).
-  Builder(const SphereIndex& index, const float origin[3], double cell, const std::int64_t dims[3],
-          bool cache = true)
-      : index_(index), cell_(cell) {
+  // The tree searches, walks and floors run the kernels of `kernels`.
+  Builder(const SphereIndex& index, const internal::Kernels& kernels, const float origin[3],
+          double cell, const std::int64_t dims[3], bool cache = true)
+      : index_(index), kernels_(kernels), cell_(cell) {
     for (int a = 0; a < 3; ++a) {
       origin_[a] = origin[a];
       dims_[a] = dims[a];
@@ -98,14 +42,21 @@ class Builder {
   // that survives is tested on the cell's 8 sub-cells until one keeps it.
   void cell_blocks(std::int64_t ix, std::int64_t iy, std::int64_t iz,
                    std::vector<std::uint32_t>& blocks) const {
-    blocks.clear();
-    SubCell whole;
+    GridBox whole;
     make_box(2 * ix, 2 * iy, 2 * iz, 2, whole);
-    SubCell subs[8];
+    GridBox subs[8];
     for (int s = 0; s < 8; ++s) {
       make_box(2 * ix + (s & 1), 2 * iy + ((s >> 1) & 1), 2 * iz + (s >> 2), 1, subs[s]);
     }
-    collect(whole, subs, blocks);
+    // The walk into the vector's room; when the cell has more blocks, again with room for all.
+    blocks.resize(std::max<std::size_t>(blocks.capacity(), 64));
+    std::size_t found =
+        kernels_.grid_cell_blocks(index_, whole, subs, blocks.data(), blocks.size());
+    if (found > blocks.size()) {
+      blocks.resize(found);
+      found = kernels_.grid_cell_blocks(index_, whole, subs, blocks.data(), blocks.size());
+    }
+    blocks.resize(found);
     std::sort(blocks.begin(), blocks.end());
     blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
   }
@@ -118,17 +69,17 @@ class Builder {
     return static_cast<std::size_t>((k * (2 * dims_[1] + 1) + j) * (2 * dims_[0] + 1) + i);
   }
   // Nearest centre of p; `near`, a centre close to p (or -1), seeds the search with a tight bound.
-  static std::int32_t nearest(const SphereIndex& index, const float* p, std::int32_t near) {
+  std::int32_t nearest(const float* p, std::int32_t near) const {
     float best2 = std::numeric_limits<float>::infinity();
     std::int32_t witness = -1;
-    internal::kernels().tree_nearest(index, p, best2, witness, near);
+    kernels_.tree_nearest(index_, p, best2, witness, near);
     return witness;
   }
   // Nearest centre of lattice point (i, j, k).
   std::int32_t lattice_at(std::int64_t i, std::int64_t j, std::int64_t k) const {
     if (!lattice_.empty()) return lattice_[lattice_id(i, j, k)];
     const float p[3] = {lattice_coord(0, i), lattice_coord(1, j), lattice_coord(2, k)};
-    return nearest(index_, p, -1);
+    return nearest(p, -1);
   }
   // Nearest centre of every corner of the half-cell lattice (shared by up to 8 sub-cells).
   void lattice_nearest() {
@@ -140,7 +91,7 @@ class Builder {
           std::int32_t previous = -1;
           for (std::int64_t i = 0; i < nx; ++i) {
             const float p[3] = {lattice_coord(0, i), lattice_coord(1, j), lattice_coord(2, k)};
-            previous = lattice_[lattice_id(i, j, k)] = nearest(index_, p, previous);
+            previous = lattice_[lattice_id(i, j, k)] = nearest(p, previous);
           }
         }
       }
@@ -148,7 +99,7 @@ class Builder {
   }
   // The box of lattice points (i, j, k) + step * {0, 1}^3 (step 1: a sub-cell, 2: a cell), with
   // the nearest centres of its corners and of its middle as dominators.
-  void make_box(std::int64_t i, std::int64_t j, std::int64_t k, int step, SubCell& sub) const {
+  void make_box(std::int64_t i, std::int64_t j, std::int64_t k, int step, GridBox& sub) const {
     const SphereSet& s = index_.spheres();
     std::int32_t ids[9];
     int n = 0;
@@ -162,14 +113,13 @@ class Builder {
       q[0] = lattice_coord(0, ci);
       q[1] = lattice_coord(1, cj);
       q[2] = lattice_coord(2, ck);
-      sub.corner[c] = internal::detail::broadcast_point(q);
       add(lattice_at(ci, cj, ck));
     }
     const float centre[3] = {(sub.corner_xyz[0][0] + sub.corner_xyz[7][0]) * 0.5f,
                              (sub.corner_xyz[0][1] + sub.corner_xyz[7][1]) * 0.5f,
                              (sub.corner_xyz[0][2] + sub.corner_xyz[7][2]) * 0.5f};
     // A cell's middle is a lattice point; a sub-cell's is not, so it is searched.
-    add(step == 2 ? lattice_at(i + 1, j + 1, k + 1) : nearest(index_, centre, ids[0]));
+    add(step == 2 ? lattice_at(i + 1, j + 1, k + 1) : nearest(centre, ids[0]));
     sub.dominators = n;
     float half = 0.0f;
     for (int c = 0; c < 8; ++c) {
@@ -183,7 +133,8 @@ class Builder {
         const float dx = sub.corner_xyz[c][0] - s.x()[id], dy = sub.corner_xyz[c][1] - s.y()[id],
                     dz = sub.corner_xyz[c][2] - s.z()[id];
         const float d2 = dx * dx + dy * dy + dz * dz;
-        sub.limit2[t][c] = d2 * (1.0f + kRelativeSlack) + kAbsoluteSlack;
+        sub.limit2[t][c] =
+            d2 * (1.0f + internal::kDominanceRelativeSlack) + internal::kDominanceAbsoluteSlack;
       }
       for (int a = 0; a < 3; ++a)
         sub.dom[t][a] = (a == 0 ? s.x() : a == 1 ? s.y() : s.z())[id] - centre[a];
@@ -191,66 +142,8 @@ class Builder {
                     sub.dom[t][2] * sub.dom[t][2];
     }
   }
-  // Appends the blocks that some sub-cell keeps: walks the tree, dropping every child box that a
-  // dominator of the whole cell beats at its 8 corners; a block is kept when one of its spheres
-  // is beaten neither everywhere in the cell nor everywhere in some sub-cell.
-  void collect(const SubCell& whole, const SubCell (&subs)[8],
-               std::vector<std::uint32_t>& blocks) const {
-    const auto& nodes = index_.nodes();
-    const SphereSet& s = index_.spheres();
-    const auto n = static_cast<std::uint32_t>(s.size());
-    std::int32_t stack[128];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-      const SphereIndex::Node& node = nodes[static_cast<std::size_t>(stack[--top])];
-      Float8 d2[8];
-      for (int c = 0; c < 8; ++c) d2[c] = internal::detail::child_distance2(node, whole.corner[c]);
-      unsigned keep = ~dominated_lanes(whole, d2) & 0xffu;
-      while (keep != 0) {
-        const int slot = __builtin_ctz(keep);
-        keep &= keep - 1;
-        const std::int32_t child = node.child[slot];
-        if (child == SphereIndex::kNoChild) continue;
-        if (child >= 0) {
-          stack[top++] = child;
-          continue;
-        }
-        const auto leaf = static_cast<std::uint32_t>(-(child + 1));
-        for (std::uint32_t first = index_.leaf_first(leaf); first < index_.leaf_end(leaf);
-             first += CandidateGrid::kBlock) {
-          const std::uint32_t valid = std::min<std::uint32_t>(CandidateGrid::kBlock, n - first);
-          Float8 lx, ly, lz;
-          if (valid == CandidateGrid::kBlock) {
-            lx = simd::loadu(s.x() + first);
-            ly = simd::loadu(s.y() + first);
-            lz = simd::loadu(s.z() + first);
-          } else {
-            alignas(32) float bx[8], by[8], bz[8];
-            for (std::uint32_t l = 0; l < 8; ++l) {
-              const std::uint32_t j = first + std::min(l, valid - 1);
-              bx[l] = s.x()[j];
-              by[l] = s.y()[j];
-              bz[l] = s.z()[j];
-            }
-            lx = simd::load(bx);
-            ly = simd::load(by);
-            lz = simd::load(bz);
-          }
-          const unsigned lanes = (1u << valid) - 1u;
-          if ((~dominated_spheres(whole, lx, ly, lz) & lanes) == 0) continue;
-          for (const SubCell& sub : subs) {
-            if ((~dominated_spheres(sub, lx, ly, lz) & lanes) != 0) {
-              blocks.push_back(first / CandidateGrid::kBlock);
-              break;
-            }
-          }
-        }
-      }
-    }
-  }
-
   const SphereIndex& index_;
+  const internal::Kernels& kernels_;
   double origin_[3];
   double cell_;
   std::int64_t dims_[3];
@@ -259,50 +152,24 @@ class Builder {
 
 // The clearance floors of the 8 octants of the cell [lo, lo + cell)^3 (m, frame I) listing
 // `blocks` (which hold the nearest centre of every point of the cell), packed as CandidateGrid
-// stores them: per octant the smallest distance from its box to a centre of those blocks, so no
-// centre is nearer. Lowered by `slack` (m) and a relative 1e-5 for the float rounding of the cell
-// lookup and of the query's squared distances, then rounded down to whole units (saturating).
-std::uint64_t octant_floors(const SphereSet& s, const std::vector<std::uint32_t>& blocks,
-                            const double lo[3], double cell, double slack, double unit) {
-  const auto n = static_cast<std::uint32_t>(s.size());
-  const float* axes[3] = {s.x(), s.y(), s.z()};
-  // Per axis the cell's lower half [lo, mid] and upper half [mid, hi], in float (the slack covers
-  // the rounding).
-  Float8 low[3], mid[3], high[3];
+// stores them: per octant the smallest distance from its box to a centre of those blocks (the
+// kernel's, in float: the slack covers the rounding), so no centre is nearer. Lowered by `slack`
+// (m) and a relative 1e-5 for the float rounding of the cell lookup and of the query's squared
+// distances, then rounded down to whole units (saturating).
+std::uint64_t octant_floors(const SphereIndex& index, const internal::Kernels& kernels,
+                            const std::vector<std::uint32_t>& blocks, const double lo[3],
+                            double cell, double slack, double unit) {
+  float low[3], mid[3], high[3];
   for (int a = 0; a < 3; ++a) {
-    low[a] = simd::broadcast(static_cast<float>(lo[a]));
-    mid[a] = simd::broadcast(static_cast<float>(lo[a] + 0.5 * cell));
-    high[a] = simd::broadcast(static_cast<float>(lo[a] + cell));
+    low[a] = static_cast<float>(lo[a]);
+    mid[a] = static_cast<float>(lo[a] + 0.5 * cell);
+    high[a] = static_cast<float>(lo[a] + cell);
   }
-  const Float8 zero = simd::zero();
-  Float8 best2[8];
-  for (Float8& b : best2) b = simd::broadcast(std::numeric_limits<float>::infinity());
-  for (const std::uint32_t b : blocks) {
-    const std::uint32_t first = b * CandidateGrid::kBlock;
-    const std::uint32_t valid = std::min<std::uint32_t>(CandidateGrid::kBlock, n - first);
-    // Per axis, the squared distance of each centre to the lower and to the upper half.
-    Float8 d2[3][2];
-    for (int a = 0; a < 3; ++a) {
-      Float8 c;
-      if (valid == CandidateGrid::kBlock) {
-        c = simd::loadu(axes[a] + first);
-      } else {  // the set's short last block: its last centre repeated
-        alignas(32) float v[8];
-        for (std::uint32_t l = 0; l < 8; ++l) v[l] = axes[a][first + std::min(l, valid - 1)];
-        c = simd::load(v);
-      }
-      const Float8 below = simd::max(simd::max(low[a] - c, c - mid[a]), zero);
-      const Float8 above = simd::max(simd::max(mid[a] - c, c - high[a]), zero);
-      d2[a][0] = below * below;
-      d2[a][1] = above * above;
-    }
-    for (unsigned o = 0; o < 8; ++o) {
-      best2[o] = simd::min(best2[o], d2[0][o & 1] + d2[1][(o >> 1) & 1] + d2[2][o >> 2]);
-    }
-  }
+  float best2[8];
+  kernels.grid_octant_nearest2(index, blocks.data(), blocks.size(), low, mid, high, best2);
   std::uint64_t packed = 0;
   for (unsigned o = 0; o < 8; ++o) {
-    const double nearest = std::sqrt(static_cast<double>(simd::first(simd::hmin(best2[o]))));
+    const double nearest = std::sqrt(static_cast<double>(best2[o]));
     const double floor = nearest * (1.0 - 1e-5) - slack;
     const double steps =
         floor > 0.0 ? std::min(std::floor(floor / unit), double{CandidateGrid::kFloorMax}) : 0.0;
@@ -367,13 +234,13 @@ class CandidateGridBuilder {
   }
 
   // The bytes of `grid` (an empty frame) once built, estimated from `samples` cells drawn over it.
-  static double estimate_bytes(const SphereIndex& index, const CandidateGrid& grid,
-                               std::int64_t samples) {
+  static double estimate_bytes(const SphereIndex& index, const internal::Kernels& kernels,
+                               const CandidateGrid& grid, std::int64_t samples) {
     const double cell = grid.cell_size_;
     const std::int64_t nx = grid.dims_[0], ny = grid.dims_[1], nz = grid.dims_[2];
     const std::int64_t total = nx * ny * nz;
     const std::int64_t n = samples;
-    const Builder builder(index, grid.origin_, cell, grid.dims_, /*cache=*/false);
+    const Builder builder(index, kernels, grid.origin_, cell, grid.dims_, /*cache=*/false);
     std::vector<std::size_t> entries(static_cast<std::size_t>(n));
     // Cells at the points of the R3 low-discrepancy sequence over the grid's box: evenly spread
     // (less noise than random cells), deterministic, and at the same places for every cell size,
@@ -404,9 +271,10 @@ class CandidateGridBuilder {
                (sizeof(std::uint64_t) + 2.0 * sum / static_cast<double>(n));
   }
 
-  static CandidateGrid build(const SphereIndex& index, const GridOptions& options, double cell) {
+  static CandidateGrid build(const SphereIndex& index, const internal::Kernels& kernels,
+                             const GridOptions& options, double cell) {
     CandidateGrid grid = frame(index, options, cell);
-    const Builder builder(index, grid.origin_, cell, grid.dims_);
+    const Builder builder(index, kernels, grid.origin_, cell, grid.dims_);
     const std::int64_t nx = grid.dims_[0], ny = grid.dims_[1], nz = grid.dims_[2];
     // Per z-slab lists, built in parallel, then concatenated in cell order.
     std::vector<std::vector<CandidateGrid::Cell>> slab_cells(static_cast<std::size_t>(nz));
@@ -453,7 +321,7 @@ class CandidateGridBuilder {
                                     grid.origin_[1] + static_cast<double>(iy) * cell,
                                     grid.origin_[2] + static_cast<double>(iz) * cell};
               grid.floors_[static_cast<std::size_t>((iz * ny + iy) * nx + ix)] =
-                  octant_floors(index.spheres(), blocks, lo, cell, slack, unit);
+                  octant_floors(index, kernels, blocks, lo, cell, slack, unit);
             }
             cells.push_back(cellrec);
           }
@@ -484,6 +352,11 @@ void defer_blocks_to_tree(CandidateGrid& grid, std::span<const std::uint32_t> bl
 
 CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& options,
                                    std::size_t tree_bytes) {
+  return build_candidate_grid(index, options, tree_bytes, internal::kernels());
+}
+
+CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& options,
+                                   std::size_t tree_bytes, const internal::Kernels& kernels) {
   if (index.empty()) return {};
   require_finite(options.margin, "grid margin");
   if (options.margin < 0.0) throw InputError("grid margin: expected >= 0");
@@ -527,7 +400,7 @@ CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& 
   {
     for (int step = 0; sampled && step < kSizingSteps; ++step) {
       const CandidateGrid frame = CandidateGridBuilder::frame(index, options, cell);
-      const double estimate = CandidateGridBuilder::estimate_bytes(index, frame, samples);
+      const double estimate = CandidateGridBuilder::estimate_bytes(index, kernels, frame, samples);
       settled = std::abs(estimate / target - 1.0) < kSizingTolerance;
       if (settled) break;
       if (last_cell > 0.0 && std::abs(std::log(cell / last_cell)) > 1e-3) {
@@ -589,7 +462,7 @@ CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& 
   // The full build; should it exceed the budget (the estimate off by more than the margin, or no
   // estimate), corrected by the measured excess.
   for (int attempt = 1;; ++attempt) {
-    CandidateGrid grid = CandidateGridBuilder::build(index, options, cell);
+    CandidateGrid grid = CandidateGridBuilder::build(index, kernels, options, cell);
     CandidateGridBuilder::count_builds(grid, attempt);
     const double bytes = static_cast<double>(grid.memory_bytes());
     if (bytes <= budget || attempt == 6) return grid;

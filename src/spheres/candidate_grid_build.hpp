@@ -3,6 +3,7 @@
 // exists).
 #include <span>
 
+#include "simd/kernels.hpp"
 #include "sphereguard/spheres/candidate_grid.hpp"
 #include "sphereguard/spheres/sphere_index.hpp"
 
@@ -14,6 +15,11 @@ namespace sphereguard {
 /// as every other centre (a superset found by a conservative dominance test; docs/queries.md).
 CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& options,
                                    std::size_t tree_bytes);
+
+/// As above, with the builder's kernels of `kernels` (the same grid for every instruction set;
+/// tests build it with each).
+CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& options,
+                                   std::size_t tree_bytes, const internal::Kernels& kernels);
 
 }  // namespace sphereguard
 

@@ -20,6 +20,7 @@
 #include "sphereguard/simd/kernel_isa.hpp"
 #include "sphereguard/spheres/sphere_index.hpp"
 #include "support/brute_force.hpp"
+#include "support/kernel_tables.hpp"
 #include "support/random_robot.hpp"
 
 namespace sphereguard {
@@ -28,14 +29,7 @@ namespace {
 using internal::Isa;
 using internal::Kernels;
 
-// The kernel tables this CPU runs, slowest first (scalar always).
-std::vector<const Kernels*> available() {
-  std::vector<const Kernels*> out;
-  for (Isa isa : internal::kAllIsas) {
-    if (const Kernels* k = internal::kernels_for(isa)) out.push_back(k);
-  }
-  return out;
-}
+using testing::available_kernels;
 
 std::string name(const Kernels* k) {
   return std::string(internal::isa_name(k->isa));
@@ -95,7 +89,7 @@ int collide_violations(const Kernels& k, const SphereIndex& index,
 }
 
 TEST(IsaKernels, ScalarIsAlwaysThereAndTheChoiceIsTheFastestOrTheForcedOne) {
-  const auto all = available();
+  const auto all = available_kernels();
   ASSERT_FALSE(all.empty());
   EXPECT_EQ(all.front()->isa, Isa::scalar);
   const char* forced = std::getenv("SPHEREGUARD_ISA");
@@ -130,13 +124,13 @@ TEST(IsaKernels, UnknownOrUnavailableSettingsAreRefused) {
     }
   }
   ::unsetenv("SPHEREGUARD_ISA");
-  EXPECT_EQ(internal::chosen_isa(), available().back()->isa);
+  EXPECT_EQ(internal::chosen_isa(), available_kernels().back()->isa);
   if (saved) ::setenv("SPHEREGUARD_ISA", saved->c_str(), 1);
 }
 
 TEST(IsaKernels, CollideNeverSaysFreeWhenASphereOverlapsOnAnyIsa) {
   std::mt19937 rng(15);
-  const auto all = available();
+  const auto all = available_kernels();
   int hits = 0, misses = 0, differ = 0;
   for (int trial = 0; trial < 24; ++trial) {
     const SphereIndex index = random_index(rng, trial);
@@ -166,7 +160,7 @@ TEST(IsaKernels, NegativeControlAWronglyPaddedCollideIsCaught) {
   std::mt19937 rng(16);
   const SphereIndex index = random_index(rng, 1);
   const std::vector<QuerySphere> bodies = random_bodies(rng, index, 400);
-  for (const Kernels* k : available()) {
+  for (const Kernels* k : available_kernels()) {
     EXPECT_GT(collide_violations(*k, index, bodies, {0.0, 1e-6}, -0.01), 0) << name(k);
     EXPECT_GT(collide_violations(*k, index, bodies, {0.0, 1e-6}, +0.01), 0) << name(k);
   }
@@ -174,7 +168,7 @@ TEST(IsaKernels, NegativeControlAWronglyPaddedCollideIsCaught) {
 
 TEST(IsaKernels, DistanceNearestPointsAndTreeSearchMatchBruteForceOnAnyIsa) {
   std::mt19937 rng(17);
-  const auto all = available();
+  const auto all = available_kernels();
   for (int trial = 0; trial < 16; ++trial) {
     const SphereIndex index = random_index(rng, trial);
     const SphereSet& s = index.spheres();
@@ -229,7 +223,7 @@ TEST(IsaKernels, ConfigurationBlockCollideStepMatchesBruteForceOnAnyIsa) {
   // A block of 8 lanes of 6 points each (frame I), ungrouped but for one group of points 3..5
   // bounded by slot 6; reach = the points' radii + R.
   std::mt19937 rng(18);
-  const auto all = available();
+  const auto all = available_kernels();
   constexpr std::size_t kSlots = 7, kLanes = internal::kBlockWidth;
   int hits = 0;
   for (int trial = 0; trial < 40; ++trial) {
@@ -371,7 +365,7 @@ double worst_block_error(const Kernels& k, double perturb) {
 }
 
 TEST(IsaKernels, BlockKinematicsMatchTheDoubleKinematicsOnAnyIsa) {
-  const auto all = available();
+  const auto all = available_kernels();
   for (const Kernels* k : all) {
     const double worst = worst_block_error(*k, 0.0);
     EXPECT_LE(worst, 1e-5) << name(k);
@@ -394,7 +388,8 @@ TEST(IsaKernels, BlockKinematicsMatchTheDoubleKinematicsOnAnyIsa) {
 }
 
 TEST(IsaKernels, NegativeControlAPerturbedAngleIsCaught) {
-  for (const Kernels* k : available()) EXPECT_GT(worst_block_error(*k, 1e-3), 1e-5) << name(k);
+  for (const Kernels* k : available_kernels())
+    EXPECT_GT(worst_block_error(*k, 1e-3), 1e-5) << name(k);
 }
 
 }  // namespace

@@ -1,0 +1,147 @@
+// The SIMD kernels of the candidate grid builder: the tree walk that collects a cell's blocks
+// (dominance tests of child boxes and of 8-sphere blocks) and the octant floors' nearest squared
+// distances. Uses only simd/float8.hpp (no intrinsics); compiled once per instruction set
+// (simd/kernels.hpp), every copy computing the same floats (no contraction into FMA), so that the
+// grid is the same for every instruction set.
+#include <algorithm>
+#include <limits>
+
+#include "simd/float8.hpp"
+#include "simd/kernels.hpp"
+#include "sphereguard/spheres/sphere_index.hpp"
+#include "spheres/bvh_search.hpp"
+#include "spheres/grid_box.hpp"
+
+namespace sphereguard::internal::SPHEREGUARD_KERNELS_NS {
+
+namespace {
+
+using simd::Float8;
+
+// Lanes (spheres at x, y, z; l = x - the box's centre) that some dominator c beats everywhere in
+// the box. |x - l|^2 - |x - c|^2 = 2 x.(c - l) + |l|^2 - |c|^2 is affine in x; its minimum over the
+// cube [-e, e]^3 is |l|^2 - |c|^2 - 2 e |c - l|_1, so l is beaten when that exceeds the slack.
+unsigned dominated_spheres(const GridBox& box, Float8 x, Float8 y, Float8 z) {
+  const Float8 lx = x - simd::broadcast(box.centre[0]), ly = y - simd::broadcast(box.centre[1]),
+               lz = z - simd::broadcast(box.centre[2]);
+  const Float8 l2 = lx * lx + ly * ly + lz * lz;
+  const Float8 two_e = simd::broadcast(2.0f * box.half);
+  unsigned excluded = 0;
+  for (int t = 0; t < box.dominators; ++t) {
+    const Float8 cx = simd::broadcast(box.dom[t][0]), cy = simd::broadcast(box.dom[t][1]),
+                 cz = simd::broadcast(box.dom[t][2]), c2 = simd::broadcast(box.dom2[t]);
+    const Float8 l1 = simd::abs(cx - lx) + simd::abs(cy - ly) + simd::abs(cz - lz);
+    const Float8 slack = simd::broadcast(kDominanceRelativeSlack) * (l2 + c2) +
+                         simd::broadcast(kDominanceAbsoluteSlack);
+    excluded |= static_cast<unsigned>(simd::less_mask(c2 + two_e * l1 + slack, l2));
+  }
+  return excluded;
+}
+
+// Lanes (child boxes) whose squared distances d2[k] to every corner k exceed the limits of one
+// dominator: points of the box are all strictly nearer to that dominator.
+unsigned dominated_lanes(const GridBox& box, const Float8 (&d2)[8]) {
+  unsigned excluded = 0;
+  for (int t = 0; t < box.dominators; ++t) {
+    unsigned dominated = 0xffu;
+    for (int k = 0; k < 8; ++k) {
+      // dominated at corner k: d2 > limit (false for NaN, which keeps the lane)
+      dominated &= static_cast<unsigned>(simd::less_mask(simd::broadcast(box.limit2[t][k]), d2[k]));
+    }
+    excluded |= dominated;
+  }
+  return excluded;
+}
+
+// The 8 lanes of block `first` along one axis; the set's short last block (`valid` < 8 spheres)
+// repeats its last centre.
+Float8 block_axis(const float* axis, std::uint32_t first, std::uint32_t valid) {
+  if (valid == CandidateGrid::kBlock) return simd::loadu(axis + first);
+  alignas(32) float v[8];
+  for (std::uint32_t l = 0; l < 8; ++l) v[l] = axis[first + std::min(l, valid - 1)];
+  return simd::load(v);
+}
+
+}  // namespace
+
+std::size_t grid_cell_blocks(const SphereIndex& index, const GridBox& whole, const GridBox* subs,
+                             std::uint32_t* blocks, std::size_t capacity) noexcept {
+  const auto& nodes = index.nodes();
+  const SphereSet& s = index.spheres();
+  const auto n = static_cast<std::uint32_t>(s.size());
+  detail::Point8 corner[8];
+  for (int c = 0; c < 8; ++c) corner[c] = detail::broadcast_point(whole.corner_xyz[c]);
+  std::size_t found = 0;
+  std::int32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const SphereIndex::Node& node = nodes[static_cast<std::size_t>(stack[--top])];
+    Float8 d2[8];
+    for (int c = 0; c < 8; ++c) d2[c] = detail::child_distance2(node, corner[c]);
+    unsigned keep = ~dominated_lanes(whole, d2) & 0xffu;
+    while (keep != 0) {
+      const int slot = __builtin_ctz(keep);
+      keep &= keep - 1;
+      const std::int32_t child = node.child[slot];
+      if (child == SphereIndex::kNoChild) continue;
+      if (child >= 0) {
+        stack[top++] = child;
+        continue;
+      }
+      const auto leaf = static_cast<std::uint32_t>(-(child + 1));
+      for (std::uint32_t first = index.leaf_first(leaf); first < index.leaf_end(leaf);
+           first += CandidateGrid::kBlock) {
+        const std::uint32_t valid = std::min<std::uint32_t>(CandidateGrid::kBlock, n - first);
+        const Float8 lx = block_axis(s.x(), first, valid), ly = block_axis(s.y(), first, valid),
+                     lz = block_axis(s.z(), first, valid);
+        const unsigned lanes = (1u << valid) - 1u;
+        if ((~dominated_spheres(whole, lx, ly, lz) & lanes) == 0) continue;
+        for (int k = 0; k < 8; ++k) {
+          if ((~dominated_spheres(subs[k], lx, ly, lz) & lanes) != 0) {
+            if (found < capacity) blocks[found] = first / CandidateGrid::kBlock;
+            ++found;
+            break;
+          }
+        }
+      }
+    }
+  }
+  return found;
+}
+
+void grid_octant_nearest2(const SphereIndex& index, const std::uint32_t* blocks, std::size_t count,
+                          const float* low, const float* mid, const float* high,
+                          float* best2) noexcept {
+  const SphereSet& s = index.spheres();
+  const auto n = static_cast<std::uint32_t>(s.size());
+  const float* axes[3] = {s.x(), s.y(), s.z()};
+  Float8 lo[3], md[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = simd::broadcast(low[a]);
+    md[a] = simd::broadcast(mid[a]);
+    hi[a] = simd::broadcast(high[a]);
+  }
+  const Float8 zero = simd::zero();
+  Float8 best[8];
+  for (Float8& b : best) b = simd::broadcast(std::numeric_limits<float>::infinity());
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint32_t first = blocks[i] * CandidateGrid::kBlock;
+    const std::uint32_t valid = std::min<std::uint32_t>(CandidateGrid::kBlock, n - first);
+    // Per axis, the squared distance of each centre to the lower and to the upper half.
+    Float8 d2[3][2];
+    for (int a = 0; a < 3; ++a) {
+      const Float8 c = block_axis(axes[a], first, valid);
+      const Float8 below = simd::max(simd::max(lo[a] - c, c - md[a]), zero);
+      const Float8 above = simd::max(simd::max(md[a] - c, c - hi[a]), zero);
+      d2[a][0] = below * below;
+      d2[a][1] = above * above;
+    }
+    for (unsigned o = 0; o < 8; ++o) {
+      best[o] = simd::min(best[o], d2[0][o & 1] + d2[1][(o >> 1) & 1] + d2[2][o >> 2]);
+    }
+  }
+  for (unsigned o = 0; o < 8; ++o) best2[o] = simd::first(simd::hmin(best[o]));
+}
+
+}  // namespace sphereguard::internal::SPHEREGUARD_KERNELS_NS
