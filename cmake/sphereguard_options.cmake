@@ -38,13 +38,8 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCH
   if(NOT SPHEREGUARD_SANITIZE AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo|MinSizeRel)$")
     list(APPEND SPHEREGUARD_SIMD_ISAS avx512)
   endif()
-  # No contraction of a * b + c into one FMA rounding unless written (simd::fmadd): every
-  # instruction set's kernels compute the same floats as the scalar ones, so that what they build
-  # (the candidate grid) is the same whichever runs.
-  set(SPHEREGUARD_SIMD_FLAGS_scalar -ffp-contract=off)
-  set(SPHEREGUARD_SIMD_FLAGS_avx2 -mavx2 -mfma -ffp-contract=off)
+  set(SPHEREGUARD_SIMD_FLAGS_avx2 -mavx2 -mfma)
   set(SPHEREGUARD_SIMD_LEVEL_avx2 1)
-  set(SPHEREGUARD_SIMD_FLAGS_avx512 -mavx2 -mfma -mavx512f -mavx512vl -mavx512bw -mavx512dq
-      -ffp-contract=off)
+  set(SPHEREGUARD_SIMD_FLAGS_avx512 -mavx2 -mfma -mavx512f -mavx512vl -mavx512bw -mavx512dq)
   set(SPHEREGUARD_SIMD_LEVEL_avx512 2)
 endif()

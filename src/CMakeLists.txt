@@ -150,6 +150,11 @@ set_source_files_properties(spheres/candidate_grid.cpp PROPERTIES SKIP_UNITY_BUI
 # instruction set.
 sphereguard_simd_kernels(sphereguard_core query/query_kernels.cpp
                          spheres/candidate_grid_kernel.cpp kinematics/block_kinematics_kernel.cpp)
+# The grid builder's kernels without contraction of a * b + c into one FMA rounding unless written
+# (simd::fmadd): every instruction set computes the same floats as the scalar one, so the candidate
+# grid is the same whichever runs. The query and kinematics kernels keep the contraction (2-3 %).
+set_source_files_properties(spheres/candidate_grid_kernel.cpp PROPERTIES COMPILE_OPTIONS
+                            -ffp-contract=off)
 if("avx2" IN_LIST SPHEREGUARD_SIMD_ISAS)
   target_compile_definitions(sphereguard_core PRIVATE SPHEREGUARD_X86_KERNELS=1)
 endif()
