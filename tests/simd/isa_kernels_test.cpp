@@ -427,7 +427,7 @@ int angle_mismatches(const Kernels& k, bool flip) {
 }
 
 TEST(IsaKernels, BlockAnglesGiveTheScalarBitsOnAnyIsa) {
-  for (const Kernels* k : available()) {
+  for (const Kernels* k : available_kernels()) {
     EXPECT_EQ(angle_mismatches(*k, false), 0) << name(k);
     EXPECT_EQ(angle_mismatches(*k, true), 40) << name(k);  // negative control: one lane a trial
   }
