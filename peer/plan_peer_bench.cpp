@@ -80,6 +80,10 @@ struct Request {
   double ms = 0.0;
   double search_ms = 0.0;
   std::vector<Eigen::VectorXd> waypoints;
+  double smoothing_ms = 0.0;  // plan_motion's counters (0 for OMPL)
+  int states_checked = 0;
+  int segments_checked = 0;
+  long long evaluations = 0;
 };
 
 // The statistics of one method's requests; their rows (with the re-checks) go to `rows`.
@@ -100,6 +104,10 @@ PlanMethodResult summarise(std::string name, const char* method,
     row.solved = q.solved;
     row.ms = q.ms;
     row.search_ms = q.search_ms;
+    row.smoothing_ms = q.smoothing_ms;
+    row.states_checked = q.states_checked;
+    row.segments_checked = q.segments_checked;
+    row.evaluations = q.evaluations;
     ms.push_back(q.ms);
     search_ms.push_back(q.search_ms);
     if (q.problem->narrow) narrow_ms.push_back(q.ms);
@@ -228,7 +236,9 @@ PlanBenchReport run_plan_benchmark(const PlanBenchOptions& options) {
       t0 = Clock::now();
       MotionPlan plan = planner.plan(p.q_start, p.q_goal, plan_options);
       const double ms = ms_since(t0);
-      ours.push_back({&p, run, plan.solved(), ms, plan.plan_ms, std::move(plan.waypoints)});
+      ours.push_back({&p, run, plan.solved(), ms, plan.plan_ms, std::move(plan.waypoints),
+                      plan.shortcut_ms, plan.states_checked, plan.segments_checked,
+                      static_cast<long long>(plan.evaluations)});
       for (auto [planner, out] :
            {std::pair{&discrete, &theirs_discrete}, std::pair{&certified, &theirs_certified}}) {
         t0 = Clock::now();
@@ -256,13 +266,14 @@ PlanBenchReport run_plan_benchmark(const PlanBenchOptions& options) {
 std::string plan_requests_csv(const PlanBenchReport& r) {
   std::string out =
       "problem,kind,narrow,method,run,solved,ms,search_ms,waypoints,length_rad,segments_certified,"
-      "colliding\n";
+      "colliding,smoothing_ms,states_checked,segments_checked,evaluations\n";
   char line[256];
   for (const PlanRequestRow& q : r.requests) {
-    std::snprintf(line, sizeof line, "%d,%s,%d,%s,%d,%d,%.4f,%.4f,%d,%.4f,%d,%d\n", q.problem,
-                  q.kind.c_str(), q.narrow ? 1 : 0, q.method.c_str(), q.run, q.solved ? 1 : 0, q.ms,
-                  q.search_ms, q.waypoints, q.length_rad, q.segments_certified,
-                  q.colliding ? 1 : 0);
+    std::snprintf(line, sizeof line, "%d,%s,%d,%s,%d,%d,%.4f,%.4f,%d,%.4f,%d,%d,%.4f,%d,%d,%lld\n",
+                  q.problem, q.kind.c_str(), q.narrow ? 1 : 0, q.method.c_str(), q.run,
+                  q.solved ? 1 : 0, q.ms, q.search_ms, q.waypoints, q.length_rad,
+                  q.segments_certified, q.colliding ? 1 : 0, q.smoothing_ms, q.states_checked,
+                  q.segments_checked, q.evaluations);
     out += line;
   }
   return out;

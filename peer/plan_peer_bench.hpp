@@ -66,6 +66,12 @@ struct PlanRequestRow {
   double length_rad = 0.0;
   int segments_certified = 0;  ///< of waypoints - 1
   bool colliding = false;      ///< the dense re-check found a collision
+  /// plan_motion's work (MotionPlan's counters; 0 for OMPL): smoothing time (ms), configurations
+  /// checked with collide, segment checks, configurations tested by the segment checks.
+  double smoothing_ms = 0.0;
+  int states_checked = 0;
+  int segments_checked = 0;
+  long long evaluations = 0;
 };
 
 /// Everything the planning benchmark measured.
