@@ -70,7 +70,8 @@ sphereguard_add_test(path_test path/surface_path_test.cpp path/trajectory_check_
                      path/segment_check_test.cpp path/segment_certifier_test.cpp
                      path/joint_steps_test.cpp path/swept_index_test.cpp)
 sphereguard_add_test(plan_test plan/motion_planner_test.cpp plan/time_parameterization_test.cpp
-                     plan/joint_tree_test.cpp plan/path_shortcut_test.cpp)
+                     plan/joint_tree_test.cpp plan/path_shortcut_test.cpp
+                     plan/plan_checker_test.cpp)
 sphereguard_add_test(control_test control/dense_qp_test.cpp control/velocity_controller_test.cpp)
 sphereguard_add_test(live_test live/live_index_test.cpp live/live_environment_test.cpp)
 sphereguard_add_test(io_test io/scene_file_test.cpp io/urdf_robot_test.cpp io/link_meshes_test.cpp

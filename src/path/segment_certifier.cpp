@@ -249,7 +249,8 @@ struct SegmentCertifier::Impl {
   }
 
   template <typename... Args>
-  static void fail(SegmentCheck& check, const char* format, Args... args) {
+  void fail(SegmentCheck& check, const char* format, Args... args) const {
+    if (!explain) return;
     char text[200];
     std::snprintf(text, sizeof text, format, args...);
     check.failure = text;
@@ -284,6 +285,7 @@ struct SegmentCertifier::Impl {
   std::vector<double> rows;                      // a block's configurations (rad)
   std::vector<Piece> queue;
   std::uint64_t all = 0;
+  bool explain = true;  // whether a refusal formats SegmentCheck::failure
 };
 
 namespace {
@@ -317,6 +319,10 @@ SegmentCertifier::SegmentCertifier(const PoseProblem& problem, const SegmentChec
 void SegmentCertifier::set_options(const SegmentCheckOptions& options, double clearance) {
   validate_certifier_options(options, clearance);
   impl_->configure(options, clearance);
+}
+
+void SegmentCertifier::set_explain_failures(bool explain) {
+  impl_->explain = explain;
 }
 
 SegmentCertifier::~SegmentCertifier() = default;

@@ -49,6 +49,11 @@ void validate_options(const PlanOptions& o) {
     throw InputError(p + "shortcut_iterations: expected >= 0, got " +
                      std::to_string(o.shortcut_iterations));
   }
+  require_non_negative(o.shortcut_min_gain, p + "shortcut_min_gain");
+  if (o.shortcut_min_gain >= 1.0) {
+    throw InputError(p + "shortcut_min_gain: expected a fraction below 1, got " +
+                     std::to_string(o.shortcut_min_gain));
+  }
   require_non_negative(o.shortcut_time_limit_ms, p + "shortcut_time_limit_ms");
   require_non_negative(o.clearance, p + "clearance");
   require_non_negative(o.probe_step, p + "probe_step");
@@ -144,7 +149,7 @@ class RrtConnect {
         grow->load(grow->last(), target_);
         int from = join->nearest(target_);
         Extension e;
-        while ((e = extend(*join, from, target_)) == Extension::kAdvanced) {
+        while ((e = extend(*join, from, target_, true)) == Extension::kAdvanced) {
           from = join->last();
           if (Clock::now() >= deadline) break;
         }
@@ -167,8 +172,10 @@ class RrtConnect {
   }
 
   // One step of at most options.step per joint from node `from` toward target; the new node is
-  // added only when it is valid and the probes of the edge to it are clear.
-  Extension extend(JointTree& tree, int from, const Eigen::VectorXd& target) {
+  // added only when it is valid and the probes of the edge to it are clear (one batch of checks).
+  // `target_valid`: the target is a node of the other tree, so reaching it needs no state check.
+  Extension extend(JointTree& tree, int from, const Eigen::VectorXd& target,
+                   bool target_valid = false) {
     tree.load(from, from_);
     delta_ = target - from_;
     const double largest = delta_.cwiseAbs().maxCoeff();
@@ -178,7 +185,7 @@ class RrtConnect {
     } else {
       new_ = from_ + (options_.step / largest) * delta_;
     }
-    if (!checker_.state_valid(new_) || !checker_.probes_clear(from_, new_)) {
+    if (!checker_.step_clear(from_, new_, !(reaches && target_valid))) {
       return Extension::kTrapped;
     }
     tree.add(new_, from);
@@ -359,13 +366,14 @@ MotionPlan MotionPlanner::plan(const Eigen::VectorXd& q_start, const Eigen::Vect
     const PlanPath searched = path;
     const PlanRandom shortcut_random = random;
     const Clock::time_point deadline = after_ms(smoothing, options.shortcut_time_limit_ms);
-    plan_detail::shortcut_path(checker, random, options.shortcut_iterations, deadline, true, path);
+    plan_detail::shortcut_path(checker, random, options.shortcut_iterations,
+                               options.shortcut_min_gain, deadline, true, path);
     plan_detail::prune_waypoints(checker, path);
     if (!plan_detail::certify_deferred(checker, path)) {
       path = searched;
       random = shortcut_random;
-      plan_detail::shortcut_path(checker, random, options.shortcut_iterations, deadline, false,
-                                 path);
+      plan_detail::shortcut_path(checker, random, options.shortcut_iterations,
+                                 options.shortcut_min_gain, deadline, false, path);
       plan_detail::prune_waypoints(checker, path);
     }
     plan.shortcut_ms = elapsed_ms(smoothing);

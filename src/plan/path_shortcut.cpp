@@ -6,12 +6,6 @@
 
 namespace sphereguard::plan_detail {
 
-namespace {
-
-constexpr double kMinGain = 0.01;
-
-}  // namespace
-
 void prune_waypoints(PlanChecker& checker, PlanPath& path) {
   const std::size_t m = path.waypoints.size();
   if (m < 3) return;
@@ -37,7 +31,7 @@ void prune_waypoints(PlanChecker& checker, PlanPath& path) {
   path = std::move(kept);
 }
 
-void shortcut_path(PlanChecker& checker, PlanRandom& random, int iterations,
+void shortcut_path(PlanChecker& checker, PlanRandom& random, int iterations, double min_gain,
                    Clock::time_point deadline, bool defer_pieces, PlanPath& path) {
   Eigen::VectorXd a, b;
   for (int it = 0; it < iterations && Clock::now() < deadline; ++it) {
@@ -53,9 +47,9 @@ void shortcut_path(PlanChecker& checker, PlanRandom& random, int iterations,
     b = w[uj] + tj * (w[uj + 1] - w[uj]);
     double along = (w[ui + 1] - a).norm() + (b - w[uj]).norm();
     for (std::size_t k = ui + 1; k < uj; ++k) along += (w[k + 1] - w[k]).norm();
-    // Only shortcuts that gain at least kMinGain of the path's length are tried: the many tiny
-    // ones near convergence would cost three certifications each for nothing visible.
-    if ((b - a).norm() > along - kMinGain * joint_path_length(w)) continue;
+    // Only shortcuts that gain at least min_gain of the path's length are tried: a small one
+    // costs three certifications (about 250 configurations tested) like a large one.
+    if ((b - a).norm() > along - min_gain * joint_path_length(w)) continue;
     PlannedSegment to_a, across, from_b;
     // The shortcut first (it is the one likely to fail); the pieces lie on certified segments.
     if (!checker.certify(a, b, across)) continue;

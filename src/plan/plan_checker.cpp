@@ -10,17 +10,24 @@ PlanChecker::PlanChecker(const PoseProblem& problem, const PlanOptions& options)
     : problem_(problem),
       ws_(make_pose_workspace(problem)),
       certifier_(problem, options.segment, options.clearance),
-      probe_step_(options.probe_step) {}
+      probe_step_(options.probe_step) {
+  certifier_.set_explain_failures(false);  // the planner never reads why a segment was refused
+}
 
 void PlanChecker::configure(const PlanOptions& options) {
   certifier_.set_options(options.segment, options.clearance);
   probe_step_ = options.probe_step;
   states_checked = 0;
   segments_checked = 0;
+  segments_remembered = 0;
   evaluations = 0;
+  memory_ends_.clear();
+  memory_.clear();
 }
 
-bool PlanChecker::probes_clear(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+bool PlanChecker::step_clear(const Eigen::VectorXd& a, const Eigen::VectorXd& b, bool check_b) {
+  // b alone first: most rejected steps end there, at the cost of one lane.
+  if (check_b && !state_valid(b)) return false;
   if (probe_step_ <= 0.0) return true;
   const double span = (b - a).cwiseAbs().maxCoeff();
   int levels = 0;
@@ -52,12 +59,42 @@ bool PlanChecker::state_valid(const Eigen::VectorXd& q) {
   return certifier_.first_invalid(q.data(), 1) < 0;
 }
 
+const std::pair<bool, PlannedSegment>* PlanChecker::remembered(const Eigen::VectorXd& a,
+                                                               const Eigen::VectorXd& b) const {
+  const auto n = static_cast<std::size_t>(a.size());
+  const auto same = [n](const double* x, const Eigen::VectorXd& q) {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (x[j] != q[static_cast<Eigen::Index>(j)]) return false;
+    }
+    return true;
+  };
+  const double* ends = memory_ends_.data();
+  for (std::size_t k = 0; k < memory_.size(); ++k, ends += 2 * n) {
+    if ((same(ends, a) && same(ends + n, b)) || (same(ends, b) && same(ends + n, a))) {
+      return &memory_[k];
+    }
+  }
+  return nullptr;
+}
+
 bool PlanChecker::certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, PlannedSegment& out) {
+  if (const auto* known = remembered(a, b)) {
+    ++segments_remembered;
+    if (known->first) out = known->second;
+    return known->first;
+  }
   ++segments_checked;
   const SegmentCheck check = certifier_.certify(a, b);
   evaluations += check.evaluations;
+  const PlannedSegment certificate{check.min_clearance, check.sub_segments, check.evaluations,
+                                   check.depth};
+  if (memory_.size() < kRememberedSegments) {
+    memory_ends_.insert(memory_ends_.end(), a.data(), a.data() + a.size());
+    memory_ends_.insert(memory_ends_.end(), b.data(), b.data() + b.size());
+    memory_.emplace_back(check.certified, certificate);
+  }
   if (!check.certified) return false;
-  out = {check.min_clearance, check.sub_segments, check.evaluations, check.depth};
+  out = certificate;
   return true;
 }
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -70,16 +71,20 @@ class PlanChecker {
   /// padded by it, as collide_configurations decides).
   bool state_valid(const Eigen::VectorXd& q);
 
-  /// True when state_valid holds at the points of a -> b spaced at most options.probe_step per
-  /// joint (dyadic points k / 2^level, coarse to fine, 8 per block: an obstacle in the middle is
-  /// found first; the ends are not checked). Always true for probe_step 0. A quick filter for the
-  /// search's new edges, not a certificate.
-  bool probes_clear(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
+  /// The check of a new tree edge a -> b: state_valid at b (skipped when check_b is false: b is
+  /// already known valid), then collide *probes*, the points of a -> b spaced at most
+  /// options.probe_step per joint (dyadic points k / 2^level, coarse to fine, 8 per block: an
+  /// obstacle in the middle is found first; a is not checked; none for probe_step 0). The probes
+  /// are a quick filter for the search's new edges, not a certificate.
+  bool step_clear(const Eigen::VectorXd& a, const Eigen::VectorXd& b, bool check_b = true);
 
   /// SegmentCertifier::certify of a -> b with the planner's segment options and clearance; on
   /// success its certificate goes to `out` (min_clearance not measured: NaN, see
   /// measure_clearances). Its coarse-to-fine pieces test a colliding point no later than the probes
-  /// would, so no probes run first. Both ends must be valid states.
+  /// would, so no probes run first. Both ends must be valid states. The outcome of every segment
+  /// checked since configure() is remembered (up to kRememberedSegments): the same segment, either
+  /// way round, is answered from memory (the check is deterministic and symmetric), and only
+  /// segments checked anew count in segments_checked and evaluations.
   bool certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, PlannedSegment& out);
 
   /// Sets each segment's min_clearance to the smallest robot-sphere clearance (m, double forward
@@ -91,11 +96,18 @@ class PlanChecker {
   PoseWorkspace& workspace() { return ws_; }
 
   int states_checked = 0;
-  int segments_checked = 0;
+  int segments_checked = 0;     ///< segments checked by the certifier (not those remembered)
+  int segments_remembered = 0;  ///< certify calls answered from memory
   std::int64_t evaluations = 0;
+
+  /// Segment outcomes certify() remembers per request at most.
+  static constexpr std::size_t kRememberedSegments = 256;
 
  private:
   double min_clearance_at(const Eigen::VectorXd& q);
+  // The remembered outcome of a -> b or b -> a, or null.
+  const std::pair<bool, PlannedSegment>* remembered(const Eigen::VectorXd& a,
+                                                    const Eigen::VectorXd& b) const;
 
   const PoseProblem& problem_;
   PoseWorkspace ws_;
@@ -103,6 +115,9 @@ class PlanChecker {
   double probe_step_;
   std::vector<double> probes_;  // probe configurations, row after row (rad)
   Eigen::VectorXd mid_;
+  // The segments checked since configure(): their ends (2 n values each) and outcomes.
+  std::vector<double> memory_ends_;
+  std::vector<std::pair<bool, PlannedSegment>> memory_;
 };
 
 /// Drops interior waypoints in one pass from the start: from each kept waypoint the next kept one
@@ -111,10 +126,11 @@ class PlanChecker {
 void prune_waypoints(PlanChecker& checker, PlanPath& path);
 
 /// Random shortcuts: up to `iterations` times (until `deadline`), two random points on the path
-/// are joined straight when that is shorter and certified. The pieces from and to the path's
+/// are joined straight when that shortens the path by at least `min_gain` of its length (a
+/// fraction) and the straight segment is certified. The pieces from and to the path's
 /// neighbouring waypoints lie on certified segments: with `defer_pieces` they are left deferred
 /// (see certified()), for certify_deferred once the path is final, else certified at once.
-void shortcut_path(PlanChecker& checker, PlanRandom& random, int iterations,
+void shortcut_path(PlanChecker& checker, PlanRandom& random, int iterations, double min_gain,
                    Clock::time_point deadline, bool defer_pieces, PlanPath& path);
 
 /// Certifies every deferred segment of the path; false when one is not certified (the path then

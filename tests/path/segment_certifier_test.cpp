@@ -199,6 +199,18 @@ TEST(SegmentCertifier, ASegmentThroughAnObstacleIsRefused) {
   EXPECT_FALSE(crossing.certified);
   EXPECT_GT(crossing.evaluations, 1);
   EXPECT_NE(crossing.failure.find("within the clearance"), std::string::npos) << crossing.failure;
+  // Without explanations: the same verdict and work, no message; a certified segment is unchanged.
+  through.set_explain_failures(false);
+  const SegmentCheck quiet = through.certify(qa, qb);
+  EXPECT_FALSE(quiet.certified);
+  EXPECT_EQ(quiet.evaluations, crossing.evaluations);
+  EXPECT_TRUE(quiet.failure.empty()) << quiet.failure;
+  clear_check.set_explain_failures(false);
+  const SegmentCheck free_quiet = clear_check.certify(qa, qb);
+  EXPECT_TRUE(free_quiet.certified);
+  EXPECT_EQ(free_quiet.evaluations, free.evaluations);
+  through.set_explain_failures(true);
+  EXPECT_EQ(through.certify(qa, qb).failure, crossing.failure);
 
   SphereSet at_end(0.02);
   at_end.add(end);

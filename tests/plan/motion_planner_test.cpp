@@ -471,6 +471,10 @@ TEST(PlanMotion, BadInputsAreInputErrors) {
   expect_error(a, g, with([](PlanOptions& o) { o.step = -0.1; }), "options.step");
   expect_error(a, g, with([](PlanOptions& o) { o.shortcut_iterations = -1; }),
                "options.shortcut_iterations");
+  expect_error(a, g, with([](PlanOptions& o) { o.shortcut_min_gain = -0.01; }),
+               "options.shortcut_min_gain");
+  expect_error(a, g, with([](PlanOptions& o) { o.shortcut_min_gain = 1.0; }),
+               "options.shortcut_min_gain: expected a fraction below 1");
   expect_error(a, g, with([](PlanOptions& o) { o.shortcut_time_limit_ms = -1; }),
                "options.shortcut_time_limit_ms");
   expect_error(a, g, with([](PlanOptions& o) { o.clearance = -0.01; }), "options.clearance");

@@ -37,6 +37,7 @@ PlanPath searched_path(std::uint64_t seed) {
 TEST(PathShortcut, DeferredPiecesGiveThePathAndCertificatesOfCertifyingAtOnce) {
   const PoseProblem& problem = bridge().problem;
   const PlanOptions options;
+  const double min_gain = 0.01;  // below the default: more shortcuts taken, more pieces deferred
   const Clock::time_point no_deadline = Clock::now() + std::chrono::hours(1);
   SegmentCertifier certifier(problem, options.segment, options.clearance);
   int deferred_seen = 0, compared = 0;
@@ -47,10 +48,10 @@ TEST(PathShortcut, DeferredPiecesGiveThePathAndCertificatesOfCertifyingAtOnce) {
     PlanChecker lazy_checker(problem, options), eager_checker(problem, options);
     PlanRandom lazy_random(seed), eager_random(seed);
     PlanPath lazy = searched, eager = searched;
-    shortcut_path(lazy_checker, lazy_random, 20, no_deadline, true, lazy);
+    shortcut_path(lazy_checker, lazy_random, 20, min_gain, no_deadline, true, lazy);
     for (const PlannedSegment& s : lazy.segments) deferred_seen += !certified(s);
     ASSERT_TRUE(certify_deferred(lazy_checker, lazy));
-    shortcut_path(eager_checker, eager_random, 20, no_deadline, false, eager);
+    shortcut_path(eager_checker, eager_random, 20, min_gain, no_deadline, false, eager);
     ASSERT_EQ(lazy.waypoints, eager.waypoints);
     ASSERT_EQ(lazy.segments.size(), eager.segments.size());
     for (std::size_t k = 0; k < lazy.segments.size(); ++k) {

@@ -43,6 +43,10 @@ class SegmentCertifier {
   /// preparing the robot again.
   void set_options(const SegmentCheckOptions& options, double clearance);
 
+  /// Whether a refused segment's SegmentCheck::failure says why (true by default). With false it
+  /// stays empty and the check saves formatting the message; the verdict is the same.
+  void set_explain_failures(bool explain);
+
   /// Certifies q_a -> q_b (rad, one value per joint, finite, |q| <= 1e6). Refused (not certified,
   /// nothing evaluated) when a robot sphere is below problem.certified_robot_radius. evaluations:
   /// configurations tested; sub_segments: pieces certified; depth: the deepest piece tested (a

@@ -24,8 +24,11 @@ struct PlanOptions {
   /// it is not a collision-check resolution.
   double step = 1.0;
   /// Random shortcut attempts on a found path (>= 0); only shortcuts that shorten the path by at
-  /// least 1 % of its length are tried.
+  /// least shortcut_min_gain of its length are tried.
   int shortcut_iterations = 20;
+  /// Smallest gain a shortcut must bring to be tried, as a fraction of the path's length (0..1):
+  /// a certified shortcut costs about as much as the search's whole path, whatever it gains.
+  double shortcut_min_gain = 0.05;
   /// Wall-clock budget of the shortcutting (ms, >= 0); a plan is returned whatever it cuts short.
   double shortcut_time_limit_ms = 20.0;
   /// Every configuration of every returned motion keeps every robot sphere at least this far from
