@@ -120,6 +120,34 @@ TEST(PlanMotion, BridgeNarrowProblemIsSolvedAndClearUnderDenseSampling) {
   }
 }
 
+// The shortcuts' minimum gain: every plan is certified and clear whatever it is (0: every
+// shortening shortcut tried), and a gain no shortcut reaches leaves the search's path as it is.
+TEST(PlanMotion, ShortcutMinGainKeepsEveryPlanCertified) {
+  const PlanScene& b = bridge();
+  const Eigen::VectorXd a = web_pose(), g = under_flange_pose();
+  int shortened = 0;  // plans the shortcuts changed: the gain of 0.99 below is what stops them
+  for (std::uint64_t seed : {1u, 2u}) {
+    PlanOptions unsmoothed = generous(seed);
+    unsmoothed.shortcut_iterations = 0;
+    const MotionPlan searched = plan_motion(b.problem, a, g, unsmoothed);
+    ASSERT_TRUE(searched.solved()) << searched.message;
+    for (double gain : {0.0, 0.05, 0.3}) {
+      PlanOptions options = generous(seed);
+      options.shortcut_min_gain = gain;
+      const MotionPlan plan = plan_motion(b.problem, a, g, options);
+      SCOPED_TRACE("seed " + std::to_string(seed) + ", gain " + std::to_string(gain));
+      expect_certified_and_clear(b.problem, plan, a, g, options);
+      EXPECT_LE(plan.length, searched.length + 1e-12);  // a shortcut only ever shortens
+      shortened += plan.waypoints != searched.waypoints;
+    }
+    PlanOptions unreachable = generous(seed);
+    unreachable.shortcut_min_gain = 0.99;
+    const MotionPlan plan = plan_motion(b.problem, a, g, unreachable);
+    EXPECT_EQ(plan.waypoints, searched.waypoints) << "seed " << seed;
+  }
+  EXPECT_GT(shortened, 0);
+}
+
 // A J1 swing from the right beam's web to the left one's (the mirrored pose) certifies directly:
 // one segment, no search.
 TEST(PlanMotion, BridgeDirectMotionIsOneSegment) {
