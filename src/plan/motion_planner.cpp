@@ -172,7 +172,7 @@ class RrtConnect {
   }
 
   // One step of at most options.step per joint from node `from` toward target; the new node is
-  // added only when it is valid and the probes of the edge to it are clear (one batch of checks).
+  // added only when it is valid and the probes of the edge to it are clear.
   // `target_valid`: the target is a node of the other tree, so reaching it needs no state check.
   Extension extend(JointTree& tree, int from, const Eigen::VectorXd& target,
                    bool target_valid = false) {
