@@ -42,11 +42,21 @@ class Builder {
   // that survives is tested on the cell's 8 sub-cells until one keeps it.
   void cell_blocks(std::int64_t ix, std::int64_t iy, std::int64_t iz,
                    std::vector<std::uint32_t>& blocks) const {
+    // The nearest centres of the cell's 3 x 3 x 3 lattice points (the corners of the cell and of
+    // its sub-cells, and its middle): point (2 ix + a, 2 iy + b, 2 iz + c) at (c * 3 + b) * 3 + a.
+    std::int32_t near[27];
+    for (int c = 0; c < 3; ++c) {
+      for (int b = 0; b < 3; ++b) {
+        for (int a = 0; a < 3; ++a)
+          near[(c * 3 + b) * 3 + a] = lattice_at(2 * ix + a, 2 * iy + b, 2 * iz + c);
+      }
+    }
     GridBox whole;
-    make_box(2 * ix, 2 * iy, 2 * iz, 2, whole);
+    make_box(2 * ix, 2 * iy, 2 * iz, 0, 2, near, whole);
     GridBox subs[8];
     for (int s = 0; s < 8; ++s) {
-      make_box(2 * ix + (s & 1), 2 * iy + ((s >> 1) & 1), 2 * iz + (s >> 2), 1, subs[s]);
+      const int a = s & 1, b = (s >> 1) & 1, c = s >> 2;
+      make_box(2 * ix + a, 2 * iy + b, 2 * iz + c, (c * 3 + b) * 3 + a, 1, near, subs[s]);
     }
     // The walk into the vector's room; when the cell has more blocks, again with room for all.
     blocks.resize(std::max<std::size_t>(blocks.capacity(), 64));
@@ -98,8 +108,11 @@ class Builder {
     });
   }
   // The box of lattice points (i, j, k) + step * {0, 1}^3 (step 1: a sub-cell, 2: a cell), with
-  // the nearest centres of its corners and of its middle as dominators.
-  void make_box(std::int64_t i, std::int64_t j, std::int64_t k, int step, GridBox& sub) const {
+  // the nearest centres of its corners and of its middle as dominators; the corner limits only
+  // for a cell (the tree walk's box tests; a sub-cell's spheres are tested by the affine bound).
+  // near: the cell's lattice points' nearest centres (cell_blocks), (i, j, k) at near[at].
+  void make_box(std::int64_t i, std::int64_t j, std::int64_t k, int at, int step,
+                const std::int32_t (&near)[27], GridBox& sub) const {
     const SphereSet& s = index_.spheres();
     std::int32_t ids[9];
     int n = 0;
@@ -113,13 +126,13 @@ class Builder {
       q[0] = lattice_coord(0, ci);
       q[1] = lattice_coord(1, cj);
       q[2] = lattice_coord(2, ck);
-      add(lattice_at(ci, cj, ck));
+      add(near[at + step * ((c >> 2) * 9 + ((c >> 1) & 1) * 3 + (c & 1))]);
     }
     const float centre[3] = {(sub.corner_xyz[0][0] + sub.corner_xyz[7][0]) * 0.5f,
                              (sub.corner_xyz[0][1] + sub.corner_xyz[7][1]) * 0.5f,
                              (sub.corner_xyz[0][2] + sub.corner_xyz[7][2]) * 0.5f};
     // A cell's middle is a lattice point; a sub-cell's is not, so it is searched.
-    add(step == 2 ? lattice_at(i + 1, j + 1, k + 1) : nearest(centre, ids[0]));
+    add(step == 2 ? near[13] : nearest(centre, ids[0]));
     sub.dominators = n;
     float half = 0.0f;
     for (int c = 0; c < 8; ++c) {
@@ -129,7 +142,7 @@ class Builder {
     for (int a = 0; a < 3; ++a) sub.centre[a] = centre[a];
     for (int t = 0; t < n; ++t) {
       const auto id = static_cast<std::size_t>(ids[t]);
-      for (int c = 0; c < 8; ++c) {
+      for (int c = 0; c < 8 && step == 2; ++c) {
         const float dx = sub.corner_xyz[c][0] - s.x()[id], dy = sub.corner_xyz[c][1] - s.y()[id],
                     dz = sub.corner_xyz[c][2] - s.z()[id];
         const float d2 = dx * dx + dy * dy + dz * dz;

@@ -18,28 +18,44 @@ namespace {
 
 using simd::Float8;
 
-// Lanes (spheres at x, y, z; l = x - the box's centre) that some dominator c beats everywhere in
-// the box. |x - l|^2 - |x - c|^2 = 2 x.(c - l) + |l|^2 - |c|^2 is affine in x; its minimum over the
-// cube [-e, e]^3 is |l|^2 - |c|^2 - 2 e |c - l|_1, so l is beaten when that exceeds the slack.
-unsigned dominated_spheres(const GridBox& box, Float8 x, Float8 y, Float8 z) {
+// A box's dominators' terms of the sphere test: |c - m|^2 (1 + relative slack) + absolute slack.
+struct Thresholds {
+  float c[9];
+};
+
+Thresholds thresholds_of(const GridBox& box) {
+  Thresholds out;
+  for (int t = 0; t < box.dominators; ++t) {
+    out.c[t] = box.dom2[t] * (1.0f + kDominanceRelativeSlack) + kDominanceAbsoluteSlack;
+  }
+  return out;
+}
+
+// Of `lanes`, those (spheres at x, y, z; l = x - the box's centre) that some dominator c beats
+// everywhere in the box (all of them once found: the remaining dominators are not tried).
+// |x - l|^2 - |x - c|^2 = 2 x.(c - l) + |l|^2 - |c|^2 is affine in x; its minimum over the cube
+// [-e, e]^3 is |l|^2 - |c|^2 - 2 e |c - l|_1, so l is beaten when that exceeds the slack, relative
+// to |l|^2 + |c|^2: 2 e |c - l|_1 + |c|^2 (1 + s) + s_abs < |l|^2 (1 - s).
+unsigned dominated_spheres(const GridBox& box, const Thresholds& th, Float8 x, Float8 y, Float8 z,
+                           unsigned lanes) {
   const Float8 lx = x - simd::broadcast(box.centre[0]), ly = y - simd::broadcast(box.centre[1]),
                lz = z - simd::broadcast(box.centre[2]);
-  const Float8 l2 = lx * lx + ly * ly + lz * lz;
+  const Float8 l2 = (lx * lx + ly * ly + lz * lz) * simd::broadcast(1.0f - kDominanceRelativeSlack);
   const Float8 two_e = simd::broadcast(2.0f * box.half);
   unsigned excluded = 0;
   for (int t = 0; t < box.dominators; ++t) {
     const Float8 cx = simd::broadcast(box.dom[t][0]), cy = simd::broadcast(box.dom[t][1]),
-                 cz = simd::broadcast(box.dom[t][2]), c2 = simd::broadcast(box.dom2[t]);
+                 cz = simd::broadcast(box.dom[t][2]);
     const Float8 l1 = simd::abs(cx - lx) + simd::abs(cy - ly) + simd::abs(cz - lz);
-    const Float8 slack = simd::broadcast(kDominanceRelativeSlack) * (l2 + c2) +
-                         simd::broadcast(kDominanceAbsoluteSlack);
-    excluded |= static_cast<unsigned>(simd::less_mask(c2 + two_e * l1 + slack, l2));
+    excluded |= static_cast<unsigned>(simd::less_mask(two_e * l1 + simd::broadcast(th.c[t]), l2));
+    if ((excluded & lanes) == lanes) break;
   }
-  return excluded;
+  return excluded & lanes;
 }
 
 // Lanes (child boxes) whose squared distances d2[k] to every corner k exceed the limits of one
-// dominator: points of the box are all strictly nearer to that dominator.
+// dominator: points of the box are all strictly nearer to that dominator. A dominator stops being
+// tried at the first corner where it beats no lane; the dominators, once all lanes are beaten.
 unsigned dominated_lanes(const GridBox& box, const Float8 (&d2)[8]) {
   unsigned excluded = 0;
   for (int t = 0; t < box.dominators; ++t) {
@@ -47,8 +63,10 @@ unsigned dominated_lanes(const GridBox& box, const Float8 (&d2)[8]) {
     for (int k = 0; k < 8; ++k) {
       // dominated at corner k: d2 > limit (false for NaN, which keeps the lane)
       dominated &= static_cast<unsigned>(simd::less_mask(simd::broadcast(box.limit2[t][k]), d2[k]));
+      if (dominated == 0) break;
     }
     excluded |= dominated;
+    if (excluded == 0xffu) break;
   }
   return excluded;
 }
@@ -71,7 +89,11 @@ std::size_t grid_cell_blocks(const SphereIndex& index, const GridBox& whole, con
   const auto n = static_cast<std::uint32_t>(s.size());
   detail::Point8 corner[8];
   for (int c = 0; c < 8; ++c) corner[c] = detail::broadcast_point(whole.corner_xyz[c]);
+  const Thresholds whole_th = thresholds_of(whole);
+  Thresholds sub_th[8];
+  for (int k = 0; k < 8; ++k) sub_th[k] = thresholds_of(subs[k]);
   std::size_t found = 0;
+  int kept = 0;  // the sub-cell that kept the last block
   std::int32_t stack[128];
   int top = 0;
   stack[top++] = 0;
@@ -96,11 +118,15 @@ std::size_t grid_cell_blocks(const SphereIndex& index, const GridBox& whole, con
         const Float8 lx = block_axis(s.x(), first, valid), ly = block_axis(s.y(), first, valid),
                      lz = block_axis(s.z(), first, valid);
         const unsigned lanes = (1u << valid) - 1u;
-        if ((~dominated_spheres(whole, lx, ly, lz) & lanes) == 0) continue;
-        for (int k = 0; k < 8; ++k) {
-          if ((~dominated_spheres(subs[k], lx, ly, lz) & lanes) != 0) {
+        if (dominated_spheres(whole, whole_th, lx, ly, lz, lanes) == lanes) continue;
+        // The sub-cells from the one that kept the last block kept (the walk's blocks are near
+        // each other): the first that keeps this one ends the tests.
+        for (int m = 0; m < 8; ++m) {
+          const int k = (kept + m) & 7;
+          if (dominated_spheres(subs[k], sub_th[k], lx, ly, lz, lanes) != lanes) {
             if (found < capacity) blocks[found] = first / CandidateGrid::kBlock;
             ++found;
+            kept = k;
             break;
           }
         }

@@ -15,7 +15,9 @@ constexpr float kDominanceAbsoluteSlack = 1e-10f;
 struct GridBox {
   float corner_xyz[8][3];
   int dominators = 0;
-  float limit2[9][8];  ///< per dominator and corner: its squared distance (m^2), slack included
+  /// Per dominator and corner: its squared distance (m^2), slack included (read for a cell's box
+  /// only: the tree walk's child-box test; a sub-cell's spheres are tested by the bound below).
+  float limit2[9][8];
   /// For the sphere test, relative to the box's centre m: the half-size e (every corner is
   /// m + (+-e, +-e, +-e) to float rounding), each dominator c - m and |c - m|^2.
   float centre[3];
