@@ -5,11 +5,16 @@
 #include <limits>
 #include <numeric>
 
+#include <tbb/parallel_invoke.h>
+
 #include "spheres/candidate_grid_build.hpp"
 
 namespace sphereguard {
 
 namespace {
+
+// Ranges of at least this many spheres split their halves in parallel.
+constexpr std::size_t kParallelSplit = 1 << 16;
 
 // Splits order[first, last) at a multiple of the leaf size along the longest axis of its centres'
 // bounds (a median split), recursively, so that leaves are compact patches of the surface.
@@ -40,8 +45,14 @@ void median_order(const SphereSet& s, std::uint32_t* first, std::uint32_t* last)
   const float* key = axes[axis];
   std::nth_element(first, middle, last,
                    [key](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
-  median_order(s, first, middle);
-  median_order(s, middle, last);
+  // The halves are disjoint: large ones split on two threads (the same order either way).
+  if (n >= kParallelSplit) {
+    tbb::parallel_invoke([&] { median_order(s, first, middle); },
+                         [&] { median_order(s, middle, last); });
+  } else {
+    median_order(s, first, middle);
+    median_order(s, middle, last);
+  }
 }
 
 }  // namespace
