@@ -59,9 +59,6 @@ CompactCentres::CompactCentres(const SphereSet& spheres) {
   }
   // Rounded up: kappa * scale, in float, must not fall below any lane's error.
   kappa_ = static_cast<float>(kappa * (1.0 + 1e-3) + 1e-3);
-  for (const CompactBlock& b : blocks_) {
-    if (b.scale > 0.0f) max_error_ = std::max(max_error_, error(b));
-  }
 }
 
 }  // namespace sphereguard

@@ -83,32 +83,30 @@ inline bool grid_nearest_centre(const SphereIndex& index, const float* p, float&
   };
   const CompactCentres& compact = index.compact();
   if (!compact.empty() && cell.base < CandidateGrid::kStale && count <= detail::kCompactEntries) {
-    // Pass 1 over the compact lines: each block's decoded squared distances, and their minimum m.
-    // A stored centre's float distance lies within `band` of its decoded one, so the nearest
-    // stored centre is at most sqrt(m) + band away and lies in a block with some decoded distance
-    // below sqrt(m) + 2 band (and sqrt(best2) + band). Pass 2 scans the float centres of exactly
-    // those blocks (and of those not encoded): the answer is the float scan's.
-    simd::Float8 decoded[detail::kCompactEntries];
-    simd::Float8 nearest = simd::broadcast(INFINITY);
+    // Pass 1 over the compact lines: per entry a lower bound (m) on its float centres' nearest
+    // distance, and `upper`, a bound the nearest of them all does not exceed. Pass 2 scans the
+    // float centres of the entries whose lower bound reaches neither: they hold every centre that
+    // can be the nearest (or tie with it), so the answer is the float scan's.
+    float lower[detail::kCompactEntries];
+    const float slack = detail::compact_rounding(index, std::sqrt(best2));
+    float upper = std::sqrt(best2);
     for (std::uint32_t e = 0; e < count; ++e) {
       const std::uint32_t block = base + entries[e], first = block * CandidateGrid::kBlock;
+      lower[e] = -INFINITY;  // scanned in pass 2 unless its bound says otherwise
       if (first + CandidateGrid::kBlock > n) {
         scan_tail(first);
-        decoded[e] = simd::broadcast(INFINITY);  // done
+        lower[e] = INFINITY;
         continue;
       }
       const CompactBlock& b = compact.blocks()[block];
-      decoded[e] = b.scale < 0.0f ? simd::broadcast(-INFINITY) : detail::decoded_distance2(b, q);
-      nearest = simd::min(nearest, decoded[e]);
+      if (b.scale < 0.0f) continue;
+      const float nearest_q = std::sqrt(simd::first(simd::hmin(detail::decoded_distance2(b, q))));
+      const float error = compact.error(b) + slack;
+      lower[e] = nearest_q - error;
+      upper = std::min(upper, nearest_q + error);
     }
-    const float band = compact.max_error() + detail::compact_rounding(index, std::sqrt(best2));
-    const float reach = std::min(std::sqrt(simd::first(simd::hmin(nearest))) + 2.0f * band,
-                                 std::sqrt(best2) + band);
-    const simd::Float8 reach2 = simd::broadcast(reach * reach);
     for (std::uint32_t e = 0; e < count; ++e) {
-      // <= (not <): a block whose decoded distance equals the bound may hold a tie.
-      if (simd::less_mask(reach2, decoded[e]) != 0xff)
-        scan((base + entries[e]) * CandidateGrid::kBlock, e);
+      if (lower[e] <= upper) scan((base + entries[e]) * CandidateGrid::kBlock, e);
     }
   } else {
     for (std::uint32_t e = 0; e < count; ++e) {
@@ -177,10 +175,7 @@ inline int grid_any_centre_within(const SphereIndex& index, const float* p, floa
     // A block's compact line first: a decoded centre clearly within reach is a contact, one within
     // the quantisation band of the reach is decided by the block's float centres, the rest are
     // clearly out of reach (so the answer is never free where the float scan finds a contact).
-    const float band = compact.max_error() + detail::compact_rounding(index, limit);
-    const simd::Float8 outer2 = simd::broadcast((limit + band) * (limit + band)),
-                       inner2 =
-                           simd::broadcast(limit > band ? (limit - band) * (limit - band) : 0.0f);
+    const float slack = detail::compact_rounding(index, limit);
     for (std::uint32_t e = 0; e < count; ++e) {
       const std::uint32_t block = base + entries[e], first = block * CandidateGrid::kBlock;
       if (first + CandidateGrid::kBlock > n) {
@@ -195,8 +190,9 @@ inline int grid_any_centre_within(const SphereIndex& index, const float* p, floa
         continue;
       }
       const simd::Float8 d2 = detail::decoded_distance2(b, q);
-      if (simd::less_mask(d2, outer2) == 0) continue;
-      if (simd::less_mask(d2, inner2) != 0) return 1;
+      const float band = compact.error(b) + slack, outer = limit + band, inner = limit - band;
+      if (simd::less_mask(d2, simd::broadcast(outer * outer)) == 0) continue;
+      if (inner > 0.0f && simd::less_mask(d2, simd::broadcast(inner * inner)) != 0) return 1;
       if (near(first) != 0) return 1;
     }
     return 0;

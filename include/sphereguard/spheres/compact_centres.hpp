@@ -5,22 +5,19 @@
 #include <cstdint>
 #include <vector>
 
-#include "sphereguard/core/huge_page_allocator.hpp"
 #include "sphereguard/spheres/sphere_set.hpp"
 
 namespace sphereguard {
 
-/// Block b (spheres [8b, 8b + 8) of the set) in 64 bytes, one cache line where the array is 64-byte
-/// aligned (arrays of 2 MiB and more: they sit in huge pages, as the float centres do): lane l's
-/// centre is decoded in float as corner[a] + float(q[a][l]) * scale (fused or not), within error()
-/// (m) of the stored float centre. scale < 0: the block is not encoded (non-finite or buried
-/// centres, or a short last block) and its searches read the float centres.
-struct CompactBlock {
+/// Block b (spheres [8b, 8b + 8) of the set) as one cache line: lane l's centre is decoded in float
+/// as corner[a] + float(q[a][l]) * scale (fused or not), within error() (m) of the stored float
+/// centre. scale < 0: the block is not encoded (non-finite or buried centres, or a short last
+/// block) and its searches read the float centres.
+struct alignas(64) CompactBlock {
   std::uint16_t q[3][8];  ///< per axis x, y, z and lane: offset from corner, in units of scale
   float corner[3];        ///< m, frame I
   float scale;            ///< m per unit; < 0: not encoded
 };
-static_assert(sizeof(CompactBlock) == 64);
 
 /// The compact centres of a set (empty unless GridOptions::compact_centres asked for them).
 class CompactCentres {
@@ -34,8 +31,6 @@ class CompactCentres {
   /// kappa() * the block's scale, measured over every encoded lane at the build (both decodings).
   float kappa() const noexcept { return kappa_; }
   float error(const CompactBlock& b) const noexcept { return kappa_ * b.scale; }
-  /// The largest error() of any encoded block (m): the searches' one band for all blocks.
-  float max_error() const noexcept { return max_error_; }
   std::size_t memory_bytes() const noexcept { return blocks_.capacity() * sizeof(CompactBlock); }
   /// Marks block b not encoded (its centres changed: SphereIndex::bury); no-op when empty.
   void forget(std::size_t b) noexcept {
@@ -43,9 +38,8 @@ class CompactCentres {
   }
 
  private:
-  std::vector<CompactBlock, HugePageAllocator<CompactBlock>> blocks_;
+  std::vector<CompactBlock> blocks_;
   float kappa_ = 0.0f;
-  float max_error_ = 0.0f;
 };
 
 }  // namespace sphereguard
