@@ -1,10 +1,9 @@
 // Cold-cache scaling (issue 15 point 5): distance and collide of robot bodies near a random plate
-// of a plate stack of 10^3 .. 10^7 spheres, with the float centres (second argument 0) or with
-// compact centres as well (1: GridOptions::compact_centres). Consecutive queries sit at unrelated
-// plates and 65,536 distinct configurations cycle, so at 10^6 and 10^7 spheres (about 22 and 224 MB
-// of spheres and index, against the 8 to 16 MB of last-level cache one core of the development
-// machine gets) nearly every cache line a query touches comes from memory; at 10^3 the whole
-// structure stays in L1/L2 (docs/benchmarks.md, "Cold-cache scaling").
+// of a plate stack of 10^3 .. 10^7 spheres. Consecutive queries sit at unrelated plates and 65,536
+// distinct configurations cycle, so at 10^6 and 10^7 spheres (about 22 and 224 MB of spheres and
+// index, against the 8 to 16 MB of last-level cache one core of the development machine gets)
+// nearly every cache line a query touches comes from memory; at 10^3 the whole structure stays in
+// L1/L2 (docs/benchmarks.md, "Cold-cache scaling").
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -27,18 +26,15 @@ namespace {
 constexpr std::size_t kColdConfigs = 1 << 16;
 constexpr std::size_t kColdBodies = 7;  // 5 spheres, then the flange and tip points
 
-// The plate stack of about `target` spheres and its index (with compact centres or not), built
-// once per size and layout for both rows.
-const sg::SphereIndex& cold_index(std::size_t target, bool compact) {
-  static std::map<std::pair<std::size_t, bool>, std::unique_ptr<sg::SphereIndex>> built;
-  auto& slot = built[{target, compact}];
+// The plate stack of about `target` spheres and its index, built once per size for both rows.
+const sg::SphereIndex& cold_index(std::size_t target) {
+  static std::map<std::size_t, std::unique_ptr<sg::SphereIndex>> built;
+  auto& slot = built[target];
   if (!slot) {
     built.clear();  // one large index at a time
-    auto& fresh = built[{target, compact}];
-    sg::GridOptions grid;
-    grid.compact_centres = compact;
-    fresh = std::make_unique<sg::SphereIndex>(
-        sg::spherize(sg::bench::plate_stack(target), {}).spheres, grid);
+    auto& fresh = built[target];
+    fresh =
+        std::make_unique<sg::SphereIndex>(sg::spherize(sg::bench::plate_stack(target), {}).spheres);
     return *fresh;
   }
   return *slot;
@@ -111,12 +107,8 @@ void cold_counters(benchmark::State& state, const sg::SphereIndex& index,
       for (std::uint32_t e = 0; e < index.grid().count(c); ++e) {
         const std::size_t j =
             8 * ((cell.base & ~sg::CandidateGrid::kStale) + index.grid().entries()[cell.first + e]);
-        if (!index.compact().empty()) {
-          seen.push_back(line(index.compact().blocks() + j / 8));  // floats only in the band
-        } else {
-          for (const float* a : {index.spheres().x(), index.spheres().y(), index.spheres().z()})
-            seen.push_back(line(a + j));
-        }
+        for (const float* a : {index.spheres().x(), index.spheres().y(), index.spheres().z()})
+          seen.push_back(line(a + j));
         seen_i.push_back((j * 12) / 64 + (std::uintptr_t{1} << 60));
         seen_i.push_back((j * 12 + 95) / 64 + (std::uintptr_t{1} << 60));
       }
@@ -144,7 +136,7 @@ void cold_counters(benchmark::State& state, const sg::SphereIndex& index,
 // Distance of 5 spheres + 2 points (cutoff 1 m), one random configuration after another.
 void BM_ColdDistance(benchmark::State& state) {
   const auto target = static_cast<std::size_t>(state.range(0));
-  const sg::SphereIndex& index = cold_index(target, state.range(1) != 0);
+  const sg::SphereIndex& index = cold_index(target);
   const auto bodies = cold_configs(target, index.radius());
   std::vector<sg::SphereClearance> out(kColdBodies);
   std::size_t c = 0;
@@ -159,7 +151,7 @@ void BM_ColdDistance(benchmark::State& state) {
 // Collide of the 5 spheres, the same configurations.
 void BM_ColdCollide(benchmark::State& state) {
   const auto target = static_cast<std::size_t>(state.range(0));
-  const sg::SphereIndex& index = cold_index(target, state.range(1) != 0);
+  const sg::SphereIndex& index = cold_index(target);
   const auto bodies = cold_configs(target, index.radius());
   std::size_t c = 0, hits = 0;
   for (auto _ : state) {
@@ -196,13 +188,11 @@ void BM_MemoryLines(benchmark::State& state) {
 }
 BENCHMARK(BM_MemoryLines)->Arg(1)->Arg(16)->Arg(32);
 
-// Both rows at one size and layout before the next one's index replaces it.
+// Both rows at one size before the next size's index replaces it.
 void register_cold_rows() {
   for (std::int64_t n = 1000; n <= 10000000; n *= 10) {
-    for (std::int64_t compact : {0, 1}) {
-      benchmark::RegisterBenchmark("BM_ColdDistance", BM_ColdDistance)->Args({n, compact});
-      benchmark::RegisterBenchmark("BM_ColdCollide", BM_ColdCollide)->Args({n, compact});
-    }
+    benchmark::RegisterBenchmark("BM_ColdDistance", BM_ColdDistance)->Arg(n);
+    benchmark::RegisterBenchmark("BM_ColdCollide", BM_ColdCollide)->Arg(n);
   }
 }
 const int cold_rows_registered = (register_cold_rows(), 0);

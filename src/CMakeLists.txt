@@ -70,7 +70,6 @@ sphereguard_layer(core
   # spheres: the SoA set, the 8-wide BVH, the candidate grid
   spheres/sphere_set.cpp
   spheres/sphere_index.cpp
-  spheres/compact_centres.cpp
   spheres/candidate_grid.cpp
   # query: collide, distance, surface distance, batches
   query/queries.cpp

@@ -30,11 +30,6 @@ inline Float8 load(const float* p) {
 inline Float8 loadu(const float* p) {
   return {_mm256_loadu_ps(p)};
 }
-/// Eight unsigned 16-bit integers as floats (exact).
-inline Float8 load_u16(const std::uint16_t* p) {
-  return {_mm256_cvtepi32_ps(
-      _mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p))))};
-}
 inline Float8 min(Float8 a, Float8 b) {
   return {_mm256_min_ps(a.v, b.v)};
 }
@@ -145,9 +140,6 @@ inline Float8 load(const float* p) {
 }
 inline Float8 loadu(const float* p) {
   return load(p);
-}
-inline Float8 load_u16(const std::uint16_t* p) {
-  return lanes<Float8>([&](int l) { return static_cast<float>(p[l]); });
 }
 inline Float8 min(Float8 a, Float8 b) {
   return lanes<Float8>([&](int l) { return b.v[l] < a.v[l] ? b.v[l] : a.v[l]; });

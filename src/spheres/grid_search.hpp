@@ -1,10 +1,7 @@
 #pragma once
 // Engine code: the nearest centre of a query point, and whether some centre lies within reach,
 // from its candidate-grid cell (one cell lookup, then one SIMD step per listed 8-sphere block).
-// With compact centres (GridOptions::compact_centres) a block's step reads its one 64-byte line,
-// and its float centres only where the quantisation could change the answer. Tests check both
-// against brute force.
-#include <cmath>
+// Tests check both against brute force.
 #include <cstdint>
 
 #include "simd/float8.hpp"
@@ -13,31 +10,6 @@
 
 namespace sphereguard::internal {
 inline namespace SPHEREGUARD_ISA_NS {  // one copy per instruction set (simd/isa.hpp)
-
-namespace detail {
-
-/// Squared distances (m^2, frame I) from q to block b's decoded centres.
-inline simd::Float8 decoded_distance2(const CompactBlock& b, const Point8& q) noexcept {
-  const simd::Float8 s = simd::broadcast(b.scale);
-  auto axis = [&](int a, simd::Float8 qa) {
-    return simd::fmadd(simd::load_u16(b.q[a]), s, simd::broadcast(b.corner[a])) - qa;
-  };
-  const simd::Float8 dx = axis(0, q.x), dy = axis(1, q.y), dz = axis(2, q.z);
-  return dx * dx + dy * dy + dz * dz;
-}
-
-/// Bound (m) on how much the float rounding of a decoded or stored centre's distance from a query
-/// point can misjudge it, for distances up to `reach` (m): twice SphereIndex::rounding_allowance
-/// (the decoded centres lie within the compact error of the stored ones, well inside the slack).
-inline float compact_rounding(const SphereIndex& index, float reach) noexcept {
-  return static_cast<float>(2.0 * index.rounding_allowance(reach)) + 1e-9f;
-}
-
-/// The most entries a cell may list for grid_nearest_centre's two passes over compact centres
-/// (longer lists read the float centres).
-inline constexpr std::uint32_t kCompactEntries = 256;
-
-}  // namespace detail
 
 /// As nearest_centre, answered from p's grid cell: false (best2 and witness untouched) when p lies
 /// outside the grid or its cell defers to the tree; false too for a stale cell (a bury), after
@@ -57,66 +29,29 @@ inline bool grid_nearest_centre(const SphereIndex& index, const float* p, float&
   const detail::Point8 q = detail::broadcast_point(p);
   simd::Float8 best = simd::broadcast(best2);
   // Per lane: the entry number (counted from 0) of the block that gave that lane's best.
-  simd::Int8 best_entry = simd::broadcast_int(-1);
+  simd::Int8 best_entry = simd::broadcast_int(-1), entry_number = simd::broadcast_int(0);
+  const simd::Int8 one = simd::broadcast_int(1);
   float tail2 = best2;  // the last block when it holds fewer than 8 spheres
   std::int32_t tail_id = -1;
   const std::uint16_t* const entries = grid.entries() + cell.first;
   const std::uint32_t count = grid.count(c);
-  // One block's float centres, as entry number e.
-  auto scan = [&](std::uint32_t first, std::uint32_t e) {
+  for (std::uint32_t e = 0; e < count; ++e, entry_number = simd::add(entry_number, one)) {
+    const std::uint32_t first = (base + entries[e]) * CandidateGrid::kBlock;
+    if (first + CandidateGrid::kBlock > n) {
+      for (std::uint32_t j = first; j < n; ++j) {
+        const float d2 = detail::scalar_distance2(s, j, p);
+        if (d2 < tail2) {
+          tail2 = d2;
+          tail_id = static_cast<std::int32_t>(j);
+        }
+      }
+      continue;
+    }
     const simd::Float8 dx = simd::loadu(xs + first) - q.x, dy = simd::loadu(ys + first) - q.y,
                        dz = simd::loadu(zs + first) - q.z;
     const simd::Float8 d2 = dx * dx + dy * dy + dz * dz;
-    best_entry =
-        simd::select_less(d2, best, simd::broadcast_int(static_cast<std::int32_t>(e)), best_entry);
+    best_entry = simd::select_less(d2, best, entry_number, best_entry);
     best = simd::min(d2, best);
-  };
-  // The set's last block when it holds fewer than 8 spheres.
-  auto scan_tail = [&](std::uint32_t first) {
-    for (std::uint32_t j = first; j < n; ++j) {
-      const float d2 = detail::scalar_distance2(s, j, p);
-      if (d2 < tail2) {
-        tail2 = d2;
-        tail_id = static_cast<std::int32_t>(j);
-      }
-    }
-  };
-  const CompactCentres& compact = index.compact();
-  if (!compact.empty() && cell.base < CandidateGrid::kStale && count <= detail::kCompactEntries) {
-    // Pass 1 over the compact lines: per entry a lower bound (m) on its float centres' nearest
-    // distance, and `upper`, a bound the nearest of them all does not exceed. Pass 2 scans the
-    // float centres of the entries whose lower bound reaches neither: they hold every centre that
-    // can be the nearest (or tie with it), so the answer is the float scan's.
-    float lower[detail::kCompactEntries];
-    const float slack = detail::compact_rounding(index, std::sqrt(best2));
-    float upper = std::sqrt(best2);
-    for (std::uint32_t e = 0; e < count; ++e) {
-      const std::uint32_t block = base + entries[e], first = block * CandidateGrid::kBlock;
-      lower[e] = -INFINITY;  // scanned in pass 2 unless its bound says otherwise
-      if (first + CandidateGrid::kBlock > n) {
-        scan_tail(first);
-        lower[e] = INFINITY;
-        continue;
-      }
-      const CompactBlock& b = compact.blocks()[block];
-      if (b.scale < 0.0f) continue;
-      const float nearest_q = std::sqrt(simd::first(simd::hmin(detail::decoded_distance2(b, q))));
-      const float error = compact.error(b) + slack;
-      lower[e] = nearest_q - error;
-      upper = std::min(upper, nearest_q + error);
-    }
-    for (std::uint32_t e = 0; e < count; ++e) {
-      if (lower[e] <= upper) scan((base + entries[e]) * CandidateGrid::kBlock, e);
-    }
-  } else {
-    for (std::uint32_t e = 0; e < count; ++e) {
-      const std::uint32_t first = (base + entries[e]) * CandidateGrid::kBlock;
-      if (first + CandidateGrid::kBlock > n) {
-        scan_tail(first);
-        continue;
-      }
-      scan(first, e);
-    }
   }
   const simd::Float8 m = simd::hmin(best);
   const float nearest = simd::first(m);
@@ -170,33 +105,6 @@ inline int grid_any_centre_within(const SphereIndex& index, const float* p, floa
                        dz = simd::loadu(zs + first) - q.z;
     return simd::less_mask(dx * dx + dy * dy + dz * dz, reach2);
   };
-  const CompactCentres& compact = index.compact();
-  if (!compact.empty() && none == 0) {
-    // A block's compact line first: a decoded centre clearly within reach is a contact, one within
-    // the quantisation band of the reach is decided by the block's float centres, the rest are
-    // clearly out of reach (so the answer is never free where the float scan finds a contact).
-    const float slack = detail::compact_rounding(index, limit);
-    for (std::uint32_t e = 0; e < count; ++e) {
-      const std::uint32_t block = base + entries[e], first = block * CandidateGrid::kBlock;
-      if (first + CandidateGrid::kBlock > n) {
-        for (std::uint32_t j = first; j < n; ++j) {
-          if (detail::scalar_distance2(s, j, p) < limit2) return 1;
-        }
-        continue;
-      }
-      const CompactBlock& b = compact.blocks()[block];
-      if (b.scale < 0.0f) {
-        if (near(first) != 0) return 1;
-        continue;
-      }
-      const simd::Float8 d2 = detail::decoded_distance2(b, q);
-      const float band = compact.error(b) + slack, outer = limit + band, inner = limit - band;
-      if (simd::less_mask(d2, simd::broadcast(outer * outer)) == 0) continue;
-      if (inner > 0.0f && simd::less_mask(d2, simd::broadcast(inner * inner)) != 0) return 1;
-      if (near(first) != 0) return 1;
-    }
-    return 0;
-  }
   // Two blocks a step, one branch for both; the set's last block, when short, on its own.
   std::uint32_t e = 0;
   for (; e + 2 <= count; e += 2) {

@@ -85,8 +85,6 @@ SphereIndex::SphereIndex(SphereSet spheres, const GridOptions& grid,
     nodes_.shrink_to_fit();
   }
   if (grid.enabled) grid_ = build_candidate_grid(*this, grid, memory_bytes());
-  // After the grid, whose budget it is not part of; only the grid searches read it.
-  if (grid.enabled && grid.compact_centres) compact_ = CompactCentres(spheres_);
 }
 
 std::uint32_t SphereIndex::leaf_end(std::uint32_t leaf) const noexcept {
@@ -144,7 +142,6 @@ void SphereIndex::bury(std::span<const std::uint32_t> positions) {
   for (const std::uint32_t i : positions) {
     spheres_.bury(i);
     blocks.push_back(i / CandidateGrid::kBlock);
-    compact_.forget(i / CandidateGrid::kBlock);
   }
   if (grid_.empty() || blocks.empty()) return;
   std::sort(blocks.begin(), blocks.end());

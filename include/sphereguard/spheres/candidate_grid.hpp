@@ -18,10 +18,6 @@ struct GridOptions {
   /// Grids of more than 32 times this many cells are sized on an estimate from this many sampled
   /// cells before the one full build (which is then usually the only one).
   std::int64_t sizing_samples = 4096;
-  /// true: the index also keeps its centres as CompactCentres (8 bytes a sphere on top of the
-  /// budget), and the grid searches read those, the float centres only where the 16-bit
-  /// quantisation could change the answer (docs/queries.md, "Compact centres").
-  bool compact_centres = false;
 };
 
 /// Cells of edge `cell_size` (m, the sphere set's index frame I) over [origin, origin + dims *

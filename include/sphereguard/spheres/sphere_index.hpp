@@ -6,7 +6,6 @@
 #include <vector>
 
 #include "sphereguard/spheres/candidate_grid.hpp"
-#include "sphereguard/spheres/compact_centres.hpp"
 #include "sphereguard/spheres/sphere_set.hpp"
 
 namespace sphereguard {
@@ -63,8 +62,6 @@ class SphereIndex {
   static constexpr double kRoundingEpsilons = 8.0;
   /// The candidate grid (empty when disabled or for an empty set).
   const CandidateGrid& grid() const noexcept { return grid_; }
-  /// The compact centres the grid searches read (empty unless GridOptions::compact_centres).
-  const CompactCentres& compact() const noexcept { return compact_; }
   /// Tombstones the spheres at the given positions (index order): their stored centres move to
   /// SphereSet::kBuried, where no search finds them; the tree's boxes stay (still lower bounds on
   /// every live centre), and every grid cell that lists a block of a buried sphere becomes stale
@@ -72,10 +69,9 @@ class SphereIndex {
   /// only bound the tree walk that decides; its floors stay valid. Cost: one pass over the grid's
   /// cells. Used by LiveIndex (docs/queries.md, "Live updates").
   void bury(std::span<const std::uint32_t> positions);
-  /// Bytes held by the tree, the grid and the compact centres (the sphere set is counted by
-  /// SphereSet::memory_bytes).
+  /// Bytes held by the tree and the grid (the sphere set is counted by SphereSet::memory_bytes).
   std::size_t memory_bytes() const noexcept {
-    return nodes_.capacity() * sizeof(Node) + grid_.memory_bytes() + compact_.memory_bytes();
+    return nodes_.capacity() * sizeof(Node) + grid_.memory_bytes();
   }
 
  private:
@@ -84,7 +80,6 @@ class SphereIndex {
   double max_local_ = 0.0;  ///< spheres_.max_local_coordinate() (m, frame I)
   std::vector<Node> nodes_;
   CandidateGrid grid_;
-  CompactCentres compact_;
 };
 
 }  // namespace sphereguard
