@@ -90,28 +90,53 @@ bool point_collides_at(const SphereIndex& index, const float* p, float limit,
   return point_collides(index, p, limit, limit2);
 }
 
+// Lanes from which collide_lanes clears a slot's lanes by their floors in one step.
+constexpr int kFloorStepLanes = 3;
+
 void collide_lanes(const SphereIndex& index, const LaneGroups& g, const float* points,
                    std::size_t count, std::uint8_t* out) noexcept {
-  auto within = [&](std::size_t slot, std::size_t lane) {
-    if (!g.active[slot]) return false;
+  const CandidateGrid& grid = index.grid();
+  const unsigned lanes = (1u << count) - 1u;
+  // Of the lanes `wanted` of a slot, those that their octant floors do not clear, all 8 in one step
+  // (for a few lanes the one-point test, which checks the floor first, costs less); the one-point
+  // test decides those.
+  auto misses = [&](std::size_t slot, unsigned wanted) -> unsigned {
+    if (!g.active[slot]) return 0;
+    if (__builtin_popcount(wanted) < kFloorStepLanes) return wanted;
+    const float* s = points + slot * 3 * kBlockWidth;
+    return grid_floor_misses(grid, s, s + kBlockWidth, s + 2 * kBlockWidth, g.min_steps[slot],
+                             wanted);
+  };
+  auto within = [&](std::size_t slot, unsigned lane) {
     const float* s = points + slot * 3 * kBlockWidth + lane;
     const float p[3] = {s[0], s[kBlockWidth], s[2 * kBlockWidth]};
     return point_collides(index, p, g.reach[slot], g.reach2[slot]);
   };
-  for (std::size_t lane = 0; lane < count; ++lane) {
-    bool hit = false;
-    for (std::size_t k = 0; k < g.count && !hit; ++k) {
-      // A group's bounding sphere out of reach: every member is (it holds them).
-      if (!within(g.slot[k], lane)) continue;
-      const std::uint32_t begin = g.first[k], end = g.first[k + 1];
-      if (end - begin == 1) {
-        hit = true;  // an ungrouped sphere: the bound was the sphere itself
-        break;
-      }
-      for (std::uint32_t e = begin; e < end && !hit; ++e) hit = within(g.member[e], lane);
+  unsigned hit = 0;
+  for (std::size_t k = 0; k < g.count && hit != lanes; ++k) {
+    // Lanes whose group bound is within reach; a bound out of reach clears every member (it holds
+    // them).
+    unsigned near = misses(g.slot[k], lanes & ~hit);
+    for (unsigned m = near; m != 0; m &= m - 1) {
+      const auto lane = static_cast<unsigned>(__builtin_ctz(m));
+      if (!within(g.slot[k], lane)) near &= ~(1u << lane);
     }
-    out[lane] = hit;
+    const std::uint32_t begin = g.first[k], end = g.first[k + 1];
+    if (end - begin == 1) {
+      hit |= near;  // an ungrouped sphere: the bound was the sphere itself
+      continue;
+    }
+    for (std::uint32_t e = begin; e < end && near != 0; ++e) {
+      for (unsigned m = misses(g.member[e], near); m != 0; m &= m - 1) {
+        const auto lane = static_cast<unsigned>(__builtin_ctz(m));
+        if (!within(g.member[e], lane)) continue;
+        near &= ~(1u << lane);
+        hit |= 1u << lane;
+      }
+    }
   }
+  for (std::size_t lane = 0; lane < count; ++lane)
+    out[lane] = static_cast<std::uint8_t>(hit >> lane & 1u);
 }
 
 }  // namespace sphereguard::internal::SPHEREGUARD_KERNELS_NS
