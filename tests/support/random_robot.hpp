@@ -3,8 +3,6 @@
 // origins and axes), random base poses, and random spheres on random links.
 #include <numbers>
 #include <random>
-#include <string>
-#include <utility>
 
 #include <Eigen/Geometry>
 
@@ -48,11 +46,8 @@ inline RobotSpheres random_spheres(std::mt19937& rng, const RobotModel& model, i
   std::uniform_real_distribution<double> off(-0.3, 0.3), radius(0.02, 0.2);
   RobotSpheres out;
   for (int i = 0; i < count; ++i) {
-    // Appended, not "s" + to_string(i): GCC 12 reports a -Wstringop-overflow false positive there.
-    std::string name = "s";
-    name += std::to_string(i);
     out.spheres.push_back(
-        {std::move(name), link(rng), Vec3(off(rng), off(rng), off(rng)), radius(rng)});
+        {"s" + std::to_string(i), link(rng), Vec3(off(rng), off(rng), off(rng)), radius(rng)});
   }
   return out;
 }
