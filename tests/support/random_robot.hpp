@@ -3,6 +3,8 @@
 // origins and axes), random base poses, and random spheres on random links.
 #include <numbers>
 #include <random>
+#include <string>
+#include <utility>
 
 #include <Eigen/Geometry>
 
@@ -46,8 +48,11 @@ inline RobotSpheres random_spheres(std::mt19937& rng, const RobotModel& model, i
   std::uniform_real_distribution<double> off(-0.3, 0.3), radius(0.02, 0.2);
   RobotSpheres out;
   for (int i = 0; i < count; ++i) {
+    // Appended, not "s" + to_string(i): GCC 12 reports a -Wstringop-overflow false positive there.
+    std::string name = "s";
+    name += std::to_string(i);
     out.spheres.push_back(
-        {"s" + std::to_string(i), link(rng), Vec3(off(rng), off(rng), off(rng)), radius(rng)});
+        {std::move(name), link(rng), Vec3(off(rng), off(rng), off(rng)), radius(rng)});
   }
   return out;
 }
