@@ -100,7 +100,9 @@ TEST(Simulate, ABoxFoundLateStopsTheArm) {
   EXPECT_GT(r.stopped_at_s, 8.0);
   EXPECT_GE(r.min_intruder_clearance, run().certificate.safety);
   for (const SimulationSample& s : r.samples) {
-    if (s.t_s < 8.0) EXPECT_TRUE(std::isinf(s.intruder_clearance));  // absent before it appears
+    if (s.t_s < 8.0) {
+      EXPECT_TRUE(std::isinf(s.intruder_clearance));  // absent before it appears
+    }
   }
 }
 

@@ -49,7 +49,9 @@ TEST(TargetsJob, DefaultPathAsTargetsGivesTheCornerPathsRun) {
     const WaypointResult& a = corners.track.waypoints[i];
     const WaypointResult& b = targets.track.waypoints[i];
     ASSERT_EQ(a.solved, b.solved) << i;
-    if (a.solved) EXPECT_LT((a.q - b.q).cwiseAbs().maxCoeff(), 1e-6) << "waypoint " << i + 1;
+    if (a.solved) {
+      EXPECT_LT((a.q - b.q).cwiseAbs().maxCoeff(), 1e-6) << "waypoint " << i + 1;
+    }
   }
   EXPECT_EQ(targets.track.segments_certified, corners.track.segments_certified);
   EXPECT_EQ(targets.track.backward, corners.track.backward);

@@ -243,8 +243,12 @@ TEST(SegmentCertifier, StateChecksAgreeWithBruteForce) {
       rows.insert(rows.end(), q.data(), q.data() + 5);
       brute.push_back(brute_min_clearance(model, spheres, env_copy, q, data));
       const bool ok = certifier.state_valid(q);
-      if (brute.back() < clearance) EXPECT_FALSE(ok) << "scene " << scene << " q " << k;
-      if (brute.back() > clearance + 1e-4) EXPECT_TRUE(ok) << "scene " << scene << " q " << k;
+      if (brute.back() < clearance) {
+        EXPECT_FALSE(ok) << "scene " << scene << " q " << k;
+      }
+      if (brute.back() > clearance + 1e-4) {
+        EXPECT_TRUE(ok) << "scene " << scene << " q " << k;
+      }
       ++(ok ? valid : invalid);
     }
     // first_invalid: the first configuration state_valid refuses.
@@ -296,7 +300,9 @@ TEST(SegmentCertifier, RefusalsAndInputErrors) {
   const Eigen::VectorXd qc = Eigen::VectorXd::Constant(4, 2.5);
   const SegmentCheck s = shallow.certify(qa, qc), d = deep.certify(qa, qc);
   EXPECT_LE(s.depth, 0);
-  if (d.certified && d.depth > 0) EXPECT_FALSE(s.certified);
+  if (d.certified && d.depth > 0) {
+    EXPECT_FALSE(s.certified);
+  }
 }
 
 }  // namespace

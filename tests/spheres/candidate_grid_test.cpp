@@ -286,7 +286,9 @@ TEST(CandidateGrid, FloorMissesOfEightLanesMatchTheCellLookup) {
   for (float limit : {0.0f, 0.01f, grid.floor_unit(), 3.5f * grid.floor_unit(), 0.3f}) {
     const std::uint32_t steps = grid.floor_steps_reaching(limit);
     EXPECT_GE(static_cast<float>(steps) * grid.floor_unit(), limit);
-    if (steps > 0) EXPECT_LT(static_cast<float>(steps - 1) * grid.floor_unit(), limit);
+    if (steps > 0) {
+      EXPECT_LT(static_cast<float>(steps - 1) * grid.floor_unit(), limit);
+    }
   }
   EXPECT_EQ(grid.floor_steps_reaching(1e9f), CandidateGrid::kFloorMax + 1);
 }
