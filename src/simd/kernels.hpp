@@ -85,9 +85,11 @@ struct Kernels {
   /// The grid builder's tree walk for one cell (spheres/grid_box.hpp; frame I): the blocks with a
   /// sphere that no dominator of `whole` beats everywhere in it and a sphere that no dominator of
   /// some sub-cell subs[k] (k < 8) beats everywhere in that sub-cell, child boxes beaten at all 8
-  /// corners of `whole` passed over. Writes up to `capacity` block numbers (in walk order,
-  /// unsorted) to `blocks` and returns how many there are (more than capacity: call again with room
-  /// for all).
+  /// corners of `whole` passed over. A sub-cell's dominators are its own and the nearest centre of
+  /// its middle among the blocks `whole` keeps (the first in walk and lane order at the smallest
+  /// float distance). Uses `blocks` (room for `capacity`) for the blocks `whole` keeps; returns
+  /// how many of those there are when more than `capacity` (call again with that much room), else
+  /// writes the list (walk order, unsorted) to `blocks` and returns its length.
   std::size_t (*grid_cell_blocks)(const SphereIndex& index, const GridBox& whole,
                                   const GridBox* subs, std::uint32_t* blocks,
                                   std::size_t capacity) noexcept;

@@ -39,7 +39,8 @@ class Builder {
   }
 
   // Sorted blocks of cell (ix, iy, iz): one tree walk pruned for the whole cell, then each block
-  // that survives is tested on the cell's 8 sub-cells until one keeps it.
+  // that survives is tested on the cell's 8 sub-cells (their middles' nearest centres found among
+  // the survivors) until one keeps it.
   void cell_blocks(std::int64_t ix, std::int64_t iy, std::int64_t iz,
                    std::vector<std::uint32_t>& blocks) const {
     // The nearest centres of the cell's 3 x 3 x 3 lattice points (the corners of the cell and of
@@ -58,7 +59,7 @@ class Builder {
       const int a = s & 1, b = (s >> 1) & 1, c = s >> 2;
       make_box(2 * ix + a, 2 * iy + b, 2 * iz + c, (c * 3 + b) * 3 + a, 1, near, subs[s]);
     }
-    // The walk into the vector's room; when the cell has more blocks, again with room for all.
+    // The walk into the vector's room; when the cell needs more, again with the room it asked.
     blocks.resize(std::max<std::size_t>(blocks.capacity(), 64));
     std::size_t found =
         kernels_.grid_cell_blocks(index_, whole, subs, blocks.data(), blocks.size());
@@ -108,9 +109,9 @@ class Builder {
     });
   }
   // The box of lattice points (i, j, k) + step * {0, 1}^3 (step 1: a sub-cell, 2: a cell), with
-  // the nearest centres of its corners and of its middle as dominators; the corner limits only
-  // for a cell (the tree walk's box tests; a sub-cell's spheres are tested by the affine bound).
-  // near: the cell's lattice points' nearest centres (cell_blocks), (i, j, k) at near[at].
+  // the nearest centres of its corners and (a cell) of its middle as dominators; the corner limits
+  // only for a cell (the tree walk's box tests; a sub-cell's spheres are tested by the affine
+  // bound). near: the cell's lattice points' nearest centres (cell_blocks), (i, j, k) at near[at].
   void make_box(std::int64_t i, std::int64_t j, std::int64_t k, int at, int step,
                 const std::int32_t (&near)[27], GridBox& sub) const {
     const SphereSet& s = index_.spheres();
@@ -131,8 +132,9 @@ class Builder {
     const float centre[3] = {(sub.corner_xyz[0][0] + sub.corner_xyz[7][0]) * 0.5f,
                              (sub.corner_xyz[0][1] + sub.corner_xyz[7][1]) * 0.5f,
                              (sub.corner_xyz[0][2] + sub.corner_xyz[7][2]) * 0.5f};
-    // A cell's middle is a lattice point; a sub-cell's is not, so it is searched.
-    add(step == 2 ? near[13] : nearest(centre, ids[0]));
+    // A cell's middle is a lattice point; a sub-cell's is not: the walk finds its nearest centre
+    // among the blocks the cell keeps (grid_cell_blocks).
+    if (step == 2) add(near[13]);
     sub.dominators = n;
     float half = 0.0f;
     for (int c = 0; c < 8; ++c) {

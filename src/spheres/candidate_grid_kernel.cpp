@@ -18,22 +18,40 @@ namespace {
 
 using simd::Float8;
 
-// A box's dominators' terms of the sphere test: |c - m|^2 (1 + relative slack) + absolute slack.
+// A box's dominators relative to its centre m and their terms of the sphere test:
+// |c - m|^2 (1 + relative slack) + absolute slack; room for a box's 9 and one more (a sub-cell's
+// middle, found by the walk).
 struct Thresholds {
-  float c[9];
+  int n = 0;
+  float dom[10][3];
+  float c[10];
 };
 
 Thresholds thresholds_of(const GridBox& box) {
   Thresholds out;
   for (int t = 0; t < box.dominators; ++t) {
+    for (int a = 0; a < 3; ++a) out.dom[t][a] = box.dom[t][a];
     out.c[t] = box.dom2[t] * (1.0f + kDominanceRelativeSlack) + kDominanceAbsoluteSlack;
   }
+  out.n = box.dominators;
   return out;
 }
 
-// Of `lanes`, those (spheres at x, y, z; l = x - the box's centre) that some dominator c beats
-// everywhere in the box (all of them once found: the remaining dominators are not tried).
-// |x - l|^2 - |x - c|^2 = 2 x.(c - l) + |l|^2 - |c|^2 is affine in x; its minimum over the cube
+// Adds centre p (frame I) to the dominators `th` of `box`, unless it is one of them already.
+void add_dominator(const GridBox& box, const float* p, Thresholds& th) {
+  float d[3];
+  for (int a = 0; a < 3; ++a) d[a] = p[a] - box.centre[a];
+  for (int t = 0; t < th.n; ++t) {
+    if (th.dom[t][0] == d[0] && th.dom[t][1] == d[1] && th.dom[t][2] == d[2]) return;
+  }
+  const float d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  for (int a = 0; a < 3; ++a) th.dom[th.n][a] = d[a];
+  th.c[th.n++] = d2 * (1.0f + kDominanceRelativeSlack) + kDominanceAbsoluteSlack;
+}
+
+// Of `lanes`, those (spheres at x, y, z; l = x - the box's centre) that some dominator c of `th`
+// beats everywhere in the box (all of them once found: the remaining dominators are not tried). |x
+// - l|^2 - |x - c|^2 = 2 x.(c - l) + |l|^2 - |c|^2 is affine in x; its minimum over the cube
 // [-e, e]^3 is |l|^2 - |c|^2 - 2 e |c - l|_1, so l is beaten when that exceeds the slack, relative
 // to |l|^2 + |c|^2: 2 e |c - l|_1 + |c|^2 (1 + s) + s_abs < |l|^2 (1 - s).
 unsigned dominated_spheres(const GridBox& box, const Thresholds& th, Float8 x, Float8 y, Float8 z,
@@ -43,9 +61,9 @@ unsigned dominated_spheres(const GridBox& box, const Thresholds& th, Float8 x, F
   const Float8 l2 = (lx * lx + ly * ly + lz * lz) * simd::broadcast(1.0f - kDominanceRelativeSlack);
   const Float8 two_e = simd::broadcast(2.0f * box.half);
   unsigned excluded = 0;
-  for (int t = 0; t < box.dominators; ++t) {
-    const Float8 cx = simd::broadcast(box.dom[t][0]), cy = simd::broadcast(box.dom[t][1]),
-                 cz = simd::broadcast(box.dom[t][2]);
+  for (int t = 0; t < th.n; ++t) {
+    const Float8 cx = simd::broadcast(th.dom[t][0]), cy = simd::broadcast(th.dom[t][1]),
+                 cz = simd::broadcast(th.dom[t][2]);
     const Float8 l1 = simd::abs(cx - lx) + simd::abs(cy - ly) + simd::abs(cz - lz);
     excluded |= static_cast<unsigned>(simd::less_mask(two_e * l1 + simd::broadcast(th.c[t]), l2));
     if ((excluded & lanes) == lanes) break;
@@ -87,13 +105,17 @@ std::size_t grid_cell_blocks(const SphereIndex& index, const GridBox& whole, con
   const auto& nodes = index.nodes();
   const SphereSet& s = index.spheres();
   const auto n = static_cast<std::uint32_t>(s.size());
+  const float* axes[3] = {s.x(), s.y(), s.z()};
+  const auto lanes_of = [&](std::uint32_t first, Float8(&l)[3]) {
+    const std::uint32_t valid = std::min<std::uint32_t>(CandidateGrid::kBlock, n - first);
+    for (int a = 0; a < 3; ++a) l[a] = block_axis(axes[a], first, valid);
+    return (1u << valid) - 1u;
+  };
+  // 1. The walk: the blocks that `whole` keeps, into `blocks`.
   detail::Point8 corner[8];
   for (int c = 0; c < 8; ++c) corner[c] = detail::broadcast_point(whole.corner_xyz[c]);
   const Thresholds whole_th = thresholds_of(whole);
-  Thresholds sub_th[8];
-  for (int k = 0; k < 8; ++k) sub_th[k] = thresholds_of(subs[k]);
   std::size_t found = 0;
-  int kept = 0;  // the sub-cell that kept the last block
   std::int32_t stack[128];
   int top = 0;
   stack[top++] = 0;
@@ -114,26 +136,69 @@ std::size_t grid_cell_blocks(const SphereIndex& index, const GridBox& whole, con
       const auto leaf = static_cast<std::uint32_t>(-(child + 1));
       for (std::uint32_t first = index.leaf_first(leaf); first < index.leaf_end(leaf);
            first += CandidateGrid::kBlock) {
-        const std::uint32_t valid = std::min<std::uint32_t>(CandidateGrid::kBlock, n - first);
-        const Float8 lx = block_axis(s.x(), first, valid), ly = block_axis(s.y(), first, valid),
-                     lz = block_axis(s.z(), first, valid);
-        const unsigned lanes = (1u << valid) - 1u;
-        if (dominated_spheres(whole, whole_th, lx, ly, lz, lanes) == lanes) continue;
-        // The sub-cells from the one that kept the last block kept (the walk's blocks are near
-        // each other): the first that keeps this one ends the tests.
-        for (int m = 0; m < 8; ++m) {
-          const int k = (kept + m) & 7;
-          if (dominated_spheres(subs[k], sub_th[k], lx, ly, lz, lanes) != lanes) {
-            if (found < capacity) blocks[found] = first / CandidateGrid::kBlock;
-            ++found;
-            kept = k;
-            break;
-          }
-        }
+        Float8 l[3];
+        const unsigned lanes = lanes_of(first, l);
+        if (dominated_spheres(whole, whole_th, l[0], l[1], l[2], lanes) == lanes) continue;
+        if (found < capacity) blocks[found] = first / CandidateGrid::kBlock;
+        ++found;
       }
     }
   }
-  return found;
+  if (found > capacity || found == 0) return found;
+  // 2. Each sub-cell's middle: its nearest centre among those blocks (they hold the nearest centre
+  // of every point of the cell), the first in walk and lane order at the smallest distance.
+  Float8 mid[8][3];
+  Float8 best[8];
+  for (int k = 0; k < 8; ++k) {
+    for (int a = 0; a < 3; ++a) mid[k][a] = simd::broadcast(subs[k].centre[a]);
+    best[k] = simd::broadcast(std::numeric_limits<float>::infinity());
+  }
+  const auto distance2 = [&](const Float8(&l)[3], int k) {
+    const Float8 dx = l[0] - mid[k][0], dy = l[1] - mid[k][1], dz = l[2] - mid[k][2];
+    return dx * dx + dy * dy + dz * dz;
+  };
+  for (std::size_t i = 0; i < found; ++i) {
+    Float8 l[3];
+    lanes_of(blocks[i] * CandidateGrid::kBlock, l);  // a short block repeats a centre: no harm
+    for (int k = 0; k < 8; ++k) best[k] = simd::min(best[k], distance2(l, k));
+  }
+  Thresholds sub_th[8];
+  unsigned pending = 0xffu;  // the sub-cells whose middle's centre is still to be found
+  for (int k = 0; k < 8; ++k) {
+    sub_th[k] = thresholds_of(subs[k]);
+    best[k] = simd::hmin(best[k]);
+  }
+  for (std::size_t i = 0; i < found && pending != 0; ++i) {
+    const std::uint32_t first = blocks[i] * CandidateGrid::kBlock;
+    Float8 l[3];
+    const unsigned lanes = lanes_of(first, l);
+    for (unsigned left = pending; left != 0; left &= left - 1) {
+      const int k = __builtin_ctz(left);
+      const auto hit = static_cast<unsigned>(simd::equal_mask(distance2(l, k), best[k])) & lanes;
+      if (hit == 0) continue;
+      const std::uint32_t id = first + static_cast<std::uint32_t>(__builtin_ctz(hit));
+      const float p[3] = {s.x()[id], s.y()[id], s.z()[id]};
+      add_dominator(subs[k], p, sub_th[k]);
+      pending &= ~(1u << k);
+    }
+  }
+  // 3. Of those, the blocks some sub-cell keeps, tried from the one that kept the last block
+  // kept (the walk's blocks are near each other): the first that keeps one ends its tests.
+  std::size_t kept_count = 0;
+  int kept = 0;
+  for (std::size_t i = 0; i < found; ++i) {
+    Float8 l[3];
+    const unsigned lanes = lanes_of(blocks[i] * CandidateGrid::kBlock, l);
+    for (int m = 0; m < 8; ++m) {
+      const int k = (kept + m) & 7;
+      if (dominated_spheres(subs[k], sub_th[k], l[0], l[1], l[2], lanes) != lanes) {
+        blocks[kept_count++] = blocks[i];
+        kept = k;
+        break;
+      }
+    }
+  }
+  return kept_count;
 }
 
 void grid_octant_nearest2(const SphereIndex& index, const std::uint32_t* blocks, std::size_t count,

@@ -138,14 +138,21 @@ int missing_nearest(std::mt19937& rng, const SphereSet& s, const Vec3& lo, doubl
   return missing;
 }
 
-// The kernel's list for a box and its 8 halves, raw (walk order), asking first with no room.
+// The kernel's list for a box and its 8 halves, raw (walk order), asking first with no room
+// (the answer: the room it needs, at least the list's length), then with one block too little
+// (asked again) and with the room it asked.
 std::vector<std::uint32_t> cell_blocks(const Kernels& k, const SphereIndex& index,
                                        const GridBox& whole, const GridBox (&subs)[8]) {
   const std::size_t n = k.grid_cell_blocks(index, whole, subs, nullptr, 0);
   std::vector<std::uint32_t> out(n + 1, UINT32_MAX);
-  EXPECT_EQ(k.grid_cell_blocks(index, whole, subs, out.data(), n), n);
+  if (n > 0) {
+    EXPECT_EQ(k.grid_cell_blocks(index, whole, subs, out.data(), n - 1), n);
+  }
+  std::fill(out.begin(), out.end(), UINT32_MAX);
+  const std::size_t m = k.grid_cell_blocks(index, whole, subs, out.data(), n);
+  EXPECT_LE(m, n);
   EXPECT_EQ(out[n], UINT32_MAX);  // nothing written past the room given
-  out.resize(n);
+  out.resize(m);
   return out;
 }
 
