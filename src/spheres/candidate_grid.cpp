@@ -96,14 +96,14 @@ class Builder {
   void lattice_nearest() {
     const std::int64_t nx = 2 * dims_[0] + 1, ny = 2 * dims_[1] + 1, nz = 2 * dims_[2] + 1;
     lattice_.resize(static_cast<std::size_t>(nx * ny * nz));
-    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nz), [&](const auto& range) {
-      for (std::int64_t k = range.begin(); k != range.end(); ++k) {
-        for (std::int64_t j = 0; j < ny; ++j) {
-          std::int32_t previous = -1;
-          for (std::int64_t i = 0; i < nx; ++i) {
-            const float p[3] = {lattice_coord(0, i), lattice_coord(1, j), lattice_coord(2, k)};
-            previous = lattice_[lattice_id(i, j, k)] = nearest(p, previous);
-          }
+    // In rows along x (a thin set has few layers along z: rows balance the threads).
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nz * ny), [&](const auto& range) {
+      for (std::int64_t row = range.begin(); row != range.end(); ++row) {
+        const std::int64_t j = row % ny, k = row / ny;
+        std::int32_t previous = -1;
+        for (std::int64_t i = 0; i < nx; ++i) {
+          const float p[3] = {lattice_coord(0, i), lattice_coord(1, j), lattice_coord(2, k)};
+          previous = lattice_[lattice_id(i, j, k)] = nearest(p, previous);
         }
       }
     });
@@ -291,9 +291,11 @@ class CandidateGridBuilder {
     CandidateGrid grid = frame(index, options, cell);
     const Builder builder(index, kernels, grid.origin_, cell, grid.dims_);
     const std::int64_t nx = grid.dims_[0], ny = grid.dims_[1], nz = grid.dims_[2];
-    // Per z-slab lists, built in parallel, then concatenated in cell order.
-    std::vector<std::vector<CandidateGrid::Cell>> slab_cells(static_cast<std::size_t>(nz));
-    std::vector<std::vector<std::uint16_t>> slab_entries(static_cast<std::size_t>(nz));
+    // Per row of cells along x, lists built in parallel, then concatenated in cell order (rows,
+    // not z-slabs: a thin set has few slabs, too few to balance the threads).
+    const auto rows = static_cast<std::size_t>(ny * nz);
+    std::vector<std::vector<CandidateGrid::Cell>> row_cells(rows);
+    std::vector<std::vector<std::uint16_t>> row_entries(rows);
     grid.floors_.assign(static_cast<std::size_t>(nx * ny * nz), 0);
     grid.floor_unit_ = static_cast<float>(cell / CandidateGrid::kFloorSteps);
     const double unit = grid.floor_unit_;
@@ -315,46 +317,45 @@ class CandidateGridBuilder {
                       grid.origin_[a] + static_cast<double>(grid.dims_[a]) * cell - hi});
     }
     grid.outside_floor_ = static_cast<float>(std::max(0.0, gap * (1.0 - 1e-5) - slack));
-    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nz, 1), [&](const auto& range) {
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, ny * nz), [&](const auto& range) {
       std::vector<std::uint32_t> blocks;
-      for (std::int64_t iz = range.begin(); iz != range.end(); ++iz) {
-        auto& cells = slab_cells[static_cast<std::size_t>(iz)];
-        auto& entries = slab_entries[static_cast<std::size_t>(iz)];
-        cells.reserve(static_cast<std::size_t>(nx * ny));
-        for (std::int64_t iy = 0; iy < ny; ++iy) {
-          for (std::int64_t ix = 0; ix < nx; ++ix) {
-            builder.cell_blocks(ix, iy, iz, blocks);
-            CandidateGrid::Cell cellrec;
-            cellrec.first = static_cast<std::uint32_t>(entries.size());  // slab-relative for now
-            if (blocks.empty() || blocks.back() - blocks.front() > UINT16_MAX) {
-              cellrec.base = CandidateGrid::kTree;
-            } else {
-              cellrec.base = blocks.front();
-              for (const std::uint32_t b : blocks)
-                entries.push_back(static_cast<std::uint16_t>(b - cellrec.base));
-              const double lo[3] = {grid.origin_[0] + static_cast<double>(ix) * cell,
-                                    grid.origin_[1] + static_cast<double>(iy) * cell,
-                                    grid.origin_[2] + static_cast<double>(iz) * cell};
-              grid.floors_[static_cast<std::size_t>((iz * ny + iy) * nx + ix)] =
-                  octant_floors(index, kernels, blocks, lo, cell, slack, unit);
-            }
-            cells.push_back(cellrec);
+      for (std::int64_t row = range.begin(); row != range.end(); ++row) {
+        const std::int64_t iy = row % ny, iz = row / ny;
+        auto& cells = row_cells[static_cast<std::size_t>(row)];
+        auto& entries = row_entries[static_cast<std::size_t>(row)];
+        cells.reserve(static_cast<std::size_t>(nx));
+        for (std::int64_t ix = 0; ix < nx; ++ix) {
+          builder.cell_blocks(ix, iy, iz, blocks);
+          CandidateGrid::Cell cellrec;
+          cellrec.first = static_cast<std::uint32_t>(entries.size());  // row-relative for now
+          if (blocks.empty() || blocks.back() - blocks.front() > UINT16_MAX) {
+            cellrec.base = CandidateGrid::kTree;
+          } else {
+            cellrec.base = blocks.front();
+            for (const std::uint32_t b : blocks)
+              entries.push_back(static_cast<std::uint16_t>(b - cellrec.base));
+            const double lo[3] = {grid.origin_[0] + static_cast<double>(ix) * cell,
+                                  grid.origin_[1] + static_cast<double>(iy) * cell,
+                                  grid.origin_[2] + static_cast<double>(iz) * cell};
+            grid.floors_[static_cast<std::size_t>(row * nx + ix)] =
+                octant_floors(index, kernels, blocks, lo, cell, slack, unit);
           }
+          cells.push_back(cellrec);
         }
       }
     });
     std::size_t total = 0;
-    for (const auto& e : slab_entries) total += e.size();
+    for (const auto& e : row_entries) total += e.size();
     if (total > UINT32_MAX) throw InputError("candidate grid: too many entries");
     grid.cells_.reserve(static_cast<std::size_t>(nx * ny * nz) + 1);
     grid.entries_.reserve(total);
-    for (std::size_t z = 0; z < slab_cells.size(); ++z) {
+    for (std::size_t r = 0; r < rows; ++r) {
       const auto offset = static_cast<std::uint32_t>(grid.entries_.size());
-      for (CandidateGrid::Cell c : slab_cells[z]) {
+      for (CandidateGrid::Cell c : row_cells[r]) {
         c.first += offset;
         grid.cells_.push_back(c);
       }
-      grid.entries_.insert(grid.entries_.end(), slab_entries[z].begin(), slab_entries[z].end());
+      grid.entries_.insert(grid.entries_.end(), row_entries[r].begin(), row_entries[r].end());
     }
     grid.cells_.push_back({static_cast<std::uint32_t>(grid.entries_.size()), CandidateGrid::kTree});
     return grid;
