@@ -45,11 +45,15 @@ class Builder {
                    std::vector<std::uint32_t>& blocks) const {
     // The nearest centres of the cell's 3 x 3 x 3 lattice points (the corners of the cell and of
     // its sub-cells, and its middle): point (2 ix + a, 2 iy + b, 2 iz + c) at (c * 3 + b) * 3 + a.
+    // Each point not cached is searched with the previous one's centre as the first bound.
     std::int32_t near[27];
+    std::int32_t previous = -1;
     for (int c = 0; c < 3; ++c) {
       for (int b = 0; b < 3; ++b) {
-        for (int a = 0; a < 3; ++a)
-          near[(c * 3 + b) * 3 + a] = lattice_at(2 * ix + a, 2 * iy + b, 2 * iz + c);
+        for (int a = 0; a < 3; ++a) {
+          previous = near[(c * 3 + b) * 3 + a] =
+              lattice_at(2 * ix + a, 2 * iy + b, 2 * iz + c, previous);
+        }
       }
     }
     GridBox whole;
@@ -86,11 +90,11 @@ class Builder {
     kernels_.tree_nearest(index_, p, best2, witness, near);
     return witness;
   }
-  // Nearest centre of lattice point (i, j, k).
-  std::int32_t lattice_at(std::int64_t i, std::int64_t j, std::int64_t k) const {
+  // Nearest centre of lattice point (i, j, k): cached, or searched (seeded by `near`, as nearest).
+  std::int32_t lattice_at(std::int64_t i, std::int64_t j, std::int64_t k, std::int32_t near) const {
     if (!lattice_.empty()) return lattice_[lattice_id(i, j, k)];
     const float p[3] = {lattice_coord(0, i), lattice_coord(1, j), lattice_coord(2, k)};
-    return nearest(p, -1);
+    return nearest(p, near);
   }
   // Nearest centre of every corner of the half-cell lattice (shared by up to 8 sub-cells).
   void lattice_nearest() {
