@@ -2,6 +2,7 @@
 // environment size, spherize throughput and memory. Run: make bench (or
 // build/bench/sphereguard_micro_bench).
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -94,13 +95,36 @@ void BM_Spherize(benchmark::State& state) {
 }
 BENCHMARK(BM_Spherize)->Arg(100000)->Arg(2000000)->Unit(benchmark::kMillisecond);
 
+// FNV-1a of a candidate grid's cells, entries and octant floors, folded to 48 bits (exact in a
+// double counter): equal digests from two builds say they made the same grid.
+double grid_digest(const sg::CandidateGrid& grid) {
+  std::uint64_t h = 14695981039346656037ull;
+  const auto mix = [&](std::uint64_t v) {
+    for (int b = 0; b < 8; ++b) {
+      h ^= (v >> (8 * b)) & 0xffu;
+      h *= 1099511628211ull;
+    }
+  };
+  for (std::size_t c = 0; c < grid.cell_count(); ++c) {
+    const auto i = static_cast<std::int64_t>(c);
+    mix(grid.cell(i).first);
+    mix(grid.cell(i).base);
+    for (unsigned o = 0; o < 8; ++o) mix(grid.floor_steps(i, o));
+  }
+  for (std::size_t e = 0; e < grid.entry_count(); ++e) mix(grid.entries()[e]);
+  return static_cast<double>((h ^ (h >> 48)) & ((std::uint64_t{1} << 48) - 1));
+}
+
 void BM_IndexBuild(benchmark::State& state) {
   const sg::SphereSet set =
       sg::spherize(plate_stack(static_cast<std::size_t>(state.range(0))), {}).spheres;
-  double builds = 0.0, cell = 0.0, bytes = 0.0, held = 0.0;
+  double builds = 0.0, cell = 0.0, bytes = 0.0, held = 0.0, digest = 0.0;
   for (auto _ : state) {
     sg::SphereIndex index(set);
     benchmark::DoNotOptimize(index.nodes().data());
+    state.PauseTiming();
+    digest = grid_digest(index.grid());
+    state.ResumeTiming();
     builds = index.grid().builds();
     cell = index.grid().cell_size();
     bytes = static_cast<double>(index.memory_bytes());
@@ -108,6 +132,7 @@ void BM_IndexBuild(benchmark::State& state) {
   }
   state.counters["grid_builds"] = builds;  // full grid builds of the last index
   state.counters["cell_m"] = cell;
+  state.counters["grid_digest"] = digest;  // grid_digest of the last index's grid
   state.counters["index_bytes_per_sphere"] = bytes / static_cast<double>(set.size());
   // All in: the index's own copy of the centres (12 bytes a sphere) and its tree and grid.
   state.counters["all_in_bytes_per_sphere"] = (bytes + held) / static_cast<double>(set.size());
