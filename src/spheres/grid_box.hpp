@@ -11,7 +11,8 @@ constexpr float kDominanceRelativeSlack = 1e-5f;
 constexpr float kDominanceAbsoluteSlack = 1e-10f;
 
 /// A box of lattice points (m, frame I): its 8 corners (corner c at bit a of c: the upper end
-/// along axis a) and up to 9 dominating centres (the nearest centres of its corners and middle).
+/// along axis a) and up to 9 dominating centres (the nearest centres of its corners and, for a
+/// cell, of its middle; grid_cell_blocks finds a sub-cell's middle's itself).
 struct GridBox {
   float corner_xyz[8][3];
   int dominators = 0;
