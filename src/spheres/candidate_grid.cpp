@@ -39,16 +39,21 @@ class Builder {
   }
 
   // Sorted blocks of cell (ix, iy, iz): one tree walk pruned for the whole cell, then each block
-  // that survives is tested on the cell's 8 sub-cells until one keeps it.
+  // that survives is tested on the cell's 8 sub-cells (their middles' nearest centres found among
+  // the survivors) until one keeps it.
   void cell_blocks(std::int64_t ix, std::int64_t iy, std::int64_t iz,
                    std::vector<std::uint32_t>& blocks) const {
     // The nearest centres of the cell's 3 x 3 x 3 lattice points (the corners of the cell and of
     // its sub-cells, and its middle): point (2 ix + a, 2 iy + b, 2 iz + c) at (c * 3 + b) * 3 + a.
+    // Each point not cached is searched with the previous one's centre as the first bound.
     std::int32_t near[27];
+    std::int32_t previous = -1;
     for (int c = 0; c < 3; ++c) {
       for (int b = 0; b < 3; ++b) {
-        for (int a = 0; a < 3; ++a)
-          near[(c * 3 + b) * 3 + a] = lattice_at(2 * ix + a, 2 * iy + b, 2 * iz + c);
+        for (int a = 0; a < 3; ++a) {
+          previous = near[(c * 3 + b) * 3 + a] =
+              lattice_at(2 * ix + a, 2 * iy + b, 2 * iz + c, previous);
+        }
       }
     }
     GridBox whole;
@@ -58,7 +63,7 @@ class Builder {
       const int a = s & 1, b = (s >> 1) & 1, c = s >> 2;
       make_box(2 * ix + a, 2 * iy + b, 2 * iz + c, (c * 3 + b) * 3 + a, 1, near, subs[s]);
     }
-    // The walk into the vector's room; when the cell has more blocks, again with room for all.
+    // The walk into the vector's room; when the cell needs more, again with the room it asked.
     blocks.resize(std::max<std::size_t>(blocks.capacity(), 64));
     std::size_t found =
         kernels_.grid_cell_blocks(index_, whole, subs, blocks.data(), blocks.size());
@@ -85,32 +90,32 @@ class Builder {
     kernels_.tree_nearest(index_, p, best2, witness, near);
     return witness;
   }
-  // Nearest centre of lattice point (i, j, k).
-  std::int32_t lattice_at(std::int64_t i, std::int64_t j, std::int64_t k) const {
+  // Nearest centre of lattice point (i, j, k): cached, or searched (seeded by `near`, as nearest).
+  std::int32_t lattice_at(std::int64_t i, std::int64_t j, std::int64_t k, std::int32_t near) const {
     if (!lattice_.empty()) return lattice_[lattice_id(i, j, k)];
     const float p[3] = {lattice_coord(0, i), lattice_coord(1, j), lattice_coord(2, k)};
-    return nearest(p, -1);
+    return nearest(p, near);
   }
   // Nearest centre of every corner of the half-cell lattice (shared by up to 8 sub-cells).
   void lattice_nearest() {
     const std::int64_t nx = 2 * dims_[0] + 1, ny = 2 * dims_[1] + 1, nz = 2 * dims_[2] + 1;
     lattice_.resize(static_cast<std::size_t>(nx * ny * nz));
-    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nz), [&](const auto& range) {
-      for (std::int64_t k = range.begin(); k != range.end(); ++k) {
-        for (std::int64_t j = 0; j < ny; ++j) {
-          std::int32_t previous = -1;
-          for (std::int64_t i = 0; i < nx; ++i) {
-            const float p[3] = {lattice_coord(0, i), lattice_coord(1, j), lattice_coord(2, k)};
-            previous = lattice_[lattice_id(i, j, k)] = nearest(p, previous);
-          }
+    // In rows along x (a thin set has few layers along z: rows balance the threads).
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nz * ny), [&](const auto& range) {
+      for (std::int64_t row = range.begin(); row != range.end(); ++row) {
+        const std::int64_t j = row % ny, k = row / ny;
+        std::int32_t previous = -1;
+        for (std::int64_t i = 0; i < nx; ++i) {
+          const float p[3] = {lattice_coord(0, i), lattice_coord(1, j), lattice_coord(2, k)};
+          previous = lattice_[lattice_id(i, j, k)] = nearest(p, previous);
         }
       }
     });
   }
   // The box of lattice points (i, j, k) + step * {0, 1}^3 (step 1: a sub-cell, 2: a cell), with
-  // the nearest centres of its corners and of its middle as dominators; the corner limits only
-  // for a cell (the tree walk's box tests; a sub-cell's spheres are tested by the affine bound).
-  // near: the cell's lattice points' nearest centres (cell_blocks), (i, j, k) at near[at].
+  // the nearest centres of its corners and (a cell) of its middle as dominators; the corner limits
+  // only for a cell (the tree walk's box tests; a sub-cell's spheres are tested by the affine
+  // bound). near: the cell's lattice points' nearest centres (cell_blocks), (i, j, k) at near[at].
   void make_box(std::int64_t i, std::int64_t j, std::int64_t k, int at, int step,
                 const std::int32_t (&near)[27], GridBox& sub) const {
     const SphereSet& s = index_.spheres();
@@ -131,8 +136,9 @@ class Builder {
     const float centre[3] = {(sub.corner_xyz[0][0] + sub.corner_xyz[7][0]) * 0.5f,
                              (sub.corner_xyz[0][1] + sub.corner_xyz[7][1]) * 0.5f,
                              (sub.corner_xyz[0][2] + sub.corner_xyz[7][2]) * 0.5f};
-    // A cell's middle is a lattice point; a sub-cell's is not, so it is searched.
-    add(step == 2 ? near[13] : nearest(centre, ids[0]));
+    // A cell's middle is a lattice point; a sub-cell's is not: the walk finds its nearest centre
+    // among the blocks the cell keeps (grid_cell_blocks).
+    if (step == 2) add(near[13]);
     sub.dominators = n;
     float half = 0.0f;
     for (int c = 0; c < 8; ++c) {
@@ -289,9 +295,11 @@ class CandidateGridBuilder {
     CandidateGrid grid = frame(index, options, cell);
     const Builder builder(index, kernels, grid.origin_, cell, grid.dims_);
     const std::int64_t nx = grid.dims_[0], ny = grid.dims_[1], nz = grid.dims_[2];
-    // Per z-slab lists, built in parallel, then concatenated in cell order.
-    std::vector<std::vector<CandidateGrid::Cell>> slab_cells(static_cast<std::size_t>(nz));
-    std::vector<std::vector<std::uint16_t>> slab_entries(static_cast<std::size_t>(nz));
+    // Per row of cells along x, lists built in parallel, then concatenated in cell order (rows,
+    // not z-slabs: a thin set has few slabs, too few to balance the threads).
+    const auto rows = static_cast<std::size_t>(ny * nz);
+    std::vector<std::vector<CandidateGrid::Cell>> row_cells(rows);
+    std::vector<std::vector<std::uint16_t>> row_entries(rows);
     grid.floors_.assign(static_cast<std::size_t>(nx * ny * nz), 0);
     grid.floor_unit_ = static_cast<float>(cell / CandidateGrid::kFloorSteps);
     const double unit = grid.floor_unit_;
@@ -313,46 +321,45 @@ class CandidateGridBuilder {
                       grid.origin_[a] + static_cast<double>(grid.dims_[a]) * cell - hi});
     }
     grid.outside_floor_ = static_cast<float>(std::max(0.0, gap * (1.0 - 1e-5) - slack));
-    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nz, 1), [&](const auto& range) {
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, ny * nz), [&](const auto& range) {
       std::vector<std::uint32_t> blocks;
-      for (std::int64_t iz = range.begin(); iz != range.end(); ++iz) {
-        auto& cells = slab_cells[static_cast<std::size_t>(iz)];
-        auto& entries = slab_entries[static_cast<std::size_t>(iz)];
-        cells.reserve(static_cast<std::size_t>(nx * ny));
-        for (std::int64_t iy = 0; iy < ny; ++iy) {
-          for (std::int64_t ix = 0; ix < nx; ++ix) {
-            builder.cell_blocks(ix, iy, iz, blocks);
-            CandidateGrid::Cell cellrec;
-            cellrec.first = static_cast<std::uint32_t>(entries.size());  // slab-relative for now
-            if (blocks.empty() || blocks.back() - blocks.front() > UINT16_MAX) {
-              cellrec.base = CandidateGrid::kTree;
-            } else {
-              cellrec.base = blocks.front();
-              for (const std::uint32_t b : blocks)
-                entries.push_back(static_cast<std::uint16_t>(b - cellrec.base));
-              const double lo[3] = {grid.origin_[0] + static_cast<double>(ix) * cell,
-                                    grid.origin_[1] + static_cast<double>(iy) * cell,
-                                    grid.origin_[2] + static_cast<double>(iz) * cell};
-              grid.floors_[static_cast<std::size_t>((iz * ny + iy) * nx + ix)] =
-                  octant_floors(index, kernels, blocks, lo, cell, slack, unit);
-            }
-            cells.push_back(cellrec);
+      for (std::int64_t row = range.begin(); row != range.end(); ++row) {
+        const std::int64_t iy = row % ny, iz = row / ny;
+        auto& cells = row_cells[static_cast<std::size_t>(row)];
+        auto& entries = row_entries[static_cast<std::size_t>(row)];
+        cells.reserve(static_cast<std::size_t>(nx));
+        for (std::int64_t ix = 0; ix < nx; ++ix) {
+          builder.cell_blocks(ix, iy, iz, blocks);
+          CandidateGrid::Cell cellrec;
+          cellrec.first = static_cast<std::uint32_t>(entries.size());  // row-relative for now
+          if (blocks.empty() || blocks.back() - blocks.front() > UINT16_MAX) {
+            cellrec.base = CandidateGrid::kTree;
+          } else {
+            cellrec.base = blocks.front();
+            for (const std::uint32_t b : blocks)
+              entries.push_back(static_cast<std::uint16_t>(b - cellrec.base));
+            const double lo[3] = {grid.origin_[0] + static_cast<double>(ix) * cell,
+                                  grid.origin_[1] + static_cast<double>(iy) * cell,
+                                  grid.origin_[2] + static_cast<double>(iz) * cell};
+            grid.floors_[static_cast<std::size_t>(row * nx + ix)] =
+                octant_floors(index, kernels, blocks, lo, cell, slack, unit);
           }
+          cells.push_back(cellrec);
         }
       }
     });
     std::size_t total = 0;
-    for (const auto& e : slab_entries) total += e.size();
+    for (const auto& e : row_entries) total += e.size();
     if (total > UINT32_MAX) throw InputError("candidate grid: too many entries");
     grid.cells_.reserve(static_cast<std::size_t>(nx * ny * nz) + 1);
     grid.entries_.reserve(total);
-    for (std::size_t z = 0; z < slab_cells.size(); ++z) {
+    for (std::size_t r = 0; r < rows; ++r) {
       const auto offset = static_cast<std::uint32_t>(grid.entries_.size());
-      for (CandidateGrid::Cell c : slab_cells[z]) {
+      for (CandidateGrid::Cell c : row_cells[r]) {
         c.first += offset;
         grid.cells_.push_back(c);
       }
-      grid.entries_.insert(grid.entries_.end(), slab_entries[z].begin(), slab_entries[z].end());
+      grid.entries_.insert(grid.entries_.end(), row_entries[r].begin(), row_entries[r].end());
     }
     grid.cells_.push_back({static_cast<std::uint32_t>(grid.entries_.size()), CandidateGrid::kTree});
     return grid;
