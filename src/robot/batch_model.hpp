@@ -17,6 +17,7 @@ struct BatchModel {
   /// every member sphere, members group_member[group_first[g] .. group_first[g + 1]).
   std::vector<std::uint32_t> group_slot, group_first, group_member;
   std::vector<double> group_radius;
+  std::vector<int> group_link;  ///< per group: its members' link
 };
 
 }  // namespace sphereguard::internal

@@ -50,6 +50,8 @@ class ConfigurationCollider {
   std::vector<float> reach_, reach2_;
   std::vector<std::uint8_t> active_;
   std::vector<std::uint32_t> min_steps_;  ///< per slot: the floor units that clear its reach
+  /// The model's groups in the order collide_block tests them (BatchModel's layout).
+  std::vector<std::uint32_t> slot_, first_, member_;
 };
 
 /// The points of the rows (count <= 8 configurations) into scratch.points.

@@ -59,6 +59,7 @@ BatchRobot::BatchRobot(const RobotModel& model, const RobotSpheres& spheres) {
       }
       m.group_slot.push_back(static_cast<std::uint32_t>(links.size()));
       m.group_radius.push_back(radius + 1e-9);
+      m.group_link.push_back(spheres.spheres[i].link);
       m.group_first.push_back(static_cast<std::uint32_t>(m.group_member.size()));
       links.push_back(spheres.spheres[i].link);
       points.push_back(centre);
@@ -69,6 +70,7 @@ BatchRobot::BatchRobot(const RobotModel& model, const RobotSpheres& spheres) {
   for (std::uint32_t i : ungrouped) {
     m.group_slot.push_back(i);
     m.group_radius.push_back(radii_[i]);
+    m.group_link.push_back(spheres.spheres[i].link);
     m.group_member.push_back(i);
     m.group_first.push_back(static_cast<std::uint32_t>(m.group_member.size()));
   }
@@ -245,6 +247,20 @@ ConfigurationCollider::ConfigurationCollider(const SphereIndex& index, const Bat
   for (std::size_t i = 0; i < robot.num_spheres(); ++i) set_reach(i, robot.radii()[i]);
   for (std::size_t g = 0; g < m.group_radius.size(); ++g)
     set_reach(m.group_slot[g], m.group_radius[g]);
+  // The groups in test order: the links farthest along the chain first (they sweep the most
+  // volume, so a colliding configuration's first contact, which ends its lane, tends to be there),
+  // in model order within a link. Any order gives the same answers.
+  std::vector<std::size_t> order(m.group_radius.size());
+  for (std::size_t g = 0; g < order.size(); ++g) order[g] = g;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return m.group_link[a] > m.group_link[b]; });
+  first_.push_back(0);
+  for (std::size_t g : order) {
+    slot_.push_back(m.group_slot[g]);
+    member_.insert(member_.end(), m.group_member.begin() + m.group_first[g],
+                   m.group_member.begin() + m.group_first[g + 1]);
+    first_.push_back(static_cast<std::uint32_t>(member_.size()));
+  }
 }
 
 BlockScratch ConfigurationCollider::make_scratch() const {
@@ -253,13 +269,12 @@ BlockScratch ConfigurationCollider::make_scratch() const {
 
 void ConfigurationCollider::collide_block(const double* rows, std::size_t count, BlockScratch& s,
                                           std::uint8_t* out) const {
-  const BatchModel& m = robot_.model();
   compute_block(robot_, placed_, rows, count, s);
   LaneGroups groups;
-  groups.slot = m.group_slot.data();
-  groups.first = m.group_first.data();
-  groups.member = m.group_member.data();
-  groups.count = m.group_radius.size();
+  groups.slot = slot_.data();
+  groups.first = first_.data();
+  groups.member = member_.data();
+  groups.count = slot_.size();
   groups.reach = reach_.data();
   groups.reach2 = reach2_.data();
   groups.active = active_.data();
