@@ -249,7 +249,8 @@ ConfigurationCollider::ConfigurationCollider(const SphereIndex& index, const Bat
     set_reach(m.group_slot[g], m.group_radius[g]);
   // The groups in test order: the links farthest along the chain first (they sweep the most
   // volume, so a colliding configuration's first contact, which ends its lane, tends to be there),
-  // in model order within a link. Any order gives the same answers.
+  // in model order within a link, each group's members last first (a covering capsule's run from
+  // its end b towards a: measured faster, docs/benchmarks.md). Any order gives the same answers.
   std::vector<std::size_t> order(m.group_radius.size());
   for (std::size_t g = 0; g < order.size(); ++g) order[g] = g;
   std::stable_sort(order.begin(), order.end(),
@@ -259,6 +260,7 @@ ConfigurationCollider::ConfigurationCollider(const SphereIndex& index, const Bat
     slot_.push_back(m.group_slot[g]);
     member_.insert(member_.end(), m.group_member.begin() + m.group_first[g],
                    m.group_member.begin() + m.group_first[g + 1]);
+    std::reverse(member_.end() - (m.group_first[g + 1] - m.group_first[g]), member_.end());
     first_.push_back(static_cast<std::uint32_t>(member_.size()));
   }
 }
