@@ -96,7 +96,8 @@ BridgeRun checked_trajectory_run(const Scene& scene, const RobotSpheres& spheres
   run.track.collision_free = check.safe;
   // The run's path is the nozzle tip's: no corners to mark on the plots.
   run.scene.task.path = SurfacePathSpec{};
-  for (const Waypoint& w : run.path) run.scene.task.path.targets.push_back({w.position, w.normal, {}, {}});
+  for (const Waypoint& w : run.path)
+    run.scene.task.path.targets.push_back({w.position, w.normal, {}, {}});
   const nlohmann::json json = trajectory_check_json(check, spheres);
   run.checked = CheckedTrajectory{check.safe, json["verdict"].get<std::string>()};
   return run;

@@ -52,7 +52,7 @@ RobotSpheres random_spheres(std::mt19937& rng, double min_radius, double max_rad
   for (int link = 0; link <= 6; ++link) {
     const int count = 1 + static_cast<int>(rng() % 3);
     for (int k = 0; k < count; ++k) {
-      // Appended, not "s" + to_string(i): GCC 12 reports a -Wstringop-overflow false positive there.
+      // Appended, not "s" + to_string(i): a GCC 12 -Wstringop-overflow false positive there.
       std::string name = "s";
       name += std::to_string(spheres.spheres.size());
       spheres.spheres.push_back({std::move(name), link, Vec3(c(rng), c(rng), c(rng)), r(rng)});
