@@ -153,13 +153,23 @@ void for_blocks(const BatchRobot& robot, std::size_t configs, const BatchOptions
     run(0, blocks);
     return;
   }
-  const int threads = options.threads > 0 ? options.threads : tbb::task_arena::automatic;
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
+  const int threads =
+      options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+  // About four ranges a thread: each makes its scratch once.
+  const std::size_t grain =
+      std::max<std::size_t>(16, blocks / (4 * static_cast<std::size_t>(threads)));
+  auto split = [&] {
     tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, blocks, 16),
+        tbb::blocked_range<std::size_t>(0, blocks, grain),
         [&](const tbb::blocked_range<std::size_t>& range) { run(range.begin(), range.end()); });
-  });
+  };
+  // The calling arena when it has the threads asked for (its workers are already running); a new
+  // arena of that many threads otherwise.
+  if (threads == tbb::this_task_arena::max_concurrency()) {
+    split();
+  } else {
+    tbb::task_arena(threads).execute(split);
+  }
 }
 
 // The points of configurations first .. first + count - 1 of q into scratch.points.

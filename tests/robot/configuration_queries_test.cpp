@@ -2,7 +2,7 @@
 // brute force: the double forward_kinematics, sphere_centres and a loop over every environment
 // sphere, on random DH and URDF-style robots (6 and 7 joints, link-0 spheres included), the paper
 // and covering spheres of the Denso, random configurations and random environments, near the
-// world origin and 1 km away; one and two threads; the entry checks.
+// world origin and 1 km away; one, two and three threads; the entry checks.
 #include <cmath>
 #include <random>
 #include <vector>
@@ -109,6 +109,8 @@ TEST(CollideConfigurations, ConservativeAgainstBruteForce) {
       }
     }
     EXPECT_EQ(hits, collide_configurations(k.index, robot, q, request, BatchOptions{2}));
+    // Three threads: an arena of their own where the calling one has fewer or more.
+    EXPECT_EQ(hits, collide_configurations(k.index, robot, q, request, BatchOptions{3}));
   }
   EXPECT_GT(colliding, 500u);
   EXPECT_GT(free, 500u);
