@@ -148,6 +148,84 @@ void BM_ColdDistance(benchmark::State& state) {
   cold_counters(state, index, bodies);
 }
 
+// Counters of the grid path of collide (grid_any_centre_within) over the first 4096
+// configurations, the bodies in collide's order until the first contact: bodies tested a query,
+// the share of them whose octant floor answers without a scan (`floor_answered`), the blocks
+// scanned a scanned body until its answer (one block at a time), the runs of consecutive blocks
+// in a scanned body's list (`list_runs`), the bodies whose cell defers to the tree (`tree_cells`)
+// and the distinct 64-byte lines read a query (floors, cell records, list entries, the scanned
+// blocks' x, y and z; `collide_lines`).
+void cold_collide_counters(benchmark::State& state, const sg::SphereIndex& index,
+                           const std::vector<sg::QuerySphere>& bodies) {
+  const sg::CandidateGrid& grid = index.grid();
+  const std::size_t configs = std::min<std::size_t>(4096, bodies.size() / kColdBodies);
+  std::size_t tested = 0, floored = 0, scanned = 0, blocks = 0, lines = 0, tree = 0;
+  std::size_t runs = 0;
+  auto line = [](const void* a) { return reinterpret_cast<std::uintptr_t>(a) / 64; };
+  for (std::size_t q = 0; q < configs; ++q) {
+    std::vector<std::uintptr_t> seen;
+    for (std::size_t k = 0; k < 5; ++k) {
+      const sg::QuerySphere& b = bodies[q * kColdBodies + k];
+      double limit = b.radius + index.radius() + sg::CollideRequest{}.contact_tolerance;
+      limit += index.rounding_allowance(limit);
+      const auto limit_f = static_cast<float>(limit), limit2 = static_cast<float>(limit * limit);
+      const sg::Vec3 d = b.center - index.spheres().origin();
+      const float p[3] = {static_cast<float>(d.x()), static_cast<float>(d.y()),
+                          static_cast<float>(d.z())};
+      ++tested;
+      unsigned octant = 0;
+      const std::int64_t c = grid.cell_of(p, octant);
+      if (c < 0) continue;
+      // The floors: 8 bytes a cell in their own array (an address of its own here).
+      seen.push_back((std::uintptr_t{1} << 61) + static_cast<std::uintptr_t>(c) / 8);
+      if (grid.clearance_floor(c, octant) >= limit_f) {
+        ++floored;
+        continue;
+      }
+      const auto& cell = grid.cell(c);
+      seen.push_back(line(&cell));
+      seen.push_back(line(&cell + 1));
+      if (cell.base == sg::CandidateGrid::kTree) {
+        ++tree;
+        continue;
+      }
+      ++scanned;
+      const std::uint32_t base = cell.base & ~sg::CandidateGrid::kStale;
+      for (std::uint32_t e = 0; e < grid.count(c); ++e) {
+        const std::uint32_t v = grid.entries()[cell.first + e];
+        const std::uint32_t prev = e == 0 ? 0 : grid.entries()[cell.first + e - 1];
+        runs += e == 0 || v - prev > 1;
+      }
+      bool hit = false;
+      for (std::uint32_t e = 0; e < grid.count(c) && !hit; ++e) {
+        seen.push_back(line(grid.entries() + cell.first + e));
+        const std::size_t j = 8 * (base + grid.entries()[cell.first + e]);
+        ++blocks;
+        for (const float* a : {index.spheres().x(), index.spheres().y(), index.spheres().z()})
+          seen.push_back(line(a + j));
+        for (std::size_t i = j; i < std::min(j + 8, index.spheres().size()); ++i) {
+          const float dx = index.spheres().x()[i] - p[0], dy = index.spheres().y()[i] - p[1],
+                      dz = index.spheres().z()[i] - p[2];
+          hit = hit || dx * dx + dy * dy + dz * dz < limit2;
+        }
+      }
+      if (hit) break;
+    }
+    std::sort(seen.begin(), seen.end());
+    seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+    lines += seen.size();
+  }
+  const auto per = [](std::size_t a, std::size_t b) {
+    return b == 0 ? 0.0 : static_cast<double>(a) / static_cast<double>(b);
+  };
+  state.counters["collide_bodies_tested"] = per(tested, configs);
+  state.counters["floor_answered"] = per(floored, tested);
+  state.counters["tree_cells"] = per(tree, tested);
+  state.counters["blocks_scanned"] = per(blocks, scanned);
+  state.counters["collide_lines"] = per(lines, configs);
+  state.counters["list_runs"] = per(runs, scanned);
+}
+
 // Collide of the 5 spheres, the same configurations.
 void BM_ColdCollide(benchmark::State& state) {
   const auto target = static_cast<std::size_t>(state.range(0));
@@ -159,6 +237,7 @@ void BM_ColdCollide(benchmark::State& state) {
     c = (c + 1) % kColdConfigs;
   }
   cold_counters(state, index, bodies);
+  cold_collide_counters(state, index, bodies);
   state.counters["collision_fraction"] =
       static_cast<double>(hits) / static_cast<double>(state.iterations());
 }
