@@ -23,6 +23,18 @@ constexpr double kSizingTarget = 0.975;
 constexpr double kSizingTolerance = 0.0075;
 constexpr int kSizingSteps = 10;  // at most this many estimates
 
+// The bounds of the index's centres (m, frame I): the union of its root's child boxes, which
+// are the centres' exact float minima and maxima (read once, not a pass over the set per use).
+void centre_bounds(const SphereIndex& index, float lo[3], float hi[3]) {
+  const SphereIndex::Node& root = index.nodes().front();
+  const float* low[3] = {root.lo_x, root.lo_y, root.lo_z};
+  const float* high[3] = {root.hi_x, root.hi_y, root.hi_z};
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = *std::min_element(low[a], low[a] + SphereIndex::kWidth);
+    hi[a] = *std::max_element(high[a], high[a] + SphereIndex::kWidth);
+  }
+}
+
 class Builder {
  public:
   // `cache`: find the nearest centre of every lattice point up front (a full build); otherwise
@@ -232,13 +244,8 @@ class CandidateGridBuilder {
 
   // An empty grid of cells of side `cell` over the set's bounds plus the margin.
   static CandidateGrid frame(const SphereIndex& index, const GridOptions& options, double cell) {
-    const SphereSet& s = index.spheres();
-    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    const float* axes[3] = {s.x(), s.y(), s.z()};
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = *std::min_element(axes[a], axes[a] + s.size());
-      hi[a] = *std::max_element(axes[a], axes[a] + s.size());
-    }
+    float lo[3], hi[3];
+    centre_bounds(index, lo, hi);
     CandidateGrid grid;
     grid.cell_size_ = cell;
     grid.inv_cell_ = static_cast<float>(1.0 / cell);
@@ -311,12 +318,11 @@ class CandidateGridBuilder {
     }
     const double slack = 1e-6 * reach;
     // Outside the grid: at least the smallest gap between the centres' bounds and a face.
-    const SphereSet& set = index.spheres();
-    const float* axes[3] = {set.x(), set.y(), set.z()};
+    float low[3], high[3];
+    centre_bounds(index, low, high);
     double gap = std::numeric_limits<double>::infinity();
     for (int a = 0; a < 3; ++a) {
-      const double lo = *std::min_element(axes[a], axes[a] + set.size());
-      const double hi = *std::max_element(axes[a], axes[a] + set.size());
+      const double lo = low[a], hi = high[a];
       gap = std::min({gap, lo - grid.origin_[a],
                       grid.origin_[a] + static_cast<double>(grid.dims_[a]) * cell - hi});
     }
@@ -382,11 +388,11 @@ CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& 
   if (options.margin < 0.0) throw InputError("grid margin: expected >= 0");
   require_positive(options.bytes_per_sphere, "grid bytes per sphere");
   const SphereSet& s = index.spheres();
-  const float* axes[3] = {s.x(), s.y(), s.z()};
+  float low[3], high[3];
+  centre_bounds(index, low, high);
   double volume = 1.0, extent[3];  // extent: the grid's span along each axis (m), as frame() has
   for (int a = 0; a < 3; ++a) {
-    const double lo = *std::min_element(axes[a], axes[a] + s.size());
-    const double hi = *std::max_element(axes[a], axes[a] + s.size());
+    const double lo = low[a], hi = high[a];
     extent[a] = hi - lo + 2.0 * options.margin;
     volume *= extent[a] + 1e-3;
   }

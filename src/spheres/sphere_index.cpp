@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 
 #include <tbb/parallel_invoke.h>
 
+#include "sphereguard/core/huge_page_allocator.hpp"
 #include "spheres/candidate_grid_build.hpp"
 
 namespace sphereguard {
@@ -16,17 +16,23 @@ namespace {
 // Ranges of at least this many spheres split their halves in parallel.
 constexpr std::size_t kParallelSplit = 1 << 16;
 
-// Splits order[first, last) at a multiple of the leaf size along the longest axis of its centres'
+// A sphere's centre (m, frame I) and its position in the input: median_order moves these, so that
+// its bounds and splits read contiguous memory rather than the set through an index.
+struct OrderRecord {
+  float p[3];
+  std::uint32_t index;
+};
+
+// Splits [first, last) at a multiple of the leaf size along the longest axis of its centres'
 // bounds (a median split), recursively, so that leaves are compact patches of the surface.
-void median_order(const SphereSet& s, std::uint32_t* first, std::uint32_t* last) {
+void median_order(OrderRecord* first, OrderRecord* last) {
   const std::size_t n = static_cast<std::size_t>(last - first);
   if (n <= CandidateGrid::kBlock) return;
   float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  const float* axes[3] = {s.x(), s.y(), s.z()};
-  for (const std::uint32_t* i = first; i != last; ++i) {
+  for (const OrderRecord* r = first; r != last; ++r) {
     for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], axes[k][*i]);
-      hi[k] = std::max(hi[k], axes[k][*i]);
+      lo[k] = std::min(lo[k], r->p[k]);
+      hi[k] = std::max(hi[k], r->p[k]);
     }
   }
   int axis = 0;
@@ -41,18 +47,30 @@ void median_order(const SphereSet& s, std::uint32_t* first, std::uint32_t* last)
   const std::size_t units = (n + unit - 1) / unit;
   std::size_t left = 1;
   while (2 * left < units) left *= 2;
-  std::uint32_t* middle = first + left * unit;
-  const float* key = axes[axis];
-  std::nth_element(first, middle, last,
-                   [key](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  OrderRecord* middle = first + left * unit;
+  std::nth_element(first, middle, last, [axis](const OrderRecord& a, const OrderRecord& b) {
+    return a.p[axis] < b.p[axis];
+  });
   // The halves are disjoint: large ones split on two threads (the same order either way).
   if (n >= kParallelSplit) {
-    tbb::parallel_invoke([&] { median_order(s, first, middle); },
-                         [&] { median_order(s, middle, last); });
+    tbb::parallel_invoke([&] { median_order(first, middle); }, [&] { median_order(middle, last); });
   } else {
-    median_order(s, first, middle);
-    median_order(s, middle, last);
+    median_order(first, middle);
+    median_order(middle, last);
   }
+}
+
+// The nodes SphereIndex::build makes for `leaf_count` (> 1) leaves: the same runs of leaves.
+std::size_t node_count(std::uint32_t leaf_count) {
+  std::uint32_t run = 1;
+  while (static_cast<std::uint64_t>(run) * SphereIndex::kWidth < leaf_count)
+    run *= SphereIndex::kWidth;
+  std::size_t count = 1;
+  for (std::uint32_t f = 0; f < leaf_count; f += run) {
+    const std::uint32_t size = std::min(run, leaf_count - f);
+    if (size > 1) count += node_count(size);
+  }
+  return count;
 }
 
 }  // namespace
@@ -64,13 +82,19 @@ SphereIndex::SphereIndex(SphereSet spheres, const GridOptions& grid,
     if (order_out != nullptr) order_out->clear();
     return;
   }
-  std::vector<std::uint32_t> order(spheres_.size());
-  std::iota(order.begin(), order.end(), 0u);
-  median_order(spheres_, order.data(), order.data() + order.size());
+  // Huge-page arrays: on first touch, 4 KiB pages would cost a fault each (millions of spheres).
+  std::vector<std::uint32_t, HugePageAllocator<std::uint32_t>> order(spheres_.size());
+  {
+    std::vector<OrderRecord, HugePageAllocator<OrderRecord>> records(spheres_.size());
+    for (std::uint32_t i = 0; i < records.size(); ++i)
+      records[i] = {{spheres_.x()[i], spheres_.y()[i], spheres_.z()[i]}, i};
+    median_order(records.data(), records.data() + records.size());
+    for (std::size_t i = 0; i < records.size(); ++i) order[i] = records[i].index;
+  }
   spheres_.permute(order);
-  if (order_out != nullptr) *order_out = order;
+  if (order_out != nullptr) order_out->assign(order.begin(), order.end());
   const auto leaves = static_cast<std::uint32_t>((spheres_.size() + kLeafSize - 1) / kLeafSize);
-  nodes_.reserve(leaves / 2 + 2);
+  nodes_.reserve(leaves == 1 ? 1 : node_count(leaves));
   if (leaves == 1) {
     // A root with the single leaf as its only child keeps every query on the same path.
     nodes_.push_back(Node{});
@@ -93,7 +117,6 @@ SphereIndex::SphereIndex(SphereSet spheres, const GridOptions& grid,
     root.child[0] = -1;
   } else {
     build(0, leaves);
-    nodes_.shrink_to_fit();
   }
   if (grid.enabled) grid_ = build_candidate_grid(*this, grid, memory_bytes());
 }
@@ -119,17 +142,28 @@ std::int32_t SphereIndex::build(std::uint32_t first_leaf, std::uint32_t leaf_cou
   nodes_.push_back(Node{});
   const float* axes[3] = {spheres_.x(), spheres_.y(), spheres_.z()};
   for (int k = 0; k < kWidth; ++k) {
+    // A child's box: a leaf's from its centres, a subtree's as the union of its root's child boxes
+    // (the same floats as over all its centres, each centre read once per build).
     float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     std::int32_t child = kNoChild;
-    if (k < n) {
-      const std::uint32_t begin = leaf_first(ranges[k].first);
-      const std::uint32_t end = leaf_end(ranges[k].first + ranges[k].count - 1);
+    if (k < n && ranges[k].count == 1) {
+      const std::uint32_t begin = leaf_first(ranges[k].first), end = leaf_end(ranges[k].first);
       for (int a = 0; a < 3; ++a) {
         lo[a] = *std::min_element(axes[a] + begin, axes[a] + end);
         hi[a] = *std::max_element(axes[a] + begin, axes[a] + end);
       }
-      child = ranges[k].count == 1 ? -static_cast<std::int32_t>(ranges[k].first) - 1
-                                   : build(ranges[k].first, ranges[k].count);
+      child = -static_cast<std::int32_t>(ranges[k].first) - 1;
+    } else if (k < n) {
+      child = build(ranges[k].first, ranges[k].count);
+      const Node& sub = nodes_[static_cast<std::size_t>(child)];
+      for (int c = 0; c < kWidth; ++c) {
+        lo[0] = std::min(lo[0], sub.lo_x[c]);
+        lo[1] = std::min(lo[1], sub.lo_y[c]);
+        lo[2] = std::min(lo[2], sub.lo_z[c]);
+        hi[0] = std::max(hi[0], sub.hi_x[c]);
+        hi[1] = std::max(hi[1], sub.hi_y[c]);
+        hi[2] = std::max(hi[2], sub.hi_z[c]);
+      }
     }
     Node& node = nodes_[static_cast<std::size_t>(index)];  // build() may have grown nodes_
     node.lo_x[k] = lo[0];
