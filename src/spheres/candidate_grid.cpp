@@ -302,11 +302,12 @@ class CandidateGridBuilder {
     CandidateGrid grid = frame(index, options, cell);
     const Builder builder(index, kernels, grid.origin_, cell, grid.dims_);
     const std::int64_t nx = grid.dims_[0], ny = grid.dims_[1], nz = grid.dims_[2];
-    // Per row of cells along x, lists built in parallel, then concatenated in cell order (rows,
-    // not z-slabs: a thin set has few slabs, too few to balance the threads).
+    // Per row of cells along x, lists built in parallel (rows, not z-slabs: a thin set has few
+    // slabs, too few to balance the threads), the cells in place with row-relative entries, then
+    // the rows' entries moved into place and the cells' offsets shifted, in parallel too.
     const auto rows = static_cast<std::size_t>(ny * nz);
-    std::vector<std::vector<CandidateGrid::Cell>> row_cells(rows);
     std::vector<std::vector<std::uint16_t>> row_entries(rows);
+    grid.cells_.resize(static_cast<std::size_t>(nx * ny * nz) + 1);
     grid.floors_.assign(static_cast<std::size_t>(nx * ny * nz), 0);
     grid.floor_unit_ = static_cast<float>(cell / CandidateGrid::kFloorSteps);
     const double unit = grid.floor_unit_;
@@ -331,12 +332,10 @@ class CandidateGridBuilder {
       std::vector<std::uint32_t> blocks;
       for (std::int64_t row = range.begin(); row != range.end(); ++row) {
         const std::int64_t iy = row % ny, iz = row / ny;
-        auto& cells = row_cells[static_cast<std::size_t>(row)];
         auto& entries = row_entries[static_cast<std::size_t>(row)];
-        cells.reserve(static_cast<std::size_t>(nx));
         for (std::int64_t ix = 0; ix < nx; ++ix) {
           builder.cell_blocks(ix, iy, iz, blocks);
-          CandidateGrid::Cell cellrec;
+          CandidateGrid::Cell& cellrec = grid.cells_[static_cast<std::size_t>(row * nx + ix)];
           cellrec.first = static_cast<std::uint32_t>(entries.size());  // row-relative for now
           if (blocks.empty() || blocks.back() - blocks.front() > UINT16_MAX) {
             cellrec.base = CandidateGrid::kTree;
@@ -350,24 +349,26 @@ class CandidateGridBuilder {
             grid.floors_[static_cast<std::size_t>(row * nx + ix)] =
                 octant_floors(index, kernels, blocks, lo, cell, slack, unit);
           }
-          cells.push_back(cellrec);
         }
       }
     });
-    std::size_t total = 0;
-    for (const auto& e : row_entries) total += e.size();
+    // Each row's first entry: the entries of the rows before it.
+    std::vector<std::size_t> row_first(rows + 1, 0);
+    for (std::size_t r = 0; r < rows; ++r) row_first[r + 1] = row_first[r] + row_entries[r].size();
+    const std::size_t total = row_first[rows];
     if (total > UINT32_MAX) throw InputError("candidate grid: too many entries");
-    grid.cells_.reserve(static_cast<std::size_t>(nx * ny * nz) + 1);
-    grid.entries_.reserve(total);
-    for (std::size_t r = 0; r < rows; ++r) {
-      const auto offset = static_cast<std::uint32_t>(grid.entries_.size());
-      for (CandidateGrid::Cell c : row_cells[r]) {
-        c.first += offset;
-        grid.cells_.push_back(c);
+    grid.entries_.resize(total);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows), [&](const auto& range) {
+      for (std::size_t r = range.begin(); r != range.end(); ++r) {
+        const auto offset = static_cast<std::uint32_t>(row_first[r]);
+        CandidateGrid::Cell* cells = grid.cells_.data() + r * static_cast<std::size_t>(nx);
+        for (std::int64_t ix = 0; ix < nx; ++ix) cells[ix].first += offset;
+        std::copy(row_entries[r].begin(), row_entries[r].end(),
+                  grid.entries_.begin() + static_cast<std::ptrdiff_t>(row_first[r]));
+        std::vector<std::uint16_t>().swap(row_entries[r]);
       }
-      grid.entries_.insert(grid.entries_.end(), row_entries[r].begin(), row_entries[r].end());
-    }
-    grid.cells_.push_back({static_cast<std::uint32_t>(grid.entries_.size()), CandidateGrid::kTree});
+    });
+    grid.cells_.back() = {static_cast<std::uint32_t>(total), CandidateGrid::kTree};
     return grid;
   }
 };
