@@ -8,6 +8,7 @@
 
 #include "simd/kernels.hpp"
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/core/huge_page_allocator.hpp"
 #include "spheres/candidate_grid_build.hpp"
 #include "spheres/grid_box.hpp"
 
@@ -136,13 +137,14 @@ class Builder {
     auto add = [&](std::int32_t id) {
       if (std::find(ids, ids + n, id) == ids + n) ids[n++] = id;
     };
+    const float ends[3][2] = {{lattice_coord(0, i), lattice_coord(0, i + step)},
+                              {lattice_coord(1, j), lattice_coord(1, j + step)},
+                              {lattice_coord(2, k), lattice_coord(2, k + step)}};
     for (int c = 0; c < 8; ++c) {
-      const std::int64_t ci = i + step * (c & 1), cj = j + step * ((c >> 1) & 1),
-                         ck = k + step * (c >> 2);
       float* q = sub.corner_xyz[c];
-      q[0] = lattice_coord(0, ci);
-      q[1] = lattice_coord(1, cj);
-      q[2] = lattice_coord(2, ck);
+      q[0] = ends[0][c & 1];
+      q[1] = ends[1][(c >> 1) & 1];
+      q[2] = ends[2][c >> 2];
       add(near[at + step * ((c >> 2) * 9 + ((c >> 1) & 1) * 3 + (c & 1))]);
     }
     const float centre[3] = {(sub.corner_xyz[0][0] + sub.corner_xyz[7][0]) * 0.5f,
@@ -152,9 +154,9 @@ class Builder {
     // among the blocks the cell keeps (grid_cell_blocks).
     if (step == 2) add(near[13]);
     sub.dominators = n;
-    float half = 0.0f;
-    for (int c = 0; c < 8; ++c) {
-      for (int a = 0; a < 3; ++a) half = std::max(half, std::abs(sub.corner_xyz[c][a] - centre[a]));
+    float half = 0.0f;  // the largest |corner - centre| over corners and axes
+    for (int a = 0; a < 3; ++a) {
+      half = std::max({half, std::abs(ends[a][0] - centre[a]), std::abs(ends[a][1] - centre[a])});
     }
     sub.half = half * (1.0f + 1e-6f);
     for (int a = 0; a < 3; ++a) sub.centre[a] = centre[a];
@@ -178,7 +180,8 @@ class Builder {
   double origin_[3];
   double cell_;
   std::int64_t dims_[3];
-  std::vector<std::int32_t> lattice_;  // nearest centre of each half-cell lattice point
+  // Nearest centre of each half-cell lattice point (huge pages: millions of points, written once).
+  std::vector<std::int32_t, HugePageAllocator<std::int32_t>> lattice_;
 };
 
 // The clearance floors of the 8 octants of the cell [lo, lo + cell)^3 (m, frame I) listing
