@@ -134,8 +134,10 @@ std::size_t grid_cell_blocks(const SphereIndex& index, const GridBox& whole, con
         continue;
       }
       const auto leaf = static_cast<std::uint32_t>(-(child + 1));
-      for (std::uint32_t first = index.leaf_first(leaf); first < index.leaf_end(leaf);
-           first += CandidateGrid::kBlock) {
+      // The leaf's spheres [leaf_first, leaf_end), the end computed here (not a call a leaf).
+      const std::uint32_t leaf_first = index.leaf_first(leaf);
+      const std::uint32_t leaf_end = std::min(leaf_first + SphereIndex::kLeafSize, n);
+      for (std::uint32_t first = leaf_first; first < leaf_end; first += CandidateGrid::kBlock) {
         Float8 l[3];
         const unsigned lanes = lanes_of(first, l);
         if (dominated_spheres(whole, whole_th, l[0], l[1], l[2], lanes) == lanes) continue;
