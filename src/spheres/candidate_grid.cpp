@@ -36,6 +36,24 @@ void centre_bounds(const SphereIndex& index, float lo[3], float hi[3]) {
   }
 }
 
+// Sorts a cell's blocks as grid_cell_blocks returns them: in walk order, which visits subtrees
+// from the last child to the first and a node's leaves first to last, so reversed they are
+// ascending but for short runs; an insertion sort then moves few entries (std::sort for long
+// lists).
+void sort_walk_blocks(std::vector<std::uint32_t>& blocks) {
+  if (blocks.size() > 96) {
+    std::sort(blocks.begin(), blocks.end());
+    return;
+  }
+  std::reverse(blocks.begin(), blocks.end());
+  for (std::size_t i = 1; i < blocks.size(); ++i) {
+    const std::uint32_t b = blocks[i];
+    std::size_t j = i;
+    for (; j > 0 && blocks[j - 1] > b; --j) blocks[j] = blocks[j - 1];
+    blocks[j] = b;
+  }
+}
+
 class Builder {
  public:
   // `cache`: find the nearest centre of every lattice point up front (a full build); otherwise
@@ -85,7 +103,7 @@ class Builder {
       found = kernels_.grid_cell_blocks(index_, whole, subs, blocks.data(), blocks.size());
     }
     blocks.resize(found);
-    std::sort(blocks.begin(), blocks.end());
+    sort_walk_blocks(blocks);
     blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
   }
 
