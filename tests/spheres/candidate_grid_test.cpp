@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <random>
 #include <string>
@@ -138,6 +139,40 @@ TEST(CandidateGrid, SampledSizingFitsTheBudgetAndMatchesBruteForce) {
   // The sampled sizing lands near the exact one: cells within 15 % of the exhaustive sizing's.
   const SphereIndex exact(set);
   EXPECT_NEAR(grid.cell_size(), exact.grid().cell_size(), 0.15 * exact.grid().cell_size());
+}
+
+// True when every listed cell's entries strictly ascend (the builder sorts each cell's blocks).
+bool entries_ascend(const CandidateGrid& grid) {
+  for (std::size_t c = 0; c < grid.cell_count(); ++c) {
+    const auto i = static_cast<std::int64_t>(c);
+    if (grid.cell(i).base == CandidateGrid::kTree) continue;
+    const std::uint16_t* first = grid.entries() + grid.cell(i).first;
+    if (std::adjacent_find(first, first + grid.count(i), std::greater_equal<>()) !=
+        first + grid.count(i))
+      return false;
+  }
+  return true;
+}
+
+TEST(CandidateGrid, CellEntriesAscend) {
+  std::mt19937 rng(12);
+  const SphereIndex plane(testing::random_plane_set(rng, 20000, 0.02));
+  const SphereIndex bridge(spherize(default_bridge_structure(), {}).spheres);
+  for (const SphereIndex* index : {&plane, &bridge}) {
+    const CandidateGrid& grid = index->grid();
+    ASSERT_GT(grid.entry_count(), 1000u);
+    EXPECT_TRUE(entries_ascend(grid));
+    // Negative control: one cell's two entries swapped are caught.
+    CandidateGrid swapped = grid;
+    for (std::size_t c = 0; c < swapped.cell_count(); ++c) {
+      const auto i = static_cast<std::int64_t>(c);
+      if (swapped.cell(i).base == CandidateGrid::kTree || swapped.count(i) < 2) continue;
+      auto* first = const_cast<std::uint16_t*>(swapped.entries()) + swapped.cell(i).first;
+      std::swap(first[0], first[1]);
+      break;
+    }
+    EXPECT_FALSE(entries_ascend(swapped));
+  }
 }
 
 TEST(CandidateGrid, SampledSizingBuildsOnce) {
