@@ -8,6 +8,7 @@
 
 #include "simd/kernels.hpp"
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/core/huge_page_allocator.hpp"
 #include "spheres/candidate_grid_build.hpp"
 #include "spheres/grid_box.hpp"
 
@@ -22,6 +23,36 @@ using internal::GridBox;
 constexpr double kSizingTarget = 0.975;
 constexpr double kSizingTolerance = 0.0075;
 constexpr int kSizingSteps = 10;  // at most this many estimates
+
+// The bounds of the index's centres (m, frame I): the union of its root's child boxes, which
+// are the centres' exact float minima and maxima (read once, not a pass over the set per use).
+void centre_bounds(const SphereIndex& index, float lo[3], float hi[3]) {
+  const SphereIndex::Node& root = index.nodes().front();
+  const float* low[3] = {root.lo_x, root.lo_y, root.lo_z};
+  const float* high[3] = {root.hi_x, root.hi_y, root.hi_z};
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = *std::min_element(low[a], low[a] + SphereIndex::kWidth);
+    hi[a] = *std::max_element(high[a], high[a] + SphereIndex::kWidth);
+  }
+}
+
+// Sorts a cell's blocks as grid_cell_blocks returns them: in walk order, which visits subtrees
+// from the last child to the first and a node's leaves first to last, so reversed they are
+// ascending but for short runs; an insertion sort then moves few entries (std::sort for long
+// lists).
+void sort_walk_blocks(std::vector<std::uint32_t>& blocks) {
+  if (blocks.size() > 96) {
+    std::sort(blocks.begin(), blocks.end());
+    return;
+  }
+  std::reverse(blocks.begin(), blocks.end());
+  for (std::size_t i = 1; i < blocks.size(); ++i) {
+    const std::uint32_t b = blocks[i];
+    std::size_t j = i;
+    for (; j > 0 && blocks[j - 1] > b; --j) blocks[j] = blocks[j - 1];
+    blocks[j] = b;
+  }
+}
 
 class Builder {
  public:
@@ -72,7 +103,7 @@ class Builder {
       found = kernels_.grid_cell_blocks(index_, whole, subs, blocks.data(), blocks.size());
     }
     blocks.resize(found);
-    std::sort(blocks.begin(), blocks.end());
+    sort_walk_blocks(blocks);
     blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
   }
 
@@ -124,13 +155,14 @@ class Builder {
     auto add = [&](std::int32_t id) {
       if (std::find(ids, ids + n, id) == ids + n) ids[n++] = id;
     };
+    const float ends[3][2] = {{lattice_coord(0, i), lattice_coord(0, i + step)},
+                              {lattice_coord(1, j), lattice_coord(1, j + step)},
+                              {lattice_coord(2, k), lattice_coord(2, k + step)}};
     for (int c = 0; c < 8; ++c) {
-      const std::int64_t ci = i + step * (c & 1), cj = j + step * ((c >> 1) & 1),
-                         ck = k + step * (c >> 2);
       float* q = sub.corner_xyz[c];
-      q[0] = lattice_coord(0, ci);
-      q[1] = lattice_coord(1, cj);
-      q[2] = lattice_coord(2, ck);
+      q[0] = ends[0][c & 1];
+      q[1] = ends[1][(c >> 1) & 1];
+      q[2] = ends[2][c >> 2];
       add(near[at + step * ((c >> 2) * 9 + ((c >> 1) & 1) * 3 + (c & 1))]);
     }
     const float centre[3] = {(sub.corner_xyz[0][0] + sub.corner_xyz[7][0]) * 0.5f,
@@ -140,9 +172,9 @@ class Builder {
     // among the blocks the cell keeps (grid_cell_blocks).
     if (step == 2) add(near[13]);
     sub.dominators = n;
-    float half = 0.0f;
-    for (int c = 0; c < 8; ++c) {
-      for (int a = 0; a < 3; ++a) half = std::max(half, std::abs(sub.corner_xyz[c][a] - centre[a]));
+    float half = 0.0f;  // the largest |corner - centre| over corners and axes
+    for (int a = 0; a < 3; ++a) {
+      half = std::max({half, std::abs(ends[a][0] - centre[a]), std::abs(ends[a][1] - centre[a])});
     }
     sub.half = half * (1.0f + 1e-6f);
     for (int a = 0; a < 3; ++a) sub.centre[a] = centre[a];
@@ -166,7 +198,8 @@ class Builder {
   double origin_[3];
   double cell_;
   std::int64_t dims_[3];
-  std::vector<std::int32_t> lattice_;  // nearest centre of each half-cell lattice point
+  // Nearest centre of each half-cell lattice point (huge pages: millions of points, written once).
+  std::vector<std::int32_t, HugePageAllocator<std::int32_t>> lattice_;
 };
 
 // The clearance floors of the 8 octants of the cell [lo, lo + cell)^3 (m, frame I) listing
@@ -232,13 +265,8 @@ class CandidateGridBuilder {
 
   // An empty grid of cells of side `cell` over the set's bounds plus the margin.
   static CandidateGrid frame(const SphereIndex& index, const GridOptions& options, double cell) {
-    const SphereSet& s = index.spheres();
-    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    const float* axes[3] = {s.x(), s.y(), s.z()};
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = *std::min_element(axes[a], axes[a] + s.size());
-      hi[a] = *std::max_element(axes[a], axes[a] + s.size());
-    }
+    float lo[3], hi[3];
+    centre_bounds(index, lo, hi);
     CandidateGrid grid;
     grid.cell_size_ = cell;
     grid.inv_cell_ = static_cast<float>(1.0 / cell);
@@ -295,11 +323,12 @@ class CandidateGridBuilder {
     CandidateGrid grid = frame(index, options, cell);
     const Builder builder(index, kernels, grid.origin_, cell, grid.dims_);
     const std::int64_t nx = grid.dims_[0], ny = grid.dims_[1], nz = grid.dims_[2];
-    // Per row of cells along x, lists built in parallel, then concatenated in cell order (rows,
-    // not z-slabs: a thin set has few slabs, too few to balance the threads).
+    // Per row of cells along x, lists built in parallel (rows, not z-slabs: a thin set has few
+    // slabs, too few to balance the threads), the cells in place with row-relative entries, then
+    // the rows' entries moved into place and the cells' offsets shifted, in parallel too.
     const auto rows = static_cast<std::size_t>(ny * nz);
-    std::vector<std::vector<CandidateGrid::Cell>> row_cells(rows);
     std::vector<std::vector<std::uint16_t>> row_entries(rows);
+    grid.cells_.resize(static_cast<std::size_t>(nx * ny * nz) + 1);
     grid.floors_.assign(static_cast<std::size_t>(nx * ny * nz), 0);
     grid.floor_unit_ = static_cast<float>(cell / CandidateGrid::kFloorSteps);
     const double unit = grid.floor_unit_;
@@ -311,12 +340,11 @@ class CandidateGridBuilder {
     }
     const double slack = 1e-6 * reach;
     // Outside the grid: at least the smallest gap between the centres' bounds and a face.
-    const SphereSet& set = index.spheres();
-    const float* axes[3] = {set.x(), set.y(), set.z()};
+    float low[3], high[3];
+    centre_bounds(index, low, high);
     double gap = std::numeric_limits<double>::infinity();
     for (int a = 0; a < 3; ++a) {
-      const double lo = *std::min_element(axes[a], axes[a] + set.size());
-      const double hi = *std::max_element(axes[a], axes[a] + set.size());
+      const double lo = low[a], hi = high[a];
       gap = std::min({gap, lo - grid.origin_[a],
                       grid.origin_[a] + static_cast<double>(grid.dims_[a]) * cell - hi});
     }
@@ -325,12 +353,10 @@ class CandidateGridBuilder {
       std::vector<std::uint32_t> blocks;
       for (std::int64_t row = range.begin(); row != range.end(); ++row) {
         const std::int64_t iy = row % ny, iz = row / ny;
-        auto& cells = row_cells[static_cast<std::size_t>(row)];
         auto& entries = row_entries[static_cast<std::size_t>(row)];
-        cells.reserve(static_cast<std::size_t>(nx));
         for (std::int64_t ix = 0; ix < nx; ++ix) {
           builder.cell_blocks(ix, iy, iz, blocks);
-          CandidateGrid::Cell cellrec;
+          CandidateGrid::Cell& cellrec = grid.cells_[static_cast<std::size_t>(row * nx + ix)];
           cellrec.first = static_cast<std::uint32_t>(entries.size());  // row-relative for now
           if (blocks.empty() || blocks.back() - blocks.front() > UINT16_MAX) {
             cellrec.base = CandidateGrid::kTree;
@@ -344,24 +370,26 @@ class CandidateGridBuilder {
             grid.floors_[static_cast<std::size_t>(row * nx + ix)] =
                 octant_floors(index, kernels, blocks, lo, cell, slack, unit);
           }
-          cells.push_back(cellrec);
         }
       }
     });
-    std::size_t total = 0;
-    for (const auto& e : row_entries) total += e.size();
+    // Each row's first entry: the entries of the rows before it.
+    std::vector<std::size_t> row_first(rows + 1, 0);
+    for (std::size_t r = 0; r < rows; ++r) row_first[r + 1] = row_first[r] + row_entries[r].size();
+    const std::size_t total = row_first[rows];
     if (total > UINT32_MAX) throw InputError("candidate grid: too many entries");
-    grid.cells_.reserve(static_cast<std::size_t>(nx * ny * nz) + 1);
-    grid.entries_.reserve(total);
-    for (std::size_t r = 0; r < rows; ++r) {
-      const auto offset = static_cast<std::uint32_t>(grid.entries_.size());
-      for (CandidateGrid::Cell c : row_cells[r]) {
-        c.first += offset;
-        grid.cells_.push_back(c);
+    grid.entries_.resize(total);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows), [&](const auto& range) {
+      for (std::size_t r = range.begin(); r != range.end(); ++r) {
+        const auto offset = static_cast<std::uint32_t>(row_first[r]);
+        CandidateGrid::Cell* cells = grid.cells_.data() + r * static_cast<std::size_t>(nx);
+        for (std::int64_t ix = 0; ix < nx; ++ix) cells[ix].first += offset;
+        std::copy(row_entries[r].begin(), row_entries[r].end(),
+                  grid.entries_.begin() + static_cast<std::ptrdiff_t>(row_first[r]));
+        std::vector<std::uint16_t>().swap(row_entries[r]);
       }
-      grid.entries_.insert(grid.entries_.end(), row_entries[r].begin(), row_entries[r].end());
-    }
-    grid.cells_.push_back({static_cast<std::uint32_t>(grid.entries_.size()), CandidateGrid::kTree});
+    });
+    grid.cells_.back() = {static_cast<std::uint32_t>(total), CandidateGrid::kTree};
     return grid;
   }
 };
@@ -382,11 +410,11 @@ CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& 
   if (options.margin < 0.0) throw InputError("grid margin: expected >= 0");
   require_positive(options.bytes_per_sphere, "grid bytes per sphere");
   const SphereSet& s = index.spheres();
-  const float* axes[3] = {s.x(), s.y(), s.z()};
+  float low[3], high[3];
+  centre_bounds(index, low, high);
   double volume = 1.0, extent[3];  // extent: the grid's span along each axis (m), as frame() has
   for (int a = 0; a < 3; ++a) {
-    const double lo = *std::min_element(axes[a], axes[a] + s.size());
-    const double hi = *std::max_element(axes[a], axes[a] + s.size());
+    const double lo = low[a], hi = high[a];
     extent[a] = hi - lo + 2.0 * options.margin;
     volume *= extent[a] + 1e-3;
   }
