@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "path/segment_certifier_bound.hpp"
 #include "robot/batch_model.hpp"
 #include "robot/configuration_collider.hpp"
 #include "simd/kernels.hpp"
@@ -26,6 +27,9 @@ constexpr int kCertifierMaxDepth = 30;
 constexpr double kCertifierMaxAngle = 1e6;  // rad: block_angles' domain
 // Sphere groups tracked one bit each in a piece's mask; groups past the last bit share it.
 constexpr int kCertifierMaskBits = 64;
+
+// Relative and absolute slack (m) for the double rounding of a distance to a joint axis.
+constexpr double kCertifierAxisSlack = 1e-12;
 
 // 2^-(depth + 1): half the length of a piece of `depth` (0..kCertifierMaxDepth), exact.
 double certifier_half_of(int depth) {
@@ -48,6 +52,20 @@ void require_certifier_joints(const Eigen::VectorXd& q, int n, const char* what)
       throw InputError(field + ": expected |q| <= 1e6 rad, got " + std::to_string(q[j]));
     }
   }
+}
+
+// A chain of two points per joint on the link before it: the joint frame's origin and the point
+// one metre along its axis (z), so that the block kinematics give each lane's joint axes.
+internal::BlockChain certifier_axis_chain(const RobotModel& model) {
+  std::vector<int> links;
+  std::vector<Vec3> points;
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const Eigen::Isometry3d& X_PJ = model.joints[static_cast<std::size_t>(j)].X_PJ;
+    links.insert(links.end(), {j, j});
+    points.push_back(X_PJ.translation());
+    points.push_back(X_PJ * Vec3::UnitZ());
+  }
+  return internal::make_block_chain(model, links, points);
 }
 
 }  // namespace
@@ -76,8 +94,11 @@ struct SegmentCertifier::Impl {
         robot(p.model, p.spheres),
         lever(sphere_lever_arms(p.model, p.spheres)),
         placed(internal::place_chain(robot.chain(), p.environment.spheres().origin())),
+        axis_chain(certifier_axis_chain(p.model)),
+        axis_placed(internal::place_chain(axis_chain, p.environment.spheres().origin())),
         refusal(uncertified_robot_sphere(p.spheres, p.certified_robot_radius)) {
     const std::size_t slots = robot.chain().slots;
+    prepare_slots();
     base.assign(slots, 0.0);
     plain_reach.resize(slots);
     plain_reach2.resize(slots);
@@ -87,6 +108,101 @@ struct SegmentCertifier::Impl {
     for (std::size_t g = 0; g < m.group_radius.size(); ++g) all |= certifier_group_bit(g);
     configure(o, clearance);
     scratch = plain->make_scratch();
+  }
+
+  // Per slot its link, its lever arms (a group: the largest of its members' per joint) and how far
+  // a member centre may lie from it (m); per joint the axis points' error bounds.
+  void prepare_slots() {
+    const internal::BatchModel& m = robot.model();
+    const auto n = static_cast<std::size_t>(robot.num_joints());
+    const std::size_t slots = robot.chain().slots;
+    slot_link.assign(slots, 0);
+    slot_rho.assign(slots * n, 0.0);
+    slot_offset.assign(slots, 0.0);
+    for (std::size_t i = 0; i < robot.num_spheres(); ++i) {
+      slot_link[i] = problem.spheres.spheres[i].link;
+      for (std::size_t j = 0; j < n; ++j)
+        slot_rho[i * n + j] = lever(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+    }
+    for (std::size_t g = 0; g < m.group_radius.size(); ++g) {
+      const std::uint32_t begin = m.group_first[g], end = m.group_first[g + 1];
+      if (end - begin == 1) continue;
+      const std::size_t s = m.group_slot[g];
+      slot_link[s] = m.group_link[g];
+      for (std::uint32_t e = begin; e < end; ++e) {
+        const std::uint32_t i = m.group_member[e];
+        for (std::size_t j = 0; j < n; ++j)
+          slot_rho[s * n + j] = std::max(slot_rho[s * n + j], slot_rho[i * n + j]);
+        // |c_e - c_g| + r_e <= group radius (BatchRobot's grouping).
+        slot_offset[s] = std::max(slot_offset[s], m.group_radius[g] - robot.radii()[i]);
+      }
+    }
+    axis_points.resize(axis_chain.slots * 3 * kBlockLanes);
+    axis_origin.resize(n * 3 * kBlockLanes);
+    axis_dir.resize(n * 3 * kBlockLanes);
+    axis_error.resize(n);
+    origin_error.resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      origin_error[j] = axis_placed.error_bound[2 * j];
+      axis_error[j] = axis_placed.error_bound[2 * j] + axis_placed.error_bound[2 * j + 1];
+    }
+    weight.resize(n);
+  }
+
+  // Each lane's joint axes (origin o_j in the index frame, m, and unit direction a_j) from the
+  // axis chain's points at the block's angles (scratch.r, a, b of compute_block).
+  void compute_axes(std::size_t used) {
+    internal::kernels().block_points(axis_chain, axis_placed, scratch.r.data(), scratch.a.data(),
+                                     scratch.b.data(), axis_points.data());
+    const auto n = static_cast<std::size_t>(robot.num_joints());
+    for (std::size_t j = 0; j < n; ++j) {
+      for (std::size_t l = 0; l < used; ++l) {
+        double o[3], d[3];
+        for (std::size_t c = 0; c < 3; ++c) {
+          o[c] = axis_points[((2 * j) * 3 + c) * kBlockLanes + l];
+          d[c] = axis_points[((2 * j + 1) * 3 + c) * kBlockLanes + l] - o[c];
+        }
+        const double norm = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        for (std::size_t c = 0; c < 3; ++c) {
+          axis_origin[(j * 3 + c) * kBlockLanes + l] = o[c];
+          axis_dir[(j * 3 + c) * kBlockLanes + l] = d[c] / norm;
+        }
+      }
+    }
+  }
+
+  // The motion bound (m) of `slot` over the piece of `lane` whose half joint moves are
+  // h_j = weight_j * scale: sum_j h_j min(rho_sj, D_sj + E_sj + offset_s), D_sj the float distance
+  // from axis j at the piece's midpoint and E_sj its error bound; no more than the lever arms'
+  // reach[slot] * scale (docs/design.md section 6).
+  double motion_bound(std::size_t slot, std::size_t lane, double scale) const {
+    const double lever_bound = reach[slot] * scale;
+    if (bound == internal::MotionBound::kLeverArms) return lever_bound;
+    const auto n = static_cast<std::size_t>(robot.num_joints());
+    const auto link = static_cast<std::size_t>(slot_link[slot]);
+    double p[3];
+    for (std::size_t a = 0; a < 3; ++a) p[a] = scratch.points[(slot * 3 + a) * kBlockLanes + lane];
+    const double e_p = placed.error_bound[slot];
+    double sum = 0.0;
+    for (std::size_t j = 0; j < link && j < n; ++j) {
+      double r[3], a[3];
+      for (std::size_t c = 0; c < 3; ++c) {
+        r[c] = p[c] - axis_origin[(j * 3 + c) * kBlockLanes + lane];
+        a[c] = axis_dir[(j * 3 + c) * kBlockLanes + lane];
+      }
+      const double x = a[1] * r[2] - a[2] * r[1], y = a[2] * r[0] - a[0] * r[2],
+                   z = a[0] * r[1] - a[1] * r[0];
+      const double r_norm = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+      // |D' - D| <= e_r + 2 e_a (|r'| + e_r): e_r bounds |r' - r|, 2 e_a |a' / |a'| - a|.
+      const double e_r = e_p + origin_error[j];
+      const double error =
+          e_r + 2.0 * axis_error[j] * (r_norm + e_r) +
+          kCertifierAxisSlack * (1.0 + r_norm + std::abs(p[0]) + std::abs(p[1]) + std::abs(p[2]));
+      const double distance = std::sqrt(x * x + y * y + z * z) + error + slot_offset[slot];
+      sum += weight[j] * std::min(slot_rho[slot * n + j], distance);
+    }
+    if (bound == internal::MotionBound::kHalvedAxisDistance) sum *= 0.5;  // NOT a bound
+    return std::min(lever_bound, sum * scale);
   }
 
   // The reaches of options `o` and clearance (m): the plain collider is rebuilt only when the
@@ -120,10 +236,12 @@ struct SegmentCertifier::Impl {
     return internal::kernels().point_collides(problem.environment, p, limit, limit2);
   }
 
-  // Whether `slot` in `lane`, inflated by reach[slot] * scale (m), may touch the environment.
+  // Whether `slot` in `lane`, inflated by its motion bound over the piece (m), may touch the
+  // environment.
   bool inflated(std::size_t slot, std::size_t lane, double scale) const {
-    const double limit = internal::widened_reach(
-        problem.environment, base[slot] + reach[slot] * scale, placed.error_bound[slot]);
+    const double limit =
+        internal::widened_reach(problem.environment, base[slot] + motion_bound(slot, lane, scale),
+                                placed.error_bound[slot]);
     return within(slot, lane, static_cast<float>(limit), static_cast<float>(limit * limit));
   }
 
@@ -178,6 +296,9 @@ struct SegmentCertifier::Impl {
       for (std::uint32_t e = begin; e < end; ++e) L = std::max(L, reach[m.group_member[e]]);
       reach[m.group_slot[g]] = L;
     }
+    // The axis bound's joint moves |b_j - a_j| (rad).
+    for (Eigen::Index j = 0; j < n; ++j)
+      weight[static_cast<std::size_t>(j)] = std::abs(b[j] - a[j]);
     queue.clear();
     queue.push_back({0.0, 0, all});
     std::size_t head = 0;
@@ -206,6 +327,7 @@ struct SegmentCertifier::Impl {
         for (int j = 0; j < n; ++j) row[j] = (1.0 - t) * a[j] + t * b[j];
       }
       internal::compute_block(robot, placed, rows.data(), static_cast<std::size_t>(used), scratch);
+      if (bound != internal::MotionBound::kLeverArms) compute_axes(static_cast<std::size_t>(used));
       for (int l = 0; l < used; ++l) {
         Lane& lane = lanes[l];
         std::uint64_t pending = lane.piece.pending;
@@ -275,6 +397,8 @@ struct SegmentCertifier::Impl {
   Eigen::MatrixXd lever;
   SegmentCheckOptions options;
   internal::PlacedChain placed;
+  internal::BlockChain axis_chain;    // joint origins and axis points (certifier_axis_chain)
+  internal::PlacedChain axis_placed;  // in the index frame, as `placed`
   std::optional<internal::ConfigurationCollider> plain;  // uninflated, padded by the clearance
   double padding = 0.0;                                  // plain's clearance (m)
   internal::BlockScratch scratch;
@@ -284,6 +408,15 @@ struct SegmentCertifier::Impl {
   std::vector<double> reach;                     // per slot: the segment's motion bound L (m)
   std::vector<double> rows;                      // a block's configurations (rad)
   std::vector<Piece> queue;
+  internal::MotionBound bound = internal::MotionBound::kAxisDistance;
+  std::vector<int> slot_link;        // per slot: the link it is fixed to
+  std::vector<double> slot_rho;      // slots x joints: lever arms (m), a group's the largest
+  std::vector<double> slot_offset;   // per slot: farthest member centre (m), 0 for a sphere
+  std::vector<double> weight;        // per joint: the segment's |dq_j| (rad)
+  std::vector<double> origin_error;  // per joint: error bound of o_j (m)
+  std::vector<double> axis_error;    // per joint: error bound of the axis point minus o_j (m)
+  std::vector<float> axis_points;    // the axis chain's block output
+  std::vector<double> axis_origin, axis_dir;  // [joint][axis][lane]: o_j (m) and unit a_j
   std::uint64_t all = 0;
   bool explain = true;  // whether a refusal formats SegmentCheck::failure
 };
@@ -344,6 +477,10 @@ int SegmentCertifier::first_invalid(const double* rows, int count) {
 
 const Eigen::MatrixXd& SegmentCertifier::lever_arms() const {
   return impl_->lever;
+}
+
+void internal::set_motion_bound(SegmentCertifier& certifier, MotionBound bound) {
+  certifier.impl_->bound = bound;
 }
 
 }  // namespace sphereguard

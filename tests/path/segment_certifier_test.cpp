@@ -1,7 +1,9 @@
 // The fast certified segment check (SegmentCertifier) against an independent dense sampler: exact
 // double forward kinematics every 0.05 deg along the segment and brute-force sphere overlap, on
 // random arms (DH and URDF-style, 3 to 7 joints, sphere groups), random obstacles, robot radii and
-// clearances; with negative controls and its agreement with the distance-based certify_segment.
+// clearances, bases far from the origin; with negative controls (a halved motion bound is caught),
+// an independent check that the axis-distance motion bound holds and is attained, and its
+// agreement with the lever-arm bound and the distance-based certify_segment.
 #include "sphereguard/path/segment_certifier.hpp"
 
 #include <gtest/gtest.h>
@@ -11,6 +13,7 @@
 #include <limits>
 #include <random>
 
+#include "path/segment_certifier_bound.hpp"
 #include "sphereguard/core/error.hpp"
 #include "support/dense_segment_check.hpp"
 #include "support/random_robot.hpp"
@@ -18,6 +21,7 @@
 namespace sphereguard {
 namespace {
 
+using internal::MotionBound;
 using testing::brute_min_clearance;
 using testing::centres_at;
 
@@ -70,22 +74,33 @@ SphereSet random_obstacles(std::mt19937& rng, const RobotModel& model, const Rob
 }
 
 // A certified segment never has a dense sample within the clearance of an obstacle; a segment
-// that dense sampling finds within it is refused. Both outcomes must occur, and the agreement with
-// certify_segment (the distance bisection, margin raised by twice the clearance) is reported.
+// that dense sampling finds within it is refused. Both outcomes must occur. Every segment the
+// lever-arm bound certifies the axis-distance bound certifies too, with no more evaluations; the
+// agreement with certify_segment (the distance bisection, margin raised by twice the clearance) is
+// reported. Negative control: the same certifier with half the motion bound certifies some
+// segments that dense sampling finds within the clearance.
 TEST(SegmentCertifier, CertifiedSegmentsAreClearUnderDenseSampling) {
   std::mt19937 rng(1414);
   int certified = 0, refused = 0, colliding = 0, both = 0, only_new = 0, only_old = 0;
-  for (int scene = 0; scene < 16; ++scene) {
+  int lever_certified = 0, halved_wrong = 0;
+  long evaluations = 0, lever_evaluations = 0;  // over the segments both bounds certify
+  std::uniform_real_distribution<double> clearances(0.0, 0.03);
+  for (int scene = 0; scene < 24; ++scene) {
     const int joints = 3 + scene % 5;
-    const RobotModel model = testing::random_robot(rng, joints, scene % 2 == 0, Vec3(0.1, -0.2, 0));
+    // Every third scene far from the index's origin (floats lose digits there).
+    const Vec3 base = scene % 3 == 2 ? Vec3(41.5, -63.25, 12.0) : Vec3(0.1, -0.2, 0);
+    const RobotModel model = testing::random_robot(rng, joints, scene % 2 == 0, base);
     const RobotSpheres spheres = grouped_spheres(rng, model, 4 + scene % 7);
     KinematicsData data = make_kinematics_data(model);
     SphereSet env = random_obstacles(rng, model, spheres, data);
     const SphereSet env_copy = env;  // the reference (the index reorders its own)
     const SphereIndex index(std::move(env));
     const PoseProblem problem{model, spheres, index, {}, {}, 1.0};
-    const double clearance = scene % 3 == 0 ? 0.01 : 0.0;
+    const double clearance = scene % 4 == 0 ? 0.0 : clearances(rng);
     SegmentCertifier certifier(problem, {}, clearance);
+    SegmentCertifier lever(problem, {}, clearance), halved(problem, {}, clearance);
+    internal::set_motion_bound(lever, MotionBound::kLeverArms);
+    internal::set_motion_bound(halved, MotionBound::kHalvedAxisDistance);
     SegmentCheckOptions old_options;
     old_options.margin += 2 * clearance;
     PoseWorkspace ws = make_pose_workspace(problem);
@@ -103,11 +118,22 @@ TEST(SegmentCertifier, CertifiedSegmentsAreClearUnderDenseSampling) {
       const SegmentCheck check = certifier.certify(qa, qb);
       const double dense = dense_min_clearance(model, spheres, env_copy, qa, qb, data);
       const bool old_certified = certify_segment(problem, rho, qa, qb, old_options, ws).certified;
+      const SegmentCheck lever_check = lever.certify(qa, qb);
+      if (lever_check.certified) {
+        ++lever_certified;
+        EXPECT_TRUE(check.certified) << "scene " << scene << " segment " << segment;
+        EXPECT_LE(check.evaluations, lever_check.evaluations);
+        evaluations += check.evaluations;
+        lever_evaluations += lever_check.evaluations;
+      }
+      const bool halved_certified = halved.certify(qa, qb).certified;
       if (dense <= clearance) {
         ++colliding;
         EXPECT_FALSE(check.certified) << "scene " << scene << " segment " << segment
                                       << ": a motion within the clearance was certified";
         EXPECT_FALSE(old_certified);
+        EXPECT_FALSE(lever_check.certified);
+        halved_wrong += halved_certified;
       }
       both += check.certified && old_certified;
       only_new += check.certified && !old_certified;
@@ -126,13 +152,133 @@ TEST(SegmentCertifier, CertifiedSegmentsAreClearUnderDenseSampling) {
     }
   }
   std::printf(
-      "certified %d, refused %d (%d within the clearance); with certify_segment: both %d, "
+      "certified %d (lever-arm bound %d, evaluations %ld vs %ld on those), refused %d (%d within "
+      "the clearance, %d of them certified by the halved bound); with certify_segment: both %d, "
       "only the new check %d, only certify_segment %d\n",
-      certified, refused, colliding, both, only_new, only_old);
-  EXPECT_GE(certified, 40);
+      certified, lever_certified, evaluations, lever_evaluations, refused, colliding, halved_wrong,
+      both, only_new, only_old);
+  EXPECT_GE(certified, 60);
   EXPECT_GE(colliding, 15);
-  // The two checks decide nearly alike (their bounds are the same to within a bisection level).
-  EXPECT_LE(only_new + only_old, (certified + refused) / 10);
+  EXPECT_GE(halved_wrong, 1) << "the negative control found nothing: the test has no teeth";
+  EXPECT_LT(evaluations, lever_evaluations);
+  // certify_segment's lever-arm bound certifies little the axis bound does not.
+  EXPECT_LE(only_old, (certified + refused) / 20);
+}
+
+// Joint axes (origin o_j and unit direction a_j, W) and the centre of sphere `i` at q (rad): the
+// chain composed here in double from the model's transforms, independently of the kinematics.
+struct ReferenceAxes {
+  std::vector<Vec3> origin, axis;
+  Vec3 centre;
+};
+
+ReferenceAxes reference_axes(const RobotModel& model, const RobotSphere& sphere,
+                             const Eigen::VectorXd& q) {
+  ReferenceAxes out;
+  Eigen::Isometry3d X = model.X_WB;
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const Joint& joint = model.joints[static_cast<std::size_t>(j)];
+    const Eigen::Isometry3d J = X * joint.X_PJ;
+    out.origin.push_back(J.translation());
+    out.axis.push_back(J.linear().col(2));
+    const Eigen::Isometry3d L =
+        J * Eigen::AngleAxisd(q[j] + joint.offset, Vec3::UnitZ()) * joint.X_JL;
+    if (j + 1 == sphere.link) out.centre = L * sphere.center_L;
+    X = L;
+  }
+  if (sphere.link == 0) out.centre = model.X_WB * sphere.center_L;
+  return out;
+}
+
+// The bound itself, checked with the reference chain on random arms (DH and URDF-style, 2-7
+// joints): for every q with |q_j - q_m,j| <= h_j the centre moves at most sum_j h_j D_j(q_m) from
+// its place at q_m, D_j its distance from joint j's axis at q_m. It is attained: some motion comes
+// within 1 % of it, so any smaller bound (the brief's first-order term alone is this bound, see
+// docs/design.md section 6) would be wrong on some motion.
+TEST(SegmentCertifier, AxisDistanceBoundHoldsAndIsAttained) {
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double worst = 0.0;
+  int cases = 0;
+  for (int arm = 0; arm < 60; ++arm) {
+    const int joints = 2 + arm % 6;
+    const RobotModel model = testing::random_robot(rng, joints, arm % 2 == 0, Vec3(3, -2, 1));
+    const RobotSpheres spheres = testing::random_spheres(rng, model, 3);
+    KinematicsData data = make_kinematics_data(model);
+    for (int trial = 0; trial < 20; ++trial) {
+      const Eigen::VectorXd qm = random_configuration(rng, joints);
+      Eigen::VectorXd h(joints);
+      for (int j = 0; j < joints; ++j) h[j] = unit(rng) < 0.3 ? 0.0 : 0.8 * unit(rng);
+      for (const RobotSphere& sphere : spheres.spheres) {
+        const ReferenceAxes m = reference_axes(model, sphere, qm);
+        double bound = 0.0;
+        for (int j = 0; j < std::min(sphere.link, joints); ++j) {
+          bound += h[j] * m.axis[static_cast<std::size_t>(j)]
+                              .cross(m.centre - m.origin[static_cast<std::size_t>(j)])
+                              .norm();
+        }
+        if (bound < 1e-6) continue;
+        for (int sample = 0; sample < 16; ++sample) {
+          Eigen::VectorXd q = qm;
+          for (int j = 0; j < joints; ++j)
+            q[j] += h[j] * (sample % 2 == 0 ? (unit(rng) < 0.5 ? -1 : 1) : 2 * unit(rng) - 1);
+          const Vec3 p = reference_axes(model, sphere, q).centre;
+          const double moved = (p - m.centre).norm();
+          EXPECT_LE(moved, bound * (1 + 1e-12) + 1e-12);
+          worst = std::max(worst, moved / bound);
+          ++cases;
+        }
+      }
+    }
+    // The reference chain agrees with the library's forward kinematics.
+    const Eigen::VectorXd q = random_configuration(rng, joints);
+    const std::vector<Vec3> p = centres_at(model, spheres, q, data);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      EXPECT_LT((reference_axes(model, spheres.spheres[i], q).centre - p[i]).norm(), 1e-12);
+  }
+  std::printf("%d motions, largest move / bound %.6f\n", cases, worst);
+  EXPECT_GT(cases, 5000);
+  EXPECT_GT(worst, 0.99);
+}
+
+// Negative control by construction, far from the origin: one joint turns a sphere 0.48 m from its
+// axis through +-0.4 rad, and an obstacle touches the sphere's path at the segment's end, just
+// inside the full bound at the midpoint. The axis-distance and lever-arm bounds refuse the segment;
+// half the bound certifies it, and dense sampling shows it collides.
+TEST(SegmentCertifier, AHalvedMotionBoundIsCaught) {
+  RobotModel model;
+  model.X_WB = Eigen::Isometry3d(Eigen::Translation3d(40.0, -25.0, 12.0));
+  model.joints.push_back(axis_joint(Eigen::Isometry3d::Identity(), Vec3::UnitZ(), -3, 3));
+  model.joints.push_back(
+      axis_joint(Eigen::Isometry3d(Eigen::Translation3d(0.3, 0, 0)), Vec3::UnitY(), -3, 3));
+  RobotSpheres spheres;
+  spheres.spheres.push_back({"tip", 2, Vec3(0, 0, 0.6), 0.05});
+  KinematicsData data = make_kinematics_data(model);
+  const Eigen::Vector2d qa(-0.4, 0.3), qb(0.4, 0.3), qm(0.0, 0.3);
+  const Vec3 pm = centres_at(model, spheres, qm, data)[0];
+  const Vec3 pb = centres_at(model, spheres, qb, data)[0];
+  const Vec3 u = (pb - pm).normalized();
+  SphereSet env(0.02);
+  env.add(pb + u * (0.05 + 0.02 - 0.004));  // 4 mm into the sphere at q_b
+  const SphereSet env_copy = env;
+  const SphereIndex index(std::move(env));
+  const PoseProblem problem{model, spheres, index, {}, {}, 1.0};
+  ASSERT_LT(dense_min_clearance(model, spheres, env_copy, qa, qb, data), 0.0);
+  SegmentCertifier certifier(problem), lever(problem), halved(problem);
+  internal::set_motion_bound(lever, MotionBound::kLeverArms);
+  internal::set_motion_bound(halved, MotionBound::kHalvedAxisDistance);
+  EXPECT_FALSE(certifier.certify(qa, qb).certified);
+  EXPECT_FALSE(lever.certify(qa, qb).certified);
+  const SegmentCheck wrong = halved.certify(qa, qb);
+  EXPECT_TRUE(wrong.certified) << wrong.failure;
+  EXPECT_EQ(wrong.depth, 0);
+  // The same motion with the obstacle 1 cm beyond the path: the axis bound certifies it.
+  SphereSet clear_env(0.02);
+  clear_env.add(pb + u * (0.05 + 0.02 + 0.01));
+  const SphereIndex clear_index(std::move(clear_env));
+  const PoseProblem clear{model, spheres, clear_index, {}, {}, 1.0};
+  SegmentCertifier clear_check(clear);
+  EXPECT_TRUE(clear_check.certify(qa, qb).certified);
 }
 
 // The same certificate in both directions: the pieces' midpoints are the same numbers.

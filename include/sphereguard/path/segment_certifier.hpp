@@ -1,11 +1,12 @@
 #pragma once
 // The fast certified segment check (docs/planning.md, "The segment check"): the motion bound of
 // certify_segment decided with boolean collide on inflated robot spheres instead of distance
-// queries, 8 configurations at a time in the float block kinematics. Over a piece [t_s, t_e] of
-// the segment with midpoint q_m, robot sphere i's centre stays within L_i / 2 of its place at q_m
-// (L_i = sum_j |dq_j| rho_ij over the piece), so the piece is free for sphere i when sphere i,
-// inflated by L_i / 2 and the clearance, collides with nothing at q_m. Pieces that fail are split
-// in two (halving the inflation), coarse to fine.
+// queries, 8 configurations at a time in the float block kinematics. Over a piece of the segment
+// with midpoint q_m and half joint moves h_j, robot sphere i's centre stays within
+// M_i = sum_j h_j D_ij of its place at q_m (D_ij: its distance from joint j's axis at q_m, at most
+// the lever arm rho_ij; docs/design.md section 6), so the piece is free for sphere i when
+// sphere i, inflated by M_i and the clearance, collides with nothing at q_m. Pieces that fail are
+// split in two, coarse to fine.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -16,6 +17,12 @@
 #include "sphereguard/pose/pose_problem.hpp"
 
 namespace sphereguard {
+
+class SegmentCertifier;
+namespace internal {
+enum class MotionBound;
+void set_motion_bound(SegmentCertifier& certifier, MotionBound bound);
+}  // namespace internal
 
 /// Certifies straight joint-space segments against one problem's environment with the inflated
 /// collide test; prepared once (the float chain, the lever arms, the reaches, the buffers) and then
@@ -68,6 +75,7 @@ class SegmentCertifier {
   const Eigen::MatrixXd& lever_arms() const;
 
  private:
+  friend void internal::set_motion_bound(SegmentCertifier&, internal::MotionBound);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
