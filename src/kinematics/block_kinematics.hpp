@@ -78,6 +78,13 @@ void block_angles(const BlockChain& chain, const double* q, std::size_t count, f
 // point of 8 configurations in O, written to out[(slot * 3 + axis) * 8 + lane] (m); r, a, b from
 // block_angles.
 
+// The SIMD kernel kernels().axis_distances(point, axes, joints, out) (simd/kernels.hpp): for the
+// point of one slot of a block (point[axis * 8 + lane]) and the block output `axes` of a chain of
+// two points per joint (the joint frame's origin o_j, then o_j plus its unit z axis), out[j * 8 +
+// lane] = |(u_j - o_j) x (p - o_j)| in float for j < joints: the point's distance from joint j's
+// axis, to within 12 float epsilons of |u - o| |p - o| of the same expression in exact arithmetic
+// (SegmentCertifier's error bound, docs/design.md section 6).
+
 /// Scalar reference of block_points for one configuration (chain.joints angles, rad): the same
 /// float arithmetic one lane at a time; out[slot * 3 + axis] in O (m).
 void points_reference(const BlockChain& chain, const PlacedChain& placed, const double* q,

@@ -94,4 +94,21 @@ void block_angles(const BlockChain& chain, const double* q, std::size_t count, f
   }
 }
 
+void axis_distances(const float* point, const float* axes, std::size_t joints,
+                    float* out) noexcept {
+  const Float8 px = simd::loadu(point), py = simd::loadu(point + kBlockLanes),
+               pz = simd::loadu(point + 2 * kBlockLanes);
+  for (std::size_t j = 0; j < joints; ++j) {
+    const float* o = axes + j * 6 * kBlockLanes;
+    const float* u = o + 3 * kBlockLanes;
+    const Float8 ox = simd::loadu(o), oy = simd::loadu(o + kBlockLanes),
+                 oz = simd::loadu(o + 2 * kBlockLanes);
+    const Float8 dx = simd::loadu(u) - ox, dy = simd::loadu(u + kBlockLanes) - oy,
+                 dz = simd::loadu(u + 2 * kBlockLanes) - oz;
+    const Float8 rx = px - ox, ry = py - oy, rz = pz - oz;
+    const Float8 x = dy * rz - dz * ry, y = dz * rx - dx * rz, z = dx * ry - dy * rx;
+    simd::storeu(out + j * kBlockLanes, simd::sqrt(x * x + y * y + z * z));
+  }
+}
+
 }  // namespace sphereguard::internal::SPHEREGUARD_KERNELS_NS

@@ -30,6 +30,7 @@ constexpr int kCertifierMaskBits = 64;
 
 // Relative and absolute slack (m) for the double rounding of a distance to a joint axis.
 constexpr double kCertifierAxisSlack = 1e-12;
+constexpr double kCertifierFloatEpsilon = 0x1p-24;  // float unit roundoff
 
 // 2^-(depth + 1): half the length of a piece of `depth` (0..kCertifierMaxDepth), exact.
 double certifier_half_of(int depth) {
@@ -138,71 +139,67 @@ struct SegmentCertifier::Impl {
       }
     }
     axis_points.resize(axis_chain.slots * 3 * kBlockLanes);
-    axis_origin.resize(n * 3 * kBlockLanes);
-    axis_dir.resize(n * 3 * kBlockLanes);
-    axis_error.resize(n);
-    origin_error.resize(n);
-    for (std::size_t j = 0; j < n; ++j) {
-      origin_error[j] = axis_placed.error_bound[2 * j];
-      axis_error[j] = axis_placed.error_bound[2 * j] + axis_placed.error_bound[2 * j + 1];
-    }
-    weight.resize(n);
-  }
-
-  // Each lane's joint axes (origin o_j in the index frame, m, and unit direction a_j) from the
-  // axis chain's points at the block's angles (scratch.r, a, b of compute_block).
-  void compute_axes(std::size_t used) {
-    internal::kernels().block_points(axis_chain, axis_placed, scratch.r.data(), scratch.a.data(),
-                                     scratch.b.data(), axis_points.data());
-    const auto n = static_cast<std::size_t>(robot.num_joints());
-    for (std::size_t j = 0; j < n; ++j) {
-      for (std::size_t l = 0; l < used; ++l) {
-        double o[3], d[3];
-        for (std::size_t c = 0; c < 3; ++c) {
-          o[c] = axis_points[((2 * j) * 3 + c) * kBlockLanes + l];
-          d[c] = axis_points[((2 * j + 1) * 3 + c) * kBlockLanes + l] - o[c];
-        }
-        const double norm = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-        for (std::size_t c = 0; c < 3; ++c) {
-          axis_origin[(j * 3 + c) * kBlockLanes + l] = o[c];
-          axis_dir[(j * 3 + c) * kBlockLanes + l] = d[c] / norm;
-        }
+    // The error bound of D'_sj (axis_distances, float) against the exact distance D_sj of slot s
+    // from joint j's axis at the same angles, |a_j| = 1: with e_a (the two axis points' error
+    // bounds) for |d - a|, d = u' - o', e_r (the slot's and o_j's) for |r' - r|, r = p - o_j, and
+    // |r| <= R = rho_sj + offset_s (the lever arm bounds the distance to the joint's origin),
+    // |D'_sj - D_sj| <= (1 + e_a) e_r + e_a R + 12 u (1 + e_a)(R + e_r) (float evaluation) and
+    // double rounding. A group's slot adds offset_s: its members lie that close to its centre.
+    slot_error.assign(slots * n, 0.0);
+    for (std::size_t s = 0; s < slots; ++s) {
+      for (std::size_t j = 0; j < n; ++j) {
+        const double e_r = placed.error_bound[s] + axis_placed.error_bound[2 * j];
+        const double e_a = axis_placed.error_bound[2 * j] + axis_placed.error_bound[2 * j + 1];
+        const double R = slot_rho[s * n + j] + slot_offset[s];
+        slot_error[s * n + j] = (1.0 + e_a) * e_r + e_a * R +
+                                12.0 * kCertifierFloatEpsilon * (1.0 + e_a) * (R + e_r) +
+                                kCertifierAxisSlack * (1.0 + R) + slot_offset[s];
       }
     }
+    weight.resize(n);
+    slot_distance.assign(slots * n * kBlockLanes, 0.0f);
+    slot_block.assign(slots, 0);
+  }
+
+  // The axis chain's points at the block's angles (scratch.r, a, b of compute_block): each lane's
+  // joint origins and axis points. The slots' distances of the previous block are stale from here.
+  void compute_axes() {
+    internal::kernels().block_points(axis_chain, axis_placed, scratch.r.data(), scratch.a.data(),
+                                     scratch.b.data(), axis_points.data());
+    ++block;
+  }
+
+  // D'_sj for `slot` in every lane of the block ([joint][lane], m, joints before the slot's link),
+  // computed once per block.
+  const float* slot_distances(std::size_t slot) {
+    const auto n = static_cast<std::size_t>(robot.num_joints());
+    float* out = &slot_distance[slot * n * kBlockLanes];
+    if (slot_block[slot] != block) {
+      slot_block[slot] = block;
+      const std::size_t link = std::min<std::size_t>(static_cast<std::size_t>(slot_link[slot]), n);
+      internal::kernels().axis_distances(&scratch.points[slot * 3 * kBlockLanes],
+                                         axis_points.data(), link, out);
+    }
+    return out;
   }
 
   // The motion bound (m) of `slot` over the piece of `lane` whose half joint moves are
-  // h_j = weight_j * scale: sum_j h_j min(rho_sj, D_sj + E_sj + offset_s), D_sj the float distance
-  // from axis j at the piece's midpoint and E_sj its error bound; no more than the lever arms'
-  // reach[slot] * scale (docs/design.md section 6).
-  double motion_bound(std::size_t slot, std::size_t lane, double scale) const {
+  // h_j = |dq_j| scale: sum_j h_j min(rho_sj, D'_sj + slot_error_sj) (docs/design.md section 6),
+  // no more than the lever arms' bound.
+  double motion_bound(std::size_t slot, std::size_t lane, double scale) {
     const double lever_bound = reach[slot] * scale;
     if (bound == internal::MotionBound::kLeverArms) return lever_bound;
     const auto n = static_cast<std::size_t>(robot.num_joints());
-    const auto link = static_cast<std::size_t>(slot_link[slot]);
-    double p[3];
-    for (std::size_t a = 0; a < 3; ++a) p[a] = scratch.points[(slot * 3 + a) * kBlockLanes + lane];
-    const double e_p = placed.error_bound[slot];
+    const std::size_t link = std::min<std::size_t>(static_cast<std::size_t>(slot_link[slot]), n);
+    const float* distance = slot_distances(slot);
+    const double* rho = &slot_rho[slot * n];
+    const double* error = &slot_error[slot * n];
     double sum = 0.0;
-    for (std::size_t j = 0; j < link && j < n; ++j) {
-      double r[3], a[3];
-      for (std::size_t c = 0; c < 3; ++c) {
-        r[c] = p[c] - axis_origin[(j * 3 + c) * kBlockLanes + lane];
-        a[c] = axis_dir[(j * 3 + c) * kBlockLanes + lane];
-      }
-      const double x = a[1] * r[2] - a[2] * r[1], y = a[2] * r[0] - a[0] * r[2],
-                   z = a[0] * r[1] - a[1] * r[0];
-      const double r_norm = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
-      // |D' - D| <= e_r + 2 e_a (|r'| + e_r): e_r bounds |r' - r|, 2 e_a |a' / |a'| - a|.
-      const double e_r = e_p + origin_error[j];
-      const double error =
-          e_r + 2.0 * axis_error[j] * (r_norm + e_r) +
-          kCertifierAxisSlack * (1.0 + r_norm + std::abs(p[0]) + std::abs(p[1]) + std::abs(p[2]));
-      const double distance = std::sqrt(x * x + y * y + z * z) + error + slot_offset[slot];
-      sum += weight[j] * std::min(slot_rho[slot * n + j], distance);
-    }
-    if (bound == internal::MotionBound::kHalvedAxisDistance) sum *= 0.5;  // NOT a bound
-    return std::min(lever_bound, sum * scale);
+    for (std::size_t j = 0; j < link; ++j)
+      sum += weight[j] * std::min(rho[j], distance[j * kBlockLanes + lane] + error[j]);
+    double axis_bound = sum * scale;
+    if (bound == internal::MotionBound::kHalvedAxisDistance) axis_bound *= 0.5;  // NOT a bound
+    return std::min(lever_bound, axis_bound);
   }
 
   // The reaches of options `o` and clearance (m): the plain collider is rebuilt only when the
@@ -238,7 +235,7 @@ struct SegmentCertifier::Impl {
 
   // Whether `slot` in `lane`, inflated by its motion bound over the piece (m), may touch the
   // environment.
-  bool inflated(std::size_t slot, std::size_t lane, double scale) const {
+  bool inflated(std::size_t slot, std::size_t lane, double scale) {
     const double limit =
         internal::widened_reach(problem.environment, base[slot] + motion_bound(slot, lane, scale),
                                 placed.error_bound[slot]);
@@ -327,7 +324,7 @@ struct SegmentCertifier::Impl {
         for (int j = 0; j < n; ++j) row[j] = (1.0 - t) * a[j] + t * b[j];
       }
       internal::compute_block(robot, placed, rows.data(), static_cast<std::size_t>(used), scratch);
-      if (bound != internal::MotionBound::kLeverArms) compute_axes(static_cast<std::size_t>(used));
+      if (bound != internal::MotionBound::kLeverArms) compute_axes();
       for (int l = 0; l < used; ++l) {
         Lane& lane = lanes[l];
         std::uint64_t pending = lane.piece.pending;
@@ -409,14 +406,15 @@ struct SegmentCertifier::Impl {
   std::vector<double> rows;                      // a block's configurations (rad)
   std::vector<Piece> queue;
   internal::MotionBound bound = internal::MotionBound::kAxisDistance;
-  std::vector<int> slot_link;        // per slot: the link it is fixed to
-  std::vector<double> slot_rho;      // slots x joints: lever arms (m), a group's the largest
-  std::vector<double> slot_offset;   // per slot: farthest member centre (m), 0 for a sphere
-  std::vector<double> weight;        // per joint: the segment's |dq_j| (rad)
-  std::vector<double> origin_error;  // per joint: error bound of o_j (m)
-  std::vector<double> axis_error;    // per joint: error bound of the axis point minus o_j (m)
-  std::vector<float> axis_points;    // the axis chain's block output
-  std::vector<double> axis_origin, axis_dir;  // [joint][axis][lane]: o_j (m) and unit a_j
+  std::vector<int> slot_link;             // per slot: the link it is fixed to
+  std::vector<double> slot_rho;           // slots x joints: lever arms (m), a group's the largest
+  std::vector<double> slot_offset;        // per slot: farthest member centre (m), 0 for a sphere
+  std::vector<double> weight;             // per joint: the segment's |dq_j| (rad)
+  std::vector<double> slot_error;         // slots x joints: error bound of D' (m), plus slot_offset
+  std::vector<float> slot_distance;       // slots x joints x lanes: D' of the current block (m)
+  std::vector<std::uint64_t> slot_block;  // per slot: the block slot_distance holds, 0 none
+  std::uint64_t block = 0;                // blocks whose axes were computed
+  std::vector<float> axis_points;         // the axis chain's block output
   std::uint64_t all = 0;
   bool explain = true;  // whether a refusal formats SegmentCheck::failure
 };

@@ -18,7 +18,7 @@ namespace {
   Kernels {                                                                                   \
     isa, &ns::collide_bodies, &ns::distance_bodies, &ns::nearest_points, &ns::tree_nearest,   \
         &ns::collide_lanes, &ns::point_collides_at, &ns::block_points, &ns::grid_cell_blocks, \
-        &ns::grid_octant_nearest2, &ns::block_angles                                          \
+        &ns::grid_octant_nearest2, &ns::block_angles, &ns::axis_distances                     \
   }
 
 constexpr Kernels kScalar = SPHEREGUARD_KERNEL_TABLE(Isa::scalar, kernels_scalar);

@@ -4,6 +4,7 @@
 // mask registers; otherwise (the scalar kernels and every file outside them) plain loops with the
 // same meaning.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "simd/isa.hpp"
@@ -81,6 +82,10 @@ inline Float8 fmadd(Float8 a, Float8 b, Float8 c) {
 }
 inline Float8 abs(Float8 a) {
   return {_mm256_andnot_ps(_mm256_set1_ps(-0.0f), a.v)};
+}
+/// The correctly rounded square root per lane (a >= 0).
+inline Float8 sqrt(Float8 a) {
+  return {_mm256_sqrt_ps(a.v)};
 }
 /// Bit l set where a[l] < b[l].
 inline int less_mask(Float8 a, Float8 b) {
@@ -231,6 +236,9 @@ inline Float8 fmadd(Float8 a, Float8 b, Float8 c) {
 }
 inline Float8 abs(Float8 a) {
   return lanes<Float8>([&](int l) { return a.v[l] < 0.0f ? -a.v[l] : a.v[l]; });
+}
+inline Float8 sqrt(Float8 a) {
+  return lanes<Float8>([&](int l) { return std::sqrt(a.v[l]); });
 }
 inline int less_mask(Float8 a, Float8 b) {
   int mask = 0;

@@ -103,6 +103,9 @@ struct Kernels {
   /// step per joint: the same bits as the scalar block_angles.
   void (*block_angles)(const BlockChain& chain, const double* q, std::size_t count, float* r,
                        float* a, float* b);
+  /// axis_distances (kinematics/block_kinematics.hpp).
+  void (*axis_distances)(const float* point, const float* axes, std::size_t joints,
+                         float* out) noexcept;
 };
 
 /// The kernels of `isa`; nullptr when they were not built or this CPU lacks the instruction set.
@@ -146,7 +149,9 @@ inline const Kernels& kernels() noexcept {
                             std::size_t count, const float* low, const float* mid,                 \
                             const float* high, float* best2) noexcept;                             \
   void block_angles(const BlockChain& chain, const double* q, std::size_t count, float* r,         \
-                    float* a, float* b);
+                    float* a, float* b);                                                           \
+  void axis_distances(const float* point, const float* axes, std::size_t joints,                   \
+                      float* out) noexcept;
 
 namespace kernels_scalar {
 SPHEREGUARD_KERNEL_ENTRIES
