@@ -179,5 +179,74 @@ TEST(BlockKinematics, PerturbedModelDisagrees) {
   EXPECT_GT(worst, 1e-4);
 }
 
+// axis_distances of every available instruction set against the same expression in double on
+// the same float inputs: within its stated 12 float epsilons of |u - o| |p - o|; and the distance
+// it measures is the point's distance from the axis (a point moved along the axis keeps it, one
+// moved across it does not).
+TEST(BlockKinematics, AxisDistancesAreWithinTheirBound) {
+  std::mt19937 rng(515);
+  std::uniform_real_distribution<float> coordinate(-3.0f, 3.0f), offset(-1.5f, 1.5f);
+  constexpr std::size_t kJoints = 7;
+  int checked = 0;
+  for (internal::Isa isa : internal::kAllIsas) {
+    const internal::Kernels* k = internal::kernels_for(isa);
+    if (k == nullptr) continue;
+    for (int trial = 0; trial < 200; ++trial) {
+      // Far from the origin on some trials: the coordinates' size must not enter the bound.
+      const float far = trial % 4 == 0 ? 50.0f : 0.0f;
+      alignas(32) float point[3 * kBlockLanes], axes[kJoints * 6 * kBlockLanes];
+      alignas(32) float out[kJoints * kBlockLanes];
+      for (std::size_t c = 0; c < 3 * kBlockLanes; ++c) point[c] = far + coordinate(rng);
+      for (std::size_t j = 0; j < kJoints; ++j) {
+        for (std::size_t l = 0; l < kBlockLanes; ++l) {
+          const Vec3 dir = Vec3(offset(rng), offset(rng), offset(rng)).normalized();
+          for (std::size_t c = 0; c < 3; ++c) {
+            const float o = point[c * kBlockLanes + l] + offset(rng);
+            axes[(j * 6 + c) * kBlockLanes + l] = o;
+            axes[(j * 6 + 3 + c) * kBlockLanes + l] = o + static_cast<float>(dir[c]);
+          }
+        }
+      }
+      k->axis_distances(point, axes, kJoints, out);
+      for (std::size_t j = 0; j < kJoints; ++j) {
+        for (std::size_t l = 0; l < kBlockLanes; ++l) {
+          Vec3 p, o, u;
+          for (std::size_t c = 0; c < 3; ++c) {
+            p[c] = point[c * kBlockLanes + l];
+            o[c] = axes[(j * 6 + c) * kBlockLanes + l];
+            u[c] = axes[(j * 6 + 3 + c) * kBlockLanes + l];
+          }
+          const double exact = (u - o).cross(p - o).norm();
+          const double bound = 12.0 * 0x1p-24 * (u - o).norm() * (p - o).norm();
+          ASSERT_LE(std::abs(out[j * kBlockLanes + l] - exact), bound)
+              << internal::isa_name(isa) << " joint " << j << " lane " << l;
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_GE(checked, 200 * static_cast<int>(kJoints * kBlockLanes));
+  // Along the axis the distance stays; across it, it grows by the move.
+  alignas(32) float point[3 * kBlockLanes] = {}, moved[3 * kBlockLanes] = {},
+                              across[3 * kBlockLanes] = {};
+  alignas(32) float axes[6 * kBlockLanes] = {};
+  alignas(32) float d0[kBlockLanes], d1[kBlockLanes], d2[kBlockLanes];
+  for (std::size_t l = 0; l < kBlockLanes; ++l) {
+    point[l] = 0.25f;  // x = 0.25 m from the z axis through 0
+    moved[l] = 0.25f;  // the same, 2 m up the axis
+    moved[2 * kBlockLanes + l] = 2.0f;
+    across[l] = 0.75f;                       // 0.5 m farther out
+    axes[(3 + 2) * kBlockLanes + l] = 1.0f;  // u = o + z
+  }
+  internal::kernels().axis_distances(point, axes, 1, d0);
+  internal::kernels().axis_distances(moved, axes, 1, d1);
+  internal::kernels().axis_distances(across, axes, 1, d2);
+  for (std::size_t l = 0; l < kBlockLanes; ++l) {
+    EXPECT_FLOAT_EQ(d0[l], 0.25f);
+    EXPECT_FLOAT_EQ(d1[l], 0.25f);
+    EXPECT_FLOAT_EQ(d2[l], 0.75f);
+  }
+}
+
 }  // namespace
 }  // namespace sphereguard
