@@ -8,7 +8,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include "path/segment_certifier_bound.hpp"
 #include "sphereguard/job/bridge_job.hpp"
+#include "sphereguard/path/segment_certifier.hpp"
 #include "sphereguard/plan/motion_planner.hpp"
 #include "sphereguard/query/queries.hpp"
 #include "sphereguard/robot/sphere_models.hpp"
@@ -16,6 +18,22 @@
 namespace sg = sphereguard;
 
 namespace {
+
+// A random configuration within the joint limits that collides with nothing.
+Eigen::VectorXd random_free_configuration(const sg::PoseProblem& problem, std::mt19937& rng,
+                                          sg::PoseWorkspace& ws) {
+  const sg::RobotModel& robot = problem.model;
+  Eigen::VectorXd q(robot.num_joints());
+  for (;;) {
+    for (int j = 0; j < q.size(); ++j) {
+      const sg::Joint& joint = robot.joints[static_cast<std::size_t>(j)];
+      q[j] = std::uniform_real_distribution<double>(joint.min, joint.max)(rng);
+    }
+    sg::forward_kinematics(robot, q, ws.kinematics);
+    sg::set_robot_bodies(problem, ws);
+    if (!sg::collide(problem.environment, ws.bodies)) return q;
+  }
+}
 
 // The default scene's planning problem, built once.
 struct Bridge {
@@ -99,21 +117,9 @@ BENCHMARK(BM_PlanMotionUnprepared)->Unit(benchmark::kMicrosecond);
 // counters give the solved share within the default 100 ms, the median and the p95.
 void BM_PlanBridgeRandomPairs(benchmark::State& state) {
   const Bridge& b = bridge();
-  const sg::RobotModel& robot = b.problem.model;
   sg::PoseWorkspace ws = sg::make_pose_workspace(b.problem);
   std::mt19937 rng(7);
-  auto random_free = [&] {
-    Eigen::VectorXd q(robot.num_joints());
-    for (;;) {
-      for (int j = 0; j < q.size(); ++j) {
-        const sg::Joint& joint = robot.joints[static_cast<std::size_t>(j)];
-        q[j] = std::uniform_real_distribution<double>(joint.min, joint.max)(rng);
-      }
-      sg::forward_kinematics(robot, q, ws.kinematics);
-      sg::set_robot_bodies(b.problem, ws);
-      if (!sg::collide(b.environment, ws.bodies)) return q;
-    }
-  };
+  auto random_free = [&] { return random_free_configuration(b.problem, rng, ws); };
   std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> pairs;
   for (int i = 0; i < state.range(0); ++i) pairs.emplace_back(random_free(), random_free());
   std::vector<double> ms;
@@ -137,5 +143,46 @@ void BM_PlanBridgeRandomPairs(benchmark::State& state) {
   state.counters["p95_ms"] = ms[ms.size() * 95 / 100];
 }
 BENCHMARK(BM_PlanBridgeRandomPairs)->Arg(200)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// The segment check alone on the segments plan_motion returns for 50 seeded random pairs (planned
+// once, untimed): 0 with SegmentCertifier's axis-distance bound, 1 with the lever-arm bound of
+// before (docs/design.md section 6). Time per segment; counters: segments, the share certified,
+// evaluations per certified segment.
+void BM_CertifyPlannedSegments(benchmark::State& state) {
+  const Bridge& b = bridge();
+  sg::PoseWorkspace ws = sg::make_pose_workspace(b.problem);
+  std::mt19937 rng(7);
+  sg::MotionPlanner planner(b.problem);
+  std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> segments;
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::VectorXd start = random_free_configuration(b.problem, rng, ws);
+    const Eigen::VectorXd goal = random_free_configuration(b.problem, rng, ws);
+    const sg::MotionPlan plan = planner.plan(start, goal, {});
+    for (std::size_t k = 0; k + 1 < plan.waypoints.size(); ++k)
+      segments.emplace_back(plan.waypoints[k], plan.waypoints[k + 1]);
+  }
+  sg::SegmentCertifier certifier(b.problem);
+  certifier.set_explain_failures(false);
+  if (state.range(0) == 1)
+    sg::internal::set_motion_bound(certifier, sg::internal::MotionBound::kLeverArms);
+  std::int64_t certified = 0, evaluations = 0;
+  for (auto _ : state) {
+    certified = evaluations = 0;
+    for (const auto& [a, c] : segments) {
+      const sg::SegmentCheck check = certifier.certify(a, c);
+      if (check.certified) {
+        ++certified;
+        evaluations += check.evaluations;
+      }
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(segments.size()));
+  state.counters["segments"] = static_cast<double>(segments.size());
+  state.counters["certified_pct"] =
+      100.0 * static_cast<double>(certified) / static_cast<double>(segments.size());
+  state.counters["evaluations_per_certified"] =
+      certified > 0 ? static_cast<double>(evaluations) / static_cast<double>(certified) : 0.0;
+}
+BENCHMARK(BM_CertifyPlannedSegments)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
