@@ -15,16 +15,27 @@ double length(const Vec3& v) {
   return std::hypot(std::hypot(v.x(), v.y()), v.z());
 }
 
-// Clearance of every robot sphere at q (m); the cutoff stands for "at least the cutoff".
+// Clearance of every robot sphere at q (m; the cutoff stands for "at least the cutoff") and its
+// centre's distance from every joint axis (m, spheres x joints; 0 for joints after its link).
 void clearances_at(const PoseProblem& problem, const Eigen::VectorXd& q, PoseWorkspace& ws,
-                   Eigen::VectorXd& out) {
+                   Eigen::VectorXd& out, Eigen::MatrixXd& axis) {
   forward_kinematics(problem.model, q, ws.kinematics);
   set_robot_bodies(problem, ws);
   distance_into(problem.environment, ws.bodies, DistanceRequest{problem.distance_cutoff},
                 ws.terms.clearances);
-  out.resize(static_cast<Eigen::Index>(ws.centres.size()));
-  for (std::size_t i = 0; i < ws.centres.size(); ++i)
-    out[static_cast<Eigen::Index>(i)] = ws.terms.clearances[i].clearance;
+  const auto k = static_cast<Eigen::Index>(ws.centres.size());
+  const int n = problem.model.num_joints();
+  out.resize(k);
+  axis.setZero(k, n);
+  for (Eigen::Index i = 0; i < k; ++i) {
+    out[i] = ws.terms.clearances[static_cast<std::size_t>(i)].clearance;
+    const Vec3& p = ws.centres[static_cast<std::size_t>(i)];
+    const int link = problem.spheres.spheres[static_cast<std::size_t>(i)].link;
+    for (int j = 0; j < std::min(link, n); ++j) {
+      const Eigen::Isometry3d& J = ws.kinematics.X_WJ[static_cast<std::size_t>(j)];
+      axis(i, j) = J.linear().col(2).cross(p - J.translation()).norm();
+    }
+  }
 }
 
 struct Bisection {
@@ -37,24 +48,47 @@ struct Bisection {
 
   // qa -> qb at `depth`; a midpoint goes to buffers.q[depth] (the sub-segments use the deeper
   // slots only, so the midpoint stays put for the second half).
-  bool run(const Eigen::VectorXd& qa, const Eigen::VectorXd& ca, const Eigen::VectorXd& qb,
-           const Eigen::VectorXd& cb, int depth) {
-    check.depth = std::max(check.depth, depth);
-    if (ca.minCoeff() <= 0.0 || cb.minCoeff() <= 0.0) return false;  // an end touches
-    buffers.dq = (qb - qa).cwiseAbs();
+  // The ends' clearances c and axis distances D (clearances_at).
+  struct End {
+    const Eigen::VectorXd& q;
+    const Eigen::VectorXd& c;
+    const Eigen::MatrixXd& axis;
+  };
+
+  // Whether every sphere is clear on a -> b: c_a + c_b > L_i + margin (the lever-arm bound), or
+  // (c_a - margin) M_b + (c_b - margin) M_a > M_a M_b with M = sum_j dq_j min(rho_ij, D_ij) at
+  // each end (the axis-distance bound from either end, design.md section 6).
+  bool clear(const End& a, const End& b) {
     buffers.reach.noalias() = lever * buffers.dq;  // L_i per sphere
-    if (((ca + cb).array() > buffers.reach.array() + options.margin).all()) {
+    buffers.reach_a.noalias() = a.axis.cwiseMin(lever) * buffers.dq;
+    buffers.reach_b.noalias() = b.axis.cwiseMin(lever) * buffers.dq;
+    for (Eigen::Index i = 0; i < a.c.size(); ++i) {
+      if (a.c[i] + b.c[i] > buffers.reach[i] + options.margin) continue;
+      const double ma = buffers.reach_a[i], mb = buffers.reach_b[i];
+      if ((a.c[i] - options.margin) * mb + (b.c[i] - options.margin) * ma > ma * mb) continue;
+      return false;
+    }
+    return true;
+  }
+
+  bool run(const End& a, const End& b, int depth) {
+    check.depth = std::max(check.depth, depth);
+    if (a.c.minCoeff() <= 0.0 || b.c.minCoeff() <= 0.0) return false;  // an end touches
+    buffers.dq = (b.q - a.q).cwiseAbs();
+    if (clear(a, b)) {
       ++check.sub_segments;
       return true;
     }
     if (depth >= options.max_depth) return false;
     Eigen::VectorXd& qm = buffers.q[static_cast<std::size_t>(depth)];
     Eigen::VectorXd& cm = buffers.c[static_cast<std::size_t>(depth)];
-    qm = 0.5 * (qa + qb);
-    clearances_at(problem, qm, ws, cm);
+    Eigen::MatrixXd& dm = buffers.axis[static_cast<std::size_t>(depth)];
+    qm = 0.5 * (a.q + b.q);
+    clearances_at(problem, qm, ws, cm, dm);
     ++check.evaluations;
     check.min_clearance = std::min(check.min_clearance, cm.minCoeff());
-    return run(qa, ca, qm, cm, depth + 1) && run(qm, cm, qb, cb, depth + 1);
+    const End m{qm, cm, dm};
+    return run(a, m, depth + 1) && run(m, b, depth + 1);
   }
 };
 
@@ -96,8 +130,8 @@ SegmentCheck certify_segment(const PoseProblem& problem, const Eigen::MatrixXd& 
   if (!check.failure.empty()) return check;  // the certificate says nothing about this robot
   Eigen::VectorXd& ca = buffers.c_a;
   Eigen::VectorXd& cb = buffers.c_b;
-  clearances_at(problem, q_a, ws, ca);
-  clearances_at(problem, q_b, ws, cb);
+  clearances_at(problem, q_a, ws, ca, buffers.axis_a);
+  clearances_at(problem, q_b, ws, cb, buffers.axis_b);
   check.evaluations = 2;
   check.min_clearance = std::min(ca.minCoeff(), cb.minCoeff());
   // One slot per depth, sized before the bisection: it holds references into them.
@@ -105,9 +139,10 @@ SegmentCheck certify_segment(const PoseProblem& problem, const Eigen::MatrixXd& 
   if (buffers.q.size() < depths) {
     buffers.q.resize(depths);
     buffers.c.resize(depths);
+    buffers.axis.resize(depths);
   }
   Bisection bisection{problem, lever_arms, options, ws, buffers, check};
-  check.certified = bisection.run(q_a, ca, q_b, cb, 0);
+  check.certified = bisection.run({q_a, ca, buffers.axis_a}, {q_b, cb, buffers.axis_b}, 0);
   if (!check.certified) {
     char text[200];
     if (check.min_clearance <= 0.0) {

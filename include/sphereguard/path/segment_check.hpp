@@ -1,7 +1,9 @@
 #pragma once
 // Certified collision checks of joint-space motion (docs/design.md section 6): along a straight
-// joint-space segment a robot sphere centre moves at most L_i = sum_j |dq_j| rho_ij, so the segment
-// is collision-free when c_a + c_b > L_i for every sphere; otherwise it is bisected.
+// joint-space segment a robot sphere centre moves at most L_i = sum_j |dq_j| rho_ij, and at most
+// t M_i from the start (M_i = sum_j |dq_j| D_ij, D_ij its distance from joint j's axis there; the
+// same from the end), so the segment is collision-free when c_a + c_b > L_i or c_a / M_a + c_b /
+// M_b > 1 for every sphere; otherwise it is bisected.
 #include <string>
 #include <vector>
 
@@ -46,8 +48,11 @@ SegmentCheck certify_segment(const PoseProblem& problem, const Eigen::MatrixXd& 
 /// have grown to the robot's size and the depth used.
 struct SegmentWorkspace {
   std::vector<Eigen::VectorXd> q, c;  ///< [depth]: a bisection midpoint (rad), its clearances (m)
+  std::vector<Eigen::MatrixXd> axis;  ///< [depth]: its centres' distances from the joint axes (m)
   Eigen::VectorXd c_a, c_b;           ///< clearances at the ends (m)
+  Eigen::MatrixXd axis_a, axis_b;     ///< the ends' axis distances (m, spheres x joints)
   Eigen::VectorXd dq, reach;          ///< |q_b - q_a| of a sub-segment (rad), L_i (m)
+  Eigen::VectorXd reach_a, reach_b;   ///< M_i from either end (m)
 };
 
 /// certify_segment with the caller's buffers: the same check, the same result.
