@@ -21,9 +21,6 @@ using Clock = std::chrono::steady_clock;
 
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kDenseStep = 0.05 * kDeg;  // rad, the largest joint move between dense samples
-// The re-check's certify_segment: its lever-arm bound needs more bisections than plan_motion's
-// axis-distance bound (docs/design.md section 6) for the same segment.
-constexpr SegmentCheckOptions kRecheckOptions{20, 1e-6};
 constexpr double kSolvedWithinMs = 100.0;
 constexpr int kQuickStride = 6;  // --quick runs problems 1, 7, 13, ...
 
@@ -31,8 +28,8 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// The independent re-check of a returned path: certify_segment on every segment (depth 20,
-// kRecheckOptions) and collide at configurations no more than kDenseStep apart per joint.
+// The independent re-check of a returned path: certify_segment on every segment (the default
+// SegmentCheckOptions) and collide at configurations no more than kDenseStep apart per joint.
 class PathRecheck {
  public:
   explicit PathRecheck(const PoseProblem& problem)
@@ -54,7 +51,7 @@ class PathRecheck {
       const Eigen::VectorXd d = waypoints[k + 1] - a;
       ++out.segments;
       out.segments_certified +=
-          certify_segment(problem_, lever_, a, waypoints[k + 1], kRecheckOptions, ws_).certified;
+          certify_segment(problem_, lever_, a, waypoints[k + 1], {}, ws_).certified;
       const long count =
           std::max(1L, static_cast<long>(std::ceil(d.cwiseAbs().maxCoeff() / kDenseStep)));
       for (long s = k == 0 ? 0 : 1; s <= count && !out.colliding; ++s) {
