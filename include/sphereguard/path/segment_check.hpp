@@ -22,7 +22,7 @@ Eigen::MatrixXd sphere_lever_arms(const RobotModel& model, const RobotSpheres& s
 /// Settings of a segment certification.
 struct SegmentCheckOptions {
   int max_depth = 12;    ///< bisection depth limit (2^12 sub-segments at most)
-  double margin = 1e-6;  ///< demanded slack in c_a + c_b > L_i (m), absorbs float rounding
+  double margin = 1e-6;  ///< demanded slack in the bounds (m), absorbs float rounding
 };
 
 /// Outcome of certifying one segment.
