@@ -193,8 +193,8 @@ ReferenceAxes reference_axes(const RobotModel& model, const RobotSphere& sphere,
 // The bound itself, checked with the reference chain on random arms (DH and URDF-style, 2-7
 // joints): for every q with |q_j - q_m,j| <= h_j the centre moves at most sum_j h_j D_j(q_m) from
 // its place at q_m, D_j its distance from joint j's axis at q_m. It is attained: some motion comes
-// within 1 % of it, so any smaller bound (the brief's first-order term alone is this bound, see
-// docs/design.md section 6) would be wrong on some motion.
+// within 1 % of it, so any smaller bound is wrong on some motion. (No second-order term in the
+// later joints' moves is needed although D_j changes inside the box: docs/design.md section 6.)
 TEST(SegmentCertifier, AxisDistanceBoundHoldsAndIsAttained) {
   std::mt19937 rng(2024);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
