@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "path/segment_certifier_bound.hpp"
 #include "robot/batch_model.hpp"
 #include "robot/configuration_collider.hpp"
 #include "simd/kernels.hpp"
@@ -26,6 +27,10 @@ constexpr int kCertifierMaxDepth = 30;
 constexpr double kCertifierMaxAngle = 1e6;  // rad: block_angles' domain
 // Sphere groups tracked one bit each in a piece's mask; groups past the last bit share it.
 constexpr int kCertifierMaskBits = 64;
+
+// Relative and absolute slack (m) for the double rounding of a distance to a joint axis.
+constexpr double kCertifierAxisSlack = 1e-12;
+constexpr double kCertifierFloatEpsilon = 0x1p-24;  // float unit roundoff
 
 // 2^-(depth + 1): half the length of a piece of `depth` (0..kCertifierMaxDepth), exact.
 double certifier_half_of(int depth) {
@@ -48,6 +53,20 @@ void require_certifier_joints(const Eigen::VectorXd& q, int n, const char* what)
       throw InputError(field + ": expected |q| <= 1e6 rad, got " + std::to_string(q[j]));
     }
   }
+}
+
+// A chain of two points per joint on the link before it: the joint frame's origin and the point
+// one metre along its axis (z), so that the block kinematics give each lane's joint axes.
+internal::BlockChain certifier_axis_chain(const RobotModel& model) {
+  std::vector<int> links;
+  std::vector<Vec3> points;
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const Eigen::Isometry3d& X_PJ = model.joints[static_cast<std::size_t>(j)].X_PJ;
+    links.insert(links.end(), {j, j});
+    points.push_back(X_PJ.translation());
+    points.push_back(X_PJ * Vec3::UnitZ());
+  }
+  return internal::make_block_chain(model, links, points);
 }
 
 }  // namespace
@@ -76,8 +95,11 @@ struct SegmentCertifier::Impl {
         robot(p.model, p.spheres),
         lever(sphere_lever_arms(p.model, p.spheres)),
         placed(internal::place_chain(robot.chain(), p.environment.spheres().origin())),
+        axis_chain(certifier_axis_chain(p.model)),
+        axis_placed(internal::place_chain(axis_chain, p.environment.spheres().origin())),
         refusal(uncertified_robot_sphere(p.spheres, p.certified_robot_radius)) {
     const std::size_t slots = robot.chain().slots;
+    prepare_slots();
     base.assign(slots, 0.0);
     plain_reach.resize(slots);
     plain_reach2.resize(slots);
@@ -87,6 +109,97 @@ struct SegmentCertifier::Impl {
     for (std::size_t g = 0; g < m.group_radius.size(); ++g) all |= certifier_group_bit(g);
     configure(o, clearance);
     scratch = plain->make_scratch();
+  }
+
+  // Per slot its link, its lever arms (a group: the largest of its members' per joint) and how far
+  // a member centre may lie from it (m); per joint the axis points' error bounds.
+  void prepare_slots() {
+    const internal::BatchModel& m = robot.model();
+    const auto n = static_cast<std::size_t>(robot.num_joints());
+    const std::size_t slots = robot.chain().slots;
+    slot_link.assign(slots, 0);
+    slot_rho.assign(slots * n, 0.0);
+    slot_offset.assign(slots, 0.0);
+    for (std::size_t i = 0; i < robot.num_spheres(); ++i) {
+      slot_link[i] = problem.spheres.spheres[i].link;
+      for (std::size_t j = 0; j < n; ++j)
+        slot_rho[i * n + j] = lever(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+    }
+    for (std::size_t g = 0; g < m.group_radius.size(); ++g) {
+      const std::uint32_t begin = m.group_first[g], end = m.group_first[g + 1];
+      if (end - begin == 1) continue;
+      const std::size_t s = m.group_slot[g];
+      slot_link[s] = m.group_link[g];
+      for (std::uint32_t e = begin; e < end; ++e) {
+        const std::uint32_t i = m.group_member[e];
+        for (std::size_t j = 0; j < n; ++j)
+          slot_rho[s * n + j] = std::max(slot_rho[s * n + j], slot_rho[i * n + j]);
+        // |c_e - c_g| + r_e <= group radius (BatchRobot's grouping).
+        slot_offset[s] = std::max(slot_offset[s], m.group_radius[g] - robot.radii()[i]);
+      }
+    }
+    axis_points.resize(axis_chain.slots * 3 * kBlockLanes);
+    // The error bound of D'_sj (axis_distances, float) against the exact distance D_sj of slot s
+    // from joint j's axis at the same angles, |a_j| = 1: with e_a (the two axis points' error
+    // bounds) for |d - a|, d = u' - o', e_r (the slot's and o_j's) for |r' - r|, r = p - o_j, and
+    // |r| <= R = rho_sj + offset_s (the lever arm bounds the distance to the joint's origin),
+    // |D'_sj - D_sj| <= (1 + e_a) e_r + e_a R + 12 u (1 + e_a)(R + e_r) (float evaluation) and
+    // double rounding. A group's slot adds offset_s: its members lie that close to its centre.
+    slot_error.assign(slots * n, 0.0);
+    for (std::size_t s = 0; s < slots; ++s) {
+      for (std::size_t j = 0; j < n; ++j) {
+        const double e_r = placed.error_bound[s] + axis_placed.error_bound[2 * j];
+        const double e_a = axis_placed.error_bound[2 * j] + axis_placed.error_bound[2 * j + 1];
+        const double R = slot_rho[s * n + j] + slot_offset[s];
+        slot_error[s * n + j] = (1.0 + e_a) * e_r + e_a * R +
+                                12.0 * kCertifierFloatEpsilon * (1.0 + e_a) * (R + e_r) +
+                                kCertifierAxisSlack * (1.0 + R) + slot_offset[s];
+      }
+    }
+    weight.resize(n);
+    slot_distance.assign(slots * n * kBlockLanes, 0.0f);
+    slot_block.assign(slots, 0);
+  }
+
+  // The axis chain's points at the block's angles (scratch.r, a, b of compute_block): each lane's
+  // joint origins and axis points. The slots' distances of the previous block are stale from here.
+  void compute_axes() {
+    internal::kernels().block_points(axis_chain, axis_placed, scratch.r.data(), scratch.a.data(),
+                                     scratch.b.data(), axis_points.data());
+    ++block;
+  }
+
+  // D'_sj for `slot` in every lane of the block ([joint][lane], m, joints before the slot's link),
+  // computed once per block.
+  const float* slot_distances(std::size_t slot) {
+    const auto n = static_cast<std::size_t>(robot.num_joints());
+    float* out = &slot_distance[slot * n * kBlockLanes];
+    if (slot_block[slot] != block) {
+      slot_block[slot] = block;
+      const std::size_t link = std::min<std::size_t>(static_cast<std::size_t>(slot_link[slot]), n);
+      internal::kernels().axis_distances(&scratch.points[slot * 3 * kBlockLanes],
+                                         axis_points.data(), link, out);
+    }
+    return out;
+  }
+
+  // The motion bound (m) of `slot` over the piece of `lane` whose half joint moves are
+  // h_j = |dq_j| scale: sum_j h_j min(rho_sj, D'_sj + slot_error_sj) (docs/design.md section 6),
+  // no more than the lever arms' bound.
+  double motion_bound(std::size_t slot, std::size_t lane, double scale) {
+    const double lever_bound = reach[slot] * scale;
+    if (bound == internal::MotionBound::kLeverArms) return lever_bound;
+    const auto n = static_cast<std::size_t>(robot.num_joints());
+    const std::size_t link = std::min<std::size_t>(static_cast<std::size_t>(slot_link[slot]), n);
+    const float* distance = slot_distances(slot);
+    const double* rho = &slot_rho[slot * n];
+    const double* error = &slot_error[slot * n];
+    double sum = 0.0;
+    for (std::size_t j = 0; j < link; ++j)
+      sum += weight[j] * std::min(rho[j], distance[j * kBlockLanes + lane] + error[j]);
+    double axis_bound = sum * scale;
+    if (bound == internal::MotionBound::kHalvedAxisDistance) axis_bound *= 0.5;  // NOT a bound
+    return std::min(lever_bound, axis_bound);
   }
 
   // The reaches of options `o` and clearance (m): the plain collider is rebuilt only when the
@@ -120,10 +233,12 @@ struct SegmentCertifier::Impl {
     return internal::kernels().point_collides(problem.environment, p, limit, limit2);
   }
 
-  // Whether `slot` in `lane`, inflated by reach[slot] * scale (m), may touch the environment.
-  bool inflated(std::size_t slot, std::size_t lane, double scale) const {
-    const double limit = internal::widened_reach(
-        problem.environment, base[slot] + reach[slot] * scale, placed.error_bound[slot]);
+  // Whether `slot` in `lane`, inflated by its motion bound over the piece (m), may touch the
+  // environment.
+  bool inflated(std::size_t slot, std::size_t lane, double scale) {
+    const double limit =
+        internal::widened_reach(problem.environment, base[slot] + motion_bound(slot, lane, scale),
+                                placed.error_bound[slot]);
     return within(slot, lane, static_cast<float>(limit), static_cast<float>(limit * limit));
   }
 
@@ -178,6 +293,9 @@ struct SegmentCertifier::Impl {
       for (std::uint32_t e = begin; e < end; ++e) L = std::max(L, reach[m.group_member[e]]);
       reach[m.group_slot[g]] = L;
     }
+    // The axis bound's joint moves |b_j - a_j| (rad).
+    for (Eigen::Index j = 0; j < n; ++j)
+      weight[static_cast<std::size_t>(j)] = std::abs(b[j] - a[j]);
     queue.clear();
     queue.push_back({0.0, 0, all});
     std::size_t head = 0;
@@ -206,6 +324,7 @@ struct SegmentCertifier::Impl {
         for (int j = 0; j < n; ++j) row[j] = (1.0 - t) * a[j] + t * b[j];
       }
       internal::compute_block(robot, placed, rows.data(), static_cast<std::size_t>(used), scratch);
+      if (bound != internal::MotionBound::kLeverArms) compute_axes();
       for (int l = 0; l < used; ++l) {
         Lane& lane = lanes[l];
         std::uint64_t pending = lane.piece.pending;
@@ -275,6 +394,8 @@ struct SegmentCertifier::Impl {
   Eigen::MatrixXd lever;
   SegmentCheckOptions options;
   internal::PlacedChain placed;
+  internal::BlockChain axis_chain;    // joint origins and axis points (certifier_axis_chain)
+  internal::PlacedChain axis_placed;  // in the index frame, as `placed`
   std::optional<internal::ConfigurationCollider> plain;  // uninflated, padded by the clearance
   double padding = 0.0;                                  // plain's clearance (m)
   internal::BlockScratch scratch;
@@ -284,6 +405,16 @@ struct SegmentCertifier::Impl {
   std::vector<double> reach;                     // per slot: the segment's motion bound L (m)
   std::vector<double> rows;                      // a block's configurations (rad)
   std::vector<Piece> queue;
+  internal::MotionBound bound = internal::MotionBound::kAxisDistance;
+  std::vector<int> slot_link;             // per slot: the link it is fixed to
+  std::vector<double> slot_rho;           // slots x joints: lever arms (m), a group's the largest
+  std::vector<double> slot_offset;        // per slot: farthest member centre (m), 0 for a sphere
+  std::vector<double> weight;             // per joint: the segment's |dq_j| (rad)
+  std::vector<double> slot_error;         // slots x joints: error bound of D' (m), plus slot_offset
+  std::vector<float> slot_distance;       // slots x joints x lanes: D' of the current block (m)
+  std::vector<std::uint64_t> slot_block;  // per slot: the block slot_distance holds, 0 none
+  std::uint64_t block = 0;                // blocks whose axes were computed
+  std::vector<float> axis_points;         // the axis chain's block output
   std::uint64_t all = 0;
   bool explain = true;  // whether a refusal formats SegmentCheck::failure
 };
@@ -344,6 +475,10 @@ int SegmentCertifier::first_invalid(const double* rows, int count) {
 
 const Eigen::MatrixXd& SegmentCertifier::lever_arms() const {
   return impl_->lever;
+}
+
+void internal::set_motion_bound(SegmentCertifier& certifier, MotionBound bound) {
+  certifier.impl_->bound = bound;
 }
 
 }  // namespace sphereguard
