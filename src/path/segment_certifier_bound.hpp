@@ -1,7 +1,10 @@
 #pragma once
-// Engine code: which motion bound SegmentCertifier inflates its spheres by (docs/design.md section
-// 6). kAxisDistance and kLeverArms are proofs; kHalvedAxisDistance exists for the tests' negative
-// control only (half of a bound that is attained, so it is wrong on some motions).
+// Engine code: which motion bound SegmentCertifier inflates its spheres by, and certify_segment
+// tests its pieces with (docs/design.md section 6). kAxisDistance and kLeverArms are proofs;
+// kHalvedAxisDistance exists for the tests' negative control only (half of a bound that is
+// attained, so it is wrong on some motions).
+#include "sphereguard/path/segment_check.hpp"
+
 namespace sphereguard {
 class SegmentCertifier;
 }
@@ -16,5 +19,12 @@ enum class MotionBound {
 
 /// Switches `certifier`'s bound for the next checks.
 void set_motion_bound(SegmentCertifier& certifier, MotionBound bound);
+
+/// certify_segment with `bound` (certify_segment itself: kAxisDistance, a piece clear by either
+/// the lever arms or the axis distances; kLeverArms: by the lever arms alone).
+SegmentCheck certify_segment_with(const PoseProblem& problem, const Eigen::MatrixXd& lever_arms,
+                                  const Eigen::VectorXd& q_a, const Eigen::VectorXd& q_b,
+                                  const SegmentCheckOptions& options, PoseWorkspace& ws,
+                                  SegmentWorkspace& buffers, MotionBound bound);
 
 }  // namespace sphereguard::internal

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "path/segment_certifier_bound.hpp"
 #include "sphereguard/query/queries.hpp"
 
 namespace sphereguard {
@@ -45,6 +46,7 @@ struct Bisection {
   PoseWorkspace& ws;
   SegmentWorkspace& buffers;
   SegmentCheck& check;
+  internal::MotionBound bound;
 
   // qa -> qb at `depth`; a midpoint goes to buffers.q[depth] (the sub-segments use the deeper
   // slots only, so the midpoint stays put for the second half).
@@ -62,9 +64,12 @@ struct Bisection {
     buffers.reach.noalias() = lever * buffers.dq;  // L_i per sphere
     buffers.reach_a.noalias() = a.axis.cwiseMin(lever) * buffers.dq;
     buffers.reach_b.noalias() = b.axis.cwiseMin(lever) * buffers.dq;
+    // Half the axis-distance bound is not a bound: the tests' negative control only.
+    const double scale = bound == internal::MotionBound::kHalvedAxisDistance ? 0.5 : 1.0;
     for (Eigen::Index i = 0; i < a.c.size(); ++i) {
       if (a.c[i] + b.c[i] > buffers.reach[i] + options.margin) continue;
-      const double ma = buffers.reach_a[i], mb = buffers.reach_b[i];
+      if (bound == internal::MotionBound::kLeverArms) return false;
+      const double ma = scale * buffers.reach_a[i], mb = scale * buffers.reach_b[i];
       if ((a.c[i] - options.margin) * mb + (b.c[i] - options.margin) * ma > ma * mb) continue;
       return false;
     }
@@ -125,6 +130,15 @@ SegmentCheck certify_segment(const PoseProblem& problem, const Eigen::MatrixXd& 
                              const Eigen::VectorXd& q_a, const Eigen::VectorXd& q_b,
                              const SegmentCheckOptions& options, PoseWorkspace& ws,
                              SegmentWorkspace& buffers) {
+  return internal::certify_segment_with(problem, lever_arms, q_a, q_b, options, ws, buffers,
+                                        internal::MotionBound::kAxisDistance);
+}
+
+SegmentCheck internal::certify_segment_with(const PoseProblem& problem,
+                                            const Eigen::MatrixXd& lever_arms,
+                                            const Eigen::VectorXd& q_a, const Eigen::VectorXd& q_b,
+                                            const SegmentCheckOptions& options, PoseWorkspace& ws,
+                                            SegmentWorkspace& buffers, MotionBound bound) {
   SegmentCheck check;
   check.failure = uncertified_robot_sphere(problem.spheres, problem.certified_robot_radius);
   if (!check.failure.empty()) return check;  // the certificate says nothing about this robot
@@ -141,7 +155,7 @@ SegmentCheck certify_segment(const PoseProblem& problem, const Eigen::MatrixXd& 
     buffers.c.resize(depths);
     buffers.axis.resize(depths);
   }
-  Bisection bisection{problem, lever_arms, options, ws, buffers, check};
+  Bisection bisection{problem, lever_arms, options, ws, buffers, check, bound};
   check.certified = bisection.run({q_a, ca, buffers.axis_a}, {q_b, cb, buffers.axis_b}, 0);
   if (!check.certified) {
     char text[200];

@@ -24,22 +24,9 @@ namespace {
 using internal::MotionBound;
 using testing::brute_min_clearance;
 using testing::centres_at;
+using testing::dense_min_clearance;
 
 constexpr double kOneDegree = M_PI / 180.0;
-
-// The smallest brute-force clearance over configurations at most 0.05 deg apart (largest joint).
-double dense_min_clearance(const RobotModel& model, const RobotSpheres& spheres,
-                           const SphereSet& env, const Eigen::VectorXd& qa,
-                           const Eigen::VectorXd& qb, KinematicsData& data) {
-  const int samples = std::max(
-      1, static_cast<int>(std::ceil((qb - qa).cwiseAbs().maxCoeff() / (0.05 * kOneDegree))));
-  double best = std::numeric_limits<double>::infinity();
-  for (int k = 0; k <= samples; ++k) {
-    const double t = static_cast<double>(k) / samples;
-    best = std::min(best, brute_min_clearance(model, spheres, env, (1 - t) * qa + t * qb, data));
-  }
-  return best;
-}
 
 Eigen::VectorXd random_configuration(std::mt19937& rng, int joints) {
   std::uniform_real_distribution<double> u(-3.0, 3.0);

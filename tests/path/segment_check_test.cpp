@@ -7,13 +7,16 @@
 #include <cmath>
 #include <random>
 
+#include "path/segment_certifier_bound.hpp"
 #include "support/dense_segment_check.hpp"
 
 namespace sphereguard {
 namespace {
 
+using internal::MotionBound;
 using testing::brute_min_clearance;
 using testing::centres_at;
+using testing::dense_min_clearance;
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -245,6 +248,55 @@ TEST(CertifySegment, ASegmentThroughAnObstacleIsRefused) {
   const SegmentCheck ends = certify_segment(end_blocked, rho, qa, qb, {}, ws);
   EXPECT_FALSE(ends.certified);
   EXPECT_LT(ends.min_clearance, 0.0);
+}
+
+// The axis-distance condition by construction, far from the origin: joint 1 turns a sphere 0.477 m
+// from its axis (lever arm 0.9 m) through +-0.4 rad. With an obstacle 4 mm into the sphere's path
+// at the midpoint, certify_segment refuses the motion; half the axis-distance bound (the negative
+// control) certifies it at depth 0, and dense sampling shows it collides. With the obstacle 20 cm
+// beyond the path the axis distances certify the whole segment at once, the lever arms alone only
+// after bisecting.
+TEST(CertifySegment, TheAxisDistanceConditionIsSoundAndAHalvedOneIsCaught) {
+  RobotModel model;
+  model.X_WB = Eigen::Isometry3d(Eigen::Translation3d(-35.0, 60.0, 8.0));
+  model.joints.push_back(axis_joint(Eigen::Isometry3d::Identity(), Vec3::UnitZ(), -3, 3));
+  model.joints.push_back(
+      axis_joint(Eigen::Isometry3d(Eigen::Translation3d(0.3, 0, 0)), Vec3::UnitY(), -3, 3));
+  RobotSpheres spheres;
+  spheres.spheres.push_back({"tip", 2, Vec3(0, 0, 0.6), 0.05});
+  KinematicsData data = make_kinematics_data(model);
+  const Eigen::Vector2d qa(-0.4, 0.3), qb(0.4, 0.3), qm(0.0, 0.3);
+  const Vec3 pm = centres_at(model, spheres, qm, data)[0];
+  const Vec3 axis_foot =
+      model.X_WB.translation() + Vec3(0, 0, pm.z() - model.X_WB.translation().z());
+  const Vec3 out = (pm - axis_foot).normalized();  // away from joint 1's axis
+  const Eigen::MatrixXd rho = sphere_lever_arms(model, spheres);
+  auto check = [&](double beyond, const SegmentCheckOptions& options, MotionBound bound,
+                   double* dense) {
+    SphereSet env(0.02);
+    env.add(pm + out * (0.05 + 0.02 + beyond));
+    const SphereSet env_copy = env;
+    const SphereIndex index(std::move(env));
+    const PoseProblem problem{model, spheres, index, {}, {}, 1.0};
+    PoseWorkspace ws = make_pose_workspace(problem);
+    SegmentWorkspace buffers;
+    *dense = dense_min_clearance(model, spheres, env_copy, qa, qb, data);
+    return internal::certify_segment_with(problem, rho, qa, qb, options, ws, buffers, bound);
+  };
+  double dense = 0.0;
+  EXPECT_FALSE(check(-0.004, {}, MotionBound::kAxisDistance, &dense).certified);
+  ASSERT_LT(dense, 0.0);
+  const SegmentCheck wrong = check(-0.004, {}, MotionBound::kHalvedAxisDistance, &dense);
+  EXPECT_TRUE(wrong.certified) << "the negative control: half the bound certifies a collision";
+  EXPECT_EQ(wrong.depth, 0);
+  SegmentCheckOptions whole;
+  whole.max_depth = 0;
+  EXPECT_TRUE(check(0.2, whole, MotionBound::kAxisDistance, &dense).certified);
+  EXPECT_GT(dense, 0.0);
+  EXPECT_FALSE(check(0.2, whole, MotionBound::kLeverArms, &dense).certified);
+  const SegmentCheck lever = check(0.2, {}, MotionBound::kLeverArms, &dense);
+  EXPECT_TRUE(lever.certified);
+  EXPECT_GT(lever.evaluations, 2);
 }
 
 }  // namespace

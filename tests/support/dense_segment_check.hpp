@@ -2,6 +2,7 @@
 // The independent references of the segment-check tests: exact double forward kinematics of the
 // robot spheres and their brute-force clearance to an environment, at one configuration.
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -30,6 +31,22 @@ inline double brute_min_clearance(const RobotModel& model, const RobotSpheres& s
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < p.size(); ++i) {
     best = std::min(best, brute_clearance(env, {p[i], spheres.spheres[i].radius}));
+  }
+  return best;
+}
+
+/// The smallest brute-force clearance (m) over configurations of q_a -> q_b at most 0.05 deg apart
+/// in the largest joint move.
+inline double dense_min_clearance(const RobotModel& model, const RobotSpheres& spheres,
+                                  const SphereSet& env, const Eigen::VectorXd& qa,
+                                  const Eigen::VectorXd& qb, KinematicsData& data) {
+  const double step = 0.05 * M_PI / 180.0;
+  const int samples =
+      std::max(1, static_cast<int>(std::ceil((qb - qa).cwiseAbs().maxCoeff() / step)));
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= samples; ++k) {
+    const double t = static_cast<double>(k) / samples;
+    best = std::min(best, brute_min_clearance(model, spheres, env, (1 - t) * qa + t * qb, data));
   }
   return best;
 }
