@@ -24,12 +24,17 @@ inline bool point_collides(const SphereIndex& index, const float* p, float limit
 /// The nearest centre to p (frame I) with squared distance below best2: updates best2 and witness
 /// (untouched when none). `seed` >= 0: a sphere near p (a neighbouring body's witness) whose leaf
 /// gives the tree search a tight starting bound.
-inline void point_nearest(const SphereIndex& index, const float* p, float& best2,
-                          std::int32_t& witness, std::int64_t seed) noexcept {
+/// `list`: p's grid cell list (grid_cell_list), looked up beforehand.
+inline void point_nearest(const SphereIndex& index, const GridCellList& list, const float* p,
+                          float& best2, std::int32_t& witness, std::int64_t seed) noexcept {
   // Near the set the grid cell's candidate list answers exactly; elsewhere the tree does.
-  if (grid_nearest_centre(index, p, best2, witness)) return;
+  if (grid_scan_nearest(index, list, p, best2, witness)) return;
   if (seed >= 0) seed_from_leaf(index, static_cast<std::uint32_t>(seed), p, best2, witness);
   nearest_centre(index, p, best2, witness);
+}
+inline void point_nearest(const SphereIndex& index, const float* p, float& best2,
+                          std::int32_t& witness, std::int64_t seed) noexcept {
+  point_nearest(index, grid_cell_list(index.grid(), p), p, best2, witness, seed);
 }
 
 }  // namespace SPHEREGUARD_ISA_NS

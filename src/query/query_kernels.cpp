@@ -1,6 +1,8 @@
 // The query kernels: collide and distance over a body list, the nearest centres of a point list,
 // the collide step of a configuration block and the grid builder's tree search. Compiled once per
 // instruction set (simd/kernels.hpp); the searches are the header kernels of spheres/ and query/.
+#include <algorithm>
+
 #include "query/point_queries.hpp"
 #include "simd/kernels.hpp"
 #include "sphereguard/query/query_types.hpp"
@@ -42,27 +44,40 @@ bool collide_bodies(const SphereIndex& index, std::span<const QuerySphere> bodie
 double distance_bodies(const SphereIndex& index, std::span<const QuerySphere> bodies,
                        const DistanceRequest& request, std::span<SphereClearance> out) noexcept {
   const double R = index.radius();
+  // In chunks of bodies: first every body's cell list (the lookups' loads overlap), then the
+  // scans (each one's length known when it starts, so a mispredicted loop exit costs little), and
+  // at the end every winner's clearance in double.
+  constexpr std::size_t kChunk = 8;
+  for (std::size_t start = 0; start < bodies.size(); start += kChunk) {
+    const std::size_t m = std::min(kChunk, bodies.size() - start);
+    float p[kChunk][3];
+    GridCellList list[kChunk];  // the first m set below
+    for (std::size_t k = 0; k < m; ++k) {
+      to_index_frame(index, bodies[start + k].center, p[k]);
+      list[k] = grid_cell_list(index.grid(), p[k]);
+    }
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::size_t i = start + k;
+      const double limit = bodies[i].radius + R + request.cutoff;  // centre distance of the cutoff
+      float best2 = static_cast<float>(limit * limit);
+      std::int32_t witness = -1;
+      // Bodies of one robot sit close together: the previous body's witness leaf gives a tight
+      // starting bound for the tree (an upper bound by real centres, so the search stays exact).
+      point_nearest(index, list[k], p[k], best2, witness, i > 0 ? out[i - 1].witness : -1);
+      out[i].witness = witness;
+    }
+  }
   double minimum = request.cutoff;
   for (std::size_t i = 0; i < bodies.size(); ++i) {
-    const QuerySphere& body = bodies[i];
-    const double limit = body.radius + R + request.cutoff;  // centre distance of the cutoff
-    float p[3];
-    to_index_frame(index, body.center, p);
-    float best2 = static_cast<float>(limit * limit);
-    std::int32_t witness = -1;
-    // Bodies of one robot sit close together: the previous body's witness leaf gives a tight
-    // starting bound for the tree (an upper bound by real centres, so the search stays exact).
-    point_nearest(index, p, best2, witness, i > 0 ? out[i - 1].witness : -1);
     SphereClearance& c = out[i];
-    c.witness = witness;
-    c.beyond_cutoff = witness < 0;
+    c.beyond_cutoff = c.witness < 0;
     if (c.beyond_cutoff) {
       c.clearance = request.cutoff;
       continue;
     }
     // Recompute the winner in double so the reported value is not limited by float squares.
-    const Vec3 e = index.spheres().center(static_cast<std::size_t>(witness));
-    c.clearance = (body.center - e).norm() - body.radius - R;
+    const Vec3 e = index.spheres().center(static_cast<std::size_t>(c.witness));
+    c.clearance = (bodies[i].center - e).norm() - bodies[i].radius - R;
     minimum = std::min(minimum, c.clearance);
   }
   return minimum;

@@ -283,5 +283,107 @@ inline void quarter_turns(const double* theta, float* r, float* a, float* b) {
 
 #endif
 
+// Sixteen float lanes: two 8-lane blocks side by side (lanes 0-7 the first, 8-15 the second), for
+// scans that take two blocks a step. AVX-512: one 512-bit register; otherwise two Float8.
+#if SPHEREGUARD_SIMD_ISA == 2
+
+struct Float16 {
+  __m512 v;
+};
+struct Int16 {
+  __m512i v;
+};
+
+/// The 8 floats at lo in lanes 0-7, the 8 at hi in lanes 8-15.
+inline Float16 loadu_pair(const float* lo, const float* hi) {
+  return {_mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(lo)), _mm256_loadu_ps(hi), 1)};
+}
+inline Float16 broadcast16(float x) {
+  return {_mm512_set1_ps(x)};
+}
+inline Float16 operator-(Float16 a, Float16 b) {
+  return {_mm512_sub_ps(a.v, b.v)};
+}
+/// a * a + b * b + c * c per lane, rounded as Float8's a * a + b * b + c * c in this ISA (a
+/// product, then two fused multiply-adds).
+inline Float16 norm2(Float16 a, Float16 b, Float16 c) {
+  return {_mm512_fmadd_ps(c.v, c.v, _mm512_fmadd_ps(b.v, b.v, _mm512_mul_ps(a.v, a.v)))};
+}
+// (The zero-masked forms with every lane kept: GCC 12's unmasked ones pass an undefined vector
+// that -Wmaybe-uninitialized reports.)
+inline Float16 min(Float16 a, Float16 b) {
+  return {_mm512_maskz_min_ps(0xffff, a.v, b.v)};
+}
+/// The smallest lane.
+inline float hmin(Float16 a) {
+  return first(hmin(Float8{_mm256_min_ps(_mm512_maskz_extractf32x8_ps(0xff, a.v, 0),
+                                         _mm512_maskz_extractf32x8_ps(0xff, a.v, 1))}));
+}
+/// Bit l set where a[l] == x.
+inline unsigned equal_mask(Float16 a, float x) {
+  return _mm512_cmp_ps_mask(a.v, _mm512_set1_ps(x), _CMP_EQ_OQ);
+}
+inline Int16 broadcast_int16(std::int32_t x) {
+  return {_mm512_set1_epi32(x)};
+}
+inline Int16 add(Int16 a, Int16 b) {
+  return {_mm512_add_epi32(a.v, b.v)};
+}
+inline Int16 select_less(Float16 a, Float16 limit, Int16 x, Int16 y) {
+  return {_mm512_mask_blend_epi32(_mm512_cmp_ps_mask(a.v, limit.v, _CMP_LT_OQ), y.v, x.v)};
+}
+inline void store_int(std::int32_t* p, Int16 a) {
+  _mm512_storeu_si512(p, a.v);
+}
+
+#else
+
+struct Float16 {
+  Float8 lo, hi;
+};
+struct Int16 {
+  Int8 lo, hi;
+};
+
+inline Float16 loadu_pair(const float* lo, const float* hi) {
+  return {loadu(lo), loadu(hi)};
+}
+inline Float16 broadcast16(float x) {
+  return {broadcast(x), broadcast(x)};
+}
+inline Float16 operator-(Float16 a, Float16 b) {
+  return {a.lo - b.lo, a.hi - b.hi};
+}
+inline Float16 norm2(Float16 a, Float16 b, Float16 c) {
+  return {a.lo * a.lo + b.lo * b.lo + c.lo * c.lo, a.hi * a.hi + b.hi * b.hi + c.hi * c.hi};
+}
+inline Float16 min(Float16 a, Float16 b) {
+  return {min(a.lo, b.lo), min(a.hi, b.hi)};
+}
+inline float hmin(Float16 a) {
+  return first(hmin(min(a.lo, a.hi)));
+}
+inline unsigned equal_mask(Float16 a, float x) {
+  const Float8 b = broadcast(x);
+  return static_cast<unsigned>(equal_mask(a.lo, b)) | static_cast<unsigned>(equal_mask(a.hi, b))
+                                                          << 8;
+}
+inline Int16 broadcast_int16(std::int32_t x) {
+  return {broadcast_int(x), broadcast_int(x)};
+}
+inline Int16 add(Int16 a, Int16 b) {
+  return {add(a.lo, b.lo), add(a.hi, b.hi)};
+}
+inline Int16 select_less(Float16 a, Float16 limit, Int16 x, Int16 y) {
+  return {select_less(a.lo, limit.lo, x.lo, y.lo), select_less(a.hi, limit.hi, x.hi, y.hi)};
+}
+/// p: 16 ints, 32-byte aligned.
+inline void store_int(std::int32_t* p, Int16 a) {
+  store_int(p, a.lo);
+  store_int(p + 8, a.hi);
+}
+
+#endif
+
 }  // namespace SPHEREGUARD_ISA_NS
 }  // namespace sphereguard::simd

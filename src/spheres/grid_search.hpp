@@ -2,6 +2,7 @@
 // Engine code: the nearest centre of a query point, and whether some centre lies within reach,
 // from its candidate-grid cell (one cell lookup, then one SIMD step per listed 8-sphere block).
 // Tests check both against brute force.
+#include <algorithm>
 #include <cstdint>
 
 #include "simd/float8.hpp"
@@ -11,63 +12,94 @@
 namespace sphereguard::internal {
 inline namespace SPHEREGUARD_ISA_NS {  // one copy per instruction set (simd/isa.hpp)
 
-/// As nearest_centre, answered from p's grid cell: false (best2 and witness untouched) when p lies
-/// outside the grid or its cell defers to the tree; false too for a stale cell (a bury), after
-/// lowering best2 to its list's nearest live centre: a bound for the tree walk that must follow.
-inline bool grid_nearest_centre(const SphereIndex& index, const float* p, float& best2,
-                                std::int32_t& witness) noexcept {
-  const CandidateGrid& grid = index.grid();
-  if (grid.empty()) return false;
+/// A query point's candidate list, as grid_cell_list finds it and grid_scan_nearest scans it: the
+/// blocks base + entries[k], k < count. `answers`: -1 no list (p outside the grid, not finite, in a
+/// cell that defers to the tree, or no grid), 0 a stale list (a bury: it bounds the nearest live
+/// centre from above), 1 a list that holds p's nearest centre.
+struct GridCellList {
+  const std::uint16_t* entries;
+  std::uint32_t count;
+  std::uint32_t base;
+  int answers;
+};
+
+/// p's (frame I) cell list: the lookup alone, so that a caller can look up several points before
+/// it scans (their loads overlap, and each scan's length is known when it starts).
+inline GridCellList grid_cell_list(const CandidateGrid& grid, const float* p) noexcept {
+  constexpr GridCellList kNone{nullptr, 0, 0, -1};
+  if (grid.empty()) return kNone;
   const std::int64_t c = grid.cell_of(p);
-  if (c < 0) return false;
+  if (c < 0) return kNone;
   const CandidateGrid::Cell& cell = grid.cell(c);
-  if (cell.base == CandidateGrid::kTree) return false;
-  const std::uint32_t base = cell.base & ~CandidateGrid::kStale;
+  if (cell.base == CandidateGrid::kTree) return kNone;
+  return {grid.entries() + cell.first, grid.count(c), cell.base & ~CandidateGrid::kStale,
+          cell.base < CandidateGrid::kStale ? 1 : 0};
+}
+
+/// As nearest_centre over the blocks of p's cell list `list` (grid_cell_list(grid, p)): false
+/// (best2 and witness untouched) without a list; false too for a stale list, after lowering best2
+/// to its nearest live centre: a bound for the tree walk that must follow.
+inline bool grid_scan_nearest(const SphereIndex& index, const GridCellList& list, const float* p,
+                              float& best2, std::int32_t& witness) noexcept {
+  if (list.answers < 0) return false;
+  const std::uint32_t base = list.base;
   const SphereSet& s = index.spheres();
   const auto n = static_cast<std::uint32_t>(s.size());
   const float *xs = s.x(), *ys = s.y(), *zs = s.z();
-  const detail::Point8 q = detail::broadcast_point(p);
-  simd::Float8 best = simd::broadcast(best2);
-  // Per lane: the entry number (counted from 0) of the block that gave that lane's best.
-  simd::Int8 best_entry = simd::broadcast_int(-1), entry_number = simd::broadcast_int(0);
-  const simd::Int8 one = simd::broadcast_int(1);
-  float tail2 = best2;  // the last block when it holds fewer than 8 spheres
+  const std::uint16_t* const entries = list.entries;
+  std::uint32_t count = list.count;
+  float tail2 = best2;  // the set's last block when it holds fewer than 8 spheres
   std::int32_t tail_id = -1;
-  const std::uint16_t* const entries = grid.entries() + cell.first;
-  const std::uint32_t count = grid.count(c);
-  for (std::uint32_t e = 0; e < count; ++e, entry_number = simd::add(entry_number, one)) {
-    const std::uint32_t first = (base + entries[e]) * CandidateGrid::kBlock;
-    if (first + CandidateGrid::kBlock > n) {
-      for (std::uint32_t j = first; j < n; ++j) {
-        const float d2 = detail::scalar_distance2(s, j, p);
-        if (d2 < tail2) {
-          tail2 = d2;
-          tail_id = static_cast<std::int32_t>(j);
-        }
+  // Entries ascend: only the last can be the short block; it is scanned on its own.
+  if (count > 0 && (base + entries[count - 1] + 1) * CandidateGrid::kBlock > n) {
+    --count;
+    for (std::uint32_t j = (base + entries[count]) * CandidateGrid::kBlock; j < n; ++j) {
+      const float d2 = detail::scalar_distance2(s, j, p);
+      if (d2 < tail2) {
+        tail2 = d2;
+        tail_id = static_cast<std::int32_t>(j);
       }
-      continue;
     }
-    const simd::Float8 dx = simd::loadu(xs + first) - q.x, dy = simd::loadu(ys + first) - q.y,
-                       dz = simd::loadu(zs + first) - q.z;
-    const simd::Float8 d2 = dx * dx + dy * dy + dz * dz;
-    best_entry = simd::select_less(d2, best, entry_number, best_entry);
+  }
+  // Two blocks a step in 16 lanes (an odd last block twice). Per lane: the step (counted from 0)
+  // that gave that lane's best.
+  const simd::Float16 qx = simd::broadcast16(p[0]), qy = simd::broadcast16(p[1]),
+                      qz = simd::broadcast16(p[2]);
+  simd::Float16 best = simd::broadcast16(best2);
+  simd::Int16 best_step = simd::broadcast_int16(-1), step = simd::broadcast_int16(0);
+  const simd::Int16 one = simd::broadcast_int16(1);
+  const std::uint32_t last = count - 1;  // (unused when count is 0)
+  for (std::uint32_t e = 0; e < count; e += 2, step = simd::add(step, one)) {
+    const std::uint32_t a = (base + entries[e]) * CandidateGrid::kBlock,
+                        b = (base + entries[std::min(e + 1, last)]) * CandidateGrid::kBlock;
+    const simd::Float16 d2 =
+        simd::norm2(simd::loadu_pair(xs + a, xs + b) - qx, simd::loadu_pair(ys + a, ys + b) - qy,
+                    simd::loadu_pair(zs + a, zs + b) - qz);
+    best_step = simd::select_less(d2, best, step, best_step);
     best = simd::min(d2, best);
   }
-  const simd::Float8 m = simd::hmin(best);
-  const float nearest = simd::first(m);
+  const float nearest = simd::hmin(best);
   if (nearest < best2) {
-    alignas(32) std::int32_t which[8];
-    simd::store_int(which, best_entry);
-    const int lane = __builtin_ctz(static_cast<unsigned>(simd::equal_mask(best, m)));
-    witness = static_cast<std::int32_t>((base + entries[which[lane]]) * CandidateGrid::kBlock +
-                                        static_cast<std::uint32_t>(lane));
+    alignas(64) std::int32_t which[16];
+    simd::store_int(which, best_step);
+    const auto lane = static_cast<std::uint32_t>(__builtin_ctz(simd::equal_mask(best, nearest)));
+    const std::uint32_t e = 2 * static_cast<std::uint32_t>(which[lane]) + lane / 8;
+    witness = static_cast<std::int32_t>((base + entries[e]) * CandidateGrid::kBlock + lane % 8);
     best2 = nearest;
   }
   if (tail2 < best2) {
     best2 = tail2;
     witness = tail_id;
   }
-  return cell.base < CandidateGrid::kStale;
+  return list.answers > 0;
+}
+
+/// As nearest_centre, answered from p's grid cell: false (best2 and witness untouched) when p lies
+/// outside the grid or its cell defers to the tree; false too for a stale cell (a bury), after
+/// lowering best2 to its list's nearest live centre: a bound for the tree walk that must follow.
+inline bool grid_nearest_centre(const SphereIndex& index, const float* p, float& best2,
+                                std::int32_t& witness) noexcept {
+  return grid_scan_nearest(index, grid_cell_list(index.grid(), p), p, best2, witness);
 }
 
 /// Of the lanes `wanted` of 8 points (x[l], y[l], z[l], frame I), those that the point's octant
