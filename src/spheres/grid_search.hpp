@@ -82,9 +82,19 @@ inline bool grid_scan_nearest(const SphereIndex& index, const GridCellList& list
   if (nearest < best2) {
     alignas(64) std::int32_t which[16];
     simd::store_int(which, best_step);
-    const auto lane = static_cast<std::uint32_t>(__builtin_ctz(simd::equal_mask(best, nearest)));
-    const std::uint32_t e = 2 * static_cast<std::uint32_t>(which[lane]) + lane / 8;
-    witness = static_cast<std::int32_t>((base + entries[e]) * CandidateGrid::kBlock + lane % 8);
+    // Of the centres at the minimum, the one of the lowest lane of its block, then of the first
+    // entry (the choice of a one-block-a-step scan): lanes l and l + 8 hold lane l of the even and
+    // of the odd entries. (An odd list's last block, taken twice, reaches lane l + 8 only where
+    // lane l, an earlier or the same entry, is at the minimum too.)
+    const unsigned at_min = simd::equal_mask(best, nearest);
+    const auto lane = static_cast<std::uint32_t>(__builtin_ctz((at_min | at_min >> 8) & 0xffu));
+    const std::uint32_t even = at_min >> lane & 1u ? 2 * static_cast<std::uint32_t>(which[lane])
+                                                   : UINT32_MAX,
+                        odd = at_min >> (lane + 8) & 1u
+                                  ? 2 * static_cast<std::uint32_t>(which[lane + 8]) + 1
+                                  : UINT32_MAX;
+    const std::uint32_t e = std::min(even, odd);
+    witness = static_cast<std::int32_t>((base + entries[e]) * CandidateGrid::kBlock + lane);
     best2 = nearest;
   }
   if (tail2 < best2) {

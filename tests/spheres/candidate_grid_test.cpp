@@ -130,61 +130,101 @@ double listed_nearest(const SphereSet& s, const internal::GridCellList& list, st
   return best;
 }
 
+// The witness a one-block-a-step scan of the first `length` entries of `list` names (float
+// squares as the scalar kernel computes them): of the centres at the smallest square, the lowest
+// lane of its block, then the first entry; the set's short last block after, where strictly nearer.
+std::int64_t one_block_witness(const SphereSet& s, const internal::GridCellList& list,
+                               std::uint32_t length, const float* pf) {
+  float best = std::numeric_limits<float>::infinity(), tail = best;
+  std::int64_t arg = -1, tail_arg = -1;
+  for (std::uint32_t lane = 0; lane < CandidateGrid::kBlock; ++lane) {
+    for (std::uint32_t k = 0; k < length; ++k) {
+      const std::size_t first = (list.base + list.entries[k]) * std::size_t{CandidateGrid::kBlock};
+      const bool short_block = first + CandidateGrid::kBlock > s.size();
+      const std::size_t j = first + lane;
+      if (j >= s.size()) continue;
+      const float dx = s.x()[j] - pf[0], dy = s.y()[j] - pf[1], dz = s.z()[j] - pf[2];
+      const float d2 = dx * dx + dy * dy + dz * dz;
+      float& b = short_block ? tail : best;
+      std::int64_t& a = short_block ? tail_arg : arg;
+      if (d2 < b || (short_block && d2 == b && static_cast<std::int64_t>(j) < a)) {
+        b = d2;
+        a = static_cast<std::int64_t>(j);
+      }
+    }
+  }
+  return tail < best ? tail_arg : arg;
+}
+
 TEST(CandidateGrid, ScanOfEveryListLengthFindsTheListedNearest) {
   // The scan takes two blocks a step: lists of every length (odd and even, the set's short last
   // block among them: 3001 spheres) must give the nearest listed centre, to float rounding. The
   // prefixes of each cell's list serve as the lists.
   std::mt19937 rng(12);
-  const SphereIndex index(testing::random_plane_set(rng, 3001, 0.02));
-  const CandidateGrid& grid = index.grid();
-  const SphereSet& s = index.spheres();
-  ASSERT_FALSE(grid.empty());
-  ASSERT_NE(s.size() % CandidateGrid::kBlock, 0u);
-  int checked = 0, short_block = 0, last_matters = 0;
-  for (int t = 0; t < 600; ++t) {
-    const Vec3 p = random_point_in_grid(grid, rng) - s.origin();
-    const float pf[3] = {static_cast<float>(p.x()), static_cast<float>(p.y()),
-                         static_cast<float>(p.z())};
-    const internal::GridCellList full = internal::grid_cell_list(grid, pf);
-    if (full.answers < 0) continue;
-    for (std::uint32_t length = 0; length <= full.count; ++length) {
-      internal::GridCellList list = full;
-      list.count = length;
-      float best2 = std::numeric_limits<float>::infinity();
-      std::int32_t witness = -1;
-      ASSERT_EQ(internal::grid_scan_nearest(index, list, pf, best2, witness), full.answers > 0);
-      const double want2 = listed_nearest(s, list, length, pf);
-      ++checked;
-      if (length == 0) {
-        EXPECT_EQ(witness, -1);
-        continue;
+  // Every centre three times as well: ties at the minimum, where the witness must be the one that
+  // a one-block-a-step scan names (callers' results depend on it).
+  SphereSet tripled(0.02);
+  const SphereSet once = testing::random_plane_set(rng, 1001, 0.02);
+  for (std::size_t j = 0; j < once.size(); ++j)
+    for (int copy = 0; copy < 3; ++copy) tripled.add(once.center(j));
+  const SphereIndex plain(testing::random_plane_set(rng, 3001, 0.02)), triple(tripled);
+  int ties = 0;
+  for (const SphereIndex* which : {&plain, &triple}) {
+    const SphereIndex& index = *which;
+    const CandidateGrid& grid = index.grid();
+    const SphereSet& s = index.spheres();
+    ASSERT_FALSE(grid.empty());
+    ASSERT_NE(s.size() % CandidateGrid::kBlock, 0u);
+    int checked = 0, short_block = 0, last_matters = 0;
+    for (int t = 0; t < 600; ++t) {
+      const Vec3 p = random_point_in_grid(grid, rng) - s.origin();
+      const float pf[3] = {static_cast<float>(p.x()), static_cast<float>(p.y()),
+                           static_cast<float>(p.z())};
+      const internal::GridCellList full = internal::grid_cell_list(grid, pf);
+      if (full.answers < 0) continue;
+      for (std::uint32_t length = 0; length <= full.count; ++length) {
+        internal::GridCellList list = full;
+        list.count = length;
+        float best2 = std::numeric_limits<float>::infinity();
+        std::int32_t witness = -1;
+        ASSERT_EQ(internal::grid_scan_nearest(index, list, pf, best2, witness), full.answers > 0);
+        const double want2 = listed_nearest(s, list, length, pf);
+        ++checked;
+        if (length == 0) {
+          EXPECT_EQ(witness, -1);
+          continue;
+        }
+        short_block +=
+            (list.base + list.entries[length - 1] + 1) * CandidateGrid::kBlock > s.size();
+        ASSERT_GE(witness, 0);
+        // The witness is listed and as near as the listed nearest (a tie within float rounding may
+        // pick another centre).
+        const double dx = double(s.x()[witness]) - pf[0], dy = double(s.y()[witness]) - pf[1],
+                     dz = double(s.z()[witness]) - pf[2];
+        const double got2 = dx * dx + dy * dy + dz * dz;
+        EXPECT_NEAR(got2, want2, 1e-6 * want2 + 1e-12) << "length " << length;
+        EXPECT_NEAR(best2, want2, 1e-6 * want2 + 1e-12) << "length " << length;
+        EXPECT_EQ(witness, one_block_witness(s, list, length, pf)) << "length " << length;
+        ties += which == &triple;
+        const std::uint32_t block = static_cast<std::uint32_t>(witness) / CandidateGrid::kBlock;
+        EXPECT_NE(std::find(list.entries, list.entries + length,
+                            static_cast<std::uint16_t>(block - list.base)),
+                  list.entries + length);
+        // Negative control: a scan that drops the list's last block (the kernel on one entry fewer)
+        // fails the check above wherever that block holds the only nearest centre.
+        internal::GridCellList shorter = list;
+        --shorter.count;
+        float wrong2 = std::numeric_limits<float>::infinity();
+        std::int32_t wrong = -1;
+        internal::grid_scan_nearest(index, shorter, pf, wrong2, wrong);
+        last_matters += std::abs(wrong2 - want2) > 1e-6 * want2 + 1e-12;
       }
-      short_block += (list.base + list.entries[length - 1] + 1) * CandidateGrid::kBlock > s.size();
-      ASSERT_GE(witness, 0);
-      // The witness is listed and as near as the listed nearest (a tie within float rounding may
-      // pick another centre).
-      const double dx = double(s.x()[witness]) - pf[0], dy = double(s.y()[witness]) - pf[1],
-                   dz = double(s.z()[witness]) - pf[2];
-      const double got2 = dx * dx + dy * dy + dz * dz;
-      EXPECT_NEAR(got2, want2, 1e-6 * want2 + 1e-12) << "length " << length;
-      EXPECT_NEAR(best2, want2, 1e-6 * want2 + 1e-12) << "length " << length;
-      const std::uint32_t block = static_cast<std::uint32_t>(witness) / CandidateGrid::kBlock;
-      EXPECT_NE(std::find(list.entries, list.entries + length,
-                          static_cast<std::uint16_t>(block - list.base)),
-                list.entries + length);
-      // Negative control: a scan that drops the list's last block (the kernel on one entry fewer)
-      // fails the check above wherever that block holds the only nearest centre.
-      internal::GridCellList shorter = list;
-      --shorter.count;
-      float wrong2 = std::numeric_limits<float>::infinity();
-      std::int32_t wrong = -1;
-      internal::grid_scan_nearest(index, shorter, pf, wrong2, wrong);
-      last_matters += std::abs(wrong2 - want2) > 1e-6 * want2 + 1e-12;
     }
+    EXPECT_GT(checked, 2000);
+    EXPECT_GT(short_block, 0);
+    EXPECT_GT(last_matters, 100);
   }
-  EXPECT_GT(checked, 2000);
-  EXPECT_GT(short_block, 0);
-  EXPECT_GT(last_matters, 100);
+  EXPECT_GT(ties, 1000);
 }
 
 TEST(CandidateGrid, DefaultBridgeMatchesBruteForceAndFitsTheBudget) {
