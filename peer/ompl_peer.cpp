@@ -117,6 +117,21 @@ class CertifiedMotionValidator : public ob::MotionValidator {
   OmplChecks& checks_;
 };
 
+// (c): every state and every motion valid, so that a request times OMPL's own work alone.
+class AllValidMotionValidator : public ob::MotionValidator {
+ public:
+  explicit AllValidMotionValidator(const ob::SpaceInformationPtr& si) : ob::MotionValidator(si) {}
+  bool checkMotion(const ob::State*, const ob::State*) const override {
+    ++valid_;
+    return true;
+  }
+  bool checkMotion(const ob::State*, const ob::State*,
+                   std::pair<ob::State*, double>&) const override {
+    ++valid_;
+    return true;
+  }
+};
+
 }  // namespace
 
 struct OmplPlanner::Impl {
@@ -156,7 +171,12 @@ OmplPlanner::OmplPlanner(const PoseProblem& problem, const OmplOptions& options)
   }
   impl_->setup = std::make_shared<og::SimpleSetup>(impl_->space);
   const ob::SpaceInformationPtr& si = impl_->setup->getSpaceInformation();
-  si->setStateValidityChecker(std::make_shared<CollideChecker>(si, impl_->checks));
+  if (options.motion == OmplMotionCheck::kNone) {
+    si->setStateValidityChecker(std::make_shared<ob::AllValidStateValidityChecker>(si));
+    si->setMotionValidator(std::make_shared<AllValidMotionValidator>(si));
+  } else {
+    si->setStateValidityChecker(std::make_shared<CollideChecker>(si, impl_->checks));
+  }
   if (options.motion == OmplMotionCheck::kCertified) {
     si->setMotionValidator(std::make_shared<CertifiedMotionValidator>(si, impl_->checks));
   }

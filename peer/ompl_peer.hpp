@@ -25,6 +25,8 @@ enum class OmplMotionCheck {
   kDiscrete,   ///< (a) ompl::base::DiscreteMotionValidator, OMPL's default
   kCertified,  ///< (b) SegmentCertifier (the motion bound, inflated collide tests): a motion is
                ///< valid when certified
+  kNone,       ///< (c) every state and motion valid, nothing checked: OMPL's own time per
+               ///< request, the floor under (a) and (b); its paths are not collision-free
 };
 
 /// Settings of OmplPlanner. Lengths in metres, joint values in radians, times in milliseconds.

@@ -211,9 +211,11 @@ PlanBenchReport run_plan_benchmark(const PlanBenchOptions& options) {
   const PoseProblem& problem = bridge.problem;
   PlanOptions plan_options;
   plan_options.time_limit_ms = report.time_limit_ms;
-  OmplOptions discrete_options, certified_options;
+  OmplOptions discrete_options, certified_options, unchecked_options;
   certified_options.motion = OmplMotionCheck::kCertified;
-  OmplPlanner discrete(problem, discrete_options), certified(problem, certified_options);
+  unchecked_options.motion = OmplMotionCheck::kNone;
+  OmplPlanner discrete(problem, discrete_options), certified(problem, certified_options),
+      unchecked(problem, unchecked_options);
   // Prepared once per problem, as the OMPL planners are (their spaces, checkers and validators).
   MotionPlanner planner(problem);
   report.ompl_longest_valid_segment_rad = discrete.longest_valid_segment();
@@ -224,11 +226,12 @@ PlanBenchReport run_plan_benchmark(const PlanBenchOptions& options) {
     planner.plan(problems[0].q_start, problems[0].q_goal, plan_options);
     discrete.plan(problems[0].q_start, problems[0].q_goal, report.time_limit_ms);
     certified.plan(problems[0].q_start, problems[0].q_goal, report.time_limit_ms);
+    unchecked.plan(problems[0].q_start, problems[0].q_goal, report.time_limit_ms);
   }
   say("planning " + std::to_string(problems.size()) + " problems (" +
       std::to_string(report.narrow_problems) + " narrow) x " + std::to_string(report.runs) +
-      " runs with plan_motion and OMPL RRTConnect (two motion validators)");
-  std::vector<Request> ours, theirs_discrete, theirs_certified;
+      " runs with plan_motion and OMPL RRTConnect (two motion validators, and unchecked)");
+  std::vector<Request> ours, theirs_discrete, theirs_certified, theirs_unchecked;
   for (const PlanningProblem& p : problems) {
     for (int run = 0; run < report.runs; ++run) {
       // The methods interleaved per request: load changes on a shared machine hit all alike.
@@ -240,7 +243,8 @@ PlanBenchReport run_plan_benchmark(const PlanBenchOptions& options) {
                       plan.shortcut_ms, plan.states_checked, plan.segments_checked,
                       static_cast<long long>(plan.evaluations)});
       for (auto [planner, out] :
-           {std::pair{&discrete, &theirs_discrete}, std::pair{&certified, &theirs_certified}}) {
+           {std::pair{&discrete, &theirs_discrete}, std::pair{&certified, &theirs_certified},
+            std::pair{&unchecked, &theirs_unchecked}}) {
         t0 = Clock::now();
         OmplPlan o = planner->plan(p.q_start, p.q_goal, report.time_limit_ms);
         const double ompl_ms = ms_since(t0);
@@ -258,6 +262,8 @@ PlanBenchReport run_plan_benchmark(const PlanBenchOptions& options) {
                                    "ompl_discrete", theirs_discrete, recheck, report.requests);
   report.ompl_certified = summarise("OMPL RRTConnect, collide + SegmentCertifier", "ompl_certified",
                                     theirs_certified, recheck, report.requests);
+  report.ompl_unchecked = summarise("OMPL RRTConnect, nothing checked (its own time)",
+                                    "ompl_unchecked", theirs_unchecked, recheck, report.requests);
   report.machine.loadavg_end = load_average();
   report.total_seconds = ms_since(start) / 1e3;
   return report;
@@ -303,7 +309,8 @@ std::string plan_report_text(const PlanBenchReport& r) {
       r.dense_step_deg);
   append_format(out, "%-52s %7s %8s %9s %9s %9s %9s %10s %9s %9s\n", "method", "solved", "<=100ms",
                 "median ms", "p95 ms", "max ms", "narrow ms", "certified", "colliding", "length");
-  for (const PlanMethodResult* m : {&r.planner, &r.ompl_discrete, &r.ompl_certified}) {
+  for (const PlanMethodResult* m :
+       {&r.planner, &r.ompl_discrete, &r.ompl_certified, &r.ompl_unchecked}) {
     append_format(out, "%-52s %3d/%-3d %7.1f%% %9.3f %9.3f %9.2f %9.3f %9.1f%% %9d %9.2f\n",
                   m->name.c_str(), m->solved, m->requests, m->solved_pct_100ms, m->median_ms,
                   m->p95_ms, m->max_ms, m->narrow_median_ms, m->certified_pct, m->paths_colliding,
@@ -313,7 +320,8 @@ std::string plan_report_text(const PlanBenchReport& r) {
       out,
       "  (certified: solved paths whose every segment certify_segment certifies; colliding: solved "
       "paths where the dense re-check finds a collision; length: median joint-space length, "
-      "rad)\n");
+      "rad; the unchecked row times OMPL's own work with every state and motion valid, a floor "
+      "under the other two: its paths are not collision-checked)\n");
   append_format(out, "  plan_motion's search alone (before shortcutting): median %.3f ms\n",
                 r.planner.median_search_ms);
   append_format(
@@ -371,10 +379,12 @@ nlohmann::ordered_json plan_report_json(const PlanBenchReport& r) {
           {"ompl_certified_validator_paths_colliding", r.ompl_certified.paths_colliding},
           {"speedup_vs_ompl", speedup},
           {"speedup_vs_ompl_certified_validator", speedup_certified},
+          {"ompl_unchecked_median_ms", r.ompl_unchecked.median_ms},
           {"methods",
            {{"sphereguard", method_json(r.planner)},
             {"ompl_discrete_validator", method_json(r.ompl_discrete)},
-            {"ompl_certified_validator", method_json(r.ompl_certified)}}},
+            {"ompl_certified_validator", method_json(r.ompl_certified)},
+            {"ompl_unchecked", method_json(r.ompl_unchecked)}}},
           {"targets",
            {{"median_ms", 1.0},
             {"solved_pct_100ms", 99.0},

@@ -57,7 +57,7 @@ struct PlanRequestRow {
   int problem = 0;  ///< PlanningProblem::id
   std::string kind;
   bool narrow = false;
-  std::string method;  ///< "sphereguard", "ompl_discrete", "ompl_certified"
+  std::string method;  ///< "sphereguard", "ompl_discrete", "ompl_certified", "ompl_unchecked"
   int run = 0;         ///< 0-based
   bool solved = false;
   double ms = 0.0;         ///< wall time of the call
@@ -88,6 +88,7 @@ struct PlanBenchReport {
   PlanMethodResult planner;         ///< plan_motion (PlanOptions defaults but the budget)
   PlanMethodResult ompl_discrete;   ///< (a)
   PlanMethodResult ompl_certified;  ///< (b)
+  PlanMethodResult ompl_unchecked;  ///< (c) nothing checked: OMPL's own time, a floor
   std::string ompl_version;
   double ompl_longest_valid_segment_rad = 0.0;  ///< (a)'s resolution (joint-space distance)
   double ompl_range_rad = 0.0;                  ///< RRTConnect's range

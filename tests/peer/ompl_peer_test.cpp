@@ -94,6 +94,29 @@ TEST(OmplPeer, DiscreteValidatorPathsHaveValidStates) {
   }
 }
 
+// (c), the floor row: nothing is checked, so RRTConnect joins start and goal at its first
+// connection, and on these narrow problems its paths run through the structure (the control that
+// (a) and (b) do check something).
+TEST(OmplPeer, UncheckedPlannerPathsRunThroughTheStructure) {
+  const BridgePlanning& bridge = bridge_planning();
+  const PoseProblem& problem = bridge.problem;
+  seed_ompl(1);
+  OmplOptions options;
+  options.motion = OmplMotionCheck::kNone;
+  OmplPlanner planner(problem, options);
+  int colliding = 0;
+  for (const PlanningProblem& p : some_problems()) {
+    SCOPED_TRACE("problem " + std::to_string(p.id));
+    const OmplPlan plan = planner.plan(p.q_start, p.q_goal, kGenerousMs);
+    ASSERT_TRUE(plan.solved);
+    EXPECT_EQ(plan.states_checked, 0);
+    const auto dense =
+        dense_check(problem.model, problem.spheres, problem.environment.spheres(), plan.waypoints);
+    colliding += dense.min_clearance <= 0.0;
+  }
+  EXPECT_GE(colliding, 1);
+}
+
 TEST(OmplPeer, BadInputIsRefused) {
   const PoseProblem& problem = bridge_planning().problem;
   OmplOptions bad;
