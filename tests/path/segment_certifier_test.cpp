@@ -233,13 +233,9 @@ TEST(SegmentCertifier, AxisDistanceBoundHoldsAndIsAttained) {
 // inside the full bound at the midpoint. The axis-distance and lever-arm bounds refuse the segment;
 // half the bound certifies it, and dense sampling shows it collides.
 TEST(SegmentCertifier, AHalvedMotionBoundIsCaught) {
-  RobotModel model;
-  model.X_WB = Eigen::Isometry3d(Eigen::Translation3d(40.0, -25.0, 12.0));
-  model.joints.push_back(axis_joint(Eigen::Isometry3d::Identity(), Vec3::UnitZ(), -3, 3));
-  model.joints.push_back(
-      axis_joint(Eigen::Isometry3d(Eigen::Translation3d(0.3, 0, 0)), Vec3::UnitY(), -3, 3));
-  RobotSpheres spheres;
-  spheres.spheres.push_back({"tip", 2, Vec3(0, 0, 0.6), 0.05});
+  const testing::SwingArm arm = testing::swing_arm(Vec3(40.0, -25.0, 12.0));
+  const RobotModel& model = arm.model;
+  const RobotSpheres& spheres = arm.spheres;
   KinematicsData data = make_kinematics_data(model);
   const Eigen::Vector2d qa(-0.4, 0.3), qb(0.4, 0.3), qm(0.0, 0.3);
   const Vec3 pm = centres_at(model, spheres, qm, data)[0];

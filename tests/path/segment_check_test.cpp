@@ -257,13 +257,9 @@ TEST(CertifySegment, ASegmentThroughAnObstacleIsRefused) {
 // beyond the path the axis distances certify the whole segment at once, the lever arms alone only
 // after bisecting.
 TEST(CertifySegment, TheAxisDistanceConditionIsSoundAndAHalvedOneIsCaught) {
-  RobotModel model;
-  model.X_WB = Eigen::Isometry3d(Eigen::Translation3d(-35.0, 60.0, 8.0));
-  model.joints.push_back(axis_joint(Eigen::Isometry3d::Identity(), Vec3::UnitZ(), -3, 3));
-  model.joints.push_back(
-      axis_joint(Eigen::Isometry3d(Eigen::Translation3d(0.3, 0, 0)), Vec3::UnitY(), -3, 3));
-  RobotSpheres spheres;
-  spheres.spheres.push_back({"tip", 2, Vec3(0, 0, 0.6), 0.05});
+  const testing::SwingArm arm = testing::swing_arm(Vec3(-35.0, 60.0, 8.0));
+  const RobotModel& model = arm.model;
+  const RobotSpheres& spheres = arm.spheres;
   KinematicsData data = make_kinematics_data(model);
   const Eigen::Vector2d qa(-0.4, 0.3), qb(0.4, 0.3), qm(0.0, 0.3);
   const Vec3 pm = centres_at(model, spheres, qm, data)[0];

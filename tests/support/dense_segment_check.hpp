@@ -35,6 +35,23 @@ inline double brute_min_clearance(const RobotModel& model, const RobotSpheres& s
   return best;
 }
 
+/// The segment tests' constructed arm, its base at `base` (W, m): joint 1 turns about z at the
+/// base, joint 2 about y 0.3 m out along x, and one sphere "tip" (radius 0.05 m) sits 0.6 m along
+/// joint 2's z. At q2 = 0.3 rad the tip is 0.477 m from joint 1's axis (lever arm 0.9 m).
+struct SwingArm {
+  RobotModel model;
+  RobotSpheres spheres;
+};
+inline SwingArm swing_arm(const Vec3& base) {
+  SwingArm arm;
+  arm.model.X_WB = Eigen::Isometry3d(Eigen::Translation3d(base));
+  arm.model.joints.push_back(axis_joint(Eigen::Isometry3d::Identity(), Vec3::UnitZ(), -3, 3));
+  arm.model.joints.push_back(
+      axis_joint(Eigen::Isometry3d(Eigen::Translation3d(0.3, 0, 0)), Vec3::UnitY(), -3, 3));
+  arm.spheres.spheres.push_back({"tip", 2, Vec3(0, 0, 0.6), 0.05});
+  return arm;
+}
+
 /// The smallest brute-force clearance (m) over configurations of q_a -> q_b at most 0.05 deg apart
 /// in the largest joint move.
 inline double dense_min_clearance(const RobotModel& model, const RobotSpheres& spheres,
