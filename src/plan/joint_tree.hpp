@@ -22,6 +22,15 @@ class JointTree {
     alive_.reserve(static_cast<std::size_t>(capacity));
   }
 
+  /// Removes every node; the arrays keep their capacity.
+  void clear() {
+    q_.clear();
+    parent_.clear();
+    edge_.clear();
+    certified_.clear();
+    alive_.clear();
+  }
+
   int size() const { return static_cast<int>(parent_.size()); }
   int last() const { return size() - 1; }
   int parent(int i) const { return parent_[at(i)]; }

@@ -26,6 +26,7 @@ using plan_detail::JointTree;
 using plan_detail::PlanChecker;
 using plan_detail::PlanPath;
 using plan_detail::PlanRandom;
+using plan_detail::RrtConnect;
 
 constexpr int kMaxSegmentDepth = 30;
 
@@ -112,15 +113,21 @@ bool check_end(PlanChecker& checker, const Eigen::VectorXd& q, const PlanOptions
 
 enum class Extension { kTrapped, kAdvanced, kReached };
 
+}  // namespace
+
+namespace plan_detail {
+
 // Bidirectional RRT-Connect (Kuffner and LaValle 2000) over the joint-limit box with lazy edge
 // certification: while the trees grow, a new configuration is checked with collide and its edge
 // with collide probes; when the trees meet, the edges of the path through them are certified, and
-// an edge that fails is cut off with its subtree and the search goes on. Buffers are allocated
-// once; the trees grow amortised.
+// an edge that fails is cut off with its subtree and the search goes on. One per MotionPlanner:
+// its trees and buffers are allocated once and kept from request to request.
 class RrtConnect {
  public:
-  RrtConnect(PlanChecker& checker, const PlanOptions& options, PlanRandom& random)
-      : checker_(checker), model_(checker.problem().model), options_(options), random_(random) {
+  explicit RrtConnect(PlanChecker& checker)
+      : checker_(checker),
+        model_(checker.problem().model),
+        trees_{JointTree(model_.num_joints()), JointTree(model_.num_joints())} {
     const int dof = model_.num_joints();
     from_.resize(dof);
     delta_.resize(dof);
@@ -130,18 +137,26 @@ class RrtConnect {
     parent_q_.resize(dof);
   }
 
-  // Searches from start to goal until the trees meet on a certified path (true, the path in
-  // `out`), the deadline passes or max_iterations samples are drawn (false).
-  bool run(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, Clock::time_point deadline,
-           MotionPlan& stats, PlanPath& out) {
-    const int dof = model_.num_joints();
-    JointTree from_start(dof), from_goal(dof);
+  // The search's path, kept by MotionPlanner::plan for a redo of the smoothing.
+  PlanPath& searched() { return searched_; }
+
+  // Searches from start to goal with `options` and `random` until the trees meet on a certified
+  // path (true, the path in `out`), the deadline passes or max_iterations samples are drawn
+  // (false).
+  bool run(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, const PlanOptions& options,
+           PlanRandom& random, Clock::time_point deadline, MotionPlan& stats, PlanPath& out) {
+    options_ = &options;
+    random_ = &random;
+    JointTree& from_start = trees_[0];
+    JointTree& from_goal = trees_[1];
+    from_start.clear();
+    from_goal.clear();
     from_start.add(start, -1);
     from_goal.add(goal, -1);
     JointTree* grow = &from_start;  // extended toward the sample
     JointTree* join = &from_goal;   // connected toward the new node
     bool found = false;
-    for (int it = 0; it < options_.max_iterations && !found; ++it) {
+    for (int it = 0; it < options_->max_iterations && !found; ++it) {
       if (Clock::now() >= deadline) break;
       stats.iterations = it + 1;
       sample(sample_);
@@ -167,7 +182,7 @@ class RrtConnect {
   void sample(Eigen::VectorXd& q) {
     for (int j = 0; j < q.size(); ++j) {
       const Joint& joint = model_.joints[static_cast<std::size_t>(j)];
-      q[j] = joint.min + random_.uniform() * (joint.max - joint.min);
+      q[j] = joint.min + random_->uniform() * (joint.max - joint.min);
     }
   }
 
@@ -179,11 +194,11 @@ class RrtConnect {
     tree.load(from, from_);
     delta_ = target - from_;
     const double largest = delta_.cwiseAbs().maxCoeff();
-    const bool reaches = largest <= options_.step;
+    const bool reaches = largest <= options_->step;
     if (reaches) {
       new_ = target;
     } else {
-      new_ = from_ + (options_.step / largest) * delta_;
+      new_ = from_ + (options_->step / largest) * delta_;
     }
     if (!checker_.step_clear(from_, new_, !(reaches && target_valid))) {
       return Extension::kTrapped;
@@ -205,22 +220,23 @@ class RrtConnect {
     branch_.clear();
     for (int i = start_tree.last(); i >= 0; i = start_tree.parent(i)) branch_.push_back(i);
     const int from_start = static_cast<int>(branch_.size());
+    // waypoints_ keeps its vectors from path to path: the first m are this path's.
     std::vector<Eigen::VectorXd>& w = waypoints_;
-    w.clear();
+    std::size_t m = 0;
+    const auto put = [&](const JointTree& tree, int node) {
+      if (w.size() == m) w.emplace_back(model_.num_joints());
+      tree.load(node, w[m++]);
+    };
     owners_.clear();
-    Eigen::VectorXd q(model_.num_joints());
     for (int k = from_start - 1; k >= 0; --k) {
-      start_tree.load(branch_[static_cast<std::size_t>(k)], q);
-      w.push_back(q);
+      put(start_tree, branch_[static_cast<std::size_t>(k)]);
       if (k > 0) owners_.push_back({&start_tree, branch_[static_cast<std::size_t>(k - 1)]});
     }
     for (int i = goal_tree.last(); goal_tree.parent(i) >= 0; i = goal_tree.parent(i)) {
       owners_.push_back({&goal_tree, i});
-      goal_tree.load(goal_tree.parent(i), q);
-      w.push_back(q);
+      put(goal_tree, goal_tree.parent(i));
     }
     PlanPath path;
-    const std::size_t m = w.size();
     path.waypoints.push_back(w[0]);
     for (std::size_t anchor = 0; anchor + 1 < m;) {
       std::size_t next = anchor + 1;
@@ -257,13 +273,19 @@ class RrtConnect {
 
   PlanChecker& checker_;
   const RobotModel& model_;
-  const PlanOptions& options_;
-  PlanRandom& random_;
+  const PlanOptions* options_ = nullptr;  // those of the current run
+  PlanRandom* random_ = nullptr;
+  JointTree trees_[2];  // from the start, from the goal
+  PlanPath searched_;
   Eigen::VectorXd from_, delta_, new_, sample_, target_, parent_q_;
   std::vector<int> branch_;
   std::vector<Eigen::VectorXd> waypoints_;
   std::vector<std::pair<JointTree*, int>> owners_;
 };
+
+}  // namespace plan_detail
+
+namespace {
 
 void finish(const PlanChecker& checker, Clock::time_point started, MotionPlan& plan) {
   plan.states_checked = checker.states_checked;
@@ -303,7 +325,8 @@ MotionPlan plan_motion(const PoseProblem& problem, const Eigen::VectorXd& q_star
   return plan;
 }
 
-MotionPlanner::MotionPlanner(const PoseProblem& problem) : checker_(make_checker(problem)) {}
+MotionPlanner::MotionPlanner(const PoseProblem& problem)
+    : checker_(make_checker(problem)), search_(std::make_unique<RrtConnect>(*checker_)) {}
 MotionPlanner::~MotionPlanner() = default;
 MotionPlanner::MotionPlanner(MotionPlanner&&) noexcept = default;
 MotionPlanner& MotionPlanner::operator=(MotionPlanner&&) noexcept = default;
@@ -338,9 +361,8 @@ MotionPlan MotionPlanner::plan(const Eigen::VectorXd& q_start, const Eigen::Vect
     path.segments = {direct};
   } else {
     PlanRandom random(options.seed);
-    RrtConnect search(checker, options, random);
-    const bool found =
-        search.run(q_start, q_goal, after_ms(started, options.time_limit_ms), plan, path);
+    const bool found = search_->run(q_start, q_goal, options, random,
+                                    after_ms(started, options.time_limit_ms), plan, path);
     plan.plan_ms = elapsed_ms(started);
     if (!found) {
       char text[240];
@@ -363,14 +385,15 @@ MotionPlan MotionPlanner::plan(const Eigen::VectorXd& q_start, const Eigen::Vect
     // Shortcuts leave their pieces (parts of certified segments) deferred: most are replaced by
     // later shortcuts or the pruning, and the rest are certified at the end. Should one fail
     // there, the smoothing is redone from the search's path certifying every piece at once.
-    const PlanPath searched = path;
+    PlanPath& searched = search_->searched();
+    plan_detail::copy_path(path, searched);
     const PlanRandom shortcut_random = random;
     const Clock::time_point deadline = after_ms(smoothing, options.shortcut_time_limit_ms);
     plan_detail::shortcut_path(checker, random, options.shortcut_iterations,
                                options.shortcut_min_gain, deadline, true, path);
     plan_detail::prune_waypoints(checker, path);
     if (!plan_detail::certify_deferred(checker, path)) {
-      path = searched;
+      plan_detail::copy_path(searched, path);
       random = shortcut_random;
       plan_detail::shortcut_path(checker, random, options.shortcut_iterations,
                                  options.shortcut_min_gain, deadline, false, path);

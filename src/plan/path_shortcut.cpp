@@ -1,39 +1,43 @@
 // Shortening a certified path: random shortcuts and waypoint pruning, each change kept only when
 // every new segment is certified.
 #include <utility>
+#include <vector>
 
 #include "plan/plan_checker.hpp"
 
 namespace sphereguard::plan_detail {
 
 void prune_waypoints(PlanChecker& checker, PlanPath& path) {
-  const std::size_t m = path.waypoints.size();
+  std::vector<Eigen::VectorXd>& w = path.waypoints;
+  std::vector<PlannedSegment>& segments = path.segments;
+  const std::size_t m = w.size();
   if (m < 3) return;
-  const std::vector<Eigen::VectorXd>& w = path.waypoints;
-  PlanPath kept;
-  kept.waypoints.reserve(m);
-  kept.segments.reserve(m - 1);
-  kept.waypoints.push_back(w[0]);
+  // Compacted in place, with no allocation: kept waypoint k is swapped down to w[k] (the places
+  // between are read no more) and its segment to the next kept one goes to segments[k].
+  std::size_t kept = 0;  // w[kept]: the anchor
   for (std::size_t anchor = 0; anchor + 1 < m;) {
     // The farthest waypoint that certifies directly from the anchor, else the next one.
     std::size_t next = anchor + 1;
-    PlannedSegment segment = path.segments[anchor];
+    PlannedSegment segment = segments[anchor];
     for (std::size_t j = m - 1; j > anchor + 1; --j) {
-      if (checker.certify(w[anchor], w[j], segment)) {
+      if (checker.certify(w[kept], w[j], segment)) {
         next = j;
         break;
       }
     }
-    kept.segments.push_back(segment);
-    kept.waypoints.push_back(w[next]);
+    segments[kept] = segment;
+    if (kept + 1 != next) std::swap(w[kept + 1], w[next]);
+    ++kept;
     anchor = next;
   }
-  path = std::move(kept);
+  w.resize(kept + 1);
+  segments.resize(kept);
 }
 
 void shortcut_path(PlanChecker& checker, PlanRandom& random, int iterations, double min_gain,
                    Clock::time_point deadline, bool defer_pieces, PlanPath& path) {
-  Eigen::VectorXd a, b;
+  Eigen::VectorXd& a = checker.scratch_a;
+  Eigen::VectorXd& b = checker.scratch_b;
   for (int it = 0; it < iterations && Clock::now() < deadline; ++it) {
     std::vector<Eigen::VectorXd>& w = path.waypoints;
     const int segments = static_cast<int>(w.size()) - 1;
@@ -57,19 +61,18 @@ void shortcut_path(PlanChecker& checker, PlanRandom& random, int iterations, dou
         (!checker.certify(w[ui], a, to_a) || !checker.certify(b, w[uj + 1], from_b))) {
       continue;
     }
-    PlanPath next;
-    next.waypoints.reserve(w.size() + 2);
-    next.segments.reserve(w.size() + 1);
-    next.waypoints.insert(next.waypoints.end(), w.begin(), w.begin() + i + 1);
-    next.waypoints.push_back(a);
-    next.waypoints.push_back(b);
-    next.waypoints.insert(next.waypoints.end(), w.begin() + j + 1, w.end());
-    next.segments.insert(next.segments.end(), path.segments.begin(), path.segments.begin() + i);
-    next.segments.push_back(to_a);
-    next.segments.push_back(across);
-    next.segments.push_back(from_b);
-    next.segments.insert(next.segments.end(), path.segments.begin() + j + 1, path.segments.end());
-    path = std::move(next);
+    // In place: waypoints i + 1 .. j become a, b (reusing their vectors); segments i .. j become
+    // to_a, across, from_b.
+    w[ui + 1] = a;
+    if (j > i + 1) {
+      w[ui + 2] = b;
+      w.erase(w.begin() + i + 3, w.begin() + j + 1);
+    } else {
+      w.insert(w.begin() + i + 2, b);
+    }
+    std::vector<PlannedSegment>& s = path.segments;
+    s.erase(s.begin() + i, s.begin() + j + 1);
+    s.insert(s.begin() + i, {to_a, across, from_b});
   }
 }
 

@@ -50,6 +50,13 @@ struct PlanPath {
   std::vector<PlannedSegment> segments;  ///< segments[k]: waypoints[k] -> waypoints[k + 1]
 };
 
+/// Copies `from` into `to`, reusing to's vectors (no allocation once they have grown).
+inline void copy_path(const PlanPath& from, PlanPath& to) {
+  to.waypoints.resize(from.waypoints.size());
+  for (std::size_t k = 0; k < from.waypoints.size(); ++k) to.waypoints[k] = from.waypoints[k];
+  to.segments.assign(from.segments.begin(), from.segments.end());
+}
+
 /// Whether a PlanPath segment holds a certificate: a deferred one (a piece of a certified segment
 /// that shortcut_path has not certified yet) is a default PlannedSegment, with no evaluations.
 inline bool certified(const PlannedSegment& segment) {
@@ -94,6 +101,9 @@ class PlanChecker {
 
   const PoseProblem& problem() const { return problem_; }
   PoseWorkspace& workspace() { return ws_; }
+
+  /// shortcut_path's shortcut ends (rad): kept between calls, so that they are allocated once.
+  Eigen::VectorXd scratch_a, scratch_b;
 
   int states_checked = 0;
   int segments_checked = 0;     ///< segments checked by the certifier (not those remembered)

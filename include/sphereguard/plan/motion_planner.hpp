@@ -45,6 +45,7 @@ bool recertify_plan(const PoseProblem& problem, MotionPlan& plan, const PlanOpti
 
 namespace plan_detail {
 class PlanChecker;
+class RrtConnect;
 }  // namespace plan_detail
 
 /// plan_motion prepared for one problem: its checks (the float chain of the robot's spheres, the
@@ -65,6 +66,7 @@ class MotionPlanner {
 
  private:
   std::unique_ptr<plan_detail::PlanChecker> checker_;
+  std::unique_ptr<plan_detail::RrtConnect> search_;  // its trees and buffers kept between calls
 };
 
 }  // namespace sphereguard
