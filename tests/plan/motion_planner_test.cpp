@@ -219,6 +219,16 @@ TEST(PlanMotion, SameSeedSamePlan) {
   EXPECT_EQ(first.states_checked, again.states_checked);
   EXPECT_EQ(first.segments_checked, again.segments_checked);
   EXPECT_EQ(first.evaluations, again.evaluations);
+  // One MotionPlanner keeps its trees and buffers from request to request: after other requests
+  // (another motion, another seed) it still gives the fresh call's plan.
+  MotionPlanner planner(b.problem);
+  ASSERT_TRUE(planner.plan(g, a, generous(3)).solved());
+  ASSERT_TRUE(planner.plan(a, g, generous(11)).solved());
+  const MotionPlan reused = planner.plan(a, g, generous(7));
+  EXPECT_EQ(reused.waypoints, first.waypoints);
+  EXPECT_EQ(reused.iterations, first.iterations);
+  EXPECT_EQ(reused.tree_nodes, first.tree_nodes);
+  EXPECT_EQ(reused.evaluations, first.evaluations);
   int different = 0;
   for (std::uint64_t seed : {8u, 9u, 10u}) {
     const MotionPlan other = plan_motion(b.problem, a, g, generous(seed));

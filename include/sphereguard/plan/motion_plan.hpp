@@ -38,8 +38,9 @@ struct PlanOptions {
   SegmentCheckOptions segment;  ///< depth limit and margin of every segment check
   /// A new tree edge is checked with collide at evenly spaced points on it, at most this far apart
   /// per joint (rad, >= 0; 0 = none), and an edge with a colliding point is not added. A speed
-  /// heuristic only: what is returned is certified.
-  double probe_step = 0.2;
+  /// heuristic only: what is returned is certified. The points are dyadic (halvings of the edge):
+  /// a full step of 1 rad gets 3 probes 0.25 rad apart (0.2 rad gave 7, 0.125 rad apart).
+  double probe_step = 0.25;
 };
 
 /// How a planning request ended.
