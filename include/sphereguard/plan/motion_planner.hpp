@@ -50,7 +50,9 @@ class RrtConnect;
 
 /// plan_motion prepared for one problem: its checks (the float chain of the robot's spheres, the
 /// lever arms, the workspace) are built once, for a caller that plans many motions on one problem
-/// (the bridge job, the benchmark). plan() gives what plan_motion gives. Not thread-safe: one per
+/// (the bridge job, the benchmark), and the search's trees and buffers are kept from call to call
+/// (a request allocates little more than the plan it returns). plan() gives what plan_motion
+/// gives, whatever was planned before. Not thread-safe: one per
 /// thread. The problem must outlive it.
 class MotionPlanner {
  public:
