@@ -21,6 +21,14 @@ inline bool point_collides(const SphereIndex& index, const float* p, float limit
   return any_centre_within(index, p, limit2);
 }
 
+/// The tree's nearest centre to p (frame I) below best2 (updating best2 and witness), `seed` >= 0
+/// a sphere near p whose leaf is scanned first for a tight starting bound.
+inline void tree_nearest_from(const SphereIndex& index, const float* p, float& best2,
+                              std::int32_t& witness, std::int64_t seed) noexcept {
+  if (seed >= 0) seed_from_leaf(index, static_cast<std::uint32_t>(seed), p, best2, witness);
+  nearest_centre(index, p, best2, witness);
+}
+
 /// The nearest centre to p (frame I) with squared distance below best2: updates best2 and witness
 /// (untouched when none). `seed` >= 0: a sphere near p (a neighbouring body's witness) whose leaf
 /// gives the tree search a tight starting bound.
@@ -29,8 +37,7 @@ inline void point_nearest(const SphereIndex& index, const GridCellList& list, co
                           float& best2, std::int32_t& witness, std::int64_t seed) noexcept {
   // Near the set the grid cell's candidate list answers exactly; elsewhere the tree does.
   if (grid_scan_nearest(index, list, p, best2, witness)) return;
-  if (seed >= 0) seed_from_leaf(index, static_cast<std::uint32_t>(seed), p, best2, witness);
-  nearest_centre(index, p, best2, witness);
+  tree_nearest_from(index, p, best2, witness, seed);
 }
 inline void point_nearest(const SphereIndex& index, const float* p, float& best2,
                           std::int32_t& witness, std::int64_t seed) noexcept {

@@ -56,14 +56,21 @@ double distance_bodies(const SphereIndex& index, std::span<const QuerySphere> bo
       to_index_frame(index, bodies[start + k].center, p[k]);
       list[k] = grid_cell_list(index.grid(), p[k]);
     }
+    float best2[kChunk];
+    GridScanLanes lanes[kChunk];
+    for (std::size_t k = 0; k < m; ++k) {
+      const double limit = bodies[start + k].radius + R + request.cutoff;  // the cutoff's centre
+      best2[k] = static_cast<float>(limit * limit);                        // distance, squared
+      grid_scan_lanes(index, list[k], p[k], best2[k], lanes[k]);
+    }
     for (std::size_t k = 0; k < m; ++k) {
       const std::size_t i = start + k;
-      const double limit = bodies[i].radius + R + request.cutoff;  // centre distance of the cutoff
-      float best2 = static_cast<float>(limit * limit);
       std::int32_t witness = -1;
-      // Bodies of one robot sit close together: the previous body's witness leaf gives a tight
-      // starting bound for the tree (an upper bound by real centres, so the search stays exact).
-      point_nearest(index, list[k], p[k], best2, witness, i > 0 ? out[i - 1].witness : -1);
+      if (!grid_scan_finish(list[k], lanes[k], best2[k], witness)) {
+        // Bodies of one robot sit close together: the previous body's witness leaf gives a tight
+        // starting bound for the tree (an upper bound by real centres, so the search stays exact).
+        tree_nearest_from(index, p[k], best2[k], witness, i > 0 ? out[i - 1].witness : -1);
+      }
       out[i].witness = witness;
     }
   }
@@ -96,8 +103,7 @@ void nearest_points(const SphereIndex& index, const float* p, std::size_t point_
 
 void tree_nearest(const SphereIndex& index, const float* p, float& best2, std::int32_t& witness,
                   std::int64_t seed) noexcept {
-  if (seed >= 0) seed_from_leaf(index, static_cast<std::uint32_t>(seed), p, best2, witness);
-  nearest_centre(index, p, best2, witness);
+  tree_nearest_from(index, p, best2, witness, seed);
 }
 
 bool point_collides_at(const SphereIndex& index, const float* p, float limit,

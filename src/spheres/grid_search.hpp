@@ -36,37 +36,48 @@ inline GridCellList grid_cell_list(const CandidateGrid& grid, const float* p) no
           cell.base < CandidateGrid::kStale ? 1 : 0};
 }
 
-/// As nearest_centre over the blocks of p's cell list `list` (grid_cell_list(grid, p)): false
-/// (best2 and witness untouched) without a list; false too for a stale list, after lowering best2
-/// to its nearest live centre: a bound for the tree walk that must follow.
-inline bool grid_scan_nearest(const SphereIndex& index, const GridCellList& list, const float* p,
-                              float& best2, std::int32_t& witness) noexcept {
-  if (list.answers < 0) return false;
+/// A list scan before its horizontal step (grid_scan_lanes, then grid_scan_finish): per lane of
+/// the 16 the smallest squared distance (m^2) and the step (counted from 0) that gave it, and the
+/// set's short last block's nearest, scanned on its own.
+struct GridScanLanes {
+  simd::Float16 best;
+  simd::Int16 best_step;
+  float tail2;
+  std::int32_t tail_id;
+};
+
+/// The lanes of a scan of p's cell list `list` (grid_cell_list(grid, p)) for centres nearer than
+/// best2 (m^2); nothing is read without a list. Split from grid_scan_finish so that a caller can
+/// run several points' scans before their horizontal steps (the points' chains overlap).
+inline void grid_scan_lanes(const SphereIndex& index, const GridCellList& list, const float* p,
+                            float best2, GridScanLanes& out) noexcept {
+  out.best = simd::broadcast16(best2);
+  out.best_step = simd::broadcast_int16(-1);
+  out.tail2 = best2;  // the set's last block when it holds fewer than 8 spheres
+  out.tail_id = -1;
+  if (list.answers < 0) return;
   const std::uint32_t base = list.base;
   const SphereSet& s = index.spheres();
   const auto n = static_cast<std::uint32_t>(s.size());
   const float *xs = s.x(), *ys = s.y(), *zs = s.z();
   const std::uint16_t* const entries = list.entries;
   std::uint32_t count = list.count;
-  float tail2 = best2;  // the set's last block when it holds fewer than 8 spheres
-  std::int32_t tail_id = -1;
   // Entries ascend: only the last can be the short block; it is scanned on its own.
   if (count > 0 && (base + entries[count - 1] + 1) * CandidateGrid::kBlock > n) {
     --count;
     for (std::uint32_t j = (base + entries[count]) * CandidateGrid::kBlock; j < n; ++j) {
       const float d2 = detail::scalar_distance2(s, j, p);
-      if (d2 < tail2) {
-        tail2 = d2;
-        tail_id = static_cast<std::int32_t>(j);
+      if (d2 < out.tail2) {
+        out.tail2 = d2;
+        out.tail_id = static_cast<std::int32_t>(j);
       }
     }
   }
-  // Two blocks a step in 16 lanes (an odd last block twice). Per lane: the step (counted from 0)
-  // that gave that lane's best.
+  // Two blocks a step in 16 lanes (an odd last block twice).
   const simd::Float16 qx = simd::broadcast16(p[0]), qy = simd::broadcast16(p[1]),
                       qz = simd::broadcast16(p[2]);
-  simd::Float16 best = simd::broadcast16(best2);
-  simd::Int16 best_step = simd::broadcast_int16(-1), step = simd::broadcast_int16(0);
+  simd::Float16 best = out.best;
+  simd::Int16 best_step = out.best_step, step = simd::broadcast_int16(0);
   const simd::Int16 one = simd::broadcast_int16(1);
   const std::uint32_t last = count - 1;  // (unused when count is 0)
   for (std::uint32_t e = 0; e < count; e += 2, step = simd::add(step, one)) {
@@ -78,15 +89,23 @@ inline bool grid_scan_nearest(const SphereIndex& index, const GridCellList& list
     best_step = simd::select_less(d2, best, step, best_step);
     best = simd::min(d2, best);
   }
-  const float nearest = simd::hmin(best);
+  out.best = best;
+  out.best_step = best_step;
+}
+
+/// The horizontal step of grid_scan_lanes(index, list, p, best2, lanes): as grid_scan_nearest.
+inline bool grid_scan_finish(const GridCellList& list, const GridScanLanes& lanes, float& best2,
+                             std::int32_t& witness) noexcept {
+  if (list.answers < 0) return false;
+  const float nearest = simd::hmin(lanes.best);
   if (nearest < best2) {
     alignas(64) std::int32_t which[16];
-    simd::store_int(which, best_step);
+    simd::store_int(which, lanes.best_step);
     // Of the centres at the minimum, the one of the lowest lane of its block, then of the first
     // entry (the choice of a one-block-a-step scan): lanes l and l + 8 hold lane l of the even and
     // of the odd entries. (An odd list's last block, taken twice, reaches lane l + 8 only where
     // lane l, an earlier or the same entry, is at the minimum too.)
-    const unsigned at_min = simd::equal_mask(best, nearest);
+    const unsigned at_min = simd::equal_mask(lanes.best, nearest);
     const auto lane = static_cast<std::uint32_t>(__builtin_ctz((at_min | at_min >> 8) & 0xffu));
     const std::uint32_t even = at_min >> lane & 1u ? 2 * static_cast<std::uint32_t>(which[lane])
                                                    : UINT32_MAX,
@@ -94,14 +113,25 @@ inline bool grid_scan_nearest(const SphereIndex& index, const GridCellList& list
                                   ? 2 * static_cast<std::uint32_t>(which[lane + 8]) + 1
                                   : UINT32_MAX;
     const std::uint32_t e = std::min(even, odd);
-    witness = static_cast<std::int32_t>((base + entries[e]) * CandidateGrid::kBlock + lane);
+    witness =
+        static_cast<std::int32_t>((list.base + list.entries[e]) * CandidateGrid::kBlock + lane);
     best2 = nearest;
   }
-  if (tail2 < best2) {
-    best2 = tail2;
-    witness = tail_id;
+  if (lanes.tail2 < best2) {
+    best2 = lanes.tail2;
+    witness = lanes.tail_id;
   }
   return list.answers > 0;
+}
+
+/// As nearest_centre over the blocks of p's cell list `list` (grid_cell_list(grid, p)): false
+/// (best2 and witness untouched) without a list; false too for a stale list, after lowering best2
+/// to its nearest live centre: a bound for the tree walk that must follow.
+inline bool grid_scan_nearest(const SphereIndex& index, const GridCellList& list, const float* p,
+                              float& best2, std::int32_t& witness) noexcept {
+  GridScanLanes lanes;
+  grid_scan_lanes(index, list, p, best2, lanes);
+  return grid_scan_finish(list, lanes, best2, witness);
 }
 
 /// As nearest_centre, answered from p's grid cell: false (best2 and witness untouched) when p lies
