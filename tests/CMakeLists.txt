@@ -51,7 +51,8 @@ endif()
 sphereguard_add_test(geometry_test geometry/structure_test.cpp geometry/box_distance_test.cpp
                      geometry/mesh_distance_test.cpp geometry/enclosing_meshes_test.cpp)
 sphereguard_add_test(spheres_test spheres/sphere_index_test.cpp spheres/candidate_grid_test.cpp)
-sphereguard_add_test(query_test query/queries_test.cpp query/grid_collide_test.cpp)
+sphereguard_add_test(query_test query/queries_test.cpp query/grid_collide_test.cpp
+                     query/grid_distance_test.cpp)
 sphereguard_add_test(spherize_test spherize/spacing_test.cpp spherize/face_lattice_test.cpp
                      spherize/exposed_faces_test.cpp spherize/spherize_test.cpp
                      spherize/safety_probe_test.cpp spherize/cloud_spherize_test.cpp
