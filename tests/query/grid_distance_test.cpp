@@ -118,7 +118,7 @@ TEST(GridDistance, ChunkedQueriesMatchOnePointSearchesAndBruteForce) {
           }
           const Vec3 e = s.center(static_cast<std::size_t>(out[i].witness));
           const double clearance = (bodies[i].center - e).norm() - bodies[i].radius - s.radius();
-          // (The kernels' double arithmetic may fuse a product and a sum: the last bits may differ.)
+          // (The kernels may fuse a product and a sum in double: the last bits may differ.)
           EXPECT_NEAR(out[i].clearance, clearance, 1e-12) << where;
           EXPECT_NEAR(out[i].clearance, brute, tolerance) << where;
           want_minimum = std::min(want_minimum, out[i].clearance);
