@@ -254,10 +254,32 @@ class CandidateGridBuilder {
         const std::uint32_t b = cell.base + grid.entries_[e];
         if (b >= low && b <= high && listed[b - low]) {
           cell.base |= CandidateGrid::kStale;
+          grid.records_[c].base = cell.base;
           break;
         }
       }
     }
+  }
+
+  // Every cell's Record from its cell, floors and entries.
+  static void make_records(CandidateGrid& grid) {
+    const std::size_t cells = grid.cell_count();
+    grid.records_.assign(cells, CandidateGrid::Record{});
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells), [&](const auto& range) {
+      for (std::size_t c = range.begin(); c != range.end(); ++c) {
+        CandidateGrid::Record& r = grid.records_[c];
+        const CandidateGrid::Cell& cell = grid.cells_[c];
+        r.floors = grid.floors_[c];
+        r.base = cell.base;
+        r.first = cell.first;
+        r.count = grid.cells_[c + 1].first - cell.first;
+        const std::uint32_t inline_count = std::min(r.count, CandidateGrid::kInline);
+        std::copy_n(grid.entries_.begin() + cell.first, inline_count, r.entries);
+      }
+    });
+    grid.overflow_ = 0;
+    for (const CandidateGrid::Record& r : grid.records_)
+      grid.overflow_ += r.count - std::min(r.count, CandidateGrid::kInline);
   }
 
   // Records that `grid` took `builds` full builds to fit its budget.
@@ -307,15 +329,15 @@ class CandidateGridBuilder {
         const std::int64_t c = (ijk[2] * ny + ijk[1]) * nx + ijk[0];
         builder.cell_blocks(c % nx, (c / nx) % ny, c / (nx * ny), blocks);
         const bool tree = blocks.empty() || blocks.back() - blocks.front() > UINT16_MAX;
-        entries[static_cast<std::size_t>(t)] = tree ? 0 : blocks.size();
+        entries[static_cast<std::size_t>(t)] =
+            tree ? 0 : blocks.size() - std::min<std::size_t>(blocks.size(), CandidateGrid::kInline);
       }
     });
     double sum = 0.0;
     for (const std::size_t e : entries) sum += static_cast<double>(e);
     // A cell: its record, its octant floors and its two-byte entries.
-    return static_cast<double>(total + 1) * sizeof(CandidateGrid::Cell) +
-           static_cast<double>(total) *
-               (sizeof(std::uint64_t) + 2.0 * sum / static_cast<double>(n));
+    return static_cast<double>(total) *
+           (sizeof(CandidateGrid::Record) + 2.0 * sum / static_cast<double>(n));
   }
 
   static CandidateGrid build(const SphereIndex& index, const internal::Kernels& kernels,
@@ -390,6 +412,7 @@ class CandidateGridBuilder {
       }
     });
     grid.cells_.back() = {static_cast<std::uint32_t>(total), CandidateGrid::kTree};
+    make_records(grid);
     return grid;
   }
 };
@@ -423,7 +446,7 @@ CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& 
   const double budget =
       options.bytes_per_sphere * static_cast<double>(s.size()) - static_cast<double>(tree_bytes);
   if (budget < 64.0) return {};  // no room: the tree answers alone
-  double cell = std::cbrt(volume / std::max(1.0, budget / 32.0));
+  double cell = std::cbrt(volume / std::max(1.0, budget / 64.0));
   // Size the cells on estimates from a sample of cells (cheap), aiming a little below the budget
   // so that the one full build fits despite the sample's error. The bytes fall more slowly than
   // cell^-3 near surfaces (the cells list more blocks as they grow) and jump where a dimension of
