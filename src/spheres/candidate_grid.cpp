@@ -329,15 +329,15 @@ class CandidateGridBuilder {
         const std::int64_t c = (ijk[2] * ny + ijk[1]) * nx + ijk[0];
         builder.cell_blocks(c % nx, (c / nx) % ny, c / (nx * ny), blocks);
         const bool tree = blocks.empty() || blocks.back() - blocks.front() > UINT16_MAX;
-        entries[static_cast<std::size_t>(t)] =
-            tree ? 0 : blocks.size() - std::min<std::size_t>(blocks.size(), CandidateGrid::kInline);
+        entries[static_cast<std::size_t>(t)] = tree ? 0 : blocks.size();
       }
     });
     double sum = 0.0;
     for (const std::size_t e : entries) sum += static_cast<double>(e);
     // A cell: its record, its octant floors and its two-byte entries.
-    return static_cast<double>(total) *
-           (sizeof(CandidateGrid::Record) + 2.0 * sum / static_cast<double>(n));
+    return static_cast<double>(total + 1) * sizeof(CandidateGrid::Cell) +
+           static_cast<double>(total) *
+               (sizeof(std::uint64_t) + 2.0 * sum / static_cast<double>(n));
   }
 
   static CandidateGrid build(const SphereIndex& index, const internal::Kernels& kernels,
@@ -446,7 +446,7 @@ CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& 
   const double budget =
       options.bytes_per_sphere * static_cast<double>(s.size()) - static_cast<double>(tree_bytes);
   if (budget < 64.0) return {};  // no room: the tree answers alone
-  double cell = std::cbrt(volume / std::max(1.0, budget / 64.0));
+  double cell = std::cbrt(volume / std::max(1.0, budget / 32.0));
   // Size the cells on estimates from a sample of cells (cheap), aiming a little below the budget
   // so that the one full build fits despite the sample's error. The bytes fall more slowly than
   // cell^-3 near surfaces (the cells list more blocks as they grow) and jump where a dimension of

@@ -127,8 +127,8 @@ class CandidateGrid {
   int builds() const noexcept { return builds_; }
   /// Bytes held by the grid.
   std::size_t memory_bytes() const noexcept {
-    // EXPERIMENT: the bytes of a grid of Records alone (the entries past the inline ones).
-    return records_.capacity() * sizeof(Record) + overflow_ * sizeof(std::uint16_t);
+    return cells_.capacity() * sizeof(Cell) + entries_.capacity() * sizeof(std::uint16_t) +
+           floors_.capacity() * sizeof(std::uint64_t);
   }
 
  private:
