@@ -128,22 +128,6 @@ void cold_counters(benchmark::State& state, const sg::SphereIndex& index,
   state.counters["cell_m"] = index.grid().cell_size();
   state.counters["grid_answered"] =
       static_cast<double>(answered) / static_cast<double>(bodies.size());
-  // The bytes a sphere of the index if Records replaced the cells and floors and the entries
-  // array held only the long lists' entries past the inline ones (an experiment's estimate).
-  {
-    const sg::CandidateGrid& g = index.grid();
-    double over = 0.0;
-    for (std::size_t c = 0; c < g.cell_count(); ++c)
-      over += std::max<double>(
-          0.0, g.count(static_cast<std::int64_t>(c)) - double{sg::CandidateGrid::kInline});
-    const double grid_now = static_cast<double>(g.memory_bytes());
-    const double grid_rec = 64.0 * static_cast<double>(g.cell_count()) + 2.0 * over;
-    state.counters["cells"] = static_cast<double>(g.cell_count());
-    state.counters["entries_per_cell"] =
-        static_cast<double>(g.entry_count()) / static_cast<double>(g.cell_count());
-    state.counters["index_bytes_records"] =
-        (static_cast<double>(index.memory_bytes()) - grid_now + grid_rec) / n;
-  }
   state.counters["env_spheres"] = n;
   state.counters["working_set_MB"] =
       static_cast<double>(index.spheres().memory_bytes() + index.memory_bytes()) / 1e6;

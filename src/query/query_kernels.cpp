@@ -2,7 +2,6 @@
 // the collide step of a configuration block and the grid builder's tree search. Compiled once per
 // instruction set (simd/kernels.hpp); the searches are the header kernels of spheres/ and query/.
 #include <algorithm>
-#include <cstdlib>
 
 #include "query/point_queries.hpp"
 #include "simd/kernels.hpp"
@@ -27,35 +26,17 @@ void to_index_frame(const SphereIndex& index, const Vec3& p_W, float* p_I) {
 bool collide_bodies(const SphereIndex& index, std::span<const QuerySphere> bodies,
                     const CollideRequest& request) noexcept {
   if (index.empty()) return false;
-  // Large (cold) indexes: per chunk of bodies, every body's cell Record requested, then every
-  // unfloored body's listed centre lines, before the tests, so that their misses overlap.
-  constexpr std::size_t kChunk = 8;
-  static const int exp_mode = std::getenv("SG_EXP") ? std::atoi(std::getenv("SG_EXP")) : 2;
-  const bool ahead = exp_mode > 0 && index.spheres().size() >= (std::size_t{1} << 17);
-  for (std::size_t start = 0; start < bodies.size(); start += kChunk) {
-    const std::size_t m = std::min(kChunk, bodies.size() - start);
-    float p[kChunk][3];
-    double limit[kChunk];
-    for (std::size_t k = 0; k < m; ++k) {
-      const QuerySphere& body = bodies[start + k];
-      limit[k] = body.radius + index.radius() + request.padding + request.contact_tolerance;
-      // Widened by the float kernel's rounding bound, so that an exact (double) clearance below
-      // padding always counts as contact, at any distance of the set from the world origin.
-      if (limit[k] > 0.0) limit[k] += index.rounding_allowance(limit[k]);
-      to_index_frame(index, body.center, p[k]);
-      if (ahead) grid_prefetch_record(index.grid(), p[k]);
-    }
-    if (ahead && exp_mode > 1) {
-      for (std::size_t k = 0; k < m; ++k)
-        if (limit[k] > 0.0) grid_prefetch_centres(index, p[k], static_cast<float>(limit[k]));
-    }
-    for (std::size_t k = 0; k < m; ++k) {
-      if (limit[k] <= 0.0) continue;
-      if (!bodies[start + k].center.allFinite()) return true;  // no clearance can be shown
-      if (point_collides(index, p[k], static_cast<float>(limit[k]),
-                         static_cast<float>(limit[k] * limit[k])))
-        return true;
-    }
+  for (const QuerySphere& body : bodies) {
+    double limit = body.radius + index.radius() + request.padding + request.contact_tolerance;
+    if (limit <= 0.0) continue;
+    // Widened by the float kernel's rounding bound, so that an exact (double) clearance below
+    // padding always counts as contact, at any distance of the set from the world origin.
+    limit += index.rounding_allowance(limit);
+    float p[3];
+    to_index_frame(index, body.center, p);
+    if (!body.center.allFinite()) return true;  // no clearance can be shown: the safe side
+    if (point_collides(index, p, static_cast<float>(limit), static_cast<float>(limit * limit)))
+      return true;
   }
   return false;
 }

@@ -254,32 +254,10 @@ class CandidateGridBuilder {
         const std::uint32_t b = cell.base + grid.entries_[e];
         if (b >= low && b <= high && listed[b - low]) {
           cell.base |= CandidateGrid::kStale;
-          grid.records_[c].base = cell.base;
           break;
         }
       }
     }
-  }
-
-  // Every cell's Record from its cell, floors and entries.
-  static void make_records(CandidateGrid& grid) {
-    const std::size_t cells = grid.cell_count();
-    grid.records_.assign(cells, CandidateGrid::Record{});
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells), [&](const auto& range) {
-      for (std::size_t c = range.begin(); c != range.end(); ++c) {
-        CandidateGrid::Record& r = grid.records_[c];
-        const CandidateGrid::Cell& cell = grid.cells_[c];
-        r.floors = grid.floors_[c];
-        r.base = cell.base;
-        r.first = cell.first;
-        r.count = grid.cells_[c + 1].first - cell.first;
-        const std::uint32_t inline_count = std::min(r.count, CandidateGrid::kInline);
-        std::copy_n(grid.entries_.begin() + cell.first, inline_count, r.entries);
-      }
-    });
-    grid.overflow_ = 0;
-    for (const CandidateGrid::Record& r : grid.records_)
-      grid.overflow_ += r.count - std::min(r.count, CandidateGrid::kInline);
   }
 
   // Records that `grid` took `builds` full builds to fit its budget.
@@ -412,7 +390,6 @@ class CandidateGridBuilder {
       }
     });
     grid.cells_.back() = {static_cast<std::uint32_t>(total), CandidateGrid::kTree};
-    make_records(grid);
     return grid;
   }
 };

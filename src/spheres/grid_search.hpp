@@ -30,11 +30,10 @@ inline GridCellList grid_cell_list(const CandidateGrid& grid, const float* p) no
   if (grid.empty()) return kNone;
   const std::int64_t c = grid.cell_of(p);
   if (c < 0) return kNone;
-  // The cell's Record: base, count and, for a short list, its entries in one line.
-  const CandidateGrid::Record& rec = grid.record(c);
-  if (rec.base == CandidateGrid::kTree) return kNone;
-  return {rec.count <= CandidateGrid::kInline ? rec.entries : grid.entries() + rec.first, rec.count,
-          rec.base & ~CandidateGrid::kStale, rec.base < CandidateGrid::kStale ? 1 : 0};
+  const CandidateGrid::Cell& cell = grid.cell(c);
+  if (cell.base == CandidateGrid::kTree) return kNone;
+  return {grid.entries() + cell.first, grid.count(c), cell.base & ~CandidateGrid::kStale,
+          cell.base < CandidateGrid::kStale ? 1 : 0};
 }
 
 /// As nearest_centre over the blocks of p's cell list `list` (grid_cell_list(grid, p)): false
@@ -156,43 +155,6 @@ inline unsigned grid_floor_misses(const CandidateGrid& grid, const float* x, con
   return misses;
 }
 
-/// For a cold collide of several points: requests the line of p's cell Record (frame I), so that
-/// the Records of all a call's points are in flight together. No effect on any answer.
-inline void grid_prefetch_record(const CandidateGrid& grid, const float* p) noexcept {
-  if (grid.empty()) return;
-  const std::int64_t c = grid.cell_of(p);
-  if (c >= 0) __builtin_prefetch(&grid.record(c));
-}
-
-/// After grid_prefetch_record: when p's octant floor does not answer for reach `limit` (m),
-/// requests the x, y and z lines of the blocks p's Record lists inline (each line once where
-/// neighbouring blocks share it). No effect on any answer.
-inline void grid_prefetch_centres(const SphereIndex& index, const float* p, float limit) noexcept {
-  const CandidateGrid& grid = index.grid();
-  if (grid.empty()) return;
-  unsigned octant = 0;
-  const std::int64_t c = grid.cell_of(p, octant);
-  if (c < 0) return;
-  const CandidateGrid::Record& r = grid.record(c);
-  const auto steps = static_cast<std::uint32_t>(r.floors >> (CandidateGrid::kFloorBits * octant) &
-                                                CandidateGrid::kFloorMax);
-  if (static_cast<float>(steps) * grid.floor_unit() >= limit || r.base >= CandidateGrid::kStale)
-    return;
-  const SphereSet& s = index.spheres();
-  const float *xs = s.x(), *ys = s.y(), *zs = s.z();
-  const std::uint32_t count = std::min(r.count, CandidateGrid::kInline);
-  std::uintptr_t last = 0;
-  for (std::uint32_t e = 0; e < count; ++e) {
-    const std::size_t j = std::size_t{r.base + r.entries[e]} * CandidateGrid::kBlock;
-    const auto line = reinterpret_cast<std::uintptr_t>(xs + j) / 64;
-    if (line == last) continue;
-    last = line;
-    __builtin_prefetch(xs + j);
-    __builtin_prefetch(ys + j);
-    __builtin_prefetch(zs + j);
-  }
-}
-
 /// As any_centre_within (some centre with squared distance < limit2 from p), answered from p's grid
 /// cell: 1 when there is one, 0 when there is none, -1 (not answered) when p is not finite, lies in
 /// a cell that defers to the tree, or lies outside the grid with a reach beyond the grid's outside
@@ -209,20 +171,19 @@ inline int grid_any_centre_within(const SphereIndex& index, const float* p, floa
     const bool finite = p[0] - p[0] == 0.0f && p[1] - p[1] == 0.0f && p[2] - p[2] == 0.0f;
     return finite && grid.outside_floor() >= limit ? 0 : -1;
   }
-  // The cell's Record: floors, base and the first entries in one line.
-  const CandidateGrid::Record& rec = grid.record(c);
-  const auto steps = static_cast<std::uint32_t>(rec.floors >> (CandidateGrid::kFloorBits * octant) &
-                                                CandidateGrid::kFloorMax);
-  if (static_cast<float>(steps) * grid.floor_unit() >= limit) return 0;
-  if (rec.base == CandidateGrid::kTree) return -1;
+  if (grid.clearance_floor(c, octant) >= limit) return 0;
+  const CandidateGrid::Cell& cell = grid.cell(c);
+  if (cell.base == CandidateGrid::kTree) return -1;
   // A stale cell (a bury): a contact in its list is real, its absence proves nothing.
-  const std::uint32_t base = rec.base & ~CandidateGrid::kStale;
-  const int none = rec.base < CandidateGrid::kStale ? 0 : -1;
+  const std::uint32_t base = cell.base & ~CandidateGrid::kStale;
+  const int none = cell.base < CandidateGrid::kStale ? 0 : -1;
   const SphereSet& s = index.spheres();
   const auto n = static_cast<std::uint32_t>(s.size());
   const float *xs = s.x(), *ys = s.y(), *zs = s.z();
   const detail::Point8 q = detail::broadcast_point(p);
   const simd::Float8 reach2 = simd::broadcast(limit2);
+  const std::uint16_t* const entries = grid.entries() + cell.first;
+  const std::uint32_t count = grid.count(c);
   // Lanes within reach of the block starting at sphere `first` (a full block).
   auto near = [&](std::uint32_t first) {
     const simd::Float8 dx = simd::loadu(xs + first) - q.x, dy = simd::loadu(ys + first) - q.y,
@@ -230,32 +191,23 @@ inline int grid_any_centre_within(const SphereIndex& index, const float* p, floa
     return simd::less_mask(dx * dx + dy * dy + dz * dz, reach2);
   };
   // Two blocks a step, one branch for both; the set's last block, when short, on its own.
-  auto any_near = [&](const std::uint16_t* entries, std::uint32_t count) {
-    std::uint32_t e = 0;
-    for (; e + 2 <= count; e += 2) {
-      const std::uint32_t a = (base + entries[e]) * CandidateGrid::kBlock,
-                          b = (base + entries[e + 1]) * CandidateGrid::kBlock;
-      if (b + CandidateGrid::kBlock > n) break;  // entries ascend: only b can be the short one
-      if ((near(a) | near(b)) != 0) return true;
+  std::uint32_t e = 0;
+  for (; e + 2 <= count; e += 2) {
+    const std::uint32_t a = (base + entries[e]) * CandidateGrid::kBlock,
+                        b = (base + entries[e + 1]) * CandidateGrid::kBlock;
+    if (b + CandidateGrid::kBlock > n) break;  // entries ascend: only b can be the short one
+    if ((near(a) | near(b)) != 0) return 1;
+  }
+  for (; e < count; ++e) {
+    const std::uint32_t first = (base + entries[e]) * CandidateGrid::kBlock;
+    if (first + CandidateGrid::kBlock <= n) {
+      if (near(first) != 0) return 1;
+      continue;
     }
-    for (; e < count; ++e) {
-      const std::uint32_t first = (base + entries[e]) * CandidateGrid::kBlock;
-      if (first + CandidateGrid::kBlock <= n) {
-        if (near(first) != 0) return true;
-        continue;
-      }
-      for (std::uint32_t j = first; j < n; ++j) {
-        if (detail::scalar_distance2(s, j, p) < limit2) return true;
-      }
+    for (std::uint32_t j = first; j < n; ++j) {
+      if (detail::scalar_distance2(s, j, p) < limit2) return 1;
     }
-    return false;
-  };
-  // The inline entries, then the rest of a long list from the grid's entries.
-  if (any_near(rec.entries, std::min(rec.count, CandidateGrid::kInline))) return 1;
-  if (rec.count > CandidateGrid::kInline &&
-      any_near(grid.entries() + rec.first + CandidateGrid::kInline,
-               rec.count - CandidateGrid::kInline))
-    return 1;
+  }
   return none;
 }
 

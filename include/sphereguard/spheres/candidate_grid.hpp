@@ -39,23 +39,6 @@ class CandidateGrid {
     std::uint32_t first = 0;  ///< first entry
     std::uint32_t base = 0;   ///< block of entry value 0 (| kStale when stale), or kTree
   };
-  /// Entries a Record holds inline.
-  static constexpr std::uint32_t kInline = 22;
-  /// One cell in one 64-byte line, for collide's cold path: its octant floors, its base (as
-  /// Cell::base), its first entry and count, and its first min(count, kInline) entries inline
-  /// (the rest from entries() + first + kInline).
-  struct alignas(64) Record {
-    std::uint64_t floors = 0;
-    std::uint32_t base = 0;
-    std::uint32_t first = 0;
-    std::uint32_t count = 0;
-    std::uint16_t entries[kInline] = {};
-  };
-  const Record& record(std::int64_t c) const noexcept {
-    return records_[static_cast<std::size_t>(c)];
-  }
-  /// Bytes of the records (not in memory_bytes: an experiment measured at the same cells).
-  std::size_t record_bytes() const noexcept { return records_.capacity() * sizeof(Record); }
 
   bool empty() const noexcept { return cells_.empty(); }
   /// Cell index of p_I (m, frame I), or -1 when p lies outside the grid (or is not finite).
@@ -144,8 +127,6 @@ class CandidateGrid {
   std::vector<Cell> cells_;  ///< one per cell plus an end sentinel
   std::vector<std::uint16_t> entries_;
   std::vector<std::uint64_t> floors_;  ///< per cell: its octant floors, kFloorBits each
-  std::vector<Record> records_;        ///< per cell: its Record
-  std::size_t overflow_ = 0;           ///< entries past the inline ones, over all cells
 };
 
 }  // namespace sphereguard
