@@ -21,18 +21,6 @@ namespace {
 
 using testing::brute_clearance;
 
-// A plane set of n spheres of a random radius (5 to 50 mm) over about 2 m, turned by a random
-// rotation about the world origin, moved by `offset` and stored about origin_W.
-SphereSet random_scene(std::mt19937& rng, std::size_t n, const Vec3& offset, const Vec3& origin_W) {
-  std::normal_distribution<double> g(0.0, 1.0);
-  const Eigen::Quaterniond turn = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized();
-  const double radius = std::uniform_real_distribution<double>(0.005, 0.05)(rng);
-  const SphereSet flat = testing::random_plane_set(rng, n, radius);
-  SphereSet out(radius, origin_W);
-  for (std::size_t j = 0; j < flat.size(); ++j) out.add(turn * flat.center(j) + offset);
-  return out;
-}
-
 // Bodies of random radius (a quarter of them points): half at contact distance +- `spread` from a
 // random sphere, half anywhere in the set's bounds grown by 1 m (beyond the grid's 0.6 m margin
 // too).
@@ -142,8 +130,8 @@ TEST(GridCollide, RandomScenesMatchBruteForceAndTheTree) {
     SCOPED_TRACE(scene);
     std::uniform_real_distribution<double> u(-3.0, 3.0);
     const Vec3 offset(u(rng), u(rng), u(rng));
-    const SphereSet set =
-        random_scene(rng, 1500 + 1000 * static_cast<std::size_t>(scene), offset, Vec3::Zero());
+    const SphereSet set = testing::turned_plane_set(
+        rng, 1500 + 1000 * static_cast<std::size_t>(scene), offset, Vec3::Zero());
     const SphereIndex index(set), tree(set, no_grid);
     ASSERT_FALSE(index.grid().empty());
     expect_exact(index, tree, rng, tally);
@@ -169,7 +157,7 @@ TEST(GridCollide, FarFromTheOriginMatchesBruteForceAndTheTree) {
                         Case{Vec3(1e5, -2e5, 30.0), true}, Case{Vec3(1e5, 1e5, 0.0), false}}) {
     SCOPED_TRACE(::testing::Message() << k.at.transpose() << (k.near_origin ? " near" : " zero"));
     const Vec3 origin = k.near_origin ? Vec3(k.at.array().round()) : Vec3::Zero();
-    const SphereSet set = random_scene(rng, 3000, k.at, origin);
+    const SphereSet set = testing::turned_plane_set(rng, 3000, k.at, origin);
     const SphereIndex index(set), tree(set, no_grid);
     ASSERT_FALSE(index.grid().empty());
     Tally tally;
@@ -187,7 +175,7 @@ TEST(GridCollide, TooHighFloorsOrAShortScanWouldBeCaught) {
   // Negative controls: on the bodies the tests above use, a clearance floor half a cell too high,
   // or a scan of only the cell's first block, would say free for bodies that overlap the set.
   std::mt19937 rng(1503);
-  const SphereIndex index(random_scene(rng, 3000, Vec3(0.5, -1.0, 2.0), Vec3::Zero()));
+  const SphereIndex index(testing::turned_plane_set(rng, 3000, Vec3(0.5, -1.0, 2.0), Vec3::Zero()));
   const CandidateGrid& grid = index.grid();
   const SphereSet& s = index.spheres();
   int high_floor_misses = 0, short_scan_misses = 0;

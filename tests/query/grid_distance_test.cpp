@@ -19,18 +19,6 @@
 namespace sphereguard {
 namespace {
 
-// A plane set of n spheres (radius 5 to 50 mm) over about 2 m, turned by a random rotation, moved
-// by `offset` and stored about origin_W.
-SphereSet turned_scene(std::mt19937& rng, std::size_t n, const Vec3& offset, const Vec3& origin_W) {
-  std::normal_distribution<double> g(0.0, 1.0);
-  const Eigen::Quaterniond turn = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized();
-  const double radius = std::uniform_real_distribution<double>(0.005, 0.05)(rng);
-  const SphereSet flat = testing::random_plane_set(rng, n, radius);
-  SphereSet out(radius, origin_W);
-  for (std::size_t j = 0; j < flat.size(); ++j) out.add(turn * flat.center(j) + offset);
-  return out;
-}
-
 // n bodies (a quarter points): half within 0.3 m of a random sphere, half anywhere in the set's
 // bounds grown by 1.5 m (beyond the grid's margin too).
 std::vector<QuerySphere> near_and_far_bodies(const SphereSet& set, std::mt19937& rng,
@@ -77,7 +65,7 @@ TEST(GridDistance, ChunkedQueriesMatchOnePointSearchesAndBruteForce) {
        {Case{Vec3(0.3, -0.2, 0.1), false}, Case{Vec3(512345.6, 6012345.7, 45.2), true},
         Case{Vec3(1e5, -2e5, 30.0), true}, Case{Vec3(2e3, 1e3, 0.0), false}}) {
     const Vec3 origin = k.near_origin ? Vec3(k.at.array().round()) : Vec3::Zero();
-    const SphereIndex index(turned_scene(rng, 2500, k.at, origin));
+    const SphereIndex index(testing::turned_plane_set(rng, 2500, k.at, origin));
     const SphereSet& s = index.spheres();
     ASSERT_FALSE(index.grid().empty());
     const double tolerance = 1e-6 + index.rounding_allowance(3.0);
@@ -141,7 +129,8 @@ TEST(GridDistance, NegativeControlAScanMissingABlockIsCaught) {
   std::mt19937 rng(1602);
   const internal::Kernels* scalar = internal::kernels_for(internal::Isa::scalar);
   ASSERT_NE(scalar, nullptr);
-  const SphereIndex index(turned_scene(rng, 2500, Vec3(40.0, -3.0, 7.0), Vec3(40.0, -3.0, 7.0)));
+  const SphereIndex index(
+      testing::turned_plane_set(rng, 2500, Vec3(40.0, -3.0, 7.0), Vec3(40.0, -3.0, 7.0)));
   const std::vector<QuerySphere> bodies = near_and_far_bodies(index.spheres(), rng, 3000);
   std::vector<SphereClearance> out(bodies.size());
   scalar->distance_bodies(index, bodies, {1.0}, out);

@@ -5,6 +5,8 @@
 #include <random>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "sphereguard/query/query_types.hpp"
 #include "sphereguard/spheres/sphere_set.hpp"
 
@@ -38,6 +40,19 @@ inline SphereSet random_plane_set(std::mt19937& rng, std::size_t n, double radiu
     set.add(p);
   }
   return set;
+}
+
+/// A random_plane_set of n spheres of a random radius (5 to 50 mm) over about 2 m, turned by a
+/// random rotation about the world origin, moved by `offset` (m) and stored about origin_W (m).
+inline SphereSet turned_plane_set(std::mt19937& rng, std::size_t n, const Vec3& offset,
+                                  const Vec3& origin_W) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  const Eigen::Quaterniond turn = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized();
+  const double radius = std::uniform_real_distribution<double>(0.005, 0.05)(rng);
+  const SphereSet flat = random_plane_set(rng, n, radius);
+  SphereSet out(radius, origin_W);
+  for (std::size_t j = 0; j < flat.size(); ++j) out.add(turn * flat.center(j) + offset);
+  return out;
 }
 
 /// The spheres of `set` moved by `by` (m), stored in a set whose index frame is at origin_W (m).
