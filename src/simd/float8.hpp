@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "simd/isa.hpp"
 
@@ -343,6 +344,26 @@ inline Int16 select_less(Float16 a, Float16 limit, Int16 x, Int16 y) {
 inline void store_int(std::int32_t* p, Int16 a) {
   _mm512_storeu_si512(p, a.v);
 }
+/// The least over the 16 lanes l of the key (bits of a[l]) * 2^32 + (l mod 8) * 2^29 + ((2 s[l] +
+/// l / 8) mod 2^29): of the lanes at the smallest value (every a[l] +0 to +inf, so that the keys
+/// order as the floats) the lowest l mod 8, then the least 2 s[l] + l / 8. One reduction, where a
+/// float minimum, a compare and an index load would follow one another.
+inline std::uint64_t min_lane_key(Float16 a, Int16 s) {
+  constexpr int kLow = (1 << 29) - 1;
+  const __m512i low = _mm512_or_si512(
+      _mm512_and_si512(
+          _mm512_add_epi32(_mm512_add_epi32(s.v, s.v),
+                           _mm512_setr_epi32(0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1)),
+          _mm512_set1_epi32(kLow)),
+      _mm512_slli_epi32(_mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3, 4, 5, 6, 7), 29));
+  const __m512i bits = _mm512_castps_si512(a.v);
+  __m512i m = _mm512_maskz_min_epu64(0xff, _mm512_maskz_unpacklo_epi32(0xffff, low, bits),
+                                     _mm512_maskz_unpackhi_epi32(0xffff, low, bits));
+  m = _mm512_maskz_min_epu64(0xff, m, _mm512_maskz_shuffle_i64x2(0xff, m, m, 0x4e));
+  m = _mm512_maskz_min_epu64(0xff, m, _mm512_maskz_shuffle_i64x2(0xff, m, m, 0xb1));
+  m = _mm512_maskz_min_epu64(0xff, m, _mm512_maskz_shuffle_epi32(0xffff, m, _MM_PERM_BADC));
+  return static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm512_maskz_extracti32x4_epi32(0xf, m, 0)));
+}
 
 #else
 
@@ -390,6 +411,54 @@ inline void store_int(std::int32_t* p, Int16 a) {
   store_int(p, a.lo);
   store_int(p + 8, a.hi);
 }
+#if SPHEREGUARD_SIMD_ISA >= 1
+// min_lane_key's steps in 4-lane 64-bit halves: the keys of one 8-lane half (l / 8 = hi), in two
+// registers, and the lesser of two keys per lane (the keys stay below 2^63: a signed compare).
+inline void lane_keys(Float8 a, Int8 s, int hi, __m256i& k0, __m256i& k1) {
+  const __m256i low = _mm256_or_si256(
+      _mm256_and_si256(_mm256_add_epi32(_mm256_add_epi32(s.v, s.v), _mm256_set1_epi32(hi)),
+                       _mm256_set1_epi32((1 << 29) - 1)),
+      _mm256_slli_epi32(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), 29));
+  const __m256i bits = _mm256_castps_si256(a.v);
+  k0 = _mm256_unpacklo_epi32(low, bits);
+  k1 = _mm256_unpackhi_epi32(low, bits);
+}
+inline __m256i min_key(__m256i x, __m256i y) {
+  return _mm256_blendv_epi8(x, y, _mm256_cmpgt_epi64(x, y));
+}
+/// The least over the 16 lanes l of the key (bits of a[l]) * 2^32 + (l mod 8) * 2^29 + ((2 s[l] +
+/// l / 8) mod 2^29): of the lanes at the smallest value (every a[l] +0 to +inf, so that the keys
+/// order as the floats) the lowest l mod 8, then the least 2 s[l] + l / 8. One reduction, where a
+/// float minimum, a compare and an index load would follow one another.
+inline std::uint64_t min_lane_key(Float16 a, Int16 s) {
+  __m256i k0, k1, k2, k3;
+  lane_keys(a.lo, s.lo, 0, k0, k1);
+  lane_keys(a.hi, s.hi, 1, k2, k3);
+  __m256i m = min_key(min_key(k0, k1), min_key(k2, k3));
+  m = min_key(m, _mm256_permute2x128_si256(m, m, 1));
+  m = min_key(m, _mm256_shuffle_epi32(m, _MM_SHUFFLE(1, 0, 3, 2)));
+  return static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm256_castsi256_si128(m)));
+}
+#else
+/// The least over the 16 lanes l of the key (bits of a[l]) * 2^32 + (l mod 8) * 2^29 + ((2 s[l] +
+/// l / 8) mod 2^29): of the lanes at the smallest value (every a[l] +0 to +inf, so that the keys
+/// order as the floats) the lowest l mod 8, then the least 2 s[l] + l / 8. One reduction, where a
+/// float minimum, a compare and an index load would follow one another.
+inline std::uint64_t min_lane_key(Float16 a, Int16 s) {
+  std::uint64_t least = UINT64_MAX;
+  for (unsigned l = 0; l < 16; ++l) {
+    const Float8& v = l < 8 ? a.lo : a.hi;
+    const Int8& step = l < 8 ? s.lo : s.hi;
+    std::uint32_t bits;
+    std::memcpy(&bits, &v.v[l % 8], sizeof bits);
+    const std::uint64_t key =
+        std::uint64_t{bits} << 32 | std::uint64_t{l % 8} << 29 |
+        ((2 * static_cast<std::uint32_t>(step.v[l % 8]) + l / 8) & ((1u << 29) - 1));
+    least = std::min(least, key);
+  }
+  return least;
+}
+#endif
 
 #endif
 

@@ -3,6 +3,7 @@
 // from its candidate-grid cell (one cell lookup, then one SIMD step per listed 8-sphere block).
 // Tests check both against brute force.
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 
 #include "simd/float8.hpp"
@@ -97,22 +98,16 @@ inline void grid_scan_lanes(const SphereIndex& index, const GridCellList& list, 
 inline bool grid_scan_finish(const GridCellList& list, const GridScanLanes& lanes, float& best2,
                              std::int32_t& witness) noexcept {
   if (list.answers < 0) return false;
-  const float nearest = simd::hmin(lanes.best);
+  // Of the centres at the minimum, the one of the lowest lane of its block, then of the first
+  // entry (the choice of a one-block-a-step scan): lanes l and l + 8 hold lane l of the even and of
+  // the odd entries, so that lane l's entry is 2 step + l / 8. (An odd list's last block, taken
+  // twice, reaches lane l + 8 only where lane l, an earlier or the same entry, is at the minimum
+  // too.) Lists span fewer than 2^16 blocks, so the entry fits the key's 29 bits.
+  const std::uint64_t key = simd::min_lane_key(lanes.best, lanes.best_step);
+  const float nearest = std::bit_cast<float>(static_cast<std::uint32_t>(key >> 32));
   if (nearest < best2) {
-    alignas(64) std::int32_t which[16];
-    simd::store_int(which, lanes.best_step);
-    // Of the centres at the minimum, the one of the lowest lane of its block, then of the first
-    // entry (the choice of a one-block-a-step scan): lanes l and l + 8 hold lane l of the even and
-    // of the odd entries. (An odd list's last block, taken twice, reaches lane l + 8 only where
-    // lane l, an earlier or the same entry, is at the minimum too.)
-    const unsigned at_min = simd::equal_mask(lanes.best, nearest);
-    const auto lane = static_cast<std::uint32_t>(__builtin_ctz((at_min | at_min >> 8) & 0xffu));
-    const std::uint32_t even = at_min >> lane & 1u ? 2 * static_cast<std::uint32_t>(which[lane])
-                                                   : UINT32_MAX,
-                        odd = at_min >> (lane + 8) & 1u
-                                  ? 2 * static_cast<std::uint32_t>(which[lane + 8]) + 1
-                                  : UINT32_MAX;
-    const std::uint32_t e = std::min(even, odd);
+    const auto lane = static_cast<std::uint32_t>(key >> 29 & 7u);
+    const auto e = static_cast<std::uint32_t>(key & ((1u << 29) - 1));
     witness =
         static_cast<std::int32_t>((list.base + list.entries[e]) * CandidateGrid::kBlock + lane);
     best2 = nearest;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstddef>
 #include <random>
 #include <string>
 #include <vector>
@@ -132,6 +133,67 @@ TEST(GridDistance, ChunkedQueriesMatchOnePointSearchesAndBruteForce) {
   EXPECT_GT(tree_bodies, 500);
   EXPECT_GT(beyond, 100);
   EXPECT_GT(long_queries, 60);
+}
+
+// Of the listed copies of centre c (the spheres at c's coordinates in the blocks list[0..count)),
+// the one the scan's tie rule names: the lowest lane of its block, then the first entry.
+std::int32_t tie_rule_copy(const SphereSet& s, const internal::GridCellList& list, std::size_t c) {
+  for (std::uint32_t lane = 0; lane < CandidateGrid::kBlock; ++lane) {
+    for (std::uint32_t k = 0; k < list.count; ++k) {
+      const std::size_t j =
+          (list.base + list.entries[k]) * std::size_t{CandidateGrid::kBlock} + lane;
+      if (j < s.size() && s.x()[j] == s.x()[c] && s.y()[j] == s.y()[c] && s.z()[j] == s.z()[c])
+        return static_cast<std::int32_t>(j);
+    }
+  }
+  return -1;
+}
+
+TEST(GridDistance, TiesOfEqualCentresNameTheSameCopyOnAnyIsa) {
+  // Every centre three times (3000 spheres: no short block), so that the nearest centre has equal
+  // copies with equal float squares in every instruction set: each ISA's distance and one-point
+  // search must name the copy of the tie rule, wherever the copies sit in the blocks. Negative
+  // control: that copy is often not the lowest listed index (a lowest-index rule would fail).
+  std::mt19937 rng(1603);
+  const SphereSet once = turned_scene(rng, 1000, Vec3(12.0, -5.0, 3.0), Vec3(12.0, -5.0, 3.0));
+  SphereSet tripled(once.radius(), once.origin());
+  for (std::size_t j = 0; j < once.size(); ++j)
+    for (int copy = 0; copy < 3; ++copy) tripled.add(once.center(j));
+  const SphereIndex index(tripled);
+  const SphereSet& s = index.spheres();
+  ASSERT_EQ(s.size() % CandidateGrid::kBlock, 0u);
+  const std::vector<QuerySphere> bodies = near_and_far_bodies(s, rng, 1500);
+  int checked = 0, not_lowest = 0;
+  for (const internal::Kernels* kt : testing::available_kernels()) {
+    const std::string isa(internal::isa_name(kt->isa));
+    std::vector<SphereClearance> out(bodies.size());
+    kt->distance_bodies(index, bodies, {1.0}, out);
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      float p[3], best2 = 0.0f;
+      one_point(index, bodies[i], 1.0, p, best2);
+      const internal::GridCellList list = internal::grid_cell_list(index.grid(), p);
+      if (list.answers <= 0 || out[i].witness < 0) continue;
+      std::int32_t witness = -1;
+      kt->nearest_points(index, p, 3, 1, 1, &best2, &witness);
+      const std::int32_t want = tie_rule_copy(s, list, static_cast<std::size_t>(out[i].witness));
+      const std::string where = isa + " body " + std::to_string(i);
+      EXPECT_EQ(out[i].witness, want) << where;
+      EXPECT_EQ(witness, want) << where;
+      ++checked;
+      std::int32_t lowest = -1;  // the lowest listed index of the copies
+      for (std::uint32_t k = 0; k < list.count && lowest < 0; ++k) {
+        for (std::uint32_t lane = 0; lane < CandidateGrid::kBlock && lowest < 0; ++lane) {
+          const std::size_t j =
+              (list.base + list.entries[k]) * std::size_t{CandidateGrid::kBlock} + lane;
+          if (s.x()[j] == s.x()[want] && s.y()[j] == s.y()[want] && s.z()[j] == s.z()[want])
+            lowest = static_cast<std::int32_t>(j);
+        }
+      }
+      not_lowest += lowest != want;
+    }
+  }
+  EXPECT_GT(checked, 1000);
+  EXPECT_GT(not_lowest, 20);
 }
 
 TEST(GridDistance, NegativeControlAScanMissingABlockIsCaught) {
