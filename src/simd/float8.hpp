@@ -426,10 +426,7 @@ inline void lane_keys(Float8 a, Int8 s, int hi, __m256i& k0, __m256i& k1) {
 inline __m256i min_key(__m256i x, __m256i y) {
   return _mm256_blendv_epi8(x, y, _mm256_cmpgt_epi64(x, y));
 }
-/// The least over the 16 lanes l of the key (bits of a[l]) * 2^32 + (l mod 8) * 2^29 + ((2 s[l] +
-/// l / 8) mod 2^29): of the lanes at the smallest value (every a[l] +0 to +inf, so that the keys
-/// order as the floats) the lowest l mod 8, then the least 2 s[l] + l / 8. One reduction, where a
-/// float minimum, a compare and an index load would follow one another.
+// min_lane_key as in the AVX-512 branch above.
 inline std::uint64_t min_lane_key(Float16 a, Int16 s) {
   __m256i k0, k1, k2, k3;
   lane_keys(a.lo, s.lo, 0, k0, k1);
@@ -440,10 +437,7 @@ inline std::uint64_t min_lane_key(Float16 a, Int16 s) {
   return static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm256_castsi256_si128(m)));
 }
 #else
-/// The least over the 16 lanes l of the key (bits of a[l]) * 2^32 + (l mod 8) * 2^29 + ((2 s[l] +
-/// l / 8) mod 2^29): of the lanes at the smallest value (every a[l] +0 to +inf, so that the keys
-/// order as the floats) the lowest l mod 8, then the least 2 s[l] + l / 8. One reduction, where a
-/// float minimum, a compare and an index load would follow one another.
+// min_lane_key as in the AVX-512 branch above.
 inline std::uint64_t min_lane_key(Float16 a, Int16 s) {
   std::uint64_t least = UINT64_MAX;
   for (unsigned l = 0; l < 16; ++l) {
