@@ -143,7 +143,8 @@ TEST(GridDistance, TiesOfEqualCentresNameTheSameCopyOnAnyIsa) {
   // search must name the copy of the tie rule, wherever the copies sit in the blocks. Negative
   // control: that copy is often not the lowest listed index (a lowest-index rule would fail).
   std::mt19937 rng(1603);
-  const SphereSet once = turned_scene(rng, 1000, Vec3(12.0, -5.0, 3.0), Vec3(12.0, -5.0, 3.0));
+  const SphereSet once =
+      testing::turned_plane_set(rng, 1000, Vec3(12.0, -5.0, 3.0), Vec3(12.0, -5.0, 3.0));
   SphereSet tripled(once.radius(), once.origin());
   for (std::size_t j = 0; j < once.size(); ++j)
     for (int copy = 0; copy < 3; ++copy) tripled.add(once.center(j));
