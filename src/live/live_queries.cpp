@@ -99,14 +99,10 @@ std::vector<std::uint8_t> collide_batch(const LiveIndex& index, std::span<const 
                                         std::size_t bodies_per_config,
                                         const CollideRequest& request,
                                         const BatchOptions& options) {
-  internal::validate_batch(bodies, bodies_per_config, options);
-  internal::validate_collide_request(request);
-  std::vector<std::uint8_t> out(bodies.size() / bodies_per_config, 0);
-  internal::parallel_configs(out.size(), options, [&](std::size_t c) {
-    out[c] = live_collide_unchecked(index, bodies.subspan(c * bodies_per_config, bodies_per_config),
-                                    request);
-  });
-  return out;
+  return internal::collide_batch_of(bodies, bodies_per_config, request, options,
+                                    [&](std::span<const QuerySphere> config) {
+                                      return live_collide_unchecked(index, config, request);
+                                    });
 }
 
 std::vector<SphereClearance> distance_batch(const LiveIndex& index,
@@ -114,15 +110,11 @@ std::vector<SphereClearance> distance_batch(const LiveIndex& index,
                                             std::size_t bodies_per_config,
                                             const DistanceRequest& request,
                                             const BatchOptions& options) {
-  internal::validate_batch(bodies, bodies_per_config, options);
-  internal::validate_distance_request(request);
-  std::vector<SphereClearance> out(bodies.size());
-  internal::parallel_configs(bodies.size() / bodies_per_config, options, [&](std::size_t c) {
-    const std::size_t first = c * bodies_per_config;
-    live_distance_unchecked(index, bodies.subspan(first, bodies_per_config), request,
-                            std::span<SphereClearance>(out).subspan(first, bodies_per_config));
-  });
-  return out;
+  return internal::distance_batch_of(
+      bodies, bodies_per_config, request, options,
+      [&](std::span<const QuerySphere> config, std::span<SphereClearance> out) {
+        live_distance_unchecked(index, config, request, out);
+      });
 }
 
 }  // namespace sphereguard

@@ -39,14 +39,6 @@ bool bodies_valid(std::span<const QuerySphere> bodies) noexcept {
   }
 }
 
-void validate_cutoff(const DistanceRequest& request) {
-  internal::validate_distance_request(request);
-}
-
-void validate_collide(const CollideRequest& request) {
-  internal::validate_collide_request(request);
-}
-
 // distance_into without its checks: the kernels of this process's instruction set.
 double distance_unchecked(const SphereIndex& index, std::span<const QuerySphere> bodies,
                           const DistanceRequest& request, std::span<SphereClearance> out) noexcept {
@@ -101,14 +93,14 @@ bool collide_unchecked(const SphereIndex& index, std::span<const QuerySphere> bo
 bool collide(const SphereIndex& index, std::span<const QuerySphere> bodies,
              const CollideRequest& request) {
   internal::check_bodies(bodies);
-  validate_collide(request);
+  internal::validate_collide_request(request);
   return internal::collide_unchecked(index, bodies, request);
 }
 
 double distance_into(const SphereIndex& index, std::span<const QuerySphere> bodies,
                      const DistanceRequest& request, std::span<SphereClearance> out) {
   internal::check_bodies(bodies);
-  validate_cutoff(request);
+  internal::validate_distance_request(request);
   if (out.size() != bodies.size())
     throw InputError("distance_into: out must have one entry a body");
   return distance_unchecked(index, bodies, request, out);
@@ -140,15 +132,10 @@ std::vector<std::uint8_t> collide_batch(const SphereIndex& index,
                                         std::size_t bodies_per_config,
                                         const CollideRequest& request,
                                         const BatchOptions& options) {
-  internal::validate_batch(bodies, bodies_per_config, options);
-  validate_collide(request);
-  const std::size_t configs = bodies.size() / bodies_per_config;
-  std::vector<std::uint8_t> out(configs, 0);
-  internal::parallel_configs(configs, options, [&](std::size_t c) {
-    out[c] = internal::collide_unchecked(
-        index, bodies.subspan(c * bodies_per_config, bodies_per_config), request);
-  });
-  return out;
+  return internal::collide_batch_of(bodies, bodies_per_config, request, options,
+                                    [&](std::span<const QuerySphere> config) {
+                                      return internal::collide_unchecked(index, config, request);
+                                    });
 }
 
 std::vector<SphereClearance> distance_batch(const SphereIndex& index,
@@ -156,16 +143,11 @@ std::vector<SphereClearance> distance_batch(const SphereIndex& index,
                                             std::size_t bodies_per_config,
                                             const DistanceRequest& request,
                                             const BatchOptions& options) {
-  internal::validate_batch(bodies, bodies_per_config, options);
-  validate_cutoff(request);
-  const std::size_t configs = bodies.size() / bodies_per_config;
-  std::vector<SphereClearance> out(bodies.size());
-  internal::parallel_configs(configs, options, [&](std::size_t c) {
-    const std::size_t first = c * bodies_per_config;
-    distance_unchecked(index, bodies.subspan(first, bodies_per_config), request,
-                       std::span<SphereClearance>(out).subspan(first, bodies_per_config));
-  });
-  return out;
+  return internal::distance_batch_of(
+      bodies, bodies_per_config, request, options,
+      [&](std::span<const QuerySphere> config, std::span<SphereClearance> out) {
+        distance_unchecked(index, config, request, out);
+      });
 }
 
 }  // namespace sphereguard
