@@ -39,7 +39,23 @@ void require_non_negative(double value, const std::string& what) {
   }
 }
 
+bool finite_at_least(double value, double least) {
+  return std::isfinite(value) && value >= least;
+}
+
+// Whether validate_options would accept `o`, without building its messages (it is run on every
+// request: the messages' strings cost more than the checks).
+bool options_valid(const PlanOptions& o) {
+  return std::isfinite(o.time_limit_ms) && o.time_limit_ms > 0.0 && o.max_iterations >= 1 &&
+         std::isfinite(o.step) && o.step > 0.0 && o.shortcut_iterations >= 0 &&
+         finite_at_least(o.shortcut_min_gain, 0.0) && o.shortcut_min_gain < 1.0 &&
+         finite_at_least(o.shortcut_time_limit_ms, 0.0) && finite_at_least(o.clearance, 0.0) &&
+         finite_at_least(o.probe_step, 0.0) && o.segment.max_depth >= 0 &&
+         o.segment.max_depth <= kMaxSegmentDepth && finite_at_least(o.segment.margin, 0.0);
+}
+
 void validate_options(const PlanOptions& o) {
+  if (options_valid(o)) return;
   const std::string p = "plan_motion: options.";
   require_positive(o.time_limit_ms, p + "time_limit_ms");
   if (o.max_iterations < 1) {
@@ -65,29 +81,23 @@ void validate_options(const PlanOptions& o) {
   require_non_negative(o.segment.margin, p + "segment.margin");
 }
 
-void require_joint_vector(const Eigen::VectorXd& q, int dof, const std::string& field) {
+void require_joint_vector(const Eigen::VectorXd& q, int dof, const char* field) {
+  if (q.size() == dof && q.allFinite()) return;  // the messages below are built only when needed
   if (q.size() != dof) {
-    throw InputError("plan_motion: " + field + ": expected " + std::to_string(dof) +
+    throw InputError("plan_motion: " + std::string(field) + ": expected " + std::to_string(dof) +
                      " joint values (rad), got " + std::to_string(q.size()));
   }
   for (int j = 0; j < dof; ++j) {
-    require_finite(q[j], "plan_motion: " + field + " joint " + std::to_string(j + 1));
+    require_finite(q[j], "plan_motion: " + std::string(field) + " joint " + std::to_string(j + 1));
   }
 }
 
-// Checks the start or goal (`which`): inside the joint limits and clear by options.clearance.
-// When not, fills the plan's invalid_* fields and message and returns false.
-bool check_end(PlanChecker& checker, const Eigen::VectorXd& q, const PlanOptions& options,
-               const std::string& which, MotionPlan& plan) {
+// Fills the plan's invalid_* fields and message for the start or goal (`which`) at q, within the
+// joint limits and within options.clearance of the environment: the robot sphere with the
+// smallest clearance (double forward kinematics and distance).
+void explain_colliding_end(PlanChecker& checker, const Eigen::VectorXd& q,
+                           const PlanOptions& options, const char* which, MotionPlan& plan) {
   const PoseProblem& problem = checker.problem();
-  const int joint = first_joint_outside_limits(problem.model, q);
-  if (joint >= 0) {
-    plan.invalid_joint = joint;
-    plan.message = which + " configuration: " + joint_limits_message(problem.model, q, joint);
-    return false;
-  }
-  if (checker.state_valid(q)) return true;
-  // Name the sphere with the smallest clearance (double forward kinematics and distance).
   PoseWorkspace& ws = checker.workspace();
   forward_kinematics(problem.model, q, ws.kinematics);
   set_robot_bodies(problem, ws);
@@ -98,8 +108,8 @@ bool check_end(PlanChecker& checker, const Eigen::VectorXd& q, const PlanOptions
   const RobotSphere& sphere = problem.spheres.spheres[static_cast<std::size_t>(d.min_body)];
   char text[200];
   std::snprintf(text, sizeof text,
-                "%s configuration: robot sphere %d of %zu ('%s', link %d): ", which.c_str(),
-                d.min_body + 1, problem.spheres.spheres.size(), sphere.name.c_str(), sphere.link);
+                "%s configuration: robot sphere %d of %zu ('%s', link %d): ", which, d.min_body + 1,
+                problem.spheres.spheres.size(), sphere.name.c_str(), sphere.link);
   plan.message = text;
   if (options.clearance > 0.0 && d.min_clearance > 0.0) {
     std::snprintf(text, sizeof text, "clearance %.4f m, below the demanded %.4f m", d.min_clearance,
@@ -108,7 +118,40 @@ bool check_end(PlanChecker& checker, const Eigen::VectorXd& q, const PlanOptions
   } else {
     plan.message += collision_message(problem, d.bodies, d.min_clearance);
   }
-  return false;
+}
+
+// Checks the start, then the goal: each inside the joint limits and clear by options.clearance.
+// Returns kTimeout (the search's initial status) when both are valid, else kStartInvalid or
+// kGoalInvalid with the plan's invalid_* fields and message filled. Both states are checked in one
+// block of the float kinematics when both are within their limits.
+PlanStatus check_ends(PlanChecker& checker, const Eigen::VectorXd& start,
+                      const Eigen::VectorXd& goal, const PlanOptions& options, MotionPlan& plan) {
+  const RobotModel& model = checker.problem().model;
+  const auto outside = [&](const Eigen::VectorXd& q, int joint, const char* which) {
+    plan.invalid_joint = joint;
+    plan.message = std::string(which) + " configuration: " + joint_limits_message(model, q, joint);
+  };
+  const int start_joint = first_joint_outside_limits(model, start);
+  if (start_joint >= 0) {
+    outside(start, start_joint, "start");
+    return PlanStatus::kStartInvalid;
+  }
+  const int goal_joint = first_joint_outside_limits(model, goal);
+  const int invalid = goal_joint >= 0 ? (checker.state_valid(start) ? -1 : 0)
+                                      : checker.first_invalid_state(start, goal);
+  if (invalid == 0) {
+    explain_colliding_end(checker, start, options, "start", plan);
+    return PlanStatus::kStartInvalid;
+  }
+  if (goal_joint >= 0) {
+    outside(goal, goal_joint, "goal");
+    return PlanStatus::kGoalInvalid;
+  }
+  if (invalid == 1) {
+    explain_colliding_end(checker, goal, options, "goal", plan);
+    return PlanStatus::kGoalInvalid;
+  }
+  return PlanStatus::kTimeout;
 }
 
 enum class Extension { kTrapped, kAdvanced, kReached };
@@ -343,11 +386,7 @@ MotionPlan MotionPlanner::plan(const Eigen::VectorXd& q_start, const Eigen::Vect
   require_joint_vector(q_goal, dof, "q_goal");
 
   MotionPlan plan;
-  if (!check_end(checker, q_start, options, "start", plan)) {
-    plan.status = PlanStatus::kStartInvalid;
-  } else if (!check_end(checker, q_goal, options, "goal", plan)) {
-    plan.status = PlanStatus::kGoalInvalid;
-  }
+  plan.status = check_ends(checker, q_start, q_goal, options, plan);
   if (plan.status != PlanStatus::kTimeout) {  // an end is invalid
     plan.plan_ms = elapsed_ms(started);
     finish(checker, started, plan);

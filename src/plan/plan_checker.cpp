@@ -59,6 +59,15 @@ bool PlanChecker::state_valid(const Eigen::VectorXd& q) {
   return certifier_.first_invalid(q.data(), 1) < 0;
 }
 
+int PlanChecker::first_invalid_state(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  states_checked += 2;
+  const auto n = static_cast<std::size_t>(a.size());
+  probes_.resize(2 * n);
+  std::copy(a.data(), a.data() + n, probes_.data());
+  std::copy(b.data(), b.data() + n, probes_.data() + n);
+  return certifier_.first_invalid(probes_.data(), 2);
+}
+
 const std::pair<bool, PlannedSegment>* PlanChecker::remembered(const Eigen::VectorXd& a,
                                                                const Eigen::VectorXd& b) const {
   const auto n = static_cast<std::size_t>(a.size());

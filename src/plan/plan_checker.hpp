@@ -78,6 +78,10 @@ class PlanChecker {
   /// padded by it, as collide_configurations decides).
   bool state_valid(const Eigen::VectorXd& q);
 
+  /// state_valid of a and of b in one block of the float kinematics: -1 when both are valid, else
+  /// 0 (a is not) or 1 (a is, b is not). Counts two states checked.
+  int first_invalid_state(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
+
   /// The check of a new tree edge a -> b: state_valid at b (skipped when check_b is false: b is
   /// already known valid), then collide *probes*, the points of a -> b spaced at most
   /// options.probe_step per joint (dyadic points k / 2^level, coarse to fine, 8 per block: an
