@@ -49,6 +49,7 @@ bool options_valid(const PlanOptions& o) {
   return std::isfinite(o.time_limit_ms) && o.time_limit_ms > 0.0 && o.max_iterations >= 1 &&
          std::isfinite(o.step) && o.step > 0.0 && o.shortcut_iterations >= 0 &&
          finite_at_least(o.shortcut_min_gain, 0.0) && o.shortcut_min_gain < 1.0 &&
+         finite_at_least(o.prune_min_gain, 0.0) && o.prune_min_gain < 1.0 &&
          finite_at_least(o.shortcut_time_limit_ms, 0.0) && finite_at_least(o.clearance, 0.0) &&
          finite_at_least(o.probe_step, 0.0) && o.segment.max_depth >= 0 &&
          o.segment.max_depth <= kMaxSegmentDepth && finite_at_least(o.segment.margin, 0.0);
@@ -70,6 +71,11 @@ void validate_options(const PlanOptions& o) {
   if (o.shortcut_min_gain >= 1.0) {
     throw InputError(p + "shortcut_min_gain: expected a fraction below 1, got " +
                      std::to_string(o.shortcut_min_gain));
+  }
+  require_non_negative(o.prune_min_gain, p + "prune_min_gain");
+  if (o.prune_min_gain >= 1.0) {
+    throw InputError(p + "prune_min_gain: expected a fraction below 1, got " +
+                     std::to_string(o.prune_min_gain));
   }
   require_non_negative(o.shortcut_time_limit_ms, p + "shortcut_time_limit_ms");
   require_non_negative(o.clearance, p + "clearance");
@@ -430,13 +436,13 @@ MotionPlan MotionPlanner::plan(const Eigen::VectorXd& q_start, const Eigen::Vect
     const Clock::time_point deadline = after_ms(smoothing, options.shortcut_time_limit_ms);
     plan_detail::shortcut_path(checker, random, options.shortcut_iterations,
                                options.shortcut_min_gain, deadline, true, path);
-    plan_detail::prune_waypoints(checker, path);
+    plan_detail::prune_waypoints(checker, options.prune_min_gain, path);
     if (!plan_detail::certify_deferred(checker, path)) {
       plan_detail::copy_path(searched, path);
       random = shortcut_random;
       plan_detail::shortcut_path(checker, random, options.shortcut_iterations,
                                  options.shortcut_min_gain, deadline, false, path);
-      plan_detail::prune_waypoints(checker, path);
+      plan_detail::prune_waypoints(checker, options.prune_min_gain, path);
     }
     plan.shortcut_ms = elapsed_ms(smoothing);
   }

@@ -7,11 +7,14 @@
 
 namespace sphereguard::plan_detail {
 
-void prune_waypoints(PlanChecker& checker, PlanPath& path) {
+void prune_waypoints(PlanChecker& checker, double min_gain, PlanPath& path) {
   std::vector<Eigen::VectorXd>& w = path.waypoints;
   std::vector<PlannedSegment>& segments = path.segments;
   const std::size_t m = w.size();
   if (m < 3) return;
+  // A skip that gains little costs a certification like a large one (about 40 configurations
+  // tested) and mostly replaces pieces that are cheaper to certify. 0: every skip is tried.
+  const double least = min_gain * joint_path_length(w);
   // Compacted in place, with no allocation: kept waypoint k is swapped down to w[k] (the places
   // between are read no more) and its segment to the next kept one goes to segments[k].
   std::size_t kept = 0;  // w[kept]: the anchor
@@ -19,7 +22,13 @@ void prune_waypoints(PlanChecker& checker, PlanPath& path) {
     // The farthest waypoint that certifies directly from the anchor, else the next one.
     std::size_t next = anchor + 1;
     PlannedSegment segment = segments[anchor];
+    // along: the path's length from the anchor (now w[kept]) to waypoint j. The gain of skipping
+    // to j, along - |w_j - w_kept|, never grows as j comes nearer (the triangle inequality).
+    double along = (w[anchor + 1] - w[kept]).norm();
+    for (std::size_t k = anchor + 1; k + 1 < m; ++k) along += (w[k + 1] - w[k]).norm();
     for (std::size_t j = m - 1; j > anchor + 1; --j) {
+      if (j + 1 < m) along -= (w[j + 1] - w[j]).norm();
+      if (least > 0.0 && (w[j] - w[kept]).norm() > along - least) break;
       if (checker.certify(w[kept], w[j], segment)) {
         next = j;
         break;
@@ -42,9 +51,10 @@ void shortcut_path(PlanChecker& checker, PlanRandom& random, int iterations, dou
     std::vector<Eigen::VectorXd>& w = path.waypoints;
     const int segments = static_cast<int>(w.size()) - 1;
     if (segments < 2) return;  // one straight segment is as short as it gets
-    int i = random.index(segments), j = random.index(segments);
+    // Two different segments (a shortcut within one straight segment gains nothing).
+    int i = random.index(segments), j = random.index(segments - 1);
+    if (j >= i) ++j;
     const double ti = random.uniform(), tj = random.uniform();
-    if (i == j) continue;
     if (i > j) std::swap(i, j);
     const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
     a = w[ui] + ti * (w[ui + 1] - w[ui]);

@@ -107,22 +107,29 @@ bool PlanChecker::certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Pl
   return true;
 }
 
-double PlanChecker::min_clearance_at(const Eigen::VectorXd& q) {
-  forward_kinematics(problem_.model, q, ws_.kinematics);
-  set_robot_bodies(problem_, ws_);
-  return distance_into(problem_.environment, ws_.bodies, DistanceRequest{problem_.distance_cutoff},
-                       ws_.terms.clearances);
-}
-
 void PlanChecker::measure_clearances(const std::vector<Eigen::VectorXd>& waypoints,
                                      std::vector<PlannedSegment>& segments) {
   if (waypoints.empty()) return;
-  double at_start = min_clearance_at(waypoints[0]);
+  if (!batch_) batch_.emplace(problem_.model, problem_.spheres);
+  // Waypoint k is row 2 k, the midpoint of segment k row 2 k + 1.
+  const auto n = static_cast<std::size_t>(waypoints[0].size());
+  measured_.resize((2 * waypoints.size() - 1) * n);
+  double* row = measured_.data();
+  for (std::size_t k = 0; k < waypoints.size(); ++k) {
+    const Eigen::VectorXd& q = waypoints[k];
+    row = std::copy(q.data(), q.data() + n, row);
+    if (k + 1 == waypoints.size()) break;
+    const Eigen::VectorXd& next = waypoints[k + 1];
+    for (std::size_t j = 0; j < n; ++j, ++row) {
+      const auto jj = static_cast<Eigen::Index>(j);
+      *row = 0.5 * (q[jj] + next[jj]);
+    }
+  }
+  const std::vector<ConfigurationDistance> d = distance_configurations(
+      problem_.environment, *batch_, measured_, DistanceRequest{problem_.distance_cutoff});
   for (std::size_t k = 0; k < segments.size(); ++k) {
-    mid_ = 0.5 * (waypoints[k] + waypoints[k + 1]);
-    const double at_end = min_clearance_at(waypoints[k + 1]);
-    segments[k].min_clearance = std::min({at_start, min_clearance_at(mid_), at_end});
-    at_start = at_end;
+    segments[k].min_clearance =
+        std::min({d[2 * k].min_clearance, d[2 * k + 1].min_clearance, d[2 * k + 2].min_clearance});
   }
 }
 

@@ -4,6 +4,7 @@
 // and its clock.
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <utility>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "sphereguard/plan/motion_plan.hpp"
 #include "sphereguard/pose/pose_problem.hpp"
 #include "sphereguard/query/query_types.hpp"
+#include "sphereguard/robot/configuration_queries.hpp"
 
 namespace sphereguard::plan_detail {
 
@@ -98,8 +100,10 @@ class PlanChecker {
   /// segments checked anew count in segments_checked and evaluations.
   bool certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, PlannedSegment& out);
 
-  /// Sets each segment's min_clearance to the smallest robot-sphere clearance (m, double forward
-  /// kinematics and distance, up to the problem's cutoff) at its two ends and its midpoint.
+  /// Sets each segment's min_clearance to the smallest robot-sphere clearance (m, up to the
+  /// problem's cutoff) at its two ends and its midpoint: every configuration in one call of
+  /// distance_configurations (the float block kinematics, within their error bound of the double
+  /// forward kinematics).
   void measure_clearances(const std::vector<Eigen::VectorXd>& waypoints,
                           std::vector<PlannedSegment>& segments);
 
@@ -118,7 +122,6 @@ class PlanChecker {
   static constexpr std::size_t kRememberedSegments = 256;
 
  private:
-  double min_clearance_at(const Eigen::VectorXd& q);
   // The remembered outcome of a -> b or b -> a, or null.
   const std::pair<bool, PlannedSegment>* remembered(const Eigen::VectorXd& a,
                                                     const Eigen::VectorXd& b) const;
@@ -127,17 +130,19 @@ class PlanChecker {
   PoseWorkspace ws_;
   SegmentCertifier certifier_;
   double probe_step_;
-  std::vector<double> probes_;  // probe configurations, row after row (rad)
-  Eigen::VectorXd mid_;
+  std::vector<double> probes_;       // probe configurations, row after row (rad)
+  std::optional<BatchRobot> batch_;  // measure_clearances' kinematics, made on its first call
+  std::vector<double> measured_;     // measure_clearances' configurations, row after row (rad)
   // The segments checked since configure(): their ends (2 n values each) and outcomes.
   std::vector<double> memory_ends_;
   std::vector<std::pair<bool, PlannedSegment>> memory_;
 };
 
 /// Drops interior waypoints in one pass from the start: from each kept waypoint the next kept one
-/// is the farthest that certifies directly from it, else the following waypoint (its segment kept
-/// as it is, deferred or not).
-void prune_waypoints(PlanChecker& checker, PlanPath& path);
+/// is the farthest that certifies directly from it among those whose skip shortens the path by at
+/// least `min_gain` of its length (a fraction), else the following waypoint (its segment kept as
+/// it is, deferred or not).
+void prune_waypoints(PlanChecker& checker, double min_gain, PlanPath& path);
 
 /// Random shortcuts: up to `iterations` times (until `deadline`), two random points on the path
 /// are joined straight when that shortens the path by at least `min_gain` of its length (a

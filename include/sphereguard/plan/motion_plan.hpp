@@ -23,12 +23,17 @@ struct PlanOptions {
   /// (the check bisects as needed), so this bounds how far one edge reaches into unexplored space;
   /// it is not a collision-check resolution.
   double step = 1.0;
-  /// Random shortcut attempts on a found path (>= 0); only shortcuts that shorten the path by at
-  /// least shortcut_min_gain of its length are tried.
-  int shortcut_iterations = 20;
+  /// Random shortcut attempts on a found path (>= 0), each between two different segments; only
+  /// shortcuts that shorten the path by at least shortcut_min_gain of its length are tried. (20
+  /// before 2026-12-24 evening, when an attempt could draw the same segment twice and do nothing.)
+  int shortcut_iterations = 12;
   /// Smallest gain a shortcut must bring to be tried, as a fraction of the path's length (0..1):
   /// a certified shortcut costs about as much as the search's whole path, whatever it gains.
   double shortcut_min_gain = 0.05;
+  /// Smallest gain a pruning step must bring to be tried, as a fraction of the path's length
+  /// (0..1): after the shortcuts, a waypoint is skipped only when that shortens the path by at
+  /// least this much and the straight segment is certified (0: every skip is tried).
+  double prune_min_gain = 0.02;
   /// Wall-clock budget of the shortcutting (ms, >= 0); a plan is returned whatever it cuts short.
   double shortcut_time_limit_ms = 20.0;
   /// Every configuration of every returned motion keeps every robot sphere at least this far from
@@ -58,8 +63,10 @@ const char* to_string(PlanStatus status);
 /// construction).
 struct PlannedSegment {
   /// Smallest robot-sphere clearance at the segment's two ends and its midpoint (m), measured once
-  /// the plan is found: a sample of the segment, not a lower bound (the bound guarantees
-  /// PlanOptions::clearance everywhere). NaN while the planner holds it unmeasured.
+  /// the plan is found with the float block kinematics (distance_configurations: within their
+  /// error bound, about 1e-5 m, of the double forward kinematics' value): a sample of the segment,
+  /// not a lower bound (the bound guarantees PlanOptions::clearance everywhere). NaN while the
+  /// planner holds it unmeasured.
   double min_clearance = 0.0;
   int sub_segments = 0;  ///< pieces the check certified
   int evaluations = 0;   ///< configurations the check tested
