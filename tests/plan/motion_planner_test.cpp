@@ -513,6 +513,10 @@ TEST(PlanMotion, BadInputsAreInputErrors) {
                "options.shortcut_min_gain");
   expect_error(a, g, with([](PlanOptions& o) { o.shortcut_min_gain = 1.0; }),
                "options.shortcut_min_gain: expected a fraction below 1");
+  expect_error(a, g, with([](PlanOptions& o) { o.prune_min_gain = -0.01; }),
+               "options.prune_min_gain");
+  expect_error(a, g, with([](PlanOptions& o) { o.prune_min_gain = 1.0; }),
+               "options.prune_min_gain: expected a fraction below 1");
   expect_error(a, g, with([](PlanOptions& o) { o.shortcut_time_limit_ms = -1; }),
                "options.shortcut_time_limit_ms");
   expect_error(a, g, with([](PlanOptions& o) { o.clearance = -0.01; }), "options.clearance");

@@ -1,9 +1,11 @@
 // The planner's shortcutting (src/plan/path_shortcut.cpp): leaving the pieces of a shortcut
 // deferred and certifying them once the path is final gives the path and certificates that
-// certifying them at once gives; a deferred segment through the beam is refused (negative control).
+// certifying them at once gives; a deferred segment through the beam is refused (negative control);
+// the pruning tries only the skips that gain its minimum.
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 
 #include "plan/plan_checker.hpp"
 #include "plan/plan_fixtures.hpp"
@@ -84,6 +86,54 @@ TEST(PathShortcut, DeferredSegmentThroughTheBeamIsRefused) {
   EXPECT_EQ(searched.segments[0].evaluations, expected.evaluations);
   EXPECT_EQ(searched.segments[0].sub_segments, expected.sub_segments);
   EXPECT_EQ(searched.segments[0].depth, expected.depth);
+}
+
+// The pruning's minimum gain: a waypoint just off the straight (certified) J1 swing gains under
+// 2 % when skipped, so with a minimum gain of 2 % it stays and no segment is checked; with 0 it is
+// skipped (the negative control), and a waypoint far enough off is skipped with 2 % too. The
+// skipping segment's certificate is the SegmentCertifier's own.
+TEST(PathShortcut, PruningTriesOnlySkipsThatGainEnough) {
+  const PoseProblem& problem = bridge().problem;
+  const PlanOptions options;
+  SegmentCertifier certifier(problem, options.segment, options.clearance);
+  const Eigen::VectorXd s = web_pose();
+  Eigen::VectorXd g = s;
+  g[0] -= M_PI;  // certifies directly (plan_test's BridgeDirectMotionIsOneSegment)
+  const auto path_through = [&](PlanChecker& checker, double offset) {
+    Eigen::VectorXd m = 0.5 * (s + g);
+    m[5] += offset;  // J6: the nozzle turns about its own axis
+    PlanPath path{{s, m, g}, {PlannedSegment{}, PlannedSegment{}}};
+    EXPECT_TRUE(checker.certify(s, m, path.segments[0]));
+    EXPECT_TRUE(checker.certify(m, g, path.segments[1]));
+    return path;
+  };
+  const auto gain = [](const PlanPath& p) {
+    const std::vector<Eigen::VectorXd>& w = p.waypoints;
+    return (joint_path_length(w) - (w[2] - w[0]).norm()) / joint_path_length(w);
+  };
+  {
+    PlanChecker checker(problem, options);
+    PlanPath near = path_through(checker, 0.1);
+    ASSERT_LT(gain(near), 0.02);
+    const int checked = checker.segments_checked;
+    prune_waypoints(checker, 0.02, near);
+    EXPECT_EQ(near.waypoints.size(), 3u);
+    EXPECT_EQ(checker.segments_checked, checked) << "a skip below the gain is not even tried";
+    prune_waypoints(checker, 0.0, near);
+    ASSERT_EQ(near.waypoints.size(), 2u);
+    EXPECT_EQ(checker.segments_checked, checked + 1);
+  }
+  PlanChecker checker(problem, options);
+  PlanPath far = path_through(checker, 1.0);
+  ASSERT_GT(gain(far), 0.02);
+  prune_waypoints(checker, 0.02, far);
+  ASSERT_EQ(far.waypoints.size(), 2u);
+  EXPECT_EQ(far.waypoints[1], g);
+  const SegmentCheck c = certifier.certify(s, g);
+  ASSERT_TRUE(c.certified);
+  EXPECT_EQ(far.segments[0].evaluations, c.evaluations);
+  EXPECT_EQ(far.segments[0].sub_segments, c.sub_segments);
+  EXPECT_EQ(far.segments[0].depth, c.depth);
 }
 
 }  // namespace

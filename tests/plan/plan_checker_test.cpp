@@ -1,6 +1,7 @@
 // The planner's checker (src/plan/plan_checker.cpp): a segment it answers from memory gets the
 // verdict and certificate a fresh SegmentCertifier gives, either way round; a refused segment
-// stays refused (negative control); configure() forgets.
+// stays refused (negative control); configure() forgets. The measured clearances of a path are
+// the brute-force ones at each segment's ends and midpoint.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -12,17 +13,16 @@ namespace sphereguard::plan_detail {
 namespace {
 
 using sphereguard::testing::bridge;
+using sphereguard::testing::dense_check;
 using sphereguard::testing::from_deg;
 
-TEST(PlanChecker, RememberedSegmentsAnswerAsAFreshCertifier) {
-  const PoseProblem& problem = bridge().problem;
-  const PlanOptions options;
-  PlanChecker checker(problem, options);
-  SegmentCertifier fresh(problem, options.segment, options.clearance);
-  // Random valid configurations on the bridge; segments between them, some certified, some not.
-  std::mt19937_64 rng(14);
+// Random configurations within the joint limits that the checker finds valid.
+std::vector<Eigen::VectorXd> valid_configurations(PlanChecker& checker, std::size_t count,
+                                                  std::uint64_t seed) {
+  const PoseProblem& problem = checker.problem();
+  std::mt19937_64 rng(seed);
   std::vector<Eigen::VectorXd> q;
-  while (q.size() < 12) {
+  while (q.size() < count) {
     Eigen::VectorXd c(problem.model.num_joints());
     for (int j = 0; j < c.size(); ++j) {
       const Joint& joint = problem.model.joints[static_cast<std::size_t>(j)];
@@ -30,6 +30,16 @@ TEST(PlanChecker, RememberedSegmentsAnswerAsAFreshCertifier) {
     }
     if (checker.state_valid(c)) q.push_back(c);
   }
+  return q;
+}
+
+TEST(PlanChecker, RememberedSegmentsAnswerAsAFreshCertifier) {
+  const PoseProblem& problem = bridge().problem;
+  const PlanOptions options;
+  PlanChecker checker(problem, options);
+  SegmentCertifier fresh(problem, options.segment, options.clearance);
+  // Random valid configurations on the bridge; segments between them, some certified, some not.
+  std::vector<Eigen::VectorXd> q = valid_configurations(checker, 12, 14);
   // The web and the flange underside: their straight motion runs through the beam.
   q.push_back(from_deg({91.555092, -13.523382, 70.502701, 93.888438, -3.148224, 205.751708}));
   q.push_back(from_deg({90.000321, 7.498657, 137.441670, 0.001155, -102.249713, 96.074458}));
@@ -66,6 +76,36 @@ TEST(PlanChecker, RememberedSegmentsAnswerAsAFreshCertifier) {
   EXPECT_FALSE(checker.certify(q[q.size() - 2], q.back(), s));
   EXPECT_EQ(checker.segments_checked, 1);
   EXPECT_EQ(checker.segments_remembered, 0);
+}
+
+// measure_clearances against brute force: the double forward kinematics and every environment
+// sphere within 1 m, at both ends and the midpoint of each segment (the float block kinematics it
+// uses are within about 1e-5 m). The web -> flange underside motion runs through the beam: its
+// midpoint is below both ends, so a measurement of the ends alone would be wrong there (the
+// negative control).
+TEST(PlanChecker, MeasuredClearancesAreTheEndsAndMidpointsBruteForce) {
+  const PoseProblem& problem = bridge().problem;
+  PlanChecker checker(problem, PlanOptions{});
+  std::vector<Eigen::VectorXd> path = valid_configurations(checker, 6, 15);
+  path.push_back(from_deg({91.555092, -13.523382, 70.502701, 93.888438, -3.148224, 205.751708}));
+  path.push_back(from_deg({90.000321, 7.498657, 137.441670, 0.001155, -102.249713, 96.074458}));
+  std::vector<PlannedSegment> segments(path.size() - 1);
+  checker.measure_clearances(path, segments);
+  const auto brute = [&](const Eigen::VectorXd& q) {
+    const double c =
+        dense_check(problem.model, problem.spheres, problem.environment.spheres(), {q, q}, 1.0, 1.0)
+            .min_clearance;
+    return std::min(c, problem.distance_cutoff);  // reported as the cutoff beyond it
+  };
+  int midpoint_lowest = 0;
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    const double ends = std::min(brute(path[k]), brute(path[k + 1]));
+    const double mid = brute(0.5 * (path[k] + path[k + 1]));
+    EXPECT_NEAR(segments[k].min_clearance, std::min(ends, mid), 1e-4) << "segment " << k;
+    midpoint_lowest += mid < ends - 1e-3;
+  }
+  EXPECT_LT(segments.back().min_clearance, 0.0) << "the beam crossing's midpoint collides";
+  EXPECT_GT(midpoint_lowest, 0);
 }
 
 }  // namespace
