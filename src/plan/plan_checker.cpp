@@ -110,26 +110,34 @@ bool PlanChecker::certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Pl
 void PlanChecker::measure_clearances(const std::vector<Eigen::VectorXd>& waypoints,
                                      std::vector<PlannedSegment>& segments) {
   if (waypoints.empty()) return;
-  if (!batch_) batch_.emplace(problem_.model, problem_.spheres);
-  // Waypoint k is row 2 k, the midpoint of segment k row 2 k + 1.
-  const auto n = static_cast<std::size_t>(waypoints[0].size());
-  measured_.resize((2 * waypoints.size() - 1) * n);
-  double* row = measured_.data();
-  for (std::size_t k = 0; k < waypoints.size(); ++k) {
-    const Eigen::VectorXd& q = waypoints[k];
-    row = std::copy(q.data(), q.data() + n, row);
-    if (k + 1 == waypoints.size()) break;
-    const Eigen::VectorXd& next = waypoints[k + 1];
-    for (std::size_t j = 0; j < n; ++j, ++row) {
-      const auto jj = static_cast<Eigen::Index>(j);
-      *row = 0.5 * (q[jj] + next[jj]);
+  // Configuration 2 k is waypoint k, 2 k + 1 the midpoint of segment k: the robot's spheres of
+  // all of them (double forward kinematics) in one distance query.
+  const std::size_t configurations = 2 * waypoints.size() - 1;
+  measured_bodies_.clear();
+  for (std::size_t c = 0; c < configurations; ++c) {
+    const Eigen::VectorXd& q = waypoints[c / 2];
+    if (c % 2 == 0) {
+      forward_kinematics(problem_.model, q, ws_.kinematics);
+    } else {
+      mid_ = 0.5 * (q + waypoints[c / 2 + 1]);
+      forward_kinematics(problem_.model, mid_, ws_.kinematics);
     }
+    set_robot_bodies(problem_, ws_);
+    measured_bodies_.insert(measured_bodies_.end(), ws_.bodies.begin(), ws_.bodies.end());
   }
-  const std::vector<ConfigurationDistance> d = distance_configurations(
-      problem_.environment, *batch_, measured_, DistanceRequest{problem_.distance_cutoff});
-  for (std::size_t k = 0; k < segments.size(); ++k) {
-    segments[k].min_clearance =
-        std::min({d[2 * k].min_clearance, d[2 * k + 1].min_clearance, d[2 * k + 2].min_clearance});
+  const std::size_t k = measured_bodies_.size() / configurations;  // spheres per configuration
+  measured_clearances_.resize(measured_bodies_.size());
+  distance_into(problem_.environment, measured_bodies_, DistanceRequest{problem_.distance_cutoff},
+                measured_clearances_);
+  const auto least_at = [&](std::size_t c) {
+    double least = measured_clearances_[c * k].clearance;
+    for (std::size_t i = 1; i < k; ++i)
+      least = std::min(least, measured_clearances_[c * k + i].clearance);
+    return least;
+  };
+  for (std::size_t s = 0; s < segments.size(); ++s) {
+    segments[s].min_clearance =
+        std::min({least_at(2 * s), least_at(2 * s + 1), least_at(2 * s + 2)});
   }
 }
 

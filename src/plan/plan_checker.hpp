@@ -4,7 +4,6 @@
 // and its clock.
 #include <chrono>
 #include <cstdint>
-#include <optional>
 #include <random>
 #include <utility>
 #include <vector>
@@ -15,7 +14,6 @@
 #include "sphereguard/plan/motion_plan.hpp"
 #include "sphereguard/pose/pose_problem.hpp"
 #include "sphereguard/query/query_types.hpp"
-#include "sphereguard/robot/configuration_queries.hpp"
 
 namespace sphereguard::plan_detail {
 
@@ -100,10 +98,9 @@ class PlanChecker {
   /// segments checked anew count in segments_checked and evaluations.
   bool certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, PlannedSegment& out);
 
-  /// Sets each segment's min_clearance to the smallest robot-sphere clearance (m, up to the
-  /// problem's cutoff) at its two ends and its midpoint: every configuration in one call of
-  /// distance_configurations (the float block kinematics, within their error bound of the double
-  /// forward kinematics).
+  /// Sets each segment's min_clearance to the smallest robot-sphere clearance (m, double forward
+  /// kinematics, up to the problem's cutoff) at its two ends and its midpoint: the spheres of
+  /// every such configuration in one distance query.
   void measure_clearances(const std::vector<Eigen::VectorXd>& waypoints,
                           std::vector<PlannedSegment>& segments);
 
@@ -130,9 +127,10 @@ class PlanChecker {
   PoseWorkspace ws_;
   SegmentCertifier certifier_;
   double probe_step_;
-  std::vector<double> probes_;       // probe configurations, row after row (rad)
-  std::optional<BatchRobot> batch_;  // measure_clearances' kinematics, made on its first call
-  std::vector<double> measured_;     // measure_clearances' configurations, row after row (rad)
+  std::vector<double> probes_;  // probe configurations, row after row (rad)
+  Eigen::VectorXd mid_;
+  std::vector<QuerySphere> measured_bodies_;          // measure_clearances' robot spheres
+  std::vector<SphereClearance> measured_clearances_;  // and their clearances
   // The segments checked since configure(): their ends (2 n values each) and outcomes.
   std::vector<double> memory_ends_;
   std::vector<std::pair<bool, PlannedSegment>> memory_;

@@ -79,8 +79,8 @@ TEST(PlanChecker, RememberedSegmentsAnswerAsAFreshCertifier) {
 }
 
 // measure_clearances against brute force: the double forward kinematics and every environment
-// sphere within 1 m, at both ends and the midpoint of each segment (the float block kinematics it
-// uses are within about 1e-5 m). The web -> flange underside motion runs through the beam: its
+// sphere within 1 m, at both ends and the midpoint of each segment. The web -> flange underside
+// motion runs through the beam: its
 // midpoint is below both ends, so a measurement of the ends alone would be wrong there (the
 // negative control).
 TEST(PlanChecker, MeasuredClearancesAreTheEndsAndMidpointsBruteForce) {
@@ -101,7 +101,7 @@ TEST(PlanChecker, MeasuredClearancesAreTheEndsAndMidpointsBruteForce) {
   for (std::size_t k = 0; k < segments.size(); ++k) {
     const double ends = std::min(brute(path[k]), brute(path[k + 1]));
     const double mid = brute(0.5 * (path[k] + path[k + 1]));
-    EXPECT_NEAR(segments[k].min_clearance, std::min(ends, mid), 1e-4) << "segment " << k;
+    EXPECT_NEAR(segments[k].min_clearance, std::min(ends, mid), 1e-6) << "segment " << k;
     midpoint_lowest += mid < ends - 1e-3;
   }
   EXPECT_LT(segments.back().min_clearance, 0.0) << "the beam crossing's midpoint collides";

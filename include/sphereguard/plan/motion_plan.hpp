@@ -62,11 +62,10 @@ const char* to_string(PlanStatus status);
 /// The certificate of one returned segment (SegmentCertifier's outcome, certified by
 /// construction).
 struct PlannedSegment {
-  /// Smallest robot-sphere clearance at the segment's two ends and its midpoint (m), measured once
-  /// the plan is found with the float block kinematics (distance_configurations: within their
-  /// error bound, about 1e-5 m, of the double forward kinematics' value): a sample of the segment,
-  /// not a lower bound (the bound guarantees PlanOptions::clearance everywhere). NaN while the
-  /// planner holds it unmeasured.
+  /// Smallest robot-sphere clearance at the segment's two ends and its midpoint (m, double forward
+  /// kinematics and distance), measured once the plan is found: a sample of the segment, not a
+  /// lower bound (the bound guarantees PlanOptions::clearance everywhere). NaN while the planner
+  /// holds it unmeasured.
   double min_clearance = 0.0;
   int sub_segments = 0;  ///< pieces the check certified
   int evaluations = 0;   ///< configurations the check tested
