@@ -59,6 +59,15 @@ bool PlanChecker::state_valid(const Eigen::VectorXd& q) {
   return certifier_.first_invalid(q.data(), 1) < 0;
 }
 
+int PlanChecker::first_invalid_state(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  states_checked += 2;
+  const auto n = static_cast<std::size_t>(a.size());
+  probes_.resize(2 * n);
+  std::copy(a.data(), a.data() + n, probes_.data());
+  std::copy(b.data(), b.data() + n, probes_.data() + n);
+  return certifier_.first_invalid(probes_.data(), 2);
+}
+
 const std::pair<bool, PlannedSegment>* PlanChecker::remembered(const Eigen::VectorXd& a,
                                                                const Eigen::VectorXd& b) const {
   const auto n = static_cast<std::size_t>(a.size());
@@ -98,22 +107,37 @@ bool PlanChecker::certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Pl
   return true;
 }
 
-double PlanChecker::min_clearance_at(const Eigen::VectorXd& q) {
-  forward_kinematics(problem_.model, q, ws_.kinematics);
-  set_robot_bodies(problem_, ws_);
-  return distance_into(problem_.environment, ws_.bodies, DistanceRequest{problem_.distance_cutoff},
-                       ws_.terms.clearances);
-}
-
 void PlanChecker::measure_clearances(const std::vector<Eigen::VectorXd>& waypoints,
                                      std::vector<PlannedSegment>& segments) {
   if (waypoints.empty()) return;
-  double at_start = min_clearance_at(waypoints[0]);
-  for (std::size_t k = 0; k < segments.size(); ++k) {
-    mid_ = 0.5 * (waypoints[k] + waypoints[k + 1]);
-    const double at_end = min_clearance_at(waypoints[k + 1]);
-    segments[k].min_clearance = std::min({at_start, min_clearance_at(mid_), at_end});
-    at_start = at_end;
+  // Configuration 2 k is waypoint k, 2 k + 1 the midpoint of segment k: the robot's spheres of
+  // all of them (double forward kinematics) in one distance query.
+  const std::size_t configurations = 2 * waypoints.size() - 1;
+  measured_bodies_.clear();
+  for (std::size_t c = 0; c < configurations; ++c) {
+    const Eigen::VectorXd& q = waypoints[c / 2];
+    if (c % 2 == 0) {
+      forward_kinematics(problem_.model, q, ws_.kinematics);
+    } else {
+      mid_ = 0.5 * (q + waypoints[c / 2 + 1]);
+      forward_kinematics(problem_.model, mid_, ws_.kinematics);
+    }
+    set_robot_bodies(problem_, ws_);
+    measured_bodies_.insert(measured_bodies_.end(), ws_.bodies.begin(), ws_.bodies.end());
+  }
+  const std::size_t k = measured_bodies_.size() / configurations;  // spheres per configuration
+  measured_clearances_.resize(measured_bodies_.size());
+  distance_into(problem_.environment, measured_bodies_, DistanceRequest{problem_.distance_cutoff},
+                measured_clearances_);
+  const auto least_at = [&](std::size_t c) {
+    double least = measured_clearances_[c * k].clearance;
+    for (std::size_t i = 1; i < k; ++i)
+      least = std::min(least, measured_clearances_[c * k + i].clearance);
+    return least;
+  };
+  for (std::size_t s = 0; s < segments.size(); ++s) {
+    segments[s].min_clearance =
+        std::min({least_at(2 * s), least_at(2 * s + 1), least_at(2 * s + 2)});
   }
 }
 

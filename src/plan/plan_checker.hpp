@@ -78,6 +78,10 @@ class PlanChecker {
   /// padded by it, as collide_configurations decides).
   bool state_valid(const Eigen::VectorXd& q);
 
+  /// state_valid of a and of b in one block of the float kinematics: -1 when both are valid, else
+  /// 0 (a is not) or 1 (a is, b is not). Counts two states checked.
+  int first_invalid_state(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
+
   /// The check of a new tree edge a -> b: state_valid at b (skipped when check_b is false: b is
   /// already known valid), then collide *probes*, the points of a -> b spaced at most
   /// options.probe_step per joint (dyadic points k / 2^level, coarse to fine, 8 per block: an
@@ -95,7 +99,8 @@ class PlanChecker {
   bool certify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, PlannedSegment& out);
 
   /// Sets each segment's min_clearance to the smallest robot-sphere clearance (m, double forward
-  /// kinematics and distance, up to the problem's cutoff) at its two ends and its midpoint.
+  /// kinematics, up to the problem's cutoff) at its two ends and its midpoint: the spheres of
+  /// every such configuration in one distance query.
   void measure_clearances(const std::vector<Eigen::VectorXd>& waypoints,
                           std::vector<PlannedSegment>& segments);
 
@@ -114,7 +119,6 @@ class PlanChecker {
   static constexpr std::size_t kRememberedSegments = 256;
 
  private:
-  double min_clearance_at(const Eigen::VectorXd& q);
   // The remembered outcome of a -> b or b -> a, or null.
   const std::pair<bool, PlannedSegment>* remembered(const Eigen::VectorXd& a,
                                                     const Eigen::VectorXd& b) const;
@@ -125,15 +129,18 @@ class PlanChecker {
   double probe_step_;
   std::vector<double> probes_;  // probe configurations, row after row (rad)
   Eigen::VectorXd mid_;
+  std::vector<QuerySphere> measured_bodies_;          // measure_clearances' robot spheres
+  std::vector<SphereClearance> measured_clearances_;  // and their clearances
   // The segments checked since configure(): their ends (2 n values each) and outcomes.
   std::vector<double> memory_ends_;
   std::vector<std::pair<bool, PlannedSegment>> memory_;
 };
 
 /// Drops interior waypoints in one pass from the start: from each kept waypoint the next kept one
-/// is the farthest that certifies directly from it, else the following waypoint (its segment kept
-/// as it is, deferred or not).
-void prune_waypoints(PlanChecker& checker, PlanPath& path);
+/// is the farthest that certifies directly from it among those whose skip shortens the path by at
+/// least `min_gain` of its length (a fraction), else the following waypoint (its segment kept as
+/// it is, deferred or not).
+void prune_waypoints(PlanChecker& checker, double min_gain, PlanPath& path);
 
 /// Random shortcuts: up to `iterations` times (until `deadline`), two random points on the path
 /// are joined straight when that shortens the path by at least `min_gain` of its length (a
