@@ -26,8 +26,8 @@ const sg::SphereIndex& bridge_index() {
   return index;
 }
 
-void BM_BridgeDistance(benchmark::State& state) {
-  const sg::SphereIndex& index = bridge_index();
+// distance_into on `index` over 1024 random arm-like configurations (5 spheres and 2 points).
+void bridge_distance_loop(benchmark::State& state, const sg::SphereIndex& index) {
   const auto bodies = bridge_configs(1024, 1);
   std::vector<sg::SphereClearance> out(7);
   std::size_t c = 0;
@@ -37,8 +37,24 @@ void BM_BridgeDistance(benchmark::State& state) {
     c = (c + 1) & 1023;
   }
   state.counters["env_spheres"] = static_cast<double>(index.spheres().size());
+  state.counters["cell_m"] = index.grid().cell_size();
+  state.counters["index_bytes"] = static_cast<double>(index.memory_bytes());
+}
+
+void BM_BridgeDistance(benchmark::State& state) {
+  bridge_distance_loop(state, bridge_index());
 }
 BENCHMARK(BM_BridgeDistance);
+
+// The same without the small-set floor of the index budget (GridOptions::small_set_bytes): the
+// grid at 8 bytes a sphere, as a large set gets it.
+void BM_BridgeDistanceNoFloor(benchmark::State& state) {
+  sg::GridOptions grid;
+  grid.small_set_bytes = 0.0;
+  bridge_distance_loop(
+      state, sg::SphereIndex(sg::spherize(sg::default_bridge_structure(), {}).spheres, grid));
+}
+BENCHMARK(BM_BridgeDistanceNoFloor);
 
 void BM_BridgeCollide(benchmark::State& state) {
   const sg::SphereIndex& index = bridge_index();

@@ -409,6 +409,10 @@ CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& 
   require_finite(options.margin, "grid margin");
   if (options.margin < 0.0) throw InputError("grid margin: expected >= 0");
   require_positive(options.bytes_per_sphere, "grid bytes per sphere");
+  require_finite(options.small_set_bytes, "grid small-set bytes");
+  require_finite(options.small_set_bytes_per_sphere, "grid small-set bytes per sphere");
+  if (options.small_set_bytes < 0.0 || options.small_set_bytes_per_sphere < 0.0)
+    throw InputError("grid small-set budget: expected >= 0");
   const SphereSet& s = index.spheres();
   float low[3], high[3];
   centre_bounds(index, low, high);
@@ -420,8 +424,7 @@ CandidateGrid build_candidate_grid(const SphereIndex& index, const GridOptions& 
   }
   // First guess: 8 bytes of cell record and about 12 two-byte entries a cell; then grow the cells
   // until the measured size fits the budget.
-  const double budget =
-      options.bytes_per_sphere * static_cast<double>(s.size()) - static_cast<double>(tree_bytes);
+  const double budget = options.budget_bytes(s.size()) - static_cast<double>(tree_bytes);
   if (budget < 64.0) return {};  // no room: the tree answers alone
   double cell = std::cbrt(volume / std::max(1.0, budget / 32.0));
   // Size the cells on estimates from a sample of cells (cheap), aiming a little below the budget

@@ -9,6 +9,7 @@
 #include <random>
 #include <string>
 
+#include "sphereguard/core/error.hpp"
 #include "sphereguard/geometry/bridge.hpp"
 #include "sphereguard/spheres/sphere_index.hpp"
 #include "sphereguard/spherize/spherize.hpp"
@@ -85,13 +86,14 @@ TEST(CandidateGrid, PlaneSetsMatchBruteForce) {
   std::mt19937 rng(3);
   for (const std::size_t n : {1u, 9u, 100u, 3001u}) {
     SCOPED_TRACE(n);
-    const SphereIndex index(testing::random_plane_set(rng, n, 0.02));
-    // Below a few dozen spheres the tree's single node uses the whole memory budget: no grid.
-    if (n < 20) {
-      EXPECT_TRUE(index.grid().empty());
-      continue;
-    }
-    expect_grid_exact(index, rng, 3000);
+    const SphereSet set = testing::random_plane_set(rng, n, 0.02);
+    const SphereIndex index(set);
+    // Below a few dozen spheres the tree's single node uses the whole memory budget of 8 bytes a
+    // sphere: no grid without the small-set floor (with it, 9 spheres get a grid).
+    GridOptions no_floor;
+    no_floor.small_set_bytes = 0.0;
+    if (n < 20) EXPECT_TRUE(SphereIndex(set, no_floor).grid().empty());
+    if (n > 1) expect_grid_exact(index, rng, 3000);
   }
 }
 
@@ -234,8 +236,51 @@ TEST(CandidateGrid, DefaultBridgeMatchesBruteForceAndFitsTheBudget) {
   expect_grid_exact(index, rng, 8000);
   const double per_sphere =
       static_cast<double>(index.memory_bytes()) / static_cast<double>(index.spheres().size());
-  EXPECT_LE(per_sphere, 8.0);
+  // A small set: the budget's floor (GridOptions::small_set_bytes) binds, not its 8 bytes a sphere.
+  const double budget = GridOptions{}.budget_bytes(index.spheres().size());
+  EXPECT_GT(budget, 8.0 * static_cast<double>(index.spheres().size()));
+  EXPECT_LE(static_cast<double>(index.memory_bytes()), budget);
+  EXPECT_GT(per_sphere, 8.0);
   EXPECT_GT(index.grid().memory_bytes(), 0u);
+}
+
+TEST(CandidateGrid, SmallSetsGetTheBudgetFloorAndTheSameAnswers) {
+  GridOptions options;
+  // The rule: 8 bytes a sphere for large sets, the floor (256 KiB, at most 64 bytes a sphere) for
+  // small ones, and nothing but 8 bytes a sphere with the floor off.
+  EXPECT_DOUBLE_EQ(options.budget_bytes(1000000), 8.0e6);
+  EXPECT_DOUBLE_EQ(options.budget_bytes(10000), 256.0 * 1024.0);
+  EXPECT_DOUBLE_EQ(options.budget_bytes(100), 6400.0);
+  GridOptions off = options;
+  off.small_set_bytes = 0.0;
+  EXPECT_DOUBLE_EQ(off.budget_bytes(10000), 80000.0);
+  // A small set: the floor gives finer cells than 8 bytes a sphere, within its budget, and the
+  // nearest centres (witness and squared distance) of both grids agree point for point.
+  std::mt19937 rng(41);
+  const SphereSet set = testing::random_plane_set(rng, 3000, 0.02);
+  const SphereIndex fine(set, options), coarse(set, off);
+  EXPECT_LT(fine.grid().cell_size(), 0.8 * coarse.grid().cell_size());
+  EXPECT_LE(static_cast<double>(fine.memory_bytes()), options.budget_bytes(set.size()));
+  EXPECT_LE(static_cast<double>(coarse.memory_bytes()), off.budget_bytes(set.size()));
+  expect_grid_exact(fine, rng, 3000);
+  int answered = 0;
+  for (int t = 0; t < 3000; ++t) {
+    const Vec3 p = random_point_in_grid(coarse.grid(), rng);
+    const float pf[3] = {static_cast<float>(p.x()), static_cast<float>(p.y()),
+                         static_cast<float>(p.z())};
+    float fine2 = std::numeric_limits<float>::infinity(), coarse2 = fine2;
+    std::int32_t fine_witness = -1, coarse_witness = -1;
+    if (!internal::grid_nearest_centre(fine, pf, fine2, fine_witness)) continue;
+    if (!internal::grid_nearest_centre(coarse, pf, coarse2, coarse_witness)) continue;
+    ++answered;
+    EXPECT_EQ(fine_witness, coarse_witness) << "point " << t;
+    EXPECT_EQ(fine2, coarse2) << "point " << t;
+  }
+  EXPECT_GT(answered, 2000);
+  // Bad floors are refused where the grid is built.
+  GridOptions bad = options;
+  bad.small_set_bytes = -1.0;
+  EXPECT_THROW(SphereIndex(set, bad), InputError);
 }
 
 TEST(CandidateGrid, SampledSizingFitsTheBudgetAndMatchesBruteForce) {
@@ -248,7 +293,7 @@ TEST(CandidateGrid, SampledSizingFitsTheBudgetAndMatchesBruteForce) {
   const CandidateGrid& grid = index.grid();
   ASSERT_GT(grid.cell_count(), 32u * 32u);
   expect_grid_exact(index, rng, 4000);
-  EXPECT_LE(static_cast<double>(index.memory_bytes()) / static_cast<double>(set.size()), 8.0);
+  EXPECT_LE(static_cast<double>(index.memory_bytes()), sampled.budget_bytes(set.size()));
   // The sampled sizing lands near the exact one: cells within 15 % of the exhaustive sizing's.
   const SphereIndex exact(set);
   EXPECT_NEAR(grid.cell_size(), exact.grid().cell_size(), 0.15 * exact.grid().cell_size());
@@ -308,11 +353,10 @@ TEST(CandidateGrid, SampledSizingBuildsOnce) {
   const CandidateGrid& grid = index.grid();
   ASSERT_GT(grid.cell_count(), 32u * 256u);
   EXPECT_EQ(grid.builds(), 1);
-  const double per_sphere =
-      static_cast<double>(index.memory_bytes()) / static_cast<double>(set.size());
-  EXPECT_LE(per_sphere, 8.0);
+  const double bytes = static_cast<double>(index.memory_bytes());
+  EXPECT_LE(bytes, sampled.budget_bytes(set.size()));
   // Not far below it either (the cells stay small): at least 80 % of the budget.
-  EXPECT_GT(per_sphere, 0.8 * 8.0);
+  EXPECT_GT(bytes, 0.8 * sampled.budget_bytes(set.size()));
   std::mt19937 rng(12);
   expect_grid_exact(index, rng, 300);
   // A random cube set, whose size falls smoothly with the cell size (128 samples, for grids of
@@ -323,7 +367,7 @@ TEST(CandidateGrid, SampledSizingBuildsOnce) {
   const SphereIndex smooth(plane, fewer);
   ASSERT_GT(smooth.grid().cell_count(), 32u * 128u);
   EXPECT_EQ(smooth.grid().builds(), 1);
-  EXPECT_LE(static_cast<double>(smooth.memory_bytes()) / static_cast<double>(plane.size()), 8.0);
+  EXPECT_LE(static_cast<double>(smooth.memory_bytes()), fewer.budget_bytes(plane.size()));
   expect_grid_exact(smooth, rng, 300);
   // No grid, no build.
   GridOptions off;
