@@ -46,15 +46,15 @@ void BM_BridgeDistance(benchmark::State& state) {
 }
 BENCHMARK(BM_BridgeDistance);
 
-// The same without the small-set floor of the index budget (GridOptions::small_set_bytes): the
-// grid at 8 bytes a sphere, as a large set gets it.
-void BM_BridgeDistanceNoFloor(benchmark::State& state) {
+// The same with the opt-in small-set floor of the index budget (GridOptions::small_set_bytes, in
+// KiB): finer cells, shorter lists, the same answers, more memory than 8 bytes a sphere.
+void BM_BridgeDistanceFloor(benchmark::State& state) {
   sg::GridOptions grid;
-  grid.small_set_bytes = 0.0;
+  grid.small_set_bytes = 1024.0 * static_cast<double>(state.range(0));
   bridge_distance_loop(
       state, sg::SphereIndex(sg::spherize(sg::default_bridge_structure(), {}).spheres, grid));
 }
-BENCHMARK(BM_BridgeDistanceNoFloor);
+BENCHMARK(BM_BridgeDistanceFloor)->Arg(128)->Arg(256);
 
 void BM_BridgeCollide(benchmark::State& state) {
   const sg::SphereIndex& index = bridge_index();

@@ -324,8 +324,7 @@ TEST(GridKernels, TheGridIsTheSameOnAnyIsa) {
     const SphereIndex index(testing::translated(local, far, far + Vec3(0.2, -0.1, 0.3)), none);
     GridOptions options;
     options.bytes_per_sphere = trial < 3 ? 40.0 : 24.0;
-    options.small_set_bytes = 0.0;  // the budget is bytes_per_sphere's alone, as the control wants
-    options.sizing_samples = 16;    // the sampled sizing as well as the full builds
+    options.sizing_samples = 16;  // the sampled sizing as well as the full builds
     const CandidateGrid reference =
         build_candidate_grid(index, options, index.memory_bytes(), *all.front());
     ASSERT_FALSE(reference.empty()) << "trial " << trial;

@@ -86,14 +86,13 @@ TEST(CandidateGrid, PlaneSetsMatchBruteForce) {
   std::mt19937 rng(3);
   for (const std::size_t n : {1u, 9u, 100u, 3001u}) {
     SCOPED_TRACE(n);
-    const SphereSet set = testing::random_plane_set(rng, n, 0.02);
-    const SphereIndex index(set);
-    // Below a few dozen spheres the tree's single node uses the whole memory budget of 8 bytes a
-    // sphere: no grid without the small-set floor (with it, 9 spheres get a grid).
-    GridOptions no_floor;
-    no_floor.small_set_bytes = 0.0;
-    if (n < 20) EXPECT_TRUE(SphereIndex(set, no_floor).grid().empty());
-    if (n > 1) expect_grid_exact(index, rng, 3000);
+    const SphereIndex index(testing::random_plane_set(rng, n, 0.02));
+    // Below a few dozen spheres the tree's single node uses the whole memory budget: no grid.
+    if (n < 20) {
+      EXPECT_TRUE(index.grid().empty());
+      continue;
+    }
+    expect_grid_exact(index, rng, 3000);
   }
 }
 
@@ -236,24 +235,21 @@ TEST(CandidateGrid, DefaultBridgeMatchesBruteForceAndFitsTheBudget) {
   expect_grid_exact(index, rng, 8000);
   const double per_sphere =
       static_cast<double>(index.memory_bytes()) / static_cast<double>(index.spheres().size());
-  // A small set: the budget's floor (GridOptions::small_set_bytes) binds, not its 8 bytes a sphere.
-  const double budget = GridOptions{}.budget_bytes(index.spheres().size());
-  EXPECT_GT(budget, 8.0 * static_cast<double>(index.spheres().size()));
-  EXPECT_LE(static_cast<double>(index.memory_bytes()), budget);
-  EXPECT_GT(per_sphere, 8.0);
+  EXPECT_LE(per_sphere, 8.0);
   EXPECT_GT(index.grid().memory_bytes(), 0u);
 }
 
 TEST(CandidateGrid, SmallSetsGetTheBudgetFloorAndTheSameAnswers) {
+  // The rule: off by default (8 bytes a sphere at every size); with a floor of 256 KiB, 8 bytes a
+  // sphere for large sets and the floor, at most 64 bytes a sphere, for small ones.
+  const GridOptions off;
+  EXPECT_DOUBLE_EQ(off.budget_bytes(10000), 80000.0);
+  EXPECT_DOUBLE_EQ(off.budget_bytes(100), 800.0);
   GridOptions options;
-  // The rule: 8 bytes a sphere for large sets, the floor (256 KiB, at most 64 bytes a sphere) for
-  // small ones, and nothing but 8 bytes a sphere with the floor off.
+  options.small_set_bytes = 256.0 * 1024.0;
   EXPECT_DOUBLE_EQ(options.budget_bytes(1000000), 8.0e6);
   EXPECT_DOUBLE_EQ(options.budget_bytes(10000), 256.0 * 1024.0);
   EXPECT_DOUBLE_EQ(options.budget_bytes(100), 6400.0);
-  GridOptions off = options;
-  off.small_set_bytes = 0.0;
-  EXPECT_DOUBLE_EQ(off.budget_bytes(10000), 80000.0);
   // A small set: the floor gives finer cells than 8 bytes a sphere, within its budget, and the
   // nearest centres (witness and squared distance) of both grids agree point for point.
   std::mt19937 rng(41);
@@ -281,6 +277,9 @@ TEST(CandidateGrid, SmallSetsGetTheBudgetFloorAndTheSameAnswers) {
   GridOptions bad = options;
   bad.small_set_bytes = -1.0;
   EXPECT_THROW(SphereIndex(set, bad), InputError);
+  bad = options;
+  bad.small_set_bytes_per_sphere = std::nan("");
+  EXPECT_THROW(SphereIndex(set, bad), InputError);
 }
 
 TEST(CandidateGrid, SampledSizingFitsTheBudgetAndMatchesBruteForce) {
@@ -293,7 +292,7 @@ TEST(CandidateGrid, SampledSizingFitsTheBudgetAndMatchesBruteForce) {
   const CandidateGrid& grid = index.grid();
   ASSERT_GT(grid.cell_count(), 32u * 32u);
   expect_grid_exact(index, rng, 4000);
-  EXPECT_LE(static_cast<double>(index.memory_bytes()), sampled.budget_bytes(set.size()));
+  EXPECT_LE(static_cast<double>(index.memory_bytes()) / static_cast<double>(set.size()), 8.0);
   // The sampled sizing lands near the exact one: cells within 15 % of the exhaustive sizing's.
   const SphereIndex exact(set);
   EXPECT_NEAR(grid.cell_size(), exact.grid().cell_size(), 0.15 * exact.grid().cell_size());
@@ -353,10 +352,11 @@ TEST(CandidateGrid, SampledSizingBuildsOnce) {
   const CandidateGrid& grid = index.grid();
   ASSERT_GT(grid.cell_count(), 32u * 256u);
   EXPECT_EQ(grid.builds(), 1);
-  const double bytes = static_cast<double>(index.memory_bytes());
-  EXPECT_LE(bytes, sampled.budget_bytes(set.size()));
+  const double per_sphere =
+      static_cast<double>(index.memory_bytes()) / static_cast<double>(set.size());
+  EXPECT_LE(per_sphere, 8.0);
   // Not far below it either (the cells stay small): at least 80 % of the budget.
-  EXPECT_GT(bytes, 0.8 * sampled.budget_bytes(set.size()));
+  EXPECT_GT(per_sphere, 0.8 * 8.0);
   std::mt19937 rng(12);
   expect_grid_exact(index, rng, 300);
   // A random cube set, whose size falls smoothly with the cell size (128 samples, for grids of
@@ -367,7 +367,7 @@ TEST(CandidateGrid, SampledSizingBuildsOnce) {
   const SphereIndex smooth(plane, fewer);
   ASSERT_GT(smooth.grid().cell_count(), 32u * 128u);
   EXPECT_EQ(smooth.grid().builds(), 1);
-  EXPECT_LE(static_cast<double>(smooth.memory_bytes()), fewer.budget_bytes(plane.size()));
+  EXPECT_LE(static_cast<double>(smooth.memory_bytes()) / static_cast<double>(plane.size()), 8.0);
   expect_grid_exact(smooth, rng, 300);
   // No grid, no build.
   GridOptions off;

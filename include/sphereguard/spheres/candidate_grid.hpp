@@ -15,10 +15,10 @@ struct GridOptions {
   /// Memory budget of the whole index, tree and grid (bytes per sphere): the grid gets what the
   /// tree leaves, and its cells are the smallest that fit.
   double bytes_per_sphere = 8.0;
-  /// Small sets may take more, so that their cells are finer and their lists shorter: the budget
-  /// is at least the smaller of small_set_bytes (bytes) and small_set_bytes_per_sphere a sphere
-  /// (0 for either: no floor). The default floor binds below 32,768 spheres (256 KiB at 8 bytes).
-  double small_set_bytes = 256.0 * 1024.0;
+  /// Opt-in floor for small sets, whose cells then are finer and their lists shorter: the budget
+  /// is at least the smaller of small_set_bytes (bytes) and small_set_bytes_per_sphere a sphere.
+  /// 0 (the default) keeps bytes_per_sphere at every size; 256 KiB binds below 32,768 spheres.
+  double small_set_bytes = 0.0;
   double small_set_bytes_per_sphere = 64.0;
   /// The whole index's budget (bytes, tree and grid) for `spheres` spheres.
   double budget_bytes(std::size_t spheres) const noexcept {
