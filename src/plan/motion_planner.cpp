@@ -30,61 +30,41 @@ using plan_detail::RrtConnect;
 
 constexpr int kMaxSegmentDepth = 30;
 
-void require_non_negative(double value, const std::string& what) {
-  require_finite(value, what);
-  if (value < 0.0) {
-    char text[80];
-    std::snprintf(text, sizeof text, ": expected a value >= 0, got %g", value);
-    throw InputError(what + text);
-  }
-}
-
-bool finite_at_least(double value, double least) {
-  return std::isfinite(value) && value >= least;
-}
-
-// Whether validate_options would accept `o`, without building its messages (it is run on every
-// request: the messages' strings cost more than the checks).
-bool options_valid(const PlanOptions& o) {
-  return std::isfinite(o.time_limit_ms) && o.time_limit_ms > 0.0 && o.max_iterations >= 1 &&
-         std::isfinite(o.step) && o.step > 0.0 && o.shortcut_iterations >= 0 &&
-         finite_at_least(o.shortcut_min_gain, 0.0) && o.shortcut_min_gain < 1.0 &&
-         finite_at_least(o.prune_min_gain, 0.0) && o.prune_min_gain < 1.0 &&
-         finite_at_least(o.shortcut_time_limit_ms, 0.0) && finite_at_least(o.clearance, 0.0) &&
-         finite_at_least(o.probe_step, 0.0) && o.segment.max_depth >= 0 &&
-         o.segment.max_depth <= kMaxSegmentDepth && finite_at_least(o.segment.margin, 0.0);
+// Throws "plan_motion: options.<field>: expected <expected>, got <value>" unless `ok`; the message
+// is built only on failure (the options are checked on every request, and building the messages
+// cost more than the checks).
+void require_option(bool ok, const char* field, const char* expected, double value) {
+  if (ok) return;
+  char text[200];
+  std::snprintf(text, sizeof text, "plan_motion: options.%s: expected %s, got %g", field, expected,
+                value);
+  throw InputError(text);
 }
 
 void validate_options(const PlanOptions& o) {
-  if (options_valid(o)) return;
-  const std::string p = "plan_motion: options.";
-  require_positive(o.time_limit_ms, p + "time_limit_ms");
-  if (o.max_iterations < 1) {
-    throw InputError(p + "max_iterations: expected >= 1, got " + std::to_string(o.max_iterations));
-  }
-  require_positive(o.step, p + "step");
-  if (o.shortcut_iterations < 0) {
-    throw InputError(p + "shortcut_iterations: expected >= 0, got " +
-                     std::to_string(o.shortcut_iterations));
-  }
-  require_non_negative(o.shortcut_min_gain, p + "shortcut_min_gain");
-  if (o.shortcut_min_gain >= 1.0) {
-    throw InputError(p + "shortcut_min_gain: expected a fraction below 1, got " +
-                     std::to_string(o.shortcut_min_gain));
-  }
-  require_non_negative(o.prune_min_gain, p + "prune_min_gain");
-  if (o.prune_min_gain >= 1.0) {
-    throw InputError(p + "prune_min_gain: expected a fraction below 1, got " +
-                     std::to_string(o.prune_min_gain));
-  }
-  require_non_negative(o.shortcut_time_limit_ms, p + "shortcut_time_limit_ms");
-  require_non_negative(o.clearance, p + "clearance");
-  require_non_negative(o.probe_step, p + "probe_step");
-  if (o.segment.max_depth < 0 || o.segment.max_depth > kMaxSegmentDepth) {
-    throw InputError(p + "segment.max_depth: expected 0.." + std::to_string(kMaxSegmentDepth) +
-                     ", got " + std::to_string(o.segment.max_depth));
-  }
-  require_non_negative(o.segment.margin, p + "segment.margin");
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  const auto fraction = [](double v) { return std::isfinite(v) && v >= 0.0 && v < 1.0; };
+  constexpr const char* kPositive = "a finite number > 0";
+  constexpr const char* kNonNegative = "a finite number >= 0";
+  constexpr const char* kFraction = "a fraction below 1 (>= 0)";
+  require_option(positive(o.time_limit_ms), "time_limit_ms", kPositive, o.time_limit_ms);
+  require_option(o.max_iterations >= 1, "max_iterations", ">= 1",
+                 static_cast<double>(o.max_iterations));
+  require_option(positive(o.step), "step", kPositive, o.step);
+  require_option(o.shortcut_iterations >= 0, "shortcut_iterations", ">= 0",
+                 static_cast<double>(o.shortcut_iterations));
+  require_option(fraction(o.shortcut_min_gain), "shortcut_min_gain", kFraction,
+                 o.shortcut_min_gain);
+  require_option(fraction(o.prune_min_gain), "prune_min_gain", kFraction, o.prune_min_gain);
+  require_option(non_negative(o.shortcut_time_limit_ms), "shortcut_time_limit_ms", kNonNegative,
+                 o.shortcut_time_limit_ms);
+  require_option(non_negative(o.clearance), "clearance", kNonNegative, o.clearance);
+  require_option(non_negative(o.probe_step), "probe_step", kNonNegative, o.probe_step);
+  static_assert(kMaxSegmentDepth == 30, "the message below names the range");
+  require_option(o.segment.max_depth >= 0 && o.segment.max_depth <= kMaxSegmentDepth,
+                 "segment.max_depth", "0..30", static_cast<double>(o.segment.max_depth));
+  require_option(non_negative(o.segment.margin), "segment.margin", kNonNegative, o.segment.margin);
 }
 
 void require_joint_vector(const Eigen::VectorXd& q, int dof, const char* field) {
