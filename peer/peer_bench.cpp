@@ -464,6 +464,29 @@ std::string load_average() {
   return line;
 }
 
+double clock_probe_ghz() {
+  constexpr std::uint32_t kAdds = 1u << 22;
+  std::array<double, 5> rates{};
+  for (double& rate : rates) {
+    std::uint64_t x = 0;
+    const auto t0 = Clock::now();
+    for (std::uint32_t i = 0; i < kAdds; ++i) {
+      x += 1;
+      asm volatile("" : "+r"(x));  // one add a step, each waiting for the one before
+    }
+    const double ns = std::chrono::duration<double, std::nano>(Clock::now() - t0).count();
+    rate = ns > 0.0 ? static_cast<double>(kAdds) / ns : 0.0;
+  }
+  std::sort(rates.begin(), rates.end());
+  return rates[rates.size() / 2];
+}
+
+std::string machine_state(const std::string& load_average, double clock_ghz) {
+  std::string out = load_average;
+  append_format(out, "; clock probe %.2f GHz", clock_ghz);
+  return out;
+}
+
 MachineInfo machine_info() {
   MachineInfo m;
   std::ifstream cpuinfo("/proc/cpuinfo");
@@ -490,6 +513,7 @@ MachineInfo machine_info() {
 #endif
   m.fcl_version = fcl_version();
   m.loadavg_start = load_average();
+  m.clock_ghz_start = clock_probe_ghz();
   return m;
 }
 
@@ -714,6 +738,7 @@ BenchReport run_peer_benchmark(const BenchOptions& options) {
     }
   }
   report.machine.loadavg_end = load_average();
+  report.machine.clock_ghz_end = clock_probe_ghz();
   report.total_seconds = us_since(start) / 1e6;
   return report;
 }
@@ -728,7 +753,8 @@ std::string report_text(const BenchReport& r) {
   append_format(out, "  machine: %s, %u cores, %s, kernels %s, FCL %s\n", r.machine.cpu.c_str(),
                 r.machine.cores, r.machine.compiler.c_str(), r.machine.isa.c_str(),
                 r.machine.fcl_version.c_str());
-  append_format(out, "  load average at start: %s\n", r.machine.loadavg_start.c_str());
+  append_format(out, "  load average at start: %s\n",
+                machine_state(r.machine.loadavg_start, r.machine.clock_ghz_start).c_str());
   append_format(
       out,
       "  environment: %zu spheres (R = %.3f m) | mesh: %zu triangles | robot: %zu spheres, %zu "
@@ -802,7 +828,8 @@ std::string report_text(const BenchReport& r) {
       "runs), %d solved%s\n",
       r.path_solve.waypoints, r.path_solve.median_ms, r.path_solve.min_ms, r.path_solve.runs,
       r.path_solve.solved, r.path_solve.collision_free ? ", collision-free" : "");
-  append_format(out, "  load average at end: %s; total %.1f s\n", r.machine.loadavg_end.c_str(),
+  append_format(out, "  load average at end: %s; total %.1f s\n",
+                machine_state(r.machine.loadavg_end, r.machine.clock_ghz_end).c_str(),
                 r.total_seconds);
   return out;
 }
@@ -898,7 +925,9 @@ nlohmann::ordered_json machine_json(const MachineInfo& machine, const char* peer
           {"isa", machine.isa},
           {peer_key, peer_version},
           {"loadavg_start", machine.loadavg_start},
-          {"loadavg_end", machine.loadavg_end}};
+          {"loadavg_end", machine.loadavg_end},
+          {"clock_ghz_start", machine.clock_ghz_start},
+          {"clock_ghz_end", machine.clock_ghz_end}};
 }
 
 std::string scaling_svg(const BenchReport& r) {

@@ -124,6 +124,9 @@ struct MachineInfo {
   std::string isa;  ///< the kernels' instruction set (kernel_isa(): avx512, avx2 or scalar)
   std::string fcl_version;
   std::string loadavg_start, loadavg_end;  ///< /proc/loadavg: the machine may be shared
+  /// clock_probe_ghz() at the start and at the end of the run (GHz): a virtual machine's core may
+  /// run slower while its host shares it, which the load average does not show.
+  double clock_ghz_start = 0.0, clock_ghz_end = 0.0;
 };
 
 /// The machine this process runs on (the load average now as loadavg_start).
@@ -131,6 +134,13 @@ MachineInfo machine_info();
 
 /// The first line of /proc/loadavg: the machine may be shared.
 std::string load_average();
+
+/// Dependent integer adds per nanosecond on the calling thread (about the core's clock in GHz, one
+/// add a cycle): the median of 5 chains of 2^22 adds, about 6 ms in all.
+double clock_probe_ghz();
+
+/// "LOAD; clock probe G GHz": a load average line and a clock probe, as the reports print them.
+std::string machine_state(const std::string& load_average, double clock_ghz);
 
 /// Everything `sphereguard bench` measured.
 struct BenchReport {

@@ -265,6 +265,7 @@ PlanBenchReport run_plan_benchmark(const PlanBenchOptions& options) {
   report.ompl_unchecked = summarise("OMPL RRTConnect, nothing checked (its own time)",
                                     "ompl_unchecked", theirs_unchecked, recheck, report.requests);
   report.machine.loadavg_end = load_average();
+  report.machine.clock_ghz_end = clock_probe_ghz();
   report.total_seconds = ms_since(start) / 1e3;
   return report;
 }
@@ -297,7 +298,8 @@ std::string plan_report_text(const PlanBenchReport& r) {
   append_format(out, "  machine: %s, %u cores, %s, kernels %s, OMPL %s\n", r.machine.cpu.c_str(),
                 r.machine.cores, r.machine.compiler.c_str(), r.machine.isa.c_str(),
                 r.ompl_version.c_str());
-  append_format(out, "  load average at start: %s\n", r.machine.loadavg_start.c_str());
+  append_format(out, "  load average at start: %s\n",
+                machine_state(r.machine.loadavg_start, r.machine.clock_ghz_start).c_str());
   append_format(out,
                 "  OMPL: RRTConnect range %.3f rad, DiscreteMotionValidator resolution %.4f rad "
                 "(longest valid segment)\n",
@@ -346,8 +348,9 @@ std::string plan_report_text(const PlanBenchReport& r) {
       r.planner.median_ms <= 1.0 ? "met" : "NOT met",
       r.planner.solved_pct_100ms >= 99.0 ? "met" : "NOT met",
       r.plans_certified() ? "met" : "NOT met", speedup >= 10.0 ? "met" : "NOT met");
-  append_format(out, "  problem set read in %.0f ms; load average at end: %s; total %.1f s\n",
-                r.problems_ms, r.machine.loadavg_end.c_str(), r.total_seconds);
+  append_format(
+      out, "  problem set read in %.0f ms; load average at end: %s; total %.1f s\n", r.problems_ms,
+      machine_state(r.machine.loadavg_end, r.machine.clock_ghz_end).c_str(), r.total_seconds);
   return out;
 }
 

@@ -2,7 +2,8 @@
 """Runs `sphereguard-bench --quick --no-plan --json FILE` and checks its `speed` object: every key of
 issue 15 point 6 is a positive number, the CPU times sit beside them, the cold-cache rows cover the
 scaling sizes from 1000 up (cold_distance_growth their largest over their smallest), and the
-brute-force reference agrees with collide_configurations. Timings are never compared with targets
+brute-force reference agrees with collide_configurations; and that the `machine` object holds the
+clock probe at the start and at the end (positive GHz). Timings are never compared with targets
 here.
 
 Usage: bench_speed_check.py SPHEREGUARD_BENCH
@@ -45,6 +46,11 @@ def problems(speed):
     return out
 
 
+def machine_problems(machine):
+    return [f"machine: missing or not positive: {k}" for k in ("clock_ghz_start", "clock_ghz_end")
+            if not isinstance(machine.get(k), (int, float)) or machine[k] <= 0]
+
+
 def main():
     if sys.argv[1:] == ["--self-test"]:
         good = {k: 1.0 for k in KEYS}
@@ -58,16 +64,19 @@ def main():
         bad = dict(good)
         del bad["fk_collide_ns"]
         wrong_growth = dict(good, cold_distance_growth=2.0)
-        if problems(good) or not problems(bad) or not problems(wrong_growth):
+        machine = {"clock_ghz_start": 3.5, "clock_ghz_end": 3.4}
+        if (problems(good) or not problems(bad) or not problems(wrong_growth)
+                or machine_problems(machine)
+                or not machine_problems(dict(machine, clock_ghz_end=0.0))):
             print("self-test failed", file=sys.stderr)
             return 1
-        print("self-test: a missing key and a wrong cold growth are refused")
+        print("self-test: a missing key, a wrong cold growth and a missing clock probe are refused")
         return 0
     with tempfile.NamedTemporaryFile(suffix=".json") as f:
         subprocess.run([sys.argv[1], "--quick", "--no-plan", "--quiet", "--json", f.name],
                        check=True, stdout=subprocess.DEVNULL)
         report = json.load(open(f.name))
-    found = problems(report["speed"])
+    found = problems(report["speed"]) + machine_problems(report["machine"])
     for p in found:
         print(p, file=sys.stderr)
     return 1 if found else 0
