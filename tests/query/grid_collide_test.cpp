@@ -201,6 +201,120 @@ TEST(GridCollide, TooHighFloorsOrAShortScanWouldBeCaught) {
   EXPECT_GT(short_scan_misses, 20);
 }
 
+// Adversarial points for the octant floors: per sampled octant of a cell, the point of its box
+// nearest to the set (the clamp of the nearest centre onto the box), moved by fractions of a float
+// step along the axes where that centre lies beyond the box, so that some of the points lie just
+// outside the box and the lookup's rounding still maps them into it. Every point that the lookup
+// maps to the octant must keep the octant's floor at most its exact (double) distance to the
+// nearest centre, and a body reaching just past that centre must collide.
+struct FloorProbe {
+  int checked = 0;  // points the lookup mapped to their octant
+  int tight =
+      0;  // of those with a floor above 0, within one floor unit of it (a unit higher fails)
+  int outside_box = 0;  // of those, lying outside the octant's box in double
+};
+
+void probe_floors_at_nearest_points(const SphereIndex& index, std::mt19937& rng, int cells,
+                                    FloorProbe& probe) {
+  const CandidateGrid& grid = index.grid();
+  const SphereSet& s = index.spheres();
+  const Vec3 origin = s.origin();
+  std::vector<Vec3> local(s.size());  // centres in frame I, double
+  for (std::size_t j = 0; j < s.size(); ++j) local[j] = s.center(j) - origin;
+  const double cell = grid.cell_size(), half = 0.5 * cell;
+  std::uniform_int_distribution<std::size_t> pick(0, grid.cell_count() - 1);
+  auto nearest = [&](const Vec3& c_W) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < s.size(); ++j) best = std::min(best, (c_W - s.center(j)).norm());
+    return best;
+  };
+  for (int k = 0; k < cells; ++k) {
+    const auto c = static_cast<std::int64_t>(pick(rng));
+    const std::int64_t* dims = grid.dims();
+    const std::int64_t ix = c % dims[0], iy = c / dims[0] % dims[1], iz = c / (dims[0] * dims[1]);
+    const std::int64_t at[3] = {ix, iy, iz};
+    for (unsigned octant = 0; octant < 8; ++octant) {
+      Vec3 lo, hi;
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = static_cast<double>(grid.origin()[a]) +
+                (static_cast<double>(at[a]) + 0.5 * (octant >> a & 1u)) * cell;
+        hi[a] = lo[a] + half;
+      }
+      std::size_t best_j = 0;
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t j = 0; j < local.size(); ++j) {
+        const double d = (local[j] - local[j].cwiseMax(lo).cwiseMin(hi)).norm();
+        if (d < best) {
+          best = d;
+          best_j = j;
+        }
+      }
+      const Vec3 e = local[best_j], q = e.cwiseMax(lo).cwiseMin(hi);
+      // Per axis the moves: along the axes where e lies beyond the box, fractions of q's float
+      // step.
+      std::vector<double> moves[3];
+      for (int a = 0; a < 3; ++a) {
+        moves[a] = {0.0};
+        if (e[a] >= lo[a] && e[a] <= hi[a]) continue;
+        const auto f = static_cast<float>(q[a]);
+        const double ulp =
+            std::max(1e-12, static_cast<double>(std::nextafter(std::abs(f), INFINITY)) -
+                                std::abs(static_cast<double>(f)));
+        for (const double m : {-1.5, -0.49, 0.49, 1.5}) moves[a].push_back(m * ulp);
+      }
+      const float floor = grid.clearance_floor(c, octant);
+      for (const double mx : moves[0]) {
+        for (const double my : moves[1]) {
+          for (const double mz : moves[2]) {
+            const Vec3 c_W = origin + q + Vec3(mx, my, mz);
+            const Vec3 d = c_W - origin;
+            const float p[3] = {static_cast<float>(d.x()), static_cast<float>(d.y()),
+                                static_cast<float>(d.z())};
+            unsigned o = 0;
+            if (grid.cell_of(p, o) != c || o != octant) continue;
+            const double dist = nearest(c_W);
+            ++probe.checked;
+            probe.tight += floor > 0.0f && static_cast<double>(floor) + grid.floor_unit() > dist;
+            probe.outside_box += (d.array() < lo.array()).any() || (d.array() >= hi.array()).any();
+            EXPECT_LE(static_cast<double>(floor), dist + 1e-12)
+                << "cell " << c << " octant " << octant << " at " << c_W.transpose();
+            // Reaching 1 nm past the nearest centre: the clearance is below 0, so contact.
+            const QuerySphere body{c_W, std::max(0.0, dist - s.radius() + 1e-9)};
+            EXPECT_TRUE(collide(index, std::span(&body, 1)))
+                << "cell " << c << " octant " << octant << " floor " << floor << " distance "
+                << dist;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(GridCollide, FloorsHoldAtTheirOctantsNearestPoints) {
+  // Near the origin, georeferenced about a nearby origin, and 1e5 m out about the world origin
+  // (coarse float steps: points outside a box map into it, and the floors' slack binds). Near the
+  // origin a floor one unit higher would be wrong at the `tight` points: the probe is that close.
+  std::mt19937 rng(1506);
+  struct Case {
+    Vec3 at, origin;
+  };
+  for (const Case& k : {Case{Vec3(0.4, -0.7, 1.1), Vec3::Zero()},
+                        Case{Vec3(512345.6, 6012345.7, 45.2), Vec3(512346.0, 6012346.0, 45.0)},
+                        Case{Vec3(1e5, 1e5, 0.0), Vec3::Zero()}}) {
+    SCOPED_TRACE(::testing::Message() << k.at.transpose());
+    const SphereIndex index(testing::turned_plane_set(rng, 2500, k.at, k.origin));
+    ASSERT_FALSE(index.grid().empty());
+    FloorProbe probe;
+    probe_floors_at_nearest_points(index, rng, 120, probe);
+    EXPECT_GT(probe.checked, 1500);
+    if (k.origin.isZero() && k.at.norm() > 1e4) {
+      EXPECT_GT(probe.outside_box, 1000);  // the rounding case (the floors' slack binds)
+    } else {
+      EXPECT_GT(probe.tight, 1000);
+    }
+  }
+}
+
 TEST(GridCollide, UncheckedCollideCountsNonFiniteCentresAsContact) {
   // The library's own loops skip the entry checks; a centre that is not finite still never reads as
   // free. The public collide rejects it.
