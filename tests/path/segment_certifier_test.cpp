@@ -411,6 +411,19 @@ TEST(SegmentCertifier, RefusalsAndInputErrors) {
   EXPECT_FALSE(refused.certified);
   EXPECT_EQ(refused.evaluations, 0);
   EXPECT_FALSE(refused.failure.empty());
+  // At the boundary: the smallest sphere exactly at the certified radius is covered, one the
+  // smallest step below it is not (both checks, the collide-based and the distance-based).
+  double smallest = INFINITY;
+  for (const RobotSphere& s : spheres.spheres) smallest = std::min(smallest, s.radius);
+  PoseWorkspace ws = make_pose_workspace(problem);
+  const Eigen::MatrixXd rho = sphere_lever_arms(model, spheres);
+  for (const double certified : {smallest, std::nextafter(smallest, INFINITY)}) {
+    problem.certified_robot_radius = certified;
+    const bool covered = certified == smallest;
+    EXPECT_EQ(SegmentCertifier(problem).certify(qa, qb).certified, covered) << certified;
+    EXPECT_EQ(certify_segment(problem, rho, qa, qb, {}, ws).certified, covered) << certified;
+  }
+  problem.certified_robot_radius = 1.0;
   EXPECT_THROW(certifier.certify(qa, Eigen::VectorXd::Zero(3)), InputError);
   Eigen::VectorXd bad = qb;
   bad[1] = std::numeric_limits<double>::quiet_NaN();

@@ -295,5 +295,48 @@ TEST(CertifySegment, TheAxisDistanceConditionIsSoundAndAHalvedOneIsCaught) {
   EXPECT_GT(lever.evaluations, 2);
 }
 
+// The axis-distance condition is tight here, so that a bound 10 % weaker would certify a
+// collision: joint 1 turns a sphere 5 m from its axis through +-0.2 rad, past an obstacle 2 mm into
+// its path at the midpoint. Seen from the clear ends the motion is covered to 94 % (c_a / M_a +
+// c_b / M_b, by the test's own distances): the condition refuses at depth 0, bisects and finds the
+// contact.
+TEST(CertifySegment, TheAxisDistanceConditionIsTightEnoughToCatchATenPercentWeakerBound) {
+  const Vec3 base(-35.0, 60.0, 8.0);
+  RobotModel model;
+  model.X_WB = Eigen::Isometry3d(Eigen::Translation3d(base));
+  model.joints.push_back(axis_joint(Eigen::Isometry3d::Identity(), Vec3::UnitZ(), -3, 3));
+  model.joints.push_back(
+      axis_joint(Eigen::Isometry3d(Eigen::Translation3d(0.3, 0, 0)), Vec3::UnitY(), -3, 3));
+  RobotSpheres spheres;
+  const double r = 0.05, R = 0.02, D = 5.0;
+  spheres.spheres.push_back({"tip", 2, Vec3(D - 0.3, 0, 0), r});
+  KinematicsData data = make_kinematics_data(model);
+  const Eigen::Vector2d qa(-0.2, 0.0), qb(0.2, 0.0), qm(0.0, 0.0);
+  const Vec3 pm = centres_at(model, spheres, qm, data)[0];
+  ASSERT_NEAR((pm - base).norm(), D, 1e-9);
+  SphereSet env(R);
+  env.add(pm + (pm - base).normalized() * (r + R - 0.002));
+  const SphereSet env_copy = env;
+  const SphereIndex index(std::move(env));
+  const PoseProblem problem{model, spheres, index, {}, {}, 1.0};
+  PoseWorkspace ws = make_pose_workspace(problem);
+  SegmentWorkspace buffers;
+  const Eigen::MatrixXd rho = sphere_lever_arms(model, spheres);
+  const double dense = dense_min_clearance(model, spheres, env_copy, qa, qb, data);
+  ASSERT_LT(dense, 0.0);
+  // How much of the segment the ends' clear balls cover under the axis-distance bound M = |dq_1| D.
+  const double c_a = brute_min_clearance(model, spheres, env_copy, qa, data);
+  const double c_b = brute_min_clearance(model, spheres, env_copy, qb, data);
+  const double M = std::abs(qb[0] - qa[0]) * D;
+  const double covered = c_a / M + c_b / M;
+  EXPECT_GT(covered, 0.9) << "not tight: a 10 % weaker bound would still refuse at depth 0";
+  EXPECT_LT(covered, 1.0);
+  const SegmentCheck check = internal::certify_segment_with(problem, rho, qa, qb, {}, ws, buffers,
+                                                            MotionBound::kAxisDistance);
+  EXPECT_FALSE(check.certified) << "a motion 2 mm into an obstacle was certified";
+  EXPECT_GT(check.evaluations, 2);  // refused after bisecting, not at an end
+  EXPECT_LT(check.min_clearance, 0.0);
+}
+
 }  // namespace
 }  // namespace sphereguard
