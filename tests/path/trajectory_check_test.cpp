@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 
 #include <nlohmann/json.hpp>
@@ -87,6 +88,32 @@ TEST(TrajectoryCheck, ACollidingMissingOrOutOfLimitsConfigurationIsUnsafe) {
   EXPECT_EQ(json["min_clearance_at"]["configuration"].get<int>(), 5);
   EXPECT_EQ(json["per_configuration"][10]["present"].get<bool>(), false);
   EXPECT_EQ(json["per_segment"].size(), 87u);
+}
+
+TEST(TrajectoryCheck, AnOutOfLimitsConfigurationAloneMakesItUnsafe) {
+  // The job's trajectory, every configuration collision-free and every segment certified, with
+  // joint 2's upper limit moved just below its highest value: only that configuration leaves its
+  // limits, and the trajectory is not SAFE.
+  const Fixture& f = fixture();
+  const auto configurations = f.configurations();
+  std::vector<double> j2;
+  for (const auto& q : configurations) j2.push_back((*q)[1]);
+  const auto highest =
+      static_cast<std::size_t>(std::max_element(j2.begin(), j2.end()) - j2.begin());
+  std::vector<double> others = j2;
+  others.erase(others.begin() + static_cast<std::ptrdiff_t>(highest));
+  const double next = *std::max_element(others.begin(), others.end());
+  ASSERT_GT(j2[highest], next);
+  RobotModel model = f.problem.model;
+  model.joints[1].max = 0.5 * (j2[highest] + next);
+  const PoseProblem problem{model, f.problem.spheres, f.problem.environment, {}, {}, 1.0};
+  const TrajectoryCheck check = check_trajectory(problem, configurations);
+  ASSERT_EQ(check.collision_free, 88);
+  ASSERT_EQ(check.certified, 87);
+  EXPECT_EQ(check.in_limits, 87);
+  EXPECT_FALSE(check.configurations[highest].joints_in_limits);
+  EXPECT_FALSE(check.safe);
+  EXPECT_EQ(trajectory_verdict(check).rfind("UNSAFE", 0), 0u) << trajectory_verdict(check);
 }
 
 TEST(TrajectoryCheck, AMotionThroughACollisionIsNeverCertified) {
