@@ -90,6 +90,7 @@ void transform_mesh(TriangleMesh& mesh, const Mat3& rotation, const Vec3& transl
         "finite position");
   }
   for (Vec3& p : mesh.vertices) p = rotation * (scale * p) + translation;
+  mesh.file_rounding *= scale;
 }
 
 }  // namespace sphereguard

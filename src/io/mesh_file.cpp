@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <unordered_map>
 #include <vector>
@@ -66,6 +68,49 @@ void check_binary_stl(std::string_view bytes, const std::string& source) {
                      std::to_string(count) + " triangles (" + std::to_string(expected) +
                      " bytes), the file has " + std::to_string(bytes.size()) + " bytes");
   }
+}
+
+// Vertex lines `v x y z w` (OBJ): the importer divides by the weight w, which the OBJ format
+// defines for rational curves only; a weight other than 1 is refused rather than reinterpreted.
+void check_obj_vertex_weights(std::string_view bytes, const std::string& source) {
+  std::size_t line = 0;
+  for (std::size_t at = 0; at < bytes.size();) {
+    const std::size_t end = std::min(bytes.find('\n', at), bytes.size());
+    const std::string_view text = bytes.substr(at, end - at);
+    at = end + 1;
+    ++line;
+    std::size_t i = 0;
+    while (i < text.size() && (text[i] == ' ' || text[i] == '\t')) ++i;
+    if (text.size() < i + 2 || text[i] != 'v' || (text[i + 1] != ' ' && text[i + 1] != '\t'))
+      continue;
+    const std::string values(text.substr(i + 1));
+    const char* p = values.c_str();
+    double number[7];
+    int n = 0;
+    for (char* next = nullptr; n < 7; ++n) {
+      number[n] = std::strtod(p, &next);
+      if (next == p) break;
+      p = next;
+    }
+    if ((n == 4 || n == 7) && number[3] != 1.0) {
+      char what[96];
+      std::snprintf(what, sizeof what, "%g", number[3]);
+      throw InputError(source + ":" + std::to_string(line) + ": vertex weight w = " + what +
+                       " (the 4th value of a `v` line); expected `v x y z` (a weight, if any, " +
+                       "of 1: weighted vertices belong to rational curves, not to meshes)");
+    }
+  }
+}
+
+// Bound (m, file units) on how far the importer's float coordinates lie from the file's values:
+// binary STL stores floats, read exactly; text and double coordinates are parsed into float,
+// measured within 2 float steps of the value (tests/io/mesh_file_test.cpp): 2^-21 |x| per axis
+// allows twice that.
+double file_rounding_of(const TriangleMesh& mesh, bool exact) {
+  if (exact) return 0.0;
+  double largest = 0.0;
+  for (const Vec3& v : mesh.vertices) largest = std::max(largest, v.cwiseAbs().maxCoeff());
+  return std::sqrt(3.0) * std::ldexp(largest, -21);
 }
 
 // Faces as the importer produced them: each with at least one index, every index naming a vertex
@@ -149,7 +194,9 @@ MeshFileFormat mesh_file_format_for(const std::filesystem::path& path) {
 
 TriangleMesh parse_mesh(std::string_view bytes, MeshFileFormat format, const std::string& source) {
   if (bytes.empty()) throw InputError(source + ": empty file (expected a mesh)");
-  if (format == MeshFileFormat::kStl && looks_binary_stl(bytes)) check_binary_stl(bytes, source);
+  const bool binary_stl = format == MeshFileFormat::kStl && looks_binary_stl(bytes);
+  if (binary_stl) check_binary_stl(bytes, source);
+  if (format == MeshFileFormat::kObj) check_obj_vertex_weights(bytes, source);
   // PLY: the whole file through sphereguard's strict PLY reader first (header grammar, counts
   // against the data, list lengths, finite vertices): assimp 5.2's PLY importer crashes or hangs
   // on malformed headers (fuzz/findings/README.md), so it only sees files that reader accepts.
@@ -214,6 +261,7 @@ TriangleMesh parse_mesh(std::string_view bytes, MeshFileFormat format, const std
                      " degenerate ones skipped); expected a surface mesh");
   }
   validate_mesh(mesh, source);
+  mesh.file_rounding = file_rounding_of(mesh, binary_stl);
   return mesh;
 }
 

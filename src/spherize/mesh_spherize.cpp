@@ -154,6 +154,11 @@ class Spherizer {
     bounds_.env_radius = cert.env_radius;
     bounds_.robot_radius = cert.robot_radius;
     bounds_.target = params.target_clearance;
+    // The certificate lowers each mesh's clearances by its file rounding (the reader's float
+    // coordinates), so the placement aims that much higher, where the spheres can reach it.
+    double rounding = 0.0;
+    for (const MeshSolid& solid : meshes) rounding = std::max(rounding, solid.mesh.file_rounding);
+    if (bounds_.target + rounding < 0.5 * cert.env_radius) bounds_.target += rounding;
   }
 
   void run() {
@@ -504,10 +509,15 @@ class Spherizer {
       e.covering = r.covering;
       e.off = r.off;
       static const char* names[] = {"triangle", "edge", "vertex"};
+      // The file's surface lies within the reader's rounding of the mesh measured here.
+      const double rounding = meshes_[e.mesh].mesh.file_rounding;
+      char lowered[64] = "";
+      if (rounding > 0.0)
+        std::snprintf(lowered, sizeof lowered, "; file rounding %.3g mm", 1e3 * rounding);
       FeatureCoverage f{e.label + " (" + std::to_string(e.count) + " elements; worst " +
                             names[static_cast<int>(e.worst_type)] + " #" + std::to_string(e.worst) +
-                            ")",
-                        e.covering, e.off, e.clearance};
+                            lowered + ")",
+                        e.covering, e.off, e.clearance - rounding};
       auto& list = e.list == ElementType::kTriangle ? cert_.faces
                    : e.list == ElementType::kEdge   ? cert_.edges
                                                     : cert_.vertices;

@@ -1,11 +1,16 @@
 // Mesh files read with assimp: STL (binary, ASCII), OBJ and PLY written here byte by byte.
 #include "sphereguard/io/mesh_file.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -174,6 +179,121 @@ TEST(MeshFile, RejectsBadInput) {
   expect_error("v 0 0 0\n", MeshFileFormat::kObj, "");
   EXPECT_THROW((void)mesh_file_format_for("x.step"), InputError);
   EXPECT_EQ(mesh_file_format_for("X.Ply"), MeshFileFormat::kPly);
+}
+
+TEST(MeshFile, ObjVertexWeightsOtherThanOneAreRefused) {
+  // The importer would divide by w (a box of half the size, with no warning); w = 1 and colour
+  // values (x y z r g b) keep their meaning.
+  const std::string faces = "f 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n";
+  expect_error("v 0 0 0\nv 1 0 0 2\nv 0 1 0\nv 0 0 1\n" + faces, MeshFileFormat::kObj,
+               "bad.mesh:2: vertex weight w = 2");
+  expect_error("v 0 0 0 0.5 1 1 1\nv 1 0 0\nv 0 1 0\nv 0 0 1\n" + faces, MeshFileFormat::kObj,
+               "bad.mesh:1: vertex weight w = 0.5");
+  for (const char* ok : {"v 0 0 0 1\nv 1 0 0 1\nv 0 1 0 1\nv 0 0 1 1\n",
+                         "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nv 0 0 1 1 1 1\n"}) {
+    const TriangleMesh mesh = parse_mesh(std::string(ok) + faces, MeshFileFormat::kObj, "t.obj");
+    EXPECT_NEAR(std::abs(mesh_volume(mesh)), 1.0 / 6.0, 1e-6) << ok;
+  }
+}
+
+// Random decimal coordinates (1 to 17 digits, 1e-3 to 1e7 m, fixed and exponent forms), three
+// distinct vertices a triangle, in `format`; `want` gets each triangle corner's value as strtod
+// reads it.
+std::string random_decimal_mesh(MeshFileFormat format, std::mt19937& rng, int triangles,
+                                std::vector<Vec3>& want) {
+  std::uniform_real_distribution<double> exponent(-3.0, 7.0), mantissa(1.0, 10.0);
+  std::uniform_int_distribution<int> digits(1, 17), style(0, 2);
+  auto number = [&](double& value) {
+    double x = mantissa(rng) * std::pow(10.0, std::floor(exponent(rng)));
+    if (rng() % 2 == 0) x = -x;
+    char text[64];
+    const int d = digits(rng);
+    const int s = style(rng);
+    std::snprintf(text, sizeof text,
+                  s == 0   ? "%.*g"
+                  : s == 1 ? "%.*e"
+                           : "%.*f",
+                  s == 2 ? d % 10 : d, x);
+    value = std::strtod(text, nullptr);
+    return std::string(text);
+  };
+  std::string vertices, faces;
+  for (int t = 0; t < triangles; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      Vec3 v;
+      std::string line;
+      for (int a = 0; a < 3; ++a) line += (a ? " " : "") + number(v[a]);
+      want.push_back(v);
+      vertices += (format == MeshFileFormat::kObj   ? "v "
+                   : format == MeshFileFormat::kStl ? "vertex "
+                                                    : "") +
+                  line + "\n";
+    }
+  }
+  if (format == MeshFileFormat::kObj) {
+    for (int t = 0; t < triangles; ++t)
+      faces += "f " + std::to_string(3 * t + 1) + " " + std::to_string(3 * t + 2) + " " +
+               std::to_string(3 * t + 3) + "\n";
+    return vertices + faces;
+  }
+  if (format == MeshFileFormat::kPly) {
+    for (int t = 0; t < triangles; ++t)
+      faces += "3 " + std::to_string(3 * t) + " " + std::to_string(3 * t + 1) + " " +
+               std::to_string(3 * t + 2) + "\n";
+    return "ply\nformat ascii 1.0\nelement vertex " + std::to_string(3 * triangles) +
+           "\nproperty double x\nproperty double y\nproperty double z\nelement face " +
+           std::to_string(triangles) + "\nproperty list uchar int vertex_indices\nend_header\n" +
+           vertices + faces;
+  }
+  std::string stl = "solid r\n";
+  std::size_t at = 0;
+  for (int t = 0; t < triangles; ++t) {
+    stl += " facet normal 0 0 0\n  outer loop\n";
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t end = vertices.find('\n', at);
+      stl += "   " + vertices.substr(at, end + 1 - at);
+      at = end + 1;
+    }
+    stl += "  endloop\n endfacet\n";
+  }
+  return stl + "endsolid r\n";
+}
+
+TEST(MeshFile, FileRoundingBoundsTheReadersFloatCoordinates) {
+  // Binary STL holds floats: read exactly. Text (and double PLY) coordinates become floats: every
+  // one lies within 2^-21 |x| of its value (the reader is not correctly rounded: some are more
+  // than half a float step off), and the mesh's file_rounding is sqrt(3) 2^-21 of its largest
+  // |coordinate|, scaled with the mesh.
+  EXPECT_EQ(parse_mesh(binary_stl(), MeshFileFormat::kStl, "t.stl").file_rounding, 0.0);
+  TriangleMesh tet = parse_mesh(obj(), MeshFileFormat::kObj, "t.obj");
+  EXPECT_EQ(tet.file_rounding, std::sqrt(3.0) * std::ldexp(1.0, -21));
+  transform_mesh(tet, Mat3::Identity(), Vec3(5e5, 6e6, 0.0), 3.0);
+  EXPECT_EQ(tet.file_rounding, 3.0 * std::sqrt(3.0) * std::ldexp(1.0, -21));
+  std::mt19937 rng(41);
+  for (const MeshFileFormat format :
+       {MeshFileFormat::kObj, MeshFileFormat::kStl, MeshFileFormat::kPly}) {
+    std::vector<Vec3> want;
+    const std::string text = random_decimal_mesh(format, rng, 4000, want);
+    const TriangleMesh mesh = parse_mesh(text, format, "r");
+    ASSERT_EQ(mesh.triangles.size(), 4000u);
+    double worst = 0.0, largest = 0.0;
+    int beyond_half_step = 0;
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+      for (int k = 0; k < 3; ++k) {
+        const Vec3& got = mesh.vertices[mesh.triangles[t][static_cast<std::size_t>(k)]];
+        const Vec3& file = want[3 * t + static_cast<std::size_t>(k)];
+        for (int a = 0; a < 3; ++a) {
+          const double error = std::abs(got[a] - file[a]);
+          worst = std::max(worst, error / std::abs(file[a]));
+          largest = std::max(largest, std::abs(file[a]));
+          beyond_half_step += error > std::ldexp(std::abs(file[a]), -24);
+        }
+      }
+    }
+    EXPECT_LE(worst, std::ldexp(1.0, -21)) << static_cast<int>(format);
+    EXPECT_GE(mesh.file_rounding, std::sqrt(3.0) * std::ldexp(largest, -21) * (1 - 1e-7));
+    if (format != MeshFileFormat::kPly) EXPECT_GT(beyond_half_step, 0) << static_cast<int>(format);
+  }
 }
 
 }  // namespace

@@ -58,6 +58,23 @@ TEST(MeshSpherize, SubdividedSquareIsOneFaceWithoutInnerEdges) {
   EXPECT_GE(c.guaranteed_clearance, box.certificate.guaranteed_clearance - 1e-7);
 }
 
+TEST(MeshSpherize, FileRoundingLowersTheMeshCertificate) {
+  // The reader's float rounding of a file's vertices (TriangleMesh::file_rounding) moves the real
+  // surface by up to that much: every mesh feature's clearance is lowered by it. At 50 mm (more
+  // than the placement can make up) the same spheres are certified 50 mm lower: unsafe.
+  TriangleMesh mesh = subdivided_square(1.0, 4);
+  const SafetyCertificate exact = spherize(one_mesh(mesh), SpherizeOptions{}).certificate;
+  ASSERT_TRUE(exact.safe);
+  mesh.file_rounding = 0.05;
+  const SpherizeResult rounded = spherize(one_mesh(mesh), SpherizeOptions{});
+  EXPECT_EQ(rounded.certificate.sphere_count, exact.sphere_count);
+  EXPECT_NEAR(rounded.certificate.guaranteed_clearance, exact.guaranteed_clearance - 0.05, 1e-12);
+  EXPECT_FALSE(rounded.certificate.safe);
+  ASSERT_FALSE(rounded.certificate.faces.empty());
+  EXPECT_NE(rounded.certificate.faces[0].label.find("file rounding 50 mm"), std::string::npos)
+      << rounded.certificate.faces[0].label;
+}
+
 TEST(MeshSpherize, IBeamMeshIsAsGoodAsThePrimitives) {
   const SpherizeResult primitive = spherize(default_bridge_structure(), SpherizeOptions{});
   const SpherizeResult mesh = spherize(bridge_with_mesh_beams(true), SpherizeOptions{});

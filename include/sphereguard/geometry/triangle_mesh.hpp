@@ -17,6 +17,10 @@ struct TriangleMesh {
   std::vector<Vec3> vertices;  ///< vertex positions p_WV (m, world frame)
   std::vector<std::array<std::uint32_t, 3>>
       triangles;  ///< indices into `vertices`, CCW from outside
+  /// Bound (m, W) on how far each vertex may lie from the file's own value: the mesh reader keeps
+  /// coordinates as float (0 for binary STL, whose file values are floats already); the
+  /// certificate lowers the mesh's clearances by it.
+  double file_rounding = 0.0;
 
   bool empty() const noexcept { return triangles.empty(); }
 };
