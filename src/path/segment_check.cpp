@@ -148,6 +148,13 @@ SegmentCheck internal::certify_segment_with(const PoseProblem& problem,
   clearances_at(problem, q_b, ws, cb, buffers.axis_b);
   check.evaluations = 2;
   check.min_clearance = std::min(ca.minCoeff(), cb.minCoeff());
+  // The float search may name a centre up to twice the index's rounding allowance farther than
+  // the nearest (docs/queries.md): every bound demands that much more slack.
+  SegmentCheckOptions demand = options;
+  double largest = 0.0;
+  for (const RobotSphere& s : problem.spheres.spheres) largest = std::max(largest, s.radius);
+  demand.margin += 2.0 * problem.environment.rounding_allowance(problem.distance_cutoff + largest +
+                                                                problem.environment.radius());
   // One slot per depth, sized before the bisection: it holds references into them.
   const auto depths = static_cast<std::size_t>(std::max(options.max_depth, 0));
   if (buffers.q.size() < depths) {
@@ -155,7 +162,7 @@ SegmentCheck internal::certify_segment_with(const PoseProblem& problem,
     buffers.c.resize(depths);
     buffers.axis.resize(depths);
   }
-  Bisection bisection{problem, lever_arms, options, ws, buffers, check, bound};
+  Bisection bisection{problem, lever_arms, demand, ws, buffers, check, bound};
   check.certified = bisection.run({q_a, ca, buffers.axis_a}, {q_b, cb, buffers.axis_b}, 0);
   if (!check.certified) {
     char text[200];

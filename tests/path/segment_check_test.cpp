@@ -8,6 +8,8 @@
 #include <random>
 
 #include "path/segment_certifier_bound.hpp"
+#include "sphereguard/query/queries.hpp"
+#include "support/brute_force.hpp"
 #include "support/dense_segment_check.hpp"
 
 namespace sphereguard {
@@ -336,6 +338,46 @@ TEST(CertifySegment, TheAxisDistanceConditionIsTightEnoughToCatchATenPercentWeak
   EXPECT_FALSE(check.certified) << "a motion 2 mm into an obstacle was certified";
   EXPECT_GT(check.evaluations, 2);  // refused after bisecting, not at an end
   EXPECT_LT(check.min_clearance, 0.0);
+}
+
+// Far from the index origin the float search may name a centre up to twice the rounding
+// allowance farther than the nearest (docs/queries.md), and the clearance recomputed in double
+// from it is then too high. Two environment spheres within 0.25 mm of touching the robot sphere,
+// the set stored 4 km away: in some draws the sphere overlaps one while the reported clearance is
+// positive (the case the check must survive), and the motion q -> q is never certified while the
+// sphere overlaps.
+TEST(CertifySegment, AFloatWitnessFartherThanTheNearestCertifiesNothing) {
+  const testing::SwingArm arm = testing::swing_arm(Vec3(0.4, -0.2, 0.1));
+  KinematicsData data = make_kinematics_data(arm.model);
+  const Eigen::Vector2d q(0.2, 0.3);
+  const Vec3 p = centres_at(arm.model, arm.spheres, q, data)[0];
+  const double r = arm.spheres.spheres[0].radius, R = 0.02;
+  const Eigen::MatrixXd rho = sphere_lever_arms(arm.model, arm.spheres);
+  std::mt19937 rng(61);
+  std::uniform_real_distribution<double> off(-2.5e-4, 2.5e-4);  // about 2 float steps at 4 km
+  std::normal_distribution<double> g(0.0, 1.0);
+  int overlapping = 0, looked_free = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    SphereSet env(R, Vec3(-4000.0, 0.0, 0.0));
+    const Vec3 u = Vec3(g(rng), g(rng), g(rng)).normalized();
+    const Vec3 v = Vec3(g(rng), g(rng), g(rng)).normalized();
+    if (u.dot(v) > 0.5) continue;  // two distinct spheres
+    env.add(p + (r + R + off(rng)) * u);
+    env.add(p + (r + R + off(rng)) * v);
+    const SphereSet copy = env;
+    const SphereIndex index(std::move(env));
+    const double truth = testing::brute_clearance(copy, {p, r});
+    if (truth >= 0.0) continue;
+    ++overlapping;
+    const QuerySphere body{p, r};
+    looked_free += distance(index, std::span(&body, 1), {}).min_clearance > 0.0;
+    const PoseProblem problem{arm.model, arm.spheres, index, {}, {}, 1.0};
+    PoseWorkspace ws = make_pose_workspace(problem);
+    EXPECT_FALSE(certify_segment(problem, rho, q, q, {}, ws).certified)
+        << "trial " << trial << ": the sphere overlaps by " << -truth << " m";
+  }
+  EXPECT_GT(overlapping, 300);
+  EXPECT_GT(looked_free, 10) << "the float search seldom named the farther centre";
 }
 
 }  // namespace
