@@ -11,6 +11,8 @@ namespace {
 // A face piece halves its longest edge per level: 48 levels reach the size 24 levels of
 // four-way splits did.
 constexpr int kMaxFaceDepth = 48, kMaxEdgeDepth = 40;
+// Failing points one measurement reports at most, besides the first.
+constexpr std::size_t kMoreFailing = 256;
 
 // Clearance bound from D^2 (squared bound on the distance from the point to the centre along the
 // surface) and Z (bound on the centre's offset along the normal): a robot sphere that touches the
@@ -96,13 +98,26 @@ FeatureResult branch_and_bound(const Vec3 (&root)[N], int max_depth,
     stack.pop_back();
     const std::vector<Vec3>& mine = lists[piece.list];
     const PieceEval eval = evaluate(piece.p, mine, kinds, params, terms);
-    for (int k = 0; k < N; ++k) {
+    bool failed = false;
+    for (int k = 0; k < N && !failed; ++k) {
       if (params.stop_at_failure && eval.corner[k] < params.target) {
-        result.failing = piece.p[k];
+        // The caller adds centres at the failing points and measures again; the other pieces go
+        // on, so that a large face gets its missing centres in one round, not one a round.
+        if (result.failing) {
+          result.more_failing.push_back(piece.p[k]);
+        } else {
+          result.failing = piece.p[k];
+        }
         result.clearance = std::min(result.clearance, eval.corner[k]);
-        return result;  // the caller adds a centre and measures again
+        failed = true;
+      } else {
+        local_upper = std::min(local_upper, eval.corner[k]);
       }
-      local_upper = std::min(local_upper, eval.corner[k]);
+    }
+    if (failed) {
+      if (result.more_failing.size() >= kMoreFailing) return result;
+      release(piece.list);
+      continue;
     }
     const double accept_at = std::min({std::min(upper.entry, local_upper) - params.tolerance,
                                        std::min(upper.all, local_upper) + params.near_worst,

@@ -55,6 +55,9 @@ struct FeatureResult {
   double covering = 0.0;   ///< in-plane / along-line distance of the worst piece's best centre (m)
   double off = 0.0;        ///< off-plane / off-line part of the same (m)
   std::optional<Vec3> failing;  ///< a point whose clearance bound is below target
+  /// More such points of other pieces (a large face fails in many places at once): the caller
+  /// adds centres at all of them in one round.
+  std::vector<Vec3> more_failing;
 };
 
 /// Running minima of the clearance sampled at piece corners: in the feature's certificate entry

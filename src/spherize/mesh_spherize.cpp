@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <tuple>
 
 #include <tbb/parallel_for.h>
 
@@ -420,6 +421,8 @@ class Spherizer {
       for (std::size_t i = k * kChunk; i < std::min(elements.size(), (k + 1) * kChunk); ++i) {
         const FeatureResult r = measure(elements[i], bounds, scratch, upper.data(), all);
         if (r.failing) failures[k].push_back({r.clearance, *r.failing, elements[i]});
+        for (const Vec3& more : r.more_failing)
+          failures[k].push_back({r.clearance, more, elements[i]});
       }
       minima[k] = std::move(upper);
     });
@@ -459,7 +462,10 @@ class Spherizer {
       std::vector<Vec3> added;
       pending.clear();
       for (const Failure& f : failures) {
-        pending.push_back(f.element);
+        const Element& e = f.element;
+        if (pending.empty() || pending.back().mesh != e.mesh || pending.back().index != e.index ||
+            pending.back().type != e.type)
+          pending.push_back(e);
         bool near = false;
         for (const Vec3& q : added) near = near || (q - f.point).squaredNorm() < new_gap * new_gap;
         if (near) continue;
@@ -467,6 +473,14 @@ class Spherizer {
         added.push_back(f.point);
         refined = true;
       }
+      // An element with several failing points: measured once in the next round.
+      auto key = [](const Element& e) { return std::tuple(e.mesh, e.type, e.index); };
+      std::sort(pending.begin(), pending.end(),
+                [&](const Element& a, const Element& b) { return key(a) < key(b); });
+      pending.erase(
+          std::unique(pending.begin(), pending.end(),
+                      [&](const Element& a, const Element& b) { return key(a) == key(b); }),
+          pending.end());
     }
     // Whatever still fails gets its proven bound (no target): the certificate says so. Once
     // centres were added, every element is measured again against minima sampled on the final

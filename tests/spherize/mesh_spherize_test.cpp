@@ -58,6 +58,19 @@ TEST(MeshSpherize, SubdividedSquareIsOneFaceWithoutInnerEdges) {
   EXPECT_GE(c.guaranteed_clearance, box.certificate.guaranteed_clearance - 1e-7);
 }
 
+TEST(MeshSpherize, OneLargeTriangleIsCoveredInFewRounds) {
+  // A 3 m triangle (its vertices as a binary STL stores them) needs hundreds of centres between
+  // its boundary points and its inner lattice: one a round (the first failing point of each
+  // element) ran out of rounds and left it at -9.8 mm; every failing point of a round gets its
+  // centre now.
+  TriangleMesh mesh;
+  mesh.vertices = {Vec3(0, 0, 0), Vec3(3, 0, 0), Vec3(double{0.9f}, double{2.4f}, 0)};
+  mesh.triangles = {{0, 1, 2}};
+  const SafetyCertificate c = spherize(one_mesh(mesh), SpherizeOptions{}).certificate;
+  EXPECT_TRUE(c.safe) << 1e3 * c.guaranteed_clearance << " mm";
+  EXPECT_GE(c.guaranteed_clearance, SpherizeOptions{}.safety);
+}
+
 TEST(MeshSpherize, FileRoundingLowersTheMeshCertificate) {
   // The reader's float rounding of a file's vertices (TriangleMesh::file_rounding) moves the real
   // surface by up to that much: every mesh feature's clearance is lowered by it. At 50 mm (more
