@@ -1,11 +1,14 @@
 #include "spherize/mesh_spherize.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <string>
 #include <tuple>
+#include <unordered_map>
+#include <vector>
 
 #include <tbb/parallel_for.h>
 
@@ -49,6 +52,44 @@ struct MeshWork {
 struct Element {
   std::uint32_t mesh, index;
   ElementType type;
+};
+
+// The centres a refinement round has added, hashed by cells of the gap (m, W) that keeps new
+// centres apart: whether a point lies within the gap of one of them, in constant time.
+class AddedPoints {
+ public:
+  explicit AddedPoints(double gap) : gap_(gap) {}
+  bool near(const Vec3& p) const {
+    const std::array<std::int64_t, 3> c = cell(p);
+    for (std::int64_t dx = -1; dx <= 1; ++dx) {
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          const auto it = cells_.find(key({c[0] + dx, c[1] + dy, c[2] + dz}));
+          if (it == cells_.end()) continue;
+          for (const Vec3& q : it->second) {
+            if ((q - p).squaredNorm() < gap_ * gap_) return true;
+          }
+        }
+      }
+    }
+    return false;
+  }
+  void add(const Vec3& p) { cells_[key(cell(p))].push_back(p); }
+
+ private:
+  std::array<std::int64_t, 3> cell(const Vec3& p) const {
+    return {static_cast<std::int64_t>(std::floor(p.x() / gap_)),
+            static_cast<std::int64_t>(std::floor(p.y() / gap_)),
+            static_cast<std::int64_t>(std::floor(p.z() / gap_))};
+  }
+  static std::uint64_t key(const std::array<std::int64_t, 3>& c) {
+    std::uint64_t h = static_cast<std::uint64_t>(c[0]);
+    h = h * 0x9e3779b97f4a7c15ULL ^ static_cast<std::uint64_t>(c[1]);
+    h = h * 0x9e3779b97f4a7c15ULL ^ static_cast<std::uint64_t>(c[2]);
+    return h;
+  }
+  double gap_;
+  std::unordered_map<std::uint64_t, std::vector<Vec3>> cells_;  // hash collisions share a list
 };
 
 std::string format_length(double metres) {
@@ -459,18 +500,13 @@ class Spherizer {
       std::stable_sort(failures.begin(), failures.end(), [](const Failure& a, const Failure& b) {
         return a.clearance < b.clearance;
       });
-      std::vector<Vec3> added;
+      AddedPoints added(new_gap);
       pending.clear();
       for (const Failure& f : failures) {
-        const Element& e = f.element;
-        if (pending.empty() || pending.back().mesh != e.mesh || pending.back().index != e.index ||
-            pending.back().type != e.type)
-          pending.push_back(e);
-        bool near = false;
-        for (const Vec3& q : added) near = near || (q - f.point).squaredNorm() < new_gap * new_gap;
-        if (near) continue;
+        pending.push_back(f.element);
+        if (added.near(f.point)) continue;
         add_centre(f.point);
-        added.push_back(f.point);
+        added.add(f.point);
         refined = true;
       }
       // An element with several failing points: measured once in the next round.
