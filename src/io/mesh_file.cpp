@@ -63,10 +63,12 @@ void check_binary_stl(std::string_view bytes, const std::string& source) {
                      " triangles, expected at most " + std::to_string(kMaxTriangles));
   }
   const std::size_t expected = kStlHeader + kStlFacet * std::size_t{count};
-  if (bytes.size() < expected) {
-    throw InputError(source + ": truncated binary STL: the header declares " +
-                     std::to_string(count) + " triangles (" + std::to_string(expected) +
-                     " bytes), the file has " + std::to_string(bytes.size()) + " bytes");
+  if (bytes.size() != expected) {
+    throw InputError(source +
+                     (bytes.size() < expected ? ": truncated binary STL" : ": binary STL") +
+                     ": the header declares " + std::to_string(count) + " triangles (" +
+                     std::to_string(expected) + " bytes), the file has " +
+                     std::to_string(bytes.size()) + " bytes");
   }
 }
 

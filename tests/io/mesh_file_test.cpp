@@ -163,6 +163,8 @@ TEST(MeshFile, RejectsBadInput) {
   std::string stl = binary_stl();
   expect_error(stl.substr(0, 60), MeshFileFormat::kStl, "truncated binary STL");
   expect_error(stl.substr(0, 150), MeshFileFormat::kStl, "truncated binary STL");
+  expect_error(stl + std::string(50, '\0'), MeshFileFormat::kStl,
+               "binary STL: the header declares 4 triangles (284 bytes), the file has 334 bytes");
   std::string huge = stl;
   const std::uint32_t n = 0xFFFFFFFFu;
   std::memcpy(huge.data() + 80, &n, 4);
