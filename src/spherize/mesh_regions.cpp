@@ -230,7 +230,11 @@ NormalCap edge_cap(const TriangleMesh& mesh, const MeshTopology& topo, std::size
   const Vec3 sum = u[0] + u[1];
   cap.sin_theta = 0.5 * sum.norm();
   if (cap.sin_theta > 0.999 || !std::isfinite(cap.sin_theta)) return cap;  // a fold: no bound
-  cap.axis = sum.norm() > 1e-12 ? Vec3(-sum.normalized()) : Vec3(t.cross(u[0]).normalized());
+  // The bisector is along u_0 + u_1, which is t x (u_0 - u_1) up to its sign (the bounds use
+  // |axis . d|, either sign). That form stays accurate where the edge is nearly flat: there
+  // u_0 + u_1 is rounding noise (a 200 m by 2 cm rectangle's diagonal: |sum| ~ 1e-12), and its
+  // direction would put the cap across the face instead of along its normal.
+  cap.axis = t.cross(u[0] - u[1]).normalized();
   cap.valid = cap.axis.allFinite();
   return cap;
 }

@@ -71,37 +71,42 @@ TEST(MeshRegions, ABoxHasSixFacesWithOneLoopAndAnExactTilingAtAnyPlacement) {
 
 TEST(MeshRegions, EdgeCapsHoldTheWedgeOfNormalsAndNothingOutsideIt) {
   std::mt19937 rng(5);
-  const TriangleMesh mesh =
-      randomly_placed(testing::box_mesh(Vec3::Zero(), Vec3(0.2, 0.3, 0.4)), rng);
-  const MeshTopology topo = build_topology(mesh);
-  int box_edges = 0, flat_edges = 0;
-  for (std::size_t e = 0; e < topo.edges.size(); ++e) {
-    const NormalCap cap = edge_cap(mesh, topo, e);
-    ASSERT_TRUE(cap.valid);
-    const std::uint32_t t0 = topo.edge_tris[topo.edge_start[e]];
-    const std::uint32_t t1 = topo.edge_tris[topo.edge_start[e] + 1];
-    const Vec3 n0 = topo.normals[t0], n1 = topo.normals[t1];
-    auto inside = [&](const Vec3& n) {
-      const double c = std::abs(n.normalized().dot(cap.axis));
-      return std::sqrt(std::max(0.0, 1.0 - c * c)) <= cap.sin_theta + 1e-9;
-    };
-    if (n0.dot(n1) > 1.0 - 1e-9) {  // a face diagonal: no bend
-      ++flat_edges;
-      EXPECT_LT(cap.sin_theta, 1e-6);
+  // A box, and boxes whose faces are long slivers (a 200 m by 2 cm face's diagonal: there
+  // u_0 + u_1 is rounding noise, and a cap around its direction lay across the face).
+  for (const Vec3& h : {Vec3(0.2, 0.3, 0.4), Vec3(100.0, 0.15, 0.01), Vec3(0.01, 500.0, 0.02)}) {
+    SCOPED_TRACE(h.transpose());
+    const TriangleMesh mesh = randomly_placed(testing::box_mesh(Vec3::Zero(), h), rng);
+    const MeshTopology topo = build_topology(mesh);
+    int box_edges = 0, flat_edges = 0;
+    for (std::size_t e = 0; e < topo.edges.size(); ++e) {
+      const NormalCap cap = edge_cap(mesh, topo, e);
+      ASSERT_TRUE(cap.valid);
+      const std::uint32_t t0 = topo.edge_tris[topo.edge_start[e]];
+      const std::uint32_t t1 = topo.edge_tris[topo.edge_start[e] + 1];
+      const Vec3 n0 = topo.normals[t0], n1 = topo.normals[t1];
+      auto inside = [&](const Vec3& n) {  // the sine of the angle to +-axis, from |n x axis|
+        return n.normalized().cross(cap.axis).norm() <= cap.sin_theta + 1e-9;
+      };
+      if (n0.dot(n1) > 1.0 - 1e-9) {  // a face diagonal: no bend
+        ++flat_edges;
+        EXPECT_LT(cap.sin_theta, 1e-6);
+        EXPECT_TRUE(inside(n0));
+        continue;
+      }
+      ++box_edges;
+      EXPECT_NEAR(cap.sin_theta, std::sin(M_PI / 4), 1e-6);  // a 90 deg wedge: 45 deg half-angle
+      const Vec3 t =
+          (mesh.vertices[topo.edges[e][1]] - mesh.vertices[topo.edges[e][0]]).normalized();
       EXPECT_TRUE(inside(n0));
-      continue;
+      EXPECT_TRUE(inside(n1));
+      EXPECT_TRUE(inside(n0 + n1));
+      // Negative control: the normal turned 90 deg about the edge from the wedge's middle is not
+      // in.
+      EXPECT_FALSE(inside(t.cross((n0 + n1).normalized())));
     }
-    ++box_edges;
-    EXPECT_NEAR(cap.sin_theta, std::sin(M_PI / 4), 1e-6);  // a 90 deg wedge: 45 deg half-angle
-    const Vec3 t = (mesh.vertices[topo.edges[e][1]] - mesh.vertices[topo.edges[e][0]]).normalized();
-    EXPECT_TRUE(inside(n0));
-    EXPECT_TRUE(inside(n1));
-    EXPECT_TRUE(inside(n0 + n1));
-    // Negative control: the normal turned 90 deg about the edge from the wedge's middle is not in.
-    EXPECT_FALSE(inside(t.cross((n0 + n1).normalized())));
+    EXPECT_EQ(box_edges, 12);
+    EXPECT_EQ(flat_edges, 6);
   }
-  EXPECT_EQ(box_edges, 12);
-  EXPECT_EQ(flat_edges, 6);
 }
 
 TEST(MeshRegions, ASubdividedSquareIsOneRegionUnlessItIsBent) {
