@@ -59,7 +59,7 @@ sphereguard_add_test(spherize_test spherize/spacing_test.cpp spherize/face_latti
                      spherize/cloud_normals_test.cpp spherize/centre_merger_test.cpp
                      spherize/mesh_regions_test.cpp spherize/mesh_spherize_test.cpp
                      spherize/far_coordinates_test.cpp spherize/safety_property_test.cpp
-                     spherize/scan_regions_test.cpp)
+                     spherize/scan_regions_test.cpp spherize/mesh_pieces_test.cpp)
 sphereguard_add_test(surface_test surface/virtual_surface_test.cpp surface/mesh_io_test.cpp)
 sphereguard_add_test(kinematics_test kinematics/dh_chain_test.cpp kinematics/jacobians_test.cpp
                      kinematics/axis_joint_test.cpp kinematics/block_kinematics_test.cpp)

@@ -4,6 +4,11 @@
 #include <cmath>
 #include <limits>
 
+#include <tbb/parallel_for.h>
+
+#include "spherize/chord_bound.hpp"
+#include "spherize/piece_split.hpp"
+
 namespace sphereguard::internal {
 
 namespace {
@@ -27,27 +32,44 @@ inline double bound(double d2, double z, const BoundParams& p) {
 // Per-centre sample values at the piece corners and the piece bound, for up to three corners.
 // Without any centre in reach the bound is -r: a robot sphere can touch the surface.
 struct PieceEval {
-  double lower = 0.0;     // max over centres (and bound kinds) of the piece bound
-  double covering = 0.0;  // D and Z of the best centre
+  double lower = 0.0;     // lower bound over the piece (the better of the two kinds below)
+  double covering = 0.0;  // D and Z of the best centre (for the chord bound: its equivalent D)
   double off = 0.0;
   double corner[3] = {0.0, 0.0, 0.0};  // max over centres of each corner's point bound
 };
 
-// terms(kind, e, q, d2, z) gives bound kind `kind` < kinds for centre e at point q.
+// terms(kind, e, q, d2, z) gives bound kind `kind` < kinds for centre e at point q. Two lower
+// bounds over the piece: per centre, the bound at the corners' maxima of D^2 and Z (both convex);
+// and, as sqrt((R + r)^2 - D^2) - Z - r is concave where D < R + r, the chord bound
+// (chord_bound.hpp) of the centres best at each corner.
 template <int N, class Terms>
 PieceEval evaluate(const Vec3 (&corners)[N], const std::vector<Vec3>& centres, int kinds,
                    const BoundParams& params, Terms&& terms) {
   PieceEval out;
   out.lower = -params.robot_radius;
   out.covering = params.reach();
-  for (int k = 0; k < N; ++k) out.corner[k] = -params.robot_radius;
+  const double outer2 =
+      (params.env_radius + params.robot_radius) * (params.env_radius + params.robot_radius);
+  double chord[N][N] = {};  // chord[j]: the corner values of the function best at corner j
+  double chord_off[N] = {};
+  int chord_id[N];
+  for (int k = 0; k < N; ++k) {
+    out.corner[k] = -params.robot_radius;
+    chord_id[k] = -1;
+  }
+  int id = 0;
   for (const Vec3& e : centres) {
-    for (int kind = 0; kind < kinds; ++kind) {
+    for (int kind = 0; kind < kinds; ++kind, ++id) {
       double d2_max = 0.0, z_max = 0.0;
+      double g[N];  // sqrt((R + r)^2 - D^2) - Z - r at each corner, unclamped
+      bool concave = true;
       for (int k = 0; k < N; ++k) {
         double d2, z;
         terms(kind, e, corners[k], d2, z);
-        out.corner[k] = std::max(out.corner[k], bound(d2, z, params));
+        const double h2 = outer2 - d2;
+        concave = concave && h2 > 0.0;
+        g[k] = h2 > 0.0 ? std::sqrt(h2) - z - params.robot_radius : -params.robot_radius;
+        out.corner[k] = std::max(out.corner[k], std::max(g[k], -params.robot_radius));
         d2_max = std::max(d2_max, d2);
         z_max = std::max(z_max, z);
       }
@@ -57,6 +79,36 @@ PieceEval evaluate(const Vec3 (&corners)[N], const std::vector<Vec3>& centres, i
         out.covering = std::sqrt(d2_max);
         out.off = z_max;
       }
+      if (!concave) continue;
+      for (int k = 0; k < N; ++k) {
+        if (chord_id[k] < 0 || g[k] > chord[k][k]) {
+          for (int l = 0; l < N; ++l) chord[k][l] = g[l];
+          chord_off[k] = z_max;
+          chord_id[k] = id;
+        }
+      }
+    }
+  }
+  // The distinct functions among the corners' best ones.
+  double f[N][N] = {}, f_off[N] = {};
+  int count = 0;
+  for (int k = 0; k < N; ++k) {
+    if (chord_id[k] < 0) continue;
+    bool seen = false;
+    for (int j = 0; j < k; ++j) seen = seen || chord_id[j] == chord_id[k];
+    if (seen) continue;
+    for (int l = 0; l < N; ++l) f[count][l] = chord[k][l];
+    f_off[count++] = chord_off[k];
+  }
+  if (count > 0) {
+    double w[N];
+    const double value = chord_game_bound<N>(f, count, w);
+    if (value > out.lower) {
+      out.lower = value;
+      out.off = 0.0;
+      for (int j = 0; j < count; ++j) out.off = std::max(out.off, w[j] > 0.0 ? f_off[j] : 0.0);
+      const double h = value + params.robot_radius + out.off;
+      out.covering = std::sqrt(std::max(outer2 - h * h, 0.0));
     }
   }
   return out;
@@ -167,6 +219,104 @@ FeatureResult branch_and_bound(const Vec3 (&root)[N], int max_depth,
   return result;
 }
 
+// Pieces longer than this many reaches are split before the search, and the parts searched in
+// parallel; a part starts from the caller's minima alone, so the result does not depend on the
+// threads. At most kMaxParts parts.
+constexpr double kPartLength = 32.0;
+constexpr std::size_t kMaxParts = 4096;
+
+template <int N, class Terms, class Split>
+FeatureResult branch_and_bound_parts(const Vec3 (&root)[N], int max_depth,
+                                     const std::vector<Vec3>& centres, int kinds,
+                                     const BoundParams& params, SampledMinima upper, Terms&& terms,
+                                     Split&& split) {
+  struct Part {
+    Vec3 p[N];
+    int depth;
+    std::vector<Vec3> centres;  // those within reach of the part
+  };
+  const double reach = params.reach();
+  auto longest = [](const Vec3(&p)[N]) {
+    double l = 0.0;
+    for (int k = 0; k < N; ++k)
+      for (int j = k + 1; j < N; ++j) l = std::max(l, (p[k] - p[j]).squaredNorm());
+    return std::sqrt(l);
+  };
+  // The centres of `from` that can help some point of the piece (as the search keeps them).
+  auto keep_near = [reach](const Vec3(&p)[N], const std::vector<Vec3>& from,
+                           std::vector<Vec3>& out) {
+    Vec3 centre = Vec3::Zero();
+    for (int k = 0; k < N; ++k) centre += p[k] / N;
+    double radius = 0.0;
+    for (int k = 0; k < N; ++k) radius = std::max(radius, (p[k] - centre).norm());
+    const double r2 = (reach + radius) * (reach + radius);
+    for (const Vec3& e : from) {
+      if ((e - centre).squaredNorm() <= r2) out.push_back(e);
+    }
+  };
+  const double limit = kPartLength * reach;
+  if (!(longest(root) > limit) || max_depth <= 0) {
+    return branch_and_bound(root, max_depth, centres, kinds, params, upper, terms, split);
+  }
+  // Long parts are split until none is longer than the limit (or there are enough of them),
+  // each child keeping its parent's centres within its reach.
+  std::vector<Part> parts(1);
+  for (int k = 0; k < N; ++k) parts[0].p[k] = root[k];
+  parts[0].depth = 0;
+  parts[0].centres = centres;
+  for (std::size_t i = 0; i < parts.size();) {
+    if (parts[i].depth >= max_depth || !(longest(parts[i].p) > limit) ||
+        parts.size() >= kMaxParts) {
+      ++i;
+      continue;
+    }
+    Part parent = std::move(parts[i]);
+    bool first = true;
+    split(parent.p, [&](const Vec3(&child)[N]) {
+      Part c;
+      for (int k = 0; k < N; ++k) c.p[k] = child[k];
+      c.depth = parent.depth + 1;
+      keep_near(c.p, parent.centres, c.centres);
+      if (first) {
+        parts[i] = std::move(c);  // examined again in place
+        first = false;
+      } else {
+        parts.push_back(std::move(c));
+      }
+    });
+  }
+  std::vector<FeatureResult> results(parts.size());
+  std::vector<double> entry(parts.size(), upper.entry), all(parts.size(), upper.all);
+  tbb::parallel_for(std::size_t{0}, parts.size(), [&](std::size_t i) {
+    results[i] = branch_and_bound(parts[i].p, max_depth - parts[i].depth, parts[i].centres, kinds,
+                                  params, SampledMinima{entry[i], all[i]}, terms, split);
+  });
+  // Merged in the parts' order: the smallest bound, the first failing point, then the others.
+  FeatureResult out;
+  out.clearance = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const FeatureResult& r = results[i];
+    if (r.clearance < out.clearance) {
+      out.clearance = r.clearance;
+      out.covering = r.covering;
+      out.off = r.off;
+    }
+    std::vector<Vec3> points;
+    if (r.failing) points.push_back(*r.failing);
+    points.insert(points.end(), r.more_failing.begin(), r.more_failing.end());
+    for (const Vec3& q : points) {
+      if (!out.failing) {
+        out.failing = q;
+      } else if (out.more_failing.size() < kMoreFailing) {
+        out.more_failing.push_back(q);
+      }
+    }
+    upper.entry = std::min(upper.entry, entry[i]);
+    upper.all = std::min(upper.all, all[i]);
+  }
+  return out;
+}
+
 }  // namespace
 
 double BoundParams::reach() const {
@@ -227,24 +377,9 @@ FeatureResult measure_triangle(const Vec3& a, const Vec3& b, const Vec3& c, cons
     z = std::abs(along);
     d2 = std::max(d.squaredNorm() - along * along, 0.0);
   };
-  // Longest-edge bisection: a sliver (a 2 m by 2 cm face) is cut across its length first, so its
-  // pieces shrink towards the spacing in far fewer steps than four similar quarters would take.
-  auto split = [](const Vec3(&t)[3], auto&& emit) {
-    int k = 0;  // the edge t[k] -> t[k + 1] is the longest
-    double longest = -1.0;
-    for (int e = 0; e < 3; ++e) {
-      const double l = (t[(e + 1) % 3] - t[e]).squaredNorm();
-      if (l > longest) longest = l, k = e;
-    }
-    const Vec3& p = t[k];
-    const Vec3& q = t[(k + 1) % 3];
-    const Vec3& r = t[(k + 2) % 3];
-    const Vec3 m = 0.5 * (p + q);
-    const Vec3 c0[3] = {p, m, r}, c1[3] = {m, q, r};
-    emit(c0), emit(c1);
-  };
+  auto split = [](const Vec3(&t)[3], auto&& emit) { split_triangle(t, emit); };
   const Vec3 root[3] = {a, b, c};
-  return branch_and_bound(root, kMaxFaceDepth, centres, 1, params, upper, terms, split);
+  return branch_and_bound_parts(root, kMaxFaceDepth, centres, 1, params, upper, terms, split);
 }
 
 FeatureResult measure_edge(const Vec3& p0, const Vec3& p1, const NormalCap& cap,
@@ -276,8 +411,8 @@ FeatureResult measure_edge(const Vec3& p0, const Vec3& p1, const NormalCap& cap,
     emit(c0), emit(c1);
   };
   const Vec3 root[2] = {p0, p1};
-  return branch_and_bound(root, kMaxEdgeDepth, centres, cap.valid ? 2 : 1, params, upper, terms,
-                          split);
+  return branch_and_bound_parts(root, kMaxEdgeDepth, centres, cap.valid ? 2 : 1, params, upper,
+                                terms, split);
 }
 
 FeatureResult measure_vertex(const Vec3& p, const NormalCap& cap, const VertexLine& line,

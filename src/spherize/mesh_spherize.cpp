@@ -37,6 +37,11 @@ struct Entry {
   std::uint32_t mesh = 0;
 };
 
+// An element's proven clearance and the covering and offset figures of its worst piece (m).
+struct Measured {
+  double clearance = kInf, covering = 0.0, off = 0.0;
+};
+
 struct MeshWork {
   const MeshSolid* solid = nullptr;
   MeshTopology topo;
@@ -46,7 +51,7 @@ struct MeshWork {
   std::vector<NormalCap> vertex_caps;
   std::vector<char> covered_vertex;  // on a rectangle or polygon face: it places their centres
   std::vector<std::uint32_t> tri_entry, edge_entry, vertex_entry;
-  std::vector<double> tri_clear, edge_clear, vertex_clear;
+  std::vector<Measured> tri_clear, edge_clear, vertex_clear;
 };
 
 struct Element {
@@ -195,12 +200,7 @@ class Spherizer {
       : meshes_(meshes), params_(params), merger_(merger), spheres_(spheres), cert_(cert) {
     bounds_.env_radius = cert.env_radius;
     bounds_.robot_radius = cert.robot_radius;
-    bounds_.target = params.target_clearance;
-    // The certificate lowers each mesh's clearances by its file rounding (the reader's float
-    // coordinates), so the placement aims that much higher, where the spheres can reach it.
-    double rounding = 0.0;
-    for (const MeshSolid& solid : meshes) rounding = std::max(rounding, solid.mesh.file_rounding);
-    if (bounds_.target + rounding < 0.5 * cert.env_radius) bounds_.target += rounding;
+    bounds_.target = params.target_clearance;  // file rounding included (spherize_cad)
   }
 
   void run() {
@@ -390,9 +390,9 @@ class Spherizer {
         }
         if (inner) w.vertex_entry[v] = region_entry[w.region_of[w.topo.vertex_tris[s]]];
       }
-      w.tri_clear.assign(mesh.triangles.size(), kInf);
-      w.edge_clear.assign(w.topo.edges.size(), kInf);
-      w.vertex_clear.assign(mesh.vertices.size(), kInf);
+      w.tri_clear.assign(mesh.triangles.size(), Measured{});
+      w.edge_clear.assign(w.topo.edges.size(), Measured{});
+      w.vertex_clear.assign(mesh.vertices.size(), Measured{});
     }
   }
 
@@ -422,20 +422,20 @@ class Spherizer {
       grid_->gather(centre, reach + radius, scratch_);
       result = measure_triangle(a, b, c, w.topo.normals[el.index], scratch_, bounds,
                                 {upper[w.tri_entry[el.index]], all});
-      w.tri_clear[el.index] = result.clearance;
+      w.tri_clear[el.index] = {result.clearance, result.covering, result.off};
     } else if (el.type == ElementType::kEdge) {
       const Vec3& a = mesh.vertices[w.topo.edges[el.index][0]];
       const Vec3& b = mesh.vertices[w.topo.edges[el.index][1]];
       grid_->gather(0.5 * (a + b), reach + 0.5 * (b - a).norm(), scratch_);
       result = measure_edge(a, b, edge_cap(mesh, w.topo, el.index), scratch_, bounds,
                             {upper[w.edge_entry[el.index]], all});
-      w.edge_clear[el.index] = result.clearance;
+      w.edge_clear[el.index] = {result.clearance, result.covering, result.off};
     } else {
       const Vec3& p = mesh.vertices[el.index];
       grid_->gather(p, reach, scratch_);
       result = measure_vertex(p, w.vertex_caps[el.index], vertex_line(mesh, w.topo, el.index),
                               scratch_, bounds, {upper[w.vertex_entry[el.index]], all});
-      w.vertex_clear[el.index] = result.clearance;
+      w.vertex_clear[el.index] = {result.clearance, result.covering, result.off};
     }
     return result;
   }
@@ -528,7 +528,7 @@ class Spherizer {
     (void)measure_all(refined ? every : pending, final_bounds);
   }
 
-  void collect(ElementType type, std::size_t m, const std::vector<double>& clear,
+  void collect(ElementType type, std::size_t m, const std::vector<Measured>& clear,
                const std::vector<std::uint32_t>& entry_of) {
     const MeshWork& w = work_[m];
     for (std::size_t i = 0; i < clear.size(); ++i) {
@@ -536,7 +536,13 @@ class Spherizer {
         continue;
       Entry& e = entries_[entry_of[i]];
       ++e.count;
-      if (clear[i] < e.clearance) e.clearance = clear[i], e.worst = i, e.worst_type = type;
+      if (clear[i].clearance < e.clearance) {
+        e.clearance = clear[i].clearance;
+        e.covering = clear[i].covering;
+        e.off = clear[i].off;
+        e.worst = i;
+        e.worst_type = type;
+      }
     }
   }
 
@@ -546,18 +552,9 @@ class Spherizer {
       collect(ElementType::kEdge, m, work_[m].edge_clear, work_[m].edge_entry);
       collect(ElementType::kVertex, m, work_[m].vertex_clear, work_[m].vertex_entry);
     }
-    // The worst element of each entry, measured once more for its covering and offset figures.
-    BoundParams quiet = bounds_;
-    quiet.stop_at_failure = false;
-    std::vector<Vec3> scratch;
+    // Each entry's covering and offset figures are its worst element's, from its last measure.
     for (Entry& e : entries_) {
       if (e.count == 0) continue;
-      std::vector<double> upper(entries_.size(), kInf);
-      double all = kInf;
-      const FeatureResult r = measure({e.mesh, static_cast<std::uint32_t>(e.worst), e.worst_type},
-                                      quiet, scratch, upper.data(), all);
-      e.covering = r.covering;
-      e.off = r.off;
       static const char* names[] = {"triangle", "edge", "vertex"};
       // The file's surface lies within the reader's rounding of the mesh measured here.
       const double rounding = meshes_[e.mesh].mesh.file_rounding;

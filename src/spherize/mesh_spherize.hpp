@@ -16,7 +16,8 @@ struct MeshSpherizeParams {
   LatticeChoice lattice;          ///< how rectangular faces are covered (as for boxes)
   double face_spacing = 0.0;      ///< in-row spacing of lattices on other planar faces (m)
   double face_covering = 0.0;     ///< covering radius the layout is meant to reach (m)
-  double target_clearance = 0.0;  ///< every mesh feature is refined until it proves this (m)
+  double target_clearance = 0.0;  ///< every mesh feature is refined until it proves this (m;
+                                  ///< the face covering's less the centres' float rounding)
   RegionTolerance tolerance;      ///< coplanarity of triangles merged into one face
 };
 

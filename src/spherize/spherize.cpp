@@ -97,17 +97,37 @@ SpherizeResult spherize_cad(const Structure& world, const SpherizeOptions& optio
     measure_rectangle(result.spheres, rect, lattice, ids, label, cert);
   }
   if (!structure.meshes.empty()) {
+    // The certificate lowers each mesh's clearances by its file rounding (the reader's float
+    // coordinates), and the float centres' own rounding (up to sqrt(3) 2^-24 of the largest
+    // offset in the set's frame: tens of micrometres on a 1 km beam) lowers what a lattice gives,
+    // so an automatic layout is fitted for Ds plus both, where the spheres can still reach it
+    // (below R / 2); a given --spacing is kept as it is. Refinement aims at what the lattice
+    // gives, less the centres' rounding: the lattice itself passes without added centres.
+    double rounding = 0.0, extent = 0.0;
+    for (const MeshSolid& solid : structure.meshes) {
+      rounding = std::max(rounding, solid.mesh.file_rounding);
+      for (const Vec3& v : solid.mesh.vertices) extent = std::max(extent, v.cwiseAbs().maxCoeff());
+    }
+    const double centre_rounding = std::sqrt(3.0) * 0x1p-24 * extent;
+    const double aim = options.safety + rounding + centre_rounding;
+    const bool raise =
+        options.spacing == 0.0 && aim > options.safety && aim < 0.5 * options.env_radius;
+    const SpacingRule mesh_rule =
+        raise ? spacing_rule(options.env_radius, options.robot_radius, aim) : rule;
+    const double mesh_covering_target = mesh_rule.s * (1.0 - options.margin);
     // Mesh features must reach the clearance that the faces' covering radius gives.
     const double face_covering =
         options.spacing > 0.0
             ? options.spacing / (options.layout == Layout::kHex ? std::sqrt(3.0) : std::sqrt(2.0))
-            : covering_target;
+            : mesh_covering_target;
     internal::MeshSpherizeParams params;
-    params.lattice = choice;
-    params.face_spacing = spacing;
+    params.lattice = {options.layout, options.spacing, mesh_covering_target};
+    params.face_spacing =
+        raise ? layout_spacing(mesh_rule, options.layout) * (1.0 - options.margin) : spacing;
     params.face_covering = face_covering;
     params.target_clearance =
-        guaranteed_clearance(options.env_radius, options.robot_radius, face_covering);
+        guaranteed_clearance(options.env_radius, options.robot_radius, face_covering) -
+        centre_rounding;
     internal::spherize_meshes(structure.meshes, params, merger, result.spheres, cert);
   }
   cert.sphere_count = result.spheres.size();
