@@ -104,6 +104,37 @@ void check_obj_vertex_weights(std::string_view bytes, const std::string& source)
   }
 }
 
+// PLY (after the strict reader accepted the header): the importer reads a mesh right only with
+// the vertex element first and the face element next; another element before either left the
+// faces without indices or read other records as faces.
+void check_ply_element_order(std::string_view bytes, const std::string& source) {
+  internal::LineCursor cursor(bytes);
+  internal::TextLine line;
+  std::vector<std::string_view> f;
+  int seen = 0;        // elements so far
+  std::string second;  // the element after the vertices, and its line
+  std::size_t second_line = 0;
+  while (cursor.next(line)) {
+    internal::split_fields(line.text, f);
+    if (!f.empty() && f[0] == "end_header") return;
+    if (f.size() < 2 || f[0] != "element") continue;
+    const std::string name(f[1]);
+    const char* rule =
+        "; a PLY mesh must declare its vertices first, then its faces, then any other element";
+    if (seen == 0 && name != "vertex") {
+      internal::fail_at_line(source, line.number,
+                             "element '" + name + "' comes before 'element vertex'" + rule);
+    }
+    if (seen >= 2 && name == "face") {
+      internal::fail_at_line(source, line.number,
+                             "element 'face' comes after element '" + second + "' (line " +
+                                 std::to_string(second_line) + ")" + rule);
+    }
+    if (seen == 1) second = name, second_line = line.number;
+    ++seen;
+  }
+}
+
 // Bound (m, file units) on how far the importer's float coordinates lie from the file's values:
 // binary STL stores floats, read exactly; text and double coordinates are parsed into float,
 // measured within 2 float steps of the value (tests/io/mesh_file_test.cpp): 2^-21 |x| per axis
@@ -202,7 +233,10 @@ TriangleMesh parse_mesh(std::string_view bytes, MeshFileFormat format, const std
   // PLY: the whole file through sphereguard's strict PLY reader first (header grammar, counts
   // against the data, list lengths, finite vertices): assimp 5.2's PLY importer crashes or hangs
   // on malformed headers (fuzz/findings/README.md), so it only sees files that reader accepts.
-  if (format == MeshFileFormat::kPly) (void)internal::parse_ply(bytes, source);
+  if (format == MeshFileFormat::kPly) {
+    (void)internal::parse_ply(bytes, source);
+    check_ply_element_order(bytes, source);
+  }
 
   Assimp::Importer importer;
   // Import without post-processing, check the raw faces (assimp's Triangulate step asserts, and

@@ -198,6 +198,36 @@ TEST(MeshFile, ObjVertexWeightsOtherThanOneAreRefused) {
   }
 }
 
+TEST(MeshFile, PlyElementsOutOfOrderAreRefusedNamingTheLine) {
+  // The importer needs vertices first and faces next: an element before the vertices left every
+  // face without indices ("face 0 ... has no vertex indices"), one between them read its records
+  // as faces. Other elements after the faces are skipped, as before.
+  const std::string head = "ply\nformat ascii 1.0\n";
+  const std::string vertex =
+      "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string face = "element face 4\nproperty list uchar int vertex_indices\n";
+  const std::string camera = "element camera 1\nproperty float a\n";
+  std::string vertices, faces;
+  for (const Vec3& v : kTet) {
+    vertices +=
+        std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
+  }
+  for (const auto& f : kTetFaces) {
+    faces += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) +
+             "\n";
+  }
+  expect_error(head + camera + vertex + face + "end_header\n7\n" + vertices + faces,
+               MeshFileFormat::kPly, "bad.mesh:3: element 'camera' comes before 'element vertex'");
+  expect_error(head + face + vertex + "end_header\n" + faces + vertices, MeshFileFormat::kPly,
+               "bad.mesh:3: element 'face' comes before 'element vertex'");
+  expect_error(head + vertex + camera + face + "end_header\n" + vertices + "7\n" + faces,
+               MeshFileFormat::kPly,
+               "bad.mesh:9: element 'face' comes after element 'camera' (line 7)");
+  expect_tetrahedron(
+      parse_mesh(head + vertex + face + camera + "end_header\n" + vertices + faces + "7\n",
+                 MeshFileFormat::kPly, "t.ply"));
+}
+
 // Random decimal coordinates (1 to 17 digits, 1e-3 to 1e7 m, fixed and exponent forms), three
 // distinct vertices a triangle, in `format`; `want` gets each triangle corner's value as strtod
 // reads it.
@@ -294,7 +324,9 @@ TEST(MeshFile, FileRoundingBoundsTheReadersFloatCoordinates) {
     }
     EXPECT_LE(worst, std::ldexp(1.0, -21)) << static_cast<int>(format);
     EXPECT_GE(mesh.file_rounding, std::sqrt(3.0) * std::ldexp(largest, -21) * (1 - 1e-7));
-    if (format != MeshFileFormat::kPly) EXPECT_GT(beyond_half_step, 0) << static_cast<int>(format);
+    if (format != MeshFileFormat::kPly) {
+      EXPECT_GT(beyond_half_step, 0) << static_cast<int>(format);
+    }
   }
 }
 
