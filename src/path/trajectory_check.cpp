@@ -42,6 +42,11 @@ TrajectoryCheck check_trajectory(const PoseProblem& problem,
                                  const std::vector<std::optional<Eigen::VectorXd>>& configurations,
                                  const SegmentCheckOptions& options, double max_joint_step) {
   const int dof = problem.model.num_joints();
+  // An empty list has nothing to check: an input error, not an UNSAFE verdict.
+  if (configurations.empty()) {
+    throw InputError("check_trajectory: no configurations (expected at least one, " +
+                     std::to_string(dof) + " joint values each)");
+  }
   for (std::size_t i = 0; i < configurations.size(); ++i) {
     if (configurations[i] && configurations[i]->size() != dof) {
       throw InputError("check_trajectory: configuration " + std::to_string(i + 1) + " has " +

@@ -138,6 +138,10 @@ TEST(TrajectoryCheck, AMotionThroughACollisionIsNeverCertified) {
   }
   EXPECT_GE(found, 1);
   EXPECT_THROW(check_trajectory(f.problem, {Eigen::VectorXd::Zero(5)}), InputError);
+  // An empty list is an input error (it was an UNSAFE verdict of nothing); one missing
+  // configuration is a list, checked and not SAFE.
+  EXPECT_THROW(check_trajectory(f.problem, {}), InputError);
+  EXPECT_FALSE(check_trajectory(f.problem, {std::nullopt}).safe);
 }
 
 TEST(TrajectoryCheck, ANonFiniteJointValueIsRefusedAtTheEntry) {

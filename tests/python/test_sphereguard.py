@@ -672,6 +672,8 @@ class SevenJointArmTest(unittest.TestCase):
             self.solver.check_trajectory(self.job.trajectory[:, :6])
         flat = np.radians([[0.0, 90.0, 0.0, 0.0, 0.0, 0.0, 0.0]])
         self.assertFalse(self.solver.check_trajectory(flat).safe)
+        with self.assertRaisesRegex(ValueError, "no configurations"):
+            self.solver.check_trajectory(np.zeros((0, 7)))
 
 
 class PathArgumentTest(unittest.TestCase):

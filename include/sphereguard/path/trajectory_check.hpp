@@ -47,7 +47,7 @@ struct TrajectoryCheck {
 
 /// Checks `configurations` (rad; nullopt = missing) with problem's robot, spheres and environment
 /// (distances exact to problem.distance_cutoff), warning of joint steps above max_joint_step (rad).
-/// InputError if a configuration has the wrong size.
+/// InputError if the list is empty or a configuration has the wrong size.
 TrajectoryCheck check_trajectory(const PoseProblem& problem,
                                  const std::vector<std::optional<Eigen::VectorXd>>& configurations,
                                  const SegmentCheckOptions& options = {},
