@@ -11,6 +11,7 @@
 
 #include "sphereguard/core/types.hpp"
 #include "spherize/chord_bound.hpp"
+#include "spherize/mesh_coverage.hpp"
 #include "spherize/piece_split.hpp"
 
 namespace sphereguard::internal {
@@ -165,6 +166,69 @@ TEST(MeshPieces, ChordBoundConvergesQuadraticallyAtALatticeHole) {
             << " m, corners' maxima " << corner_gap << " m\n";
   EXPECT_LT(chord_gap, 2e-6);
   EXPECT_GT(corner_gap, 100 * chord_gap);
+}
+
+TEST(MeshPieces, TriangleMeasureNeverExceedsTheSampledMinimum) {
+  // measure_triangle's proven bound (both bounds, the search, the parts) against a dense sample of
+  // the true pointwise bound max(sqrt((R + r)^2 - D^2) - Z, 0) - r, with centres far off the
+  // plane and partly out of reach, where the chord of clamped values or of a centre out of reach
+  // at some corner would not be a bound.
+  std::mt19937 rng(47);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  BoundParams params;
+  params.env_radius = kR;
+  params.robot_radius = kr;
+  params.target = -1.0;
+  params.stop_at_failure = false;
+  int near = 0;
+  const int trials = 300;
+  for (int trial = 0; trial < trials; ++trial) {
+    const Vec3 n = Vec3(g(rng), g(rng), g(rng)).normalized();
+    const Vec3 a = n.unitOrthogonal(), b = n.cross(a);
+    const double size = std::pow(10.0, -2.0 + 1.3 * u(rng));  // 1 cm to 0.2 m
+    const Vec3 origin(10.0 * g(rng), 10.0 * g(rng), 10.0 * g(rng));
+    Piece t;
+    for (Vec3& p : t.p) p = origin + size * (g(rng) * a + g(rng) * b);
+    std::vector<Vec3> centres;
+    const int count = 1 + static_cast<int>(u(rng) * 8);
+    const double off = trial % 2 ? 0.05 : 0.005;
+    for (int k = 0; k < count; ++k) {
+      centres.push_back(origin + 0.06 * (g(rng) * a + g(rng) * b) + off * g(rng) * n);
+    }
+    double entry = 1e9, all = 1e9;
+    const FeatureResult r =
+        measure_triangle(t.p[0], t.p[1], t.p[2], n, centres, params, SampledMinima{entry, all});
+    double sampled = 1e9;
+    const int m = 60;
+    for (int i = 0; i <= m; ++i) {
+      for (int j = 0; i + j <= m; ++j) {
+        const Vec3 q =
+            t.p[0] + (double(i) / m) * (t.p[1] - t.p[0]) + (double(j) / m) * (t.p[2] - t.p[0]);
+        double best = -kr;
+        for (const Vec3& e : centres) best = std::max(best, face_bound(e, q, n));
+        sampled = std::min(sampled, best);
+      }
+    }
+    ASSERT_LE(r.clearance, sampled + 1e-12) << trial;
+    near += sampled - r.clearance < 1e-4;
+  }
+  EXPECT_GT(near, trials / 2);  // and it is a close bound, not -r everywhere
+  // A gap: three centres 62.5 mm above the corners of a 4 cm triangle each reach only their own
+  // corner (1.5 mm of clearance there), none the middle (-r). The chord of the clamped corner
+  // values would prove 0.5 mm - r over the whole piece; the unclamped chord proves nothing.
+  const Vec3 n = Vec3::UnitZ();
+  Piece t{{Vec3(0, 0, 0), Vec3(0.04, 0, 0), Vec3(0, 0.04, 0)}};
+  std::vector<Vec3> above;
+  for (const Vec3& p : t.p) above.push_back(p + 0.0625 * n);
+  double entry = 1e9, all = 1e9;
+  const FeatureResult r =
+      measure_triangle(t.p[0], t.p[1], t.p[2], n, above, params, SampledMinima{entry, all});
+  const Vec3 middle = (t.p[0] + t.p[1] + t.p[2]) / 3.0;
+  double at_middle = -kr;
+  for (const Vec3& e : above) at_middle = std::max(at_middle, face_bound(e, middle, n));
+  EXPECT_EQ(at_middle, -kr);  // no centre reaches the middle: the true bound there is -r
+  EXPECT_LE(r.clearance, -kr);
 }
 
 double area(const Piece& t) {

@@ -325,6 +325,26 @@ TEST(MeshSpherize, CurvedMeshCertificateHoldsAgainstProbes) {
   EXPECT_LE(probes.worst, c.guaranteed_clearance + 3e-3);  // and the probes get near it
 }
 
+// A bar of `size` (m) from the origin, turned by R and moved by t: 8 corners, 12 triangles (each
+// face two), so its long faces are slivers.
+TriangleMesh bar_mesh(const Vec3& size, const Eigen::Matrix3d& R, const Vec3& t) {
+  TriangleMesh mesh;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 corner(k & 1 ? size.x() : 0.0, k & 2 ? size.y() : 0.0, k & 4 ? size.z() : 0.0);
+    mesh.vertices.push_back(R * corner + t);
+  }
+  // Outward-facing quads of the bar (corner bits x, y, z), two triangles each.
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    mesh.triangles.push_back({static_cast<std::uint32_t>(q[0]), static_cast<std::uint32_t>(q[1]),
+                              static_cast<std::uint32_t>(q[2])});
+    mesh.triangles.push_back({static_cast<std::uint32_t>(q[0]), static_cast<std::uint32_t>(q[2]),
+                              static_cast<std::uint32_t>(q[3])});
+  }
+  return mesh;
+}
+
 TEST(MeshSpherize, SliverTrianglesAreCertifiedAndHoldAgainstProbes) {
   // A 1.5 m x 1 cm x 1 cm bar of 12 triangles (its long faces are slivers 150 times longer than
   // wide), turned and moved at random: the face pieces are cut across their length.
@@ -336,20 +356,7 @@ TEST(MeshSpherize, SliverTrianglesAreCertifiedAndHoldAgainstProbes) {
                                Eigen::AngleAxisd(angle(rng), Vec3::UnitX()))
                                   .toRotationMatrix();
     const Vec3 t(offset(rng), offset(rng), offset(rng));
-    TriangleMesh mesh;
-    for (int k = 0; k < 8; ++k) {
-      const Vec3 corner(k & 1 ? 1.5 : 0.0, k & 2 ? 0.01 : 0.0, k & 4 ? 0.01 : 0.0);
-      mesh.vertices.push_back(R * corner + t);
-    }
-    // Outward-facing quads of the bar (corner bits x, y, z), two triangles each.
-    const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                             {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-    for (const auto& q : quads) {
-      mesh.triangles.push_back({static_cast<std::uint32_t>(q[0]), static_cast<std::uint32_t>(q[1]),
-                                static_cast<std::uint32_t>(q[2])});
-      mesh.triangles.push_back({static_cast<std::uint32_t>(q[0]), static_cast<std::uint32_t>(q[2]),
-                                static_cast<std::uint32_t>(q[3])});
-    }
+    const TriangleMesh mesh = bar_mesh(Vec3(1.5, 0.01, 0.01), R, t);
     const SpherizeResult result = spherize(one_mesh(mesh), SpherizeOptions{});
     print("sliver bar", result.certificate);
     ASSERT_TRUE(result.certificate.safe);
@@ -366,6 +373,48 @@ TEST(MeshSpherize, SliverTrianglesAreCertifiedAndHoldAgainstProbes) {
     }
     EXPECT_LT(probe_mesh(mesh, thinned, 29).worst, result.certificate.guaranteed_clearance);
   }
+}
+
+TEST(MeshSpherize, LongSliverFacesAreCertifiedLikeThePrimitive) {
+  // A 30 m x 0.3 m x 2 cm bar of 12 triangles (faces of 1,500:1 and 100:1), turned and moved at
+  // random: certified at the primitive box's clearance (its faces get the same lattices), every
+  // probe at least that far. The face pieces are cut across their length and searched in parallel
+  // parts; the nearly flat diagonals' caps lie along the face normals.
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI), offset(-500.0, 500.0);
+  const Eigen::Matrix3d R =
+      (Eigen::AngleAxisd(angle(rng), Vec3::UnitZ()) * Eigen::AngleAxisd(angle(rng), Vec3::UnitY()) *
+       Eigen::AngleAxisd(angle(rng), Vec3::UnitX()))
+          .toRotationMatrix();
+  const Vec3 t(offset(rng), offset(rng), offset(rng));
+  const Vec3 size(30.0, 0.3, 0.02);
+  const TriangleMesh mesh = bar_mesh(size, R, t);
+  const SpherizeResult result = spherize(one_mesh(mesh), SpherizeOptions{});
+  print("30 m bar", result.certificate);
+  ASSERT_TRUE(result.certificate.safe);
+  Structure box;
+  Box b;
+  b.name = "bar";
+  b.rotation = R;
+  b.center = R * (0.5 * size) + t;
+  b.half_extents = 0.5 * size;
+  box.boxes.push_back(b);
+  const SpherizeResult primitive = spherize(box, SpherizeOptions{});
+  print("30 m box", primitive.certificate);
+  EXPECT_GE(result.certificate.guaranteed_clearance,
+            primitive.certificate.guaranteed_clearance - 1e-6);
+  EXPECT_EQ(result.certificate.sphere_count, primitive.certificate.sphere_count);  // no refinement
+  const MeshProbes probes = probe_mesh(mesh, result, 37);
+  EXPECT_GT(probes.valid, static_cast<std::size_t>(kCurvedProbes) / 2);
+  EXPECT_EQ(probes.untouched, 0u);
+  EXPECT_GE(probes.worst, result.certificate.guaranteed_clearance - 1e-9);
+  // Negative control: every third sphere taken away, the probes find the certificate broken.
+  SpherizeResult thinned = result;
+  thinned.spheres = SphereSet(result.spheres.radius(), result.spheres.origin());
+  for (std::size_t i = 0; i < result.spheres.size(); ++i) {
+    if (i % 3 != 1) thinned.spheres.add(result.spheres.center(i));
+  }
+  EXPECT_LT(probe_mesh(mesh, thinned, 37).worst, result.certificate.guaranteed_clearance);
 }
 
 TEST(MeshSpherize, FinerCurvedMeshCentresLieOnTheSurface) {
