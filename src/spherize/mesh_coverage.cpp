@@ -114,6 +114,21 @@ PieceEval evaluate(const Vec3 (&corners)[N], const std::vector<Vec3>& centres, i
   return out;
 }
 
+// Appends the centres of `from` that can help some point of the piece with corners p: centres
+// farther than reach (m) from its corners' ball cannot.
+template <int N>
+void keep_within_reach(const Vec3 (&p)[N], double reach, const std::vector<Vec3>& from,
+                       std::vector<Vec3>& out) {
+  Vec3 centre = Vec3::Zero();
+  for (int k = 0; k < N; ++k) centre += p[k] / N;
+  double radius = 0.0;
+  for (int k = 0; k < N; ++k) radius = std::max(radius, (p[k] - centre).norm());
+  const double r2 = (reach + radius) * (reach + radius);
+  for (const Vec3& e : from) {
+    if ((e - centre).squaredNorm() <= r2) out.push_back(e);
+  }
+}
+
 // Depth-first branch and bound over sub-pieces of N corners; split(piece, emit) makes them.
 // Each piece keeps the centres that can matter to it: those within reach of its corners' ball.
 template <int N, class Terms, class Split>
@@ -189,11 +204,6 @@ FeatureResult branch_and_bound(const Vec3 (&root)[N], int max_depth,
       c.depth = piece.depth + 1;
       c.list = piece.list;
       if (lists[piece.list].size() > 16) {
-        // Centres farther than reach from every point of the child cannot help it.
-        Vec3 centre = Vec3::Zero();
-        for (int k = 0; k < N; ++k) centre += child[k] / N;
-        double radius = 0.0;
-        for (int k = 0; k < N; ++k) radius = std::max(radius, (child[k] - centre).norm());
         std::size_t slot;
         if (free_lists.empty()) {
           slot = lists.size();
@@ -203,10 +213,7 @@ FeatureResult branch_and_bound(const Vec3 (&root)[N], int max_depth,
           slot = free_lists.back();
           free_lists.pop_back();
         }
-        const double r2 = (reach + radius) * (reach + radius);
-        for (const Vec3& e : lists[piece.list]) {
-          if ((e - centre).squaredNorm() <= r2) lists[slot].push_back(e);
-        }
+        keep_within_reach(child, reach, lists[piece.list], lists[slot]);
         c.list = slot;
       }
       ++users[c.list];
@@ -242,18 +249,6 @@ FeatureResult branch_and_bound_parts(const Vec3 (&root)[N], int max_depth,
       for (int j = k + 1; j < N; ++j) l = std::max(l, (p[k] - p[j]).squaredNorm());
     return std::sqrt(l);
   };
-  // The centres of `from` that can help some point of the piece (as the search keeps them).
-  auto keep_near = [reach](const Vec3(&p)[N], const std::vector<Vec3>& from,
-                           std::vector<Vec3>& out) {
-    Vec3 centre = Vec3::Zero();
-    for (int k = 0; k < N; ++k) centre += p[k] / N;
-    double radius = 0.0;
-    for (int k = 0; k < N; ++k) radius = std::max(radius, (p[k] - centre).norm());
-    const double r2 = (reach + radius) * (reach + radius);
-    for (const Vec3& e : from) {
-      if ((e - centre).squaredNorm() <= r2) out.push_back(e);
-    }
-  };
   const double limit = kPartLength * reach;
   if (!(longest(root) > limit) || max_depth <= 0) {
     return branch_and_bound(root, max_depth, centres, kinds, params, upper, terms, split);
@@ -276,7 +271,7 @@ FeatureResult branch_and_bound_parts(const Vec3 (&root)[N], int max_depth,
       Part c;
       for (int k = 0; k < N; ++k) c.p[k] = child[k];
       c.depth = parent.depth + 1;
-      keep_near(c.p, parent.centres, c.centres);
+      keep_within_reach(c.p, reach, parent.centres, c.centres);
       if (first) {
         parts[i] = std::move(c);  // examined again in place
         first = false;

@@ -82,6 +82,29 @@ double corner_max_bound(const Piece& t, const std::vector<Vec3>& centres, const 
   return best;
 }
 
+// A random piece of a random plane: sizes 10^lo to 10^(lo + span) m, about `spread` m from
+// the origin; `count` centres about `across` (m, in the plane) and `off` (m, along n) around it.
+struct RandomPiece {
+  Vec3 n;
+  Piece t;
+  std::vector<Vec3> centres;
+};
+RandomPiece random_piece(std::mt19937& rng, double lo, double span, double spread, int count,
+                         double across, double off) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  RandomPiece out;
+  out.n = Vec3(g(rng), g(rng), g(rng)).normalized();
+  const Vec3 a = out.n.unitOrthogonal(), b = out.n.cross(a);
+  const double size = std::pow(10.0, lo + span * u(rng));
+  const Vec3 origin(spread * g(rng), spread * g(rng), spread * g(rng));
+  for (Vec3& p : out.t.p) p = origin + size * (g(rng) * a + g(rng) * b);
+  for (int k = 0; k < count; ++k) {
+    out.centres.push_back(origin + across * (g(rng) * a + g(rng) * b) + off * g(rng) * out.n);
+  }
+  return out;
+}
+
 // Min over a barycentric grid of the piece of the max over centres of the true bound.
 double sampled_minimum(const Piece& t, const std::vector<Vec3>& centres, const Vec3& n, int m) {
   double lowest = 1e9;
@@ -107,17 +130,12 @@ TEST(MeshPieces, ChordBoundNeverExceedsTheSampledMinimum) {
   int above = 0, tight = 0;
   const int trials = 400;
   for (int trial = 0; trial < trials; ++trial) {
-    const Vec3 n = Vec3(g(rng), g(rng), g(rng)).normalized();
-    const Vec3 a = n.unitOrthogonal(), b = n.cross(a);
-    const double size = std::pow(10.0, -3.0 + 2.0 * u(rng));  // 1 mm to 0.1 m
-    const Vec3 origin(100.0 * g(rng), 100.0 * g(rng), 100.0 * g(rng));
-    Piece t;
-    for (Vec3& p : t.p) p = origin + size * (g(rng) * a + g(rng) * b);
-    std::vector<Vec3> centres;
-    const int count = 1 + static_cast<int>(u(rng) * 12);
-    for (int k = 0; k < count; ++k) {
-      centres.push_back(origin + 0.05 * (g(rng) * a + g(rng) * b) + 0.005 * g(rng) * n);
-    }
+    // 1 mm to 0.1 m pieces, up to 12 centres.
+    const RandomPiece rp =
+        random_piece(rng, -3.0, 2.0, 100.0, 1 + static_cast<int>(u(rng) * 12), 0.05, 0.005);
+    const Vec3& n = rp.n;
+    const Piece& t = rp.t;
+    const std::vector<Vec3>& centres = rp.centres;
     const double bound = chord_of_best(t, centres, n);
     const double sampled = sampled_minimum(t, centres, n, 40);
     ASSERT_LE(bound, sampled + 1e-12) << trial;
@@ -184,18 +202,12 @@ TEST(MeshPieces, TriangleMeasureNeverExceedsTheSampledMinimum) {
   int near = 0;
   const int trials = 300;
   for (int trial = 0; trial < trials; ++trial) {
-    const Vec3 n = Vec3(g(rng), g(rng), g(rng)).normalized();
-    const Vec3 a = n.unitOrthogonal(), b = n.cross(a);
-    const double size = std::pow(10.0, -2.0 + 1.3 * u(rng));  // 1 cm to 0.2 m
-    const Vec3 origin(10.0 * g(rng), 10.0 * g(rng), 10.0 * g(rng));
-    Piece t;
-    for (Vec3& p : t.p) p = origin + size * (g(rng) * a + g(rng) * b);
-    std::vector<Vec3> centres;
-    const int count = 1 + static_cast<int>(u(rng) * 8);
-    const double off = trial % 2 ? 0.05 : 0.005;
-    for (int k = 0; k < count; ++k) {
-      centres.push_back(origin + 0.06 * (g(rng) * a + g(rng) * b) + off * g(rng) * n);
-    }
+    // 1 cm to 0.2 m pieces, up to 8 centres, every other trial far off the plane.
+    const RandomPiece rp = random_piece(rng, -2.0, 1.3, 10.0, 1 + static_cast<int>(u(rng) * 8),
+                                        0.06, trial % 2 ? 0.05 : 0.005);
+    const Vec3& n = rp.n;
+    const Piece& t = rp.t;
+    const std::vector<Vec3>& centres = rp.centres;
     double entry = 1e9, all = 1e9;
     const FeatureResult r =
         measure_triangle(t.p[0], t.p[1], t.p[2], n, centres, params, SampledMinima{entry, all});
