@@ -370,7 +370,7 @@ FeatureResult measure_triangle(const Vec3& a, const Vec3& b, const Vec3& c, cons
     const Vec3 d = e - q;
     const double along = n.dot(d);
     z = std::abs(along);
-    d2 = std::max(d.squaredNorm() - along * along, 0.0);
+    d2 = (d - along * n).squaredNorm();
   };
   auto split = [](const Vec3(&t)[3], auto&& emit) { split_triangle(t, emit); };
   const Vec3 root[3] = {a, b, c};
@@ -392,7 +392,7 @@ FeatureResult measure_edge(const Vec3& p0, const Vec3& p1, const NormalCap& cap,
     const double along = t.dot(d);
     if (kind == 0) {
       d2 = along * along;
-      z = std::sqrt(std::max(d.squaredNorm() - along * along, 0.0));
+      z = (d - along * t).norm();  // not sqrt(|d|^2 - along^2): it cancels near the line
       return;
     }
     const double A = std::abs(cap.axis.dot(d)), B = std::abs(side.dot(d));
@@ -422,7 +422,7 @@ FeatureResult measure_vertex(const Vec3& p, const NormalCap& cap, const VertexLi
     double value = params.env_radius - d.norm(), covering = d.norm(), off = 0.0;
     if (cap.valid) {
       const double A = std::abs(cap.axis.dot(d));
-      const double flat = std::sqrt(std::max(d.squaredNorm() - A * A, 0.0));
+      const double flat = (d - cap.axis.dot(d) * cap.axis).norm();
       const double z = A + cap.sin_theta * flat, across = cap.sin_theta * A + flat;
       const double capped = bound(across * across, z, params);
       if (capped > value) value = capped, covering = across, off = z;
@@ -430,7 +430,7 @@ FeatureResult measure_vertex(const Vec3& p, const NormalCap& cap, const VertexLi
     if (line.valid) {
       // |n . t| <= slack: D = along the line, Z = off the line + slack * along.
       const double along = std::abs(line.t.dot(d));
-      const double away = std::sqrt(std::max(d.squaredNorm() - along * along, 0.0));
+      const double away = (d - line.t.dot(d) * line.t).norm();
       const double z = away + line.slack * along;
       const double lined = bound(along * along, z, params);
       if (lined > value) value = lined, covering = along, off = z;

@@ -243,6 +243,31 @@ TEST(MeshPieces, TriangleMeasureNeverExceedsTheSampledMinimum) {
   EXPECT_LE(r.clearance, -kr);
 }
 
+TEST(MeshPieces, EdgeLineBoundKeepsACentreJustOffTheLine) {
+  // An edge's line bound takes Z = the centre's distance from the edge line. Computed as
+  // sqrt(|d|^2 - along^2) it cancels: a centre 1e-8 m off the line got Z = 0 and the bound 1e-8 m
+  // more than the exact value (found by an audit; R + r = 1.05 m, two centres beyond the ends).
+  const double R = 0.25, r = 0.8, outer = R + r, L = 1.5;
+  BoundParams params;
+  params.env_radius = R;
+  params.robot_radius = r;
+  params.target = 1.0;
+  params.stop_at_failure = false;
+  const Vec3 a(0.01, 0.02, 0.03), t = Vec3(0.3, -0.5, 0.8).normalized(), b = a + L * t;
+  const Vec3 perp = t.cross(Vec3::UnitX()).normalized();
+  for (const double off : {1e-8, 1.7e-8, 1e-7}) {
+    const std::vector<Vec3> centres = {a - 0.05 * t + off * perp, b + 0.05 * t + off * perp};
+    double entry = 1e300, all = 1e300;
+    const FeatureResult result =
+        measure_edge(a, b, NormalCap{}, centres, params, SampledMinima{entry, all});
+    // The line bound's exact minimum, at the middle: 0.8 m along from both centres.
+    const long double along = 0.5L * (L + 0.1L);
+    const long double exact = sqrtl((long double)outer * outer - along * along) - off - r;
+    EXPECT_LE((long double)result.clearance, exact + 1e-15L) << off;
+    EXPECT_GT((long double)result.clearance, exact - 1e-7L) << off;  // and close to it
+  }
+}
+
 double area(const Piece& t) {
   return 0.5 * (t.p[1] - t.p[0]).cross(t.p[2] - t.p[0]).norm();
 }
