@@ -177,6 +177,34 @@ void check_xml_shape(const std::string& text, const std::string& source) {
   }
 }
 
+// Refuses a '%' in any attribute value: urdfdom hands some messages that quote a value (a vector
+// it cannot read, a radius that is not a number) to console_bridge as the printf format itself, so
+// "%s" in a value reads arbitrary memory there (a fuzzer finding). No URDF quantity needs a '%'.
+void check_no_percent(const TiXmlDocument& doc, const std::string& source) {
+  // Depth first in document order, so that the first offending element is the one named.
+  std::vector<const TiXmlElement*> stack;
+  auto push_children = [&stack](const TiXmlNode& parent) {
+    const std::size_t first = stack.size();
+    for (const TiXmlElement* c = parent.FirstChildElement(); c; c = c->NextSiblingElement())
+      stack.push_back(c);
+    std::reverse(stack.begin() + static_cast<std::ptrdiff_t>(first), stack.end());
+  };
+  push_children(doc);
+  while (!stack.empty()) {
+    const TiXmlElement* e = stack.back();
+    stack.pop_back();
+    for (const TiXmlAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+      if (std::string_view(a->Value()).find('%') == std::string_view::npos) continue;
+      throw InputError(source + ":" + std::to_string(e->Row()) + ":" +
+                       std::to_string(e->Column()) + ": <" + e->ValueStr() + "> attribute '" +
+                       a->Name() + "' holds a '%': not accepted (the URDF reader, urdfdom, would "
+                       "take it for printf format text); expected numbers, names or file paths "
+                       "without '%'");
+    }
+    push_children(*e);
+  }
+}
+
 // Parses the XML (InputError with line and column if it is not well formed) and records where
 // the robot's link and joint elements are.
 ElementLines xml_lines(const std::string& text, const std::string& source) {
@@ -189,6 +217,7 @@ ElementLines xml_lines(const std::string& text, const std::string& source) {
     throw InputError(source + ":" + std::to_string(row) + ":" + std::to_string(col) +
                      ": invalid XML: " + doc.ErrorDesc());
   }
+  check_no_percent(doc, source);
   ElementLines lines;
   // The first <robot> element, as urdfdom takes it (not merely the first element).
   const TiXmlElement* robot = doc.FirstChildElement("robot");

@@ -276,6 +276,15 @@ TEST(UrdfChain, BadInputNamesTheFileLineAndElement) {
            "<joint name=\"g\" type=\"fixed\"><parent link=\"b\"/><child "
            "link=\"c\"/></joint></robot>",
        "a", "c", "no revolute or continuous joint"},
+      // A '%' anywhere urdfdom would quote it in a printf format (a fuzzer finding: a SEGV).
+      {std::string(kHeader) + links + revolute("j1", "a", "b", "<origin xyz=\"%s%s%s 0\"/>") +
+           revolute("j2", "b", "c") + "</robot>",
+       "a", "c", "t.urdf:4:71: <origin> attribute 'xyz' holds a '%'"},
+      {std::string(kHeader) +
+           "<link name=\"a\"><collision><geometry><cylinder radius=\"%n\" length=\"1\"/>"
+           "</geometry></collision></link><link name=\"b\"/><link name=\"c\"/>\n" +
+           revolute("j1", "a", "b") + revolute("j2", "b", "c") + "</robot>",
+       "a", "c", "t.urdf:3:"},
   };
   for (const Case& c : cases) {
     const std::string message = message_of(c.text, c.base, c.tip);
