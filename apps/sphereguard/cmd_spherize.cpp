@@ -1,4 +1,5 @@
 // `sphereguard spherize`: environment spheres with a measured safety certificate.
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -32,6 +33,7 @@ struct SpherizeArgs {
   double mesh_scale = 1.0;
   double spacing = 0.0;
   bool allow_unsafe = false;
+  bool quiet = false;
   std::string out;
   std::string cloud;  // --cloud FILE: alone, or merged with --scene's boxes
   double noise = 0.0, cad_tolerance = 0.0, scan_gap = 0.0;
@@ -81,6 +83,27 @@ std::string cloud_normals_csv(const Structure& structure, const SpherizeResult& 
   return out;
 }
 
+// Progress lines on stderr, only for a run that lasts: lines that come in the first second are
+// held, and printed with the first one after it (a short run prints nothing).
+std::function<void(const std::string&)> delayed_progress() {
+  struct State {
+    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+    std::vector<std::string> held;
+    bool shown = false;
+  };
+  return [state = std::make_shared<State>()](const std::string& line) {
+    if (!state->shown) {
+      state->held.push_back(line);
+      if (std::chrono::steady_clock::now() - state->start < std::chrono::seconds(1)) return;
+      state->shown = true;
+      for (const std::string& held : state->held) std::fprintf(stderr, "%s\n", held.c_str());
+      state->held.clear();
+      return;
+    }
+    std::fprintf(stderr, "%s\n", line.c_str());
+  };
+}
+
 int run_spherize(const SpherizeArgs& args) {
   check_out_dir(args.out);
   Scene scene = args.scene.resolve();
@@ -99,6 +122,7 @@ int run_spherize(const SpherizeArgs& args) {
   SpherizeOptions options = spherize_options(scene.env);
   options.robot_radius = r.radius;
   options.spacing = args.spacing;
+  if (!args.quiet) options.progress = delayed_progress();
   const SpherizeResult result = spherize(scene.structure, options);
   const SafetyCertificate& cert = result.certificate;
   std::size_t points = 0;
@@ -174,6 +198,9 @@ Command add_spherize_command(CLI::App& parent) {
                   "1 mm)");
   app->add_option("--scan-gap", args->scan_gap,
                   "the cloud's sampling gap assumed (m; default: estimated from the points)");
+  app->add_flag("--quiet", args->quiet,
+                "no progress lines (otherwise a run over a second reports each stage of the mesh "
+                "certificate on stderr)");
   app->add_option("--out", args->out, "output directory")->required();
   return {app, [args] { return run_spherize(*args); }};
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -209,6 +210,12 @@ class Spherizer {
     for (std::size_t m = 0; m < meshes_.size(); ++m) place_faces(m);
     make_grid();
     for (std::size_t m = 0; m < meshes_.size(); ++m) place_rest(m);
+    if (params_.progress) {
+      std::size_t triangles = 0;
+      for (const MeshSolid& solid : meshes_) triangles += solid.mesh.triangles.size();
+      say("mesh certificate: %zu meshes, %zu triangles, %zu centres placed", meshes_.size(),
+          triangles, spheres_.size());
+    }
     measure_and_refine();
     report();
   }
@@ -270,6 +277,18 @@ class Spherizer {
         merger_.add(mesh.vertices[v], true);
       }
     }
+  }
+
+  // One progress line (printf-style format) when the caller asked for them.
+  template <typename... Args>
+  void say(const char* format, Args... args) const {
+    if (!params_.progress) return;
+    char line[256];
+    std::snprintf(line, sizeof line, format, args...);
+    params_.progress(line);
+  }
+  static double seconds_since(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
 
   void make_grid() {
@@ -496,6 +515,8 @@ class Spherizer {
     // Rounds: measure, then put a centre at each failing point not already near a new one.
     const double new_gap = 0.25 * params_.face_covering;
     for (int round = 0; round < kMaxRefineRounds && !pending.empty(); ++round) {
+      const auto start = std::chrono::steady_clock::now();
+      const std::size_t measured = pending.size(), before = spheres_.size();
       std::vector<Failure> failures = measure_all(pending, bounds_);
       std::stable_sort(failures.begin(), failures.end(), [](const Failure& a, const Failure& b) {
         return a.clearance < b.clearance;
@@ -517,6 +538,10 @@ class Spherizer {
           std::unique(pending.begin(), pending.end(),
                       [&](const Element& a, const Element& b) { return key(a) == key(b); }),
           pending.end());
+      say("mesh certificate round %d: %zu elements measured in %.2f s, %zu below the %.3f mm "
+          "target, %zu centres added",
+          round + 1, measured, seconds_since(start), pending.size(), 1e3 * bounds_.target,
+          spheres_.size() - before);
     }
     // Whatever still fails gets its proven bound (no target): the certificate says so. Once
     // centres were added, every element is measured again against minima sampled on the final
@@ -525,7 +550,12 @@ class Spherizer {
     BoundParams final_bounds = bounds_;
     final_bounds.stop_at_failure = false;
     if (refined) uppers_.assign(entries_.size(), kInf);
-    (void)measure_all(refined ? every : pending, final_bounds);
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<Element>& last = refined ? every : pending;
+    (void)measure_all(last, final_bounds);
+    if (!last.empty())
+      say("mesh certificate: final measure of %zu elements in %.2f s", last.size(),
+          seconds_since(start));
   }
 
   void collect(ElementType type, std::size_t m, const std::vector<Measured>& clear,

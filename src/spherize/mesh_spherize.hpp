@@ -1,5 +1,7 @@
 #pragma once
 // Environment spheres on triangle meshes and their certificate entries (docs/safety.md, "Meshes").
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "sphereguard/geometry/structure.hpp"
@@ -19,6 +21,7 @@ struct MeshSpherizeParams {
   double target_clearance = 0.0;  ///< every mesh feature is refined until it proves this (m;
                                   ///< the face covering's less the centres' float rounding)
   RegionTolerance tolerance;      ///< coplanarity of triangles merged into one face
+  std::function<void(const std::string&)> progress;  ///< one line per stage (may be empty)
 };
 
 /// Covers every mesh: rectilinear faces with the box path's lattices, other large planar faces

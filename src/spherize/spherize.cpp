@@ -128,6 +128,7 @@ SpherizeResult spherize_cad(const Structure& world, const SpherizeOptions& optio
     params.target_clearance =
         guaranteed_clearance(options.env_radius, options.robot_radius, face_covering) -
         centre_rounding;
+    params.progress = options.progress;
     internal::spherize_meshes(structure.meshes, params, merger, result.spheres, cert);
   }
   cert.sphere_count = result.spheres.size();

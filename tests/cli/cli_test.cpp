@@ -70,7 +70,9 @@ TEST(Cli, HelpExits0) {
     EXPECT_EQ(r.code, 0) << args << ":\n" << r.out;
     EXPECT_FALSE(r.out.empty()) << args;
   }
-  EXPECT_NE(run_cli("spherize --help").out.find("--allow-unsafe"), std::string::npos);
+  const std::string spherize_help = run_cli("spherize --help").out;
+  EXPECT_NE(spherize_help.find("--allow-unsafe"), std::string::npos);
+  EXPECT_NE(spherize_help.find("--quiet"), std::string::npos);
 }
 
 TEST(Cli, NoOrUnknownSubcommandExits2) {

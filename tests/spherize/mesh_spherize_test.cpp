@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <limits>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -69,6 +72,37 @@ TEST(MeshSpherize, OneLargeTriangleIsCoveredInFewRounds) {
   const SafetyCertificate c = spherize(one_mesh(mesh), SpherizeOptions{}).certificate;
   EXPECT_TRUE(c.safe) << 1e3 * c.guaranteed_clearance << " mm";
   EXPECT_GE(c.guaranteed_clearance, SpherizeOptions{}.safety);
+}
+
+TEST(MeshSpherize, ProgressReportsEachStageAndChangesNothing) {
+  // The 3 m triangle above needs refinement rounds: placement, the rounds in order, the final
+  // measure; the centres the rounds report add up to the set; the set is the one without progress.
+  TriangleMesh mesh;
+  mesh.vertices = {Vec3(0, 0, 0), Vec3(3, 0, 0), Vec3(double{0.9f}, double{2.4f}, 0)};
+  mesh.triangles = {{0, 1, 2}};
+  const SpherizeResult quiet = spherize(one_mesh(mesh), SpherizeOptions{});
+  SpherizeOptions options;
+  std::vector<std::string> lines;
+  options.progress = [&lines](const std::string& line) { lines.push_back(line); };
+  const SpherizeResult told = spherize(one_mesh(mesh), options);
+  ASSERT_EQ(told.spheres.size(), quiet.spheres.size());
+  for (std::size_t i = 0; i < told.spheres.size(); ++i)
+    ASSERT_EQ(told.spheres.center(i), quiet.spheres.center(i)) << i;
+  ASSERT_GE(lines.size(), 3u);
+  std::size_t placed = 0, added = 0;
+  ASSERT_EQ(std::sscanf(lines.front().c_str(), "mesh certificate: 1 meshes, 1 triangles, %zu", &placed),
+            1)
+      << lines.front();
+  for (std::size_t k = 1; k + 1 < lines.size(); ++k) {
+    const std::string head = "mesh certificate round " + std::to_string(k) + ": ";
+    ASSERT_EQ(lines[k].rfind(head, 0), 0u) << lines[k];
+    const std::size_t at = lines[k].find("target, ");
+    ASSERT_NE(at, std::string::npos) << lines[k];
+    added += std::stoul(lines[k].substr(at + 8));
+  }
+  EXPECT_EQ(lines.back().rfind("mesh certificate: final measure of ", 0), 0u) << lines.back();
+  EXPECT_GT(added, 0u);
+  EXPECT_EQ(placed + added, told.spheres.size());
 }
 
 TEST(MeshSpherize, FileRoundingLowersTheMeshCertificate) {

@@ -1,6 +1,9 @@
 #pragma once
 // Environment spheres for polyhedral structures: hex or square lattices on the exposed faces of
 // boxes and on the faces of triangle meshes.
+#include <functional>
+#include <string>
+
 #include "sphereguard/geometry/structure.hpp"
 #include "sphereguard/spheres/sphere_set.hpp"
 #include "sphereguard/spherize/certificate.hpp"
@@ -24,6 +27,9 @@ struct SpherizeOptions {
   double margin = 1e-3;  ///< relative reduction of the default spacing that absorbs float rounding
   /// Refuse (InputError) when the sphere count estimated from the surface exceeds this.
   double max_spheres = kDefaultMaxSpheres;
+  /// Called with one line per stage of the mesh certificate (placement, each refinement round,
+  /// the final measure), from the calling thread; empty: silent.
+  std::function<void(const std::string&)> progress;
 };
 
 /// The sphere set and the certificate measured on it.
