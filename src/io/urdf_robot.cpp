@@ -195,9 +195,9 @@ void check_no_percent(const TiXmlDocument& doc, const std::string& source) {
     stack.pop_back();
     for (const TiXmlAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
       if (std::string_view(a->Value()).find('%') == std::string_view::npos) continue;
-      throw InputError(source + ":" + std::to_string(e->Row()) + ":" +
-                       std::to_string(e->Column()) + ": <" + e->ValueStr() + "> attribute '" +
-                       a->Name() + "' holds a '%': not accepted (the URDF reader, urdfdom, would "
+      throw InputError(source + ":" + std::to_string(e->Row()) + ":" + std::to_string(e->Column()) +
+                       ": <" + e->ValueStr() + "> attribute '" + a->Name() +
+                       "' holds a '%': not accepted (the URDF reader, urdfdom, would "
                        "take it for printf format text); expected numbers, names or file paths "
                        "without '%'");
     }

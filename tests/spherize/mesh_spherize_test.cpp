@@ -90,8 +90,9 @@ TEST(MeshSpherize, ProgressReportsEachStageAndChangesNothing) {
     ASSERT_EQ(told.spheres.center(i), quiet.spheres.center(i)) << i;
   ASSERT_GE(lines.size(), 3u);
   std::size_t placed = 0, added = 0;
-  ASSERT_EQ(std::sscanf(lines.front().c_str(), "mesh certificate: 1 meshes, 1 triangles, %zu", &placed),
-            1)
+  ASSERT_EQ(
+      std::sscanf(lines.front().c_str(), "mesh certificate: 1 meshes, 1 triangles, %zu", &placed),
+      1)
       << lines.front();
   for (std::size_t k = 1; k + 1 < lines.size(); ++k) {
     const std::string head = "mesh certificate round " + std::to_string(k) + ": ";
