@@ -141,7 +141,9 @@ int run_spherize(const SpherizeArgs& args) {
   std::cout << certificate_summary(cert) << scan_additions_summary(result.scan_additions);
   if (!cert.safe && !args.allow_unsafe) {
     throw InputError("refusing to write an unsafe sphere set: " + unsafe_reason(cert) +
-                     " (use a smaller --spacing or pass --allow-unsafe to write it marked unsafe)");
+                     (unsafe_by_file_rounding(cert) ? " (--allow-unsafe writes it marked unsafe)"
+                                                    : " (use a smaller --spacing or pass "
+                                                      "--allow-unsafe to write it marked unsafe)"));
   }
   const std::filesystem::path dir = args.out;
   OutputSet set(dir);  // one set: a reader never sees files of two runs (docs/formats.md)

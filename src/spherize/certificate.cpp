@@ -92,11 +92,38 @@ std::string unsafe_reason(const SafetyCertificate& c) {
                   "%.2f mm off the surface; the bound s is %.2f mm)",
                   1e3 * feature->clearance, 1e3 * c.safety, 1e3 * feature->covering_radius,
                   1e3 * feature->off_surface, 1e3 * c.bound_s);
-    return feature->label + text;
+    std::string reason = feature->label + text;
+    if (unsafe_by_file_rounding(c)) {
+      std::snprintf(text, sizeof text,
+                    "; the mesh file's float rounding (%.3g mm) alone makes it unsafe, and no "
+                    "spacing can make that up: text mesh coordinates are read as float, so write "
+                    "the file about a local origin and place it with the scene's mesh position "
+                    "(docs/formats.md), or store it as binary STL",
+                    1e3 * feature->file_rounding);
+      reason += text;
+    }
+    return reason;
   }
   std::snprintf(text, sizeof text, "guaranteed clearance %.2f mm < Ds %.2f mm",
                 1e3 * c.guaranteed_clearance, 1e3 * c.safety);
   return text;
+}
+
+bool unsafe_by_file_rounding(const SafetyCertificate& c) {
+  if (c.safe || c.sphere_count == 0) return false;
+  for (const CloudCoverage& k : c.clouds) {
+    if ((k.centres > 0 && k.clearance < c.safety) || (k.near_cad > 0 && k.cad_clearance < c.safety))
+      return false;
+  }
+  bool rounding = false;
+  for (const auto* list : {&c.faces, &c.edges, &c.vertices}) {
+    for (const FeatureCoverage& f : *list) {
+      if (f.clearance >= c.safety) continue;
+      if (f.file_rounding <= 0.0 || f.clearance + f.file_rounding < c.safety) return false;
+      rounding = true;
+    }
+  }
+  return rounding;
 }
 
 std::string certificate_summary(const SafetyCertificate& c) {

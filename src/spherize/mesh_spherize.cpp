@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <string>
 #include <tuple>
@@ -587,14 +588,21 @@ class Spherizer {
       if (e.count == 0) continue;
       static const char* names[] = {"triangle", "edge", "vertex"};
       // The file's surface lies within the reader's rounding of the mesh measured here.
-      const double rounding = meshes_[e.mesh].mesh.file_rounding;
-      char lowered[64] = "";
-      if (rounding > 0.0)
-        std::snprintf(lowered, sizeof lowered, "; file rounding %.3g mm", 1e3 * rounding);
+      const MeshSolid& solid = meshes_[e.mesh];
+      const double rounding = solid.mesh.file_rounding;
+      std::string lowered;
+      if (rounding > 0.0) {
+        char text[64];
+        std::snprintf(text, sizeof text, "; file rounding %.3g mm", 1e3 * rounding);
+        lowered = text;
+        // The file named (its name only), so that a refusal for its rounding says which.
+        if (!solid.source.empty())
+          lowered += " in " + std::filesystem::path(solid.source).filename().string();
+      }
       FeatureCoverage f{e.label + " (" + std::to_string(e.count) + " elements; worst " +
                             names[static_cast<int>(e.worst_type)] + " #" + std::to_string(e.worst) +
                             lowered + ")",
-                        e.covering, e.off, e.clearance - rounding};
+                        e.covering, e.off, e.clearance - rounding, rounding};
       auto& list = e.list == ElementType::kTriangle ? cert_.faces
                    : e.list == ElementType::kEdge   ? cert_.edges
                                                     : cert_.vertices;

@@ -121,6 +121,25 @@ TEST(MeshSpherize, FileRoundingLowersTheMeshCertificate) {
   ASSERT_FALSE(rounded.certificate.faces.empty());
   EXPECT_NE(rounded.certificate.faces[0].label.find("file rounding 50 mm"), std::string::npos)
       << rounded.certificate.faces[0].label;
+  EXPECT_EQ(rounded.certificate.faces[0].file_rounding, 0.05);
+  // The refusal says that spacing cannot help: the rounding alone made it unsafe.
+  EXPECT_TRUE(unsafe_by_file_rounding(rounded.certificate));
+  EXPECT_NE(unsafe_reason(rounded.certificate).find("no spacing can make that up"),
+            std::string::npos)
+      << unsafe_reason(rounded.certificate);
+  // Negative controls: a spacing too wide is unsafe without rounding, or with it as well.
+  SpherizeOptions wide;
+  wide.spacing = 0.12;
+  mesh.file_rounding = 0.0;
+  const SafetyCertificate sparse = spherize(one_mesh(mesh), wide).certificate;
+  ASSERT_FALSE(sparse.safe);
+  EXPECT_FALSE(unsafe_by_file_rounding(sparse));
+  EXPECT_EQ(unsafe_reason(sparse).find("no spacing"), std::string::npos) << unsafe_reason(sparse);
+  mesh.file_rounding = 0.001;
+  const SafetyCertificate both = spherize(one_mesh(mesh), wide).certificate;
+  ASSERT_FALSE(both.safe);
+  EXPECT_FALSE(unsafe_by_file_rounding(both));
+  EXPECT_FALSE(unsafe_by_file_rounding(exact));
 }
 
 TEST(MeshSpherize, IBeamMeshIsAsGoodAsThePrimitives) {

@@ -15,6 +15,9 @@ struct FeatureCoverage {
   double covering_radius = 0.0;  ///< Largest distance from the feature to its nearest centre (m).
   double off_surface = 0.0;  ///< Largest distance of the feature's centres from its plane/line (m).
   double clearance = 0.0;    ///< Guaranteed clearance over this feature for radius >= r (m).
+  /// How much of the clearance the mesh file's float rounding took (m; 0 for boxes and exact
+  /// files): clearance is the measured bound less this.
+  double file_rounding = 0.0;
 };
 
 /// What was assumed and measured for the spheres of one scanned point cloud (docs/safety.md s.8).
@@ -67,6 +70,11 @@ void finalize_certificate(SafetyCertificate& certificate);
 /// Why the set is not certified, for a refusal: the weakest cloud (with its file) or feature and
 /// the terms of its bound (mm); "" is never returned.
 std::string unsafe_reason(const SafetyCertificate& certificate);
+
+/// True when the set is unsafe only through mesh files' float rounding: every feature below Ds
+/// would reach it without its file_rounding, and every cloud reaches it (no spacing can help;
+/// the file's coordinates must be made local).
+bool unsafe_by_file_rounding(const SafetyCertificate& certificate);
 
 /// A short human-readable summary (several lines, metres and millimetres).
 std::string certificate_summary(const SafetyCertificate& certificate);
