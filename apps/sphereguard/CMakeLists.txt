@@ -4,6 +4,7 @@ add_executable(sphereguard_cli
   main.cpp
   scene_options.cpp
   out_path.cpp
+  progress_lines.cpp
   bridge_print.cpp
   cmd_bench.cpp
   cmd_bridge.cpp

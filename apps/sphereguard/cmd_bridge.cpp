@@ -13,6 +13,7 @@
 #include "bridge_print.hpp"
 #include "commands.hpp"
 #include "out_path.hpp"
+#include "progress_lines.hpp"
 #include "scene_options.hpp"
 #include "sphereguard/core/output_set.hpp"
 #include "sphereguard/io/robot_sources.hpp"
@@ -42,6 +43,7 @@ int run_bridge(const BridgeArgs& args) {
   options.robot_spheres = args.robot_spheres.resolve();
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   if (!args.quiet) {
+    options.spherize_progress = delayed_progress();
     options.track.progress = [tty](int done, int total, bool backward) {
       if (tty) {
         std::fprintf(stderr, "\rsolving waypoint %d/%d%s   ", done, total,
@@ -87,7 +89,9 @@ Command add_bridge_command(CLI::App& parent) {
                   "your own targets instead of the scene's path: CSV with columns x,y,z,nx,ny,nz "
                   "(m, world frame) and optionally name,segment");
   app->add_option("--out", args->out, "output directory")->capture_default_str();
-  app->add_flag("--quiet", args->quiet, "no progress lines");
+  app->add_flag(
+      "--quiet", args->quiet,
+      "no progress lines (waypoints solved; the mesh certificate of a run over a second)");
   return {app, [args] { return run_bridge(*args); }};
 }
 

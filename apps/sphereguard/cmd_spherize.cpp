@@ -1,5 +1,4 @@
 // `sphereguard spherize`: environment spheres with a measured safety certificate.
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -11,6 +10,7 @@
 
 #include "commands.hpp"
 #include "out_path.hpp"
+#include "progress_lines.hpp"
 #include "scene_options.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/core/output_set.hpp"
@@ -81,27 +81,6 @@ std::string cloud_normals_csv(const Structure& structure, const SpherizeResult& 
     }
   }
   return out;
-}
-
-// Progress lines on stderr, only for a run that lasts: lines that come in the first second are
-// held, and printed with the first one after it (a short run prints nothing).
-std::function<void(const std::string&)> delayed_progress() {
-  struct State {
-    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
-    std::vector<std::string> held;
-    bool shown = false;
-  };
-  return [state = std::make_shared<State>()](const std::string& line) {
-    if (!state->shown) {
-      state->held.push_back(line);
-      if (std::chrono::steady_clock::now() - state->start < std::chrono::seconds(1)) return;
-      state->shown = true;
-      for (const std::string& held : state->held) std::fprintf(stderr, "%s\n", held.c_str());
-      state->held.clear();
-      return;
-    }
-    std::fprintf(stderr, "%s\n", line.c_str());
-  };
 }
 
 int run_spherize(const SpherizeArgs& args) {

@@ -275,11 +275,14 @@ nlohmann::json robot_scene_json(const RobotModel& model, const RobotSpheres& sph
           {"spheres", list}};
 }
 
-SpherizeResult certified_environment(const Scene& scene, const RobotSpheres& spheres) {
+SpherizeResult certified_environment(const Scene& scene, const RobotSpheres& spheres,
+                                     const std::function<void(const std::string&)>& progress) {
   // The smallest robot sphere sets the environment spacing (docs/safety.md section 1).
   EnvSpheresConfig env = scene.env;
   env.robot_radius = spacing_robot_radius(scene.env, spheres).radius;
-  SpherizeResult spherized = spherize(scene.structure, spherize_options(env));
+  SpherizeOptions options = spherize_options(env);
+  options.progress = progress;
+  SpherizeResult spherized = spherize(scene.structure, options);
   if (!spherized.certificate.safe) {
     throw InputError(scene.source + ": environment spheres are not certified safe: " +
                      unsafe_reason(spherized.certificate));
@@ -287,10 +290,11 @@ SpherizeResult certified_environment(const Scene& scene, const RobotSpheres& sph
   return spherized;
 }
 
-void spherize_run_environment(BridgeRun& run) {
+void spherize_run_environment(BridgeRun& run,
+                              const std::function<void(const std::string&)>& progress) {
   run.scene.env.robot_radius = spacing_robot_radius(run.scene.env, run.spheres).radius;
   const auto start = std::chrono::steady_clock::now();
-  SpherizeResult spherized = certified_environment(run.scene, run.spheres);
+  SpherizeResult spherized = certified_environment(run.scene, run.spheres, progress);
   run.certificate = spherized.certificate;
   run.scan_additions = std::move(spherized.scan_additions);
   run.environment = SphereIndex(std::move(spherized.spheres));
@@ -318,7 +322,7 @@ BridgeRun run_bridge_job(const Scene& scene, const BridgeJobOptions& options) {
                             scene.source);
   run.spheres = robot_spheres_for(scene.robot, options.robot_spheres);
   run.sphere_model = options.robot_spheres.value_or(scene.robot.sphere_model);
-  spherize_run_environment(run);
+  spherize_run_environment(run, options.spherize_progress);
 
   const PoseProblem problem = bridge_pose_problem(run);
   TrackOptions track = options.track;

@@ -119,7 +119,7 @@ bool unsafe_by_file_rounding(const SafetyCertificate& c) {
   for (const auto* list : {&c.faces, &c.edges, &c.vertices}) {
     for (const FeatureCoverage& f : *list) {
       if (f.clearance >= c.safety) continue;
-      if (f.file_rounding <= 0.0 || f.clearance + f.file_rounding < c.safety) return false;
+      if (f.clearance + f.file_rounding < c.safety) return false;
       rounding = true;
     }
   }

@@ -11,6 +11,7 @@
 
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/geometry/bridge.hpp"
+#include "sphereguard/io/scene_file.hpp"
 #include "sphereguard/io/sphere_set_file.hpp"
 #include "sphereguard/kinematics/forward_kinematics.hpp"
 #include "sphereguard/path/trajectory_check.hpp"
@@ -81,6 +82,25 @@ TEST(BridgeJob, VerdictIsTheSameAtGeoreferencedCoordinates) {
     for (std::size_t k = 0; k < a.size(); ++k)
       EXPECT_NEAR(a[k], b[k], 1e-4) << "waypoint " << w + 1 << " distance " << k;
   }
+}
+
+TEST(BridgeJob, SpherizeProgressReachesTheCaller) {
+  // The mesh example's beam mesh gets its certificate stages through the job's option.
+  const Scene scene =
+      load_scene_file(std::string(SPHEREGUARD_SOURCE_DIR) + "/scenes/mesh_example.yaml");
+  BridgeJobOptions options;
+  options.plan_motions = false;
+  std::vector<std::string> lines;
+  options.spherize_progress = [&lines](const std::string& line) { lines.push_back(line); };
+  const BridgeRun run = run_bridge_job(scene, options);
+  ASSERT_GE(lines.size(), 2u);
+  EXPECT_EQ(lines[0].rfind("mesh certificate: 1 meshes, ", 0), 0u) << lines[0];
+  EXPECT_EQ(lines[1].rfind("mesh certificate round 1: ", 0), 0u) << lines[1];
+  // Without meshes there is no mesh certificate, and nothing to say.
+  std::vector<std::string> none;
+  (void)certified_environment(default_scene(), default_run().spheres,
+                              [&none](const std::string& line) { none.push_back(line); });
+  EXPECT_TRUE(none.empty()) << none.front();
 }
 
 TEST(BridgeJob, SummaryHasTheDocumentedKeys) {

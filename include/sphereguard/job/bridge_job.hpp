@@ -26,6 +26,8 @@ struct BridgeJobOptions {
   /// Sphere model instead of the scene's (robot_spheres_for); nullopt = the scene's choice.
   std::optional<SphereModel> robot_spheres;
   TrackOptions track;  ///< its task (stand-off and cone) is the scene's task.options
+  /// Lines from spherizing the scene (SpherizeOptions::progress; empty: silent).
+  std::function<void(const std::string&)> spherize_progress;
   /// Plan home -> first waypoint, last waypoint -> home (when the scene has a home) and a motion
   /// around every segment whose straight motion is not certified (docs/bridge.md).
   bool plan_motions = true;
@@ -89,13 +91,16 @@ struct BridgeRun {
 nlohmann::json robot_scene_json(const RobotModel& model, const RobotSpheres& spheres);
 
 /// The scene's environment spheres, spaced for spacing_robot_radius(scene.env, spheres) (the r of
-/// the spacing rule); InputError when their certificate is not safe.
-SpherizeResult certified_environment(const Scene& scene, const RobotSpheres& spheres);
+/// the spacing rule); InputError when their certificate is not safe. `progress` gets spherize's
+/// lines (SpherizeOptions::progress; empty: silent).
+SpherizeResult certified_environment(const Scene& scene, const RobotSpheres& spheres,
+                                     const std::function<void(const std::string&)>& progress = {});
 
 /// Spherizes run.scene for run.spheres (certified_environment): sets run.environment,
 /// run.certificate, run.scan_additions, run.spherize_ms and run.scene.env.robot_radius (the r of
 /// the spacing rule). InputError when the environment is not certified safe.
-void spherize_run_environment(BridgeRun& run);
+void spherize_run_environment(BridgeRun& run,
+                              const std::function<void(const std::string&)>& progress = {});
 
 /// Runs the job; InputError for bad scenes (no task, a stand-off beyond the arm's reach, a path
 /// point farther than task.max_path_offset from the structure, unsafe sphere set, bad options).
