@@ -249,6 +249,46 @@ TEST(Spherize, EmptyStructureIsRefusedNotCertified) {
   EXPECT_NE(unsafe_reason(empty).find("nothing to protect"), std::string::npos);
 }
 
+TEST(Spherize, UnsafeByFileRoundingOnlyWhenRoundingAloneIsTheCause) {
+  // A mesh face 1 mm short of Ds, 3 mm of it the file's rounding: no spacing can help.
+  SafetyCertificate c;
+  c.env_radius = 0.02;
+  c.safety = 0.006;
+  c.sphere_count = 10;
+  c.faces.push_back({"mesh face", 0.039, 0.0, 0.005, 0.003});
+  c.edges.push_back({"box edge", 0.039, 0.0, 0.008, 0.0});
+  finalize_certificate(c);
+  ASSERT_FALSE(c.safe);
+  EXPECT_TRUE(unsafe_by_file_rounding(c));
+  // Each of these has another cause below Ds as well, so the answer is no.
+  SafetyCertificate more = c;
+  more.faces[0].file_rounding = 0.0005;  // rounding too small to be the cause
+  EXPECT_FALSE(unsafe_by_file_rounding(more));
+  more = c;
+  more.edges[0].clearance = 0.004;  // a box edge short of Ds
+  EXPECT_FALSE(unsafe_by_file_rounding(more));
+  more = c;
+  more.clouds.emplace_back();
+  more.clouds[0].centres = 5;
+  more.clouds[0].clearance = 0.002;  // a cloud's own spheres short of Ds
+  EXPECT_FALSE(unsafe_by_file_rounding(more));
+  more.clouds[0].clearance = 0.01;
+  more.clouds[0].near_cad = 3;
+  more.clouds[0].cad_clearance = 0.002;  // its points on the CAD short of Ds
+  EXPECT_FALSE(unsafe_by_file_rounding(more));
+  more.clouds[0].cad_clearance = 0.01;
+  EXPECT_TRUE(unsafe_by_file_rounding(more));
+  // A safe set, or one without spheres, is never reported so.
+  more = c;
+  more.faces[0].clearance = 0.007;
+  finalize_certificate(more);
+  ASSERT_TRUE(more.safe);
+  EXPECT_FALSE(unsafe_by_file_rounding(more));
+  more = c;
+  more.sphere_count = 0;
+  EXPECT_FALSE(unsafe_by_file_rounding(more));
+}
+
 TEST(Spherize, CoordinatesAreCheckedBeforeAnyGeometry) {
   Structure far;
   Box box;
