@@ -129,6 +129,11 @@ void keep_within_reach(const Vec3 (&p)[N], double reach, const std::vector<Vec3>
   }
 }
 
+// A child piece gets its own list of the centres within its reach when its parent's has more than
+// this many; smaller lists are shared. Filtering drops only centres that cannot help (the bounds
+// are the same); 6 was the fastest of 4, 6, 8 and 16 on a 10 m cube mesh (3.8 s at 16, 2.7 s).
+constexpr std::size_t kFilterAbove = 6;
+
 // Depth-first branch and bound over sub-pieces of N corners; split(piece, emit) makes them.
 // Each piece keeps the centres that can matter to it: those within reach of its corners' ball.
 template <int N, class Terms, class Split>
@@ -203,7 +208,7 @@ FeatureResult branch_and_bound(const Vec3 (&root)[N], int max_depth,
       for (int k = 0; k < N; ++k) c.p[k] = child[k];
       c.depth = piece.depth + 1;
       c.list = piece.list;
-      if (lists[piece.list].size() > 16) {
+      if (lists[piece.list].size() > kFilterAbove) {
         std::size_t slot;
         if (free_lists.empty()) {
           slot = lists.size();
