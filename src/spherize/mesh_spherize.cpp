@@ -425,34 +425,49 @@ class Spherizer {
     return static_cast<std::uint32_t>(entries_.size() - 1);
   }
 
+  // The ball (centre, radius; m, W) that holds the element: a centre can help some point of it
+  // only within reach of that ball.
+  std::pair<Vec3, double> element_ball(const Element& el) const {
+    const MeshWork& w = work_[el.mesh];
+    const TriangleMesh& mesh = w.solid->mesh;
+    if (el.type == ElementType::kTriangle) {
+      const auto& tri = mesh.triangles[el.index];
+      const Vec3 &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
+      const Vec3 centre = (a + b + c) / 3.0;
+      return {centre, std::sqrt(std::max({(a - centre).squaredNorm(), (b - centre).squaredNorm(),
+                                          (c - centre).squaredNorm()}))};
+    }
+    if (el.type == ElementType::kEdge) {
+      const Vec3& a = mesh.vertices[w.topo.edges[el.index][0]];
+      const Vec3& b = mesh.vertices[w.topo.edges[el.index][1]];
+      return {0.5 * (a + b), 0.5 * (b - a).norm()};
+    }
+    return {mesh.vertices[el.index], 0.0};
+  }
+
   // Measures one element with `upper` the entries' running minima; records its clearance.
   FeatureResult measure(const Element& el, const BoundParams& bounds, std::vector<Vec3>& scratch_,
                         double* upper, double& all) {
     MeshWork& w = work_[el.mesh];
     const TriangleMesh& mesh = w.solid->mesh;
-    const double reach = bounds.reach();
+    const auto [centre, radius] = element_ball(el);
     scratch_.clear();
+    grid_->gather(centre, bounds.reach() + radius, scratch_);
     FeatureResult result;
     if (el.type == ElementType::kTriangle) {
       const auto& tri = mesh.triangles[el.index];
       const Vec3 &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
-      const Vec3 centre = (a + b + c) / 3.0;
-      const double radius = std::sqrt(std::max(
-          {(a - centre).squaredNorm(), (b - centre).squaredNorm(), (c - centre).squaredNorm()}));
-      grid_->gather(centre, reach + radius, scratch_);
       result = measure_triangle(a, b, c, w.topo.normals[el.index], scratch_, bounds,
                                 {upper[w.tri_entry[el.index]], all});
       w.tri_clear[el.index] = {result.clearance, result.covering, result.off};
     } else if (el.type == ElementType::kEdge) {
       const Vec3& a = mesh.vertices[w.topo.edges[el.index][0]];
       const Vec3& b = mesh.vertices[w.topo.edges[el.index][1]];
-      grid_->gather(0.5 * (a + b), reach + 0.5 * (b - a).norm(), scratch_);
       result = measure_edge(a, b, edge_cap(mesh, w.topo, el.index), scratch_, bounds,
                             {upper[w.edge_entry[el.index]], all});
       w.edge_clear[el.index] = {result.clearance, result.covering, result.off};
     } else {
       const Vec3& p = mesh.vertices[el.index];
-      grid_->gather(p, reach, scratch_);
       result = measure_vertex(p, w.vertex_caps[el.index], vertex_line(mesh, w.topo, el.index),
                               scratch_, bounds, {upper[w.vertex_entry[el.index]], all});
       w.vertex_clear[el.index] = {result.clearance, result.covering, result.off};
@@ -512,6 +527,7 @@ class Spherizer {
       }
     }
     const std::vector<Element> every = pending;
+    const std::size_t placed = spheres_.size();
     bool refined = false;
     // Rounds: measure, then put a centre at each failing point not already near a new one.
     const double new_gap = 0.25 * params_.face_covering;
@@ -545,18 +561,48 @@ class Spherizer {
           spheres_.size() - before);
     }
     // Whatever still fails gets its proven bound (no target): the certificate says so. Once
-    // centres were added, every element is measured again against minima sampled on the final
-    // set: an element accepted earlier near a minimum that refinement has since raised keeps a
-    // valid but loose bound (docs/safety.md section 7).
+    // centres were added, the elements within reach of one are measured again against minima
+    // sampled on the final set: an element accepted earlier near a minimum that refinement has
+    // since raised keeps a valid but loose bound (docs/safety.md section 7). The others saw every
+    // centre that can help them when they passed, and keep that bound.
     BoundParams final_bounds = bounds_;
     final_bounds.stop_at_failure = false;
     if (refined) uppers_.assign(entries_.size(), kInf);
     const auto start = std::chrono::steady_clock::now();
-    const std::vector<Element>& last = refined ? every : pending;
+    const std::vector<Element> last = refined ? near_added(every, pending, placed) : pending;
     (void)measure_all(last, final_bounds);
     if (!last.empty())
       say("mesh certificate: final measure of %zu elements in %.2f s", last.size(),
           seconds_since(start));
+  }
+
+  // The elements of `every` within reach of a centre added since `placed` (as stored, float),
+  // together with those of `failing` (last measured with a failure), in the order of `every`.
+  std::vector<Element> near_added(const std::vector<Element>& every,
+                                  const std::vector<Element>& failing, std::size_t placed) const {
+    Vec3 lo = Vec3::Constant(kInf), hi = -lo;
+    for (std::size_t i = placed; i < spheres_.size(); ++i) {
+      lo = lo.cwiseMin(spheres_.center(i));
+      hi = hi.cwiseMax(spheres_.center(i));
+    }
+    const double reach = bounds_.reach();
+    CentreGrid added(lo, hi, reach);
+    for (std::size_t i = placed; i < spheres_.size(); ++i) added.insert(spheres_.center(i));
+    auto key = [](const Element& e) { return std::tuple(e.mesh, e.type, e.index); };
+    std::vector<char> keep(every.size(), 0);
+    tbb::parallel_for(std::size_t{0}, every.size(), [&](std::size_t i) {
+      std::vector<Vec3> found;
+      const auto [centre, radius] = element_ball(every[i]);
+      added.gather(centre, reach + radius, found);
+      keep[i] = !found.empty() || std::binary_search(failing.begin(), failing.end(), every[i],
+                                                     [&](const Element& a, const Element& b) {
+                                                       return key(a) < key(b);
+                                                     });
+    });
+    std::vector<Element> out;
+    for (std::size_t i = 0; i < every.size(); ++i)
+      if (keep[i]) out.push_back(every[i]);
+    return out;
   }
 
   void collect(ElementType type, std::size_t m, const std::vector<Measured>& clear,
