@@ -370,16 +370,31 @@ void CentreGrid::gather(const Vec3& p, double radius, std::vector<Vec3>& out) co
 FeatureResult measure_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n,
                                const std::vector<Vec3>& centres, const BoundParams& params,
                                SampledMinima upper) {
-  // A nearest point inside the face has p - q along n: D = in-plane distance, Z = |n . d|.
-  auto terms = [&n](int, const Vec3& e, const Vec3& q, double& d2, double& z) {
-    const Vec3 d = e - q;
-    const double along = n.dot(d);
-    z = std::abs(along);
-    d2 = (d - along * n).squaredNorm();
+  // The search runs in the face's frame: x, y along U, V in the plane, z along n, origin a
+  // (U, V, n orthonormal, so distances are the world's). A nearest point inside the face has
+  // p - q along n: D = in-plane distance, Z = |n . d|, both differences of coordinates there.
+  const Vec3 U = ((b - a) - (b - a).dot(n) * n).normalized();
+  const Vec3 V = n.cross(U);
+  auto local = [&](const Vec3& p) {
+    const Vec3 d = p - a;
+    return Vec3(U.dot(d), V.dot(d), n.dot(d));
+  };
+  std::vector<Vec3> near;
+  near.reserve(centres.size());
+  for (const Vec3& e : centres) near.push_back(local(e));
+  auto terms = [](int, const Vec3& e, const Vec3& q, double& d2, double& z) {
+    const double du = e.x() - q.x(), dv = e.y() - q.y();
+    d2 = du * du + dv * dv;
+    z = std::abs(e.z() - q.z());
   };
   auto split = [](const Vec3(&t)[3], auto&& emit) { split_triangle(t, emit); };
-  const Vec3 root[3] = {a, b, c};
-  return branch_and_bound_parts(root, kMaxFaceDepth, centres, 1, params, upper, terms, split);
+  const Vec3 root[3] = {local(a), local(b), local(c)};
+  FeatureResult result =
+      branch_and_bound_parts(root, kMaxFaceDepth, near, 1, params, upper, terms, split);
+  auto world = [&](const Vec3& q) { return a + q.x() * U + q.y() * V + q.z() * n; };
+  if (result.failing) result.failing = world(*result.failing);
+  for (Vec3& q : result.more_failing) q = world(q);
+  return result;
 }
 
 FeatureResult measure_edge(const Vec3& p0, const Vec3& p1, const NormalCap& cap,
