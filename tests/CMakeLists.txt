@@ -81,7 +81,8 @@ sphereguard_add_test(io_test io/scene_file_test.cpp io/urdf_robot_test.cpp io/li
                      io/intruder_file_test.cpp io/targets_file_test.cpp)
 target_link_libraries(io_test PRIVATE yaml-cpp)  # reads joint_trajectory.yaml back
 sphereguard_add_test(job_test job/bridge_job_test.cpp job/bridge_job_joints_test.cpp
-                     job/simulate_job_test.cpp job/targets_job_test.cpp job/replan_job_test.cpp)
+                     job/simulate_job_test.cpp job/targets_job_test.cpp job/replan_job_test.cpp
+                     job/plan_target_job_test.cpp)
 sphereguard_add_test(report_test report/html_report_test.cpp report/check_report_test.cpp
                      report/replan_report_test.cpp)
 

@@ -23,7 +23,8 @@ Eigen::VectorXd random_configuration(const RobotModel& model, std::mt19937& rng)
   return q;
 }
 
-// Solves one waypoint: the warm start first, then perturbations of it, then random seeds.
+}  // namespace
+
 WaypointResult solve_waypoint(const PoseProblem& problem, const PoseTarget& target,
                               const Eigen::VectorXd& warm, const TrackOptions& options,
                               std::mt19937& rng, PoseWorkspace& ws) {
@@ -64,8 +65,6 @@ WaypointResult solve_waypoint(const PoseProblem& problem, const PoseTarget& targ
   }
   return out;
 }
-
-}  // namespace
 
 std::vector<double> waypoint_distances(const PoseProblem& problem, const Eigen::VectorXd& q,
                                        PoseWorkspace& ws) {

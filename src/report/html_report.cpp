@@ -25,9 +25,10 @@ constexpr double kDeg = 180.0 / M_PI;
 constexpr const char* kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
                                     "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
 
-std::string format(const char* pattern, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, pattern, value);
+template <class... Values>
+std::string format(const char* pattern, Values... values) {
+  char buffer[160];
+  std::snprintf(buffer, sizeof buffer, pattern, values...);
   return buffer;
 }
 
@@ -348,6 +349,20 @@ std::string plan_summary_table(const PlanRun& run) {
   t += row("planned start -> goal", plan.message, plan.solved() ? "sg-ok" : "sg-bad");
   t += row("start", joints(run.q_start));
   t += row("goal", joints(run.q_goal));
+  if (run.goal_target) {
+    const PathTarget& target = *run.goal_target;
+    const Vec3 &p = target.position, &n = target.normal;
+    t += row("goal target (nozzle aimed at)",
+             format("(%.4f, %.4f, %.4f) m, normal (%.3f, %.3f, %.3f)", p.x(), p.y(), p.z(), n.x(),
+                    n.y(), n.z()));
+    const PoseVerification& v = run.goal_pose.verification;
+    t += run.goal_pose.solved
+             ? row("goal pose",
+                   format("verified: aim %.2f mm, stand-off error %.2f mm, cone %.1f deg",
+                          1e3 * v.aim_error, 1e3 * v.standoff_error, v.cone_angle * kDeg),
+                   "sg-ok")
+             : row("goal pose", "not solved: " + run.goal_pose.failure, "sg-bad");
+  }
   if (plan.solved()) {
     t += row("segments certified collision-free",
              std::to_string(plan.segments.size()) + " / " + std::to_string(plan.segments.size()),

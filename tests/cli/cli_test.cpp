@@ -407,6 +407,63 @@ TEST(Cli, PlanHomeToTheWebAndRefusals) {
   EXPECT_EQ(help.code, 0);
   EXPECT_NE(help.out.find("--time-limit-ms"), std::string::npos) << help.out;
   EXPECT_NE(help.out.find("report.html"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("--to-target"), std::string::npos) << help.out;
+}
+
+// `sphereguard plan --to-target`: the goal is the pose aiming the nozzle at a point (here under the
+// bottom flange, the default path's last corner F); plan.json says how the pose came out and the
+// plan checks SAFE again. A target no pose holds exits 1 with the outputs written; a goal given
+// twice or not at all, and a malformed target, exit 2 naming the option.
+TEST(Cli, PlanToTargetAndRefusals) {
+  TempDir out("plan_target");
+  const CliRun planned =
+      run_cli("plan --from home --to-target 0.0,0.80,0.50,0,0,-1 --out " + out.quoted());
+  ASSERT_EQ(planned.code, 0) << planned.out;
+  EXPECT_NE(planned.out.find("goal pose"), std::string::npos) << planned.out;
+  const nlohmann::json plan = nlohmann::json::parse(read_file(out.path() / "plan.json"));
+  EXPECT_EQ(plan["status"], "solved");
+  const nlohmann::json& target = plan["goal_target"];
+  EXPECT_EQ(target["solved"], true);
+  EXPECT_EQ(target["position"], nlohmann::json::parse("[0.0, 0.8, 0.5]"));
+  EXPECT_EQ(target["normal"], nlohmann::json::parse("[0.0, 0.0, -1.0]"));
+  EXPECT_LE(target["aim_error_m"].get<double>(), 0.002);
+  EXPECT_LE(target["standoff_error_m"].get<double>(), 0.005);
+  EXPECT_LE(target["cone_angle_deg"].get<double>(), 45.0);
+  EXPECT_EQ(target["standoff_m"], 0.1);
+  EXPECT_EQ(plan["to_deg"].size(), 6u);
+  const CliRun check = run_cli("check --trajectory '" + (out.path() / "plan.csv").string() + "'");
+  EXPECT_EQ(check.code, 0) << check.out;
+  EXPECT_NE(read_file(out.path() / "report.html").find("goal target (nozzle aimed at)"),
+            std::string::npos);
+
+  TempDir far("plan_target_far");
+  const CliRun unreachable =
+      run_cli("plan --from home --to-target 0,0.7,3.5,0,0,1 --out " + far.quoted());
+  EXPECT_EQ(unreachable.code, 1) << unreachable.out;
+  EXPECT_NE(unreachable.out.find("no verified pose aimed at the target"), std::string::npos)
+      << unreachable.out;
+  const nlohmann::json refused = nlohmann::json::parse(read_file(far.path() / "plan.json"));
+  EXPECT_EQ(refused["status"], "goal_invalid");
+  EXPECT_EQ(refused["goal_target"]["solved"], false);
+  EXPECT_NE(refused["goal_target"]["failure"].get<std::string>().find("out of reach"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(far.path() / "joint_trajectory.yaml"));
+
+  TempDir bad("plan_target_bad");
+  for (const char* args : {"--to home --to-target 0,0.8,0.5,0,0,-1", ""}) {
+    const CliRun twice =
+        run_cli("plan --from home " + std::string(args) + " --out " + bad.quoted());
+    EXPECT_EQ(twice.code, 2) << args << ": " << twice.out;
+    EXPECT_NE(twice.out.find("--to"), std::string::npos) << twice.out;
+    EXPECT_FALSE(fs::exists(bad.path() / "plan.json"));
+  }
+  const CliRun five = run_cli("plan --from home --to-target 0,0.8,0.5,0,0 --out " + bad.quoted());
+  EXPECT_EQ(five.code, 2) << five.out;
+  EXPECT_NE(five.out.find("--to-target: expected x,y,z,nx,ny,nz"), std::string::npos) << five.out;
+  const CliRun zero = run_cli("plan --from home --to-target 0,0.8,0.5,0,0,0 --out " + bad.quoted());
+  EXPECT_EQ(zero.code, 2) << zero.out;
+  EXPECT_NE(zero.out.find("--to-target: normal"), std::string::npos) << zero.out;
+  EXPECT_FALSE(fs::exists(bad.path() / "plan.json"));
 }
 
 // The viewer's data block of a report page.

@@ -3,6 +3,7 @@
 // consecutive solved waypoints: the paper's intermediate points where a joint moves > 10 deg, and
 // the certified motion bound (segment_check.hpp). Nothing is reported safe that was not checked.
 #include <functional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,15 @@ struct TrackResult {
 /// points (signed distance to the virtual surface), metres.
 std::vector<double> waypoint_distances(const PoseProblem& problem, const Eigen::VectorXd& q,
                                        PoseWorkspace& ws);
+
+/// Solves one target: LM warm-started from `warm`, then options.restarts more seeds (perturbations
+/// of it, then random configurations drawn from rng) until one verifies. The pose is reported as
+/// the turn equivalent (nearest_turns) nearest `warm`, verified at the angles reported; when none
+/// verifies, the lowest-cost attempt with its failure and why its solver stopped. `distances` is
+/// left empty.
+WaypointResult solve_waypoint(const PoseProblem& problem, const PoseTarget& target,
+                              const Eigen::VectorXd& warm, const TrackOptions& options,
+                              std::mt19937& rng, PoseWorkspace& ws);
 
 /// Tracks the path from q_start (the first waypoint's warm start). Each solved waypoint is reported
 /// as the turn equivalent (nearest_turns) nearest the previous one in the pass (q_start first).
