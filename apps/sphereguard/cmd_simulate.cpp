@@ -30,6 +30,7 @@ struct SimulateArgs {
 
 int run_simulate(SimulateArgs args) {
   check_out_dir(args.out);
+  validate_simulate_options(args.options);  // before the bridge run is planned
   const Scene scene = args.scene.resolve();
   for (const std::string& note : scene.robot.notes)
     std::fprintf(stderr, "note: %s\n", note.c_str());

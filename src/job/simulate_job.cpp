@@ -15,6 +15,13 @@ namespace sphereguard {
 
 namespace {
 
+// A value for messages ("1e+12", "nan").
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
 constexpr double kDeviationM = 0.005;  // a tip this far off the plan counts as deviating (m)
 
 // What the controller sees of an intruder: the sphere itself, or the certified covering of the
@@ -109,16 +116,41 @@ std::string simulation_verdict(const SimulationResult& r, const BridgeRun& run) 
   return text;
 }
 
+void validate_simulate_options(const SimulateOptions& o) {
+  auto refuse = [](const char* field, const char* expected, double got) {
+    throw InputError(std::string("simulate: ") + field + ": expected " + expected + ", got " +
+                     number(got));
+  };
+  if (!(o.rate_hz >= 1.0 && o.rate_hz <= kMaxSimulateRateHz)) {
+    refuse("rate_hz (--rate-hz)", "a control rate of 1 to 10000 per second", o.rate_hz);
+  }
+  if (!(o.resume_rad > 0.0) || !std::isfinite(o.resume_rad)) {
+    refuse("resume_rad", "a finite number > 0 (rad)", o.resume_rad);
+  }
+  if (!(o.pause_rad > o.resume_rad) || !std::isfinite(o.pause_rad)) {
+    refuse("pause_rad (--pause-rad)", "a finite number above resume_rad (rad)", o.pause_rad);
+  }
+  if (!(o.stop_after_s > 0.0) || !std::isfinite(o.stop_after_s)) {
+    refuse("stop_after_s (--stop-after-s)", "a finite number > 0 (s)", o.stop_after_s);
+  }
+  if (!(o.settle_s >= 0.0) || !std::isfinite(o.settle_s)) {
+    refuse("settle_s", "a finite number >= 0 (s)", o.settle_s);
+  }
+  if (!(o.start_s >= 0.0) || !std::isfinite(o.start_s)) {
+    refuse("start_s (--from-s)", "a finite time >= 0 (s)", o.start_s);
+  }
+  if (std::isnan(o.end_s) || (o.end_s >= 0.0 && !(o.end_s > o.start_s && std::isfinite(o.end_s)))) {
+    refuse("end_s (--to-s)", "a finite time after start_s (s), or negative for the end", o.end_s);
+  }
+}
+
 SimulationResult simulate_bridge_run(const BridgeRun& run, const std::vector<Intruder>& intruders,
                                      const SimulateOptions& options) {
   if (!bridge_safe(run)) {
     throw InputError("simulate: the bridge run is not SAFE (" + bridge_verdict(run) +
                      "): only a certified trajectory is executed");
   }
-  if (!(options.rate_hz > 0.0) || !(options.pause_rad > options.resume_rad) ||
-      !(options.resume_rad > 0.0) || !(options.stop_after_s > 0.0)) {
-    throw InputError("simulate: need rate_hz > 0, pause_rad > resume_rad > 0, stop_after_s > 0");
-  }
+  validate_simulate_options(options);
   std::vector<IntruderModel> models;
   for (const Intruder& in : intruders) {
     validate_intruder(in);
@@ -129,6 +161,10 @@ SimulationResult simulate_bridge_run(const BridgeRun& run, const std::vector<Int
   const TimedPath timed = time_parameterize(present, run.limits);
   const double end =
       options.end_s < 0.0 ? timed.duration_s() : std::min(options.end_s, timed.duration_s());
+  if (options.start_s >= end) {
+    throw InputError("simulate: start_s (--from-s) " + number(options.start_s) +
+                     " s is at or past the end of the simulated trajectory, " + number(end) + " s");
+  }
   const PoseProblem problem = bridge_pose_problem(run);
   PoseWorkspace ws = make_pose_workspace(problem);
   KinematicsData tip_data = make_kinematics_data(run.scene.robot.model);

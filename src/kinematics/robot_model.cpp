@@ -136,6 +136,11 @@ void validate_robot_model(const RobotModel& model) {
     require_finite(j.offset, what + "offset");
     require_finite(j.min, what + "min");
     require_finite(j.max, what + "max");
+    if (std::abs(j.min) > kMaxJointLimit || std::abs(j.max) > kMaxJointLimit) {
+      throw InputError(what + "limits: expected within +-1440 deg (4 turns each way), got min " +
+                       format_number(j.min * 180.0 / std::numbers::pi) + " deg, max " +
+                       format_number(j.max * 180.0 / std::numbers::pi) + " deg");
+    }
     if (j.min > j.max) {
       throw InputError(what + "limits: expected min <= max, got min " + format_number(j.min) +
                        " > max " + format_number(j.max) + " (rad)");

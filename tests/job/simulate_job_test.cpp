@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <iostream>
+#include <limits>
+#include <string>
 
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/job/simulate_job.hpp"
@@ -158,6 +160,58 @@ TEST(Simulate, RefusesBadIntrudersAndOptions) {
   SimulateOptions o;
   o.resume_rad = o.pause_rad;
   EXPECT_THROW(simulate_bridge_run(run(), {}, o), InputError);
+}
+
+// Options that would hang the loop (a NaN end, a rate of 1e12), skip every check (a rate of 1e-9:
+// 2 steps) or simulate nothing (a start past the end, a reversed range) are refused, naming the
+// field and its option; the defaults and the tests' ranges pass.
+TEST(Simulate, RefusesOptionsThatCannotBeSimulated) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    void (*change)(SimulateOptions&, double);
+    double value;
+    const char* names;
+  };
+  const Case cases[] = {
+      {[](SimulateOptions& o, double v) { o.rate_hz = v; }, 1e12, "rate_hz (--rate-hz)"},
+      {[](SimulateOptions& o, double v) { o.rate_hz = v; }, 1e-9, "rate_hz (--rate-hz)"},
+      {[](SimulateOptions& o, double v) { o.rate_hz = v; }, nan, "rate_hz (--rate-hz)"},
+      {[](SimulateOptions& o, double v) { o.end_s = v; }, nan, "end_s (--to-s)"},
+      {[](SimulateOptions& o, double v) { o.end_s = v; }, inf, "end_s (--to-s)"},
+      {[](SimulateOptions& o, double v) { o.start_s = 5.0, o.end_s = v; }, 2.0, "end_s (--to-s)"},
+      {[](SimulateOptions& o, double v) { o.start_s = v; }, -1.0, "start_s (--from-s)"},
+      {[](SimulateOptions& o, double v) { o.start_s = v; }, nan, "start_s (--from-s)"},
+      {[](SimulateOptions& o, double v) { o.pause_rad = v; }, inf, "pause_rad (--pause-rad)"},
+      {[](SimulateOptions& o, double v) { o.stop_after_s = v; }, 0.0, "stop_after_s"},
+      {[](SimulateOptions& o, double v) { o.settle_s = v; }, nan, "settle_s"},
+      {[](SimulateOptions& o, double v) { o.resume_rad = v; }, 0.0, "resume_rad"},
+  };
+  for (const Case& c : cases) {
+    SimulateOptions o;
+    c.change(o, c.value);
+    try {
+      validate_simulate_options(o);
+      ADD_FAILURE() << c.names << " = " << c.value << " passed";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.names), std::string::npos) << e.what();
+    }
+  }
+  SimulateOptions fine;
+  EXPECT_NO_THROW(validate_simulate_options(fine));
+  fine.rate_hz = kMaxSimulateRateHz;
+  fine.start_s = 3.0;
+  fine.end_s = 9.0;
+  EXPECT_NO_THROW(validate_simulate_options(fine));
+  // A start past the trajectory's end is known only with the trajectory.
+  SimulateOptions late;
+  late.start_s = 1e9;
+  try {
+    simulate_bridge_run(run(), {}, late);
+    ADD_FAILURE() << "a start past the end was simulated";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("past the end"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -280,6 +280,16 @@ TEST(RobotModel, ValidateRejectsBadModels) {
   m.joints[3].max = 0.5;
   rejects(m);
   m = good;
+  m.joints[0].min = -1e300;  // limits past 4 turns: beyond the kinematics' range
+  rejects(m);
+  m = good;
+  m.joints[5].max = kMaxJointLimit * (1.0 + 1e-12);
+  rejects(m);
+  m = good;
+  m.joints[5].min = -kMaxJointLimit;  // 4 turns each way is allowed
+  m.joints[5].max = kMaxJointLimit;
+  EXPECT_NO_THROW(validate_robot_model(m));
+  m = good;
   m.tool.axis_F = Vec3(0, 0, 1.01);
   rejects(m);
   m = good;

@@ -71,6 +71,15 @@ struct SimulationResult {
   std::optional<SimulationHandover> handover;
 };
 
+/// The highest control rate simulated (1/s): a step every 0.1 ms, past any arm's servo loop.
+inline constexpr double kMaxSimulateRateHz = 1e4;
+
+/// InputError naming the field (and its `sphereguard simulate` option) unless rate_hz is within
+/// 1 .. kMaxSimulateRateHz, pause_rad > resume_rad > 0, stop_after_s > 0 and settle_s >= 0 are
+/// finite, start_s >= 0 is finite, and end_s is negative (the trajectory's end) or finite and above
+/// start_s. simulate_bridge_run also refuses a start_s at or past the trajectory's end.
+void validate_simulate_options(const SimulateOptions& options);
+
 /// Simulates a SAFE bridge run (InputError otherwise: only a certified trajectory is executed)
 /// with the intruders.
 SimulationResult simulate_bridge_run(const BridgeRun& run, const std::vector<Intruder>& intruders,

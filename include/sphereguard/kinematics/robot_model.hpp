@@ -89,9 +89,13 @@ Vec3 arm_origin_W(const RobotModel& model);
 /// reach.
 double tip_reach_bound(const RobotModel& model);
 
+/// Joint limits beyond this are refused (rad): 4 turns each way (1440 deg), past every arm's range,
+/// so that no configuration within the limits leaves the kinematics' and the motion bound's range.
+inline constexpr double kMaxJointLimit = 8.0 * 3.14159265358979323846;
+
 /// Throws InputError (naming the field) for an empty chain, a non-finite joint value, limit or tool
-/// value, min > max, a tool axis whose norm is not 1 (to 1e-9), or an X_WB, X_PJ or X_JL that is
-/// not a rigid transform (rotation orthonormal with det +1 to 1e-9).
+/// value, a limit beyond +-kMaxJointLimit, min > max, a tool axis whose norm is not 1 (to 1e-9), or
+/// an X_WB, X_PJ or X_JL that is not a rigid transform (rotation orthonormal with det +1 to 1e-9).
 void validate_robot_model(const RobotModel& model);
 
 /// The pose X_FT of the nozzle tip frame T in the flange frame F. Origin: tool.position_F. z axis:
