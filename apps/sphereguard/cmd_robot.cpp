@@ -82,7 +82,6 @@ int run_robot(const RobotArgs& args) {
     for (const std::string& line : coverage.lines) std::printf("  %s\n", line.c_str());
   }
   if (!args.out.empty()) {
-    std::filesystem::create_directories(args.out);
     write_file_atomic(std::filesystem::path(args.out) / "robot_spheres.csv",
                       spheres_csv(robot, spheres));
     std::printf("outputs in %s/: robot_spheres.csv\n", args.out.c_str());

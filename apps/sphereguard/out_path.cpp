@@ -1,6 +1,10 @@
 #include "out_path.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <filesystem>
 
@@ -13,11 +17,14 @@ namespace {
 namespace fs = std::filesystem;
 
 // `missing` does not exist: the nearest existing folder above it must be a writable directory,
-// where the missing ones are then made.
+// where the missing ones are then made. The first missing one is made and removed again (access()
+// says yes to root where mkdir fails: /proc, a name longer than the file system takes).
 void check_can_make(const fs::path& missing, const std::string& label) {
   std::error_code ec;
-  fs::path above = missing.parent_path();
-  while (!above.empty() && !fs::exists(above, ec)) above = above.parent_path();
+  fs::path first = missing.lexically_normal();
+  if (first.filename().empty()) first = first.parent_path();  // "dir/"
+  fs::path above = first.parent_path();
+  while (!above.empty() && !fs::exists(above, ec)) first = above, above = above.parent_path();
   if (above.empty()) above = ".";
   if (!fs::is_directory(above, ec)) {
     throw InputError(label + ": " + above.string() + " is not a directory");
@@ -25,6 +32,11 @@ void check_can_make(const fs::path& missing, const std::string& label) {
   if (::access(above.c_str(), W_OK | X_OK) != 0) {
     throw InputError(label + ": the directory " + above.string() + " is not writable");
   }
+  if (::mkdir(first.c_str(), 0700) != 0) {
+    throw InputError(label + ": cannot create " + first.string() + " (" + std::strerror(errno) +
+                     ")");
+  }
+  ::rmdir(first.c_str());
 }
 
 }  // namespace
@@ -46,8 +58,17 @@ void check_out_file(const std::string& file, const char* option) {
   if (file.empty()) return;
   const std::string label = std::string(option) + " " + file;
   std::error_code ec;
-  if (fs::is_directory(file, ec))
-    throw InputError(label + ": a directory is there, expected a file");
+  const fs::file_status status = fs::status(file, ec);
+  if (fs::is_directory(status)) throw InputError(label + ": a directory is there, expected a file");
+  if (fs::exists(status)) {
+    if (!fs::is_regular_file(status)) {
+      throw InputError(label +
+                       ": not a regular file (a FIFO, device or socket), expected a file "
+                       "to write");
+    }
+    return check_out_dir(
+        fs::path(file).has_parent_path() ? fs::path(file).parent_path().string() : ".", option);
+  }
   check_can_make(fs::path(file), label);
 }
 

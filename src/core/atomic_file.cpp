@@ -65,6 +65,13 @@ void remove_file(const std::filesystem::path& path) {
 void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
   const std::filesystem::path dir = directory_of(path);
   std::error_code ec;
+  // The rename would replace a FIFO, a device or a socket by a regular file.
+  const std::filesystem::file_status there = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(there) && !std::filesystem::is_regular_file(there)) {
+    throw IoError(path.string(),
+                  "is not a regular file (a directory, FIFO, device or socket): not replaced",
+                  std::filesystem::is_directory(there) ? EISDIR : EEXIST);
+  }
   std::filesystem::create_directories(dir, ec);
   if (ec) throw IoError(dir.string(), "cannot create the directory", ec.value());
   std::filesystem::path temp;

@@ -2,6 +2,7 @@
 // run's whole set, a run interrupted by SIGINT leaves the old set or none (never a mixed one), and
 // an output that cannot be written is exit code 4, not 2.
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,6 +19,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "sphereguard/core/atomic_file.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/io/sphere_set_file.hpp"
 #include "support/cli_runner.hpp"
@@ -132,6 +134,33 @@ TEST(OutputSetCli, AnUnwritableOutputIsRefusedAtOnceAndAFailedWriteIsExitCodeFou
   EXPECT_EQ(full_run.code, 4) << full_run.out;
   EXPECT_NE(full_run.out.find("cannot write output"), std::string::npos) << full_run.out;
   EXPECT_NE(full_run.out.find(full_dir.path().string()), std::string::npos) << full_run.out;
+}
+
+// Folders that access() calls writable but that cannot be made (under /proc, and a name longer than
+// the file system takes), for every subcommand with --out, and a --json at a FIFO: exit 2 before
+// any work, naming the path; the FIFO stays a FIFO.
+TEST(OutputSetCli, OutputsThatCannotBeMadeAreRefusedBeforeTheWork) {
+  const std::string long_name = (fs::temp_directory_path() / std::string(300, 'a')).string();
+  for (const std::string& out : {std::string("/proc/sphereguard_no_such_dir"), long_name}) {
+    for (const char* command : {"robot", "spherize", "plan --from home --to home"}) {
+      const CliRun run = run_cli(std::string(command) + " --out '" + out + "'");
+      EXPECT_EQ(run.code, 2) << command << " --out " << out << ": " << run.out;
+      EXPECT_NE(run.out.find("--out " + out + ": cannot create"), std::string::npos) << run.out;
+      std::error_code ec;
+      EXPECT_FALSE(fs::exists(out, ec));
+    }
+  }
+  TempDir dir("set_cli_fifo");
+  fs::create_directories(dir.path());
+  const fs::path fifo = dir.path() / "check.json";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const fs::path trajectory = dir.path() / "home.csv";
+  write_file_atomic(trajectory, "q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg\n0,-30,160,0,40,0\n");
+  const CliRun run =
+      run_cli("check --trajectory '" + trajectory.string() + "' --json '" + fifo.string() + "'");
+  EXPECT_EQ(run.code, 2) << run.out;
+  EXPECT_NE(run.out.find("not a regular file"), std::string::npos) << run.out;
+  EXPECT_TRUE(fs::is_fifo(fifo));
 }
 
 }  // namespace

@@ -100,6 +100,23 @@ TEST(AtomicFile, FullDiskIsAnIoErrorAndLeavesNoTemporaryFile) {
   EXPECT_EQ(read_file(file), std::string(16 * 1024, 'm'));
 }
 
+// A FIFO (or a device) at the path is refused, not replaced by a regular file; a link to a regular
+// file is replaced as before.
+TEST(AtomicFile, SpecialFilesAreRefusedNotReplaced) {
+  TempDir dir("atomic_special");
+  fs::create_directories(dir.path());
+  const fs::path fifo = dir.path() / "out.json";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  expect_io_error(fifo, "{}\n", EEXIST);
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_EQ(entries(dir.path()), std::vector<std::string>{"out.json"});
+  expect_io_error(dir.path(), "x", EISDIR);
+  write_file_atomic(dir.path() / "target.txt", "old\n");
+  fs::create_symlink("target.txt", dir.path() / "link.txt");
+  write_file_atomic(dir.path() / "link.txt", "new\n");
+  EXPECT_EQ(read_file(dir.path() / "link.txt"), "new\n");
+}
+
 TEST(AtomicFile, IoErrorIsNotInputError) {
   TempDir dir("atomic_not_dir");
   write_file_atomic(dir.path() / "plain", "x");
