@@ -3,6 +3,9 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <string>
+
+#include "sphereguard/core/error.hpp"
 
 namespace sphereguard {
 
@@ -30,6 +33,10 @@ std::string number_list(const Eigen::VectorXd& values) {
 
 // builtin_interfaces/Duration: whole seconds and nanoseconds in [0, 1e9).
 std::string duration(double t_s) {
+  if (!(t_s >= 0.0 && t_s < 9e9)) {  // int64 nanoseconds hold 9.2e9 s
+    throw InputError("joint_trajectory.yaml: time stamp " + std::to_string(t_s) +
+                     " s: expected 0 to 9e9 s (a ROS Duration in nanoseconds)");
+  }
   long long ns = std::llround(t_s * 1e9);
   char text[80];
   std::snprintf(text, sizeof text, "{sec: %lld, nanosec: %lld}", ns / 1000000000LL,

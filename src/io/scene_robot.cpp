@@ -7,6 +7,7 @@
 #include "sphereguard/io/robot_sources.hpp"
 #include "sphereguard/io/targets_file.hpp"
 #include "sphereguard/io/urdf_robot.hpp"
+#include "sphereguard/plan/time_parameterization.hpp"
 #include "sphereguard/robot/geometry_spheres.hpp"
 #include "sphereguard/robot/sphere_models.hpp"
 
@@ -163,19 +164,19 @@ void read_robot(const YamlReader& in, const YAML::Node& node, RobotConfig& robot
               joint_limits_message(robot.model, robot.home, j));
     }
   }
-  // Per-joint limits in deg/s and deg/s^2, each > 0.
-  auto limits = [&](const char* key, Eigen::VectorXd& out) {
+  // Per-joint limits in deg/s and deg/s^2, each at least 0.01 (time_parameterization.hpp).
+  auto limits = [&](const char* key, Eigen::VectorXd& out, double floor) {
     out.resize(0);
     if (!node[key]) return;
     const std::string where = path + "." + key;
     out = in.vector_node(node[key], where, n) * kDeg;
     for (int j = 0; j < n; ++j) {
-      if (!(out[j] > 0.0))
-        in.fail(node[key][j], where + "[" + std::to_string(j) + "]", "expected a number > 0");
+      if (!(out[j] >= floor * (1.0 - 1e-9)))
+        in.fail(node[key][j], where + "[" + std::to_string(j) + "]", "expected a number >= 0.01");
     }
   };
-  limits("velocity_limits_deg_s", robot.velocity_limits);
-  limits("acceleration_limits_deg_s2", robot.acceleration_limits);
+  limits("velocity_limits_deg_s", robot.velocity_limits, kMinJointVelocityLimit);
+  limits("acceleration_limits_deg_s2", robot.acceleration_limits, kMinJointAccelerationLimit);
 }
 
 namespace {

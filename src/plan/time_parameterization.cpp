@@ -13,13 +13,19 @@ namespace sphereguard {
 
 namespace {
 
-void validate_entries(const Eigen::VectorXd& v, int joints, const std::string& name) {
+void validate_entries(const Eigen::VectorXd& v, int joints, const std::string& name, double floor) {
   if (v.size() != joints) {
     throw InputError("joint dynamics limits: " + name + ": expected " + std::to_string(joints) +
                      " entries (one per joint), got " + std::to_string(v.size()));
   }
   for (int j = 0; j < joints; ++j) {
-    require_positive(v[j], "joint dynamics limits: " + name + " of joint " + std::to_string(j + 1));
+    const std::string what =
+        "joint dynamics limits: " + name + " of joint " + std::to_string(j + 1);
+    require_finite(v[j], what);
+    if (!(v[j] >= floor * (1.0 - 1e-9))) {
+      throw InputError(what + ": expected at least 0.01 deg per second (per second), got " +
+                       std::to_string(v[j] * 180.0 / 3.14159265358979323846) + " deg");
+    }
   }
 }
 
@@ -44,8 +50,9 @@ Profile profile_at(double duration, double ramp_fraction, double tau) {
 }  // namespace
 
 void validate_dynamics_limits(const JointDynamicsLimits& limits, int joints) {
-  validate_entries(limits.velocity, joints, "velocity (rad/s)");
-  validate_entries(limits.acceleration, joints, "acceleration (rad/s^2)");
+  validate_entries(limits.velocity, joints, "velocity (rad/s)", kMinJointVelocityLimit);
+  validate_entries(limits.acceleration, joints, "acceleration (rad/s^2)",
+                   kMinJointAccelerationLimit);
 }
 
 JointDynamicsLimits conservative_dynamics_limits(int joints) {

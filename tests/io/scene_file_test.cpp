@@ -196,7 +196,9 @@ TEST(SceneFile, HomeAndDynamicsLimits) {
   expect_error(bad("home_deg", "[0, 0, 170, 0, 0, 0]"), line, "robot.home_deg[2]",
                "outside its limits [-10.0, 165.0] deg");
   expect_error(bad("velocity_limits_deg_s", "[60, 60, 0, 120, 120, 120]"), line,
-               "robot.velocity_limits_deg_s[2]", "expected a number > 0");
+               "robot.velocity_limits_deg_s[2]", "expected a number >= 0.01");
+  expect_error(bad("acceleration_limits_deg_s2", "[1, 1, 1, 1, 1e-300, 1]"), line,
+               "robot.acceleration_limits_deg_s2[4]", "expected a number >= 0.01");
   expect_error(bad("acceleration_limits_deg_s2", "[1, 2]"), line,
                "robot.acceleration_limits_deg_s2", "list of 6 numbers");
 }

@@ -204,6 +204,16 @@ TEST(TimeParameterization, BadInputsAreInputErrors) {
   bad.acceleration[0] = NAN;
   expect_error([&] { time_parameterize({q, q}, bad); }, "acceleration (rad/s^2) of joint 1");
   bad = good;
+  bad.acceleration[1] = 1e-300;  // time stamps past any clock
+  expect_error([&] { time_parameterize({q, q}, bad); }, "acceleration (rad/s^2) of joint 2");
+  bad = good;
+  bad.velocity[0] = kMinJointVelocityLimit * 0.99;
+  expect_error([&] { validate_dynamics_limits(bad, 2); }, "at least 0.01 deg");
+  bad = good;
+  bad.velocity.setConstant(kMinJointVelocityLimit);  // the floors themselves pass
+  bad.acceleration.setConstant(kMinJointAccelerationLimit);
+  EXPECT_NO_THROW(validate_dynamics_limits(bad, 2));
+  bad = good;
   bad.velocity.resize(3);
   expect_error([&] { validate_dynamics_limits(bad, 2); }, "expected 2 entries");
   expect_error([&] { time_parameterize({}, good); }, "waypoints: expected at least one");

@@ -15,8 +15,13 @@ struct JointDynamicsLimits {
   Eigen::VectorXd acceleration;  ///< largest |d^2 q_j / dt^2| (rad/s^2), > 0
 };
 
-/// InputError unless both vectors have `joints` entries, each finite and > 0 (the message names
-/// the vector and the entry).
+/// The smallest joint velocity (rad/s) and acceleration (rad/s^2) a limit may give: 0.01 deg/s and
+/// 0.01 deg/s^2. Below them a motion's time stamps run past what a trajectory's clock holds.
+inline constexpr double kMinJointVelocityLimit = 0.01 * 3.14159265358979323846 / 180.0;
+inline constexpr double kMinJointAccelerationLimit = kMinJointVelocityLimit;
+
+/// InputError unless both vectors have `joints` entries, each finite and at least its kMin*Limit
+/// (the message names the vector and the entry).
 void validate_dynamics_limits(const JointDynamicsLimits& limits, int joints);
 
 /// Limits for the Denso VM-6083 (joints 1..6). No manufacturer figure for this arm's joint speeds
