@@ -1,8 +1,11 @@
 #include "common/run_main.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <new>
+#include <string>
 
 #include "common/did_you_mean.hpp"
 #include "sphereguard/core/error.hpp"
@@ -15,6 +18,22 @@ const char* const kExitCodesHelp =
     "input or a bad command line (the message names the file, line, field or option); 3 internal "
     "error (a bug: please report it with the input); 4 an output file could not be written "
     "(docs/formats.md, \"Exit codes\").";
+
+constexpr auto npos = std::string::npos;
+
+CLI::Validator whole_number_64() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const bool digits = !text.empty() && text.find_first_not_of("0123456789") == npos;
+        errno = 0;
+        if (digits) (void)std::strtoull(text.c_str(), nullptr, 10);
+        if (!digits || errno == ERANGE) {
+          return "expected a whole number from 0 to 18446744073709551615, got '" + text + "'";
+        }
+        return {};
+      },
+      "UINT64");
+}
 
 int run_main(CLI::App& app, int argc, char** argv, const char* program,
              const std::function<int()>& run, const char* memory_hint) {
@@ -29,8 +48,10 @@ int run_main(CLI::App& app, int argc, char** argv, const char* program,
         return 2;
       }
     }
-    const int code = app.exit(e);  // prints the help, the version or the parse error
-    return code == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // prints the help or the version
+    std::fprintf(stderr, "%s: error: %s\nRun with --help for more information.\n", program,
+                 e.what());
+    return 2;
   }
   try {
     kernel_isa();  // a bad SPHEREGUARD_ISA is refused here, before any query can meet it

@@ -16,6 +16,10 @@ namespace sphereguard::app {
 /// "Exit codes: 0 success; 1 ...; 2 ...; 3 internal error (a bug: ...); 4 ...".
 extern const char* const kExitCodesHelp;
 
+/// A CLI11 check for an unsigned 64-bit option (a seed): decimal digits only and at most
+/// 2^64 - 1, where CLI11's own conversion would take "-1" or 2^64 as 2^64 - 1.
+CLI::Validator whole_number_64();
+
 int run_main(CLI::App& app, int argc, char** argv, const char* program,
              const std::function<int()>& run, const char* memory_hint = "check units and scale");
 

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "common/run_main.hpp"
 #include "out_path.hpp"
 #include "scene_options.hpp"
 #include "sphereguard/core/error.hpp"
@@ -269,6 +270,7 @@ Command add_plan_command(CLI::App& parent) {
       ->excludes(to);
   app->add_flag("--deg", args->degrees, "--from and --to are in degrees (default: radians)");
   app->add_option("--seed", args->seed, "seed of the sampler (same seed, same plan)")
+      ->check(app::whole_number_64())
       ->capture_default_str();
   app->add_option("--time-limit-ms", args->time_limit_ms, "planning budget (ms, > 0)")
       ->capture_default_str();

@@ -403,6 +403,15 @@ TEST(Cli, PlanHomeToTheWebAndRefusals) {
   EXPECT_EQ(word.code, 2) << word.out;
   EXPECT_NE(word.out.find("--to: value 3 'x' is not a finite number"), std::string::npos)
       << word.out;
+  // CLI11 alone would take -1 and 2^64 as 2^64 - 1; a parse error starts like every other error.
+  for (const char* seed : {"-1", "18446744073709551616", "1.5"}) {
+    const CliRun wrong = run_cli("plan --from home --to home --seed " + std::string(seed) +
+                                 " --out " + bad.quoted());
+    EXPECT_EQ(wrong.code, 2) << seed << ": " << wrong.out;
+    EXPECT_NE(wrong.out.find("sphereguard: error: --seed: expected a whole number"),
+              std::string::npos)
+        << wrong.out;
+  }
   const CliRun help = run_cli("plan --help");
   EXPECT_EQ(help.code, 0);
   EXPECT_NE(help.out.find("--time-limit-ms"), std::string::npos) << help.out;
