@@ -31,6 +31,9 @@ struct LayoutRow {
 };
 
 int run_spacing(const SpacingArgs& args) {
+  require_sphere_size(args.env_radius, "--env-radius");
+  require_sphere_size(args.robot_radius, "--robot-radius");
+  require_sphere_size(args.safety, "--safety");
   if (!args.no_unit_check) {
     const std::string allow = "To use it as given, pass --no-unit-check.";
     require_plausible_radius(args.env_radius, "--env-radius", allow);

@@ -183,7 +183,10 @@ PoseResult solve_pose(const PoseProblem& problem, const PoseTarget& target,
   Eigen::VectorXd q_new(q.size());
   summary.stop = SolveStop::kMaxIterations;
   int iteration = 0;
-  for (; iteration < options.max_iterations; ++iteration) {
+  // A cost past double's range (the obstacle term's exp(-k D) of a body deep in the structure)
+  // gives no usable gradient: no step is taken, and verification says why the start fails.
+  if (!std::isfinite(cost) || !J.allFinite()) summary.stop = SolveStop::kNoDescent;
+  for (; iteration < options.max_iterations && std::isfinite(cost) && J.allFinite(); ++iteration) {
     const JointMatrix A = J.transpose() * J;
     const JointVector g = J.transpose() * r;
     bool accepted = false, clamped = false;
@@ -195,6 +198,7 @@ PoseResult solve_pose(const PoseProblem& problem, const PoseTarget& target,
       const double floor = 1e-3 * A.diagonal().maxCoeff() + 1e-12;
       for (Eigen::Index i = 0; i < A.rows(); ++i) damped(i, i) += lambda * std::max(A(i, i), floor);
       const JointVector delta = -damped.llt().solve(g);  // damped: symmetric positive definite
+      if (!delta.allFinite()) break;                     // not accepted: no descent
       q_new = q + delta;
       clamp_to_limits(problem.model, q_new);
       clamped = (q_new - (q + delta)).squaredNorm() > 0.25 * delta.squaredNorm();

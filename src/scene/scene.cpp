@@ -6,9 +6,9 @@
 namespace sphereguard {
 
 void check_env_spheres(const EnvSpheresConfig& env) {
-  require_positive(env.radius, env.sources.radius);
-  require_positive(env.robot_radius, env.sources.robot_radius);
-  require_positive(env.safety, env.sources.safety);
+  require_sphere_size(env.radius, env.sources.radius);
+  require_sphere_size(env.robot_radius, env.sources.robot_radius);
+  require_sphere_size(env.safety, env.sources.safety);
   if (!(env.radius > env.safety)) {
     throw InputError(
         env.sources.radius + ": R = " + std::to_string(env.radius) +

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/core/world_range.hpp"
 
 namespace sphereguard {
 
@@ -19,10 +20,19 @@ const char* layout_name(Layout layout) {
   return layout == Layout::kHex ? "hex" : "square";
 }
 
+void require_sphere_size(double value, const std::string& what) {
+  require_positive(value, what);
+  if (value > kMaxExtent) {
+    char text[160];
+    std::snprintf(text, sizeof text, ": %g m is larger than the accepted 1e4 m (10 km)", value);
+    throw InputError(what + text);
+  }
+}
+
 SpacingRule spacing_rule(double env_radius, double robot_radius, double safety) {
-  require_positive(env_radius, "env radius R");
-  require_positive(robot_radius, "robot radius r");
-  require_positive(safety, "safety distance Ds");
+  require_sphere_size(env_radius, "env radius R");
+  require_sphere_size(robot_radius, "robot radius r");
+  require_sphere_size(safety, "safety distance Ds");
   if (!(env_radius > safety)) {
     throw InputError("env radius R (" + std::to_string(env_radius) +
                      ") must be larger than the safety distance Ds (" + std::to_string(safety) +

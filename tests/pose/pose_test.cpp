@@ -200,6 +200,30 @@ TEST(PoseSolver, SummaryStatesWhyAndHowTheSolveStopped) {
   EXPECT_GE(far.summary.evaluations, far.summary.jacobians);
 }
 
+// A robot sphere of 10 m sits metres deep in the structure: the obstacle term's exp(-k D) overflows
+// the cost to infinity. The solve takes no step (a NaN step once reached the kinematics' input
+// check and ended the whole job with "q[0]: expected a finite number") and reports the collision.
+TEST(PoseSolver, ACostPastDoublesRangeEndsInAReportedFailure) {
+  Fixture& f = fixture();
+  RobotSpheres huge = f.spheres;
+  huge.spheres.resize(1);
+  huge.spheres[0].radius = 10.0;
+  PoseProblem problem{f.robot, huge, f.env, {}, {}, 1.0};
+  PoseWorkspace ws = make_pose_workspace(problem);
+  std::mt19937 rng(4);
+  const Eigen::VectorXd q = random_free_q(f, rng, ws);
+  const PoseTarget target = target_of(f, q, ws);
+  const PoseResult result = solve_pose(problem, target, q, {}, ws);
+  EXPECT_FALSE(result.success);
+  EXPECT_TRUE(result.q.allFinite());
+  EXPECT_EQ(result.summary.stop, SolveStop::kNoDescent) << to_string(result.summary.stop);
+  EXPECT_EQ(result.verification.failure_kind, "collision") << result.verification.failure;
+  std::mt19937 restarts(1);
+  const PoseResult cold = solve_pose_cold(problem, target, {}, 4, restarts, ws);
+  EXPECT_FALSE(cold.success);
+  EXPECT_TRUE(cold.q.allFinite());
+}
+
 // The reach bound holds for every configuration (the tip is never farther from the arm's base),
 // and a target beyond it is reported out of reach with the margin instead of an aim error.
 TEST(PoseSolver, TargetsOutOfReachAreNamedWithTheMargin) {

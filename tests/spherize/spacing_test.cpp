@@ -92,6 +92,13 @@ TEST(SpacingRule, RejectsBadInput) {
     EXPECT_THROW(spacing_rule(kR, bad, kDs), InputError) << "r = " << bad;
     EXPECT_THROW(spacing_rule(kR, kr, bad), InputError) << "Ds = " << bad;
   }
+  // Past 10 km the rule's squares leave double's range (1e300 gave spacings of NaN, exit 0).
+  for (const double big : {1e300, 1e4 * (1.0 + 1e-12)}) {
+    EXPECT_THROW(spacing_rule(big, kr, kDs), InputError) << "R = " << big;
+    EXPECT_THROW(spacing_rule(big, big, kDs), InputError) << "r = " << big;
+    EXPECT_THROW(spacing_rule(big, kr, big / 2), InputError) << "Ds = " << big;
+  }
+  EXPECT_NO_THROW(spacing_rule(1e4, 1e4, 1.0));
 }
 
 TEST(SpacingRule, ErrorMessageNamesTheValues) {

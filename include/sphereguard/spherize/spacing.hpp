@@ -25,8 +25,14 @@ struct SpacingRule {
   double hex = 0.0;     ///< sqrt(3) s: hexagonal-lattice spacing on faces
 };
 
-/// Computes the rule; InputError unless R, r, Ds are finite and positive and R > Ds.
+/// Computes the rule; InputError unless R, r, Ds are each a sphere size (require_sphere_size) and
+/// R > Ds.
 SpacingRule spacing_rule(double env_radius, double robot_radius, double safety);
+
+/// InputError "<what>: ..." unless value (R, r or Ds, m) is finite, > 0 and at most kMaxExtent
+/// (10 km, core/world_range.hpp), whatever the unit check says: past it the rule's squares leave
+/// double's range.
+void require_sphere_size(double value, const std::string& what);
 
 /// Largest plausible R, r and Ds (m): a larger value is most likely millimetres read as metres.
 inline constexpr double kMaxPlausibleRadius = 1.0;
