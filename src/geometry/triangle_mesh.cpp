@@ -1,6 +1,9 @@
 #include "sphereguard/geometry/triangle_mesh.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <unordered_set>
 
 #include <Eigen/Geometry>
 
@@ -65,6 +68,47 @@ void validate_mesh(const TriangleMesh& mesh, const std::string& where) {
       throw InputError(where + ": triangle " + std::to_string(i) +
                        " has zero area (expected three distinct, non-collinear vertices)");
     }
+  }
+}
+
+// Refuses a collapsed triangle that spans more than twice the file rounding (a needle the rounding
+// made collinear, or a zero-area triangle of the file itself) unless its segment is an edge of the
+// kept triangles, or two edges meeting at its middle vertex: only then is every point of it on the
+// surface that the certificate covers. A smaller one lies within 2 file_rounding of its
+// neighbours' vertices (docs/safety.md, "The file's surface").
+void require_collapsed_covered(const TriangleMesh& mesh, const std::string& where) {
+  if (mesh.collapsed.empty()) return;
+  auto key = [](std::uint32_t a, std::uint32_t b) {
+    return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
+  };
+  std::unordered_set<std::uint64_t> edges;
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) edges.insert(key(t[k], t[(k + 1) % 3]));
+  }
+  auto kept = [&](std::uint32_t a, std::uint32_t b) { return a == b || edges.count(key(a, b)); };
+  for (const CollapsedTriangle& c : mesh.collapsed) {
+    // The longest side's ends are the segment's ends; the third vertex lies between them.
+    int far = 0;
+    double longest = -1.0;
+    for (int k = 0; k < 3; ++k) {
+      const double l = (mesh.vertices[c.t[k]] - mesh.vertices[c.t[(k + 1) % 3]]).norm();
+      if (l > longest) longest = l, far = k;
+    }
+    if (!(longest > 2.0 * mesh.file_rounding)) continue;
+    const std::uint32_t p = c.t[far], q = c.t[(far + 1) % 3], m = c.t[(far + 2) % 3];
+    if (kept(p, q) || (kept(p, m) && kept(m, q))) continue;
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  ": triangle %zu has no area as read (its vertices are collinear%s) but spans "
+                  "%.6g m, and that line is no edge of the other triangles: its surface cannot be "
+                  "covered; %s",
+                  c.face, mesh.file_rounding > 0.0 ? " after the reader's float rounding" : "",
+                  longest,
+                  mesh.file_rounding > 0.0
+                      ? "it is thinner than the reader's float rounding: remove the sliver, or "
+                        "give its surface as wider triangles"
+                      : "remove it, or give the surface it stands for as real triangles");
+    throw InputError(where + text);
   }
 }
 

@@ -1,6 +1,7 @@
 #include "sphereguard/io/mesh_file.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -256,7 +257,7 @@ TriangleMesh parse_mesh(std::string_view bytes, MeshFileFormat format, const std
 
   TriangleMesh mesh;
   Welder welder;
-  std::size_t skipped = 0;
+  std::size_t skipped = 0, faces = 0;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* part = scene->mMeshes[m];
     for (unsigned v = 0; v < part->mNumVertices; ++v) {
@@ -269,6 +270,7 @@ TriangleMesh parse_mesh(std::string_view bytes, MeshFileFormat format, const std
     }
     for (unsigned f = 0; f < part->mNumFaces; ++f) {
       const aiFace& face = part->mFaces[f];
+      ++faces;
       if (face.mNumIndices != 3) continue;  // points and lines: not surface
       std::array<std::uint32_t, 3> t{};
       for (int k = 0; k < 3; ++k) {
@@ -282,7 +284,8 @@ TriangleMesh parse_mesh(std::string_view bytes, MeshFileFormat format, const std
       const Vec3& a = mesh.vertices[t[0]];
       const double twice_area = (mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a).norm();
       if (!(twice_area > 0.0)) {
-        ++skipped;  // repeated or collinear vertices: a line, not a surface
+        ++skipped;  // repeated or collinear vertices: a line, checked against the rest below
+        mesh.collapsed.push_back({t, faces});
         continue;
       }
       mesh.triangles.push_back(t);

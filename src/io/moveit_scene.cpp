@@ -1,5 +1,6 @@
 #include "sphereguard/io/moveit_scene.hpp"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <optional>
@@ -149,11 +150,19 @@ TriangleMesh read_mesh(SceneWords& in) {
       index = static_cast<std::uint32_t>(in.count("mesh vertex index", v - 1));
     }
   }
-  // As read_mesh_file does: zero-area triangles (repeated or collinear corners) bound nothing.
-  std::erase_if(mesh.triangles, [&](const auto& t) {
-    const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
-    return (b - a).cross(c - a).squaredNorm() == 0.0;
-  });
+  // As read_mesh_file does: zero-area triangles (repeated or collinear corners) bound nothing, and
+  // their lines are checked against the rest when the mesh is certified.
+  std::vector<std::array<std::uint32_t, 3>> kept;
+  for (std::size_t k = 0; k < mesh.triangles.size(); ++k) {
+    const auto& tri = mesh.triangles[k];
+    const Vec3 &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
+    if ((b - a).cross(c - a).squaredNorm() == 0.0) {
+      mesh.collapsed.push_back({tri, k + 1});
+    } else {
+      kept.push_back(tri);
+    }
+  }
+  mesh.triangles = std::move(kept);
   return mesh;
 }
 

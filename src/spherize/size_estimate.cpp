@@ -74,6 +74,7 @@ void check_structure_size(const Structure& structure, double spacing, double max
   for (const MeshSolid& solid : structure.meshes) {
     validate_mesh(solid.mesh, mesh_label(solid));
     require_world_mesh(solid.mesh, mesh_label(solid));
+    require_collapsed_covered(solid.mesh, mesh_label(solid));
   }
   for (const PointCloudSolid& cloud : structure.clouds) {
     const std::string where =

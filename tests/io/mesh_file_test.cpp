@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/geometry/triangle_mesh.hpp"
 
 namespace sphereguard {
 namespace {
@@ -328,6 +329,60 @@ TEST(MeshFile, FileRoundingBoundsTheReadersFloatCoordinates) {
       EXPECT_GT(beyond_half_step, 0) << static_cast<int>(format);
     }
   }
+}
+
+// A closed cube [0, 1]^3 as OBJ (vertices 1..8, 12 triangles), then `extra` lines.
+std::string cube_obj(const std::string& extra) {
+  return "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+         "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\n"
+         "f 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n" +
+         extra;
+}
+
+// The message of require_collapsed_covered, or "" when it passes.
+std::string collapsed_error(const TriangleMesh& mesh) {
+  try {
+    require_collapsed_covered(mesh, "m.obj");
+    return "";
+  } catch (const InputError& e) {
+    return e.what();
+  }
+}
+
+// A needle the reader's float rounding makes collinear (0.1 um wide, 5.7 m long, touching the cube
+// at one corner) was dropped and the rest certified SAFE, while a free robot sphere sat on it
+// (found by an adversarial audit). Now its line must lie on the kept triangles' edges.
+TEST(MeshFile, CollapsedTrianglesMustLieOnTheKeptEdges) {
+  const TriangleMesh needle = parse_mesh(cube_obj("v 5 5 1\nv 3 3.0000001 1\nf 7 9 10\n"),
+                                         MeshFileFormat::kObj, "needle.obj");
+  ASSERT_EQ(needle.triangles.size(), 12u);
+  ASSERT_EQ(needle.collapsed.size(), 1u);
+  EXPECT_EQ(needle.collapsed[0].face, 13u);
+  const std::string refused = collapsed_error(needle);
+  EXPECT_NE(refused.find("m.obj: triangle 13 has no area as read"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("after the reader's float rounding"), std::string::npos) << refused;
+  // The same needle in the file itself (binary STL: no rounding) is refused too.
+  TriangleMesh exact = needle;
+  exact.file_rounding = 0.0;
+  EXPECT_NE(collapsed_error(exact).find("no area as read (its vertices are collinear)"),
+            std::string::npos);
+  // Collapsed triangles on the surface pass: along one cube edge (1 -> 2 with its middle), and
+  // along two edges meeting at the middle vertex (a degenerate fill between 1, 2 and 3 would not
+  // be collinear, so: the face diagonal 1 -> 3 is an edge; 1, (0.5, 0.5, 0), 3 lies on it).
+  for (const char* extra : {"v 0.5 0 0\nf 1 9 2\n", "v 0.5 0.5 0\nf 1 9 3\n", "f 1 1 2\n"}) {
+    const TriangleMesh on = parse_mesh(cube_obj(extra), MeshFileFormat::kObj, "on.obj");
+    ASSERT_EQ(on.collapsed.size(), 1u) << extra;
+    EXPECT_EQ(collapsed_error(on), "") << extra;
+  }
+  // A line through the cube's inside (corner 1 to corner 7) is no edge: refused.
+  const TriangleMesh inside =
+      parse_mesh(cube_obj("v 0.5 0.5 0.5\nf 1 9 7\n"), MeshFileFormat::kObj, "in.obj");
+  EXPECT_NE(collapsed_error(inside).find("triangle 13"), std::string::npos);
+  // One within twice the rounding of a vertex is covered by it (the rule before).
+  TriangleMesh tiny = parse_mesh(cube_obj("v 1.0000001 1 1\nv 1.0000002 1 1\nf 7 9 10\n"),
+                                 MeshFileFormat::kObj, "tiny.obj");
+  ASSERT_EQ(tiny.collapsed.size(), 1u);
+  EXPECT_EQ(collapsed_error(tiny), "");
 }
 
 }  // namespace

@@ -61,6 +61,41 @@ TEST(MeshSpherize, SubdividedSquareIsOneFaceWithoutInnerEdges) {
   EXPECT_GE(c.guaranteed_clearance, box.certificate.guaranteed_clearance - 1e-7);
 }
 
+// A 0.2 m cube [-0.2, 0]^3 with a needle the reader collapsed to the line (0, 0, 0) -> (4, 4, 0)
+// (its middle vertex at (2, 2, 0)): the needle is refused. Negative control: with the collapsed
+// triangle forgotten, as the reader did before, the rest is certified SAFE while a free robot
+// sphere 3 cm above the needle's line is 14 mm into the safety distance.
+TEST(MeshSpherize, ACollapsedNeedleIsRefusedNotDropped) {
+  TriangleMesh mesh;
+  for (int k = 0; k < 8; ++k) {
+    mesh.vertices.push_back(Vec3(k & 1 ? 0.0 : -0.2, k & 2 ? 0.0 : -0.2, k & 4 ? 0.0 : -0.2));
+  }
+  mesh.triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                    {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  mesh.vertices.push_back(Vec3(4, 4, 0));
+  mesh.vertices.push_back(Vec3(2, 2, 0));
+  mesh.collapsed.push_back({{7, 8, 9}, 13});
+  mesh.file_rounding = std::sqrt(3.0) * std::ldexp(4.0, -21);
+  try {
+    (void)spherize(one_mesh(mesh), SpherizeOptions{});
+    ADD_FAILURE() << "the needle was dropped";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("triangle 13 has no area as read"), std::string::npos)
+        << e.what();
+  }
+  mesh.collapsed.clear();
+  const SpherizeResult forgotten = spherize(one_mesh(mesh), SpherizeOptions{});
+  const SafetyCertificate& c = forgotten.certificate;
+  ASSERT_TRUE(c.safe) << c.guaranteed_clearance;
+  const Vec3 probe(2.0, 2.0, 0.03);
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < forgotten.spheres.size(); ++i) {
+    nearest = std::min(nearest, (forgotten.spheres.center(i) - probe).norm());
+  }
+  EXPECT_GT(nearest, c.env_radius + c.robot_radius);  // the robot sphere touches none ...
+  EXPECT_LT(0.03 - c.robot_radius, c.safety);         // ... but is closer than Ds to the needle
+}
+
 TEST(MeshSpherize, OneLargeTriangleIsCoveredInFewRounds) {
   // A 3 m triangle (its vertices as a binary STL stores them) needs hundreds of centres between
   // its boundary points and its inner lattice: one a round (the first failing point of each

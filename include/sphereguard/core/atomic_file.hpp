@@ -9,9 +9,9 @@ namespace sphereguard {
 /// Writes `content` to `path` atomically: a new temporary file in path's directory (a unique name,
 /// created exclusively), write, fsync, rename over `path`, fsync the directory. Parent directories
 /// are created. A `path` that exists and is not a regular file (or a link to one) is refused, not
-/// replaced: a FIFO or a device stays what it is. On failure IoError naming the path and the OS error; the old file is then intact
-/// and the temporary file removed. Safe to call from several threads and processes at once: the
-/// file is then one caller's whole content.
+/// replaced: a FIFO or a device stays what it is. On failure IoError naming the path and the OS
+/// error; the old file is then intact and the temporary file removed. Safe to call from several
+/// threads and processes at once: the file is then one caller's whole content.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
 
 /// Removes the file `path` (nothing when it does not exist); IoError naming it on failure.

@@ -11,6 +11,12 @@
 
 namespace sphereguard {
 
+/// A triangle the mesh reader dropped for zero area as read (repeated or collinear vertices).
+struct CollapsedTriangle {
+  std::array<std::uint32_t, 3> t{};  ///< indices into the mesh's vertices
+  std::size_t face = 0;              ///< 1-based among the file's faces
+};
+
 /// An indexed triangle mesh in the world frame (m); every triangle is counter-clockwise seen
 /// from outside, so its right-hand normal points outward.
 struct TriangleMesh {
@@ -21,9 +27,18 @@ struct TriangleMesh {
   /// coordinates as float (0 for binary STL, whose file values are floats already); the
   /// certificate lowers the mesh's clearances by it.
   double file_rounding = 0.0;
+  /// The file's triangles of zero area as read: not surface, but their lines must lie on the
+  /// surface that is certified (require_collapsed_covered).
+  std::vector<CollapsedTriangle> collapsed;
 
   bool empty() const noexcept { return triangles.empty(); }
 };
+
+/// InputError "<where>: triangle N has no area as read ..." for a collapsed triangle that spans
+/// more than 2 file_rounding and whose line is neither an edge of the mesh's triangles nor two of
+/// them meeting at its middle vertex: every point of the file's triangle must lie on (or within the
+/// rounding of) the surface the certificate covers (docs/safety.md, "The file's surface").
+void require_collapsed_covered(const TriangleMesh& mesh, const std::string& where);
 
 /// Sum of the triangle areas (m^2).
 double mesh_area(const TriangleMesh& mesh);
