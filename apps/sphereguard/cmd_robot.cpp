@@ -43,7 +43,14 @@ int run_robot(const RobotArgs& args) {
   check_out_dir(args.out);
   RobotConfig robot;
   std::optional<SphereModel> make;  // the sphere model to make, if the robot's is not kept
-  if (!args.spheres.empty()) make = parse_sphere_model(args.spheres, "--spheres");
+  if (!args.spheres.empty()) {
+    make = parse_sphere_model(args.spheres, "--spheres");
+    if (*make == SphereModel::kList || *make == SphereModel::kCurobo) {
+      throw InputError("--spheres " + args.spheres + ": expected paper, covering, urdf or " +
+                       "generate here; give a list in the scene's robot.spheres ({list: [...]}) " +
+                       "and cuRobo spheres with --curobo FILE");
+    }
+  }
   if (!args.urdf.empty()) {
     if (args.tip_link.empty()) throw InputError("--urdf needs --tip-link");
     robot.model.X_WB = Eigen::Isometry3d::Identity();

@@ -14,6 +14,7 @@
 #include "scene_options.hpp"
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/core/output_set.hpp"
+#include "sphereguard/core/world_range.hpp"
 #include "sphereguard/io/mesh_file.hpp"
 #include "sphereguard/io/point_cloud_file.hpp"
 #include "sphereguard/io/robot_sources.hpp"
@@ -46,7 +47,10 @@ void add_cloud(const SpherizeArgs& args, Scene& scene) {
                                     {"--cad-tolerance", args.cad_tolerance},
                                     {"--scan-gap", args.scan_gap}}) {
     require_finite(value, name);
-    if (value < 0.0) throw InputError(std::string(name) + ": expected a value >= 0 (m)");
+    if (value < 0.0 || value > kMaxExtent) {  // the scene's cloud keys take the same range
+      throw InputError(std::string(name) + ": expected a value >= 0 and <= 1e4 (m), got " +
+                       std::to_string(value));
+    }
   }
   CloudPlacement placement;
   placement.file = args.cloud;

@@ -132,8 +132,9 @@ void read_robot(const YamlReader& in, const YAML::Node& node, RobotConfig& robot
     in.check_keys(tool, where, {"position", "axis"});
     robot.model.tool.position_F = in.vec3(tool, "position", where);
     const Vec3 axis = in.vec3(tool, "axis", where);
-    if (axis.norm() < 1e-9) in.fail(tool["axis"], where + ".axis", "expected a non-zero direction");
-    robot.model.tool.axis_F = axis.normalized();
+    if (axis.stableNorm() < 1e-9)
+      in.fail(tool["axis"], where + ".axis", "expected a non-zero direction");
+    robot.model.tool.axis_F = axis.stableNormalized();
   }
   if (model == RobotModelKind::kUrdf) {
     if (!node["urdf"]) in.fail(node, path, "model 'urdf' needs 'urdf: FILE'");

@@ -392,11 +392,11 @@ Joint movable_joint(const urdf::Joint& j, const Eigen::Isometry3d& origin, const
     }
   }
   const Vec3 axis(j.axis.x, j.axis.y, j.axis.z);
-  if (!axis.allFinite() || axis.norm() < 1e-9) {
+  if (!axis.allFinite() || axis.stableNorm() < 1e-9) {
     throw InputError(where + ": axis: expected a non-zero direction");
   }
   try {
-    return axis_joint(origin, axis.normalized(), lower, upper, j.name);
+    return axis_joint(origin, axis.stableNormalized(), lower, upper, j.name);
   } catch (const InputError& e) {
     throw InputError(where + ": " + e.what());
   }

@@ -73,7 +73,7 @@ double smooth_fraction(double t, double b) {
 PathTarget make_path_target(const Vec3& p_W, const Vec3& n_W, const std::string& where) {
   require_world_point(p_W, where + ": position");
   if (!n_W.allFinite()) throw InputError(where + ": normal: expected finite numbers");
-  const double length = n_W.norm();
+  const double length = n_W.stableNorm();  // no overflow: (0, 1e300, 0) is a normal too
   if (!(length > 1e-12)) {
     throw InputError(where +
                      ": normal (nx, ny, nz) is zero: expected the surface's outward normal "

@@ -126,7 +126,8 @@ TEST(CloudCli, BadCloudOptionsExit2) {
   TempDir in("cloud_opts_in"), out("cloud_opts_out");
   const fs::path plane = write_plane(in.path(), 0.1, 0.01);
   for (const char* option :
-       {"--noise -1", "--noise nan", "--cad-tolerance -0.1", "--scan-gap inf"}) {
+       {"--noise -1", "--noise nan", "--cad-tolerance -0.1", "--scan-gap inf", "--noise 1e9",
+        "--scan-gap 1e5"}) {  // the scene's keys take 0 to 1e4 m: so do the options
     const auto run =
         run_cli("spherize --cloud '" + plane.string() + "' " + option + " --out " + out.quoted());
     EXPECT_EQ(run.code, 2) << option << ": " << run.out;

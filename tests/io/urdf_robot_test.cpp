@@ -236,6 +236,25 @@ TEST(UrdfChain, FixedJointsFoldAndAttachedLinksRide) {
   EXPECT_NE(warnings[0].find("'m'"), std::string::npos) << warnings[0];
 }
 
+// An axis of any non-zero length is a direction, even one whose square overflows double
+// (0 1e300 0 was normalised to zero and refused as "expected a unit vector, got norm 0").
+TEST(UrdfChain, AxisOfAnyLengthIsItsDirection) {
+  const std::string links = "<link name=\"a\"/><link name=\"b\"/>\n";
+  auto arm = [&](const char* axis) {
+    return parse_urdf_robot(
+        std::string(kHeader) + links +
+            revolute("j1", "a", "b",
+                     "<origin xyz=\"0.1 0 0.3\"/><axis xyz=\"" + std::string(axis) + "\"/>") +
+            "</robot>\n",
+        "t.urdf", "a", "b");
+  };
+  const UrdfRobot unit = arm("0 1 0"), huge = arm("0 1e300 0");
+  KinematicsData a = make_kinematics_data(unit.model), b = make_kinematics_data(huge.model);
+  forward_kinematics(unit.model, Eigen::VectorXd::Constant(1, 0.7), a);
+  forward_kinematics(huge.model, Eigen::VectorXd::Constant(1, 0.7), b);
+  EXPECT_LT((a.X_WL.back().matrix() - b.X_WL.back().matrix()).cwiseAbs().maxCoeff(), 1e-15);
+}
+
 TEST(UrdfChain, BadInputNamesTheFileLineAndElement) {
   const std::string links = "<link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>\n";
   struct Case {

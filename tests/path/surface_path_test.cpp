@@ -120,6 +120,9 @@ TEST(SurfacePath, MakePathTargetNormalisesAndRefusesZeroNormals) {
     }
   }
   EXPECT_THROW(make_path_target(Vec3(0, 0, 2e7), Vec3::UnitZ(), "here"), InputError);
+  // Any length > 0: its square may overflow double (norm() gave infinity, the normal 0).
+  const PathTarget big = make_path_target(Vec3::Zero(), Vec3(0, 1e300, 0), "here");
+  EXPECT_EQ(big.normal, Vec3(0, 1, 0));
 }
 
 TEST(SurfacePath, MarksAreCornersOrTheStartOfEachNamedSegment) {
