@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "sphereguard/core/error.hpp"
+#include "sphereguard/core/world_range.hpp"
 
 namespace sphereguard {
 
@@ -13,10 +14,18 @@ void validate_intruder(const Intruder& in) {
     throw InputError(
         what + (in.is_box ? "half_extents must be positive (m)" : "radius must be positive (m)"));
   }
+  // As one structure item (an intruder that stands still joins the scene): at most 10 km across,
+  // on the world's coordinates.
+  const double size = in.is_box ? 2.0 * in.half_extents.maxCoeff() : 2.0 * in.radius;
+  if (size > kMaxExtent) {
+    throw InputError(what + (in.is_box ? "size (2 half_extents) " : "diameter (2 radius) ") +
+                     std::to_string(size) + " m: expected at most 1e4 m (10 km)");
+  }
   if (in.path.empty() || in.path.size() != in.t_s.size()) {
     throw InputError(what + "path needs at least one point, each with t_s and position");
   }
   for (std::size_t k = 0; k < in.path.size(); ++k) {
+    require_world_point(in.path[k], what + "path point " + std::to_string(k + 1) + " position");
     if (!in.path[k].allFinite() || !std::isfinite(in.t_s[k]) ||
         (k > 0 && !(in.t_s[k] > in.t_s[k - 1]))) {
       throw InputError(what + "path point " + std::to_string(k + 1) +

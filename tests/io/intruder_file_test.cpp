@@ -58,6 +58,19 @@ TEST(IntruderFile, ErrorsNameTheLineAndTheKey) {
       std::string::npos);
   EXPECT_NE(error_of_file(ok + "    speed: 3\n").find("speed"), std::string::npos);
   EXPECT_NE(error_of_file("intruders: []\n").find("at least one"), std::string::npos);
+  // Sizes and places as for a structure item, refused on reading, not after the run is planned.
+  EXPECT_NE(error_of_file("intruders:\n  - name: a\n    sphere: {radius: 1e9}\n"
+                          "    path: [{t_s: 0, position: [0, 0, 0]}]\n")
+                .find("intruder 'a': diameter (2 radius)"),
+            std::string::npos);
+  EXPECT_NE(error_of_file("intruders:\n  - name: a\n    box: {half_extents: [1, 1, 6e3]}\n"
+                          "    path: [{t_s: 0, position: [0, 0, 0]}]\n")
+                .find("expected at most 1e4 m"),
+            std::string::npos);
+  EXPECT_NE(error_of_file("intruders:\n  - name: a\n    sphere: {radius: 0.1}\n"
+                          "    path: [{t_s: 0, position: [0, 0, 2e7]}]\n")
+                .find("i.yaml:4"),
+            std::string::npos);
 }
 
 }  // namespace
