@@ -286,6 +286,9 @@ BridgeRun read_bridge_run(const std::filesystem::path& dir, const Scene& scene,
                      ": expected the summary.json of `sphereguard bridge` (with waypoints, "
                      "sphere_model and planned_motions)");
   }
+  if (!scene.has_task) {  // the run's path comes from the scene's task, as in find_what_breaks
+    throw InputError(scene.source + ": the scene has no 'task' section (a path to clean)");
+  }
   BridgeRun run;
   run.scene = scene;
   run.path = make_surface_path(scene.task.path);

@@ -245,6 +245,18 @@ TEST(Replan, RefusesAnotherPathOrRobotAndBadRunDirectories) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("summary.json"), std::string::npos) << e.what();
   }
+  // A scene without a task has no path to read the run along: said so, not "2 corners".
+  testing::TempDir dir("replan_no_task");
+  write_bridge_outputs(old_run(), dir.path());
+  Scene no_task = default_scene();
+  no_task.has_task = false;
+  no_task.task = {};
+  try {
+    read_bridge_run(dir.path(), no_task, {});
+    ADD_FAILURE() << "a run was read along a scene without a task";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no 'task' section"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
