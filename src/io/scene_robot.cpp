@@ -280,7 +280,7 @@ void read_task(const YamlReader& in, const YAML::Node& node, TaskConfig& task,
   if (node["waypoints"]) {
     const double waypoints = in.number(node, "waypoints", path);
     if (waypoints < 2 || waypoints != std::floor(waypoints) || waypoints > 1e6) {
-      in.fail(node["waypoints"], path + ".waypoints", "expected a whole number >= 2");
+      in.fail(node["waypoints"], path + ".waypoints", "expected a whole number from 2 to 1000000");
     }
     task.path.waypoints = static_cast<int>(waypoints);
   }

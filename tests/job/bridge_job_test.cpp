@@ -607,6 +607,11 @@ TEST(SceneFile, RobotAndTaskErrorsNameLineAndKey) {
   message = error_of(text);
   EXPECT_NE(message.find("task.waypoints"), std::string::npos) << message;
   EXPECT_NE(message.find("expected a number"), std::string::npos) << message;
+  text = base;
+  text.replace(text.find("  waypoints: 88"), 15, "  waypoints: 1e8");  // the limit is named
+  message = error_of(text);
+  EXPECT_NE(message.find("expected a whole number from 2 to 1000000"), std::string::npos)
+      << message;
 
   text = base;
   text.replace(text.find("  standoff: 0.10"), 16, "  stand_off: 0.10");
