@@ -81,6 +81,10 @@ void read_structure(const YamlReader& in, const YAML::Node& node,
         plate.size_x = size.x();
         plate.size_y = size.y();
         plate.thickness = in.number(item, "thickness", path);
+        if (!(size.x() > 0.0 && size.y() > 0.0))
+          in.fail(item["size"], path + ".size", "expected two sizes > 0 (m)");
+        if (!(plate.thickness > 0.0))
+          in.fail(item["thickness"], path + ".thickness", "expected a number > 0 (m)");
         plate.rotation = in.rotation_rpy_deg(item, "rotation_rpy_deg", path);
         in.wrap(item, path, [&] { add_plate(structure, plate); });
       });

@@ -215,6 +215,9 @@ TEST(SceneFile, UnknownKeys) {
 TEST(SceneFile, WrongTypes) {
   expect_error(with_line(11, "      thickness: thick"), 11, "thickness", "expected a number");
   expect_error(with_line(11, "      thickness: [0.2]"), 11, "thickness", "expected a number");
+  // A plate's sizes are named as the plate's keys, not as the box it becomes.
+  expect_error(with_line(11, "      thickness: 0"), 11, "plates[0].thickness", "> 0 (m)");
+  expect_error(with_line(10, "      size: [2.0, -1]"), 10, "plates[0].size", "two sizes > 0");
   expect_error(with_line(15, "      length: {a: 1}"), 15, "length");
   expect_error(with_line(3, "    - name: [a, b]"), 3, "name", "expected a string");
   expect_error(with_line(4, "      center: 0.25"), 4, "center", "expected a list of 3 numbers");
@@ -281,7 +284,7 @@ TEST(SceneFile, InvalidValues) {
   // Geometry checks are reported at the item, with the offending field in the message.
   expect_error(with_line(5, "      half_extents: [0.5, -0.4, 0.25]"), 3, "half_extents",
                "positive");
-  expect_error(with_line(11, "      thickness: -0.2"), 8, "plates[0]");
+  expect_error(with_line(11, "      thickness: -0.2"), 11, "plates[0].thickness");
   expect_error(with_line(16, "      depth: 0.03"), 13, "depth");
 }
 
