@@ -110,8 +110,11 @@ void check_structure_size(const Structure& structure, double spacing, double max
                         " m), more than the limit of " + number(max_spheres) +
                         "; the largest part is " + largest.name + ": " + number(largest.spheres) +
                         " spheres";
-  if (largest.area > 0.0) {
-    message += " for " + number(largest.area) + " m^2: in millimetres? " + number(largest.area) +
+  if (largest.area > 0.0) message += " for " + number(largest.area) + " m^2";
+  // Millimetres read as metres make areas a million times too large: hinted only for a part
+  // larger than 100 m x 100 m (a tiny spacing is the other cause, and the message states it).
+  if (largest.area > 1e4) {
+    message += ": in millimetres? " + number(largest.area) +
                " mm^2 = " + number(largest.area * 1e-6) +
                " m^2 (use scale: 0.001 or --mesh-scale 0.001)";
   }

@@ -354,6 +354,20 @@ TEST(Spherize, SphereEstimateBoundsTheCountAndRefusesAbsurdInputs) {
     EXPECT_NE(message.find("in millimetres?"), std::string::npos) << message;
     EXPECT_NE(message.find("--max-spheres"), std::string::npos) << message;
   }
+  // The same count from a spacing of 1e-9 m on the 2 m plate: no millimetre hint for it.
+  Structure metres;
+  mm.half_extents = Vec3(1, 1, 0.005);
+  metres.boxes.push_back(mm);
+  SpherizeOptions tiny;
+  tiny.spacing = 1e-9;
+  try {
+    spherize(metres, tiny);
+    ADD_FAILURE() << "a 1e-9 m spacing was spherized";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("at spacing 1e-09 m"), std::string::npos) << message;
+    EXPECT_EQ(message.find("in millimetres?"), std::string::npos) << message;
+  }
 }
 
 }  // namespace
