@@ -14,13 +14,6 @@ namespace {
 constexpr double kUnitTolerance = 1e-9;
 constexpr double kAxisTolerance = 1e-6;
 
-std::string format_number(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
-}
-
 void require_finite_vec(const Vec3& v, const std::string& what) {
   for (int k = 0; k < 3; ++k) require_finite(v[k], what + "[" + std::to_string(k) + "]");
 }

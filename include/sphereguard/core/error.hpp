@@ -26,6 +26,10 @@ class IoError : public std::runtime_error {
   int error_number_;
 };
 
+/// A number for messages: the shortest text that reads back as the same double ("-0.2", "1e+300",
+/// "nan"), not 17 digits of its binary expansion.
+std::string format_number(double value);
+
 /// Throws InputError "<what>: expected a finite number, got <value>" unless value is finite.
 void require_finite(double value, const std::string& what);
 
