@@ -6,7 +6,10 @@
 #include <cerrno>
 #include <cstring>
 
+#include <atomic>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "sphereguard/core/error.hpp"
 
@@ -17,14 +20,18 @@ namespace {
 namespace fs = std::filesystem;
 
 // `missing` does not exist: the nearest existing folder above it must be a writable directory,
-// where the missing ones are then made. The first missing one is made and removed again (access()
-// says yes to root where mkdir fails: /proc, a name longer than the file system takes).
+// where the missing ones are then made. A uniquely named folder is made and removed there (access()
+// says yes to root where mkdir fails: /proc), and each missing name must fit the file system. The
+// missing folders themselves are not made: another run may be making them at the same time.
 void check_can_make(const fs::path& missing, const std::string& label) {
   std::error_code ec;
-  fs::path first = missing.lexically_normal();
-  if (first.filename().empty()) first = first.parent_path();  // "dir/"
-  fs::path above = first.parent_path();
-  while (!above.empty() && !fs::exists(above, ec)) first = above, above = above.parent_path();
+  std::vector<std::string> names;  // the missing parts, deepest first
+  fs::path above = missing.lexically_normal();
+  if (above.filename().empty()) above = above.parent_path();  // "dir/"
+  while (!above.empty() && !fs::exists(above, ec)) {
+    names.push_back(above.filename().string());
+    above = above.parent_path();
+  }
   if (above.empty()) above = ".";
   if (!fs::is_directory(above, ec)) {
     throw InputError(label + ": " + above.string() + " is not a directory");
@@ -32,11 +39,22 @@ void check_can_make(const fs::path& missing, const std::string& label) {
   if (::access(above.c_str(), W_OK | X_OK) != 0) {
     throw InputError(label + ": the directory " + above.string() + " is not writable");
   }
-  if (::mkdir(first.c_str(), 0700) != 0) {
-    throw InputError(label + ": cannot create " + first.string() + " (" + std::strerror(errno) +
-                     ")");
+  const long longest = ::pathconf(above.c_str(), _PC_NAME_MAX);
+  for (const std::string& name : names) {
+    if (longest > 0 && name.size() > static_cast<std::size_t>(longest)) {
+      throw InputError(label + ": cannot create a folder named " + std::to_string(name.size()) +
+                       " characters long in " + above.string() + " (it takes at most " +
+                       std::to_string(longest) + ")");
+    }
   }
-  ::rmdir(first.c_str());
+  static std::atomic<unsigned> probes{0};
+  const fs::path probe = above / (".sphereguard-probe-" + std::to_string(::getpid()) + "-" +
+                                  std::to_string(probes.fetch_add(1)));
+  if (::mkdir(probe.c_str(), 0700) != 0) {
+    throw InputError(label + ": cannot create a folder in " + above.string() + " (" +
+                     std::strerror(errno) + ")");
+  }
+  ::rmdir(probe.c_str());
 }
 
 }  // namespace
