@@ -8,11 +8,13 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <random>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "sphereguard/core/error.hpp"
 #include "sphereguard/geometry/triangle_mesh.hpp"
@@ -383,6 +385,64 @@ TEST(MeshFile, CollapsedTrianglesMustLieOnTheKeptEdges) {
                                  MeshFileFormat::kObj, "tiny.obj");
   ASSERT_EQ(tiny.collapsed.size(), 1u);
   EXPECT_EQ(collapsed_error(tiny), "");
+}
+
+// Randomized: a unit cube rotated and moved up to 1e5 m, written as OBJ to 17 digits, with one
+// extra triangle: a needle from a corner (0.5 to 5 m long, 1e-12 to 1e-6 of its length wide), or a
+// fill along one of the cube's edges (its middle vertex up to 1e-12 m off the edge). Whether the
+// float rounding collapses it or not, the needle is never silently dropped (kept as a triangle, or
+// refused) and the fill is always accepted.
+TEST(MeshFile, RandomNeedlesAreKeptOrRefusedAndEdgeFillsPass) {
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), len(0.5, 5.0), power(-12.0, -6.0);
+  int refused = 0, kept = 0, fills_collapsed = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const Mat3 R = Eigen::AngleAxisd(3.0 * unit(rng), Vec3(unit(rng), unit(rng), 1.0).normalized())
+                       .toRotationMatrix();
+    const Vec3 o =
+        Vec3(unit(rng), unit(rng), unit(rng)) * std::pow(10.0, 5.0 * (unit(rng) + 1) / 2);
+    std::string text;
+    char line[200];
+    auto vertex = [&](const Vec3& p) {
+      const Vec3 w = R * p + o;
+      std::snprintf(line, sizeof line, "v %.17g %.17g %.17g\n", w.x(), w.y(), w.z());
+      text += line;
+    };
+    for (int k = 0; k < 8; ++k) vertex(Vec3(k & 1, (k >> 1) & 1, (k >> 2) & 1));
+    text +=
+        "f 1 3 4\nf 1 4 2\nf 5 6 8\nf 5 8 7\nf 1 2 6\nf 1 6 5\n"
+        "f 3 7 8\nf 3 8 4\nf 1 5 7\nf 1 7 3\nf 2 4 8\nf 2 8 6\n";
+    const bool needle = trial % 2 == 0;
+    if (needle) {  // from corner 8 (1, 1, 1) outward along a random direction
+      const Vec3 d = Vec3(1.0 + unit(rng), 1.0 + unit(rng), 1.0 + unit(rng)).normalized();
+      const Vec3 e = d.unitOrthogonal();
+      const double L = len(rng);
+      vertex(Vec3(1, 1, 1) + L * d);
+      vertex(Vec3(1, 1, 1) + 0.5 * L * d + std::pow(10.0, power(rng)) * L * e);
+    } else {  // along the edge from corner 1 (0, 0, 0) to corner 2 (1, 0, 0)
+      vertex(Vec3(0.5, 1e-12 * unit(rng), 1e-12 * unit(rng)));
+      vertex(Vec3(0.5, 0.0, 0.0));  // unused: keeps the face's indices the same in both cases
+    }
+    text += needle ? "f 8 9 10\n" : "f 1 9 2\n";
+    const TriangleMesh mesh = parse_mesh(text, MeshFileFormat::kObj, "r.obj");
+    const std::string error = collapsed_error(mesh);
+    if (needle) {
+      const bool as_triangle = mesh.triangles.size() == 13;
+      if (as_triangle) {
+        EXPECT_EQ(error, "") << "trial " << trial;
+      } else {
+        EXPECT_NE(error, "") << "trial " << trial << ": the needle was dropped";
+      }
+      (as_triangle ? kept : refused) += 1;
+    } else {
+      EXPECT_EQ(error, "") << "trial " << trial;
+      fills_collapsed += mesh.collapsed.size() == 1;
+    }
+  }
+  std::cout << "[mesh] random needles: " << kept << " kept as triangles, " << refused
+            << " refused; edge fills collapsed by the rounding: " << fills_collapsed << " of 30\n";
+  EXPECT_GT(refused, 0);  // the rounding does collapse some: the check is exercised
+  EXPECT_GT(fills_collapsed, 0);
 }
 
 }  // namespace
